@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.22)
+project(ParallaxGuidedRenderer LANGUAGES C CXX)
+
+# Release by default: the renderer and the guiding fit are meant to be fast.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PG_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+# Value-safe floating point everywhere (STYLE.md 10): no -ffast-math, no FMA contraction
+# differences between translation units that tests compare bit for bit. SSE4.1 is the SIMD
+# baseline of the guiding library; wider ISAs are compiled per translation unit and chosen at
+# run time.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off -msse4.1)
+
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenEXR 3 REQUIRED)
+find_package(Imath REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(ZLIB REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+
+# --- guiding/: the mixture and field library (std, GLM and SIMD intrinsics only) -----------
+file(GLOB_RECURSE PG_GUIDING_SOURCES CONFIGURE_DEPENDS guiding/*.cpp)
+add_library(pg_guiding STATIC ${PG_GUIDING_SOURCES})
+target_include_directories(pg_guiding PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(pg_guiding PUBLIC glm::glm Threads::Threads)
+
+# --- scenes/: in-memory scene model, Mitsuba loader, mesh and image readers ----------------
+file(GLOB_RECURSE PG_SCENES_SOURCES CONFIGURE_DEPENDS scenes/*.cpp)
+add_library(pg_scenes STATIC ${PG_SCENES_SOURCES})
+target_include_directories(pg_scenes PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(pg_scenes PUBLIC glm::glm Threads::Threads
+  PRIVATE pugixml::pugixml tinyobjloader::tinyobjloader ZLIB::ZLIB OpenEXR::OpenEXR Imath::Imath)
+
+# --- host/: CPU reference renderer (Embree), BSDFs, lights; later the Vulkan context --------
+file(GLOB_RECURSE PG_HOST_SOURCES CONFIGURE_DEPENDS host/*.cpp)
+add_library(pg_host STATIC ${PG_HOST_SOURCES})
+target_include_directories(pg_host PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(pg_host PUBLIC pg_scenes pg_guiding embree Threads::Threads)
+
+# --- tools/: one executable per tools/*.cpp ------------------------------------------------
+file(GLOB PG_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
+foreach(tool_source ${PG_TOOL_SOURCES})
+  get_filename_component(tool_name ${tool_source} NAME_WE)
+  add_executable(${tool_name} ${tool_source})
+  target_link_libraries(${tool_name} PRIVATE pg_host)
+endforeach()
+
+# --- tests/: one GoogleTest executable per folder tests/<area>/ (named <area>_tests) --------
+if(PG_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB PG_TEST_AREAS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*)
+  foreach(area_dir ${PG_TEST_AREAS})
+    if(IS_DIRECTORY ${area_dir})
+      get_filename_component(area ${area_dir} NAME)
+      file(GLOB area_sources CONFIGURE_DEPENDS ${area_dir}/*.cpp)
+      if(area_sources)
+        add_executable(${area}_tests ${area_sources})
+        target_include_directories(${area}_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+        target_link_libraries(${area}_tests PRIVATE pg_host GTest::gtest GTest::gtest_main)
+        target_compile_definitions(${area}_tests PRIVATE
+          PG_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PG_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+          PG_BINARY_DIR="${CMAKE_BINARY_DIR}")
+        gtest_discover_tests(${area}_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+          DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+      endif()
+    endif()
+  endforeach()
+endif()

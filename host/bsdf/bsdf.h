@@ -1,0 +1,69 @@
+// BSDF interface of the renderer: one closed set of materials (scenes/scene.h MaterialType),
+// dispatched by tag (STYLE.md 3). All directions are in the local shading frame (z = shading
+// normal) and point away from the surface: `wo` towards the viewer, `wi` towards the light.
+// Transport is radiance (camera paths): refraction includes the 1/eta^2 radiance scaling.
+//
+// Convention (pbrt-v4's): a path's throughput is multiplied by f * |cos(wi)| / pdf.
+//  - bsdfEval returns f(wo, wi) of the non-delta components only (no cosine).
+//  - bsdfPdf returns the solid-angle pdf with which bsdfSample produces wi through its non-delta
+//    components (including the probability of choosing that component).
+//  - bsdfSample may return a delta component: then `flags` has BsdfFlags::Specular, f is the
+//    delta weight divided by |cos(wi)|, and pdf is the discrete probability of that choice.
+// One-sided materials (Material::twoSided == false, non-dielectric) are black when wo.z <= 0.
+#pragma once
+
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+#include "scenes/scene.h"
+
+namespace pg {
+
+namespace BsdfFlags {
+enum : uint32_t {
+    Reflection = 1u << 0,
+    Transmission = 1u << 1,
+    Diffuse = 1u << 2,
+    Glossy = 1u << 3,
+    Specular = 1u << 4,  // delta distribution: not evaluable, MIS does not apply
+};
+}
+
+// Material parameters resolved at one surface point (textures evaluated at its uv).
+struct BsdfParams {
+    MaterialType type = MaterialType::Diffuse;
+    bool twoSided = false;
+    Rgb reflectance{0.5f};            // diffuse albedo (Diffuse, Plastic, RoughPlastic)
+    Rgb specularReflectance{1.0f};    // specular lobe scale
+    Rgb specularTransmittance{1.0f};  // dielectric transmission scale
+    Rgb eta{0.0f}, k{1.0f};           // conductor complex IOR (relative to the exterior)
+    float eta1 = 1.5f;                // dielectric/plastic relative IOR: intIor / extIor
+    float alphaU = 0.1f, alphaV = 0.1f;
+    bool nonlinear = false;
+};
+
+BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::vec2 uv);
+
+struct BsdfSample {
+    glm::vec3 wi{0.0f};
+    Rgb f{0.0f};
+    float pdf = 0.0f;
+    uint32_t flags = 0;   // the sampled component's BsdfFlags
+    float etaScale = 1.f; // (eta_o / eta_i)^2 of a refraction, for Russian roulette (pbrt-v4)
+};
+
+// Union of the BsdfFlags of all components the material has.
+uint32_t bsdfFlags(const BsdfParams& params);
+
+Rgb bsdfEval(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi);
+float bsdfPdf(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi);
+// `uComponent` picks the component, `u` samples within it. Returns false (and leaves `out`
+// unspecified) when no direction can be produced (e.g. a one-sided material seen from below).
+bool bsdfSample(const BsdfParams& params, glm::vec3 wo, float uComponent, glm::vec2 u,
+                BsdfSample* out);
+
+// Directional albedo estimate for the EXR albedo layer (cheap, not exact for rough materials).
+Rgb bsdfAlbedo(const BsdfParams& params);
+
+}  // namespace pg

@@ -1,0 +1,198 @@
+// The one in-memory scene model (ARCHITECTURE.md). Loaders (Mitsuba XML, the built-in Cornell
+// box) produce it; the CPU renderer (Embree) and, later, the Vulkan path consume it. It knows
+// nothing of Embree or Vulkan. Everything is in world space and linear RGB; transforms have
+// already been applied by the loader.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace pg {
+
+using Rgb = glm::vec3;  // linear RGB (Rec. 709 primaries), the renderer's only "spectrum"
+
+// Index into Scene::textures / Scene::images / ...; -1 means "none".
+using TextureId = int32_t;
+constexpr int32_t kNone = -1;
+
+// Where a scene object came from, for error messages and warnings ("cbox.xml:42").
+struct SourceLocation {
+    std::string file;
+    int line = 0;
+    std::string str() const { return file + ":" + std::to_string(line); }
+};
+
+// A decoded image, linear RGB float, rows top to bottom, row-major.
+struct Image {
+    int width = 0;
+    int height = 0;
+    std::vector<float> rgb;  // 3 * width * height
+    std::string path;        // file it was read from (for messages)
+    Rgb at(int x, int y) const {
+        const float* p = &rgb[3 * (size_t(y) * size_t(width) + size_t(x))];
+        return Rgb(p[0], p[1], p[2]);
+    }
+};
+
+// RGB textures. Constants are textures too, so every texturable material parameter is one id.
+enum class TextureType : uint32_t { Constant = 0, Bitmap = 1, Checkerboard = 2 };
+
+enum class TextureFilter : uint32_t { Nearest = 0, Bilinear = 1 };
+enum class TextureWrap : uint32_t { Repeat = 0, Mirror = 1, Clamp = 2 };
+
+struct Texture {
+    TextureType type = TextureType::Constant;
+    Rgb value{0.5f};  // Constant
+    int32_t image = kNone;  // Bitmap: index into Scene::images
+    TextureFilter filter = TextureFilter::Bilinear;
+    TextureWrap wrap = TextureWrap::Repeat;
+    Rgb color0{0.4f}, color1{0.2f};  // Checkerboard (Mitsuba's defaults)
+    // uv' = uvTransform * (u, v, 1): Mitsuba's to_uv / uvscale / uoffset. Identity by default.
+    glm::mat3 uvTransform{1.0f};
+    SourceLocation source;
+};
+
+// Closed set of materials (STYLE.md 3): a type tag, the same integer goes to the GPU later.
+enum class MaterialType : uint32_t {
+    Diffuse = 0,         // Lambertian, `reflectance`
+    Conductor = 1,       // smooth conductor, complex IOR eta + i k, `specularReflectance` scale
+    RoughConductor = 2,  // GGX microfacet conductor (visible-normal sampling), alphaU/alphaV
+    Dielectric = 3,      // smooth dielectric interface, eta = intIor / extIor
+    ThinDielectric = 4,  // thin slab: reflection + straight transmission, interreflections summed
+    RoughDielectric = 5, // GGX microfacet dielectric
+    Plastic = 6,         // smooth dielectric coating over a diffuse base (Mitsuba `plastic`)
+    RoughPlastic = 7,    // GGX coating over a diffuse base (Mitsuba `roughplastic`)
+};
+constexpr int kMaterialTypeCount = 8;
+
+struct Material {
+    MaterialType type = MaterialType::Diffuse;
+    std::string name;  // the XML id, or a generated name
+    // Mitsuba's BSDFs are one-sided (black when seen from below the shading normal) except the
+    // dielectrics; `twosided` wraps them so both sides use the same (mirrored) BSDF.
+    bool twoSided = false;
+
+    TextureId reflectance = kNone;            // Diffuse reflectance; Plastic diffuse_reflectance
+    TextureId specularReflectance = kNone;    // scale of the specular lobe (conductor/dielectric/plastic)
+    TextureId specularTransmittance = kNone;  // dielectrics: scale of transmission
+    Rgb eta{0.0f}, k{1.0f};                   // conductors: complex index of refraction per channel
+    float intIor = 1.5046f;                   // dielectric/plastic interior IOR (bk7)
+    float extIor = 1.000277f;                 // exterior IOR (air)
+    float alphaU = 0.1f, alphaV = 0.1f;       // GGX roughness (rough* types)
+    bool nonlinear = false;                   // plastic: Mitsuba's `nonlinear` flag
+    SourceLocation source;
+};
+
+// A triangle mesh in world space. Every shape of the scene file (obj, ply, serialized,
+// rectangle, cube, sphere, disk) ends up as one of these.
+struct Mesh {
+    std::string name;
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;  // per-vertex shading normals, or empty (use face normals)
+    std::vector<glm::vec2> uvs;      // per-vertex uvs, or empty
+    std::vector<glm::uvec3> triangles;
+    int32_t material = kNone;  // index into Scene::materials (always set after loading)
+    int32_t emitter = kNone;   // index into Scene::emitters if this mesh is an area light
+    SourceLocation source;
+};
+
+enum class EmitterType : uint32_t {
+    Area = 0,         // attached to Scene::meshes[mesh]; emits `radiance` on the normal side
+    Point = 1,        // `intensity` (W/sr) at `position`
+    Spot = 2,         // `intensity` at `position` along `direction`, cutoff/beamwidth falloff
+    Constant = 3,     // uniform environment `radiance`
+    Envmap = 4,       // lat-long environment image * `scale`, importance sampled
+    Directional = 5,  // `irradiance` arriving from -`direction` (direction of travel)
+};
+constexpr int kEmitterTypeCount = 6;
+
+struct Emitter {
+    EmitterType type = EmitterType::Area;
+    Rgb radiance{0.0f};  // Area, Constant: radiance; Point, Spot: intensity; Directional: irradiance
+    int32_t mesh = kNone;             // Area
+    bool twoSided = false;            // Area: emit on both sides (Mitsuba area lights are one-sided)
+    glm::vec3 position{0.0f};         // Point, Spot
+    glm::vec3 direction{0, 0, 1};     // Spot: beam axis; Directional: direction light travels
+    float cutoffAngleDegrees = 20.f;  // Spot (Mitsuba defaults)
+    float beamWidthDegrees = 15.f;    // Spot
+    int32_t image = kNone;            // Envmap: index into Scene::images (lat-long)
+    float scale = 1.0f;               // Envmap radiance scale
+    // Envmap: maps Mitsuba's environment-local directions to world. In local space +y is up and
+    // the image's u = 0.5 + atan2(d.x, -d.z) / (2 pi), v = acos(d.y) / pi (Mitsuba convention).
+    glm::mat4 toWorld{1.0f};
+    SourceLocation source;
+};
+
+enum class FovAxis : uint32_t { X = 0, Y = 1, Diagonal = 2, Smaller = 3, Larger = 4 };
+
+// Perspective pinhole camera. Camera space: the camera looks along +z, +y is up, and +x points
+// to the image's LEFT (Mitsuba's convention, which `lookat` produces: columns left, up, dir).
+struct Camera {
+    glm::mat4 cameraToWorld{1.0f};
+    float fovDegrees = 39.3077f;
+    FovAxis fovAxis = FovAxis::X;
+    float nearClip = 1e-2f;
+    // Full field of view angle along x and y (radians) for a film of the given size.
+    void fieldOfView(int width, int height, float* fovX, float* fovY) const;
+};
+
+enum class FilterType : uint32_t { Box = 0, Tent = 1, Gaussian = 2 };
+
+struct Film {
+    int width = 768;
+    int height = 576;
+    FilterType filter = FilterType::Gaussian;  // Mitsuba's default reconstruction filter
+    float filterRadius = 2.0f;                 // pixels (gaussian: 4 stddev; tent: 1; box: 0.5)
+    float gaussianStddev = 0.5f;
+};
+
+struct RenderSettings {
+    int samplesPerPixel = 16;
+    int maxDepth = -1;          // -1: unbounded (Mitsuba's convention); 1 = direct emission only
+    int russianRouletteDepth = 5;  // start RR at this path depth (Mitsuba's rr_depth)
+    bool russianRoulette = true;
+    uint64_t seed = 0;
+    std::string integratorType = "path";  // what the scene asked for (for messages)
+};
+
+struct Scene {
+    std::string sourcePath;  // the scene file ("<built-in>" for the default scene)
+    std::vector<Mesh> meshes;
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<Image> images;
+    std::vector<Emitter> emitters;
+    Camera camera;
+    Film film;
+    RenderSettings settings;
+    std::vector<std::string> warnings;  // everything the loader did differently from the file
+
+    // Convenience for builders: append and return the index.
+    int32_t addTexture(const Texture& t) { textures.push_back(t); return int32_t(textures.size() - 1); }
+    int32_t addConstantTexture(Rgb value) {
+        Texture t;
+        t.type = TextureType::Constant;
+        t.value = value;
+        return addTexture(t);
+    }
+    int32_t addMaterial(const Material& m) { materials.push_back(m); return int32_t(materials.size() - 1); }
+    int32_t addEmitter(const Emitter& e) { emitters.push_back(e); return int32_t(emitters.size() - 1); }
+    int32_t addMesh(Mesh m) { meshes.push_back(std::move(m)); return int32_t(meshes.size() - 1); }
+};
+
+// Evaluates an RGB texture at a surface uv (texture.cpp). Pure; the Vulkan path mirrors it.
+Rgb evalTexture(const Scene& scene, TextureId id, glm::vec2 uv);
+
+// Throws SceneError naming the object if the scene violates the model's invariants (indices in
+// range, finite data, every mesh has a material, area emitters point back at their mesh).
+void validateScene(const Scene& scene);
+
+// The built-in default scene: the classic Cornell box (diffuse walls, a small area light in the
+// ceiling, two boxes), in the dimensions of the original Cornell data.
+Scene makeCornellBoxScene();
+
+}  // namespace pg
