@@ -1,0 +1,62 @@
+// The CPU reference renderer: Embree BVH + unidirectional path tracer with NEE and MIS.
+// This header is the contract between the integrator (host/cpu/*) and its front ends
+// (tools/render.cpp, tools/bench_render.cpp, tests). Members may be added; meanings stay.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "scenes/scene.h"
+
+namespace pg {
+
+struct RenderProgress {
+    int passesDone = 0;       // completed samples per pixel
+    int passesTotal = 0;      // target spp (0 when only a time limit is set)
+    double elapsedSeconds = 0.0;
+    double timeLimitSeconds = 0.0;  // 0: none
+};
+
+struct RenderOptions {
+    int samplesPerPixel = -1;        // -1: use scene.settings.samplesPerPixel
+    double timeLimitSeconds = 0.0;   // > 0: stop after the pass during which this elapses
+    int threads = 0;                 // 0: all hardware threads
+    int64_t seed = -1;               // -1: use scene.settings.seed
+    int maxDepth = -2;               // -2: use scene.settings.maxDepth (-1 = unbounded)
+    int russianRoulette = -1;        // -1: scene setting, 0 off, 1 on
+    bool computeVariance = false;    // per-pixel sample variance layer
+    bool computeAlbedo = false;      // first-hit albedo layer
+    bool computeNormal = false;      // first-hit shading normal layer
+    // Polled between work items; when it becomes true the render stops and returns what it has
+    // (every pixel has the same number of completed samples: whole passes only).
+    const std::atomic<bool>* cancel = nullptr;
+    // Called from the calling thread after every completed pass.
+    std::function<void(const RenderProgress&)> onProgress;
+};
+
+struct RenderStats {
+    double wallSeconds = 0.0;
+    int samplesPerPixel = 0;         // completed
+    uint64_t paths = 0;              // camera paths traced
+    uint64_t rays = 0;               // intersection + occlusion rays
+    double averagePathLength = 0.0;  // mean number of surface vertices per path
+    int threads = 0;
+    bool cancelled = false;
+};
+
+struct RenderResult {
+    Image color;                     // linear RGB, film size
+    std::vector<float> variance;     // 3 * w * h: sample variance of the pixel estimate (if asked)
+    std::vector<float> albedo;       // 3 * w * h (if asked)
+    std::vector<float> normal;       // 3 * w * h (if asked)
+    RenderStats stats;
+};
+
+// Renders `scene` (already validated). Bit-identical output for the same scene, seed and spp
+// whatever the thread count. Throws std::runtime_error for a scene it cannot render.
+RenderResult renderScene(const Scene& scene, const RenderOptions& options);
+
+}  // namespace pg
