@@ -13,6 +13,13 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PG_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PG_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+if(PG_SANITIZE)
+  # Every finding is fatal so that a test that trips a sanitizer fails.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
 
 # Value-safe floating point everywhere (STYLE.md 10): no -ffast-math, no FMA contraction
 # differences between translation units that tests compare bit for bit. SSE4.1 is the SIMD
