@@ -1,0 +1,47 @@
+// Small spherical helpers shared by the guiding library: safe math, orthonormal frames and the
+// spherical Fibonacci point set (Hannay and Nye 2004) used for EM initialisation (Sec. 5) and
+// for quadrature in the tests.
+#pragma once
+
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+namespace guiding {
+
+// sqrt(max(0, x)): rounding can make a mathematically non-negative argument slightly negative.
+float safeSqrt(float x);
+double safeSqrt(double x);
+
+// acos(clamp(x, -1, 1)).
+float safeAcos(float x);
+double safeAcos(double x);
+
+// Orthonormal tangent frame around a unit vector (Duff et al. 2017, "Building an Orthonormal
+// Basis, Revisited", branchless apart from copysign).
+struct OrthonormalBasis {
+    glm::vec3 tangent;
+    glm::vec3 bitangent;
+    glm::vec3 normal;
+    // Local coordinates (x along tangent, y along bitangent, z along normal) to world.
+    glm::vec3 toWorld(glm::vec3 local) const {
+        return tangent * local.x + bitangent * local.y + normal * local.z;
+    }
+    // World vector to local coordinates.
+    glm::vec3 toLocal(glm::vec3 world) const {
+        return {glm::dot(world, tangent), glm::dot(world, bitangent), glm::dot(world, normal)};
+    }
+};
+
+//   n: unit vector.  returns {t, b, n} with t, b, n orthonormal and right-handed (t x b = n).
+OrthonormalBasis buildOrthonormalBasis(glm::vec3 n);
+
+// Point i of the n-point spherical Fibonacci set: z = 1 - (2i + 1)/n, phi = 2 pi frac(i / Phi)
+// (golden ratio Phi), computed in double so that large n stay uniform.
+//   i in [0, n), n >= 1.  returns a unit vector. The n points have (nearly) equal areas 4 pi/n.
+glm::vec3 sphericalFibonacciPoint(uint32_t i, uint32_t n);
+
+// Unit direction from a local frame's polar angles: (sin t cos p, sin t sin p, cos t).
+glm::vec3 sphericalDirection(float sinTheta, float cosTheta, float phi);
+
+}  // namespace guiding
