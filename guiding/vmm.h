@@ -21,6 +21,19 @@ struct alignas(64) VMFMixture {
     float meanZ[kMaxLobes];
     float distance[kMaxLobes];  // d_k of Eq. 34 (harmonic-mean distance), +inf: no parallax
     int32_t lobeCount = 0;
+
+    // Every lane starts as padding (weight 0, kappa 0, mean (0,0,1), distance +inf), so a
+    // default-constructed mixture is empty and safe to hand to the SIMD kernels.
+    VMFMixture() {
+        for (int lane = 0; lane < kMaxLobes; ++lane) {
+            weight[lane] = 0.0f;
+            kappa[lane] = 0.0f;
+            meanX[lane] = 0.0f;
+            meanY[lane] = 0.0f;
+            meanZ[lane] = 1.0f;
+            distance[lane] = std::numeric_limits<float>::infinity();
+        }
+    }
 };
 
 }  // namespace guiding
