@@ -1,0 +1,242 @@
+#include "host/render_cli.h"
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace pg {
+namespace {
+
+// Largest film side we accept: far beyond any real use, small enough that w * h * 3 floats
+// cannot overflow size_t arithmetic downstream.
+constexpr int kMaxFilmSide = 65536;
+
+std::string quoted(const std::string& text) { return "'" + text + "'"; }
+
+// Parses all of `text` as an integer in [minimum, maximum]; throws naming `option`.
+int64_t parseInteger(const std::string& option, const std::string& text, int64_t minimum,
+                     int64_t maximum, const char* expectation) {
+    int64_t value = 0;
+    const char* begin = text.data();
+    const char* end = text.data() + text.size();
+    auto [next, error] = std::from_chars(begin, end, value);
+    if (text.empty() || error != std::errc() || next != end || value < minimum || value > maximum) {
+        throw CommandLineError(option + " expects " + expectation + ", got " + quoted(text));
+    }
+    return value;
+}
+
+double parsePositiveSeconds(const std::string& option, const std::string& text) {
+    double value = 0.0;
+    const char* begin = text.data();
+    const char* end = text.data() + text.size();
+    auto [next, error] = std::from_chars(begin, end, value);
+    if (text.empty() || error != std::errc() || next != end || !std::isfinite(value) ||
+        value <= 0.0) {
+        throw CommandLineError(option + " expects a positive number of seconds, got " +
+                               quoted(text));
+    }
+    return value;
+}
+
+void parseResolution(const std::string& option, const std::string& text, int* width,
+                     int* height) {
+    size_t separator = text.find_first_of("xX");
+    if (separator == std::string::npos) {
+        throw CommandLineError(option + " expects WIDTHxHEIGHT (e.g. 256x256), got " +
+                               quoted(text));
+    }
+    const char* expectation = "WIDTHxHEIGHT with each side an integer in 1..65536";
+    try {
+        *width = int(parseInteger(option, text.substr(0, separator), 1, kMaxFilmSide, expectation));
+        *height =
+            int(parseInteger(option, text.substr(separator + 1), 1, kMaxFilmSide, expectation));
+    } catch (const CommandLineError&) {
+        throw CommandLineError(option + " expects " + expectation + ", got " + quoted(text));
+    }
+}
+
+int parseOnOff(const std::string& option, const std::string& text) {
+    if (text == "on") return 1;
+    if (text == "off") return 0;
+    throw CommandLineError(option + " expects 'on' or 'off', got " + quoted(text));
+}
+
+void parseLayers(const std::string& option, const std::string& text, RenderCommandLine* out) {
+    if (text.empty()) {
+        throw CommandLineError(option + " expects a comma-separated list of variance, albedo, "
+                                        "normal; got an empty value");
+    }
+    std::stringstream stream(text);
+    std::string layer;
+    while (std::getline(stream, layer, ',')) {
+        if (layer == "variance") {
+            out->varianceLayer = true;
+        } else if (layer == "albedo") {
+            out->albedoLayer = true;
+        } else if (layer == "normal") {
+            out->normalLayer = true;
+        } else {
+            throw CommandLineError(option + ": unknown layer " + quoted(layer) + " in " +
+                                   quoted(text) + " (known: variance, albedo, normal)");
+        }
+    }
+    if (!text.empty() && text.back() == ',') {
+        throw CommandLineError(option + ": empty layer name in " + quoted(text));
+    }
+}
+
+void parseDefinition(const std::string& text, RenderCommandLine* out) {
+    size_t equals = text.find('=');
+    if (equals == std::string::npos || equals == 0) {
+        throw CommandLineError("-D expects name=value, got " + quoted(text));
+    }
+    out->parameters[text.substr(0, equals)] = text.substr(equals + 1);
+}
+
+bool isOptionWithValue(const std::string& name) {
+    static const char* const kOptions[] = {"--spp",       "--time", "--out",   "--png",
+                                           "--seed",      "--threads", "--max-depth",
+                                           "--res",       "--rr",   "--layers", "--stats"};
+    for (const char* option : kOptions) {
+        if (name == option) return true;
+    }
+    return false;
+}
+
+void applyOption(const std::string& name, const std::string& value, RenderCommandLine* out) {
+    if (name == "--spp") {
+        out->samplesPerPixel = int(parseInteger(name, value, 1, std::numeric_limits<int>::max(),
+                                                "a positive integer"));
+    } else if (name == "--time") {
+        out->timeLimitSeconds = parsePositiveSeconds(name, value);
+    } else if (name == "--out") {
+        if (value.empty()) throw CommandLineError("--out expects a file name, got ''");
+        out->exrPath = value;
+    } else if (name == "--png") {
+        if (value.empty()) throw CommandLineError("--png expects a file name, got ''");
+        out->pngPath = value;
+    } else if (name == "--seed") {
+        out->seed = parseInteger(name, value, 0, std::numeric_limits<int64_t>::max(),
+                                 "a non-negative integer");
+    } else if (name == "--threads") {
+        out->threads =
+            int(parseInteger(name, value, 0, 4096, "an integer in 0..4096 (0: all cores)"));
+    } else if (name == "--max-depth") {
+        out->maxDepth = int(parseInteger(name, value, -1, 1 << 20,
+                                         "-1 (unbounded) or a path depth >= 1"));
+        if (out->maxDepth == 0) {
+            throw CommandLineError("--max-depth expects -1 (unbounded) or a path depth >= 1, "
+                                   "got '0' (nothing would be visible)");
+        }
+    } else if (name == "--res") {
+        parseResolution(name, value, &out->filmWidth, &out->filmHeight);
+    } else if (name == "--rr") {
+        out->russianRoulette = parseOnOff(name, value);
+    } else if (name == "--layers") {
+        parseLayers(name, value, out);
+    } else if (name == "--stats") {
+        if (value.empty()) throw CommandLineError("--stats expects a file name, got ''");
+        out->statsPath = value;
+    }
+}
+
+}  // namespace
+
+RenderCommandLine parseRenderCommandLine(const std::vector<std::string>& arguments) {
+    RenderCommandLine result;
+    for (size_t i = 0; i < arguments.size(); ++i) {
+        const std::string& argument = arguments[i];
+        if (argument == "--help" || argument == "-h") {
+            result.showHelp = true;
+            continue;
+        }
+        if (argument == "-D") {
+            if (i + 1 >= arguments.size()) throw CommandLineError("-D needs name=value after it");
+            parseDefinition(arguments[++i], &result);
+            continue;
+        }
+        if (argument.size() > 2 && argument.rfind("-D", 0) == 0) {
+            parseDefinition(argument.substr(2), &result);
+            continue;
+        }
+        if (argument.rfind("--", 0) == 0) {
+            size_t equals = argument.find('=');
+            std::string name = argument.substr(0, equals);
+            if (!isOptionWithValue(name)) {
+                throw CommandLineError("unknown option " + quoted(name) + " (see --help)");
+            }
+            std::string value;
+            if (equals != std::string::npos) {
+                value = argument.substr(equals + 1);
+            } else {
+                if (i + 1 >= arguments.size()) {
+                    throw CommandLineError(name + " needs a value after it (see --help)");
+                }
+                value = arguments[++i];
+            }
+            applyOption(name, value, &result);
+            continue;
+        }
+        if (argument.size() > 1 && argument[0] == '-') {
+            throw CommandLineError("unknown option " + quoted(argument) + " (see --help)");
+        }
+        if (!result.scenePath.empty()) {
+            throw CommandLineError("more than one scene file given: " + quoted(result.scenePath) +
+                                   " and " + quoted(argument));
+        }
+        if (argument.empty()) throw CommandLineError("empty scene file name");
+        result.scenePath = argument;
+    }
+    return result;
+}
+
+std::string renderUsage(const std::string& programName) {
+    std::ostringstream text;
+    text << "usage: " << programName
+         << " [SCENE.xml] [options]\n"
+            "\n"
+            "Renders a Mitsuba scene (0.6 or 3.x XML) with the CPU reference path tracer, or the\n"
+            "built-in Cornell box when no scene is given, and writes an OpenEXR image.\n"
+            "\n"
+            "options:\n"
+            "  --spp N              samples per pixel (default: the scene's sample count)\n"
+            "  --time S             stop after the pass during which S seconds elapse; without\n"
+            "                       --spp the render runs until then, with it at whichever\n"
+            "                       comes first\n"
+            "  --out F.exr          output image (default: render.exr)\n"
+            "  --png F.png          also write an sRGB preview PNG\n"
+            "  --seed S             random seed, a non-negative integer (default: the scene's)\n"
+            "  --threads N          worker threads (default 0: all cores); the image does not\n"
+            "                       depend on it\n"
+            "  --max-depth D        maximum path depth, -1 for unbounded (default: the scene's)\n"
+            "  --res WxH            override the film size, e.g. --res 128x128\n"
+            "  --rr on|off          Russian roulette (default: the scene's, normally on)\n"
+            "  --layers L,...       extra EXR layers: variance, albedo, normal\n"
+            "  --stats F.json       write render statistics (time, spp, paths/s, rays/s, ...)\n"
+            "  -D name=value        set a scene parameter ($name / <default name=...>)\n"
+            "  -h, --help           show this help\n"
+            "\n"
+            "Ctrl-C stops after the current pass and writes the completed passes; a second\n"
+            "Ctrl-C quits at once without writing.\n";
+    return text.str();
+}
+
+RenderOptions makeRenderOptions(const RenderCommandLine& commandLine,
+                                const std::atomic<bool>* cancel) {
+    RenderOptions options;
+    options.samplesPerPixel = commandLine.samplesPerPixel;
+    options.timeLimitSeconds = commandLine.timeLimitSeconds;
+    options.threads = commandLine.threads;
+    options.seed = commandLine.seed;
+    options.maxDepth = commandLine.maxDepth;
+    options.russianRoulette = commandLine.russianRoulette;
+    options.computeVariance = commandLine.varianceLayer;
+    options.computeAlbedo = commandLine.albedoLayer;
+    options.computeNormal = commandLine.normalLayer;
+    options.cancel = cancel;
+    return options;
+}
+
+}  // namespace pg

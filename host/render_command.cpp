@@ -1,0 +1,186 @@
+#include "host/render_command.h"
+
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "host/progress_bar.h"
+#include "host/render_stats_json.h"
+#include "scenes/io/image_io.h"
+#include "scenes/mitsuba/mitsuba_loader.h"
+#include "scenes/scene.h"
+#include "scenes/scene_error.h"
+
+namespace pg {
+namespace {
+
+Scene loadRequestedScene(const RenderCommandLine& commandLine) {
+    if (commandLine.scenePath.empty()) {
+        if (!commandLine.parameters.empty()) {
+            throw std::runtime_error("-D " + commandLine.parameters.begin()->first +
+                                     "=... needs a scene file; the built-in Cornell box has no "
+                                     "parameters");
+        }
+        return makeCornellBoxScene();
+    }
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(commandLine.scenePath, error)) {
+        throw std::runtime_error("scene file '" + commandLine.scenePath + "' " +
+                                 (std::filesystem::exists(commandLine.scenePath, error)
+                                      ? "is not a regular file"
+                                      : "does not exist"));
+    }
+    MitsubaLoadOptions options;
+    options.parameters = commandLine.parameters;
+    return loadMitsubaScene(commandLine.scenePath, options);
+}
+
+// The extra EXR layers asked for, taken from the render result; a requested layer the
+// renderer did not produce is an error, never a silent omission.
+std::vector<ExrLayer> requestedLayers(const RenderCommandLine& commandLine,
+                                      RenderResult& result) {
+    const size_t expected = 3 * size_t(result.color.width) * size_t(result.color.height);
+    std::vector<ExrLayer> layers;
+    auto take = [&](bool wanted, const char* name, std::vector<float>& values) {
+        if (!wanted) return;
+        if (values.size() != expected) {
+            throw std::runtime_error(std::string("the renderer returned a '") + name +
+                                     "' layer of " + std::to_string(values.size()) +
+                                     " values, expected " + std::to_string(expected));
+        }
+        layers.push_back(ExrLayer{name, 3, std::move(values)});
+    };
+    take(commandLine.varianceLayer, "variance", result.variance);
+    take(commandLine.albedoLayer, "albedo", result.albedo);
+    take(commandLine.normalLayer, "normal", result.normal);
+    return layers;
+}
+
+std::string formatRate(double perSecondValue, const char* unit) {
+    char text[64];
+    if (perSecondValue >= 1e6) {
+        std::snprintf(text, sizeof text, "%.2f M %s/s", perSecondValue * 1e-6, unit);
+    } else if (perSecondValue >= 1e3) {
+        std::snprintf(text, sizeof text, "%.1f k %s/s", perSecondValue * 1e-3, unit);
+    } else {
+        std::snprintf(text, sizeof text, "%.0f %s/s", perSecondValue, unit);
+    }
+    return text;
+}
+
+std::string summaryLine(const RenderCommandLine& commandLine, const RenderResult& result) {
+    const RenderStats& stats = result.stats;
+    char time[32];
+    std::snprintf(time, sizeof time, "%.2f s", stats.wallSeconds);
+    std::string line = "render: " + std::to_string(result.color.width) + "x" +
+                       std::to_string(result.color.height) + ", " +
+                       std::to_string(stats.samplesPerPixel) + " spp, " + time + ", " +
+                       formatRate(perSecond(stats.paths, stats.wallSeconds), "paths") + ", " +
+                       formatRate(perSecond(stats.rays, stats.wallSeconds), "rays") + " -> " +
+                       commandLine.exrPath;
+    if (!commandLine.pngPath.empty()) line += ", " + commandLine.pngPath;
+    if (!commandLine.statsPath.empty()) line += ", " + commandLine.statsPath;
+    if (stats.cancelled) line += " (interrupted)";
+    return line;
+}
+
+int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) {
+    // Fail on an unwritable output before spending time on the render.
+    checkOutputPath("--out", commandLine.exrPath, ".exr");
+    if (!commandLine.pngPath.empty()) checkOutputPath("--png", commandLine.pngPath, ".png");
+    if (!commandLine.statsPath.empty()) {
+        checkOutputPath("--stats", commandLine.statsPath, ".json");
+    }
+
+    Scene scene = loadRequestedScene(commandLine);
+    if (io.messages) {
+        for (const std::string& warning : scene.warnings) {
+            *io.messages << "render: warning: " << warning << "\n";
+        }
+        io.messages->flush();
+    }
+    if (commandLine.filmWidth > 0) {
+        scene.film.width = commandLine.filmWidth;
+        scene.film.height = commandLine.filmHeight;
+    }
+    validateScene(scene);
+
+    RenderOptions options = makeRenderOptions(commandLine, io.cancel);
+    ProgressBar progressBar(io.progressStream, io.progressInteractive);
+    options.onProgress = [&](const RenderProgress& progress) {
+        progressBar.update(progress);
+        if (io.onProgress) io.onProgress(progress);
+    };
+    RenderResult result = renderScene(scene, options);
+    progressBar.finish();
+
+    if (result.stats.samplesPerPixel <= 0) {
+        throw std::runtime_error(result.stats.cancelled
+                                     ? "interrupted before the first pass completed; nothing "
+                                       "to write"
+                                     : "the renderer completed no samples");
+    }
+    std::vector<ExrLayer> layers = requestedLayers(commandLine, result);
+    writeExr(commandLine.exrPath, result.color, layers);
+    if (!commandLine.pngPath.empty()) writePngPreview(commandLine.pngPath, result.color);
+    if (!commandLine.statsPath.empty()) {
+        RenderStatsContext context;
+        context.scenePath = scene.sourcePath;
+        context.width = result.color.width;
+        context.height = result.color.height;
+        context.seed = commandLine.seed >= 0 ? commandLine.seed : int64_t(scene.settings.seed);
+        context.maxDepth = commandLine.maxDepth != -2 ? commandLine.maxDepth
+                                                      : scene.settings.maxDepth;
+        context.outputPath = commandLine.exrPath;
+        writeRenderStatsJson(commandLine.statsPath, result.stats, context);
+    }
+    if (io.out) *io.out << summaryLine(commandLine, result) << std::endl;
+    return result.stats.cancelled ? kExitInterrupted : kExitSuccess;
+}
+
+}  // namespace
+
+void checkOutputPath(const std::string& option, const std::string& path,
+                     const std::string& extension) {
+    namespace fs = std::filesystem;
+    fs::path file(path);
+    std::string actualExtension = file.extension().string();
+    for (char& c : actualExtension) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (actualExtension != extension) {
+        throw std::runtime_error(option + " '" + path + "': the file name must end in " +
+                                 extension);
+    }
+    std::error_code error;
+    if (fs::is_directory(file, error)) {
+        throw std::runtime_error(option + " '" + path + "' is a folder, not a file name");
+    }
+    fs::path folder = file.parent_path();
+    if (folder.empty()) return;  // the current directory
+    if (!fs::exists(folder, error)) {
+        throw std::runtime_error(option + " '" + path + "': the folder '" + folder.string() +
+                                 "' does not exist");
+    }
+    if (!fs::is_directory(folder, error)) {
+        throw std::runtime_error(option + " '" + path + "': '" + folder.string() +
+                                 "' is not a folder");
+    }
+}
+
+int runRenderCommand(const RenderCommandLine& commandLine, const RenderCommandIo& io) {
+    try {
+        return runOrThrow(commandLine, io);
+    } catch (const std::bad_alloc&) {
+        if (io.messages) *io.messages << "render: error: out of memory" << std::endl;
+    } catch (const std::exception& error) {
+        if (io.messages) *io.messages << "render: error: " << error.what() << std::endl;
+    }
+    return kExitFailure;
+}
+
+}  // namespace pg

@@ -1,0 +1,100 @@
+#include "host/render_stats_json.h"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+namespace pg {
+namespace {
+
+std::string jsonString(const std::string& text) {
+    std::string out = "\"";
+    for (unsigned char c : text) {
+        switch (c) {
+            case '"': out += "\\\""; break;
+            case '\\': out += "\\\\"; break;
+            case '\b': out += "\\b"; break;
+            case '\f': out += "\\f"; break;
+            case '\n': out += "\\n"; break;
+            case '\r': out += "\\r"; break;
+            case '\t': out += "\\t"; break;
+            default:
+                if (c < 0x20) {
+                    char escape[8];
+                    std::snprintf(escape, sizeof escape, "\\u%04x", unsigned(c));
+                    out += escape;
+                } else {
+                    out += char(c);  // UTF-8 passes through unchanged
+                }
+        }
+    }
+    return out + "\"";
+}
+
+// Shortest decimal text that reads back as the same double; null for NaN/Inf (JSON has none).
+std::string jsonNumber(double value) {
+    if (!std::isfinite(value)) return "null";
+    char text[64];
+    auto [end, error] = std::to_chars(text, text + sizeof text, value);
+    if (error != std::errc()) return "null";
+    return std::string(text, end);
+}
+
+class ObjectWriter {
+public:
+    void field(const char* key, const std::string& rawValue) {
+        text_ += first_ ? "\n  " : ",\n  ";
+        first_ = false;
+        text_ += jsonString(key) + ": " + rawValue;
+    }
+    std::string finish() { return text_ + "\n}\n"; }
+
+private:
+    std::string text_ = "{";
+    bool first_ = true;
+};
+
+}  // namespace
+
+double perSecond(uint64_t count, double wallSeconds) {
+    if (!(wallSeconds > 0.0)) return 0.0;
+    return double(count) / wallSeconds;
+}
+
+std::string renderStatsToJson(const RenderStats& stats, const RenderStatsContext& context) {
+    ObjectWriter object;
+    object.field("scene", jsonString(context.scenePath));
+    object.field("output", jsonString(context.outputPath));
+    object.field("width", std::to_string(context.width));
+    object.field("height", std::to_string(context.height));
+    object.field("spp", std::to_string(stats.samplesPerPixel));
+    object.field("seed", std::to_string(context.seed));
+    object.field("max_depth", std::to_string(context.maxDepth));
+    object.field("threads", std::to_string(stats.threads));
+    object.field("wall_seconds", jsonNumber(stats.wallSeconds));
+    object.field("paths", std::to_string(stats.paths));
+    object.field("rays", std::to_string(stats.rays));
+    object.field("paths_per_second", jsonNumber(perSecond(stats.paths, stats.wallSeconds)));
+    object.field("rays_per_second", jsonNumber(perSecond(stats.rays, stats.wallSeconds)));
+    object.field("average_path_length", jsonNumber(stats.averagePathLength));
+    object.field("cancelled", stats.cancelled ? "true" : "false");
+    return object.finish();
+}
+
+void writeRenderStatsJson(const std::string& path, const RenderStats& stats,
+                          const RenderStatsContext& context) {
+    std::ofstream file(path, std::ios::binary | std::ios::trunc);
+    if (!file) {
+        throw std::runtime_error("cannot write stats file '" + path + "': " +
+                                 std::strerror(errno));
+    }
+    file << renderStatsToJson(stats, context);
+    file.close();
+    if (!file) throw std::runtime_error("error while writing stats file '" + path + "'");
+}
+
+}  // namespace pg
