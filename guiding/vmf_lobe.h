@@ -11,6 +11,8 @@
 //    distribution 1/(4 pi). Every function returns finite values for finite inputs.
 #pragma once
 
+#include <span>
+
 #include <glm/glm.hpp>
 
 namespace guiding {
@@ -67,8 +69,9 @@ float vmfEvaluate(const VMFLobe& lobe, glm::vec3 direction);
 
 // ---- Sampling (Jakob 2012) -------------------------------------------------------------------
 
-// Cosine to the mean of a sample: w = 1 + log(u + (1 - u) exp(-2 kappa)) / kappa, evaluated as
-// 1 + log1p((1 - u) expm1(-2 kappa)) / kappa for small kappa; kappa = 0 gives w = 2u - 1.
+// Cosine to the mean of a sample (Jakob 2012, with u replaced by 1 - u so that u = 0 maps to
+// the mean and never to a point of zero density): w = 1 + log(1 - u + u exp(-2 kappa)) / kappa,
+// evaluated as 1 + log1p(u expm1(-2 kappa)) / kappa for kappa < 1; kappa = 0 gives w = 1 - 2u.
 //   u: uniform in [0, 1).  returns w in [-1, 1].
 float sampleVMFCosine(float kappa, float u);
 
@@ -98,6 +101,13 @@ double kappaToMeanCosine(double kappa);
 
 // 1 - rbar(kappa), precise also for large kappa (~ 1/kappa).
 double kappaToOneMinusMeanCosine(double kappa);
+
+// Exact inverse of Eq. 43 (Newton iterations started from the Banerjee estimate; for
+// 1 - rbar < 0.05, i.e. kappa > 20, kappa = 1 / (1 - rbar) to double precision). Used by the
+// moment-preserving merge and split so that they preserve r = pi rbar mu exactly.
+//   returns kappa in [0, kMaxKappa]; relative error < 1e-12 below the cap.
+double meanCosineToKappaExact(double rbar);
+double oneMinusMeanCosineToKappaExact(double oneMinusRbar);
 
 // Weighted second moment E[w w^T] of v(. | mean, kappa), times lobe.weight:
 //   weight * ( (rbar/kappa) (I - mu mu^T) + (1 - 2 rbar/kappa) mu mu^T ),  rbar/kappa -> 1/3.
@@ -136,10 +146,15 @@ double vmfLogProductRatioIntegral(const VMFLobe& a, const VMFLobe& b, const VMFL
 
 // Moment-preserving merge (A.3, Eq. 42-43): weight = w_a + w_b,
 //   r = w_a rbar_a mu_a + w_b rbar_b mu_b,  mean = r / |r|,  rbar = |r| / weight,
-//   kappa = meanCosineToKappa(rbar) (computed in double so large kappas survive).
+//   kappa = meanCosineToKappaExact(rbar) (computed in double so large kappas survive), so that
+//   weight * rbar(kappa) * mean = r (moments preserved; the fitter's own M-step may use Eq. 15).
 // Degenerate cases: total weight 0 -> the lobe of larger kappa with weight 0; |r| = 0 (e.g.
 // opposite equal lobes) -> mean of the heavier lobe, kappa 0.
 VMFLobe mergeLobes(const VMFLobe& a, const VMFLobe& b);
+
+// Moment-preserving merge of any number of lobes (same rules as the pairwise version; an empty
+// span gives a zero-weight uniform lobe).
+VMFLobe mergeLobes(std::span<const VMFLobe> lobes);
 
 // Closed-form upper bound of the chi-square divergence caused by replacing lobes a and b by
 // `merged` (Eq. 24 solved by Eq. 27 with Eq. 25, 26):
@@ -172,8 +187,10 @@ struct SplitLobes {
 // Moment-preserving PCA split (A.4, Eq. 44-46). The principal eigenvector v1 (eigenvalue
 // lambda1) of the tangent covariance sets the offset: mu_i = normalize(mu + v1 sqrt(lambda1)/2),
 // mu_j = 2 mu (mu . mu_i) - mu_i (Eq. 45), weights w/2 each, rbar_i = rbar_j =
-// rbar / (mu . mu_i) (Eq. 46, clamped below 1), kappa from meanCosineToKappa. So
-// w_i rbar_i mu_i + w_j rbar_j mu_j = w rbar mu (unless the clamp is active).
+// rbar / (mu . mu_i) (Eq. 46), kappa from meanCosineToKappaExact. So
+// w_i rbar_i mu_i + w_j rbar_j mu_j = w rbar mu. If the offset is too wide for the lobe's mean
+// cosine (rbar / (mu . mu_i) >= 1) it is shortened so that 1 - mu . mu_i = (1 - rbar) / 2,
+// which keeps the moments preserved.
 // If the tangent covariance is degenerate (lambda1 <= ~1e-12, e.g. all samples on the mean)
 // the lobe's own tangent variance rbar/kappa (see vmfDirectionSecondMoment) along the frame's
 // tangent is used instead, so the split is always defined.

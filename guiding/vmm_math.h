@@ -45,7 +45,9 @@ bool normalizeWeights(VMFMixture& mixture);
 
 // ---- Evaluation and sampling (Eq. 7) -------------------------------------------------------
 
-// V(w | Theta) = sum_k pi_k v(w | mu_k, kappa_k) over the active lobes (Eq. 7).
+// V(w | Theta) = sum_k pi_k v(w | mu_k, kappa_k) over the active lobes (Eq. 7); lobeCount 0
+// gives the uniform 1/(4 pi) (see sampleMixture). kappa is clamped to [0, kMaxKappa].
+// SIMD and scalar agree within 1e-6 relative (the SIMD exp is a degree-7 polynomial).
 //   direction: unit vector.  returns the density per steradian (>= 0, finite).
 float mixturePdf(const VMFMixture& mixture, glm::vec3 direction);        // SIMD (dispatch)
 float mixturePdfScalar(const VMFMixture& mixture, glm::vec3 direction);  // reference
@@ -64,7 +66,8 @@ int selectLobe(const VMFMixture& mixture, float uLobe);
 
 // Draws a direction: picks a lobe with uLobe (selectLobe), then samples it with u2 (sampleVMF).
 //   returns a unit direction whose density is mixturePdf(mixture, result) (for normalised
-//   weights). A mixture with lobeCount 0 returns a uniformly distributed direction.
+//   weights). A mixture with lobeCount 0 returns a uniformly distributed direction (and
+//   mixturePdf of such a mixture is 1/(4 pi), so the pair stays consistent).
 glm::vec3 sampleMixture(const VMFMixture& mixture, float uLobe, glm::vec2 u2);
 // Same with three uniforms: u.x selects the lobe, (u.y, u.z) sample it.
 glm::vec3 sampleMixture(const VMFMixture& mixture, glm::vec3 u);
@@ -72,9 +75,10 @@ glm::vec3 sampleMixture(const VMFMixture& mixture, glm::vec3 u);
 // ---- Parallax (Sec. 4.3) ---------------------------------------------------------------------
 
 // Warps a parallax-aware mixture fitted at referencePoint p to queryPoint x (Eq. 31-32):
-//   o_k = p + mu_k d_k,  mu_x,k = (o_k - x) / |o_k - x|, formed as ((p - x) + mu_k d_k) so that
-//   large scene coordinates do not cancel. Lobes with infinite (or non-finite / <= 0) distance
-//   keep mu_k. If x coincides with o_k (|o_k - x| <= 1e-6 d_k) the lobe keeps mu_k (no NaN).
+//   o_k = p + mu_k d_k,  mu_x,k = (o_k - x) / |o_k - x|, formed as s ((p - x) + mu_k d_k) with
+//   s = 1 / max(d_k, |p - x|_inf) so that large scene coordinates neither cancel nor overflow.
+//   Lobes with a distance that is +inf, NaN or below 1e-30 keep mu_k. If x coincides with o_k
+//   (|o_k - x| <= 1e-6 d_k) the lobe keeps mu_k (no NaN).
 //   Weights and kappas are unchanged; result.distance[k] = |o_k - x| (so the result can be
 //   warped again from x), or +inf where the input was +inf.
 VMFMixture warpMixture(const VMFMixture& mixture, glm::vec3 referencePoint,
