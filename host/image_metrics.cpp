@@ -1,0 +1,105 @@
+// Image error metrics (see image_metrics.h). Sums are in double, per-pixel relMSE values are
+// sorted so that the discard is exact and the result does not depend on pixel order.
+#include "host/image_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "scenes/scene_error.h"
+
+namespace pg {
+namespace {
+
+std::string imageName(const Image& image, const char* role) {
+    return image.path.empty() ? std::string(role) : image.path;
+}
+
+void requireUsable(const Image& image, const char* role) {
+    const std::string name = imageName(image, role);
+    if (image.width <= 0 || image.height <= 0)
+        throw SceneError(name + ": " + role + " image is empty (" + std::to_string(image.width) +
+                         " x " + std::to_string(image.height) + ")");
+    if (image.rgb.size() != 3 * size_t(image.width) * size_t(image.height))
+        throw SceneError(name + ": " + role + " image holds " + std::to_string(image.rgb.size()) +
+                         " floats, expected " +
+                         std::to_string(3 * size_t(image.width) * size_t(image.height)));
+    for (size_t i = 0; i < image.rgb.size(); ++i) {
+        if (!std::isfinite(image.rgb[i])) {
+            const size_t pixel = i / 3;
+            throw SceneError(name + ": " + role + " image pixel (" +
+                             std::to_string(pixel % size_t(image.width)) + ", " +
+                             std::to_string(pixel / size_t(image.width)) + ") is not finite");
+        }
+    }
+}
+
+}  // namespace
+
+double relMsePixel(const float* test, const float* reference) {
+    constexpr double e = kRelMseEpsilon;
+    double sum = 0;
+    for (int c = 0; c < 3; ++c) {
+        const double ref = reference[c];
+        const double diff = ref - double(test[c]);
+        sum += diff * diff / (ref * (ref + 2.0 * e) + e * e);
+    }
+    return sum;
+}
+
+size_t relMseDiscardCount(size_t pixelCount) {
+    return size_t(std::floor(double(pixelCount) * kRelMseDiscardFraction));
+}
+
+ImageComparison compareImages(const Image& test, const Image& reference) {
+    requireUsable(test, "test");
+    requireUsable(reference, "reference");
+    if (test.width != reference.width || test.height != reference.height)
+        throw SceneError(imageName(test, "test") + " is " + std::to_string(test.width) + " x " +
+                         std::to_string(test.height) + " but " +
+                         imageName(reference, "reference") + " is " +
+                         std::to_string(reference.width) + " x " +
+                         std::to_string(reference.height) + ": images must have the same size");
+
+    ImageComparison result;
+    result.pixelCount = size_t(test.width) * size_t(test.height);
+    std::vector<double> perPixel(result.pixelCount);
+    double squaredError = 0, absolutePercentage = 0;
+    double testSum[3] = {0, 0, 0}, referenceSum[3] = {0, 0, 0};
+    for (size_t p = 0; p < result.pixelCount; ++p) {
+        const float* x = &test.rgb[3 * p];
+        const float* ref = &reference.rgb[3 * p];
+        perPixel[p] = relMsePixel(x, ref);
+        for (int c = 0; c < 3; ++c) {
+            const double diff = double(x[c]) - double(ref[c]);
+            squaredError += diff * diff;
+            absolutePercentage += std::abs(diff) / (std::abs(double(ref[c])) + kMapeEpsilon);
+            testSum[c] += x[c];
+            referenceSum[c] += ref[c];
+        }
+    }
+    // Discard the highest 0.1% (fireflies), average the rest.
+    std::sort(perPixel.begin(), perPixel.end());
+    result.discardedPixels = relMseDiscardCount(result.pixelCount);
+    const size_t kept = result.pixelCount - result.discardedPixels;
+    double keptSum = 0;
+    for (size_t i = 0; i < kept; ++i) keptSum += perPixel[i];
+    result.relMse = keptSum / double(kept);
+
+    const double valueCount = 3.0 * double(result.pixelCount);
+    result.mse = squaredError / valueCount;
+    result.mape = absolutePercentage / valueCount;
+    for (int c = 0; c < 3; ++c) {
+        result.testMean[c] = float(testSum[c] / double(result.pixelCount));
+        result.referenceMean[c] = float(referenceSum[c] / double(result.pixelCount));
+    }
+    result.testMeanAll = (testSum[0] + testSum[1] + testSum[2]) / valueCount;
+    result.referenceMeanAll = (referenceSum[0] + referenceSum[1] + referenceSum[2]) / valueCount;
+    return result;
+}
+
+double relMse(const Image& test, const Image& reference) {
+    return compareImages(test, reference).relMse;
+}
+
+}  // namespace pg
