@@ -1,0 +1,284 @@
+#include "guiding/vmm_math.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <vector>
+
+#include "guiding/vmm_simd.h"
+
+namespace guiding {
+
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+int clampedLobeCount(const VMFMixture& mixture) {
+    return std::clamp<int>(mixture.lobeCount, 0, kMaxLobes);
+}
+
+float sanitizedWeight(float weight) {
+    return (weight > 0.0f && std::isfinite(weight)) ? weight : 0.0f;
+}
+
+// A product lobe together with the parallax distance of the mixture lobe it came from.
+struct ProductLobe {
+    VMFLobe lobe;
+    float distance;
+};
+
+// Writes `lobes` into a fresh mixture: keeps all of them if they fit, otherwise the
+// kMaxLobes - 1 heaviest plus one moment-preserving merge (A.3) of all the others; then
+// normalises the weights. Returns false if every weight is 0.
+bool buildNormalizedMixture(std::vector<ProductLobe>& lobes, VMFMixture& out) {
+    out = VMFMixture();
+    double total = 0.0;
+    for (const ProductLobe& entry : lobes) total += entry.lobe.weight;
+    if (!(total > 0.0)) return false;
+    if (lobes.size() > size_t(kMaxLobes)) {
+        std::stable_sort(lobes.begin(), lobes.end(), [](const ProductLobe& a, const ProductLobe& b) {
+            return a.lobe.weight > b.lobe.weight;
+        });
+        std::vector<VMFLobe> rest;
+        for (size_t index = kMaxLobes - 1; index < lobes.size(); ++index) {
+            rest.push_back(lobes[index].lobe);
+        }
+        lobes.resize(kMaxLobes - 1);
+        lobes.push_back(ProductLobe{mergeLobes(rest), kInfinity});
+    }
+    out.lobeCount = int(lobes.size());
+    for (size_t index = 0; index < lobes.size(); ++index) {
+        setLobe(out, int(index), lobes[index].lobe, lobes[index].distance);
+    }
+    normalizeWeights(out);
+    return true;
+}
+
+using LobePdfsFunction = float (*)(const VMFMixture&, glm::vec3, float*);
+using PdfFunction = float (*)(const VMFMixture&, glm::vec3);
+using WarpFunction = void (*)(const VMFMixture&, glm::vec3, glm::vec3, VMFMixture&);
+
+struct SimdDispatch {
+    LobePdfsFunction lobePdfs;
+    PdfFunction pdf;
+    WarpFunction warp;
+};
+
+const SimdDispatch& simdDispatch() {
+    static const SimdDispatch dispatch =
+        cpuSupportsAvx2()
+            ? SimdDispatch{&mixtureLobePdfsSimd<8>, &mixturePdfSimd<8>, &warpMixtureSimd<8>}
+            : SimdDispatch{&mixtureLobePdfsSimd<4>, &mixturePdfSimd<4>, &warpMixtureSimd<4>};
+    return dispatch;
+}
+
+}  // namespace
+
+// ---- Lobe access ------------------------------------------------------------------------------
+
+VMFLobe getLobe(const VMFMixture& mixture, int index) {
+    return VMFLobe{glm::vec3(mixture.meanX[index], mixture.meanY[index], mixture.meanZ[index]),
+                   mixture.kappa[index], mixture.weight[index]};
+}
+
+void setLobe(VMFMixture& mixture, int index, const VMFLobe& lobe, float distance) {
+    mixture.weight[index] = lobe.weight;
+    mixture.kappa[index] = lobe.kappa;
+    mixture.meanX[index] = lobe.mean.x;
+    mixture.meanY[index] = lobe.mean.y;
+    mixture.meanZ[index] = lobe.mean.z;
+    mixture.distance[index] = distance;
+}
+
+void resetPadding(VMFMixture& mixture) {
+    for (int lane = clampedLobeCount(mixture); lane < kMaxLobes; ++lane) {
+        setLobe(mixture, lane, VMFLobe{{0.0f, 0.0f, 1.0f}, 0.0f, 0.0f}, kInfinity);
+    }
+}
+
+bool makeMixture(std::span<const VMFLobe> lobes, VMFMixture& out,
+                 std::span<const float> distances) {
+    out = VMFMixture();
+    if (lobes.size() > size_t(kMaxLobes)) return false;
+    const bool withDistances = distances.size() == lobes.size();
+    out.lobeCount = int(lobes.size());
+    for (size_t index = 0; index < lobes.size(); ++index) {
+        setLobe(out, int(index), lobes[index], withDistances ? distances[index] : kInfinity);
+    }
+    return true;
+}
+
+bool normalizeWeights(VMFMixture& mixture) {
+    const int count = clampedLobeCount(mixture);
+    double total = 0.0;
+    for (int lane = 0; lane < count; ++lane) {
+        mixture.weight[lane] = sanitizedWeight(mixture.weight[lane]);
+        total += mixture.weight[lane];
+    }
+    resetPadding(mixture);
+    if (count == 0) return false;
+    if (!(total > 0.0) || !std::isfinite(total)) {
+        for (int lane = 0; lane < count; ++lane) mixture.weight[lane] = 1.0f / float(count);
+        return false;
+    }
+    for (int lane = 0; lane < count; ++lane) {
+        mixture.weight[lane] = float(double(mixture.weight[lane]) / total);
+    }
+    return true;
+}
+
+// ---- Evaluation and sampling ----------------------------------------------------------------------
+
+float mixtureLobePdfsScalar(const VMFMixture& mixture, glm::vec3 direction,
+                            float* weightedLobePdf) {
+    const int count = clampedLobeCount(mixture);
+    float sum = 0.0f;
+    for (int lane = 0; lane < kMaxLobes; ++lane) {
+        weightedLobePdf[lane] = (lane < count) ? vmfEvaluate(getLobe(mixture, lane), direction) : 0.0f;
+        sum += weightedLobePdf[lane];
+    }
+    return sum;
+}
+
+float mixturePdfScalar(const VMFMixture& mixture, glm::vec3 direction) {
+    const int count = clampedLobeCount(mixture);
+    if (count == 0) return kInvFourPi;
+    float sum = 0.0f;
+    for (int lane = 0; lane < count; ++lane) sum += vmfEvaluate(getLobe(mixture, lane), direction);
+    return sum;
+}
+
+float mixtureLobePdfs(const VMFMixture& mixture, glm::vec3 direction, float* weightedLobePdf) {
+    return simdDispatch().lobePdfs(mixture, direction, weightedLobePdf);
+}
+
+float mixturePdf(const VMFMixture& mixture, glm::vec3 direction) {
+    if (clampedLobeCount(mixture) == 0) return kInvFourPi;
+    return simdDispatch().pdf(mixture, direction);
+}
+
+int selectLobe(const VMFMixture& mixture, float uLobe) {
+    const int count = clampedLobeCount(mixture);
+    float total = 0.0f;
+    for (int lane = 0; lane < count; ++lane) total += sanitizedWeight(mixture.weight[lane]);
+    if (!(total > 0.0f)) return 0;
+    const float target = std::clamp(uLobe, 0.0f, 1.0f) * total;
+    float cumulative = 0.0f;
+    int lastPositive = 0;
+    for (int lane = 0; lane < count; ++lane) {
+        const float weight = sanitizedWeight(mixture.weight[lane]);
+        if (weight <= 0.0f) continue;
+        cumulative += weight;
+        lastPositive = lane;
+        if (target < cumulative) return lane;
+    }
+    return lastPositive;  // u = 1 or rounding at the end of the CDF
+}
+
+glm::vec3 sampleMixture(const VMFMixture& mixture, float uLobe, glm::vec2 u2) {
+    if (clampedLobeCount(mixture) == 0) return sampleVMF(glm::vec3(0.0f, 0.0f, 1.0f), 0.0f, u2);
+    const VMFLobe lobe = getLobe(mixture, selectLobe(mixture, uLobe));
+    return sampleVMF(lobe.mean, lobe.kappa, u2);
+}
+
+glm::vec3 sampleMixture(const VMFMixture& mixture, glm::vec3 u) {
+    return sampleMixture(mixture, u.x, glm::vec2(u.y, u.z));
+}
+
+// ---- Parallax ------------------------------------------------------------------------------------
+
+VMFMixture warpMixtureScalar(const VMFMixture& mixture, glm::vec3 referencePoint,
+                             glm::vec3 queryPoint) {
+    // Same operations, in the same order, as warpMixtureKernel (vmm_simd_kernels.h).
+    const WarpOffset offset = makeWarpOffset(referencePoint, queryPoint);
+    VMFMixture warped = mixture;
+    for (int lane = 0; lane < kMaxLobes; ++lane) {
+        const float distance = mixture.distance[lane];
+        const bool valid = distance < kInfinity && distance > 1e-30f;
+        if (!valid) {
+            warped.distance[lane] = kInfinity;
+            continue;
+        }
+        // Eq. 32: o_k - x = (p - x) + mu_k d_k, scaled by s = 1 / max(d_k, |p - x|_inf).
+        const float scale = 1.0f / std::max(distance, offset.maxAbs);
+        const float scaledDistance = distance * scale;
+        const glm::vec3 mean = glm::vec3(mixture.meanX[lane], mixture.meanY[lane],
+                                         mixture.meanZ[lane]);
+        const float toOriginX = offset.x * scale + mean.x * scaledDistance;
+        const float toOriginY = offset.y * scale + mean.y * scaledDistance;
+        const float toOriginZ = offset.z * scale + mean.z * scaledDistance;
+        const float length = std::sqrt(toOriginX * toOriginX + toOriginY * toOriginY +
+                                       toOriginZ * toOriginZ);
+        if (length > 1e-6f * scaledDistance) {
+            const float inverseLength = 1.0f / length;
+            warped.meanX[lane] = toOriginX * inverseLength;
+            warped.meanY[lane] = toOriginY * inverseLength;
+            warped.meanZ[lane] = toOriginZ * inverseLength;
+        }
+        warped.distance[lane] = std::min(length / scale, FLT_MAX);
+    }
+    return warped;
+}
+
+VMFMixture warpMixture(const VMFMixture& mixture, glm::vec3 referencePoint,
+                       glm::vec3 queryPoint) {
+    VMFMixture warped;
+    simdDispatch().warp(mixture, referencePoint, queryPoint, warped);
+    return warped;
+}
+
+// ---- Products ------------------------------------------------------------------------------------
+
+VMFMixture productWithCosine(const VMFMixture& mixture, glm::vec3 normal) {
+    const VMFLobe cosineLobe{normal, kClampedCosineKappa, 1.0f};
+    const int count = clampedLobeCount(mixture);
+    std::vector<ProductLobe> products;
+    products.reserve(count);
+    for (int lane = 0; lane < count; ++lane) {
+        VMFLobe lobe = getLobe(mixture, lane);
+        lobe.weight = sanitizedWeight(lobe.weight);
+        products.push_back(ProductLobe{vmfWeightedProduct(lobe, cosineLobe), mixture.distance[lane]});
+    }
+    VMFMixture result;
+    if (!buildNormalizedMixture(products, result)) {
+        const VMFLobe only[1] = {cosineLobe};
+        makeMixture(only, result);
+    }
+    return result;
+}
+
+VMFMixture productWithBsdfApproximation(const VMFMixture& mixture,
+                                        const BsdfApproximation& bsdf) {
+    std::vector<VMFLobe> bsdfLobes;
+    if (sanitizedWeight(bsdf.diffuseWeight) > 0.0f) {
+        bsdfLobes.push_back(VMFLobe{bsdf.normal, kClampedCosineKappa, bsdf.diffuseWeight});
+    }
+    if (sanitizedWeight(bsdf.glossy.weight) > 0.0f) bsdfLobes.push_back(bsdf.glossy);
+
+    VMFMixture result;
+    if (bsdfLobes.empty()) {
+        result = mixture;
+        resetPadding(result);
+        normalizeWeights(result);
+        return result;
+    }
+    // Eq. 5 with Eq. 38-40: every mixture lobe times every BSDF lobe.
+    const int count = clampedLobeCount(mixture);
+    std::vector<ProductLobe> products;
+    products.reserve(size_t(count) * bsdfLobes.size());
+    for (int lane = 0; lane < count; ++lane) {
+        VMFLobe lobe = getLobe(mixture, lane);
+        lobe.weight = sanitizedWeight(lobe.weight);
+        for (const VMFLobe& bsdfLobe : bsdfLobes) {
+            products.push_back(
+                ProductLobe{vmfWeightedProduct(lobe, bsdfLobe), mixture.distance[lane]});
+        }
+    }
+    if (!buildNormalizedMixture(products, result)) {
+        makeMixture(bsdfLobes, result);
+        normalizeWeights(result);
+    }
+    return result;
+}
+
+}  // namespace guiding

@@ -1,0 +1,37 @@
+// AVX2 + FMA instantiation (Width 8) of the mixture kernels. Every header with inline code is
+// included *before* the target pragma, so only the kernels below (internal linkage) are
+// compiled for AVX2; callers must check cpuSupportsAvx2() first.
+#include "guiding/vmf_lobe.h"
+#include "guiding/vmm.h"
+#include "guiding/vmm_simd.h"
+
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+
+#include "guiding/vmm_simd_ops_avx2.h"
+#include "guiding/vmm_simd_kernels.h"
+
+namespace guiding {
+
+template <>
+float mixtureLobePdfsSimd<8>(const VMFMixture& mixture, glm::vec3 direction,
+                             float* weightedLobePdf) {
+    return mixtureLobePdfsKernel<Avx2Ops>(mixture, direction.x, direction.y, direction.z,
+                                          weightedLobePdf);
+}
+
+template <>
+float mixturePdfSimd<8>(const VMFMixture& mixture, glm::vec3 direction) {
+    return mixturePdfKernel<Avx2Ops>(mixture, direction.x, direction.y, direction.z);
+}
+
+template <>
+void warpMixtureSimd<8>(const VMFMixture& mixture, glm::vec3 referencePoint,
+                        glm::vec3 queryPoint, VMFMixture& warped) {
+    const WarpOffset offset = makeWarpOffset(referencePoint, queryPoint);
+    warpMixtureKernel<Avx2Ops>(mixture, offset.x, offset.y, offset.z, offset.maxAbs, warped);
+}
+
+}  // namespace guiding
+
+#pragma GCC pop_options

@@ -1,0 +1,51 @@
+// AVX2 + FMA lane operations (8 floats per register) for the templated kernels of
+// vmm_simd_kernels.h. Include only from vmm_simd_avx2.cpp, after its target pragma:
+// everything has internal linkage, so no AVX2 code can leak into other translation units.
+#pragma once
+
+#include <immintrin.h>
+
+namespace guiding {
+namespace {
+
+struct Avx2Ops {
+    static constexpr int kWidth = 8;
+    using Float = __m256;
+    using Int = __m256i;
+
+    static Float set1(float value) { return _mm256_set1_ps(value); }
+    static Float load(const float* source) { return _mm256_load_ps(source); }
+    static void store(float* target, Float value) { _mm256_store_ps(target, value); }
+    static Float add(Float a, Float b) { return _mm256_add_ps(a, b); }
+    static Float sub(Float a, Float b) { return _mm256_sub_ps(a, b); }
+    static Float mul(Float a, Float b) { return _mm256_mul_ps(a, b); }
+    static Float div(Float a, Float b) { return _mm256_div_ps(a, b); }
+    static Float mulAdd(Float a, Float b, Float c) { return _mm256_fmadd_ps(a, b, c); }
+    static Float min(Float a, Float b) { return _mm256_min_ps(a, b); }
+    static Float max(Float a, Float b) { return _mm256_max_ps(a, b); }
+    static Float sqrt(Float a) { return _mm256_sqrt_ps(a); }
+    static Float lessThan(Float a, Float b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
+    static Float greaterThan(Float a, Float b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
+    static Float maskAnd(Float a, Float b) { return _mm256_and_ps(a, b); }
+    static Float select(Float mask, Float ifTrue, Float ifFalse) {
+        return _mm256_blendv_ps(ifFalse, ifTrue, mask);
+    }
+    static Float roundNearest(Float a) {
+        return _mm256_round_ps(a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    }
+    static Int toInt(Float a) { return _mm256_cvtps_epi32(a); }
+    static Int halveTowardMinusInfinity(Int a) { return _mm256_srai_epi32(a, 1); }
+    static Int intSub(Int a, Int b) { return _mm256_sub_epi32(a, b); }
+    static Float powerOfTwo(Int n) {
+        return _mm256_castsi256_ps(
+            _mm256_slli_epi32(_mm256_add_epi32(n, _mm256_set1_epi32(127)), 23));
+    }
+    static float horizontalSum(Float a) {
+        const __m128 halves = _mm_add_ps(_mm256_castps256_ps128(a), _mm256_extractf128_ps(a, 1));
+        const __m128 pairs = _mm_add_ps(halves, _mm_movehl_ps(halves, halves));
+        return _mm_cvtss_f32(_mm_add_ss(pairs, _mm_shuffle_ps(pairs, pairs, 1)));
+    }
+};
+
+}  // namespace
+}  // namespace guiding

@@ -1,0 +1,53 @@
+// SSE4.1 instantiation (Width 4) of the mixture kernels, and the run-time ISA query.
+#include "guiding/vmm_simd.h"
+
+#include "guiding/vmm_simd_ops_sse.h"
+#include "guiding/vmm_simd_kernels.h"
+
+namespace guiding {
+
+template <>
+float mixtureLobePdfsSimd<4>(const VMFMixture& mixture, glm::vec3 direction,
+                             float* weightedLobePdf) {
+    return mixtureLobePdfsKernel<SseOps>(mixture, direction.x, direction.y, direction.z,
+                                         weightedLobePdf);
+}
+
+template <>
+float mixturePdfSimd<4>(const VMFMixture& mixture, glm::vec3 direction) {
+    return mixturePdfKernel<SseOps>(mixture, direction.x, direction.y, direction.z);
+}
+
+template <>
+void warpMixtureSimd<4>(const VMFMixture& mixture, glm::vec3 referencePoint,
+                        glm::vec3 queryPoint, VMFMixture& warped) {
+    const WarpOffset offset = makeWarpOffset(referencePoint, queryPoint);
+    warpMixtureKernel<SseOps>(mixture, offset.x, offset.y, offset.z, offset.maxAbs, warped);
+}
+
+WarpOffset makeWarpOffset(glm::vec3 referencePoint, glm::vec3 queryPoint) {
+    constexpr float kLargest = 3.40282347e38f;
+    auto clampedDifference = [](float a, float b) {
+        const float difference = a - b;
+        return difference > kLargest ? kLargest : (difference < -kLargest ? -kLargest : difference);
+    };
+    WarpOffset offset;
+    offset.x = clampedDifference(referencePoint.x, queryPoint.x);
+    offset.y = clampedDifference(referencePoint.y, queryPoint.y);
+    offset.z = clampedDifference(referencePoint.z, queryPoint.z);
+    const float absX = offset.x < 0.0f ? -offset.x : offset.x;
+    const float absY = offset.y < 0.0f ? -offset.y : offset.y;
+    const float absZ = offset.z < 0.0f ? -offset.z : offset.z;
+    offset.maxAbs = absX > absY ? (absX > absZ ? absX : absZ) : (absY > absZ ? absY : absZ);
+    if (!(offset.maxAbs == offset.maxAbs)) offset.maxAbs = 0.0f;  // NaN input
+    return offset;
+}
+
+bool cpuSupportsAvx2() {
+    static const bool supported = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    return supported;
+}
+
+int preferredSimdWidth() { return cpuSupportsAvx2() ? 8 : 4; }
+
+}  // namespace guiding
