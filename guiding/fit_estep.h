@@ -1,0 +1,45 @@
+// The expectation step of the weighted EM (Eq. 12-14) fused with the accumulation of every sum
+// the M-step (Eq. 14-16, 34), the PCA split (A.4) and the split criterion (Eq. 22) need. The
+// soft assignments are formed in the log domain (log-sum-exp over the lobes), so a sample far
+// from every concentrated lobe still gets finite responsibilities instead of 0/0.
+//
+// Two implementations of the same arithmetic: a scalar reference (std::exp) and an SSE4.1
+// kernel processing 4 lobes per register (polynomial exp, < 2 ulp). Per-sample sums are
+// accumulated in float over blocks of kEStepBlockSize samples and flushed to double, in the
+// same order in both versions.
+#pragma once
+
+#include "guiding/fit_batch.h"
+#include "guiding/sufficient_statistics.h"
+#include "guiding/vmm.h"
+
+namespace guiding {
+
+constexpr int kEStepBlockSize = 64;
+
+struct EStepResult {
+    // Sums over the batch with gamma_k from the mixture passed in (Eq. 14, 34, A.4).
+    SufficientStatistics statistics{};
+    // Eq. 22 numerator per lobe: sum_n gamma_k(omega_n) w_n^2 p_n / V(omega_n). With
+    // sum w = N, C_split(k) = splitSum[k] / N - pi_k.
+    double splitSum[kMaxLobes]{};
+    double logLikelihood = 0.0;  // Eq. 12: sum_n w_n log V(omega_n | Theta)
+    double weightSum = 0.0;      // sum_n w_n over the batch
+};
+
+// Scalar reference. `mixture` must have lobeCount >= 1 and padding lanes of weight 0.
+//   result: overwritten.
+void expectationStepScalar(const VMFMixture& mixture, const PreparedBatch& batch,
+                           EStepResult& result);
+
+// SSE4.1 version of the same computation (results equal to the reference within ~1e-6 rel.).
+void expectationStepSse(const VMFMixture& mixture, const PreparedBatch& batch,
+                        EStepResult& result);
+
+// The kernel the fit uses (the SSE version).
+inline void expectationStep(const VMFMixture& mixture, const PreparedBatch& batch,
+                            EStepResult& result) {
+    expectationStepSse(mixture, batch, result);
+}
+
+}  // namespace guiding

@@ -1,0 +1,45 @@
+// Splitting of mixture components (Sec. 4.1 "Splitting", Eq. 20-22, App. A.4): a lobe whose
+// weighted chi-square divergence to the data it represents, estimated from the batch
+// (Eq. 22), exceeds t_split is replaced by two lobes placed by PCA of its directional
+// statistics; the new lobes then go through a partial wEM with all other lobes fixed, and the
+// criterion is evaluated again.
+#pragma once
+
+#include <span>
+
+#include "guiding/fit_batch.h"
+#include "guiding/fit_estep.h"
+#include "guiding/region_fit.h"
+#include "guiding/sufficient_statistics.h"
+#include "guiding/vmm.h"
+
+namespace guiding {
+
+// Eq. 22 for every lobe from an E-step of the current mixture:
+//   C_split(k) = pi_k ( 1/(N Phi^2) sum v_k L^2 / (V^2 p) - 1 ) = splitSum_k / N - pi_k,
+// using the normalised weights (sum w = N = current.weightSum).
+//   criteria: receives mixture.lobeCount values (0 when the batch is empty).
+void splitCriteria(const VMFMixture& mixture, const EStepResult& current,
+                   std::span<float> criteria);
+
+// Replaces lobe `lobe` by two lobes (A.4, splitLobe of vmf_lobe.h): the PCA input is the
+// second moment of the summed statistics (prior + batch) of the lobe; the first new lobe takes
+// slot `lobe`, the second is appended. Both statistics are split alongside: weight sums and
+// distance sums halve, r is shared so that r_i + r_j = r_k (Eq. 44-46), second moments are
+// those of the new lobes' vMF shapes. Requires mixture.lobeCount < kMaxLobes.
+//   returns the index of the appended lobe.
+int splitLobeWithStatistics(VMFMixture& mixture, int lobe, SufficientStatistics& priorStatistics,
+                            SufficientStatistics& batchStatistics);
+
+// The split loop of Sec. 4.1: up to config.maxSplitRounds rounds of
+//   criteria (Eq. 22) -> split every lobe above t_split (largest first, while fewer than
+//   config.maxLobes lobes) -> partial wEM on the new lobes (others fixed) -> re-check.
+//   current: E-step of the current mixture on `batch` on entry; kept current on return.
+//   partialIterations: incremented by the partial M-steps performed.
+//   returns the number of splits.
+int splitLobesIteratively(VMFMixture& mixture, SufficientStatistics& priorStatistics,
+                          double sampleCount, const PreparedBatch& batch,
+                          const FitConfig& config, EStepResult& current,
+                          int& partialIterations);
+
+}  // namespace guiding
