@@ -1,0 +1,48 @@
+// resolveBsdfParams: textures evaluated at the hit's uv, IORs made relative to the exterior,
+// roughness clamped to the range the microfacet code is robust in.
+#include <algorithm>
+#include <cmath>
+
+#include "host/bsdf/bsdf.h"
+#include "host/bsdf/bsdf_components.h"
+
+namespace pg {
+namespace {
+
+Rgb textureOr(const Scene& scene, TextureId id, glm::vec2 uv, Rgb fallback) {
+    return id == kNone ? fallback : evalTexture(scene, id, uv);
+}
+
+float positiveOr(float value, float fallback) {
+    return std::isfinite(value) && value > 0.0f ? value : fallback;
+}
+
+float clampedAlpha(float alpha) {
+    if (!(alpha >= kMinGgxAlpha)) return kMinGgxAlpha;  // also NaN
+    return std::min(alpha, 1e4f);
+}
+
+}  // namespace
+
+BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::vec2 uv) {
+    BsdfParams params;
+    params.type = material.type;
+    params.twoSided = material.twoSided;
+    params.reflectance = textureOr(scene, material.reflectance, uv, Rgb(0.5f));
+    params.specularReflectance = textureOr(scene, material.specularReflectance, uv, Rgb(1.0f));
+    params.specularTransmittance = textureOr(scene, material.specularTransmittance, uv, Rgb(1.0f));
+    const float exteriorIor = positiveOr(material.extIor, 1.0f);
+    params.eta = material.eta / exteriorIor;
+    params.k = material.k / exteriorIor;
+    params.eta1 = positiveOr(material.intIor, 1.5046f) / exteriorIor;
+    params.alphaU = clampedAlpha(material.alphaU);
+    params.alphaV = clampedAlpha(material.alphaV);
+    params.nonlinear = material.nonlinear;
+    return params;
+}
+
+GgxRoughness bsdfRoughness(const BsdfParams& params) {
+    return GgxRoughness{clampedAlpha(params.alphaU), clampedAlpha(params.alphaV)};
+}
+
+}  // namespace pg

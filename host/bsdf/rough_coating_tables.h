@@ -1,0 +1,34 @@
+// Tabulated energy terms of a GGX rough dielectric coating, for the rough plastic (Mitsuba's
+// `roughplastic` precomputes the same two quantities per material; here one table serves all
+// materials). Isotropic roughness alpha, height-correlated Smith G2 (microfacet_ggx.h).
+//
+//   coating reflectance   rho_s(mu, alpha, eta) = integral over wi of the coating's specular
+//                         reflection f_s(wo, wi) cos(theta_i), for cos(theta_o) = mu: the
+//                         fraction of light from wo that the coating reflects;
+//                         1 - rho_s is what reaches the base (Mitsuba's external transmittance);
+//   internal reflectance  R_int(alpha, eta) = 2 integral_0^1 rho_s(mu, alpha, 1/eta) mu dmu:
+//                         the fraction of diffuse light from the base that the coating sends
+//                         back inside (total internal reflection included).
+//
+// Table domain: mu in [0, 1] (33 nodes), sqrt(alpha) in [0.01, 1] (16 nodes), eta in [1, 3]
+// (17 nodes); lookups interpolate (tri)linearly and clamp arguments outside the domain
+// (alpha > 1, eta > 3 or eta < 1 use the nearest edge). The table is built on first use
+// (thread-safe, ~0.1 s) by deterministic stratified quadrature over the visible normals.
+#pragma once
+
+namespace pg {
+
+// Interpolated rho_s(cosTheta, alpha, eta) in [0, 1].
+float roughCoatingReflectance(float cosTheta, float alpha, float eta);
+
+// Interpolated R_int(alpha, eta) in [0, 1].
+float roughCoatingInternalReflectance(float alpha, float eta);
+
+// Direct quadrature of rho_s with strataPerAxis^2 visible-normal strata (what the table
+// stores; exposed for tests). cosTheta in (0, 1], alpha > 0, eta > 0 (eta < 1: from inside).
+float integrateRoughCoatingReflectance(float cosTheta, float alpha, float eta, int strataPerAxis);
+
+// Direct quadrature of R_int (exposed for tests).
+float integrateRoughCoatingInternalReflectance(float alpha, float eta, int strataPerAxis);
+
+}  // namespace pg
