@@ -9,9 +9,18 @@
 #include <string>
 #include <vector>
 
+#include "host/cpu/embree_scene.h"
 #include "scenes/scene.h"
 
 namespace pg {
+
+// Which estimators of direct light the path tracer combines (for tests and comparisons; all
+// three converge to the same image).
+enum class LightingStrategy : uint32_t {
+    NeeMis = 0,            // next-event estimation + BSDF sampling, power heuristic (default)
+    BsdfSamplingOnly = 1,  // emission found by BSDF sampling only (delta lights still use NEE)
+    LightSamplingOnly = 2, // NEE only; emission hits count only directly or after delta bounces
+};
 
 struct RenderProgress {
     int passesDone = 0;       // completed samples per pixel
@@ -35,6 +44,12 @@ struct RenderOptions {
     const std::atomic<bool>* cancel = nullptr;
     // Called from the calling thread after every completed pass.
     std::function<void(const RenderProgress&)> onProgress;
+    LightingStrategy lightingStrategy = LightingStrategy::NeeMis;
+    // When set, receives the rays (intersection and occlusion) the integrator traced in the
+    // first pass, in row order, at most maxRecordedRays of them: the benchmark's ray set for
+    // raw Embree throughput (traceRecordedRays in embree_scene.h).
+    std::vector<RecordedRay>* recordedRays = nullptr;
+    size_t maxRecordedRays = size_t(1) << 22;
 };
 
 struct RenderStats {
@@ -45,6 +60,7 @@ struct RenderStats {
     double averagePathLength = 0.0;  // mean number of surface vertices per path
     int threads = 0;
     bool cancelled = false;
+    uint64_t nonFiniteSamples = 0;   // samples whose radiance was NaN/Inf (counted, then zeroed)
 };
 
 struct RenderResult {

@@ -1,0 +1,136 @@
+#include "host/cpu/embree_scene.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <embree3/rtcore.h>
+
+namespace pg {
+namespace {
+
+void throwOnDeviceError(RTCDevice device, const char* what) {
+    RTCError error = rtcGetDeviceError(device);
+    if (error != RTC_ERROR_NONE) {
+        throw std::runtime_error(std::string("Embree error ") + std::to_string(int(error)) +
+                                 " while " + what);
+    }
+}
+
+}  // namespace
+
+EmbreeScene::EmbreeScene(const Scene& scene) {
+    device_ = rtcNewDevice("verbose=0");
+    if (device_ == nullptr) {
+        throw std::runtime_error("Embree: rtcNewDevice failed (error " +
+                                 std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+    }
+    scene_ = rtcNewScene(device_);
+    // Robust mode: no traversal shortcuts that trade accuracy for speed (the ray-offset error
+    // bounds assume a careful intersector).
+    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+
+    for (size_t meshIndex = 0; meshIndex < scene.meshes.size(); ++meshIndex) {
+        const Mesh& mesh = scene.meshes[meshIndex];
+        if (mesh.triangles.empty() || mesh.positions.empty()) continue;
+        RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+            mesh.positions.size()));
+        auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+            geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
+            mesh.triangles.size()));
+        throwOnDeviceError(device_, "allocating mesh buffers");
+        std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * 3 * sizeof(float));
+        std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * 3 * sizeof(uint32_t));
+        for (const glm::vec3& p : mesh.positions) {
+            bounds_.lower = bounds_.empty ? p : glm::min(bounds_.lower, p);
+            bounds_.upper = bounds_.empty ? p : glm::max(bounds_.upper, p);
+            bounds_.empty = false;
+        }
+        rtcCommitGeometry(geometry);
+        rtcAttachGeometryByID(scene_, geometry, unsigned(meshIndex));
+        rtcReleaseGeometry(geometry);
+        throwOnDeviceError(device_, ("building mesh '" + mesh.name + "'").c_str());
+    }
+    rtcCommitScene(scene_);
+    throwOnDeviceError(device_, "building the scene BVH");
+}
+
+EmbreeScene::~EmbreeScene() {
+    if (scene_ != nullptr) rtcReleaseScene(scene_);
+    if (device_ != nullptr) rtcReleaseDevice(device_);
+}
+
+RayHit EmbreeScene::intersect(const glm::vec3& origin, const glm::vec3& direction, float tMin,
+                              float tMax) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rayHit;
+    rayHit.ray.org_x = origin.x;
+    rayHit.ray.org_y = origin.y;
+    rayHit.ray.org_z = origin.z;
+    rayHit.ray.dir_x = direction.x;
+    rayHit.ray.dir_y = direction.y;
+    rayHit.ray.dir_z = direction.z;
+    rayHit.ray.tnear = tMin;
+    rayHit.ray.tfar = tMax;
+    rayHit.ray.time = 0.0f;
+    rayHit.ray.mask = 0xFFFFFFFFu;
+    rayHit.ray.id = 0;
+    rayHit.ray.flags = 0;
+    rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_, &context, &rayHit);
+    RayHit result;
+    if (rayHit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return result;
+    result.hit = true;
+    result.meshIndex = rayHit.hit.geomID;
+    result.triangleIndex = rayHit.hit.primID;
+    result.u = rayHit.hit.u;
+    result.v = rayHit.hit.v;
+    result.t = rayHit.ray.tfar;
+    return result;
+}
+
+bool EmbreeScene::occluded(const glm::vec3& origin, const glm::vec3& direction, float tMin,
+                           float tMax) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRay ray;
+    ray.org_x = origin.x;
+    ray.org_y = origin.y;
+    ray.org_z = origin.z;
+    ray.dir_x = direction.x;
+    ray.dir_y = direction.y;
+    ray.dir_z = direction.z;
+    ray.tnear = tMin;
+    ray.tfar = tMax;
+    ray.time = 0.0f;
+    ray.mask = 0xFFFFFFFFu;
+    ray.id = 0;
+    ray.flags = 0;
+    rtcOccluded1(scene_, &context, &ray);
+    // Embree sets tfar to -inf when it finds an occluder.
+    return ray.tfar == -std::numeric_limits<float>::infinity();
+}
+
+uint64_t traceRecordedRays(const EmbreeScene& scene, const std::vector<RecordedRay>& rays,
+                           size_t begin, size_t end) {
+    uint64_t found = 0;
+    end = std::min(end, rays.size());
+    for (size_t i = begin; i < end; ++i) {
+        const RecordedRay& ray = rays[i];
+        if (ray.occlusion) {
+            found += scene.occluded(ray.origin, ray.direction, ray.tMin, ray.tMax) ? 1 : 0;
+        } else {
+            found += scene.intersect(ray.origin, ray.direction, ray.tMin, ray.tMax).hit ? 1 : 0;
+        }
+    }
+    return found;
+}
+
+}  // namespace pg

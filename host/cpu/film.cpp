@@ -1,0 +1,126 @@
+#include "host/cpu/film.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pg {
+namespace {
+
+// CDF of the truncated Gaussian weight on [-r, x] (unnormalised), in double precision.
+double gaussianCdf(double x, double r, double s) {
+    const double scale = s * std::sqrt(0.5 * M_PI);
+    const double bias = std::exp(-r * r / (2.0 * s * s));
+    const double invSqrt2s = 1.0 / (std::sqrt(2.0) * s);
+    return scale * (std::erf(x * invSqrt2s) - std::erf(-r * invSqrt2s)) - bias * (x + r);
+}
+
+float sampleTruncatedGaussian(float radius, float stddev, float u) {
+    const double r = radius, s = stddev;
+    const double target = double(u) * gaussianCdf(r, r, s);
+    const double bias = std::exp(-r * r / (2.0 * s * s));
+    double lo = -r, hi = r;
+    double x = 0.0 + (double(u) - 0.5) * r;  // start inside the interval
+    for (int iteration = 0; iteration < 60; ++iteration) {
+        const double value = gaussianCdf(x, r, s) - target;
+        if (value > 0.0) hi = x; else lo = x;
+        if (std::abs(value) < 1e-12 * gaussianCdf(r, r, s) || hi - lo < 1e-9 * r) break;
+        const double density = std::exp(-x * x / (2.0 * s * s)) - bias;
+        double next = density > 0.0 ? x - value / density : 0.5 * (lo + hi);
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket
+        x = next;
+    }
+    return float(std::clamp(x, -r, r));
+}
+
+}  // namespace
+
+float filterWeight1D(FilterType type, float radius, float gaussianStddev, float x) {
+    if (!(std::abs(x) < radius)) return 0.0f;
+    switch (type) {
+        case FilterType::Box:
+            return 1.0f;
+        case FilterType::Tent:
+            return 1.0f - std::abs(x) / radius;
+        case FilterType::Gaussian: {
+            const float alpha = -1.0f / (2.0f * gaussianStddev * gaussianStddev);
+            return std::max(0.0f, std::exp(alpha * x * x) - std::exp(alpha * radius * radius));
+        }
+    }
+    return 0.0f;
+}
+
+float sampleFilter1D(FilterType type, float radius, float gaussianStddev, float u) {
+    switch (type) {
+        case FilterType::Box:
+            return radius * (2.0f * u - 1.0f);
+        case FilterType::Tent:
+            if (u < 0.5f) return radius * (std::sqrt(2.0f * u) - 1.0f);
+            return radius * (1.0f - std::sqrt(2.0f - 2.0f * u));
+        case FilterType::Gaussian:
+            return sampleTruncatedGaussian(radius, gaussianStddev, u);
+    }
+    return 0.0f;
+}
+
+FilmAccumulator::FilmAccumulator(int width, int height, bool variance, bool albedo, bool normal)
+    : width_(width), height_(height) {
+    const size_t pixels = size_t(width) * size_t(height);
+    colorMean_.assign(pixels, glm::dvec3(0.0));
+    if (variance) colorM2_.assign(pixels, glm::dvec3(0.0));
+    if (albedo) albedoMean_.assign(pixels, glm::dvec3(0.0));
+    if (normal) normalMean_.assign(pixels, glm::dvec3(0.0));
+}
+
+FilmPass FilmAccumulator::makePass() const {
+    FilmPass pass;
+    const size_t pixels = colorMean_.size();
+    pass.color.assign(pixels, glm::vec3(0.0f));
+    if (!albedoMean_.empty()) pass.albedo.assign(pixels, glm::vec3(0.0f));
+    if (!normalMean_.empty()) pass.normal.assign(pixels, glm::vec3(0.0f));
+    return pass;
+}
+
+void FilmAccumulator::addPass(const FilmPass& pass) {
+    ++passes_;
+    const double invCount = 1.0 / double(passes_);
+    for (size_t i = 0; i < colorMean_.size(); ++i) {
+        // Welford's update: numerically stable running mean and sum of squared deviations.
+        const glm::dvec3 value(pass.color[i]);
+        const glm::dvec3 delta = value - colorMean_[i];
+        colorMean_[i] += delta * invCount;
+        if (!colorM2_.empty()) colorM2_[i] += delta * (value - colorMean_[i]);
+    }
+    for (size_t i = 0; i < albedoMean_.size(); ++i) {
+        albedoMean_[i] += (glm::dvec3(pass.albedo[i]) - albedoMean_[i]) * invCount;
+    }
+    for (size_t i = 0; i < normalMean_.size(); ++i) {
+        normalMean_[i] += (glm::dvec3(pass.normal[i]) - normalMean_[i]) * invCount;
+    }
+}
+
+namespace {
+std::vector<float> flatten(const std::vector<glm::dvec3>& values) {
+    std::vector<float> out(3 * values.size());
+    for (size_t i = 0; i < values.size(); ++i) {
+        for (int c = 0; c < 3; ++c) out[3 * i + size_t(c)] = float(values[i][c]);
+    }
+    return out;
+}
+}  // namespace
+
+std::vector<float> FilmAccumulator::colorMean() const { return flatten(colorMean_); }
+
+std::vector<float> FilmAccumulator::varianceOfMean() const {
+    std::vector<float> out(3 * colorMean_.size(), 0.0f);
+    if (colorM2_.empty() || passes_ < 2) return out;
+    const double n = double(passes_);
+    for (size_t i = 0; i < colorM2_.size(); ++i) {
+        for (int c = 0; c < 3; ++c) out[3 * i + size_t(c)] = float(colorM2_[i][c] / ((n - 1.0) * n));
+    }
+    return out;
+}
+
+std::vector<float> FilmAccumulator::albedoMean() const { return flatten(albedoMean_); }
+std::vector<float> FilmAccumulator::normalMean() const { return flatten(normalMean_); }
+
+}  // namespace pg

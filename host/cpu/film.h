@@ -1,0 +1,70 @@
+// The film: filter importance sampling of pixel positions and per-pixel accumulation.
+// Every camera sample draws its offset from the normalised reconstruction filter (box, tent or
+// Gaussian truncated at the radius, all separable, as in Mitsuba) and contributes with weight 1
+// to its own pixel only, so a pixel's value is the plain mean of its samples and the image does
+// not depend on how pixels are distributed over threads.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "scenes/scene.h"
+
+namespace pg {
+
+// One axis of a separable filter: the unnormalised weight at offset x (pixels), 0 outside the
+// radius. Gaussian: exp(-x^2 / (2 s^2)) - exp(-r^2 / (2 s^2)) (Mitsuba / pbrt subtract the
+// value at the radius so the weight reaches 0 there).
+float filterWeight1D(FilterType type, float radius, float gaussianStddev, float x);
+
+// One axis offset in (-radius, radius) distributed proportionally to filterWeight1D, by
+// inverting the CDF (closed form for box and tent, safeguarded Newton for the Gaussian). Pure.
+float sampleFilter1D(FilterType type, float radius, float gaussianStddev, float u);
+
+// Offset of a camera sample from the pixel centre, in pixels.
+inline glm::vec2 sampleFilterOffset(const Film& film, glm::vec2 u) {
+    return glm::vec2(sampleFilter1D(film.filter, film.filterRadius, film.gaussianStddev, u.x),
+                     sampleFilter1D(film.filter, film.filterRadius, film.gaussianStddev, u.y));
+}
+
+// One sample per pixel of one pass, written by the worker threads (each pixel by exactly one).
+struct FilmPass {
+    std::vector<glm::vec3> color;
+    std::vector<glm::vec3> albedo;  // empty unless requested
+    std::vector<glm::vec3> normal;  // empty unless requested
+};
+
+// Running per-pixel statistics over whole passes: the mean (and Welford's M2 for the sample
+// variance) in double precision, in pass order, so results are independent of threading.
+class FilmAccumulator {
+public:
+    FilmAccumulator(int width, int height, bool variance, bool albedo, bool normal);
+
+    // A FilmPass with the right buffer sizes.
+    FilmPass makePass() const;
+    // Adds one completed pass (one sample for every pixel).
+    void addPass(const FilmPass& pass);
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    int passes() const { return passes_; }
+
+    // Mean of the samples per pixel (3 * w * h floats, rows top to bottom).
+    std::vector<float> colorMean() const;
+    // Variance of each pixel's mean: M2 / (n - 1) / n per channel (0 while n < 2).
+    std::vector<float> varianceOfMean() const;
+    std::vector<float> albedoMean() const;
+    std::vector<float> normalMean() const;
+
+private:
+    int width_, height_;
+    int passes_ = 0;
+    std::vector<glm::dvec3> colorMean_;
+    std::vector<glm::dvec3> colorM2_;
+    std::vector<glm::dvec3> albedoMean_;
+    std::vector<glm::dvec3> normalMean_;
+};
+
+}  // namespace pg

@@ -1,0 +1,217 @@
+#include "host/cpu/path_tracer.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "host/bsdf/bsdf.h"
+#include "host/cpu/ray_offset.h"
+#include "host/cpu/sampling.h"
+#include "host/cpu/surface_interaction.h"
+
+namespace pg {
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+bool isBlack(const Rgb& value) { return !(maxComponent(value) > 0.0f); }
+bool isFinite(const Rgb& value) {
+    return std::isfinite(value.x) && std::isfinite(value.y) && std::isfinite(value.z);
+}
+
+// A direction pair (wo, wi) is usable only when it is a reflection (or a transmission) both with
+// respect to the geometric normal and in the shading frame.
+bool sidesAgree(const glm::vec3& woWorld, const glm::vec3& wiWorld, const glm::vec3& ng,
+                float woLocalZ, float wiLocalZ) {
+    const bool geometricReflection = glm::dot(woWorld, ng) * glm::dot(wiWorld, ng) > 0.0f;
+    const bool shadingReflection = woLocalZ * wiLocalZ > 0.0f;
+    return geometricReflection == shadingReflection;
+}
+
+void record(std::vector<RecordedRay>* recorder, const glm::vec3& origin,
+            const glm::vec3& direction, float tMin, float tMax, bool occlusion) {
+    if (recorder == nullptr || recorder->size() >= recorder->capacity()) return;
+    recorder->push_back(RecordedRay{origin, direction, tMin, tMax, occlusion});
+}
+
+}  // namespace
+
+PathTracer::PathTracer(const Scene& scene, const EmbreeScene& embree, const LightSet& lights,
+                       const PathTracerSettings& settings)
+    : scene_(scene), embree_(embree), lights_(lights), settings_(settings) {
+    for (const Mesh& mesh : scene.meshes) {
+        if (mesh.triangles.empty()) continue;
+        if (mesh.material < 0 || size_t(mesh.material) >= scene.materials.size()) {
+            throw std::runtime_error("mesh '" + mesh.name + "' (" + mesh.source.str() +
+                                     ") has no valid material (index " +
+                                     std::to_string(mesh.material) + ")");
+        }
+    }
+}
+
+PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCounters* counters,
+                             std::vector<RecordedRay>* recorder) const {
+    PathResult result;
+    const LightingStrategy strategy = settings_.strategy;
+    Rgb radiance(0.0f);
+    Rgb throughput(1.0f);
+    float etaScale = 1.0f;          // product of (eta_o / eta_i)^2 over refractions (pbrt-v4)
+    bool previousWasDelta = true;   // the camera counts as a delta "bounce": no MIS at depth 0
+    float previousBsdfPdf = 0.0f;   // solid-angle pdf of the direction that led here
+    glm::vec3 previousPoint(0.0f);  // reference point of that direction (for light pdfs)
+    Ray ray = cameraRay;
+
+    for (int depth = 0;; ++depth) {
+        // Emission is weighted by MIS against NEE only when NEE could have produced it.
+        auto emissionWeight = [&](float lightPdf) {
+            if (previousWasDelta || strategy == LightingStrategy::BsdfSamplingOnly) return 1.0f;
+            if (strategy == LightingStrategy::LightSamplingOnly) return 0.0f;
+            return powerHeuristic(previousBsdfPdf, lightPdf);
+        };
+
+        const RayHit hit = embree_.intersect(ray.origin, ray.direction, ray.tMin, ray.tMax);
+        ++counters->rays;
+        record(recorder, ray.origin, ray.direction, ray.tMin, ray.tMax, false);
+        if (!hit.hit) {
+            for (int lightIndex : lights_.environmentLights()) {
+                const Rgb emitted = lights_.environmentRadiance(lightIndex, ray.direction);
+                if (isBlack(emitted)) continue;
+                const float weight = emissionWeight(
+                    previousWasDelta ? 0.0f : lights_.environmentPdf(lightIndex, ray.direction));
+                radiance += throughput * emitted * weight;
+            }
+            break;
+        }
+
+        const float b1 = hit.u, b2 = hit.v;
+        const SurfaceInteraction si =
+            surfaceAtBarycentrics(scene_, hit.meshIndex, hit.triangleIndex, b1, b2);
+        const glm::vec3 wo = -ray.direction;
+        const glm::vec3& ng = si.geometricNormal;
+        ++counters->vertices;
+
+        // Emission of an area light at this vertex.
+        const int areaLight = lights_.lightOfMesh(hit.meshIndex);
+        if (areaLight >= 0) {
+            const Rgb emitted = lights_.areaRadiance(areaLight, si, wo);
+            if (!isBlack(emitted)) {
+                const float weight = emissionWeight(
+                    previousWasDelta ? 0.0f : lights_.areaPdf(areaLight, previousPoint, si));
+                radiance += throughput * emitted * weight;
+            }
+        }
+
+        const Mesh& mesh = scene_.meshes[hit.meshIndex];
+        const BsdfParams params =
+            resolveBsdfParams(scene_, scene_.materials[size_t(mesh.material)], si.uv);
+        if (depth == 0) {
+            result.albedo = bsdfAlbedo(params);
+            result.normal = si.shadingNormal;
+        }
+
+        // Mitsuba's max depth: a vertex at index `depth` may only add paths of depth + 2
+        // segments (NEE or a further bounce) while depth + 1 < maxDepth.
+        if (settings_.maxDepth >= 0 && depth + 1 >= settings_.maxDepth) break;
+
+        const ShadingFrame frame = ShadingFrame::fromNormal(si.shadingNormal);
+        const glm::vec3 woLocal = frame.toLocal(wo);
+        const uint32_t flags = bsdfFlags(params);
+        const bool hasSmoothComponent =
+            (flags & (BsdfFlags::Diffuse | BsdfFlags::Glossy)) != 0;
+        const uint32_t dimension =
+            PathDimensions::kFirstVertex + uint32_t(depth) * PathDimensions::kPerVertex;
+
+        // The place where a guiding training sample (position, direction, pdf, radiance
+        // estimate, distance; guiding/training_sample.h) would be recorded per vertex: the
+        // vertex position si.position.point and, after BSDF sampling below, the sampled
+        // direction, its pdf and the distance to the next hit; the radiance estimate is the
+        // radiance gathered after this vertex divided by the throughput up to it.
+
+        // Next-event estimation.
+        if (hasSmoothComponent) {
+            LightSample light;
+            const bool sampled = lights_.sample(
+                si.position.point, rng.get1D(dimension + PathDimensions::kLightSelect),
+                rng.get1D(dimension + PathDimensions::kLightTriangle),
+                rng.get2D(dimension + PathDimensions::kLightPoint), &light);
+            const bool useSample =
+                sampled && (light.isDelta || strategy != LightingStrategy::BsdfSamplingOnly);
+            if (useSample) {
+                const glm::vec3 wiLocal = frame.toLocal(light.wi);
+                if (sidesAgree(wo, light.wi, ng, woLocal.z, wiLocal.z)) {
+                    const Rgb f = bsdfEval(params, woLocal, wiLocal) * std::abs(wiLocal.z);
+                    if (!isBlack(f)) {
+                        glm::vec3 origin, direction;
+                        float tMax;
+                        if (light.isInfinite) {
+                            origin = offsetRayOrigin(si.position, ng, light.wi);
+                            direction = light.wi;
+                            tMax = kInfinity;
+                        } else {
+                            const ShadowSegment segment =
+                                light.lightHasSurface
+                                    ? spawnShadowSegment(si.position, ng, light.pointOnLight,
+                                                         light.lightNormal)
+                                    : spawnShadowSegmentToPoint(si.position, ng,
+                                                                light.pointOnLight.point);
+                            origin = segment.origin;
+                            direction = segment.direction;
+                            tMax = segment.tMax;
+                        }
+                        ++counters->rays;
+                        record(recorder, origin, direction, 0.0f, tMax, true);
+                        if (!embree_.occluded(origin, direction, 0.0f, tMax)) {
+                            float weight = 1.0f;
+                            if (!light.isDelta && strategy == LightingStrategy::NeeMis) {
+                                weight = powerHeuristic(light.pdf, bsdfPdf(params, woLocal, wiLocal));
+                            }
+                            radiance += throughput * f * light.value * (weight / light.pdf);
+                        }
+                    }
+                }
+            }
+        }
+
+        // BSDF sampling: the next direction.
+        BsdfSample bsdfSampleResult;
+        if (!bsdfSample(params, woLocal, rng.get1D(dimension + PathDimensions::kBsdfComponent),
+                        rng.get2D(dimension + PathDimensions::kBsdfDirection),
+                        &bsdfSampleResult)) {
+            break;
+        }
+        if (!(bsdfSampleResult.pdf > 0.0f)) break;
+        const glm::vec3 wi = glm::normalize(frame.toWorld(bsdfSampleResult.wi));
+        if (!sidesAgree(wo, wi, ng, woLocal.z, bsdfSampleResult.wi.z)) break;
+        throughput *= bsdfSampleResult.f * (std::abs(bsdfSampleResult.wi.z) / bsdfSampleResult.pdf);
+        if (isBlack(throughput) || !isFinite(throughput)) break;
+        previousWasDelta = (bsdfSampleResult.flags & BsdfFlags::Specular) != 0;
+        previousBsdfPdf = bsdfSampleResult.pdf;
+        previousPoint = si.position.point;
+        etaScale *= bsdfSampleResult.etaScale;
+
+        ray.origin = offsetRayOrigin(si.position, ng, wi);
+        ray.direction = wi;
+        ray.tMin = 0.0f;
+        ray.tMax = kInfinity;
+
+        // Russian roulette on throughput * etaScale (pbrt-v4), once depth + 1 vertices exist.
+        if (settings_.russianRoulette && depth + 1 >= settings_.russianRouletteDepth) {
+            const float rrThroughput = maxComponent(throughput * etaScale);
+            if (rrThroughput < 1.0f) {
+                const float terminate = std::max(0.0f, 1.0f - rrThroughput);
+                if (rng.get1D(dimension + PathDimensions::kRussianRoulette) < terminate) break;
+                throughput /= 1.0f - terminate;
+            }
+        }
+    }
+
+    if (!isFinite(radiance)) {
+        ++counters->nonFiniteSamples;
+        radiance = Rgb(0.0f);
+    }
+    result.radiance = radiance;
+    return result;
+}
+
+}  // namespace pg

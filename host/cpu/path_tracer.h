@@ -1,0 +1,85 @@
+// Unidirectional path tracer (radiance from the camera): next-event estimation with multiple
+// importance sampling (power heuristic) for area and environment lights, delta lights by NEE
+// alone, delta BSDF components without NEE, Russian roulette on throughput * etaScale
+// (pbrt-v4), and Mitsuba's max-depth semantics (1: emission seen directly; -1: unbounded).
+//
+// Shading normals: the BSDF works in the frame of the shading normal; a direction whose side
+// of the geometric surface disagrees with its side in the shading frame (reflection vs
+// transmission) carries nothing, in NEE and in BSDF sampling alike (pbrt-v3's rule), so
+// interpolated normals cannot leak light through a surface.
+//
+// Random numbers: each path vertex owns a fixed block of sample dimensions (see
+// PathDimensions), so every decision uses the same number whatever strategy is on.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "host/cpu/camera_ray.h"
+#include "host/cpu/cpu_renderer.h"
+#include "host/cpu/embree_scene.h"
+#include "host/cpu/rng.h"
+#include "host/lights/light_set.h"
+#include "scenes/scene.h"
+
+namespace pg {
+
+// Sample dimensions: the camera uses kCameraFilter; vertex k (0 = first hit) uses
+// kFirstVertex + k * kPerVertex + the offsets below.
+namespace PathDimensions {
+enum : uint32_t {
+    kCameraFilter = 0,  // 2D
+    kFirstVertex = 1,
+    kLightSelect = 0,    // 1D
+    kLightTriangle = 1,  // 1D
+    kLightPoint = 2,     // 2D
+    kBsdfComponent = 3,  // 1D
+    kBsdfDirection = 4,  // 2D
+    kRussianRoulette = 5,  // 1D
+    kPerVertex = 6,
+};
+}
+
+struct PathTracerSettings {
+    int maxDepth = -1;              // Mitsuba semantics; -1 unbounded, 0 renders black
+    bool russianRoulette = true;
+    int russianRouletteDepth = 5;   // RR applies once depth (vertices so far) >= this
+    LightingStrategy strategy = LightingStrategy::NeeMis;
+};
+
+// Counters of one worker thread.
+struct PathCounters {
+    uint64_t rays = 0;      // intersection + occlusion queries
+    uint64_t vertices = 0;  // surface hits
+    uint64_t nonFiniteSamples = 0;
+};
+
+// What one camera path returns.
+struct PathResult {
+    Rgb radiance{0.0f};
+    Rgb albedo{0.0f};       // first hit (0 if the ray escapes)
+    glm::vec3 normal{0.0f}; // first hit's shading normal, world space (0 if the ray escapes)
+};
+
+class PathTracer {
+public:
+    // All references must outlive the tracer. Throws std::runtime_error when a mesh with
+    // triangles has no valid material.
+    PathTracer(const Scene& scene, const EmbreeScene& embree, const LightSet& lights,
+               const PathTracerSettings& settings);
+
+    // Radiance along `ray` for the sample whose random numbers `rng` gives. `recorder`
+    // (optional) receives every ray traced. Non-finite results are replaced by 0 and counted.
+    PathResult trace(const Ray& ray, const SampleRng& rng, PathCounters* counters,
+                     std::vector<RecordedRay>* recorder) const;
+
+private:
+    const Scene& scene_;
+    const EmbreeScene& embree_;
+    const LightSet& lights_;
+    PathTracerSettings settings_;
+};
+
+}  // namespace pg

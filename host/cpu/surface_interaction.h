@@ -1,0 +1,51 @@
+// A point on a mesh as the integrator and the lights see it: position with its floating-point
+// error bound (for robust spawning), geometric normal (Mitsuba's face orientation, cross(p1 - p0,
+// p2 - p0)), interpolated shading normal, uv, and the local shading frame of the BSDFs.
+#pragma once
+
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+#include "host/cpu/ray_offset.h"
+#include "scenes/scene.h"
+
+namespace pg {
+
+// Orthonormal frame with n as z axis (Duff et al. 2017, "Building an Orthonormal Basis,
+// Revisited": branch on the sign only, continuous elsewhere).
+struct ShadingFrame {
+    glm::vec3 s{1, 0, 0}, t{0, 1, 0}, n{0, 0, 1};
+
+    static ShadingFrame fromNormal(const glm::vec3& n) {
+        ShadingFrame frame;
+        const float sign = std::copysign(1.0f, n.z);
+        const float a = -1.0f / (sign + n.z);
+        const float b = n.x * n.y * a;
+        frame.s = glm::vec3(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x);
+        frame.t = glm::vec3(b, sign + n.y * n.y * a, -n.y);
+        frame.n = n;
+        return frame;
+    }
+    glm::vec3 toLocal(const glm::vec3& w) const {
+        return glm::vec3(glm::dot(w, s), glm::dot(w, t), glm::dot(w, n));
+    }
+    glm::vec3 toWorld(const glm::vec3& w) const { return w.x * s + w.y * t + w.z * n; }
+};
+
+struct SurfaceInteraction {
+    PointWithError position;
+    glm::vec3 geometricNormal{0, 0, 1};  // unit; orientation from the triangle's winding
+    glm::vec3 shadingNormal{0, 0, 1};    // unit; interpolated vertex normals, else geometric
+    glm::vec2 uv{0.0f};                  // interpolated uvs, else Mitsuba's (b1, b2)
+    uint32_t meshIndex = 0;
+    uint32_t triangleIndex = 0;
+};
+
+// The surface point at barycentrics (1 - b1 - b2, b1, b2) of triangle `triangleIndex` of
+// `scene.meshes[meshIndex]` (indices must be valid). The position is recomputed from the
+// vertices, not from the ray, so its error bound is the triangle's (ray_offset.h).
+SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
+                                         uint32_t triangleIndex, float b1, float b2);
+
+}  // namespace pg

@@ -1,0 +1,125 @@
+#include "render_test_scenes.h"
+
+#include <cmath>
+
+namespace pg::test {
+
+int32_t addDiffuseMaterial(Scene& scene, Rgb reflectance, bool twoSided) {
+    Material material;
+    material.type = MaterialType::Diffuse;
+    material.name = "diffuse";
+    material.twoSided = twoSided;
+    material.reflectance = scene.addConstantTexture(reflectance);
+    return scene.addMaterial(material);
+}
+
+int32_t addQuad(Scene& scene, const glm::vec3& c0, const glm::vec3& c1, const glm::vec3& c2,
+                const glm::vec3& c3, int32_t material, const char* name) {
+    Mesh mesh;
+    mesh.name = name;
+    mesh.positions = {c0, c1, c2, c3};
+    mesh.triangles = {glm::uvec3(0, 1, 2), glm::uvec3(0, 2, 3)};
+    mesh.material = material;
+    return scene.addMesh(std::move(mesh));
+}
+
+void makeAreaLight(Scene& scene, int32_t mesh, Rgb radiance, bool twoSided) {
+    Emitter emitter;
+    emitter.type = EmitterType::Area;
+    emitter.radiance = radiance;
+    emitter.mesh = mesh;
+    emitter.twoSided = twoSided;
+    scene.meshes[size_t(mesh)].emitter = scene.addEmitter(emitter);
+}
+
+Camera lookAtCamera(const glm::vec3& position, const glm::vec3& target, const glm::vec3& up,
+                    float fovDegrees) {
+    const glm::vec3 dir = glm::normalize(target - position);
+    const glm::vec3 left = glm::normalize(glm::cross(up, dir));
+    const glm::vec3 newUp = glm::cross(dir, left);
+    Camera camera;
+    camera.cameraToWorld = glm::mat4(glm::vec4(left, 0), glm::vec4(newUp, 0), glm::vec4(dir, 0),
+                                     glm::vec4(position, 1));
+    camera.fovDegrees = fovDegrees;
+    camera.fovAxis = FovAxis::X;
+    camera.nearClip = 1e-2f;
+    return camera;
+}
+
+Scene makeSmallCornellBox(int width, int height) {
+    Scene scene;
+    scene.sourcePath = "<test cornell box>";
+    const int32_t white = addDiffuseMaterial(scene, Rgb(0.75f));
+    const int32_t red = addDiffuseMaterial(scene, Rgb(0.7f, 0.1f, 0.1f));
+    const int32_t green = addDiffuseMaterial(scene, Rgb(0.1f, 0.7f, 0.1f));
+    const int32_t black = addDiffuseMaterial(scene, Rgb(0.0f));
+    // Inward-facing walls of the box [-1, 1]^3; the camera looks along +z from z = -3.4.
+    addQuad(scene, {-1, -1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, -1, -1}, white, "floor");
+    addQuad(scene, {-1, 1, -1}, {1, 1, -1}, {1, 1, 1}, {-1, 1, 1}, white, "ceiling");
+    addQuad(scene, {-1, -1, 1}, {-1, 1, 1}, {1, 1, 1}, {1, -1, 1}, white, "back");
+    addQuad(scene, {1, -1, -1}, {1, -1, 1}, {1, 1, 1}, {1, 1, -1}, red, "left (+x)");
+    addQuad(scene, {-1, -1, -1}, {-1, 1, -1}, {-1, 1, 1}, {-1, -1, 1}, green, "right (-x)");
+    // A short block on the floor (two faces visible), so there is occlusion and indirect light.
+    addQuad(scene, {-0.6f, -1, -0.4f}, {-0.6f, -0.2f, -0.4f}, {0.1f, -0.2f, -0.4f},
+            {0.1f, -1, -0.4f}, white, "block front");
+    addQuad(scene, {-0.6f, -0.2f, -0.4f}, {-0.6f, -0.2f, 0.3f}, {0.1f, -0.2f, 0.3f},
+            {0.1f, -0.2f, -0.4f}, white, "block top");
+    // The light: a small quad just below the ceiling, facing down.
+    const int32_t light = addQuad(scene, {-0.3f, 0.99f, -0.3f}, {0.3f, 0.99f, -0.3f},
+                                  {0.3f, 0.99f, 0.3f}, {-0.3f, 0.99f, 0.3f}, black, "light");
+    makeAreaLight(scene, light, Rgb(12.0f, 10.0f, 8.0f));
+    scene.camera = lookAtCamera({0, 0, -3.4f}, {0, 0, 0}, {0, 1, 0}, 40.0f);
+    scene.film.width = width;
+    scene.film.height = height;
+    scene.film.filter = FilterType::Box;
+    scene.film.filterRadius = 0.5f;
+    scene.settings.samplesPerPixel = 4;
+    scene.settings.maxDepth = -1;
+    scene.settings.russianRoulette = true;
+    scene.settings.russianRouletteDepth = 5;
+    return scene;
+}
+
+void transformScene(Scene& scene, float scale, const glm::vec3& offset) {
+    for (Mesh& mesh : scene.meshes) {
+        for (glm::vec3& p : mesh.positions) p = scale * p + offset;
+    }
+    for (Emitter& emitter : scene.emitters) emitter.position = scale * emitter.position + offset;
+    glm::mat4& toWorld = scene.camera.cameraToWorld;
+    toWorld[3] = glm::vec4(scale * glm::vec3(toWorld[3]) + offset, 1.0f);
+    scene.camera.nearClip *= scale;
+}
+
+RenderResult renderWith(const Scene& scene, int spp, int threads, uint64_t seed,
+                        const RenderOptions& base) {
+    RenderOptions options = base;
+    options.samplesPerPixel = spp;
+    options.threads = threads;
+    options.seed = int64_t(seed);
+    return renderScene(scene, options);
+}
+
+double imageMean(const std::vector<float>& rgb) {
+    double sum = 0.0;
+    for (float v : rgb) sum += v;
+    return rgb.empty() ? 0.0 : sum / double(rgb.size());
+}
+
+double relativeMse(const std::vector<float>& test, const std::vector<float>& reference) {
+    constexpr double e = 1e-3;
+    double sum = 0.0;
+    for (size_t i = 0; i < reference.size(); ++i) {
+        const double r = reference[i], x = test[i];
+        sum += (r - x) * (r - x) / (r * (r + 2.0 * e) + e * e);
+    }
+    return sum / double(reference.size() / 3);
+}
+
+bool allFinite(const std::vector<float>& values) {
+    for (float v : values) {
+        if (!std::isfinite(v)) return false;
+    }
+    return true;
+}
+
+}  // namespace pg::test

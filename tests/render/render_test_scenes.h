@@ -1,0 +1,48 @@
+// Small scenes built in code for the renderer's tests, and image statistics they share.
+#pragma once
+
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "host/cpu/cpu_renderer.h"
+#include "scenes/scene.h"
+
+namespace pg::test {
+
+// A diffuse material with constant reflectance; returns its index.
+int32_t addDiffuseMaterial(Scene& scene, Rgb reflectance, bool twoSided = true);
+
+// Appends a planar quad (corners in order) to `scene` as a two-triangle mesh whose geometric
+// normal is cross(c1 - c0, c2 - c0). Returns the mesh index.
+int32_t addQuad(Scene& scene, const glm::vec3& c0, const glm::vec3& c1, const glm::vec3& c2,
+                const glm::vec3& c3, int32_t material, const char* name);
+
+// Attaches an area emitter of `radiance` to mesh `mesh`.
+void makeAreaLight(Scene& scene, int32_t mesh, Rgb radiance, bool twoSided = false);
+
+// A camera at `position` looking at `target` (Mitsuba lookat: columns left, up, dir).
+Camera lookAtCamera(const glm::vec3& position, const glm::vec3& target, const glm::vec3& up,
+                    float fovDegrees);
+
+// A small closed box (2 x 2 x 2, centred at the origin) with a coloured left/right wall, a
+// ceiling light and the camera in the open front: a Cornell box of a few triangles.
+Scene makeSmallCornellBox(int width, int height);
+
+// Applies p -> scale * p + offset to every vertex, the camera and point/spot light positions
+// (near clip scaled too), so the image stays the same.
+void transformScene(Scene& scene, float scale, const glm::vec3& offset);
+
+// Renders with a fixed seed and the given spp / threads (other options default).
+RenderResult renderWith(const Scene& scene, int spp, int threads, uint64_t seed,
+                        const RenderOptions& base = RenderOptions{});
+
+// Mean of all channels of all pixels.
+double imageMean(const std::vector<float>& rgb);
+// The paper's relMSE (per channel (ref - x)^2 / (ref (ref + 2e) + e^2), e = 1e-3, summed over
+// channels, mean over pixels), without outlier removal.
+double relativeMse(const std::vector<float>& test, const std::vector<float>& reference);
+// True when every value is finite.
+bool allFinite(const std::vector<float>& values);
+
+}  // namespace pg::test
