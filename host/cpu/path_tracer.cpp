@@ -53,6 +53,7 @@ PathTracer::PathTracer(const Scene& scene, const EmbreeScene& embree, const Ligh
 PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCounters* counters,
                              std::vector<RecordedRay>* recorder) const {
     PathResult result;
+    if (settings_.maxDepth == 0) return result;  // Mitsuba: max depth 0 renders nothing
     const LightingStrategy strategy = settings_.strategy;
     Rgb radiance(0.0f);
     Rgb throughput(1.0f);

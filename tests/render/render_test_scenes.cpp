@@ -23,6 +23,27 @@ int32_t addQuad(Scene& scene, const glm::vec3& c0, const glm::vec3& c1, const gl
     return scene.addMesh(std::move(mesh));
 }
 
+int32_t addQuadFacing(Scene& scene, const glm::vec3& c0, const glm::vec3& c1, const glm::vec3& c2,
+                      const glm::vec3& c3, const glm::vec3& towards, int32_t material,
+                      const char* name) {
+    const glm::vec3 normal = glm::cross(c1 - c0, c2 - c0);
+    const glm::vec3 centre = 0.25f * (c0 + c1 + c2 + c3);
+    if (glm::dot(normal, towards - centre) >= 0.0f) return addQuad(scene, c0, c1, c2, c3, material, name);
+    return addQuad(scene, c0, c3, c2, c1, material, name);
+}
+
+int32_t addClosedBox(Scene& scene, const glm::vec3& lo, const glm::vec3& hi, int32_t material) {
+    const glm::vec3 centre = 0.5f * (lo + hi);
+    const int32_t first = int32_t(scene.meshes.size());
+    addQuadFacing(scene, {lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {lo.x, lo.y, hi.z}, centre, material, "-x");
+    addQuadFacing(scene, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}, centre, material, "+x");
+    addQuadFacing(scene, {lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {lo.x, lo.y, hi.z}, centre, material, "-y");
+    addQuadFacing(scene, {lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}, centre, material, "+y");
+    addQuadFacing(scene, {lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z}, centre, material, "-z");
+    addQuadFacing(scene, {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}, centre, material, "+z");
+    return first;
+}
+
 void makeAreaLight(Scene& scene, int32_t mesh, Rgb radiance, bool twoSided) {
     Emitter emitter;
     emitter.type = EmitterType::Area;

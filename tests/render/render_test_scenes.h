@@ -18,6 +18,17 @@ int32_t addDiffuseMaterial(Scene& scene, Rgb reflectance, bool twoSided = true);
 int32_t addQuad(Scene& scene, const glm::vec3& c0, const glm::vec3& c1, const glm::vec3& c2,
                 const glm::vec3& c3, int32_t material, const char* name);
 
+// Appends a quad like addQuad, but wound so that its geometric normal points towards
+// `towards` (e.g. the inside of a box).
+int32_t addQuadFacing(Scene& scene, const glm::vec3& c0, const glm::vec3& c1, const glm::vec3& c2,
+                      const glm::vec3& c3, const glm::vec3& towards, int32_t material,
+                      const char* name);
+
+// The six inward-facing walls of the axis-aligned box [lower, upper] (one mesh per wall, in the
+// order -x, +x, -y, +y, -z, +z). Returns the first mesh index.
+int32_t addClosedBox(Scene& scene, const glm::vec3& lower, const glm::vec3& upper,
+                     int32_t material);
+
 // Attaches an area emitter of `radiance` to mesh `mesh`.
 void makeAreaLight(Scene& scene, int32_t mesh, Rgb radiance, bool twoSided = false);
 
