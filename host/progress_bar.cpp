@@ -107,6 +107,8 @@ void ProgressBar::update(const RenderProgress& progress) {
         drewSomething_ = true;
         return;
     }
+    // Plain lines only for renders long enough that someone may be waiting on them.
+    if (progress.elapsedSeconds < kPlainLinesAfterSeconds) return;
     int quarter = int(std::floor(progressFraction(progress) * 4.0));
     if (quarter > lastQuarterPrinted_ && quarter < 4) {
         lastQuarterPrinted_ = quarter;

@@ -1,6 +1,6 @@
 // Render progress on stderr. On a terminal: one line redrawn in place ("[#####.....]  50%
 // 32/64 spp  1.2 s  ETA 1.2 s"). Otherwise (a pipe, a log file, CI): a plain line at each
-// quarter of the work, so logs stay short. The formatting is pure and tested; only
+// quarter of the work once the render has run for a second, so logs stay short. The formatting is pure and tested; only
 // ProgressBar touches the stream.
 #pragma once
 
@@ -11,6 +11,9 @@
 #include "host/cpu/cpu_renderer.h"
 
 namespace pg {
+
+// Non-terminal progress lines start only after this much render time.
+constexpr double kPlainLinesAfterSeconds = 1.0;
 
 // Fraction of the render done, in [0, 1]: the larger of passes / target passes and elapsed /
 // time limit (whichever limit is set; a render with both stops at the first). 0 when neither
@@ -38,7 +41,8 @@ public:
     ~ProgressBar();
 
     // Called after every completed pass; redraws at most ~10 times a second on a terminal and
-    // prints a plain line when a new quarter of the work is reached otherwise.
+    // otherwise prints a plain line when a new quarter of the work is reached (only once
+    // kPlainLinesAfterSeconds have elapsed).
     void update(const RenderProgress& progress);
 
     // Ends the bar (draws the last state and a newline on a terminal). Idempotent.

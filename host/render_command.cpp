@@ -121,10 +121,17 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
     progressBar.finish();
 
     if (result.stats.samplesPerPixel <= 0) {
-        throw std::runtime_error(result.stats.cancelled
-                                     ? "interrupted before the first pass completed; nothing "
-                                       "to write"
-                                     : "the renderer completed no samples");
+        if (!result.stats.cancelled) throw std::runtime_error("the renderer completed no samples");
+        if (io.messages) {
+            *io.messages << "render: interrupted before the first pass completed; nothing written"
+                         << std::endl;
+        }
+        return kExitInterrupted;
+    }
+    if (result.stats.nonFiniteSamples > 0 && io.messages) {
+        *io.messages << "render: warning: " << result.stats.nonFiniteSamples
+                     << " samples had a NaN or infinite radiance and were counted as black"
+                     << std::endl;
     }
     std::vector<ExrLayer> layers = requestedLayers(commandLine, result);
     writeExr(commandLine.exrPath, result.color, layers);

@@ -31,9 +31,9 @@ struct RenderCommandIo {
 };
 
 // Runs the render described by `commandLine` (which must not ask for --help). Returns
-// kExitSuccess, kExitInterrupted when `io.cancel` stopped the render early (the completed
-// passes were still written), or kExitFailure after printing "render: error: <reason>" to
-// io.messages. Never throws for bad input.
+// kExitSuccess; kExitInterrupted when `io.cancel` stopped the render early (the completed
+// passes were still written, or nothing was when not even one pass had completed); or
+// kExitFailure after printing "render: error: <reason>" to io.messages. Never throws.
 int runRenderCommand(const RenderCommandLine& commandLine, const RenderCommandIo& io);
 
 // Checks before rendering that `path` can be created: its folder exists and is a folder, and

@@ -81,6 +81,7 @@ std::string renderStatsToJson(const RenderStats& stats, const RenderStatsContext
     object.field("paths_per_second", jsonNumber(perSecond(stats.paths, stats.wallSeconds)));
     object.field("rays_per_second", jsonNumber(perSecond(stats.rays, stats.wallSeconds)));
     object.field("average_path_length", jsonNumber(stats.averagePathLength));
+    object.field("non_finite_samples", std::to_string(stats.nonFiniteSamples));
     object.field("cancelled", stats.cancelled ? "true" : "false");
     return object.finish();
 }

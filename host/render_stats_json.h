@@ -1,6 +1,6 @@
 // The JSON statistics file of a render (`render --stats F.json`): one object with the wall
 // time, samples per pixel, paths and rays per second, average path length, threads, scene and
-// resolution, for scripts and benchmarks to read.
+// resolution (and the count of NaN/Inf samples the renderer discarded), for scripts to read.
 #pragma once
 
 #include <string>
