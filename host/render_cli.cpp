@@ -125,11 +125,7 @@ void applyOption(const std::string& name, const std::string& value, RenderComman
             int(parseInteger(name, value, 0, 4096, "an integer in 0..4096 (0: all cores)"));
     } else if (name == "--max-depth") {
         out->maxDepth = int(parseInteger(name, value, -1, 1 << 20,
-                                         "-1 (unbounded) or a path depth >= 1"));
-        if (out->maxDepth == 0) {
-            throw CommandLineError("--max-depth expects -1 (unbounded) or a path depth >= 1, "
-                                   "got '0' (nothing would be visible)");
-        }
+                                         "-1 (unbounded) or a path depth >= 0"));
     } else if (name == "--res") {
         parseResolution(name, value, &out->filmWidth, &out->filmHeight);
     } else if (name == "--rr") {
@@ -210,7 +206,8 @@ std::string renderUsage(const std::string& programName) {
             "  --seed S             random seed, a non-negative integer (default: the scene's)\n"
             "  --threads N          worker threads (default 0: all cores); the image does not\n"
             "                       depend on it\n"
-            "  --max-depth D        maximum path depth, -1 for unbounded (default: the scene's)\n"
+            "  --max-depth D        maximum path depth (Mitsuba's: 1 = emitters seen directly,\n"
+            "                       0 = black), -1 for unbounded (default: the scene's)\n"
             "  --res WxH            override the film size, e.g. --res 128x128\n"
             "  --rr on|off          Russian roulette (default: the scene's, normally on)\n"
             "  --layers L,...       extra EXR layers: variance, albedo, normal\n"

@@ -117,7 +117,8 @@ TEST(RenderCli, BadNumbersAreRejectedWithTheValue) {
     expectError({"--seed", "-5"}, "--seed expects a non-negative integer, got '-5'");
     expectError({"--threads", "-1"}, "--threads expects");
     expectError({"--max-depth", "-2"}, "--max-depth expects");
-    expectError({"--max-depth", "0"}, "got '0'");
+    expectError({"--max-depth", "x"}, "--max-depth expects -1 (unbounded) or a path depth >= 0");
+    EXPECT_EQ(parse({"--max-depth", "0"}).maxDepth, 0);
 }
 
 TEST(RenderCli, BadResolutionsRejected) {
