@@ -54,6 +54,9 @@ float fresnelDielectric(float cosThetaI, float eta) {
 
 float fresnelConductor(float cosThetaI, float eta, float k) {
     cosThetaI = std::clamp(cosThetaI, 0.0f, 1.0f);
+    // Grazing incidence reflects everything (the limit of every interface; the formulas below
+    // are 0/0 there for eta = 1, k = 0).
+    if (!(cosThetaI > 0.0f)) return 1.0f;
     const Complex etaComplex{eta, k};
     const float etaNorm = complexNorm(etaComplex);
     // |eta| -> 0 is the limit of a perfect reflector; avoid dividing by zero.

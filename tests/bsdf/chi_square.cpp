@@ -68,6 +68,31 @@ double integrate(const F& f, double a, double b, double tolerance) {
 
 }  // namespace
 
+double integrateOverSphericalRectangle(const DirectionPdf& f, double theta0, double theta1,
+                                       double phi0, double phi1, double tolerance) {
+    const double thetaWidth = theta1 - theta0;
+    auto overTheta = [&](double theta) {
+        const double sinTheta = std::sin(theta), cosTheta = std::cos(theta);
+        auto overPhi = [&](double phi) {
+            const glm::vec3 w(float(sinTheta * std::cos(phi)), float(sinTheta * std::sin(phi)),
+                              float(cosTheta));
+            return f(w);
+        };
+        return sinTheta * integrate(overPhi, phi0, phi1, tolerance / thetaWidth);
+    };
+    return integrate(overTheta, theta0, theta1, tolerance);
+}
+
+double integrateOverSphere(const DirectionPdf& f, int thetaCells, int phiCells, double tolerance) {
+    const double thetaStep = kPi / thetaCells, phiStep = 2.0 * kPi / phiCells;
+    double sum = 0.0;
+    for (int t = 0; t < thetaCells; ++t)
+        for (int p = 0; p < phiCells; ++p)
+            sum += integrateOverSphericalRectangle(f, t * thetaStep, (t + 1) * thetaStep,
+                                                   p * phiStep, (p + 1) * phiStep, tolerance);
+    return sum;
+}
+
 double chiSquareUpperTail(double statistic, int degreesOfFreedom) {
     if (degreesOfFreedom <= 0) return 1.0;
     if (statistic <= 0.0) return 1.0;
@@ -110,18 +135,9 @@ ChiSquareResult runChiSquareTest(const DirectionSampler& sampler, const Directio
     double pdfIntegral = 0.0;
     for (int t = 0; t < thetaBins; ++t) {
         for (int p = 0; p < phiBins; ++p) {
-            const double phi0 = p * phiStep, phi1 = (p + 1) * phiStep;
-            auto overTheta = [&](double theta) {
-                const double sinTheta = std::sin(theta);
-                auto overPhi = [&](double phi) {
-                    const glm::vec3 w(float(sinTheta * std::cos(phi)), float(sinTheta * std::sin(phi)),
-                                      float(std::cos(theta)));
-                    return pdf(w);
-                };
-                return sinTheta * integrate(overPhi, phi0, phi1, config.integrationTolerance / thetaStep);
-            };
-            const double integral =
-                integrate(overTheta, t * thetaStep, (t + 1) * thetaStep, config.integrationTolerance);
+            const double integral = integrateOverSphericalRectangle(
+                pdf, t * thetaStep, (t + 1) * thetaStep, p * phiStep, (p + 1) * phiStep,
+                config.integrationTolerance);
             expected[size_t(t) * phiBins + p] = integral * config.sampleCount;
             pdfIntegral += integral;
         }

@@ -44,6 +44,14 @@ using DirectionPdf = std::function<double(glm::vec3 direction)>;
 ChiSquareResult runChiSquareTest(const DirectionSampler& sampler, const DirectionPdf& pdf,
                                  const ChiSquareConfig& config);
 
+// Integral of f over the directions with theta in [theta0, theta1], phi in [phi0, phi1]
+// (solid angle measure), by nested adaptive Simpson quadrature; `tolerance` is absolute.
+double integrateOverSphericalRectangle(const DirectionPdf& f, double theta0, double theta1,
+                                       double phi0, double phi1, double tolerance);
+
+// Integral of f over the whole sphere, as a sum over thetaCells x phiCells rectangles.
+double integrateOverSphere(const DirectionPdf& f, int thetaCells, int phiCells, double tolerance);
+
 // Upper tail probability P(X >= statistic) for X ~ chi^2 with `degreesOfFreedom`.
 double chiSquareUpperTail(double statistic, int degreesOfFreedom);
 

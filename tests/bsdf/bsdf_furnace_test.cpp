@@ -1,0 +1,162 @@
+// White-furnace tests: the directional albedo E[f |cos| / pdf] (refractions weighted by
+// etaScale, i.e. in importance terms) where physics gives the answer, and an independent check
+// that the sampled albedo equals the quadrature of bsdfEval |cos| for the non-delta materials.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "bsdf_test_support.h"
+#include "chi_square.h"
+#include "host/bsdf/fresnel.h"
+
+namespace pg::test {
+namespace {
+
+const float kViewAngles[] = {0.0f, 0.5f, 1.0f, 1.45f};  // radians
+
+float maxChannel(Rgb c) { return std::max(c.x, std::max(c.y, c.z)); }
+float minChannel(Rgb c) { return std::min(c.x, std::min(c.y, c.z)); }
+
+TEST(BsdfFurnace, WhiteDiffuseReflectsEverything) {
+    for (float theta : kViewAngles) {
+        const Rgb albedo = estimateAlbedo(diffuseParams(Rgb(1.0f)), directionFromAngles(theta, 0.3f),
+                                          20000, 11);
+        EXPECT_NEAR(minChannel(albedo), 1.0f, 1e-5f);
+        EXPECT_NEAR(maxChannel(albedo), 1.0f, 1e-5f);
+    }
+}
+
+TEST(BsdfFurnace, PerfectReflectorConductorReflectsEverything) {
+    const BsdfParams mirror = conductorParams(false, 0, 0, Rgb(0.0f), Rgb(1.0f));
+    for (float theta : kViewAngles) {
+        const Rgb albedo = estimateAlbedo(mirror, directionFromAngles(theta, 0.3f), 1000, 12);
+        EXPECT_NEAR(minChannel(albedo), 1.0f, 1e-5f) << theta;
+        EXPECT_NEAR(maxChannel(albedo), 1.0f, 1e-5f) << theta;
+    }
+}
+
+TEST(BsdfFurnace, SmoothDielectricConservesEnergyOnBothSides) {
+    for (float eta : {1.5f, 1.33f, 0.8f}) {
+        const BsdfParams glass = dielectricParams(MaterialType::Dielectric, eta);
+        for (float theta : {0.0f, 0.5f, 1.0f, 1.45f, 3.14159f - 0.3f, 3.14159f - 1.2f}) {
+            const glm::vec3 wo = directionFromAngles(theta, 0.3f);
+            // Importance terms: R + T = 1 exactly.
+            const Rgb albedo = estimateAlbedo(glass, wo, 20000, 13);
+            EXPECT_NEAR(minChannel(albedo), 1.0f, 1e-4f) << eta << " " << theta;
+            EXPECT_NEAR(maxChannel(albedo), 1.0f, 1e-4f) << eta << " " << theta;
+            // Radiance terms: R + T / etap^2.
+            const float reflectance = fresnelDielectric(wo.z, eta);
+            const float etap = wo.z > 0.0f ? eta : 1.0f / eta;
+            const Rgb radiance = estimateAlbedo(glass, wo, 200000, 14, false);
+            const float expected = reflectance + (1.0f - reflectance) / (etap * etap);
+            const float sigma = std::abs(1.0f - 1.0f / (etap * etap)) *
+                                std::sqrt(reflectance * (1.0f - reflectance) / 200000.0f);
+            EXPECT_NEAR(radiance.x, expected, 4.0f * sigma + 1e-5f) << eta << " " << theta;
+        }
+    }
+}
+
+TEST(BsdfFurnace, ThinDielectricConservesEnergy) {
+    const BsdfParams slab = dielectricParams(MaterialType::ThinDielectric, 1.5f);
+    for (float theta : {0.0f, 0.7f, 1.4f, 2.5f}) {
+        const Rgb albedo = estimateAlbedo(slab, directionFromAngles(theta, 0.3f), 20000, 15);
+        EXPECT_NEAR(minChannel(albedo), 1.0f, 1e-5f);
+        EXPECT_NEAR(maxChannel(albedo), 1.0f, 1e-5f);
+    }
+}
+
+TEST(BsdfFurnace, RoughPerfectReflectorLosesOnlyWhatSingleScatteringMisses) {
+    const int n = 200000;
+    for (float alpha : {0.01f, 0.05f, 0.3f, 1.0f}) {
+        const BsdfParams metal = conductorParams(true, alpha, alpha, Rgb(0.0f), Rgb(1.0f));
+        for (float theta : kViewAngles) {
+            const float albedo = estimateAlbedo(metal, directionFromAngles(theta, 0.3f), n, 16).x;
+            std::printf("[furnace] roughconductor alpha %.2f theta %.2f: %.5f\n", alpha, theta, albedo);
+            EXPECT_LE(albedo, 1.0f + 1e-3f);
+            if (alpha <= 0.05f) {
+                EXPECT_GT(albedo, theta < 1.4f ? 0.99f : 0.9f);
+            }
+            // alpha = 1 at normal incidence: the visible normals are cosine distributed, half of
+            // the reflections go below the horizon and G2 masks more: ~0.31.
+            EXPECT_GT(albedo, 0.25f);
+        }
+    }
+}
+
+TEST(BsdfFurnace, RoughDielectricConservesEnergyUpToSingleScatteringLoss) {
+    const int n = 200000;
+    for (float alpha : {0.02f, 0.1f, 0.5f}) {
+        const BsdfParams glass = dielectricParams(MaterialType::RoughDielectric, 1.5f, alpha, alpha);
+        for (float theta : {0.0f, 0.6f, 1.2f, 3.14159f - 0.2f, 3.14159f - 0.9f, 3.14159f - 1.3f}) {
+            const float albedo = estimateAlbedo(glass, directionFromAngles(theta, 0.3f), n, 17).x;
+            std::printf("[furnace] roughdielectric alpha %.2f theta %.2f: %.5f\n", alpha, theta, albedo);
+            EXPECT_LE(albedo, 1.0f + 2e-3f);
+            if (alpha <= 0.02f) {
+                EXPECT_GT(albedo, 0.98f);
+            }
+            EXPECT_GT(albedo, 0.6f);
+        }
+    }
+}
+
+TEST(BsdfFurnace, PlasticNeverCreatesEnergyAndWhitePlasticIsNearlyLossless) {
+    for (bool nonlinear : {false, true}) {
+        const BsdfParams white = plasticParams(false, Rgb(1.0f), 1.5f, 0.1f, nonlinear);
+        const BsdfParams grey = plasticParams(false, Rgb(0.5f), 1.5f, 0.1f, nonlinear);
+        for (float theta : kViewAngles) {
+            const glm::vec3 wo = directionFromAngles(theta, 0.3f);
+            const float whiteAlbedo = estimateAlbedo(white, wo, 200000, 18).x;
+            const float greyAlbedo = estimateAlbedo(grey, wo, 200000, 19).x;
+            std::printf("[furnace] plastic nonlinear %d theta %.2f: white %.5f grey %.5f\n",
+                        int(nonlinear), theta, whiteAlbedo, greyAlbedo);
+            EXPECT_LE(whiteAlbedo, 1.005f);
+            EXPECT_GT(whiteAlbedo, 0.98f);
+            EXPECT_LT(greyAlbedo, whiteAlbedo);
+        }
+    }
+}
+
+TEST(BsdfFurnace, RoughPlasticNeverCreatesEnergy) {
+    for (float alpha : {0.05f, 0.3f}) {
+        const BsdfParams white = plasticParams(true, Rgb(1.0f), 1.5f, alpha);
+        for (float theta : kViewAngles) {
+            const float albedo = estimateAlbedo(white, directionFromAngles(theta, 0.3f), 200000, 20).x;
+            std::printf("[furnace] roughplastic alpha %.2f theta %.2f: %.5f\n", alpha, theta, albedo);
+            EXPECT_LE(albedo, 1.01f);
+            // Mitsuba's model loses what the single-scattering coating terms miss (rho_s and R_int
+            // count masked energy as neither reflected nor transmitted): ~0.74 at alpha 0.3.
+            EXPECT_GT(albedo, alpha <= 0.05f ? 0.95f : 0.7f);
+        }
+    }
+}
+
+TEST(BsdfFurnace, SampledAlbedoEqualsQuadratureOfEval) {
+    // E[f |cos| / pdf] over bsdfSample against the integral of bsdfEval |cos| over the sphere:
+    // ties eval's normalization to the sampling weights independently of the chi-square test.
+    struct Case {
+        std::string name;
+        BsdfParams params;
+        float theta;
+    };
+    const Case cases[] = {
+        {"roughconductor", conductorParams(true, 0.2f, 0.2f), 0.8f},
+        {"roughconductor_aniso", conductorParams(true, 0.1f, 0.5f), 1.2f},
+        {"roughdielectric_outside", dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f), 0.5f},
+        {"roughdielectric_inside", dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f), 2.6f},
+        {"roughplastic", plasticParams(true, Rgb(0.6f), 1.5f, 0.2f), 0.9f},
+    };
+    for (const Case& c : cases) {
+        const glm::vec3 wo = directionFromAngles(c.theta, 0.4f);
+        const double quadrature = integrateOverSphere(
+            [&](glm::vec3 wi) { return double(bsdfEval(c.params, wo, wi).x * std::abs(wi.z)); }, 36,
+            12, 1e-9);
+        const float sampled = estimateAlbedo(c.params, wo, 400000, 21, false).x;
+        std::printf("[furnace] %s: sampled %.5f quadrature %.5f\n", c.name.c_str(), sampled, quadrature);
+        EXPECT_NEAR(sampled, quadrature, 4e-3 * quadrature + 1e-4) << c.name;
+    }
+}
+
+}  // namespace
+}  // namespace pg::test

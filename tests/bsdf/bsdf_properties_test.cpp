@@ -1,0 +1,309 @@
+// Structural properties of the BSDFs: sample/eval/pdf consistency, reciprocity, one-sided and
+// two-sided behaviour, flags, parameter resolution, and robustness at grazing or degenerate
+// inputs (no NaN or Inf anywhere).
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "bsdf_test_support.h"
+#include "host/bsdf/bsdf_components.h"
+
+namespace pg::test {
+namespace {
+
+struct NamedParams {
+    std::string name;
+    BsdfParams params;
+};
+
+// Every material type with ordinary and extreme parameters.
+std::vector<NamedParams> allMaterials() {
+    std::vector<NamedParams> all;
+    all.push_back({"diffuse", diffuseParams(Rgb(0.7f))});
+    all.push_back({"conductor", conductorParams(false, 0.1f, 0.1f)});
+    for (float alpha : {1e-4f, 0.05f, 0.5f, 2.0f})
+        all.push_back({"roughconductor_" + std::to_string(alpha), conductorParams(true, alpha, alpha)});
+    all.push_back({"roughconductor_aniso", conductorParams(true, 1e-4f, 0.7f)});
+    all.push_back({"dielectric", dielectricParams(MaterialType::Dielectric, 1.5f)});
+    all.push_back({"dielectric_eta1", dielectricParams(MaterialType::Dielectric, 1.0f)});
+    all.push_back({"thindielectric", dielectricParams(MaterialType::ThinDielectric, 1.5f)});
+    for (float alpha : {1e-4f, 0.1f, 0.8f})
+        all.push_back({"roughdielectric_" + std::to_string(alpha),
+                       dielectricParams(MaterialType::RoughDielectric, 1.5f, alpha, alpha)});
+    all.push_back({"roughdielectric_eta0.7", dielectricParams(MaterialType::RoughDielectric, 0.7f, 0.2f, 0.05f)});
+    all.push_back({"roughdielectric_eta1.00001", dielectricParams(MaterialType::RoughDielectric, 1.00001f, 0.2f, 0.2f)});
+    all.push_back({"roughdielectric_eta1", dielectricParams(MaterialType::RoughDielectric, 1.0f, 0.2f, 0.2f)});
+    all.push_back({"plastic", plasticParams(false, Rgb(0.5f), 1.5f)});
+    all.push_back({"plastic_nonlinear_white", plasticParams(false, Rgb(1.0f), 1.5f, 0.1f, true)});
+    all.push_back({"plastic_black", plasticParams(false, Rgb(0.0f), 1.5f)});
+    for (float alpha : {1e-4f, 0.2f, 1.0f})
+        all.push_back({"roughplastic_" + std::to_string(alpha), plasticParams(true, Rgb(0.5f), 1.5f, alpha)});
+    std::vector<NamedParams> withTwoSided = all;
+    for (NamedParams p : all) {
+        p.params.twoSided = true;
+        p.name += "_twosided";
+        withTwoSided.push_back(p);
+    }
+    return withTwoSided;
+}
+
+bool isOneSidedType(MaterialType type) {
+    return type != MaterialType::Dielectric && type != MaterialType::ThinDielectric &&
+           type != MaterialType::RoughDielectric;
+}
+
+float relativeDifference(float a, float b) {
+    return std::abs(a - b) / std::max(std::max(std::abs(a), std::abs(b)), 1e-20f);
+}
+
+TEST(BsdfProperties, SampleAgreesWithEvalAndPdf) {
+    const std::vector<glm::vec3> views = {directionFromAngles(0.3f, 0.2f), directionFromAngles(1.2f, 2.0f),
+                                          directionFromAngles(2.4f, 4.0f)};
+    for (const NamedParams& m : allMaterials()) {
+        if (m.params.alphaU < 1e-3f && m.params.type != MaterialType::Diffuse) continue;  // near-delta
+        TestRandom random(99);
+        for (glm::vec3 wo : views) {
+            int checked = 0;
+            for (int i = 0; i < 3000; ++i) {
+                BsdfSample s;
+                if (!bsdfSample(m.params, wo, random.uniform(), random.uniform2(), &s)) continue;
+                ASSERT_GT(s.pdf, 0.0f) << m.name;
+                ASSERT_NEAR(glm::length(s.wi), 1.0f, 1e-4f) << m.name;
+                if (s.flags & BsdfFlags::Specular) continue;
+                ASSERT_EQ(s.flags & bsdfFlags(m.params), s.flags) << m.name;
+                const float pdf = bsdfPdf(m.params, wo, s.wi);
+                const Rgb f = bsdfEval(m.params, wo, s.wi);
+                ASSERT_LT(relativeDifference(pdf, s.pdf), 2e-3f) << m.name << " pdf " << pdf << " vs " << s.pdf;
+                for (int c = 0; c < 3; ++c)
+                    ASSERT_LT(relativeDifference(f[c], s.f[c]), 2e-3f) << m.name << " f " << f[c] << " vs " << s.f[c];
+                ++checked;
+            }
+            const bool seesNonDelta = !(bsdfFlags(m.params) & BsdfFlags::Specular) ||
+                                      m.params.type == MaterialType::Plastic;
+            const bool black = isOneSidedType(m.params.type) && !m.params.twoSided && wo.z <= 0.0f;
+            if (seesNonDelta && !black && m.params.reflectance.x > 0.0f) {
+                EXPECT_GT(checked, 100) << m.name;
+            }
+        }
+    }
+}
+
+TEST(BsdfProperties, DeltaOnlyMaterialsHaveNoEvaluableLobes) {
+    for (const NamedParams& m : allMaterials()) {
+        const MaterialType t = m.params.type;
+        if (t != MaterialType::Conductor && t != MaterialType::Dielectric && t != MaterialType::ThinDielectric)
+            continue;
+        const glm::vec3 wo = directionFromAngles(0.7f, 1.0f);
+        BsdfSample s;
+        ASSERT_TRUE(bsdfSample(m.params, wo, 0.3f, glm::vec2(0.5f), &s)) << m.name;
+        EXPECT_TRUE(s.flags & BsdfFlags::Specular);
+        EXPECT_EQ(bsdfPdf(m.params, wo, s.wi), 0.0f);
+        EXPECT_EQ(bsdfEval(m.params, wo, s.wi), Rgb(0.0f));
+    }
+}
+
+TEST(BsdfProperties, ReflectionIsReciprocal) {
+    TestRandom random(3);
+    for (const NamedParams& m : allMaterials()) {
+        for (int i = 0; i < 200; ++i) {
+            const glm::vec3 a = directionFromCosine(0.02f + 0.98f * random.uniform(), 6.28f * random.uniform());
+            const glm::vec3 b = directionFromCosine(0.02f + 0.98f * random.uniform(), 6.28f * random.uniform());
+            const Rgb fab = bsdfEval(m.params, a, b), fba = bsdfEval(m.params, b, a);
+            for (int c = 0; c < 3; ++c)
+                ASSERT_LT(relativeDifference(fab[c], fba[c]), 1e-3f) << m.name << " " << fab[c] << " " << fba[c];
+        }
+    }
+}
+
+TEST(BsdfProperties, RoughTransmissionObeysGeneralizedReciprocity) {
+    // Radiance BTDF: f(wo, wi) / eta_wo^2 = f(wi, wo) / eta_wi^2 (Walter et al. 2007, Sec. 5.2).
+    const float eta = 1.5f;
+    const BsdfParams glass = dielectricParams(MaterialType::RoughDielectric, eta, 0.3f, 0.3f);
+    TestRandom random(4);
+    int nonZero = 0;
+    for (int i = 0; i < 500; ++i) {
+        const glm::vec3 outside = directionFromCosine(0.05f + 0.95f * random.uniform(), 6.28f * random.uniform());
+        const glm::vec3 inside = directionFromCosine(-(0.05f + 0.95f * random.uniform()), 6.28f * random.uniform());
+        const float forward = bsdfEval(glass, outside, inside).x / 1.0f;          // wo outside
+        const float backward = bsdfEval(glass, inside, outside).x / (eta * eta);  // wo inside
+        if (forward > 0.0f) ++nonZero;
+        ASSERT_LT(relativeDifference(forward, backward), 1e-3f) << forward << " " << backward;
+    }
+    EXPECT_GT(nonZero, 100);
+}
+
+TEST(BsdfProperties, OneSidedMaterialsAreBlackFromBelow) {
+    const glm::vec3 below = directionFromAngles(2.2f, 0.4f), above = directionFromAngles(0.6f, 1.9f);
+    for (const NamedParams& m : allMaterials()) {
+        if (!isOneSidedType(m.params.type)) continue;
+        if (!m.params.twoSided) {
+            EXPECT_EQ(bsdfEval(m.params, below, above), Rgb(0.0f)) << m.name;
+            EXPECT_EQ(bsdfEval(m.params, below, -above), Rgb(0.0f)) << m.name;
+            EXPECT_EQ(bsdfPdf(m.params, below, -above), 0.0f) << m.name;
+            BsdfSample s;
+            EXPECT_FALSE(bsdfSample(m.params, below, 0.5f, glm::vec2(0.3f, 0.6f), &s)) << m.name;
+            EXPECT_FALSE(bsdfSample(m.params, glm::vec3(1, 0, 0), 0.5f, glm::vec2(0.3f, 0.6f), &s)) << m.name;
+        }
+        // Reflection-only: nothing is transmitted to the other side.
+        EXPECT_EQ(bsdfEval(m.params, above, below), Rgb(0.0f)) << m.name;
+        EXPECT_EQ(bsdfPdf(m.params, above, below), 0.0f) << m.name;
+    }
+}
+
+TEST(BsdfProperties, TwoSidedMaterialsMirrorTheUpperSide) {
+    auto flip = [](glm::vec3 w) { return glm::vec3(w.x, w.y, -w.z); };
+    TestRandom random(5);
+    for (const NamedParams& m : allMaterials()) {
+        if (!isOneSidedType(m.params.type) || !m.params.twoSided) continue;
+        for (int i = 0; i < 100; ++i) {
+            const glm::vec3 wo = directionFromCosine(0.05f + 0.95f * random.uniform(), 6.28f * random.uniform());
+            const glm::vec3 wi = directionFromCosine(0.05f + 0.95f * random.uniform(), 6.28f * random.uniform());
+            EXPECT_EQ(bsdfEval(m.params, wo, wi), bsdfEval(m.params, flip(wo), flip(wi))) << m.name;
+            EXPECT_EQ(bsdfPdf(m.params, wo, wi), bsdfPdf(m.params, flip(wo), flip(wi))) << m.name;
+            const float uc = random.uniform();
+            const glm::vec2 u = random.uniform2();
+            BsdfSample top, bottom;
+            const bool a = bsdfSample(m.params, wo, uc, u, &top);
+            const bool b = bsdfSample(m.params, flip(wo), uc, u, &bottom);
+            ASSERT_EQ(a, b) << m.name;
+            if (!a) continue;
+            EXPECT_EQ(top.wi, flip(bottom.wi)) << m.name;
+            EXPECT_EQ(top.f, bottom.f) << m.name;
+            EXPECT_EQ(top.pdf, bottom.pdf) << m.name;
+            EXPECT_LT(bottom.wi.z, 0.0f) << m.name;
+        }
+    }
+}
+
+TEST(BsdfProperties, NoNaNOrInfAtGrazingOrDegenerateDirections) {
+    const std::vector<glm::vec3> directions = {
+        {0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {0, -1, 0}, glm::normalize(glm::vec3(1, 1, 0)),
+        directionFromCosine(1e-7f, 0.3f), directionFromCosine(-1e-7f, 2.3f), directionFromCosine(1e-4f, 1.0f),
+        directionFromCosine(0.9999999f, 0.5f), directionFromCosine(-0.5f, 0.2f), directionFromCosine(0.5f, 0.2f),
+        {0, 0, 0}};
+    for (const NamedParams& m : allMaterials()) {
+        for (glm::vec3 wo : directions) {
+            for (glm::vec3 wi : directions) {
+                for (glm::vec3 candidate : {wi, -wo, glm::vec3(-wo.x, -wo.y, wo.z), wo}) {
+                    const Rgb f = bsdfEval(m.params, wo, candidate);
+                    const float pdf = bsdfPdf(m.params, wo, candidate);
+                    ASSERT_TRUE(isFiniteRgb(f) && f.x >= 0.0f && f.y >= 0.0f && f.z >= 0.0f) << m.name;
+                    ASSERT_TRUE(std::isfinite(pdf) && pdf >= 0.0f) << m.name;
+                }
+            }
+            TestRandom random(7);
+            for (int i = 0; i < 300; ++i) {
+                BsdfSample s;
+                // Include the extremes of the unit square.
+                glm::vec2 u = random.uniform2();
+                float uc = random.uniform();
+                if (i < 4) u = glm::vec2(i & 1 ? 0.99999994f : 0.0f, i & 2 ? 0.99999994f : 0.0f);
+                if (i == 4) uc = 0.0f;
+                if (i == 5) uc = 0.99999994f;
+                if (!bsdfSample(m.params, wo, uc, u, &s)) continue;
+                ASSERT_TRUE(std::isfinite(s.pdf) && s.pdf > 0.0f) << m.name;
+                ASSERT_TRUE(isFiniteRgb(s.f) && s.f.x >= 0.0f && s.f.y >= 0.0f && s.f.z >= 0.0f) << m.name;
+                ASSERT_TRUE(isFiniteRgb(s.wi) && std::abs(glm::length(s.wi) - 1.0f) < 1e-3f) << m.name;
+                ASSERT_TRUE(std::isfinite(s.etaScale) && s.etaScale > 0.0f) << m.name;
+                const Rgb weight = s.f * std::abs(s.wi.z) / s.pdf;
+                ASSERT_TRUE(isFiniteRgb(weight)) << m.name;
+            }
+        }
+        // Non-finite input is rejected, not propagated.
+        const glm::vec3 nan(std::nanf(""), 0, 1);
+        BsdfSample s;
+        EXPECT_FALSE(bsdfSample(m.params, nan, 0.5f, glm::vec2(0.5f), &s)) << m.name;
+        EXPECT_EQ(bsdfPdf(m.params, glm::vec3(0, 0, 1), nan), 0.0f) << m.name;
+    }
+}
+
+TEST(BsdfProperties, RefractionSetsEtaScale) {
+    const BsdfParams glass = dielectricParams(MaterialType::Dielectric, 1.5f);
+    BsdfSample s;
+    // uComponent close to 1 picks transmission.
+    ASSERT_TRUE(bsdfSample(glass, glm::vec3(0, 0, 1), 0.99f, glm::vec2(0.5f), &s));
+    EXPECT_TRUE(s.flags & BsdfFlags::Transmission);
+    EXPECT_NEAR(s.etaScale, 2.25f, 1e-5f);
+    EXPECT_NEAR(s.wi.z, -1.0f, 1e-6f);
+    ASSERT_TRUE(bsdfSample(glass, glm::vec3(0, 0, -1), 0.99f, glm::vec2(0.5f), &s));
+    EXPECT_NEAR(s.etaScale, 1.0f / 2.25f, 1e-5f);
+    // Snell's law.
+    const glm::vec3 wo = directionFromAngles(0.6f, 0.0f);
+    ASSERT_TRUE(bsdfSample(glass, wo, 0.99f, glm::vec2(0.5f), &s));
+    EXPECT_NEAR(std::sin(0.6f), 1.5f * std::sqrt(1.0f - s.wi.z * s.wi.z), 1e-5f);
+    EXPECT_LT(s.wi.x * wo.x, 0.0f);  // continues to the other side of the normal
+    // Thin dielectric: straight through, no scaling.
+    const BsdfParams slab = dielectricParams(MaterialType::ThinDielectric, 1.5f);
+    ASSERT_TRUE(bsdfSample(slab, wo, 0.99f, glm::vec2(0.5f), &s));
+    EXPECT_EQ(s.wi, -wo);
+    EXPECT_EQ(s.etaScale, 1.0f);
+}
+
+TEST(BsdfProperties, IndexMatchedRoughDielectricPassesStraightThrough) {
+    const BsdfParams matched = dielectricParams(MaterialType::RoughDielectric, 1.0f, 0.3f, 0.3f);
+    EXPECT_TRUE(bsdfFlags(matched) & BsdfFlags::Specular);
+    const glm::vec3 wo = directionFromAngles(0.8f, 1.0f);
+    BsdfSample s;
+    ASSERT_TRUE(bsdfSample(matched, wo, 0.5f, glm::vec2(0.3f), &s));
+    EXPECT_NEAR(glm::length(s.wi + wo), 0.0f, 1e-5f);
+    EXPECT_NEAR(s.f.x * std::abs(s.wi.z) / s.pdf, 1.0f, 1e-5f);
+}
+
+TEST(BsdfProperties, FlagsDescribeEachMaterial) {
+    using namespace BsdfFlags;
+    EXPECT_EQ(bsdfFlags(diffuseParams(Rgb(0.5f))), uint32_t(Reflection | Diffuse));
+    EXPECT_EQ(bsdfFlags(conductorParams(false, 0, 0)), uint32_t(Reflection | Specular));
+    EXPECT_EQ(bsdfFlags(conductorParams(true, 0.1f, 0.1f)), uint32_t(Reflection | Glossy));
+    EXPECT_EQ(bsdfFlags(dielectricParams(MaterialType::Dielectric, 1.5f)),
+              uint32_t(Reflection | Transmission | Specular));
+    EXPECT_EQ(bsdfFlags(dielectricParams(MaterialType::ThinDielectric, 1.5f)),
+              uint32_t(Reflection | Transmission | Specular));
+    EXPECT_EQ(bsdfFlags(dielectricParams(MaterialType::RoughDielectric, 1.5f)),
+              uint32_t(Reflection | Transmission | Glossy));
+    EXPECT_EQ(bsdfFlags(plasticParams(false, Rgb(0.5f), 1.5f)), uint32_t(Reflection | Diffuse | Specular));
+    EXPECT_EQ(bsdfFlags(plasticParams(true, Rgb(0.5f), 1.5f)), uint32_t(Reflection | Diffuse | Glossy));
+}
+
+TEST(BsdfProperties, ResolveEvaluatesTexturesAndRelativeIors) {
+    Scene scene;
+    Material material;
+    material.type = MaterialType::RoughConductor;
+    material.specularReflectance = scene.addConstantTexture(Rgb(0.25f, 0.5f, 0.75f));
+    material.eta = Rgb(0.2f, 0.4f, 1.5f);
+    material.k = Rgb(3.0f, 2.5f, 2.0f);
+    material.extIor = 1.25f;
+    material.intIor = 1.875f;
+    material.alphaU = 0.0f;
+    material.alphaV = 0.3f;
+    material.twoSided = true;
+    const BsdfParams p = resolveBsdfParams(scene, material, glm::vec2(0.5f));
+    EXPECT_EQ(p.type, MaterialType::RoughConductor);
+    EXPECT_TRUE(p.twoSided);
+    EXPECT_EQ(p.specularReflectance, Rgb(0.25f, 0.5f, 0.75f));
+    EXPECT_EQ(p.specularTransmittance, Rgb(1.0f));
+    EXPECT_EQ(p.reflectance, Rgb(0.5f));  // Mitsuba's default
+    EXPECT_NEAR(p.eta.x, 0.16f, 1e-6f);
+    EXPECT_NEAR(p.k.z, 1.6f, 1e-6f);
+    EXPECT_NEAR(p.eta1, 1.5f, 1e-6f);
+    EXPECT_EQ(p.alphaU, kMinGgxAlpha);
+    EXPECT_EQ(p.alphaV, 0.3f);
+    Material bad = material;
+    bad.extIor = std::nanf("");
+    bad.intIor = -1.0f;
+    const BsdfParams q = resolveBsdfParams(scene, bad, glm::vec2(0.5f));
+    EXPECT_TRUE(std::isfinite(q.eta1) && q.eta1 > 0.0f);
+}
+
+TEST(BsdfProperties, AlbedoEstimatesAreSensible) {
+    EXPECT_EQ(bsdfAlbedo(diffuseParams(Rgb(0.3f, 0.4f, 0.5f))), Rgb(0.3f, 0.4f, 0.5f));
+    EXPECT_NEAR(bsdfAlbedo(conductorParams(false, 0, 0, Rgb(0.0f), Rgb(1.0f))).y, 1.0f, 1e-5f);
+    EXPECT_NEAR(bsdfAlbedo(dielectricParams(MaterialType::Dielectric, 1.5f)).x, 1.0f, 1e-5f);
+    const Rgb plastic = bsdfAlbedo(plasticParams(false, Rgb(0.5f), 1.5f));
+    EXPECT_GT(plastic.x, 0.5f);
+    EXPECT_LT(plastic.x, 0.6f);
+}
+
+}  // namespace
+}  // namespace pg::test
