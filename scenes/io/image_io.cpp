@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <set>
 
+#include "scenes/io/file_bytes.h"
 #include "scenes/io/image_codecs.h"
 #include "scenes/scene_error.h"
 
@@ -21,19 +21,7 @@ using image_detail::ImageFileFormat;
 constexpr uint64_t kMaxImageFileBytes = uint64_t(1) << 30;
 
 std::vector<unsigned char> readWholeFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary | std::ios::ate);
-    if (!in) throw SceneError(path + ": cannot open image file");
-    const std::streamoff size = in.tellg();
-    if (size < 0) throw SceneError(path + ": cannot determine the size of the image file");
-    if (size == 0) throw SceneError(path + ": image file is empty");
-    if (uint64_t(size) > kMaxImageFileBytes)
-        throw SceneError(path + ": image file is " + std::to_string(size) +
-                         " bytes, larger than the limit of " + std::to_string(kMaxImageFileBytes));
-    std::vector<unsigned char> bytes(static_cast<size_t>(size));
-    in.seekg(0);
-    if (!in.read(reinterpret_cast<char*>(bytes.data()), size))
-        throw SceneError(path + ": read error");
-    return bytes;
+    return io_detail::readFileBytes(path, "image", kMaxImageFileBytes);
 }
 
 // Throws naming the first non-finite value, if any.

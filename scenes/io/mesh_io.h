@@ -3,6 +3,14 @@
 // space (the loader applies to_world). Every failure throws SceneError naming the file and what
 // is wrong (truncated data, index out of range, NaN/Inf coordinate, unknown property, ...).
 // Zero-area triangles are dropped and counted in MeshReadResult::droppedDegenerateTriangles.
+//
+// Common behaviour of all three readers (finishReadMesh below):
+// - polygons are triangulated as fans (v0, vi, vi+1), as Mitsuba does;
+// - vertex normals are normalised; a zero-length normal in the file is replaced by the
+//   area-weighted average of the adjacent face normals (counted in repairedNormals);
+// - NaN/Inf in positions, normals or uvs is an error naming the vertex;
+// - `Mesh::name` is set (the OBJ/PLY file name, the serialized shape name when stored) and
+//   `Mesh::source.file` is the path; material/emitter stay kNone.
 #pragma once
 
 #include <string>
@@ -14,14 +22,49 @@ namespace pg {
 struct MeshReadResult {
     Mesh mesh;
     size_t droppedDegenerateTriangles = 0;
+    size_t repairedNormals = 0;  // zero-length normals replaced by face-normal averages
 };
 
+// Wavefront OBJ: `v` (x y z, optional w or r g b ignored), `vt` (u [v] [w]), `vn`, `f` with
+// v, v/vt, v//vn, v/vt/vn and negative (relative) indices; polygons are fanned. `o`, `g`, `s`,
+// `usemtl`, `mtllib`, `l`, `p` and unknown statements are ignored (one mesh per file, as
+// Mitsuba's obj shape). Vertices are split where a position is used with different uv/normal.
+// If only some face corners carry uvs (or normals), uvs (normals) are dropped for the whole
+// mesh. Errors name "<path>:<line>".
 MeshReadResult readObj(const std::string& path);
+// Stanford PLY, format ascii 1.0, binary_little_endian 1.0 or binary_big_endian 1.0. Vertex
+// properties x y z (required), nx ny nz, and u v / s t / texture_u texture_v / texture_s
+// texture_t; face list `vertex_indices` or `vertex_index` of any integer count/index type.
+// Other elements and properties (including lists) are skipped by their size.
 MeshReadResult readPly(const std::string& path);
 // `shapeIndex`: which mesh of a multi-mesh serialized file (0-based).
+// Versions 3 and 4 (4 stores the shape name), single or double precision, vertex normals,
+// uvs and colours (colours are read and discarded), the "face normals" flag (vertex normals
+// are then dropped so that the renderer uses face normals). An index outside
+// [0, shape count) is an error naming the count.
 MeshReadResult readSerialized(const std::string& path, int shapeIndex);
+// Number of shapes stored in a serialized file (from its end-of-file dictionary).
+int countSerializedShapes(const std::string& path);
 
 // Removes triangles with zero area (or non-finite area) in place; returns how many it dropped.
+// Area is computed in double precision; a triangle is dropped when its cross product is
+// exactly zero (repeated or collinear vertices) or not finite. Throws SceneError (naming
+// mesh.name) if a triangle references a vertex that does not exist.
 size_t dropDegenerateTriangles(Mesh& mesh);
+
+// Throws SceneError "<where>: vertex N has a NaN coordinate" (or Inf, or a non-finite normal
+// or uv), "<where>: triangle N index I out of range (V vertices)", or a size mismatch between
+// positions and normals/uvs.
+void validateMeshData(const std::string& where, const Mesh& mesh);
+
+// Normalises mesh.normals in place (no-op when empty). Zero-length normals are replaced by the
+// area-weighted average of the adjacent faces' normals, or (0, 0, 1) for a vertex no triangle
+// uses. Returns how many normals were replaced. Requires validated data.
+size_t normalizeShadingNormals(Mesh& mesh);
+
+// The common tail of every reader: validateMeshData(path, mesh), normalizeShadingNormals,
+// dropDegenerateTriangles; sets name (if empty) and source.file. `extraDropped` adds
+// degenerate polygons the reader already removed (e.g. faces with fewer than 3 vertices).
+MeshReadResult finishReadMesh(const std::string& path, Mesh mesh, size_t extraDropped = 0);
 
 }  // namespace pg

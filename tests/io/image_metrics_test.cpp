@@ -1,0 +1,104 @@
+// relMSE as the paper's authors compute it, checked against hand-computed values, including
+// the discard of the highest 0.1% of pixels; plus MSE, MAPE, means and the error cases.
+#include "host/image_metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "io_test_files.h"
+#include "scenes/scene_error.h"
+
+namespace pg {
+namespace {
+
+Image constantImage(int width, int height, float value) {
+    Image image;
+    image.width = width;
+    image.height = height;
+    image.rgb.assign(3 * size_t(width) * size_t(height), value);
+    return image;
+}
+
+void setPixel(Image& image, size_t pixel, float r, float g, float b) {
+    image.rgb[3 * pixel + 0] = r;
+    image.rgb[3 * pixel + 1] = g;
+    image.rgb[3 * pixel + 2] = b;
+}
+
+TEST(ImageMetrics, PixelRelMseMatchesTheFormula) {
+    const double e = 1e-3;
+    // ref 0, x = e: e^2 / e^2 = 1 per channel.
+    const float zero[3] = {0, 0, 0}, atEpsilon[3] = {1e-3f, 1e-3f, 1e-3f};
+    EXPECT_NEAR(relMsePixel(atEpsilon, zero), 3.0, 1e-6);
+    // ref 1, x = 2 + e: (1 + e)^2 / (1 (1 + 2e) + e^2) = 1; ref 0.5, x = 0.5: 0;
+    // ref 2, x = 1: 1 / (2 (2 + 2e) + e^2).
+    const float reference[3] = {1.0f, 0.5f, 2.0f}, test[3] = {2.001f, 0.5f, 1.0f};
+    const double expected = double(2.001f - 1.0f) * double(2.001f - 1.0f) / (1.0 + 2 * e + e * e) +
+                            0.0 + 1.0 / (2.0 * (2.0 + 2 * e) + e * e);
+    EXPECT_NEAR(relMsePixel(test, reference), expected, 1e-12);
+    EXPECT_NEAR(expected, 1.0 + 1.0 / 4.004001, 1e-6);  // the same by hand
+}
+
+TEST(ImageMetrics, DiscardCountIsFloorOfOnePerMille) {
+    EXPECT_EQ(relMseDiscardCount(999), 0u);
+    EXPECT_EQ(relMseDiscardCount(1000), 1u);
+    EXPECT_EQ(relMseDiscardCount(2000), 2u);
+    EXPECT_EQ(relMseDiscardCount(2999), 2u);
+    EXPECT_EQ(relMseDiscardCount(1280 * 720), 921u);
+}
+
+TEST(ImageMetrics, HighestTenthOfAPercentIsDiscarded) {
+    // 2000 black reference pixels. The test image has one pixel at e (relMSE 3) and two
+    // fireflies at 1 (relMSE 3e6 each); the two fireflies are discarded.
+    const Image reference = constantImage(50, 40, 0.0f);
+    Image test = constantImage(50, 40, 0.0f);
+    setPixel(test, 17, 1e-3f, 1e-3f, 1e-3f);
+    setPixel(test, 1000, 1.0f, 1.0f, 1.0f);
+    setPixel(test, 1999, 1.0f, 1.0f, 1.0f);
+    const ImageComparison result = compareImages(test, reference);
+    EXPECT_EQ(result.pixelCount, 2000u);
+    EXPECT_EQ(result.discardedPixels, 2u);
+    EXPECT_NEAR(result.relMse, 3.0 / 1998.0, 1e-9);
+    const double e = double(1e-3f);
+    EXPECT_NEAR(result.mse, (3 * e * e + 6.0) / 6000.0, 1e-12);
+    EXPECT_NEAR(result.mape, (3 * e / 1e-3 + 6.0 / 1e-3) / 6000.0, 1e-6);
+    EXPECT_NEAR(result.testMeanAll, (3 * e + 6.0) / 6000.0, 1e-9);
+    EXPECT_NEAR(result.testMean.r, (e + 2.0) / 2000.0, 1e-9);
+    EXPECT_EQ(result.referenceMeanAll, 0.0);
+
+    // A third firefly is kept: 1998 values remain, one of them 3e6.
+    setPixel(test, 5, 1.0f, 1.0f, 1.0f);
+    const double firefly = 3.0 / (1e-3 * 1e-3);
+    EXPECT_NEAR(relMse(test, reference), (3.0 + firefly) / 1998.0, 1e-6);
+}
+
+TEST(ImageMetrics, IdenticalImagesHaveZeroError) {
+    Image image = constantImage(3, 2, 0.25f);
+    image.rgb[4] = 7.0f;
+    const ImageComparison result = compareImages(image, image);
+    EXPECT_EQ(result.relMse, 0.0);
+    EXPECT_EQ(result.mse, 0.0);
+    EXPECT_EQ(result.mape, 0.0);
+    EXPECT_EQ(result.discardedPixels, 0u);
+    EXPECT_NEAR(result.referenceMean.g, (0.25 * 5 + 7.0) / 6.0, 1e-7);
+}
+
+TEST(ImageMetrics, SizeMismatchAndBadImagesAreErrors) {
+    Image a = constantImage(4, 4, 1.0f), b = constantImage(4, 3, 1.0f);
+    a.path = "a.exr";
+    b.path = "b.exr";
+    EXPECT_SCENE_ERROR_CONTAINING(compareImages(a, b), "a.exr is 4 x 4", "b.exr is 4 x 3",
+                                  "same size");
+    EXPECT_SCENE_ERROR_CONTAINING(compareImages(Image{}, a), "test image is empty");
+    Image nan = constantImage(4, 4, 1.0f);
+    nan.rgb[3 * 6 + 2] = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_SCENE_ERROR_CONTAINING(compareImages(a, nan), "reference image pixel (2, 1)",
+                                  "not finite");
+    Image shortBuffer = constantImage(4, 4, 1.0f);
+    shortBuffer.rgb.resize(5);
+    EXPECT_SCENE_ERROR_CONTAINING(compareImages(shortBuffer, a), "holds 5 floats");
+}
+
+}  // namespace
+}  // namespace pg
