@@ -53,9 +53,7 @@ ScopedInterruptHandler::~ScopedInterruptHandler() {
     gHandlerInstalled.store(false);
 }
 
-const std::atomic<bool>* ScopedInterruptHandler::cancelFlag() const {
-    return &gInterruptRequested;
-}
+const std::atomic<bool>* ScopedInterruptHandler::cancelFlag() const { return &gInterruptRequested; }
 
 bool ScopedInterruptHandler::interrupted() const { return gInterruptRequested.load(); }
 

@@ -1,7 +1,7 @@
 // Render progress on stderr. On a terminal: one line redrawn in place ("[#####.....]  50%
 // 32/64 spp  1.2 s  ETA 1.2 s"). Otherwise (a pipe, a log file, CI): a plain line at each
-// quarter of the work once the render has run for a second, so logs stay short. The formatting is pure and tested; only
-// ProgressBar touches the stream.
+// quarter of the work once the render has run for a second, so logs stay short. The formatting is
+// pure and tested; only ProgressBar touches the stream.
 #pragma once
 
 #include <chrono>

@@ -40,8 +40,7 @@ double parsePositiveSeconds(const std::string& option, const std::string& text) 
     return value;
 }
 
-void parseResolution(const std::string& option, const std::string& text, int* width,
-                     int* height) {
+void parseResolution(const std::string& option, const std::string& text, int* width, int* height) {
     size_t separator = text.find_first_of("xX");
     if (separator == std::string::npos) {
         throw CommandLineError(option + " expects WIDTHxHEIGHT (e.g. 256x256), got " +
@@ -65,8 +64,9 @@ int parseOnOff(const std::string& option, const std::string& text) {
 
 void parseLayers(const std::string& option, const std::string& text, RenderCommandLine* out) {
     if (text.empty()) {
-        throw CommandLineError(option + " expects a comma-separated list of variance, albedo, "
-                                        "normal; got an empty value");
+        throw CommandLineError(option +
+                               " expects a comma-separated list of variance, albedo, "
+                               "normal; got an empty value");
     }
     std::stringstream stream(text);
     std::string layer;
@@ -96,9 +96,9 @@ void parseDefinition(const std::string& text, RenderCommandLine* out) {
 }
 
 bool isOptionWithValue(const std::string& name) {
-    static const char* const kOptions[] = {"--spp",       "--time", "--out",   "--png",
-                                           "--seed",      "--threads", "--max-depth",
-                                           "--res",       "--rr",   "--layers", "--stats"};
+    static const char* const kOptions[] = {"--spp",  "--time",    "--out",       "--png",
+                                           "--seed", "--threads", "--max-depth", "--res",
+                                           "--rr",   "--layers",  "--stats"};
     for (const char* option : kOptions) {
         if (name == option) return true;
     }
@@ -107,8 +107,8 @@ bool isOptionWithValue(const std::string& name) {
 
 void applyOption(const std::string& name, const std::string& value, RenderCommandLine* out) {
     if (name == "--spp") {
-        out->samplesPerPixel = int(parseInteger(name, value, 1, std::numeric_limits<int>::max(),
-                                                "a positive integer"));
+        out->samplesPerPixel = int(
+            parseInteger(name, value, 1, std::numeric_limits<int>::max(), "a positive integer"));
     } else if (name == "--time") {
         out->timeLimitSeconds = parsePositiveSeconds(name, value);
     } else if (name == "--out") {
@@ -124,8 +124,8 @@ void applyOption(const std::string& name, const std::string& value, RenderComman
         out->threads =
             int(parseInteger(name, value, 0, 4096, "an integer in 0..4096 (0: all cores)"));
     } else if (name == "--max-depth") {
-        out->maxDepth = int(parseInteger(name, value, -1, 1 << 20,
-                                         "-1 (unbounded) or a path depth >= 0"));
+        out->maxDepth =
+            int(parseInteger(name, value, -1, 1 << 20, "-1 (unbounded) or a path depth >= 0"));
     } else if (name == "--res") {
         parseResolution(name, value, &out->filmWidth, &out->filmHeight);
     } else if (name == "--rr") {

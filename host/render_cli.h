@@ -26,16 +26,16 @@ public:
 
 // Everything the user asked for. Sentinel values mean "not given: use the scene's setting".
 struct RenderCommandLine {
-    std::string scenePath;                          // empty: the built-in Cornell box
-    int samplesPerPixel = -1;                       // --spp; -1: scene's (or unbounded with --time)
-    double timeLimitSeconds = 0.0;                  // --time; 0: none
-    std::string exrPath = "render.exr";             // --out
-    std::string pngPath;                            // --png; empty: no preview
-    int64_t seed = -1;                              // --seed; -1: scene's
-    int threads = 0;                                // --threads; 0: all hardware threads
-    int maxDepth = -2;                              // --max-depth; -2: scene's, -1: unbounded
-    int filmWidth = 0, filmHeight = 0;              // --res; 0: scene's film size
-    int russianRoulette = -1;                       // --rr; -1: scene's, 0 off, 1 on
+    std::string scenePath;               // empty: the built-in Cornell box
+    int samplesPerPixel = -1;            // --spp; -1: scene's (or unbounded with --time)
+    double timeLimitSeconds = 0.0;       // --time; 0: none
+    std::string exrPath = "render.exr";  // --out
+    std::string pngPath;                 // --png; empty: no preview
+    int64_t seed = -1;                   // --seed; -1: scene's
+    int threads = 0;                     // --threads; 0: all hardware threads
+    int maxDepth = -2;                   // --max-depth; -2: scene's, -1: unbounded
+    int filmWidth = 0, filmHeight = 0;   // --res; 0: scene's film size
+    int russianRoulette = -1;            // --rr; -1: scene's, 0 off, 1 on
     bool varianceLayer = false, albedoLayer = false, normalLayer = false;  // --layers
     std::string statsPath;                          // --stats; empty: no JSON file
     std::map<std::string, std::string> parameters;  // -D name=value (Mitsuba <default> overrides)

@@ -43,8 +43,7 @@ Scene loadRequestedScene(const RenderCommandLine& commandLine) {
 
 // The extra EXR layers asked for, taken from the render result; a requested layer the
 // renderer did not produce is an error, never a silent omission.
-std::vector<ExrLayer> requestedLayers(const RenderCommandLine& commandLine,
-                                      RenderResult& result) {
+std::vector<ExrLayer> requestedLayers(const RenderCommandLine& commandLine, RenderResult& result) {
     const size_t expected = 3 * size_t(result.color.width) * size_t(result.color.height);
     std::vector<ExrLayer> layers;
     auto take = [&](bool wanted, const char* name, std::vector<float>& values) {
@@ -142,8 +141,8 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
         context.width = result.color.width;
         context.height = result.color.height;
         context.seed = commandLine.seed >= 0 ? commandLine.seed : int64_t(scene.settings.seed);
-        context.maxDepth = commandLine.maxDepth != -2 ? commandLine.maxDepth
-                                                      : scene.settings.maxDepth;
+        context.maxDepth =
+            commandLine.maxDepth != -2 ? commandLine.maxDepth : scene.settings.maxDepth;
         context.outputPath = commandLine.exrPath;
         writeRenderStatsJson(commandLine.statsPath, result.stats, context);
     }

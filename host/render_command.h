@@ -16,15 +16,15 @@ namespace pg {
 
 // Exit statuses of the render tool.
 constexpr int kExitSuccess = 0;
-constexpr int kExitFailure = 1;      // bad scene, unwritable output, render error
-constexpr int kExitUsage = 2;        // bad command line
+constexpr int kExitFailure = 1;        // bad scene, unwritable output, render error
+constexpr int kExitUsage = 2;          // bad command line
 constexpr int kExitInterrupted = 130;  // SIGINT: the completed passes were written
 
 struct RenderCommandIo {
-    std::ostream* out = nullptr;         // summary line (stdout in the tool); null: silent
-    std::ostream* messages = nullptr;    // warnings and errors (stderr in the tool); null: silent
-    std::FILE* progressStream = nullptr; // progress bar (stderr in the tool); null: none
-    bool progressInteractive = false;    // redraw in place (progressStream is a terminal)
+    std::ostream* out = nullptr;          // summary line (stdout in the tool); null: silent
+    std::ostream* messages = nullptr;     // warnings and errors (stderr in the tool); null: silent
+    std::FILE* progressStream = nullptr;  // progress bar (stderr in the tool); null: none
+    bool progressInteractive = false;     // redraw in place (progressStream is a terminal)
     const std::atomic<bool>* cancel = nullptr;  // stop after the current pass when set
     // Extra observer called after every pass (tests use it to cancel at a known pass).
     std::function<void(const RenderProgress&)> onProgress;

@@ -15,13 +15,27 @@ std::string jsonString(const std::string& text) {
     std::string out = "\"";
     for (unsigned char c : text) {
         switch (c) {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\b': out += "\\b"; break;
-            case '\f': out += "\\f"; break;
-            case '\n': out += "\\n"; break;
-            case '\r': out += "\\r"; break;
-            case '\t': out += "\\t"; break;
+            case '"':
+                out += "\\\"";
+                break;
+            case '\\':
+                out += "\\\\";
+                break;
+            case '\b':
+                out += "\\b";
+                break;
+            case '\f':
+                out += "\\f";
+                break;
+            case '\n':
+                out += "\\n";
+                break;
+            case '\r':
+                out += "\\r";
+                break;
+            case '\t':
+                out += "\\t";
+                break;
             default:
                 if (c < 0x20) {
                     char escape[8];
@@ -90,8 +104,7 @@ void writeRenderStatsJson(const std::string& path, const RenderStats& stats,
                           const RenderStatsContext& context) {
     std::ofstream file(path, std::ios::binary | std::ios::trunc);
     if (!file) {
-        throw std::runtime_error("cannot write stats file '" + path + "': " +
-                                 std::strerror(errno));
+        throw std::runtime_error("cannot write stats file '" + path + "': " + std::strerror(errno));
     }
     file << renderStatsToJson(stats, context);
     file.close();

@@ -11,8 +11,8 @@ namespace pg {
 
 // What the file describes besides RenderStats.
 struct RenderStatsContext {
-    std::string scenePath;   // the scene file, or the built-in scene's name
-    int width = 0;           // film size actually rendered
+    std::string scenePath;  // the scene file, or the built-in scene's name
+    int width = 0;          // film size actually rendered
     int height = 0;
     int64_t seed = 0;        // seed actually used
     int maxDepth = -1;       // path depth limit actually used (-1: unbounded)

@@ -23,7 +23,6 @@
 // Film: 256 x 256 with Mitsuba's default reconstruction filter (gaussian, stddev 0.5 px,
 // radius 2 px), 64 samples per pixel, unbounded depth with Russian roulette from depth 5.
 #include <array>
-
 #include <glm/glm.hpp>
 
 #include "scenes/scene.h"
@@ -124,13 +123,12 @@ Scene makeCornellBoxScene() {
                            {{glm::vec3(552.8f, 0.0f, 0.0f), glm::vec3(0.0f, 0.0f, 0.0f),
                              glm::vec3(0.0f, 0.0f, 559.2f), glm::vec3(549.6f, 0.0f, 559.2f)}},
                            white, interior));
-    scene.addMesh(makeWall(
-        "ceiling",
-        {ceilingRectangle(kCeilingMinX, kCeilingMaxX, kCeilingMinZ, kLightMinZ),
-         ceilingRectangle(kCeilingMinX, kCeilingMaxX, kLightMaxZ, kCeilingMaxZ),
-         ceilingRectangle(kCeilingMinX, kLightMinX, kLightMinZ, kLightMaxZ),
-         ceilingRectangle(kLightMaxX, kCeilingMaxX, kLightMinZ, kLightMaxZ)},
-        white, interior));
+    scene.addMesh(makeWall("ceiling",
+                           {ceilingRectangle(kCeilingMinX, kCeilingMaxX, kCeilingMinZ, kLightMinZ),
+                            ceilingRectangle(kCeilingMinX, kCeilingMaxX, kLightMaxZ, kCeilingMaxZ),
+                            ceilingRectangle(kCeilingMinX, kLightMinX, kLightMinZ, kLightMaxZ),
+                            ceilingRectangle(kLightMaxX, kCeilingMaxX, kLightMinZ, kLightMaxZ)},
+                           white, interior));
     scene.addMesh(makeWall("back wall",
                            {{glm::vec3(549.6f, 0.0f, 559.2f), glm::vec3(0.0f, 0.0f, 559.2f),
                              glm::vec3(0.0f, 548.8f, 559.2f), glm::vec3(556.0f, 548.8f, 559.2f)}},
@@ -153,8 +151,9 @@ Scene makeCornellBoxScene() {
                             white));
 
     // The light: facing down into the room (one-sided emitter).
-    Mesh light = makeWall("light", {ceilingRectangle(kLightMinX, kLightMaxX, kLightMinZ, kLightMaxZ)},
-                          lightMaterial, interior);
+    Mesh light =
+        makeWall("light", {ceilingRectangle(kLightMinX, kLightMaxX, kLightMinZ, kLightMaxZ)},
+                 lightMaterial, interior);
     const int32_t lightMesh = scene.addMesh(std::move(light));
     Emitter emitter;
     emitter.type = EmitterType::Area;

@@ -12,7 +12,12 @@
 //      integrator makes, split over the same number of threads), repeated for at least S
 //      seconds, giving raw Embree rays/s for the same ray set.
 // The last column, Embree rays/s divided by integrator rays/s, is the integrator's overhead
-// over pure ray traversal (shading, sampling, film): 1 would mean no overhead.
+// over pure ray traversal (shading, sampling, film, BVH build): 1 would mean no overhead. The
+// integrator's wall time includes its BVH build; the replay's BVH is built before timing.
+// "CPU share" shows how much of the cores the timed render actually got (a busy machine
+// lowers all absolute rates; the ratio, measured in the same run, is less affected).
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -53,7 +58,16 @@ struct BenchRow {
     size_t recordedRays = 0;
     double shadowRayFraction = 0;
     double embreeRaysPerSecond = 0;
+    // Process CPU time of the timed render / (wall time * threads): below 1 when other
+    // processes shared the cores, which depresses every absolute number in the row.
+    double cpuShare = 0;
 };
+
+double processCpuSeconds() {
+    timespec now{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+    return double(now.tv_sec) + 1e-9 * double(now.tv_nsec);
+}
 
 int parsePositive(const std::string& option, const std::string& value, int minimum) {
     try {
@@ -73,8 +87,8 @@ std::string findSharedScenes() {
     std::error_code error;
     fs::path fromWorkingDirectory = fs::path("..") / "shared" / "scenes";
     if (fs::is_directory(fromWorkingDirectory, error)) return fromWorkingDirectory.string();
-    fs::path fromSource = fs::path(__FILE__).parent_path().parent_path().parent_path() /
-                          "shared" / "scenes";
+    fs::path fromSource =
+        fs::path(__FILE__).parent_path().parent_path().parent_path() / "shared" / "scenes";
     if (fs::is_directory(fromSource, error)) return fromSource.string();
     throw std::runtime_error("cannot find the shared scenes (looked for ../shared/scenes and " +
                              fromSource.string() + "); pass scene files as arguments");
@@ -129,13 +143,17 @@ BenchConfig parseArguments(int argc, char** argv) {
     }
     if (config.scenes.empty()) {
         std::string shared = findSharedScenes();
-        config.scenes = {kBuiltInName, shared + "/cornell-box/scene.xml", shared + "/veach-mis/scene.xml"};
+        config.scenes = {kBuiltInName, shared + "/cornell-box/scene.xml",
+                         shared + "/veach-mis/scene.xml"};
     }
     return config;
 }
 
 pg::Scene loadBenchScene(const std::string& path, int width) {
     pg::Scene scene = path == kBuiltInName ? pg::makeCornellBoxScene() : pg::loadMitsubaScene(path);
+    for (const std::string& warning : scene.warnings) {
+        std::fprintf(stderr, "bench_render: warning: %s\n", warning.c_str());
+    }
     double aspect = double(scene.film.height) / double(scene.film.width);
     scene.film.width = width;
     scene.film.height = std::max(1, int(std::lround(width * aspect)));
@@ -193,12 +211,17 @@ BenchRow benchmarkScene(const std::string& path, const BenchConfig& config) {
     pg::RenderOptions timed;
     timed.samplesPerPixel = config.samplesPerPixel;
     timed.threads = config.threads;
+    const double cpuBefore = processCpuSeconds();
     pg::RenderResult result = pg::renderScene(scene, timed);
+    const double cpuSeconds = processCpuSeconds() - cpuBefore;
     row.samplesPerPixel = result.stats.samplesPerPixel;
     row.threads = result.stats.threads;
     row.pathsPerSecond = pg::perSecond(result.stats.paths, result.stats.wallSeconds);
     row.raysPerSecond = pg::perSecond(result.stats.rays, result.stats.wallSeconds);
     row.averagePathLength = result.stats.averagePathLength;
+    if (result.stats.wallSeconds > 0.0 && row.threads > 0) {
+        row.cpuShare = cpuSeconds / (result.stats.wallSeconds * double(row.threads));
+    }
 
     // 3. Raw Embree on the same rays (the BVH is built outside the timing).
     pg::EmbreeScene embree(scene);
@@ -222,17 +245,19 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "bench_render: %s ...\n", shortSceneName(scene).c_str());
             rows.push_back(benchmarkScene(scene, config));
         }
-        std::printf("| scene | resolution | spp | threads | paths/s | rays/s (integrator) | "
-                    "avg path length | recorded rays (shadow) | Embree rays/s (same rays) | "
-                    "Embree / integrator |\n");
-        std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+        std::printf(
+            "| scene | resolution | spp | threads | paths/s | rays/s (integrator) | "
+            "avg path length | recorded rays (shadow) | Embree rays/s (same rays) | "
+            "Embree / integrator | CPU share |\n");
+        std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
         for (const BenchRow& row : rows) {
             double ratio = row.raysPerSecond > 0 ? row.embreeRaysPerSecond / row.raysPerSecond : 0;
-            std::printf("| %s | %dx%d | %d | %d | %s | %s | %.2f | %zu (%.0f%%) | %s | %.2fx |\n",
-                        row.name.c_str(), row.width, row.height, row.samplesPerPixel, row.threads,
-                        millions(row.pathsPerSecond).c_str(), millions(row.raysPerSecond).c_str(),
-                        row.averagePathLength, row.recordedRays, 100.0 * row.shadowRayFraction,
-                        millions(row.embreeRaysPerSecond).c_str(), ratio);
+            std::printf(
+                "| %s | %dx%d | %d | %d | %s | %s | %.2f | %zu (%.0f%%) | %s | %.2fx | %.0f%% |\n",
+                row.name.c_str(), row.width, row.height, row.samplesPerPixel, row.threads,
+                millions(row.pathsPerSecond).c_str(), millions(row.raysPerSecond).c_str(),
+                row.averagePathLength, row.recordedRays, 100.0 * row.shadowRayFraction,
+                millions(row.embreeRaysPerSecond).c_str(), ratio, 100.0 * row.cpuShare);
         }
         return 0;
     } catch (const std::exception& error) {

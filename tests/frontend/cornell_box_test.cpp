@@ -1,11 +1,10 @@
 // The built-in default scene: valid, and the classic Cornell box in structure and orientation.
 #include <gtest/gtest.h>
 
+#include <glm/glm.hpp>
 #include <map>
 #include <string>
 #include <tuple>
-
-#include <glm/glm.hpp>
 
 #include "scenes/scene.h"
 
@@ -107,13 +106,13 @@ TEST(CornellBox, LightIsTheMeasuredRectangleInTheCeilingFacingDown) {
 TEST(CornellBox, WallsFaceTheRoomAndBlocksFaceOutwards) {
     Scene scene = makeCornellBoxScene();
     const glm::vec3 roomCenter(278.0f, 274.4f, 279.6f);
-    for (const char* wall : {"floor", "ceiling", "back wall", "green wall (right)",
-                             "red wall (left)", "light"}) {
+    for (const char* wall :
+         {"floor", "ceiling", "back wall", "green wall (right)", "red wall (left)", "light"}) {
         const Mesh& mesh = meshNamed(scene, wall);
         for (const glm::uvec3& triangle : mesh.triangles) {
-            EXPECT_GT(glm::dot(faceNormal(mesh, triangle),
-                               roomCenter - triangleCentroid(mesh, triangle)),
-                      0.0f)
+            EXPECT_GT(
+                glm::dot(faceNormal(mesh, triangle), roomCenter - triangleCentroid(mesh, triangle)),
+                0.0f)
                 << wall;
         }
     }
@@ -122,9 +121,9 @@ TEST(CornellBox, WallsFaceTheRoomAndBlocksFaceOutwards) {
         EXPECT_EQ(mesh.triangles.size(), 10u) << block;  // top + four sides, on the floor
         glm::vec3 center = meshCentroid(mesh);
         for (const glm::uvec3& triangle : mesh.triangles) {
-            EXPECT_GT(glm::dot(faceNormal(mesh, triangle),
-                               triangleCentroid(mesh, triangle) - center),
-                      0.0f)
+            EXPECT_GT(
+                glm::dot(faceNormal(mesh, triangle), triangleCentroid(mesh, triangle) - center),
+                0.0f)
                 << block;
         }
         // Consistent orientation: every edge above the floor is shared by exactly two
@@ -133,7 +132,8 @@ TEST(CornellBox, WallsFaceTheRoomAndBlocksFaceOutwards) {
         std::map<std::pair<Point, Point>, int> directedEdges;
         for (const glm::uvec3& triangle : mesh.triangles) {
             for (int i = 0; i < 3; ++i) {
-                glm::vec3 a = mesh.positions[triangle[i]], b = mesh.positions[triangle[(i + 1) % 3]];
+                glm::vec3 a = mesh.positions[triangle[i]],
+                          b = mesh.positions[triangle[(i + 1) % 3]];
                 directedEdges[{Point(a.x, a.y, a.z), Point(b.x, b.y, b.z)}]++;
             }
         }
@@ -168,7 +168,7 @@ TEST(CornellBox, CameraSeesRedOnTheLeftAndGreenOnTheRight) {
     EXPECT_EQ(glm::vec3(scene.camera.cameraToWorld[3]), glm::vec3(278.0f, 273.0f, -800.0f));
     glm::vec3 red = toCamera(scene, meshCentroid(meshNamed(scene, "red wall (left)")));
     glm::vec3 green = toCamera(scene, meshCentroid(meshNamed(scene, "green wall (right)")));
-    EXPECT_GT(red.x, 0.0f);    // camera +x is the image's left
+    EXPECT_GT(red.x, 0.0f);  // camera +x is the image's left
     EXPECT_LT(green.x, 0.0f);
     glm::vec3 ceiling = toCamera(scene, meshCentroid(meshNamed(scene, "ceiling")));
     glm::vec3 floor = toCamera(scene, meshCentroid(meshNamed(scene, "floor")));

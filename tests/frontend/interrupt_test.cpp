@@ -1,10 +1,10 @@
 // The SIGINT handler: the first signal sets the cancel flag, the second exits with 130, and the
 // previous disposition comes back afterwards.
+#include "host/interrupt.h"
+
 #include <gtest/gtest.h>
 
 #include <csignal>
-
-#include "host/interrupt.h"
 
 namespace pg {
 namespace {
@@ -35,7 +35,8 @@ TEST(Interrupt, OnlyOneHandlerAtATime) {
 }
 
 TEST(Interrupt, RestoresThePreviousDisposition) {
-    struct sigaction ignore {}, previous {}, after {};
+    struct sigaction ignore {
+    }, previous{}, after{};
     ignore.sa_handler = SIG_IGN;
     sigemptyset(&ignore.sa_mask);
     ASSERT_EQ(sigaction(SIGINT, &ignore, &previous), 0);

@@ -1,10 +1,10 @@
 // Progress fraction, ETA and the two progress formats (terminal bar and plain lines).
+#include "host/progress_bar.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
-
-#include "host/progress_bar.h"
 
 namespace pg {
 namespace {
@@ -45,7 +45,8 @@ TEST(ProgressBar, TerminalBar) {
     std::string bar = formatProgressBar(progressOf(32, 64, 1.5), 10);
     EXPECT_EQ(bar, "[#####.....]  50%  32/64 spp  1.5 s  ETA 1.5 s");
     EXPECT_EQ(formatProgressBar(progressOf(0, 64, 0.0), 4), "[....]   0%  0/64 spp  0.0 s  ETA ?");
-    EXPECT_EQ(formatProgressBar(progressOf(64, 64, 3.0), 4), "[####] 100%  64/64 spp  3.0 s  ETA 0.0 s");
+    EXPECT_EQ(formatProgressBar(progressOf(64, 64, 3.0), 4),
+              "[####] 100%  64/64 spp  3.0 s  ETA 0.0 s");
 }
 
 TEST(ProgressBar, PlainLine) {
@@ -96,7 +97,7 @@ TEST(ProgressBar, RedrawsInPlaceOnATerminal) {
         ProgressBar bar(file, true);
         bar.update(progressOf(1, 2, 0.5));
         bar.update(progressOf(2, 2, 1.0));  // completion is always drawn
-    }  // the destructor finishes the line
+    }                                       // the destructor finishes the line
     std::rewind(file);
     std::string text;
     char buffer[512];

@@ -1,10 +1,10 @@
 // Command-line parsing of the render tool: every flag, both spellings, and the errors.
+#include "host/render_cli.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
-
-#include "host/render_cli.h"
 
 namespace pg {
 namespace {
@@ -44,18 +44,19 @@ TEST(RenderCli, NoArgumentsMeansBuiltInSceneAndSceneSettings) {
 
 TEST(RenderCli, TheSetupScriptsFlagsAreAccepted) {
     // tools/setup.sh render runs exactly this.
-    RenderCommandLine line = parse({"--out", "out/cornell-box.exr", "--png", "out/cornell-box.png"});
+    RenderCommandLine line =
+        parse({"--out", "out/cornell-box.exr", "--png", "out/cornell-box.png"});
     EXPECT_EQ(line.exrPath, "out/cornell-box.exr");
     EXPECT_EQ(line.pngPath, "out/cornell-box.png");
     EXPECT_TRUE(line.scenePath.empty());
 }
 
 TEST(RenderCli, EveryOptionIsParsed) {
-    RenderCommandLine line =
-        parse({"scene.xml", "--spp", "32", "--time", "2.5", "--out", "a.exr", "--png", "a.png",
-               "--seed", "7", "--threads", "2", "--max-depth", "-1", "--res", "64x48", "--rr",
-               "off", "--layers", "variance,normal", "--stats", "s.json", "-D", "spp=4",
-               "-Dresx=10"});
+    RenderCommandLine line = parse(
+        {"scene.xml", "--spp",  "32",     "--time", "2.5",       "--out",    "a.exr",
+         "--png",     "a.png",  "--seed", "7",      "--threads", "2",        "--max-depth",
+         "-1",        "--res",  "64x48",  "--rr",   "off",       "--layers", "variance,normal",
+         "--stats",   "s.json", "-D",     "spp=4",  "-Dresx=10"});
     EXPECT_EQ(line.scenePath, "scene.xml");
     EXPECT_EQ(line.samplesPerPixel, 32);
     EXPECT_DOUBLE_EQ(line.timeLimitSeconds, 2.5);
@@ -88,9 +89,8 @@ TEST(RenderCli, EqualsFormLaterOccurrencesAndHelp) {
 
 TEST(RenderCli, MakeRenderOptionsCarriesEveryField) {
     std::atomic<bool> cancel{false};
-    RenderCommandLine line =
-        parse({"--spp", "3", "--time", "1", "--threads", "1", "--seed", "9", "--max-depth", "4",
-               "--rr", "off", "--layers", "albedo"});
+    RenderCommandLine line = parse({"--spp", "3", "--time", "1", "--threads", "1", "--seed", "9",
+                                    "--max-depth", "4", "--rr", "off", "--layers", "albedo"});
     RenderOptions options = makeRenderOptions(line, &cancel);
     EXPECT_EQ(options.samplesPerPixel, 3);
     EXPECT_DOUBLE_EQ(options.timeLimitSeconds, 1.0);
@@ -156,9 +156,9 @@ TEST(RenderCli, StructuralErrors) {
 
 TEST(RenderCli, UsageMentionsEveryOption) {
     std::string usage = renderUsage("render");
-    for (const char* option : {"--spp", "--time", "--out", "--png", "--seed", "--threads",
-                               "--max-depth", "--res", "--rr", "--layers", "--stats", "-D",
-                               "--help"}) {
+    for (const char* option :
+         {"--spp", "--time", "--out", "--png", "--seed", "--threads", "--max-depth", "--res",
+          "--rr", "--layers", "--stats", "-D", "--help"}) {
         EXPECT_NE(usage.find(option), std::string::npos) << option;
     }
     EXPECT_EQ(usage.rfind("usage: render", 0), 0u);

@@ -1,6 +1,8 @@
 // End to end through the render tool's own code path (parse -> runRenderCommand): tiny renders
 // of the built-in Cornell box that write EXR, PNG and JSON; cancellation and SIGINT write whole
 // passes; --time stops; bad input fails with a clear message before any rendering.
+#include "host/render_command.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,7 +19,6 @@
 #include "frontend/json_checker.h"
 #include "host/interrupt.h"
 #include "host/render_cli.h"
-#include "host/render_command.h"
 #include "scenes/io/image_io.h"
 
 namespace pg {
@@ -201,8 +202,8 @@ TEST_F(RenderCommandTest, BadInputFailsWithAClearMessage) {
     std::vector<Case> cases = {
         {{missingScene, "--out", file("a.exr")}, "'" + missingScene + "' does not exist"},
         {{folder_.string(), "--out", file("a.exr")}, "is not a regular file"},
-        {{"--out", file("missing-folder/a.exr")}, "the folder '" + file("missing-folder") +
-                                                      "' does not exist"},
+        {{"--out", file("missing-folder/a.exr")},
+         "the folder '" + file("missing-folder") + "' does not exist"},
         {{"--out", file("a.png")}, "--out '" + file("a.png") + "': the file name must end in .exr"},
         {{"--out", file("a.exr"), "--png", file("a.jpg")}, "must end in .png"},
         {{"--out", file("a.exr"), "--stats", file("missing/s.json")}, "does not exist"},
@@ -232,8 +233,8 @@ TEST_F(RenderCommandTest, BrokenSceneFileIsAnErrorNamingTheFile) {
 TEST_F(RenderCommandTest, RendersASharedSceneWithOverrides) {
     std::string scene = std::string(PG_SHARED_DIR) + "/scenes/cornell-box/scene.xml";
     CommandOutcome outcome =
-        run({scene, "-D", "resx=12", "-D", "resy=8", "-D", "max_depth=3", "--spp", "1",
-             "--out", file("shared.exr"), "--stats", file("shared.json")});
+        run({scene, "-D", "resx=12", "-D", "resy=8", "-D", "max_depth=3", "--spp", "1", "--out",
+             file("shared.exr"), "--stats", file("shared.json")});
     ASSERT_EQ(outcome.status, kExitSuccess) << outcome.messages;
     EXPECT_NE(outcome.messages.find("render: warning: "), std::string::npos) << outcome.messages;
     Image image = readImage(file("shared.exr"));

@@ -1,4 +1,6 @@
 // The JSON stats file: well-formed, the expected keys and values, escaping, non-finite values.
+#include "host/render_stats_json.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -7,7 +9,6 @@
 #include <sstream>
 
 #include "frontend/json_checker.h"
-#include "host/render_stats_json.h"
 
 namespace pg {
 namespace {
@@ -94,8 +95,7 @@ TEST(RenderStatsJson, CheckerRejectsMalformedText) {
 }
 
 TEST(RenderStatsJson, WritesTheFileAndReportsUnwritablePaths) {
-    std::filesystem::path path =
-        std::filesystem::path(PG_BINARY_DIR) / "frontend_stats_test.json";
+    std::filesystem::path path = std::filesystem::path(PG_BINARY_DIR) / "frontend_stats_test.json";
     writeRenderStatsJson(path.string(), sampleStats(), sampleContext());
     std::ifstream file(path);
     std::stringstream text;
