@@ -42,14 +42,22 @@ uint32_t bsdfFlags(const BsdfParams& params) {
     using namespace BsdfFlags;
     if (isIndexMatchedRoughDielectric(params)) return Reflection | Transmission | Specular;
     switch (params.type) {
-        case MaterialType::Diffuse: return Reflection | Diffuse;
-        case MaterialType::Conductor: return Reflection | Specular;
-        case MaterialType::RoughConductor: return Reflection | Glossy;
-        case MaterialType::Dielectric: return Reflection | Transmission | Specular;
-        case MaterialType::ThinDielectric: return Reflection | Transmission | Specular;
-        case MaterialType::RoughDielectric: return Reflection | Transmission | Glossy;
-        case MaterialType::Plastic: return Reflection | Diffuse | Specular;
-        case MaterialType::RoughPlastic: return Reflection | Diffuse | Glossy;
+        case MaterialType::Diffuse:
+            return Reflection | Diffuse;
+        case MaterialType::Conductor:
+            return Reflection | Specular;
+        case MaterialType::RoughConductor:
+            return Reflection | Glossy;
+        case MaterialType::Dielectric:
+            return Reflection | Transmission | Specular;
+        case MaterialType::ThinDielectric:
+            return Reflection | Transmission | Specular;
+        case MaterialType::RoughDielectric:
+            return Reflection | Transmission | Glossy;
+        case MaterialType::Plastic:
+            return Reflection | Diffuse | Specular;
+        case MaterialType::RoughPlastic:
+            return Reflection | Diffuse | Glossy;
     }
     return 0;
 }
@@ -60,14 +68,20 @@ Rgb bsdfEval(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi) {
     if (!toUpperSide(params, &wo, &wi, &mirrored)) return Rgb(0.0f);
     if (isIndexMatchedRoughDielectric(params)) return Rgb(0.0f);
     switch (params.type) {
-        case MaterialType::Diffuse: return diffuseEval(params, wo, wi);
-        case MaterialType::RoughConductor: return roughConductorEval(params, wo, wi);
-        case MaterialType::RoughDielectric: return roughDielectricEval(params, wo, wi);
-        case MaterialType::Plastic: return plasticEval(params, wo, wi);
-        case MaterialType::RoughPlastic: return roughPlasticEval(params, wo, wi);
+        case MaterialType::Diffuse:
+            return diffuseEval(params, wo, wi);
+        case MaterialType::RoughConductor:
+            return roughConductorEval(params, wo, wi);
+        case MaterialType::RoughDielectric:
+            return roughDielectricEval(params, wo, wi);
+        case MaterialType::Plastic:
+            return plasticEval(params, wo, wi);
+        case MaterialType::RoughPlastic:
+            return roughPlasticEval(params, wo, wi);
         case MaterialType::Conductor:
         case MaterialType::Dielectric:
-        case MaterialType::ThinDielectric: return Rgb(0.0f);  // delta only
+        case MaterialType::ThinDielectric:
+            return Rgb(0.0f);  // delta only
     }
     return Rgb(0.0f);
 }
@@ -78,14 +92,20 @@ float bsdfPdf(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi) {
     if (!toUpperSide(params, &wo, &wi, &mirrored)) return 0.0f;
     if (isIndexMatchedRoughDielectric(params)) return 0.0f;
     switch (params.type) {
-        case MaterialType::Diffuse: return diffusePdf(params, wo, wi);
-        case MaterialType::RoughConductor: return roughConductorPdf(params, wo, wi);
-        case MaterialType::RoughDielectric: return roughDielectricPdf(params, wo, wi);
-        case MaterialType::Plastic: return plasticPdf(params, wo, wi);
-        case MaterialType::RoughPlastic: return roughPlasticPdf(params, wo, wi);
+        case MaterialType::Diffuse:
+            return diffusePdf(params, wo, wi);
+        case MaterialType::RoughConductor:
+            return roughConductorPdf(params, wo, wi);
+        case MaterialType::RoughDielectric:
+            return roughDielectricPdf(params, wo, wi);
+        case MaterialType::Plastic:
+            return plasticPdf(params, wo, wi);
+        case MaterialType::RoughPlastic:
+            return roughPlasticPdf(params, wo, wi);
         case MaterialType::Conductor:
         case MaterialType::Dielectric:
-        case MaterialType::ThinDielectric: return 0.0f;
+        case MaterialType::ThinDielectric:
+            return 0.0f;
     }
     return 0.0f;
 }
@@ -101,8 +121,12 @@ bool bsdfSample(const BsdfParams& params, glm::vec3 wo, float uComponent, glm::v
         produced = dielectricSample(params, wo, uComponent, out);
     } else {
         switch (params.type) {
-            case MaterialType::Diffuse: produced = diffuseSample(params, wo, u, out); break;
-            case MaterialType::Conductor: produced = conductorSample(params, wo, out); break;
+            case MaterialType::Diffuse:
+                produced = diffuseSample(params, wo, u, out);
+                break;
+            case MaterialType::Conductor:
+                produced = conductorSample(params, wo, out);
+                break;
             case MaterialType::RoughConductor:
                 produced = roughConductorSample(params, wo, u, out);
                 break;
@@ -135,7 +159,8 @@ bool bsdfSample(const BsdfParams& params, glm::vec3 wo, float uComponent, glm::v
 Rgb bsdfAlbedo(const BsdfParams& params) {
     // Normal-incidence estimates: exact for diffuse and the smooth materials' delta lobes.
     switch (params.type) {
-        case MaterialType::Diffuse: return params.reflectance;
+        case MaterialType::Diffuse:
+            return params.reflectance;
         case MaterialType::Conductor:
         case MaterialType::RoughConductor:
             return params.specularReflectance * fresnelConductorRgb(1.0f, params.eta, params.k);

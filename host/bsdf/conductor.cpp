@@ -10,7 +10,8 @@ bool conductorSample(const BsdfParams& params, glm::vec3 wo, BsdfSample* out) {
     if (wo.z <= 0.0f) return false;
     const glm::vec3 wi = reflectAboutShadingNormal(wo);
     // Delta weight F / |cos(wi)|, so that f |cos| / pdf = F with pdf = 1.
-    const Rgb reflectance = params.specularReflectance * fresnelConductorRgb(wo.z, params.eta, params.k);
+    const Rgb reflectance =
+        params.specularReflectance * fresnelConductorRgb(wo.z, params.eta, params.k);
     out->wi = wi;
     out->f = reflectance / wi.z;
     out->pdf = 1.0f;

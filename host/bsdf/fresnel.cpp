@@ -71,8 +71,7 @@ float fresnelConductor(float cosThetaI, float eta, float k) {
     const Complex etaCosT = complexMul(etaComplex, cosThetaT);
     const Complex rParallel =
         complexDiv(complexSub(etaCosI, cosThetaT), complexAdd(etaCosI, cosThetaT));
-    const Complex rPerpendicular =
-        complexDiv(complexSub(cosI, etaCosT), complexAdd(cosI, etaCosT));
+    const Complex rPerpendicular = complexDiv(complexSub(cosI, etaCosT), complexAdd(cosI, etaCosT));
     const float reflectance = 0.5f * (complexNorm(rParallel) + complexNorm(rPerpendicular));
     return std::clamp(reflectance, 0.0f, 1.0f);
 }

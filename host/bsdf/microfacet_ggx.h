@@ -41,7 +41,8 @@ float ggxMaskingShadowing(glm::vec3 wo, glm::vec3 wi, GgxRoughness roughness);
 glm::vec3 ggxSampleVisibleNormal(glm::vec3 w, glm::vec2 u, GgxRoughness roughness);
 
 // Solid-angle density of ggxSampleVisibleNormal producing wm given w:
-//   G1(w) |w . wm| D(wm) / |w.z|, or 0 if wm faces away from w's sampling side (sign(w.z) w . wm <= 0).
+//   G1(w) |w . wm| D(wm) / |w.z|,
+// or 0 if wm faces away from the side w is sampled for (sign(w.z) (w . wm) <= 0).
 // Finite for w.z == 0 (the grazing limit of G1(w) / |w.z| is used).
 float ggxVisibleNormalPdf(glm::vec3 w, glm::vec3 wm, GgxRoughness roughness);
 

@@ -41,8 +41,8 @@ Rgb plasticEval(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi) {
     const float fresnelI = fresnelDielectric(wi.z, eta);
     const float internalReflectance = fresnelDiffuseReflectance(1.0f / eta);
     const Rgb rho = params.reflectance;
-    const Rgb denominator = params.nonlinear ? Rgb(1.0f) - rho * internalReflectance
-                                             : Rgb(1.0f - internalReflectance);
+    const Rgb denominator =
+        params.nonlinear ? Rgb(1.0f) - rho * internalReflectance : Rgb(1.0f - internalReflectance);
     const Rgb corrected = rho / glm::max(denominator, Rgb(1e-6f));
     return corrected * (kBsdfInvPi * (1.0f - fresnelO) * (1.0f - fresnelI) / (eta * eta));
 }

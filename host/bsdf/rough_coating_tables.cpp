@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "host/bsdf/bsdf_math.h"
 #include "host/bsdf/fresnel.h"
@@ -19,8 +18,8 @@ constexpr int kSqrtAlphaNodes = 16;
 constexpr int kEtaNodes = 17;
 constexpr float kSqrtAlphaMin = 0.01f, kSqrtAlphaMax = 1.0f;
 constexpr float kEtaMin = 1.0f, kEtaMax = 3.0f;
-constexpr int kTableStrata = 12;         // visible-normal strata per axis when building
-constexpr int kInternalCosineNodes = 64; // midpoint nodes in mu for R_int
+constexpr int kTableStrata = 12;          // visible-normal strata per axis when building
+constexpr int kInternalCosineNodes = 64;  // midpoint nodes in mu for R_int
 // Smallest cos(theta_o) integrated; the reflectance is continuous at grazing incidence.
 constexpr float kMinCosine = 1e-3f;
 
@@ -44,7 +43,8 @@ CoatingTables buildTables() {
             const float alpha = sqr(sqrtAlphaNode(a));
             for (int c = 0; c < kCosineNodes; ++c) {
                 tables.reflectance[(size_t(e) * kSqrtAlphaNodes + a) * kCosineNodes + c] =
-                    integrateRoughCoatingReflectance(cosineNode(c), alpha, etaNode(e), kTableStrata);
+                    integrateRoughCoatingReflectance(cosineNode(c), alpha, etaNode(e),
+                                                     kTableStrata);
             }
             tables.internalReflectance[size_t(e) * kSqrtAlphaNodes + a] =
                 integrateRoughCoatingInternalReflectance(alpha, etaNode(e), kTableStrata);
@@ -102,6 +102,19 @@ float integrateRoughCoatingInternalReflectance(float alpha, float eta, int strat
     return float(2.0 * sum / double(kInternalCosineNodes));
 }
 
+RoughCoatingTableView roughCoatingTableView() {
+    const CoatingTables& tables = coatingTables();
+    return RoughCoatingTableView{tables.reflectance.data(),
+                                 tables.internalReflectance.data(),
+                                 kCosineNodes,
+                                 kSqrtAlphaNodes,
+                                 kEtaNodes,
+                                 kSqrtAlphaMin,
+                                 kSqrtAlphaMax,
+                                 kEtaMin,
+                                 kEtaMax};
+}
+
 float roughCoatingReflectance(float cosTheta, float alpha, float eta) {
     const CoatingTables& tables = coatingTables();
     int e, a, c;
@@ -132,8 +145,9 @@ float roughCoatingInternalReflectance(float alpha, float eta) {
         return tables.internalReflectance[size_t(ei) * kSqrtAlphaNodes + ai];
     };
     auto lerp = [](float x, float y, float t) { return x + (y - x) * t; };
-    return std::clamp(lerp(lerp(at(e, a), at(e, a + 1), fa), lerp(at(e + 1, a), at(e + 1, a + 1), fa), fe),
-                      0.0f, 1.0f);
+    return std::clamp(
+        lerp(lerp(at(e, a), at(e, a + 1), fa), lerp(at(e + 1, a), at(e + 1, a + 1), fa), fe), 0.0f,
+        1.0f);
 }
 
 }  // namespace pg

@@ -24,6 +24,15 @@ float roughCoatingReflectance(float cosTheta, float alpha, float eta);
 // Interpolated R_int(alpha, eta) in [0, 1].
 float roughCoatingInternalReflectance(float alpha, float eta);
 
+// The raw tables, for upload to the GPU path (which interpolates them the same way).
+struct RoughCoatingTableView {
+    const float* reflectance;          // [eta][sqrtAlpha][cosine], cosine fastest
+    const float* internalReflectance;  // [eta][sqrtAlpha]
+    int cosineNodes, sqrtAlphaNodes, etaNodes;
+    float sqrtAlphaMin, sqrtAlphaMax, etaMin, etaMax;  // node ranges (cosine: [0, 1])
+};
+RoughCoatingTableView roughCoatingTableView();
+
 // Direct quadrature of rho_s with strataPerAxis^2 visible-normal strata (what the table
 // stores; exposed for tests). cosTheta in (0, 1], alpha > 0, eta > 0 (eta < 1: from inside).
 float integrateRoughCoatingReflectance(float cosTheta, float alpha, float eta, int strataPerAxis);

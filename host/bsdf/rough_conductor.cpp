@@ -23,8 +23,8 @@ Rgb roughConductorValue(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi, gl
     const float cosineOm = glm::dot(wo, wm);
     if (cosineOm <= 0.0f) return Rgb(0.0f);
     const Rgb fresnel = fresnelConductorRgb(cosineOm, params.eta, params.k);
-    const float scalar = ggxDistribution(wm, roughness) *
-                         ggxMaskingShadowing(wo, wi, roughness) / (4.0f * wo.z * wi.z);
+    const float scalar = ggxDistribution(wm, roughness) * ggxMaskingShadowing(wo, wi, roughness) /
+                         (4.0f * wo.z * wi.z);
     return params.specularReflectance * fresnel * scalar;
 }
 

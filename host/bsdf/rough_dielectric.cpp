@@ -57,8 +57,7 @@ Rgb transmissionValue(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi, glm:
     if (denominator == 0.0f) return Rgb(0.0f);
     const float value = ggxDistribution(wm, roughness) * (1.0f - fresnel) *
                         ggxMaskingShadowing(wo, wi, roughness) *
-                        std::abs(glm::dot(wi, wm) * glm::dot(wo, wm) / denominator) /
-                        (etap * etap);
+                        std::abs(glm::dot(wi, wm) * glm::dot(wo, wm) / denominator) / (etap * etap);
     return params.specularTransmittance * value;
 }
 

@@ -18,7 +18,9 @@
 namespace pg {
 namespace {
 
-float coatingAlpha(GgxRoughness roughness) { return std::sqrt(roughness.alphaX * roughness.alphaY); }
+float coatingAlpha(GgxRoughness roughness) {
+    return std::sqrt(roughness.alphaX * roughness.alphaY);
+}
 
 float coatingTransmittance(const BsdfParams& params, float cosTheta, GgxRoughness roughness) {
     return 1.0f - roughCoatingReflectance(cosTheta, coatingAlpha(roughness), params.eta1);
@@ -47,14 +49,14 @@ Rgb roughPlasticEval(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi) {
         const glm::vec3 wm = sum / std::sqrt(lengthSquared);
         const float fresnel = fresnelDielectric(glm::dot(wo, wm), params.eta1);
         value += params.specularReflectance *
-                 (ggxDistribution(wm, roughness) * fresnel * ggxMaskingShadowing(wo, wi, roughness) /
-                  (4.0f * wo.z * wi.z));
+                 (ggxDistribution(wm, roughness) * fresnel *
+                  ggxMaskingShadowing(wo, wi, roughness) / (4.0f * wo.z * wi.z));
     }
     const float internalReflectance =
         roughCoatingInternalReflectance(coatingAlpha(roughness), params.eta1);
     const Rgb rho = params.reflectance;
-    const Rgb denominator = params.nonlinear ? Rgb(1.0f) - rho * internalReflectance
-                                             : Rgb(1.0f - internalReflectance);
+    const Rgb denominator =
+        params.nonlinear ? Rgb(1.0f) - rho * internalReflectance : Rgb(1.0f - internalReflectance);
     const Rgb corrected = rho / glm::max(denominator, Rgb(1e-6f));
     const float transmittance = coatingTransmittance(params, wo.z, roughness) *
                                 coatingTransmittance(params, wi.z, roughness);
@@ -95,8 +97,8 @@ bool roughPlasticSample(const BsdfParams& params, glm::vec3 wo, float uComponent
     out->wi = wi;
     out->f = roughPlasticEval(params, wo, wi);
     out->pdf = pdf;
-    out->flags = BsdfFlags::Reflection |
-                 (uComponent < coating ? BsdfFlags::Glossy : BsdfFlags::Diffuse);
+    out->flags =
+        BsdfFlags::Reflection | (uComponent < coating ? BsdfFlags::Glossy : BsdfFlags::Diffuse);
     out->etaScale = 1.0f;
     return true;
 }

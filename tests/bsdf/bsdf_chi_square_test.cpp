@@ -2,11 +2,11 @@
 // several viewing angles and roughnesses (both sides of the rough dielectric, the diffuse part
 // of the smooth plastic). Delta samples are left out of the histogram; bsdfPdf covers exactly
 // the non-delta part, so its integral equals the fraction of non-delta samples.
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "bsdf_test_support.h"
 #include "chi_square.h"
@@ -30,8 +30,9 @@ std::vector<ChiSquareCase> chiSquareCases() {
     cases.push_back({"diffuse_twosided_below_130", twoSidedDiffuse, 130});
     for (float alpha : {0.05f, 0.3f, 1.0f}) {
         for (float theta : {0.0f, 40.0f, 80.0f}) {
-            cases.push_back({"roughconductor_a" + std::to_string(alpha) + "_" + std::to_string(int(theta)),
-                             conductorParams(true, alpha, alpha), theta});
+            cases.push_back(
+                {"roughconductor_a" + std::to_string(alpha) + "_" + std::to_string(int(theta)),
+                 conductorParams(true, alpha, alpha), theta});
         }
     }
     cases.push_back({"roughconductor_aniso_0.08_0.4_60", conductorParams(true, 0.08f, 0.4f), 60});
@@ -42,7 +43,8 @@ std::vector<ChiSquareCase> chiSquareCases() {
         for (float theta : {20.0f, 70.0f, 160.0f, 110.0f}) {
             cases.push_back({"roughdielectric_eta1.5_a" + std::to_string(alpha) + "_" +
                                  std::to_string(int(theta)),
-                             dielectricParams(MaterialType::RoughDielectric, 1.5f, alpha, alpha), theta});
+                             dielectricParams(MaterialType::RoughDielectric, 1.5f, alpha, alpha),
+                             theta});
         }
     }
     cases.push_back({"roughdielectric_eta0.75_aniso_45",
@@ -55,8 +57,9 @@ std::vector<ChiSquareCase> chiSquareCases() {
     }
     for (float alpha : {0.1f, 0.4f}) {
         for (float theta : {30.0f, 75.0f}) {
-            cases.push_back({"roughplastic_a" + std::to_string(alpha) + "_" + std::to_string(int(theta)),
-                             plasticParams(true, Rgb(0.5f, 0.3f, 0.2f), 1.5f, alpha), theta});
+            cases.push_back(
+                {"roughplastic_a" + std::to_string(alpha) + "_" + std::to_string(int(theta)),
+                 plasticParams(true, Rgb(0.5f, 0.3f, 0.2f), 1.5f, alpha), theta});
         }
     }
     return cases;
@@ -81,9 +84,11 @@ TEST(BsdfChiSquare, EverySamplerMatchesItsPdf) {
         ChiSquareConfig config;
         config.seed = ++seed;
         const ChiSquareResult result = runChiSquareTest(sampler, pdf, config);
-        std::printf("[chi2] %-42s p = %.4f  chi2 = %9.1f  dof = %4d  pdf integral = %.5f  non-delta fraction = %.5f\n",
-                    testCase.name.c_str(), result.pValue, result.statistic, result.degreesOfFreedom,
-                    result.pdfIntegral, result.sampledFraction);
+        std::printf(
+            "[chi2] %-42s p = %.4f  chi2 = %9.1f  dof = %4d  pdf integral = %.5f  non-delta "
+            "fraction = %.5f\n",
+            testCase.name.c_str(), result.pValue, result.statistic, result.degreesOfFreedom,
+            result.pdfIntegral, result.sampledFraction);
         EXPECT_TRUE(result.failure.empty()) << testCase.name << ": " << result.failure;
         EXPECT_GT(result.pValue, significance) << testCase.name << ": chi2 " << result.statistic
                                                << " with " << result.degreesOfFreedom << " dof";

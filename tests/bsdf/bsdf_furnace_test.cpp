@@ -1,11 +1,11 @@
 // White-furnace tests: the directional albedo E[f |cos| / pdf] (refractions weighted by
 // etaScale, i.e. in importance terms) where physics gives the answer, and an independent check
 // that the sampled albedo equals the quadrature of bsdfEval |cos| for the non-delta materials.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "bsdf_test_support.h"
 #include "chi_square.h"
@@ -21,8 +21,8 @@ float minChannel(Rgb c) { return std::min(c.x, std::min(c.y, c.z)); }
 
 TEST(BsdfFurnace, WhiteDiffuseReflectsEverything) {
     for (float theta : kViewAngles) {
-        const Rgb albedo = estimateAlbedo(diffuseParams(Rgb(1.0f)), directionFromAngles(theta, 0.3f),
-                                          20000, 11);
+        const Rgb albedo =
+            estimateAlbedo(diffuseParams(Rgb(1.0f)), directionFromAngles(theta, 0.3f), 20000, 11);
         EXPECT_NEAR(minChannel(albedo), 1.0f, 1e-5f);
         EXPECT_NEAR(maxChannel(albedo), 1.0f, 1e-5f);
     }
@@ -73,7 +73,8 @@ TEST(BsdfFurnace, RoughPerfectReflectorLosesOnlyWhatSingleScatteringMisses) {
         const BsdfParams metal = conductorParams(true, alpha, alpha, Rgb(0.0f), Rgb(1.0f));
         for (float theta : kViewAngles) {
             const float albedo = estimateAlbedo(metal, directionFromAngles(theta, 0.3f), n, 16).x;
-            std::printf("[furnace] roughconductor alpha %.2f theta %.2f: %.5f\n", alpha, theta, albedo);
+            std::printf("[furnace] roughconductor alpha %.2f theta %.2f: %.5f\n", alpha, theta,
+                        albedo);
             EXPECT_LE(albedo, 1.0f + 1e-3f);
             if (alpha <= 0.05f) {
                 EXPECT_GT(albedo, theta < 1.4f ? 0.99f : 0.9f);
@@ -88,10 +89,12 @@ TEST(BsdfFurnace, RoughPerfectReflectorLosesOnlyWhatSingleScatteringMisses) {
 TEST(BsdfFurnace, RoughDielectricConservesEnergyUpToSingleScatteringLoss) {
     const int n = 200000;
     for (float alpha : {0.02f, 0.1f, 0.5f}) {
-        const BsdfParams glass = dielectricParams(MaterialType::RoughDielectric, 1.5f, alpha, alpha);
+        const BsdfParams glass =
+            dielectricParams(MaterialType::RoughDielectric, 1.5f, alpha, alpha);
         for (float theta : {0.0f, 0.6f, 1.2f, 3.14159f - 0.2f, 3.14159f - 0.9f, 3.14159f - 1.3f}) {
             const float albedo = estimateAlbedo(glass, directionFromAngles(theta, 0.3f), n, 17).x;
-            std::printf("[furnace] roughdielectric alpha %.2f theta %.2f: %.5f\n", alpha, theta, albedo);
+            std::printf("[furnace] roughdielectric alpha %.2f theta %.2f: %.5f\n", alpha, theta,
+                        albedo);
             EXPECT_LE(albedo, 1.0f + 2e-3f);
             if (alpha <= 0.02f) {
                 EXPECT_GT(albedo, 0.98f);
@@ -122,8 +125,10 @@ TEST(BsdfFurnace, RoughPlasticNeverCreatesEnergy) {
     for (float alpha : {0.05f, 0.3f}) {
         const BsdfParams white = plasticParams(true, Rgb(1.0f), 1.5f, alpha);
         for (float theta : kViewAngles) {
-            const float albedo = estimateAlbedo(white, directionFromAngles(theta, 0.3f), 200000, 20).x;
-            std::printf("[furnace] roughplastic alpha %.2f theta %.2f: %.5f\n", alpha, theta, albedo);
+            const float albedo =
+                estimateAlbedo(white, directionFromAngles(theta, 0.3f), 200000, 20).x;
+            std::printf("[furnace] roughplastic alpha %.2f theta %.2f: %.5f\n", alpha, theta,
+                        albedo);
             EXPECT_LE(albedo, 1.01f);
             // Mitsuba's model loses what the single-scattering coating terms miss (rho_s and R_int
             // count masked energy as neither reflected nor transmitted): ~0.74 at alpha 0.3.
@@ -143,8 +148,10 @@ TEST(BsdfFurnace, SampledAlbedoEqualsQuadratureOfEval) {
     const Case cases[] = {
         {"roughconductor", conductorParams(true, 0.2f, 0.2f), 0.8f},
         {"roughconductor_aniso", conductorParams(true, 0.1f, 0.5f), 1.2f},
-        {"roughdielectric_outside", dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f), 0.5f},
-        {"roughdielectric_inside", dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f), 2.6f},
+        {"roughdielectric_outside",
+         dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f), 0.5f},
+        {"roughdielectric_inside",
+         dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f), 2.6f},
         {"roughplastic", plasticParams(true, Rgb(0.6f), 1.5f, 0.2f), 0.9f},
     };
     for (const Case& c : cases) {
@@ -153,7 +160,8 @@ TEST(BsdfFurnace, SampledAlbedoEqualsQuadratureOfEval) {
             [&](glm::vec3 wi) { return double(bsdfEval(c.params, wo, wi).x * std::abs(wi.z)); }, 36,
             12, 1e-9);
         const float sampled = estimateAlbedo(c.params, wo, 400000, 21, false).x;
-        std::printf("[furnace] %s: sampled %.5f quadrature %.5f\n", c.name.c_str(), sampled, quadrature);
+        std::printf("[furnace] %s: sampled %.5f quadrature %.5f\n", c.name.c_str(), sampled,
+                    quadrature);
         EXPECT_NEAR(sampled, quadrature, 4e-3 * quadrature + 1e-4) << c.name;
     }
 }

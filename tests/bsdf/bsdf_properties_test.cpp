@@ -1,11 +1,11 @@
 // Structural properties of the BSDFs: sample/eval/pdf consistency, reciprocity, one-sided and
 // two-sided behaviour, flags, parameter resolution, and robustness at grazing or degenerate
 // inputs (no NaN or Inf anywhere).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "bsdf_test_support.h"
 #include "host/bsdf/bsdf_components.h"
@@ -24,7 +24,8 @@ std::vector<NamedParams> allMaterials() {
     all.push_back({"diffuse", diffuseParams(Rgb(0.7f))});
     all.push_back({"conductor", conductorParams(false, 0.1f, 0.1f)});
     for (float alpha : {1e-4f, 0.05f, 0.5f, 2.0f})
-        all.push_back({"roughconductor_" + std::to_string(alpha), conductorParams(true, alpha, alpha)});
+        all.push_back(
+            {"roughconductor_" + std::to_string(alpha), conductorParams(true, alpha, alpha)});
     all.push_back({"roughconductor_aniso", conductorParams(true, 1e-4f, 0.7f)});
     all.push_back({"dielectric", dielectricParams(MaterialType::Dielectric, 1.5f)});
     all.push_back({"dielectric_eta1", dielectricParams(MaterialType::Dielectric, 1.0f)});
@@ -32,14 +33,18 @@ std::vector<NamedParams> allMaterials() {
     for (float alpha : {1e-4f, 0.1f, 0.8f})
         all.push_back({"roughdielectric_" + std::to_string(alpha),
                        dielectricParams(MaterialType::RoughDielectric, 1.5f, alpha, alpha)});
-    all.push_back({"roughdielectric_eta0.7", dielectricParams(MaterialType::RoughDielectric, 0.7f, 0.2f, 0.05f)});
-    all.push_back({"roughdielectric_eta1.00001", dielectricParams(MaterialType::RoughDielectric, 1.00001f, 0.2f, 0.2f)});
-    all.push_back({"roughdielectric_eta1", dielectricParams(MaterialType::RoughDielectric, 1.0f, 0.2f, 0.2f)});
+    all.push_back({"roughdielectric_eta0.7",
+                   dielectricParams(MaterialType::RoughDielectric, 0.7f, 0.2f, 0.05f)});
+    all.push_back({"roughdielectric_eta1.00001",
+                   dielectricParams(MaterialType::RoughDielectric, 1.00001f, 0.2f, 0.2f)});
+    all.push_back({"roughdielectric_eta1",
+                   dielectricParams(MaterialType::RoughDielectric, 1.0f, 0.2f, 0.2f)});
     all.push_back({"plastic", plasticParams(false, Rgb(0.5f), 1.5f)});
     all.push_back({"plastic_nonlinear_white", plasticParams(false, Rgb(1.0f), 1.5f, 0.1f, true)});
     all.push_back({"plastic_black", plasticParams(false, Rgb(0.0f), 1.5f)});
     for (float alpha : {1e-4f, 0.2f, 1.0f})
-        all.push_back({"roughplastic_" + std::to_string(alpha), plasticParams(true, Rgb(0.5f), 1.5f, alpha)});
+        all.push_back(
+            {"roughplastic_" + std::to_string(alpha), plasticParams(true, Rgb(0.5f), 1.5f, alpha)});
     std::vector<NamedParams> withTwoSided = all;
     for (NamedParams p : all) {
         p.params.twoSided = true;
@@ -59,10 +64,12 @@ float relativeDifference(float a, float b) {
 }
 
 TEST(BsdfProperties, SampleAgreesWithEvalAndPdf) {
-    const std::vector<glm::vec3> views = {directionFromAngles(0.3f, 0.2f), directionFromAngles(1.2f, 2.0f),
+    const std::vector<glm::vec3> views = {directionFromAngles(0.3f, 0.2f),
+                                          directionFromAngles(1.2f, 2.0f),
                                           directionFromAngles(2.4f, 4.0f)};
     for (const NamedParams& m : allMaterials()) {
-        if (m.params.alphaU < 1e-3f && m.params.type != MaterialType::Diffuse) continue;  // near-delta
+        if (m.params.alphaU < 1e-3f && m.params.type != MaterialType::Diffuse)
+            continue;  // near-delta
         TestRandom random(99);
         for (glm::vec3 wo : views) {
             int checked = 0;
@@ -75,9 +82,11 @@ TEST(BsdfProperties, SampleAgreesWithEvalAndPdf) {
                 ASSERT_EQ(s.flags & bsdfFlags(m.params), s.flags) << m.name;
                 const float pdf = bsdfPdf(m.params, wo, s.wi);
                 const Rgb f = bsdfEval(m.params, wo, s.wi);
-                ASSERT_LT(relativeDifference(pdf, s.pdf), 2e-3f) << m.name << " pdf " << pdf << " vs " << s.pdf;
+                ASSERT_LT(relativeDifference(pdf, s.pdf), 2e-3f)
+                    << m.name << " pdf " << pdf << " vs " << s.pdf;
                 for (int c = 0; c < 3; ++c)
-                    ASSERT_LT(relativeDifference(f[c], s.f[c]), 2e-3f) << m.name << " f " << f[c] << " vs " << s.f[c];
+                    ASSERT_LT(relativeDifference(f[c], s.f[c]), 2e-3f)
+                        << m.name << " f " << f[c] << " vs " << s.f[c];
                 ++checked;
             }
             const bool seesNonDelta = !(bsdfFlags(m.params) & BsdfFlags::Specular) ||
@@ -93,7 +102,8 @@ TEST(BsdfProperties, SampleAgreesWithEvalAndPdf) {
 TEST(BsdfProperties, DeltaOnlyMaterialsHaveNoEvaluableLobes) {
     for (const NamedParams& m : allMaterials()) {
         const MaterialType t = m.params.type;
-        if (t != MaterialType::Conductor && t != MaterialType::Dielectric && t != MaterialType::ThinDielectric)
+        if (t != MaterialType::Conductor && t != MaterialType::Dielectric &&
+            t != MaterialType::ThinDielectric)
             continue;
         const glm::vec3 wo = directionFromAngles(0.7f, 1.0f);
         BsdfSample s;
@@ -108,11 +118,14 @@ TEST(BsdfProperties, ReflectionIsReciprocal) {
     TestRandom random(3);
     for (const NamedParams& m : allMaterials()) {
         for (int i = 0; i < 200; ++i) {
-            const glm::vec3 a = directionFromCosine(0.02f + 0.98f * random.uniform(), 6.28f * random.uniform());
-            const glm::vec3 b = directionFromCosine(0.02f + 0.98f * random.uniform(), 6.28f * random.uniform());
+            const glm::vec3 a =
+                directionFromCosine(0.02f + 0.98f * random.uniform(), 6.28f * random.uniform());
+            const glm::vec3 b =
+                directionFromCosine(0.02f + 0.98f * random.uniform(), 6.28f * random.uniform());
             const Rgb fab = bsdfEval(m.params, a, b), fba = bsdfEval(m.params, b, a);
             for (int c = 0; c < 3; ++c)
-                ASSERT_LT(relativeDifference(fab[c], fba[c]), 1e-3f) << m.name << " " << fab[c] << " " << fba[c];
+                ASSERT_LT(relativeDifference(fab[c], fba[c]), 1e-3f)
+                    << m.name << " " << fab[c] << " " << fba[c];
         }
     }
 }
@@ -124,8 +137,10 @@ TEST(BsdfProperties, RoughTransmissionObeysGeneralizedReciprocity) {
     TestRandom random(4);
     int nonZero = 0;
     for (int i = 0; i < 500; ++i) {
-        const glm::vec3 outside = directionFromCosine(0.05f + 0.95f * random.uniform(), 6.28f * random.uniform());
-        const glm::vec3 inside = directionFromCosine(-(0.05f + 0.95f * random.uniform()), 6.28f * random.uniform());
+        const glm::vec3 outside =
+            directionFromCosine(0.05f + 0.95f * random.uniform(), 6.28f * random.uniform());
+        const glm::vec3 inside =
+            directionFromCosine(-(0.05f + 0.95f * random.uniform()), 6.28f * random.uniform());
         const float forward = bsdfEval(glass, outside, inside).x / 1.0f;          // wo outside
         const float backward = bsdfEval(glass, inside, outside).x / (eta * eta);  // wo inside
         if (forward > 0.0f) ++nonZero;
@@ -135,7 +150,8 @@ TEST(BsdfProperties, RoughTransmissionObeysGeneralizedReciprocity) {
 }
 
 TEST(BsdfProperties, OneSidedMaterialsAreBlackFromBelow) {
-    const glm::vec3 below = directionFromAngles(2.2f, 0.4f), above = directionFromAngles(0.6f, 1.9f);
+    const glm::vec3 below = directionFromAngles(2.2f, 0.4f),
+                    above = directionFromAngles(0.6f, 1.9f);
     for (const NamedParams& m : allMaterials()) {
         if (!isOneSidedType(m.params.type)) continue;
         if (!m.params.twoSided) {
@@ -144,7 +160,8 @@ TEST(BsdfProperties, OneSidedMaterialsAreBlackFromBelow) {
             EXPECT_EQ(bsdfPdf(m.params, below, -above), 0.0f) << m.name;
             BsdfSample s;
             EXPECT_FALSE(bsdfSample(m.params, below, 0.5f, glm::vec2(0.3f, 0.6f), &s)) << m.name;
-            EXPECT_FALSE(bsdfSample(m.params, glm::vec3(1, 0, 0), 0.5f, glm::vec2(0.3f, 0.6f), &s)) << m.name;
+            EXPECT_FALSE(bsdfSample(m.params, glm::vec3(1, 0, 0), 0.5f, glm::vec2(0.3f, 0.6f), &s))
+                << m.name;
         }
         // Reflection-only: nothing is transmitted to the other side.
         EXPECT_EQ(bsdfEval(m.params, above, below), Rgb(0.0f)) << m.name;
@@ -158,8 +175,10 @@ TEST(BsdfProperties, TwoSidedMaterialsMirrorTheUpperSide) {
     for (const NamedParams& m : allMaterials()) {
         if (!isOneSidedType(m.params.type) || !m.params.twoSided) continue;
         for (int i = 0; i < 100; ++i) {
-            const glm::vec3 wo = directionFromCosine(0.05f + 0.95f * random.uniform(), 6.28f * random.uniform());
-            const glm::vec3 wi = directionFromCosine(0.05f + 0.95f * random.uniform(), 6.28f * random.uniform());
+            const glm::vec3 wo =
+                directionFromCosine(0.05f + 0.95f * random.uniform(), 6.28f * random.uniform());
+            const glm::vec3 wi =
+                directionFromCosine(0.05f + 0.95f * random.uniform(), 6.28f * random.uniform());
             EXPECT_EQ(bsdfEval(m.params, wo, wi), bsdfEval(m.params, flip(wo), flip(wi))) << m.name;
             EXPECT_EQ(bsdfPdf(m.params, wo, wi), bsdfPdf(m.params, flip(wo), flip(wi))) << m.name;
             const float uc = random.uniform();
@@ -178,18 +197,26 @@ TEST(BsdfProperties, TwoSidedMaterialsMirrorTheUpperSide) {
 }
 
 TEST(BsdfProperties, NoNaNOrInfAtGrazingOrDegenerateDirections) {
-    const std::vector<glm::vec3> directions = {
-        {0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {0, -1, 0}, glm::normalize(glm::vec3(1, 1, 0)),
-        directionFromCosine(1e-7f, 0.3f), directionFromCosine(-1e-7f, 2.3f), directionFromCosine(1e-4f, 1.0f),
-        directionFromCosine(0.9999999f, 0.5f), directionFromCosine(-0.5f, 0.2f), directionFromCosine(0.5f, 0.2f),
-        {0, 0, 0}};
+    const std::vector<glm::vec3> directions = {{0, 0, 1},
+                                               {0, 0, -1},
+                                               {1, 0, 0},
+                                               {0, -1, 0},
+                                               glm::normalize(glm::vec3(1, 1, 0)),
+                                               directionFromCosine(1e-7f, 0.3f),
+                                               directionFromCosine(-1e-7f, 2.3f),
+                                               directionFromCosine(1e-4f, 1.0f),
+                                               directionFromCosine(0.9999999f, 0.5f),
+                                               directionFromCosine(-0.5f, 0.2f),
+                                               directionFromCosine(0.5f, 0.2f),
+                                               {0, 0, 0}};
     for (const NamedParams& m : allMaterials()) {
         for (glm::vec3 wo : directions) {
             for (glm::vec3 wi : directions) {
                 for (glm::vec3 candidate : {wi, -wo, glm::vec3(-wo.x, -wo.y, wo.z), wo}) {
                     const Rgb f = bsdfEval(m.params, wo, candidate);
                     const float pdf = bsdfPdf(m.params, wo, candidate);
-                    ASSERT_TRUE(isFiniteRgb(f) && f.x >= 0.0f && f.y >= 0.0f && f.z >= 0.0f) << m.name;
+                    ASSERT_TRUE(isFiniteRgb(f) && f.x >= 0.0f && f.y >= 0.0f && f.z >= 0.0f)
+                        << m.name;
                     ASSERT_TRUE(std::isfinite(pdf) && pdf >= 0.0f) << m.name;
                 }
             }
@@ -204,8 +231,10 @@ TEST(BsdfProperties, NoNaNOrInfAtGrazingOrDegenerateDirections) {
                 if (i == 5) uc = 0.99999994f;
                 if (!bsdfSample(m.params, wo, uc, u, &s)) continue;
                 ASSERT_TRUE(std::isfinite(s.pdf) && s.pdf > 0.0f) << m.name;
-                ASSERT_TRUE(isFiniteRgb(s.f) && s.f.x >= 0.0f && s.f.y >= 0.0f && s.f.z >= 0.0f) << m.name;
-                ASSERT_TRUE(isFiniteRgb(s.wi) && std::abs(glm::length(s.wi) - 1.0f) < 1e-3f) << m.name;
+                ASSERT_TRUE(isFiniteRgb(s.f) && s.f.x >= 0.0f && s.f.y >= 0.0f && s.f.z >= 0.0f)
+                    << m.name;
+                ASSERT_TRUE(isFiniteRgb(s.wi) && std::abs(glm::length(s.wi) - 1.0f) < 1e-3f)
+                    << m.name;
                 ASSERT_TRUE(std::isfinite(s.etaScale) && s.etaScale > 0.0f) << m.name;
                 const Rgb weight = s.f * std::abs(s.wi.z) / s.pdf;
                 ASSERT_TRUE(isFiniteRgb(weight)) << m.name;
@@ -262,8 +291,10 @@ TEST(BsdfProperties, FlagsDescribeEachMaterial) {
               uint32_t(Reflection | Transmission | Specular));
     EXPECT_EQ(bsdfFlags(dielectricParams(MaterialType::RoughDielectric, 1.5f)),
               uint32_t(Reflection | Transmission | Glossy));
-    EXPECT_EQ(bsdfFlags(plasticParams(false, Rgb(0.5f), 1.5f)), uint32_t(Reflection | Diffuse | Specular));
-    EXPECT_EQ(bsdfFlags(plasticParams(true, Rgb(0.5f), 1.5f)), uint32_t(Reflection | Diffuse | Glossy));
+    EXPECT_EQ(bsdfFlags(plasticParams(false, Rgb(0.5f), 1.5f)),
+              uint32_t(Reflection | Diffuse | Specular));
+    EXPECT_EQ(bsdfFlags(plasticParams(true, Rgb(0.5f), 1.5f)),
+              uint32_t(Reflection | Diffuse | Glossy));
 }
 
 TEST(BsdfProperties, ResolveEvaluatesTexturesAndRelativeIors) {

@@ -4,10 +4,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <random>
 #include <string>
-
-#include <glm/glm.hpp>
 
 #include "host/bsdf/bsdf.h"
 

@@ -121,7 +121,8 @@ ChiSquareResult runChiSquareTest(const DirectionSampler& sampler, const Directio
         glm::vec3 w;
         if (!sampler(uComponent, u, &w)) continue;
         ++produced;
-        const double theta = std::acos(std::clamp(double(w.z) / glm::length(glm::dvec3(w)), -1.0, 1.0));
+        const double theta =
+            std::acos(std::clamp(double(w.z) / glm::length(glm::dvec3(w)), -1.0, 1.0));
         double phi = std::atan2(double(w.y), double(w.x));
         if (phi < 0.0) phi += 2.0 * kPi;
         const int t = std::clamp(int(theta / thetaStep), 0, thetaBins - 1);
@@ -157,7 +158,8 @@ ChiSquareResult runChiSquareTest(const DirectionSampler& sampler, const Directio
     // 4. Pool low-expectation bins (in increasing order of expectation) and sum Pearson's terms.
     std::vector<size_t> order(expected.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return expected[a] < expected[b]; });
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return expected[a] < expected[b]; });
     double pooledExpected = 0.0, pooledObserved = 0.0, statistic = 0.0;
     int cells = 0;
     for (size_t index : order) {

@@ -12,17 +12,16 @@
 
 #include <cstdint>
 #include <functional>
-#include <string>
-
 #include <glm/glm.hpp>
+#include <string>
 
 namespace pg::test {
 
 struct ChiSquareConfig {
-    int thetaBins = 36;             // over [0, pi]
-    int phiBins = 72;               // over [0, 2 pi)
+    int thetaBins = 36;  // over [0, pi]
+    int phiBins = 72;    // over [0, 2 pi)
     int sampleCount = 1000000;
-    double minExpectedCount = 5.0;  // pooling threshold
+    double minExpectedCount = 5.0;       // pooling threshold
     double integrationTolerance = 1e-8;  // absolute, per bin, of the pdf integral
     uint64_t seed = 1;
 };
@@ -31,9 +30,9 @@ struct ChiSquareResult {
     double pValue = 0.0;
     double statistic = 0.0;
     int degreesOfFreedom = 0;
-    double pdfIntegral = 0.0;        // integral of the pdf over the sphere
-    double sampledFraction = 0.0;    // produced samples / sampleCount
-    std::string failure;             // non-empty: failed before the statistic (zero-expectation bin)
+    double pdfIntegral = 0.0;      // integral of the pdf over the sphere
+    double sampledFraction = 0.0;  // produced samples / sampleCount
+    std::string failure;           // non-empty: failed before the statistic (zero-expectation bin)
 };
 
 // Draws one direction. Returns false for no sample (counted nowhere: the pdf must integrate

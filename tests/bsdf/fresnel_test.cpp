@@ -1,10 +1,11 @@
 // Fresnel terms against closed forms and numerical integration.
-#include <cmath>
+#include "host/bsdf/fresnel.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "bsdf_test_support.h"
-#include "host/bsdf/fresnel.h"
 
 namespace pg::test {
 namespace {
@@ -39,7 +40,8 @@ TEST(Fresnel, DielectricIsTheSameFromBothSidesOfARefraction) {
 
 TEST(Fresnel, ConductorReducesToDielectricForZeroAbsorption) {
     for (float cosI : {0.05f, 0.3f, 0.7f, 1.0f})
-        EXPECT_NEAR(fresnelConductor(cosI, 1.5f, 0.0f), fresnelDielectric(cosI, 1.5f), 1e-5f) << cosI;
+        EXPECT_NEAR(fresnelConductor(cosI, 1.5f, 0.0f), fresnelDielectric(cosI, 1.5f), 1e-5f)
+            << cosI;
 }
 
 TEST(Fresnel, ConductorNormalIncidenceMatchesClosedForm) {

@@ -1,13 +1,14 @@
 // GGX distribution identities checked by numerical integration, visible-normal sampling by a
 // chi-square test, and the grazing-angle behaviour of the masking terms.
-#include <cmath>
-#include <string>
+#include "host/bsdf/microfacet_ggx.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+
 #include "bsdf_test_support.h"
 #include "chi_square.h"
-#include "host/bsdf/microfacet_ggx.h"
 
 namespace pg::test {
 namespace {
@@ -41,7 +42,8 @@ TEST(GgxDistribution, LambdaMatchesTheIsotropicClosedForm) {
     const float alpha = 0.4f;
     for (float theta : {0.1f, 0.7f, 1.3f}) {
         const float tanTheta = std::tan(theta);
-        const float expected = 0.5f * (-1.0f + std::sqrt(1.0f + alpha * alpha * tanTheta * tanTheta));
+        const float expected =
+            0.5f * (-1.0f + std::sqrt(1.0f + alpha * alpha * tanTheta * tanTheta));
         EXPECT_NEAR(ggxLambda(directionFromAngles(theta, 2.0f), {alpha, alpha}), expected, 1e-5f);
         EXPECT_NEAR(ggxMasking(directionFromAngles(theta, 2.0f), {alpha, alpha}),
                     1.0f / (1.0f + expected), 1e-5f);
@@ -85,8 +87,8 @@ TEST(GgxDistribution, VisibleNormalSamplingMatchesItsPdf) {
                 },
                 [&](glm::vec3 wm) { return double(ggxVisibleNormalPdf(wo, wm, r)); }, config);
             EXPECT_TRUE(result.failure.empty()) << result.failure;
-            EXPECT_GT(result.pValue, significance)
-                << r.alphaX << " " << r.alphaY << " theta " << theta << " chi2 " << result.statistic;
+            EXPECT_GT(result.pValue, significance) << r.alphaX << " " << r.alphaY << " theta "
+                                                   << theta << " chi2 " << result.statistic;
         }
     }
 }

@@ -1,10 +1,11 @@
 // The rough plastic's tabulated coating terms against direct quadrature and smooth limits.
-#include <cmath>
+#include "host/bsdf/rough_coating_tables.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "host/bsdf/fresnel.h"
-#include "host/bsdf/rough_coating_tables.h"
 
 namespace pg {
 namespace {
@@ -22,10 +23,12 @@ TEST(RoughCoatingTables, InterpolationMatchesDirectQuadrature) {
 TEST(RoughCoatingTables, SmoothLimitIsTheFresnelReflectance) {
     // As alpha -> 0 the coating reflectance becomes F(mu), and R_int becomes Fdr(1/eta).
     for (float mu : {0.2f, 0.5f, 1.0f})
-        EXPECT_NEAR(integrateRoughCoatingReflectance(mu, 1e-4f, 1.5f, 16), fresnelDielectric(mu, 1.5f), 2e-3f);
-    EXPECT_NEAR(integrateRoughCoatingInternalReflectance(1e-4f, 1.5f, 8), fresnelDiffuseReflectance(1.0f / 1.5f),
-                5e-3f);
-    EXPECT_NEAR(roughCoatingInternalReflectance(1e-4f, 1.5f), fresnelDiffuseReflectance(1.0f / 1.5f), 1e-2f);
+        EXPECT_NEAR(integrateRoughCoatingReflectance(mu, 1e-4f, 1.5f, 16),
+                    fresnelDielectric(mu, 1.5f), 2e-3f);
+    EXPECT_NEAR(integrateRoughCoatingInternalReflectance(1e-4f, 1.5f, 8),
+                fresnelDiffuseReflectance(1.0f / 1.5f), 5e-3f);
+    EXPECT_NEAR(roughCoatingInternalReflectance(1e-4f, 1.5f),
+                fresnelDiffuseReflectance(1.0f / 1.5f), 1e-2f);
 }
 
 TEST(RoughCoatingTables, ValuesAreProbabilitiesAndClampOutsideTheDomain) {
@@ -38,6 +41,19 @@ TEST(RoughCoatingTables, ValuesAreProbabilitiesAndClampOutsideTheDomain) {
                 EXPECT_TRUE(internal >= 0.0f && internal <= 1.0f);
             }
     EXPECT_TRUE(std::isfinite(roughCoatingReflectance(std::nanf(""), 0.1f, 1.5f)));
+}
+
+TEST(RoughCoatingTables, ViewExposesTheNodesTheLookupInterpolates) {
+    const RoughCoatingTableView view = roughCoatingTableView();
+    ASSERT_NE(view.reflectance, nullptr);
+    // At a node the lookup returns the stored value: last eta node, last alpha node, mu = 1.
+    const int e = view.etaNodes - 1, a = view.sqrtAlphaNodes - 1, c = view.cosineNodes - 1;
+    const float stored = view.reflectance[(e * view.sqrtAlphaNodes + a) * view.cosineNodes + c];
+    EXPECT_FLOAT_EQ(
+        roughCoatingReflectance(1.0f, view.sqrtAlphaMax * view.sqrtAlphaMax, view.etaMax), stored);
+    EXPECT_FLOAT_EQ(
+        roughCoatingInternalReflectance(view.sqrtAlphaMin * view.sqrtAlphaMin, view.etaMin),
+        view.internalReflectance[0]);
 }
 
 }  // namespace
