@@ -1,0 +1,137 @@
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "field_test_support.h"
+#include "guiding/field_export.h"
+#include "guiding/field_io.h"
+#include "guiding/sample_files.h"
+
+namespace guiding {
+namespace {
+
+using field_test::smallConfig;
+using field_test::syntheticBatches;
+using field_test::unitBox;
+
+Field trainedField(TrainingScheme scheme = TrainingScheme::Incremental) {
+    FieldConfig config = smallConfig(800);
+    config.scheme = scheme;
+    Field field(unitBox(), config);
+    const SyntheticTarget target = makeMultiLobeTarget(3, glm::vec3(0.5f), 2.0f, 6);
+    const auto batches = syntheticBatches(target, unitBox(), 3, 1000, 91);
+    for (const auto& batch : batches) {
+        field.addSamples(batch);
+        field.update();
+    }
+    // Leave something queued and some rejections pending: they are part of the state.
+    auto extra = generateSyntheticSamples(target, unitBox(), 10, 92);
+    extra[0].pdf = -1.0f;
+    field.addSamples(extra);
+    return field;
+}
+
+template <typename Function>
+std::string errorOf(Function&& function) {
+    try {
+        function();
+    } catch (const FieldFileError& error) {
+        return error.what();
+    }
+    return "no error";
+}
+
+TEST(FieldIo, RoundTripIsExactAndContinuesIdentically) {
+    for (TrainingScheme scheme : {TrainingScheme::Incremental, TrainingScheme::Exponential}) {
+        Field original = trainedField(scheme);
+        ASSERT_GT(original.regions().size(), 2u);
+        const std::string path = std::string(PG_BINARY_DIR) + "/field_test_roundtrip.pgf";
+        saveField(original, path);
+        Field loaded = loadField(path);
+        EXPECT_EQ(serializeField(loaded), serializeField(original));
+        EXPECT_EQ(loaded.iteration(), original.iteration());
+        for (int i = 0; i < 50; ++i) {
+            const glm::vec3 x(0.02f * i, 0.5f, 1.0f - 0.02f * i);
+            const glm::vec3 w = glm::normalize(glm::vec3(1.0f, 0.1f * i - 2.5f, 0.3f));
+            EXPECT_EQ(loaded.pdf(x, w), original.pdf(x, w));
+        }
+        // Training on after loading gives the same field as training on the original.
+        const SyntheticTarget target = makeMultiLobeTarget(3, glm::vec3(0.5f), 2.0f, 6);
+        const auto more = generateSyntheticSamples(target, unitBox(), 1000, 93);
+        original.addSamples(more);
+        loaded.addSamples(more);
+        const FieldUpdateReport a = original.update();
+        const FieldUpdateReport b = loaded.update();
+        EXPECT_EQ(a.rejected.total(), 1u);
+        EXPECT_EQ(b.rejected.total(), 1u);
+        EXPECT_EQ(serializeField(loaded), serializeField(original));
+    }
+}
+
+TEST(FieldIo, ThreadOverrideDoesNotChangeTheField) {
+    const Field original = trainedField();
+    const std::string path = std::string(PG_BINARY_DIR) + "/field_test_threads.pgf";
+    saveField(original, path);
+    const Field loaded = loadField(path, 2);
+    EXPECT_EQ(loaded.config().threads, 2);
+    EXPECT_EQ(exportField(loaded).regions.size(), original.regions().size());
+    EXPECT_EQ(serializeField(Field::fromParts(loaded.sceneBounds(), original.config(),
+                                              loaded.tree().nodes(), loaded.regions(),
+                                              loaded.persistentState())),
+              serializeField(original));
+}
+
+TEST(FieldIo, TruncatedCorruptedAndForeignFilesAreRejected) {
+    const std::vector<uint8_t> good = serializeField(trainedField());
+    // Every truncation is caught (header, payload size or checksum), with a clear message.
+    for (size_t length : {size_t(0), size_t(4), size_t(8), size_t(20), size_t(31), size_t(32),
+                          good.size() / 2, good.size() - 1}) {
+        const std::vector<uint8_t> truncated(good.begin(), good.begin() + length);
+        const std::string error = errorOf([&] { deserializeField(truncated, "cut.pgf"); });
+        EXPECT_NE(error.find("cut.pgf"), std::string::npos) << error;
+        EXPECT_TRUE(error.find("truncated") != std::string::npos ||
+                    error.find("not a guiding field file") != std::string::npos)
+            << "length " << length << ": " << error;
+    }
+    auto bytes = good;
+    bytes[bytes.size() / 2] ^= 0x10;
+    EXPECT_NE(errorOf([&] { deserializeField(bytes, "x"); }).find("checksum mismatch"),
+              std::string::npos);
+    bytes = good;
+    bytes[8] = 9;  // version 9
+    EXPECT_NE(errorOf([&] { deserializeField(bytes, "x"); }).find("version 9 is not supported"),
+              std::string::npos);
+    bytes = good;
+    bytes.push_back(0);
+    EXPECT_NE(errorOf([&] { deserializeField(bytes, "x"); }).find("trailing"), std::string::npos);
+
+    // A training-sample file is a foreign file.
+    const std::string foreign = std::string(PG_BINARY_DIR) + "/field_test_foreign.pgs";
+    writeTrainingSampleFile(foreign, std::vector<std::vector<TrainingSample>>(1));
+    const std::string error = errorOf([&] { loadField(foreign); });
+    EXPECT_NE(error.find("not a guiding field file"), std::string::npos) << error;
+    EXPECT_NE(error.find(foreign), std::string::npos);
+    EXPECT_NE(errorOf([&] { loadField(std::string(PG_BINARY_DIR) + "/no_such_field.pgf"); })
+                  .find("cannot open"),
+              std::string::npos);
+}
+
+// A payload that passes the checksum but holds inconsistent content (e.g. written by a buggy
+// writer) is still rejected, not trusted: rebuild a file with a broken tree.
+TEST(FieldIo, InconsistentContentIsRejectedEvenWithAValidChecksum) {
+    const Field field = trainedField();
+    std::vector<KdNode> nodes = field.tree().nodes();
+    EXPECT_THROW(Field::fromParts(field.sceneBounds(), field.config(), std::vector<KdNode>(1),
+                                  field.regions(), field.persistentState()),
+                 std::invalid_argument);
+    nodes[0].payload = 0;
+    EXPECT_THROW(Field::fromParts(field.sceneBounds(), field.config(), nodes, field.regions(),
+                                  field.persistentState()),
+                 std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace guiding

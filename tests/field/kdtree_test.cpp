@@ -1,0 +1,208 @@
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "field_test_support.h"
+#include "guiding/kdtree.h"
+#include "guiding/sufficient_statistics.h"
+
+namespace guiding {
+namespace {
+
+using field_test::smallConfig;
+
+PositionBounds box(glm::vec3 lower, glm::vec3 upper) {
+    PositionBounds b;
+    b.lower = lower;
+    b.upper = upper;
+    return b;
+}
+
+TEST(KdTreeSplitPlane, LargestVarianceAxisAtTheMean) {
+    PositionStatistics statistics;
+    // y has the largest spread; the mean along y is 0.7 + ... computed below.
+    std::vector<glm::vec3> points = {{0.1f, 0.0f, 0.2f}, {0.2f, 3.0f, 0.1f}, {0.15f, 1.0f, 0.3f},
+                                     {0.1f, 0.5f, 0.2f}};
+    statistics.addBatch(points);
+    const auto plane = chooseSplitPlane(statistics);
+    ASSERT_TRUE(plane.has_value());
+    EXPECT_EQ(plane->axis, 1);
+    EXPECT_EQ(plane->position, static_cast<float>((0.0 + 3.0 + 1.0 + 0.5) / 4.0));
+}
+
+TEST(KdTreeSplitPlane, DegenerateDataIsNotSplit) {
+    PositionStatistics single, identical;
+    single.add(glm::vec3(1.0f));
+    EXPECT_FALSE(chooseSplitPlane(single).has_value());
+    identical.addBatch(std::vector<glm::vec3>(100, glm::vec3(1.0e6f, 2.0f, 3.0f)));
+    EXPECT_FALSE(chooseSplitPlane(identical).has_value());
+}
+
+// At 1e6 the float spacing is 1/16: many samples at x0 and one at the next float make the mean
+// round to x0, which would leave the left child empty; the plane must still separate them.
+TEST(KdTreeSplitPlane, MeanRoundingToTheLowerBoundStillSeparates) {
+    const float x0 = 1.0e6f;
+    const float x1 = std::nextafter(x0, 2.0e6f);
+    std::vector<glm::vec3> points(100000, glm::vec3(x0, 0.0f, 0.0f));
+    points.push_back(glm::vec3(x1, 0.0f, 0.0f));
+    PositionStatistics statistics;
+    statistics.addBatch(points);
+    const auto plane = chooseSplitPlane(statistics);
+    ASSERT_TRUE(plane.has_value());
+    EXPECT_EQ(plane->axis, 0);
+    EXPECT_GT(plane->position, x0);
+    EXPECT_LE(plane->position, x1);
+}
+
+TEST(KdTree, FindLeafFollowsSplitConvention) {
+    KdTree tree;
+    EXPECT_EQ(tree.findRegion(glm::vec3(5.0f)), 0u);
+    const uint32_t left = tree.splitLeaf(0, SplitPlane{2, 1.5f}, 0, 1);
+    EXPECT_EQ(left, 1u);
+    EXPECT_EQ(tree.findRegion(glm::vec3(0, 0, 1.4999f)), 0u);
+    EXPECT_EQ(tree.findRegion(glm::vec3(0, 0, 1.5f)), 1u);  // on the plane: right
+    tree.splitLeaf(2, SplitPlane{0, -1.0f}, 1, 2);
+    EXPECT_EQ(tree.findRegion(glm::vec3(-2, 0, 3)), 1u);
+    EXPECT_EQ(tree.findRegion(glm::vec3(0, 0, 3)), 2u);
+    EXPECT_EQ(tree.leafCount(), 3u);
+    EXPECT_THROW(tree.splitLeaf(0, SplitPlane{0, 0.0f}, 3, 4), std::invalid_argument);
+}
+
+TEST(KdTree, SetNodesRejectsMalformedTrees) {
+    KdTree tree;
+    std::vector<KdNode> good = {{0, 0.5f, 1}, {KdNode::kLeaf, 0, 0}, {KdNode::kLeaf, 0, 1}};
+    EXPECT_NO_THROW(tree.setNodes(good, 2));
+    auto bad = good;
+    bad[0].payload = 0;  // child before parent
+    EXPECT_THROW(tree.setNodes(bad, 2), std::invalid_argument);
+    bad = good;
+    bad[2].payload = 0;  // region used twice, region 1 unused
+    EXPECT_THROW(tree.setNodes(bad, 2), std::invalid_argument);
+    bad = good;
+    bad[0].axis = 7;
+    EXPECT_THROW(tree.setNodes(bad, 2), std::invalid_argument);
+    EXPECT_THROW(tree.setNodes(good, 3), std::invalid_argument);  // region 2 has no leaf
+    EXPECT_THROW(tree.setNodes({}, 1), std::invalid_argument);
+}
+
+// ---- Subdivision inside the field -----------------------------------------------------------
+
+SyntheticTarget twoLobeTarget() { return makeMultiLobeTarget(2, glm::vec3(0.5f), 0.0f, 3); }
+
+TEST(FieldSubdivision, SplitsAtTheMeanAlongTheLargestVarianceAxis) {
+    const PositionBounds scene = box(glm::vec3(0.0f), glm::vec3(4.0f, 1.0f, 1.0f));
+    FieldConfig config = smallConfig(1000);
+    Field field(scene, config);
+    const auto samples =
+        field_test::withPositiveRadiance(generateSyntheticSamples(twoLobeTarget(), scene, 1200, 5));
+    field.addSamples(samples);
+    const FieldUpdateReport report = field.update();
+
+    // Every sample has non-zero radiance: 1200 >= 1000, so the root splits once (the children
+    // get ~600 each, below the threshold).
+    EXPECT_EQ(report.regionsSplit, 1u);
+    ASSERT_EQ(field.regions().size(), 2u);
+    const KdNode& root = field.tree().nodes()[0];
+    ASSERT_FALSE(root.isLeaf());
+    EXPECT_EQ(root.axis, 0u);  // x spans 4 units, y and z 1
+    double meanX = 0.0;
+    for (const auto& s : samples) meanX += s.position.x;
+    meanX /= samples.size();
+    EXPECT_EQ(root.splitPosition, static_cast<float>(meanX));
+    EXPECT_NEAR(root.splitPosition, 2.0f, 0.15f);
+    // The cells follow the plane; each child saw exactly its side of the batch.
+    uint64_t leftCount = 0;
+    for (const auto& s : samples) leftCount += s.position.x < root.splitPosition;
+    EXPECT_EQ(field.regions()[0].positions.count(), leftCount);
+    EXPECT_EQ(field.regions()[1].positions.count(), samples.size() - leftCount);
+    EXPECT_EQ(field.regions()[0].cell.upper.x, root.splitPosition);
+    EXPECT_EQ(field.regions()[1].cell.lower.x, root.splitPosition);
+}
+
+TEST(FieldSubdivision, ThresholdCountsOnlyNonZeroSamplesAcrossUpdates) {
+    const PositionBounds scene = field_test::unitBox();
+    Field field(scene, smallConfig(1000));
+    auto samples =
+        field_test::withPositiveRadiance(generateSyntheticSamples(twoLobeTarget(), scene, 6000, 9));
+    for (size_t i = 999; i < samples.size(); ++i) samples[i].radiance = 0.0f;  // 999 non-zero
+    field.addSamples(samples);
+    EXPECT_EQ(field.update().regionsSplit, 0u);
+    EXPECT_EQ(field.regions()[0].nonZeroSampleCount, 999u);
+    EXPECT_EQ(field.regions()[0].positions.count(), 6000u);
+
+    field.addSamples(field_test::withPositiveRadiance(
+        generateSyntheticSamples(twoLobeTarget(), scene, 1, 10)));  // the 1000th
+    EXPECT_EQ(field.update().regionsSplit, 1u);
+    EXPECT_EQ(field.regions().size(), 2u);
+}
+
+TEST(FieldSubdivision, LargeBatchSubdividesRecursivelyBelowTheThreshold) {
+    const PositionBounds scene = field_test::unitBox();
+    Field field(scene, smallConfig(1000));
+    field.addSamples(
+        field_test::withPositiveRadiance(generateSyntheticSamples(twoLobeTarget(), scene, 12000, 11)));
+    const FieldUpdateReport report = field.update();
+    EXPECT_GE(report.regionsSplit, 11u);
+    EXPECT_EQ(field.regions().size(), report.regionsSplit + 1u);
+    EXPECT_EQ(field.tree().leafCount(), field.regions().size());
+    uint64_t total = 0;
+    for (const FieldRegion& region : field.regions()) {
+        EXPECT_LT(region.nonZeroSampleCount, 1000u);
+        EXPECT_GT(region.nonZeroSampleCount, 0u);
+        total += region.positions.count();
+        // Every sample seen by a region lies in its cell.
+        EXPECT_GE(region.positions.bounds().lower.x, region.cell.lower.x);
+        EXPECT_LE(region.positions.bounds().upper.x, region.cell.upper.x);
+    }
+    EXPECT_EQ(total, 12000u);
+}
+
+TEST(FieldSubdivision, UnsplittableDataStopsWithoutHanging) {
+    const PositionBounds scene = field_test::unitBox();
+    Field field(scene, smallConfig(100));
+    auto samples = generateSyntheticSamples(twoLobeTarget(), scene, 3000, 12);
+    for (auto& s : samples) s.position = glm::vec3(0.25f, 0.5f, 0.75f);
+    field.addSamples(samples);
+    EXPECT_EQ(field.update().regionsSplit, 0u);
+    EXPECT_EQ(field.regions().size(), 1u);
+}
+
+// Children inherit the parent's mixture with statistics decayed by alpha = 0.25 (Eq. 30): a
+// child that receives no sample in the splitting iteration keeps exactly that inheritance.
+TEST(FieldSubdivision, ChildrenInheritDecayedParentStatistics) {
+    const PositionBounds scene = box(glm::vec3(0.0f), glm::vec3(4.0f, 1.0f, 1.0f));
+    FieldConfig config = smallConfig(2000);
+    config.spatialSplatting = false;
+    Field field(scene, config);
+    field.addSamples(
+        field_test::withPositiveRadiance(generateSyntheticSamples(twoLobeTarget(), scene, 1200, 13)));
+    field.update();
+    ASSERT_EQ(field.regions().size(), 1u);
+    const RegionFitState parent = field.regions()[0].fit;
+    ASSERT_TRUE(parent.valid);
+
+    // 900 more samples, all in x < 1: the total passes 2000, the split lies near x = 1.36.
+    field.addSamples(field_test::withPositiveRadiance(generateSyntheticSamples(
+        twoLobeTarget(), box(glm::vec3(0.0f), glm::vec3(1.0f)), 900, 14)));
+    field.update();
+    ASSERT_EQ(field.regions().size(), 2u);
+    ASSERT_GT(field.tree().nodes()[0].splitPosition, 1.0f);
+    const RegionFitState& right = field.regions()[1].fit;
+    EXPECT_EQ(field.regions()[1].positions.count(), 0u);
+    EXPECT_DOUBLE_EQ(totalWeight(right.statistics),
+                     config.fit.subdivisionDecay * totalWeight(parent.statistics));
+    EXPECT_EQ(right.sampleCount, parent.sampleCount);  // N of the priors is not decayed (Sec. 5)
+    EXPECT_EQ(right.referencePoint, parent.referencePoint);
+    ASSERT_EQ(right.mixture.lobeCount, parent.mixture.lobeCount);
+    for (int k = 0; k < parent.mixture.lobeCount; ++k) {
+        EXPECT_EQ(right.mixture.weight[k], parent.mixture.weight[k]);
+        EXPECT_EQ(right.mixture.kappa[k], parent.mixture.kappa[k]);
+    }
+    // The left child moved its reference point to the mean of its samples.
+    EXPECT_NEAR(field.regions()[0].fit.referencePoint.x, 0.5f, 0.1f);
+}
+
+}  // namespace
+}  // namespace guiding
