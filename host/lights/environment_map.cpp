@@ -99,7 +99,10 @@ Rgb EnvironmentMap::sample(glm::vec2 u, glm::vec3* direction, float* pdf) const 
         *pdf = 0.0f;
         return Rgb(0.0f);
     }
-    *pdf = uvDensity / (2.0f * kPi * kPi * sinTheta);
+    // The density of the direction as pdf() computes it (not from uv): at bin boundaries the
+    // round trip through toWorld can cross into the neighbouring bin, and NEE and BSDF-sampled
+    // hits must see the same density for MIS to be consistent.
+    *pdf = this->pdf(*direction);
     return lookup(uv);
 }
 
