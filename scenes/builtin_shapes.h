@@ -1,0 +1,29 @@
+// Mitsuba's built-in shapes as triangle meshes in their object space (the loader applies
+// to_world). All have outward (+z for the flat ones) normals, per-vertex shading normals and uvs.
+#pragma once
+
+#include "scenes/scene.h"
+
+namespace pg {
+
+// Mitsuba `rectangle`: the square [-1, 1]^2 in the z = 0 plane, normal +z,
+// uv = ((x + 1) / 2, (y + 1) / 2). Two triangles.
+Mesh makeRectangleMesh();
+
+// Mitsuba `cube`: [-1, 1]^3 with flat faces (4 vertices per face so normals do not blend),
+// outward normals, each face's uvs spanning [0, 1]^2. 24 vertices, 12 triangles.
+Mesh makeCubeMesh();
+
+// Mitsuba `sphere` (analytic there, tessellated here): a UV sphere of radius 1 around the
+// origin with `rings` latitude bands and `segments` longitude segments; the vertices lie on the
+// sphere and carry the exact normal (smooth shading), uv = (phi / 2 pi, theta / pi) with theta
+// measured from +z. The poles are closed by triangle fans, so no triangle is degenerate. The
+// polyhedron's area is slightly below 4 pi (by about pi^2/(3 rings^2) relative, 0.03 % at the
+// default 96 x 192), which is how much an area light on it under-emits relative to Mitsuba.
+Mesh makeSphereMesh(int rings = 96, int segments = 192);
+
+// Mitsuba `disk`: the unit disk in the z = 0 plane, normal +z, as a fan of `segments` triangles
+// around the centre; uv = (r, phi / 2 pi) as in Mitsuba.
+Mesh makeDiskMesh(int segments = 256);
+
+}  // namespace pg

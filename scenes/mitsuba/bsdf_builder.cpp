@@ -1,0 +1,196 @@
+#include "scenes/mitsuba/bsdf_builder.h"
+
+#include <cmath>
+
+#include "scenes/mitsuba/material_tables.h"
+#include "scenes/mitsuba/plugin_properties.h"
+#include "scenes/mitsuba/texture_builder.h"
+#include "scenes/mitsuba/value_parsing.h"
+#include "scenes/scene_error.h"
+
+namespace pg::mitsuba {
+namespace {
+
+constexpr const char* kSupportedTypes =
+    "diffuse, twosided, conductor, roughconductor, dielectric, thindielectric, roughdielectric, "
+    "plastic, roughplastic, mask, bumpmap, normalmap";
+
+Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf);
+
+float readIor(PluginProperties& plugin, const std::string& name, float fallback) {
+    PluginParameter* parameter = plugin.find(name);
+    if (!parameter) return fallback;
+    const XmlNode& value = *parameter->value;
+    float ior = 0.0f;
+    const std::string& text = value.requireAttribute("value");
+    if (value.tag == "float" || value.tag == "integer") {
+        ior = parseFiniteFloat(text, parameter->node->location, plugin.label() + ": " + name);
+    } else if (value.tag == "string") {
+        if (!lookupNamedIor(text, &ior))
+            plugin.fail(*parameter, "unknown IOR name '" + text + "' (known: " + namedIorList() + ")");
+    } else {
+        plugin.fail(*parameter, "expected <float> or <string>, found <" + value.tag + ">");
+    }
+    if (!(ior > 0.0f)) plugin.fail(*parameter, "IOR must be positive, got " + text);
+    return ior;
+}
+
+// GGX roughness. Mitsuba's default distribution is Beckmann; we render it as GGX with the same
+// alpha (close for small roughness, GGX has longer tails) and say so once per scene.
+void readRoughness(BuildContext& context, PluginProperties& plugin, Material& material,
+                   bool allowAnisotropy) {
+    std::string distribution = plugin.getString("distribution", "beckmann");
+    if (distribution == "beckmann") {
+        context.warnOnce("beckmann",
+                         plugin.where() + ": microfacet distribution 'beckmann' is rendered as "
+                         "GGX with the same alpha (this warning is shown once for all bsdfs)");
+    } else if (distribution != "ggx") {
+        plugin.fail(*plugin.find("distribution"), "unsupported distribution '" + distribution +
+                                                      "' (supported: ggx, beckmann as ggx)");
+    }
+    plugin.getBoolean("sample_visible", true);  // we always sample visible normals
+    float alpha = plugin.getFloat("alpha", 0.1f);
+    float alphaU = alpha, alphaV = alpha;
+    if (plugin.has("alpha_u") || plugin.has("alpha_v")) {
+        if (!allowAnisotropy)
+            plugin.fail("anisotropic roughness (alpha_u/alpha_v) is not supported by " + plugin.type());
+        if (plugin.has("alpha")) plugin.fail("give either 'alpha' or 'alpha_u'/'alpha_v', not both");
+        alphaU = plugin.getFloat("alpha_u", 0.1f);
+        alphaV = plugin.getFloat("alpha_v", 0.1f);
+    }
+    if (!(alphaU > 0.0f) || !(alphaV > 0.0f))
+        plugin.fail("roughness alpha must be > 0 (use the smooth variant for a perfect specular)");
+    material.alphaU = alphaU;
+    material.alphaV = alphaV;
+}
+
+void readConductor(BuildContext& context, PluginProperties& plugin, Material& material) {
+    if (plugin.has("eta") || plugin.has("k")) {
+        if (plugin.has("material"))
+            plugin.fail("give either 'material' or 'eta'/'k', not both");
+        material.eta = getColorParameter(context, plugin, "eta", Rgb(0.0f), false);
+        material.k = getColorParameter(context, plugin, "k", Rgb(1.0f), false);
+    } else {
+        // Mitsuba 0.6 defaults to copper, 3.x to a perfect mirror ("none").
+        std::string fallback = context.isLegacyDialect() ? "Cu" : "none";
+        std::string name = plugin.getString("material", fallback);
+        const ConductorPreset* preset = lookupConductorPreset(name);
+        if (!preset)
+            plugin.fail(*plugin.find("material"), "unknown conductor '" + name +
+                                                      "' (known: " + conductorPresetList() + ")");
+        material.eta = preset->eta;
+        material.k = preset->k;
+    }
+    // 0.6: extEta (outside medium) divides the complex IOR.
+    if (auto extEta = plugin.findFloat("ext_eta")) {
+        if (!(*extEta > 0.0f)) plugin.fail(*plugin.find("ext_eta"), "must be positive");
+        material.eta /= *extEta;
+        material.k /= *extEta;
+    }
+    material.specularReflectance =
+        buildColorParameter(context, plugin, "specular_reflectance", Rgb(1.0f));
+}
+
+void readDielectric(BuildContext& context, PluginProperties& plugin, Material& material) {
+    material.intIor = readIor(plugin, "int_ior", 1.5046f);
+    material.extIor = readIor(plugin, "ext_ior", 1.000277f);
+    material.specularReflectance =
+        buildColorParameter(context, plugin, "specular_reflectance", Rgb(1.0f));
+    material.specularTransmittance =
+        buildColorParameter(context, plugin, "specular_transmittance", Rgb(1.0f));
+}
+
+void readPlastic(BuildContext& context, PluginProperties& plugin, Material& material) {
+    material.reflectance = buildColorParameter(context, plugin, "diffuse_reflectance", Rgb(0.5f));
+    material.specularReflectance =
+        buildColorParameter(context, plugin, "specular_reflectance", Rgb(1.0f));
+    material.intIor = readIor(plugin, "int_ior", 1.49f);  // polypropylene
+    material.extIor = readIor(plugin, "ext_ior", 1.000277f);
+    material.nonlinear = plugin.getBoolean("nonlinear", false);
+}
+
+const XmlNode& singleInnerBsdf(PluginProperties& plugin) {
+    std::vector<const XmlNode*> inner = plugin.takeNested("bsdf");
+    if (inner.empty()) plugin.fail("needs a nested <bsdf>");
+    if (inner.size() > 1) plugin.fail("expects exactly one nested <bsdf>, found " +
+                                      std::to_string(inner.size()));
+    return *inner[0];
+}
+
+Material buildTwoSided(BuildContext& context, PluginProperties& plugin) {
+    std::vector<const XmlNode*> inner = plugin.takeNested("bsdf");
+    if (inner.empty()) plugin.fail("needs a nested <bsdf>");
+    if (inner.size() > 2) plugin.fail("expects one or two nested <bsdf>s");
+    if (inner.size() == 2)
+        context.warn(plugin.where() + ": different front and back bsdfs are not supported; "
+                     "the front bsdf (" + inner[0]->location.str() + ") is used on both sides");
+    Material material = buildMaterialValue(context, *inner[0]);
+    material.twoSided = true;
+    return material;
+}
+
+Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
+    PluginProperties plugin(bsdf, context);
+    const std::string& type = plugin.type();
+    Material material;
+    material.source = bsdf.location;
+    if (type == "twosided") {
+        material = buildTwoSided(context, plugin);
+    } else if (type == "mask" || type == "bumpmap" || type == "normalmap") {
+        const XmlNode& inner = singleInnerBsdf(plugin);
+        plugin.markAllUsed();
+        context.warn(plugin.where() + ": '" + type + "' is not supported; rendered as its inner "
+                     "bsdf (" + inner.location.str() + ")" +
+                     (type == "mask" ? ", fully opaque" : ", without the normal perturbation"));
+        material = buildMaterialValue(context, inner);
+    } else if (type == "diffuse") {
+        material.type = MaterialType::Diffuse;
+        material.reflectance = buildColorParameter(context, plugin, "reflectance", Rgb(0.5f));
+    } else if (type == "conductor" || type == "roughconductor") {
+        material.type = type == "conductor" ? MaterialType::Conductor : MaterialType::RoughConductor;
+        readConductor(context, plugin, material);
+        if (type == "roughconductor") readRoughness(context, plugin, material, true);
+    } else if (type == "dielectric" || type == "thindielectric" || type == "roughdielectric") {
+        material.type = type == "dielectric"       ? MaterialType::Dielectric
+                        : type == "thindielectric" ? MaterialType::ThinDielectric
+                                                   : MaterialType::RoughDielectric;
+        readDielectric(context, plugin, material);
+        if (type == "roughdielectric") readRoughness(context, plugin, material, true);
+    } else if (type == "plastic" || type == "roughplastic") {
+        material.type = type == "plastic" ? MaterialType::Plastic : MaterialType::RoughPlastic;
+        readPlastic(context, plugin, material);
+        if (type == "roughplastic") readRoughness(context, plugin, material, false);
+    } else {
+        plugin.fail(std::string("unsupported bsdf type (supported: ") + kSupportedTypes + ")");
+    }
+    plugin.reportUnused();
+    material.source = bsdf.location;
+    material.name = bsdf.attribute("id", type + "@" + bsdf.location.str());
+    return material;
+}
+
+}  // namespace
+
+int32_t buildMaterial(BuildContext& context, const XmlNode& bsdf) {
+    if (auto it = context.materialsByNode.find(&bsdf); it != context.materialsByNode.end())
+        return it->second;
+    int32_t index = context.scene.addMaterial(buildMaterialValue(context, bsdf));
+    context.materialsByNode.emplace(&bsdf, index);
+    return index;
+}
+
+int32_t defaultMaterial(BuildContext& context) {
+    static const XmlNode* const kDefaultKey = nullptr;
+    if (auto it = context.materialsByNode.find(kDefaultKey); it != context.materialsByNode.end())
+        return it->second;
+    Material material;
+    material.type = MaterialType::Diffuse;
+    material.name = "default-diffuse";
+    material.reflectance = context.scene.addConstantTexture(Rgb(0.5f));
+    material.source = SourceLocation{context.document.mainPath, 0};
+    int32_t index = context.scene.addMaterial(material);
+    context.materialsByNode.emplace(kDefaultKey, index);
+    return index;
+}
+
+}  // namespace pg::mitsuba

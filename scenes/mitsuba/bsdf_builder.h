@@ -1,0 +1,17 @@
+// <bsdf> elements -> Scene::materials: diffuse, twosided, conductor, roughconductor, dielectric,
+// thindielectric, roughdielectric, plastic, roughplastic; mask, bumpmap and normalmap warn once
+// and fall back to their inner bsdf. Unsupported types fail with file, line and type.
+#pragma once
+
+#include "scenes/mitsuba/build_context.h"
+
+namespace pg::mitsuba {
+
+// Builds `bsdf` once (memoised per element, so a bsdf shared by id is one Material) and returns
+// its index in Scene::materials.
+int32_t buildMaterial(BuildContext& context, const XmlNode& bsdf);
+
+// Mitsuba's material for a shape without a bsdf: diffuse, reflectance 0.5 (created once).
+int32_t defaultMaterial(BuildContext& context);
+
+}  // namespace pg::mitsuba

@@ -1,0 +1,50 @@
+// Stage 2 of loading (STYLE.md 7): the state shared by the builders that turn XmlNodes into the
+// Scene: the id index (so <ref id> may point forwards, as in Mitsuba), memoised materials and
+// textures (a bsdf used by many shapes is one Material), the image cache, and warnings (each
+// distinct warning is reported once).
+#pragma once
+
+#include <map>
+#include <set>
+#include <string>
+
+#include "scenes/mitsuba/mitsuba_loader.h"
+#include "scenes/mitsuba/xml_nodes.h"
+#include "scenes/scene.h"
+
+namespace pg::mitsuba {
+
+struct BuildContext {
+    BuildContext(Scene& scene, const XmlDocument& document, const MitsubaLoadOptions& options);
+
+    Scene& scene;
+    const XmlDocument& document;
+    const MitsubaLoadOptions& options;
+
+    std::map<std::string, const XmlNode*> nodesById;  // every element with an id attribute
+    std::set<const XmlNode*> referencedNodes;          // targets of <ref> that were resolved
+    std::map<const XmlNode*, int32_t> materialsByNode;  // memoised bsdfs
+    std::map<const XmlNode*, int32_t> texturesByNode;   // memoised textures
+    std::map<std::string, int32_t> imagesByPath;        // path + "|raw" / "|srgb" -> image
+
+    // Records a warning (Scene::warnings and the callback); identical texts are reported once.
+    void warn(const std::string& message);
+    // Records `message` only the first time `key` is seen (one warning for many similar cases).
+    void warnOnce(const std::string& key, const std::string& message);
+
+    // Resolves <ref id="..."> (or any id) to its element; throws SceneError at `where`.
+    const XmlNode& resolveId(const std::string& id, const SourceLocation& where);
+
+    // Reads an image through the image reader (scenes/io), once per path and colour handling.
+    // Returns the index into Scene::images. `where` is used for the error message.
+    int32_t loadImage(const std::string& path, bool linearizeSrgb, const std::string& where);
+
+    // Scene version 0.x ("0.6.0") vs 3.x: a few defaults differ between the dialects.
+    bool isLegacyDialect() const { return document.majorVersion < 2; }
+
+private:
+    std::set<std::string> reportedWarnings_;
+    std::set<std::string> reportedKeys_;
+};
+
+}  // namespace pg::mitsuba

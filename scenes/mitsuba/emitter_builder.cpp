@@ -1,0 +1,132 @@
+#include "scenes/mitsuba/emitter_builder.h"
+
+#include <cmath>
+
+#include "scenes/mitsuba/plugin_properties.h"
+#include "scenes/mitsuba/texture_builder.h"
+#include "scenes/scene_error.h"
+
+namespace pg::mitsuba {
+namespace {
+
+glm::vec3 transformPoint(const glm::mat4& m, glm::vec3 p) { return glm::vec3(m * glm::vec4(p, 1.0f)); }
+
+glm::vec3 transformedDirection(PluginProperties& plugin, const glm::mat4& m) {
+    glm::vec3 d(m * glm::vec4(0, 0, 1, 0));
+    float length = glm::length(d);
+    if (!(length > 0.0f) || !std::isfinite(length)) plugin.fail("to_world maps +z to a zero direction");
+    return d / length;
+}
+
+void buildPoint(BuildContext& context, PluginProperties& plugin, Emitter& emitter) {
+    emitter.type = EmitterType::Point;
+    emitter.radiance = getColorParameter(context, plugin, "intensity", Rgb(1.0f), false);
+    glm::mat4 toWorld = plugin.getTransform("to_world");
+    if (auto position = plugin.findVector("position")) {
+        if (plugin.hasTransform("to_world")) plugin.fail("give either 'position' or 'to_world', not both");
+        emitter.position = *position;
+    } else {
+        emitter.position = transformPoint(toWorld, glm::vec3(0.0f));
+    }
+}
+
+void buildSpot(BuildContext& context, PluginProperties& plugin, Emitter& emitter) {
+    emitter.type = EmitterType::Spot;
+    emitter.radiance = getColorParameter(context, plugin, "intensity", Rgb(1.0f), false);
+    glm::mat4 toWorld = plugin.getTransform("to_world");
+    emitter.position = transformPoint(toWorld, glm::vec3(0.0f));
+    emitter.direction = transformedDirection(plugin, toWorld);
+    emitter.toWorld = toWorld;
+    emitter.cutoffAngleDegrees = plugin.getFloat("cutoff_angle", 20.0f);
+    emitter.beamWidthDegrees = plugin.getFloat("beam_width", emitter.cutoffAngleDegrees * 0.75f);
+    if (!(emitter.cutoffAngleDegrees > 0.0f && emitter.cutoffAngleDegrees <= 90.0f))
+        plugin.fail(*plugin.find("cutoff_angle"), "must be in (0, 90] degrees");
+    if (!(emitter.beamWidthDegrees > 0.0f) || emitter.beamWidthDegrees > emitter.cutoffAngleDegrees)
+        plugin.fail("beam_width must be in (0, cutoff_angle]");
+}
+
+void buildDirectional(BuildContext& context, PluginProperties& plugin, Emitter& emitter) {
+    emitter.type = EmitterType::Directional;
+    emitter.radiance = getColorParameter(context, plugin, "irradiance", Rgb(1.0f), false);
+    if (auto direction = plugin.findVector("direction")) {
+        if (plugin.hasTransform("to_world")) plugin.fail("give either 'direction' or 'to_world', not both");
+        float length = glm::length(*direction);
+        if (!(length > 0.0f)) plugin.fail(*plugin.find("direction"), "is the zero vector");
+        emitter.direction = *direction / length;
+    } else {
+        emitter.direction = transformedDirection(plugin, plugin.getTransform("to_world"));
+    }
+}
+
+void buildEnvmap(BuildContext& context, PluginProperties& plugin, Emitter& emitter) {
+    emitter.type = EmitterType::Envmap;
+    PluginParameter* file = plugin.find("filename");
+    if (!file) plugin.fail("missing parameter 'filename'");
+    std::string path = resolveScenePath(plugin.getString("filename", ""), file->node->location,
+                                        context.document.mainPath,
+                                        plugin.label() + ": parameter 'filename'");
+    emitter.image = context.loadImage(path, true, plugin.where());
+    emitter.scale = plugin.getFloat("scale", 1.0f);
+    if (!(emitter.scale >= 0.0f)) plugin.fail(*plugin.find("scale"), "must be >= 0");
+    emitter.toWorld = plugin.getTransform("to_world");
+}
+
+void buildSkyFallback(BuildContext& context, PluginProperties& plugin, Emitter& emitter) {
+    float scale = plugin.getFloat("scale", 1.0f) * plugin.getFloat("sky_scale", 1.0f);
+    plugin.markAllUsed();
+    emitter.type = EmitterType::Constant;
+    emitter.radiance = Rgb(scale);
+    context.warn(plugin.where() + ": '" + plugin.type() + "' is not supported; replaced by a "
+                 "constant environment of radiance " + std::to_string(scale) +
+                 " (no sun, no sky gradient)");
+}
+
+}  // namespace
+
+int32_t buildAreaEmitter(BuildContext& context, const XmlNode& node, int32_t meshIndex) {
+    PluginProperties plugin(node, context);
+    if (plugin.type() != "area")
+        plugin.fail("only 'area' emitters can be attached to a shape");
+    Emitter emitter;
+    emitter.type = EmitterType::Area;
+    emitter.source = node.location;
+    emitter.radiance = getColorParameter(context, plugin, "radiance", Rgb(1.0f), false);
+    emitter.mesh = meshIndex;
+    emitter.twoSided = false;  // Mitsuba's area lights emit on the normal side only
+    plugin.reportUnused();
+    int32_t index = context.scene.addEmitter(emitter);
+    context.scene.meshes[size_t(meshIndex)].emitter = index;
+    return index;
+}
+
+void buildStandaloneEmitter(BuildContext& context, const XmlNode& node) {
+    PluginProperties plugin(node, context);
+    const std::string& type = plugin.type();
+    Emitter emitter;
+    emitter.source = node.location;
+    if (type == "area") {
+        // Built by the shapes that reference it; the loader checks that some shape does.
+        plugin.markAllUsed();
+        return;
+    } else if (type == "point") {
+        buildPoint(context, plugin, emitter);
+    } else if (type == "spot") {
+        buildSpot(context, plugin, emitter);
+    } else if (type == "constant") {
+        emitter.type = EmitterType::Constant;
+        emitter.radiance = getColorParameter(context, plugin, "radiance", Rgb(1.0f), false);
+    } else if (type == "envmap") {
+        buildEnvmap(context, plugin, emitter);
+    } else if (type == "directional") {
+        buildDirectional(context, plugin, emitter);
+    } else if (type == "sunsky" || type == "sky" || type == "sun") {
+        buildSkyFallback(context, plugin, emitter);
+    } else {
+        plugin.fail("unsupported emitter type (supported: area, point, spot, constant, envmap, "
+                    "directional; sunsky falls back to constant)");
+    }
+    plugin.reportUnused();
+    context.scene.addEmitter(emitter);
+}
+
+}  // namespace pg::mitsuba

@@ -1,0 +1,96 @@
+// Stage 2 driver: walks the <scene>'s top-level elements and hands them to the builders, then
+// checks what only the whole scene can tell (area emitters nobody references, objects declared
+// but never used) and validates the result.
+#include "scenes/mitsuba/mitsuba_loader.h"
+
+#include <exception>
+
+#include "scenes/mitsuba/bsdf_builder.h"
+#include "scenes/mitsuba/build_context.h"
+#include "scenes/mitsuba/emitter_builder.h"
+#include "scenes/mitsuba/sensor_builder.h"
+#include "scenes/mitsuba/shape_builder.h"
+#include "scenes/mitsuba/texture_builder.h"
+#include "scenes/mitsuba/xml_nodes.h"
+#include "scenes/scene_error.h"
+
+namespace pg {
+namespace {
+
+using mitsuba::BuildContext;
+using mitsuba::XmlDocument;
+using mitsuba::XmlNode;
+
+Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options) {
+    Scene scene;
+    scene.sourcePath = document.mainPath;
+    scene.settings.samplesPerPixel = 4;  // Mitsuba's default sample_count
+    BuildContext context(scene, document, options);
+    for (const std::string& warning : document.warnings) context.warn(warning);
+
+    std::vector<const XmlNode*> sensors, integrators, shapes, emitters, declarations;
+    for (const XmlNode& node : document.root.children) {
+        if (node.tag == "sensor") sensors.push_back(&node);
+        else if (node.tag == "integrator") integrators.push_back(&node);
+        else if (node.tag == "shape") shapes.push_back(&node);
+        else if (node.tag == "emitter") emitters.push_back(&node);
+        else if (node.tag == "bsdf" || node.tag == "texture") declarations.push_back(&node);
+        else
+            throw SceneError(node.describe() + ": unsupported element at scene level (supported: "
+                             "sensor, integrator, shape, emitter, bsdf, texture, default, include)");
+    }
+    if (integrators.size() > 1)
+        context.warn(integrators[1]->describe() + ": more than one <integrator>; using the first (" +
+                     integrators[0]->location.str() + ")");
+    if (!integrators.empty()) mitsuba::buildIntegrator(context, *integrators[0]);
+    if (sensors.size() > 1)
+        context.warn(sensors[1]->describe() + ": more than one <sensor>; using the first (" +
+                     sensors[0]->location.str() + ")");
+    if (!sensors.empty()) mitsuba::buildSensor(context, *sensors[0]);
+    for (const XmlNode* shape : shapes) mitsuba::buildShape(context, *shape);
+    for (const XmlNode* emitter : emitters) {
+        mitsuba::buildStandaloneEmitter(context, *emitter);
+        if (emitter->attribute("type") == "area" && !context.referencedNodes.count(emitter))
+            throw SceneError(emitter->describe() +
+                             ": an area emitter must be inside a <shape> or referenced by one");
+    }
+    for (const XmlNode* declaration : declarations) {
+        bool used = context.referencedNodes.count(declaration) ||
+                    context.materialsByNode.count(declaration) ||
+                    context.texturesByNode.count(declaration);
+        if (!used)
+            context.warn(declaration->describe() + ": declared but never used (ignored)");
+    }
+    validateScene(scene);
+    return scene;
+}
+
+template <typename Function>
+Scene withErrorContext(const std::string& path, Function&& load) {
+    try {
+        return load();
+    } catch (const SceneError&) {
+        throw;
+    } catch (const std::exception& error) {
+        throw SceneError(path + ": " + error.what());
+    }
+}
+
+}  // namespace
+
+Scene loadMitsubaScene(const std::string& path, const MitsubaLoadOptions& options) {
+    return withErrorContext(path, [&] {
+        XmlDocument document = mitsuba::parseXmlFile(path, options.parameters);
+        return buildScene(document, options);
+    });
+}
+
+Scene loadMitsubaSceneFromString(const std::string& xml, const std::string& virtualPath,
+                                 const MitsubaLoadOptions& options) {
+    return withErrorContext(virtualPath, [&] {
+        XmlDocument document = mitsuba::parseXmlString(xml, virtualPath, options.parameters);
+        return buildScene(document, options);
+    });
+}
+
+}  // namespace pg

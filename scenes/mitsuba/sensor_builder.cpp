@@ -1,0 +1,183 @@
+#include "scenes/mitsuba/sensor_builder.h"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "scenes/mitsuba/plugin_properties.h"
+#include "scenes/mitsuba/value_parsing.h"
+#include "scenes/scene_error.h"
+
+namespace pg::mitsuba {
+namespace {
+
+void buildFilter(BuildContext& context, const XmlNode& node, Film& film) {
+    PluginProperties plugin(node, context);
+    const std::string& type = plugin.type();
+    if (type == "box") {
+        film.filter = FilterType::Box;
+        film.filterRadius = plugin.getFloat("radius", 0.5f);
+    } else if (type == "tent") {
+        film.filter = FilterType::Tent;
+        film.filterRadius = plugin.getFloat("radius", 1.0f);
+    } else if (type == "gaussian") {
+        film.filter = FilterType::Gaussian;
+        film.gaussianStddev = plugin.getFloat("stddev", 0.5f);
+        if (!(film.gaussianStddev > 0.0f)) plugin.fail(*plugin.find("stddev"), "must be > 0");
+        film.filterRadius = 4.0f * film.gaussianStddev;
+    } else {
+        plugin.markAllUsed();
+        context.warn(plugin.where() + ": reconstruction filter '" + type +
+                     "' is not supported; using a gaussian with stddev 0.5");
+        film.filter = FilterType::Gaussian;
+        film.gaussianStddev = 0.5f;
+        film.filterRadius = 2.0f;
+    }
+    if (!(film.filterRadius > 0.0f)) plugin.fail("filter radius must be > 0");
+    plugin.reportUnused();
+}
+
+void buildFilm(BuildContext& context, const XmlNode& node, Film& film) {
+    PluginProperties plugin(node, context);
+    if (plugin.type() != "hdrfilm") {
+        context.warn(plugin.where() + ": film '" + plugin.type() +
+                     "' is treated as hdrfilm (we write OpenEXR and a PNG preview)");
+    }
+    film.width = plugin.getInteger("width", 768);
+    film.height = plugin.getInteger("height", 576);
+    if (film.width <= 0) plugin.fail(*plugin.find("width"), "must be > 0");
+    if (film.height <= 0) plugin.fail(*plugin.find("height"), "must be > 0");
+    std::string format = plugin.getString("file_format", "openexr");
+    if (format != "openexr" && format != "exr")
+        context.warn(plugin.where() + ": file_format '" + format + "' ignored; we write OpenEXR");
+    std::string pixelFormat = plugin.getString("pixel_format", "rgb");
+    if (pixelFormat != "rgb")
+        context.warn(plugin.where() + ": pixel_format '" + pixelFormat + "' ignored; we write RGB");
+    plugin.getString("component_format", "float32");  // output precision: we always write float32
+    plugin.getBoolean("banner", false);               // 0.6 ldrfilm banner: never drawn
+    film.filter = FilterType::Gaussian;  // Mitsuba's default rfilter
+    film.gaussianStddev = 0.5f;
+    film.filterRadius = 2.0f;
+    std::vector<const XmlNode*> filters = plugin.takeNested("rfilter");
+    if (filters.size() > 1) plugin.fail("has more than one <rfilter>");
+    if (!filters.empty()) buildFilter(context, *filters[0], film);
+    plugin.reportUnused();
+}
+
+void buildSampler(BuildContext& context, const XmlNode& node) {
+    PluginProperties plugin(node, context);
+    if (plugin.type() != "independent")
+        context.warn(plugin.where() + ": sampler '" + plugin.type() +
+                     "' is replaced by our independent (PCG) sampler with the same sample count");
+    int count = plugin.getInteger("sample_count", 4);
+    if (count <= 0) plugin.fail(*plugin.find("sample_count"), "must be > 0");
+    context.scene.settings.samplesPerPixel = count;
+    int seed = plugin.getInteger("seed", 0);
+    context.scene.settings.seed = uint64_t(uint32_t(seed));
+    plugin.getInteger("dimension", 0);  // stratification dimension: irrelevant without stratification
+    plugin.getBoolean("jitter", true);
+    plugin.reportUnused();
+}
+
+FovAxis parseFovAxis(PluginProperties& plugin) {
+    std::string axis = plugin.getString("fov_axis", "x");
+    if (axis == "x") return FovAxis::X;
+    if (axis == "y") return FovAxis::Y;
+    if (axis == "diagonal") return FovAxis::Diagonal;
+    if (axis == "smaller") return FovAxis::Smaller;
+    if (axis == "larger") return FovAxis::Larger;
+    plugin.fail(*plugin.find("fov_axis"), "unknown value '" + axis +
+                                              "' (expected x, y, diagonal, smaller or larger)");
+}
+
+}  // namespace
+
+bool focalLengthToDiagonalFov(const std::string& text, float* fovDegrees) {
+    std::string number = text;
+    if (number.size() > 2 && number.compare(number.size() - 2, 2, "mm") == 0)
+        number.resize(number.size() - 2);
+    char* end = nullptr;
+    double millimetres = std::strtod(number.c_str(), &end);
+    if (end == number.c_str() || *end != '\0' || !(millimetres > 0.0) || !std::isfinite(millimetres))
+        return false;
+    const double diagonal = std::sqrt(36.0 * 36.0 + 24.0 * 24.0);  // 35 mm film
+    *fovDegrees = float(2.0 * std::atan(diagonal / (2.0 * millimetres)) * 180.0 /
+                        3.14159265358979323846);
+    return true;
+}
+
+void buildSensor(BuildContext& context, const XmlNode& node) {
+    PluginProperties plugin(node, context);
+    const std::string& type = plugin.type();
+    Camera& camera = context.scene.camera;
+    if (type == "thinlens") {
+        plugin.getFloat("aperture_radius", 0.0f);
+        context.warn(plugin.where() + ": 'thinlens' is rendered as a pinhole 'perspective' camera "
+                     "(no depth of field)");
+    } else if (type != "perspective") {
+        plugin.fail("unsupported sensor type (supported: perspective)");
+    }
+    if (plugin.has("fov") && plugin.has("focal_length"))
+        plugin.fail("give either 'fov' or 'focal_length', not both");
+    camera.fovAxis = parseFovAxis(plugin);
+    if (auto fov = plugin.findFloat("fov")) {
+        camera.fovDegrees = *fov;
+        if (!(*fov > 0.0f && *fov < 180.0f)) plugin.fail(*plugin.find("fov"), "must be in (0, 180) degrees");
+    } else if (plugin.has("focal_length")) {
+        std::string text = plugin.getString("focal_length", "50mm");
+        if (!focalLengthToDiagonalFov(text, &camera.fovDegrees))
+            plugin.fail(*plugin.find("focal_length"), "'" + text + "' is not a length like 50mm");
+        camera.fovAxis = FovAxis::Diagonal;
+    }
+    camera.nearClip = plugin.getFloat("near_clip", 1e-2f);
+    if (!(camera.nearClip > 0.0f)) plugin.fail(*plugin.find("near_clip"), "must be > 0");
+    // Mitsuba's pinhole ignores focus_distance too (it only matters to thinlens).
+    plugin.getFloat("focus_distance", 0.0f);
+    camera.cameraToWorld = plugin.getTransform("to_world");
+    if (!(std::fabs(glm::determinant(glm::mat3(camera.cameraToWorld))) > 0.0f))
+        plugin.fail("to_world is singular");
+
+    std::vector<const XmlNode*> films = plugin.takeNested("film");
+    if (films.size() > 1) plugin.fail("has more than one <film>");
+    if (!films.empty()) buildFilm(context, *films[0], context.scene.film);
+    std::vector<const XmlNode*> samplers = plugin.takeNested("sampler");
+    if (samplers.size() > 1) plugin.fail("has more than one <sampler>");
+    if (!samplers.empty()) buildSampler(context, *samplers[0]);
+    plugin.reportUnused();
+}
+
+void buildIntegrator(BuildContext& context, const XmlNode& node) {
+    PluginProperties plugin(node, context);
+    const std::string& type = plugin.type();
+    RenderSettings& settings = context.scene.settings;
+    settings.integratorType = type;
+    std::vector<const XmlNode*> nested = plugin.takeNested("integrator");
+    if (!nested.empty() && (type == "aov" || type == "moment")) {
+        plugin.markAllUsed();
+        context.warn(plugin.where() + ": '" + type + "' is not supported; rendering its nested "
+                     "integrator (" + nested[0]->location.str() + ") instead");
+        buildIntegrator(context, *nested[0]);
+        return;
+    }
+    settings.maxDepth = plugin.getInteger("max_depth", -1);
+    if (settings.maxDepth < -1) plugin.fail(*plugin.find("max_depth"), "must be >= -1");
+    settings.russianRouletteDepth = plugin.getInteger("rr_depth", 5);
+    if (settings.russianRouletteDepth <= 0) plugin.fail(*plugin.find("rr_depth"), "must be > 0");
+    if (type == "path") {
+        // our integrator
+    } else if (type == "volpath" || type == "volpathmis") {
+        context.warn(plugin.where() + ": '" + type + "' is rendered by our path tracer "
+                     "(surfaces only, no participating media)");
+    } else if (type == "direct") {
+        settings.maxDepth = 2;
+        context.warn(plugin.where() + ": 'direct' is rendered by our path tracer with "
+                     "max_depth 2 (direct illumination)");
+    } else {
+        context.warn(plugin.where() + ": unknown integrator type '" + type +
+                     "' is mapped to our path tracer (max_depth " +
+                     std::to_string(settings.maxDepth) + ", rr_depth " +
+                     std::to_string(settings.russianRouletteDepth) + ")");
+    }
+    plugin.reportUnused();
+}
+
+}  // namespace pg::mitsuba

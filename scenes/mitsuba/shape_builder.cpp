@@ -1,0 +1,165 @@
+#include "scenes/mitsuba/shape_builder.h"
+
+#include <cmath>
+
+#include "scenes/builtin_shapes.h"
+#include "scenes/io/mesh_io.h"
+#include "scenes/mitsuba/bsdf_builder.h"
+#include "scenes/mitsuba/emitter_builder.h"
+#include "scenes/mitsuba/plugin_properties.h"
+#include "scenes/scene_error.h"
+
+namespace pg::mitsuba {
+namespace {
+
+// Angle between two vectors, robust for nearly (anti)parallel ones.
+float angleBetween(glm::vec3 a, glm::vec3 b) {
+    return 2.0f * std::atan2(glm::length(a - b), glm::length(a + b));
+}
+
+MeshReadResult readMeshFile(BuildContext& context, PluginProperties& plugin) {
+    PluginParameter* file = plugin.find("filename");
+    if (!file) plugin.fail("missing parameter 'filename'");
+    std::string path = resolveScenePath(plugin.getString("filename", ""), file->node->location,
+                                        context.document.mainPath,
+                                        plugin.label() + ": parameter 'filename'");
+    try {
+        if (plugin.type() == "obj") {
+            MeshReadResult result = readObj(path);
+            // Mitsuba flips v for OBJ files by default (most OBJ files put v = 0 at the top).
+            if (plugin.getBoolean("flip_tex_coords", true))
+                for (glm::vec2& uv : result.mesh.uvs) uv.y = 1.0f - uv.y;
+            return result;
+        }
+        if (plugin.type() == "ply") return readPly(path);
+        int shapeIndex = plugin.getInteger("shape_index", 0);
+        if (shapeIndex < 0) plugin.fail(*plugin.find("shape_index"), "must be >= 0");
+        return readSerialized(path, shapeIndex);
+    } catch (const SceneError& error) {
+        // The reader names the file and the problem; add where the scene asked for it.
+        throw SceneError(plugin.where() + ": " + error.what());
+    }
+}
+
+Mesh makeBuiltinMesh(PluginProperties& plugin, glm::mat4* objectToWorld) {
+    const std::string& type = plugin.type();
+    if (type == "rectangle") return makeRectangleMesh();
+    if (type == "cube") return makeCubeMesh();
+    if (type == "disk") return makeDiskMesh();
+    // sphere: Mitsuba applies center and radius before to_world.
+    glm::vec3 center = plugin.findVector("center").value_or(glm::vec3(0.0f));
+    float radius = plugin.getFloat("radius", 1.0f);
+    if (!(radius > 0.0f)) plugin.fail(*plugin.find("radius"), "must be > 0");
+    glm::mat4 local(1.0f);
+    local[0][0] = local[1][1] = local[2][2] = radius;
+    local[3] = glm::vec4(center, 1.0f);
+    *objectToWorld = *objectToWorld * local;
+    return makeSphereMesh();
+}
+
+void transformMesh(Mesh& mesh, const glm::mat4& m) {
+    for (glm::vec3& p : mesh.positions) p = glm::vec3(m * glm::vec4(p, 1.0f));
+    glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(m)));
+    for (glm::vec3& n : mesh.normals) {
+        glm::vec3 transformed = normalMatrix * n;
+        float length = glm::length(transformed);
+        n = length > 0.0f ? transformed / length : glm::vec3(0, 0, 1);
+    }
+}
+
+void flipNormals(Mesh& mesh) {
+    for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
+    for (glm::vec3& n : mesh.normals) n = -n;
+}
+
+int32_t shapeMaterial(BuildContext& context, PluginProperties& plugin) {
+    std::vector<const XmlNode*> bsdfs = plugin.takeNested("bsdf");
+    if (PluginParameter* named = plugin.find("bsdf")) {  // <ref name="bsdf" id="..."/>
+        if (named->value->tag != "bsdf") plugin.fail(*named, "does not refer to a <bsdf>");
+        bsdfs.push_back(named->value);
+    }
+    if (bsdfs.size() > 1) plugin.fail("has more than one bsdf");
+    if (bsdfs.empty()) return defaultMaterial(context);
+    return buildMaterial(context, *bsdfs[0]);
+}
+
+}  // namespace
+
+std::vector<glm::vec3> computeVertexNormals(const Mesh& mesh) {
+    std::vector<glm::vec3> normals(mesh.positions.size(), glm::vec3(0.0f));
+    for (const glm::uvec3& t : mesh.triangles) {
+        const glm::vec3 p[3] = {mesh.positions[t.x], mesh.positions[t.y], mesh.positions[t.z]};
+        glm::vec3 faceNormal = glm::cross(p[1] - p[0], p[2] - p[0]);
+        float length = glm::length(faceNormal);
+        if (!(length > 0.0f)) continue;
+        faceNormal /= length;
+        for (int corner = 0; corner < 3; ++corner) {
+            glm::vec3 e1 = p[(corner + 1) % 3] - p[corner], e2 = p[(corner + 2) % 3] - p[corner];
+            float l1 = glm::length(e1), l2 = glm::length(e2);
+            if (!(l1 > 0.0f) || !(l2 > 0.0f)) continue;
+            normals[t[corner]] += angleBetween(e1 / l1, e2 / l2) * faceNormal;
+        }
+    }
+    for (glm::vec3& n : normals) {
+        float length = glm::length(n);
+        n = length > 0.0f ? n / length : glm::vec3(0, 0, 1);
+    }
+    return normals;
+}
+
+void buildShape(BuildContext& context, const XmlNode& node) {
+    PluginProperties plugin(node, context);
+    const std::string& type = plugin.type();
+    for (const char* medium : {"interior", "exterior"})
+        if (plugin.has(medium)) plugin.fail(*plugin.find(medium), "participating media are not supported");
+    if (!plugin.takeNested("medium").empty()) plugin.fail("participating media are not supported");
+
+    glm::mat4 objectToWorld = plugin.getTransform("to_world");
+    Mesh mesh;
+    size_t dropped = 0;
+    if (type == "obj" || type == "ply" || type == "serialized") {
+        MeshReadResult result = readMeshFile(context, plugin);
+        mesh = std::move(result.mesh);
+        dropped = result.droppedDegenerateTriangles;
+    } else if (type == "rectangle" || type == "cube" || type == "sphere" || type == "disk") {
+        mesh = makeBuiltinMesh(plugin, &objectToWorld);
+    } else {
+        plugin.fail("unsupported shape type (supported: obj, ply, serialized, rectangle, cube, "
+                    "sphere, disk)");
+    }
+    for (int row = 0; row < 4; ++row)
+        for (int column = 0; column < 4; ++column)
+            if (!std::isfinite(objectToWorld[column][row])) plugin.fail("to_world is not finite");
+    if (!(std::fabs(glm::determinant(glm::mat3(objectToWorld))) > 0.0f))
+        plugin.fail("to_world is singular (zero scale?)");
+
+    bool faceNormals = plugin.getBoolean("face_normals", false);
+    if (faceNormals) mesh.normals.clear();
+    // Mitsuba computes smooth normals for meshes that come without them. Not for serialized
+    // files: their reader drops the normals exactly when the file asks for face normals.
+    else if (mesh.normals.empty() && !mesh.triangles.empty() && type != "serialized")
+        mesh.normals = computeVertexNormals(mesh);
+    transformMesh(mesh, objectToWorld);
+    if (plugin.getBoolean("flip_normals", false)) flipNormals(mesh);
+    dropped += dropDegenerateTriangles(mesh);  // the transform may have collapsed some
+    if (dropped > 0)
+        context.warn(plugin.where() + ": dropped " + std::to_string(dropped) +
+                     " zero-area triangle(s)");
+
+    mesh.name = node.attribute("id", type + "@" + node.location.str());
+    mesh.source = node.location;
+    mesh.material = shapeMaterial(context, plugin);
+    std::vector<const XmlNode*> emitters = plugin.takeNested("emitter");
+    if (emitters.size() > 1) plugin.fail("has more than one emitter");
+    if (mesh.triangles.empty()) {
+        plugin.markAllUsed();
+        context.warn(plugin.where() + ": the shape has no triangles left; skipped" +
+                     std::string(emitters.empty() ? "" : " together with its area emitter"));
+        return;
+    }
+    int32_t meshIndex = context.scene.addMesh(std::move(mesh));
+    if (!emitters.empty()) buildAreaEmitter(context, *emitters[0], meshIndex);
+    plugin.reportUnused();
+}
+
+}  // namespace pg::mitsuba

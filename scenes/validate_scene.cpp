@@ -1,0 +1,147 @@
+// validateScene (scene.h): the invariants every consumer of a Scene may rely on. Whatever a
+// loader produced, a violation is reported as a SceneError naming the object and its source.
+#include <cmath>
+#include <string>
+
+#include "scenes/scene.h"
+#include "scenes/scene_error.h"
+
+namespace pg {
+namespace {
+
+bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+std::string where(const SourceLocation& source) {
+    return source.file.empty() ? std::string("<unknown>") : source.str();
+}
+
+[[noreturn]] void fail(const std::string& what, const SourceLocation& source,
+                       const std::string& message) {
+    throw SceneError(where(source) + ": " + what + ": " + message);
+}
+
+void checkTextureId(const Scene& scene, TextureId id, bool optional, const std::string& what,
+                    const SourceLocation& source) {
+    if (id == kNone && optional) return;
+    if (id < 0 || size_t(id) >= scene.textures.size())
+        fail(what, source, "texture index " + std::to_string(id) + " out of range (" +
+                               std::to_string(scene.textures.size()) + " textures)");
+}
+
+void validateMesh(const Scene& scene, size_t index) {
+    const Mesh& mesh = scene.meshes[index];
+    const std::string what = "mesh " + std::to_string(index) + " '" + mesh.name + "'";
+    if (mesh.triangles.empty()) fail(what, mesh.source, "has no triangles");
+    if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
+        fail(what, mesh.source, std::to_string(mesh.normals.size()) + " normals for " +
+                                    std::to_string(mesh.positions.size()) + " positions");
+    if (!mesh.uvs.empty() && mesh.uvs.size() != mesh.positions.size())
+        fail(what, mesh.source, std::to_string(mesh.uvs.size()) + " uvs for " +
+                                    std::to_string(mesh.positions.size()) + " positions");
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+        if (!finite(mesh.positions[i]))
+            fail(what, mesh.source, "position " + std::to_string(i) + " is not finite");
+    for (size_t i = 0; i < mesh.normals.size(); ++i)
+        if (!finite(mesh.normals[i]))
+            fail(what, mesh.source, "normal " + std::to_string(i) + " is not finite");
+    for (size_t i = 0; i < mesh.uvs.size(); ++i)
+        if (!std::isfinite(mesh.uvs[i].x) || !std::isfinite(mesh.uvs[i].y))
+            fail(what, mesh.source, "uv " + std::to_string(i) + " is not finite");
+    for (size_t t = 0; t < mesh.triangles.size(); ++t)
+        for (int corner = 0; corner < 3; ++corner)
+            if (mesh.triangles[t][corner] >= mesh.positions.size())
+                fail(what, mesh.source, "triangle " + std::to_string(t) + " uses vertex " +
+                                            std::to_string(mesh.triangles[t][corner]) + " of " +
+                                            std::to_string(mesh.positions.size()));
+    if (mesh.material < 0 || size_t(mesh.material) >= scene.materials.size())
+        fail(what, mesh.source, "material index " + std::to_string(mesh.material) + " out of range");
+    if (mesh.emitter != kNone) {
+        if (mesh.emitter < 0 || size_t(mesh.emitter) >= scene.emitters.size())
+            fail(what, mesh.source, "emitter index " + std::to_string(mesh.emitter) + " out of range");
+        const Emitter& emitter = scene.emitters[size_t(mesh.emitter)];
+        if (emitter.type != EmitterType::Area || emitter.mesh != int32_t(index))
+            fail(what, mesh.source, "emitter " + std::to_string(mesh.emitter) +
+                                        " is not an area emitter pointing back at this mesh");
+    }
+}
+
+void validateMaterial(const Scene& scene, size_t index) {
+    const Material& material = scene.materials[index];
+    const std::string what = "material " + std::to_string(index) + " '" + material.name + "'";
+    if (uint32_t(material.type) >= uint32_t(kMaterialTypeCount)) fail(what, material.source, "unknown type");
+    const bool usesReflectance =
+        material.type == MaterialType::Diffuse || material.type == MaterialType::Plastic ||
+        material.type == MaterialType::RoughPlastic;
+    checkTextureId(scene, material.reflectance, !usesReflectance, what + " reflectance", material.source);
+    checkTextureId(scene, material.specularReflectance, true, what + " specular reflectance",
+                   material.source);
+    checkTextureId(scene, material.specularTransmittance, true, what + " specular transmittance",
+                   material.source);
+    if (!finite(material.eta) || !finite(material.k))
+        fail(what, material.source, "conductor eta/k not finite");
+    if (!(material.intIor > 0.0f) || !(material.extIor > 0.0f) || !std::isfinite(material.intIor) ||
+        !std::isfinite(material.extIor))
+        fail(what, material.source, "IORs must be positive and finite");
+    if (!(material.alphaU > 0.0f) || !(material.alphaV > 0.0f) || !std::isfinite(material.alphaU) ||
+        !std::isfinite(material.alphaV))
+        fail(what, material.source, "roughness must be positive and finite");
+}
+
+void validateEmitter(const Scene& scene, size_t index) {
+    const Emitter& emitter = scene.emitters[index];
+    const std::string what = "emitter " + std::to_string(index);
+    if (uint32_t(emitter.type) >= uint32_t(kEmitterTypeCount)) fail(what, emitter.source, "unknown type");
+    if (!finite(emitter.radiance)) fail(what, emitter.source, "radiance/intensity not finite");
+    if (!finite(emitter.position) || !finite(emitter.direction))
+        fail(what, emitter.source, "position/direction not finite");
+    if (emitter.type == EmitterType::Area) {
+        if (emitter.mesh < 0 || size_t(emitter.mesh) >= scene.meshes.size())
+            fail(what, emitter.source, "area emitter without a valid mesh");
+        if (scene.meshes[size_t(emitter.mesh)].emitter != int32_t(index))
+            fail(what, emitter.source, "its mesh does not point back at it");
+    } else if (emitter.mesh != kNone) {
+        fail(what, emitter.source, "only area emitters may have a mesh");
+    }
+    if (emitter.type == EmitterType::Envmap &&
+        (emitter.image < 0 || size_t(emitter.image) >= scene.images.size()))
+        fail(what, emitter.source, "envmap image index out of range");
+    if ((emitter.type == EmitterType::Spot || emitter.type == EmitterType::Directional) &&
+        std::fabs(glm::length(emitter.direction) - 1.0f) > 1e-3f)
+        fail(what, emitter.source, "direction is not a unit vector");
+}
+
+}  // namespace
+
+void validateScene(const Scene& scene) {
+    const SourceLocation sceneSource{scene.sourcePath, 0};
+    for (size_t i = 0; i < scene.meshes.size(); ++i) validateMesh(scene, i);
+    for (size_t i = 0; i < scene.materials.size(); ++i) validateMaterial(scene, i);
+    for (size_t i = 0; i < scene.emitters.size(); ++i) validateEmitter(scene, i);
+    for (size_t i = 0; i < scene.textures.size(); ++i) {
+        const Texture& texture = scene.textures[i];
+        const std::string what = "texture " + std::to_string(i);
+        if (texture.type == TextureType::Bitmap &&
+            (texture.image < 0 || size_t(texture.image) >= scene.images.size()))
+            fail(what, texture.source, "image index out of range");
+        if (!finite(texture.value) || !finite(texture.color0) || !finite(texture.color1))
+            fail(what, texture.source, "colour not finite");
+    }
+    for (size_t i = 0; i < scene.images.size(); ++i) {
+        const Image& image = scene.images[i];
+        if (image.width <= 0 || image.height <= 0 ||
+            image.rgb.size() != size_t(3) * size_t(image.width) * size_t(image.height))
+            throw SceneError(image.path + ": image " + std::to_string(i) + " has inconsistent size");
+    }
+    for (int column = 0; column < 4; ++column)
+        for (int row = 0; row < 4; ++row)
+            if (!std::isfinite(scene.camera.cameraToWorld[column][row]))
+                fail("camera", sceneSource, "cameraToWorld is not finite");
+    if (!(scene.camera.fovDegrees > 0.0f && scene.camera.fovDegrees < 180.0f))
+        fail("camera", sceneSource, "field of view must be in (0, 180) degrees");
+    if (scene.film.width <= 0 || scene.film.height <= 0)
+        fail("film", sceneSource, "size must be positive");
+    if (scene.settings.samplesPerPixel <= 0)
+        fail("settings", sceneSource, "samples per pixel must be positive");
+}
+
+}  // namespace pg

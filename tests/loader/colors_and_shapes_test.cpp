@@ -1,0 +1,135 @@
+// Colour conversions (sRGB curve, spectra -> RGB) and the built-in shapes' geometry, each
+// against an independent numerical reference.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "scenes/builtin_shapes.h"
+#include "scenes/mitsuba/spectrum_to_rgb.h"
+
+namespace pg {
+namespace {
+
+using namespace pg::mitsuba;
+
+TEST(SpectrumToRgb, ColorMatchingIntegralsMatchCie1931) {
+    // Tabulated CIE 1931 integrals over 360-830 nm are 106.86 (x), 106.86 (y), 106.77 (z);
+    // the analytic fit is within half a percent.
+    glm::dvec3 integral(0.0);
+    for (double nm = 360.0; nm < 830.0; nm += 0.5) integral += glm::dvec3(cieColorMatching(float(nm + 0.25))) * 0.5;
+    EXPECT_NEAR(integral.x, 106.86, 0.6);
+    EXPECT_NEAR(integral.y, 106.86, 0.6);
+    EXPECT_NEAR(integral.z, 106.77, 0.6);
+    // Peak of y-bar near 555 nm with value ~1.
+    EXPECT_NEAR(cieColorMatching(555.0f).y, 1.0f, 0.02f);
+}
+
+TEST(SpectrumToRgb, ConstantSpectrumHasUnitLuminance) {
+    glm::vec3 rgb = sampledSpectrumToLinearSrgb({360.0f, 830.0f}, {1.0f, 1.0f});
+    float luminance = 0.2126f * rgb.x + 0.7152f * rgb.y + 0.0722f * rgb.z;
+    EXPECT_NEAR(luminance, 1.0f, 0.01f);
+    // Equal-energy white is slightly red in sRGB (its white point is E, not D65).
+    EXPECT_GT(rgb.x, rgb.z);
+    // A single sample is a constant spectrum and passes through unchanged.
+    EXPECT_EQ(sampledSpectrumToLinearSrgb({550.0f}, {0.3f}), glm::vec3(0.3f));
+}
+
+TEST(SpectrumToRgb, MatchesMitsubaDataRgbVersionsOfTheSameCornellBox) {
+    // mitsuba-data's cbox ships spectral and RGB variants of the same materials; the RGB
+    // reflectances are Mitsuba's own conversion of the spectral ones (bsdfs-spectral.xml vs
+    // bsdfs-rgb.xml), so they pin the conversion down to a few 1e-3.
+    std::vector<float> wavelengths;
+    for (int nm = 400; nm <= 700; nm += 4) wavelengths.push_back(float(nm));
+    const std::vector<float> red = {
+        0.04f,  0.046f, 0.048f, 0.053f, 0.049f, 0.05f,  0.053f, 0.055f, 0.057f, 0.056f, 0.059f,
+        0.057f, 0.061f, 0.061f, 0.06f,  0.062f, 0.062f, 0.062f, 0.061f, 0.062f, 0.06f,  0.059f,
+        0.057f, 0.058f, 0.058f, 0.058f, 0.056f, 0.055f, 0.056f, 0.059f, 0.057f, 0.055f, 0.059f,
+        0.059f, 0.058f, 0.059f, 0.061f, 0.061f, 0.063f, 0.063f, 0.067f, 0.068f, 0.072f, 0.08f,
+        0.09f,  0.099f, 0.124f, 0.154f, 0.192f, 0.255f, 0.287f, 0.349f, 0.402f, 0.443f, 0.487f,
+        0.513f, 0.558f, 0.584f, 0.62f,  0.606f, 0.609f, 0.651f, 0.612f, 0.61f,  0.65f,  0.638f,
+        0.627f, 0.62f,  0.63f,  0.628f, 0.642f, 0.639f, 0.657f, 0.639f, 0.635f, 0.642f};
+    ASSERT_EQ(red.size(), wavelengths.size());
+    glm::vec3 redRgb = sampledSpectrumToLinearSrgb(wavelengths, red);
+    EXPECT_NEAR(redRgb.x, 0.570068f, 0.005f);
+    EXPECT_NEAR(redRgb.y, 0.0430135f, 0.003f);
+    EXPECT_NEAR(redRgb.z, 0.0443706f, 0.003f);
+    glm::vec3 lightReflectance = sampledSpectrumToLinearSrgb({400, 500, 600, 700}, {0.78f, 0.78f, 0.78f, 0.78f});
+    EXPECT_NEAR(lightReflectance.x, 0.936461f, 0.003f);
+    EXPECT_NEAR(lightReflectance.y, 0.740433f, 0.003f);
+    EXPECT_NEAR(lightReflectance.z, 0.705267f, 0.003f);
+    // The light: green and blue agree with cbox-rgb.xml; its red (18.387) is 11 % below what
+    // the same integral gives (20.64), so the two files' lights are not one conversion apart.
+    glm::vec3 light = sampledSpectrumToLinearSrgb({400, 500, 600, 700}, {0, 8, 15.6f, 18.4f});
+    EXPECT_NEAR(light.y, 10.9873f, 0.02f * 10.9873f);
+    EXPECT_NEAR(light.z, 2.75357f, 0.02f * 2.75357f);
+}
+
+TEST(SpectrumToRgb, SrgbCurve) {
+    EXPECT_FLOAT_EQ(srgbToLinear(0.0f), 0.0f);
+    EXPECT_NEAR(srgbToLinear(1.0f), 1.0f, 1e-6f);
+    EXPECT_NEAR(srgbToLinear(0.5f), 0.214041f, 1e-5f);
+    EXPECT_NEAR(srgbToLinear(0.04045f), 0.04045f / 12.92f, 1e-7f);
+}
+
+double meshArea(const Mesh& mesh) {
+    double area = 0.0;
+    for (const glm::uvec3& t : mesh.triangles) {
+        glm::dvec3 a(mesh.positions[t.x]), b(mesh.positions[t.y]), c(mesh.positions[t.z]);
+        area += 0.5 * glm::length(glm::cross(b - a, c - a));
+    }
+    return area;
+}
+
+// Every triangle's winding normal agrees with its vertices' shading normals, and the geometric
+// normals point away from `inside` (for closed shapes) or along +z (for flat ones).
+void expectConsistentOutwardNormals(const Mesh& mesh, bool closed) {
+    ASSERT_EQ(mesh.normals.size(), mesh.positions.size());
+    ASSERT_EQ(mesh.uvs.size(), mesh.positions.size());
+    for (const glm::uvec3& t : mesh.triangles) {
+        glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
+        glm::vec3 n = glm::cross(b - a, c - a);
+        ASSERT_GT(glm::length(n), 0.0f) << "degenerate triangle";
+        glm::vec3 centroid = (a + b + c) / 3.0f;
+        if (closed) EXPECT_GT(glm::dot(n, centroid), 0.0f);
+        else EXPECT_GT(n.z, 0.0f);
+        for (int i = 0; i < 3; ++i) EXPECT_GT(glm::dot(n, mesh.normals[t[i]]), 0.0f);
+    }
+}
+
+TEST(BuiltinShapes, RectangleIsTheSquareOfSide2) {
+    Mesh mesh = makeRectangleMesh();
+    EXPECT_NEAR(meshArea(mesh), 4.0, 1e-6);
+    expectConsistentOutwardNormals(mesh, false);
+}
+
+TEST(BuiltinShapes, CubeHasSixFlatOutwardFaces) {
+    Mesh mesh = makeCubeMesh();
+    EXPECT_EQ(mesh.triangles.size(), 12u);
+    EXPECT_NEAR(meshArea(mesh), 24.0, 1e-5);
+    expectConsistentOutwardNormals(mesh, true);
+    for (const glm::vec3& p : mesh.positions)
+        EXPECT_FLOAT_EQ(std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}), 1.0f);
+}
+
+TEST(BuiltinShapes, SphereApproximatesTheUnitSphere) {
+    Mesh mesh = makeSphereMesh();
+    // Inscribed polyhedron: area slightly below 4 pi, by less than 0.1 %.
+    double area = meshArea(mesh);
+    EXPECT_LT(area, 4.0 * M_PI);
+    EXPECT_GT(area, 4.0 * M_PI * 0.999);
+    expectConsistentOutwardNormals(mesh, true);
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        EXPECT_NEAR(glm::length(mesh.positions[i]), 1.0f, 1e-6f);
+        EXPECT_NEAR(glm::length(mesh.normals[i] - mesh.positions[i]), 0.0f, 1e-6f);
+    }
+}
+
+TEST(BuiltinShapes, DiskApproximatesTheUnitDisk) {
+    Mesh mesh = makeDiskMesh();
+    EXPECT_LT(meshArea(mesh), M_PI);
+    EXPECT_GT(meshArea(mesh), M_PI * 0.999);
+    expectConsistentOutwardNormals(mesh, false);
+}
+
+}  // namespace
+}  // namespace pg

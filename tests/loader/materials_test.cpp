@@ -1,0 +1,311 @@
+// <bsdf> and <texture> elements: every supported type, both dialects, presets, named IORs,
+// fallbacks with warnings, and errors naming file:line, plugin and parameter.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "loader_test_helpers.h"
+#include "scenes/io/image_io.h"
+#include "scenes/mitsuba/material_tables.h"
+
+namespace pg::loader_test {
+namespace {
+
+using ::testing::HasSubstr;
+
+// The material of the first shape.
+Material materialOf(const Scene& scene) { return scene.materials.at(size_t(scene.meshes.at(0).material)); }
+
+// A cube (line 2) holding `bsdf` (from line 3 on).
+Scene loadBsdf(const std::string& bsdf, const std::string& version = "3.0.0") {
+    return load("<shape type=\"cube\">\n" + bsdf + "\n</shape>", {}, version);
+}
+std::string bsdfError(const std::string& bsdf) {
+    return loadError("<shape type=\"cube\">\n" + bsdf + "\n</shape>");
+}
+
+Rgb constantOf(const Scene& scene, TextureId id) {
+    EXPECT_EQ(scene.textures.at(size_t(id)).type, TextureType::Constant);
+    return scene.textures.at(size_t(id)).value;
+}
+
+void expectRgbNear(Rgb actual, Rgb expected, float tolerance = 1e-5f) {
+    EXPECT_NEAR(actual.x, expected.x, tolerance);
+    EXPECT_NEAR(actual.y, expected.y, tolerance);
+    EXPECT_NEAR(actual.z, expected.z, tolerance);
+}
+
+TEST(Materials, ShapeWithoutBsdfGetsMitsubasDefaultDiffuse) {
+    Scene scene = load("<shape type=\"cube\"/>\n<shape type=\"rectangle\"/>");
+    ASSERT_EQ(scene.materials.size(), 1u);  // one shared default
+    EXPECT_EQ(scene.meshes[0].material, scene.meshes[1].material);
+    EXPECT_EQ(materialOf(scene).type, MaterialType::Diffuse);
+    EXPECT_EQ(constantOf(scene, materialOf(scene).reflectance), Rgb(0.5f));
+}
+
+TEST(Materials, DiffuseReflectanceInEveryColourForm) {
+    auto reflectance = [](const std::string& element) {
+        Scene scene = loadBsdf("<bsdf type=\"diffuse\">" + element + "</bsdf>");
+        return constantOf(scene, materialOf(scene).reflectance);
+    };
+    expectRgbNear(reflectance("<rgb name=\"reflectance\" value=\"0.1, 0.2, 0.3\"/>"), {0.1f, 0.2f, 0.3f});
+    expectRgbNear(reflectance("<rgb name=\"reflectance\" value=\"0.18 0.18 0.18\"/>"), Rgb(0.18f));
+    expectRgbNear(reflectance("<rgb name=\"reflectance\" value=\"0.4\"/>"), Rgb(0.4f));
+    expectRgbNear(reflectance("<srgb name=\"reflectance\" value=\"0.5, 1, 0\"/>"), {0.214041f, 1.0f, 0.0f});
+    expectRgbNear(reflectance("<srgb name=\"reflectance\" value=\"#ff0000\"/>"), {1.0f, 0.0f, 0.0f});
+    expectRgbNear(reflectance("<spectrum name=\"reflectance\" value=\"0.3\"/>"), Rgb(0.3f));
+    expectRgbNear(reflectance("<float name=\"reflectance\" value=\"0.7\"/>"), Rgb(0.7f));
+    Rgb spectral = reflectance("<spectrum name=\"reflectance\" value=\"400:0.78, 500:0.78, 600:0.78, 700:0.78\"/>");
+    expectRgbNear(spectral, {0.936461f, 0.740433f, 0.705267f}, 0.02f);  // Mitsuba's own numbers
+    Rgb listed = reflectance(
+        "<spectrum name=\"reflectance\" wavelengths=\"400, 500, 600, 700\" values=\"0.78, 0.78, 0.78, 0.78\"/>");
+    expectRgbNear(listed, spectral);
+    EXPECT_EQ(materialOf(loadBsdf("<bsdf type=\"diffuse\"/>")).twoSided, false);
+}
+
+TEST(Materials, BadColoursNameLineAndParameter) {
+    for (const char* element :
+         {"<rgb name=\"reflectance\" value=\"0.1, 0.2\"/>", "<rgb name=\"reflectance\" value=\"nan\"/>",
+          "<rgb name=\"reflectance\" value=\"1 2 inf\"/>", "<spectrum name=\"reflectance\" value=\"500:1, 400:1\"/>",
+          "<spectrum name=\"reflectance\" value=\"400:x\"/>", "<srgb name=\"reflectance\" value=\"#12\"/>",
+          "<string name=\"reflectance\" value=\"red\"/>"}) {
+        std::string message = bsdfError(std::string("<bsdf type=\"diffuse\">\n") + element + "\n</bsdf>");
+        EXPECT_THAT(message, HasSubstr("test.xml:4")) << element;
+        EXPECT_THAT(message, HasSubstr("reflectance")) << element;
+    }
+}
+
+TEST(Materials, OutOfRangeSpectralReflectanceIsClampedWithWarning) {
+    Scene scene = loadBsdf("<bsdf type=\"diffuse\"><spectrum name=\"reflectance\" value=\"400:0, 600:5, 700:5\"/></bsdf>");
+    Rgb value = constantOf(scene, materialOf(scene).reflectance);
+    EXPECT_LE(value.x, 1.0f);
+    EXPECT_EQ(countWarningsContaining(scene, "clamped"), 1);
+}
+
+TEST(Materials, TwoSidedWrapsItsInnerBsdf) {
+    Scene scene = load(
+        "<bsdf type=\"twosided\" id=\"wall\"><bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.2\"/></bsdf></bsdf>\n"
+        "<shape type=\"rectangle\"><ref id=\"wall\"/></shape>\n<shape type=\"cube\"><ref id=\"wall\"/></shape>");
+    ASSERT_EQ(scene.materials.size(), 1u);  // one material shared by both shapes
+    EXPECT_TRUE(materialOf(scene).twoSided);
+    EXPECT_EQ(materialOf(scene).name, "wall");
+    EXPECT_EQ(constantOf(scene, materialOf(scene).reflectance), Rgb(0.2f));
+    EXPECT_THAT(bsdfError("<bsdf type=\"twosided\"/>"), HasSubstr("test.xml:3"));
+}
+
+TEST(Materials, ConductorPresetsAndExplicitEtaK) {
+    Material aluminium = materialOf(loadBsdf("<bsdf type=\"conductor\"><string name=\"material\" value=\"Al\"/></bsdf>"));
+    EXPECT_EQ(aluminium.type, MaterialType::Conductor);
+    expectRgbNear(aluminium.eta, mitsuba::lookupConductorPreset("Al")->eta);
+    expectRgbNear(aluminium.k, mitsuba::lookupConductorPreset("Al")->k);
+    for (const char* name : {"Cu", "Au", "Ag", "Al", "Cr", "Fe", "Ni", "W", "none"})
+        EXPECT_NE(mitsuba::lookupConductorPreset(name), nullptr) << name;
+    // veach-mis writes copper out by hand; the preset agrees with it.
+    expectRgbNear(mitsuba::lookupConductorPreset("Cu")->eta, {0.200438f, 0.924033f, 1.10221f}, 1e-5f);
+    // 3.x defaults to a perfect mirror, 0.6 to copper.
+    Material mirror = materialOf(loadBsdf("<bsdf type=\"conductor\"/>"));
+    expectRgbNear(mirror.eta, Rgb(0.0f));
+    expectRgbNear(mirror.k, Rgb(1.0f));
+    Material copper = materialOf(loadBsdf("<bsdf type=\"conductor\"/>", "0.6.0"));
+    expectRgbNear(copper.eta, mitsuba::lookupConductorPreset("Cu")->eta);
+    Material explicitIor = materialOf(loadBsdf(
+        "<bsdf type=\"conductor\"><rgb name=\"eta\" value=\"0.2, 0.9, 1.1\"/><rgb name=\"k\" value=\"3.9, 2.4, 2.1\"/>"
+        "<rgb name=\"specular_reflectance\" value=\"0.3\"/></bsdf>"));
+    expectRgbNear(explicitIor.eta, {0.2f, 0.9f, 1.1f});
+    expectRgbNear(explicitIor.k, {3.9f, 2.4f, 2.1f});
+    std::string message = bsdfError("<bsdf type=\"conductor\">\n<string name=\"material\" value=\"Unobtainium\"/>\n</bsdf>");
+    EXPECT_THAT(message, HasSubstr("test.xml:4"));
+    EXPECT_THAT(message, HasSubstr("material"));
+    EXPECT_THAT(message, HasSubstr("Unobtainium"));
+}
+
+TEST(Materials, RoughConductorGgxBeckmannAndAnisotropy) {
+    Scene scene = load(
+        "<shape type=\"cube\"><bsdf type=\"roughconductor\"><string name=\"distribution\" value=\"ggx\"/>"
+        "<float name=\"alpha_u\" value=\"0.2\"/><float name=\"alpha_v\" value=\"0.05\"/></bsdf></shape>\n"
+        "<shape type=\"cube\"><bsdf type=\"roughconductor\"><float name=\"alpha\" value=\"0.3\"/></bsdf></shape>\n"
+        "<shape type=\"cube\"><bsdf type=\"roughconductor\"><float name=\"alpha\" value=\"0.4\"/></bsdf></shape>");
+    const Material& ggx = scene.materials[size_t(scene.meshes[0].material)];
+    EXPECT_EQ(ggx.type, MaterialType::RoughConductor);
+    EXPECT_FLOAT_EQ(ggx.alphaU, 0.2f);
+    EXPECT_FLOAT_EQ(ggx.alphaV, 0.05f);
+    const Material& beckmann = scene.materials[size_t(scene.meshes[1].material)];
+    EXPECT_FLOAT_EQ(beckmann.alphaU, 0.3f);
+    EXPECT_FLOAT_EQ(beckmann.alphaV, 0.3f);
+    // Beckmann (the default) maps to GGX with exactly one warning for the scene.
+    EXPECT_EQ(countWarningsContaining(scene, "beckmann"), 1) << allWarnings(scene);
+    EXPECT_THAT(bsdfError("<bsdf type=\"roughconductor\">\n<string name=\"distribution\" value=\"phong\"/>\n</bsdf>"),
+                HasSubstr("test.xml:4"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"roughconductor\">\n<float name=\"alpha\" value=\"-1\"/>\n</bsdf>"),
+                HasSubstr("alpha"));
+    // Textured roughness is not supported: an error naming the parameter.
+    std::string textured = bsdfError(
+        "<bsdf type=\"roughconductor\">\n<texture type=\"checkerboard\" name=\"alpha\"/>\n</bsdf>");
+    EXPECT_THAT(textured, HasSubstr("test.xml:4"));
+    EXPECT_THAT(textured, HasSubstr("alpha"));
+}
+
+TEST(Materials, DielectricsWithNamedAndNumericIors) {
+    Scene scene = load(
+        "<shape type=\"cube\"><bsdf type=\"dielectric\"><string name=\"int_ior\" value=\"water\"/>"
+        "<string name=\"ext_ior\" value=\"vacuum\"/></bsdf></shape>\n"
+        "<shape type=\"cube\"><bsdf type=\"thindielectric\"><float name=\"intIOR\" value=\"1.7\"/></bsdf></shape>\n"
+        "<shape type=\"cube\"><bsdf type=\"roughdielectric\"><string name=\"int_ior\" value=\"acrylic glass\"/>"
+        "<string name=\"distribution\" value=\"ggx\"/><float name=\"alpha\" value=\"0.01\"/></bsdf></shape>\n"
+        "<shape type=\"cube\"><bsdf type=\"dielectric\"/></shape>");
+    const Material& water = scene.materials[size_t(scene.meshes[0].material)];
+    EXPECT_EQ(water.type, MaterialType::Dielectric);
+    EXPECT_FLOAT_EQ(water.intIor, 1.333f);
+    EXPECT_FLOAT_EQ(water.extIor, 1.0f);
+    const Material& thin = scene.materials[size_t(scene.meshes[1].material)];
+    EXPECT_EQ(thin.type, MaterialType::ThinDielectric);
+    EXPECT_FLOAT_EQ(thin.intIor, 1.7f);
+    const Material& rough = scene.materials[size_t(scene.meshes[2].material)];
+    EXPECT_EQ(rough.type, MaterialType::RoughDielectric);
+    EXPECT_FLOAT_EQ(rough.intIor, 1.49f);
+    EXPECT_FLOAT_EQ(rough.alphaU, 0.01f);
+    const Material& defaults = scene.materials[size_t(scene.meshes[3].material)];
+    EXPECT_FLOAT_EQ(defaults.intIor, 1.5046f);  // bk7
+    EXPECT_FLOAT_EQ(defaults.extIor, 1.000277f);  // air
+    for (const char* name : {"vacuum", "air", "water", "acrylic glass", "bk7", "polypropylene", "diamond"}) {
+        float ior = 0.0f;
+        EXPECT_TRUE(mitsuba::lookupNamedIor(name, &ior)) << name;
+    }
+    std::string message = bsdfError("<bsdf type=\"dielectric\">\n<string name=\"int_ior\" value=\"jelly\"/>\n</bsdf>");
+    EXPECT_THAT(message, HasSubstr("test.xml:4"));
+    EXPECT_THAT(message, HasSubstr("int_ior"));
+    EXPECT_THAT(message, HasSubstr("jelly"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"dielectric\">\n<float name=\"int_ior\" value=\"-2\"/>\n</bsdf>"),
+                HasSubstr("int_ior"));
+}
+
+TEST(Materials, PlasticAndRoughPlastic) {
+    Scene scene = load(
+        "<shape type=\"cube\"><bsdf type=\"plastic\"><rgb name=\"diffuse_reflectance\" value=\"0.94, 0.27, 0.36\"/>"
+        "<float name=\"int_ior\" value=\"1.9\"/><boolean name=\"nonlinear\" value=\"true\"/></bsdf></shape>\n"
+        "<shape type=\"cube\"><bsdf type=\"roughplastic\"><string name=\"distribution\" value=\"ggx\"/>"
+        "<float name=\"alpha\" value=\"0.2\"/></bsdf></shape>");
+    const Material& plastic = scene.materials[size_t(scene.meshes[0].material)];
+    EXPECT_EQ(plastic.type, MaterialType::Plastic);
+    expectRgbNear(constantOf(scene, plastic.reflectance), {0.94f, 0.27f, 0.36f});
+    EXPECT_FLOAT_EQ(plastic.intIor, 1.9f);
+    EXPECT_TRUE(plastic.nonlinear);
+    const Material& rough = scene.materials[size_t(scene.meshes[1].material)];
+    EXPECT_EQ(rough.type, MaterialType::RoughPlastic);
+    EXPECT_FLOAT_EQ(rough.intIor, 1.49f);  // polypropylene default
+    EXPECT_FLOAT_EQ(rough.alphaU, 0.2f);
+    expectRgbNear(constantOf(scene, rough.reflectance), Rgb(0.5f));
+}
+
+TEST(Materials, MaskAndBumpmapWarnAndUseTheInnerBsdf) {
+    Scene scene = load(
+        "<shape type=\"cube\"><bsdf type=\"mask\"><float name=\"opacity\" value=\"0.5\"/>"
+        "<bsdf type=\"conductor\"/></bsdf></shape>\n"
+        "<shape type=\"cube\"><bsdf type=\"bumpmap\"><texture type=\"checkerboard\"/>"
+        "<bsdf type=\"plastic\"/></bsdf></shape>");
+    EXPECT_EQ(scene.materials[size_t(scene.meshes[0].material)].type, MaterialType::Conductor);
+    EXPECT_EQ(scene.materials[size_t(scene.meshes[1].material)].type, MaterialType::Plastic);
+    EXPECT_EQ(countWarningsContaining(scene, "'mask' is not supported"), 1) << allWarnings(scene);
+    EXPECT_EQ(countWarningsContaining(scene, "'bumpmap' is not supported"), 1) << allWarnings(scene);
+}
+
+TEST(Materials, UnknownTypeAndUnusedParameters) {
+    std::string message = bsdfError("<bsdf type=\"principled\"/>");
+    EXPECT_THAT(message, HasSubstr("test.xml:3"));
+    EXPECT_THAT(message, HasSubstr("principled"));
+    Scene scene = loadBsdf("<bsdf type=\"diffuse\">\n<float name=\"sheen\" value=\"1\"/>\n</bsdf>");
+    ASSERT_EQ(countWarningsContaining(scene, "sheen"), 1);
+    EXPECT_EQ(countWarningsContaining(scene, "test.xml:4"), 1) << allWarnings(scene);
+    EXPECT_EQ(countWarningsContaining(scene, "bsdf 'diffuse'"), 1) << allWarnings(scene);
+    EXPECT_THAT(bsdfError("<bsdf type=\"diffuse\">\n<rgb name=\"reflectance\" value=\"1\"/>\n"
+                          "<rgb name=\"reflectance\" value=\"1\"/></bsdf>"),
+                HasSubstr("twice"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"diffuse\">\n<wobble/>\n</bsdf>"), HasSubstr("test.xml:4"));
+}
+
+TEST(Materials, LegacyCamelCaseDialect) {
+    Scene scene = loadBsdf(
+        "<bsdf type=\"roughplastic\"><srgb name=\"diffuseReflectance\" value=\"1, 1, 1\"/>"
+        "<float name=\"intIOR\" value=\"1.6\"/><float name=\"extIOR\" value=\"1.1\"/>"
+        "<float name=\"alpha\" value=\"0.3\"/><string name=\"distribution\" value=\"ggx\"/></bsdf>",
+        "0.6.0");
+    Material material = materialOf(scene);
+    EXPECT_FLOAT_EQ(material.intIor, 1.6f);
+    EXPECT_FLOAT_EQ(material.extIor, 1.1f);
+    expectRgbNear(constantOf(scene, material.reflectance), Rgb(1.0f));
+    EXPECT_TRUE(scene.warnings.empty()) << allWarnings(scene);
+}
+
+TEST(Textures, CheckerboardWithToUvAndRefByName) {
+    Scene scene = load(
+        "<texture type=\"checkerboard\" id=\"checks\"><rgb name=\"color0\" value=\"0.4\"/>"
+        "<rgb name=\"color1\" value=\"0.2\"/><transform name=\"to_uv\"><scale x=\"8\" y=\"8\"/></transform></texture>\n"
+        "<bsdf type=\"diffuse\" id=\"plane\"><ref name=\"reflectance\" id=\"checks\"/></bsdf>\n"
+        "<shape type=\"rectangle\"><ref name=\"bsdf\" id=\"plane\"/></shape>");
+    const Texture& texture = scene.textures[size_t(materialOf(scene).reflectance)];
+    EXPECT_EQ(texture.type, TextureType::Checkerboard);
+    EXPECT_EQ(texture.color0, Rgb(0.4f));
+    EXPECT_EQ(texture.color1, Rgb(0.2f));
+    glm::vec3 uv = texture.uvTransform * glm::vec3(0.5f, 0.25f, 1.0f);
+    EXPECT_FLOAT_EQ(uv.x, 4.0f);
+    EXPECT_FLOAT_EQ(uv.y, 2.0f);
+    EXPECT_TRUE(scene.warnings.empty()) << allWarnings(scene);
+}
+
+TEST(Textures, BitmapReadsTheImageOnceWithFilterWrapAndUvScale) {
+    TemporaryFolder folder;
+    Image image;
+    image.width = 2;
+    image.height = 2;
+    image.rgb = {1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1};
+    std::string path = folder.path("tex.exr");
+    writeExr(path, image);
+    std::string xml =
+        "<scene version=\"0.6.0\">\n"
+        "<texture type=\"bitmap\" id=\"t\"><string name=\"filename\" value=\"tex.exr\"/>"
+        "<string name=\"filterType\" value=\"nearest\"/><string name=\"wrapMode\" value=\"clamp\"/>"
+        "<float name=\"uscale\" value=\"2\"/><float name=\"voffset\" value=\"0.5\"/></texture>\n"
+        "<shape type=\"cube\"><bsdf type=\"diffuse\"><ref name=\"reflectance\" id=\"t\"/></bsdf></shape>\n"
+        "<shape type=\"cube\"><bsdf type=\"plastic\"><ref name=\"diffuseReflectance\" id=\"t\"/></bsdf></shape>\n"
+        "</scene>";
+    Scene scene = loadMitsubaSceneFromString(xml, folder.path("scene.xml"));
+    ASSERT_EQ(scene.images.size(), 1u);
+    ASSERT_EQ(scene.textures.size(), 2u);  // the bitmap once, plus the plastic's specular constant
+    const Texture& texture = scene.textures[size_t(materialOf(scene).reflectance)];
+    EXPECT_EQ(texture.type, TextureType::Bitmap);
+    EXPECT_EQ(texture.filter, TextureFilter::Nearest);
+    EXPECT_EQ(texture.wrap, TextureWrap::Clamp);
+    glm::vec3 uv = texture.uvTransform * glm::vec3(0.25f, 0.25f, 1.0f);
+    EXPECT_FLOAT_EQ(uv.x, 0.5f);
+    EXPECT_FLOAT_EQ(uv.y, 0.75f);
+    EXPECT_EQ(scene.images[0].width, 2);
+}
+
+TEST(Textures, MissingBitmapIsAnErrorNamingTheParameter) {
+    std::string message = loadError(
+        "<shape type=\"cube\"><bsdf type=\"diffuse\">\n<texture type=\"bitmap\" name=\"reflectance\">\n"
+        "<string name=\"filename\" value=\"does-not-exist.png\"/></texture></bsdf></shape>");
+    EXPECT_THAT(message, HasSubstr("test.xml:4"));
+    EXPECT_THAT(message, HasSubstr("filename"));
+    EXPECT_THAT(message, HasSubstr("does-not-exist.png"));
+    TemporaryFolder folder;
+    folder.write("garbage.png", "this is not an image");
+    std::string unreadable = [&] {
+        try {
+            loadMitsubaSceneFromString(
+                sceneXml("<shape type=\"cube\"><bsdf type=\"diffuse\">\n<texture type=\"bitmap\" name=\"reflectance\">"
+                         "<string name=\"filename\" value=\"garbage.png\"/></texture></bsdf></shape>"),
+                folder.path("scene.xml"));
+        } catch (const SceneError& error) {
+            return std::string(error.what());
+        }
+        return std::string();
+    }();
+    EXPECT_THAT(unreadable, HasSubstr("scene.xml:3"));
+    EXPECT_THAT(unreadable, HasSubstr("garbage.png"));
+    EXPECT_THAT(loadError("<texture type=\"gridtexture\" id=\"g\"/>\n"
+                          "<shape type=\"cube\"><bsdf type=\"diffuse\"><ref name=\"reflectance\" id=\"g\"/></bsdf></shape>"),
+                HasSubstr("gridtexture"));
+}
+
+}  // namespace
+}  // namespace pg::loader_test

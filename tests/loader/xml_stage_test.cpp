@@ -1,0 +1,170 @@
+// The textual stage: malformed XML, <default> and $name substitution with -D overrides,
+// <include> with relative paths and cycle detection, ids and refs.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "loader_test_helpers.h"
+#include "scenes/mitsuba/xml_nodes.h"
+
+namespace pg::loader_test {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(XmlStage, MalformedXmlNamesFileLineAndColumn) {
+    std::string xml = "<scene version=\"3.0.0\">\n  <shape type=\"cube\">\n    <float name=\"x\" value=\"1\">\n</scene>\n";
+    try {
+        loadMitsubaSceneFromString(xml, "broken.xml");
+        FAIL() << "malformed XML loaded";
+    } catch (const SceneError& error) {
+        EXPECT_THAT(error.what(), HasSubstr("broken.xml:4:"));
+        EXPECT_THAT(error.what(), HasSubstr("malformed XML"));
+    }
+}
+
+TEST(XmlStage, RootMustBeScene) {
+    try {
+        loadMitsubaSceneFromString("<shape type=\"cube\"/>", "root.xml");
+        FAIL();
+    } catch (const SceneError& error) {
+        EXPECT_THAT(error.what(), HasSubstr("root.xml:1"));
+        EXPECT_THAT(error.what(), HasSubstr("<scene>"));
+    }
+}
+
+TEST(XmlStage, NodesRememberTheirLines) {
+    mitsuba::XmlDocument document = mitsuba::parseXmlString(
+        "<scene version=\"0.6.0\">\n\n  <shape type=\"cube\">\n    <float name=\"a\" value=\"1\"/>\n"
+        "  </shape>\n</scene>",
+        "lines.xml", {});
+    ASSERT_EQ(document.root.children.size(), 1u);
+    EXPECT_EQ(document.root.children[0].location.line, 3);
+    EXPECT_EQ(document.root.children[0].children[0].location.line, 4);
+    EXPECT_EQ(document.majorVersion, 0);
+    EXPECT_EQ(document.version, "0.6.0");
+}
+
+TEST(XmlStage, DefaultsSubstituteAndOverridesWin) {
+    const std::string body =
+        "<default name=\"spp\" value=\"7\"/>\n"
+        "<default name=\"res\" value=\"32\"/>\n"
+        "<default name=\"resx\" value=\"48\"/>\n"
+        "<sensor type=\"perspective\">\n"
+        "  <sampler type=\"independent\"><integer name=\"sample_count\" value=\"$spp\"/></sampler>\n"
+        "  <film type=\"hdrfilm\"><integer name=\"width\" value=\"$resx\"/>"
+        "<integer name=\"height\" value=\"$res\"/></film>\n"
+        "</sensor>";
+    Scene scene = load(body);
+    EXPECT_EQ(scene.settings.samplesPerPixel, 7);
+    EXPECT_EQ(scene.film.width, 48);  // $resx is not $res followed by "x"
+    EXPECT_EQ(scene.film.height, 32);
+
+    MitsubaLoadOptions options;
+    options.parameters["spp"] = "3";
+    options.parameters["res"] = "16";
+    Scene overridden = load(body, options);
+    EXPECT_EQ(overridden.settings.samplesPerPixel, 3);
+    EXPECT_EQ(overridden.film.height, 16);
+    EXPECT_EQ(overridden.film.width, 48);
+}
+
+TEST(XmlStage, DefaultAfterUseStillApplies) {
+    Scene scene = load(
+        "<integrator type=\"path\"><integer name=\"max_depth\" value=\"$depth\"/></integrator>\n"
+        "<default name=\"depth\" value=\"9\"/>");
+    EXPECT_EQ(scene.settings.maxDepth, 9);
+}
+
+TEST(XmlStage, UndefinedParameterIsAnErrorWithLine) {
+    std::string message = loadError(
+        "<integrator type=\"path\">\n  <integer name=\"max_depth\" value=\"$depth\"/>\n</integrator>");
+    EXPECT_THAT(message, HasSubstr("test.xml:3"));
+    EXPECT_THAT(message, HasSubstr("$depth"));
+}
+
+TEST(XmlStage, UnusedOverrideIsReported) {
+    MitsubaLoadOptions options;
+    options.parameters["nothing_uses_this"] = "1";
+    Scene scene = load("", options);
+    EXPECT_EQ(countWarningsContaining(scene, "nothing_uses_this"), 1) << allWarnings(scene);
+}
+
+TEST(XmlStage, DefaultWithoutValueIsAnError) {
+    EXPECT_THAT(loadError("<default name=\"x\"/>"), HasSubstr("test.xml:2"));
+}
+
+TEST(XmlStage, IncludeIsRelativeToTheIncludingFile) {
+    TemporaryFolder folder;
+    folder.write("fragments/materials.xml",
+                 "<scene version=\"3.0.0\">\n<bsdf type=\"diffuse\" id=\"grey\">"
+                 "<rgb name=\"reflectance\" value=\"0.25\"/></bsdf>\n"
+                 "<include filename=\"more/shape.xml\"/>\n</scene>");
+    folder.write("fragments/more/shape.xml",
+                 "<scene version=\"3.0.0\">\n<shape type=\"rectangle\"><ref id=\"grey\"/></shape>\n</scene>");
+    std::string main = folder.write(
+        "main.xml", "<scene version=\"3.0.0\">\n<include filename=\"fragments/materials.xml\"/>\n</scene>");
+    Scene scene = loadMitsubaScene(main);
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    const Material& material = scene.materials[size_t(scene.meshes[0].material)];
+    EXPECT_EQ(material.name, "grey");
+    EXPECT_FLOAT_EQ(scene.textures[size_t(material.reflectance)].value.x, 0.25f);
+    // The shape remembers the file it came from.
+    EXPECT_THAT(scene.meshes[0].source.file, HasSubstr("shape.xml"));
+    EXPECT_EQ(scene.meshes[0].source.line, 2);
+}
+
+TEST(XmlStage, IncludeCycleIsDetected) {
+    TemporaryFolder folder;
+    folder.write("a.xml", "<scene version=\"3.0.0\">\n<include filename=\"b.xml\"/>\n</scene>");
+    folder.write("b.xml", "<scene version=\"3.0.0\">\n\n<include filename=\"a.xml\"/>\n</scene>");
+    try {
+        loadMitsubaScene(folder.path("a.xml"));
+        FAIL() << "include cycle not detected";
+    } catch (const SceneError& error) {
+        EXPECT_THAT(error.what(), HasSubstr("b.xml:3"));
+        EXPECT_THAT(error.what(), HasSubstr("include cycle"));
+    }
+}
+
+TEST(XmlStage, MissingIncludeNamesTheCandidates) {
+    std::string message = loadError("<include filename=\"nope/missing.xml\"/>");
+    EXPECT_THAT(message, HasSubstr("test.xml:2"));
+    EXPECT_THAT(message, HasSubstr("missing.xml"));
+}
+
+TEST(XmlStage, MissingSceneFileIsAnError) {
+    EXPECT_THROW(loadMitsubaScene("/nonexistent/folder/scene.xml"), SceneError);
+}
+
+TEST(XmlStage, DuplicateIdIsAnError) {
+    std::string message = loadError("<bsdf type=\"diffuse\" id=\"a\"/>\n<bsdf type=\"diffuse\" id=\"a\"/>");
+    EXPECT_THAT(message, HasSubstr("test.xml:3"));
+    EXPECT_THAT(message, HasSubstr("test.xml:2"));
+}
+
+TEST(XmlStage, RefMayPointForwardAndMustExist) {
+    Scene scene = load("<shape type=\"cube\"><ref id=\"later\"/></shape>\n"
+                       "<bsdf type=\"diffuse\" id=\"later\"/>");
+    EXPECT_EQ(scene.materials[size_t(scene.meshes[0].material)].name, "later");
+    std::string message = loadError("<shape type=\"cube\">\n  <ref id=\"nowhere\"/>\n</shape>");
+    EXPECT_THAT(message, HasSubstr("test.xml:3"));
+    EXPECT_THAT(message, HasSubstr("nowhere"));
+}
+
+TEST(XmlStage, MissingVersionWarns) {
+    Scene scene = loadMitsubaSceneFromString("<scene><shape type=\"cube\"/></scene>", "v.xml");
+    EXPECT_EQ(countWarningsContaining(scene, "version"), 1);
+}
+
+TEST(XmlStage, WarningCallbackSeesEveryWarningOnce) {
+    static int calls = 0;
+    calls = 0;
+    MitsubaLoadOptions options;
+    options.warningCallback = [](const std::string&) { ++calls; };
+    Scene scene = load("<shape type=\"cube\"><float name=\"bogus\" value=\"1\"/></shape>", options);
+    EXPECT_EQ(calls, int(scene.warnings.size()));
+    EXPECT_EQ(countWarningsContaining(scene, "bogus"), 1);
+}
+
+}  // namespace
+}  // namespace pg::loader_test
