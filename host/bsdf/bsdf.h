@@ -45,6 +45,9 @@ struct BsdfParams {
 
 BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::vec2 uv);
 
+// etaScale of a refraction is etap^2 with etap = IOR on wi's side / IOR on wo's side (2.25 for
+// a camera path entering glass of IOR 1.5 from air): throughput * etaScale cancels the
+// 1/etap^2 radiance scaling, as pbrt-v4's Russian roulette uses it. 1 for everything else.
 struct BsdfSample {
     glm::vec3 wi{0.0f};
     Rgb f{0.0f};

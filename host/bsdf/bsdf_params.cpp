@@ -1,4 +1,4 @@
-// resolveBsdfParams: textures evaluated at the hit's uv, IORs made relative to the exterior,
+// resolveBsdfParams: textures evaluated at the hit's uv, eta1 = intIor / extIor,
 // roughness clamped to the range the microfacet code is robust in.
 #include <algorithm>
 #include <cmath>
@@ -31,9 +31,11 @@ BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::
     params.reflectance = textureOr(scene, material.reflectance, uv, Rgb(0.5f));
     params.specularReflectance = textureOr(scene, material.specularReflectance, uv, Rgb(1.0f));
     params.specularTransmittance = textureOr(scene, material.specularTransmittance, uv, Rgb(1.0f));
+    // Conductors: the loader has already made eta + i k relative to the exterior (Mitsuba 0.6's
+    // ext_eta divides it; Mitsuba 3 has no exterior medium for conductors), so it is used as is.
+    params.eta = material.eta;
+    params.k = material.k;
     const float exteriorIor = positiveOr(material.extIor, 1.0f);
-    params.eta = material.eta / exteriorIor;
-    params.k = material.k / exteriorIor;
     params.eta1 = positiveOr(material.intIor, 1.5046f) / exteriorIor;
     params.alphaU = clampedAlpha(material.alphaU);
     params.alphaV = clampedAlpha(material.alphaV);

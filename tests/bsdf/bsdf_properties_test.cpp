@@ -315,8 +315,9 @@ TEST(BsdfProperties, ResolveEvaluatesTexturesAndRelativeIors) {
     EXPECT_EQ(p.specularReflectance, Rgb(0.25f, 0.5f, 0.75f));
     EXPECT_EQ(p.specularTransmittance, Rgb(1.0f));
     EXPECT_EQ(p.reflectance, Rgb(0.5f));  // Mitsuba's default
-    EXPECT_NEAR(p.eta.x, 0.16f, 1e-6f);
-    EXPECT_NEAR(p.k.z, 1.6f, 1e-6f);
+    // Conductor IORs arrive relative to the exterior already (the loader divides by ext_eta).
+    EXPECT_EQ(p.eta, material.eta);
+    EXPECT_EQ(p.k, material.k);
     EXPECT_NEAR(p.eta1, 1.5f, 1e-6f);
     EXPECT_EQ(p.alphaU, kMinGgxAlpha);
     EXPECT_EQ(p.alphaV, 0.3f);
