@@ -15,6 +15,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(PG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PG_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 
+option(PG_FUZZ "Build the libFuzzer targets in tools/fuzz (needs clang)" OFF)
+
+if(PG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PG_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  # Libraries get coverage instrumentation; only the targets link the fuzzer's main().
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 if(PG_SANITIZE)
   # Every finding is fatal so that a test that trips a sanitizer fails.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
@@ -85,5 +97,16 @@ if(PG_BUILD_TESTS)
           DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
       endif()
     endif()
+  endforeach()
+endif()
+
+# --- tools/fuzz/: libFuzzer targets for every reader of outside data (PG_FUZZ=ON) ------------
+if(PG_FUZZ)
+  file(GLOB PG_FUZZ_SOURCES CONFIGURE_DEPENDS tools/fuzz/fuzz_*.cpp)
+  foreach(fuzz_source ${PG_FUZZ_SOURCES})
+    get_filename_component(fuzz_name ${fuzz_source} NAME_WE)
+    add_executable(${fuzz_name} ${fuzz_source})
+    target_link_libraries(${fuzz_name} PRIVATE pg_scenes pg_guiding)
+    target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()
