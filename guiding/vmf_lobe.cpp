@@ -112,9 +112,9 @@ float vmfEvaluate(const VMFLobe& lobe, glm::vec3 direction) {
 
 // ---- Sampling -------------------------------------------------------------------------------
 
-float sampleVMFCosine(float kappa, float u) {
+float sampleVMFOneMinusCosine(float kappa, float u) {
     u = std::clamp(u, 0.0f, 1.0f);
-    if (!(kappa > 0.0f)) return std::clamp(1.0f - 2.0f * u, -1.0f, 1.0f);
+    if (!(kappa > 0.0f)) return 2.0f * u;
     kappa = std::min(kappa, kMaxKappa);
     // Jakob 2012 with u -> 1 - u: w - 1 = log(1 - u + u exp(-2k)) / k.
     float wMinusOne;
@@ -124,14 +124,18 @@ float sampleVMFCosine(float kappa, float u) {
         wMinusOne = std::log((1.0f - u) + u * std::exp(-2.0f * kappa)) / kappa;
     }
     if (!(wMinusOne >= -2.0f)) wMinusOne = -2.0f;  // also catches -inf from log(0)
-    return std::min(1.0f, 1.0f + wMinusOne);
+    return std::min(2.0f, std::max(0.0f, -wMinusOne));
+}
+
+float sampleVMFCosine(float kappa, float u) {
+    return std::clamp(1.0f - sampleVMFOneMinusCosine(kappa, u), -1.0f, 1.0f);
 }
 
 glm::vec3 sampleVMF(glm::vec3 mean, float kappa, glm::vec2 u) {
-    const float cosTheta = sampleVMFCosine(kappa, u.x);
-    // sin^2 = 1 - w^2 = -(w - 1)(w + 1), formed from w - 1 to keep precision near the mean.
-    const float wMinusOne = cosTheta - 1.0f;
-    const float sinTheta = safeSqrt(-wMinusOne * (2.0f + wMinusOne));
+    const float oneMinusCos = sampleVMFOneMinusCosine(kappa, u.x);
+    // sin^2 = 1 - w^2 = (1 - w)(1 + w), formed from 1 - w to keep precision near the mean.
+    const float sinTheta = safeSqrt(oneMinusCos * (2.0f - oneMinusCos));
+    const float cosTheta = 1.0f - oneMinusCos;
     const float phi = 2.0f * kPi * u.y;
     const OrthonormalBasis frame = buildOrthonormalBasis(mean);
     return frame.toWorld(sphericalDirection(sinTheta, cosTheta, phi));

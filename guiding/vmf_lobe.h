@@ -75,6 +75,10 @@ float vmfEvaluate(const VMFLobe& lobe, glm::vec3 direction);
 //   u: uniform in [0, 1).  returns w in [-1, 1].
 float sampleVMFCosine(float kappa, float u);
 
+// 1 - w of the same sample, kept at full relative precision (w itself is quantised to 6e-8
+// near 1 in float, which would be most of 1 - w for kappa >= 1e5). In [0, 2].
+float sampleVMFOneMinusCosine(float kappa, float u);
+
 // Draws a direction from v(. | mean, kappa).
 //   mean: unit mean direction.  kappa >= 0.  u: two independent uniforms in [0, 1).
 //   returns a unit direction; its pdf is vmfPdf(kappa, dot(mean, result)).
@@ -85,7 +89,8 @@ glm::vec3 sampleVMF(glm::vec3 mean, float kappa, glm::vec2 u);
 // Banerjee et al. (2005) estimate of kappa from the mean cosine rbar (Eq. 15):
 //   kappa = (3 rbar - rbar^3) / (1 - rbar^2), with 1 - rbar^2 formed as (1 - rbar)(1 + rbar).
 //   rbar: mean resultant length; values <= 0 (or NaN) give 0, values >= 1 give kMaxKappa.
-//   returns kappa in [0, kMaxKappa]. Relative error vs the exact inverse of Eq. 43 is < 3 %.
+//   returns kappa in [0, kMaxKappa]. Relative error vs the exact inverse of Eq. 43 is < 5 %
+//   (largest, 4.9 %, near kappa = 5; exact in both limits kappa -> 0 and kappa -> inf).
 float meanCosineToKappa(float rbar);
 double meanCosineToKappa(double rbar);
 
