@@ -14,8 +14,9 @@
 // The last column, Embree rays/s divided by integrator rays/s, is the integrator's overhead
 // over pure ray traversal (shading, sampling, film, BVH build): 1 would mean no overhead. The
 // integrator's wall time includes its BVH build; the replay's BVH is built before timing.
-// "CPU share" shows how much of the cores the timed render actually got (a busy machine
-// lowers all absolute rates; the ratio, measured in the same run, is less affected).
+// The same rates per second of process CPU time follow (less sensitive to other processes on
+// the machine), and "CPU share" shows how much of the cores the timed render actually got: a
+// busy machine lowers every wall-time rate, less so the ratios measured in the same run.
 #include <time.h>
 
 #include <algorithm>
@@ -58,9 +59,17 @@ struct BenchRow {
     size_t recordedRays = 0;
     double shadowRayFraction = 0;
     double embreeRaysPerSecond = 0;
+    // The same rates per second of process CPU time (all threads): less sensitive than wall
+    // time to other processes sharing the cores.
+    double raysPerCpuSecond = 0, embreeRaysPerCpuSecond = 0;
     // Process CPU time of the timed render / (wall time * threads): below 1 when other
-    // processes shared the cores, which depresses every absolute number in the row.
+    // processes shared the cores, which depresses every wall-time rate in the row.
     double cpuShare = 0;
+};
+
+struct ReplayRates {
+    double raysPerSecond = 0;     // per second of wall time
+    double raysPerCpuSecond = 0;  // per second of process CPU time
 };
 
 double processCpuSeconds() {
@@ -162,15 +171,17 @@ pg::Scene loadBenchScene(const std::string& path, int width) {
 }
 
 // Replays `rays` through Embree on `threads` threads, repeating the whole set until at least
-// `minimumSeconds` have passed; returns rays per second.
-double replayRaysPerSecond(const pg::EmbreeScene& embree, const std::vector<pg::RecordedRay>& rays,
-                           int threads, double minimumSeconds) {
-    if (rays.empty()) return 0.0;
+// `minimumSeconds` have passed.
+ReplayRates replayRecordedRays(const pg::EmbreeScene& embree,
+                               const std::vector<pg::RecordedRay>& rays, int threads,
+                               double minimumSeconds) {
+    if (rays.empty()) return {};
     constexpr size_t kChunk = 4096;
     const int64_t chunks = int64_t((rays.size() + kChunk - 1) / kChunk);
     std::vector<uint64_t> hitsPerThread(size_t(threads), 0);
     uint64_t traced = 0;
-    auto start = std::chrono::steady_clock::now();
+    const auto start = std::chrono::steady_clock::now();
+    const double cpuStart = processCpuSeconds();
     double elapsed = 0.0;
     do {
         pg::parallelFor(chunks, threads, [&](int64_t chunk, int thread) {
@@ -184,7 +195,11 @@ double replayRaysPerSecond(const pg::EmbreeScene& embree, const std::vector<pg::
     uint64_t hits = 0;
     for (uint64_t h : hitsPerThread) hits += h;
     if (hits > traced) throw std::logic_error("more hits than rays");  // keeps `hits` live
-    return double(traced) / elapsed;
+    ReplayRates rates;
+    rates.raysPerSecond = double(traced) / elapsed;
+    const double cpuSeconds = processCpuSeconds() - cpuStart;
+    if (cpuSeconds > 0.0) rates.raysPerCpuSecond = double(traced) / cpuSeconds;
+    return rates;
 }
 
 BenchRow benchmarkScene(const std::string& path, const BenchConfig& config) {
@@ -222,10 +237,13 @@ BenchRow benchmarkScene(const std::string& path, const BenchConfig& config) {
     if (result.stats.wallSeconds > 0.0 && row.threads > 0) {
         row.cpuShare = cpuSeconds / (result.stats.wallSeconds * double(row.threads));
     }
+    if (cpuSeconds > 0.0) row.raysPerCpuSecond = double(result.stats.rays) / cpuSeconds;
 
     // 3. Raw Embree on the same rays (the BVH is built outside the timing).
     pg::EmbreeScene embree(scene);
-    row.embreeRaysPerSecond = replayRaysPerSecond(embree, rays, row.threads, config.replaySeconds);
+    ReplayRates replay = replayRecordedRays(embree, rays, row.threads, config.replaySeconds);
+    row.embreeRaysPerSecond = replay.raysPerSecond;
+    row.embreeRaysPerCpuSecond = replay.raysPerCpuSecond;
     return row;
 }
 
@@ -246,18 +264,24 @@ int main(int argc, char** argv) {
             rows.push_back(benchmarkScene(scene, config));
         }
         std::printf(
-            "| scene | resolution | spp | threads | paths/s | rays/s (integrator) | "
-            "avg path length | recorded rays (shadow) | Embree rays/s (same rays) | "
-            "Embree / integrator | CPU share |\n");
-        std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+            "| scene | resolution | spp | threads | avg path length | recorded rays (shadow) | "
+            "paths/s | rays/s (integrator) | Embree rays/s (same rays) | Embree / integrator | "
+            "rays/CPU-s (integrator) | Embree rays/CPU-s | Embree / integrator (CPU) | "
+            "CPU share |\n");
+        std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        auto ratio = [](double a, double b) { return b > 0.0 ? a / b : 0.0; };
         for (const BenchRow& row : rows) {
-            double ratio = row.raysPerSecond > 0 ? row.embreeRaysPerSecond / row.raysPerSecond : 0;
             std::printf(
-                "| %s | %dx%d | %d | %d | %s | %s | %.2f | %zu (%.0f%%) | %s | %.2fx | %.0f%% |\n",
+                "| %s | %dx%d | %d | %d | %.2f | %zu (%.0f%%) | %s | %s | %s | %.2fx | %s | %s | "
+                "%.2fx | %.0f%% |\n",
                 row.name.c_str(), row.width, row.height, row.samplesPerPixel, row.threads,
-                millions(row.pathsPerSecond).c_str(), millions(row.raysPerSecond).c_str(),
                 row.averagePathLength, row.recordedRays, 100.0 * row.shadowRayFraction,
-                millions(row.embreeRaysPerSecond).c_str(), ratio, 100.0 * row.cpuShare);
+                millions(row.pathsPerSecond).c_str(), millions(row.raysPerSecond).c_str(),
+                millions(row.embreeRaysPerSecond).c_str(),
+                ratio(row.embreeRaysPerSecond, row.raysPerSecond),
+                millions(row.raysPerCpuSecond).c_str(),
+                millions(row.embreeRaysPerCpuSecond).c_str(),
+                ratio(row.embreeRaysPerCpuSecond, row.raysPerCpuSecond), 100.0 * row.cpuShare);
         }
         return 0;
     } catch (const std::exception& error) {
