@@ -29,6 +29,14 @@ float sqrtAlphaNode(int i) {
 float etaNode(int i) { return kEtaMin + (kEtaMax - kEtaMin) * float(i) / float(kEtaNodes - 1); }
 float cosineNode(int i) { return float(i) / float(kCosineNodes - 1); }
 
+float linearInterpolate(float a, float b, float t) { return a + (b - a) * t; }
+
+// Flat indices into the two tables (the layout RoughCoatingTableView documents).
+int reflectanceIndex(int eta, int sqrtAlpha, int cosine) {
+    return (eta * kSqrtAlphaNodes + sqrtAlpha) * kCosineNodes + cosine;
+}
+int internalIndex(int eta, int sqrtAlpha) { return eta * kSqrtAlphaNodes + sqrtAlpha; }
+
 struct CoatingTables {
     std::vector<float> reflectance;          // [eta][sqrtAlpha][cosine]
     std::vector<float> internalReflectance;  // [eta][sqrtAlpha]
@@ -42,11 +50,11 @@ CoatingTables buildTables() {
         for (int a = 0; a < kSqrtAlphaNodes; ++a) {
             const float alpha = sqr(sqrtAlphaNode(a));
             for (int c = 0; c < kCosineNodes; ++c) {
-                tables.reflectance[(size_t(e) * kSqrtAlphaNodes + a) * kCosineNodes + c] =
+                tables.reflectance[size_t(reflectanceIndex(e, a, c))] =
                     integrateRoughCoatingReflectance(cosineNode(c), alpha, etaNode(e),
                                                      kTableStrata);
             }
-            tables.internalReflectance[size_t(e) * kSqrtAlphaNodes + a] =
+            tables.internalReflectance[size_t(internalIndex(e, a))] =
                 integrateRoughCoatingInternalReflectance(alpha, etaNode(e), kTableStrata);
         }
     }
@@ -116,38 +124,38 @@ RoughCoatingTableView roughCoatingTableView() {
 }
 
 float roughCoatingReflectance(float cosTheta, float alpha, float eta) {
-    const CoatingTables& tables = coatingTables();
+    const float* table = coatingTables().reflectance.data();
     int e, a, c;
     float fe, fa, fc;
     gridCoordinate(eta, kEtaMin, kEtaMax, kEtaNodes, &e, &fe);
     gridCoordinate(std::sqrt(std::max(alpha, 0.0f)), kSqrtAlphaMin, kSqrtAlphaMax, kSqrtAlphaNodes,
                    &a, &fa);
     gridCoordinate(cosTheta, 0.0f, 1.0f, kCosineNodes, &c, &fc);
-    auto at = [&](int ei, int ai, int ci) {
-        return tables.reflectance[(size_t(ei) * kSqrtAlphaNodes + ai) * kCosineNodes + ci];
-    };
-    auto lerp = [](float x, float y, float t) { return x + (y - x) * t; };
-    const float v00 = lerp(at(e, a, c), at(e, a, c + 1), fc);
-    const float v01 = lerp(at(e, a + 1, c), at(e, a + 1, c + 1), fc);
-    const float v10 = lerp(at(e + 1, a, c), at(e + 1, a, c + 1), fc);
-    const float v11 = lerp(at(e + 1, a + 1, c), at(e + 1, a + 1, c + 1), fc);
-    return std::clamp(lerp(lerp(v00, v01, fa), lerp(v10, v11, fa), fe), 0.0f, 1.0f);
+    const float v00 = linearInterpolate(table[reflectanceIndex(e, a, c)],
+                                        table[reflectanceIndex(e, a, c + 1)], fc);
+    const float v01 = linearInterpolate(table[reflectanceIndex(e, a + 1, c)],
+                                        table[reflectanceIndex(e, a + 1, c + 1)], fc);
+    const float v10 = linearInterpolate(table[reflectanceIndex(e + 1, a, c)],
+                                        table[reflectanceIndex(e + 1, a, c + 1)], fc);
+    const float v11 = linearInterpolate(table[reflectanceIndex(e + 1, a + 1, c)],
+                                        table[reflectanceIndex(e + 1, a + 1, c + 1)], fc);
+    const float value =
+        linearInterpolate(linearInterpolate(v00, v01, fa), linearInterpolate(v10, v11, fa), fe);
+    return std::clamp(value, 0.0f, 1.0f);
 }
 
 float roughCoatingInternalReflectance(float alpha, float eta) {
-    const CoatingTables& tables = coatingTables();
+    const float* table = coatingTables().internalReflectance.data();
     int e, a;
     float fe, fa;
     gridCoordinate(eta, kEtaMin, kEtaMax, kEtaNodes, &e, &fe);
     gridCoordinate(std::sqrt(std::max(alpha, 0.0f)), kSqrtAlphaMin, kSqrtAlphaMax, kSqrtAlphaNodes,
                    &a, &fa);
-    auto at = [&](int ei, int ai) {
-        return tables.internalReflectance[size_t(ei) * kSqrtAlphaNodes + ai];
-    };
-    auto lerp = [](float x, float y, float t) { return x + (y - x) * t; };
-    return std::clamp(
-        lerp(lerp(at(e, a), at(e, a + 1), fa), lerp(at(e + 1, a), at(e + 1, a + 1), fa), fe), 0.0f,
-        1.0f);
+    const float low =
+        linearInterpolate(table[internalIndex(e, a)], table[internalIndex(e, a + 1)], fa);
+    const float high =
+        linearInterpolate(table[internalIndex(e + 1, a)], table[internalIndex(e + 1, a + 1)], fa);
+    return std::clamp(linearInterpolate(low, high, fe), 0.0f, 1.0f);
 }
 
 }  // namespace pg

@@ -114,6 +114,51 @@ TEST(BsdfProperties, DeltaOnlyMaterialsHaveNoEvaluableLobes) {
     }
 }
 
+TEST(BsdfProperties, DeltaComponentsAreChosenWithTheirReportedProbability) {
+    // A delta sample's pdf is the discrete probability of its component: the observed frequency
+    // of each delta component must match it (Mitsuba's choice weights for the plastic).
+    struct Case {
+        std::string name;
+        BsdfParams params;
+        float theta;
+    };
+    const Case cases[] = {
+        {"dielectric_outside", dielectricParams(MaterialType::Dielectric, 1.5f), 1.2f},
+        {"dielectric_inside", dielectricParams(MaterialType::Dielectric, 1.5f), 2.5f},
+        {"thindielectric", dielectricParams(MaterialType::ThinDielectric, 1.5f), 1.3f},
+        {"plastic", plasticParams(false, Rgb(0.3f, 0.5f, 0.7f), 1.5f), 1.1f},
+    };
+    const int n = 100000;
+    for (const Case& c : cases) {
+        const glm::vec3 wo = directionFromAngles(c.theta, 0.5f);
+        TestRandom random(31);
+        int reflections = 0, transmissions = 0;
+        float reflectionPdf = -1.0f, transmissionPdf = -1.0f;
+        for (int i = 0; i < n; ++i) {
+            BsdfSample s;
+            if (!bsdfSample(c.params, wo, random.uniform(), random.uniform2(), &s)) continue;
+            if (!(s.flags & BsdfFlags::Specular)) continue;
+            if (s.flags & BsdfFlags::Reflection) {
+                ++reflections;
+                reflectionPdf = s.pdf;
+            } else {
+                ++transmissions;
+                transmissionPdf = s.pdf;
+            }
+        }
+        for (auto [count, pdf] :
+             {std::pair{reflections, reflectionPdf}, std::pair{transmissions, transmissionPdf}}) {
+            if (count == 0) continue;
+            const double sigma = std::sqrt(double(pdf) * (1.0 - pdf) / n);
+            EXPECT_NEAR(double(count) / n, pdf, 5.0 * sigma + 1e-6) << c.name;
+        }
+        if (c.params.type == MaterialType::Plastic)
+            EXPECT_NEAR(reflectionPdf, plasticSpecularProbability(c.params, wo.z), 1e-6f);
+        else
+            EXPECT_NEAR(double(reflections + transmissions) / n, 1.0, 1e-9) << c.name;
+    }
+}
+
 TEST(BsdfProperties, ReflectionIsReciprocal) {
     TestRandom random(3);
     for (const NamedParams& m : allMaterials()) {
