@@ -18,8 +18,10 @@ Mesh makeCubeMesh();
 // origin with `rings` latitude bands and `segments` longitude segments; the vertices lie on the
 // sphere and carry the exact normal (smooth shading), uv = (phi / 2 pi, theta / pi) with theta
 // measured from +z. The poles are closed by triangle fans, so no triangle is degenerate. The
-// polyhedron's area is slightly below 4 pi (by about pi^2/(3 rings^2) relative, 0.03 % at the
-// default 96 x 192), which is how much an area light on it under-emits relative to Mitsuba.
+// inscribed polyhedron's area is slightly below 4 pi (0.022 % at the default 96 x 192, falling
+// as 1/rings^2), which is how much an area light on it under-emits relative to Mitsuba's
+// analytic sphere; its silhouette deviates from the sphere by at most 1 - cos(pi/192) = 1.3e-4
+// radii.
 Mesh makeSphereMesh(int rings = 96, int segments = 192);
 
 // Mitsuba `disk`: the unit disk in the z = 0 plane, normal +z, as a fan of `segments` triangles

@@ -130,6 +130,7 @@ Material buildTwoSided(BuildContext& context, PluginProperties& plugin) {
 }
 
 Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
+    BuildContext::CycleGuard guard(context, bsdf);
     PluginProperties plugin(bsdf, context);
     const std::string& type = plugin.type();
     Material material;

@@ -33,6 +33,14 @@ void BuildContext::warn(const std::string& message) {
     if (options.warningCallback) options.warningCallback(message);
 }
 
+BuildContext::CycleGuard::CycleGuard(BuildContext& context, const XmlNode& node)
+    : context_(context), node_(node) {
+    if (!context.nodesBeingBuilt_.insert(&node).second)
+        throw SceneError(node.describe() + ": refers to itself (a <ref> cycle)");
+}
+
+BuildContext::CycleGuard::~CycleGuard() { context_.nodesBeingBuilt_.erase(&node_); }
+
 void BuildContext::warnOnce(const std::string& key, const std::string& message) {
     if (reportedKeys_.insert(key).second) warn(message);
 }

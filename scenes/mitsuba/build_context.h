@@ -39,12 +39,27 @@ struct BuildContext {
     // Returns the index into Scene::images. `where` is used for the error message.
     int32_t loadImage(const std::string& path, bool linearizeSrgb, const std::string& where);
 
+    // Marks `node` as being built for the lifetime of the guard; throws SceneError if it already
+    // is (a <ref> cycle such as a twosided bsdf that references itself).
+    class CycleGuard {
+    public:
+        CycleGuard(BuildContext& context, const XmlNode& node);
+        ~CycleGuard();
+        CycleGuard(const CycleGuard&) = delete;
+        CycleGuard& operator=(const CycleGuard&) = delete;
+
+    private:
+        BuildContext& context_;
+        const XmlNode& node_;
+    };
+
     // Scene version 0.x ("0.6.0") vs 3.x: a few defaults differ between the dialects.
     bool isLegacyDialect() const { return document.majorVersion < 2; }
 
 private:
     std::set<std::string> reportedWarnings_;
     std::set<std::string> reportedKeys_;
+    std::set<const XmlNode*> nodesBeingBuilt_;
 };
 
 }  // namespace pg::mitsuba

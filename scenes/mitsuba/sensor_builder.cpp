@@ -44,8 +44,11 @@ void buildFilm(BuildContext& context, const XmlNode& node, Film& film) {
     }
     film.width = plugin.getInteger("width", 768);
     film.height = plugin.getInteger("height", 576);
-    if (film.width <= 0) plugin.fail(*plugin.find("width"), "must be > 0");
-    if (film.height <= 0) plugin.fail(*plugin.find("height"), "must be > 0");
+    constexpr int kMaxFilmSide = 1 << 15;  // keeps the framebuffer allocation sane
+    if (film.width <= 0 || film.width > kMaxFilmSide)
+        plugin.fail(*plugin.find("width"), "must be in [1, " + std::to_string(kMaxFilmSide) + "]");
+    if (film.height <= 0 || film.height > kMaxFilmSide)
+        plugin.fail(*plugin.find("height"), "must be in [1, " + std::to_string(kMaxFilmSide) + "]");
     std::string format = plugin.getString("file_format", "openexr");
     if (format != "openexr" && format != "exr")
         context.warn(plugin.where() + ": file_format '" + format + "' ignored; we write OpenEXR");
@@ -146,6 +149,7 @@ void buildSensor(BuildContext& context, const XmlNode& node) {
 }
 
 void buildIntegrator(BuildContext& context, const XmlNode& node) {
+    BuildContext::CycleGuard guard(context, node);
     PluginProperties plugin(node, context);
     const std::string& type = plugin.type();
     RenderSettings& settings = context.scene.settings;

@@ -42,6 +42,7 @@ std::string XmlNode::describe() const {
 namespace {
 
 constexpr int kMaxIncludeDepth = 32;
+constexpr int kMaxElementDepth = 256;  // real scenes nest < 10 deep; bounds the recursion
 
 // Maps byte offsets of a buffer to 1-based line numbers.
 class LineTable {
@@ -125,7 +126,7 @@ public:
         }
         std::vector<XmlNode> nodes;
         for (pugi::xml_node root : xml.children())
-            if (root.type() == pugi::node_element) convert(root, context, depth, nodes);
+            if (root.type() == pugi::node_element) convert(root, context, depth, 0, nodes);
         return nodes;
     }
 
@@ -176,8 +177,11 @@ private:
     }
 
     void convert(const pugi::xml_node& node, const FileContext& context, int depth,
-                 std::vector<XmlNode>& out) {
+                 int elementDepth, std::vector<XmlNode>& out) {
         SourceLocation where = locate(node, context);
+        if (elementDepth > kMaxElementDepth)
+            throw SceneError(where.str() + ": elements nested deeper than " +
+                             std::to_string(kMaxElementDepth) + " levels");
         std::string tag = node.name();
         if (tag == "default") return;  // already applied
         XmlNode converted;
@@ -192,7 +196,8 @@ private:
             return;
         }
         for (pugi::xml_node child : node.children())
-            if (child.type() == pugi::node_element) convert(child, context, depth, converted.children);
+            if (child.type() == pugi::node_element)
+                convert(child, context, depth, elementDepth + 1, converted.children);
         out.push_back(std::move(converted));
     }
 

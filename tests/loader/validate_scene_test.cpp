@@ -1,0 +1,123 @@
+// validateScene: each invariant of the scene model, broken on purpose, is reported with the
+// object's name and source; a consistent scene passes.
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "scenes/builtin_shapes.h"
+#include "scenes/scene.h"
+#include "scenes/scene_error.h"
+
+namespace pg {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A rectangle with a diffuse material and an area emitter, everything linked.
+Scene makeValidScene() {
+    Scene scene;
+    scene.sourcePath = "valid.xml";
+    Material material;
+    material.name = "grey";
+    material.reflectance = scene.addConstantTexture(Rgb(0.5f));
+    material.source = {"valid.xml", 3};
+    Mesh mesh = makeRectangleMesh();
+    mesh.name = "panel";
+    mesh.source = {"valid.xml", 7};
+    mesh.material = scene.addMaterial(material);
+    int32_t meshIndex = scene.addMesh(mesh);
+    Emitter emitter;
+    emitter.type = EmitterType::Area;
+    emitter.mesh = meshIndex;
+    emitter.radiance = Rgb(1.0f);
+    emitter.source = {"valid.xml", 8};
+    scene.meshes[0].emitter = scene.addEmitter(emitter);
+    return scene;
+}
+
+std::string validationError(const Scene& scene) {
+    try {
+        validateScene(scene);
+    } catch (const SceneError& error) {
+        return error.what();
+    }
+    return "";
+}
+
+TEST(ValidateScene, ConsistentScenePasses) { EXPECT_NO_THROW(validateScene(makeValidScene())); }
+
+TEST(ValidateScene, MeshInvariants) {
+    Scene scene = makeValidScene();
+    scene.meshes[0].positions[2].x = NAN;
+    EXPECT_THAT(validationError(scene), HasSubstr("valid.xml:7"));
+    scene = makeValidScene();
+    scene.meshes[0].triangles[1].z = 17;
+    EXPECT_THAT(validationError(scene), HasSubstr("vertex 17"));
+    scene = makeValidScene();
+    scene.meshes[0].normals.pop_back();
+    EXPECT_THAT(validationError(scene), HasSubstr("normals"));
+    scene = makeValidScene();
+    scene.meshes[0].uvs[0].y = INFINITY;
+    EXPECT_THAT(validationError(scene), HasSubstr("uv 0"));
+    scene = makeValidScene();
+    scene.meshes[0].material = kNone;
+    EXPECT_THAT(validationError(scene), HasSubstr("material index"));
+    scene = makeValidScene();
+    scene.meshes[0].triangles.clear();
+    EXPECT_THAT(validationError(scene), HasSubstr("no triangles"));
+}
+
+TEST(ValidateScene, EmitterLinkage) {
+    Scene scene = makeValidScene();
+    scene.emitters[0].mesh = kNone;
+    EXPECT_THAT(validationError(scene), HasSubstr("panel"));
+    scene = makeValidScene();
+    scene.meshes[0].emitter = kNone;
+    EXPECT_THAT(validationError(scene), HasSubstr("valid.xml:8"));
+    scene = makeValidScene();
+    Emitter point;
+    point.type = EmitterType::Point;
+    point.mesh = 0;
+    scene.addEmitter(point);
+    EXPECT_THAT(validationError(scene), HasSubstr("only area emitters"));
+    scene = makeValidScene();
+    scene.emitters[0].radiance.y = NAN;
+    EXPECT_THAT(validationError(scene), HasSubstr("radiance"));
+    scene = makeValidScene();
+    Emitter envmap;
+    envmap.type = EmitterType::Envmap;
+    envmap.image = 3;
+    scene.addEmitter(envmap);
+    EXPECT_THAT(validationError(scene), HasSubstr("envmap image"));
+}
+
+TEST(ValidateScene, MaterialsTexturesAndCamera) {
+    Scene scene = makeValidScene();
+    scene.materials[0].reflectance = 42;
+    EXPECT_THAT(validationError(scene), HasSubstr("valid.xml:3"));
+    scene = makeValidScene();
+    scene.materials[0].intIor = 0.0f;
+    EXPECT_THAT(validationError(scene), HasSubstr("IOR"));
+    scene = makeValidScene();
+    scene.materials[0].alphaU = NAN;
+    EXPECT_THAT(validationError(scene), HasSubstr("roughness"));
+    scene = makeValidScene();
+    Texture bitmap;
+    bitmap.type = TextureType::Bitmap;
+    bitmap.image = 0;
+    scene.addTexture(bitmap);
+    EXPECT_THAT(validationError(scene), HasSubstr("image index"));
+    scene = makeValidScene();
+    scene.camera.cameraToWorld[3].x = INFINITY;
+    EXPECT_THAT(validationError(scene), HasSubstr("camera"));
+    scene = makeValidScene();
+    scene.film.width = 0;
+    EXPECT_THAT(validationError(scene), HasSubstr("film"));
+    scene = makeValidScene();
+    scene.settings.samplesPerPixel = 0;
+    EXPECT_THAT(validationError(scene), HasSubstr("samples"));
+}
+
+}  // namespace
+}  // namespace pg
