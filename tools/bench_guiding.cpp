@@ -69,14 +69,18 @@ std::string humanBytes(double bytes) {
 }
 
 // ---- 1. update throughput ---------------------------------------------------------------------
-Field runUpdateBenchmark(size_t batchSize, int iterations, int threads, bool print) {
+// batches: one per iteration (generated outside the timed region).
+Field runUpdateBenchmark(const std::vector<std::vector<TrainingSample>>& batches, int threads,
+                         bool print) {
     FieldConfig config;
     config.threads = threads;
     Field field(sceneBox(), config);
     double firstSeconds = 0.0, steadySeconds = 0.0;
     FieldUpdateReport last;
+    const int iterations = static_cast<int>(batches.size());
+    const size_t batchSize = batches.front().size();
     for (int iteration = 0; iteration < iterations; ++iteration) {
-        const std::vector<TrainingSample> batch = benchmarkBatch(batchSize, iteration);
+        const std::vector<TrainingSample>& batch = batches[iteration];
         const auto start = Clock::now();
         field.addSamples(batch);
         last = field.update();
@@ -101,13 +105,13 @@ struct QueryInput {
 };
 
 double queryRate(const Field& field, const std::vector<QueryInput>& queries, MixtureKernels kernels,
-                 double& checksum) {
+                 bool cosineProduct, double& checksum) {
     const auto start = Clock::now();
     double sum = 0.0;
     for (const QueryInput& query : queries) {
         GuidingDistribution distribution;
         if (!field.findDistribution(query.position, distribution, kernels)) continue;
-        distribution.applyCosineProduct(query.normal);
+        if (cosineProduct) distribution.applyCosineProduct(query.normal);
         const glm::vec3 direction = distribution.sample(query.u);
         sum += distribution.pdf(direction);
     }
@@ -210,11 +214,19 @@ int run(int argc, char** argv) {
                 iterations, kSceneSize, kSceneSize, kSceneSize);
     std::printf("| batch  | threads | first (smp/s)  | steady (smp/s)  | steady per core | regions | avg lobes |\n");
     std::printf("|--------|---------|----------------|-----------------|-----------------|---------|-----------|\n");
-    for (size_t batchSize : batchSizes)
-        for (int threads : {1, 2}) runUpdateBenchmark(batchSize, iterations, threads, true);
+    auto makeBatches = [&](size_t batchSize) {
+        std::vector<std::vector<TrainingSample>> batches;
+        for (int iteration = 0; iteration < iterations; ++iteration)
+            batches.push_back(benchmarkBatch(batchSize, iteration));
+        return batches;
+    };
+    for (size_t batchSize : batchSizes) {
+        const auto batches = makeBatches(batchSize);
+        for (int threads : {1, 2}) runUpdateBenchmark(batches, threads, true);
+    }
 
     // Query throughput on a field trained with the middle batch size.
-    const Field field = runUpdateBenchmark(batchSizes[batchSizes.size() / 2], iterations, 2, false);
+    const Field field = runUpdateBenchmark(makeBatches(batchSizes[batchSizes.size() / 2]), 2, false);
     std::vector<QueryInput> queries(quick ? 200000 : 1000000);
     for (size_t i = 0; i < queries.size(); ++i) {
         auto u = [&](int k) { return uniformFloat(17, 8 * i + k); };
@@ -224,20 +236,32 @@ int run(int argc, char** argv) {
         queries[i].normal = glm::vec3(r * std::cos(phi), r * std::sin(phi), z);
         queries[i].u = glm::vec3(u(5), u(6), u(7));
     }
-    double checksumSimd = 0.0, checksumScalar = 0.0;
-    const double scalarRate = queryRate(field, queries, MixtureKernels::ScalarReference, checksumScalar);
-    const double simdRate = queryRate(field, queries, MixtureKernels::Simd, checksumSimd);
-    std::printf("\n## Query throughput (1 thread: find leaf + warp + cosine product + sample + pdf; "
-                "%zu regions, %.1f lobes on average)\n\n",
-                field.regions().size(), [&] {
+    std::printf("\n## Query throughput (1 thread, %zu random queries; %zu regions, %.1f lobes on "
+                "average)\n\n",
+                queries.size(), field.regions().size(), [&] {
                     double lobes = 0;
                     for (const auto& region : field.regions()) lobes += region.fit.mixture.lobeCount;
                     return lobes / field.regions().size();
                 }());
-    std::printf("| kernels | queries/s | ns/query |\n|---------|-----------|----------|\n");
-    std::printf("| scalar  | %9s | %8.1f |\n", humanCount(scalarRate).c_str(), 1e9 / scalarRate);
-    std::printf("| SIMD    | %9s | %8.1f |\n", humanCount(simdRate).c_str(), 1e9 / simdRate);
-    std::printf("(pdf checksums scalar %.6g, SIMD %.6g)\n", checksumScalar, checksumSimd);
+    std::printf("| per query                                        | kernels | queries/s | ns/query |\n");
+    std::printf("|--------------------------------------------------|---------|-----------|----------|\n");
+    for (bool cosine : {true, false}) {
+        double checksumSimd = 0.0, checksumScalar = 0.0;
+        const double scalarRate =
+            queryRate(field, queries, MixtureKernels::ScalarReference, cosine, checksumScalar);
+        const double simdRate = queryRate(field, queries, MixtureKernels::Simd, cosine, checksumSimd);
+        const char* what = cosine ? "find leaf + warp + cosine product + sample + pdf"
+                                  : "find leaf + warp + sample + pdf (no product)";
+        std::printf("| %-48s | scalar  | %9s | %8.1f |\n", what, humanCount(scalarRate).c_str(),
+                    1e9 / scalarRate);
+        std::printf("| %-48s | SIMD    | %9s | %8.1f |\n", what, humanCount(simdRate).c_str(),
+                    1e9 / simdRate);
+        if (std::abs(checksumSimd - checksumScalar) > 1e-4 * std::abs(checksumScalar))
+            std::printf("WARNING: scalar and SIMD pdf checksums differ: %.9g vs %.9g\n",
+                        checksumScalar, checksumSimd);
+    }
+    std::printf("(scalar/SIMD selects the warp and pdf kernels; the cosine product and sampling "
+                "have one implementation)\n");
 
     // Memory: the same data with both schemes.
     std::printf("\n## Memory after %d iterations of %s samples\n\n", iterations,
