@@ -121,11 +121,12 @@ void buildSensor(BuildContext& context, const XmlNode& node) {
     }
     if (plugin.has("fov") && plugin.has("focal_length"))
         plugin.fail("give either 'fov' or 'focal_length', not both");
-    camera.fovAxis = parseFovAxis(plugin);
     if (auto fov = plugin.findFloat("fov")) {
         camera.fovDegrees = *fov;
         if (!(*fov > 0.0f && *fov < 180.0f)) plugin.fail(*plugin.find("fov"), "must be in (0, 180) degrees");
-    } else if (plugin.has("focal_length")) {
+        camera.fovAxis = parseFovAxis(plugin);
+    } else {
+        // As Mitsuba: without 'fov', a focal length (default 50mm) on 35 mm film's diagonal.
         std::string text = plugin.getString("focal_length", "50mm");
         if (!focalLengthToDiagonalFov(text, &camera.fovDegrees))
             plugin.fail(*plugin.find("focal_length"), "'" + text + "' is not a length like 50mm");

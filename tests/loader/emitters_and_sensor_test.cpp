@@ -189,12 +189,19 @@ TEST(Sensor, FocalLengthUsesTheFilmDiagonal) {
     EXPECT_FALSE(mitsuba::focalLengthToDiagonalFov("long", &fov));
     Scene scene = load("<sensor type=\"perspective\"><string name=\"focal_length\" value=\"35mm\"/></sensor>");
     EXPECT_EQ(scene.camera.fovAxis, FovAxis::Diagonal);
+    EXPECT_NEAR(scene.camera.fovDegrees, 63.4400f, 1e-3f);
+    Scene defaults = load("<sensor type=\"perspective\"/>");  // Mitsuba: 50mm when no fov
+    EXPECT_EQ(defaults.camera.fovAxis, FovAxis::Diagonal);
+    EXPECT_NEAR(defaults.camera.fovDegrees, 46.7930f, 1e-3f);
+    EXPECT_THAT(loadError("<sensor type=\"perspective\">\n<float name=\"fov\" value=\"30\"/>"
+                          "<string name=\"focal_length\" value=\"35mm\"/></sensor>"),
+                HasSubstr("test.xml:2"));
 }
 
 TEST(Sensor, BadValuesNameLineAndParameter) {
     for (const char* parameter :
          {"<float name=\"fov\" value=\"180\"/>", "<float name=\"fov\" value=\"abc\"/>",
-          "<string name=\"fov_axis\" value=\"z\"/>", "<float name=\"near_clip\" value=\"-1\"/>"}) {
+          "<float name=\"fov\" value=\"30\"/><string name=\"fov_axis\" value=\"z\"/>", "<float name=\"near_clip\" value=\"-1\"/>"}) {
         std::string message = loadError(std::string("<sensor type=\"perspective\">\n") + parameter + "\n</sensor>");
         EXPECT_THAT(message, HasSubstr("test.xml:3")) << parameter;
         EXPECT_THAT(message, HasSubstr("sensor 'perspective'")) << parameter;
