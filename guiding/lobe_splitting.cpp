@@ -32,32 +32,79 @@ void setSecondMoment(SufficientStatistics& statistics, int k, const glm::mat3& m
     statistics.secondMoment[kYZ][k] = moment[1][2] * scale;
 }
 
-// Splits the statistics of lobe k into slots k and appended (Eq. 44-46 on the sums).
-void splitStatistics(SufficientStatistics& statistics, int k, int appended,
-                     const VMFLobe& parent, const VMFLobe& first, const VMFLobe& second) {
+// One side of a normal distribution N(mean, sd^2) cut at 0: probability, conditional mean
+// and conditional variance (truncated normal). sign +1: x > 0, -1: x < 0.
+struct HalfNormal {
+    double probability;
+    double mean;
+    double variance;
+};
+HalfNormal halfOfNormal(double mean, double sd, double sign) {
+    const double z = sign * mean / sd;  // standardised distance of the mean into this side
+    const double probability = 0.5 * std::erfc(-z / std::sqrt(2.0));
+    if (probability < 1e-12) return {0.0, 0.0, 0.0};
+    const double density = std::exp(-0.5 * z * z) / std::sqrt(2.0 * 3.14159265358979323846);
+    const double ratio = density / probability;  // inverse Mills ratio
+    return {probability, mean + sign * sd * ratio,
+            sd * sd * std::max(0.0, 1.0 - z * ratio - ratio * ratio)};
+}
+
+// Splits the statistics of lobe k into slots k (side of `first`) and appended (side of
+// `second`). Along the split axis a (from the second to the first new mean, perpendicular to
+// the parent mean) the directions behind the statistics are taken as normally distributed with
+// their own mean m.a and spread s^2 = a^T Cov a (m = r/W, Cov = M/W - m m^T), cut at the
+// parent's mean. Each side receives its probability mass, conditional mean and conditional
+// variance, so the two halves add up exactly to the parent's W, r and M (law of total
+// variance), and data lying entirely on one side (e.g. older batches that only saw one of the
+// two modes) goes entirely to the lobe on that side.
+void splitStatistics(SufficientStatistics& statistics, int k, int appended, const VMFLobe& first,
+                     const VMFLobe& second) {
     statistics.lobeCount = std::max(statistics.lobeCount, appended + 1);
-    const double weight = statistics.weightSum[k];
-    const double resultantLength = glm::length(directionSum(statistics, k));
     copyLobeStatistics(statistics, k, statistics, appended);
-    scaleLobeStatistics(statistics, k, 0.5);
-    scaleLobeStatistics(statistics, appended, 0.5);
-    // Eq. 46 on the raw statistics: rbar_i = rbar_k / (mu_k . mu_i), so r_i + r_j = r_k.
-    const double cosine = std::max(1e-6, static_cast<double>(glm::dot(parent.mean, first.mean)));
-    const double halfResultant = 0.5 * resultantLength / cosine;
-    const glm::dvec3 firstSum = glm::dvec3(first.mean) * halfResultant;
-    const glm::dvec3 secondSum = glm::dvec3(second.mean) * halfResultant;
-    statistics.directionSumX[k] = firstSum.x;
-    statistics.directionSumY[k] = firstSum.y;
-    statistics.directionSumZ[k] = firstSum.z;
-    statistics.directionSumX[appended] = secondSum.x;
-    statistics.directionSumY[appended] = secondSum.y;
-    statistics.directionSumZ[appended] = secondSum.z;
-    // Second moments of the new lobes' own shapes (what a fresh E-step would assign them).
-    VMFLobe unitFirst = first, unitSecond = second;
-    unitFirst.weight = 1.0f;
-    unitSecond.weight = 1.0f;
-    setSecondMoment(statistics, k, vmfDirectionSecondMoment(unitFirst), 0.5 * weight);
-    setSecondMoment(statistics, appended, vmfDirectionSecondMoment(unitSecond), 0.5 * weight);
+    const double weight = statistics.weightSum[k];
+    glm::dvec3 axis = glm::dvec3(first.mean) - glm::dvec3(second.mean);
+    const double axisLength = glm::length(axis);
+    if (!(weight > 0.0) || !std::isfinite(weight) || !(axisLength > 0.0)) {
+        scaleLobeStatistics(statistics, k, 0.5);
+        scaleLobeStatistics(statistics, appended, 0.5);
+        return;
+    }
+    axis /= axisLength;
+    const glm::dvec3 mean = directionSum(statistics, k) / weight;
+    const glm::dmat3 moment = glm::dmat3(secondMomentMatrix(statistics, k, 1.0 / weight));
+    const glm::dmat3 covariance = moment - glm::outerProduct(mean, mean);
+    const double spread = std::sqrt(std::max(0.0, glm::dot(axis, covariance * axis)));
+    const double offset = glm::dot(axis, mean);
+    const glm::dmat3 within = covariance - glm::outerProduct(axis, axis) * (spread * spread);
+    HalfNormal halves[2];
+    if (spread > 1e-9) {
+        halves[0] = halfOfNormal(offset, spread, 1.0);
+        halves[1] = halfOfNormal(offset, spread, -1.0);
+        const double total = halves[0].probability + halves[1].probability;
+        halves[0].probability /= total;
+        halves[1].probability /= total;
+    } else {  // no spread along the axis: everything on the side of the mean
+        const double firstShare = offset > 0.0 ? 1.0 : (offset < 0.0 ? 0.0 : 0.5);
+        halves[0] = {firstShare, offset, 0.0};
+        halves[1] = {1.0 - firstShare, offset, 0.0};
+    }
+    const double inverseDistanceSum = statistics.inverseDistanceSum[k];
+    const double distanceWeightSum = statistics.distanceWeightSum[k];
+    const int slots[2] = {k, appended};
+    for (int half = 0; half < 2; ++half) {
+        const int slot = slots[half];
+        const double share = halves[half].probability * weight;
+        const glm::dvec3 center = mean + axis * (halves[half].mean - offset);
+        statistics.weightSum[slot] = share;
+        statistics.directionSumX[slot] = share * center.x;
+        statistics.directionSumY[slot] = share * center.y;
+        statistics.directionSumZ[slot] = share * center.z;
+        const glm::dmat3 halfMoment = glm::outerProduct(center, center) + within +
+                                      glm::outerProduct(axis, axis) * halves[half].variance;
+        setSecondMoment(statistics, slot, glm::mat3(halfMoment), share);
+        statistics.inverseDistanceSum[slot] = halves[half].probability * inverseDistanceSum;
+        statistics.distanceWeightSum[slot] = halves[half].probability * distanceWeightSum;
+    }
 }
 
 }  // namespace
@@ -94,8 +141,8 @@ int splitLobeWithStatistics(VMFMixture& mixture, int lobe, SufficientStatistics&
     mixture.lobeCount = appended + 1;
     setLobe(mixture, lobe, halves.first, distance);
     setLobe(mixture, appended, halves.second, distance);
-    splitStatistics(priorStatistics, lobe, appended, parent, halves.first, halves.second);
-    splitStatistics(batchStatistics, lobe, appended, parent, halves.first, halves.second);
+    splitStatistics(priorStatistics, lobe, appended, halves.first, halves.second);
+    splitStatistics(batchStatistics, lobe, appended, halves.first, halves.second);
     return appended;
 }
 
@@ -127,9 +174,15 @@ int splitLobesIteratively(VMFMixture& mixture, SufficientStatistics& priorStatis
             newLobes.push_back(appended);
             ++splits;
         }
-        // Partial wEM on the new lobes, all others fixed; ends with an E-step of the result.
-        partialIterations += runWeightedEm(mixture, priorStatistics, sampleCount, batch, config,
+        // Start the partial wEM from the split statistics (an M-step on them moves each new
+        // lobe to the centre of its side of the data), then iterate with the others fixed;
+        // it ends with an E-step of the result.
+        SufficientStatistics combined = priorStatistics;
+        addStatistics(combined, current.statistics);
+        partialMaximizationStep(combined, sampleCount, config, newLobes, mixture);
+        const int iterations = runWeightedEm(mixture, priorStatistics, sampleCount, batch, config,
                                            newLobes, config.maxPartialEmIterations, current);
+        partialIterations += iterations;
     }
     return splits;
 }

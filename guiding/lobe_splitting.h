@@ -25,8 +25,9 @@ void splitCriteria(const VMFMixture& mixture, const EStepResult& current,
 // Replaces lobe `lobe` by two lobes (A.4, splitLobe of vmf_lobe.h): the PCA input is the
 // second moment of the summed statistics (prior + batch) of the lobe; the first new lobe takes
 // slot `lobe`, the second is appended. Both statistics are split alongside: weight sums and
-// distance sums halve, r is shared so that r_i + r_j = r_k (Eq. 44-46), second moments are
-// those of the new lobes' vMF shapes. Requires mixture.lobeCount < kMaxLobes.
+// the statistics are divided along the split axis by a normal model of their directions (mass,
+// conditional mean and variance of each side), so that weights, r_i + r_j = r_k and second
+// moments add up to the parent's (the statistics counterpart of Eq. 44-46). Requires mixture.lobeCount < kMaxLobes.
 //   returns the index of the appended lobe.
 int splitLobeWithStatistics(VMFMixture& mixture, int lobe, SufficientStatistics& priorStatistics,
                             SufficientStatistics& batchStatistics);

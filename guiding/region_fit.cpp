@@ -76,6 +76,11 @@ FitReport fitPreparedBatch(RegionFitState& state, const PreparedBatch& batch,
     SufficientStatistics accumulated = prior;
     accumulated.lobeCount = mixture.lobeCount;
     addStatistics(accumulated, current.statistics);
+    if (report.merges > 0 || report.splits > 0) {
+        // The weights (Eq. 16, 37 with the new K) and shapes re-estimated once from the
+        // merged / split statistics, so mixture and stored statistics agree.
+        maximizationStep(accumulated, sampleCount, config, mixture);
+    }
     if (!mixtureIsUsable(mixture) || !statisticsAreFinite(accumulated)) {
         report.lobeCount = state.mixture.lobeCount;  // defensive: keep the previous state
         return report;

@@ -125,7 +125,15 @@ int runWeightedEm(VMFMixture& mixture, const SufficientStatistics& prior, double
         ++iterations;
         expectationStep(mixture, batch, current);
         const double now = meanLogLikelihood(current);
-        if (logLikelihoodConverged(previous, now, config)) break;
+        // A partial wEM only changes the likelihood of the samples its lobes hold: the change
+        // is measured relative to their share of the batch weight.
+        double share = 1.0;
+        if (!partialLobes.empty() && current.weightSum > 0.0) {
+            double groupWeight = 0.0;
+            for (int k : partialLobes) groupWeight += current.statistics.weightSum[k];
+            share = std::clamp(groupWeight / current.weightSum, 1e-6, 1.0);
+        }
+        if (logLikelihoodConverged(previous / share, now / share, config)) break;
         previous = now;
     }
     return iterations;

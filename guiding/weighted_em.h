@@ -40,7 +40,10 @@ bool logLikelihoodConverged(double previous, double current, const FitConfig& co
 
 // Runs wEM on `batch` until logLikelihoodConverged or `maxIterations` M-steps:
 //   E-step (fit_estep.h) -> M-step on prior + batch statistics -> E-step -> test -> ...
-//   partialLobes: empty: full M-step; else only these lobes are updated (partial wEM).
+//   partialLobes: empty: full M-step; else only these lobes are updated (partial wEM), and
+//                 the log-likelihood change is taken relative to the share of the batch weight
+//                 these lobes hold (the rest of the mixture is fixed, so only their samples
+//                 change their likelihood).
 //   current: on return holds the E-step of the final mixture (statistics, Eq. 22 sums, LL).
 //   returns the number of M-steps performed.
 int runWeightedEm(VMFMixture& mixture, const SufficientStatistics& prior, double sampleCount,

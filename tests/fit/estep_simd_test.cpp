@@ -1,0 +1,104 @@
+// The SSE E-step kernel (fit_estep.h) against its scalar reference: every accumulated sum
+// within 1e-6 relative (signed sums relative to the lobe's weight sum, which bounds them).
+#include <gtest/gtest.h>
+
+#include "fit_test_support.h"
+#include "guiding/fit_batch.h"
+#include "guiding/fit_estep.h"
+
+namespace fit_test {
+namespace {
+
+VMFMixture randomMixture(int lobeCount, uint64_t seed) {
+    const float kappas[] = {0.0f, 1e-7f, 1e-4f, 1e-2f, 1.0f, 10.0f, 100.0f, 1e3f, 1e4f};
+    FitRandom random(seed);
+    std::vector<VMFLobe> lobes;
+    for (int k = 0; k < lobeCount; ++k) {
+        const glm::vec3 mean = sphericalFibonacciPoint(static_cast<uint32_t>(k),
+                                                       static_cast<uint32_t>(lobeCount));
+        lobes.push_back(VMFLobe{mean, kappas[k % 9], 0.05f + random.nextFloat()});
+    }
+    return mixtureOf(lobes);
+}
+
+PreparedBatch randomBatch(const VMFMixture& mixture, int count, uint64_t seed) {
+    auto samples = drawWeightedSamples(mixture, blurredProposal(mixture), count, seed);
+    FitRandom random(seed + 1);
+    for (auto& sample : samples) {
+        sample.distance = 0.5f + 4.0f * random.nextFloat();
+        sample.position = glm::vec3(random.nextFloat(), random.nextFloat(), random.nextFloat());
+    }
+    PreparedBatch batch;
+    FitReport report;
+    prepareBatch(samples, glm::vec3(0.5f), true, batch, report);
+    return batch;
+}
+
+void expectRelativeNear(double actual, double expected, double scale, const char* what, int k) {
+    EXPECT_LE(std::fabs(actual - expected), 1e-6 * scale + 1e-30)
+        << what << " of lobe " << k << ": " << actual << " vs " << expected;
+}
+
+void compareResults(const EStepResult& simd, const EStepResult& scalar, int lobeCount) {
+    expectRelativeNear(simd.logLikelihood, scalar.logLikelihood,
+                       std::fabs(scalar.logLikelihood) + scalar.weightSum, "log-likelihood", -1);
+    expectRelativeNear(simd.weightSum, scalar.weightSum, scalar.weightSum, "weight sum", -1);
+    const SufficientStatistics& a = simd.statistics;
+    const SufficientStatistics& b = scalar.statistics;
+    for (int k = 0; k < lobeCount; ++k) {
+        const double w = b.weightSum[k];
+        expectRelativeNear(a.weightSum[k], w, w, "weight", k);
+        expectRelativeNear(a.directionSumX[k], b.directionSumX[k], w, "r_x", k);
+        expectRelativeNear(a.directionSumY[k], b.directionSumY[k], w, "r_y", k);
+        expectRelativeNear(a.directionSumZ[k], b.directionSumZ[k], w, "r_z", k);
+        for (int entry = 0; entry < kSecondMomentEntries; ++entry) {
+            expectRelativeNear(a.secondMoment[entry][k], b.secondMoment[entry][k], w, "moment", k);
+        }
+        expectRelativeNear(a.distanceWeightSum[k], b.distanceWeightSum[k], b.distanceWeightSum[k],
+                           "distance weight", k);
+        expectRelativeNear(a.inverseDistanceSum[k], b.inverseDistanceSum[k],
+                           b.inverseDistanceSum[k], "inverse distance", k);
+        expectRelativeNear(simd.splitSum[k], scalar.splitSum[k], scalar.splitSum[k], "split", k);
+    }
+}
+
+TEST(EStepSimd, MatchesScalarReferenceForAllLobeCounts) {
+    for (int lobeCount : {1, 3, 4, 13, 16, 31, 32}) {
+        SCOPED_TRACE(lobeCount);
+        const VMFMixture mixture = randomMixture(lobeCount, 100 + lobeCount);
+        const PreparedBatch batch = randomBatch(mixture, 1000, 7 + lobeCount);
+        ASSERT_GT(batch.size(), 900u);
+        EStepResult simd, scalar;
+        expectationStepSse(mixture, batch, simd);
+        expectationStepScalar(mixture, batch, scalar);
+        compareResults(simd, scalar, lobeCount);
+        // Soft assignments sum to one per sample: sum_k W_k equals the batch weight.
+        EXPECT_NEAR(totalWeight(simd.statistics), simd.weightSum, 1e-5 * simd.weightSum);
+    }
+}
+
+TEST(EStepSimd, FarFromEveryConcentratedLobeStaysFinite) {
+    // Two kappa = 1e6 lobes; samples on the opposite side: pi_k v_k underflows in float, the
+    // log-domain kernel still assigns the samples (to the closer lobe).
+    const VMFMixture mixture = mixtureOf({VMFLobe{{0, 0, 1}, 1e6f, 0.5f},
+                                          VMFLobe{glm::normalize(glm::vec3(1, 0, 1)), 1e6f, 0.5f}});
+    TrainingSample sample;
+    sample.direction = glm::vec3(0, 0, -1);
+    sample.radiance = 1.0f;
+    sample.distance = std::numeric_limits<float>::infinity();
+    std::vector<TrainingSample> samples(10, sample);
+    PreparedBatch batch;
+    FitReport report;
+    prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
+    EStepResult simd, scalar;
+    expectationStepSse(mixture, batch, simd);
+    expectationStepScalar(mixture, batch, scalar);
+    EXPECT_TRUE(std::isfinite(simd.logLikelihood));
+    EXPECT_NEAR(totalWeight(simd.statistics), 10.0, 1e-4);
+    EXPECT_TRUE(statisticsAreFinite(simd.statistics));
+    EXPECT_TRUE(std::isfinite(simd.splitSum[0]) && std::isfinite(simd.splitSum[1]));
+    compareResults(simd, scalar, 2);
+}
+
+}  // namespace
+}  // namespace fit_test

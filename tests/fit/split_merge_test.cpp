@@ -1,0 +1,172 @@
+// Chi-square split and merge (Sec. 4.1 Eq. 20-27, App. A.3-A.4, Sec. 5 parallax-aware merge).
+#include <gtest/gtest.h>
+
+#include "fit_test_support.h"
+#include "guiding/fit_batch.h"
+#include "guiding/fit_estep.h"
+#include "guiding/lobe_merging.h"
+#include "guiding/lobe_splitting.h"
+
+namespace fit_test {
+namespace {
+
+// n well-separated lobes (>= 40 degrees apart) with equal weights.
+VMFMixture separatedTarget(int lobeCount) {
+    std::vector<VMFLobe> lobes;
+    for (int k = 0; k < lobeCount; ++k) {
+        const glm::vec3 mean = lobeCount == 1 ? glm::normalize(glm::vec3(0.3f, -0.2f, 0.9f))
+                                              : sphericalFibonacciPoint(k, lobeCount);
+        lobes.push_back(VMFLobe{mean, 150.0f + 40.0f * k, 1.0f});
+    }
+    return mixtureOf(lobes);
+}
+
+TEST(SplitMerge, FindsTheNumberOfWellSeparatedLobes) {
+    for (int lobeCount : {1, 2, 3, 5, 8}) {
+        SCOPED_TRACE(lobeCount);
+        const VMFMixture target = separatedTarget(lobeCount);
+        const auto samples =
+            drawWeightedSamples(target, blurredProposal(target), 4000 * lobeCount, lobeCount);
+        RegionFitState state;
+        initializeRegion(state, FitConfig{}, glm::vec3(0.0f));
+        const FitReport report = fitRegionBatch(state, samples, unitBox(), FitConfig{}, 9);
+        ASSERT_TRUE(report.updated);
+        EXPECT_GT(report.merges, 0);
+        // One lobe per mode (besides at most two small lobes of weight ~pi_prior).
+        EXPECT_EQ(significantLobeCount(state.mixture, 0.25f / lobeCount), lobeCount);
+        EXPECT_LE(state.mixture.lobeCount, lobeCount + 2);
+        for (int k = 0; k < target.lobeCount; ++k) {
+            const int fitted = nearestLobe(state.mixture, getLobe(target, k).mean, 0.02f);
+            ASSERT_GE(fitted, 0);
+            EXPECT_LT(angleDegrees(getLobe(state.mixture, fitted).mean, getLobe(target, k).mean),
+                      2.0);
+        }
+    }
+}
+
+TEST(SplitMerge, OverlappingLobesAreMergedIntoOne) {
+    // Two kappa = 100 lobes 3 degrees apart (widths ~6 degrees): one lobe represents them.
+    const VMFMixture target = mixtureOf({VMFLobe{directionFromDegrees(40, 10), 100.0f, 0.5f},
+                                         VMFLobe{directionFromDegrees(43, 10), 100.0f, 0.5f}});
+    const auto samples = drawWeightedSamples(target, blurredProposal(target), 8000, 2);
+    RegionFitState state;
+    initializeRegion(state, FitConfig{}, glm::vec3(0.0f));
+    fitRegionBatch(state, samples, unitBox(), FitConfig{}, 3);
+    EXPECT_EQ(significantLobeCount(state.mixture, 0.1f), 1);
+    const int fitted = nearestLobe(state.mixture, directionFromDegrees(41.5f, 10), 0.1f);
+    EXPECT_LT(angleDegrees(getLobe(state.mixture, fitted).mean, directionFromDegrees(41.5f, 10)),
+              1.0);
+}
+
+TEST(LobeMerging, IdenticalLobesMergeAndDistantLobesDoNot) {
+    FitConfig config;
+    VMFMixture mixture = mixtureOf({VMFLobe{{0, 0, 1}, 50.0f, 0.3f}, VMFLobe{{1, 0, 0}, 50.0f, 0.3f},
+                                    VMFLobe{{0, 0, 1}, 50.0f, 0.4f}});
+    SufficientStatistics prior, batch;
+    clearStatistics(prior, 3);
+    clearStatistics(batch, 3);
+    const int merges =
+        mergeLobesIteratively(mixture, prior, batch, glm::vec3(0.0f), {}, config);
+    EXPECT_EQ(merges, 1);
+    ASSERT_EQ(mixture.lobeCount, 2);
+    EXPECT_EQ(prior.lobeCount, 2);
+    const int zLobe = nearestLobe(mixture, {0, 0, 1}, 0.0f);
+    EXPECT_NEAR(mixture.weight[zLobe], 0.7f, 1e-6f);
+    EXPECT_NEAR(mixture.kappa[zLobe], 50.0f, 0.5f);
+}
+
+TEST(LobeMerging, ParallaxCheckPreventsMergingLobesThatDifferAwayFromTheReferencePoint) {
+    // Same direction and shape at p, but one lobe's source is 0.5 away and the other's is at
+    // infinity: at other points of the region they point in different directions.
+    VMFMixture mixture;
+    const std::vector<VMFLobe> lobes{VMFLobe{{0, 0, 1}, 200.0f, 0.5f},
+                                     VMFLobe{{0, 0, 1}, 200.0f, 0.5f}};
+    const std::vector<float> distances{0.5f, std::numeric_limits<float>::infinity()};
+    ASSERT_TRUE(makeMixture(lobes, mixture, distances));
+    SufficientStatistics prior, batch;
+    clearStatistics(prior, 2);
+    clearStatistics(batch, 2);
+    FitConfig config;
+    const glm::vec3 checkPoints[3] = {{0.3f, 0.1f, 0.0f}, {-0.2f, 0.3f, 0.1f}, {0.1f, -0.3f, 0}};
+    VMFMixture withCheck = mixture;
+    EXPECT_EQ(mergeLobesIteratively(withCheck, prior, batch, glm::vec3(0.0f), checkPoints, config),
+              0);
+    EXPECT_EQ(withCheck.lobeCount, 2);
+    VMFMixture withoutCheck = mixture;
+    EXPECT_EQ(mergeLobesIteratively(withoutCheck, prior, batch, glm::vec3(0.0f), {}, config), 1);
+}
+
+TEST(LobeSplitting, BimodalDataSplitsOneLobeTowardsBothModes) {
+    // One lobe fitted to two modes 40 degrees apart: C_split (Eq. 22) is far above t_split,
+    // and the PCA split with partial wEM ends with a lobe on each mode.
+    const glm::vec3 modeA = directionFromDegrees(20, 0), modeB = directionFromDegrees(20, 180);
+    const VMFMixture target = mixtureOf({VMFLobe{modeA, 300.0f, 0.5f}, VMFLobe{modeB, 300.0f, 0.5f}});
+    const auto samples = drawWeightedSamples(target, blurredProposal(target), 6000, 4);
+    FitConfig config;
+    config.initialLobes = 1;
+    RegionFitState state;
+    initializeRegion(state, config, glm::vec3(0.0f));
+    config.splitAndMerge = false;
+    fitRegionBatch(state, samples, unitBox(), config, 1);
+    ASSERT_EQ(state.mixture.lobeCount, 1);
+    EXPECT_LT(angleDegrees(getLobe(state.mixture, 0).mean, {0, 0, 1}), 3.0);  // collapsed
+    PreparedBatch batch;
+    FitReport report;
+    prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
+    EStepResult current;
+    expectationStep(state.mixture, batch, current);
+    float criteria[kMaxLobes];
+    splitCriteria(state.mixture, current, criteria);
+    EXPECT_GT(criteria[0], config.splitThreshold);
+    SufficientStatistics prior;
+    clearStatistics(prior, 1);
+    int partialIterations = 0;
+    const int splits = splitLobesIteratively(state.mixture, prior, batch.validSampleCount, batch,
+                                             config, current, partialIterations);
+    EXPECT_GE(splits, 1);
+    EXPECT_GT(partialIterations, 0);
+    for (glm::vec3 mode : {modeA, modeB}) {
+        const int k = nearestLobe(state.mixture, mode, 0.2f);
+        ASSERT_GE(k, 0);
+        EXPECT_LT(angleDegrees(getLobe(state.mixture, k).mean, mode), 2.0);
+    }
+    // After splitting, no lobe needs splitting any more.
+    splitCriteria(state.mixture, current, criteria);
+    for (int k = 0; k < state.mixture.lobeCount; ++k) EXPECT_LT(criteria[k], config.splitThreshold);
+}
+
+TEST(LobeSplitting, NeverExceedsTheLobeLimit) {
+    // 40 sharp modes but at most 32 (and here 20) lobes.
+    std::vector<VMFLobe> lobes;
+    for (int k = 0; k < 40; ++k) lobes.push_back(VMFLobe{sphericalFibonacciPoint(k, 40), 2000.0f, 1.0f});
+    // More lobes than a VMFMixture holds: the target is evaluated directly.
+    FitRandom random(5);
+    std::vector<TrainingSample> samples;
+    for (int n = 0; n < 20000; ++n) {
+        const VMFLobe& lobe = lobes[random.nextBits() % 40];
+        TrainingSample sample;
+        sample.direction = sampleVMF(lobe.mean, 300.0f, {random.nextFloat(), random.nextFloat()});
+        double proposal = 0.0, value = 0.0;
+        for (const VMFLobe& other : lobes) {
+            proposal += vmfPdf(VMFLobe{other.mean, 300.0f, 1.0f}, sample.direction) / 40.0;
+            value += vmfPdf(other, sample.direction) / 40.0;
+        }
+        sample.pdf = static_cast<float>(proposal);
+        sample.radiance = static_cast<float>(value);
+        sample.distance = std::numeric_limits<float>::infinity();
+        samples.push_back(sample);
+    }
+    for (int limit : {20, 32}) {
+        FitConfig config;
+        config.maxLobes = limit;
+        RegionFitState state;
+        initializeRegion(state, config, glm::vec3(0.0f));
+        const FitReport report = fitRegionBatch(state, samples, unitBox(), config, 2);
+        EXPECT_LE(state.mixture.lobeCount, limit);
+        EXPECT_GT(report.splits, 0);
+        EXPECT_TRUE(mixtureIsNormalizedAndFinite(state.mixture));
+    }
+}
+
+}  // namespace
+}  // namespace fit_test
