@@ -69,11 +69,11 @@ TEST(BsdfFurnace, ThinDielectricConservesEnergy) {
 
 TEST(BsdfFurnace, RoughPerfectReflectorLosesOnlyWhatSingleScatteringMisses) {
     const int n = 200000;
-    for (float alpha : {0.01f, 0.05f, 0.3f, 1.0f}) {
+    for (float alpha : {1e-4f, 0.01f, 0.05f, 0.3f, 1.0f}) {
         const BsdfParams metal = conductorParams(true, alpha, alpha, Rgb(0.0f), Rgb(1.0f));
         for (float theta : kViewAngles) {
             const float albedo = estimateAlbedo(metal, directionFromAngles(theta, 0.3f), n, 16).x;
-            std::printf("[furnace] roughconductor alpha %.2f theta %.2f: %.5f\n", alpha, theta,
+            std::printf("[furnace] roughconductor alpha %.4g theta %.2f: %.5f\n", alpha, theta,
                         albedo);
             EXPECT_LE(albedo, 1.0f + 1e-3f);
             if (alpha <= 0.05f) {
@@ -88,12 +88,12 @@ TEST(BsdfFurnace, RoughPerfectReflectorLosesOnlyWhatSingleScatteringMisses) {
 
 TEST(BsdfFurnace, RoughDielectricConservesEnergyUpToSingleScatteringLoss) {
     const int n = 200000;
-    for (float alpha : {0.02f, 0.1f, 0.5f}) {
+    for (float alpha : {1e-4f, 0.02f, 0.1f, 0.5f}) {
         const BsdfParams glass =
             dielectricParams(MaterialType::RoughDielectric, 1.5f, alpha, alpha);
         for (float theta : {0.0f, 0.6f, 1.2f, 3.14159f - 0.2f, 3.14159f - 0.9f, 3.14159f - 1.3f}) {
             const float albedo = estimateAlbedo(glass, directionFromAngles(theta, 0.3f), n, 17).x;
-            std::printf("[furnace] roughdielectric alpha %.2f theta %.2f: %.5f\n", alpha, theta,
+            std::printf("[furnace] roughdielectric alpha %.4g theta %.2f: %.5f\n", alpha, theta,
                         albedo);
             EXPECT_LE(albedo, 1.0f + 2e-3f);
             if (alpha <= 0.02f) {
@@ -127,7 +127,7 @@ TEST(BsdfFurnace, RoughPlasticNeverCreatesEnergy) {
         for (float theta : kViewAngles) {
             const float albedo =
                 estimateAlbedo(white, directionFromAngles(theta, 0.3f), 200000, 20).x;
-            std::printf("[furnace] roughplastic alpha %.2f theta %.2f: %.5f\n", alpha, theta,
+            std::printf("[furnace] roughplastic alpha %.4g theta %.2f: %.5f\n", alpha, theta,
                         albedo);
             EXPECT_LE(albedo, 1.01f);
             // Mitsuba's model loses what the single-scattering coating terms miss (rho_s and R_int

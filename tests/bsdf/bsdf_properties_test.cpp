@@ -68,8 +68,11 @@ TEST(BsdfProperties, SampleAgreesWithEvalAndPdf) {
                                           directionFromAngles(1.2f, 2.0f),
                                           directionFromAngles(2.4f, 4.0f)};
     for (const NamedParams& m : allMaterials()) {
-        if (m.params.alphaU < 1e-3f && m.params.type != MaterialType::Diffuse)
-            continue;  // near-delta
+        // Near-delta lobes (alpha 1e-4): eval recomputes the half vector from the sampled wi, and
+        // D varies by ~1e-3 per float ulp of wm there; only a looser agreement is meaningful.
+        const bool nearDelta = m.params.type != MaterialType::Diffuse &&
+                               std::min(m.params.alphaU, m.params.alphaV) < 1e-3f;
+        const float tolerance = nearDelta ? 2e-2f : 2e-3f;
         TestRandom random(99);
         for (glm::vec3 wo : views) {
             int checked = 0;
@@ -82,10 +85,10 @@ TEST(BsdfProperties, SampleAgreesWithEvalAndPdf) {
                 ASSERT_EQ(s.flags & bsdfFlags(m.params), s.flags) << m.name;
                 const float pdf = bsdfPdf(m.params, wo, s.wi);
                 const Rgb f = bsdfEval(m.params, wo, s.wi);
-                ASSERT_LT(relativeDifference(pdf, s.pdf), 2e-3f)
+                ASSERT_LT(relativeDifference(pdf, s.pdf), tolerance)
                     << m.name << " pdf " << pdf << " vs " << s.pdf;
                 for (int c = 0; c < 3; ++c)
-                    ASSERT_LT(relativeDifference(f[c], s.f[c]), 2e-3f)
+                    ASSERT_LT(relativeDifference(f[c], s.f[c]), tolerance)
                         << m.name << " f " << f[c] << " vs " << s.f[c];
                 ++checked;
             }
