@@ -53,6 +53,7 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
     const LightSet lights(scene, embree.bounds().center(), embree.bounds().radius());
     const PathTracer tracer(scene, embree, lights, settings);
     const CameraRayGenerator camera(scene.camera, width, height);
+    const FilterSampler filter(scene.film);
     const int threadCount = resolveThreadCount(options.threads);
 
     FilmAccumulator film(width, height, options.computeVariance, options.computeAlbedo,
@@ -90,7 +91,7 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
                     const uint32_t pixelIndex = uint32_t(row) * uint32_t(width) + uint32_t(x);
                     const SampleRng rng(seed, pixelIndex, uint32_t(passIndex));
                     const glm::vec2 offset =
-                        sampleFilterOffset(scene.film, rng.get2D(PathDimensions::kCameraFilter));
+                        filter.sampleOffset(rng.get2D(PathDimensions::kCameraFilter));
                     const glm::vec2 filmPosition(float(x) + 0.5f + offset.x,
                                                  float(row) + 0.5f + offset.y);
                     const PathResult path =

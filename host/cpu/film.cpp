@@ -14,22 +14,31 @@ double gaussianCdf(double x, double r, double s) {
     return scale * (std::erf(x * invSqrt2s) - std::erf(-r * invSqrt2s)) - bias * (x + r);
 }
 
-float sampleTruncatedGaussian(float radius, float stddev, float u) {
+// Solves cdf(x) = u * cdf(r) for x in the bracket [lo, hi] that contains the solution, starting
+// at `start`: Newton steps, replaced by bisection whenever they leave the bracket.
+float solveTruncatedGaussian(float radius, float stddev, float u, double lo, double hi,
+                             double start) {
     const double r = radius, s = stddev;
-    const double target = double(u) * gaussianCdf(r, r, s);
+    const double total = gaussianCdf(r, r, s);
+    const double target = double(u) * total;
     const double bias = std::exp(-r * r / (2.0 * s * s));
-    double lo = -r, hi = r;
-    double x = 0.0 + (double(u) - 0.5) * r;  // start inside the interval
+    double x = start;
     for (int iteration = 0; iteration < 60; ++iteration) {
         const double value = gaussianCdf(x, r, s) - target;
         if (value > 0.0) hi = x; else lo = x;
-        if (std::abs(value) < 1e-12 * gaussianCdf(r, r, s) || hi - lo < 1e-9 * r) break;
+        if (std::abs(value) < 1e-12 * total || hi - lo < 1e-9 * r) break;
         const double density = std::exp(-x * x / (2.0 * s * s)) - bias;
         double next = density > 0.0 ? x - value / density : 0.5 * (lo + hi);
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket
+        const bool converged = std::abs(next - x) < 1e-8 * r;  // far below a float's ulp of r
         x = next;
+        if (converged) break;
     }
     return float(std::clamp(x, -r, r));
+}
+
+float sampleTruncatedGaussian(float radius, float stddev, float u) {
+    return solveTruncatedGaussian(radius, stddev, u, -radius, radius, (double(u) - 0.5) * radius);
 }
 
 }  // namespace
@@ -122,5 +131,26 @@ std::vector<float> FilmAccumulator::varianceOfMean() const {
 
 std::vector<float> FilmAccumulator::albedoMean() const { return flatten(albedoMean_); }
 std::vector<float> FilmAccumulator::normalMean() const { return flatten(normalMean_); }
+
+FilterSampler::FilterSampler(const Film& film)
+    : type_(film.filter), radius_(film.filterRadius), stddev_(film.gaussianStddev) {
+    if (type_ != FilterType::Gaussian) return;
+    inverseCdf_.resize(kTableSize + 1);
+    for (int i = 0; i <= kTableSize; ++i) {
+        inverseCdf_[size_t(i)] = sampleFilter1D(type_, radius_, stddev_, float(i) / float(kTableSize));
+    }
+    inverseCdf_[0] = -radius_;
+    inverseCdf_[kTableSize] = radius_;
+}
+
+float FilterSampler::sample1D(float u) const {
+    if (type_ != FilterType::Gaussian) return sampleFilter1D(type_, radius_, stddev_, u);
+    // The table brackets the solution; its linear interpolation is the Newton start.
+    const float position = u * float(kTableSize);
+    const int cell = std::min(int(position), kTableSize - 1);
+    const double lo = inverseCdf_[size_t(cell)], hi = inverseCdf_[size_t(cell) + 1];
+    const double start = lo + (hi - lo) * double(position - float(cell));
+    return solveTruncatedGaussian(radius_, stddev_, u, lo, hi, start);
+}
 
 }  // namespace pg

@@ -23,11 +23,22 @@ float filterWeight1D(FilterType type, float radius, float gaussianStddev, float 
 // inverting the CDF (closed form for box and tent, safeguarded Newton for the Gaussian). Pure.
 float sampleFilter1D(FilterType type, float radius, float gaussianStddev, float u);
 
-// Offset of a camera sample from the pixel centre, in pixels.
-inline glm::vec2 sampleFilterOffset(const Film& film, glm::vec2 u) {
-    return glm::vec2(sampleFilter1D(film.filter, film.filterRadius, film.gaussianStddev, u.x),
-                     sampleFilter1D(film.filter, film.filterRadius, film.gaussianStddev, u.y));
-}
+// sampleFilter1D for one film, fast: for the Gaussian a table of the inverse CDF gives the
+// bracket and start of the same Newton solve, which then converges in one or two steps.
+class FilterSampler {
+public:
+    explicit FilterSampler(const Film& film);
+    // Same result as sampleFilter1D(film's filter, u) up to the solver's tolerance.
+    float sample1D(float u) const;
+    // Offset of a camera sample from the pixel centre, in pixels.
+    glm::vec2 sampleOffset(glm::vec2 u) const { return glm::vec2(sample1D(u.x), sample1D(u.y)); }
+
+private:
+    static constexpr int kTableSize = 256;
+    FilterType type_;
+    float radius_, stddev_;
+    std::vector<float> inverseCdf_;  // Gaussian: x at u = i / kTableSize
+};
 
 // One sample per pixel of one pass, written by the worker threads (each pixel by exactly one).
 struct FilmPass {

@@ -50,6 +50,22 @@ TEST(Film, FilterSamplesFollowTheNormalisedFilter) {
     }
 }
 
+TEST(Film, TabulatedFilterSamplerMatchesTheExactInversion) {
+    for (FilterType type : {FilterType::Box, FilterType::Tent, FilterType::Gaussian}) {
+        Film film;
+        film.filter = type;
+        film.filterRadius = type == FilterType::Box ? 0.5f : type == FilterType::Tent ? 1.0f : 2.0f;
+        film.gaussianStddev = 0.5f;
+        const FilterSampler sampler(film);
+        for (int i = 0; i < 5000; ++i) {
+            const float u = (float(i) + 0.123f) / 5000.0f;
+            EXPECT_NEAR(sampler.sample1D(u),
+                        sampleFilter1D(type, film.filterRadius, film.gaussianStddev, u), 2e-6f)
+                << "filter " << int(type) << " u " << u;
+        }
+    }
+}
+
 TEST(Film, GaussianWeightReachesZeroAtTheRadius) {
     EXPECT_EQ(filterWeight1D(FilterType::Gaussian, 2.0f, 0.5f, 2.0f), 0.0f);
     EXPECT_NEAR(filterWeight1D(FilterType::Gaussian, 2.0f, 0.5f, 0.0f), 1.0f - std::exp(-8.0f), 1e-6f);
