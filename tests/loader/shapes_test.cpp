@@ -81,9 +81,15 @@ TEST(Shapes, MissingOrBrokenMeshFilesNameTheShape) {
     folder.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 nan\nf 1 2 3\n");
     folder.write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
     folder.write("truncated.serialized", "\x1c\x04");
+    folder.write("truncated.ply", "ply\nformat ascii 1.0\nelement vertex 3\n");
+    folder.write("folder.obj/placeholder", "");  // a directory where a mesh should be
+    folder.write("faceless.obj", "v 0 0 0\n");
     for (const char* shape : {"<shape type=\"obj\"><string name=\"filename\" value=\"bad.obj\"/></shape>",
                               "<shape type=\"obj\"><string name=\"filename\" value=\"range.obj\"/></shape>",
-                              "<shape type=\"serialized\"><string name=\"filename\" value=\"truncated.serialized\"/></shape>"}) {
+                              "<shape type=\"serialized\"><string name=\"filename\" value=\"truncated.serialized\"/></shape>",
+                              "<shape type=\"ply\"><string name=\"filename\" value=\"truncated.ply\"/></shape>",
+                              "<shape type=\"obj\"><string name=\"filename\" value=\"folder.obj\"/></shape>",
+                              "<shape type=\"obj\"><string name=\"filename\" value=\"faceless.obj\"/></shape>"}) {
         try {
             loadMitsubaSceneFromString(sceneXml(shape), folder.path("scene.xml"));
             ADD_FAILURE() << "loaded " << shape;
@@ -92,6 +98,14 @@ TEST(Shapes, MissingOrBrokenMeshFilesNameTheShape) {
         }
     }
     EXPECT_THAT(loadError("<shape type=\"obj\"/>"), HasSubstr("filename"));
+    // An OBJ whose only triangle has zero area loads as nothing, and says so.
+    folder.write("degenerate.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+    Scene empty = loadMitsubaSceneFromString(
+        sceneXml("<shape type=\"obj\"><string name=\"filename\" value=\"degenerate.obj\"/></shape>"),
+        folder.path("scene.xml"));
+    EXPECT_TRUE(empty.meshes.empty());
+    EXPECT_EQ(countWarningsContaining(empty, "zero-area"), 1) << allWarnings(empty);
+    EXPECT_EQ(countWarningsContaining(empty, "no triangles"), 1) << allWarnings(empty);
 }
 
 TEST(Shapes, BuiltinsWithToWorld) {
