@@ -11,6 +11,13 @@ double safeSqrt(double x) { return std::sqrt(std::max(0.0, x)); }
 float safeAcos(float x) { return std::acos(std::clamp(x, -1.0f, 1.0f)); }
 double safeAcos(double x) { return std::acos(std::clamp(x, -1.0, 1.0)); }
 
+glm::vec3 safeNormalize(glm::vec3 v, glm::vec3 fallback) {
+    const float largest = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    if (!(largest > 0.0f) || !std::isfinite(largest)) return fallback;
+    const glm::vec3 scaled = v / largest;  // components in [-1, 1], one of them +-1
+    return scaled / std::sqrt(glm::dot(scaled, scaled));
+}
+
 OrthonormalBasis buildOrthonormalBasis(glm::vec3 n) {
     // Duff et al. 2017, Listing 3: sign without a branch on n.z, no singularity at n.z = -1.
     const float sign = std::copysign(1.0f, n.z);

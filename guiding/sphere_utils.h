@@ -17,6 +17,10 @@ double safeSqrt(double x);
 float safeAcos(float x);
 double safeAcos(double x);
 
+// v / |v| computed without overflow or underflow (v is first scaled by its largest component);
+// returns `fallback` for a zero or non-finite v.
+glm::vec3 safeNormalize(glm::vec3 v, glm::vec3 fallback = glm::vec3(0.0f, 0.0f, 1.0f));
+
 // Orthonormal tangent frame around a unit vector (Duff et al. 2017, "Building an Orthonormal
 // Basis, Revisited", branchless apart from copysign).
 struct OrthonormalBasis {

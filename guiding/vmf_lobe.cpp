@@ -136,8 +136,8 @@ glm::vec3 sampleVMF(glm::vec3 mean, float kappa, glm::vec2 u) {
     // sin^2 = 1 - w^2 = (1 - w)(1 + w), formed from 1 - w to keep precision near the mean.
     const float sinTheta = safeSqrt(oneMinusCos * (2.0f - oneMinusCos));
     const float cosTheta = 1.0f - oneMinusCos;
-    const float phi = 2.0f * kPi * u.y;
-    const OrthonormalBasis frame = buildOrthonormalBasis(mean);
+    const float phi = 2.0f * kPi * std::clamp(u.y, 0.0f, 1.0f);
+    const OrthonormalBasis frame = buildOrthonormalBasis(safeNormalize(mean));
     return frame.toWorld(sphericalDirection(sinTheta, cosTheta, phi));
 }
 

@@ -80,7 +80,8 @@ float sampleVMFCosine(float kappa, float u);
 float sampleVMFOneMinusCosine(float kappa, float u);
 
 // Draws a direction from v(. | mean, kappa).
-//   mean: unit mean direction.  kappa >= 0.  u: two independent uniforms in [0, 1).
+//   mean: mean direction (renormalised with safeNormalize).  kappa >= 0.
+//   u: two independent uniforms in [0, 1).
 //   returns a unit direction; its pdf is vmfPdf(kappa, dot(mean, result)).
 glm::vec3 sampleVMF(glm::vec3 mean, float kappa, glm::vec2 u);
 
