@@ -70,21 +70,38 @@ struct SampleFactors {
 };
 
 // From the maximum exponent and the sum of shifted exponentials of one sample: log V and the
-// factors above (in double, clamped so nothing becomes inf).
+// factors above. In float while exp(maxExponent) is a normal float (the usual case: the
+// largest exponent is at most log(kMaxKappa / 2 pi) ~ 14.3), in double otherwise (samples far
+// from every concentrated lobe), clamped so that nothing becomes inf.
 SampleFactors sampleFactors(float maxExponent, float shiftedSum, float weight,
                             float weightTimesPdf, double& logLikelihood) {
+    SampleFactors factors;
+    factors.weightOverSum = weight / shiftedSum;
+    if (maxExponent > -80.0f) {
+        logLikelihood += static_cast<double>(weight * (maxExponent + std::log(shiftedSum)));
+        factors.exponentScale = std::exp(maxExponent);
+        const float inversePdf = 1.0f / (factors.exponentScale * shiftedSum);
+        factors.splitOverSum =
+            std::min(weight * weightTimesPdf * inversePdf / shiftedSum, 1.0e30f);
+        return factors;
+    }
     const double sum = static_cast<double>(shiftedSum);
     const double logPdf = static_cast<double>(maxExponent) + std::log(sum);
     logLikelihood += static_cast<double>(weight) * logPdf;
-    const double inversePdf = std::exp(std::min(-logPdf, 700.0));
-    SampleFactors factors;
-    factors.weightOverSum = static_cast<float>(static_cast<double>(weight) / sum);
-    factors.exponentScale = static_cast<float>(
-        std::exp(std::clamp(static_cast<double>(maxExponent), -745.0, 88.0)));
+    factors.exponentScale =
+        static_cast<float>(std::exp(std::max(static_cast<double>(maxExponent), -745.0)));
     const double split = static_cast<double>(weight) * static_cast<double>(weightTimesPdf) *
-                         inversePdf / sum;
+                         std::exp(std::min(-logPdf, 700.0)) / sum;
     factors.splitOverSum = static_cast<float>(std::min(split, 1.0e30));
     return factors;
+}
+
+// Sum of the shifted exponentials in the lane order of the SSE kernel: four partial sums
+// (lane = k mod 4), combined as (l0 + l1) + (l2 + l3).
+float laneOrderSum(const float* values, int laneCount) {
+    float lanes[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    for (int k = 0; k < laneCount; ++k) lanes[k % 4] += values[k];
+    return (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
 }
 
 // Float block accumulators, flushed into the double statistics.
@@ -191,12 +208,11 @@ void expectationStepScalar(const VMFMixture& mixture, const PreparedBatch& batch
             exponent[k] = lobes.logWeightedNormalization[k] + lobes.kappa[k] * (cosine - 1.0f);
             maxExponent = std::max(maxExponent, exponent[k]);
         }
-        float shiftedSum = 0.0f;
         for (int k = 0; k < laneCount; ++k) {
             const float argument = exponent[k] - maxExponent;
             shifted[k] = argument < kExpLowerLimit ? 0.0f : std::exp(argument);
-            shiftedSum += shifted[k];
         }
+        const float shiftedSum = laneOrderSum(shifted, laneCount);
         const SampleFactors factors = sampleFactors(maxExponent, shiftedSum, weight,
                                                     batch.weightTimesPdf[n],
                                                     result.logLikelihood);
@@ -259,12 +275,13 @@ void expectationStepSse(const VMFMixture& mixture, const PreparedBatch& batch,
         }
         const float maxValue = horizontalMax(maxExponent);
         const __m128 maxBroadcast = _mm_set1_ps(maxValue);
-        float shiftedSum = 0.0f;
+        __m128 laneSums = _mm_setzero_ps();
         for (int k = 0; k < laneCount; k += kLanes) {
             const __m128 value = expSse(_mm_sub_ps(_mm_load_ps(exponent + k), maxBroadcast));
             _mm_store_ps(shifted + k, value);
+            laneSums = _mm_add_ps(laneSums, value);
         }
-        for (int k = 0; k < laneCount; ++k) shiftedSum += shifted[k];  // reference order
+        const float shiftedSum = horizontalSum(laneSums);  // same order as laneOrderSum
         const SampleFactors factors = sampleFactors(maxValue, shiftedSum, weight,
                                                     batch.weightTimesPdf[n],
                                                     result.logLikelihood);

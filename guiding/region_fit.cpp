@@ -168,13 +168,11 @@ void moveReferencePoint(RegionFitState& state, glm::vec3 newReferencePoint) {
         statistics.directionSumX[k] = resultant.x;
         statistics.directionSumY[k] = resultant.y;
         statistics.directionSumZ[k] = resultant.z;
-        const double* m[kSecondMomentEntries];
-        for (int entry = 0; entry < kSecondMomentEntries; ++entry) {
-            m[entry] = &statistics.secondMoment[entry][k];
-        }
-        const glm::dmat3 moment(glm::dvec3(*m[kXX], *m[kXY], *m[kXZ]),
-                                glm::dvec3(*m[kXY], *m[kYY], *m[kYZ]),
-                                glm::dvec3(*m[kXZ], *m[kYZ], *m[kZZ]));
+        const double xx = statistics.secondMoment[kXX][k], yy = statistics.secondMoment[kYY][k];
+        const double zz = statistics.secondMoment[kZZ][k], xy = statistics.secondMoment[kXY][k];
+        const double xz = statistics.secondMoment[kXZ][k], yz = statistics.secondMoment[kYZ][k];
+        const glm::dmat3 moment(glm::dvec3(xx, xy, xz), glm::dvec3(xy, yy, yz),
+                                glm::dvec3(xz, yz, zz));
         const glm::dmat3 rotated = rotation * moment * glm::transpose(rotation);
         statistics.secondMoment[kXX][k] = rotated[0][0];
         statistics.secondMoment[kYY][k] = rotated[1][1];
