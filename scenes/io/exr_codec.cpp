@@ -2,6 +2,7 @@
 // (32-bit float R, G, B plus layers). Every OpenEXR exception becomes a SceneError with the path.
 #include <algorithm>
 #include <map>
+#include <mutex>
 #include <set>
 
 #include <ImfChannelList.h>
@@ -16,6 +17,17 @@
 
 namespace pg::image_detail {
 namespace {
+
+// OpenEXR sizes some tables (line offsets, tiles) from the header before reading pixels; its
+// own sanity check rejects absurd headers once a maximum is set. 2^16 per axis, together
+// with checkedSize's pixel limit, keeps allocations bounded for any header.
+void limitHeaderSizes() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        Imf::Header::setMaxImageSize(1 << 16, 1 << 16);
+        Imf::Header::setMaxTileSize(1 << 16, 1 << 16);
+    });
+}
 
 // Checks the data window and returns width and height; throws on empty or oversized images.
 void checkedSize(const std::string& path, const Imath::Box2i& dataWindow, int* width, int* height) {
@@ -100,6 +112,7 @@ Image readRgbChannels(const std::string& path) {
 }  // namespace
 
 Image readExrMainImage(const std::string& path) {
+    limitHeaderSizes();
     try {
         Image image = readRgbChannels(path);
         image.path = path;
@@ -112,6 +125,7 @@ Image readExrMainImage(const std::string& path) {
 }
 
 std::vector<ExrLayer> readExrNamedLayers(const std::string& path, int* width, int* height) {
+    limitHeaderSizes();
     try {
         Imf::InputFile file(path.c_str());
         const Imf::Header& header = file.header();

@@ -29,8 +29,8 @@ const char* formatName(ImageFileFormat format);
 // Decodes a PNG or JPEG held in memory with stb_image. Returns RGB (grey is replicated, alpha
 // dropped). 8/16-bit data is divided by 255/65535 and, if `linearizeSrgb`, passed through the
 // inverse sRGB curve. `path` is only used in messages. Throws SceneError on any decoding
-// failure, a JPEG without its end marker (stb would decode a truncated one silently) or an
-// oversized header.
+// failure, a JPEG whose marker structure is broken (truncated, or a corrupt Huffman
+// table, both of which stb would accept) or an oversized header.
 Image decodeWithStb(const std::string& path, const std::vector<unsigned char>& bytes,
                     ImageFileFormat format, bool linearizeSrgb);
 

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <zlib.h>
 
@@ -101,7 +102,7 @@ ShapeDictionary readDictionary(const std::string& path, SerializedFile& file) {
         const uint64_t offset = offsetSize == 8
             ? io_detail::decodeScalar<uint64_t>(table.data() + 8 * size_t(i), false)
             : io_detail::decodeScalar<uint32_t>(table.data() + 4 * size_t(i), false);
-        if (offset + 4 >= dictionary.dictionaryStart)
+        if (offset >= dictionary.dictionaryStart || dictionary.dictionaryStart - offset <= 4)
             throw SceneError(path + ": serialized shape " + std::to_string(i) + " offset " +
                              std::to_string(offset) + " lies outside the data (truncated or corrupt)");
         dictionary.offsets.push_back(offset);
@@ -114,6 +115,8 @@ class ShapeInflater {
 public:
     ShapeInflater(const std::string& path, int shapeIndex, std::vector<unsigned char> compressed)
         : path_(path), shapeIndex_(shapeIndex), compressed_(std::move(compressed)) {
+        if (compressed_.size() > size_t(std::numeric_limits<uInt>::max()))
+            throw SceneError(where() + ": compressed shape larger than 4 GiB (unsupported)");
         stream_.next_in = compressed_.data();
         stream_.avail_in = uInt(compressed_.size());
         if (inflateInit(&stream_) != Z_OK)

@@ -229,6 +229,13 @@ TEST_F(ImageIoTest, JpegDecodesAndTruncationIsDetected) {
     const std::string bytes = readFile(file);
     EXPECT_SCENE_ERROR_CONTAINING(readImage(writeFile("cut.jpg", bytes.substr(0, bytes.size() - 10))),
                                   "cut.jpg", "truncated");
+    // A Huffman table claiming 16 x 255 codes (stb_image would write past its tables).
+    std::string badTable = bytes;
+    const size_t dht = badTable.find("\xFF\xC4");
+    ASSERT_NE(dht, std::string::npos);
+    for (size_t i = dht + 5; i < dht + 21; ++i) badTable[i] = char(255);
+    EXPECT_SCENE_ERROR_CONTAINING(readImage(writeFile("dht.jpg", badTable)), "dht.jpg",
+                                  "corrupt JPEG", "Huffman table");
 }
 
 TEST_F(ImageIoTest, RadianceHdrHeaderErrors) {
