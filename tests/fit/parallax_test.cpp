@@ -59,6 +59,7 @@ struct ParallaxErrors {
     double maxAngleDegrees = 0.0;
     double meanAngleDegrees = 0.0;
     float dominantKappa = 0.0f;
+    double hitFraction = 0.0;  // directions sampled from the warped mixture hitting the source
 };
 
 // Angle between the dominant warped lobe and the true direction to the source, over a 3x3x3
@@ -78,9 +79,21 @@ ParallaxErrors measure(const RegionFitState& state) {
         errors.maxAngleDegrees = std::max(errors.maxAngleDegrees, angle);
         errors.meanAngleDegrees += angle;
         errors.dominantKappa = warped.kappa[dominant];
+        // Sampling the warped mixture as a renderer would: how often does it hit the source?
+        FitRandom random(100 + i);
+        constexpr int kDraws = 2000;
+        int hits = 0;
+        for (int draw = 0; draw < kDraws; ++draw) {
+            const glm::vec3 direction = sampleMixture(
+                warped, glm::vec3(random.nextFloat(), random.nextFloat(), random.nextFloat()));
+            hits += std::isfinite(raySphereDistance(query, direction, kSourceCenter,
+                                                    kSourceRadius)) ? 1 : 0;
+        }
+        errors.hitFraction += static_cast<double>(hits) / kDraws;
         ++count;
     }
     errors.meanAngleDegrees /= count;
+    errors.hitFraction /= count;
     return errors;
 }
 
@@ -100,10 +113,14 @@ TEST(Parallax, WarpedLobePointsAtTheSourceFromEveryPositionWhileMarginalisedLobe
     std::cout << "[ measured ] parallax: max " << withParallax.maxAngleDegrees << " deg, mean "
               << withParallax.meanAngleDegrees << " deg, kappa " << withParallax.dominantKappa
               << "; marginalised: max " << marginal.maxAngleDegrees << " deg, mean "
-              << marginal.meanAngleDegrees << " deg, kappa " << marginal.dominantKappa << "\n";
+              << marginal.meanAngleDegrees << " deg, kappa " << marginal.dominantKappa
+              << "; sampled directions hitting the source: " << withParallax.hitFraction
+              << " vs " << marginal.hitFraction << "\n";
     EXPECT_LT(withParallax.maxAngleDegrees, 1.0);
     EXPECT_GT(marginal.maxAngleDegrees, 5.0);
     EXPECT_LT(marginal.dominantKappa, 0.25f * withParallax.dominantKappa);
+    EXPECT_GT(withParallax.hitFraction, 0.5);
+    EXPECT_LT(marginal.hitFraction, 0.2 * withParallax.hitFraction);
     // The fitted distance of the dominant lobe is close to the source distance.
     int dominant = 0;
     for (int k = 1; k < parallaxState.mixture.lobeCount; ++k) {
