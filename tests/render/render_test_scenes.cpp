@@ -32,15 +32,24 @@ int32_t addQuadFacing(Scene& scene, const glm::vec3& c0, const glm::vec3& c1, co
     return addQuad(scene, c0, c3, c2, c1, material, name);
 }
 
-int32_t addClosedBox(Scene& scene, const glm::vec3& lo, const glm::vec3& hi, int32_t material) {
-    const glm::vec3 centre = 0.5f * (lo + hi);
+int32_t addClosedBox(Scene& scene, const glm::vec3& lo, const glm::vec3& hi, int32_t material,
+                     bool outward) {
+    // Facing a point beyond the opposite wall (outward) or the centre (inward).
+    const glm::vec3 middle = 0.5f * (lo + hi);
+    auto addQuadFacing = [&](glm::vec3 c0, glm::vec3 c1, glm::vec3 c2, glm::vec3 c3, glm::vec3,
+                             int32_t id, const char* name) {
+        const glm::vec3 faceCentre = 0.25f * (c0 + c1 + c2 + c3);
+        const glm::vec3 towards = outward ? faceCentre + (faceCentre - middle) : middle;
+        return test::addQuadFacing(scene, c0, c1, c2, c3, towards, id, name);
+    };
+    const glm::vec3 centre = middle;
     const int32_t first = int32_t(scene.meshes.size());
-    addQuadFacing(scene, {lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {lo.x, lo.y, hi.z}, centre, material, "-x");
-    addQuadFacing(scene, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}, centre, material, "+x");
-    addQuadFacing(scene, {lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {lo.x, lo.y, hi.z}, centre, material, "-y");
-    addQuadFacing(scene, {lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}, centre, material, "+y");
-    addQuadFacing(scene, {lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z}, centre, material, "-z");
-    addQuadFacing(scene, {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}, centre, material, "+z");
+    addQuadFacing({lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {lo.x, lo.y, hi.z}, centre, material, "-x");
+    addQuadFacing({hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}, centre, material, "+x");
+    addQuadFacing({lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {lo.x, lo.y, hi.z}, centre, material, "-y");
+    addQuadFacing({lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}, centre, material, "+y");
+    addQuadFacing({lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z}, centre, material, "-z");
+    addQuadFacing({lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}, centre, material, "+z");
     return first;
 }
 

@@ -24,10 +24,10 @@ int32_t addQuadFacing(Scene& scene, const glm::vec3& c0, const glm::vec3& c1, co
                       const glm::vec3& c3, const glm::vec3& towards, int32_t material,
                       const char* name);
 
-// The six inward-facing walls of the axis-aligned box [lower, upper] (one mesh per wall, in the
-// order -x, +x, -y, +y, -z, +z). Returns the first mesh index.
+// The six walls of the axis-aligned box [lower, upper] (one mesh per wall, in the order -x, +x,
+// -y, +y, -z, +z), facing inwards, or outwards when `outward`. Returns the first mesh index.
 int32_t addClosedBox(Scene& scene, const glm::vec3& lower, const glm::vec3& upper,
-                     int32_t material);
+                     int32_t material, bool outward = false);
 
 // Attaches an area emitter of `radiance` to mesh `mesh`.
 void makeAreaLight(Scene& scene, int32_t mesh, Rgb radiance, bool twoSided = false);
