@@ -61,7 +61,7 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
     FilmPass pass = film.makePass();
     std::vector<ThreadCounters> threadCounters(static_cast<size_t>(threadCount));
     PathCounters total;
-    std::vector<std::vector<RecordedRay>> rowRays;
+    std::vector<RayRecorder> rowRays;  // pass 0, one per row (row order = deterministic)
 
     RenderResult result;
     auto elapsedSeconds = [&] {
@@ -76,9 +76,8 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
         }
         const bool recordThisPass = passIndex == 0 && options.recordedRays != nullptr;
         if (recordThisPass) {
-            rowRays.assign(size_t(height), {});
-            const size_t perRow = options.maxRecordedRays / size_t(height);
-            for (auto& row : rowRays) row.reserve(perRow);
+            rowRays.assign(size_t(height), RayRecorder{});
+            for (RayRecorder& row : rowRays) row.limit = options.maxRecordedRays / size_t(height);
         }
         for (ThreadCounters& counters : threadCounters) counters.counters = PathCounters{};
 
@@ -86,7 +85,7 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
             height, threadCount,
             [&](int64_t row, int threadIndex) {
                 PathCounters& counters = threadCounters[size_t(threadIndex)].counters;
-                std::vector<RecordedRay>* recorder = recordThisPass ? &rowRays[size_t(row)] : nullptr;
+                RayRecorder* recorder = recordThisPass ? &rowRays[size_t(row)] : nullptr;
                 for (int x = 0; x < width; ++x) {
                     const uint32_t pixelIndex = uint32_t(row) * uint32_t(width) + uint32_t(x);
                     const SampleRng rng(seed, pixelIndex, uint32_t(passIndex));
@@ -114,8 +113,9 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
         }
         if (recordThisPass) {
             options.recordedRays->clear();
-            for (const auto& row : rowRays) {
-                options.recordedRays->insert(options.recordedRays->end(), row.begin(), row.end());
+            for (const RayRecorder& row : rowRays) {
+                options.recordedRays->insert(options.recordedRays->end(), row.rays.begin(),
+                                             row.rays.end());
             }
             rowRays.clear();
         }

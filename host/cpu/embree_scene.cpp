@@ -1,6 +1,7 @@
 #include "host/cpu/embree_scene.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -16,6 +17,34 @@ void throwOnDeviceError(RTCDevice device, const char* what) {
     if (error != RTC_ERROR_NONE) {
         throw std::runtime_error(std::string("Embree error ") + std::to_string(int(error)) +
                                  " while " + what);
+    }
+}
+
+// Embree must never see out-of-range indices or non-finite vertices (it would read out of
+// bounds or build a broken BVH); loaders validate, this guards hand-built scenes.
+void checkMesh(const Mesh& mesh, size_t meshIndex) {
+    const std::string name = "mesh " + std::to_string(meshIndex) + " '" + mesh.name + "'" +
+                             (mesh.source.file.empty() ? "" : " (" + mesh.source.str() + ")");
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+        const glm::vec3& p = mesh.positions[v];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+            throw std::runtime_error(name + ": vertex " + std::to_string(v) + " is not finite");
+        }
+    }
+    const size_t vertexCount = mesh.positions.size();
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const glm::uvec3& tri = mesh.triangles[t];
+        if (tri.x >= vertexCount || tri.y >= vertexCount || tri.z >= vertexCount) {
+            throw std::runtime_error(name + ": triangle " + std::to_string(t) + " indexes vertex " +
+                                     std::to_string(std::max(tri.x, std::max(tri.y, tri.z))) +
+                                     " of " + std::to_string(vertexCount));
+        }
+    }
+    if ((!mesh.normals.empty() && mesh.normals.size() != vertexCount) ||
+        (!mesh.uvs.empty() && mesh.uvs.size() != vertexCount)) {
+        throw std::runtime_error(name + ": " + std::to_string(mesh.normals.size()) + " normals and " +
+                                 std::to_string(mesh.uvs.size()) + " uvs for " +
+                                 std::to_string(vertexCount) + " vertices");
     }
 }
 
@@ -36,6 +65,7 @@ EmbreeScene::EmbreeScene(const Scene& scene) {
     for (size_t meshIndex = 0; meshIndex < scene.meshes.size(); ++meshIndex) {
         const Mesh& mesh = scene.meshes[meshIndex];
         if (mesh.triangles.empty() || mesh.positions.empty()) continue;
+        checkMesh(mesh, meshIndex);
         RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
         auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
             geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),

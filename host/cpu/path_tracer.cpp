@@ -29,10 +29,9 @@ bool sidesAgree(const glm::vec3& woWorld, const glm::vec3& wiWorld, const glm::v
     return geometricReflection == shadingReflection;
 }
 
-void record(std::vector<RecordedRay>* recorder, const glm::vec3& origin,
-            const glm::vec3& direction, float tMin, float tMax, bool occlusion) {
-    if (recorder == nullptr || recorder->size() >= recorder->capacity()) return;
-    recorder->push_back(RecordedRay{origin, direction, tMin, tMax, occlusion});
+void record(RayRecorder* recorder, const glm::vec3& origin, const glm::vec3& direction,
+            float tMin, float tMax, bool occlusion) {
+    if (recorder != nullptr) recorder->add(origin, direction, tMin, tMax, occlusion);
 }
 
 }  // namespace
@@ -51,7 +50,7 @@ PathTracer::PathTracer(const Scene& scene, const EmbreeScene& embree, const Ligh
 }
 
 PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCounters* counters,
-                             std::vector<RecordedRay>* recorder) const {
+                             RayRecorder* recorder) const {
     PathResult result;
     if (settings_.maxDepth == 0) return result;  // Mitsuba: max depth 0 renders nothing
     const LightingStrategy strategy = settings_.strategy;

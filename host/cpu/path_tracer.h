@@ -56,6 +56,16 @@ struct PathCounters {
     uint64_t nonFiniteSamples = 0;
 };
 
+// Collects traced rays up to a limit (the benchmark's ray set).
+struct RayRecorder {
+    std::vector<RecordedRay> rays;
+    size_t limit = 0;
+    void add(const glm::vec3& origin, const glm::vec3& direction, float tMin, float tMax,
+             bool occlusion) {
+        if (rays.size() < limit) rays.push_back(RecordedRay{origin, direction, tMin, tMax, occlusion});
+    }
+};
+
 // What one camera path returns.
 struct PathResult {
     Rgb radiance{0.0f};
@@ -73,7 +83,7 @@ public:
     // Radiance along `ray` for the sample whose random numbers `rng` gives. `recorder`
     // (optional) receives every ray traced. Non-finite results are replaced by 0 and counted.
     PathResult trace(const Ray& ray, const SampleRng& rng, PathCounters* counters,
-                     std::vector<RecordedRay>* recorder) const;
+                     RayRecorder* recorder) const;
 
 private:
     const Scene& scene_;

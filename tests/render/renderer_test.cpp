@@ -152,12 +152,25 @@ TEST(Renderer, RecordedRaysReplayThroughEmbree) {
     const uint64_t found = traceRecordedRays(embree, rays, 0, rays.size());
     EXPECT_GT(found, 0u);
     EXPECT_LE(found, rays.size());
+    // The limit is respected.
+    std::vector<RecordedRay> few;
+    options.recordedRays = &few;
+    options.maxRecordedRays = 16 * 5;
+    renderWith(scene, 1, 2, 1, options);
+    EXPECT_LE(few.size(), 80u);
+    EXPECT_GT(few.size(), 0u);
 }
 
 TEST(Renderer, BadScenesAreErrors) {
     Scene scene = makeSmallCornellBox(8, 8);
     scene.meshes[0].material = 99;
     EXPECT_THROW(renderWith(scene, 1, 1, 0), std::runtime_error);
+    Scene badIndex = makeSmallCornellBox(8, 8);
+    badIndex.meshes[1].triangles[0].y = 17;
+    EXPECT_THROW(renderWith(badIndex, 1, 1, 0), std::runtime_error);
+    Scene nanVertex = makeSmallCornellBox(8, 8);
+    nanVertex.meshes[2].positions[0].x = NAN;
+    EXPECT_THROW(renderWith(nanVertex, 1, 1, 0), std::runtime_error);
     Scene zeroFilm = makeSmallCornellBox(0, 8);
     EXPECT_THROW(renderWith(zeroFilm, 1, 1, 0), std::runtime_error);
     Scene noImage = makeSmallCornellBox(8, 8);
