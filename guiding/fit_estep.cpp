@@ -6,47 +6,17 @@
 #include <cfloat>
 #include <cmath>
 
+#include "guiding/fit_estep_detail.h"
+#include "guiding/fit_estep_kernel.h"
 #include "guiding/vmf_lobe.h"
+#include "guiding/vmm_simd.h"
 
 namespace guiding {
-namespace {
+namespace estep_detail {
 
-constexpr int kLanes = 4;
-constexpr float kLogZero = -1.0e30f;  // log of the weight of a padding / zero-weight lobe
-constexpr float kExpLowerLimit = -87.33654f;
-constexpr float kExpUpperLimit = 88.37626f;
-
-// Accumulated quantities per lobe, in this order, in the float block buffers.
-enum Accumulator : int {
-    kWeight = 0,
-    kDirectionX,
-    kDirectionY,
-    kDirectionZ,
-    kMomentXX,
-    kMomentYY,
-    kMomentZZ,
-    kMomentXY,
-    kMomentXZ,
-    kMomentYZ,
-    kInverseDistance,
-    kDistanceWeight,
-    kSplit,
-    kAccumulatorCount
-};
-
-// Per-lobe constants of the kernel: log(pi_k C(kappa_k)) (Eq. 6), kappa, mean, 1/pi_k.
-struct alignas(16) KernelLobes {
-    float logWeightedNormalization[kMaxLobes];
-    float kappa[kMaxLobes];
-    float meanX[kMaxLobes];
-    float meanY[kMaxLobes];
-    float meanZ[kMaxLobes];
-    float inverseWeight[kMaxLobes];
-    int paddedCount = 0;  // lobeCount rounded up to a multiple of kLanes
-};
-
-void prepareKernelLobes(const VMFMixture& mixture, KernelLobes& lobes) {
-    lobes.paddedCount = std::min(kMaxLobes, (mixture.lobeCount + kLanes - 1) / kLanes * kLanes);
+void prepareKernelLobes(const VMFMixture& mixture, int laneWidth, KernelLobes& lobes) {
+    lobes.paddedCount =
+        std::min(kMaxLobes, (mixture.lobeCount + laneWidth - 1) / laneWidth * laneWidth);
     for (int k = 0; k < kMaxLobes; ++k) {
         const bool active = k < mixture.lobeCount && mixture.weight[k] > 0.0f;
         const double kappa = active ? static_cast<double>(mixture.kappa[k]) : 0.0;
@@ -62,17 +32,6 @@ void prepareKernelLobes(const VMFMixture& mixture, KernelLobes& lobes) {
     }
 }
 
-// Per-sample factors shared by all lobes.
-struct SampleFactors {
-    float weightOverSum;       // w / S        -> w gamma_k = t_k * weightOverSum
-    float exponentScale;       // exp(max)     -> pi_k v_k = t_k * exponentScale
-    float splitOverSum;        // w^2 p / (V S) -> Eq. 22 term = t_k * splitOverSum
-};
-
-// From the maximum exponent and the sum of shifted exponentials of one sample: log V and the
-// factors above. In float while exp(maxExponent) is a normal float (the usual case: the
-// largest exponent is at most log(kMaxKappa / 2 pi) ~ 14.3), in double otherwise (samples far
-// from every concentrated lobe), clamped so that nothing becomes inf.
 SampleFactors sampleFactors(float maxExponent, float shiftedSum, float weight,
                             float weightTimesPdf, double& logLikelihood) {
     SampleFactors factors;
@@ -96,21 +55,15 @@ SampleFactors sampleFactors(float maxExponent, float shiftedSum, float weight,
     return factors;
 }
 
-// Sum of the shifted exponentials in the lane order of the SSE kernel: four partial sums
-// (lane = k mod 4), combined as (l0 + l1) + (l2 + l3).
 float laneOrderSum(const float* values, int laneCount) {
     float lanes[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     for (int k = 0; k < laneCount; ++k) lanes[k % 4] += values[k];
     return (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
 }
 
-// Float block accumulators, flushed into the double statistics.
-struct BlockAccumulators {
-    alignas(16) float values[kAccumulatorCount][kMaxLobes];
-    void clear() {
-        for (auto& row : values) std::fill(std::begin(row), std::end(row), 0.0f);
-    }
-};
+void BlockAccumulators::clear() {
+    for (auto& row : values) std::fill(std::begin(row), std::end(row), 0.0f);
+}
 
 void flushBlock(const BlockAccumulators& block, int lobeCount, EStepResult& result) {
     SufficientStatistics& statistics = result.statistics;
@@ -138,52 +91,63 @@ void resetResult(const VMFMixture& mixture, EStepResult& result) {
     result.weightSum = 0.0;
 }
 
-// ---- SSE helpers ----------------------------------------------------------------------------
+}  // namespace estep_detail
 
-// e^x for 4 floats (Cephes-style range reduction x = n ln2 + r, degree-6 polynomial).
-// Inputs below ~-87.3 give exactly 0; inputs above ~88.4 are clamped.
-inline __m128 expSse(__m128 x) {
-    const __m128 underflow = _mm_cmplt_ps(x, _mm_set1_ps(kExpLowerLimit));
-    x = _mm_min_ps(_mm_max_ps(x, _mm_set1_ps(kExpLowerLimit)), _mm_set1_ps(kExpUpperLimit));
-    const __m128 n = _mm_floor_ps(
+namespace {
+
+using namespace estep_detail;
+
+// 4 lobes per register (SSE4.1).
+struct SseOps {
+    using Vec = __m128;
+    static constexpr int kWidth = 4;
+    static Vec load(const float* p) { return _mm_load_ps(p); }
+    static void store(float* p, Vec v) { _mm_store_ps(p, v); }
+    static Vec set1(float v) { return _mm_set1_ps(v); }
+    static Vec zero() { return _mm_setzero_ps(); }
+    static Vec add(Vec a, Vec b) { return _mm_add_ps(a, b); }
+    static Vec sub(Vec a, Vec b) { return _mm_sub_ps(a, b); }
+    static Vec mul(Vec a, Vec b) { return _mm_mul_ps(a, b); }
+    static Vec max(Vec a, Vec b) { return _mm_max_ps(a, b); }
+    // e^x for 4 floats (Cephes-style range reduction x = n ln2 + r, degree-6 polynomial).
+    // Inputs below ~-87.3 give exactly 0; inputs above ~88.4 are clamped.
+    static Vec exp(Vec x) {
+        const __m128 underflow = _mm_cmplt_ps(x, _mm_set1_ps(kExpLowerLimit));
+        x = _mm_min_ps(_mm_max_ps(x, _mm_set1_ps(kExpLowerLimit)), _mm_set1_ps(kExpUpperLimit));
+        const __m128 n = _mm_floor_ps(
         _mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(1.44269504088896341f)), _mm_set1_ps(0.5f)));
-    __m128 r = _mm_sub_ps(x, _mm_mul_ps(n, _mm_set1_ps(0.693359375f)));
-    r = _mm_sub_ps(r, _mm_mul_ps(n, _mm_set1_ps(-2.12194440e-4f)));
-    const __m128 r2 = _mm_mul_ps(r, r);
-    __m128 p = _mm_set1_ps(1.9875691500e-4f);
-    p = _mm_add_ps(_mm_mul_ps(p, r), _mm_set1_ps(1.3981999507e-3f));
-    p = _mm_add_ps(_mm_mul_ps(p, r), _mm_set1_ps(8.3334519073e-3f));
-    p = _mm_add_ps(_mm_mul_ps(p, r), _mm_set1_ps(4.1665795894e-2f));
-    p = _mm_add_ps(_mm_mul_ps(p, r), _mm_set1_ps(1.6666665459e-1f));
-    p = _mm_add_ps(_mm_mul_ps(p, r), _mm_set1_ps(5.0000001201e-1f));
-    p = _mm_add_ps(_mm_add_ps(_mm_mul_ps(p, r2), r), _mm_set1_ps(1.0f));
-    // 2^n: n in [-126, 128] after the clamp; split into two factors to stay in range.
-    const __m128i exponent = _mm_cvtps_epi32(n);
-    const __m128i half = _mm_srai_epi32(exponent, 1);
-    const __m128i rest = _mm_sub_epi32(exponent, half);
-    const __m128 scaleA =
+        __m128 r = _mm_sub_ps(x, _mm_mul_ps(n, _mm_set1_ps(0.693359375f)));
+        r = _mm_sub_ps(r, _mm_mul_ps(n, _mm_set1_ps(-2.12194440e-4f)));
+        const __m128 r2 = _mm_mul_ps(r, r);
+        __m128 p = _mm_set1_ps(1.9875691500e-4f);
+        p = _mm_add_ps(_mm_mul_ps(p, r), _mm_set1_ps(1.3981999507e-3f));
+        p = _mm_add_ps(_mm_mul_ps(p, r), _mm_set1_ps(8.3334519073e-3f));
+        p = _mm_add_ps(_mm_mul_ps(p, r), _mm_set1_ps(4.1665795894e-2f));
+        p = _mm_add_ps(_mm_mul_ps(p, r), _mm_set1_ps(1.6666665459e-1f));
+        p = _mm_add_ps(_mm_mul_ps(p, r), _mm_set1_ps(5.0000001201e-1f));
+        p = _mm_add_ps(_mm_add_ps(_mm_mul_ps(p, r2), r), _mm_set1_ps(1.0f));
+        // 2^n: n in [-126, 128] after the clamp; split into two factors to stay in range.
+        const __m128i exponent = _mm_cvtps_epi32(n);
+        const __m128i half = _mm_srai_epi32(exponent, 1);
+        const __m128i rest = _mm_sub_epi32(exponent, half);
+        const __m128 scaleA =
         _mm_castsi128_ps(_mm_slli_epi32(_mm_add_epi32(half, _mm_set1_epi32(127)), 23));
-    const __m128 scaleB =
+        const __m128 scaleB =
         _mm_castsi128_ps(_mm_slli_epi32(_mm_add_epi32(rest, _mm_set1_epi32(127)), 23));
-    const __m128 result = _mm_mul_ps(_mm_mul_ps(p, scaleA), scaleB);
-    return _mm_andnot_ps(underflow, result);
-}
-
-inline float horizontalMax(__m128 v) {
-    v = _mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
-    v = _mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
-    return _mm_cvtss_f32(v);
-}
-
-inline float horizontalSum(__m128 v) {
-    // ((l0 + l1) + (l2 + l3)), the same pairing on every call.
-    const __m128 pairs = _mm_add_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
-    return _mm_cvtss_f32(_mm_add_ss(pairs, _mm_movehl_ps(pairs, pairs)));
-}
-
-inline void accumulate(float* row, int offset, __m128 value) {
-    _mm_store_ps(row + offset, _mm_add_ps(_mm_load_ps(row + offset), value));
-}
+        const __m128 result = _mm_mul_ps(_mm_mul_ps(p, scaleA), scaleB);
+        return _mm_andnot_ps(underflow, result);
+    }
+    static float horizontalMax(Vec v) {
+        v = _mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
+        v = _mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
+        return _mm_cvtss_f32(v);
+    }
+    // (l0 + l1) + (l2 + l3), the order of laneOrderSum.
+    static float horizontalSum(Vec v) {
+        const __m128 pairs = _mm_add_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
+        return _mm_cvtss_f32(_mm_add_ss(pairs, _mm_movehl_ps(pairs, pairs)));
+    }
+};
 
 }  // namespace
 
@@ -191,7 +155,7 @@ void expectationStepScalar(const VMFMixture& mixture, const PreparedBatch& batch
                            EStepResult& result) {
     resetResult(mixture, result);
     KernelLobes lobes;
-    prepareKernelLobes(mixture, lobes);
+    prepareKernelLobes(mixture, 4, lobes);
     const int laneCount = lobes.paddedCount;
     BlockAccumulators block;
     block.clear();
@@ -245,79 +209,15 @@ void expectationStepScalar(const VMFMixture& mixture, const PreparedBatch& batch
 
 void expectationStepSse(const VMFMixture& mixture, const PreparedBatch& batch,
                         EStepResult& result) {
-    resetResult(mixture, result);
-    KernelLobes lobes;
-    prepareKernelLobes(mixture, lobes);
-    const int laneCount = lobes.paddedCount;
-    BlockAccumulators block;
-    block.clear();
-    alignas(16) float exponent[kMaxLobes];
-    alignas(16) float shifted[kMaxLobes];
-    const __m128 one = _mm_set1_ps(1.0f);
-    const size_t sampleCount = batch.size();
-    for (size_t n = 0; n < sampleCount; ++n) {
-        const float weight = batch.weight[n];
-        const __m128 x = _mm_set1_ps(batch.directionX[n]);
-        const __m128 y = _mm_set1_ps(batch.directionY[n]);
-        const __m128 z = _mm_set1_ps(batch.directionZ[n]);
-        // Eq. 13 in the log domain, 4 lobes at a time.
-        __m128 maxExponent = _mm_set1_ps(-FLT_MAX);
-        for (int k = 0; k < laneCount; k += kLanes) {
-            const __m128 cosine =
-                _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(lobes.meanX + k), x),
-                                      _mm_mul_ps(_mm_load_ps(lobes.meanY + k), y)),
-                           _mm_mul_ps(_mm_load_ps(lobes.meanZ + k), z));
-            const __m128 value =
-                _mm_add_ps(_mm_load_ps(lobes.logWeightedNormalization + k),
-                           _mm_mul_ps(_mm_load_ps(lobes.kappa + k), _mm_sub_ps(cosine, one)));
-            _mm_store_ps(exponent + k, value);
-            maxExponent = _mm_max_ps(maxExponent, value);
-        }
-        const float maxValue = horizontalMax(maxExponent);
-        const __m128 maxBroadcast = _mm_set1_ps(maxValue);
-        __m128 laneSums = _mm_setzero_ps();
-        for (int k = 0; k < laneCount; k += kLanes) {
-            const __m128 value = expSse(_mm_sub_ps(_mm_load_ps(exponent + k), maxBroadcast));
-            _mm_store_ps(shifted + k, value);
-            laneSums = _mm_add_ps(laneSums, value);
-        }
-        const float shiftedSum = horizontalSum(laneSums);  // same order as laneOrderSum
-        const SampleFactors factors = sampleFactors(maxValue, shiftedSum, weight,
-                                                    batch.weightTimesPdf[n],
-                                                    result.logLikelihood);
-        result.weightSum += weight;
-        const __m128 weightOverSum = _mm_set1_ps(factors.weightOverSum);
-        const __m128 exponentScale = _mm_set1_ps(factors.exponentScale);
-        const __m128 splitOverSum = _mm_set1_ps(factors.splitOverSum);
-        const __m128 inverseDistance = _mm_set1_ps(batch.inverseDistance[n]);
-        for (int k = 0; k < laneCount; k += kLanes) {
-            const __m128 t = _mm_load_ps(shifted + k);
-            const __m128 soft = _mm_mul_ps(t, weightOverSum);
-            const __m128 lobePdf =
-                _mm_mul_ps(_mm_mul_ps(t, exponentScale), _mm_load_ps(lobes.inverseWeight + k));
-            const __m128 distanceWeight = _mm_mul_ps(soft, lobePdf);
-            const __m128 softX = _mm_mul_ps(soft, x);
-            const __m128 softY = _mm_mul_ps(soft, y);
-            const __m128 softZ = _mm_mul_ps(soft, z);
-            accumulate(block.values[kWeight], k, soft);
-            accumulate(block.values[kDirectionX], k, softX);
-            accumulate(block.values[kDirectionY], k, softY);
-            accumulate(block.values[kDirectionZ], k, softZ);
-            accumulate(block.values[kMomentXX], k, _mm_mul_ps(softX, x));
-            accumulate(block.values[kMomentYY], k, _mm_mul_ps(softY, y));
-            accumulate(block.values[kMomentZZ], k, _mm_mul_ps(softZ, z));
-            accumulate(block.values[kMomentXY], k, _mm_mul_ps(softX, y));
-            accumulate(block.values[kMomentXZ], k, _mm_mul_ps(softX, z));
-            accumulate(block.values[kMomentYZ], k, _mm_mul_ps(softY, z));
-            accumulate(block.values[kInverseDistance], k,
-                       _mm_mul_ps(distanceWeight, inverseDistance));
-            accumulate(block.values[kDistanceWeight], k, distanceWeight);
-            accumulate(block.values[kSplit], k, _mm_mul_ps(t, splitOverSum));
-        }
-        if ((n + 1) % kEStepBlockSize == 0 || n + 1 == sampleCount) {
-            flushBlock(block, mixture.lobeCount, result);
-            block.clear();
-        }
+    expectationStepVectorized<SseOps>(mixture, batch, result);
+}
+
+void expectationStep(const VMFMixture& mixture, const PreparedBatch& batch,
+                     EStepResult& result) {
+    if (cpuSupportsAvx2()) {
+        expectationStepAvx2(mixture, batch, result);
+    } else {
+        expectationStepSse(mixture, batch, result);
     }
 }
 

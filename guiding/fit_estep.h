@@ -3,10 +3,10 @@
 // soft assignments are formed in the log domain (log-sum-exp over the lobes), so a sample far
 // from every concentrated lobe still gets finite responsibilities instead of 0/0.
 //
-// Two implementations of the same arithmetic: a scalar reference (std::exp) and an SSE4.1
-// kernel processing 4 lobes per register (polynomial exp, < 2 ulp). Per-sample sums are
-// accumulated in float over blocks of kEStepBlockSize samples and flushed to double, in the
-// same order in both versions.
+// Three implementations of the same arithmetic: a scalar reference (std::exp), an SSE4.1
+// kernel processing 4 lobes per register and an AVX2 kernel processing 8 (polynomial exp,
+// < 2 ulp; no FMA contraction). Per-sample sums are accumulated in float over blocks of
+// kEStepBlockSize samples and flushed to double, in the same order in all versions.
 #pragma once
 
 #include "guiding/fit_batch.h"
@@ -36,10 +36,12 @@ void expectationStepScalar(const VMFMixture& mixture, const PreparedBatch& batch
 void expectationStepSse(const VMFMixture& mixture, const PreparedBatch& batch,
                         EStepResult& result);
 
-// The kernel the fit uses (the SSE version).
-inline void expectationStep(const VMFMixture& mixture, const PreparedBatch& batch,
-                            EStepResult& result) {
-    expectationStepSse(mixture, batch, result);
-}
+// AVX2 version (8 lobes per register). Only call when cpuSupportsAvx2() (vmm_simd.h).
+void expectationStepAvx2(const VMFMixture& mixture, const PreparedBatch& batch,
+                         EStepResult& result);
+
+// The kernel the fit uses: AVX2 when the CPU has it, else SSE4.1.
+void expectationStep(const VMFMixture& mixture, const PreparedBatch& batch,
+                     EStepResult& result);
 
 }  // namespace guiding

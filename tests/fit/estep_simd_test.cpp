@@ -5,6 +5,7 @@
 #include "fit_test_support.h"
 #include "guiding/fit_batch.h"
 #include "guiding/fit_estep.h"
+#include "guiding/vmm_simd.h"
 
 namespace fit_test {
 namespace {
@@ -74,6 +75,11 @@ TEST(EStepSimd, MatchesScalarReferenceForAllLobeCounts) {
         compareResults(simd, scalar, lobeCount);
         // Soft assignments sum to one per sample: sum_k W_k equals the batch weight.
         EXPECT_NEAR(totalWeight(simd.statistics), simd.weightSum, 1e-5 * simd.weightSum);
+        if (cpuSupportsAvx2()) {
+            EStepResult wide;
+            expectationStepAvx2(mixture, batch, wide);
+            compareResults(wide, scalar, lobeCount);
+        }
     }
 }
 
@@ -98,6 +104,11 @@ TEST(EStepSimd, FarFromEveryConcentratedLobeStaysFinite) {
     EXPECT_TRUE(statisticsAreFinite(simd.statistics));
     EXPECT_TRUE(std::isfinite(simd.splitSum[0]) && std::isfinite(simd.splitSum[1]));
     compareResults(simd, scalar, 2);
+    if (cpuSupportsAvx2()) {
+        EStepResult wide;
+        expectationStepAvx2(mixture, batch, wide);
+        compareResults(wide, scalar, 2);
+    }
 }
 
 }  // namespace

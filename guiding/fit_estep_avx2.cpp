@@ -1,0 +1,85 @@
+// AVX2 instantiation (8 lobes per register) of the vectorised E-step (fit_estep_kernel.h).
+// Every header is included before the target pragma, so only the code of this file (the Ops
+// and the kernel template instantiated here) is compiled for AVX2; callers check
+// cpuSupportsAvx2() first. No FMA: the products and sums round as in the scalar reference.
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+
+#include "guiding/fit_estep.h"
+#include "guiding/fit_estep_detail.h"
+
+#pragma GCC push_options
+#pragma GCC target("avx2")
+
+#include "guiding/fit_estep_kernel.h"
+
+namespace guiding {
+namespace {
+
+using namespace estep_detail;
+
+struct Avx2Ops {
+    using Vec = __m256;
+    static constexpr int kWidth = 8;
+    static Vec load(const float* p) { return _mm256_load_ps(p); }
+    static void store(float* p, Vec v) { _mm256_store_ps(p, v); }
+    static Vec set1(float v) { return _mm256_set1_ps(v); }
+    static Vec zero() { return _mm256_setzero_ps(); }
+    static Vec add(Vec a, Vec b) { return _mm256_add_ps(a, b); }
+    static Vec sub(Vec a, Vec b) { return _mm256_sub_ps(a, b); }
+    static Vec mul(Vec a, Vec b) { return _mm256_mul_ps(a, b); }
+    static Vec max(Vec a, Vec b) { return _mm256_max_ps(a, b); }
+    // e^x for 8 floats, the same range reduction and polynomial as the SSE version.
+    static Vec exp(Vec x) {
+        const __m256 underflow = _mm256_cmp_ps(x, _mm256_set1_ps(kExpLowerLimit), _CMP_LT_OQ);
+        x = _mm256_min_ps(_mm256_max_ps(x, _mm256_set1_ps(kExpLowerLimit)),
+                          _mm256_set1_ps(kExpUpperLimit));
+        const __m256 n = _mm256_floor_ps(_mm256_add_ps(
+            _mm256_mul_ps(x, _mm256_set1_ps(1.44269504088896341f)), _mm256_set1_ps(0.5f)));
+        __m256 r = _mm256_sub_ps(x, _mm256_mul_ps(n, _mm256_set1_ps(0.693359375f)));
+        r = _mm256_sub_ps(r, _mm256_mul_ps(n, _mm256_set1_ps(-2.12194440e-4f)));
+        const __m256 r2 = _mm256_mul_ps(r, r);
+        __m256 p = _mm256_set1_ps(1.9875691500e-4f);
+        p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(1.3981999507e-3f));
+        p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(8.3334519073e-3f));
+        p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(4.1665795894e-2f));
+        p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(1.6666665459e-1f));
+        p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(5.0000001201e-1f));
+        p = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(p, r2), r), _mm256_set1_ps(1.0f));
+        const __m256i exponent = _mm256_cvtps_epi32(n);
+        const __m256i half = _mm256_srai_epi32(exponent, 1);
+        const __m256i rest = _mm256_sub_epi32(exponent, half);
+        const __m256 scaleA = _mm256_castsi256_ps(
+            _mm256_slli_epi32(_mm256_add_epi32(half, _mm256_set1_epi32(127)), 23));
+        const __m256 scaleB = _mm256_castsi256_ps(
+            _mm256_slli_epi32(_mm256_add_epi32(rest, _mm256_set1_epi32(127)), 23));
+        const __m256 result = _mm256_mul_ps(_mm256_mul_ps(p, scaleA), scaleB);
+        return _mm256_andnot_ps(underflow, result);
+    }
+    static float horizontalMax(Vec v) {
+        __m128 m = _mm_max_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+        m = _mm_max_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+        m = _mm_max_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+        return _mm_cvtss_f32(m);
+    }
+    // Lanes j and j + 4 first, then (l0 + l1) + (l2 + l3): the lane order of laneOrderSum.
+    static float horizontalSum(Vec v) {
+        const __m128 s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+        const __m128 pairs = _mm_add_ps(s, _mm_shuffle_ps(s, s, _MM_SHUFFLE(2, 3, 0, 1)));
+        return _mm_cvtss_f32(_mm_add_ss(pairs, _mm_movehl_ps(pairs, pairs)));
+    }
+};
+
+}  // namespace
+
+void expectationStepAvx2(const VMFMixture& mixture, const PreparedBatch& batch,
+                         EStepResult& result) {
+    estep_detail::expectationStepVectorized<Avx2Ops>(mixture, batch, result);
+}
+
+}  // namespace guiding
+
+#pragma GCC pop_options
