@@ -10,9 +10,9 @@
 
 #include "guiding/fit_estep.h"
 #include "guiding/fit_estep_detail.h"
+#include "guiding/simd_target.h"
 
-#pragma GCC push_options
-#pragma GCC target("avx2")
+PG_BEGIN_AVX2_REGION
 
 #include "guiding/fit_estep_kernel.h"
 
@@ -82,4 +82,4 @@ void expectationStepAvx2(const VMFMixture& mixture, const PreparedBatch& batch,
 
 }  // namespace guiding
 
-#pragma GCC pop_options
+PG_END_AVX2_REGION

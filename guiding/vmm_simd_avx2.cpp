@@ -4,14 +4,9 @@
 #include "guiding/vmf_lobe.h"
 #include "guiding/vmm.h"
 #include "guiding/vmm_simd.h"
+#include "guiding/simd_target.h"
 
-// GCC takes a target pragma; clang (sanitizer and fuzzing builds) the equivalent attribute push.
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2,fma"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
-#endif
+PG_BEGIN_AVX2_REGION
 
 #include "guiding/vmm_simd_ops_avx2.h"
 #include "guiding/vmm_simd_kernels.h"
@@ -39,8 +34,4 @@ void warpMixtureSimd<8>(const VMFMixture& mixture, glm::vec3 referencePoint,
 
 }  // namespace guiding
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+PG_END_AVX2_REGION
