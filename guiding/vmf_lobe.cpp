@@ -93,7 +93,9 @@ double vmfPdf(double kappa, double cosTheta) {
 float vmfPdf(float kappa, float cosTheta) {
     kappa = (kappa > 0.0f) ? std::min(kappa, kMaxKappa) : 0.0f;
     cosTheta = std::clamp(cosTheta, -1.0f, 1.0f);
-    return vmfNormalization(kappa) * std::exp(kappa * (cosTheta - 1.0f));
+    const float exponent = kappa * (cosTheta - 1.0f);
+    if (!(exponent > kMinPdfExponent)) return 0.0f;
+    return vmfNormalization(kappa) * std::exp(exponent);
 }
 
 float vmfPdf(const VMFLobe& lobe, glm::vec3 direction) {
@@ -103,7 +105,9 @@ float vmfPdf(const VMFLobe& lobe, glm::vec3 direction) {
     const float oneMinusCos =
         std::min(2.0f, 0.5f * (difference.x * difference.x + difference.y * difference.y +
                                difference.z * difference.z));
-    return vmfNormalization(kappa) * std::exp(-(kappa * oneMinusCos));
+    const float exponent = -(kappa * oneMinusCos);
+    if (!(exponent > kMinPdfExponent)) return 0.0f;
+    return vmfNormalization(kappa) * std::exp(exponent);
 }
 
 float vmfEvaluate(const VMFLobe& lobe, glm::vec3 direction) {
@@ -253,6 +257,28 @@ VMFLobe vmfWeightedProduct(const VMFLobe& a, const VMFLobe& b) {
     const ScaledVMFLobe product = vmfProduct(a, b);
     const double weight = double(a.weight) * double(b.weight) * std::exp(product.logScale);
     return VMFLobe{product.mean, product.kappa, toFiniteFloat(weight)};
+}
+
+VMFLobe vmfWeightedProductFloat(const VMFLobe& a, const VMFLobe& b) {
+    const float kappaA = (a.kappa > 0.0f) ? std::min(a.kappa, kMaxKappa) : 0.0f;
+    const float kappaB = (b.kappa > 0.0f) ? std::min(b.kappa, kMaxKappa) : 0.0f;
+    // Eq. 39.
+    const glm::vec3 eta = kappaA * a.mean + kappaB * b.mean;
+    const float kappaAB = std::sqrt(glm::dot(eta, eta));
+    const glm::vec3 meanAB = (kappaAB > 0.0f) ? eta / kappaAB : a.mean;
+    // Eq. 40: s = C_a C_b / C_ab exp(k_ab - k_a - k_b), where
+    // (k_a + k_b)^2 - k_ab^2 = k_a k_b |mu_a - mu_b|^2 gives the exponent without cancellation.
+    const glm::vec3 meanDifference = a.mean - b.mean;
+    const float kappaSum = kappaA + kappaB + kappaAB;
+    const float exponent =
+        (kappaSum > 0.0f)
+            ? -(kappaA * kappaB) * glm::dot(meanDifference, meanDifference) / kappaSum
+            : 0.0f;
+    const float scale = vmfNormalization(kappaA) * vmfNormalization(kappaB) /
+                        vmfNormalization(kappaAB) * std::exp(exponent);
+    float weight = a.weight * b.weight * scale;
+    if (!(weight <= FLT_MAX)) weight = (weight > 0.0f) ? FLT_MAX : 0.0f;  // overflow or NaN
+    return VMFLobe{meanAB, std::min(kappaAB, kMaxKappa), weight};
 }
 
 float vmfProductIntegral(const VMFLobe& a, const VMFLobe& b) { return vmfProduct(a, b).scale; }

@@ -25,6 +25,12 @@ constexpr float kMaxKappa = 1.0e7f;
 constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvFourPi = 0.07957747154594766788f;  // pdf of the uniform sphere (kappa = 0)
 
+// Float evaluation flushes exp(kappa (cos - 1)) to 0 when the exponent is below this (where exp
+// would leave the normal float range, ln(FLT_MIN) = -87.34): the density is then < 1.3e-38 C,
+// far below anything a sum of pdfs can resolve, and the scalar and SIMD kernels avoid the
+// very slow denormal arithmetic. The double-precision functions do not flush.
+constexpr float kMinPdfExponent = -87.3f;
+
 struct VMFLobe {
     glm::vec3 mean{0.0f, 0.0f, 1.0f};  // mu, unit length
     float kappa = 0.0f;                // concentration, >= 0
@@ -133,6 +139,14 @@ ScaledVMFLobe vmfProduct(const VMFLobe& a, const VMFLobe& b);
 // Weighted product: a.weight v_a(w) * b.weight v_b(w) = result.weight * v(w | result).
 //   returns the product lobe with weight = a.weight * b.weight * s_ab (0 on underflow).
 VMFLobe vmfWeightedProduct(const VMFLobe& a, const VMFLobe& b);
+
+// Float fast path of vmfWeightedProduct for per-query use (productWithCosine / Bsdf): the same
+// Eq. 38-40, with the exponent k_ab - k_a - k_b formed as -k_a k_b |mu_a - mu_b|^2 /
+// (k_ab + k_a + k_b) so that it does not cancel for large kappas. Agrees with the double
+// version within ~1e-5 relative (tested). Means are assumed unit: a deviation e from unit
+// length shifts the exponent by ~ k_a k_b / (k_a + k_b) * e (negligible unless both lobes are
+// sharp).
+VMFLobe vmfWeightedProductFloat(const VMFLobe& a, const VMFLobe& b);
 
 // Integral over S^2 of v_a v_b (weights ignored), i.e. s_ab of Eq. 40 / the "⊗" of Eq. 25.
 float vmfProductIntegral(const VMFLobe& a, const VMFLobe& b);

@@ -1,10 +1,11 @@
 #include "guiding/vmm_math.h"
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
-#include <vector>
 
+#include "guiding/sphere_utils.h"
 #include "guiding/vmm_simd.h"
 
 namespace guiding {
@@ -27,28 +28,37 @@ struct ProductLobe {
     float distance;
 };
 
-// Writes `lobes` into a fresh mixture: keeps all of them if they fit, otherwise the
+// At most two BSDF lobes (Sec. 5) times kMaxLobes mixture lobes, kept on the stack.
+struct ProductLobes {
+    std::array<ProductLobe, 2 * kMaxLobes> entries;
+    int count = 0;
+    void add(const VMFLobe& lobe, float distance) { entries[count++] = ProductLobe{lobe, distance}; }
+};
+
+// Writes the product lobes into a fresh mixture: keeps all of them if they fit, otherwise the
 // kMaxLobes - 1 heaviest plus one moment-preserving merge (A.3) of all the others; then
 // normalises the weights. Returns false if every weight is 0.
-bool buildNormalizedMixture(std::vector<ProductLobe>& lobes, VMFMixture& out) {
+bool buildNormalizedMixture(ProductLobes& lobes, VMFMixture& out) {
     out = VMFMixture();
     double total = 0.0;
-    for (const ProductLobe& entry : lobes) total += entry.lobe.weight;
+    for (int index = 0; index < lobes.count; ++index) total += lobes.entries[index].lobe.weight;
     if (!(total > 0.0)) return false;
-    if (lobes.size() > size_t(kMaxLobes)) {
-        std::stable_sort(lobes.begin(), lobes.end(), [](const ProductLobe& a, const ProductLobe& b) {
+    if (lobes.count > kMaxLobes) {
+        const auto begin = lobes.entries.begin();
+        std::stable_sort(begin, begin + lobes.count, [](const ProductLobe& a, const ProductLobe& b) {
             return a.lobe.weight > b.lobe.weight;
         });
-        std::vector<VMFLobe> rest;
-        for (size_t index = kMaxLobes - 1; index < lobes.size(); ++index) {
-            rest.push_back(lobes[index].lobe);
+        std::array<VMFLobe, 2 * kMaxLobes> rest;
+        int restCount = 0;
+        for (int index = kMaxLobes - 1; index < lobes.count; ++index) {
+            rest[restCount++] = lobes.entries[index].lobe;
         }
-        lobes.resize(kMaxLobes - 1);
-        lobes.push_back(ProductLobe{mergeLobes(rest), kInfinity});
+        lobes.count = kMaxLobes - 1;
+        lobes.add(mergeLobes(std::span<const VMFLobe>(rest.data(), restCount)), kInfinity);
     }
-    out.lobeCount = int(lobes.size());
-    for (size_t index = 0; index < lobes.size(); ++index) {
-        setLobe(out, int(index), lobes[index].lobe, lobes[index].distance);
+    out.lobeCount = lobes.count;
+    for (int index = 0; index < lobes.count; ++index) {
+        setLobe(out, index, lobes.entries[index].lobe, lobes.entries[index].distance);
     }
     normalizeWeights(out);
     return true;
@@ -230,14 +240,13 @@ VMFMixture warpMixture(const VMFMixture& mixture, glm::vec3 referencePoint,
 // ---- Products ------------------------------------------------------------------------------------
 
 VMFMixture productWithCosine(const VMFMixture& mixture, glm::vec3 normal) {
-    const VMFLobe cosineLobe{normal, kClampedCosineKappa, 1.0f};
+    const VMFLobe cosineLobe{safeNormalize(normal), kClampedCosineKappa, 1.0f};
     const int count = clampedLobeCount(mixture);
-    std::vector<ProductLobe> products;
-    products.reserve(count);
+    ProductLobes products;
     for (int lane = 0; lane < count; ++lane) {
         VMFLobe lobe = getLobe(mixture, lane);
         lobe.weight = sanitizedWeight(lobe.weight);
-        products.push_back(ProductLobe{vmfWeightedProduct(lobe, cosineLobe), mixture.distance[lane]});
+        products.add(vmfWeightedProductFloat(lobe, cosineLobe), mixture.distance[lane]);
     }
     VMFMixture result;
     if (!buildNormalizedMixture(products, result)) {
@@ -249,14 +258,20 @@ VMFMixture productWithCosine(const VMFMixture& mixture, glm::vec3 normal) {
 
 VMFMixture productWithBsdfApproximation(const VMFMixture& mixture,
                                         const BsdfApproximation& bsdf) {
-    std::vector<VMFLobe> bsdfLobes;
+    std::array<VMFLobe, 2> bsdfLobes;
+    int bsdfLobeCount = 0;
     if (sanitizedWeight(bsdf.diffuseWeight) > 0.0f) {
-        bsdfLobes.push_back(VMFLobe{bsdf.normal, kClampedCosineKappa, bsdf.diffuseWeight});
+        bsdfLobes[bsdfLobeCount++] = VMFLobe{safeNormalize(bsdf.normal), kClampedCosineKappa,
+                                             bsdf.diffuseWeight};
     }
-    if (sanitizedWeight(bsdf.glossy.weight) > 0.0f) bsdfLobes.push_back(bsdf.glossy);
+    if (sanitizedWeight(bsdf.glossy.weight) > 0.0f) {
+        bsdfLobes[bsdfLobeCount++] =
+            VMFLobe{safeNormalize(bsdf.glossy.mean), bsdf.glossy.kappa, bsdf.glossy.weight};
+    }
+    const std::span<const VMFLobe> activeBsdfLobes(bsdfLobes.data(), bsdfLobeCount);
 
     VMFMixture result;
-    if (bsdfLobes.empty()) {
+    if (bsdfLobeCount == 0) {
         result = mixture;
         resetPadding(result);
         normalizeWeights(result);
@@ -264,18 +279,16 @@ VMFMixture productWithBsdfApproximation(const VMFMixture& mixture,
     }
     // Eq. 5 with Eq. 38-40: every mixture lobe times every BSDF lobe.
     const int count = clampedLobeCount(mixture);
-    std::vector<ProductLobe> products;
-    products.reserve(size_t(count) * bsdfLobes.size());
+    ProductLobes products;
     for (int lane = 0; lane < count; ++lane) {
         VMFLobe lobe = getLobe(mixture, lane);
         lobe.weight = sanitizedWeight(lobe.weight);
-        for (const VMFLobe& bsdfLobe : bsdfLobes) {
-            products.push_back(
-                ProductLobe{vmfWeightedProduct(lobe, bsdfLobe), mixture.distance[lane]});
+        for (const VMFLobe& bsdfLobe : activeBsdfLobes) {
+            products.add(vmfWeightedProductFloat(lobe, bsdfLobe), mixture.distance[lane]);
         }
     }
     if (!buildNormalizedMixture(products, result)) {
-        makeMixture(bsdfLobes, result);
+        makeMixture(activeBsdfLobes, result);
         normalizeWeights(result);
     }
     return result;

@@ -97,7 +97,7 @@ constexpr float kClampedCosineAmplitude = kPi;
 
 // Normalised product of the mixture with the clamped-cosine lobe around `normal`:
 //   V'(w) ∝ V(w) * v(w | n, kClampedCosineKappa), lobe k -> pi_k s_k v(w | mu_k', kappa_k')
-//   (Eq. 38-40), then weights renormalised. Same lobe count; distances are copied from the
+//   (Eq. 38-40, float path vmfWeightedProductFloat), then weights renormalised. Same lobe count; distances are copied from the
 //   input lobes (the result lives at the query point: do not warp it again). If every product
 //   weight underflows, the cosine lobe itself is returned as a 1-lobe mixture.
 //   normal: unit surface normal oriented to the side being sampled.

@@ -54,7 +54,9 @@ typename Ops::Float vectorVmfNormalization(typename Ops::Float kappa) {
     series = Ops::mulAdd(series, x2, Ops::set1(1.0f));
     series = Ops::mulAdd(x, Ops::set1(0.5f), series);
     series = Ops::mul(series, Ops::set1(kInvFourPi));
-    const F oneMinusExp = Ops::sub(Ops::set1(1.0f), vectorExp<Ops>(Ops::sub(Ops::set1(0.0f), x)));
+    // exp(-x) for x > 80 is < 2e-35: irrelevant next to 1, and clamping keeps it normal.
+    const F oneMinusExp = Ops::sub(
+        Ops::set1(1.0f), vectorExp<Ops>(Ops::sub(Ops::set1(0.0f), Ops::min(x, Ops::set1(80.0f)))));
     const F direct = Ops::div(kappa, Ops::mul(Ops::set1(2.0f * kPi), oneMinusExp));
     return Ops::select(Ops::lessThan(x, Ops::set1(0.5f)), series, direct);
 }
@@ -73,7 +75,12 @@ typename Ops::Float weightedLobePdfLanes(const VMFMixture& mixture, int first, f
     const F oneMinusCos = Ops::min(Ops::set1(2.0f), Ops::mul(Ops::set1(0.5f), distanceSquared));
     const F kappa = Ops::min(Ops::max(Ops::load(mixture.kappa + first), Ops::set1(0.0f)),
                              Ops::set1(kMaxKappa));
-    const F exponential = vectorExp<Ops>(Ops::sub(Ops::set1(0.0f), Ops::mul(kappa, oneMinusCos)));
+    // Exponents below kMinPdfExponent give 0 (as in vmfPdf); clamping first keeps every
+    // intermediate in the normal float range (denormal arithmetic is ~100x slower).
+    const F exponent = Ops::sub(Ops::set1(0.0f), Ops::mul(kappa, oneMinusCos));
+    const F inRange = Ops::greaterThan(exponent, Ops::set1(kMinPdfExponent));
+    const F exponential = Ops::maskAnd(
+        inRange, vectorExp<Ops>(Ops::max(exponent, Ops::set1(kMinPdfExponent))));
     const F pdf = Ops::mul(vectorVmfNormalization<Ops>(kappa), exponential);
     return Ops::mul(Ops::load(mixture.weight + first), pdf);
 }

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "guiding/vmf_lobe.h"
+#include "guiding/vmm_math.h"
 #include "vmf_test_utils.h"
 
 namespace guiding {
@@ -92,6 +93,38 @@ TEST(VmfProduct, WeightedProductAndDegenerateCases) {
     EXPECT_EQ(far.scale, 0.0f);
     EXPECT_TRUE(std::isfinite(far.logScale));
     EXPECT_LT(far.logScale, -1e6);
+}
+
+TEST(VmfProduct, FloatFastPathAgreesWithTheDoubleVersion) {
+    std::mt19937 rng(12);
+    double worst = 0.0;
+    for (float kappaA : test::stabilityKappas()) {
+        for (float kappaB : {0.0f, 1e-3f, kClampedCosineKappa, 30.0f, 1e3f, 1e5f}) {
+            for (int trial = 0; trial < 20; ++trial) {
+                const glm::vec3 meanA = test::randomUnitVector(rng);
+                const double spread = trial < 10 ? 3.0 : std::min(3.0, 3.0 / std::sqrt(std::max(1.0f, kappaA)));
+                const glm::vec3 meanB = glm::normalize(
+                    glm::vec3(test::directionAroundAxis(glm::dvec3(meanA), spread * test::uniformFloat(rng), 1.0 * trial)));
+                const VMFLobe a{meanA, kappaA, 0.7f};
+                const VMFLobe b{meanB, kappaB, 1.3f};
+                const VMFLobe fast = vmfWeightedProductFloat(a, b);
+                const VMFLobe reference = vmfWeightedProduct(a, b);
+                ASSERT_TRUE(std::isfinite(fast.weight) && std::isfinite(fast.kappa));
+                EXPECT_NEAR(fast.kappa, reference.kappa, 1e-5f * reference.kappa + 1e-6f);
+                EXPECT_LT(glm::length(fast.mean - reference.mean), 1e-5f);
+                if (reference.weight > 1e-30f) {
+                    const double relative = std::abs(double(fast.weight) / reference.weight - 1.0);
+                    worst = std::max(worst, relative);
+                    // Two sharp lobes: float-rounded unit means shift the exponent by ~kappa*6e-8.
+                    const double tolerance = 2e-5 + 2e-7 * std::min(kappaA, kappaB);
+                    EXPECT_LT(relative, tolerance) << kappaA << " x " << kappaB;
+                } else {
+                    EXPECT_LE(fast.weight, 1e-29f);
+                }
+            }
+        }
+    }
+    std::printf("[ metric   ] float vs double weighted product: max rel weight error %.3g\n", worst);
 }
 
 TEST(VmfInverse, MatchesReciprocalOfThePdf) {
