@@ -122,7 +122,8 @@ struct Emitter {
     int32_t image = kNone;            // Envmap: index into Scene::images (lat-long)
     float scale = 1.0f;               // Envmap radiance scale
     // Envmap: maps Mitsuba's environment-local directions to world. In local space +y is up and
-    // the image's u = 0.5 + atan2(d.x, -d.z) / (2 pi), v = acos(d.y) / pi (Mitsuba convention).
+    // the image's u = atan2(d.x, -d.z) / (2 pi) wrapped to [0, 1), v = acos(d.y) / pi (Mitsuba
+    // 0.6 and 3 envmap.cpp: the left edge looks along -z, the centre column along +z).
     glm::mat4 toWorld{1.0f};
     SourceLocation source;
 };

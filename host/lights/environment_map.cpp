@@ -10,7 +10,7 @@
 namespace pg {
 
 glm::vec2 envmapDirectionToUv(const glm::vec3& d) {
-    float u = 0.5f + std::atan2(d.x, -d.z) * (0.5f * kInvPi);
+    float u = std::atan2(d.x, -d.z) * (0.5f * kInvPi);
     float v = safeAcos(d.y) * kInvPi;
     u = u - std::floor(u);
     return glm::vec2(std::min(u, 0x1.fffffep-1f), std::min(v, 0x1.fffffep-1f));
@@ -18,7 +18,7 @@ glm::vec2 envmapDirectionToUv(const glm::vec3& d) {
 
 glm::vec3 envmapUvToDirection(glm::vec2 uv) {
     const float theta = kPi * uv.y;
-    const float phi = 2.0f * kPi * (uv.x - 0.5f);  // = atan2(d.x, -d.z)
+    const float phi = 2.0f * kPi * uv.x;  // = atan2(d.x, -d.z) (mod 2 pi)
     const float sinTheta = std::sin(theta);
     return glm::vec3(sinTheta * std::sin(phi), std::cos(theta), -sinTheta * std::cos(phi));
 }

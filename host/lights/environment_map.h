@@ -1,8 +1,9 @@
 // An environment light from a lat-long image (Mitsuba's `envmap`), importance sampled with a
 // piecewise-constant density over the image proportional to luminance * sin(theta).
-// Local space (Mitsuba): +y is up; a local direction d maps to the image at
-//   u = 0.5 + atan2(d.x, -d.z) / (2 pi),  v = acos(d.y) / pi   (v = 0 is the top row),
-// and Emitter::toWorld maps local directions to world (a rotation).
+// Local space (Mitsuba 0.6 and 3, envmap.cpp): +y is up; a local direction d maps to the image at
+//   u = atan2(d.x, -d.z) / (2 pi) wrapped to [0, 1),  v = acos(d.y) / pi   (v = 0 is the top row),
+// i.e. the image's left edge looks along -z and its centre column along +z; Emitter::toWorld
+// maps local directions to world (a rotation). Pixel (x, y) is centred at ((x+.5)/w, (y+.5)/h).
 #pragma once
 
 #include <glm/glm.hpp>

@@ -131,12 +131,14 @@ TEST(EnvironmentMap, SamplesAgreeWithPdfAndRadianceLookup) {
 }
 
 TEST(EnvironmentMap, FollowsMitsubaOrientation) {
-    // Local +y is the image's top row; u = 0.5 (the image centre column) looks along -z.
+    // Mitsuba (envmap.cpp, uv_to_direction): local +y is the image's top row, u = 0 (the left
+    // edge) looks along -z, u = 0.5 (the centre column) along +z, u = 0.25 along +x.
     EXPECT_NEAR(envmapUvToDirection({0.5f, 0.0f}).y, 1.0f, 1e-6f);
-    const glm::vec3 centre = envmapUvToDirection({0.5f, 0.5f});
-    EXPECT_NEAR(centre.z, -1.0f, 1e-6f);
-    // u = 0.75: atan2(d.x, -d.z) = pi / 2, i.e. +x.
-    EXPECT_NEAR(envmapUvToDirection({0.75f, 0.5f}).x, 1.0f, 1e-6f);
+    EXPECT_NEAR(envmapUvToDirection({0.0f, 0.5f}).z, -1.0f, 1e-6f);
+    EXPECT_NEAR(envmapUvToDirection({0.5f, 0.5f}).z, 1.0f, 1e-6f);
+    EXPECT_NEAR(envmapUvToDirection({0.25f, 0.5f}).x, 1.0f, 1e-6f);
+    EXPECT_NEAR(envmapDirectionToUv({0.0f, 0.0f, -1.0f}).x, 0.0f, 1e-6f);
+    EXPECT_NEAR(envmapDirectionToUv({-1.0f, 0.0f, 0.0f}).x, 0.75f, 1e-6f);
     for (int i = 0; i < 100; ++i) {
         const glm::vec2 uv((float(i % 10) + 0.5f) / 10.0f, (float(i / 10) + 0.5f) / 10.0f);
         const glm::vec2 back = envmapDirectionToUv(envmapUvToDirection(uv));
