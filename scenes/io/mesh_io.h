@@ -10,7 +10,10 @@
 //   area-weighted average of the adjacent face normals (counted in repairedNormals);
 // - NaN/Inf in positions, normals or uvs is an error naming the vertex;
 // - `Mesh::name` is set (the OBJ/PLY file name, the serialized shape name when stored) and
-//   `Mesh::source.file` is the path; material/emitter stay kNone.
+//   `Mesh::source.file` is the path; material/emitter stay kNone;
+// - uvs are returned exactly as stored in the file (no v flip);
+// - the result may hold no triangles when all of them were degenerate (the caller decides
+//   whether that is an error; droppedDegenerateTriangles says how many there were).
 #pragma once
 
 #include <string>

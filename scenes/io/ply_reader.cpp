@@ -94,7 +94,7 @@ PlyHeader parseHeader(const std::string& path, const std::vector<unsigned char>&
         size_t end = position;
         while (end < bytes.size() && bytes[end] != '\n') ++end;
         const std::string line(bytes.begin() + position, bytes.begin() + end);
-        position = end + 1;
+        position = std::min(end + 1, bytes.size());  // a last line without '\n' ends the file
         ++lineNumber;
         const std::vector<std::string> words = splitWords(line);
         if (lineNumber == 1) {

@@ -5,6 +5,7 @@
 
 #include <zlib.h>
 
+#include <cstdlib>
 #include <functional>
 #include <random>
 
@@ -32,7 +33,10 @@ protected:
             variants.push_back(valid.substr(0, length));
         for (size_t cut = 1; cut <= std::min<size_t>(8, valid.size()); ++cut)
             variants.push_back(valid.substr(0, valid.size() - cut));
-        for (int trial = 0; trial < 60; ++trial) {
+        // PG_IO_FUZZ_TRIALS raises the number of corruptions for runs under sanitizers.
+        const char* trialsText = std::getenv("PG_IO_FUZZ_TRIALS");
+        const int trials = trialsText ? std::max(1, std::atoi(trialsText)) : 60;
+        for (int trial = 0; trial < trials; ++trial) {
             std::string corrupted = valid;
             const int flips = 1 + int(random() % 4);
             for (int f = 0; f < flips; ++f)

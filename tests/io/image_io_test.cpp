@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -32,6 +34,57 @@ Image makeGradient(int width, int height) {
 }
 
 class ImageIoTest : public TempDirTest {};
+
+// A minimal PNG: IHDR, one IDAT holding zlib(filter byte 0 + row) per row, IEND.
+std::string makePng(int width, int height, int bitDepth, int colorType,
+                    const std::vector<std::string>& rows) {
+    auto chunk = [](const std::string& type, const std::string& data) {
+        std::string out;
+        io_test::appendBytes(out, uint32_t(data.size()), /*bigEndian=*/true);
+        const std::string body = type + data;
+        out += body;
+        io_test::appendBytes(out, uint32_t(crc32(0, reinterpret_cast<const Bytef*>(body.data()),
+                                                 uInt(body.size()))),
+                             true);
+        return out;
+    };
+    std::string header;
+    io_test::appendBytes(header, uint32_t(width), true);
+    io_test::appendBytes(header, uint32_t(height), true);
+    header += std::string{char(bitDepth), char(colorType), 0, 0, 0};
+    std::string raw;
+    for (const std::string& row : rows) raw += '\0' + row;
+    uLongf size = compressBound(uLong(raw.size()));
+    std::string compressed(size, '\0');
+    compress2(reinterpret_cast<Bytef*>(compressed.data()), &size,
+              reinterpret_cast<const Bytef*>(raw.data()), uLong(raw.size()), 6);
+    compressed.resize(size);
+    return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", header) +
+           chunk("IDAT", compressed) + chunk("IEND", "");
+}
+
+TEST_F(ImageIoTest, SixteenBitAndGreyAlphaPngs) {
+    // 16-bit RGB, 2 x 1: (65535, 0, 32768), (13107, 65535, 0), big-endian samples.
+    std::string row;
+    for (uint16_t v : {65535, 0, 32768, 13107, 65535, 0}) io_test::appendBytes(row, v, true);
+    const std::string deep = writeFile("deep.png", makePng(2, 1, 16, 2, {row}));
+    const Image encoded = readImage(deep, /*linearizeSrgb=*/false);
+    ASSERT_EQ(encoded.width, 2);
+    EXPECT_FLOAT_EQ(encoded.rgb[2], 32768.0f / 65535.0f);  // full 16-bit precision
+    EXPECT_FLOAT_EQ(encoded.rgb[3], 0.2f);
+    const Image linear = readImage(deep);
+    EXPECT_FLOAT_EQ(linear.rgb[3], srgbToLinear(0.2f));
+    // Grey + alpha, 8-bit, 2 x 2: grey replicated to RGB, alpha ignored.
+    const std::string greyAlpha = writeFile(
+        "ga.png", makePng(2, 2, 8, 4, {std::string{char(255), 0, 51, char(128)},
+                                       std::string{0, char(255), char(102), 7}}));
+    const Image grey = readImage(greyAlpha, false);
+    ASSERT_EQ(grey.height, 2);
+    EXPECT_EQ(grey.at(0, 0), Rgb(1.0f));
+    EXPECT_EQ(grey.at(1, 0), Rgb(0.2f));
+    EXPECT_EQ(grey.at(0, 1), Rgb(0.0f));
+    EXPECT_EQ(grey.at(1, 1), Rgb(0.4f));
+}
 
 TEST(SrgbCurve, MatchesStandardAndInverts) {
     EXPECT_FLOAT_EQ(srgbToLinear(0.0f), 0.0f);
