@@ -19,6 +19,8 @@
 namespace guiding {
 namespace {
 
+constexpr int kMaxMergeCheckPoints = 16;  // upper clamp of FitConfig::mergeCheckPoints
+
 bool mixtureIsUsable(const VMFMixture& mixture) {
     if (mixture.lobeCount < 1 || mixture.lobeCount > kMaxLobes) return false;
     double weightSum = 0.0;
@@ -62,9 +64,9 @@ FitReport fitPreparedBatch(RegionFitState& state, const PreparedBatch& batch,
                                         std::max(1, config.maxEmIterations), current);
     if (config.splitAndMerge) {
         // Merging (parallax-aware, Sec. 5), then splitting with partial wEM (Sec. 4.1).
-        glm::vec3 checkPoints[kMaxLobes];
+        glm::vec3 checkPoints[kMaxMergeCheckPoints];
         const int checkCount =
-            config.parallax ? std::clamp(config.mergeCheckPoints, 0, kMaxLobes) : 0;
+            config.parallax ? std::clamp(config.mergeCheckPoints, 0, kMaxMergeCheckPoints) : 0;
         std::span<glm::vec3> points(checkPoints, static_cast<size_t>(checkCount));
         drawRegionCheckPoints(bounds, state.referencePoint, seed, points);
         report.merges = mergeLobesIteratively(mixture, prior, current.statistics,

@@ -41,7 +41,7 @@ struct FitConfig {
     int maxSplitRounds = 8;           // split -> partial wEM -> re-check rounds (Sec. 4.1)
     int maxPartialEmIterations = 20;  // cap of each partial wEM on freshly split lobes
     int mergeCheckPoints = 3;         // random points of the region where C_merge is also
-                                      // checked with warped lobes (Sec. 5), besides p
+                                      // checked with warped lobes (Sec. 5), besides p (0..16)
 };
 
 // Everything a region keeps between iterations: the mixture, the per-lobe sufficient
