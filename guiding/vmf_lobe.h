@@ -192,9 +192,10 @@ float chiSquareMergeCost(const VMFLobe& a, const VMFLobe& b);
 //   secondMoment = sum_n w_n gamma_k(w_n) w_n w_n^T / sum_n w_n gamma_k(w_n),
 // a symmetric 3x3 matrix with trace 1 (it is additive over batches, so the incremental fitter
 // can keep it as a running sum and divide by the weight sum). splitLobe projects it onto the
-// tangent plane of the lobe's mean: the tangent covariance is
-//   Sigma_t = T^T M T - (T^T m)(T^T m)^T  with T = [t b] the frame of buildOrthonormalBasis(mu)
-// and m = rbar mu the first moment (which has no tangent part when mu = r/|r|).
+// tangent plane of the lobe's mean: the tangent covariance
+//   Sigma_t = T^T M T - (T^T m)(T^T m)^T  (T = [t b], the frame of buildOrthonormalBasis(mu),
+// m = the samples' first moment) is evaluated as T^T M T, i.e. assuming m is parallel to mu,
+// which holds after an M-step (mu = r / |r|, Eq. 15).
 struct LobeDirectionStatistics {
     glm::mat3 secondMoment{1.0f / 3.0f};  // E[w w^T] (glm::mat3 is column-major, symmetric)
 };

@@ -97,10 +97,13 @@ constexpr float kClampedCosineAmplitude = kPi;
 
 // Normalised product of the mixture with the clamped-cosine lobe around `normal`:
 //   V'(w) ∝ V(w) * v(w | n, kClampedCosineKappa), lobe k -> pi_k s_k v(w | mu_k', kappa_k')
-//   (Eq. 38-40, float path vmfWeightedProductFloat), then weights renormalised. Same lobe count; distances are copied from the
-//   input lobes (the result lives at the query point: do not warp it again). If every product
-//   weight underflows, the cosine lobe itself is returned as a 1-lobe mixture.
-//   normal: unit surface normal oriented to the side being sampled.
+//   (Eq. 38-40, float path vmfWeightedProductFloat), then weights renormalised. Same lobe
+//   count; distances are copied from the input lobes (the result lives at the query point: do
+//   not warp it again). If every product weight underflows, the cosine lobe itself is returned
+//   as a 1-lobe mixture. The cosine lobe is positive below the horizon too, so the product
+//   keeps some probability there (sampler and pdf agree, so estimators stay unbiased; the
+//   tests measure an L1 distance of ~0.2-0.4 to the true normalised clamped-cosine product).
+//   normal: unit surface normal oriented to the side being sampled (renormalised).
 VMFMixture productWithCosine(const VMFMixture& mixture, glm::vec3 normal);
 
 // Rough BSDF-times-cosine approximation of Sec. 5 (one lobe for the diffuse part, one for the
