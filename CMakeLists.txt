@@ -70,10 +70,12 @@ target_link_libraries(pg_host PUBLIC pg_scenes pg_guiding embree Threads::Thread
 
 # --- tools/: one executable per tools/*.cpp ------------------------------------------------
 file(GLOB PG_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
+set(PG_TOOL_TARGETS "")
 foreach(tool_source ${PG_TOOL_SOURCES})
   get_filename_component(tool_name ${tool_source} NAME_WE)
   add_executable(${tool_name} ${tool_source})
   target_link_libraries(${tool_name} PRIVATE pg_host)
+  list(APPEND PG_TOOL_TARGETS ${tool_name})
 endforeach()
 
 # --- tests/: one GoogleTest executable per folder tests/<area>/ (named <area>_tests) --------
@@ -93,6 +95,10 @@ if(PG_BUILD_TESTS)
         target_compile_definitions(${area}_tests PRIVATE
           PG_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PG_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
           PG_BINARY_DIR="${CMAKE_BINARY_DIR}")
+        # Some tests run the command-line tools (compare, pg_train, ...): build them first.
+        if(PG_TOOL_TARGETS)
+          add_dependencies(${area}_tests ${PG_TOOL_TARGETS})
+        endif()
         gtest_discover_tests(${area}_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
           DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
       endif()

@@ -1,0 +1,79 @@
+// Every input the fuzzers found (tools/fuzz/regressions/<target>/) stays a clean SceneError:
+// no crash, no other exception type. Under the sanitizer build these also prove the memory
+// errors stay fixed. Inputs with a specific expected message are checked by name below.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "scenes/io/image_io.h"
+#include "scenes/io/mesh_io.h"
+#include "scenes/scene_error.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> regressionInputs(const std::string& target) {
+    std::vector<fs::path> inputs;
+    fs::path dir = fs::path(PG_SOURCE_DIR) / "tools" / "fuzz" / "regressions" / target;
+    if (!fs::is_directory(dir)) return inputs;
+    for (const auto& entry : fs::directory_iterator(dir))
+        if (entry.is_regular_file()) inputs.push_back(entry.path());
+    std::sort(inputs.begin(), inputs.end());
+    return inputs;
+}
+
+// Runs `read` on every regression input of `target`; each must throw SceneError or succeed.
+void expectCleanOutcomes(const std::string& target,
+                         const std::function<void(const std::string&)>& read) {
+    for (const fs::path& input : regressionInputs(target)) {
+        SCOPED_TRACE(input.string());
+        try {
+            read(input.string());
+        } catch (const pg::SceneError& error) {
+            EXPECT_NE(std::string(error.what()).find(input.filename().string()), std::string::npos)
+                << "the message should name the file: " << error.what();
+        } catch (const std::exception& error) {
+            ADD_FAILURE() << "not a SceneError: " << error.what();
+        }
+    }
+}
+
+TEST(FuzzRegression, PlyInputsFailCleanly) {
+    expectCleanOutcomes("fuzz_ply", [](const std::string& path) { pg::readPly(path); });
+}
+
+TEST(FuzzRegression, PlyHeaderEndingWithoutNewlineIsTruncated) {
+    // Found by fuzz_ply: a header whose last line has no '\n' left the body offset one byte
+    // past the end of the file (heap read overflow).
+    const std::string path = std::string(PG_SOURCE_DIR) +
+                             "/tools/fuzz/regressions/fuzz_ply/header-ends-without-newline.ply";
+    ASSERT_TRUE(fs::exists(path));
+    try {
+        pg::readPly(path);
+        FAIL() << "expected a SceneError";
+    } catch (const pg::SceneError& error) {
+        EXPECT_NE(std::string(error.what()).find("truncated"), std::string::npos) << error.what();
+    }
+}
+
+TEST(FuzzRegression, ObjInputsFailCleanly) {
+    expectCleanOutcomes("fuzz_obj", [](const std::string& path) { pg::readObj(path); });
+}
+
+TEST(FuzzRegression, SerializedInputsFailCleanly) {
+    expectCleanOutcomes("fuzz_serialized", [](const std::string& path) {
+        // The fuzz target reads shape index from the first byte; the regression files are the
+        // serialized bytes themselves, so try the first few shapes.
+        for (int shape = 0; shape < 4; ++shape) pg::readSerialized(path, shape);
+    });
+}
+
+TEST(FuzzRegression, ImageInputsFailCleanly) {
+    expectCleanOutcomes("fuzz_image", [](const std::string& path) { pg::readImage(path); });
+}
+
+}  // namespace
