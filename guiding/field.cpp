@@ -236,9 +236,13 @@ void Field::subdivideRecursively(uint32_t regionIndex, std::vector<uint32_t>& sa
     // Children inherit the parent's mixture with decayed statistics (Eq. 30).
     FieldRegion left, right;
     left.depth = right.depth = parent.depth + 1;
+    // Cells split at the plane, clamped to the parent's cell (samples outside the scene bounds
+    // can put the plane outside it; the cells then stay valid, one of them flat).
     left.cell = right.cell = parent.cell;
-    left.cell.upper[plane->axis] = std::min(left.cell.upper[plane->axis], plane->position);
-    right.cell.lower[plane->axis] = std::max(right.cell.lower[plane->axis], plane->position);
+    const float cut = std::clamp(plane->position, parent.cell.lower[plane->axis],
+                                 parent.cell.upper[plane->axis]);
+    left.cell.upper[plane->axis] = cut;
+    right.cell.lower[plane->axis] = cut;
     left.fit = parent.fit;
     decayRegionStatistics(left.fit, config_.fit.subdivisionDecay);
     right.fit = left.fit;

@@ -169,6 +169,53 @@ TEST(FieldSubdivision, UnsplittableDataStopsWithoutHanging) {
     EXPECT_EQ(field.regions().size(), 1u);
 }
 
+// Scene coordinates around 1e6 with a region one unit wide (float spacing 1/16 there): the
+// tree splits inside the sample range, every region stays consistent and queries stay finite.
+TEST(FieldSubdivision, WorksAtLargeCoordinatesWithTinyRegions) {
+    const glm::vec3 origin(1.0e6f, -1.0e6f, 2.0e6f);
+    const PositionBounds scene = box(origin, origin + glm::vec3(1.0f));
+    const SyntheticTarget target = makeMultiLobeTarget(3, origin + glm::vec3(0.5f), 0.0f, 5);
+    Field field(scene, smallConfig(500));
+    field.addSamples(
+        field_test::withPositiveRadiance(generateSyntheticSamples(target, scene, 3000, 15)));
+    const FieldUpdateReport report = field.update();
+    EXPECT_GE(report.regionsSplit, 3u);
+    for (const KdNode& node : field.tree().nodes()) {
+        if (node.isLeaf()) continue;
+        EXPECT_GT(node.splitPosition, scene.lower[node.axis]);
+        EXPECT_LT(node.splitPosition, scene.upper[node.axis]);
+    }
+    for (const FieldRegion& region : field.regions()) {
+        EXPECT_TRUE(region.fit.valid);
+        for (int axis = 0; axis < 3; ++axis) {
+            EXPECT_GE(region.positions.variance()[axis], 0.0);
+            EXPECT_LT(region.positions.variance()[axis], 1.0);
+        }
+        const glm::vec3 query = glm::vec3(region.positions.mean());
+        const VMFMixture expected = target.mixtureAt(query);
+        const glm::vec3 firstLobe(expected.meanX[0], expected.meanY[0], expected.meanZ[0]);
+        const float pdf = field.pdf(query, firstLobe);  // pdf towards an emitter
+        EXPECT_TRUE(std::isfinite(pdf));
+        EXPECT_GT(pdf, 0.0f);
+    }
+}
+
+// Samples outside the scene bounds are kept (they go to the boundary leaves) and the cells stay
+// valid boxes even when a split plane falls outside the scene.
+TEST(FieldSubdivision, SamplesOutsideTheSceneBoundsAreHandled) {
+    const PositionBounds scene = field_test::unitBox();
+    Field field(scene, smallConfig(500));
+    const PositionBounds outside = box(glm::vec3(3.0f, 0.0f, 0.0f), glm::vec3(4.0f, 1.0f, 1.0f));
+    const SyntheticTarget target = twoLobeTarget();
+    field.addSamples(field_test::withPositiveRadiance(generateSyntheticSamples(target, outside, 2000, 16)));
+    EXPECT_GE(field.update().regionsSplit, 1u);
+    for (const FieldRegion& region : field.regions()) {
+        for (int axis = 0; axis < 3; ++axis) EXPECT_LE(region.cell.lower[axis], region.cell.upper[axis]);
+    }
+    GuidingDistribution distribution;
+    EXPECT_TRUE(field.findDistribution(glm::vec3(3.5f, 0.5f, 0.5f), distribution));
+}
+
 // Children inherit the parent's mixture with statistics decayed by alpha = 0.25 (Eq. 30): a
 // child that receives no sample in the splitting iteration keeps exactly that inheritance.
 TEST(FieldSubdivision, ChildrenInheritDecayedParentStatistics) {
