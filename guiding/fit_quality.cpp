@@ -30,7 +30,7 @@ DivergenceEstimate estimate(const VMFMixture& fitted, const DirectionalPdf& targ
     for (int n = 0; n < count; ++n) {
         // Pick a strategy, then a direction from it (one-sample defensive mixture).
         const double pick = random.nextDouble() * strategies;
-        const glm::vec3 u(random.nextFloat(), random.nextFloat(), random.nextFloat());
+        const glm::vec3 u{random.nextFloat(), random.nextFloat(), random.nextFloat()};  // braces: in order
         glm::vec3 direction;
         if (pick < 1.0) {
             direction = sampleMixture(fitted, u);

@@ -72,7 +72,7 @@ void drawRegionCheckPoints(const RegionBounds& bounds, glm::vec3 fallback, uint6
             point = fallback;
             continue;
         }
-        const glm::dvec3 u(random.nextDouble(), random.nextDouble(), random.nextDouble());
+        const glm::dvec3 u{random.nextDouble(), random.nextDouble(), random.nextDouble()};  // braces: in order
         point = glm::vec3(lower + extent * u);
     }
 }

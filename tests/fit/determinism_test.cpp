@@ -29,7 +29,7 @@ TEST(FitDeterminism, RepeatedAndConcurrentFitsAreBitIdentical) {
     auto samples = drawWeightedSamples(target, blurredProposal(target), 6000, 12);
     FitRandom random(6);
     for (auto& sample : samples) {
-        sample.position = glm::vec3(random.nextFloat(), random.nextFloat(), random.nextFloat());
+        sample.position = glm::vec3{random.nextFloat(), random.nextFloat(), random.nextFloat()};
         sample.distance = 2.0f + random.nextFloat();
     }
     const std::vector<uint8_t> reference = fitAndSerialize(samples, 42);

@@ -27,7 +27,7 @@ PreparedBatch randomBatch(const VMFMixture& mixture, int count, uint64_t seed) {
     FitRandom random(seed + 1);
     for (auto& sample : samples) {
         sample.distance = 0.5f + 4.0f * random.nextFloat();
-        sample.position = glm::vec3(random.nextFloat(), random.nextFloat(), random.nextFloat());
+        sample.position = glm::vec3{random.nextFloat(), random.nextFloat(), random.nextFloat()};
     }
     PreparedBatch batch;
     FitReport report;

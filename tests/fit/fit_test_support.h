@@ -60,7 +60,7 @@ inline std::vector<TrainingSample> drawWeightedSamples(const VMFMixture& target,
     std::vector<TrainingSample> samples;
     samples.reserve(static_cast<size_t>(count));
     for (int n = 0; n < count; ++n) {
-        const glm::vec3 u(random.nextFloat(), random.nextFloat(), random.nextFloat());
+        const glm::vec3 u{random.nextFloat(), random.nextFloat(), random.nextFloat()};
         TrainingSample sample;
         sample.position = position;
         sample.direction = sampleMixture(proposal, u);

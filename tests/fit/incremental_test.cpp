@@ -130,8 +130,8 @@ TEST(IncrementalFit, MovingTheReferencePointWarpsLobesLikeTheQuery) {
     for (int n = 0; n < 4000; ++n) {
         TrainingSample sample;
         sample.position = glm::vec3(1.0f, 2.0f, 3.0f) +
-                          0.2f * glm::vec3(random.nextFloat() - 0.5f, random.nextFloat() - 0.5f,
-                                           random.nextFloat() - 0.5f);
+                          0.2f * glm::vec3{random.nextFloat() - 0.5f, random.nextFloat() - 0.5f,
+                                           random.nextFloat() - 0.5f};
         const glm::vec3 toSource = source - sample.position;
         sample.direction = glm::normalize(toSource);
         sample.distance = glm::length(toSource);

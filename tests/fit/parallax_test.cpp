@@ -35,10 +35,10 @@ std::vector<TrainingSample> pointSourceSamples(int count, uint64_t seed) {
     constexpr float kProposalKappa = 300.0f;
     for (int n = 0; n < count; ++n) {
         TrainingSample sample;
-        sample.position = glm::vec3(random.nextFloat(), random.nextFloat(), random.nextFloat()) -
+        sample.position = glm::vec3{random.nextFloat(), random.nextFloat(), random.nextFloat()} -
                           glm::vec3(0.5f);
         const glm::vec3 toSource = glm::normalize(kSourceCenter - sample.position);
-        const glm::vec2 u(random.nextFloat(), random.nextFloat());
+        const glm::vec2 u{random.nextFloat(), random.nextFloat()};
         if (random.nextFloat() < 0.1f) {
             const float z = 1.0f - 2.0f * u.x, r = std::sqrt(std::max(0.0f, 1.0f - z * z));
             sample.direction = glm::vec3(r * std::cos(2 * kPi * u.y), r * std::sin(2 * kPi * u.y), z);
@@ -85,7 +85,7 @@ ParallaxErrors measure(const RegionFitState& state) {
         int hits = 0;
         for (int draw = 0; draw < kDraws; ++draw) {
             const glm::vec3 direction = sampleMixture(
-                warped, glm::vec3(random.nextFloat(), random.nextFloat(), random.nextFloat()));
+                warped, glm::vec3{random.nextFloat(), random.nextFloat(), random.nextFloat()});
             hits += std::isfinite(raySphereDistance(query, direction, kSourceCenter,
                                                     kSourceRadius)) ? 1 : 0;
         }
@@ -158,7 +158,7 @@ TEST(Parallax, EnvironmentSamplesKeepInfiniteDistancesWithoutNaN) {
                                        1.0f, glm::vec3(3.0f, -2.0f, 1.0f));
     FitRandom random(9);
     for (auto& sample : samples) {
-        sample.position += glm::vec3(random.nextFloat(), random.nextFloat(), random.nextFloat());
+        sample.position += glm::vec3{random.nextFloat(), random.nextFloat(), random.nextFloat()};
     }
     RegionFitState state;
     initializeRegion(state, FitConfig{}, glm::vec3(3.5f, -1.5f, 1.5f));

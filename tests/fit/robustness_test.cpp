@@ -175,8 +175,8 @@ TEST(ExtremeData, WeightsFrom1e30To1e30) {
     for (int n = 0; n < 3000; ++n) {
         TrainingSample sample = validSample(n % 2 ? glm::vec3(0, 0, 1) : glm::vec3(1, 0, 0));
         sample.direction = glm::normalize(sample.direction +
-                                          0.05f * glm::vec3(random.nextFloat(), random.nextFloat(),
-                                                            random.nextFloat()));
+                                          0.05f * glm::vec3{random.nextFloat(), random.nextFloat(),
+                                                            random.nextFloat()});
         sample.radiance = n % 2 ? 1e30f : 1e-30f;
         sample.pdf = n % 2 ? 1e-30f : 1e30f;  // weights 1e60 and 1e-60
         mixed.push_back(sample);
@@ -200,8 +200,8 @@ TEST(ExtremeData, MillimetreRegionAtCoordinatesAround1e6) {
     auto samples = drawWeightedSamples(target, blurredProposal(target), 5000, 8, 1.0f, corner);
     FitRandom random(2);
     for (auto& sample : samples) {
-        sample.position = corner + 1e-3f * glm::vec3(random.nextFloat(), random.nextFloat(),
-                                                     random.nextFloat());
+        sample.position = corner + 1e-3f * glm::vec3{random.nextFloat(), random.nextFloat(),
+                                                     random.nextFloat()};
         sample.distance = 0.5f;
     }
     const RegionBounds bounds{corner, corner + glm::vec3(1e-3f)};

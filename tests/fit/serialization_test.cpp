@@ -15,7 +15,7 @@ RegionFitState fittedParallaxState() {
     auto samples = drawWeightedSamples(target, blurredProposal(target), 3000, 3);
     FitRandom random(1);
     for (auto& sample : samples) {
-        sample.position = glm::vec3(random.nextFloat(), random.nextFloat(), random.nextFloat());
+        sample.position = glm::vec3{random.nextFloat(), random.nextFloat(), random.nextFloat()};
         sample.distance = 1.0f + 3.0f * random.nextFloat();
     }
     RegionFitState state;

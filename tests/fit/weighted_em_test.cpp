@@ -91,7 +91,13 @@ TEST(WeightedEm, RecoversKnownMixtureFromWeightedSamples) {
         ASSERT_GE(k, 0);
         const VMFLobe fitted = getLobe(state.mixture, k);
         EXPECT_LT(angleDegrees(fitted.mean, lobe.mean), 2.0);
-        EXPECT_NEAR(fitted.weight, lobe.weight, 0.03f);
+        // A mode may keep a light second lobe under its main one (different kappa, merge cost
+        // above t_merge): the mass the fit puts on the mode is the sum of both.
+        double massOnMode = 0.0;
+        for (int j = 0; j < state.mixture.lobeCount; ++j)
+            if (angleDegrees(getLobe(state.mixture, j).mean, lobe.mean) < 5.0)
+                massOnMode += state.mixture.weight[j];
+        EXPECT_NEAR(massOnMode, lobe.weight, 0.03);
         EXPECT_NEAR(fitted.kappa, lobe.kappa, 0.2f * lobe.kappa);
     }
 }

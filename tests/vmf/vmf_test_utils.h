@@ -231,7 +231,7 @@ inline glm::vec3 randomUnitVector(std::mt19937& rng) {
     std::normal_distribution<float> normal(0.0f, 1.0f);
     glm::vec3 v;
     do {
-        v = glm::vec3(normal(rng), normal(rng), normal(rng));
+        v = glm::vec3{normal(rng), normal(rng), normal(rng)};  // braces: evaluated left to right
     } while (glm::dot(v, v) < 1e-6f);
     return glm::normalize(v);
 }
