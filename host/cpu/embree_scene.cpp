@@ -51,6 +51,18 @@ void checkMesh(const Mesh& mesh, size_t meshIndex) {
 }  // namespace
 
 EmbreeScene::EmbreeScene(const Scene& scene) {
+    try {
+        build(scene);
+    } catch (...) {
+        // A bad mesh must not leak the device and the half-built scene (the destructor of an
+        // object whose constructor threw never runs).
+        if (scene_ != nullptr) rtcReleaseScene(scene_);
+        if (device_ != nullptr) rtcReleaseDevice(device_);
+        throw;
+    }
+}
+
+void EmbreeScene::build(const Scene& scene) {
     device_ = rtcNewDevice("verbose=0");
     if (device_ == nullptr) {
         throw std::runtime_error("Embree: rtcNewDevice failed (error " +
@@ -73,7 +85,12 @@ EmbreeScene::EmbreeScene(const Scene& scene) {
         auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
             geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
             mesh.triangles.size()));
-        throwOnDeviceError(device_, "allocating mesh buffers");
+        try {
+            throwOnDeviceError(device_, "allocating mesh buffers");
+        } catch (...) {
+            rtcReleaseGeometry(geometry);
+            throw;
+        }
         std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * 3 * sizeof(float));
         std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * 3 * sizeof(uint32_t));
         for (const glm::vec3& p : mesh.positions) {

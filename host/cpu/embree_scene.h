@@ -66,6 +66,8 @@ public:
     const SceneBounds& bounds() const { return bounds_; }
 
 private:
+    void build(const Scene& scene);  // the constructor's work; it releases on failure
+
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
     SceneBounds bounds_;
