@@ -32,8 +32,13 @@ for target in "${targets[@]}"; do
   inputs=("$seeds")
   [ -d "$regressions" ] && inputs+=("$regressions")
   if [ "$mode" = regression ]; then
-    echo "== $target: regression over ${inputs[*]}"
-    "$build_dir/$target" "${limits[@]}" -runs=0 "${inputs[@]}" 2>&1 | tail -n 1 || status=1
+    if "$build_dir/$target" "${limits[@]}" -runs=0 "${inputs[@]}" > "$build_dir/$target.regression.log" 2>&1; then
+      echo "fuzz regression passed: $target ($(find "${inputs[@]}" -type f | wc -l) inputs)"
+    else
+      echo "fuzz regression FAILED: $target (log: $build_dir/$target.regression.log)"
+      tail -n 30 "$build_dir/$target.regression.log"
+      status=1
+    fi
   else
     work="$root/out/fuzz/$target"
     mkdir -p "$work/corpus"

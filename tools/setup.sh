@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # One entry point for the README's two commands (the project's contract):
 #   bash tools/setup.sh render   install what is missing, build, render the default scene
-#   bash tools/setup.sh test     install what is missing, build, run the whole test suite
+#   bash tools/setup.sh test     install what is missing, build, run the whole test suite:
+#                                the Release build's tests, the same tests built with clang's
+#                                AddressSanitizer + UndefinedBehaviorSanitizer, and every fuzz
+#                                target over its committed corpus (regression only)
+# PG_SKIP_SANITIZERS=1 runs only the Release tests (a quick local loop; CI runs everything).
 # Installing is idempotent and fast when nothing is missing: only packages that dpkg does not
 # report as installed are handed to apt-get.
 set -euo pipefail
@@ -15,6 +19,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libembree-dev libtbb-dev libglm-dev libopenexr-dev libimath-dev libpugixml-dev
   libtinyobjloader-dev libgtest-dev libstb-dev zlib1g-dev
+  clang libclang-rt-14-dev
 )
 
 install_missing_packages() {
@@ -42,6 +47,41 @@ build() {
   cmake --build "$build_dir" --parallel "$jobs"
 }
 
+# Runs ctest in $1, appending its output to $summary_log for the closing line.
+run_ctest() {
+  (cd "$1" && ctest --output-on-failure --parallel "$jobs" "${@:2}") 2>&1 | tee -a "$summary_log"
+  return "${PIPESTATUS[0]}"
+}
+
+# Release tests, then sanitizer tests, then fuzz regression; one closing 'N passed, N failed'.
+run_all_tests() {
+  summary_log="$(mktemp)"
+  local status=0
+  echo "== Release tests" >&2
+  run_ctest "$build_dir" "$@" || status=1
+  if [ "${PG_SKIP_SANITIZERS:-0}" != 1 ]; then
+    local asan_dir="${PG_ASAN_BUILD_DIR:-$root/build-asan}"
+    echo "== AddressSanitizer + UndefinedBehaviorSanitizer tests (clang)" >&2
+    cmake -S "$root" -B "$asan_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPG_SANITIZE=ON >/dev/null
+    cmake --build "$asan_dir" --parallel "$jobs"
+    ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1" \
+      run_ctest "$asan_dir" "$@" || status=1
+    echo "== Fuzz targets over their corpora (regression)" >&2
+    PG_FUZZ_BUILD_DIR="${PG_FUZZ_BUILD_DIR:-$root/build-fuzz}" \
+      bash "$root/tools/run_fuzzers.sh" regression 2>&1 | tee -a "$summary_log" || status=1
+  fi
+  local passed failed
+  passed=$(grep -cE '^ *[0-9]+/[0-9]+ Test +#[0-9]+: .* Passed' "$summary_log" || true)
+  failed=$(grep -cE '^ *[0-9]+/[0-9]+ Test +#[0-9]+: .*(\*\*\*|Failed|Not Run|Timeout)' "$summary_log" || true)
+  local fuzz_passed fuzz_failed
+  fuzz_passed=$(grep -c '^fuzz regression passed' "$summary_log" || true)
+  fuzz_failed=$(grep -c '^fuzz regression FAILED' "$summary_log" || true)
+  rm -f "$summary_log"
+  echo "test: $((passed + fuzz_passed)) passed, $((failed + fuzz_failed)) failed"
+  return $status
+}
+
 case "$mode" in
   render)
     install_missing_packages
@@ -52,8 +92,7 @@ case "$mode" in
   test)
     install_missing_packages
     build
-    cd "$build_dir"
-    ctest --output-on-failure --parallel "$jobs" "${@:2}"
+    run_all_tests "${@:2}"
     ;;
   *)
     echo "usage: bash tools/setup.sh render|test [extra arguments]" >&2
