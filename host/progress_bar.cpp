@@ -43,11 +43,12 @@ std::string formatDuration(double seconds) {
 namespace {
 
 std::string formatPasses(const RenderProgress& progress) {
+    const std::string phase = progress.training ? "training " : "";
     if (progress.passesTotal > 0) {
-        return std::to_string(progress.passesDone) + "/" + std::to_string(progress.passesTotal) +
-               " spp";
+        return phase + std::to_string(progress.passesDone) + "/" +
+               std::to_string(progress.passesTotal) + " spp";
     }
-    return std::to_string(progress.passesDone) + " spp";
+    return phase + std::to_string(progress.passesDone) + " spp";
 }
 
 }  // namespace
@@ -93,6 +94,8 @@ bool ProgressBar::isTerminal(std::FILE* stream) {
 
 void ProgressBar::update(const RenderProgress& progress) {
     if (finished_ || stream_ == nullptr) return;
+    // Training (guiding) and rendering are two phases, each counted from 0 to 100%.
+    if (progress.training != last_.training) lastQuarterPrinted_ = 0;
     last_ = progress;
     if (interactive_) {
         auto now = std::chrono::steady_clock::now();

@@ -1,5 +1,5 @@
 // Render progress on stderr. On a terminal: one line redrawn in place ("[#####.....]  50%
-// 32/64 spp  1.2 s  ETA 1.2 s"). Otherwise (a pipe, a log file, CI): a plain line at each
+// 32/64 spp  1.2 s  ETA 1.2 s"; "training 8/32 spp" while a guiding field is trained). Otherwise (a pipe, a log file, CI): a plain line at each
 // quarter of the work once the render has run for a second, so logs stay short. The formatting is
 // pure and tested; only ProgressBar touches the stream.
 #pragma once

@@ -1,5 +1,6 @@
 #include "host/render_cli.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -95,10 +96,87 @@ void parseDefinition(const std::string& text, RenderCommandLine* out) {
     out->parameters[text.substr(0, equals)] = text.substr(equals + 1);
 }
 
+// Parses all of `text` as a finite number in [minimum, maximum]; throws naming `option`.
+float parseNumber(const std::string& option, const std::string& text, double minimum,
+                  double maximum, const char* expectation) {
+    double value = 0.0;
+    const char* begin = text.data();
+    const char* end = text.data() + text.size();
+    auto [next, error] = std::from_chars(begin, end, value);
+    if (text.empty() || error != std::errc() || next != end || !std::isfinite(value) ||
+        value < minimum || value > maximum) {
+        throw CommandLineError(option + " expects " + expectation + ", got " + quoted(text));
+    }
+    return float(value);
+}
+
+// The path-guiding options (guiding_options.h); all but --guiding need --guiding on.
+const char* const kGuidingOptions[] = {
+    "--guide-train-spp", "--guide-iteration-spp", "--guide-bsdf-prob", "--guide-product",
+    "--guide-nee-aware", "--guide-burn-in",       "--guide-max-lobes", "--guide-split",
+    "--guide-merge",     "--guide-tree-threshold", "--guide-scheme",   "--guide-parallax",
+    "--guide-splatting"};
+
+bool isGuidingOption(const std::string& name) {
+    for (const char* option : kGuidingOptions) {
+        if (name == option) return true;
+    }
+    return false;
+}
+
+void applyGuidingOption(const std::string& name, const std::string& value, GuidingOptions* out) {
+    constexpr int64_t kMaxInt = std::numeric_limits<int>::max();
+    if (name == "--guide-train-spp") {
+        out->trainingSamplesPerPixel =
+            int(parseInteger(name, value, 0, kMaxInt, "a non-negative integer"));
+    } else if (name == "--guide-iteration-spp") {
+        out->samplesPerIteration = int(parseInteger(name, value, 1, kMaxInt, "a positive integer"));
+    } else if (name == "--guide-bsdf-prob") {
+        out->bsdfSelectionProbability =
+            parseNumber(name, value, 0.001, 1.0, "a probability in [0.001, 1]");
+    } else if (name == "--guide-product") {
+        if (!parseGuidingProduct(value, &out->product)) {
+            throw CommandLineError(name + " expects radiance, cosine or bsdf, got " +
+                                   quoted(value));
+        }
+    } else if (name == "--guide-nee-aware") {
+        out->neeAwareTraining = parseOnOff(name, value) != 0;
+    } else if (name == "--guide-burn-in") {
+        out->neeBurnInSamplesPerPixel =
+            int(parseInteger(name, value, 0, kMaxInt, "a non-negative integer"));
+    } else if (name == "--guide-max-lobes") {
+        out->field.fit.maxLobes = int(parseInteger(
+            name, value, 1, guiding::kMaxLobes, "an integer in 1..32"));
+        out->field.fit.initialLobes = std::min(out->field.fit.initialLobes, out->field.fit.maxLobes);
+    } else if (name == "--guide-split") {
+        out->field.fit.splitThreshold =
+            parseNumber(name, value, 1e-6, 1e30, "a positive number");
+    } else if (name == "--guide-merge") {
+        out->field.fit.mergeThreshold = parseNumber(name, value, 0.0, 1e30, "a number >= 0");
+    } else if (name == "--guide-tree-threshold") {
+        out->field.splitSampleThreshold = uint64_t(
+            parseInteger(name, value, 1, std::numeric_limits<int64_t>::max(), "a positive integer"));
+    } else if (name == "--guide-scheme") {
+        if (value == "incremental") {
+            out->field.scheme = guiding::TrainingScheme::Incremental;
+        } else if (value == "exponential") {
+            out->field.scheme = guiding::TrainingScheme::Exponential;
+        } else {
+            throw CommandLineError(name + " expects incremental or exponential, got " +
+                                   quoted(value));
+        }
+    } else if (name == "--guide-parallax") {
+        out->field.fit.parallax = parseOnOff(name, value) != 0;
+    } else if (name == "--guide-splatting") {
+        out->field.spatialSplatting = parseOnOff(name, value) != 0;
+    }
+}
+
 bool isOptionWithValue(const std::string& name) {
+    if (isGuidingOption(name)) return true;
     static const char* const kOptions[] = {"--spp",  "--time",    "--out",       "--png",
                                            "--seed", "--threads", "--max-depth", "--res",
-                                           "--rr",   "--layers",  "--stats"};
+                                           "--rr",   "--layers",  "--stats",     "--guiding"};
     for (const char* option : kOptions) {
         if (name == option) return true;
     }
@@ -135,6 +213,11 @@ void applyOption(const std::string& name, const std::string& value, RenderComman
     } else if (name == "--stats") {
         if (value.empty()) throw CommandLineError("--stats expects a file name, got ''");
         out->statsPath = value;
+    } else if (name == "--guiding") {
+        out->guiding.enabled = parseOnOff(name, value) != 0;
+    } else if (isGuidingOption(name)) {
+        applyGuidingOption(name, value, &out->guiding);
+        out->guidingOptionGiven = name;
     }
 }
 
@@ -185,6 +268,10 @@ RenderCommandLine parseRenderCommandLine(const std::vector<std::string>& argumen
         if (argument.empty()) throw CommandLineError("empty scene file name");
         result.scenePath = argument;
     }
+    if (!result.guiding.enabled && !result.guidingOptionGiven.empty()) {
+        throw CommandLineError(result.guidingOptionGiven +
+                               " has no effect without --guiding on (see --help)");
+    }
     return result;
 }
 
@@ -213,6 +300,28 @@ std::string renderUsage(const std::string& programName) {
             "  --layers L,...       extra EXR layers: variance, albedo, normal\n"
             "  --stats F.json       write render statistics (time, spp, paths/s, rays/s, ...)\n"
             "  -D name=value        set a scene parameter ($name / <default name=...>)\n"
+            "\n"
+            "path guiding (Ruppert et al. 2020; training passes run before the --spp passes,\n"
+            "their images are discarded; --time counts from the end of training):\n"
+            "  --guiding on|off           guide path directions with a trained VMM field\n"
+            "                             (default off)\n"
+            "  --guide-train-spp N        training budget in samples per pixel (default 32)\n"
+            "  --guide-iteration-spp N    samples per pixel per training iteration (default 4)\n"
+            "  --guide-bsdf-prob A        BSDF selection probability alpha of Eq. 3 (default:\n"
+            "                             0.25 with --guide-product bsdf, else 0.5)\n"
+            "  --guide-product P          radiance, cosine or bsdf (default cosine)\n"
+            "  --guide-nee-aware on|off   weight trained direct light by its MIS weight after\n"
+            "                             the burn-in (default on)\n"
+            "  --guide-burn-in N          training spp before NEE-aware weighting (default 12)\n"
+            "  --guide-max-lobes K        most lobes per region mixture, 1..32 (default 32)\n"
+            "  --guide-split T            split threshold t_split (default 0.5)\n"
+            "  --guide-merge T            merge threshold t_merge (default 0.025)\n"
+            "  --guide-tree-threshold N   non-zero samples before a region splits (default 32768)\n"
+            "  --guide-scheme S           incremental or exponential training (default\n"
+            "                             incremental)\n"
+            "  --guide-parallax on|off    parallax-aware lobes (default on)\n"
+            "  --guide-splatting on|off   spatial splatting of training samples (default on)\n"
+            "\n"
             "  -h, --help           show this help\n"
             "\n"
             "Ctrl-C stops after the current pass and writes the completed passes; a second\n"
@@ -233,6 +342,7 @@ RenderOptions makeRenderOptions(const RenderCommandLine& commandLine,
     options.computeAlbedo = commandLine.albedoLayer;
     options.computeNormal = commandLine.normalLayer;
     options.cancel = cancel;
+    options.guiding = commandLine.guiding;
     return options;
 }
 

@@ -1,7 +1,8 @@
 // Command line of the `render` tool:
 //   render [SCENE.xml] [--spp N | --time S] [--out F.exr] [--png F.png] [--seed S]
 //          [--threads N] [--max-depth D] [--res WxH] [--rr on|off]
-//          [--layers variance,albedo,normal] [--stats F.json] [-D name=value ...] [--help]
+//          [--layers variance,albedo,normal] [--stats F.json] [-D name=value ...]
+//          [--guiding on|off] [--guide-* ...] [--help]
 // Parsing is pure (no I/O): it turns the argument list into a RenderCommandLine or throws
 // CommandLineError with a message that names the offending argument and value.
 #pragma once
@@ -40,6 +41,9 @@ struct RenderCommandLine {
     std::string statsPath;                          // --stats; empty: no JSON file
     std::map<std::string, std::string> parameters;  // -D name=value (Mitsuba <default> overrides)
     bool showHelp = false;                          // --help / -h: print usage, do nothing else
+    GuidingOptions guiding;                         // --guiding, --guide-* (see renderUsage)
+    std::string guidingOptionGiven;                 // last --guide-* seen (for the error if
+                                                    // guiding stays off)
 };
 
 // Parses `arguments` (argv[1..], without the program name). Options may be written

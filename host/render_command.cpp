@@ -86,6 +86,22 @@ std::string summaryLine(const RenderCommandLine& commandLine, const RenderResult
     if (!commandLine.pngPath.empty()) line += ", " + commandLine.pngPath;
     if (!commandLine.statsPath.empty()) line += ", " + commandLine.statsPath;
     if (stats.cancelled) line += " (interrupted)";
+    if (stats.guiding.enabled) {
+        char guiding[256];
+        std::snprintf(guiding, sizeof guiding,
+                      "\nrender: guiding: %d training spp in %d iterations, %.2f s (%.2f s "
+                      "updating), %zu regions (%zu fitted, %.1f lobes avg), %.1f KiB; "
+                      "%.1f%% of render vertices guided",
+                      stats.guiding.trainingPasses, stats.guiding.trainingIterations,
+                      stats.guiding.trainingSeconds, stats.guiding.updateSeconds,
+                      stats.guiding.regions, stats.guiding.validRegions,
+                      stats.guiding.averageLobeCount, double(stats.guiding.fieldBytes) / 1024.0,
+                      stats.guiding.guidableVertices > 0
+                          ? 100.0 * double(stats.guiding.guidedVertices) /
+                                double(stats.guiding.guidableVertices)
+                          : 0.0);
+        line += guiding;
+    }
     return line;
 }
 

@@ -97,6 +97,24 @@ std::string renderStatsToJson(const RenderStats& stats, const RenderStatsContext
     object.field("average_path_length", jsonNumber(stats.averagePathLength));
     object.field("non_finite_samples", std::to_string(stats.nonFiniteSamples));
     object.field("cancelled", stats.cancelled ? "true" : "false");
+    const GuidingStats& guiding = stats.guiding;
+    object.field("guiding", guiding.enabled ? "true" : "false");
+    if (guiding.enabled) {
+        object.field("guiding_training_spp", std::to_string(guiding.trainingPasses));
+        object.field("guiding_training_iterations", std::to_string(guiding.trainingIterations));
+        object.field("guiding_training_seconds", jsonNumber(guiding.trainingSeconds));
+        object.field("guiding_update_seconds", jsonNumber(guiding.updateSeconds));
+        object.field("guiding_training_samples", std::to_string(guiding.trainingSamples));
+        object.field("guiding_rejected_samples", std::to_string(guiding.rejectedSamples));
+        object.field("guiding_regions", std::to_string(guiding.regions));
+        object.field("guiding_fitted_regions", std::to_string(guiding.validRegions));
+        object.field("guiding_average_lobes", jsonNumber(guiding.averageLobeCount));
+        object.field("guiding_field_bytes", std::to_string(guiding.fieldBytes));
+        object.field("guiding_bsdf_selection_probability",
+                     jsonNumber(guiding.bsdfSelectionProbability));
+        object.field("guiding_guidable_vertices", std::to_string(guiding.guidableVertices));
+        object.field("guiding_guided_vertices", std::to_string(guiding.guidedVertices));
+    }
     return object.finish();
 }
 

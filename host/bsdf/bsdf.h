@@ -66,6 +66,14 @@ float bsdfPdf(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi);
 bool bsdfSample(const BsdfParams& params, glm::vec3 wo, float uComponent, glm::vec2 u,
                 BsdfSample* out);
 
+// Probability with which bsdfSample(params, wo, uComponent, ...) picks a delta (Specular)
+// component: it does so exactly when uComponent < this value. 1 for the purely specular
+// materials (smooth conductor and dielectrics, index-matched rough dielectric), the coating's
+// Fresnel-weighted choice for `plastic`, 0 for materials without a delta component. A guided
+// integrator (paper Sec. 5, "Materials, Mirrors and Glass") makes this choice first and guides
+// only the non-delta remainder. 0 for a one-sided material seen from below (it is black).
+float bsdfDeltaSelectionProbability(const BsdfParams& params, glm::vec3 wo);
+
 // Directional albedo estimate for the EXR albedo layer (cheap, not exact for rough materials).
 Rgb bsdfAlbedo(const BsdfParams& params);
 

@@ -156,6 +156,28 @@ bool bsdfSample(const BsdfParams& params, glm::vec3 wo, float uComponent, glm::v
     return true;
 }
 
+float bsdfDeltaSelectionProbability(const BsdfParams& params, glm::vec3 wo) {
+    if (!isFiniteVector(wo)) return 0.0f;
+    if (isIndexMatchedRoughDielectric(params)) return 1.0f;
+    glm::vec3 unusedWi(0.0f);
+    bool mirrored;
+    if (!toUpperSide(params, &wo, &unusedWi, &mirrored)) return 0.0f;
+    switch (params.type) {
+        case MaterialType::Conductor:
+        case MaterialType::Dielectric:
+        case MaterialType::ThinDielectric:
+            return 1.0f;
+        case MaterialType::Plastic:
+            return plasticSpecularProbability(params, wo.z);
+        case MaterialType::Diffuse:
+        case MaterialType::RoughConductor:
+        case MaterialType::RoughDielectric:
+        case MaterialType::RoughPlastic:
+            return 0.0f;
+    }
+    return 0.0f;
+}
+
 Rgb bsdfAlbedo(const BsdfParams& params) {
     // Normal-incidence estimates: exact for diffuse and the smooth materials' delta lobes.
     switch (params.type) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "host/cpu/embree_scene.h"
+#include "host/cpu/guiding_options.h"
 #include "scenes/scene.h"
 
 namespace pg {
@@ -23,15 +24,17 @@ enum class LightingStrategy : uint32_t {
 };
 
 struct RenderProgress {
+    bool training = false;    // a guiding training pass (passes count training passes then)
     int passesDone = 0;       // completed samples per pixel
     int passesTotal = 0;      // target spp (0 when only a time limit is set)
-    double elapsedSeconds = 0.0;
+    double elapsedSeconds = 0.0;    // since this phase (training, or rendering) began
     double timeLimitSeconds = 0.0;  // 0: none
 };
 
 struct RenderOptions {
     int samplesPerPixel = -1;        // -1: use scene.settings.samplesPerPixel
-    double timeLimitSeconds = 0.0;   // > 0: stop after the pass during which this elapses
+    double timeLimitSeconds = 0.0;   // > 0: stop after the render pass during which this much
+                                     // time has elapsed since rendering (after training) began
     int threads = 0;                 // 0: all hardware threads
     int64_t seed = -1;               // -1: use scene.settings.seed
     int maxDepth = -2;               // -2: use scene.settings.maxDepth (-1 = unbounded)
@@ -50,17 +53,23 @@ struct RenderOptions {
     // raw Embree throughput (traceRecordedRays in embree_scene.h).
     std::vector<RecordedRay>* recordedRays = nullptr;
     size_t maxRecordedRays = size_t(1) << 22;
+    // Path guiding (guiding_options.h): off by default. Training passes use sample indices
+    // 0..trainingSamplesPerPixel-1 and the render passes the ones after, so a guided render
+    // never reuses a training path's random numbers.
+    GuidingOptions guiding;
 };
 
 struct RenderStats {
     double wallSeconds = 0.0;
     int samplesPerPixel = 0;         // completed
-    uint64_t paths = 0;              // camera paths traced
-    uint64_t rays = 0;               // intersection + occlusion rays
+    uint64_t paths = 0;              // camera paths of the image (training paths not included)
+    uint64_t rays = 0;               // intersection + occlusion rays (training included)
     double averagePathLength = 0.0;  // mean number of surface vertices per path
     int threads = 0;
     bool cancelled = false;
     uint64_t nonFiniteSamples = 0;   // samples whose radiance was NaN/Inf (counted, then zeroed)
+                                     // (training passes included)
+    GuidingStats guiding;            // what training and guided rendering did (if enabled)
 };
 
 struct RenderResult {

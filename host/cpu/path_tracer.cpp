@@ -6,6 +6,7 @@
 #include <string>
 
 #include "host/bsdf/bsdf.h"
+#include "host/cpu/guided_direction_sampler.h"
 #include "host/cpu/ray_offset.h"
 #include "host/cpu/sampling.h"
 #include "host/cpu/surface_interaction.h"
@@ -50,9 +51,17 @@ PathTracer::PathTracer(const Scene& scene, const EmbreeScene& embree, const Ligh
 }
 
 PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCounters* counters,
-                             RayRecorder* recorder) const {
+                             RayRecorder* recorder, const PathGuiding* guiding) const {
     PathResult result;
     if (settings_.maxDepth == 0) return result;  // Mitsuba: max depth 0 renders nothing
+    const guiding::Field* field = guiding != nullptr ? guiding->field : nullptr;
+    TrainingPathRecorder* training =
+        guiding != nullptr && guiding->trainingSamples != nullptr ? guiding->recorder : nullptr;
+    if (training != nullptr) training->beginPath();
+    // Training weight of direct light minus its render weight (training_path.h).
+    auto trainingWeightExcess = [&](float renderWeight) {
+        return guiding->misWeightedDirectLight ? 0.0f : 1.0f - renderWeight;
+    };
     const LightingStrategy strategy = settings_.strategy;
     Rgb radiance(0.0f);
     Rgb throughput(1.0f);
@@ -74,13 +83,20 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         ++counters->rays;
         record(recorder, ray.origin, ray.direction, ray.tMin, ray.tMax, false);
         if (!hit.hit) {
+            Rgb correction(0.0f);
+            bool direct = false;
             for (int lightIndex : lights_.environmentLights()) {
                 const Rgb emitted = lights_.environmentRadiance(lightIndex, ray.direction);
                 if (isBlack(emitted)) continue;
                 const float weight = emissionWeight(
                     previousWasDelta ? 0.0f : lights_.environmentPdf(lightIndex, ray.direction));
                 radiance += throughput * emitted * weight;
+                if (training != nullptr) {
+                    correction += emitted * trainingWeightExcess(weight);
+                    direct = true;
+                }
             }
+            if (training != nullptr) training->setNextVertex(kInfinity, correction, direct);
             break;
         }
 
@@ -93,14 +109,21 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
 
         // Emission of an area light at this vertex.
         const int areaLight = lights_.lightOfMesh(hit.meshIndex);
+        Rgb trainingCorrection(0.0f);
+        bool directLight = false;
         if (areaLight >= 0) {
             const Rgb emitted = lights_.areaRadiance(areaLight, si, wo);
             if (!isBlack(emitted)) {
                 const float weight = emissionWeight(
                     previousWasDelta ? 0.0f : lights_.areaPdf(areaLight, previousPoint, si));
                 radiance += throughput * emitted * weight;
+                if (training != nullptr) {
+                    trainingCorrection = emitted * trainingWeightExcess(weight);
+                    directLight = true;
+                }
             }
         }
+        if (training != nullptr) training->setNextVertex(hit.t, trainingCorrection, directLight);
 
         const Mesh& mesh = scene_.meshes[hit.meshIndex];
         const BsdfParams params =
@@ -122,11 +145,15 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         const uint32_t dimension =
             PathDimensions::kFirstVertex + uint32_t(depth) * PathDimensions::kPerVertex;
 
-        // The place where a guiding training sample (position, direction, pdf, radiance
-        // estimate, distance; guiding/training_sample.h) would be recorded per vertex: the
-        // vertex position si.position.point and, after BSDF sampling below, the sampled
-        // direction, its pdf and the distance to the next hit; the radiance estimate is the
-        // radiance gathered after this vertex divided by the throughput up to it.
+        // The direction sampler of this vertex: Eq. 3 where the field has a fitted region.
+        VertexDirectionSampler sampler(params, frame, woLocal);
+        guiding::GuidingDistribution distribution;
+        if (field != nullptr && hasSmoothComponent &&
+            buildVertexGuidingDistribution(*field, si.position.point, params, frame, woLocal,
+                                           guiding->product, &distribution)) {
+            sampler.enableGuiding(&distribution, guiding->bsdfSelectionProbability);
+            if (sampler.guided()) ++counters->guidableVertices;
+        }
 
         // Next-event estimation.
         if (hasSmoothComponent) {
@@ -164,7 +191,7 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                         if (!embree_.occluded(origin, direction, 0.0f, tMax)) {
                             float weight = 1.0f;
                             if (!light.isDelta && strategy == LightingStrategy::NeeMis) {
-                                weight = powerHeuristic(light.pdf, bsdfPdf(params, woLocal, wiLocal));
+                                weight = powerHeuristic(light.pdf, sampler.pdf(light.wi, wiLocal));
                             }
                             radiance += throughput * f * light.value * (weight / light.pdf);
                         }
@@ -173,22 +200,29 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
             }
         }
 
-        // BSDF sampling: the next direction.
-        BsdfSample bsdfSampleResult;
-        if (!bsdfSample(params, woLocal, rng.get1D(dimension + PathDimensions::kBsdfComponent),
-                        rng.get2D(dimension + PathDimensions::kBsdfDirection),
-                        &bsdfSampleResult)) {
-            break;
+        // The next direction: BSDF sampling, or Eq. 3 when the sampler is guided.
+        VertexDirectionRandom random;
+        random.component = rng.get1D(dimension + PathDimensions::kBsdfComponent);
+        random.bsdf = rng.get2D(dimension + PathDimensions::kBsdfDirection);
+        if (sampler.guided()) {
+            const uint32_t guideDimension = PathDimensions::kGuidingFirstVertex +
+                                            uint32_t(depth) * PathDimensions::kGuidingPerVertex;
+            random.guideSelect = rng.get1D(guideDimension + PathDimensions::kGuideSelect);
+            const glm::vec2 uv = rng.get2D(guideDimension + PathDimensions::kGuideDirection);
+            random.guide = glm::vec3(uv, rng.get1D(guideDimension + PathDimensions::kGuideDirectionZ));
         }
-        if (!(bsdfSampleResult.pdf > 0.0f)) break;
-        const glm::vec3 wi = glm::normalize(frame.toWorld(bsdfSampleResult.wi));
-        if (!sidesAgree(wo, wi, ng, woLocal.z, bsdfSampleResult.wi.z)) break;
-        throughput *= bsdfSampleResult.f * (std::abs(bsdfSampleResult.wi.z) / bsdfSampleResult.pdf);
+        VertexDirectionSample next;
+        if (!sampler.sample(random, &next)) break;
+        if (!(next.pdf > 0.0f)) break;
+        const glm::vec3 wi = next.wi;
+        if (!sidesAgree(wo, wi, ng, woLocal.z, next.wiLocal.z)) break;
+        throughput *= next.f * (std::abs(next.wiLocal.z) / next.pdf);
         if (isBlack(throughput) || !isFinite(throughput)) break;
-        previousWasDelta = (bsdfSampleResult.flags & BsdfFlags::Specular) != 0;
-        previousBsdfPdf = bsdfSampleResult.pdf;
+        if (next.fromGuide) ++counters->guidedVertices;
+        previousWasDelta = (next.flags & BsdfFlags::Specular) != 0;
+        previousBsdfPdf = next.pdf;
         previousPoint = si.position.point;
-        etaScale *= bsdfSampleResult.etaScale;
+        etaScale *= next.etaScale;
 
         ray.origin = offsetRayOrigin(si.position, ng, wi);
         ray.direction = wi;
@@ -204,7 +238,17 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                 throughput /= 1.0f - terminate;
             }
         }
+        // The ray will be traced: a training sample for a non-delta direction (Eq. 9).
+        if (training != nullptr) {
+            if (previousWasDelta) {
+                training->clearPending();
+            } else {
+                training->addVertex(si.position.point, wi, next.pdf, throughput, radiance);
+            }
+        }
     }
+
+    if (training != nullptr) training->finishPath(radiance, *guiding->trainingSamples);
 
     if (!isFinite(radiance)) {
         ++counters->nonFiniteSamples;

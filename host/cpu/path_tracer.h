@@ -10,6 +10,12 @@
 //
 // Random numbers: each path vertex owns a fixed block of sample dimensions (see
 // PathDimensions), so every decision uses the same number whatever strategy is on.
+//
+// Guiding (optional, PathGuiding): at every vertex with a non-delta component and a fitted
+// region, directions come from the one-sample MIS of Eq. 3 (guided_direction_sampler.h) and
+// MIS against light sampling uses that combined density; with a TrainingPathRecorder the path
+// also yields training samples (training_path.h). Without guiding the tracer is plain BSDF
+// sampling, bit-identical to a tracer that knows nothing of guiding.
 #pragma once
 
 #include <cstdint>
@@ -19,8 +25,12 @@
 
 #include "host/cpu/camera_ray.h"
 #include "host/cpu/cpu_renderer.h"
+#include "guiding/field.h"
+#include "guiding/training_sample.h"
 #include "host/cpu/embree_scene.h"
+#include "host/cpu/guiding_options.h"
 #include "host/cpu/rng.h"
+#include "host/cpu/training_path.h"
 #include "host/lights/light_set.h"
 #include "scenes/scene.h"
 
@@ -39,6 +49,13 @@ enum : uint32_t {
     kBsdfDirection = 4,  // 2D
     kRussianRoulette = 5,  // 1D
     kPerVertex = 6,
+    // Guiding decisions of vertex k use kGuidingFirstVertex + k * kGuidingPerVertex + offset:
+    // a range of their own, so turning guiding on changes no other decision's number.
+    kGuidingFirstVertex = 1u << 20,
+    kGuideSelect = 0,      // 1D: guide or BSDF (Eq. 3)
+    kGuideDirection = 1,   // 2D + the 1D below: GuidingDistribution::sample's three numbers
+    kGuideDirectionZ = 2,
+    kGuidingPerVertex = 3,
 };
 }
 
@@ -54,6 +71,21 @@ struct PathCounters {
     uint64_t rays = 0;      // intersection + occlusion queries
     uint64_t vertices = 0;  // surface hits
     uint64_t nonFiniteSamples = 0;
+    uint64_t guidableVertices = 0;  // vertices that had a guiding distribution
+    uint64_t guidedVertices = 0;    // of which took their direction from it
+};
+
+// Guiding of one trace() call. The field is read only (no update while paths are traced).
+struct PathGuiding {
+    const guiding::Field* field = nullptr;  // null: plain BSDF sampling
+    GuidingProduct product = GuidingProduct::Cosine;
+    float bsdfSelectionProbability = 0.5f;  // alpha of Eq. 3
+    // Training: receives this path's vertices; its samples are appended to trainingSamples.
+    TrainingPathRecorder* recorder = nullptr;
+    std::vector<guiding::TrainingSample>* trainingSamples = nullptr;
+    // NEE-aware training past the burn-in (Sec. 5): direct light enters the samples times the
+    // MIS weight w_path; otherwise unweighted.
+    bool misWeightedDirectLight = false;
 };
 
 // Collects traced rays up to a limit (the benchmark's ray set).
@@ -81,9 +113,10 @@ public:
                const PathTracerSettings& settings);
 
     // Radiance along `ray` for the sample whose random numbers `rng` gives. `recorder`
-    // (optional) receives every ray traced. Non-finite results are replaced by 0 and counted.
+    // (optional) receives every ray traced; `guiding` (optional) turns on guided sampling and
+    // training-sample recording. Non-finite results are replaced by 0 and counted.
     PathResult trace(const Ray& ray, const SampleRng& rng, PathCounters* counters,
-                     RayRecorder* recorder) const;
+                     RayRecorder* recorder, const PathGuiding* guiding = nullptr) const;
 
 private:
     const Scene& scene_;

@@ -59,8 +59,43 @@ TEST(RenderStatsJson, IsWellFormedWithEveryField) {
     EXPECT_EQ(members.at("cancelled").kind, Kind::Boolean);
     EXPECT_EQ(members.at("cancelled").text, "false");
     EXPECT_EQ(members.at("non_finite_samples").text, "3");
-    EXPECT_EQ(members.size(), 16u);
+    EXPECT_EQ(members.at("guiding").text, "false");
+    EXPECT_EQ(members.size(), 17u);
     EXPECT_EQ(json.back(), '\n');
+}
+
+TEST(RenderStatsJson, GuidedRenderAddsTheGuidingFields) {
+    RenderStats stats = sampleStats();
+    stats.guiding.enabled = true;
+    stats.guiding.trainingPasses = 32;
+    stats.guiding.trainingIterations = 8;
+    stats.guiding.trainingSeconds = 1.5;
+    stats.guiding.updateSeconds = 0.25;
+    stats.guiding.trainingSamples = 123456;
+    stats.guiding.rejectedSamples = 7;
+    stats.guiding.regions = 29;
+    stats.guiding.validRegions = 28;
+    stats.guiding.averageLobeCount = 6.5;
+    stats.guiding.fieldBytes = 4096;
+    stats.guiding.bsdfSelectionProbability = 0.25f;
+    stats.guiding.guidableVertices = 1000;
+    stats.guiding.guidedVertices = 750;
+    auto members = test::JsonChecker::parseObject(renderStatsToJson(stats, sampleContext()));
+    EXPECT_EQ(members.at("guiding").text, "true");
+    EXPECT_EQ(members.at("guiding_training_spp").text, "32");
+    EXPECT_EQ(members.at("guiding_training_iterations").text, "8");
+    EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_training_seconds").text), 1.5);
+    EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_update_seconds").text), 0.25);
+    EXPECT_EQ(members.at("guiding_training_samples").text, "123456");
+    EXPECT_EQ(members.at("guiding_rejected_samples").text, "7");
+    EXPECT_EQ(members.at("guiding_regions").text, "29");
+    EXPECT_EQ(members.at("guiding_fitted_regions").text, "28");
+    EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_average_lobes").text), 6.5);
+    EXPECT_EQ(members.at("guiding_field_bytes").text, "4096");
+    EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_bsdf_selection_probability").text), 0.25);
+    EXPECT_EQ(members.at("guiding_guidable_vertices").text, "1000");
+    EXPECT_EQ(members.at("guiding_guided_vertices").text, "750");
+    EXPECT_EQ(members.size(), 17u + 13u);
 }
 
 TEST(RenderStatsJson, NonFiniteAndZeroTimeStayValid) {

@@ -1,0 +1,68 @@
+#include "host/cpu/guiding_options.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace pg {
+
+const char* guidingProductName(GuidingProduct product) {
+    switch (product) {
+        case GuidingProduct::Radiance:
+            return "radiance";
+        case GuidingProduct::Cosine:
+            return "cosine";
+        case GuidingProduct::Bsdf:
+            return "bsdf";
+    }
+    return "unknown";
+}
+
+bool parseGuidingProduct(const std::string& name, GuidingProduct* product) {
+    for (GuidingProduct candidate :
+         {GuidingProduct::Radiance, GuidingProduct::Cosine, GuidingProduct::Bsdf}) {
+        if (name == guidingProductName(candidate)) {
+            *product = candidate;
+            return true;
+        }
+    }
+    return false;
+}
+
+std::string validateGuidingOptions(const GuidingOptions& options) {
+    std::ostringstream problem;
+    if (options.trainingSamplesPerPixel < 0) {
+        problem << "training samples per pixel " << options.trainingSamplesPerPixel
+                << " must be >= 0";
+    } else if (options.samplesPerIteration < 1) {
+        problem << "samples per training iteration " << options.samplesPerIteration
+                << " must be >= 1";
+    } else if (options.neeBurnInSamplesPerPixel < 0) {
+        problem << "NEE burn-in samples per pixel " << options.neeBurnInSamplesPerPixel
+                << " must be >= 0";
+    } else if (!(options.bsdfSelectionProbability <= 1.0f) ||
+               (options.bsdfSelectionProbability >= 0.0f &&
+                options.bsdfSelectionProbability < 1e-3f)) {
+        // alpha = 0 would leave directions the guide misses with zero density: biased (Eq. 3
+        // needs a defensive strategy); alpha = 1 is plain BSDF sampling, allowed for comparisons.
+        problem << "BSDF selection probability " << options.bsdfSelectionProbability
+                << " must be in [0.001, 1] (negative: the paper's default)";
+    } else if (options.product != GuidingProduct::Radiance &&
+               options.product != GuidingProduct::Cosine &&
+               options.product != GuidingProduct::Bsdf) {
+        problem << "unknown guiding product " << static_cast<uint32_t>(options.product);
+    } else if (!std::isfinite(options.field.fit.splitThreshold) ||
+               !(options.field.fit.splitThreshold > 0.0f)) {
+        problem << "split threshold " << options.field.fit.splitThreshold
+                << " must be finite and > 0";
+    } else if (!std::isfinite(options.field.fit.mergeThreshold) ||
+               options.field.fit.mergeThreshold < 0.0f) {
+        problem << "merge threshold " << options.field.fit.mergeThreshold
+                << " must be finite and >= 0";
+    } else {
+        const std::string field = guiding::validateFieldConfig(options.field);
+        if (!field.empty()) problem << "guiding field: " << field;
+    }
+    return problem.str();
+}
+
+}  // namespace pg

@@ -1,0 +1,86 @@
+// Knobs of guided rendering on the CPU path (paper Sec. 3.2, 4, 5): how the guiding field is
+// trained before the image is rendered, and how each path vertex combines guiding with BSDF
+// sampling. Part of RenderOptions (cpu_renderer.h); the `render` tool sets them from its
+// --guide-* options (render_cli.h).
+//
+// Rendering with guiding on runs in two phases:
+//  1. Training: trainingSamplesPerPixel passes, in iterations of samplesPerIteration passes.
+//     Every iteration renders with the field as it is, records one training sample per
+//     non-delta path vertex (Eq. 9: position, sampled direction, its pdf, an estimate of the
+//     incident radiance along it, the distance to where that radiance came from) and then runs
+//     one field update on them (Sec. 4.2 incremental, or the exponential baseline). The
+//     training images are not part of the result (as in the paper's evaluation, Sec. 6).
+//  2. Rendering: the requested samples per pixel with the field fixed.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "guiding/field.h"
+
+namespace pg {
+
+// What the guiding distribution p_g of a vertex is proportional to.
+enum class GuidingProduct : uint32_t {
+    Radiance = 0,  // the incident radiance mixture itself (Eq. 4 left)
+    Cosine = 1,    // times the clamped cosine around the normal (Eq. 4 right)
+    Bsdf = 2,      // times a two-lobe approximation of BSDF x cosine (Eq. 5, Sec. 5)
+};
+
+// "radiance" | "cosine" | "bsdf".
+const char* guidingProductName(GuidingProduct product);
+// Parses a name of guidingProductName; returns false for anything else.
+bool parseGuidingProduct(const std::string& name, GuidingProduct* product);
+
+struct GuidingOptions {
+    bool enabled = false;
+    // Training budget: passes (samples per pixel) spent on training before rendering. 0 with
+    // guiding enabled renders with an untrained field (pure BSDF sampling): allowed, to measure.
+    int trainingSamplesPerPixel = 32;
+    // Passes per training iteration (Sec. 6: 4 spp per incremental iteration).
+    int samplesPerIteration = 4;
+    // alpha of Eq. 3, the probability of sampling the BSDF instead of the guiding distribution.
+    // Negative: the paper's choice for the product (Sec. 5): 0.25 for Bsdf, 0.5 otherwise.
+    float bsdfSelectionProbability = -1.0f;
+    GuidingProduct product = GuidingProduct::Cosine;
+    // NEE-aware training (Sec. 5): direct light that reached a vertex by a sampled direction is
+    // recorded times its MIS weight w_path of Eq. 36, once the burn-in is over (the first
+    // neeBurnInSamplesPerPixel training passes record it unweighted). Without NEE in the
+    // integrator (LightingStrategy::BsdfSamplingOnly) w_path is 1 anyway.
+    bool neeAwareTraining = true;
+    int neeBurnInSamplesPerPixel = 12;
+    // The field: tree threshold (splitSampleThreshold), max lobes, split/merge thresholds,
+    // parallax, splatting, training scheme. threads and seed are set by the renderer from
+    // RenderOptions (threads, seed).
+    guiding::FieldConfig field;
+
+    // alpha actually used (resolves the negative default).
+    float resolvedBsdfSelectionProbability() const {
+        if (bsdfSelectionProbability >= 0.0f) return bsdfSelectionProbability;
+        return product == GuidingProduct::Bsdf ? 0.25f : 0.5f;
+    }
+};
+
+// Checks the options; returns an empty string when valid, otherwise what is wrong (naming the
+// knob and its value). Includes validateFieldConfig of the field part.
+std::string validateGuidingOptions(const GuidingOptions& options);
+
+// What guided rendering did, for RenderStats.
+struct GuidingStats {
+    bool enabled = false;
+    int trainingPasses = 0;          // training samples per pixel completed
+    int trainingIterations = 0;      // field updates
+    double trainingSeconds = 0.0;    // wall time of the training phase (rendering + updates)
+    double updateSeconds = 0.0;      // of which spent in Field::update
+    uint64_t trainingSamples = 0;    // samples handed to the field
+    uint64_t rejectedSamples = 0;    // of which the field refused (non-finite etc.)
+    uint64_t guidedVertices = 0;     // render-phase vertices whose direction came from p_g
+    uint64_t guidableVertices = 0;   // render-phase vertices that had a fitted distribution
+    size_t regions = 0;              // field leaves after training
+    size_t validRegions = 0;         // of which have a fitted mixture
+    double averageLobeCount = 0.0;   // over the valid regions
+    size_t fieldBytes = 0;           // Field::fieldMemoryBytes after training
+    float bsdfSelectionProbability = 0.0f;  // alpha used
+};
+
+}  // namespace pg
