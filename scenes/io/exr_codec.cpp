@@ -1,17 +1,23 @@
 // OpenEXR 3 reading (any channel set: R/G/B, Y, luminance-chroma, named layers) and writing
 // (32-bit float R, G, B plus layers). Every OpenEXR exception becomes a SceneError with the path.
+// Files are read from memory, after checkExrLayout has validated every size their headers claim
+// against the bytes actually there, so OpenEXR never allocates for data the file cannot hold.
 #include <algorithm>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <set>
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
+#include <Iex.h>
 #include <ImfHeader.h>
+#include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfRgbaFile.h>
 
+#include "scenes/io/exr_layout_check.h"
 #include "scenes/io/image_codecs.h"
 #include "scenes/scene_error.h"
 
@@ -28,6 +34,27 @@ void limitHeaderSizes() {
         Imf::Header::setMaxTileSize(1 << 16, 1 << 16);
     });
 }
+
+// OpenEXR input from the file's bytes already in memory (the bytes checkExrLayout validated).
+class MemoryInputStream : public Imf::IStream {
+  public:
+    MemoryInputStream(const std::string& path, const std::vector<unsigned char>& bytes)
+        : Imf::IStream(path.c_str()), bytes_(bytes) {}
+
+    bool read(char c[], int n) override {
+        if (n < 0 || position_ > bytes_.size() || uint64_t(n) > bytes_.size() - position_)
+            throw Iex::InputExc("unexpected end of file");
+        if (n > 0) std::memcpy(c, bytes_.data() + position_, size_t(n));
+        position_ += uint64_t(n);
+        return position_ < bytes_.size();
+    }
+    uint64_t tellg() override { return position_; }
+    void seekg(uint64_t position) override { position_ = position; }
+
+  private:
+    const std::vector<unsigned char>& bytes_;
+    uint64_t position_ = 0;
+};
 
 // Checks the data window and returns width and height; throws on empty or oversized images.
 void checkedSize(const std::string& path, const Imath::Box2i& dataWindow, int* width, int* height) {
@@ -59,8 +86,9 @@ std::string channelListText(const Imf::ChannelList& channels) {
     return text.empty() ? std::string("none") : text;
 }
 
-Image readLuminanceChroma(const std::string& path) {
-    Imf::RgbaInputFile file(path.c_str());
+Image readLuminanceChroma(const std::string& path, const std::vector<unsigned char>& bytes) {
+    MemoryInputStream stream(path, bytes);
+    Imf::RgbaInputFile file(stream);
     const Imath::Box2i dataWindow = file.dataWindow();
     Image image;
     checkedSize(path, dataWindow, &image.width, &image.height);
@@ -77,15 +105,16 @@ Image readLuminanceChroma(const std::string& path) {
     return image;
 }
 
-Image readRgbChannels(const std::string& path) {
-    Imf::InputFile file(path.c_str());
+Image readRgbChannels(const std::string& path, const std::vector<unsigned char>& bytes) {
+    MemoryInputStream stream(path, bytes);
+    Imf::InputFile file(stream);
     const Imf::Header& header = file.header();
     const Imath::Box2i dataWindow = header.dataWindow();
     const Imf::ChannelList& channels = header.channels();
     const bool hasR = channels.findChannel("R"), hasG = channels.findChannel("G"),
                hasB = channels.findChannel("B");
     if (!hasR && !hasG && !hasB) {
-        if (channels.findChannel("Y")) return readLuminanceChroma(path);
+        if (channels.findChannel("Y")) return readLuminanceChroma(path, bytes);
         throw SceneError(path + ": OpenEXR file has neither R, G, B nor Y channels (channels: " +
                          channelListText(channels) + ")");
     }
@@ -111,10 +140,11 @@ Image readRgbChannels(const std::string& path) {
 
 }  // namespace
 
-Image readExrMainImage(const std::string& path) {
+Image readExrMainImage(const std::string& path, const std::vector<unsigned char>& bytes) {
     limitHeaderSizes();
+    checkExrLayout(path, bytes.data(), bytes.size());
     try {
-        Image image = readRgbChannels(path);
+        Image image = readRgbChannels(path, bytes);
         image.path = path;
         return image;
     } catch (const SceneError&) {
@@ -124,10 +154,14 @@ Image readExrMainImage(const std::string& path) {
     }
 }
 
-std::vector<ExrLayer> readExrNamedLayers(const std::string& path, int* width, int* height) {
+std::vector<ExrLayer> readExrNamedLayers(const std::string& path,
+                                         const std::vector<unsigned char>& bytes, int* width,
+                                         int* height) {
     limitHeaderSizes();
+    checkExrLayout(path, bytes.data(), bytes.size());
     try {
-        Imf::InputFile file(path.c_str());
+        MemoryInputStream stream(path, bytes);
+        Imf::InputFile file(stream);
         const Imf::Header& header = file.header();
         const Imath::Box2i dataWindow = header.dataWindow();
         int w = 0, h = 0;

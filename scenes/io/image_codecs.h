@@ -49,14 +49,17 @@ Image decodeRadianceHdr(const std::string& path, const std::vector<unsigned char
 void encodePngWithStb(const std::string& path, int width, int height,
                       const std::vector<unsigned char>& rgb8);
 
-// Reads the main image of an OpenEXR file: channels R, G, B if present, otherwise luminance
-// (Y, or Y/RY/BY luminance-chroma) converted to RGB. Throws SceneError if the file is
-// unreadable, has no usable channels or is larger than kMaxImagePixels.
-Image readExrMainImage(const std::string& path);
+// Reads the main image of an OpenEXR file held in memory (`bytes`, the whole file; `path` is
+// only used in messages): channels R, G, B if present, otherwise luminance (Y, or Y/RY/BY
+// luminance-chroma) converted to RGB. Throws SceneError if the file is unreadable, fails the
+// layout check of exr_layout_check.h, has no usable channels or is larger than kMaxImagePixels.
+Image readExrMainImage(const std::string& path, const std::vector<unsigned char>& bytes);
 
 // Reads every layer "<name>.R/G/B" (3 channels) or "<name>.Y" (1 channel) of an OpenEXR file
-// (see readExrLayers in image_io.h).
-std::vector<ExrLayer> readExrNamedLayers(const std::string& path, int* width, int* height);
+// held in memory (see readExrLayers in image_io.h and readExrMainImage above).
+std::vector<ExrLayer> readExrNamedLayers(const std::string& path,
+                                         const std::vector<unsigned char>& bytes, int* width,
+                                         int* height);
 
 // Writes RGB float EXR plus layers (see writeExr in image_io.h); inputs already validated.
 void writeExrFile(const std::string& path, const Image& rgb, const std::vector<ExrLayer>& layers);

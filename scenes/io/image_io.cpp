@@ -109,7 +109,7 @@ Image readImage(const std::string& path, bool linearizeSrgb) {
             image = image_detail::decodeRadianceHdr(path, bytes);
             break;
         case ImageFileFormat::OpenExr:
-            image = image_detail::readExrMainImage(path);
+            image = image_detail::readExrMainImage(path, bytes);
             break;
         default:
             throw SceneError(path + ": not a PNG, JPEG, Radiance HDR or OpenEXR file (unknown "
@@ -145,7 +145,7 @@ std::vector<ExrLayer> readExrLayers(const std::string& path, int* width, int* he
     const std::vector<unsigned char> bytes = readWholeFile(path);
     if (image_detail::detectImageFormat(bytes.data(), bytes.size()) != ImageFileFormat::OpenExr)
         throw SceneError(path + ": not an OpenEXR file (bad magic bytes)");
-    return image_detail::readExrNamedLayers(path, width, height);
+    return image_detail::readExrNamedLayers(path, bytes, width, height);
 }
 
 void writePngPreview(const std::string& path, const Image& rgb, float exposureStops) {
