@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <optional>
@@ -247,6 +248,15 @@ int findProperty(const PlyElement& element, std::initializer_list<const char*> n
     return -1;
 }
 
+// A non-negative count or index read as double, for messages: exact below 2^64, otherwise in
+// floating-point notation (converting such a value to an integer would be undefined).
+std::string countText(double value) {
+    if (value >= 0.0 && value < 18446744073709551616.0) return std::to_string(uint64_t(value));
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.17g", value);
+    return text;
+}
+
 // Reads a list's element count and checks it against what the file can still hold.
 uint64_t readListCount(PlyValueSource& source, const PlyProperty& property,
                        const std::string& context) {
@@ -256,7 +266,7 @@ uint64_t readListCount(PlyValueSource& source, const PlyProperty& property,
                          " in " + context);
     if (count > double(source.remainingBytes()))
         throw SceneError(source.where() + ": list length " +
-                         std::to_string(uint64_t(count)) + " in " + context +
+                         countText(count) + " in " + context +
                          " exceeds the remaining file size (truncated or corrupt)");
     return uint64_t(count);
 }
@@ -276,7 +286,7 @@ bool readFace(PlyValueSource& source, const PlyProperty& property, uint64_t face
                              " has invalid vertex index " + std::to_string(index));
         if (index >= double(vertexCount))
             throw SceneError(source.where() + ": face " + std::to_string(faceIndex) + " index " +
-                             std::to_string(uint64_t(index)) + " out of range (" +
+                             countText(index) + " out of range (" +
                              std::to_string(vertexCount) + " vertices)");
         corners.push_back(uint32_t(index));
     }

@@ -60,6 +60,23 @@ TEST(FuzzRegression, PlyHeaderEndingWithoutNewlineIsTruncated) {
     }
 }
 
+TEST(FuzzRegression, PlyFaceIndexBeyondUint64IsOutOfRange) {
+    // Found by fuzz_ply: an ASCII face index of about 5.6e34 was converted to uint64_t for the
+    // out-of-range message (undefined behaviour); the message now prints it as a double.
+    const std::string path = std::string(PG_SOURCE_DIR) +
+                             "/tools/fuzz/regressions/fuzz_ply/face-index-beyond-uint64.ply";
+    ASSERT_TRUE(fs::exists(path));
+    try {
+        pg::readPly(path);
+        FAIL() << "expected a SceneError";
+    } catch (const pg::SceneError& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find("face-index-beyond-uint64.ply"), std::string::npos) << message;
+        EXPECT_NE(message.find("out of range"), std::string::npos) << message;
+        EXPECT_NE(message.find("e+34"), std::string::npos) << message;
+    }
+}
+
 TEST(FuzzRegression, ObjInputsFailCleanly) {
     expectCleanOutcomes("fuzz_obj", [](const std::string& path) { pg::readObj(path); });
 }
