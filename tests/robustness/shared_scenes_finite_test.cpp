@@ -4,12 +4,16 @@
 // (RenderStats::nonFiniteSamples counts samples whose radiance was NaN/Inf before they were
 // zeroed; a count above zero means an integrator bug hidden by that safety net).
 //
-// CPU path, guiding OFF only: no guided integrator exists yet (a later issue), so "guiding on"
-// renders cannot be tested here; neither can the Vulkan path, which does not exist yet either.
-// Both belong in this file once they exist.
+// CPU path with guiding off and on: guided renders train a field first (a few iterations, with a
+// tree threshold low enough that regions split) and then render with it, once per guiding
+// product (radiance, cosine, BSDF). The training samples the integrator produced must all be
+// valid (the field refuses and counts NaN/Inf/negative ones: that count must be 0), and some
+// vertices must actually have been guided, so the guided code path is what was checked.
+// The Vulkan path does not exist yet; its renders belong in this file once it does.
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -54,10 +58,29 @@ void expectCleanLayer(const std::vector<float>& values, size_t expectedSize, boo
                                   << " at float index " << check.firstBadIndex;
 }
 
-class SharedSceneFinite : public ::testing::TestWithParam<const char*> {};
+enum class Guiding { Off, Radiance, Cosine, Bsdf };
+
+const char* guidingName(Guiding guiding) {
+    switch (guiding) {
+        case Guiding::Off:
+            return "GuidingOff";
+        case Guiding::Radiance:
+            return "GuidedRadiance";
+        case Guiding::Cosine:
+            return "GuidedCosine";
+        case Guiding::Bsdf:
+            return "GuidedBsdf";
+    }
+    return "?";
+}
+
+class SharedSceneFinite
+    : public ::testing::TestWithParam<std::tuple<const char*, Guiding>> {};
 
 TEST_P(SharedSceneFinite, RendersWithoutNanInfOrNegativePixels) {
-    const std::string path = std::string(PG_SHARED_DIR) + "/scenes/" + GetParam();
+    const char* const sceneName = std::get<0>(GetParam());
+    const Guiding guiding = std::get<1>(GetParam());
+    const std::string path = std::string(PG_SHARED_DIR) + "/scenes/" + sceneName;
     Scene scene = loadMitsubaScene(path);
     ASSERT_NO_THROW(validateScene(scene)) << path;
     const int width = 32, height = 24;
@@ -74,6 +97,15 @@ TEST_P(SharedSceneFinite, RendersWithoutNanInfOrNegativePixels) {
     options.computeVariance = true;
     options.computeAlbedo = true;
     options.computeNormal = true;
+    if (guiding != Guiding::Off) {
+        options.guiding.enabled = true;
+        options.guiding.trainingSamplesPerPixel = 12;  // 3 iterations of 4 spp
+        options.guiding.neeBurnInSamplesPerPixel = 4;  // NEE-aware weights from iteration 2 on
+        options.guiding.field.splitSampleThreshold = 1000;
+        options.guiding.product = guiding == Guiding::Radiance ? GuidingProduct::Radiance
+                                  : guiding == Guiding::Cosine ? GuidingProduct::Cosine
+                                                               : GuidingProduct::Bsdf;
+    }
     const RenderResult result = renderScene(scene, options);
 
     const size_t floats = size_t(3) * width * height;
@@ -88,28 +120,46 @@ TEST_P(SharedSceneFinite, RendersWithoutNanInfOrNegativePixels) {
     EXPECT_EQ(result.stats.paths, uint64_t(width) * height * options.samplesPerPixel) << path;
     EXPECT_EQ(result.stats.nonFiniteSamples, 0u)
         << path << ": the integrator produced NaN/Inf radiance (zeroed by the renderer)";
+    const GuidingStats& guided = result.stats.guiding;
+    if (guiding != Guiding::Off) {
+        EXPECT_EQ(guided.trainingPasses, 12) << path;
+        EXPECT_EQ(guided.trainingIterations, 3) << path;
+        EXPECT_GT(guided.trainingSamples, 0u) << path;
+        EXPECT_EQ(guided.rejectedSamples, 0u)
+            << path << ": the integrator produced invalid training samples";
+        EXPECT_GT(guided.validRegions, 0u) << path;
+        EXPECT_GT(guided.guidedVertices, 0u) << path << ": no vertex was guided";
+    }
 
     // Not all black: a scene that renders nothing would pass the checks above trivially.
     double sum = 0.0;
     for (float v : result.color.rgb) sum += v;
     EXPECT_GT(sum, 0.0) << path << " rendered an all-black image";
-    std::printf("%-36s mean %.4g, %llu paths, %llu non-finite samples, %.2f s\n", GetParam(),
-                sum / double(floats), (unsigned long long)result.stats.paths,
-                (unsigned long long)result.stats.nonFiniteSamples, result.stats.wallSeconds);
+    std::printf("%-36s %-14s mean %.4g, %llu paths, %llu non-finite samples, %llu training "
+                "samples, %zu regions, %llu guided vertices, %.2f s\n",
+                sceneName, guidingName(guiding), sum / double(floats),
+                (unsigned long long)result.stats.paths,
+                (unsigned long long)result.stats.nonFiniteSamples,
+                (unsigned long long)guided.trainingSamples, guided.regions,
+                (unsigned long long)guided.guidedVertices, result.stats.wallSeconds);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllSharedScenes, SharedSceneFinite,
-                         ::testing::Values("cornell-box/scene.xml", "cornell-box/cornell-box-empty.xml",
-                                           "veach-mis/scene.xml", "torus/scene.xml",
-                                           "matpreview/matpreview.xml", "cbox-mitsuba3/cbox.xml",
-                                           "cbox-mitsuba3/cbox-rgb.xml",
-                                           "cbox-mitsuba3/cbox-spectral.xml"),
-                         [](const ::testing::TestParamInfo<const char*>& info) {
-                             std::string name = info.param;
-                             for (char& c : name)
-                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                             return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    AllSharedScenes, SharedSceneFinite,
+    ::testing::Combine(::testing::Values("cornell-box/scene.xml",
+                                         "cornell-box/cornell-box-empty.xml",
+                                         "veach-mis/scene.xml", "torus/scene.xml",
+                                         "matpreview/matpreview.xml", "cbox-mitsuba3/cbox.xml",
+                                         "cbox-mitsuba3/cbox-rgb.xml",
+                                         "cbox-mitsuba3/cbox-spectral.xml"),
+                       ::testing::Values(Guiding::Off, Guiding::Radiance, Guiding::Cosine,
+                                         Guiding::Bsdf)),
+    [](const ::testing::TestParamInfo<std::tuple<const char*, Guiding>>& info) {
+        std::string name = std::get<0>(info.param);
+        for (char& c : name)
+            if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+        return name + "_" + guidingName(std::get<1>(info.param));
+    });
 
 }  // namespace
 }  // namespace pg
