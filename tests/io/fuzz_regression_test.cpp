@@ -89,6 +89,27 @@ TEST(FuzzRegression, SerializedInputsFailCleanly) {
     });
 }
 
+TEST(FuzzRegression, JpegHuffmanTableOverflowIsCaughtBeforeStbReadsTheHeader) {
+    // Found by fuzz_image: a DHT segment with more than 256 codes overflowed stb_image's tables
+    // already in stbi_info_from_memory, which ran before the JPEG structure check. (stb skips
+    // stray bytes between segments to reach that table; the structure check, now run first,
+    // rejects the stray bytes themselves.)
+    const std::string path = std::string(PG_SOURCE_DIR) +
+                             "/tools/fuzz/regressions/fuzz_image/"
+                             "jpeg-huffman-table-overflow-in-header.jpg";
+    ASSERT_TRUE(fs::exists(path));
+    try {
+        pg::readImage(path);
+        FAIL() << "expected a SceneError";
+    } catch (const pg::SceneError& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find("jpeg-huffman-table-overflow-in-header.jpg"), std::string::npos)
+            << message;
+        EXPECT_NE(message.find("corrupt JPEG (expected a marker at byte 154)"), std::string::npos)
+            << message;
+    }
+}
+
 TEST(FuzzRegression, ImageInputsFailCleanly) {
     expectCleanOutcomes("fuzz_image", [](const std::string& path) { pg::readImage(path); });
 }
