@@ -1,0 +1,257 @@
+// Benchmark of the guiding knobs (a program that prints a table, not a test): what each knob
+// that trades speed for accuracy does to error and time, measured side by side in one run.
+//
+//   bench_guided_render [--width W] [--spp N] [--ref-spp N] [--seeds K] [--threads N]
+//                       [--only NAME,...] [SCENE.xml|builtin ...]
+//
+// For each scene (default: the built-in Cornell box and ../shared/scenes/cornell-box/scene.xml)
+// at width W (height from the scene's aspect):
+//   1. an unguided reference with --ref-spp samples per pixel (its own seed);
+//   2. every configuration below renders N spp (after its training passes) with K seeds; the
+//      table shows the mean relMSE against the reference (paper's metric, highest 0.1% of
+//      pixels dropped), the mean training and render wall times, and two ratios against the
+//      unguided row of the same run: relMSE ratio at equal render spp, and efficiency =
+//      1 / (relMSE * total time) relative to unguided (> 1: better in equal time, training
+//      time included).
+// The reference's own noise bounds what relMSE can show: keep --ref-spp >= 16 N.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "host/cpu/cpu_renderer.h"
+#include "host/image_metrics.h"
+#include "scenes/mitsuba/mitsuba_loader.h"
+#include "scenes/scene.h"
+
+namespace {
+
+const char* const kBuiltInName = "builtin";
+
+struct BenchConfig {
+    int width = 128;
+    int samplesPerPixel = 32;
+    int referenceSamplesPerPixel = 1024;
+    int seeds = 2;
+    int threads = 0;
+    std::vector<std::string> only;    // configuration names to run (empty: all)
+    std::vector<std::string> scenes;  // empty: the defaults
+};
+
+// One row of the table: a name and how it changes the render options.
+struct Configuration {
+    std::string name;
+    std::function<void(pg::RenderOptions&)> apply;
+};
+
+std::vector<Configuration> configurations() {
+    using pg::GuidingProduct;
+    auto guided = [](std::function<void(pg::GuidingOptions&)> change) {
+        return [change](pg::RenderOptions& options) {
+            options.guiding.enabled = true;
+            if (change) change(options.guiding);
+        };
+    };
+    return {
+        {"unguided", [](pg::RenderOptions&) {}},
+        {"guided (defaults)", guided(nullptr)},
+        {"product radiance", guided([](auto& g) { g.product = GuidingProduct::Radiance; })},
+        {"product bsdf", guided([](auto& g) { g.product = GuidingProduct::Bsdf; })},
+        {"alpha 0.25", guided([](auto& g) { g.bsdfSelectionProbability = 0.25f; })},
+        {"alpha 0.75", guided([](auto& g) { g.bsdfSelectionProbability = 0.75f; })},
+        {"train 8 spp", guided([](auto& g) { g.trainingSamplesPerPixel = 8; })},
+        {"train 128 spp", guided([](auto& g) { g.trainingSamplesPerPixel = 128; })},
+        {"max lobes 4", guided([](auto& g) {
+             g.field.fit.maxLobes = 4;
+             g.field.fit.initialLobes = 4;
+         })},
+        {"max lobes 8", guided([](auto& g) {
+             g.field.fit.maxLobes = 8;
+             g.field.fit.initialLobes = 8;
+         })},
+        {"split 2.0", guided([](auto& g) { g.field.fit.splitThreshold = 2.0f; })},
+        {"merge 0.1", guided([](auto& g) { g.field.fit.mergeThreshold = 0.1f; })},
+        {"tree 4k", guided([](auto& g) { g.field.splitSampleThreshold = 4096; })},
+        {"tree 128k", guided([](auto& g) { g.field.splitSampleThreshold = 131072; })},
+        {"NEE-aware off", guided([](auto& g) { g.neeAwareTraining = false; })},
+        {"exponential", guided([](auto& g) {
+             g.field.scheme = guiding::TrainingScheme::Exponential;
+         })},
+        {"parallax off", guided([](auto& g) { g.field.fit.parallax = false; })},
+        {"splatting off", guided([](auto& g) { g.field.spatialSplatting = false; })},
+    };
+}
+
+int parseCount(const char* name, const char* text, int minimum) {
+    char* end = nullptr;
+    const long value = std::strtol(text, &end, 10);
+    if (end == text || *end != '\0' || value < minimum || value > 1 << 20) {
+        throw std::invalid_argument(std::string(name) + " expects an integer >= " +
+                                    std::to_string(minimum) + ", got '" + text + "'");
+    }
+    return int(value);
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+    std::vector<std::string> items;
+    std::stringstream stream(text);
+    std::string item;
+    while (std::getline(stream, item, ',')) {
+        if (!item.empty()) items.push_back(item);
+    }
+    return items;
+}
+
+BenchConfig parseArguments(int argc, char** argv) {
+    BenchConfig config;
+    for (int i = 1; i < argc; ++i) {
+        const std::string argument = argv[i];
+        auto value = [&](const char* name) -> const char* {
+            if (i + 1 >= argc) throw std::invalid_argument(std::string(name) + " needs a value");
+            return argv[++i];
+        };
+        if (argument == "--width") {
+            config.width = parseCount("--width", value("--width"), 8);
+        } else if (argument == "--spp") {
+            config.samplesPerPixel = parseCount("--spp", value("--spp"), 1);
+        } else if (argument == "--ref-spp") {
+            config.referenceSamplesPerPixel = parseCount("--ref-spp", value("--ref-spp"), 1);
+        } else if (argument == "--seeds") {
+            config.seeds = parseCount("--seeds", value("--seeds"), 1);
+        } else if (argument == "--threads") {
+            config.threads = parseCount("--threads", value("--threads"), 0);
+        } else if (argument == "--only") {
+            config.only = splitList(value("--only"));
+        } else if (argument == "--help" || argument == "-h") {
+            std::printf(
+                "usage: bench_guided_render [--width W] [--spp N] [--ref-spp N] [--seeds K]\n"
+                "                           [--threads N] [--only NAME,...] "
+                "[SCENE.xml|builtin ...]\n"
+                "configurations:");
+            for (const Configuration& c : configurations()) std::printf(" '%s'", c.name.c_str());
+            std::printf("\n");
+            std::exit(0);
+        } else if (!argument.empty() && argument[0] == '-') {
+            throw std::invalid_argument("unknown option '" + argument + "' (see --help)");
+        } else {
+            config.scenes.push_back(argument);
+        }
+    }
+    if (config.scenes.empty()) {
+        config.scenes.push_back(kBuiltInName);
+        // ../shared from the working directory (the repository root), else beside the source.
+        namespace fs = std::filesystem;
+        const fs::path relative = fs::path("cornell-box") / "scene.xml";
+        const fs::path fromWorkingDirectory = fs::path("..") / "shared" / "scenes" / relative;
+        const fs::path fromSource = fs::path(__FILE__).parent_path().parent_path().parent_path() /
+                                    "shared" / "scenes" / relative;
+        std::error_code error;
+        if (fs::exists(fromWorkingDirectory, error)) {
+            config.scenes.push_back(fromWorkingDirectory.string());
+        } else if (fs::exists(fromSource, error)) {
+            config.scenes.push_back(fromSource.string());
+        }
+    }
+    for (const std::string& name : config.only) {
+        bool known = false;
+        for (const Configuration& c : configurations()) known = known || c.name == name;
+        if (!known) throw std::invalid_argument("--only: unknown configuration '" + name + "'");
+    }
+    return config;
+}
+
+pg::Scene loadBenchScene(const std::string& path, int width) {
+    pg::Scene scene =
+        path == kBuiltInName ? pg::makeCornellBoxScene() : pg::loadMitsubaScene(path);
+    pg::validateScene(scene);
+    const double aspect = double(scene.film.height) / double(scene.film.width);
+    scene.film.width = width;
+    scene.film.height = std::max(1, int(std::lround(width * aspect)));
+    return scene;
+}
+
+struct Row {
+    std::string name;
+    double relMse = 0, trainSeconds = 0, renderSeconds = 0;
+    double regions = 0, lobes = 0;
+};
+
+void benchScene(const std::string& path, const BenchConfig& config) {
+    const pg::Scene scene = loadBenchScene(path, config.width);
+    std::printf("\n## %s (%dx%d), %d spp per render after training, reference %d spp unguided, "
+                "%d seeds\n\n",
+                path == kBuiltInName ? "built-in Cornell box" : path.c_str(), scene.film.width,
+                scene.film.height, config.samplesPerPixel, config.referenceSamplesPerPixel,
+                config.seeds);
+    std::fflush(stdout);
+
+    pg::RenderOptions referenceOptions;
+    referenceOptions.samplesPerPixel = config.referenceSamplesPerPixel;
+    referenceOptions.threads = config.threads;
+    referenceOptions.seed = 987654321;
+    const pg::RenderResult reference = pg::renderScene(scene, referenceOptions);
+    std::printf("reference: %.2f s\n\n", reference.stats.wallSeconds);
+
+    std::vector<Row> rows;
+    for (const Configuration& configuration : configurations()) {
+        const bool wanted = config.only.empty() || configuration.name == "unguided" ||
+                            std::find(config.only.begin(), config.only.end(),
+                                      configuration.name) != config.only.end();
+        if (!wanted) continue;
+        Row row;
+        row.name = configuration.name;
+        for (int seed = 0; seed < config.seeds; ++seed) {
+            pg::RenderOptions options;
+            options.samplesPerPixel = config.samplesPerPixel;
+            options.threads = config.threads;
+            options.seed = 1 + seed;
+            configuration.apply(options);
+            const pg::RenderResult result = pg::renderScene(scene, options);
+            const double train = result.stats.guiding.trainingSeconds;
+            row.relMse += pg::relMse(result.color, reference.color) / config.seeds;
+            row.trainSeconds += train / config.seeds;
+            row.renderSeconds += (result.stats.wallSeconds - train) / config.seeds;
+            row.regions += double(result.stats.guiding.regions) / config.seeds;
+            row.lobes += result.stats.guiding.averageLobeCount / config.seeds;
+        }
+        rows.push_back(row);
+        std::fprintf(stderr, "  %s done\n", row.name.c_str());
+    }
+
+    const Row& unguided = rows.front();
+    const double unguidedEfficiency =
+        1.0 / (unguided.relMse * (unguided.trainSeconds + unguided.renderSeconds));
+    std::printf("| configuration | relMSE | train s | render s | relMSE / unguided | "
+                "efficiency vs unguided | regions | avg lobes |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    for (const Row& row : rows) {
+        const double total = row.trainSeconds + row.renderSeconds;
+        const double efficiency = 1.0 / (row.relMse * total);
+        std::printf("| %s | %.4f | %.2f | %.2f | %.3f | %.2fx | %.0f | %.1f |\n",
+                    row.name.c_str(), row.relMse, row.trainSeconds, row.renderSeconds,
+                    row.relMse / unguided.relMse, efficiency / unguidedEfficiency, row.regions,
+                    row.lobes);
+    }
+    std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        const BenchConfig config = parseArguments(argc, argv);
+        for (const std::string& scene : config.scenes) benchScene(scene, config);
+        return 0;
+    } catch (const std::exception& error) {
+        std::fprintf(stderr, "bench_guided_render: error: %s\n", error.what());
+        return 1;
+    }
+}
