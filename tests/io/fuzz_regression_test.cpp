@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <functional>
 #include <string>
 #include <vector>
@@ -108,6 +110,53 @@ TEST(FuzzRegression, JpegHuffmanTableOverflowIsCaughtBeforeStbReadsTheHeader) {
         EXPECT_NE(message.find("corrupt JPEG (expected a marker at byte 154)"), std::string::npos)
             << message;
     }
+}
+
+TEST(FuzzRegression, PngChunkLengthBeyondTheFileIsRejectedBeforeStb) {
+    // Found by fuzz_image (timeout, 0.9 s and 170 MB under ASan): an 82-byte PNG whose IDAT
+    // claims 1073741848 bytes; stb_image grew its buffer to the claim before reading.
+    const std::string path = std::string(PG_SOURCE_DIR) +
+                             "/tools/fuzz/regressions/fuzz_image/png-idat-length-beyond-file.png";
+    ASSERT_TRUE(fs::exists(path));
+    try {
+        pg::readImage(path);
+        FAIL() << "expected a SceneError";
+    } catch (const pg::SceneError& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find("png-idat-length-beyond-file.png"), std::string::npos) << message;
+        EXPECT_NE(message.find("PNG chunk 'IDAT' at byte 33 claims 1073741848 bytes"),
+                  std::string::npos)
+            << message;
+    }
+}
+
+TEST(FuzzRegression, PngTallerThanItsPixelDataCanHoldIsRejectedBeforeStb) {
+    // The same finding's other half: stb_image sizes its inflate buffer from the header, so a
+    // small file claiming a tall image is rejected when its IDAT bytes cannot inflate to it.
+    const std::string dir = (fs::temp_directory_path() / "pg_fuzz_regression_png").string();
+    fs::create_directories(dir);
+    const std::string good = dir + "/good.png", tall = dir + "/tall.png";
+    pg::Image image;
+    image.width = 32;
+    image.height = 32;
+    image.rgb.assign(3 * 32 * 32, 0.5f);
+    pg::writePngPreview(good, image);
+    std::ifstream in(good, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 24u);
+    const uint32_t height = uint32_t(1) << 22;  // 32 x 2^22 = 2^27 pixels, at the size limit
+    for (int i = 0; i < 4; ++i) bytes[20 + i] = char((height >> (24 - 8 * i)) & 0xFF);
+    std::ofstream(tall, std::ios::binary) << bytes;
+    try {
+        pg::readImage(tall);
+        FAIL() << "expected a SceneError";
+    } catch (const pg::SceneError& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find("tall.png"), std::string::npos) << message;
+        EXPECT_NE(message.find("32 x 4194304 image needs 402653184 bytes"), std::string::npos)
+            << message;
+    }
+    fs::remove_all(dir);
 }
 
 TEST(FuzzRegression, ImageInputsFailCleanly) {
