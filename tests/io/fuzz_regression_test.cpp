@@ -8,6 +8,7 @@
 #include <iterator>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scenes/io/image_io.h"
@@ -157,6 +158,31 @@ TEST(FuzzRegression, PngTallerThanItsPixelDataCanHoldIsRejectedBeforeStb) {
             << message;
     }
     fs::remove_all(dir);
+}
+
+TEST(FuzzRegression, JpegClaimingMorePixelsThanItsDataCanCodeIsRejected) {
+    // stb_image decodes the whole size a frame header claims from however little coded data
+    // follows. Found by fuzz_image: a 1452-byte file claiming 61188 x 251 (0.85 s in Release,
+    // timeout under ASan); and by hand while it ran: the 4 x 4 seed patched to 8000 x 8000 (8 s
+    // in Release, 17 s / 1.2 GB under ASan). Each 8 x 8 block needs at least one coded bit.
+    const std::string dir = std::string(PG_SOURCE_DIR) + "/tools/fuzz/regressions/fuzz_image/";
+    const std::pair<std::string, std::string> cases[] = {
+        {"jpeg-frame-larger-than-its-data-found.jpg",
+         "corrupt JPEG (a 61188 x 251 image needs at least 29997 bytes"},
+        {"jpeg-frame-larger-than-its-data.jpg",
+         "corrupt JPEG (a 8000 x 8000 image needs at least 125000 bytes"}};
+    for (const auto& [name, expected] : cases) {
+        SCOPED_TRACE(name);
+        ASSERT_TRUE(fs::exists(dir + name));
+        try {
+            pg::readImage(dir + name);
+            FAIL() << "expected a SceneError";
+        } catch (const pg::SceneError& error) {
+            const std::string message = error.what();
+            EXPECT_NE(message.find(name), std::string::npos) << message;
+            EXPECT_NE(message.find(expected), std::string::npos) << message;
+        }
+    }
 }
 
 TEST(FuzzRegression, ImageInputsFailCleanly) {
