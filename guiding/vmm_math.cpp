@@ -67,19 +67,77 @@ bool buildNormalizedMixture(ProductLobes& lobes, VMFMixture& out) {
 using LobePdfsFunction = float (*)(const VMFMixture&, glm::vec3, float*);
 using PdfFunction = float (*)(const VMFMixture&, glm::vec3);
 using WarpFunction = void (*)(const VMFMixture&, glm::vec3, glm::vec3, VMFMixture&);
+using CosineProductFunction = VMFMixture (*)(const VMFMixture&, glm::vec3);
+using BsdfProductFunction = VMFMixture (*)(const VMFMixture&, const BsdfApproximation&);
 
 struct SimdDispatch {
     LobePdfsFunction lobePdfs;
     PdfFunction pdf;
     WarpFunction warp;
+    CosineProductFunction cosineProduct;
+    BsdfProductFunction bsdfProduct;
 };
 
 const SimdDispatch& simdDispatch() {
     static const SimdDispatch dispatch =
         cpuSupportsAvx2()
-            ? SimdDispatch{&mixtureLobePdfsSimd<8>, &mixturePdfSimd<8>, &warpMixtureSimd<8>}
-            : SimdDispatch{&mixtureLobePdfsSimd<4>, &mixturePdfSimd<4>, &warpMixtureSimd<4>};
+            ? SimdDispatch{&mixtureLobePdfsSimd<8>, &mixturePdfSimd<8>, &warpMixtureSimd<8>,
+                           &productWithCosineSimd<8>, &productWithBsdfApproximationSimd<8>}
+            : SimdDispatch{&mixtureLobePdfsSimd<4>, &mixturePdfSimd<4>, &warpMixtureSimd<4>,
+                           &productWithCosineSimd<4>, &productWithBsdfApproximationSimd<4>};
     return dispatch;
+}
+
+// The clamped-cosine lobe around `normal` (renormalised), weight 1 or `weight`.
+VMFLobe cosineLobe(glm::vec3 normal, float weight = 1.0f) {
+    return VMFLobe{safeNormalize(normal), kClampedCosineKappa, weight};
+}
+
+// The BSDF approximation's lobes with positive finite weight (at most 2, Sec. 5).
+struct BsdfLobes {
+    std::array<VMFLobe, 2> lobes;
+    int count = 0;
+    std::span<const VMFLobe> active() const { return {lobes.data(), size_t(count)}; }
+};
+
+BsdfLobes activeBsdfLobes(const BsdfApproximation& bsdf) {
+    BsdfLobes result;
+    if (sanitizedWeight(bsdf.diffuseWeight) > 0.0f) {
+        result.lobes[result.count++] = cosineLobe(bsdf.normal, bsdf.diffuseWeight);
+    }
+    if (sanitizedWeight(bsdf.glossy.weight) > 0.0f) {
+        result.lobes[result.count++] =
+            VMFLobe{safeNormalize(bsdf.glossy.mean), bsdf.glossy.kappa, bsdf.glossy.weight};
+    }
+    return result;
+}
+
+// M = 0 (no BSDF lobe): the input mixture, normalised.
+VMFMixture normalizedCopy(const VMFMixture& mixture) {
+    VMFMixture result = mixture;
+    resetPadding(result);
+    normalizeWeights(result);
+    return result;
+}
+
+// Fallback when every product weight underflows: the factor lobes themselves, normalised.
+VMFMixture mixtureOfLobes(std::span<const VMFLobe> lobes) {
+    VMFMixture result;
+    makeMixture(lobes, result);
+    normalizeWeights(result);
+    return result;
+}
+
+// A factor lobe of the SIMD products with the kappa sanitising of vmfWeightedProductFloat.
+ProductFactor makeProductFactor(const VMFLobe& lobe) {
+    ProductFactor factor;
+    factor.meanX = lobe.mean.x;
+    factor.meanY = lobe.mean.y;
+    factor.meanZ = lobe.mean.z;
+    factor.kappa = (lobe.kappa > 0.0f) ? std::min(lobe.kappa, kMaxKappa) : 0.0f;
+    factor.weight = lobe.weight;
+    factor.normalization = vmfNormalization(factor.kappa);
+    return factor;
 }
 
 }  // namespace
@@ -239,59 +297,106 @@ VMFMixture warpMixture(const VMFMixture& mixture, glm::vec3 referencePoint,
 
 // ---- Products ------------------------------------------------------------------------------------
 
-VMFMixture productWithCosine(const VMFMixture& mixture, glm::vec3 normal) {
-    const VMFLobe cosineLobe{safeNormalize(normal), kClampedCosineKappa, 1.0f};
+VMFMixture productWithCosineScalar(const VMFMixture& mixture, glm::vec3 normal) {
+    const VMFLobe lobe = cosineLobe(normal);
     const int count = clampedLobeCount(mixture);
     ProductLobes products;
     for (int lane = 0; lane < count; ++lane) {
-        VMFLobe lobe = getLobe(mixture, lane);
-        lobe.weight = sanitizedWeight(lobe.weight);
-        products.add(vmfWeightedProductFloat(lobe, cosineLobe), mixture.distance[lane]);
+        VMFLobe mixtureLobe = getLobe(mixture, lane);
+        mixtureLobe.weight = sanitizedWeight(mixtureLobe.weight);
+        products.add(vmfWeightedProductFloat(mixtureLobe, lobe), mixture.distance[lane]);
     }
     VMFMixture result;
     if (!buildNormalizedMixture(products, result)) {
-        const VMFLobe only[1] = {cosineLobe};
+        const VMFLobe only[1] = {lobe};
         makeMixture(only, result);
     }
     return result;
 }
 
-VMFMixture productWithBsdfApproximation(const VMFMixture& mixture,
-                                        const BsdfApproximation& bsdf) {
-    std::array<VMFLobe, 2> bsdfLobes;
-    int bsdfLobeCount = 0;
-    if (sanitizedWeight(bsdf.diffuseWeight) > 0.0f) {
-        bsdfLobes[bsdfLobeCount++] = VMFLobe{safeNormalize(bsdf.normal), kClampedCosineKappa,
-                                             bsdf.diffuseWeight};
-    }
-    if (sanitizedWeight(bsdf.glossy.weight) > 0.0f) {
-        bsdfLobes[bsdfLobeCount++] =
-            VMFLobe{safeNormalize(bsdf.glossy.mean), bsdf.glossy.kappa, bsdf.glossy.weight};
-    }
-    const std::span<const VMFLobe> activeBsdfLobes(bsdfLobes.data(), bsdfLobeCount);
-
-    VMFMixture result;
-    if (bsdfLobeCount == 0) {
-        result = mixture;
-        resetPadding(result);
-        normalizeWeights(result);
-        return result;
-    }
+VMFMixture productWithBsdfApproximationScalar(const VMFMixture& mixture,
+                                              const BsdfApproximation& bsdf) {
+    const BsdfLobes bsdfLobes = activeBsdfLobes(bsdf);
+    if (bsdfLobes.count == 0) return normalizedCopy(mixture);
     // Eq. 5 with Eq. 38-40: every mixture lobe times every BSDF lobe.
     const int count = clampedLobeCount(mixture);
     ProductLobes products;
     for (int lane = 0; lane < count; ++lane) {
-        VMFLobe lobe = getLobe(mixture, lane);
-        lobe.weight = sanitizedWeight(lobe.weight);
-        for (const VMFLobe& bsdfLobe : activeBsdfLobes) {
-            products.add(vmfWeightedProductFloat(lobe, bsdfLobe), mixture.distance[lane]);
+        VMFLobe mixtureLobe = getLobe(mixture, lane);
+        mixtureLobe.weight = sanitizedWeight(mixtureLobe.weight);
+        for (const VMFLobe& bsdfLobe : bsdfLobes.active()) {
+            products.add(vmfWeightedProductFloat(mixtureLobe, bsdfLobe), mixture.distance[lane]);
         }
     }
-    if (!buildNormalizedMixture(products, result)) {
-        makeMixture(activeBsdfLobes, result);
-        normalizeWeights(result);
+    VMFMixture result;
+    if (!buildNormalizedMixture(products, result)) return mixtureOfLobes(bsdfLobes.active());
+    return result;
+}
+
+template <int Width>
+VMFMixture productWithCosineSimd(const VMFMixture& mixture, glm::vec3 normal) {
+    const VMFLobe lobe = cosineLobe(normal);
+    const ProductFactor factor = makeProductFactor(lobe);
+    VMFMixture result;
+    if (!normalizedProductSimd<Width>(mixture, &factor, 1, result)) {
+        const VMFLobe only[1] = {lobe};
+        makeMixture(only, result);
     }
     return result;
+}
+
+template <int Width>
+VMFMixture productWithBsdfApproximationSimd(const VMFMixture& mixture,
+                                            const BsdfApproximation& bsdf) {
+    const BsdfLobes bsdfLobes = activeBsdfLobes(bsdf);
+    if (bsdfLobes.count == 0) return normalizedCopy(mixture);
+    std::array<ProductFactor, 2> factors;
+    for (int index = 0; index < bsdfLobes.count; ++index) {
+        factors[index] = makeProductFactor(bsdfLobes.lobes[index]);
+    }
+    const int count = clampedLobeCount(mixture);
+    VMFMixture result;
+    if (count * bsdfLobes.count <= kMaxLobes) {
+        // All K * M product lobes fit: computed, interleaved and normalised in SIMD.
+        if (!normalizedProductSimd<Width>(mixture, factors.data(), bsdfLobes.count, result)) {
+            return mixtureOfLobes(bsdfLobes.active());
+        }
+        return result;
+    }
+    // More than kMaxLobes: SIMD products, then the scalar keep-heaviest + merge (A.3), with
+    // the lobes in the order of the scalar reference (mixture lobe k, BSDF lobe m).
+    std::array<ProductLanes, 2> lanes;
+    for (int index = 0; index < bsdfLobes.count; ++index) {
+        productLanesSimd<Width>(mixture, factors[index], lanes[index]);
+    }
+    ProductLobes products;
+    for (int lane = 0; lane < count; ++lane) {
+        for (int index = 0; index < bsdfLobes.count; ++index) {
+            const ProductLanes& factorLanes = lanes[index];
+            const VMFLobe lobe{glm::vec3(factorLanes.meanX[lane], factorLanes.meanY[lane],
+                                         factorLanes.meanZ[lane]),
+                               factorLanes.kappa[lane], factorLanes.weight[lane]};
+            products.add(lobe, mixture.distance[lane]);
+        }
+    }
+    if (!buildNormalizedMixture(products, result)) return mixtureOfLobes(bsdfLobes.active());
+    return result;
+}
+
+template VMFMixture productWithCosineSimd<4>(const VMFMixture&, glm::vec3);
+template VMFMixture productWithCosineSimd<8>(const VMFMixture&, glm::vec3);
+template VMFMixture productWithBsdfApproximationSimd<4>(const VMFMixture&,
+                                                        const BsdfApproximation&);
+template VMFMixture productWithBsdfApproximationSimd<8>(const VMFMixture&,
+                                                        const BsdfApproximation&);
+
+VMFMixture productWithCosine(const VMFMixture& mixture, glm::vec3 normal) {
+    return simdDispatch().cosineProduct(mixture, normal);
+}
+
+VMFMixture productWithBsdfApproximation(const VMFMixture& mixture,
+                                        const BsdfApproximation& bsdf) {
+    return simdDispatch().bsdfProduct(mixture, bsdf);
 }
 
 }  // namespace guiding

@@ -104,7 +104,10 @@ constexpr float kClampedCosineAmplitude = kPi;
 //   keeps some probability there (sampler and pdf agree, so estimators stay unbiased; the
 //   tests measure an L1 distance of ~0.2-0.4 to the true normalised clamped-cosine product).
 //   normal: unit surface normal oriented to the side being sampled (renormalised).
-VMFMixture productWithCosine(const VMFMixture& mixture, glm::vec3 normal);
+//   SIMD and scalar agree within 1e-5 relative in every weight; kappa, mean and distance are
+//   the same bit for bit (only the SIMD exp and Eq. 6 normalisation differ, by ~1e-6).
+VMFMixture productWithCosine(const VMFMixture& mixture, glm::vec3 normal);        // SIMD (dispatch)
+VMFMixture productWithCosineScalar(const VMFMixture& mixture, glm::vec3 normal);  // reference
 
 // Rough BSDF-times-cosine approximation of Sec. 5 (one lobe for the diffuse part, one for the
 // glossy part), as a function of the incident direction w:
@@ -126,8 +129,11 @@ struct BsdfApproximation {
 // lobe, which keeps the total weight and the first moment of what was dropped. Distances are
 // copied from the mixture lobe of each product (+inf for the merged lobe). If every product
 // weight underflows (or M = 0), the result is the BSDF approximation itself (or the input
-// mixture, normalised, when M = 0).
+// mixture, normalised, when M = 0). SIMD and scalar agree as for productWithCosine (when
+// lobes are merged, the merge input differs by the same ~1e-6 in the weights).
 VMFMixture productWithBsdfApproximation(const VMFMixture& mixture,
-                                        const BsdfApproximation& bsdf);
+                                        const BsdfApproximation& bsdf);        // SIMD (dispatch)
+VMFMixture productWithBsdfApproximationScalar(const VMFMixture& mixture,
+                                              const BsdfApproximation& bsdf);  // reference
 
 }  // namespace guiding

@@ -10,6 +10,7 @@ PG_BEGIN_AVX2_REGION
 
 #include "guiding/vmm_simd_ops_avx2.h"
 #include "guiding/vmm_simd_kernels.h"
+#include "guiding/vmm_simd_product_kernels.h"
 
 namespace guiding {
 
@@ -30,6 +31,18 @@ void warpMixtureSimd<8>(const VMFMixture& mixture, glm::vec3 referencePoint,
                         glm::vec3 queryPoint, VMFMixture& warped) {
     const WarpOffset offset = makeWarpOffset(referencePoint, queryPoint);
     warpMixtureKernel<Avx2Ops>(mixture, offset.x, offset.y, offset.z, offset.maxAbs, warped);
+}
+
+template <>
+bool normalizedProductSimd<8>(const VMFMixture& mixture, const ProductFactor* factors,
+                              int factorCount, VMFMixture& product) {
+    return normalizedProductKernel<Avx2Ops>(mixture, factors, factorCount, product);
+}
+
+template <>
+void productLanesSimd<8>(const VMFMixture& mixture, const ProductFactor& factor,
+                         ProductLanes& lanes) {
+    productLanesKernel<Avx2Ops>(mixture, factor, lanes);
 }
 
 }  // namespace guiding

@@ -45,6 +45,35 @@ struct Avx2Ops {
         const __m128 pairs = _mm_add_ps(halves, _mm_movehl_ps(halves, halves));
         return _mm_cvtss_f32(_mm_add_ss(pairs, _mm_shuffle_ps(pairs, pairs, 1)));
     }
+    // (a0, b0, a1, b1, a2, b2, a3, b3) and (a4, b4, ..., a7, b7); unpack works per 128-bit
+    // half, the permute puts the halves in order.
+    static Float interleaveLow(Float a, Float b) {
+        return _mm256_permute2f128_ps(_mm256_unpacklo_ps(a, b), _mm256_unpackhi_ps(a, b), 0x20);
+    }
+    static Float interleaveHigh(Float a, Float b) {
+        return _mm256_permute2f128_ps(_mm256_unpacklo_ps(a, b), _mm256_unpackhi_ps(a, b), 0x31);
+    }
+
+    // Double-precision accumulation of float lanes (4 doubles per register).
+    using Double = __m256d;
+    static Double zeroDouble() { return _mm256_setzero_pd(); }
+    static Double addAsDouble(Double sum, Float a) {
+        sum = _mm256_add_pd(sum, _mm256_cvtps_pd(_mm256_castps256_ps128(a)));
+        return _mm256_add_pd(sum, _mm256_cvtps_pd(_mm256_extractf128_ps(a, 1)));
+    }
+    static double horizontalSumDouble(Double a) {
+        const __m128d halves = _mm_add_pd(_mm256_castpd256_pd128(a), _mm256_extractf128_pd(a, 1));
+        return _mm_cvtsd_f64(_mm_add_sd(halves, _mm_unpackhi_pd(halves, halves)));
+    }
+    // float(double(a) * factor) per lane.
+    static Float scaleAsDouble(Float a, double factor) {
+        const __m256d scale = _mm256_set1_pd(factor);
+        const __m128 low =
+            _mm256_cvtpd_ps(_mm256_mul_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(a)), scale));
+        const __m128 high =
+            _mm256_cvtpd_ps(_mm256_mul_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(a, 1)), scale));
+        return _mm256_insertf128_ps(_mm256_castps128_ps256(low), high, 1);
+    }
 };
 
 }  // namespace

@@ -44,6 +44,26 @@ struct SseOps {
         const __m128 pairs = _mm_add_ps(a, _mm_movehl_ps(a, a));
         return _mm_cvtss_f32(_mm_add_ss(pairs, _mm_shuffle_ps(pairs, pairs, 1)));
     }
+    // (a0, b0, a1, b1) and (a2, b2, a3, b3).
+    static Float interleaveLow(Float a, Float b) { return _mm_unpacklo_ps(a, b); }
+    static Float interleaveHigh(Float a, Float b) { return _mm_unpackhi_ps(a, b); }
+
+    // Double-precision accumulation of float lanes (2 doubles per register).
+    using Double = __m128d;
+    static Double zeroDouble() { return _mm_setzero_pd(); }
+    static Double addAsDouble(Double sum, Float a) {
+        return _mm_add_pd(_mm_add_pd(sum, _mm_cvtps_pd(a)), _mm_cvtps_pd(_mm_movehl_ps(a, a)));
+    }
+    static double horizontalSumDouble(Double a) {
+        return _mm_cvtsd_f64(_mm_add_sd(a, _mm_unpackhi_pd(a, a)));
+    }
+    // float(double(a) * factor) per lane.
+    static Float scaleAsDouble(Float a, double factor) {
+        const __m128d scale = _mm_set1_pd(factor);
+        const __m128 low = _mm_cvtpd_ps(_mm_mul_pd(_mm_cvtps_pd(a), scale));
+        const __m128 high = _mm_cvtpd_ps(_mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(a, a)), scale));
+        return _mm_movelh_ps(low, high);
+    }
 };
 
 }  // namespace

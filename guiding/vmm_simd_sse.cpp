@@ -3,6 +3,7 @@
 
 #include "guiding/vmm_simd_ops_sse.h"
 #include "guiding/vmm_simd_kernels.h"
+#include "guiding/vmm_simd_product_kernels.h"
 
 namespace guiding {
 
@@ -23,6 +24,18 @@ void warpMixtureSimd<4>(const VMFMixture& mixture, glm::vec3 referencePoint,
                         glm::vec3 queryPoint, VMFMixture& warped) {
     const WarpOffset offset = makeWarpOffset(referencePoint, queryPoint);
     warpMixtureKernel<SseOps>(mixture, offset.x, offset.y, offset.z, offset.maxAbs, warped);
+}
+
+template <>
+bool normalizedProductSimd<4>(const VMFMixture& mixture, const ProductFactor* factors,
+                              int factorCount, VMFMixture& product) {
+    return normalizedProductKernel<SseOps>(mixture, factors, factorCount, product);
+}
+
+template <>
+void productLanesSimd<4>(const VMFMixture& mixture, const ProductFactor& factor,
+                         ProductLanes& lanes) {
+    productLanesKernel<SseOps>(mixture, factor, lanes);
 }
 
 WarpOffset makeWarpOffset(glm::vec3 referencePoint, glm::vec3 queryPoint) {
