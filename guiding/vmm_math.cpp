@@ -136,7 +136,10 @@ ProductFactor makeProductFactor(const VMFLobe& lobe) {
     factor.meanZ = lobe.mean.z;
     factor.kappa = (lobe.kappa > 0.0f) ? std::min(lobe.kappa, kMaxKappa) : 0.0f;
     factor.weight = lobe.weight;
-    factor.normalization = vmfNormalization(factor.kappa);
+    // The clamped-cosine lobe's constant is formed once (the scalar expm1 is slow).
+    static const float cosineNormalization = vmfNormalization(kClampedCosineKappa);
+    factor.normalization = (factor.kappa == kClampedCosineKappa) ? cosineNormalization
+                                                                 : vmfNormalization(factor.kappa);
     return factor;
 }
 
