@@ -6,10 +6,12 @@
 //  - equal-spp error against the reference is not worse than unguided beyond noise,
 //  - determinism across thread counts (training included), and training 0 = unguided,
 //  - the guiding statistics, and the errors for invalid options.
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -306,6 +308,47 @@ TEST(GuidedRender, StatisticsDescribeTrainingAndGuiding) {
     guiding.product = GuidingProduct::Bsdf;
     EXPECT_FLOAT_EQ(renderGuided(scene, guiding, 1, 2, 72).stats.guiding.bsdfSelectionProbability,
                     0.25f);
+}
+
+TEST(GuidedRender, ProgressReportsTrainingPassesThenRenderPasses) {
+    const Scene scene = makeSmallCornellBox(8, 8);
+    RenderOptions options;
+    options.guiding = smallGuiding(GuidingProduct::Cosine, true);
+    options.guiding.trainingSamplesPerPixel = 6;  // iterations of 4 and 2
+    std::vector<RenderProgress> reports;
+    options.onProgress = [&](const RenderProgress& progress) { reports.push_back(progress); };
+    const RenderResult result = renderWith(scene, 3, 2, 80, options);
+    ASSERT_EQ(reports.size(), 9u);
+    for (int i = 0; i < 6; ++i) {
+        EXPECT_TRUE(reports[size_t(i)].training);
+        EXPECT_EQ(reports[size_t(i)].passesDone, i + 1);
+        EXPECT_EQ(reports[size_t(i)].passesTotal, 6);
+    }
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_FALSE(reports[size_t(6 + i)].training);
+        EXPECT_EQ(reports[size_t(6 + i)].passesDone, i + 1);
+        EXPECT_EQ(reports[size_t(6 + i)].passesTotal, 3);
+    }
+    EXPECT_EQ(result.stats.guiding.trainingIterations, 2);
+}
+
+TEST(GuidedRender, CancelDuringTrainingStopsWithWholePassesOnly) {
+    const Scene scene = makeSmallCornellBox(8, 8);
+    std::atomic<bool> cancel{false};
+    RenderOptions options;
+    options.guiding = smallGuiding(GuidingProduct::Cosine, true);
+    options.cancel = &cancel;
+    // Cancelled after the 6th training pass: inside the second iteration (passes 5-8).
+    options.onProgress = [&](const RenderProgress& progress) {
+        if (progress.training && progress.passesDone == 6) cancel = true;
+    };
+    const RenderResult result = renderWith(scene, 4, 2, 81, options);
+    EXPECT_TRUE(result.stats.cancelled);
+    EXPECT_EQ(result.stats.samplesPerPixel, 0);
+    EXPECT_EQ(result.stats.guiding.trainingPasses, 4) << "only completed iterations count";
+    EXPECT_EQ(result.stats.guiding.trainingIterations, 1);
+    EXPECT_TRUE(allFinite(result.color.rgb));
+    EXPECT_EQ(result.color.rgb.size(), size_t(3 * 8 * 8));
 }
 
 // renderScene must refuse `guiding` with a message that names `knob`.
