@@ -104,8 +104,9 @@ constexpr float kClampedCosineAmplitude = kPi;
 //   keeps some probability there (sampler and pdf agree, so estimators stay unbiased; the
 //   tests measure an L1 distance of ~0.2-0.4 to the true normalised clamped-cosine product).
 //   normal: unit surface normal oriented to the side being sampled (renormalised).
-//   SIMD and scalar agree within 1e-5 relative in every weight; kappa, mean and distance are
-//   the same bit for bit (only the SIMD exp and Eq. 6 normalisation differ, by ~1e-6).
+//   SIMD and scalar agree within 1e-5 relative in every weight (measured <= 5e-7; weights in
+//   the float denormal range within a few ulps); kappa, mean and distance are the same bit for
+//   bit (only the SIMD exp and Eq. 6 normalisation differ, by ~1e-6).
 VMFMixture productWithCosine(const VMFMixture& mixture, glm::vec3 normal);        // SIMD (dispatch)
 VMFMixture productWithCosineScalar(const VMFMixture& mixture, glm::vec3 normal);  // reference
 
@@ -129,8 +130,9 @@ struct BsdfApproximation {
 // lobe, which keeps the total weight and the first moment of what was dropped. Distances are
 // copied from the mixture lobe of each product (+inf for the merged lobe). If every product
 // weight underflows (or M = 0), the result is the BSDF approximation itself (or the input
-// mixture, normalised, when M = 0). SIMD and scalar agree as for productWithCosine (when
-// lobes are merged, the merge input differs by the same ~1e-6 in the weights).
+// mixture, normalised, when M = 0). SIMD and scalar agree as for productWithCosine; when
+// lobes are merged, product lobes whose weights tie within that ~1e-6 may be kept in the
+// other order (or, at the boundary, the other one merged); the first moment is preserved.
 VMFMixture productWithBsdfApproximation(const VMFMixture& mixture,
                                         const BsdfApproximation& bsdf);        // SIMD (dispatch)
 VMFMixture productWithBsdfApproximationScalar(const VMFMixture& mixture,
