@@ -6,6 +6,7 @@
 // agree with an unguided reference, the training must produce only valid samples.
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -116,6 +117,7 @@ TEST(GuidedRenderMaterials, EveryMaterialKindStaysUnbiased) {
         {GuidingProduct::Bsdf, LightingStrategy::BsdfSamplingOnly, "bsdf, BSDF sampling only"},
     };
     uint64_t seed = 20;
+    double pooledMean = 0.0, pooledVariance = 0.0;
     for (const Case& c : cases) {
         GuidingOptions guiding;
         guiding.enabled = true;
@@ -134,7 +136,7 @@ TEST(GuidedRenderMaterials, EveryMaterialKindStaysUnbiased) {
                     (unsigned long long)guided.stats.guiding.guidedVertices,
                     (unsigned long long)guided.stats.guiding.guidableVertices,
                     guided.stats.guiding.regions);
-        // 4 sigma over 4 comparisons (fixed seeds); a 1% bias is ~2-3 sigma here.
+        // 4 sigma over 5 comparisons (fixed seeds); one image alone sees a bias of ~3.5%.
         EXPECT_LT(std::abs(mean.mean - reference.mean), 4.0 * combined) << c.name;
         EXPECT_LT(combined, 0.02 * reference.mean) << c.name << ": the comparison must be sharp";
         EXPECT_EQ(guided.stats.nonFiniteSamples, 0u) << c.name;
@@ -142,7 +144,15 @@ TEST(GuidedRenderMaterials, EveryMaterialKindStaysUnbiased) {
         EXPECT_GT(guided.stats.guiding.trainingSamples, 0u) << c.name;
         EXPECT_GT(guided.stats.guiding.guidedVertices, 0u) << c.name;
         EXPECT_GT(guided.stats.guiding.regions, 1u) << c.name;
+        pooledMean += mean.mean / double(std::size(cases));
+        pooledVariance += mean.standardError * mean.standardError;
     }
+    // The four guided images together: a common bias of 1% of the mean is ~2 sigma, 2% ~4.
+    const double pooledError = std::sqrt(pooledVariance) / double(std::size(cases));
+    const double combined = std::hypot(pooledError, reference.standardError);
+    std::printf("all materials, four guided images together       mean %.5f +- %.5f (%.2f sigma)\n",
+                pooledMean, pooledError, std::abs(pooledMean - reference.mean) / combined);
+    EXPECT_LT(std::abs(pooledMean - reference.mean), 4.0 * combined);
 }
 
 }  // namespace

@@ -77,23 +77,28 @@ const RenderResult& reference() {
     return result;
 }
 
-void expectSameMean(const RenderResult& guided, const char* what) {
+// Compares one guided image's mean with the reference's; returns the guided mean.
+MeanWithError expectSameMean(const RenderResult& guided, const char* what) {
     const MeanWithError a = imageMeanWithError(guided);
     const MeanWithError b = imageMeanWithError(reference());
     const double combined = std::hypot(a.standardError, b.standardError);
     std::printf("%-46s mean %.5f +- %.5f vs reference %.5f +- %.5f (%.2f sigma)\n", what, a.mean,
                 a.standardError, b.mean, b.standardError, std::abs(a.mean - b.mean) / combined);
-    // 4 sigma: with ~8 comparisons in this file a correct renderer fails with probability
-    // ~5e-4 (and the seeds are fixed); a bias of 1% of the mean is ~3 sigma here.
+    // 4 sigma: with ~10 comparisons in this file a correct renderer fails with probability
+    // ~6e-4 (and the seeds are fixed). One image is a coarse check (a bias of 3% of the mean is
+    // ~4.3 sigma); the pooled comparison below is the sharp one.
     EXPECT_LT(std::abs(a.mean - b.mean), 4.0 * combined) << what;
     EXPECT_LT(combined, 0.02 * b.mean) << what << ": the comparison must be sharp";
     EXPECT_EQ(guided.stats.nonFiniteSamples, 0u) << what;
     EXPECT_TRUE(allFinite(guided.color.rgb)) << what;
+    return a;
 }
 
 TEST(GuidedRender, UnbiasedForEveryProductWithAndWithoutNeeAwareTraining) {
     const Scene scene = makeSmallCornellBox(kSide, kSide);
     uint64_t seed = 10;
+    double pooledMean = 0.0, pooledVariance = 0.0;
+    int renders = 0;
     for (GuidingProduct product :
          {GuidingProduct::Radiance, GuidingProduct::Cosine, GuidingProduct::Bsdf}) {
         for (bool neeAware : {true, false}) {
@@ -101,10 +106,23 @@ TEST(GuidedRender, UnbiasedForEveryProductWithAndWithoutNeeAwareTraining) {
                 renderGuided(scene, smallGuiding(product, neeAware), 64, 2, seed++);
             const std::string what = std::string("guided, ") + guidingProductName(product) +
                                      (neeAware ? ", NEE-aware" : ", NEE-unaware");
-            expectSameMean(guided, what.c_str());
+            const MeanWithError mean = expectSameMean(guided, what.c_str());
+            pooledMean += mean.mean;
+            pooledVariance += mean.standardError * mean.standardError;
+            ++renders;
             EXPECT_GT(guided.stats.guiding.guidedVertices, 0u) << what;
         }
     }
+    // All six guided images together (independent seeds): a common bias of 1% of the mean is
+    // ~3 sigma of this comparison.
+    pooledMean /= renders;
+    const double pooledError = std::sqrt(pooledVariance) / renders;
+    const MeanWithError b = imageMeanWithError(reference());
+    const double combined = std::hypot(pooledError, b.standardError);
+    std::printf("%-46s mean %.5f +- %.5f vs reference %.5f +- %.5f (%.2f sigma)\n",
+                "all six guided images", pooledMean, pooledError, b.mean, b.standardError,
+                std::abs(pooledMean - b.mean) / combined);
+    EXPECT_LT(std::abs(pooledMean - b.mean), 4.0 * combined);
 }
 
 TEST(GuidedRender, UnbiasedWithBsdfSamplingOnly) {
