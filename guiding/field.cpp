@@ -99,11 +99,13 @@ std::string validateFieldConfig(const FieldConfig& config) {
 
 // ---------------------------------------------------------------------------------------------
 void GuidingDistribution::applyCosineProduct(const glm::vec3& normal) {
-    mixture_ = productWithCosine(mixture_, normal);
+    mixture_ = kernels_ == MixtureKernels::Simd ? productWithCosine(mixture_, normal)
+                                                : productWithCosineScalar(mixture_, normal);
 }
 
 void GuidingDistribution::applyBsdfProduct(const BsdfApproximation& bsdf) {
-    mixture_ = productWithBsdfApproximation(mixture_, bsdf);
+    mixture_ = kernels_ == MixtureKernels::Simd ? productWithBsdfApproximation(mixture_, bsdf)
+                                                : productWithBsdfApproximationScalar(mixture_, bsdf);
 }
 
 glm::vec3 GuidingDistribution::sample(const glm::vec3& u) const {

@@ -92,7 +92,8 @@ struct FieldUpdateReport {
     double averageLobeCount = 0.0;     // mean lobe count over the valid leaves
 };
 
-// Which implementation of the mixture kernels a query uses (results agree within 1e-6 rel.).
+// Which implementation of the mixture kernels (warp, cosine/BSDF products, pdf) a query uses
+// (results agree within 1e-6 rel.).
 enum class MixtureKernels { Simd, ScalarReference };
 
 // The guiding distribution at one point: the region's mixture warped to the point (Eq. 31-32),

@@ -260,8 +260,8 @@ int run(int argc, char** argv) {
             std::printf("WARNING: scalar and SIMD pdf checksums differ: %.9g vs %.9g\n",
                         checksumScalar, checksumSimd);
     }
-    std::printf("(scalar/SIMD selects the warp and pdf kernels; the cosine product and sampling "
-                "have one implementation)\n");
+    std::printf("(scalar/SIMD selects the warp, product and pdf kernels; sampling has one "
+                "implementation)\n");
 
     // Memory: the same data with both schemes.
     std::printf("\n## Memory after %d iterations of %s samples\n\n", iterations,
