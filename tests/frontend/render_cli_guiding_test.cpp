@@ -126,6 +126,18 @@ TEST(RenderCliGuiding, WordValuesAndOverrides) {
     EXPECT_EQ(parseGuided("--guide-max-lobes", "1").guiding.field.fit.initialLobes, 1);
 }
 
+TEST(RenderCliGuiding, LaterMaxLobesOverridesAnEarlierOneCompletely) {
+    // render_cli.h: "A later occurrence of the same option overrides an earlier one". The
+    // initial lobe count that --guide-max-lobes lowers must therefore not keep an earlier
+    // occurrence's value: "--guide-max-lobes 8 --guide-max-lobes 32" is "--guide-max-lobes 32".
+    const RenderCommandLine once = parseGuided("--guide-max-lobes", "32");
+    const RenderCommandLine twice =
+        parse({"--guiding", "on", "--guide-max-lobes", "8", "--guide-max-lobes", "32"});
+    EXPECT_EQ(twice.guiding.field.fit.maxLobes, 32);
+    EXPECT_EQ(twice.guiding.field.fit.initialLobes, once.guiding.field.fit.initialLobes)
+        << "the first --guide-max-lobes 8 left initialLobes at 8";
+}
+
 TEST(RenderCliGuiding, BoundaryValuesAreAcceptedAndValid) {
     struct Case {
         const char* option;
