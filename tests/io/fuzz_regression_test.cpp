@@ -185,6 +185,26 @@ TEST(FuzzRegression, JpegClaimingMorePixelsThanItsDataCanCodeIsRejected) {
     }
 }
 
+TEST(FuzzRegression, JpegScanWithAnUndefinedHuffmanTableIsRejected) {
+    // Found by fuzz_image: a scan selects AC table 2, which no DHT segment defines; stb_image
+    // decoded with the empty table (UBSan: index 960 out of bounds in stbi__jpeg_huff_decode).
+    const std::string path = std::string(PG_SOURCE_DIR) +
+                             "/tools/fuzz/regressions/fuzz_image/"
+                             "jpeg-scan-uses-undefined-huffman-table.jpg";
+    ASSERT_TRUE(fs::exists(path));
+    try {
+        pg::readImage(path);
+        FAIL() << "expected a SceneError";
+    } catch (const pg::SceneError& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find("jpeg-scan-uses-undefined-huffman-table.jpg"), std::string::npos)
+            << message;
+        EXPECT_NE(message.find("corrupt JPEG (scan uses undefined AC Huffman table 2"),
+                  std::string::npos)
+            << message;
+    }
+}
+
 TEST(FuzzRegression, ImageInputsFailCleanly) {
     expectCleanOutcomes("fuzz_image", [](const std::string& path) { pg::readImage(path); });
 }
