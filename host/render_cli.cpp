@@ -147,7 +147,9 @@ void applyGuidingOption(const std::string& name, const std::string& value, Guidi
     } else if (name == "--guide-max-lobes") {
         out->field.fit.maxLobes = int(parseInteger(
             name, value, 1, guiding::kMaxLobes, "an integer in 1..32"));
-        out->field.fit.initialLobes = std::min(out->field.fit.initialLobes, out->field.fit.maxLobes);
+        // The Fibonacci initialisation (16 lobes, Sec. 5) cannot exceed the cap.
+        out->field.fit.initialLobes =
+            std::min(guiding::FitConfig{}.initialLobes, out->field.fit.maxLobes);
     } else if (name == "--guide-split") {
         out->field.fit.splitThreshold =
             parseNumber(name, value, 1e-6, 1e30, "a positive number");
