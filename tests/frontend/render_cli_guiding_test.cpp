@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "host/cpu/guiding_options.h"
+#include "host/render_command.h"
 
 namespace pg {
 namespace {
@@ -208,6 +211,29 @@ TEST(RenderCliGuiding, GuideOptionsWithoutGuidingOnAreAnError) {
                     {name, "without --guiding on"});
         EXPECT_NO_THROW(parse({name, option[1], "--guiding", "on"})) << name;
     }
+}
+
+TEST(RenderCliGuiding, GuidedRenderRunsEndToEndAndSummarisesTheTraining) {
+    namespace fs = std::filesystem;
+    const fs::path folder = fs::path(PG_BINARY_DIR) / "frontend_test_output" / "guided_cli";
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    const std::string exr = (folder / "guided.exr").string();
+    const RenderCommandLine line =
+        parse({"--res", "12x12", "--spp", "2", "--threads", "2", "--max-depth", "4", "--out",
+               exr, "--guiding", "on", "--guide-train-spp", "6", "--guide-iteration-spp", "4",
+               "--guide-tree-threshold", "200"});
+    std::ostringstream out, messages;
+    RenderCommandIo io;
+    io.out = &out;
+    io.messages = &messages;
+    EXPECT_EQ(runRenderCommand(line, io), kExitSuccess) << messages.str();
+    EXPECT_TRUE(fs::exists(exr));
+    const std::string summary = out.str();
+    EXPECT_NE(summary.find("guiding: 6 training spp in 2 iterations"), std::string::npos)
+        << summary;
+    EXPECT_NE(summary.find("of render vertices guided"), std::string::npos) << summary;
+    fs::remove_all(folder);
 }
 
 TEST(RenderCliGuiding, UsageListsEveryGuidingOption) {

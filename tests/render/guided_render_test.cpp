@@ -138,6 +138,24 @@ TEST(GuidedRender, UnbiasedWithBsdfSamplingOnly) {
     }
 }
 
+TEST(GuidedRender, UnbiasedWithTheExponentialSchemeAndWithoutParallaxOrSplatting) {
+    // The other field configurations the render tool exposes (--guide-scheme, --guide-parallax,
+    // --guide-splatting) change only what is learned, never the expectation.
+    const Scene scene = makeSmallCornellBox(kSide, kSide);
+    GuidingOptions exponential = smallGuiding(GuidingProduct::Cosine, true);
+    exponential.field.scheme = guiding::TrainingScheme::Exponential;
+    const RenderResult a = renderGuided(scene, exponential, 64, 2, 36);
+    expectSameMean(a, "guided, cosine, exponential scheme");
+    EXPECT_GT(a.stats.guiding.validRegions, 0u);
+    EXPECT_GT(a.stats.guiding.guidedVertices, 0u);
+    GuidingOptions plain = smallGuiding(GuidingProduct::Bsdf, true);
+    plain.field.fit.parallax = false;
+    plain.field.spatialSplatting = false;
+    const RenderResult b = renderGuided(scene, plain, 64, 2, 37);
+    expectSameMean(b, "guided, bsdf, no parallax, no splatting");
+    EXPECT_GT(b.stats.guiding.guidedVertices, 0u);
+}
+
 // The box lit only indirectly: the light faces up from the middle of the box (its black back
 // hides it from below), so NEE finds nothing for most vertices and all light comes from the
 // ceiling patch above it: a case guiding is made for.
