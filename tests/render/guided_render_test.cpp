@@ -387,6 +387,46 @@ TEST(GuidedRender, CancelDuringTrainingStopsWithWholePassesOnly) {
     EXPECT_EQ(result.color.rgb.size(), size_t(3 * 8 * 8));
 }
 
+TEST(GuidedRender, TimeLimitCountsFromTheEndOfTraining) {
+    // A time limit shorter than the training still renders one whole pass after the training.
+    const Scene scene = makeSmallCornellBox(8, 8);
+    RenderOptions options;
+    options.guiding = smallGuiding(GuidingProduct::Cosine, true);
+    options.guiding.trainingSamplesPerPixel = 8;
+    options.timeLimitSeconds = 1e-9;
+    options.threads = 2;
+    options.seed = 82;
+    const RenderResult result = renderScene(scene, options);
+    EXPECT_EQ(result.stats.guiding.trainingPasses, 8);
+    EXPECT_EQ(result.stats.samplesPerPixel, 1);
+    EXPECT_FALSE(result.stats.cancelled);
+}
+
+TEST(GuidedRender, SceneWithoutGeometryRendersTheEnvironment) {
+    // No surface: no vertex, no training sample, an empty scene box for the field.
+    Scene scene;
+    scene.sourcePath = "<sky only>";
+    scene.camera = lookAtCamera({0, 0, 0}, {0, 0, 1}, {0, 1, 0}, 40.0f);
+    scene.film.width = scene.film.height = 4;
+    scene.film.filter = FilterType::Box;
+    scene.film.filterRadius = 0.5f;
+    Emitter sky;
+    sky.type = EmitterType::Constant;
+    sky.radiance = Rgb(0.25f, 0.5f, 0.75f);
+    scene.addEmitter(sky);
+    RenderOptions options;
+    options.guiding = smallGuiding(GuidingProduct::Bsdf, true);
+    const RenderResult result = renderWith(scene, 2, 2, 83, options);
+    EXPECT_EQ(result.stats.guiding.trainingPasses, 12);
+    EXPECT_EQ(result.stats.guiding.trainingSamples, 0u);
+    EXPECT_EQ(result.stats.guiding.validRegions, 0u);
+    for (size_t i = 0; i < result.color.rgb.size(); i += 3) {
+        EXPECT_FLOAT_EQ(result.color.rgb[i], 0.25f);
+        EXPECT_FLOAT_EQ(result.color.rgb[i + 1], 0.5f);
+        EXPECT_FLOAT_EQ(result.color.rgb[i + 2], 0.75f);
+    }
+}
+
 // renderScene must refuse `guiding` with a message that names `knob`.
 void expectRejected(const GuidingOptions& guiding, const std::string& knob) {
     const Scene scene = makeSmallCornellBox(4, 4);
