@@ -43,6 +43,7 @@ find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(Imath REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(tinyobjloader REQUIRED)
@@ -60,7 +61,8 @@ file(GLOB_RECURSE PG_SCENES_SOURCES CONFIGURE_DEPENDS scenes/*.cpp)
 add_library(pg_scenes STATIC ${PG_SCENES_SOURCES})
 target_include_directories(pg_scenes PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(pg_scenes PUBLIC glm::glm Threads::Threads
-  PRIVATE pugixml::pugixml tinyobjloader::tinyobjloader ZLIB::ZLIB OpenEXR::OpenEXR Imath::Imath)
+  PRIVATE pugixml::pugixml tinyobjloader::tinyobjloader ZLIB::ZLIB OpenEXR::OpenEXR Imath::Imath
+  JPEG::JPEG)
 
 # --- host/: CPU reference renderer (Embree), BSDFs, lights; later the Vulkan context --------
 file(GLOB_RECURSE PG_HOST_SOURCES CONFIGURE_DEPENDS host/*.cpp)

@@ -18,7 +18,7 @@ jobs="$(nproc 2>/dev/null || echo 2)"
 packages=(
   g++ cmake ninja-build pkg-config
   libembree-dev libtbb-dev libglm-dev libopenexr-dev libimath-dev libpugixml-dev
-  libtinyobjloader-dev libgtest-dev libstb-dev zlib1g-dev
+  libtinyobjloader-dev libgtest-dev libstb-dev libjpeg62-turbo-dev zlib1g-dev
   clang libclang-rt-14-dev
 )
 

@@ -26,11 +26,20 @@ ImageFileFormat detectImageFormat(const unsigned char* bytes, size_t size);
 // Human-readable name of a format, for messages ("PNG", "OpenEXR", ...).
 const char* formatName(ImageFileFormat format);
 
-// Decodes a PNG or JPEG held in memory with stb_image. Returns RGB (grey is replicated, alpha
+// Decodes a JPEG held in memory with libjpeg-turbo (jpeg_codec.cpp) to RGB (grey is
+// replicated); 8-bit values are divided by 255 and, if `linearizeSrgb`, passed through the
+// inverse sRGB curve. `path` is only used in messages. Throws SceneError if the marker
+// structure is broken (truncated, stray bytes, corrupt or missing Huffman tables, a frame
+// larger than its coded data can hold), libjpeg reports an error or corrupt data, or the
+// header claims more than kMaxImagePixels.
+Image decodeJpeg(const std::string& path, const std::vector<unsigned char>& bytes,
+                 bool linearizeSrgb);
+
+// Decodes a PNG held in memory with stb_image. Returns RGB (grey is replicated, alpha
 // dropped). 8/16-bit data is divided by 255/65535 and, if `linearizeSrgb`, passed through the
-// inverse sRGB curve. `path` is only used in messages. Throws SceneError on any decoding
-// failure, a JPEG whose marker structure is broken (truncated, or a corrupt Huffman
-// table, both of which stb would accept) or an oversized header.
+// inverse sRGB curve. `path` is only used in messages; `format` must be Png. Throws
+// SceneError on any decoding failure, a broken chunk structure (a chunk beyond the end of the
+// file, no IEND, less IDAT data than the image needs) or an oversized header.
 Image decodeWithStb(const std::string& path, const std::vector<unsigned char>& bytes,
                     ImageFileFormat format, bool linearizeSrgb);
 

@@ -102,8 +102,10 @@ Image readImage(const std::string& path, bool linearizeSrgb) {
     Image image;
     switch (format) {
         case ImageFileFormat::Png:
-        case ImageFileFormat::Jpeg:
             image = image_detail::decodeWithStb(path, bytes, format, linearizeSrgb);
+            break;
+        case ImageFileFormat::Jpeg:
+            image = image_detail::decodeJpeg(path, bytes, linearizeSrgb);
             break;
         case ImageFileFormat::RadianceHdr:
             image = image_detail::decodeRadianceHdr(path, bytes);

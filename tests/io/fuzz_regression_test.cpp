@@ -205,6 +205,26 @@ TEST(FuzzRegression, JpegScanWithAnUndefinedHuffmanTableIsRejected) {
     }
 }
 
+TEST(FuzzRegression, JpegScanCutShortByAMarkerIsCorruptData) {
+    // Found by fuzz_image: a marker inside a scan ends the coded data early; stb_image's bit
+    // reader then shifted by 32 (UBSan, stbi__grow_buffer_unsafe), undefined behaviour no
+    // structural check can rule out. JPEG decoding moved to libjpeg-turbo, which reports it.
+    const std::string path = std::string(PG_SOURCE_DIR) +
+                             "/tools/fuzz/regressions/fuzz_image/jpeg-marker-cuts-scan-short.jpg";
+    ASSERT_TRUE(fs::exists(path));
+    try {
+        pg::readImage(path);
+        FAIL() << "expected a SceneError";
+    } catch (const pg::SceneError& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find("jpeg-marker-cuts-scan-short.jpg"), std::string::npos) << message;
+        EXPECT_NE(message.find("cannot decode JPEG (Corrupt JPEG data: premature end of data "
+                               "segment)"),
+                  std::string::npos)
+            << message;
+    }
+}
+
 TEST(FuzzRegression, ImageInputsFailCleanly) {
     expectCleanOutcomes("fuzz_image", [](const std::string& path) { pg::readImage(path); });
 }
