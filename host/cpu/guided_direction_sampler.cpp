@@ -139,7 +139,9 @@ bool VertexDirectionSampler::sample(const VertexDirectionRandom& random,
     out->fromGuide = true;
     out->f = bsdfEval(params_, woLocal_, out->wiLocal);
     out->pdf = pdf(out->wi, out->wiLocal);
-    const bool transmission = out->wiLocal.z * woLocal_.z < 0.0f;
+    // A direction on the far side of a reflection-only surface stays a (zero-valued) reflection.
+    const bool transmission =
+        out->wiLocal.z * woLocal_.z < 0.0f && !reflectionOnly(params_);
     out->flags = (transmission ? BsdfFlags::Transmission : BsdfFlags::Reflection) |
                  (bsdfFlags(params_) & (BsdfFlags::Diffuse | BsdfFlags::Glossy));
     out->etaScale = 1.0f;

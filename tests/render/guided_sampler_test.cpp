@@ -167,8 +167,14 @@ TEST(GuidedSampler, SampledDensityMatchesPdf) {
                     const Rgb f = bsdfEval(material.params, material.woLocal, sample.wiLocal);
                     ASSERT_EQ(sample.f, f) << name;
                     ASSERT_NE(sample.flags & (BsdfFlags::Diffuse | BsdfFlags::Glossy), 0u);
-                    const bool transmission = sample.wiLocal.z * material.woLocal.z < 0.0f;
+                    // Transmission only for materials that transmit; the far side of a
+                    // reflection-only surface is a zero-valued reflection.
+                    const bool transmits =
+                        (bsdfFlags(material.params) & BsdfFlags::Transmission) != 0;
+                    const bool transmission =
+                        transmits && sample.wiLocal.z * material.woLocal.z < 0.0f;
                     ASSERT_EQ((sample.flags & BsdfFlags::Transmission) != 0, transmission);
+                    if (!transmits) ASSERT_NE(sample.flags & BsdfFlags::Reflection, 0u);
                     if (transmission && material.params.type == MaterialType::RoughDielectric) {
                         // etaScale = (IOR on wi's side / IOR on wo's side)^2, as bsdfSample.
                         const float expected = material.woLocal.z > 0.0f ? 2.25f : 1.0f / 2.25f;
