@@ -1,12 +1,15 @@
 // Benchmark of the guiding knobs (a program that prints a table, not a test): what each knob
 // that trades speed for accuracy does to error and time, measured side by side in one run.
 //
-//   bench_guided_render [--width W] [--spp N] [--ref-spp N] [--seeds K] [--threads N]
-//                       [--only NAME,...] [SCENE.xml|builtin ...]
+//   bench_guided_render [--width W] [--spp N] [--ref-spp N] [--ref-guided] [--seeds K]
+//                       [--threads N] [--only NAME,...] [SCENE.xml|builtin ...]
 //
 // For each scene (default: the built-in Cornell box and ../shared/scenes/cornell-box/scene.xml)
 // at width W (height from the scene's aspect):
-//   1. an unguided reference with --ref-spp samples per pixel (its own seed);
+//   1. a reference with --ref-spp samples per pixel (its own seed), unguided, or with
+//      --ref-guided guided (defaults, 128 training spp): for caustics, where an unguided
+//      reference keeps fireflies that dominate every relMSE (the guided integrator is
+//      unbiased, the tests check it, so either reference converges to the same image);
 //   2. every configuration below renders N spp (after its training passes) with K seeds; the
 //      table shows the mean relMSE against the reference (paper's metric, highest 0.1% of
 //      pixels dropped), the mean training and render wall times, and two ratios against the
@@ -41,6 +44,7 @@ struct BenchConfig {
     int samplesPerPixel = 32;
     int referenceSamplesPerPixel = 1024;
     int seeds = 2;
+    bool guidedReference = false;
     int threads = 0;
     std::vector<std::string> only;    // configuration names to run (empty: all)
     std::vector<std::string> scenes;  // empty: the defaults
@@ -124,6 +128,8 @@ BenchConfig parseArguments(int argc, char** argv) {
             config.samplesPerPixel = parseCount("--spp", value("--spp"), 1);
         } else if (argument == "--ref-spp") {
             config.referenceSamplesPerPixel = parseCount("--ref-spp", value("--ref-spp"), 1);
+        } else if (argument == "--ref-guided") {
+            config.guidedReference = true;
         } else if (argument == "--seeds") {
             config.seeds = parseCount("--seeds", value("--seeds"), 1);
         } else if (argument == "--threads") {
@@ -132,8 +138,8 @@ BenchConfig parseArguments(int argc, char** argv) {
             config.only = splitList(value("--only"));
         } else if (argument == "--help" || argument == "-h") {
             std::printf(
-                "usage: bench_guided_render [--width W] [--spp N] [--ref-spp N] [--seeds K]\n"
-                "                           [--threads N] [--only NAME,...] "
+                "usage: bench_guided_render [--width W] [--spp N] [--ref-spp N] [--ref-guided]\n"
+                "                           [--seeds K] [--threads N] [--only NAME,...] "
                 "[SCENE.xml|builtin ...]\n"
                 "configurations:");
             for (const Configuration& c : configurations()) std::printf(" '%s'", c.name.c_str());
@@ -186,17 +192,21 @@ struct Row {
 
 void benchScene(const std::string& path, const BenchConfig& config) {
     const pg::Scene scene = loadBenchScene(path, config.width);
-    std::printf("\n## %s (%dx%d), %d spp per render after training, reference %d spp unguided, "
+    std::printf("\n## %s (%dx%d), %d spp per render after training, reference %d spp %s, "
                 "%d seeds\n\n",
                 path == kBuiltInName ? "built-in Cornell box" : path.c_str(), scene.film.width,
                 scene.film.height, config.samplesPerPixel, config.referenceSamplesPerPixel,
-                config.seeds);
+                config.guidedReference ? "guided (128 training spp)" : "unguided", config.seeds);
     std::fflush(stdout);
 
     pg::RenderOptions referenceOptions;
     referenceOptions.samplesPerPixel = config.referenceSamplesPerPixel;
     referenceOptions.threads = config.threads;
     referenceOptions.seed = 987654321;
+    if (config.guidedReference) {
+        referenceOptions.guiding.enabled = true;
+        referenceOptions.guiding.trainingSamplesPerPixel = 128;
+    }
     const pg::RenderResult reference = pg::renderScene(scene, referenceOptions);
     std::printf("reference: %.2f s\n\n", reference.stats.wallSeconds);
 
