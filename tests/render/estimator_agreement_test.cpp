@@ -41,25 +41,6 @@ Scene makeMixedMaterialBox() {
     return scene;
 }
 
-struct MeanWithError {
-    double mean = 0.0;
-    double standardError = 0.0;
-};
-
-// Image mean and its standard error (pixels are independent: Var = sum Var_i / N^2).
-MeanWithError imageMeanWithError(const RenderResult& result) {
-    MeanWithError out;
-    const size_t values = result.color.rgb.size();
-    double variance = 0.0;
-    for (size_t i = 0; i < values; ++i) {
-        out.mean += result.color.rgb[i];
-        variance += result.variance[i];
-    }
-    out.mean /= double(values);
-    out.standardError = std::sqrt(variance) / double(values);
-    return out;
-}
-
 void expectAgree(const MeanWithError& a, const MeanWithError& b, const char* what) {
     const double combined = std::sqrt(a.standardError * a.standardError +
                                       b.standardError * b.standardError);

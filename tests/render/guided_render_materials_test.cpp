@@ -76,23 +76,6 @@ Scene makeAllMaterialsBox() {
     return scene;
 }
 
-struct MeanWithError {
-    double mean = 0.0;
-    double standardError = 0.0;
-};
-
-MeanWithError imageMeanWithError(const RenderResult& result) {
-    MeanWithError out;
-    double variance = 0.0;
-    for (size_t i = 0; i < result.color.rgb.size(); ++i) {
-        out.mean += result.color.rgb[i];
-        variance += result.variance[i];
-    }
-    out.mean /= double(result.color.rgb.size());
-    out.standardError = std::sqrt(variance) / double(result.color.rgb.size());
-    return out;
-}
-
 RenderResult renderAllMaterials(const GuidingOptions& guiding, LightingStrategy strategy, int spp,
                                 uint64_t seed) {
     RenderOptions options;

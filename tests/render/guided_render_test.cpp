@@ -22,26 +22,6 @@ namespace {
 
 constexpr int kSide = 24;
 
-struct MeanWithError {
-    double mean = 0.0;
-    double standardError = 0.0;
-};
-
-// Image mean and its standard error from the variance layer (pixels are independent and, with
-// the field fixed during the render passes, so are a pixel's samples: Var = sum Var_i / N^2).
-MeanWithError imageMeanWithError(const RenderResult& result) {
-    MeanWithError out;
-    const size_t values = result.color.rgb.size();
-    double variance = 0.0;
-    for (size_t i = 0; i < values; ++i) {
-        out.mean += result.color.rgb[i];
-        variance += result.variance[i];
-    }
-    out.mean /= double(values);
-    out.standardError = std::sqrt(variance) / double(values);
-    return out;
-}
-
 // Guiding options of a tiny, fast training: 12 spp in iterations of 4, NEE burn-in 4 spp (so
 // NEE-aware weighting is active for the last 8), a tree threshold of 2000 non-zero samples
 // (a training pass of the 24 x 24 box yields ~1500 samples: the root splits in the first

@@ -152,4 +152,18 @@ bool allFinite(const std::vector<float>& values) {
     return true;
 }
 
+MeanWithError imageMeanWithError(const RenderResult& result) {
+    MeanWithError out;
+    const size_t values = result.color.rgb.size();
+    if (values == 0 || result.variance.size() != values) return out;
+    double variance = 0.0;
+    for (size_t i = 0; i < values; ++i) {
+        out.mean += result.color.rgb[i];
+        variance += result.variance[i];
+    }
+    out.mean /= double(values);
+    out.standardError = std::sqrt(variance) / double(values);
+    return out;
+}
+
 }  // namespace pg::test

@@ -56,4 +56,13 @@ double relativeMse(const std::vector<float>& test, const std::vector<float>& ref
 // True when every value is finite.
 bool allFinite(const std::vector<float>& values);
 
+// Mean over all channels of all pixels and its standard error, from the variance layer
+// (RenderOptions::computeVariance must have been set). Pixels are independent and so are a
+// pixel's samples (the guiding field is fixed during render passes): Var = sum Var_i / N^2.
+struct MeanWithError {
+    double mean = 0.0;
+    double standardError = 0.0;
+};
+MeanWithError imageMeanWithError(const RenderResult& result);
+
 }  // namespace pg::test
