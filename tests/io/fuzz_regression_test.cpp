@@ -19,6 +19,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Reads the image at `path`, which must fail with a SceneError whose message names the file
+// and contains `expected`.
+void expectImageRejected(const std::string& path, const std::string& expected) {
+    ASSERT_TRUE(fs::exists(path)) << path;
+    const std::string fileName = fs::path(path).filename().string();
+    try {
+        pg::readImage(path);
+        FAIL() << "expected a SceneError for " << path;
+    } catch (const pg::SceneError& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find(fileName), std::string::npos) << message;
+        EXPECT_NE(message.find(expected), std::string::npos) << message;
+    }
+}
+
+// A committed fuzz_image regression input.
+std::string imageRegression(const std::string& fileName) {
+    return std::string(PG_SOURCE_DIR) + "/tools/fuzz/regressions/fuzz_image/" + fileName;
+}
+
 std::vector<fs::path> regressionInputs(const std::string& target) {
     std::vector<fs::path> inputs;
     fs::path dir = fs::path(PG_SOURCE_DIR) / "tools" / "fuzz" / "regressions" / target;
@@ -97,38 +117,15 @@ TEST(FuzzRegression, JpegHuffmanTableOverflowIsCaughtBeforeStbReadsTheHeader) {
     // already in stbi_info_from_memory, which ran before the JPEG structure check. (stb skips
     // stray bytes between segments to reach that table; the structure check, now run first,
     // rejects the stray bytes themselves.)
-    const std::string path = std::string(PG_SOURCE_DIR) +
-                             "/tools/fuzz/regressions/fuzz_image/"
-                             "jpeg-huffman-table-overflow-in-header.jpg";
-    ASSERT_TRUE(fs::exists(path));
-    try {
-        pg::readImage(path);
-        FAIL() << "expected a SceneError";
-    } catch (const pg::SceneError& error) {
-        const std::string message = error.what();
-        EXPECT_NE(message.find("jpeg-huffman-table-overflow-in-header.jpg"), std::string::npos)
-            << message;
-        EXPECT_NE(message.find("corrupt JPEG (expected a marker at byte 154)"), std::string::npos)
-            << message;
-    }
+    expectImageRejected(imageRegression("jpeg-huffman-table-overflow-in-header.jpg"),
+                        "corrupt JPEG (expected a marker at byte 154)");
 }
 
 TEST(FuzzRegression, PngChunkLengthBeyondTheFileIsRejectedBeforeStb) {
     // Found by fuzz_image (timeout, 0.9 s and 170 MB under ASan): an 82-byte PNG whose IDAT
     // claims 1073741848 bytes; stb_image grew its buffer to the claim before reading.
-    const std::string path = std::string(PG_SOURCE_DIR) +
-                             "/tools/fuzz/regressions/fuzz_image/png-idat-length-beyond-file.png";
-    ASSERT_TRUE(fs::exists(path));
-    try {
-        pg::readImage(path);
-        FAIL() << "expected a SceneError";
-    } catch (const pg::SceneError& error) {
-        const std::string message = error.what();
-        EXPECT_NE(message.find("png-idat-length-beyond-file.png"), std::string::npos) << message;
-        EXPECT_NE(message.find("PNG chunk 'IDAT' at byte 33 claims 1073741848 bytes"),
-                  std::string::npos)
-            << message;
-    }
+    expectImageRejected(imageRegression("png-idat-length-beyond-file.png"),
+                        "PNG chunk 'IDAT' at byte 33 claims 1073741848 bytes");
 }
 
 TEST(FuzzRegression, PngTallerThanItsPixelDataCanHoldIsRejectedBeforeStb) {
@@ -148,15 +145,7 @@ TEST(FuzzRegression, PngTallerThanItsPixelDataCanHoldIsRejectedBeforeStb) {
     const uint32_t height = uint32_t(1) << 22;  // 32 x 2^22 = 2^27 pixels, at the size limit
     for (int i = 0; i < 4; ++i) bytes[20 + i] = char((height >> (24 - 8 * i)) & 0xFF);
     std::ofstream(tall, std::ios::binary) << bytes;
-    try {
-        pg::readImage(tall);
-        FAIL() << "expected a SceneError";
-    } catch (const pg::SceneError& error) {
-        const std::string message = error.what();
-        EXPECT_NE(message.find("tall.png"), std::string::npos) << message;
-        EXPECT_NE(message.find("32 x 4194304 image needs 402653184 bytes"), std::string::npos)
-            << message;
-    }
+    expectImageRejected(tall, "32 x 4194304 image needs 402653184 bytes");
     fs::remove_all(dir);
 }
 
@@ -165,7 +154,6 @@ TEST(FuzzRegression, JpegClaimingMorePixelsThanItsDataCanCodeIsRejected) {
     // follows. Found by fuzz_image: a 1452-byte file claiming 61188 x 251 (0.85 s in Release,
     // timeout under ASan); and by hand while it ran: the 4 x 4 seed patched to 8000 x 8000 (8 s
     // in Release, 17 s / 1.2 GB under ASan). Each 8 x 8 block needs at least one coded bit.
-    const std::string dir = std::string(PG_SOURCE_DIR) + "/tools/fuzz/regressions/fuzz_image/";
     const std::pair<std::string, std::string> cases[] = {
         {"jpeg-frame-larger-than-its-data-found.jpg",
          "corrupt JPEG (a 61188 x 251 image needs at least 29997 bytes"},
@@ -173,56 +161,24 @@ TEST(FuzzRegression, JpegClaimingMorePixelsThanItsDataCanCodeIsRejected) {
          "corrupt JPEG (a 8000 x 8000 image needs at least 125000 bytes"}};
     for (const auto& [name, expected] : cases) {
         SCOPED_TRACE(name);
-        ASSERT_TRUE(fs::exists(dir + name));
-        try {
-            pg::readImage(dir + name);
-            FAIL() << "expected a SceneError";
-        } catch (const pg::SceneError& error) {
-            const std::string message = error.what();
-            EXPECT_NE(message.find(name), std::string::npos) << message;
-            EXPECT_NE(message.find(expected), std::string::npos) << message;
-        }
+        expectImageRejected(imageRegression(name), expected);
     }
 }
 
 TEST(FuzzRegression, JpegScanWithAnUndefinedHuffmanTableIsRejected) {
     // Found by fuzz_image: a scan selects AC table 2, which no DHT segment defines; stb_image
     // decoded with the empty table (UBSan: index 960 out of bounds in stbi__jpeg_huff_decode).
-    const std::string path = std::string(PG_SOURCE_DIR) +
-                             "/tools/fuzz/regressions/fuzz_image/"
-                             "jpeg-scan-uses-undefined-huffman-table.jpg";
-    ASSERT_TRUE(fs::exists(path));
-    try {
-        pg::readImage(path);
-        FAIL() << "expected a SceneError";
-    } catch (const pg::SceneError& error) {
-        const std::string message = error.what();
-        EXPECT_NE(message.find("jpeg-scan-uses-undefined-huffman-table.jpg"), std::string::npos)
-            << message;
-        EXPECT_NE(message.find("corrupt JPEG (scan uses undefined AC Huffman table 2"),
-                  std::string::npos)
-            << message;
-    }
+    expectImageRejected(imageRegression("jpeg-scan-uses-undefined-huffman-table.jpg"),
+                        "corrupt JPEG (scan uses undefined AC Huffman table 2");
 }
 
 TEST(FuzzRegression, JpegScanCutShortByAMarkerIsCorruptData) {
     // Found by fuzz_image: a marker inside a scan ends the coded data early; stb_image's bit
     // reader then shifted by 32 (UBSan, stbi__grow_buffer_unsafe), undefined behaviour no
     // structural check can rule out. JPEG decoding moved to libjpeg-turbo, which reports it.
-    const std::string path = std::string(PG_SOURCE_DIR) +
-                             "/tools/fuzz/regressions/fuzz_image/jpeg-marker-cuts-scan-short.jpg";
-    ASSERT_TRUE(fs::exists(path));
-    try {
-        pg::readImage(path);
-        FAIL() << "expected a SceneError";
-    } catch (const pg::SceneError& error) {
-        const std::string message = error.what();
-        EXPECT_NE(message.find("jpeg-marker-cuts-scan-short.jpg"), std::string::npos) << message;
-        EXPECT_NE(message.find("cannot decode JPEG (Corrupt JPEG data: premature end of data "
-                               "segment)"),
-                  std::string::npos)
-            << message;
-    }
+    expectImageRejected(imageRegression("jpeg-marker-cuts-scan-short.jpg"),
+                        "cannot decode JPEG (Corrupt JPEG data: premature end of data "
+                        "segment)");
 }
 
 TEST(FuzzRegression, ImageInputsFailCleanly) {
