@@ -223,7 +223,8 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
         total.guidableVertices = 0;
         total.guidedVertices = 0;
     }
-    // Rays and vertices of the training passes are part of the work done.
+    // --- Rendering: the image's passes (after training, with the field fixed). The time limit
+    // and progress count from here; rays and vertices above stay in the totals.
     const double renderStart = elapsedSeconds();
 
     for (int passIndex = 0; passIndex < samplesPerPixel && !result.stats.cancelled; ++passIndex) {
