@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <string>
 
-#include "host/cpu/cpu_renderer.h"
+#include "host/render_options.h"
 
 namespace pg {
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "host/cpu/cpu_renderer.h"
+#include "host/render_options.h"
 
 namespace pg {
 

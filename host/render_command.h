@@ -9,7 +9,7 @@
 #include <functional>
 #include <ostream>
 
-#include "host/cpu/cpu_renderer.h"
+#include "host/render_scene.h"
 #include "host/render_cli.h"
 
 namespace pg {

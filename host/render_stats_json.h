@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "host/cpu/cpu_renderer.h"
+#include "host/render_options.h"
 
 namespace pg {
 

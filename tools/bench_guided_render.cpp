@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "host/cpu/cpu_renderer.h"
+#include "host/render_scene.h"
 #include "host/image_metrics.h"
 #include "scenes/mitsuba/mitsuba_loader.h"
 #include "scenes/scene.h"

@@ -30,9 +30,9 @@
 #include <string>
 #include <vector>
 
-#include "host/cpu/cpu_renderer.h"
+#include "host/render_scene.h"
 #include "host/cpu/embree_scene.h"
-#include "host/cpu/parallel_for.h"
+#include "host/parallel_for.h"
 #include "host/render_stats_json.h"
 #include "scenes/mitsuba/mitsuba_loader.h"
 #include "scenes/scene.h"

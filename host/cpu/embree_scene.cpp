@@ -93,11 +93,6 @@ void EmbreeScene::build(const Scene& scene) {
         }
         std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * 3 * sizeof(float));
         std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * 3 * sizeof(uint32_t));
-        for (const glm::vec3& p : mesh.positions) {
-            bounds_.lower = bounds_.empty ? p : glm::min(bounds_.lower, p);
-            bounds_.upper = bounds_.empty ? p : glm::max(bounds_.upper, p);
-            bounds_.empty = false;
-        }
         rtcCommitGeometry(geometry);
         rtcAttachGeometryByID(scene_, geometry, unsigned(meshIndex));
         rtcReleaseGeometry(geometry);
@@ -105,6 +100,7 @@ void EmbreeScene::build(const Scene& scene) {
     }
     rtcCommitScene(scene_);
     throwOnDeviceError(device_, "building the scene BVH");
+    bounds_ = computeSceneBounds(scene);
 }
 
 EmbreeScene::~EmbreeScene() {

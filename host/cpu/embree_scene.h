@@ -9,6 +9,8 @@
 
 #include <glm/glm.hpp>
 
+#include "host/recorded_ray.h"
+#include "host/scene_bounds.h"
 #include "scenes/scene.h"
 
 // Embree's handles, so that users of this header need not include rtcore.h.
@@ -25,24 +27,6 @@ struct RayHit {
     uint32_t triangleIndex = 0;
     float u = 0.0f, v = 0.0f;
     float t = 0.0f;  // ray parameter of the hit (in units of |direction|)
-};
-
-struct SceneBounds {
-    glm::vec3 lower{0.0f};
-    glm::vec3 upper{0.0f};
-    bool empty = true;
-    glm::vec3 center() const { return 0.5f * (lower + upper); }
-    // Radius of the bounding sphere around center() (0 for an empty scene).
-    float radius() const { return empty ? 0.0f : 0.5f * glm::length(upper - lower); }
-};
-
-// A ray as the integrator traced it, for replaying through Embree alone (benchmark).
-struct RecordedRay {
-    glm::vec3 origin{0.0f};
-    glm::vec3 direction{0, 0, 1};
-    float tMin = 0.0f;
-    float tMax = 0.0f;
-    bool occlusion = false;  // true: rtcOccluded1 (shadow ray), false: rtcIntersect1
 };
 
 class EmbreeScene {

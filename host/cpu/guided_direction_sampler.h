@@ -23,8 +23,8 @@
 
 #include "guiding/field.h"
 #include "host/bsdf/bsdf.h"
-#include "host/cpu/guiding_options.h"
-#include "host/cpu/surface_interaction.h"
+#include "host/guiding_options.h"
+#include "host/surface_interaction.h"
 
 namespace pg {
 

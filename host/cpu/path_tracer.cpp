@@ -7,9 +7,9 @@
 
 #include "host/bsdf/bsdf.h"
 #include "host/cpu/guided_direction_sampler.h"
-#include "host/cpu/ray_offset.h"
-#include "host/cpu/sampling.h"
-#include "host/cpu/surface_interaction.h"
+#include "host/ray_offset.h"
+#include "host/sampling.h"
+#include "host/surface_interaction.h"
 
 namespace pg {
 namespace {

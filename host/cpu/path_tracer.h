@@ -23,15 +23,15 @@
 
 #include <glm/glm.hpp>
 
-#include "host/cpu/camera_ray.h"
-#include "host/cpu/cpu_renderer.h"
 #include "guiding/field.h"
 #include "guiding/training_sample.h"
+#include "host/camera_ray.h"
 #include "host/cpu/embree_scene.h"
-#include "host/cpu/guiding_options.h"
-#include "host/cpu/rng.h"
 #include "host/cpu/training_path.h"
+#include "host/guiding_options.h"
 #include "host/lights/light_set.h"
+#include "host/render_options.h"
+#include "host/rng.h"
 #include "scenes/scene.h"
 
 namespace pg {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "host/cpu/sampling.h"
+#include "host/sampling.h"
 
 namespace pg {
 

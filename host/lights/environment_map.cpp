@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "host/cpu/sampling.h"
+#include "host/sampling.h"
 
 namespace pg {
 

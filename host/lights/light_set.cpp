@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "host/cpu/sampling.h"
+#include "host/sampling.h"
 
 namespace pg {
 namespace {

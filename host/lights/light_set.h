@@ -20,8 +20,8 @@
 
 #include <glm/glm.hpp>
 
-#include "host/cpu/ray_offset.h"
-#include "host/cpu/surface_interaction.h"
+#include "host/ray_offset.h"
+#include "host/surface_interaction.h"
 #include "host/lights/environment_map.h"
 #include "host/lights/piecewise_constant.h"
 #include "scenes/scene.h"

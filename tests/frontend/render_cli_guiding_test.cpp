@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "host/cpu/guiding_options.h"
+#include "host/guiding_options.h"
 #include "host/render_command.h"
 
 namespace pg {

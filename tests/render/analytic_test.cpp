@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/cpu/sampling.h"
+#include "host/sampling.h"
 #include "render_test_scenes.h"
 
 namespace pg::test {

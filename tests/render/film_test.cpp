@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/cpu/film.h"
+#include "host/film.h"
 
 namespace pg {
 namespace {

@@ -17,8 +17,8 @@
 #include "guiding/synthetic_samples.h"
 #include "host/bsdf/bsdf.h"
 #include "host/cpu/guided_direction_sampler.h"
-#include "host/cpu/guiding_options.h"
-#include "host/cpu/surface_interaction.h"
+#include "host/guiding_options.h"
+#include "host/surface_interaction.h"
 
 namespace pg::test {
 

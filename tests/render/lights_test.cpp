@@ -8,8 +8,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
-#include "host/cpu/rng.h"
-#include "host/cpu/sampling.h"
+#include "host/rng.h"
+#include "host/sampling.h"
 #include "host/lights/environment_map.h"
 #include "host/lights/light_set.h"
 #include "host/lights/piecewise_constant.h"

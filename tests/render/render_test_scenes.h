@@ -5,7 +5,7 @@
 
 #include <glm/glm.hpp>
 
-#include "host/cpu/cpu_renderer.h"
+#include "host/render_scene.h"
 #include "scenes/scene.h"
 
 namespace pg::test {

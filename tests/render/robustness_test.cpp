@@ -8,10 +8,10 @@
 #include <gtest/gtest.h>
 
 #include "host/cpu/embree_scene.h"
-#include "host/cpu/ray_offset.h"
-#include "host/cpu/rng.h"
-#include "host/cpu/sampling.h"
-#include "host/cpu/surface_interaction.h"
+#include "host/ray_offset.h"
+#include "host/rng.h"
+#include "host/sampling.h"
+#include "host/surface_interaction.h"
 #include "render_test_scenes.h"
 
 namespace pg::test {

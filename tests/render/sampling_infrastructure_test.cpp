@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "host/cpu/parallel_for.h"
-#include "host/cpu/rng.h"
+#include "host/parallel_for.h"
+#include "host/rng.h"
 
 namespace pg {
 namespace {

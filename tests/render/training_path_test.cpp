@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "guiding/training_sample.h"
-#include "host/cpu/sampling.h"
+#include "host/sampling.h"
 #include "host/cpu/training_path.h"
 
 namespace pg {

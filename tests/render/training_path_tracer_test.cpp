@@ -13,10 +13,10 @@
 
 #include <gtest/gtest.h>
 
-#include "host/cpu/camera_ray.h"
+#include "host/camera_ray.h"
 #include "host/cpu/embree_scene.h"
 #include "host/cpu/path_tracer.h"
-#include "host/cpu/rng.h"
+#include "host/rng.h"
 #include "host/lights/light_set.h"
 #include "render_test_scenes.h"
 

@@ -18,7 +18,7 @@
 
 #include <gtest/gtest.h>
 
-#include "host/cpu/cpu_renderer.h"
+#include "host/render_scene.h"
 #include "scenes/mitsuba/mitsuba_loader.h"
 #include "scenes/scene.h"
 

@@ -1,4 +1,4 @@
-#include "host/cpu/surface_interaction.h"
+#include "host/surface_interaction.h"
 
 namespace pg {
 

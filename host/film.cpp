@@ -1,4 +1,4 @@
-#include "host/cpu/film.h"
+#include "host/film.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "host/cpu/guiding_options.h"
+#include "host/guiding_options.h"
 
 #include <cmath>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "host/cpu/camera_ray.h"
+#include "host/camera_ray.h"
 
 #include <cmath>
 #include <limits>

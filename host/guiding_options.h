@@ -1,6 +1,6 @@
-// Knobs of guided rendering on the CPU path (paper Sec. 3.2, 4, 5): how the guiding field is
+// Knobs of guided rendering, on either backend (paper Sec. 3.2, 4, 5): how the guiding field is
 // trained before the image is rendered, and how each path vertex combines guiding with BSDF
-// sampling. Part of RenderOptions (cpu_renderer.h); the `render` tool sets them from its
+// sampling. Part of RenderOptions (render_options.h); the `render` tool sets them from its
 // --guide-* options (render_cli.h).
 //
 // Rendering with guiding on runs in two phases:
@@ -72,8 +72,11 @@ struct GuidingStats {
     int trainingIterations = 0;      // field updates
     double trainingSeconds = 0.0;    // wall time of the training phase (rendering + updates)
     double updateSeconds = 0.0;      // of which spent in Field::update
+    double uploadSeconds = 0.0;      // of which spent handing the field to the backend (the
+                                     // Vulkan path: export + upload)
     uint64_t trainingSamples = 0;    // samples handed to the field
     uint64_t rejectedSamples = 0;    // of which the field refused (non-finite etc.)
+    uint64_t droppedTrainingSamples = 0;  // samples a backend could not keep (full buffer)
     uint64_t guidedVertices = 0;     // render-phase vertices whose direction came from p_g
     uint64_t guidableVertices = 0;   // render-phase vertices that had a fitted distribution
     size_t regions = 0;              // field leaves after training

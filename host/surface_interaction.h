@@ -7,7 +7,7 @@
 
 #include <glm/glm.hpp>
 
-#include "host/cpu/ray_offset.h"
+#include "host/ray_offset.h"
 #include "scenes/scene.h"
 
 namespace pg {

@@ -1,6 +1,6 @@
-// The CPU reference renderer: Embree BVH + unidirectional path tracer with NEE and MIS.
-// This header is the contract between the integrator (host/cpu/*) and its front ends
-// (tools/render.cpp, tools/bench_render.cpp, tests). Members may be added; meanings stay.
+// What every front end (the render tool, benchmarks, tests) asks of a render and gets back,
+// whichever backend renders it (render_scene.h: the CPU path or the Vulkan path). Members may be
+// added; meanings stay.
 #pragma once
 
 #include <atomic>
@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "host/cpu/embree_scene.h"
-#include "host/cpu/guiding_options.h"
+#include "host/guiding_options.h"
+#include "host/recorded_ray.h"
 #include "scenes/scene.h"
 
 namespace pg {
@@ -23,6 +23,18 @@ enum class LightingStrategy : uint32_t {
     LightSamplingOnly = 2, // NEE only; emission hits count only directly or after delta bounces
 };
 
+// Which backend renders (render --backend).
+enum class RenderBackendKind : uint32_t {
+    Auto = 0,    // the Vulkan path when a Vulkan device exists, else the CPU path (with a notice)
+    Vulkan = 1,  // the Vulkan compute path; an error when no Vulkan device exists
+    Cpu = 2,     // the CPU path (Embree)
+};
+
+// "auto" | "vulkan" | "cpu".
+const char* renderBackendName(RenderBackendKind kind);
+// Parses a name of renderBackendName; returns false for anything else.
+bool parseRenderBackend(const std::string& name, RenderBackendKind* kind);
+
 struct RenderProgress {
     bool training = false;    // a guiding training pass (passes count training passes then)
     int passesDone = 0;       // completed samples per pixel
@@ -33,9 +45,9 @@ struct RenderProgress {
 
 struct RenderOptions {
     int samplesPerPixel = -1;        // -1: use scene.settings.samplesPerPixel
-    double timeLimitSeconds = 0.0;   // > 0: stop after the render pass during which this much
+    double timeLimitSeconds = 0.0;   // > 0: stop after the render frame during which this much
                                      // time has elapsed since rendering (after training) began
-    int threads = 0;                 // 0: all hardware threads
+    int threads = 0;                 // 0: all hardware threads (CPU path and the field's fit)
     int64_t seed = -1;               // -1: use scene.settings.seed
     int maxDepth = -2;               // -2: use scene.settings.maxDepth (-1 = unbounded)
     int russianRoulette = -1;        // -1: scene setting, 0 off, 1 on
@@ -45,18 +57,22 @@ struct RenderOptions {
     // Polled between work items; when it becomes true the render stops and returns what it has
     // (every pixel has the same number of completed samples: whole passes only).
     const std::atomic<bool>* cancel = nullptr;
-    // Called from the calling thread after every completed pass.
+    // Called from the calling thread after every completed frame (the CPU path: every pass).
     std::function<void(const RenderProgress&)> onProgress;
     LightingStrategy lightingStrategy = LightingStrategy::NeeMis;
     // When set, receives the rays (intersection and occlusion) the integrator traced in the
-    // first pass, in row order, at most maxRecordedRays of them: the benchmark's ray set for
-    // raw Embree throughput (traceRecordedRays in embree_scene.h).
+    // first render pass, in row order, at most maxRecordedRays of them: the benchmarks' ray set
+    // for raw traversal throughput. CPU path only.
     std::vector<RecordedRay>* recordedRays = nullptr;
     size_t maxRecordedRays = size_t(1) << 22;
     // Path guiding (guiding_options.h): off by default. Training passes use sample indices
     // 0..trainingSamplesPerPixel-1 and the render passes the ones after, so a guided render
     // never reuses a training path's random numbers.
     GuidingOptions guiding;
+    // Backend (render_scene.h) and, for the Vulkan path, the device: "" or "auto", an index
+    // into the device list, or a case-insensitive substring of the device name.
+    RenderBackendKind backend = RenderBackendKind::Cpu;
+    std::string device;
 };
 
 struct RenderStats {
@@ -70,6 +86,9 @@ struct RenderStats {
     uint64_t nonFiniteSamples = 0;   // samples whose radiance was NaN/Inf (counted, then zeroed)
                                      // (training passes included)
     GuidingStats guiding;            // what training and guided rendering did (if enabled)
+    std::string backend;             // "cpu" or "vulkan": the backend that rendered
+    std::string device;              // what it ran on ("2 threads", "llvmpipe (LLVM 15.0.6)")
+    std::string backendNotice;       // why the backend differs from the one asked for (auto)
 };
 
 struct RenderResult {
@@ -79,9 +98,5 @@ struct RenderResult {
     std::vector<float> normal;       // 3 * w * h (if asked)
     RenderStats stats;
 };
-
-// Renders `scene` (already validated). Bit-identical output for the same scene, seed and spp
-// whatever the thread count. Throws std::runtime_error for a scene it cannot render.
-RenderResult renderScene(const Scene& scene, const RenderOptions& options);
 
 }  // namespace pg

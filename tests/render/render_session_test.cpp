@@ -1,0 +1,246 @@
+// The backend-neutral schedule (host/render_session.h) driven through a scripted backend: which
+// frames it asks for (sample indices, training vs render, the NEE-aware threshold, frame sizes
+// capped by the backend), when it hands the field over, cancellation and the time limit, and the
+// statistics it derives from the frames.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "host/render_session.h"
+#include "render_test_scenes.h"
+
+namespace pg::test {
+namespace {
+
+class ScriptedBackend : public RenderBackend {
+public:
+    int trainingFrameLimit = 2;
+    int renderFrameLimit = 3;
+    int cancelAfterFrames = -1;  // set the cancel flag during this frame (0-based)
+    std::atomic<bool>* cancelFlag = nullptr;
+    double secondsPerFrame = 0.0;
+    int width = 4, height = 3;
+
+    std::vector<FrameRequest> requests;
+    std::vector<const guiding::Field*> fieldsGiven;
+    int renderPasses = 0;
+
+    std::string kind() const override { return "scripted"; }
+    std::string deviceDescription() const override { return "test double"; }
+    int cpuThreads() const override { return 0; }
+    int maxPassesPerFrame(bool training) const override {
+        return training ? trainingFrameLimit : renderFrameLimit;
+    }
+    void setGuiding(const GuidingSetup& setup) override { fieldsGiven.push_back(setup.field); }
+
+    FrameResult renderFrame(const FrameRequest& request,
+                            const std::atomic<bool>* cancel) override {
+        requests.push_back(request);
+        if (secondsPerFrame > 0.0)
+            std::this_thread::sleep_for(std::chrono::duration<double>(secondsPerFrame));
+        FrameResult result;
+        const bool cancelHere = int(requests.size()) - 1 == cancelAfterFrames;
+        // A cancelled frame completes one pass fewer than asked (at least 0).
+        result.passesCompleted = cancelHere ? request.passCount - 1 : request.passCount;
+        if (cancelHere && cancelFlag != nullptr) cancelFlag->store(true);
+        (void)cancel;
+        result.counters.rays = uint64_t(result.passesCompleted) * 10;
+        result.counters.vertices = uint64_t(result.passesCompleted) * 4;
+        result.counters.guidableVertices = 1;
+        result.counters.guidedVertices = 1;
+        if (request.training) {
+            for (int p = 0; p < result.passesCompleted; ++p) {
+                guiding::TrainingSample sample;
+                sample.position = glm::vec3(0.1f * float(p), 0.2f, 0.3f);
+                sample.direction = glm::vec3(0.0f, 0.0f, 1.0f);
+                sample.pdf = 0.25f;
+                sample.radiance = 1.0f;
+                sample.distance = 1.0f;
+                result.trainingSamples.push_back(sample);
+            }
+            result.droppedTrainingSamples = 1;
+        } else {
+            renderPasses += result.passesCompleted;
+        }
+        return result;
+    }
+
+    FilmImage readFilm() override {
+        FilmImage image;
+        image.passes = renderPasses;
+        image.color.assign(3 * size_t(width) * size_t(height), 0.5f);
+        return image;
+    }
+};
+
+Scene scriptedScene(const ScriptedBackend& backend) {
+    Scene scene = makeSmallCornellBox(backend.width, backend.height);
+    return scene;
+}
+
+TEST(RenderSession, RenderFramesCoverTheSamplesInOrderCappedByTheBackend) {
+    ScriptedBackend backend;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.samplesPerPixel = 7;
+    int progressCalls = 0;
+    options.onProgress = [&](const RenderProgress& progress) {
+        ++progressCalls;
+        EXPECT_FALSE(progress.training);
+        EXPECT_EQ(progress.passesTotal, 7);
+    };
+    const RenderResult result =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    ASSERT_EQ(backend.requests.size(), 3u);  // 3 + 3 + 1
+    uint32_t next = 0;
+    for (const FrameRequest& request : backend.requests) {
+        EXPECT_FALSE(request.training);
+        EXPECT_FALSE(request.guided);
+        EXPECT_EQ(request.firstSampleIndex, next);
+        EXPECT_LE(request.passCount, 3);
+        next += uint32_t(request.passCount);
+    }
+    EXPECT_EQ(next, 7u);
+    EXPECT_EQ(progressCalls, 3);
+    EXPECT_EQ(result.stats.samplesPerPixel, 7);
+    EXPECT_EQ(result.stats.paths, 7u * 12u);
+    EXPECT_EQ(result.stats.rays, 70u);
+    EXPECT_DOUBLE_EQ(result.stats.averagePathLength, 28.0 / 84.0);
+    EXPECT_EQ(result.stats.backend, "scripted");
+    EXPECT_EQ(result.stats.device, "test double");
+    EXPECT_TRUE(backend.fieldsGiven.empty());
+}
+
+TEST(RenderSession, TrainingIterationsThenRenderWithDisjointSampleIndices) {
+    ScriptedBackend backend;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.samplesPerPixel = 4;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 10;  // iterations of 4, 4, 2
+    options.guiding.samplesPerIteration = 4;
+    options.guiding.neeBurnInSamplesPerPixel = 5;
+    const RenderResult result =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+
+    // Training frames: at most 2 passes each and never across an iteration boundary.
+    std::vector<FrameRequest> training, rendering;
+    for (const FrameRequest& request : backend.requests)
+        (request.training ? training : rendering).push_back(request);
+    uint32_t next = 0;
+    for (const FrameRequest& request : training) {
+        EXPECT_TRUE(request.guided);
+        EXPECT_EQ(request.firstSampleIndex, next);
+        EXPECT_LE(request.passCount, 2);
+        const uint32_t last = request.firstSampleIndex + uint32_t(request.passCount) - 1;
+        EXPECT_EQ(request.firstSampleIndex / 4, last / 4) << "frame crosses an iteration";
+        EXPECT_EQ(request.misWeightedDirectLightFromSampleIndex, 5u);
+        next += uint32_t(request.passCount);
+    }
+    EXPECT_EQ(next, 10u);
+    ASSERT_FALSE(rendering.empty());
+    EXPECT_EQ(rendering.front().firstSampleIndex, 10u);
+    for (const FrameRequest& request : rendering) EXPECT_TRUE(request.guided);
+
+    // The field goes to the backend before training and after each of the 3 updates.
+    ASSERT_EQ(backend.fieldsGiven.size(), 4u);
+    for (const guiding::Field* field : backend.fieldsGiven) EXPECT_NE(field, nullptr);
+    EXPECT_EQ(result.stats.guiding.trainingIterations, 3);
+    EXPECT_EQ(result.stats.guiding.trainingPasses, 10);
+    EXPECT_EQ(result.stats.guiding.trainingSamples, 10u);
+    EXPECT_EQ(result.stats.guiding.droppedTrainingSamples, training.size());
+    EXPECT_EQ(result.stats.samplesPerPixel, 4);
+    // Guided-vertex counts are those of the render frames only.
+    EXPECT_EQ(result.stats.guiding.guidedVertices, rendering.size());
+}
+
+TEST(RenderSession, NeeAwareTrainingOffNeverWeightsDirectLight) {
+    ScriptedBackend backend;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.samplesPerPixel = 1;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 4;
+    options.guiding.neeAwareTraining = false;
+    runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    for (const FrameRequest& request : backend.requests) {
+        if (request.training)
+            EXPECT_EQ(request.misWeightedDirectLightFromSampleIndex, UINT32_MAX);
+    }
+}
+
+TEST(RenderSession, CancelDuringTrainingSkipsTheUnfinishedUpdateAndRendersNothing) {
+    ScriptedBackend backend;
+    const Scene scene = scriptedScene(backend);
+    std::atomic<bool> cancel{false};
+    backend.cancelFlag = &cancel;
+    backend.cancelAfterFrames = 3;  // iteration 1 = frames 0, 1; frame 3 is in iteration 2
+    RenderOptions options;
+    options.samplesPerPixel = 4;
+    options.cancel = &cancel;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 8;
+    options.guiding.samplesPerIteration = 4;
+    const RenderResult result =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    EXPECT_TRUE(result.stats.cancelled);
+    EXPECT_EQ(result.stats.guiding.trainingIterations, 1);
+    EXPECT_EQ(result.stats.guiding.trainingPasses, 4);
+    EXPECT_EQ(backend.fieldsGiven.size(), 2u);
+    EXPECT_EQ(backend.requests.size(), 4u);
+    EXPECT_EQ(result.stats.samplesPerPixel, 0);
+}
+
+TEST(RenderSession, CancelDuringRenderingKeepsWholePasses) {
+    ScriptedBackend backend;
+    const Scene scene = scriptedScene(backend);
+    std::atomic<bool> cancel{false};
+    backend.cancelFlag = &cancel;
+    backend.cancelAfterFrames = 1;
+    RenderOptions options;
+    options.samplesPerPixel = 30;
+    options.cancel = &cancel;
+    const RenderResult result =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    EXPECT_TRUE(result.stats.cancelled);
+    EXPECT_EQ(backend.requests.size(), 2u);
+    EXPECT_EQ(result.stats.samplesPerPixel, 3 + 2);
+}
+
+TEST(RenderSession, TimeLimitStopsAfterTheFrameThatReachedIt) {
+    ScriptedBackend backend;
+    backend.secondsPerFrame = 0.02;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.timeLimitSeconds = 0.05;  // no spp given: time only
+    int lastTotal = -1;
+    options.onProgress = [&](const RenderProgress& progress) { lastTotal = progress.passesTotal; };
+    const RenderResult result =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    EXPECT_FALSE(result.stats.cancelled);
+    EXPECT_GE(backend.requests.size(), 3u);  // 3 x 0.02 s >= 0.05 s
+    EXPECT_LE(backend.requests.size(), 6u);  // generous: a loaded machine sleeps longer
+    EXPECT_EQ(lastTotal, 0);
+    EXPECT_EQ(result.stats.samplesPerPixel, 3 * int(backend.requests.size()));
+}
+
+TEST(RenderSession, InvalidOptionsAreRefusedBeforeAnyFrame) {
+    ScriptedBackend backend;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.samplesPerPixel = 0;
+    EXPECT_THROW(runRenderSession(scene, options, backend, std::chrono::steady_clock::now()),
+                 std::runtime_error);
+    options.samplesPerPixel = 1;
+    options.guiding.enabled = true;
+    options.guiding.samplesPerIteration = 0;
+    EXPECT_THROW(runRenderSession(scene, options, backend, std::chrono::steady_clock::now()),
+                 std::runtime_error);
+    EXPECT_TRUE(backend.requests.empty());
+}
+
+}  // namespace
+}  // namespace pg::test
