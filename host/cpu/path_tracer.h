@@ -36,26 +36,25 @@
 
 namespace pg {
 
-// Sample dimensions: the camera uses kCameraFilter; vertex k (0 = first hit) uses
-// kFirstVertex + k * kPerVertex + the offsets below.
+// Sample dimensions (shaders/shared/sample_rng.h, shared with the Vulkan path): the camera uses
+// kCameraFilter; vertex k (0 = first hit) uses kFirstVertex + k * kPerVertex + the offsets
+// below; guiding decisions of vertex k use kGuidingFirstVertex + k * kGuidingPerVertex + offset.
 namespace PathDimensions {
 enum : uint32_t {
-    kCameraFilter = 0,  // 2D
-    kFirstVertex = 1,
-    kLightSelect = 0,    // 1D
-    kLightTriangle = 1,  // 1D
-    kLightPoint = 2,     // 2D
-    kBsdfComponent = 3,  // 1D
-    kBsdfDirection = 4,  // 2D
-    kRussianRoulette = 5,  // 1D
-    kPerVertex = 6,
-    // Guiding decisions of vertex k use kGuidingFirstVertex + k * kGuidingPerVertex + offset:
-    // a range of their own, so turning guiding on changes no other decision's number.
-    kGuidingFirstVertex = 1u << 20,
-    kGuideSelect = 0,      // 1D: guide or BSDF (Eq. 3)
-    kGuideDirection = 1,   // 2D + the 1D below: GuidingDistribution::sample's three numbers
-    kGuideDirectionZ = 2,
-    kGuidingPerVertex = 3,
+    kCameraFilter = PG_DIM_CAMERA_FILTER,
+    kFirstVertex = PG_DIM_FIRST_VERTEX,
+    kLightSelect = PG_DIM_LIGHT_SELECT,
+    kLightTriangle = PG_DIM_LIGHT_TRIANGLE,
+    kLightPoint = PG_DIM_LIGHT_POINT,
+    kBsdfComponent = PG_DIM_BSDF_COMPONENT,
+    kBsdfDirection = PG_DIM_BSDF_DIRECTION,
+    kRussianRoulette = PG_DIM_RUSSIAN_ROULETTE,
+    kPerVertex = PG_DIM_PER_VERTEX,
+    kGuidingFirstVertex = PG_DIM_GUIDING_FIRST_VERTEX,
+    kGuideSelect = PG_DIM_GUIDE_SELECT,
+    kGuideDirection = PG_DIM_GUIDE_DIRECTION,
+    kGuideDirectionZ = PG_DIM_GUIDE_DIRECTION_Z,
+    kGuidingPerVertex = PG_DIM_GUIDING_PER_VERTEX,
 };
 }
 
