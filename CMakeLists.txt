@@ -49,6 +49,12 @@ find_package(pugixml REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(ZLIB REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+# Vulkan: headers only at link time. host/vulkan/vulkan_api.cpp opens the loader (libvulkan.so.1)
+# with dlopen, so that programs start (and the CPU backend runs) where Vulkan is not installed.
+find_package(Vulkan REQUIRED)
+
+# --- shaders/: every shaders/**/*.comp compiled to SPIR-V and embedded (pg_shaders) -----------
+include(cmake/pg_shaders.cmake)
 
 # --- guiding/: the mixture and field library (std, GLM and SIMD intrinsics only) -----------
 file(GLOB_RECURSE PG_GUIDING_SOURCES CONFIGURE_DEPENDS guiding/*.cpp)
@@ -64,11 +70,14 @@ target_link_libraries(pg_scenes PUBLIC glm::glm Threads::Threads
   PRIVATE pugixml::pugixml tinyobjloader::tinyobjloader ZLIB::ZLIB OpenEXR::OpenEXR Imath::Imath
   JPEG::JPEG)
 
-# --- host/: CPU reference renderer (Embree), BSDFs, lights; later the Vulkan context --------
+# --- host/: CPU reference renderer (Embree), BSDFs, lights, the Vulkan context (host/vulkan/) --
 file(GLOB_RECURSE PG_HOST_SOURCES CONFIGURE_DEPENDS host/*.cpp)
 add_library(pg_host STATIC ${PG_HOST_SOURCES})
 target_include_directories(pg_host PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(pg_host PUBLIC pg_scenes pg_guiding embree Threads::Threads)
+# The Vulkan commands are pg::vk function pointers (host/vulkan/vulkan_api.h): nothing links
+# libvulkan, a call to a global vk* prototype fails to link.
+target_link_libraries(pg_host PUBLIC pg_scenes pg_guiding pg_shaders embree Threads::Threads
+  Vulkan::Headers ${CMAKE_DL_LIBS})
 
 # --- tools/: one executable per tools/*.cpp ------------------------------------------------
 file(GLOB PG_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)

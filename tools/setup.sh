@@ -20,6 +20,7 @@ packages=(
   libembree-dev libtbb-dev libglm-dev libopenexr-dev libimath-dev libpugixml-dev
   libtinyobjloader-dev libgtest-dev libstb-dev libjpeg62-turbo-dev zlib1g-dev
   clang libclang-rt-14-dev
+  mesa-vulkan-drivers libvulkan-dev glslang-tools vulkan-validationlayers spirv-tools vulkan-tools
 )
 
 install_missing_packages() {

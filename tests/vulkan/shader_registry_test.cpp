@@ -1,0 +1,37 @@
+// The embedded shader registry: every shaders/**/*.comp is there under its path relative to
+// shaders/, as SPIR-V.
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include "host/vulkan/shader_registry.h"
+
+namespace pg::vk {
+namespace {
+
+TEST(ShaderRegistry, ListsTheTestShadersSortedAsSpirv) {
+    const std::span<const EmbeddedShader> shaders = embeddedShaders();
+    std::vector<std::string_view> names;
+    for (const EmbeddedShader& shader : shaders) {
+        names.push_back(shader.name);
+        ASSERT_GE(shader.words.size(), 5u) << shader.name;  // the SPIR-V header is 5 words
+        EXPECT_EQ(shader.words[0], 0x07230203u) << shader.name;  // the magic number
+        EXPECT_GE(shader.words[1], 0x00010500u) << shader.name;  // SPIR-V 1.5 (Vulkan 1.2)
+    }
+    EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
+    for (const char* name : {"tests/add_arrays.comp", "tests/feature_probe.comp",
+                             "tests/fill_pattern.comp", "tests/texel_buffers.comp"})
+        EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+}
+
+TEST(ShaderRegistry, FindsByPathRelativeToShaders) {
+    const std::span<const uint32_t> fill = findEmbeddedShader("tests/fill_pattern.comp");
+    ASSERT_FALSE(fill.empty());
+    EXPECT_EQ(fill[0], 0x07230203u);
+    EXPECT_TRUE(findEmbeddedShader("fill_pattern.comp").empty());
+    EXPECT_TRUE(findEmbeddedShader("shaders/tests/fill_pattern.comp").empty());
+    EXPECT_TRUE(findEmbeddedShader("").empty());
+}
+
+}  // namespace
+}  // namespace pg::vk
