@@ -178,7 +178,8 @@ bool isOptionWithValue(const std::string& name) {
     if (isGuidingOption(name)) return true;
     static const char* const kOptions[] = {"--spp",  "--time",    "--out",       "--png",
                                            "--seed", "--threads", "--max-depth", "--res",
-                                           "--rr",   "--layers",  "--stats",     "--guiding"};
+                                           "--rr",   "--layers",  "--stats",     "--guiding",
+                                           "--backend", "--device"};
     for (const char* option : kOptions) {
         if (name == option) return true;
     }
@@ -217,6 +218,16 @@ void applyOption(const std::string& name, const std::string& value, RenderComman
         out->statsPath = value;
     } else if (name == "--guiding") {
         out->guiding.enabled = parseOnOff(name, value) != 0;
+    } else if (name == "--backend") {
+        if (!parseRenderBackend(value, &out->backend)) {
+            throw CommandLineError("--backend expects auto, vulkan or cpu, got " + quoted(value));
+        }
+    } else if (name == "--device") {
+        if (value.empty()) {
+            throw CommandLineError(
+                "--device expects a device index or a part of its name, got ''");
+        }
+        out->device = value;
     } else if (isGuidingOption(name)) {
         applyGuidingOption(name, value, &out->guiding);
         out->guidingOptionGiven = name;
@@ -282,8 +293,9 @@ std::string renderUsage(const std::string& programName) {
     text << "usage: " << programName
          << " [SCENE.xml] [options]\n"
             "\n"
-            "Renders a Mitsuba scene (0.6 or 3.x XML) with the CPU reference path tracer, or the\n"
-            "built-in Cornell box when no scene is given, and writes an OpenEXR image.\n"
+            "Renders a Mitsuba scene (0.6 or 3.x XML), or the built-in Cornell box when no scene\n"
+            "is given, on the Vulkan compute path or the CPU path (Embree), and writes an\n"
+            "OpenEXR image.\n"
             "\n"
             "options:\n"
             "  --spp N              samples per pixel (default: the scene's sample count)\n"
@@ -293,8 +305,13 @@ std::string renderUsage(const std::string& programName) {
             "  --out F.exr          output image (default: render.exr)\n"
             "  --png F.png          also write an sRGB preview PNG\n"
             "  --seed S             random seed, a non-negative integer (default: the scene's)\n"
-            "  --threads N          worker threads (default 0: all cores); the image does not\n"
-            "                       depend on it\n"
+            "  --backend B          auto, vulkan or cpu (default auto: the Vulkan path on a\n"
+            "                       hardware GPU if there is one, else on lavapipe; the CPU path\n"
+            "                       when no Vulkan device exists)\n"
+            "  --device D           Vulkan device: an index or a part of its name (default:\n"
+            "                       auto, a discrete GPU first)\n"
+            "  --threads N          CPU worker threads: the CPU path and the guiding fit\n"
+            "                       (default 0: all cores); the image does not depend on it\n"
             "  --max-depth D        maximum path depth (Mitsuba's: 1 = emitters seen directly,\n"
             "                       0 = black), -1 for unbounded (default: the scene's)\n"
             "  --res WxH            override the film size, e.g. --res 128x128\n"
@@ -345,6 +362,8 @@ RenderOptions makeRenderOptions(const RenderCommandLine& commandLine,
     options.computeNormal = commandLine.normalLayer;
     options.cancel = cancel;
     options.guiding = commandLine.guiding;
+    options.backend = commandLine.backend;
+    options.device = commandLine.device;
     return options;
 }
 

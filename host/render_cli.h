@@ -2,6 +2,7 @@
 //   render [SCENE.xml] [--spp N | --time S] [--out F.exr] [--png F.png] [--seed S]
 //          [--threads N] [--max-depth D] [--res WxH] [--rr on|off]
 //          [--layers variance,albedo,normal] [--stats F.json] [-D name=value ...]
+//          [--backend auto|vulkan|cpu] [--device D]
 //          [--guiding on|off] [--guide-* ...] [--help]
 // Parsing is pure (no I/O): it turns the argument list into a RenderCommandLine or throws
 // CommandLineError with a message that names the offending argument and value.
@@ -41,6 +42,8 @@ struct RenderCommandLine {
     std::string statsPath;                          // --stats; empty: no JSON file
     std::map<std::string, std::string> parameters;  // -D name=value (Mitsuba <default> overrides)
     bool showHelp = false;                          // --help / -h: print usage, do nothing else
+    RenderBackendKind backend = RenderBackendKind::Auto;  // --backend
+    std::string device;                             // --device; empty: auto
     GuidingOptions guiding;                         // --guiding, --guide-* (see renderUsage)
     std::string guidingOptionGiven;                 // last --guide-* seen (for the error if
                                                     // guiding stays off)

@@ -81,8 +81,10 @@ std::string summaryLine(const RenderCommandLine& commandLine, const RenderResult
                        std::to_string(result.color.height) + ", " +
                        std::to_string(stats.samplesPerPixel) + " spp, " + time + ", " +
                        formatRate(perSecond(stats.paths, stats.wallSeconds), "paths") + ", " +
-                       formatRate(perSecond(stats.rays, stats.wallSeconds), "rays") + " -> " +
-                       commandLine.exrPath;
+                       formatRate(perSecond(stats.rays, stats.wallSeconds), "rays") +
+                       (stats.backend.empty() ? std::string()
+                                              : " on " + stats.backend + " (" + stats.device + ")") +
+                       " -> " + commandLine.exrPath;
     if (!commandLine.pngPath.empty()) line += ", " + commandLine.pngPath;
     if (!commandLine.statsPath.empty()) line += ", " + commandLine.statsPath;
     if (stats.cancelled) line += " (interrupted)";
@@ -134,6 +136,9 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
     };
     RenderResult result = renderScene(scene, options);
     progressBar.finish();
+    if (!result.stats.backendNotice.empty() && io.messages) {
+        *io.messages << "render: notice: " << result.stats.backendNotice << std::endl;
+    }
 
     if (result.stats.samplesPerPixel <= 0) {
         if (!result.stats.cancelled) throw std::runtime_error("the renderer completed no samples");

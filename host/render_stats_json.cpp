@@ -88,6 +88,8 @@ std::string renderStatsToJson(const RenderStats& stats, const RenderStatsContext
     object.field("spp", std::to_string(stats.samplesPerPixel));
     object.field("seed", std::to_string(context.seed));
     object.field("max_depth", std::to_string(context.maxDepth));
+    object.field("backend", jsonString(stats.backend));
+    object.field("device", jsonString(stats.device));
     object.field("threads", std::to_string(stats.threads));
     object.field("wall_seconds", jsonNumber(stats.wallSeconds));
     object.field("paths", std::to_string(stats.paths));
@@ -104,8 +106,10 @@ std::string renderStatsToJson(const RenderStats& stats, const RenderStatsContext
         object.field("guiding_training_iterations", std::to_string(guiding.trainingIterations));
         object.field("guiding_training_seconds", jsonNumber(guiding.trainingSeconds));
         object.field("guiding_update_seconds", jsonNumber(guiding.updateSeconds));
+        object.field("guiding_upload_seconds", jsonNumber(guiding.uploadSeconds));
         object.field("guiding_training_samples", std::to_string(guiding.trainingSamples));
         object.field("guiding_rejected_samples", std::to_string(guiding.rejectedSamples));
+        object.field("guiding_dropped_samples", std::to_string(guiding.droppedTrainingSamples));
         object.field("guiding_regions", std::to_string(guiding.regions));
         object.field("guiding_fitted_regions", std::to_string(guiding.validRegions));
         object.field("guiding_average_lobes", jsonNumber(guiding.averageLobeCount));

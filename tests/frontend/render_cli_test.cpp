@@ -166,3 +166,27 @@ TEST(RenderCli, UsageMentionsEveryOption) {
 
 }  // namespace
 }  // namespace pg
+
+namespace pg {
+namespace {
+
+TEST(RenderCli, BackendAndDevice) {
+    EXPECT_EQ(parse({}).backend, RenderBackendKind::Auto);
+    EXPECT_TRUE(parse({}).device.empty());
+    RenderCommandLine line = parse({"--backend", "cpu", "--device=llvm"});
+    EXPECT_EQ(line.backend, RenderBackendKind::Cpu);
+    EXPECT_EQ(line.device, "llvm");
+    EXPECT_EQ(parse({"--backend=vulkan", "--device", "1"}).backend, RenderBackendKind::Vulkan);
+    EXPECT_EQ(parse({"--backend", "vulkan", "--backend", "auto"}).backend,
+              RenderBackendKind::Auto);
+    const RenderOptions options = makeRenderOptions(line, nullptr);
+    EXPECT_EQ(options.backend, RenderBackendKind::Cpu);
+    EXPECT_EQ(options.device, "llvm");
+    expectError({"--backend", "gpu"}, "--backend expects auto, vulkan or cpu, got 'gpu'");
+    expectError({"--device="}, "--device expects a device index or a part of its name");
+    EXPECT_NE(renderUsage("render").find("--backend"), std::string::npos);
+    EXPECT_NE(renderUsage("render").find("--device"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pg

@@ -23,6 +23,8 @@ RenderStats sampleStats() {
     stats.threads = 2;
     stats.cancelled = false;
     stats.nonFiniteSamples = 3;
+    stats.backend = "vulkan";
+    stats.device = "llvmpipe";
     return stats;
 }
 
@@ -50,6 +52,8 @@ TEST(RenderStatsJson, IsWellFormedWithEveryField) {
     EXPECT_EQ(members.at("seed").text, "42");
     EXPECT_EQ(members.at("max_depth").text, "-1");
     EXPECT_EQ(members.at("threads").text, "2");
+    EXPECT_EQ(members.at("backend").text, "vulkan");
+    EXPECT_EQ(members.at("device").text, "llvmpipe");
     EXPECT_EQ(members.at("paths").text, "4194304");
     EXPECT_EQ(members.at("rays").text, "30000000");
     EXPECT_DOUBLE_EQ(std::stod(members.at("wall_seconds").text), 2.0);
@@ -60,7 +64,7 @@ TEST(RenderStatsJson, IsWellFormedWithEveryField) {
     EXPECT_EQ(members.at("cancelled").text, "false");
     EXPECT_EQ(members.at("non_finite_samples").text, "3");
     EXPECT_EQ(members.at("guiding").text, "false");
-    EXPECT_EQ(members.size(), 17u);
+    EXPECT_EQ(members.size(), 19u);
     EXPECT_EQ(json.back(), '\n');
 }
 
@@ -73,6 +77,8 @@ TEST(RenderStatsJson, GuidedRenderAddsTheGuidingFields) {
     stats.guiding.updateSeconds = 0.25;
     stats.guiding.trainingSamples = 123456;
     stats.guiding.rejectedSamples = 7;
+    stats.guiding.droppedTrainingSamples = 5;
+    stats.guiding.uploadSeconds = 0.125;
     stats.guiding.regions = 29;
     stats.guiding.validRegions = 28;
     stats.guiding.averageLobeCount = 6.5;
@@ -88,6 +94,8 @@ TEST(RenderStatsJson, GuidedRenderAddsTheGuidingFields) {
     EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_update_seconds").text), 0.25);
     EXPECT_EQ(members.at("guiding_training_samples").text, "123456");
     EXPECT_EQ(members.at("guiding_rejected_samples").text, "7");
+    EXPECT_EQ(members.at("guiding_dropped_samples").text, "5");
+    EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_upload_seconds").text), 0.125);
     EXPECT_EQ(members.at("guiding_regions").text, "29");
     EXPECT_EQ(members.at("guiding_fitted_regions").text, "28");
     EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_average_lobes").text), 6.5);
@@ -95,7 +103,7 @@ TEST(RenderStatsJson, GuidedRenderAddsTheGuidingFields) {
     EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_bsdf_selection_probability").text), 0.25);
     EXPECT_EQ(members.at("guiding_guidable_vertices").text, "1000");
     EXPECT_EQ(members.at("guiding_guided_vertices").text, "750");
-    EXPECT_EQ(members.size(), 17u + 13u);
+    EXPECT_EQ(members.size(), 19u + 15u);
 }
 
 TEST(RenderStatsJson, NonFiniteAndZeroTimeStayValid) {
