@@ -1,10 +1,9 @@
 // resolveBsdfParams: textures evaluated at the hit's uv, eta1 = intIor / extIor,
 // roughness clamped to the range the microfacet code is robust in.
-#include <algorithm>
 #include <cmath>
 
 #include "host/bsdf/bsdf.h"
-#include "host/bsdf/bsdf_components.h"
+#include "shaders/shared/bsdf/microfacet_ggx.h"
 
 namespace pg {
 namespace {
@@ -15,11 +14,6 @@ Rgb textureOr(const Scene& scene, TextureId id, glm::vec2 uv, Rgb fallback) {
 
 float positiveOr(float value, float fallback) {
     return std::isfinite(value) && value > 0.0f ? value : fallback;
-}
-
-float clampedAlpha(float alpha) {
-    if (!(alpha >= kMinGgxAlpha)) return kMinGgxAlpha;  // also NaN
-    return std::min(alpha, 1e4f);
 }
 
 }  // namespace
@@ -37,14 +31,10 @@ BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::
     params.k = material.k;
     const float exteriorIor = positiveOr(material.extIor, 1.0f);
     params.eta1 = positiveOr(material.intIor, 1.5046f) / exteriorIor;
-    params.alphaU = clampedAlpha(material.alphaU);
-    params.alphaV = clampedAlpha(material.alphaV);
+    params.alphaU = pg_shared::pgClampGgxAlpha(material.alphaU);
+    params.alphaV = pg_shared::pgClampGgxAlpha(material.alphaV);
     params.nonlinear = material.nonlinear;
     return params;
-}
-
-GgxRoughness bsdfRoughness(const BsdfParams& params) {
-    return GgxRoughness{clampedAlpha(params.alphaU), clampedAlpha(params.alphaV)};
 }
 
 }  // namespace pg

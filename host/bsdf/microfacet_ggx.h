@@ -1,49 +1,50 @@
-// The GGX (Trowbridge-Reitz) microfacet distribution in the local shading frame, anisotropic
-// with roughness alphaX along x and alphaY along y, and Heitz 2018's sampling of the
-// distribution of visible normals ("Sampling the GGX Distribution of Visible Normals", JCGT 7(4)).
-//
-// Shadowing-masking: the height-correlated Smith G2 = 1 / (1 + Lambda(wo) + Lambda(wi))
-// (Heitz 2014, as pbrt-v4), written in a form without infinities at grazing angles.
-// Every function is pure and finite for unit directions, including z == 0.
+// The GGX (Trowbridge-Reitz) microfacet distribution, anisotropic (alphaX along x, alphaY along
+// y), with Heitz 2018's visible-normal sampling and the height-correlated Smith G2: the CPU
+// path's names for the shared implementations in shaders/shared/bsdf/microfacet_ggx.h
+// (documented there), which the compute shaders run too. Every function is pure and finite for
+// unit directions, including z == 0.
 #pragma once
 
 #include <glm/glm.hpp>
 
+#include "shaders/shared/bsdf/microfacet_ggx.h"
+
 namespace pg {
 
-struct GgxRoughness {
-    float alphaX = 0.1f;  // > 0 (the BSDFs clamp to >= kMinGgxAlpha)
-    float alphaY = 0.1f;
-};
+// {alphaX, alphaY}, each > 0 (the BSDFs clamp to >= kMinGgxAlpha).
+using GgxRoughness = pg_shared::GgxRoughness;
 
 // Smallest roughness the rough BSDFs use; smaller inputs are clamped to it.
-constexpr float kMinGgxAlpha = 1e-4f;
+constexpr float kMinGgxAlpha = PG_MIN_GGX_ALPHA;
 
 // Normal distribution D(wm) for a unit microfacet normal wm; 0 for wm.z <= 0.
-//   D = 1 / (pi ax ay ((x/ax)^2 + (y/ay)^2 + z^2)^2), per unit projected area.
-float ggxDistribution(glm::vec3 wm, GgxRoughness roughness);
+inline float ggxDistribution(glm::vec3 wm, GgxRoughness roughness) {
+    return pg_shared::pgGgxDistribution(wm, roughness);
+}
 
-// Smith masking Lambda(w) for a unit direction w (either hemisphere; uses |w.z|).
-// Returns a large finite value (1e30) for w.z == 0.
-float ggxLambda(glm::vec3 w, GgxRoughness roughness);
+// Smith Lambda(w) (uses |w.z|); a large finite value (1e30) for w.z == 0.
+inline float ggxLambda(glm::vec3 w, GgxRoughness roughness) {
+    return pg_shared::pgGgxLambda(w, roughness);
+}
 
 // Smith masking G1(w) = 1 / (1 + Lambda(w)) in [0, 1]; 0 at w.z == 0.
-float ggxMasking(glm::vec3 w, GgxRoughness roughness);
+inline float ggxMasking(glm::vec3 w, GgxRoughness roughness) {
+    return pg_shared::pgGgxMasking(w, roughness);
+}
 
-// Height-correlated masking-shadowing G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in
-// [0, 1]; 0 when either direction is grazing. Symmetric in its arguments.
-float ggxMaskingShadowing(glm::vec3 wo, glm::vec3 wi, GgxRoughness roughness);
+// Height-correlated G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in [0, 1]; symmetric.
+inline float ggxMaskingShadowing(glm::vec3 wo, glm::vec3 wi, GgxRoughness roughness) {
+    return pg_shared::pgGgxMaskingShadowing(wo, wi, roughness);
+}
 
-// Samples a microfacet normal (wm.z >= 0) from the distribution of normals visible from w,
-//   D_w(wm) = G1(w) max(0, w . wm) D(wm) / |w.z|.
-// A direction below the surface (w.z < 0) samples the normals visible from -w (as pbrt-v4),
-// which is what refraction from inside needs. u in [0,1)^2.
-glm::vec3 ggxSampleVisibleNormal(glm::vec3 w, glm::vec2 u, GgxRoughness roughness);
+// A microfacet normal (wm.z >= 0) from the normals visible from w (from -w for w.z < 0).
+inline glm::vec3 ggxSampleVisibleNormal(glm::vec3 w, glm::vec2 u, GgxRoughness roughness) {
+    return pg_shared::pgGgxSampleVisibleNormal(w, u, roughness);
+}
 
-// Solid-angle density of ggxSampleVisibleNormal producing wm given w:
-//   G1(w) |w . wm| D(wm) / |w.z|,
-// or 0 if wm faces away from the side w is sampled for (sign(w.z) (w . wm) <= 0).
-// Finite for w.z == 0 (the grazing limit of G1(w) / |w.z| is used).
-float ggxVisibleNormalPdf(glm::vec3 w, glm::vec3 wm, GgxRoughness roughness);
+// Density G1(w) |w . wm| D(wm) / |w.z| of ggxSampleVisibleNormal; 0 if wm faces away.
+inline float ggxVisibleNormalPdf(glm::vec3 w, glm::vec3 wm, GgxRoughness roughness) {
+    return pg_shared::pgGgxVisibleNormalPdf(w, wm, roughness);
+}
 
 }  // namespace pg

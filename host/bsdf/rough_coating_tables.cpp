@@ -1,7 +1,6 @@
 #include "host/bsdf/rough_coating_tables.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <glm/glm.hpp>
 #include <vector>
@@ -9,15 +8,18 @@
 #include "host/bsdf/bsdf_math.h"
 #include "host/bsdf/fresnel.h"
 #include "host/bsdf/microfacet_ggx.h"
+#include "shaders/shared/bsdf/rough_coating.h"
+#include "shaders/shared/bsdf_layout.h"
 
 namespace pg {
 namespace {
 
-constexpr int kCosineNodes = 33;
-constexpr int kSqrtAlphaNodes = 16;
-constexpr int kEtaNodes = 17;
-constexpr float kSqrtAlphaMin = 0.01f, kSqrtAlphaMax = 1.0f;
-constexpr float kEtaMin = 1.0f, kEtaMax = 3.0f;
+constexpr int kCosineNodes = PG_ROUGH_COATING_COSINE_NODES;
+constexpr int kSqrtAlphaNodes = PG_ROUGH_COATING_SQRT_ALPHA_NODES;
+constexpr int kEtaNodes = PG_ROUGH_COATING_ETA_NODES;
+constexpr float kSqrtAlphaMin = PG_ROUGH_COATING_SQRT_ALPHA_MIN;
+constexpr float kSqrtAlphaMax = PG_ROUGH_COATING_SQRT_ALPHA_MAX;
+constexpr float kEtaMin = PG_ROUGH_COATING_ETA_MIN, kEtaMax = PG_ROUGH_COATING_ETA_MAX;
 constexpr int kTableStrata = 12;          // visible-normal strata per axis when building
 constexpr int kInternalCosineNodes = 64;  // midpoint nodes in mu for R_int
 // Smallest cos(theta_o) integrated; the reflectance is continuous at grazing incidence.
@@ -29,51 +31,33 @@ float sqrtAlphaNode(int i) {
 float etaNode(int i) { return kEtaMin + (kEtaMax - kEtaMin) * float(i) / float(kEtaNodes - 1); }
 float cosineNode(int i) { return float(i) / float(kCosineNodes - 1); }
 
-float linearInterpolate(float a, float b, float t) { return a + (b - a) * t; }
-
-// Flat indices into the two tables (the layout RoughCoatingTableView documents).
-int reflectanceIndex(int eta, int sqrtAlpha, int cosine) {
-    return (eta * kSqrtAlphaNodes + sqrtAlpha) * kCosineNodes + cosine;
+// Flat indices into the table (the layout of shaders/shared/bsdf_layout.h).
+size_t reflectanceIndex(int eta, int sqrtAlpha, int cosine) {
+    return size_t((eta * kSqrtAlphaNodes + sqrtAlpha) * kCosineNodes + cosine);
 }
-int internalIndex(int eta, int sqrtAlpha) { return eta * kSqrtAlphaNodes + sqrtAlpha; }
+size_t internalIndex(int eta, int sqrtAlpha) {
+    return size_t(PG_ROUGH_COATING_INTERNAL_OFFSET + eta * kSqrtAlphaNodes + sqrtAlpha);
+}
 
-struct CoatingTables {
-    std::vector<float> reflectance;          // [eta][sqrtAlpha][cosine]
-    std::vector<float> internalReflectance;  // [eta][sqrtAlpha]
-};
-
-CoatingTables buildTables() {
-    CoatingTables tables;
-    tables.reflectance.resize(size_t(kEtaNodes) * kSqrtAlphaNodes * kCosineNodes);
-    tables.internalReflectance.resize(size_t(kEtaNodes) * kSqrtAlphaNodes);
+std::vector<float> buildTable() {
+    std::vector<float> table(PG_ROUGH_COATING_TABLE_SIZE);
     for (int e = 0; e < kEtaNodes; ++e) {
         for (int a = 0; a < kSqrtAlphaNodes; ++a) {
             const float alpha = sqr(sqrtAlphaNode(a));
             for (int c = 0; c < kCosineNodes; ++c) {
-                tables.reflectance[size_t(reflectanceIndex(e, a, c))] =
-                    integrateRoughCoatingReflectance(cosineNode(c), alpha, etaNode(e),
-                                                     kTableStrata);
+                table[reflectanceIndex(e, a, c)] = integrateRoughCoatingReflectance(
+                    cosineNode(c), alpha, etaNode(e), kTableStrata);
             }
-            tables.internalReflectance[size_t(internalIndex(e, a))] =
+            table[internalIndex(e, a)] =
                 integrateRoughCoatingInternalReflectance(alpha, etaNode(e), kTableStrata);
         }
     }
-    return tables;
+    return table;
 }
 
-const CoatingTables& coatingTables() {
-    static const CoatingTables tables = buildTables();
-    return tables;
-}
-
-// Position of x on a uniform grid of `count` nodes over [lo, hi]: lower node and fraction.
-void gridCoordinate(float x, float lo, float hi, int count, int* index, float* fraction) {
-    float t = (x - lo) / (hi - lo) * float(count - 1);
-    if (!(t > 0.0f)) t = 0.0f;  // also catches NaN
-    t = std::min(t, float(count - 1));
-    int i = std::min(int(t), count - 2);
-    *index = i;
-    *fraction = t - float(i);
+const std::vector<float>& coatingTable() {
+    static const std::vector<float> table = buildTable();
+    return table;
 }
 
 }  // namespace
@@ -110,10 +94,12 @@ float integrateRoughCoatingInternalReflectance(float alpha, float eta, int strat
     return float(2.0 * sum / double(kInternalCosineNodes));
 }
 
+std::span<const float> roughCoatingTableData() { return coatingTable(); }
+
 RoughCoatingTableView roughCoatingTableView() {
-    const CoatingTables& tables = coatingTables();
-    return RoughCoatingTableView{tables.reflectance.data(),
-                                 tables.internalReflectance.data(),
+    const float* table = coatingTable().data();
+    return RoughCoatingTableView{table,
+                                 table + PG_ROUGH_COATING_INTERNAL_OFFSET,
                                  kCosineNodes,
                                  kSqrtAlphaNodes,
                                  kEtaNodes,
@@ -124,38 +110,14 @@ RoughCoatingTableView roughCoatingTableView() {
 }
 
 float roughCoatingReflectance(float cosTheta, float alpha, float eta) {
-    const float* table = coatingTables().reflectance.data();
-    int e, a, c;
-    float fe, fa, fc;
-    gridCoordinate(eta, kEtaMin, kEtaMax, kEtaNodes, &e, &fe);
-    gridCoordinate(std::sqrt(std::max(alpha, 0.0f)), kSqrtAlphaMin, kSqrtAlphaMax, kSqrtAlphaNodes,
-                   &a, &fa);
-    gridCoordinate(cosTheta, 0.0f, 1.0f, kCosineNodes, &c, &fc);
-    const float v00 = linearInterpolate(table[reflectanceIndex(e, a, c)],
-                                        table[reflectanceIndex(e, a, c + 1)], fc);
-    const float v01 = linearInterpolate(table[reflectanceIndex(e, a + 1, c)],
-                                        table[reflectanceIndex(e, a + 1, c + 1)], fc);
-    const float v10 = linearInterpolate(table[reflectanceIndex(e + 1, a, c)],
-                                        table[reflectanceIndex(e + 1, a, c + 1)], fc);
-    const float v11 = linearInterpolate(table[reflectanceIndex(e + 1, a + 1, c)],
-                                        table[reflectanceIndex(e + 1, a + 1, c + 1)], fc);
-    const float value =
-        linearInterpolate(linearInterpolate(v00, v01, fa), linearInterpolate(v10, v11, fa), fe);
-    return std::clamp(value, 0.0f, 1.0f);
+    return pg_shared::pgRoughCoatingReflectance(cosTheta, alpha, eta);
 }
 
 float roughCoatingInternalReflectance(float alpha, float eta) {
-    const float* table = coatingTables().internalReflectance.data();
-    int e, a;
-    float fe, fa;
-    gridCoordinate(eta, kEtaMin, kEtaMax, kEtaNodes, &e, &fe);
-    gridCoordinate(std::sqrt(std::max(alpha, 0.0f)), kSqrtAlphaMin, kSqrtAlphaMax, kSqrtAlphaNodes,
-                   &a, &fa);
-    const float low =
-        linearInterpolate(table[internalIndex(e, a)], table[internalIndex(e, a + 1)], fa);
-    const float high =
-        linearInterpolate(table[internalIndex(e + 1, a)], table[internalIndex(e + 1, a + 1)], fa);
-    return std::clamp(linearInterpolate(low, high, fe), 0.0f, 1.0f);
+    return pg_shared::pgRoughCoatingInternalReflectance(alpha, eta);
 }
 
 }  // namespace pg
+
+// The C++ accessor of the shared lookups (shaders/shared/bsdf/rough_coating.h).
+float pg_shared::pgRoughCoatingTable(uint index) { return pg::coatingTable()[index]; }

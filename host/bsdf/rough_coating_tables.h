@@ -10,11 +10,16 @@
 //                         the fraction of diffuse light from the base that the coating sends
 //                         back inside (total internal reflection included).
 //
-// Table domain: mu in [0, 1] (33 nodes), sqrt(alpha) in [0.01, 1] (16 nodes), eta in [1, 3]
-// (17 nodes); lookups interpolate (tri)linearly and clamp arguments outside the domain
-// (alpha > 1, eta > 3 or eta < 1 use the nearest edge). The table is built on first use
-// (thread-safe, ~0.1 s) by deterministic stratified quadrature over the visible normals.
+// Table domain (shaders/shared/bsdf_layout.h): mu in [0, 1] (33 nodes), sqrt(alpha) in
+// [0.01, 1] (16 nodes), eta in [1, 3] (17 nodes); lookups interpolate (tri)linearly and clamp
+// arguments outside the domain (alpha > 1, eta > 3 or eta < 1 use the nearest edge). The
+// lookups are the shared ones (shaders/shared/bsdf/rough_coating.h) that the compute shaders
+// run on the uploaded table; this file defines their C++ accessor pg_shared::pgRoughCoatingTable.
+// The table is built on first use (thread-safe, ~0.1 s) by deterministic stratified quadrature
+// over the visible normals.
 #pragma once
+
+#include <span>
 
 namespace pg {
 
@@ -24,7 +29,11 @@ float roughCoatingReflectance(float cosTheta, float alpha, float eta);
 // Interpolated R_int(alpha, eta) in [0, 1].
 float roughCoatingInternalReflectance(float alpha, float eta);
 
-// The raw tables, for upload to the GPU path (which interpolates them the same way).
+// The whole table as the shaders read it (PG_ROUGH_COATING_TABLE_SIZE floats in the layout of
+// shaders/shared/bsdf_layout.h): upload it as is to the buffer at PG_BINDING_ROUGH_COATING_TABLE.
+std::span<const float> roughCoatingTableData();
+
+// The raw tables as two arrays (views into roughCoatingTableData()).
 struct RoughCoatingTableView {
     const float* reflectance;          // [eta][sqrtAlpha][cosine], cosine fastest
     const float* internalReflectance;  // [eta][sqrtAlpha]

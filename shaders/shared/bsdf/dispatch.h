@@ -1,0 +1,244 @@
+// The BSDFs of the renderer, written once in the common subset of C++ and GLSL
+// (shaders/shared/common_subset.h) and used by both backends: the CPU path calls them through
+// host/bsdf/bsdf.h, the compute shaders directly. Include this header to get all of them.
+//
+// Conventions (host/bsdf/bsdf.h): all directions are in the local shading frame (z = shading
+// normal) and point away from the surface: wo towards the viewer, wi towards the light.
+// Transport is radiance (camera paths): refraction includes the 1/eta^2 radiance scaling. A
+// path's throughput is multiplied by f |cos(wi)| / pdf (pbrt-v4):
+//  - pgBsdfEval returns f(wo, wi) of the non-delta components only (no cosine);
+//  - pgBsdfPdf returns the solid-angle pdf with which pgBsdfSample produces wi through its
+//    non-delta components (including the probability of choosing that component);
+//  - pgBsdfSample may return a delta component: then its flags have PG_BSDF_SPECULAR, f is the
+//    delta weight divided by |cos(wi)|, and pdf is the discrete probability of that choice.
+// One-sided materials (twoSided false, non-dielectric) are black for wo.z <= 0; two-sided ones
+// mirror wo and wi to the upper side. Non-finite directions give 0 / false.
+//
+// The rough plastic reads the rough-coating tables through pgRoughCoatingTable (see
+// rough_coating.h for what each side must provide).
+#ifndef PG_SHADERS_SHARED_BSDF_DISPATCH_H
+#define PG_SHADERS_SHARED_BSDF_DISPATCH_H
+
+#include "shaders/shared/bsdf/bsdf_math.h"
+#include "shaders/shared/bsdf/conductor.h"
+#include "shaders/shared/bsdf/dielectric.h"
+#include "shaders/shared/bsdf/diffuse.h"
+#include "shaders/shared/bsdf/fresnel.h"
+#include "shaders/shared/bsdf/microfacet_ggx.h"
+#include "shaders/shared/bsdf/plastic.h"
+#include "shaders/shared/bsdf/rough_dielectric.h"
+#include "shaders/shared/bsdf/rough_plastic.h"
+#include "shaders/shared/bsdf_params.h"
+
+PG_SHARED_BEGIN
+
+// The dielectrics model an interface between two media and handle both sides themselves.
+PG_FN bool pgBsdfIsInterface(uint type) {
+    return type == PG_MATERIAL_DIELECTRIC || type == PG_MATERIAL_THIN_DIELECTRIC ||
+           type == PG_MATERIAL_ROUGH_DIELECTRIC;
+}
+
+// A rough dielectric with matched indices (|eta - 1| < 1e-4) is an invisible interface: light
+// passes straight through, a delta event the microfacet formulas cannot express (wm = wi + wo
+// = 0). It is handled as the smooth dielectric (all transmission, Specular).
+PG_FN bool pgBsdfIsIndexMatchedRoughDielectric(BsdfParams p) {
+    return p.type == PG_MATERIAL_ROUGH_DIELECTRIC && pgBsdfAbs(p.eta1 - 1.0f) < 1e-4f;
+}
+
+// Maps (wo, wi) of a one-sided material to its upper side. Returns false when the material is
+// black for this wo (one-sided and not wo.z > 0 unless twoSided with wo.z < 0). mirrored tells
+// whether z was negated.
+PG_FN bool pgBsdfToUpperSide(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi,
+                             PG_OUT(bool) mirrored) {
+    mirrored = false;
+    if (pgBsdfIsInterface(p.type)) return true;
+    if (wo.z > 0.0f) return true;
+    if (!p.twoSided || !(wo.z < 0.0f)) return false;
+    wo.z = -wo.z;
+    wi.z = -wi.z;
+    mirrored = true;
+    return true;
+}
+
+// Union of the PG_BSDF_* flags of all components the material has.
+PG_FN uint pgBsdfFlags(BsdfParams p) {
+    if (pgBsdfIsIndexMatchedRoughDielectric(p))
+        return PG_BSDF_REFLECTION | PG_BSDF_TRANSMISSION | PG_BSDF_SPECULAR;
+    switch (p.type) {
+        case PG_MATERIAL_DIFFUSE:
+            return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE;
+        case PG_MATERIAL_CONDUCTOR:
+            return PG_BSDF_REFLECTION | PG_BSDF_SPECULAR;
+        case PG_MATERIAL_ROUGH_CONDUCTOR:
+            return PG_BSDF_REFLECTION | PG_BSDF_GLOSSY;
+        case PG_MATERIAL_DIELECTRIC:
+            return PG_BSDF_REFLECTION | PG_BSDF_TRANSMISSION | PG_BSDF_SPECULAR;
+        case PG_MATERIAL_THIN_DIELECTRIC:
+            return PG_BSDF_REFLECTION | PG_BSDF_TRANSMISSION | PG_BSDF_SPECULAR;
+        case PG_MATERIAL_ROUGH_DIELECTRIC:
+            return PG_BSDF_REFLECTION | PG_BSDF_TRANSMISSION | PG_BSDF_GLOSSY;
+        case PG_MATERIAL_PLASTIC:
+            return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE | PG_BSDF_SPECULAR;
+        case PG_MATERIAL_ROUGH_PLASTIC:
+            return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY;
+        default:
+            break;
+    }
+    return 0u;
+}
+
+// f(wo, wi) of the non-delta components, without the cosine.
+PG_FN vec3 pgBsdfEval(BsdfParams p, vec3 wo, vec3 wi) {
+    if (!pgIsFiniteVec3(wo) || !pgIsFiniteVec3(wi)) return vec3(0.0f);
+    bool mirrored;
+    if (!pgBsdfToUpperSide(p, wo, wi, mirrored)) return vec3(0.0f);
+    if (pgBsdfIsIndexMatchedRoughDielectric(p)) return vec3(0.0f);
+    switch (p.type) {
+        case PG_MATERIAL_DIFFUSE:
+            return pgDiffuseEval(p, wo, wi);
+        case PG_MATERIAL_ROUGH_CONDUCTOR:
+            return pgRoughConductorEval(p, wo, wi);
+        case PG_MATERIAL_ROUGH_DIELECTRIC:
+            return pgRoughDielectricEval(p, wo, wi);
+        case PG_MATERIAL_PLASTIC:
+            return pgPlasticEval(p, wo, wi);
+        case PG_MATERIAL_ROUGH_PLASTIC:
+            return pgRoughPlasticEval(p, wo, wi);
+        default:
+            break;  // conductor, dielectric, thin dielectric: delta only
+    }
+    return vec3(0.0f);
+}
+
+// Solid-angle pdf of pgBsdfSample producing wi through a non-delta component.
+PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
+    if (!pgIsFiniteVec3(wo) || !pgIsFiniteVec3(wi)) return 0.0f;
+    bool mirrored;
+    if (!pgBsdfToUpperSide(p, wo, wi, mirrored)) return 0.0f;
+    if (pgBsdfIsIndexMatchedRoughDielectric(p)) return 0.0f;
+    switch (p.type) {
+        case PG_MATERIAL_DIFFUSE:
+            return pgDiffusePdf(p, wo, wi);
+        case PG_MATERIAL_ROUGH_CONDUCTOR:
+            return pgRoughConductorPdf(p, wo, wi);
+        case PG_MATERIAL_ROUGH_DIELECTRIC:
+            return pgRoughDielectricPdf(p, wo, wi);
+        case PG_MATERIAL_PLASTIC:
+            return pgPlasticPdf(p, wo, wi);
+        case PG_MATERIAL_ROUGH_PLASTIC:
+            return pgRoughPlasticPdf(p, wo, wi);
+        default:
+            break;
+    }
+    return 0.0f;
+}
+
+// Samples a direction: uComponent in [0,1) picks the component, u in [0,1)^2 samples within
+// it. Returns false (s unspecified) when no direction can be produced (e.g. a one-sided
+// material seen from below) and never hands out a non-finite f or wi or a pdf that is not > 0.
+PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
+    if (!pgIsFiniteVec3(wo)) return false;
+    vec3 unusedWi = vec3(0.0f);
+    bool mirrored;
+    if (!pgBsdfToUpperSide(p, wo, unusedWi, mirrored)) return false;
+    bool produced = false;
+    if (pgBsdfIsIndexMatchedRoughDielectric(p)) {
+        produced = pgDielectricSample(p, wo, uComponent, s);
+    } else {
+        switch (p.type) {
+            case PG_MATERIAL_DIFFUSE:
+                produced = pgDiffuseSample(p, wo, u, s);
+                break;
+            case PG_MATERIAL_CONDUCTOR:
+                produced = pgConductorSample(p, wo, s);
+                break;
+            case PG_MATERIAL_ROUGH_CONDUCTOR:
+                produced = pgRoughConductorSample(p, wo, u, s);
+                break;
+            case PG_MATERIAL_DIELECTRIC:
+                produced = pgDielectricSample(p, wo, uComponent, s);
+                break;
+            case PG_MATERIAL_THIN_DIELECTRIC:
+                produced = pgThinDielectricSample(p, wo, uComponent, s);
+                break;
+            case PG_MATERIAL_ROUGH_DIELECTRIC:
+                produced = pgRoughDielectricSample(p, wo, uComponent, u, s);
+                break;
+            case PG_MATERIAL_PLASTIC:
+                produced = pgPlasticSample(p, wo, uComponent, u, s);
+                break;
+            case PG_MATERIAL_ROUGH_PLASTIC:
+                produced = pgRoughPlasticSample(p, wo, uComponent, u, s);
+                break;
+            default:
+                break;
+        }
+    }
+    if (!produced) return false;
+    // Never hand the integrator a NaN/Inf weight or an unusable pdf.
+    if (!(s.pdf > 0.0f) || !pgIsFinite(s.pdf) || !pgIsFiniteVec3(s.f) || !pgIsFiniteVec3(s.wi))
+        return false;
+    if (mirrored) s.wi.z = -s.wi.z;
+    return true;
+}
+
+// Probability with which pgBsdfSample(p, wo, uComponent, ...) picks a delta (Specular)
+// component: it does so exactly when uComponent < this value. 1 for the purely specular
+// materials (smooth conductor and dielectrics, index-matched rough dielectric), the coating's
+// Fresnel-weighted choice for `plastic`, 0 for materials without a delta component. A guided
+// integrator (paper Sec. 5, "Materials, Mirrors and Glass") makes this choice first and guides
+// only the non-delta remainder. 0 for a one-sided material seen from below (it is black) and
+// for a non-finite wo.
+PG_FN float pgBsdfDeltaSelectionProbability(BsdfParams p, vec3 wo) {
+    if (!pgIsFiniteVec3(wo)) return 0.0f;
+    if (pgBsdfIsIndexMatchedRoughDielectric(p)) return 1.0f;
+    vec3 unusedWi = vec3(0.0f);
+    bool mirrored;
+    if (!pgBsdfToUpperSide(p, wo, unusedWi, mirrored)) return 0.0f;
+    switch (p.type) {
+        case PG_MATERIAL_CONDUCTOR:
+        case PG_MATERIAL_DIELECTRIC:
+        case PG_MATERIAL_THIN_DIELECTRIC:
+            return 1.0f;
+        case PG_MATERIAL_PLASTIC:
+            return pgPlasticSpecularProbability(p, wo.z);
+        default:
+            break;  // diffuse, rough conductor, rough dielectric, rough plastic
+    }
+    return 0.0f;
+}
+
+// Directional albedo estimate for the albedo layer (normal incidence: exact for diffuse and the
+// smooth materials' delta lobes, cheap and not exact for the rough ones).
+PG_FN vec3 pgBsdfAlbedo(BsdfParams p) {
+    switch (p.type) {
+        case PG_MATERIAL_DIFFUSE:
+            return p.reflectance;
+        case PG_MATERIAL_CONDUCTOR:
+        case PG_MATERIAL_ROUGH_CONDUCTOR:
+            return p.specularReflectance * pgFresnelConductorRgb(1.0f, p.eta, p.k);
+        case PG_MATERIAL_DIELECTRIC:
+        case PG_MATERIAL_ROUGH_DIELECTRIC: {
+            const float reflectance = pgFresnelDielectric(1.0f, p.eta1);
+            return p.specularReflectance * reflectance +
+                   p.specularTransmittance * (1.0f - reflectance);
+        }
+        case PG_MATERIAL_THIN_DIELECTRIC: {
+            const float reflectance = pgThinSlabReflectance(pgFresnelDielectric(1.0f, p.eta1));
+            return p.specularReflectance * reflectance +
+                   p.specularTransmittance * (1.0f - reflectance);
+        }
+        case PG_MATERIAL_PLASTIC:
+        case PG_MATERIAL_ROUGH_PLASTIC: {
+            const float reflectance = pgFresnelDielectric(1.0f, p.eta1);
+            return p.specularReflectance * reflectance + p.reflectance * (1.0f - reflectance);
+        }
+        default:
+            break;
+    }
+    return vec3(0.0f);
+}
+
+PG_SHARED_END
+
+#endif  // PG_SHADERS_SHARED_BSDF_DISPATCH_H

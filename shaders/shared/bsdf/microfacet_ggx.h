@@ -1,0 +1,140 @@
+// The GGX (Trowbridge-Reitz) microfacet distribution in the local shading frame, anisotropic
+// with roughness alphaX along x and alphaY along y, and Heitz 2018's sampling of the
+// distribution of visible normals ("Sampling the GGX Distribution of Visible Normals", JCGT
+// 7(4)), in the common subset of C++ and GLSL.
+//
+// Shadowing-masking: the height-correlated Smith G2 = 1 / (1 + Lambda(wo) + Lambda(wi))
+// (Heitz 2014, as pbrt-v4), written in a form without infinities at grazing angles. Every
+// function is pure and finite for unit directions, including z == 0.
+#ifndef PG_SHADERS_SHARED_BSDF_MICROFACET_GGX_H
+#define PG_SHADERS_SHARED_BSDF_MICROFACET_GGX_H
+
+#include "shaders/shared/bsdf/bsdf_math.h"
+#include "shaders/shared/bsdf_params.h"
+
+// Range of roughness the rough BSDFs use: smaller alphas (and NaN) become PG_MIN_GGX_ALPHA,
+// larger ones PG_MAX_GGX_ALPHA.
+#define PG_MIN_GGX_ALPHA 1e-4f
+#define PG_MAX_GGX_ALPHA 1e4f
+
+PG_SHARED_BEGIN
+
+struct GgxRoughness {
+    float alphaX;  // > 0 (the BSDFs clamp to >= PG_MIN_GGX_ALPHA)
+    float alphaY;
+};
+
+PG_FN GgxRoughness pgMakeGgxRoughness(float alphaX, float alphaY) {
+    GgxRoughness roughness;
+    roughness.alphaX = alphaX;
+    roughness.alphaY = alphaY;
+    return roughness;
+}
+
+// alpha clamped to [PG_MIN_GGX_ALPHA, PG_MAX_GGX_ALPHA]; NaN gives PG_MIN_GGX_ALPHA.
+PG_FN float pgClampGgxAlpha(float alpha) {
+    if (!(alpha >= PG_MIN_GGX_ALPHA)) return PG_MIN_GGX_ALPHA;  // also NaN
+    return min(alpha, PG_MAX_GGX_ALPHA);
+}
+
+// Roughness of the rough materials: alphaU along x, alphaV along y, each clamped.
+PG_FN GgxRoughness pgBsdfRoughness(BsdfParams p) {
+    return pgMakeGgxRoughness(pgClampGgxAlpha(p.alphaU), pgClampGgxAlpha(p.alphaV));
+}
+
+// sqrt(z^2 + (ax x)^2 + (ay y)^2): the length of w in the "stretched" configuration.
+// Lambda = (stretchedLength / |z| - 1) / 2.
+PG_FN float pgGgxStretchedLength(vec3 w, GgxRoughness roughness) {
+    return sqrt(pgSqr(w.z) + pgSqr(roughness.alphaX * w.x) + pgSqr(roughness.alphaY * w.y));
+}
+
+// Normal distribution D(wm) for a unit microfacet normal wm; 0 for wm.z <= 0.
+//   D = 1 / (pi ax ay ((x/ax)^2 + (y/ay)^2 + z^2)^2), per unit projected area.
+PG_FN float pgGgxDistribution(vec3 wm, GgxRoughness roughness) {
+    if (wm.z <= 0.0f) return 0.0f;
+    const float ax = roughness.alphaX;
+    const float ay = roughness.alphaY;
+    const float s = pgSqr(wm.x / ax) + pgSqr(wm.y / ay) + pgSqr(wm.z);
+    return 1.0f / (kPgPi * ax * ay * s * s);
+}
+
+// Smith masking Lambda(w) for a unit direction w (either hemisphere; uses |w.z|).
+// Returns a large finite value (1e30) for w.z == 0.
+PG_FN float pgGgxLambda(vec3 w, GgxRoughness roughness) {
+    const float absZ = pgBsdfAbs(w.z);
+    const float stretched = pgGgxStretchedLength(w, roughness);
+    if (absZ == 0.0f) return 1e30f;
+    return 0.5f * (stretched / absZ - 1.0f);
+}
+
+// Smith masking G1(w) = 1 / (1 + Lambda(w)) in [0, 1]; 0 at w.z == 0.
+PG_FN float pgGgxMasking(vec3 w, GgxRoughness roughness) {
+    // 1 / (1 + Lambda) = 2 |z| / (|z| + stretchedLength): no division by |z|.
+    const float absZ = pgBsdfAbs(w.z);
+    const float denominator = absZ + pgGgxStretchedLength(w, roughness);
+    if (!(denominator > 0.0f)) return 0.0f;
+    return 2.0f * absZ / denominator;
+}
+
+// Height-correlated masking-shadowing G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in
+// [0, 1]; 0 when either direction is grazing. Symmetric in its arguments.
+PG_FN float pgGgxMaskingShadowing(vec3 wo, vec3 wi, GgxRoughness roughness) {
+    // 1 / (1 + Lambda_o + Lambda_i) multiplied through by 2 |zo| |zi|:
+    //   G2 = 2 |zo| |zi| / (L_o |zi| + L_i |zo|), L = stretchedLength.
+    const float absZo = pgBsdfAbs(wo.z);
+    const float absZi = pgBsdfAbs(wi.z);
+    const float denominator = pgGgxStretchedLength(wo, roughness) * absZi +
+                              pgGgxStretchedLength(wi, roughness) * absZo;
+    if (!(denominator > 0.0f)) return 0.0f;
+    return min(1.0f, 2.0f * absZo * absZi / denominator);
+}
+
+// Samples a microfacet normal (wm.z >= 0) from the distribution of normals visible from w,
+//   D_w(wm) = G1(w) max(0, w . wm) D(wm) / |w.z|.
+// A direction below the surface (w.z < 0) samples the normals visible from -w (as pbrt-v4),
+// which is what refraction from inside needs. u in [0,1)^2.
+PG_FN vec3 pgGgxSampleVisibleNormal(vec3 w, vec2 u, GgxRoughness roughness) {
+    const float ax = roughness.alphaX;
+    const float ay = roughness.alphaY;
+    // Stretch the view direction to the configuration with unit roughness (hemisphere).
+    vec3 wh = vec3(ax * w.x, ay * w.y, w.z);
+    if (wh.z < 0.0f) wh = -wh;
+    const float whLength = length(wh);
+    if (!(whLength > 0.0f)) return vec3(0.0f, 0.0f, 1.0f);
+    wh = wh / whLength;
+    // Orthonormal basis around wh (t1 horizontal).
+    const float lengthSquaredXY = wh.x * wh.x + wh.y * wh.y;
+    const vec3 t1 = lengthSquaredXY > 0.0f ? vec3(-wh.y, wh.x, 0.0f) / sqrt(lengthSquaredXY)
+                                           : vec3(1.0f, 0.0f, 0.0f);
+    const vec3 t2 = cross(wh, t1);
+    // Uniform point on the disk, warped onto the visible half of the projected hemisphere.
+    const float r = sqrt(u.x);
+    const float phi = 2.0f * kPgPi * u.y;
+    const float p1 = r * cos(phi);
+    float p2 = r * sin(phi);
+    const float s = 0.5f * (1.0f + wh.z);
+    p2 = (1.0f - s) * pgSafeSqrt(1.0f - p1 * p1) + s * p2;
+    // Reproject onto the hemisphere and unstretch.
+    const vec3 nh = p1 * t1 + p2 * t2 + pgSafeSqrt(1.0f - p1 * p1 - p2 * p2) * wh;
+    const vec3 wm = vec3(ax * nh.x, ay * nh.y, max(0.0f, nh.z));
+    const float wmLength = length(wm);
+    if (!(wmLength > 0.0f)) return vec3(0.0f, 0.0f, 1.0f);
+    return wm / wmLength;
+}
+
+// Solid-angle density of pgGgxSampleVisibleNormal producing wm given w:
+//   G1(w) |w . wm| D(wm) / |w.z|,
+// or 0 if wm faces away from the side w is sampled for (sign(w.z) (w . wm) <= 0).
+// Finite for w.z == 0 (the grazing limit of G1(w) / |w.z| is used).
+PG_FN float pgGgxVisibleNormalPdf(vec3 w, vec3 wm, GgxRoughness roughness) {
+    const float cosine = w.z < 0.0f ? -dot(w, wm) : dot(w, wm);
+    if (cosine <= 0.0f) return 0.0f;
+    // G1(w) / |w.z| = 2 / (|w.z| + stretchedLength(w)), finite at grazing angles.
+    const float denominator = pgBsdfAbs(w.z) + pgGgxStretchedLength(w, roughness);
+    if (!(denominator > 0.0f)) return 0.0f;
+    return 2.0f * cosine * pgGgxDistribution(wm, roughness) / denominator;
+}
+
+PG_SHARED_END
+
+#endif  // PG_SHADERS_SHARED_BSDF_MICROFACET_GGX_H

@@ -1,0 +1,56 @@
+// Material parameters resolved at one surface point, as the shared BSDF code (shaders/shared/
+// bsdf/) takes them, and the tags that go with them: the common-subset mirror of pg::BsdfParams
+// (host/bsdf/bsdf.h) and of scenes/scene.h MaterialType. The Vulkan path fills one from a device
+// material and its textures at the hit's uv; the CPU path converts its BsdfParams.
+#ifndef PG_SHADERS_SHARED_BSDF_PARAMS_H
+#define PG_SHADERS_SHARED_BSDF_PARAMS_H
+
+#include "shaders/shared/common_subset.h"
+
+// MaterialType (scenes/scene.h), same integers.
+#define PG_MATERIAL_DIFFUSE 0u
+#define PG_MATERIAL_CONDUCTOR 1u
+#define PG_MATERIAL_ROUGH_CONDUCTOR 2u
+#define PG_MATERIAL_DIELECTRIC 3u
+#define PG_MATERIAL_THIN_DIELECTRIC 4u
+#define PG_MATERIAL_ROUGH_DIELECTRIC 5u
+#define PG_MATERIAL_PLASTIC 6u
+#define PG_MATERIAL_ROUGH_PLASTIC 7u
+#define PG_MATERIAL_TYPE_COUNT 8u
+
+// BsdfFlags (host/bsdf/bsdf.h), same bits.
+#define PG_BSDF_REFLECTION 1u
+#define PG_BSDF_TRANSMISSION 2u
+#define PG_BSDF_DIFFUSE 4u
+#define PG_BSDF_GLOSSY 8u
+#define PG_BSDF_SPECULAR 16u
+
+PG_SHARED_BEGIN
+
+struct BsdfParams {
+    uint type;                   // PG_MATERIAL_*
+    bool twoSided;
+    vec3 reflectance;            // diffuse albedo (Diffuse, Plastic, RoughPlastic)
+    vec3 specularReflectance;    // specular lobe scale
+    vec3 specularTransmittance;  // dielectric transmission scale
+    vec3 eta;                    // conductor complex IOR, real part (relative to the exterior)
+    vec3 k;                      // conductor complex IOR, imaginary part
+    float eta1;                  // dielectric/plastic relative IOR: intIor / extIor
+    float alphaU;                // GGX roughness, clamped as resolveBsdfParams does
+    float alphaV;
+    bool nonlinear;              // plastic: Mitsuba's `nonlinear`
+};
+
+// One sampled direction (bsdf.h conventions: f without cosine; for a delta component f is the
+// delta weight / |cos| and pdf its discrete probability).
+struct BsdfSample {
+    vec3 wi;
+    vec3 f;
+    float pdf;
+    uint flags;      // PG_BSDF_* of the sampled component
+    float etaScale;  // (eta_o / eta_i)^2 of a refraction, 1 otherwise (Russian roulette)
+};
+
+PG_SHARED_END
+
+#endif  // PG_SHADERS_SHARED_BSDF_PARAMS_H
