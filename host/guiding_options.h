@@ -49,6 +49,11 @@ struct GuidingOptions {
     // integrator (LightingStrategy::BsdfSamplingOnly) w_path is 1 anyway.
     bool neeAwareTraining = true;
     int neeBurnInSamplesPerPixel = 12;
+    // Overlapped training (backends with asynchronous frames, i.e. the Vulkan path): the device
+    // renders the next training frame with the previous field while the CPU fits the samples
+    // of the frame just finished, so each iteration renders with the field one update older.
+    // Off: render -> update -> upload -> render, strictly in turn.
+    bool overlapTraining = false;
     // The field: tree threshold (splitSampleThreshold), max lobes, split/merge thresholds,
     // parallax, splatting, training scheme. threads and seed are set by the renderer from
     // RenderOptions (threads, seed).
@@ -77,6 +82,11 @@ struct GuidingStats {
     uint64_t trainingSamples = 0;    // samples handed to the field
     uint64_t rejectedSamples = 0;    // of which the field refused (non-finite etc.)
     uint64_t droppedTrainingSamples = 0;  // samples a backend could not keep (full buffer)
+    bool overlapped = false;         // the overlapped training schedule ran
+    double trainingFrameSeconds = 0.0;  // training frames: from begin to the end of their wait
+    double deviceIdleSeconds = 0.0;  // asynchronous backends: time between one training frame's
+                                     // end and the next one's start (the fit or the upload kept
+                                     // the device waiting)
     uint64_t guidedVertices = 0;     // render-phase vertices whose direction came from p_g
     uint64_t guidableVertices = 0;   // render-phase vertices that had a fitted distribution
     size_t regions = 0;              // field leaves after training

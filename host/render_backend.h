@@ -84,6 +84,8 @@ struct FrameResult {
     // Training frames: samples the backend could not keep (a full device buffer). Counted and
     // reported, never silent.
     uint64_t droppedTrainingSamples = 0;
+    // Device time of the frame (timestamps), 0 when the backend does not measure it (the CPU).
+    double deviceSeconds = 0.0;
 };
 
 // How guided paths sample (the field itself is passed alongside).
@@ -123,8 +125,25 @@ public:
     virtual FrameResult renderFrame(const FrameRequest& request,
                                     const std::atomic<bool>* cancel) = 0;
 
+    // Asynchronous frames, for the overlapped training schedule (render_session.h): a backend
+    // that snapshots the field in setGuiding (a device with its own copy of the exported field)
+    // can render a frame while the caller updates the field. beginFrame starts the frame and
+    // returns; finishFrame waits for it and returns its result. Between the two the caller may
+    // update the field and call setGuiding: the new field takes effect from the next
+    // beginFrame (the running frame keeps the one it started with). Backends that read the
+    // field in place (the CPU path) do not support this; the defaults then render the whole
+    // frame in beginFrame.
+    virtual bool supportsAsyncFrames() const { return false; }
+    virtual void beginFrame(const FrameRequest& request, const std::atomic<bool>* cancel) {
+        pendingResult_ = renderFrame(request, cancel);
+    }
+    virtual FrameResult finishFrame() { return std::move(pendingResult_); }
+
     // The film of all non-training passes so far.
     virtual FilmImage readFilm() = 0;
+
+private:
+    FrameResult pendingResult_;  // the synchronous default of beginFrame / finishFrame
 };
 
 }  // namespace pg

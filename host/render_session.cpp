@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -122,64 +123,110 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
         setup.bsdfSelectionProbability = guidingStats.bsdfSelectionProbability;
         backend.setGuiding(setup);
 
+        // The frames of all training iterations, in order: iteration i covers passes
+        // [i * samplesPerIteration, ...), split into frames the backend can take.
+        struct TrainingFrame {
+            uint32_t firstSampleIndex;
+            int passCount;
+            int iterationEndPasses;  // > 0: last frame of an iteration ending after this many
+        };
         const int trainingPasses = guidingOptions.trainingSamplesPerPixel;
+        std::vector<TrainingFrame> frames;
+        for (int done = 0; done < trainingPasses;) {
+            const int passes = std::min(guidingOptions.samplesPerIteration, trainingPasses - done);
+            for (int p = 0; p < passes;) {
+                const int count = std::min(passes - p, backend.maxPassesPerFrame(true));
+                frames.push_back({uint32_t(done + p), count, p + count == passes ? done + passes : 0});
+                p += count;
+            }
+            done += passes;
+        }
         const uint32_t misWeightedFrom =
             guidingOptions.neeAwareTraining
                 ? uint32_t(std::max(guidingOptions.neeBurnInSamplesPerPixel, 0))
                 : std::numeric_limits<uint32_t>::max();
-        std::vector<guiding::TrainingSample> iterationSamples;
-        for (int done = 0; done < trainingPasses && !stats.cancelled;) {
-            const int passes =
-                std::min(guidingOptions.samplesPerIteration, trainingPasses - done);
-            iterationSamples.clear();
-            for (int p = 0; p < passes;) {
-                if (cancelled()) {
-                    stats.cancelled = true;
-                    break;
-                }
-                FrameRequest request;
-                request.firstSampleIndex = nextSampleIndex;
-                request.passCount = std::min(passes - p, backend.maxPassesPerFrame(true));
-                request.training = true;
-                request.guided = true;
-                request.misWeightedDirectLightFromSampleIndex = misWeightedFrom;
-                FrameResult frame = backend.renderFrame(request, options.cancel);
-                total += frame.counters;
-                guidingStats.droppedTrainingSamples += frame.droppedTrainingSamples;
-                nextSampleIndex += uint32_t(frame.passesCompleted);
-                p += frame.passesCompleted;
-                iterationSamples.insert(iterationSamples.end(), frame.trainingSamples.begin(),
-                                        frame.trainingSamples.end());
-                if (frame.passesCompleted > 0 && options.onProgress) {
-                    RenderProgress progress;
-                    progress.training = true;
-                    progress.passesDone = done + p;
-                    progress.passesTotal = trainingPasses;
-                    progress.elapsedSeconds = elapsedSeconds();
-                    options.onProgress(progress);
-                }
-                if (frame.passesCompleted < request.passCount) {
-                    stats.cancelled = true;
-                    break;
-                }
-            }
-            if (stats.cancelled) break;
-            done += passes;
+        const bool overlap = guidingOptions.overlapTraining && backend.supportsAsyncFrames();
+        guidingStats.overlapped = overlap;
+        auto beginTrainingFrame = [&](const TrainingFrame& frame) {
+            FrameRequest request;
+            request.firstSampleIndex = frame.firstSampleIndex;
+            request.passCount = frame.passCount;
+            request.training = true;
+            request.guided = true;
+            request.misWeightedDirectLightFromSampleIndex = misWeightedFrom;
+            backend.beginFrame(request, options.cancel);
+        };
+        // One training iteration's update: Eq. 28-29 (or the exponential refit) on its samples,
+        // then the field goes to the backend (export + upload on the Vulkan path).
+        auto updateField = [&](std::vector<guiding::TrainingSample>& samples, int passesDone) {
             const auto updateStart = std::chrono::steady_clock::now();
-            field->addSamples(iterationSamples);
+            field->addSamples(samples);
             const guiding::FieldUpdateReport report = field->update();
             guidingStats.updateSeconds +=
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - updateStart)
                     .count();
-            guidingStats.trainingSamples += iterationSamples.size();
+            guidingStats.trainingSamples += samples.size();
             guidingStats.rejectedSamples += report.rejected.total();
-            guidingStats.trainingPasses = done;
+            guidingStats.trainingPasses = passesDone;
             ++guidingStats.trainingIterations;
             const auto uploadStart = std::chrono::steady_clock::now();
             backend.setGuiding(setup);
             guidingStats.uploadSeconds +=
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - uploadStart)
                     .count();
+            samples.clear();
+        };
+
+        std::vector<guiding::TrainingSample> iterationSamples, completedIteration;
+        const auto framesStart = std::chrono::steady_clock::now();
+        double deviceSeconds = 0.0;
+        if (!frames.empty()) {
+            if (cancelled()) {
+                stats.cancelled = true;
+            } else {
+                beginTrainingFrame(frames[0]);
+            }
+        }
+        for (size_t f = 0; f < frames.size() && !stats.cancelled; ++f) {
+            FrameResult frame = backend.finishFrame();
+            total += frame.counters;
+            deviceSeconds += frame.deviceSeconds;
+            guidingStats.droppedTrainingSamples += frame.droppedTrainingSamples;
+            nextSampleIndex += uint32_t(frame.passesCompleted);
+            iterationSamples.insert(iterationSamples.end(), frame.trainingSamples.begin(),
+                                    frame.trainingSamples.end());
+            if (frame.passesCompleted > 0 && options.onProgress) {
+                RenderProgress progress;
+                progress.training = true;
+                progress.passesDone = int(frames[f].firstSampleIndex) + frame.passesCompleted;
+                progress.passesTotal = trainingPasses;
+                progress.elapsedSeconds = elapsedSeconds();
+                options.onProgress(progress);
+            }
+            if (frame.passesCompleted < frames[f].passCount) {
+                stats.cancelled = true;  // the unfinished iteration is not used
+                break;
+            }
+            const int iterationEnd = frames[f].iterationEndPasses;
+            if (iterationEnd > 0) completedIteration.swap(iterationSamples);
+            const bool more = f + 1 < frames.size();
+            if (more && cancelled()) stats.cancelled = true;
+            if (overlap) {
+                // The device renders the next frame (with the field it has) while the CPU
+                // fits the iteration that just finished.
+                if (more && !stats.cancelled) beginTrainingFrame(frames[f + 1]);
+                if (iterationEnd > 0) updateField(completedIteration, iterationEnd);
+            } else {
+                if (iterationEnd > 0) updateField(completedIteration, iterationEnd);
+                if (more && !stats.cancelled) beginTrainingFrame(frames[f + 1]);
+            }
+        }
+        if (backend.supportsAsyncFrames() && deviceSeconds > 0.0) {
+            guidingStats.trainingFrameSeconds = deviceSeconds;
+            guidingStats.deviceIdleSeconds = std::max(
+                0.0, std::chrono::duration<double>(std::chrono::steady_clock::now() - framesStart)
+                             .count() -
+                         deviceSeconds);
         }
         guidingStats.trainingSeconds = elapsedSeconds();
         summarizeField(*field, &guidingStats);

@@ -242,5 +242,75 @@ TEST(RenderSession, InvalidOptionsAreRefusedBeforeAnyFrame) {
     EXPECT_TRUE(backend.requests.empty());
 }
 
+// A backend with asynchronous frames: records the order in which the schedule starts frames,
+// waits for them and hands over the field.
+class AsyncScriptedBackend : public ScriptedBackend {
+public:
+    std::vector<std::string> events;
+    bool supportsAsyncFrames() const override { return true; }
+    void beginFrame(const FrameRequest& request, const std::atomic<bool>* cancel) override {
+        events.push_back("begin " + std::to_string(request.firstSampleIndex));
+        pending_ = renderFrame(request, cancel);
+        pending_.deviceSeconds = 0.001;
+    }
+    FrameResult finishFrame() override {
+        events.push_back("finish");
+        return std::move(pending_);
+    }
+    void setGuiding(const GuidingSetup& setup) override {
+        events.push_back("field");
+        ScriptedBackend::setGuiding(setup);
+    }
+
+private:
+    FrameResult pending_;
+};
+
+TEST(RenderSession, OverlappedTrainingStartsTheNextFrameBeforeTheUpdate) {
+    AsyncScriptedBackend backend;
+    backend.trainingFrameLimit = 4;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.samplesPerPixel = 1;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 12;  // 3 iterations of one frame each
+    options.guiding.samplesPerIteration = 4;
+    options.guiding.overlapTraining = true;
+    const RenderResult overlapped =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    const std::vector<std::string> expected = {
+        "field",   "begin 0", "finish", "begin 4", "field",   "finish", "begin 8",
+        "field",   "finish",  "field"};  // render frames go through renderFrame
+    EXPECT_EQ(backend.events, expected);
+    EXPECT_TRUE(overlapped.stats.guiding.overlapped);
+    EXPECT_EQ(overlapped.stats.guiding.trainingIterations, 3);
+    EXPECT_DOUBLE_EQ(overlapped.stats.guiding.trainingFrameSeconds, 0.003);
+
+    AsyncScriptedBackend sequential;
+    sequential.trainingFrameLimit = 4;
+    options.guiding.overlapTraining = false;
+    const RenderResult inTurn =
+        runRenderSession(scene, options, sequential, std::chrono::steady_clock::now());
+    const std::vector<std::string> inTurnExpected = {
+        "field",   "begin 0", "finish", "field",  "begin 4", "finish", "field",
+        "begin 8", "finish",  "field"};
+    EXPECT_EQ(sequential.events, inTurnExpected);
+    EXPECT_FALSE(inTurn.stats.guiding.overlapped);
+}
+
+TEST(RenderSession, OverlapIsIgnoredByBackendsWithoutAsynchronousFrames) {
+    ScriptedBackend backend;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.samplesPerPixel = 1;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 8;
+    options.guiding.overlapTraining = true;
+    const RenderResult result =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    EXPECT_FALSE(result.stats.guiding.overlapped);
+    EXPECT_EQ(result.stats.guiding.trainingIterations, 2);
+}
+
 }  // namespace
 }  // namespace pg::test
