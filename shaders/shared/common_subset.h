@@ -86,7 +86,13 @@ const float kPgPi = 3.14159265358979323846f;
 const float kPgInvPi = 0.31830988618379067154f;
 const float kPgInv4Pi = 0.07957747154594766788f;
 const float kPgFloatMax = 3.402823466e+38f;
+// GLSL wants a constant expression for a global const, which uintBitsToFloat is not (glslang:
+// "global const initializers must be constant"); glslang folds 1.0f / 0.0f to +inf (0x1p+128).
+#ifdef __cplusplus
 const float kPgInfinity = uintBitsToFloat(0x7F800000u);
+#else
+const float kPgInfinity = 1.0f / 0.0f;
+#endif
 
 PG_FN float pgSqr(float x) { return x * x; }
 
