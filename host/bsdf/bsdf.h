@@ -10,6 +10,10 @@
 //  - bsdfSample may return a delta component: then `flags` has BsdfFlags::Specular, f is the
 //    delta weight divided by |cos(wi)|, and pdf is the discrete probability of that choice.
 // One-sided materials (Material::twoSided == false, non-dielectric) are black when wo.z <= 0.
+//
+// The implementation is the shared BSDF code of shaders/shared/bsdf/ (dispatch.h), written once
+// in the common subset of C++ and GLSL: these functions convert the parameters and call it, and
+// the compute shaders run the same source (tests/vulkan/bsdf_consistency_test.cpp).
 #pragma once
 
 #include <cstdint>

@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "host/bsdf/fresnel.h"
+#include "shaders/shared/bsdf/rough_coating.h"
+#include "shaders/shared/bsdf_layout.h"
 
 namespace pg {
 namespace {
@@ -54,6 +56,21 @@ TEST(RoughCoatingTables, ViewExposesTheNodesTheLookupInterpolates) {
     EXPECT_FLOAT_EQ(
         roughCoatingInternalReflectance(view.sqrtAlphaMin * view.sqrtAlphaMin, view.etaMin),
         view.internalReflectance[0]);
+}
+
+TEST(RoughCoatingTables, FlatDataIsWhatTheSharedAccessorAndTheViewRead) {
+    // The buffer the shaders get (binding PG_BINDING_ROUGH_COATING_TABLE) is the C++ table.
+    const std::span<const float> data = roughCoatingTableData();
+    ASSERT_EQ(data.size(), size_t(PG_ROUGH_COATING_TABLE_SIZE));
+    const RoughCoatingTableView view = roughCoatingTableView();
+    EXPECT_EQ(view.reflectance, data.data());
+    EXPECT_EQ(view.internalReflectance, data.data() + PG_ROUGH_COATING_INTERNAL_OFFSET);
+    EXPECT_EQ(view.cosineNodes * view.sqrtAlphaNodes * view.etaNodes,
+              PG_ROUGH_COATING_REFLECTANCE_COUNT);
+    for (size_t i = 0; i < data.size(); ++i) {
+        ASSERT_EQ(pg_shared::pgRoughCoatingTable(uint32_t(i)), data[i]) << i;
+        ASSERT_TRUE(data[i] >= 0.0f && data[i] <= 1.0f) << i;
+    }
 }
 
 }  // namespace
