@@ -93,7 +93,9 @@ struct FieldUpdateReport {
 };
 
 // Which implementation of the mixture kernels (warp, cosine/BSDF products, pdf) a query uses
-// (results agree within 1e-6 rel.).
+// (results agree within 1e-6 rel.): Simd = the dispatching kernels of vmm_math.h, i.e. those of
+// activeSimdLevel() (vmm_simd_level.h; SimdLevel::Scalar makes them the scalar references);
+// ScalarReference = always the *Scalar functions.
 enum class MixtureKernels { Simd, ScalarReference };
 
 // The guiding distribution at one point: the region's mixture warped to the point (Eq. 31-32),

@@ -10,6 +10,7 @@
 #include "guiding/fit_estep_kernel.h"
 #include "guiding/vmf_lobe.h"
 #include "guiding/vmm_simd.h"
+#include "guiding/vmm_simd_level.h"
 
 namespace guiding {
 namespace estep_detail {
@@ -214,11 +215,12 @@ void expectationStepSse(const VMFMixture& mixture, const PreparedBatch& batch,
 
 void expectationStep(const VMFMixture& mixture, const PreparedBatch& batch,
                      EStepResult& result) {
-    if (cpuSupportsAvx2()) {
-        expectationStepAvx2(mixture, batch, result);
-    } else {
-        expectationStepSse(mixture, batch, result);
+    switch (activeSimdLevel()) {
+        case SimdLevel::Scalar: expectationStepScalar(mixture, batch, result); return;
+        case SimdLevel::Avx2: expectationStepAvx2(mixture, batch, result); return;
+        case SimdLevel::Sse4: break;
     }
+    expectationStepSse(mixture, batch, result);
 }
 
 }  // namespace guiding

@@ -40,7 +40,8 @@ void expectationStepSse(const VMFMixture& mixture, const PreparedBatch& batch,
 void expectationStepAvx2(const VMFMixture& mixture, const PreparedBatch& batch,
                          EStepResult& result);
 
-// The kernel the fit uses: AVX2 when the CPU has it, else SSE4.1.
+// The kernel the fit uses: that of activeSimdLevel() (vmm_simd_level.h: by default AVX2 when
+// the CPU has it, else SSE4.1; SimdLevel::Scalar calls expectationStepScalar).
 void expectationStep(const VMFMixture& mixture, const PreparedBatch& batch,
                      EStepResult& result);
 

@@ -7,6 +7,7 @@
 
 #include "guiding/sphere_utils.h"
 #include "guiding/vmm_simd.h"
+#include "guiding/vmm_simd_level.h"
 
 namespace guiding {
 
@@ -78,14 +79,29 @@ struct SimdDispatch {
     BsdfProductFunction bsdfProduct;
 };
 
+// warpMixtureScalar in the form of the SIMD warp kernels.
+void warpMixtureScalarInto(const VMFMixture& mixture, glm::vec3 referencePoint,
+                           glm::vec3 queryPoint, VMFMixture& warped) {
+    warped = warpMixtureScalar(mixture, referencePoint, queryPoint);
+}
+
+// The kernels of the active SIMD level (vmm_simd_level.h); Scalar is the *Scalar references.
+// Avx2 is only ever active on a CPU with AVX2 and FMA (setSimdLevel refuses it otherwise).
 const SimdDispatch& simdDispatch() {
-    static const SimdDispatch dispatch =
-        cpuSupportsAvx2()
-            ? SimdDispatch{&mixtureLobePdfsSimd<8>, &mixturePdfSimd<8>, &warpMixtureSimd<8>,
-                           &productWithCosineSimd<8>, &productWithBsdfApproximationSimd<8>}
-            : SimdDispatch{&mixtureLobePdfsSimd<4>, &mixturePdfSimd<4>, &warpMixtureSimd<4>,
-                           &productWithCosineSimd<4>, &productWithBsdfApproximationSimd<4>};
-    return dispatch;
+    static const SimdDispatch scalar{&mixtureLobePdfsScalar, &mixturePdfScalar,
+                                     &warpMixtureScalarInto, &productWithCosineScalar,
+                                     &productWithBsdfApproximationScalar};
+    static const SimdDispatch sse{&mixtureLobePdfsSimd<4>, &mixturePdfSimd<4>, &warpMixtureSimd<4>,
+                                  &productWithCosineSimd<4>, &productWithBsdfApproximationSimd<4>};
+    static const SimdDispatch avx2{&mixtureLobePdfsSimd<8>, &mixturePdfSimd<8>,
+                                   &warpMixtureSimd<8>, &productWithCosineSimd<8>,
+                                   &productWithBsdfApproximationSimd<8>};
+    switch (activeSimdLevel()) {
+        case SimdLevel::Scalar: return scalar;
+        case SimdLevel::Avx2: return avx2;
+        case SimdLevel::Sse4: break;
+    }
+    return sse;
 }
 
 // The clamped-cosine lobe around `normal` (renormalised), weight 1 or `weight`.

@@ -84,7 +84,8 @@ template <> void productLanesSimd<8>(const VMFMixture&, const ProductFactor&, Pr
 
 // The complete products of vmm_math.h (productWithCosine, productWithBsdfApproximation: the
 // same semantics and fallbacks) with the lane kernels of one width; defined in vmm_math.cpp,
-// which dispatches to the widest one the CPU supports. Width 8 only if cpuSupportsAvx2().
+// which dispatches to the active SIMD level (vmm_simd_level.h). Width 8 only if
+// cpuSupportsAvx2().
 template <int Width>
 VMFMixture productWithCosineSimd(const VMFMixture& mixture, glm::vec3 normal);
 template <int Width>
