@@ -10,6 +10,18 @@
 //   GuidingRegion       regions[header.regionCount]
 //   GuidingLobe         lobes[header.lobeCount]    region r owns lobes[firstLobe, firstLobe+lobeCount)
 //
+// Descriptor bindings in the path-tracing megakernel's set 0 (the guiding range 25-29), declared
+// by shaders/include/guiding_field.glsl and bound by host/vulkan/guiding_field_buffers.h. Each
+// array is read through a uniform texel buffer over the very bytes of the structs below (on
+// lavapipe a lookup = walk + load + warp + pdf ran ~4x faster through texelFetch than through
+// storage buffers, tests/vulkan/guiding_consistency_test.cpp prints both; guiding_field.glsl
+// declares storage buffers instead with GUIDING_FIELD_STORAGE_BUFFERS):
+//   HEADER   uniform buffer (std140 = this layout): GuidingFieldHeader
+//   NODES    RGBA32UI texels, GUIDING_NODE_TEXELS per GuidingKdNode (split position as bits)
+//   REGIONS  RGBA32UI texels, GUIDING_REGION_TEXELS per GuidingRegion (reference point as bits)
+//   LOBES    RGBA32F texels, GUIDING_LOBE_TEXELS per GuidingLobe
+//   29       free
+//
 // Tree walk: node = 0; while (nodes[node].axis != GUIDING_NODE_LEAF) node = nodes[node].payload +
 // (point[axis] < splitPosition ? 0 : 1); the leaf's payload is its region index.
 // Warping (Eq. 32): the lobe mean at point x is normalize(p + mu * d - x) for a finite distance d,
@@ -29,6 +41,13 @@ using vec4 = glm::vec4;
 #endif
 
 #define GUIDING_LAYOUT_VERSION 1
+#define GUIDING_FIELD_HEADER_BINDING 25
+#define GUIDING_FIELD_NODES_BINDING 26
+#define GUIDING_FIELD_REGIONS_BINDING 27
+#define GUIDING_FIELD_LOBES_BINDING 28
+#define GUIDING_NODE_TEXELS 1
+#define GUIDING_REGION_TEXELS 2
+#define GUIDING_LOBE_TEXELS 2
 #define GUIDING_MAX_LOBES 32
 #define GUIDING_NODE_LEAF 3u
 // GuidingRegion.flags
