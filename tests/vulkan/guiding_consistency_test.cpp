@@ -269,5 +269,99 @@ TEST_F(GuidingConsistencyTest, KdTreeLookupMatchesTheField) {
     }
 }
 
+// The buffers start as the empty field (nothing guided); uploads that outgrow the capacity
+// recreate the buffers (upload returns true) and a rebound set sees the new field.
+TEST_F(GuidingConsistencyTest, FieldBuffersStartEmptyAndGrow) {
+    GuidingFieldBuffers buffers(context());
+    EXPECT_EQ(buffers.header().nodeCount, 1u);
+    EXPECT_EQ(buffers.header().regionCount, 1u);
+    ComputePipelineDescription description;
+    description.shader = "tests/guiding_kdtree_lookup.comp";
+    description.bindings = {{GUIDING_TEST_POINTS_BINDING, DescriptorKind::StorageBuffer},
+                            {GUIDING_TEST_LOOKUPS_BINDING, DescriptorKind::StorageBuffer}};
+    for (const PipelineBinding& binding : GuidingFieldBuffers::pipelineBindings())
+        description.bindings.push_back(binding);
+    description.pushConstantSize = sizeof(GuidingTestPush);
+    ComputePipeline pipeline(context(), description);
+    const std::vector<GuidingTestPoint> points = {
+        {glm::vec4(0.5f, 0.5f, 0.5f, 0.0f), glm::vec4(0.0f, 0.0f, 1.0f, 0.0f)},
+        {glm::vec4(-1e6f, 3.0f, 0.0f, 0.0f), glm::vec4(1.0f, 0.0f, 0.0f, 0.0f)}};
+    VulkanBuffer input(context(), points.size() * sizeof(GuidingTestPoint), kStorage, VulkanMemoryKind::HostUpload);
+    input.uploadValues<GuidingTestPoint>(points);
+    VulkanBuffer output(context(), points.size() * sizeof(GuidingTestLookup), kStorage,
+                        VulkanMemoryKind::HostReadback);
+    auto lookUp = [&](DescriptorSet& set) {
+        CommandStream stream(context());
+        stream.dispatch(pipeline, set, GuidingTestPush{uint32_t(points.size())}, 1);
+        stream.computeToHostBarrier();
+        stream.submitAndWait();
+        return output.downloadValues<GuidingTestLookup>(points.size());
+    };
+    {
+        DescriptorSet set(pipeline);
+        set.bindBuffer(GUIDING_TEST_POINTS_BINDING, input).bindBuffer(GUIDING_TEST_LOOKUPS_BINDING, output);
+        buffers.bind(set);
+        for (const GuidingTestLookup& lookup : lookUp(set)) {
+            EXPECT_EQ(lookup.guided, 0u);
+            EXPECT_EQ(lookup.leafNode, 0u);
+            EXPECT_EQ(lookup.region, 0u);
+        }
+    }
+    // A field with lobes everywhere: the arrays outgrow their one-element capacity.
+    std::vector<MixtureCase> cases = makeMixtureCases(40, 3);
+    for (MixtureCase& c : cases) c.valid = true;
+    guiding::FieldExport exported = exportCases(cases);
+    ASSERT_GT(exported.header.lobeCount, 1u);
+    EXPECT_TRUE(buffers.upload(exported));
+    EXPECT_FALSE(buffers.upload(exported));  // same size: the buffers are kept
+    EXPECT_EQ(buffers.header().regionCount, 40u);
+    DescriptorSet set(pipeline);
+    set.bindBuffer(GUIDING_TEST_POINTS_BINDING, input).bindBuffer(GUIDING_TEST_LOOKUPS_BINDING, output);
+    buffers.bind(set);
+    const std::vector<GuidingTestLookup> got = lookUp(set);
+    for (size_t i = 0; i < points.size(); ++i) {
+        const glm::vec3 p(points[i].position);
+        pg_shared::PgVmfMixture mixture;
+        ASSERT_TRUE(guiding::exportedDistribution(exported, p, mixture));
+        EXPECT_EQ(got[i].guided, 1u);
+        EXPECT_EQ(got[i].region, 0u);  // exportCases: one leaf, region 0
+        const float want = pg_shared::pgMixturePdf(mixture, glm::vec3(points[i].direction));
+        EXPECT_NEAR(got[i].pdf, want, 1e-4f * want + 1e-7f) << i;
+    }
+}
+
+// validateFieldExport names what is wrong; upload refuses such an export.
+TEST(GuidingFieldExportValidation, InvalidExportsAreRefused) {
+    const std::vector<MixtureCase> cases = makeMixtureCases(3, 8);
+    const guiding::FieldExport valid = exportCases(cases);
+    EXPECT_EQ(validateFieldExport(valid), "");
+    auto problem = [&](auto change) {
+        guiding::FieldExport broken = valid;
+        change(broken);
+        return validateFieldExport(broken);
+    };
+    EXPECT_NE(problem([](guiding::FieldExport& e) { e.header.layoutVersion = 99; }).find("layout version 99"),
+              std::string::npos);
+    EXPECT_NE(problem([](guiding::FieldExport& e) { e.header.lobeCount += 1; }).find("lobeCount"),
+              std::string::npos);
+    EXPECT_NE(problem([](guiding::FieldExport& e) { e.nodes[0].payload = 7; }).find("region 7"),
+              std::string::npos);
+    EXPECT_NE(problem([](guiding::FieldExport& e) { e.nodes[0].axis = 5; }).find("axis 5"),
+              std::string::npos);
+    EXPECT_NE(problem([](guiding::FieldExport& e) {
+                  e.nodes[0] = {0u, 0.5f, 0u, 0u};  // an inner node pointing at itself
+              }).find("node 0 (inner)"),
+              std::string::npos);
+    EXPECT_NE(problem([](guiding::FieldExport& e) { e.regions[2].firstLobe = 1000; }).find("region 2"),
+              std::string::npos);
+    EXPECT_NE(problem([](guiding::FieldExport& e) { e.regions[1].lobeCount = 33; }).find("33 lobes"),
+              std::string::npos);
+    EXPECT_NE(problem([](guiding::FieldExport& e) {
+                  e.nodes.clear();
+                  e.header.nodeCount = 0;
+              }).find("at least one node"),
+              std::string::npos);
+}
+
 }  // namespace
 }  // namespace pg::vk
