@@ -1,8 +1,9 @@
 // The descriptor set 0 of one ComputePipeline: which buffer or buffer view each binding sees.
 // Bindings are written with vkUpdateDescriptorSets as they are set and may be rewritten between
 // frames. A set must not be rewritten while a recording that binds it is not yet submitted
-// (the spec invalidates such a command buffer): bind*() refuses that. Sets that differ per
-// frame are simply several DescriptorSet objects (up to the pipeline's maxDescriptorSets).
+// (the spec invalidates such a command buffer): bind*() refuses that for the command stream
+// that recorded the set last. Sets that differ within one frame are simply several
+// DescriptorSet objects (up to the pipeline's maxDescriptorSets).
 #pragma once
 
 #include <cstdint>

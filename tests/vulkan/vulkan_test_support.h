@@ -61,9 +61,11 @@ struct SharedVulkanContext {
     bool attempted = false;
 };
 
-inline SharedVulkanContext& sharedVulkanContext() {
+// The shared context; create == false: only if a test has made it already (nothing is made at
+// the end of a program whose tests never asked for it).
+inline SharedVulkanContext& sharedVulkanContext(bool create = true) {
     static SharedVulkanContext shared;
-    if (!shared.attempted) {
+    if (create && !shared.attempted) {
         shared.attempted = true;
         try {
             VulkanContextOptions options = testContextOptions();
@@ -81,7 +83,7 @@ inline SharedVulkanContext& sharedVulkanContext() {
 class SharedVulkanEnvironment : public ::testing::Environment {
 public:
     void TearDown() override {
-        SharedVulkanContext& shared = sharedVulkanContext();
+        SharedVulkanContext& shared = sharedVulkanContext(/*create=*/false);
         if (!shared.context) return;
         shared.log->clear();
         shared.context.reset();
