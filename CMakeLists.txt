@@ -110,8 +110,10 @@ if(PG_BUILD_TESTS)
         if(PG_TOOL_TARGETS)
           add_dependencies(${area}_tests ${PG_TOOL_TARGETS})
         endif()
+        # LABELS: `ctest -L vulkan` selects one area (tools/setup.sh runs the Vulkan tests of the
+        # sanitizer build with their own environment).
         gtest_discover_tests(${area}_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-          DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+          DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${area})
       endif()
     endif()
   endforeach()

@@ -48,6 +48,17 @@ build() {
   cmake --build "$build_dir" --parallel "$jobs"
 }
 
+# The lavapipe driver and the Khronos validation layer as installed by the packages above
+# (space-separated paths; empty when missing), for LD_PRELOAD in the sanitizer run.
+vulkan_sanitizer_preload() {
+  local libraries=() entry path
+  for entry in mesa-vulkan-drivers:libvulkan_lvp.so vulkan-validationlayers:libVkLayer_khronos_validation.so; do
+    path="$(dpkg -L "${entry%%:*}" 2>/dev/null | grep -m1 "/${entry#*:}\$" || true)"
+    [ -n "$path" ] && libraries+=("$path")
+  done
+  echo "${libraries[*]}"
+}
+
 # Runs ctest in $1, appending its output to $summary_log for the closing line.
 run_ctest() {
   (cd "$1" && ctest --output-on-failure --parallel "$jobs" "${@:2}") 2>&1 | tee -a "$summary_log"
@@ -58,6 +69,9 @@ run_ctest() {
 run_all_tests() {
   summary_log="$(mktemp)"
   local status=0
+  # The packages above include a Vulkan driver (lavapipe), so the Vulkan tests must run here:
+  # with this set they fail instead of skipping when no device can be created.
+  export PG_REQUIRE_VULKAN="${PG_REQUIRE_VULKAN:-1}"
   echo "== Release tests" >&2
   run_ctest "$build_dir" "$@" || status=1
   if [ "${PG_SKIP_SANITIZERS:-0}" != 1 ]; then
@@ -67,7 +81,14 @@ run_all_tests() {
       -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPG_SANITIZE=ON >/dev/null
     cmake --build "$asan_dir" --parallel "$jobs"
     ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1" \
-      run_ctest "$asan_dir" "$@" || status=1
+      run_ctest "$asan_dir" -LE '^vulkan$' "$@" || status=1
+    # The Vulkan tests: the loader dlcloses the driver and the validation layer in
+    # vkDestroyInstance, after which LeakSanitizer can neither see what their globals still
+    # reference nor name their frames; preloading keeps them mapped until exit, and
+    # tools/lsan.supp suppresses the validation layer's own leak (nothing of ours).
+    LD_PRELOAD="$(vulkan_sanitizer_preload)" LSAN_OPTIONS="suppressions=$root/tools/lsan.supp" \
+      ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1" \
+      run_ctest "$asan_dir" -L '^vulkan$' "$@" || status=1
     echo "== Fuzz targets over their corpora (regression)" >&2
     PG_FUZZ_BUILD_DIR="${PG_FUZZ_BUILD_DIR:-$root/build-fuzz}" \
       bash "$root/tools/run_fuzzers.sh" regression 2>&1 | tee -a "$summary_log" || status=1
