@@ -26,31 +26,36 @@ struct EmbreeRate {
     uint64_t found = 0;
 };
 
+// Replays `rays` through Embree on `threads` threads, whole passes until at least
+// `minimumSeconds` and `minimumPasses` passed; the rates are those of the fastest pass (the
+// device rate is its fastest pass too, so both are the least disturbed by other processes).
 EmbreeRate embreeRate(const EmbreeScene& embree, const std::vector<RecordedRay>& rays, int threads,
-                      double minimumSeconds) {
+                      double minimumSeconds, uint32_t minimumPasses) {
     EmbreeRate rate;
     if (rays.empty()) return rate;
     constexpr size_t kChunk = 4096;
     const int64_t chunks = int64_t((rays.size() + kChunk - 1) / kChunk);
     std::vector<uint64_t> perThread(size_t(threads), 0);
-    uint64_t traced = 0;
-    const auto start = std::chrono::steady_clock::now();
-    const double cpuStart = processCpuTimeSeconds();
-    double elapsed = 0.0;
-    do {
+    double elapsed = 0.0, fastest = 0.0, leastCpu = 0.0;
+    for (uint32_t pass = 0; pass < minimumPasses || elapsed < minimumSeconds; ++pass) {
         std::fill(perThread.begin(), perThread.end(), 0);
+        const auto start = std::chrono::steady_clock::now();
+        const double cpuStart = processCpuTimeSeconds();
         parallelFor(chunks, threads, [&](int64_t chunk, int thread) {
             const size_t begin = size_t(chunk) * kChunk;
             perThread[size_t(thread)] +=
                 traceRecordedRays(embree, rays, begin, std::min(rays.size(), begin + kChunk));
         });
-        traced += rays.size();
-        elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    } while (elapsed < minimumSeconds);
-    const double cpuSeconds = processCpuTimeSeconds() - cpuStart;
+        const double cpuSeconds = processCpuTimeSeconds() - cpuStart;
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        elapsed += seconds;
+        fastest = pass == 0 ? seconds : std::min(fastest, seconds);
+        leastCpu = pass == 0 ? cpuSeconds : std::min(leastCpu, cpuSeconds);
+    }
     for (uint64_t count : perThread) rate.found += count;
-    rate.raysPerSecond = double(traced) / elapsed;
-    rate.raysPerCpuSecond = cpuSeconds > 0.0 ? double(traced) / cpuSeconds : 0.0;
+    rate.raysPerSecond = fastest > 0.0 ? double(rays.size()) / fastest : 0.0;
+    rate.raysPerCpuSecond = leastCpu > 0.0 ? double(rays.size()) / leastCpu : 0.0;
     return rate;
 }
 
@@ -87,7 +92,8 @@ std::vector<BvhBenchmarkRow> runBvhBenchmark(VulkanContext& context, const Scene
     const EmbreeScene embree(scene);
     std::vector<EmbreeRate> embreeRates;
     for (const RaySet& set : sets)
-        embreeRates.push_back(embreeRate(embree, set.rays, config.embreeThreads, config.minimumSeconds));
+        embreeRates.push_back(embreeRate(embree, set.rays, config.embreeThreads,
+                                         config.minimumSeconds, config.devicePasses));
     std::vector<BvhBenchmarkVariant> variants = config.variants;
     if (variants.empty()) variants.push_back({});
     std::vector<BvhBenchmarkRow> rows;

@@ -33,8 +33,9 @@ struct BvhBenchmarkConfig {
     size_t incoherentRays = 1 << 18;
     bool pathTracerRays = true;     // record the CPU path tracer's first pass at the same size
     int embreeThreads = 2;          // Embree's replay threads (the device has as many cores)
-    double minimumSeconds = 0.3;    // each Embree rate is measured over at least this long
-    uint32_t devicePasses = 3;      // the device rate is the fastest of this many passes
+    double minimumSeconds = 0.3;    // Embree passes over each ray set take at least this long
+    uint32_t devicePasses = 5;      // both rates are those of the fastest of (at least) this many
+                                    // passes over the ray set
     std::vector<BvhBenchmarkVariant> variants;  // empty: one default variant
 };
 
@@ -45,10 +46,11 @@ struct BvhBenchmarkRow {
     uint32_t triangles = 0, nodes = 0;
     double buildSeconds = 0.0;         // the builder's wall time
     double sahCost = 0.0;
-    double deviceRaysPerSecond = 0.0;  // device time (timestamps)
-    double embreeRaysPerSecond = 0.0;  // wall time, embreeThreads threads
-    // Per second of this process's CPU time (all threads; lavapipe runs in the process): less
-    // sensitive to other processes on the machine. Times the thread count for a comparable rate.
+    double deviceRaysPerSecond = 0.0;  // device time (timestamps) of the fastest pass
+    double embreeRaysPerSecond = 0.0;  // wall time of the fastest pass, embreeThreads threads
+    // Per second of this process's CPU time (all threads; lavapipe runs in the process), of the
+    // pass that used the least: less sensitive to other processes on the machine; times the
+    // thread count for a rate comparable with the wall-time ones.
     double deviceRaysPerCpuSecond = 0.0, embreeRaysPerCpuSecond = 0.0;
     uint64_t deviceFound = 0, embreeFound = 0;  // hits + occluded (the same rays: should agree)
 };

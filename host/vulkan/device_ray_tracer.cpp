@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -21,14 +22,11 @@ using bvh_layout::BvhTraceRay;
 using bvh_layout::PgHit;
 
 double DeviceTraceTiming::raysPerSecond() const {
-    if (timestamped && minimumPassSeconds > 0.0) return double(raysPerPass) / minimumPassSeconds;
-    if (!timestamped && wallSeconds > 0.0 && passes > 0)
-        return double(raysPerPass) * passes / wallSeconds;
-    return 0.0;
+    return minimumPassSeconds > 0.0 ? double(raysPerPass) / minimumPassSeconds : 0.0;
 }
 
 double DeviceTraceTiming::raysPerCpuSecond() const {
-    return processCpuSeconds > 0.0 ? double(raysPerPass) * passes / processCpuSeconds : 0.0;
+    return minimumPassCpuSeconds > 0.0 ? double(raysPerPass) / minimumPassCpuSeconds : 0.0;
 }
 
 double processCpuTimeSeconds() {
@@ -141,35 +139,29 @@ DeviceTraceTiming DeviceRayTracer::traceTimed(const std::vector<RecordedRay>& ra
         recordPass(warmUp, uint32_t(rays.size()));
         warmUp.submitAndWait();
     }
-    CommandStream stream(context_, passes + 1);
-    stream.writeTimestamp("start");
+    CommandStream stream(context_, 2);
+    timing.timestamped = stream.timestampsAvailable();
+    double total = 0.0;
     for (uint32_t pass = 0; pass < passes; ++pass) {
-        if (pass > 0) stream.computeToComputeBarrier();  // every pass writes the same hits
+        stream.writeTimestamp("start");
         recordPass(stream, uint32_t(rays.size()));
-        stream.writeTimestamp("pass " + std::to_string(pass));
+        stream.writeTimestamp("end");
+        const auto start = std::chrono::steady_clock::now();
+        const double cpuStart = processCpuTimeSeconds();
+        stream.submitAndWait();
+        const double cpuSeconds = processCpuTimeSeconds() - cpuStart;
+        const double wallSeconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const std::optional<double> deviceSeconds = stream.secondsBetween("start", "end");
+        if (!deviceSeconds) timing.timestamped = false;
+        const double seconds = deviceSeconds.value_or(wallSeconds);
+        total += seconds;
+        timing.wallSeconds += wallSeconds;
+        timing.minimumPassSeconds = pass == 0 ? seconds : std::min(timing.minimumPassSeconds, seconds);
+        timing.minimumPassCpuSeconds =
+            pass == 0 ? cpuSeconds : std::min(timing.minimumPassCpuSeconds, cpuSeconds);
     }
-    const auto start = std::chrono::steady_clock::now();
-    const double cpuStart = processCpuTimeSeconds();
-    stream.submitAndWait();
-    timing.processCpuSeconds = processCpuTimeSeconds() - cpuStart;
-    timing.wallSeconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const std::vector<TimestampResult>& stamps = stream.timestamps();
-    timing.timestamped = stream.timestampsAvailable() && stamps.size() == passes + 1;
-    if (timing.timestamped) {
-        double total = 0.0, minimum = 0.0;
-        for (uint32_t pass = 0; pass < passes; ++pass) {
-            if (!stamps[pass].seconds || !stamps[pass + 1].seconds) {
-                timing.timestamped = false;
-                break;
-            }
-            const double seconds = *stamps[pass + 1].seconds - *stamps[pass].seconds;
-            total += seconds;
-            minimum = pass == 0 ? seconds : std::min(minimum, seconds);
-        }
-        timing.minimumPassSeconds = minimum;
-        timing.meanPassSeconds = total / passes;
-    }
+    timing.meanPassSeconds = total / passes;
     return timing;
 }
 

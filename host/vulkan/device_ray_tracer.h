@@ -45,18 +45,18 @@ struct DeviceRayResult {
 struct DeviceTraceTiming {
     uint64_t raysPerPass = 0;
     uint32_t passes = 0;
-    // Device time of the fastest pass and the mean over passes (timestamps; 0 when the queue
-    // has none), and the wall time of the whole submit.
+    // Device time of the fastest pass and the mean over passes (timestamps; wall time of the
+    // submit where the queue has none), and the wall time of all passes' submits.
     double minimumPassSeconds = 0.0;
     double meanPassSeconds = 0.0;
     double wallSeconds = 0.0;
-    // CPU time of this process during the submit (all threads): on a CPU device (lavapipe) the
-    // device's own work, less sensitive than wall time to other processes sharing the cores.
-    double processCpuSeconds = 0.0;
-    bool timestamped = false;
-    // raysPerPass / minimumPassSeconds (or per pass of wall time without timestamps).
+    // The least CPU time of this process (all threads) during one pass's submit: on a CPU device
+    // (lavapipe) the device's own work, less sensitive than wall time to other processes.
+    double minimumPassCpuSeconds = 0.0;
+    bool timestamped = false;  // every pass had device timestamps
+    // raysPerPass / minimumPassSeconds.
     double raysPerSecond() const;
-    // raysPerPass * passes / processCpuSeconds.
+    // raysPerPass / minimumPassCpuSeconds.
     double raysPerCpuSecond() const;
 };
 
@@ -78,7 +78,7 @@ public:
     std::vector<DeviceRayResult> trace(const std::vector<RecordedRay>& rays);
 
     // Traces `rays` once untimed (the first dispatch compiles the pipeline on lavapipe), then
-    // `passes` times in one submit with a timestamp after each pass.
+    // `passes` times, one submit each, timed by timestamps around the pass.
     DeviceTraceTiming traceTimed(const std::vector<RecordedRay>& rays, uint32_t passes);
 
     const DeviceRayTracerOptions& options() const { return options_; }

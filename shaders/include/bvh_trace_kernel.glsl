@@ -26,13 +26,11 @@ void main() {
     if (gl_GlobalInvocationID.x >= push.rayCount) return;
     const uint index = push.firstRay + gl_GlobalInvocationID.x;
     const BvhTraceRay ray = rays[index];
+    // One traversal for both kinds (pgTrace), as a path tracer mixing them per lane would.
+    const bool occlusion = (ray.flags & PG_BVH_TRACE_OCCLUSION) != 0u;
     PgHit hit;
-    if ((ray.flags & PG_BVH_TRACE_OCCLUSION) != 0u) {
-        const bool occluded = pgTraceOccluded(ray.origin, ray.direction, ray.tMin, ray.tMax);
-        hit = PgHit(0.0f, 0.0f, 0.0f, occluded ? 0u : PG_BVH_NO_TRIANGLE);
-    } else {
-        pgTraceClosest(ray.origin, ray.direction, ray.tMin, ray.tMax, hit);
-    }
+    const bool found = pgTrace(ray.origin, ray.direction, ray.tMin, ray.tMax, occlusion, hit);
+    if (occlusion) hit = PgHit(0.0f, 0.0f, 0.0f, found ? 0u : PG_BVH_NO_TRIANGLE);
     hits[index] = hit;
 }
 
