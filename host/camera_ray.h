@@ -1,10 +1,13 @@
 // Primary rays of the perspective pinhole camera (scenes/scene.h Camera: Mitsuba convention,
-// camera space looks along +z, +y up, +x towards the image's LEFT).
+// camera space looks along +z, +y up, +x towards the image's LEFT). The ray arithmetic is
+// shaders/shared/camera_shared.h's, on the SceneCamera record this class fills; the shaders read
+// the same record (host/vulkan/device_scene.h copies camera()).
 #pragma once
 
 #include <glm/glm.hpp>
 
 #include "scenes/scene.h"
+#include "shaders/shared/camera_shared.h"
 
 namespace pg {
 
@@ -22,13 +25,12 @@ public:
     // The ray through film position `filmPosition` (pixels; (0, 0) is the top-left corner of
     // the image, (width, height) the bottom-right). tMin is the near clip plane's distance.
     Ray generate(glm::vec2 filmPosition) const;
+    // The camera as the shaders see it: origin, the columns of the camera-to-world rotation,
+    // the half-angle tangents (from Camera::fieldOfView), near clip and film size.
+    const pg_shared::SceneCamera& camera() const { return camera_; }
 
 private:
-    glm::mat3 cameraToWorldLinear_;
-    glm::vec3 origin_;
-    float tanHalfX_, tanHalfY_;
-    float nearClip_;
-    float width_, height_;
+    pg_shared::SceneCamera camera_{};
 };
 
 }  // namespace pg

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "shaders/shared/filter_shared.h"
+
 namespace pg {
 namespace {
 
@@ -61,10 +63,9 @@ float filterWeight1D(FilterType type, float radius, float gaussianStddev, float 
 float sampleFilter1D(FilterType type, float radius, float gaussianStddev, float u) {
     switch (type) {
         case FilterType::Box:
-            return radius * (2.0f * u - 1.0f);
+            return pg_shared::pgSampleBoxFilter1D(radius, u);
         case FilterType::Tent:
-            if (u < 0.5f) return radius * (std::sqrt(2.0f * u) - 1.0f);
-            return radius * (1.0f - std::sqrt(2.0f - 2.0f * u));
+            return pg_shared::pgSampleTentFilter1D(radius, u);
         case FilterType::Gaussian:
             return sampleTruncatedGaussian(radius, gaussianStddev, u);
     }

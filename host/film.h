@@ -20,7 +20,8 @@ namespace pg {
 float filterWeight1D(FilterType type, float radius, float gaussianStddev, float x);
 
 // One axis offset in (-radius, radius) distributed proportionally to filterWeight1D, by
-// inverting the CDF (closed form for box and tent, safeguarded Newton for the Gaussian). Pure.
+// inverting the CDF (closed form for box and tent, shaders/shared/filter_shared.h's, and
+// safeguarded Newton in double precision for the Gaussian). Pure.
 float sampleFilter1D(FilterType type, float radius, float gaussianStddev, float u);
 
 // sampleFilter1D for one film, fast: for the Gaussian a table of the inverse CDF gives the
@@ -32,6 +33,15 @@ public:
     float sample1D(float u) const;
     // Offset of a camera sample from the pixel centre, in pixels.
     glm::vec2 sampleOffset(glm::vec2 u) const { return glm::vec2(sample1D(u.x), sample1D(u.y)); }
+
+    // What the Vulkan path uploads (host/vulkan/device_scene.h): the filter and, for the
+    // Gaussian, the inverse-CDF table of tableSize() + 1 values x(u = i / tableSize()) that
+    // brackets and starts the Newton solve (empty for box and tent).
+    FilterType type() const { return type_; }
+    float radius() const { return radius_; }
+    float gaussianStddev() const { return stddev_; }
+    static constexpr int tableSize() { return kTableSize; }
+    const std::vector<float>& inverseCdfTable() const { return inverseCdf_; }
 
 private:
     static constexpr int kTableSize = 256;

@@ -9,22 +9,22 @@
 
 #include "host/ray_offset.h"
 #include "scenes/scene.h"
+#include "shaders/shared/shading_frame.h"
 
 namespace pg {
 
 // Orthonormal frame with n as z axis (Duff et al. 2017, "Building an Orthonormal Basis,
-// Revisited": branch on the sign only, continuous elsewhere).
+// Revisited": branch on the sign only, continuous elsewhere); the C++ face of
+// shaders/shared/shading_frame.h, which the shaders use.
 struct ShadingFrame {
     glm::vec3 s{1, 0, 0}, t{0, 1, 0}, n{0, 0, 1};
 
     static ShadingFrame fromNormal(const glm::vec3& n) {
+        const pg_shared::ShadingFrame shared = pg_shared::pgShadingFrameFromNormal(n);
         ShadingFrame frame;
-        const float sign = std::copysign(1.0f, n.z);
-        const float a = -1.0f / (sign + n.z);
-        const float b = n.x * n.y * a;
-        frame.s = glm::vec3(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x);
-        frame.t = glm::vec3(b, sign + n.y * n.y * a, -n.y);
-        frame.n = n;
+        frame.s = shared.s;
+        frame.t = shared.t;
+        frame.n = shared.n;
         return frame;
     }
     glm::vec3 toLocal(const glm::vec3& w) const {
@@ -44,7 +44,8 @@ struct SurfaceInteraction {
 
 // The surface point at barycentrics (1 - b1 - b2, b1, b2) of triangle `triangleIndex` of
 // `scene.meshes[meshIndex]` (indices must be valid). The position is recomputed from the
-// vertices, not from the ray, so its error bound is the triangle's (ray_offset.h).
+// vertices, not from the ray, so its error bound is the triangle's (ray_offset.h). The
+// interpolation is shaders/shared/surface_shared.h's, which the shaders run on the same data.
 SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
                                          uint32_t triangleIndex, float b1, float b2);
 

@@ -6,22 +6,14 @@
 #include <vector>
 
 #include "host/sampling.h"
+#include "shaders/shared/light_math_shared.h"
+#include "shaders/shared/texture_shared.h"
 
 namespace pg {
 
-glm::vec2 envmapDirectionToUv(const glm::vec3& d) {
-    float u = std::atan2(d.x, -d.z) * (0.5f * kInvPi);
-    float v = safeAcos(d.y) * kInvPi;
-    u = u - std::floor(u);
-    return glm::vec2(std::min(u, 0x1.fffffep-1f), std::min(v, 0x1.fffffep-1f));
-}
+glm::vec2 envmapDirectionToUv(const glm::vec3& d) { return pg_shared::pgEnvmapDirectionToUv(d); }
 
-glm::vec3 envmapUvToDirection(glm::vec2 uv) {
-    const float theta = kPi * uv.y;
-    const float phi = 2.0f * kPi * uv.x;  // = atan2(d.x, -d.z) (mod 2 pi)
-    const float sinTheta = std::sin(theta);
-    return glm::vec3(sinTheta * std::sin(phi), std::cos(theta), -sinTheta * std::cos(phi));
-}
+glm::vec3 envmapUvToDirection(glm::vec2 uv) { return pg_shared::pgEnvmapUvToDirection(uv); }
 
 EnvironmentMap::EnvironmentMap(const Image& image, float scale, const glm::mat4& toWorld)
     : image_(&image), scale_(scale) {
@@ -60,33 +52,23 @@ EnvironmentMap::EnvironmentMap(const Image& image, float scale, const glm::mat4&
 
 Rgb EnvironmentMap::lookup(glm::vec2 uv) const {
     // Bilinear between pixel centres; u wraps around, v clamps at the poles.
-    const int width = image_->width, height = image_->height;
-    const float fx = uv.x * float(width) - 0.5f;
-    const float fy = uv.y * float(height) - 0.5f;
-    const float x0f = std::floor(fx), y0f = std::floor(fy);
-    const float tx = fx - x0f, ty = fy - y0f;
-    const int x0 = int(x0f), y0 = int(y0f);
-    const int xa = ((x0 % width) + width) % width;
-    const int xb = (((x0 + 1) % width) + width) % width;
-    const int ya = std::clamp(y0, 0, height - 1);
-    const int yb = std::clamp(y0 + 1, 0, height - 1);
-    const Rgb top = (1.0f - tx) * image_->at(xa, ya) + tx * image_->at(xb, ya);
-    const Rgb bottom = (1.0f - tx) * image_->at(xa, yb) + tx * image_->at(xb, yb);
-    return ((1.0f - ty) * top + ty * bottom) * scale_;
+    return pg_shared::pgEnvironmentImageLookup(image_->rgb.data(), 0, image_->width, image_->height,
+                                               scale_, uv);
+}
+
+glm::vec3 EnvironmentMap::toLocal(const glm::vec3& direction) const {
+    return pg_shared::pgRotateDirection(worldToLocal_[0], worldToLocal_[1], worldToLocal_[2], direction);
 }
 
 Rgb EnvironmentMap::radiance(const glm::vec3& direction) const {
-    const glm::vec3 local = glm::normalize(worldToLocal_ * direction);
+    const glm::vec3 local = toLocal(direction);
     return lookup(envmapDirectionToUv(local));
 }
 
 float EnvironmentMap::pdf(const glm::vec3& direction) const {
-    const glm::vec3 local = glm::normalize(worldToLocal_ * direction);
-    const glm::vec2 uv = envmapDirectionToUv(local);
-    const float sinTheta = safeSqrt(1.0f - local.y * local.y);
-    if (sinTheta <= 0.0f) return 0.0f;
+    const glm::vec3 local = toLocal(direction);
     // Jacobian of (u, v) -> direction: d omega = 2 pi^2 sin(theta) du dv.
-    return distribution_.pdf(uv) / (2.0f * kPi * kPi * sinTheta);
+    return pg_shared::pgEnvmapSolidAnglePdf(distribution_.pdf(envmapDirectionToUv(local)), local.y);
 }
 
 Rgb EnvironmentMap::sample(glm::vec2 u, glm::vec3* direction, float* pdf) const {
@@ -94,7 +76,7 @@ Rgb EnvironmentMap::sample(glm::vec2 u, glm::vec3* direction, float* pdf) const 
     const glm::vec2 uv = distribution_.sample(u, &uvDensity);
     const glm::vec3 local = envmapUvToDirection(uv);
     const float sinTheta = std::sin(kPi * uv.y);
-    *direction = glm::normalize(localToWorld_ * local);
+    *direction = pg_shared::pgRotateDirection(localToWorld_[0], localToWorld_[1], localToWorld_[2], local);
     if (sinTheta <= 0.0f || uvDensity <= 0.0f) {
         *pdf = 0.0f;
         return Rgb(0.0f);

@@ -13,7 +13,8 @@
 
 namespace pg {
 
-// Pure conversions between local directions and image coordinates in [0, 1)^2.
+// Pure conversions between local directions and image coordinates in [0, 1)^2 (shaders/shared/
+// light_math_shared.h, which the shaders use too; so are the lookup and the pdf's Jacobian).
 glm::vec2 envmapDirectionToUv(const glm::vec3& localDirection);
 glm::vec3 envmapUvToDirection(glm::vec2 uv);
 
@@ -33,8 +34,17 @@ public:
     // Radiance averaged over the sphere of directions (for the light's power).
     Rgb averageRadiance() const { return averageRadiance_; }
 
+    // What the Vulkan path uploads (host/vulkan/device_scene.h).
+    const Image& image() const { return *image_; }
+    float scale() const { return scale_; }
+    const glm::mat3& localToWorld() const { return localToWorld_; }
+    const glm::mat3& worldToLocal() const { return worldToLocal_; }
+    const PiecewiseConstant2D& distribution() const { return distribution_; }
+
 private:
     Rgb lookup(glm::vec2 uv) const;
+    // World direction -> unit local direction (shaders/shared/light_math_shared.h).
+    glm::vec3 toLocal(const glm::vec3& direction) const;
     const Image* image_;
     float scale_;
     glm::mat3 localToWorld_;

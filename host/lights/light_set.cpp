@@ -33,10 +33,8 @@ float spotSolidAngleWeight(float cutoffRadians, float beamWidthRadians) {
 }  // namespace
 
 float spotFalloff(float cosTheta, float cutoffRadians, float beamWidthRadians) {
-    if (cosTheta <= std::cos(cutoffRadians)) return 0.0f;
-    if (cosTheta >= std::cos(beamWidthRadians)) return 1.0f;
-    return std::clamp((cutoffRadians - safeAcos(cosTheta)) / (cutoffRadians - beamWidthRadians),
-                      0.0f, 1.0f);
+    return pg_shared::pgSpotFalloff(cosTheta, std::cos(cutoffRadians), std::cos(beamWidthRadians),
+                                    cutoffRadians, beamWidthRadians);
 }
 
 LightSet::LightSet(const Scene& scene, glm::vec3 sceneCenter, float sceneRadius)
@@ -163,7 +161,7 @@ bool LightSet::sample(const glm::vec3& reference, float uSelect, float uTriangle
             const float cosLight = std::abs(glm::dot(onLight.geometricNormal, sample.wi));
             if (!(cosLight > 0.0f)) return false;
             sample.value = areaRadiance(lightIndex, onLight, -sample.wi);
-            sample.pdf = selectionPdf * distanceSquared / (cosLight * light.area);
+            sample.pdf = pg_shared::pgAreaSolidAnglePdf(selectionPdf, distanceSquared, cosLight, light.area);
             sample.pointOnLight = onLight.position;
             sample.lightNormal = onLight.geometricNormal;
             sample.lightHasSurface = true;
@@ -223,8 +221,8 @@ float LightSet::areaPdf(int lightIndex, const glm::vec3& reference,
     if (!(distanceSquared > 0.0f)) return 0.0f;
     const float cosLight =
         std::abs(glm::dot(hit.geometricNormal, toLight)) / std::sqrt(distanceSquared);
-    if (!(cosLight > 0.0f)) return 0.0f;
-    return selectionProbability(lightIndex) * distanceSquared / (cosLight * light.area);
+    return pg_shared::pgAreaSolidAnglePdf(selectionProbability(lightIndex), distanceSquared, cosLight,
+                                          light.area);
 }
 
 Rgb LightSet::environmentRadiance(int lightIndex, const glm::vec3& direction) const {

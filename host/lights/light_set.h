@@ -25,8 +25,18 @@
 #include "host/lights/environment_map.h"
 #include "host/lights/piecewise_constant.h"
 #include "scenes/scene.h"
+#include "shaders/shared/light_math_shared.h"
 
 namespace pg {
+
+// The shared light code (shaders/shared/light_math_shared.h) takes the same integers.
+static_assert(uint32_t(EmitterType::Area) == PG_LIGHT_AREA);
+static_assert(uint32_t(EmitterType::Point) == PG_LIGHT_POINT);
+static_assert(uint32_t(EmitterType::Spot) == PG_LIGHT_SPOT);
+static_assert(uint32_t(EmitterType::Constant) == PG_LIGHT_CONSTANT);
+static_assert(uint32_t(EmitterType::Envmap) == PG_LIGHT_ENVMAP);
+static_assert(uint32_t(EmitterType::Directional) == PG_LIGHT_DIRECTIONAL);
+static_assert(uint32_t(kEmitterTypeCount) == PG_LIGHT_TYPE_COUNT);
 
 // One emitter, flattened: the fields its type uses are set, the rest keep their defaults.
 struct Light {
@@ -48,19 +58,14 @@ struct Light {
     int environmentMap = -1;
 };
 
-// Mitsuba's spot falloff for the cosine of the angle to the beam axis. Pure.
+// Mitsuba's spot falloff for the cosine of the angle to the beam axis (shaders/shared/
+// light_math_shared.h pgSpotFalloff). Pure.
 float spotFalloff(float cosTheta, float cutoffRadians, float beamWidthRadians);
 
 // Is the light a delta distribution (cannot be hit by a ray; no MIS)?
-inline bool isDeltaLight(EmitterType type) {
-    return type == EmitterType::Point || type == EmitterType::Spot ||
-           type == EmitterType::Directional;
-}
+inline bool isDeltaLight(EmitterType type) { return pg_shared::pgIsDeltaLight(uint32_t(type)); }
 // Does the light sit at infinity (shadow rays are unbounded)?
-inline bool isInfiniteLight(EmitterType type) {
-    return type == EmitterType::Constant || type == EmitterType::Envmap ||
-           type == EmitterType::Directional;
-}
+inline bool isInfiniteLight(EmitterType type) { return pg_shared::pgIsInfiniteLight(uint32_t(type)); }
 
 // A direction towards a light chosen by LightSet::sample, and what arrives along it.
 struct LightSample {
@@ -117,6 +122,17 @@ public:
     // Solid-angle density with which sample() produces `direction` from light `lightIndex`
     // (selection probability included).
     float environmentPdf(int lightIndex, const glm::vec3& direction) const;
+
+    // What the Vulkan path uploads (host/vulkan/device_scene.h): the light selection by power,
+    // the area lights' triangle distributions (index: Light::triangleDistribution) and the
+    // environment maps (index: Light::environmentMap).
+    const PiecewiseConstant1D& selectionDistribution() const { return selection_; }
+    const PiecewiseConstant1D& triangleDistribution(int distributionIndex) const {
+        return triangleDistributions_[size_t(distributionIndex)];
+    }
+    const EnvironmentMap& environmentMap(int mapIndex) const {
+        return *environmentMaps_[size_t(mapIndex)];
+    }
 
 private:
     const Scene* scene_;

@@ -5,75 +5,73 @@
 #include <stdexcept>
 #include <string>
 
+#include "shaders/shared/piecewise_constant_shared.h"
+
 namespace pg {
 
-PiecewiseConstant1D::PiecewiseConstant1D(std::vector<float> values) : values_(std::move(values)) {
-    if (values_.empty()) throw std::invalid_argument("PiecewiseConstant1D: no bins");
+PiecewiseConstant1D::PiecewiseConstant1D(std::vector<float> values) {
+    if (values.empty()) throw std::invalid_argument("PiecewiseConstant1D: no bins");
     double sum = 0.0;
-    for (size_t i = 0; i < values_.size(); ++i) {
-        if (!std::isfinite(values_[i]) || values_[i] < 0.0f) {
+    for (size_t i = 0; i < values.size(); ++i) {
+        if (!std::isfinite(values[i]) || values[i] < 0.0f) {
             throw std::invalid_argument("PiecewiseConstant1D: bin " + std::to_string(i) +
-                                        " has weight " + std::to_string(values_[i]) +
+                                        " has weight " + std::to_string(values[i]) +
                                         " (must be finite and >= 0)");
         }
-        sum += values_[i];
+        sum += values[i];
     }
-    const size_t n = values_.size();
+    const size_t n = values.size();
+    count_ = int(n);
     integral_ = float(sum / double(n));
     if (sum == 0.0) {
-        std::fill(values_.begin(), values_.end(), 1.0f);
+        std::fill(values.begin(), values.end(), 1.0f);
         sum = double(n);
     }
     normalizer_ = float(double(n) / sum);
-    cdf_.resize(n + 1);
-    cdf_[0] = 0.0f;
+    table_ = std::move(values);
+    table_.resize(2 * n + 1);
+    float* cdf = table_.data() + n;
+    cdf[0] = 0.0f;
     double running = 0.0;
     for (size_t i = 0; i < n; ++i) {
-        running += values_[i];
-        cdf_[i + 1] = float(running / sum);
+        running += table_[i];
+        cdf[i + 1] = float(running / sum);
     }
-    cdf_[n] = 1.0f;
+    cdf[n] = 1.0f;
+}
+
+pg_shared::SceneDistribution PiecewiseConstant1D::record(uint32_t offset) const {
+    pg_shared::SceneDistribution distribution;
+    distribution.offset = offset;
+    distribution.count = uint32_t(count_);
+    distribution.integral = integral_;
+    distribution.normalizer = normalizer_;
+    return distribution;
 }
 
 float PiecewiseConstant1D::discreteProbability(int index) const {
-    if (index < 0 || index >= size()) return 0.0f;
-    return cdf_[size_t(index) + 1] - cdf_[size_t(index)];
+    return pg_shared::pgDistributionDiscreteProbability(table_.data(), record(0), index);
 }
 
 float PiecewiseConstant1D::pdf(float x) const {
-    if (!(x >= 0.0f && x < 1.0f)) return 0.0f;
-    const int bin = std::min(int(x * float(size())), size() - 1);
-    return values_[size_t(bin)] * normalizer_;
-}
-
-int PiecewiseConstant1D::findBin(float u) const {
-    // The bin o with cdf[o] <= u < cdf[o + 1]; never a bin of zero width.
-    const auto after = std::upper_bound(cdf_.begin(), cdf_.end(), u);
-    const int bin = int(after - cdf_.begin()) - 1;
-    return std::clamp(bin, 0, size() - 1);
+    return pg_shared::pgDistributionPdf(table_.data(), record(0), x);
 }
 
 int PiecewiseConstant1D::sampleDiscrete(float u, float* probability, float* remapped) const {
-    const int bin = findBin(u);
-    const float width = cdf_[size_t(bin) + 1] - cdf_[size_t(bin)];
+    float width = 0.0f, within = 0.0f;
+    const int bin = pg_shared::pgDistributionSampleDiscrete(table_.data(), record(0), u, width, within);
     if (probability != nullptr) *probability = width;
-    if (remapped != nullptr) {
-        *remapped = width > 0.0f ? std::min((u - cdf_[size_t(bin)]) / width, 0x1.fffffep-1f) : 0.0f;
-    }
+    if (remapped != nullptr) *remapped = within;
     return bin;
 }
 
 float PiecewiseConstant1D::sampleContinuous(float u, float* density, int* bin) const {
-    const int index = findBin(u);
-    const float width = cdf_[size_t(index) + 1] - cdf_[size_t(index)];
-    float within = width > 0.0f ? (u - cdf_[size_t(index)]) / width : 0.0f;
-    within = std::clamp(within, 0.0f, 0x1.fffffep-1f);
-    if (density != nullptr) *density = values_[size_t(index)] * normalizer_;
+    float binDensity = 0.0f;
+    int index = 0;
+    const float x = pg_shared::pgDistributionSampleContinuous(table_.data(), record(0), u,
+                                                              binDensity, index);
+    if (density != nullptr) *density = binDensity;
     if (bin != nullptr) *bin = index;
-    // Keep x inside the chosen bin despite rounding, so that pdf(x) reports this bin's density.
-    float x = std::min((float(index) + within) / float(size()), 0x1.fffffep-1f);
-    while (x > 0.0f && int(x * float(size())) > index) x = std::nextafter(x, 0.0f);
-    while (x < 1.0f && int(x * float(size())) < index) x = std::nextafter(x, 1.0f);
     return x;
 }
 

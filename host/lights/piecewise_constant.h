@@ -1,12 +1,16 @@
 // Piecewise-constant distributions on [0, 1) and [0, 1)^2, sampled by CDF inversion: light
 // selection (discrete), the triangles of an area light (discrete) and environment maps (2D).
-// Pure data + pure functions, so the Vulkan path can upload the same tables.
+// Pure data + pure functions, so the Vulkan path can upload the same tables: the sampling
+// arithmetic is shaders/shared/piecewise_constant_shared.h's, which the shaders run on the very
+// same tables (host/vulkan/device_scene.cpp copies table()).
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include <glm/glm.hpp>
+
+#include "shaders/shared/scene_layout.h"
 
 namespace pg {
 
@@ -17,7 +21,7 @@ public:
     // When all are zero the distribution is uniform and integral() is 0.
     explicit PiecewiseConstant1D(std::vector<float> values);
 
-    int size() const { return int(values_.size()); }
+    int size() const { return count_; }
     // Mean of the bin weights over [0, 1) (sum / n); 0 when all weights are zero.
     float integral() const { return integral_; }
     // Probability of bin `index` in sampleDiscrete.
@@ -32,12 +36,18 @@ public:
     // it and `bin` (optional) the bin.
     float sampleContinuous(float u, float* density, int* bin = nullptr) const;
 
+    // The table the shared functions read: the n bin weights (uniform 1 when all inputs were
+    // zero), then the n + 1 CDF values cdf[0] = 0 <= ... <= cdf[n] = 1.
+    const std::vector<float>& table() const { return table_; }
+    // The record of this distribution for a copy of table() placed at `offset` of a larger
+    // table (the scene's distribution buffer).
+    pg_shared::SceneDistribution record(uint32_t offset) const;
+
 private:
-    int findBin(float u) const;
-    std::vector<float> values_;  // bin weights (uniform 1 when all inputs were zero)
-    std::vector<float> cdf_;     // n + 1 entries, cdf_[0] = 0, cdf_[n] = 1
+    std::vector<float> table_;  // weights, then CDF (see table())
+    int count_ = 0;
     float integral_ = 0.0f;
-    float normalizer_ = 1.0f;    // 1 / mean of values_
+    float normalizer_ = 1.0f;   // 1 / mean of the stored weights
 };
 
 // Density over [0, 1)^2 proportional to a width x height table (row-major, row y covers
@@ -55,6 +65,10 @@ public:
     float pdf(glm::vec2 p) const;
     // A point with density pdf(point), written to `density`.
     glm::vec2 sample(glm::vec2 u, float* density) const;
+
+    // The rows' conditionals and the marginal over rows (the Vulkan path uploads them).
+    const PiecewiseConstant1D& conditional(int row) const { return conditionals_[size_t(row)]; }
+    const PiecewiseConstant1D& marginal() const { return marginal_; }
 
 private:
     int width_ = 0, height_ = 0;

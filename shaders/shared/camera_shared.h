@@ -1,0 +1,44 @@
+// Primary rays of the perspective pinhole camera, written once for both backends (host/
+// camera_ray.cpp CameraRayGenerator fills a SceneCamera and calls pgCameraRayThrough; the
+// shaders read the same record from the scene header). Mitsuba's convention (scenes/scene.h
+// Camera): camera space looks along +z, +y is up, +x points to the image's LEFT.
+#ifndef PG_SHADERS_SHARED_CAMERA_SHARED_H
+#define PG_SHADERS_SHARED_CAMERA_SHARED_H
+
+#include "shaders/shared/common_subset.h"
+#include "shaders/shared/precise_math.h"
+#include "shaders/shared/scene_layout.h"
+
+PG_SHARED_BEGIN
+
+struct CameraRay {
+    vec3 origin;
+    vec3 direction;  // unit
+    float tMin;      // distance of the near clip plane along the ray
+};
+
+// The ray through film position `filmPosition` in pixels ((0, 0): top-left corner of the image,
+// (width, height): bottom-right).
+PG_FN CameraRay pgCameraRayThrough(SceneCamera camera, vec2 filmPosition) {
+    // Normalised device coordinates: x in [-1, 1] left to right, y in [-1, 1] top to bottom.
+    const float ndcX = 2.0f * filmPosition.x / camera.filmWidth - 1.0f;
+    const float ndcY = 2.0f * filmPosition.y / camera.filmHeight - 1.0f;
+    // Camera +x is the image's left, camera +y is up.
+    const vec3 cameraDirection =
+        pgNormalize3(vec3(-ndcX * camera.tanHalfFovX, -ndcY * camera.tanHalfFovY, 1.0f));
+    PG_PRECISE vec3 worldDirection = camera.cameraToWorldX * cameraDirection.x +
+                                     camera.cameraToWorldY * cameraDirection.y +
+                                     camera.cameraToWorldZ * cameraDirection.z;
+    const float worldLength = pgLength3(worldDirection);
+    CameraRay ray;
+    ray.origin = camera.origin;
+    ray.direction = worldDirection / worldLength;
+    // The near clip plane is at camera-space z = nearClip.
+    PG_PRECISE float tMin = camera.nearClip / cameraDirection.z * worldLength;
+    ray.tMin = tMin;
+    return ray;
+}
+
+PG_SHARED_END
+
+#endif  // PG_SHADERS_SHARED_CAMERA_SHARED_H

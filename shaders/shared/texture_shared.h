@@ -1,0 +1,115 @@
+// RGB texture lookups, written once for both backends: scenes/texture.cpp (evalTexture) and the
+// environment map (host/lights/environment_map.cpp) call these on a Scene's images, the shaders on
+// the scene's pixel buffer (shaders/include/scene_access.glsl). Images are linear RGB floats, rows
+// top to bottom, 3 floats per pixel.
+//
+// Pixel access (the accessor pattern): the functions read pixels only through
+// pgImagePixel(firstFloat, width, x, y), which returns the RGB of pixel (x, y) of the image whose
+// pixels start at float `firstFloat` of the pixel table.
+//   GLSL: the including shader defines `vec3 pgImagePixel(uint firstFloat, int width, int x,
+//         int y)` before including this header; PG_IMAGE_TABLE_PARAM/ARG are empty.
+//   C++:  every function takes the table as its first argument (`const float* pixels`).
+#ifndef PG_SHADERS_SHARED_TEXTURE_SHARED_H
+#define PG_SHADERS_SHARED_TEXTURE_SHARED_H
+
+#include "shaders/shared/common_subset.h"
+#include "shaders/shared/precise_math.h"
+#include "shaders/shared/scene_layout.h"
+
+#ifdef __cplusplus
+#define PG_IMAGE_TABLE_PARAM const float *imagePixels,
+#define PG_IMAGE_TABLE_ARG imagePixels,
+#else
+#define PG_IMAGE_TABLE_PARAM
+#define PG_IMAGE_TABLE_ARG
+#endif
+
+PG_SHARED_BEGIN
+
+#ifdef __cplusplus
+PG_FN vec3 pgImagePixel(const float* pixels, uint firstFloat, int width, int x, int y) {
+    const uint index = firstFloat + 3u * (uint(y) * uint(width) + uint(x));
+    return vec3(pixels[index], pixels[index + 1u], pixels[index + 2u]);
+}
+#endif
+
+// Integer texel coordinate i of an axis of `size` texels under wrapMode (PG_TEXTURE_WRAP_*).
+PG_FN int pgWrapTexelCoordinate(int i, int size, uint wrapMode) {
+    if (wrapMode == PG_TEXTURE_WRAP_CLAMP) return clamp(i, 0, size - 1);
+    if (wrapMode == PG_TEXTURE_WRAP_MIRROR) {
+        const int period = 2 * size;
+        const int m = pgPositiveModulo(i, period);
+        return m < size ? m : period - 1 - m;
+    }
+    return pgPositiveModulo(i, size);
+}
+
+// Mitsuba's checkerboard at transformed coordinates st: true (color0) where floor(2u) + floor(2v)
+// is even.
+PG_FN bool pgCheckerboardIsColor0(vec2 st) {
+    const float fu = st.x - floor(st.x);
+    const float fv = st.y - floor(st.y);
+    return (fu > 0.5f) == (fv > 0.5f);
+}
+
+// The bitmap of width x height pixels starting at `firstFloat`, at transformed coordinates uv
+// (Mitsuba: v = 0 is the bottom row), nearest or bilinear (filterMode: PG_TEXTURE_FILTER_*) with
+// wrapMode (PG_TEXTURE_WRAP_*).
+// Black for an empty image or non-finite coordinates.
+PG_FN vec3 pgBitmapLookup(PG_IMAGE_TABLE_PARAM uint firstFloat, int width, int height,
+                          uint filterMode, uint wrapMode, vec2 uv) {
+    if (width <= 0 || height <= 0) return vec3(0.0f);
+    PG_PRECISE float x = uv.x * float(width);
+    PG_PRECISE float y = (1.0f - uv.y) * float(height);
+    if (!pgIsFinite(x) || !pgIsFinite(y)) return vec3(0.0f);
+    // Keep the integer part in range before converting (uv far outside [0, 1] with Repeat).
+    x = pgFmod(x, float(width) * 2.0f);
+    y = pgFmod(y, float(height) * 2.0f);
+    if (filterMode == PG_TEXTURE_FILTER_NEAREST) {
+        const int ix = pgWrapTexelCoordinate(int(floor(x)), width, wrapMode);
+        const int iy = pgWrapTexelCoordinate(int(floor(y)), height, wrapMode);
+        return pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, ix, iy);
+    }
+    PG_PRECISE float fx = x - 0.5f;
+    PG_PRECISE float fy = y - 0.5f;
+    const int x0 = int(floor(fx));
+    const int y0 = int(floor(fy));
+    PG_PRECISE float tx = fx - float(x0);
+    PG_PRECISE float ty = fy - float(y0);
+    const int xa = pgWrapTexelCoordinate(x0, width, wrapMode);
+    const int xb = pgWrapTexelCoordinate(x0 + 1, width, wrapMode);
+    const int ya = pgWrapTexelCoordinate(y0, height, wrapMode);
+    const int yb = pgWrapTexelCoordinate(y0 + 1, height, wrapMode);
+    const vec3 top = (1.0f - tx) * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xa, ya) +
+                     tx * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xb, ya);
+    const vec3 bottom = (1.0f - tx) * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xa, yb) +
+                        tx * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xb, yb);
+    return (1.0f - ty) * top + ty * bottom;
+}
+
+// A lat-long environment image at uv in [0, 1)^2: bilinear between pixel centres, u wrapping
+// around, v clamped at the poles (host/lights/environment_map.h), times `scale`.
+PG_FN vec3 pgEnvironmentImageLookup(PG_IMAGE_TABLE_PARAM uint firstFloat, int width, int height,
+                                    float scale, vec2 uv) {
+    PG_PRECISE float fx = uv.x * float(width) - 0.5f;
+    PG_PRECISE float fy = uv.y * float(height) - 0.5f;
+    const float x0f = floor(fx);
+    const float y0f = floor(fy);
+    PG_PRECISE float tx = fx - x0f;
+    PG_PRECISE float ty = fy - y0f;
+    const int x0 = int(x0f);
+    const int y0 = int(y0f);
+    const int xa = pgPositiveModulo(x0, width);
+    const int xb = pgPositiveModulo(x0 + 1, width);
+    const int ya = clamp(y0, 0, height - 1);
+    const int yb = clamp(y0 + 1, 0, height - 1);
+    const vec3 top = (1.0f - tx) * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xa, ya) +
+                     tx * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xb, ya);
+    const vec3 bottom = (1.0f - tx) * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xa, yb) +
+                        tx * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xb, yb);
+    return ((1.0f - ty) * top + ty * bottom) * scale;
+}
+
+PG_SHARED_END
+
+#endif  // PG_SHADERS_SHARED_TEXTURE_SHARED_H
