@@ -1,0 +1,364 @@
+#include "host/vulkan/device_scene.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "host/bsdf/bsdf.h"
+#include "host/camera_ray.h"
+#include "host/film.h"
+#include "host/lights/light_set.h"
+#include "host/scene_bounds.h"
+#include "shaders/shared/bsdf_params.h"
+
+namespace pg {
+namespace {
+
+static_assert(uint32_t(FilterType::Box) == PG_FILTER_BOX);
+static_assert(uint32_t(FilterType::Tent) == PG_FILTER_TENT);
+static_assert(uint32_t(FilterType::Gaussian) == PG_FILTER_GAUSSIAN);
+static_assert(uint32_t(MaterialType::RoughPlastic) == PG_MATERIAL_ROUGH_PLASTIC);
+
+// A size as uint32, or an error naming what overflowed.
+uint32_t checkedCount(size_t count, const std::string& what) {
+    if (count >= size_t(PG_SCENE_NONE)) {
+        throw std::runtime_error("device scene: " + what + " (" + std::to_string(count) +
+                                 ") does not fit the 32-bit indices of the device layout");
+    }
+    return uint32_t(count);
+}
+
+template <class T>
+void append(std::vector<T>& to, const std::vector<T>& from) {
+    to.insert(to.end(), from.begin(), from.end());
+}
+
+// Appends a distribution's table and record; returns its index.
+uint32_t appendDistribution(DeviceSceneData& data, const PiecewiseConstant1D& distribution) {
+    const uint32_t offset = checkedCount(data.distributionData.size(), "distribution floats");
+    append(data.distributionData, distribution.table());
+    data.distributions.push_back(distribution.record(offset));
+    return uint32_t(data.distributions.size() - 1);
+}
+
+pg_shared::SceneTexture constantTexture(Rgb value) {
+    pg_shared::SceneTexture texture{};
+    texture.type = PG_TEXTURE_CONSTANT;
+    texture.image = PG_SCENE_NONE;
+    texture.color0 = value;
+    texture.color1 = value;
+    texture.uvColumn0 = glm::vec2(1.0f, 0.0f);
+    texture.uvColumn1 = glm::vec2(0.0f, 1.0f);
+    return texture;
+}
+
+pg_shared::SceneTexture flattenTexture(const Scene& scene, const Texture& texture) {
+    if (texture.type == TextureType::Constant) return constantTexture(texture.value);
+    // evalTexture: a bitmap without a valid image is black.
+    if (texture.type == TextureType::Bitmap &&
+        (texture.image < 0 || size_t(texture.image) >= scene.images.size())) {
+        return constantTexture(Rgb(0.0f));
+    }
+    pg_shared::SceneTexture flat{};
+    flat.type = uint32_t(texture.type);
+    flat.image = texture.type == TextureType::Bitmap ? uint32_t(texture.image) : PG_SCENE_NONE;
+    flat.filterMode = uint32_t(texture.filter);
+    flat.wrapMode = uint32_t(texture.wrap);
+    flat.color0 = texture.color0;
+    flat.color1 = texture.color1;
+    // evalTexture computes st = uvTransform * (u, v, 1): column j times component j.
+    flat.uvColumn0 = glm::vec2(texture.uvTransform[0][0], texture.uvTransform[0][1]);
+    flat.uvColumn1 = glm::vec2(texture.uvTransform[1][0], texture.uvTransform[1][1]);
+    flat.uvColumn2 = glm::vec2(texture.uvTransform[2][0], texture.uvTransform[2][1]);
+    return flat;
+}
+
+void flattenMeshes(const Scene& scene, const LightSet& lights, DeviceSceneData& data) {
+    uint32_t globalTriangle = 0;
+    for (size_t meshIndex = 0; meshIndex < scene.meshes.size(); ++meshIndex) {
+        const Mesh& mesh = scene.meshes[meshIndex];
+        const std::string what = "mesh " + std::to_string(meshIndex) + " '" + mesh.name + "'";
+        pg_shared::SceneMesh flat{};
+        flat.firstTriangle = PG_SCENE_NONE;
+        flat.firstNormal = PG_SCENE_NONE;
+        flat.firstUv = PG_SCENE_NONE;
+        flat.material = mesh.material >= 0 && size_t(mesh.material) < scene.materials.size()
+                            ? uint32_t(mesh.material)
+                            : PG_SCENE_NONE;
+        const int light = lights.lightOfMesh(uint32_t(meshIndex));
+        flat.light = light >= 0 ? uint32_t(light) : PG_SCENE_NONE;
+        // Only meshes the BVH contains can be hit or sampled: the others keep no attributes.
+        if (!mesh.triangles.empty() && !mesh.positions.empty()) {
+            flat.flags |= PG_MESH_IN_BVH;
+            flat.firstTriangle = globalTriangle;
+            flat.triangleCount = checkedCount(mesh.triangles.size(), what + " triangles");
+            flat.firstVertex = checkedCount(data.positions.size(), what + " first vertex");
+            flat.vertexCount = checkedCount(mesh.positions.size(), what + " vertices");
+            append(data.positions, mesh.positions);
+            if (!mesh.normals.empty()) {
+                flat.flags |= PG_MESH_HAS_NORMALS;
+                flat.firstNormal = checkedCount(data.normals.size(), what + " first normal");
+                append(data.normals, mesh.normals);
+            }
+            if (!mesh.uvs.empty()) {
+                flat.flags |= PG_MESH_HAS_UVS;
+                flat.firstUv = checkedCount(data.uvs.size(), what + " first uv");
+                append(data.uvs, mesh.uvs);
+            }
+            for (const glm::uvec3& triangle : mesh.triangles) {
+                data.triangles.emplace_back(triangle, uint32_t(meshIndex));
+            }
+            globalTriangle = checkedCount(size_t(globalTriangle) + mesh.triangles.size(),
+                                          "global triangles after " + what);
+        } else {
+            flat.firstVertex = checkedCount(data.positions.size(), what + " first vertex");
+        }
+        data.meshes.push_back(flat);
+    }
+}
+
+void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
+    for (const Texture& texture : scene.textures) data.textures.push_back(flattenTexture(scene, texture));
+    // resolveBsdfParams' defaults for empty slots, as two constant textures after the Scene's.
+    const uint32_t defaultHalf = uint32_t(data.textures.size());
+    data.textures.push_back(constantTexture(Rgb(0.5f)));
+    const uint32_t defaultOne = uint32_t(data.textures.size());
+    data.textures.push_back(constantTexture(Rgb(1.0f)));
+    auto slot = [](TextureId id, uint32_t fallback) {
+        return id == kNone ? fallback : uint32_t(id);
+    };
+    for (const Material& material : scene.materials) {
+        // The uv-independent fields exactly as resolveBsdfParams makes them.
+        const BsdfParams params = resolveBsdfParams(scene, material, glm::vec2(0.0f));
+        pg_shared::SceneMaterial flat{};
+        flat.type = uint32_t(params.type);
+        flat.flags = (params.twoSided ? PG_MATERIAL_TWO_SIDED : 0u) |
+                     (params.nonlinear ? PG_MATERIAL_NONLINEAR : 0u);
+        flat.reflectanceTexture = slot(material.reflectance, defaultHalf);
+        flat.specularReflectanceTexture = slot(material.specularReflectance, defaultOne);
+        flat.specularTransmittanceTexture = slot(material.specularTransmittance, defaultOne);
+        flat.eta = params.eta;
+        flat.k = params.k;
+        flat.eta1 = params.eta1;
+        flat.alphaU = params.alphaU;
+        flat.alphaV = params.alphaV;
+        data.materials.push_back(flat);
+    }
+    for (const Image& image : scene.images) {
+        pg_shared::SceneImage flat{};
+        flat.width = uint32_t(std::max(image.width, 0));
+        flat.height = uint32_t(std::max(image.height, 0));
+        flat.firstFloat = checkedCount(data.imagePixels.size(), "image pixels before '" + image.path + "'");
+        append(data.imagePixels, image.rgb);
+        data.images.push_back(flat);
+    }
+}
+
+pg_shared::SceneEnvironmentMap flattenEnvironmentMap(const EnvironmentMap& map, uint32_t image,
+                                                     DeviceSceneData& data) {
+    pg_shared::SceneEnvironmentMap flat{};
+    flat.image = image;
+    flat.scale = map.scale();
+    flat.localToWorld0 = map.localToWorld()[0];
+    flat.localToWorld1 = map.localToWorld()[1];
+    flat.localToWorld2 = map.localToWorld()[2];
+    flat.worldToLocal0 = map.worldToLocal()[0];
+    flat.worldToLocal1 = map.worldToLocal()[1];
+    flat.worldToLocal2 = map.worldToLocal()[2];
+    const PiecewiseConstant2D& distribution = map.distribution();
+    flat.marginal = appendDistribution(data, distribution.marginal());
+    flat.firstConditional = uint32_t(data.distributions.size());
+    for (int row = 0; row < distribution.height(); ++row) {
+        appendDistribution(data, distribution.conditional(row));
+    }
+    return flat;
+}
+
+void flattenLights(const Scene& scene, const LightSet& lights, DeviceSceneData& data) {
+    data.header.lightSelection = PG_SCENE_NONE;
+    if (!lights.empty()) {
+        data.header.lightSelection = appendDistribution(data, lights.selectionDistribution());
+    }
+    for (size_t lightIndex = 0; lightIndex < lights.lights().size(); ++lightIndex) {
+        const Light& light = lights.lights()[lightIndex];
+        pg_shared::SceneLight flat{};
+        flat.type = uint32_t(light.type);
+        flat.flags = light.twoSided ? PG_LIGHT_TWO_SIDED : 0u;
+        flat.mesh = PG_SCENE_NONE;
+        flat.distribution = PG_SCENE_NONE;
+        flat.environmentMap = PG_SCENE_NONE;
+        flat.emission = light.emission;
+        flat.selectionProbability = lights.selectionProbability(int(lightIndex));
+        switch (light.type) {
+            case EmitterType::Area:
+                flat.mesh = light.meshIndex;
+                flat.area = light.area;
+                flat.distribution =
+                    appendDistribution(data, lights.triangleDistribution(light.triangleDistribution));
+                break;
+            case EmitterType::Point:
+                flat.position = light.position;
+                break;
+            case EmitterType::Spot:
+                flat.position = light.position;
+                flat.direction = light.spotFrame.n;
+                flat.cosCutoff = light.cosCutoff;
+                flat.cosBeamWidth = light.cosBeamWidth;
+                flat.cutoffRadians = light.cutoffRadians;
+                flat.beamWidthRadians = light.beamWidthRadians;
+                break;
+            case EmitterType::Constant:
+                break;
+            case EmitterType::Envmap:
+                flat.environmentMap = uint32_t(data.environmentMaps.size());
+                data.environmentMaps.push_back(flattenEnvironmentMap(
+                    lights.environmentMap(light.environmentMap),
+                    uint32_t(scene.emitters[light.emitterIndex].image), data));
+                break;
+            case EmitterType::Directional:
+                flat.direction = light.direction;
+                break;
+        }
+        data.lights.push_back(flat);
+    }
+    for (int lightIndex : lights.environmentLights()) data.environmentLights.push_back(uint32_t(lightIndex));
+}
+
+// What the scene uses: material types and texture kinds of the materials of meshes the BVH
+// holds, light types of the LightSet, attributes of those meshes, the filter.
+pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneData& data) {
+    pg_shared::SceneFeatures features{};
+    auto useTexture = [&](TextureId id) {
+        if (id == kNone) return;
+        const TextureType type = scene.textures[size_t(id)].type;
+        if (type == TextureType::Bitmap) features.flags |= PG_SCENE_FEATURE_BITMAP_TEXTURES;
+        if (type == TextureType::Checkerboard) features.flags |= PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES;
+    };
+    for (size_t meshIndex = 0; meshIndex < data.meshes.size(); ++meshIndex) {
+        const pg_shared::SceneMesh& mesh = data.meshes[meshIndex];
+        if ((mesh.flags & PG_MESH_IN_BVH) == 0u || mesh.material == PG_SCENE_NONE) continue;
+        if ((mesh.flags & PG_MESH_HAS_NORMALS) != 0u) features.flags |= PG_SCENE_FEATURE_SHADING_NORMALS;
+        if ((mesh.flags & PG_MESH_HAS_UVS) != 0u) features.flags |= PG_SCENE_FEATURE_UVS;
+        const Material& material = scene.materials[mesh.material];
+        features.materialTypes |= 1u << uint32_t(material.type);
+        useTexture(material.reflectance);
+        useTexture(material.specularReflectance);
+        useTexture(material.specularTransmittance);
+    }
+    for (const pg_shared::SceneLight& light : data.lights) features.lightTypes |= 1u << light.type;
+    if ((features.lightTypes & (1u << PG_LIGHT_ENVMAP)) != 0u) features.flags |= PG_SCENE_FEATURE_ENVMAP;
+    if (!data.environmentLights.empty()) features.flags |= PG_SCENE_FEATURE_ENVIRONMENT;
+    features.filterType = data.header.pixelFilter.type;
+    return features;
+}
+
+}  // namespace
+
+pg_shared::SceneFilter makeSceneFilter(const FilterSampler& filter) {
+    pg_shared::SceneFilter flat{};
+    flat.type = uint32_t(filter.type());
+    flat.radius = filter.radius();
+    flat.stddev = filter.gaussianStddev();
+    if (filter.type() != FilterType::Gaussian) return flat;
+    flat.tableSize = uint32_t(FilterSampler::tableSize());
+    const double r = filter.radius(), s = filter.gaussianStddev();
+    const double argumentScale = 1.0 / (std::sqrt(2.0) * s);
+    const double erfcScale = s * std::sqrt(0.5 * M_PI);
+    const double weightAtRadius = std::exp(-r * r / (2.0 * s * s));
+    flat.erfcScale = float(erfcScale);
+    flat.erfcArgumentScale = float(argumentScale);
+    flat.erfcAtRadius = float(std::erfc(r * argumentScale));
+    flat.weightAtRadius = float(weightAtRadius);
+    flat.halfMass = float(erfcScale * std::erf(r * argumentScale) - weightAtRadius * r);
+    flat.negativeHalfInverseVariance = float(-1.0 / (2.0 * s * s));
+    return flat;
+}
+
+DeviceSceneData flattenScene(const Scene& scene, const LightSet& lights,
+                             const CameraRayGenerator& camera, const FilterSampler& filter) {
+    DeviceSceneData data;
+    flattenMeshes(scene, lights, data);
+    flattenMaterials(scene, data);
+    flattenLights(scene, lights, data);
+    data.filterTable = filter.inverseCdfTable();
+
+    pg_shared::SceneHeader& header = data.header;
+    header.layoutVersion = PG_SCENE_LAYOUT_VERSION;
+    header.meshCount = checkedCount(data.meshes.size(), "meshes");
+    header.triangleCount = checkedCount(data.triangles.size(), "triangles");
+    header.materialCount = checkedCount(data.materials.size(), "materials");
+    header.textureCount = checkedCount(data.textures.size(), "textures");
+    header.imageCount = checkedCount(data.images.size(), "images");
+    header.lightCount = checkedCount(data.lights.size(), "lights");
+    header.environmentLightCount = checkedCount(data.environmentLights.size(), "environment lights");
+    header.camera = camera.camera();
+    header.pixelFilter = makeSceneFilter(filter);
+    header.features = collectFeatures(scene, data);
+    return data;
+}
+
+DeviceSceneData flattenScene(const Scene& scene, int width, int height) {
+    const SceneBounds bounds = computeSceneBounds(scene);
+    const LightSet lights(scene, bounds.center(), bounds.radius());
+    const CameraRayGenerator camera(scene.camera, width, height);
+    const FilterSampler filter(scene.film);
+    return flattenScene(scene, lights, camera, filter);
+}
+
+std::vector<DeviceSceneTable> deviceSceneTables(const DeviceSceneData& data) {
+    auto table = [](const char* name, uint32_t binding, const auto& values) {
+        return DeviceSceneTable{name, binding, values.empty() ? nullptr : values.data(),
+                                values.size() * sizeof(values[0])};
+    };
+    return {
+        DeviceSceneTable{"header", PG_SCENE_HEADER_BINDING, &data.header, sizeof(data.header)},
+        table("meshes", PG_SCENE_MESHES_BINDING, data.meshes),
+        table("triangles", PG_SCENE_TRIANGLES_BINDING, data.triangles),
+        table("positions", PG_SCENE_POSITIONS_BINDING, data.positions),
+        table("normals", PG_SCENE_NORMALS_BINDING, data.normals),
+        table("uvs", PG_SCENE_UVS_BINDING, data.uvs),
+        table("materials", PG_SCENE_MATERIALS_BINDING, data.materials),
+        table("textures", PG_SCENE_TEXTURES_BINDING, data.textures),
+        table("images", PG_SCENE_IMAGES_BINDING, data.images),
+        table("image pixels", PG_SCENE_IMAGE_PIXELS_BINDING, data.imagePixels),
+        table("lights", PG_SCENE_LIGHTS_BINDING, data.lights),
+        table("environment lights", PG_SCENE_ENVIRONMENT_LIGHTS_BINDING, data.environmentLights),
+        table("distributions", PG_SCENE_DISTRIBUTIONS_BINDING, data.distributions),
+        table("distribution data", PG_SCENE_DISTRIBUTION_DATA_BINDING, data.distributionData),
+        table("environment maps", PG_SCENE_ENVIRONMENT_MAPS_BINDING, data.environmentMaps),
+        table("filter table", PG_SCENE_FILTER_TABLE_BINDING, data.filterTable),
+    };
+}
+
+std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
+    static const char* const kMaterialNames[] = {"diffuse",         "conductor",
+                                                 "roughconductor",  "dielectric",
+                                                 "thindielectric",  "roughdielectric",
+                                                 "plastic",         "roughplastic"};
+    static const char* const kLightNames[] = {"area",     "point",  "spot",
+                                              "constant", "envmap", "directional"};
+    static const char* const kFilterNames[] = {"box", "tent", "gaussian"};
+    auto names = [](uint32_t mask, const char* const* table, uint32_t count) {
+        std::string text;
+        for (uint32_t i = 0; i < count; ++i) {
+            if ((mask & (1u << i)) == 0u) continue;
+            text += (text.empty() ? "" : ", ") + std::string(table[i]);
+        }
+        return text.empty() ? std::string("none") : text;
+    };
+    std::string textures;
+    if (features.flags & PG_SCENE_FEATURE_BITMAP_TEXTURES) textures += "bitmap";
+    if (features.flags & PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES) {
+        textures += (textures.empty() ? "" : ", ") + std::string("checkerboard");
+    }
+    std::string attributes;
+    if (features.flags & PG_SCENE_FEATURE_SHADING_NORMALS) attributes += "normals";
+    if (features.flags & PG_SCENE_FEATURE_UVS) attributes += attributes.empty() ? "uvs" : ", uvs";
+    return "materials " + names(features.materialTypes, kMaterialNames, PG_MATERIAL_TYPE_COUNT) +
+           "; lights " + names(features.lightTypes, kLightNames, PG_LIGHT_TYPE_COUNT) +
+           "; textures " + (textures.empty() ? "constant only" : textures) + "; vertex " +
+           (attributes.empty() ? "positions only" : attributes) + "; filter " +
+           (features.filterType <= PG_FILTER_GAUSSIAN ? kFilterNames[features.filterType] : "?");
+}
+
+}  // namespace pg

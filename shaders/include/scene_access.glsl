@@ -1,0 +1,217 @@
+// The flattened scene in a compute shader (GLSL only; the records and bindings are in
+// shaders/shared/scene_layout.h, the math in the shared headers it pulls in below): buffer
+// declarations at set 0, bindings 0-15, the scene's specialization constants, and the
+// integrator's view of the scene, each the counterpart of a CPU function:
+//
+//   pgSurfaceAtBarycentrics(globalTriangle, b1, b2)  surfaceAtBarycentrics (surface_interaction.h)
+//   pgResolveBsdfParams(material, uv), pgEvalTexture resolveBsdfParams, evalTexture
+//   pgSampleLight(reference, uSelect, uTriangle, uPoint, out sample)  LightSet::sample
+//   pgLightOfMesh, pgAreaRadiance, pgAreaPdf         LightSet::lightOfMesh, areaRadiance, areaPdf
+//   pgEnvironmentLightCount/Index, pgEnvironmentRadiance, pgEnvironmentPdf  LightSet::environment*
+//   pgGenerateCameraRay(filmPosition)                CameraRayGenerator::generate
+//   pgSampleFilterOffset(u)                          FilterSampler::sampleOffset
+//   pgOffsetRayOrigin, pgSpawnShadowSegment(ToPoint) ray_offset.h (shared, bit-identical)
+//
+//   #extension GL_GOOGLE_include_directive : require
+//   #extension GL_EXT_scalar_block_layout : require
+//   #include "shaders/include/scene_access.glsl"
+//
+// Every binding is a readonly scalar storage buffer (host/vulkan/device_scene_buffers.h binds
+// them). Specialization constants (ids in scene_layout.h; defaults: everything on, so an
+// unspecialized pipeline renders any scene) turn off what the scene does not use; `if` tests on
+// them fold to constants when the pipeline is specialized, and the driver drops the dead code.
+#ifndef PG_SHADERS_INCLUDE_SCENE_ACCESS_GLSL
+#define PG_SHADERS_INCLUDE_SCENE_ACCESS_GLSL
+
+#include "shaders/shared/bsdf_params.h"
+#include "shaders/shared/scene_layout.h"
+
+layout(constant_id = PG_SCENE_MATERIAL_TYPES_ID) const uint kSceneMaterialTypes = 0xFFFFFFFFu;
+layout(constant_id = PG_SCENE_LIGHT_TYPES_ID) const uint kSceneLightTypes = 0xFFFFFFFFu;
+layout(constant_id = PG_SCENE_HAS_BITMAP_TEXTURES_ID) const bool kSceneHasBitmapTextures = true;
+layout(constant_id = PG_SCENE_HAS_CHECKERBOARD_TEXTURES_ID) const bool kSceneHasCheckerboardTextures = true;
+layout(constant_id = PG_SCENE_HAS_SHADING_NORMALS_ID) const bool kSceneHasShadingNormals = true;
+layout(constant_id = PG_SCENE_HAS_UVS_ID) const bool kSceneHasUvs = true;
+layout(constant_id = PG_SCENE_HAS_ENVMAP_ID) const bool kSceneHasEnvmap = true;
+// PG_FILTER_* of the film, or any other value: read the type from the header at run time.
+layout(constant_id = PG_SCENE_FILTER_TYPE_ID) const uint kSceneFilterType = 0xFFFFFFFFu;
+
+// (Derived constants use only bitwise operations: glslang emits && and ?: between specialization
+// constants as control flow, which is invalid SPIR-V outside a function.)
+const bool kSceneHasAreaLights = (kSceneLightTypes & (1u << PG_LIGHT_AREA)) != 0u;
+const bool kSceneHasPointLights = (kSceneLightTypes & (1u << PG_LIGHT_POINT)) != 0u;
+const bool kSceneHasSpotLights = (kSceneLightTypes & (1u << PG_LIGHT_SPOT)) != 0u;
+const bool kSceneHasConstantLights = (kSceneLightTypes & (1u << PG_LIGHT_CONSTANT)) != 0u;
+const bool kSceneHasDirectionalLights = (kSceneLightTypes & (1u << PG_LIGHT_DIRECTIONAL)) != 0u;
+
+// Does some mesh use a material of `type` (PG_MATERIAL_*)? For the BSDF dispatch.
+bool pgSceneUsesMaterialType(uint type) { return (kSceneMaterialTypes & (1u << type)) != 0u; }
+
+layout(set = 0, binding = PG_SCENE_HEADER_BINDING, scalar) readonly buffer PgSceneHeaderBlock {
+    SceneHeader pgScene;
+};
+layout(set = 0, binding = PG_SCENE_MESHES_BINDING, scalar) readonly buffer PgSceneMeshBlock {
+    SceneMesh pgSceneMeshes[];
+};
+layout(set = 0, binding = PG_SCENE_TRIANGLES_BINDING, scalar) readonly buffer PgSceneTriangleBlock {
+    uvec4 pgSceneTriangles[];  // xyz: mesh-local vertex indices, w: mesh index
+};
+layout(set = 0, binding = PG_SCENE_POSITIONS_BINDING, scalar) readonly buffer PgScenePositionBlock {
+    vec3 pgScenePositions[];
+};
+layout(set = 0, binding = PG_SCENE_NORMALS_BINDING, scalar) readonly buffer PgSceneNormalBlock {
+    vec3 pgSceneNormals[];
+};
+layout(set = 0, binding = PG_SCENE_UVS_BINDING, scalar) readonly buffer PgSceneUvBlock {
+    vec2 pgSceneUvs[];
+};
+layout(set = 0, binding = PG_SCENE_MATERIALS_BINDING, scalar) readonly buffer PgSceneMaterialBlock {
+    SceneMaterial pgSceneMaterials[];
+};
+layout(set = 0, binding = PG_SCENE_TEXTURES_BINDING, scalar) readonly buffer PgSceneTextureBlock {
+    SceneTexture pgSceneTextures[];
+};
+layout(set = 0, binding = PG_SCENE_IMAGES_BINDING, scalar) readonly buffer PgSceneImageBlock {
+    SceneImage pgSceneImages[];
+};
+layout(set = 0, binding = PG_SCENE_IMAGE_PIXELS_BINDING, scalar) readonly buffer PgScenePixelBlock {
+    float pgSceneImagePixels[];
+};
+layout(set = 0, binding = PG_SCENE_LIGHTS_BINDING, scalar) readonly buffer PgSceneLightBlock {
+    SceneLight pgSceneLights[];
+};
+layout(set = 0, binding = PG_SCENE_ENVIRONMENT_LIGHTS_BINDING, scalar) readonly buffer PgSceneEnvironmentLightBlock {
+    uint pgSceneEnvironmentLights[];
+};
+layout(set = 0, binding = PG_SCENE_DISTRIBUTIONS_BINDING, scalar) readonly buffer PgSceneDistributionBlock {
+    SceneDistribution pgSceneDistributions[];
+};
+layout(set = 0, binding = PG_SCENE_DISTRIBUTION_DATA_BINDING, scalar) readonly buffer PgSceneDistributionDataBlock {
+    float pgSceneDistributionData[];
+};
+layout(set = 0, binding = PG_SCENE_ENVIRONMENT_MAPS_BINDING, scalar) readonly buffer PgSceneEnvironmentMapBlock {
+    SceneEnvironmentMap pgSceneEnvironmentMaps[];
+};
+layout(set = 0, binding = PG_SCENE_FILTER_TABLE_BINDING, scalar) readonly buffer PgSceneFilterTableBlock {
+    float pgSceneFilterTable[];
+};
+
+// The accessors the shared headers read their tables through.
+float pgDistributionData(uint index) { return pgSceneDistributionData[index]; }
+vec3 pgImagePixel(uint firstFloat, int width, int x, int y) {
+    const uint index = firstFloat + 3u * (uint(y) * uint(width) + uint(x));
+    return vec3(pgSceneImagePixels[index], pgSceneImagePixels[index + 1u],
+                pgSceneImagePixels[index + 2u]);
+}
+float pgFilterTable(uint index) { return pgSceneFilterTable[index]; }
+
+#include "shaders/shared/camera_shared.h"
+#include "shaders/shared/filter_shared.h"
+#include "shaders/shared/light_math_shared.h"
+#include "shaders/shared/piecewise_constant_shared.h"
+#include "shaders/shared/ray_offset_shared.h"
+#include "shaders/shared/sampling_shared.h"
+#include "shaders/shared/shading_frame.h"
+#include "shaders/shared/surface_shared.h"
+#include "shaders/shared/texture_shared.h"
+
+// ---- Geometry -------------------------------------------------------------------------------
+
+// Scene mesh of a global triangle.
+uint pgTriangleMesh(uint globalTriangle) { return pgSceneTriangles[globalTriangle].w; }
+// Material (into pgSceneMaterials) of a scene mesh.
+uint pgMaterialOfMesh(uint meshIndex) { return pgSceneMeshes[meshIndex].material; }
+
+// The surface at barycentrics (1 - b1 - b2, b1, b2) of global triangle `globalTriangle`, exactly
+// as surfaceAtBarycentrics computes it (meshIndex and the mesh-local triangleIndex set).
+SurfaceInteraction pgSurfaceAtBarycentrics(uint globalTriangle, float b1, float b2) {
+    const uvec4 triangle = pgSceneTriangles[globalTriangle];
+    const SceneMesh mesh = pgSceneMeshes[triangle.w];
+    const vec3 p0 = pgScenePositions[mesh.firstVertex + triangle.x];
+    const vec3 p1 = pgScenePositions[mesh.firstVertex + triangle.y];
+    const vec3 p2 = pgScenePositions[mesh.firstVertex + triangle.z];
+    const bool hasNormals = kSceneHasShadingNormals && (mesh.flags & PG_MESH_HAS_NORMALS) != 0u;
+    vec3 n0 = vec3(0.0f), n1 = vec3(0.0f), n2 = vec3(0.0f);
+    if (hasNormals) {
+        n0 = pgSceneNormals[mesh.firstNormal + triangle.x];
+        n1 = pgSceneNormals[mesh.firstNormal + triangle.y];
+        n2 = pgSceneNormals[mesh.firstNormal + triangle.z];
+    }
+    const bool hasUvs = kSceneHasUvs && (mesh.flags & PG_MESH_HAS_UVS) != 0u;
+    vec2 uv0 = vec2(0.0f), uv1 = vec2(0.0f), uv2 = vec2(0.0f);
+    if (hasUvs) {
+        uv0 = pgSceneUvs[mesh.firstUv + triangle.x];
+        uv1 = pgSceneUvs[mesh.firstUv + triangle.y];
+        uv2 = pgSceneUvs[mesh.firstUv + triangle.z];
+    }
+    SurfaceInteraction si =
+        pgInterpolateSurface(p0, p1, p2, hasNormals, n0, n1, n2, hasUvs, uv0, uv1, uv2, b1, b2);
+    si.meshIndex = triangle.w;
+    si.triangleIndex = globalTriangle - mesh.firstTriangle;
+    return si;
+}
+
+// ---- Materials and textures ----------------------------------------------------------------
+
+// Texture `textureIndex` (into pgSceneTextures) at surface uv, as evalTexture.
+vec3 pgEvalTexture(uint textureIndex, vec2 uv) {
+    const SceneTexture t = pgSceneTextures[textureIndex];
+    if (t.type == PG_TEXTURE_CONSTANT) return t.color0;
+    // precise: u and v terms cancel for transformed uvs far outside [0, 1], and a fused multiply-
+    // add moves st by a fraction of a texel there (measured: 5e-5 relative next to a bright texel).
+    precise vec2 st = t.uvColumn0 * uv.x + t.uvColumn1 * uv.y + t.uvColumn2;
+    if (kSceneHasCheckerboardTextures && t.type == PG_TEXTURE_CHECKERBOARD) {
+        return pgCheckerboardIsColor0(st) ? t.color0 : t.color1;
+    }
+    if (kSceneHasBitmapTextures && t.type == PG_TEXTURE_BITMAP) {
+        const SceneImage image = pgSceneImages[t.image];
+        return pgBitmapLookup(image.firstFloat, int(image.width), int(image.height), t.filterMode,
+                              t.wrapMode, st);
+    }
+    return vec3(0.0f);
+}
+
+// Material `materialIndex` with its textures evaluated at uv, as resolveBsdfParams.
+BsdfParams pgResolveBsdfParams(uint materialIndex, vec2 uv) {
+    const SceneMaterial m = pgSceneMaterials[materialIndex];
+    BsdfParams p;
+    p.type = m.type;
+    p.twoSided = (m.flags & PG_MATERIAL_TWO_SIDED) != 0u;
+    p.reflectance = pgEvalTexture(m.reflectanceTexture, uv);
+    p.specularReflectance = pgEvalTexture(m.specularReflectanceTexture, uv);
+    p.specularTransmittance = pgEvalTexture(m.specularTransmittanceTexture, uv);
+    p.eta = m.eta;
+    p.k = m.k;
+    p.eta1 = m.eta1;
+    p.alphaU = m.alphaU;
+    p.alphaV = m.alphaV;
+    p.nonlinear = (m.flags & PG_MATERIAL_NONLINEAR) != 0u;
+    return p;
+}
+
+// ---- Camera and film -------------------------------------------------------------------------
+
+// The primary ray through film position `filmPosition` (pixels, (0, 0) top-left), as
+// CameraRayGenerator::generate; tMax is unbounded.
+CameraRay pgGenerateCameraRay(vec2 filmPosition) {
+    return pgCameraRayThrough(pgScene.camera, filmPosition);
+}
+
+// One axis of FilterSampler::sample1D (see filter_shared.h for the Gaussian's accuracy).
+float pgSampleFilterOffset1D(float u) {
+    const uint type = kSceneFilterType <= PG_FILTER_GAUSSIAN ? kSceneFilterType
+                                                              : pgScene.pixelFilter.type;
+    if (type == PG_FILTER_BOX) return pgSampleBoxFilter1D(pgScene.pixelFilter.radius, u);
+    if (type == PG_FILTER_TENT) return pgSampleTentFilter1D(pgScene.pixelFilter.radius, u);
+    return pgSampleGaussianFilter1D(pgScene.pixelFilter, u);
+}
+
+// Offset of a camera sample from the pixel centre, in pixels (FilterSampler::sampleOffset).
+vec2 pgSampleFilterOffset(vec2 u) {
+    return vec2(pgSampleFilterOffset1D(u.x), pgSampleFilterOffset1D(u.y));
+}
+
+// Light sampling and evaluation (reads the buffers above, uses pgSurfaceAtBarycentrics).
+#include "shaders/include/scene_lights.glsl"
+
+#endif  // PG_SHADERS_INCLUDE_SCENE_ACCESS_GLSL
