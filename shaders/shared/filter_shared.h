@@ -11,7 +11,7 @@
 //    5-point Gauss-Legendre quadrature, which has no cancellation;
 //  - the start and bracket come from FilterSampler's own inverse-CDF table (the CPU's), and the
 //    Newton steps (bisection when they leave the bracket) converge in 1-2 iterations on average.
-// Against the CPU's double solver (u = k / 2^20 and the extremes k 2^-24), compiled as C++:
+// Against the CPU's double solver (u = k / 2^18 and the extremes k 2^-24), compiled as C++:
 // within 6.4e-7 pixels for stddev 0.25-1 and radius 2-6 stddev (tests/vulkan/device_scene_test.cpp
 // holds it to 1e-6 of the radius); on lavapipe, whose exp is off by up to 30 ulp, the worst is
 // 1.5e-7 of the radius (scene_consistency_test.cpp prints it).

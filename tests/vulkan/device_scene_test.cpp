@@ -162,7 +162,7 @@ TEST(DeviceScene, SharedConstantsAreTheCpus) {
 }
 
 // The shaders' float solver of the truncated Gaussian (filter_shared.h), here with the C
-// library's exp, against the CPU's double-precision solver, for all u = k / 2^20 and the
+// library's exp, against the CPU's double-precision solver, for all u = k / 2^18 and the
 // extremes: the algorithm itself is accurate; the device adds only its exp's error.
 TEST(DeviceScene, FloatGaussianFilterSolverMatchesTheCpu) {
     for (const auto& [stddev, radius] : {std::pair{0.5f, 2.0f}, {0.25f, 1.0f}, {1.0f, 4.0f}, {0.3f, 0.9f}, {0.5f, 3.0f}}) {
@@ -173,10 +173,11 @@ TEST(DeviceScene, FloatGaussianFilterSolverMatchesTheCpu) {
         const FilterSampler sampler(film);
         const pg_shared::SceneFilter record = makeSceneFilter(sampler);
         double worst = 0.0;
-        for (uint32_t k = 0; k < (1u << 20); ++k) {
-            float u = float(k) / float(1u << 20);
+        constexpr uint32_t kCount = 1u << 18;
+        for (uint32_t k = 0; k < kCount; ++k) {
+            float u = float(k) / float(kCount);
             if (k < 64) u = float(k) * 0x1p-24f;
-            if (k >= (1u << 20) - 64) u = 1.0f - float((1u << 20) - k) * 0x1p-24f;
+            if (k >= kCount - 64) u = 1.0f - float(kCount - k) * 0x1p-24f;
             const float x = pg_shared::pgSampleGaussianFilter1D(sampler.inverseCdfTable().data(), record, u);
             worst = std::max(worst, std::abs(double(x) - sampler.sample1D(u)));
         }

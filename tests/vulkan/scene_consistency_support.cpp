@@ -213,30 +213,36 @@ Scene makeEveryTextureScene() {
     return scene;
 }
 
-std::vector<NamedScene> consistencyScenes() {
+const std::vector<NamedScene>& consistencyScenes() {
     namespace fs = std::filesystem;
-    std::vector<NamedScene> scenes;
-    std::vector<fs::path> folders;
-    for (const auto& entry : fs::directory_iterator(fs::path(PG_SHARED_DIR) / "scenes")) {
-        if (entry.is_directory()) folders.push_back(entry.path());
-    }
-    std::sort(folders.begin(), folders.end());
-    for (const fs::path& folder : folders) {
-        std::vector<fs::path> files;
-        for (const auto& entry : fs::directory_iterator(folder)) {
-            if (entry.path().extension() == ".xml") files.push_back(entry.path());
+    static std::vector<NamedScene> scenes;
+    static std::vector<std::string> loadErrors;
+    static bool loaded = false;
+    if (!loaded) {
+        loaded = true;
+        std::vector<fs::path> folders;
+        for (const auto& entry : fs::directory_iterator(fs::path(PG_SHARED_DIR) / "scenes")) {
+            if (entry.is_directory()) folders.push_back(entry.path());
         }
-        if (files.empty()) continue;
-        std::sort(files.begin(), files.end());
-        try {
-            scenes.push_back({folder.filename().string(),
-                              std::make_shared<Scene>(loadMitsubaScene(files.front().string()))});
-        } catch (const std::exception& error) {
-            ADD_FAILURE() << files.front() << ": " << error.what();
+        std::sort(folders.begin(), folders.end());
+        for (const fs::path& folder : folders) {
+            std::vector<fs::path> files;
+            for (const auto& entry : fs::directory_iterator(folder)) {
+                if (entry.path().extension() == ".xml") files.push_back(entry.path());
+            }
+            if (files.empty()) continue;
+            std::sort(files.begin(), files.end());
+            try {
+                scenes.push_back({folder.filename().string(),
+                                  std::make_shared<Scene>(loadMitsubaScene(files.front().string()))});
+            } catch (const std::exception& error) {
+                loadErrors.push_back(files.front().string() + ": " + error.what());
+            }
         }
+        scenes.push_back({"every-light", std::make_shared<Scene>(makeEveryLightScene())});
+        scenes.push_back({"every-texture", std::make_shared<Scene>(makeEveryTextureScene())});
     }
-    scenes.push_back({"every-light", std::make_shared<Scene>(makeEveryLightScene())});
-    scenes.push_back({"every-texture", std::make_shared<Scene>(makeEveryTextureScene())});
+    for (const std::string& error : loadErrors) ADD_FAILURE() << error;
     return scenes;
 }
 

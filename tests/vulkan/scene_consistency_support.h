@@ -38,9 +38,10 @@ struct NamedScene {
     std::string name;
     std::shared_ptr<Scene> scene;
 };
-// The first .xml (sorted) of every folder of PG_SHARED_DIR/scenes, then the two scenes above.
-// Fails the calling test (ADD_FAILURE) for a shared scene that does not load.
-std::vector<NamedScene> consistencyScenes();
+// The first .xml (sorted) of every folder of PG_SHARED_DIR/scenes, then the two scenes above,
+// loaded once per program. Fails the calling test (ADD_FAILURE) for a shared scene that does
+// not load.
+const std::vector<NamedScene>& consistencyScenes();
 
 // The CPU objects of a scene as the CPU path builds them, and its flattened copy.
 struct FlattenedScene {

@@ -180,8 +180,7 @@ float filterUniform(std::mt19937& rng, int index) {
 TEST_F(SceneConsistencyTest, CameraRaysAndFilterOffsetsMatchTheCpu) {
     WorstCase worstRay, worstOffset[3];
     std::vector<std::pair<std::string, Film>> runs;
-    const std::vector<NamedScene> scenes = consistencyScenes();
-    for (const NamedScene& named : scenes) {
+    for (const NamedScene& named : consistencyScenes()) {
         SCOPED_TRACE(named.name);
         std::vector<Film> films = {named.scene->film};
         if (named.name == "every-light") {
