@@ -1,10 +1,17 @@
 // The scene's BVH for the device path, built on the CPU (no Vulkan here): the triangles in the
 // global numbering both the BVH and the scene data use, and a binary BVH over them from one of
-// two builders, chosen by measurement on lavapipe (see device_bvh.h for the numbers):
+// two builders:
+//   Embree     Embree 3's rtcBuildBVH at RTC_BUILD_QUALITY_HIGH (binned SAH with spatial splits;
+//              a triangle may then be referenced by several leaves): the default;
 //   BinnedSah  our own: binned SAH (Wald 2007, "On fast Construction of SAH-based Bounding Volume
-//              Hierarchies"), full SAH sweep over the references for small nodes;
-//   Embree     Embree 3's rtcBuildBVH at RTC_BUILD_QUALITY_HIGH (SAH with spatial splits, a
-//              triangle may then be referenced by several leaves).
+//              Hierarchies"), an exact SAH sweep over the references of small nodes.
+// Measured on lavapipe (Mesa 22.3.6, 2 cores, the shared scenes, bvh_benchmark.h): Embree's BVH
+// traces 1.06x as fast on average (geometric mean over scenes and ray sets; 1.3x on the torus
+// scene, whose long thin triangles gain from spatial splits) but builds 4-8x slower (matpreview,
+// 62k triangles: 0.5-0.9 s against 0.08-0.12 s; torus, 24k: 0.22 s against 0.03-0.06 s). A render
+// traces millions of rays per frame through one BVH, so the faster traversal wins; BinnedSah is
+// for when build time matters more (tests, tools). Leaves of at most 3 triangles traced fastest
+// (leaf sizes 1-4 within 10% of each other, 1 and 4 the slowest).
 // The device layout (quantized child pairs) is made from the result by device_bvh.h.
 #pragma once
 
@@ -87,9 +94,9 @@ enum class BvhBuilderKind { BinnedSah, Embree };
 const char* bvhBuilderKindName(BvhBuilderKind kind);
 
 struct BvhBuildOptions {
-    BvhBuilderKind builder = BvhBuilderKind::BinnedSah;
+    BvhBuilderKind builder = BvhBuilderKind::Embree;
     // Largest leaf, 1..PG_BVH_MAX_LEAF_SIZE (6); the SAH decides below it.
-    uint32_t maxLeafSize = 4;
+    uint32_t maxLeafSize = 3;
     // SAH costs of one box test (a child pair costs one) and one triangle test (Wald 2007's C_T,
     // C_I), relative.
     float traversalCost = 1.0f;

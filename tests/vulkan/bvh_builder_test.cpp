@@ -133,12 +133,17 @@ TEST(BvhBuilderTest, CoincidentTrianglesStayWithinLeafSizeAndDepth) {
     // Every centroid equal: no SAH split separates them; the builder must still split.
     const std::vector<BvhTriangle> triangles(
         5000, BvhTriangle{glm::vec3(0.0f), glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f)});
-    BvhBuildOptions options;
-    options.maxLeafSize = 2;
-    const BinaryBvh bvh = buildBinaryBvh(triangles, options);
-    EXPECT_EQ(validateBinaryBvh(bvh, triangles, options, false), "");
-    EXPECT_LE(bvhStatistics(bvh, options).maxDepth, 14u);
-    EXPECT_EQ(checkFlattened(flattenBvh(bvh, triangles), false).size(), triangles.size());
+    for (BvhBuilderKind builder : {BvhBuilderKind::BinnedSah, BvhBuilderKind::Embree}) {
+        SCOPED_TRACE(bvhBuilderKindName(builder));
+        BvhBuildOptions options;
+        options.builder = builder;
+        options.maxLeafSize = 2;
+        const BinaryBvh bvh = buildBinaryBvh(triangles, options);
+        const bool clipped = builder == BvhBuilderKind::Embree;
+        EXPECT_EQ(validateBinaryBvh(bvh, triangles, options, clipped), "");
+        EXPECT_LE(bvhStatistics(bvh, options).maxDepth, 14u);
+        EXPECT_EQ(checkFlattened(flattenBvh(bvh, triangles), clipped).size(), triangles.size());
+    }
 }
 
 TEST(BvhBuilderTest, DepthLimitIsKeptForAdversarialInput) {
@@ -148,11 +153,15 @@ TEST(BvhBuilderTest, DepthLimitIsKeptForAdversarialInput) {
         const float size = std::ldexp(1.0f, i / 6);
         triangles.push_back({glm::vec3(0.0f), glm::vec3(size, 0.0f, 0.0f), glm::vec3(0.0f, size, 0.0f)});
     }
-    BvhBuildOptions options;
-    options.maxDepth = 20;
-    const BinaryBvh bvh = buildBinaryBvh(triangles, options);
-    EXPECT_EQ(validateBinaryBvh(bvh, triangles, options, false), "");
-    EXPECT_LE(bvhStatistics(bvh, options).maxDepth, 20u);
+    for (BvhBuilderKind builder : {BvhBuilderKind::BinnedSah, BvhBuilderKind::Embree}) {
+        SCOPED_TRACE(bvhBuilderKindName(builder));
+        BvhBuildOptions options;
+        options.builder = builder;
+        options.maxDepth = 20;
+        const BinaryBvh bvh = buildBinaryBvh(triangles, options);
+        EXPECT_EQ(validateBinaryBvh(bvh, triangles, options, builder == BvhBuilderKind::Embree), "");
+        EXPECT_LE(bvhStatistics(bvh, options).maxDepth, 20u);
+    }
 }
 
 TEST(BvhBuilderTest, QuantizedBoxesContainSmallTrianglesFarFromTheOrigin) {
@@ -160,8 +169,11 @@ TEST(BvhBuilderTest, QuantizedBoxesContainSmallTrianglesFarFromTheOrigin) {
         SCOPED_TRACE(offset);
         const std::vector<BvhTriangle> triangles =
             randomTriangles(3000, 5, 10.0f + 1e-6f * std::abs(offset), glm::vec3(offset));
-        const DeviceBvh bvh = buildDeviceBvh(triangles);
-        EXPECT_EQ(checkFlattened(bvh, false).size(), triangles.size());
+        BvhBuildOptions options;
+        options.builder = BvhBuilderKind::BinnedSah;  // whole triangles in leaves: checkable
+        EXPECT_EQ(checkFlattened(buildDeviceBvh(triangles, options), false).size(), triangles.size());
+        options.builder = BvhBuilderKind::Embree;
+        EXPECT_EQ(checkFlattened(buildDeviceBvh(triangles, options), true).size(), triangles.size());
     }
 }
 
