@@ -6,6 +6,10 @@
 //   PgHit hit;
 //   if (pgTraceClosest(origin, direction, tMin, tMax, hit)) { ... hit.t, hit.u, hit.v, hit.triangle }
 //   bool blocked = pgTraceOccluded(origin, direction, tMin, tMax);
+//   bool found = pgTrace(origin, direction, tMin, tMax, anyHit, hit);  // either, chosen per lane
+//
+// (Each call site inlines a whole traversal: a kernel that traces closest hits and shadow rays
+// in different places can trace both from one pgTrace call with a per-lane anyHit instead.)
 //
 // Both take the ray origin + t * direction for t in [tMin, tMax]: direction need not be unit (t is
 // in units of |direction|), components may be 0, tMax may be +inf, tMin must be >= 0. They agree
@@ -101,11 +105,11 @@ void pgBvhTestChildren(uint node, vec3 origin, vec3 inverseDirection, float tMin
 
 // a * b + c rounded once, as Embree's madd/msub on FMA hardware, from plain float operations
 // (lavapipe does not fuse GLSL's fma(), and a GPU's fused fma() would need a second variant):
-// the product exactly as p + e (Dekker's TwoProduct with Veltkamp's split, exact for
-// |a|, |b| < 2^100), then p + c with its rounding error (Knuth's TwoSum) and the two error terms
-// added last. Correctly rounded but where the error terms' own rounding crosses a tie (a few in
-// 2^24). Used only where a decision is close or for the closest hit's t, u, v, so its ~25
-// operations do not show.
+// the product exactly as p + e (Dekker's TwoProduct with Veltkamp's split; exact for
+// |a|, |b| < 2^100 unless the low product underflows), then p + c with its rounding error
+// (Knuth's TwoSum) and the two error terms added last. Correctly rounded but where the error
+// terms' own rounding crosses a tie (a few in 2^24). Used only where a decision is close and for
+// a closest hit's t, u, v: measured under 5% of the traversal's time on lavapipe.
 float pgBvhFma(float a, float b, float c) {
     precise float p = a * b;
     precise float aSplit = 4097.0f * a;
