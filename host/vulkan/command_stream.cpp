@@ -44,7 +44,8 @@ CommandStream::CommandStream(VulkanContext& context, uint32_t maxTimestamps)
 }
 
 CommandStream::~CommandStream() {
-    // Never submitted without waiting, so the command buffer is not pending here.
+    // A pending submission must complete before its command buffer is freed.
+    if (submitted_) vkWaitForFences(context_.device(), 1, &fence_, VK_TRUE, UINT64_MAX);
     const VkDevice device = context_.device();
     if (queryPool_ != VK_NULL_HANDLE) vkDestroyQueryPool(device, queryPool_, nullptr);
     vkDestroyFence(device, fence_, nullptr);
@@ -218,6 +219,12 @@ CommandStream& CommandStream::writeTimestamp(std::string label) {
 }
 
 void CommandStream::submitAndWait() {
+    submit();
+    wait();
+}
+
+void CommandStream::submit() {
+    if (submitted_) throw std::logic_error("CommandStream::submit: the last submission was not waited for");
     if (commandCount_ == 0) {
         results_.clear();
         for (std::string& label : labels_) results_.push_back({std::move(label), std::nullopt});
@@ -233,10 +240,18 @@ void CommandStream::submitAndWait() {
             VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT | VK_ACCESS_HOST_READ_BIT |
                 VK_ACCESS_HOST_WRITE_BIT);
     PG_VK_CHECK(vkEndCommandBuffer(commandBuffer_));
-    ++*recordingSerial_;  // sets bound so far may be rewritten once this returns
     context_.submit(commandBuffer_, fence_);
+    submitted_ = true;
+}
+
+void CommandStream::wait() {
+    if (!submitted_) return;
     PG_VK_CHECK(vkWaitForFences(context_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
     PG_VK_CHECK(vkResetFences(context_.device(), 1, &fence_));
+    submitted_ = false;
+    // Sets bound by the submission may be rewritten from now on (not while it is pending: the
+    // spec forbids updating a descriptor set a pending command buffer uses).
+    ++*recordingSerial_;
 
     results_.clear();
     std::vector<uint64_t> ticks(labels_.size());

@@ -100,6 +100,17 @@ public:
     // Ends the recording, submits it, waits for the fence and reads the timestamps; then
     // begins a new, empty recording. Nothing recorded: returns at once.
     void submitAndWait();
+    // The two halves of submitAndWait, for work that overlaps the device: submit() ends the
+    // recording and submits it; wait() waits for it, reads the timestamps and begins a new
+    // recording (nothing submitted: returns at once). Between the two nothing may be recorded,
+    // and what the submission uses must stay unchanged: no upload()/download() of its buffers,
+    // no rewrite of its descriptor sets (DescriptorSet refuses one until wait() returns).
+    // submit() twice without wait() throws std::logic_error. The destructor waits for a
+    // pending submission.
+    void submit();
+    void wait();
+    // A submission is pending (submit() without wait()).
+    bool submitted() const { return submitted_; }
     // Nothing recorded since construction or the last submitAndWait().
     bool empty() const { return commandCount_ == 0; }
 
@@ -129,6 +140,7 @@ private:
     std::vector<std::string> labels_;
     std::vector<TimestampResult> results_;
     size_t commandCount_ = 0;
+    bool submitted_ = false;
     // Changes at every submit; descriptor sets remember the value they were recorded with so
     // that rewriting a set still bound in this recording is refused.
     std::shared_ptr<uint64_t> recordingSerial_;

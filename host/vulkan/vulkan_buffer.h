@@ -11,8 +11,9 @@
 // Non-coherent memory is flushed after host writes and invalidated before host reads.
 //
 // upload(), download() and fillZero() are synchronous: they return when the data has arrived.
-// They must not run while a submitted command stream uses the buffer; CommandStream only ever
-// submits and waits, so between two submitAndWait() calls is always safe.
+// They must not run while a submitted command stream uses the buffer: between two
+// submitAndWait() calls is always safe; between CommandStream::submit() and wait() only buffers
+// the submission does not use may be touched.
 #pragma once
 
 #include <cstddef>

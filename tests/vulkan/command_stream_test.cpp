@@ -163,3 +163,52 @@ TEST_F(CommandStreamTest, MeasuresDispatchAndFenceLatency) {
 
 }  // namespace
 }  // namespace pg::vk
+
+namespace pg::vk {
+namespace {
+
+class CommandStreamAsyncTest : public test::VulkanTest {};
+
+// submit() returns before the work is done, wait() completes it: the same results and
+// timestamps as submitAndWait(), a second submit() before wait() is refused, a set recorded in
+// the pending submission cannot be rewritten until wait(), and a stream destroyed with a
+// pending submission waits for it.
+TEST_F(CommandStreamAsyncTest, SubmitThenWaitGivesTheSameResultsAsSubmitAndWait) {
+    ComputePipelineDescription description;
+    description.shader = "tests/fill_pattern.comp";
+    description.bindings = {{TEST_FILL_OUTPUT_BINDING, DescriptorKind::StorageBuffer}};
+    description.pushConstantSize = sizeof(test_layout::FillPatternPush);
+    ComputePipeline pipeline(context(), description);
+    VulkanBuffer output(context(), 256 * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                        VulkanMemoryKind::HostReadback);
+    VulkanBuffer other(context(), 256 * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                       VulkanMemoryKind::HostReadback);
+    DescriptorSet set(pipeline);
+    set.bindBuffer(TEST_FILL_OUTPUT_BINDING, output);
+    CommandStream stream(context(), 4);
+    const test_layout::FillPatternPush push{256u, 3u, 7u};
+    stream.writeTimestamp("start");
+    stream.dispatch(pipeline, set, push, 256 / TEST_DEFAULT_WORKGROUP_SIZE);
+    stream.writeTimestamp("end");
+    stream.submit();
+    EXPECT_TRUE(stream.submitted());
+    EXPECT_THROW(stream.submit(), std::logic_error);
+    EXPECT_THROW(set.bindBuffer(TEST_FILL_OUTPUT_BINDING, other), std::runtime_error);
+    stream.wait();
+    EXPECT_FALSE(stream.submitted());
+    const std::vector<uint32_t> values = output.downloadValues<uint32_t>(256);
+    for (uint32_t i = 0; i < 256; ++i) EXPECT_EQ(values[i], i * 3u + 7u);
+    EXPECT_EQ(stream.timestamps().size(), 2u);
+    EXPECT_NO_THROW(set.bindBuffer(TEST_FILL_OUTPUT_BINDING, other));
+    stream.wait();  // nothing pending: returns at once
+
+    {
+        CommandStream pending(context(), 0);
+        pending.dispatch(pipeline, set, push, 256 / TEST_DEFAULT_WORKGROUP_SIZE);
+        pending.submit();
+    }  // destroyed while pending: waits (validation would report freeing a pending buffer)
+    EXPECT_EQ(other.downloadValues<uint32_t>(256)[255], 255u * 3u + 7u);
+}
+
+}  // namespace
+}  // namespace pg::vk
