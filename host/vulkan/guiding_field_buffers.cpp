@@ -109,10 +109,19 @@ bool GuidingFieldBuffers::uploadArray(TexelArray& array, const void* data, size_
     // At least one element, so that an empty array still has a texel to view.
     const size_t needed = std::max(bytes, array.elementBytes);
     if (!array.buffer || array.buffer->size() < needed) {
-        const size_t capacity =
-            array.buffer ? std::max<size_t>(needed, array.buffer->size() * 3 / 2) : needed;
-        const size_t rounded = (capacity + array.elementBytes - 1) / array.elementBytes * array.elementBytes;
-        const uint64_t texels = rounded / 16;
+        // The same lavapipe shader variant before and after every upload: llvmpipe keys a
+        // compiled shader on static state of each bound texel buffer, namely whether the
+        // buffer's byte size is a power of two (pot_width) and `level_zero_only`, which for a
+        // buffer view reads bits 8-15 of the view's byte size through a union
+        // (u.tex.last_level over u.buf.size; lp_sampler_static_texture_state). A view whose
+        // size changes either property makes the next dispatch recompile the whole megakernel
+        // (measured: 5-8 s for the guided variant, every time the field outgrew its buffers).
+        // So every array is a power of two of at least 64 KiB: both properties stay constant.
+        // Doubling also covers the growth by at least half.
+        constexpr uint64_t kMinimumTexels = 65536 / 16;
+        uint64_t texels = std::max<uint64_t>(kMinimumTexels, array.elementBytes / 16);
+        while (texels * 16 < needed) texels *= 2;
+        const size_t rounded = size_t(texels) * 16;
         if (texels > context_.limits().maxTexelBufferElements) {
             throw std::runtime_error(
                 std::string("GuidingFieldBuffers: the ") + name + " array needs " +

@@ -307,14 +307,22 @@ TEST_F(GuidingConsistencyTest, FieldBuffersStartEmptyAndGrow) {
             EXPECT_EQ(lookup.region, 0u);
         }
     }
-    // A field with lobes everywhere: the arrays outgrow their one-element capacity.
-    std::vector<MixtureCase> cases = makeMixtureCases(40, 3);
+    // Small fields fit the initial capacity (every array a power of two of at least 64 KiB,
+    // so lavapipe's shader variant does not change with the field's size).
+    std::vector<MixtureCase> small = makeMixtureCases(40, 3);
+    for (MixtureCase& c : small) c.valid = true;
+    const size_t initialCapacity = buffers.capacityBytes();
+    EXPECT_FALSE(buffers.upload(exportCases(small)));
+    EXPECT_EQ(buffers.capacityBytes(), initialCapacity);
+    // A field with lobes everywhere: the lobe array outgrows its 64 KiB (2048 lobes).
+    std::vector<MixtureCase> cases = makeMixtureCases(300, 3);
     for (MixtureCase& c : cases) c.valid = true;
     guiding::FieldExport exported = exportCases(cases);
-    ASSERT_GT(exported.header.lobeCount, 1u);
+    ASSERT_GT(exported.header.lobeCount, 2048u);
     EXPECT_TRUE(buffers.upload(exported));
     EXPECT_FALSE(buffers.upload(exported));  // same size: the buffers are kept
-    EXPECT_EQ(buffers.header().regionCount, 40u);
+    EXPECT_GT(buffers.capacityBytes(), initialCapacity);
+    EXPECT_EQ(buffers.header().regionCount, 300u);
     DescriptorSet set(pipeline);
     set.bindBuffer(GUIDING_TEST_POINTS_BINDING, input).bindBuffer(GUIDING_TEST_LOOKUPS_BINDING, output);
     buffers.bind(set);
