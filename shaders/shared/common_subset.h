@@ -13,11 +13,14 @@
 //  - No swizzles beyond single components (.x .y .z .w): GLM without GLM_FORCE_SWIZZLE has no
 //    v.xy. Write vec2(v.x, v.y).
 //  - Float literals with an f suffix (1.0f; GLSL 4.60 accepts it), unsigned ones with u.
-//  - Built-ins used: abs min max clamp mix sqrt inversesqrt exp log pow sin cos acos atan floor
+//  - Built-ins used: abs min max clamp mix sqrt inversesqrt exp log pow sin cos atan floor
 //    fract dot cross normalize length isnan isinf floatBitsToUint uintBitsToFloat (all exist in
 //    GLM under the same names). Names that GLSL reserves are avoided as identifiers: sample,
 //    filter, input, output, common, partition, active, distance, texture, ...
-//  - expm1 / log1p do not exist in GLSL: use pgExpm1 / pgLog1p below.
+//  - expm1 / log1p do not exist in GLSL: use pgExpm1 / pgLog1p below. GLSL acos and normalize
+//    are imprecise on some devices (lavapipe: acos off by 1.6e-4): see precise_math.h.
+//  - glm::abs(-0.0f) is -0 (GLSL and std::abs give +0): where the sign of zero matters, clear
+//    the sign bit explicitly.
 #ifndef PG_SHADERS_SHARED_COMMON_SUBSET_H
 #define PG_SHADERS_SHARED_COMMON_SUBSET_H
 
@@ -98,30 +101,32 @@ PG_FN float pgSqr(float x) { return x * x; }
 
 // sqrt that treats tiny negative arguments (rounding) as zero instead of returning NaN.
 PG_FN float pgSafeSqrt(float x) { return sqrt(max(x, 0.0f)); }
-PG_FN float pgSafeAcos(float x) { return acos(clamp(x, -1.0f, 1.0f)); }
 
 PG_FN bool pgIsFinite(float x) { return !isnan(x) && !isinf(x); }
 PG_FN bool pgIsFiniteVec3(vec3 v) { return pgIsFinite(v.x) && pgIsFinite(v.y) && pgIsFinite(v.z); }
 
 PG_FN float pgMaxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
 
-// exp(x) - 1 without cancellation near 0 (Kahan's formulation: the rounding error of exp(x)
-// cancels in (u - 1) * x / log(u)). Relative error a few ulps for |x| < 1.
+// exp(x) - 1 without cancellation near 0. For |x| < 0.5 a Taylor polynomial (relative error
+// below 1e-8 there, from the arithmetic only), beyond it exp(x) - 1, which no longer cancels.
+// (Kahan's (u - 1) x / log(u) needs a log accurate relative to its result near 1: the Vulkan
+// spec grants only 2^-21 absolute, and lavapipe's gave 0.6 relative error at x = 1e-7.)
 PG_FN float pgExpm1(float x) {
-    const float u = exp(x);
-    if (u == 1.0f) return x;
-    const float um1 = u - 1.0f;
-    if (um1 == -1.0f) return -1.0f;
-    if (isinf(u)) return u;
-    return um1 * x / log(u);
+    if (!(abs(x) < 0.5f)) return exp(x) - 1.0f;
+    // x + x^2/2! + ... + x^9/9!, Horner.
+    return x * (1.0f + x * (0.5f + x * (1.0f / 6.0f + x * (1.0f / 24.0f + x * (1.0f / 120.0f +
+           x * (1.0f / 720.0f + x * (1.0f / 5040.0f + x * (1.0f / 40320.0f +
+           x * (1.0f / 362880.0f)))))))));
 }
 
-// log(1 + x) without cancellation near 0 (Goldberg's formulation).
+// log(1 + x) without cancellation near 0: for |x| < 0.5, 2 atanh(s) with s = x / (2 + x)
+// (|s| < 0.34) by its odd series to s^15; beyond it log(1 + x).
 PG_FN float pgLog1p(float x) {
-    const float u = 1.0f + x;
-    if (u == 1.0f) return x;
-    if (isinf(u)) return u;
-    return log(u) * x / (u - 1.0f);
+    if (!(abs(x) < 0.5f)) return log(1.0f + x);
+    const float s = x / (2.0f + x);
+    const float s2 = s * s;
+    return 2.0f * s * (1.0f + s2 * (1.0f / 3.0f + s2 * (1.0f / 5.0f + s2 * (1.0f / 7.0f +
+           s2 * (1.0f / 9.0f + s2 * (1.0f / 11.0f + s2 * (1.0f / 13.0f + s2 * (1.0f / 15.0f))))))));
 }
 
 // The next float above / below x (x finite or infinite; NaN stays NaN), like std::nextafter
