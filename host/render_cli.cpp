@@ -115,7 +115,7 @@ const char* const kGuidingOptions[] = {
     "--guide-train-spp", "--guide-iteration-spp", "--guide-bsdf-prob", "--guide-product",
     "--guide-nee-aware", "--guide-burn-in",       "--guide-max-lobes", "--guide-split",
     "--guide-merge",     "--guide-tree-threshold", "--guide-scheme",   "--guide-parallax",
-    "--guide-splatting"};
+    "--guide-splatting", "--guide-overlap"};
 
 bool isGuidingOption(const std::string& name) {
     for (const char* option : kGuidingOptions) {
@@ -171,6 +171,8 @@ void applyGuidingOption(const std::string& name, const std::string& value, Guidi
         out->field.fit.parallax = parseOnOff(name, value) != 0;
     } else if (name == "--guide-splatting") {
         out->field.spatialSplatting = parseOnOff(name, value) != 0;
+    } else if (name == "--guide-overlap") {
+        out->overlapTraining = parseOnOff(name, value) != 0;
     }
 }
 
@@ -179,7 +181,7 @@ bool isOptionWithValue(const std::string& name) {
     static const char* const kOptions[] = {"--spp",  "--time",    "--out",       "--png",
                                            "--seed", "--threads", "--max-depth", "--res",
                                            "--rr",   "--layers",  "--stats",     "--guiding",
-                                           "--backend", "--device"};
+                                           "--backend", "--device", "--simd"};
     for (const char* option : kOptions) {
         if (name == option) return true;
     }
@@ -228,6 +230,12 @@ void applyOption(const std::string& name, const std::string& value, RenderComman
                 "--device expects a device index or a part of its name, got ''");
         }
         out->device = value;
+    } else if (name == "--simd") {
+        guiding::SimdLevel level;
+        if (!guiding::parseSimdLevel(value, &level)) {
+            throw CommandLineError("--simd expects scalar, sse4 or avx2, got " + quoted(value));
+        }
+        out->simd = level;
     } else if (isGuidingOption(name)) {
         applyGuidingOption(name, value, &out->guiding);
         out->guidingOptionGiven = name;
@@ -310,6 +318,9 @@ std::string renderUsage(const std::string& programName) {
             "                       when no Vulkan device exists)\n"
             "  --device D           Vulkan device: an index or a part of its name (default:\n"
             "                       auto, a discrete GPU first)\n"
+            "  --simd S             instruction set of the guiding kernels on the CPU: scalar,\n"
+            "                       sse4 or avx2 (default: the widest the CPU has); scalar is\n"
+            "                       the reference the shaders are tested against\n"
             "  --threads N          CPU worker threads: the CPU path and the guiding fit\n"
             "                       (default 0: all cores); the image does not depend on it\n"
             "  --max-depth D        maximum path depth (Mitsuba's: 1 = emitters seen directly,\n"
@@ -340,6 +351,8 @@ std::string renderUsage(const std::string& programName) {
             "                             incremental)\n"
             "  --guide-parallax on|off    parallax-aware lobes (default on)\n"
             "  --guide-splatting on|off   spatial splatting of training samples (default on)\n"
+            "  --guide-overlap on|off     Vulkan path: render the next training frame while the\n"
+            "                             CPU fits the last one (one update of lag; default off)\n"
             "\n"
             "  -h, --help           show this help\n"
             "\n"
@@ -364,6 +377,7 @@ RenderOptions makeRenderOptions(const RenderCommandLine& commandLine,
     options.guiding = commandLine.guiding;
     options.backend = commandLine.backend;
     options.device = commandLine.device;
+    options.simd = commandLine.simd;
     return options;
 }
 

@@ -2,7 +2,7 @@
 //   render [SCENE.xml] [--spp N | --time S] [--out F.exr] [--png F.png] [--seed S]
 //          [--threads N] [--max-depth D] [--res WxH] [--rr on|off]
 //          [--layers variance,albedo,normal] [--stats F.json] [-D name=value ...]
-//          [--backend auto|vulkan|cpu] [--device D]
+//          [--backend auto|vulkan|cpu] [--device D] [--simd scalar|sse4|avx2]
 //          [--guiding on|off] [--guide-* ...] [--help]
 // Parsing is pure (no I/O): it turns the argument list into a RenderCommandLine or throws
 // CommandLineError with a message that names the offending argument and value.
@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,6 +45,7 @@ struct RenderCommandLine {
     bool showHelp = false;                          // --help / -h: print usage, do nothing else
     RenderBackendKind backend = RenderBackendKind::Auto;  // --backend
     std::string device;                             // --device; empty: auto
+    std::optional<guiding::SimdLevel> simd;         // --simd; unset: the widest the CPU has
     GuidingOptions guiding;                         // --guiding, --guide-* (see renderUsage)
     std::string guidingOptionGiven;                 // last --guide-* seen (for the error if
                                                     // guiding stays off)

@@ -6,9 +6,11 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "guiding/vmm_simd_level.h"
 #include "host/guiding_options.h"
 #include "host/recorded_ray.h"
 #include "scenes/scene.h"
@@ -73,6 +75,10 @@ struct RenderOptions {
     // into the device list, or a case-insensitive substring of the device name.
     RenderBackendKind backend = RenderBackendKind::Cpu;
     std::string device;
+    // Instruction set of the guiding library's kernels on the CPU (the fit, and the CPU path's
+    // guided vertices); unset: the widest the CPU supports. Scalar is the reference the shaders
+    // are held to; pinning it makes guided CPU images the same on every machine.
+    std::optional<guiding::SimdLevel> simd;
 };
 
 struct RenderStats {

@@ -2,9 +2,13 @@
 
 #include <chrono>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "host/cpu/cpu_backend.h"
 #include "host/render_session.h"
+#include "host/vulkan/vulkan_backend.h"
+#include "host/vulkan/vulkan_check.h"
 
 namespace pg {
 
@@ -35,9 +39,34 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     const IntegratorSettings settings = resolveIntegratorSettings(scene, options);
     checkRenderOptions(scene, options);
-    std::unique_ptr<RenderBackend> backend =
-        std::make_unique<CpuRenderBackend>(scene, settings, options.threads);
-    return runRenderSession(scene, options, *backend, start);
+    if (options.simd) {
+        try {
+            guiding::setSimdLevel(*options.simd);
+        } catch (const std::invalid_argument& error) {
+            throw std::runtime_error(std::string("--simd: ") + error.what());
+        }
+    }
+    std::unique_ptr<RenderBackend> backend;
+    std::string notice;
+    if (options.backend != RenderBackendKind::Cpu) {
+        vk::VulkanBackendOptions vulkan;
+        vulkan.device = options.device;
+        vulkan.guiding = options.guiding.enabled;
+        vulkan.product = options.guiding.product;
+        try {
+            backend = std::make_unique<vk::VulkanRenderBackend>(scene, settings, vulkan);
+        } catch (const vk::VulkanUnavailable& error) {
+            if (options.backend == RenderBackendKind::Vulkan) {
+                throw std::runtime_error(std::string("--backend vulkan: ") + error.what());
+            }
+            notice = std::string("no Vulkan device (") + error.what() +
+                     "); rendering on the CPU path";
+        }
+    }
+    if (!backend) backend = std::make_unique<CpuRenderBackend>(scene, settings, options.threads);
+    RenderResult result = runRenderSession(scene, options, *backend, start);
+    result.stats.backendNotice = notice;
+    return result;
 }
 
 }  // namespace pg

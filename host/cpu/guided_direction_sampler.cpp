@@ -5,7 +5,9 @@
 
 #include "host/bsdf/bsdf_components.h"
 #include "host/bsdf/bsdf_math.h"
+#include "host/bsdf/bsdf_shared.h"
 #include "host/bsdf/fresnel.h"
+#include "shaders/shared/guided_vertex_shared.h"
 
 namespace pg {
 namespace {
@@ -23,52 +25,25 @@ glm::vec3 normalOnOutgoingSide(const ShadingFrame& frame, glm::vec3 woLocal) {
     return woLocal.z < 0.0f ? -frame.n : frame.n;
 }
 
-float positiveMean(Rgb value) { return std::max(channelMean(value), 0.0f); }
 
 }  // namespace
 
-float ggxReflectionKappa(float alpha) {
-    const float a = std::max(alpha, kMinGgxAlpha);
-    return std::min(1.0f / (2.0f * a * a), 1e4f);
-}
+float ggxReflectionKappa(float alpha) { return pg_shared::pgGgxReflectionKappa(alpha); }
 
 bool approximateBsdf(const BsdfParams& params, const ShadingFrame& frame, glm::vec3 woLocal,
                      guiding::BsdfApproximation* out) {
-    if (!reflectionOnly(params) || !hasNonDeltaComponent(params)) return false;
-    const glm::vec3 normal = normalOnOutgoingSide(frame, woLocal);
-    const float cosThetaO = std::min(std::abs(woLocal.z), 1.0f);
-    // wo mirrored about the shading normal, in world space.
-    const glm::vec3 mirror =
-        frame.toWorld(glm::vec3(-woLocal.x, -woLocal.y, woLocal.z));
-    out->normal = normal;
-    out->diffuseWeight = 0.0f;
-    out->glossy = guiding::VMFLobe{mirror, 0.0f, 0.0f};
-    const GgxRoughness roughness = bsdfRoughness(params);
-    const float alpha = std::sqrt(roughness.alphaX * roughness.alphaY);
-    switch (params.type) {
-        case MaterialType::Diffuse:
-        case MaterialType::Plastic:  // the delta coating is chosen before guiding
-            out->diffuseWeight = std::max(positiveMean(params.reflectance), 1e-3f);
-            return true;
-        case MaterialType::RoughConductor:
-            out->glossy.kappa = ggxReflectionKappa(alpha);
-            out->glossy.weight = 1.0f;
-            return true;
-        case MaterialType::RoughPlastic: {
-            const float fresnel = fresnelDielectric(cosThetaO, params.eta1);
-            out->diffuseWeight = (1.0f - fresnel) * positiveMean(params.reflectance);
-            out->glossy.kappa = ggxReflectionKappa(alpha);
-            out->glossy.weight = fresnel * positiveMean(params.specularReflectance);
-            if (!(out->diffuseWeight + out->glossy.weight > 0.0f)) out->diffuseWeight = 1.0f;
-            return true;
-        }
-        case MaterialType::Conductor:
-        case MaterialType::Dielectric:
-        case MaterialType::ThinDielectric:
-        case MaterialType::RoughDielectric:
-            return false;
-    }
-    return false;
+    // Written once for both backends (shaders/shared/guided_vertex_shared.h).
+    pg_shared::ShadingFrame sharedFrame;
+    sharedFrame.s = frame.s;
+    sharedFrame.t = frame.t;
+    sharedFrame.n = frame.n;
+    pg_shared::PgBsdfApproximation shared;
+    if (!pg_shared::pgApproximateBsdf(toSharedBsdfParams(params), sharedFrame, woLocal, shared))
+        return false;
+    out->normal = shared.normal;
+    out->diffuseWeight = shared.diffuseWeight;
+    out->glossy = guiding::VMFLobe{shared.glossyMean, shared.glossyKappa, shared.glossyWeight};
+    return true;
 }
 
 bool buildVertexGuidingDistribution(const guiding::Field& field, const glm::vec3& position,

@@ -111,6 +111,9 @@ TEST(RenderCliGuiding, WordValuesAndOverrides) {
     EXPECT_TRUE(parseGuided("--guide-nee-aware", "on").guiding.neeAwareTraining);
     EXPECT_TRUE(parseGuided("--guide-parallax", "on").guiding.field.fit.parallax);
     EXPECT_TRUE(parseGuided("--guide-splatting", "on").guiding.field.spatialSplatting);
+    EXPECT_TRUE(parseGuided("--guide-overlap", "on").guiding.overlapTraining);
+    EXPECT_FALSE(parseGuided("--guide-overlap", "off").guiding.overlapTraining);
+    EXPECT_FALSE(parse({"--guiding", "on"}).guiding.overlapTraining);
     // The default alpha follows the product (Sec. 5): 0.25 for bsdf, 0.5 otherwise.
     EXPECT_FLOAT_EQ(
         parseGuided("--guide-product", "bsdf").guiding.resolvedBsdfSelectionProbability(), 0.25f);
@@ -188,6 +191,7 @@ TEST(RenderCliGuiding, OutOfRangeValuesAreRejectedWithOptionAndValue) {
     expectGuidedError("--guide-scheme", "batch", "incremental or exponential");
     expectGuidedError("--guide-parallax", "1", "'on' or 'off'");
     expectGuidedError("--guide-splatting", "true", "'on' or 'off'");
+    expectGuidedError("--guide-overlap", "yes", "'on' or 'off'");
     // A missing value and an unknown --guide-* name.
     expectError({"--guiding", "on", "--guide-train-spp"}, {"--guide-train-spp needs a value"});
     expectError({"--guiding", "on", "--guide-lobes", "4"}, {"unknown option '--guide-lobes'"});
@@ -201,7 +205,7 @@ TEST(RenderCliGuiding, GuideOptionsWithoutGuidingOnAreAnError) {
         {"--guide-max-lobes", "4"},      {"--guide-split", "0.4"},
         {"--guide-merge", "0.02"},       {"--guide-tree-threshold", "100"},
         {"--guide-scheme", "incremental"}, {"--guide-parallax", "on"},
-        {"--guide-splatting", "on"}};
+        {"--guide-splatting", "on"},     {"--guide-overlap", "on"}};
     for (const auto& option : options) {
         const std::string name = option[0];
         expectError({name, option[1]}, {name, "has no effect without --guiding on"});
@@ -222,7 +226,7 @@ TEST(RenderCliGuiding, GuidedRenderRunsEndToEndAndSummarisesTheTraining) {
     const RenderCommandLine line =
         parse({"--res", "12x12", "--spp", "2", "--threads", "2", "--max-depth", "4", "--out",
                exr, "--guiding", "on", "--guide-train-spp", "6", "--guide-iteration-spp", "4",
-               "--guide-tree-threshold", "200"});
+               "--guide-tree-threshold", "200", "--backend", "cpu"});
     std::ostringstream out, messages;
     RenderCommandIo io;
     io.out = &out;
@@ -242,7 +246,7 @@ TEST(RenderCliGuiding, UsageListsEveryGuidingOption) {
          {"--guiding on|off", "--guide-train-spp", "--guide-iteration-spp", "--guide-bsdf-prob",
           "--guide-product", "--guide-nee-aware", "--guide-burn-in", "--guide-max-lobes",
           "--guide-split", "--guide-merge", "--guide-tree-threshold", "--guide-scheme",
-          "--guide-parallax", "--guide-splatting"}) {
+          "--guide-parallax", "--guide-splatting", "--guide-overlap"}) {
         EXPECT_NE(usage.find(option), std::string::npos) << option;
     }
 }

@@ -188,5 +188,16 @@ TEST(RenderCli, BackendAndDevice) {
     EXPECT_NE(renderUsage("render").find("--device"), std::string::npos);
 }
 
+TEST(RenderCli, SimdLevel) {
+    EXPECT_FALSE(parse({}).simd.has_value());
+    EXPECT_EQ(parse({"--simd", "scalar"}).simd, guiding::SimdLevel::Scalar);
+    EXPECT_EQ(parse({"--simd=sse4"}).simd, guiding::SimdLevel::Sse4);
+    EXPECT_EQ(parse({"--simd", "avx2"}).simd, guiding::SimdLevel::Avx2);
+    EXPECT_EQ(makeRenderOptions(parse({"--simd", "scalar"}), nullptr).simd,
+              guiding::SimdLevel::Scalar);
+    expectError({"--simd", "avx512"}, "--simd expects scalar, sse4 or avx2, got 'avx512'");
+    EXPECT_NE(renderUsage("render").find("--simd"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace pg

@@ -66,9 +66,11 @@ protected:
         return test::JsonChecker::parseObject(text.str());
     }
 
-    // A tiny, quick version of the default scene.
+    // A tiny, quick version of the default scene, on the CPU path (the Vulkan path's own tests
+    // are in tests/vulkan/; RenderCommandTest.DefaultBackendIsVulkanWhereADeviceExists below).
     std::vector<std::string> tinyRender(const std::string& exrName) {
-        return {"--res", "16x12", "--threads", "2", "--max-depth", "4", "--out", file(exrName)};
+        return {"--res",       "16x12", "--threads",      "2",        "--max-depth",
+                "4",           "--out", file(exrName),    "--backend", "cpu"};
     }
 
     fs::path folder_;

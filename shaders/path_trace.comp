@@ -1,0 +1,540 @@
+// The path-tracing megakernel of the Vulkan path: one invocation per pixel renders the frame's
+// passes in order (sample index firstSampleIndex + p), each a camera path of the CPU path's
+// estimator (host/cpu/path_tracer.cpp, mirrored step for step): NEE with MIS (power heuristic)
+// for area and environment lights, delta lights by NEE alone, delta BSDF components without
+// NEE, Russian roulette on throughput * etaScale (pbrt-v4), Mitsuba's max-depth semantics and
+// the shading-normal side rule; with guiding, the one-sample MIS of Eq. 3 with the CPU path's
+// delta rules and alpha (host/cpu/guided_direction_sampler.h); in training frames the samples
+// of Eq. 9 with NEE-aware weighting (Sec. 5, Eq. 36) after the burn-in
+// (host/cpu/training_path.h). Random numbers: the shared counter-based RNG with the same
+// per-vertex dimensions (shaders/shared/sample_rng.h), so an unguided Vulkan image is a sample of
+// the very same estimator as the CPU path's.
+//
+// Megakernel rather than wavefront: on lavapipe memory bandwidth is the bottleneck (7-8 GB/s),
+// and wavefront queues move every path's state through memory at every bounce; the megakernel
+// keeps it in registers (tools/bench_vulkan measures the kernel against its own traversal
+// ceiling).
+//
+// Specialization constants select what is compiled in: guiding on/off, training on/off, the
+// guiding product, and (scene_access.glsl) the material types, light types, textures and
+// attributes the scene uses.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_scalar_block_layout : require
+
+#include "shaders/shared/path_tracer_layout.h"
+#include "shaders/shared/sample_rng.h"
+#include "shaders/include/scene_access.glsl"
+#include "shaders/include/bvh_traversal.glsl"
+#include "shaders/include/bsdf_rough_coating_table.glsl"
+#include "shaders/shared/bsdf/dispatch.h"
+#include "shaders/include/guiding_field.glsl"
+#include "shaders/shared/guided_vertex_shared.h"
+
+layout(local_size_x_id = PG_PATH_TRACE_WORKGROUP_SIZE_ID,
+       local_size_x = PG_PATH_TRACE_WORKGROUP_SIZE) in;
+
+layout(constant_id = PG_PATH_TRACE_GUIDED_ID) const bool kGuided = false;
+layout(constant_id = PG_PATH_TRACE_TRAINING_ID) const bool kTraining = false;
+layout(constant_id = PG_PATH_TRACE_PRODUCT_ID) const uint kGuidingProduct = PG_GUIDING_PRODUCT_COSINE;
+
+layout(set = 0, binding = PG_BINDING_FRAME_PARAMS, scalar) uniform FrameParamsBlock {
+    FrameParams frame;
+};
+layout(set = 0, binding = PG_BINDING_FILM_COLOR, scalar) buffer FilmColorBlock {
+    FilmColorPixel filmColor[];
+};
+layout(set = 0, binding = PG_BINDING_FILM_ALBEDO, scalar) buffer FilmAlbedoBlock {
+    vec3 filmAlbedo[];
+};
+layout(set = 0, binding = PG_BINDING_FILM_NORMAL, scalar) buffer FilmNormalBlock {
+    vec3 filmNormal[];
+};
+layout(set = 0, binding = PG_BINDING_TRAINING_SAMPLES, scalar) writeonly buffer TrainingBlock {
+    TrainingSampleRecord trainingRecords[];
+};
+layout(set = 0, binding = PG_BINDING_FRAME_COUNTERS, scalar) buffer CountersBlock {
+    FrameCounters counters;
+};
+layout(push_constant, scalar) uniform PushBlock {
+    PathTracePush push;
+};
+
+const float kInfinity = kPgInfinity;
+// (bitwise, not ||: see scene_access.glsl on specialization-constant expressions)
+const bool kSceneHasEnvironmentLights =
+    (kSceneLightTypes & ((1u << PG_LIGHT_CONSTANT) | (1u << PG_LIGHT_ENVMAP))) != 0u;
+
+bool isBlack(vec3 value) { return !(pgMaxComponent(value) > 0.0f); }
+
+// (wo, wi) is usable only when it is a reflection (or a transmission) both with respect to the
+// geometric normal and in the shading frame.
+bool sidesAgree(vec3 woWorld, vec3 wiWorld, vec3 ng, float woLocalZ, float wiLocalZ) {
+    const bool geometricReflection = dot(woWorld, ng) * dot(wiWorld, ng) > 0.0f;
+    const bool shadingReflection = woLocalZ * wiLocalZ > 0.0f;
+    return geometricReflection == shadingReflection;
+}
+
+// ---- Guided direction sampling of one vertex (Eq. 3) --------------------------------------
+
+// The guiding distribution p_g of a vertex into pgMixture, as buildVertexGuidingDistribution:
+// the region's warped mixture, times the clamped cosine or the BSDF approximation for
+// reflection-only materials; transmissive ones get the plain mixture. (The mixture is the
+// invocation's global pgMixture: passing 32 lobes between GLSL functions copies them, which
+// lavapipe compiles very slowly; see vmm_shared.h.)
+bool buildGuidingDistribution(vec3 position, BsdfParams params, ShadingFrame shadingFrame,
+                              vec3 woLocal) {
+    if (!pgBsdfHasNonDeltaComponent(params)) return false;
+    if (!pgFindGuidingDistribution(position)) return false;
+    if (!pgBsdfReflectionOnly(params) || kGuidingProduct == PG_GUIDING_PRODUCT_RADIANCE) return true;
+    if (kGuidingProduct == PG_GUIDING_PRODUCT_BSDF) {
+        PgBsdfApproximation approximation;
+        if (pgApproximateBsdf(params, shadingFrame, woLocal, approximation)) {
+            pgApplyBsdfProduct(approximation);
+            return true;
+        }
+    }
+    pgApplyCosineProduct(pgNormalOnOutgoingSide(shadingFrame, woLocal));
+    return true;
+}
+
+// The vertex's directionSampler state: plain BSDF sampling unless `guided` (VertexDirectionSampler).
+struct VertexSampler {
+    bool guided;
+    float alpha;             // BSDF selection probability of Eq. 3
+    float deltaProbability;  // P_delta: the delta components are chosen first with it
+};
+
+// Density of Eq. 3 for a non-delta direction: alpha p_bsdf + (1 - alpha)(1 - P_delta) p_g.
+float vertexPdf(VertexSampler directionSampler, BsdfParams params, vec3 woLocal, vec3 wiWorld,
+                vec3 wiLocal) {
+    const float bsdfDensity = pgBsdfPdf(params, woLocal, wiLocal);
+    if (!kGuided || !directionSampler.guided) return bsdfDensity;
+    return directionSampler.alpha * bsdfDensity +
+           (1.0f - directionSampler.alpha) * (1.0f - directionSampler.deltaProbability) * pgMixturePdf(wiWorld);
+}
+
+struct VertexDirection {
+    vec3 wi;
+    vec3 wiLocal;
+    vec3 f;
+    float pdf;
+    uint flags;
+    float etaScale;
+    bool fromGuide;
+};
+
+bool sampleVertexDirection(VertexSampler directionSampler, BsdfParams params, ShadingFrame shadingFrame,
+                           vec3 woLocal, float uComponent, vec2 uBsdf,
+                           float uGuideSelect, vec3 uGuide, out VertexDirection result) {
+    result.fromGuide = false;
+    result.etaScale = 1.0f;
+    const bool useGuide = kGuided && directionSampler.guided && uComponent >= directionSampler.deltaProbability &&
+                          uGuideSelect >= directionSampler.alpha;
+    if (!useGuide) {
+        BsdfSample bsdf;
+        if (!pgBsdfSample(params, woLocal, uComponent, uBsdf, bsdf)) return false;
+        result.wiLocal = bsdf.wi;
+        result.wi = normalize(pgShadingFrameToWorld(shadingFrame, bsdf.wi));
+        result.f = bsdf.f;
+        result.flags = bsdf.flags;
+        result.etaScale = bsdf.etaScale;
+        if ((bsdf.flags & PG_BSDF_SPECULAR) != 0u || !kGuided || !directionSampler.guided) {
+            result.pdf = bsdf.pdf;
+        } else {
+            // bsdf.pdf is p_bsdf(wi); add the guide's share of Eq. 3.
+            result.pdf = directionSampler.alpha * bsdf.pdf + (1.0f - directionSampler.alpha) *
+                                                        (1.0f - directionSampler.deltaProbability) *
+                                                        pgMixturePdf(result.wi);
+        }
+        return result.pdf > 0.0f && pgIsFinite(result.pdf);
+    }
+    const vec3 wi = pgSampleMixture(uGuide);
+    if (!pgIsFiniteVec3(wi)) return false;
+    result.wi = wi;
+    result.wiLocal = pgShadingFrameToLocal(shadingFrame, wi);
+    result.fromGuide = true;
+    result.f = pgBsdfEval(params, woLocal, result.wiLocal);
+    result.pdf = vertexPdf(directionSampler, params, woLocal, result.wi, result.wiLocal);
+    // A direction on the far side of a reflection-only surface stays a (zero-valued) reflection.
+    const bool transmission = result.wiLocal.z * woLocal.z < 0.0f && !pgBsdfReflectionOnly(params);
+    result.flags = (transmission ? PG_BSDF_TRANSMISSION : PG_BSDF_REFLECTION) |
+                   (pgBsdfFlags(params) & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY));
+    if (transmission && params.type == PG_MATERIAL_ROUGH_DIELECTRIC) {
+        const float etap = woLocal.z > 0.0f ? params.eta1 : 1.0f / params.eta1;
+        result.etaScale = etap * etap;
+    }
+    return result.pdf > 0.0f && pgIsFinite(result.pdf);
+}
+
+// ---- Training samples of one path (Eq. 9, Sec. 5) ---------------------------------------------
+
+struct TrainingVertex {
+    vec3 position;
+    vec3 direction;
+    float pdf;
+    vec3 throughputAfter;     // T_{k+1}
+    vec3 radianceBefore;      // radiance gathered up to and including vertex k's NEE
+    vec3 emissionCorrection;  // Le * (w_train - w_path) found at the next vertex
+    float distanceToNext;     // 0: the next vertex was never reached; +inf: escaped
+    bool directLight;
+};
+
+TrainingVertex trainingVertices[PG_MAX_TRAINING_VERTICES];  // unused (removed) unless kTraining
+uint trainingVertexCount = 0u;
+bool trainingPendingNext = false;  // the last vertex waits for its next vertex
+uint trainingVerticesDropped = 0u;
+
+void trainingAddVertex(vec3 position, vec3 direction, float pdf, vec3 throughputAfter,
+                       vec3 radianceSoFar) {
+    if (trainingVertexCount >= uint(PG_MAX_TRAINING_VERTICES)) {
+        ++trainingVerticesDropped;
+        trainingPendingNext = false;
+        return;
+    }
+    TrainingVertex vertex;
+    vertex.position = position;
+    vertex.direction = direction;
+    vertex.pdf = pdf;
+    vertex.throughputAfter = throughputAfter;
+    vertex.radianceBefore = radianceSoFar;
+    vertex.emissionCorrection = vec3(0.0f);
+    vertex.distanceToNext = 0.0f;
+    vertex.directLight = false;
+    trainingVertices[trainingVertexCount] = vertex;
+    ++trainingVertexCount;
+    trainingPendingNext = true;
+}
+
+void trainingSetNextVertex(float distanceToNext, vec3 emissionCorrection, bool directLight) {
+    if (!trainingPendingNext || trainingVertexCount == 0u) return;
+    // Whole-struct access (each dynamically indexed member access is costly to compile).
+    TrainingVertex vertex = trainingVertices[trainingVertexCount - 1u];
+    vertex.distanceToNext = distanceToNext;
+    vertex.emissionCorrection = emissionCorrection;
+    vertex.directLight = directLight;
+    trainingVertices[trainingVertexCount - 1u] = vertex;
+    trainingPendingNext = false;
+}
+
+// incidentRadianceEstimate (training_path.h): per channel (after / T + correction), 0 where the
+// throughput channel is 0, clamped to >= 0.
+vec3 incidentRadianceEstimate(vec3 radianceAfter, vec3 throughputAfter, vec3 emissionCorrection) {
+    vec3 estimate = vec3(0.0f);
+    for (int c = 0; c < 3; ++c) {
+        const float t = throughputAfter[c];
+        if (!(t > 0.0f)) continue;
+        estimate[c] = max(radianceAfter[c] / t + emissionCorrection[c], 0.0f);
+    }
+    return estimate;
+}
+
+void trainingFinishPath(vec3 finalRadiance, uint pixelIndex, uint pass) {
+    for (uint k = 0u; k < trainingVertexCount; ++k) {
+        const TrainingVertex vertex = trainingVertices[k];
+        if (!(vertex.distanceToNext > 0.0f)) continue;  // its ray was never traced
+        const vec3 after = max(finalRadiance - vertex.radianceBefore, vec3(0.0f));
+        const vec3 estimate =
+            incidentRadianceEstimate(after, vertex.throughputAfter, vertex.emissionCorrection);
+        const uint slot = atomicAdd(counters.trainingSamples, 1u);
+        if (slot >= frame.trainingCapacity) continue;  // counted: the host reports the overflow
+        TrainingSampleRecord record;
+        record.position = vertex.position;
+        record.direction = vertex.direction;
+        record.pdf = vertex.pdf;
+        record.radiance = pgLuminance(estimate);
+        record.distanceToNext = vertex.distanceToNext;
+        record.flags = vertex.directLight ? 1u : 0u;  // guiding::TrainingSampleFlags::DirectLight
+        record.pixelIndex = pixelIndex;
+        record.passAndVertex = (pass << 8u) | k;
+        trainingRecords[slot] = record;
+    }
+    trainingVertexCount = 0u;
+    trainingPendingNext = false;
+}
+
+// ---- Counters ----------------------------------------------------------------------------------
+
+uint rayCount = 0u;
+uint vertexCount = 0u;
+uint guidableVertexCount = 0u;
+uint guidedVertexCount = 0u;
+uint nonFiniteCount = 0u;
+
+// ---- One camera path ------------------------------------------------------------------------
+
+struct PathOutput {
+    vec3 radiance;
+    vec3 albedo;  // first hit (0 if the ray escapes)
+    vec3 normal;  // first hit's shading normal (0 if the ray escapes)
+};
+
+PathOutput tracePath(CameraRay cameraRay, SampleRngState rng, bool misWeightedDirectLight,
+                     uint pixelIndex, uint pass) {
+    PathOutput result;
+    result.radiance = vec3(0.0f);
+    result.albedo = vec3(0.0f);
+    result.normal = vec3(0.0f);
+    if (frame.maxDepth == 0) return result;  // Mitsuba: max depth 0 renders nothing
+    const uint strategy = frame.strategy;
+    vec3 radiance = vec3(0.0f);
+    vec3 throughput = vec3(1.0f);
+    float etaScale = 1.0f;
+    bool previousWasDelta = true;  // the camera counts as a delta "bounce": no MIS at depth 0
+    float previousBsdfPdf = 0.0f;
+    vec3 previousPoint = vec3(0.0f);
+    vec3 rayOrigin = cameraRay.origin;
+    vec3 rayDirection = cameraRay.direction;
+    float rayTMin = cameraRay.tMin;
+
+    for (int depth = 0;; ++depth) {
+        PgHit hit;
+        const bool found = pgTraceClosest(rayOrigin, rayDirection, rayTMin, kInfinity, hit);
+        ++rayCount;
+        if (!found) {
+            vec3 correction = vec3(0.0f);
+            bool direct = false;
+            const uint environmentCount = kSceneHasEnvironmentLights ? pgEnvironmentLightCount() : 0u;
+            for (uint e = 0u; e < environmentCount; ++e) {
+                const uint lightIndex = pgEnvironmentLightIndex(e);
+                const vec3 emitted = pgEnvironmentRadiance(lightIndex, rayDirection);
+                if (isBlack(emitted)) continue;
+                float weight = 1.0f;
+                if (!previousWasDelta && strategy != PG_STRATEGY_BSDF_ONLY) {
+                    weight = strategy == PG_STRATEGY_LIGHT_ONLY
+                                 ? 0.0f
+                                 : pgPowerHeuristic(previousBsdfPdf,
+                                                    pgEnvironmentPdf(lightIndex, rayDirection));
+                }
+                radiance += throughput * emitted * weight;
+                if (kTraining) {
+                    correction += emitted * (misWeightedDirectLight ? 0.0f : 1.0f - weight);
+                    direct = true;
+                }
+            }
+            if (kTraining) trainingSetNextVertex(kInfinity, correction, direct);
+            break;
+        }
+
+        const SurfaceInteraction si = pgSurfaceAtBarycentrics(hit.triangle, hit.u, hit.v);
+        const vec3 wo = -rayDirection;
+        const vec3 ng = si.geometricNormal;
+        ++vertexCount;
+
+        // Emission of an area light at this vertex.
+        const int areaLight = kSceneHasAreaLights ? pgLightOfMesh(si.meshIndex) : -1;
+        vec3 trainingCorrection = vec3(0.0f);
+        bool directLight = false;
+        if (areaLight >= 0) {
+            const vec3 emitted = pgAreaRadiance(uint(areaLight), si, wo);
+            if (!isBlack(emitted)) {
+                float weight = 1.0f;
+                if (!previousWasDelta && strategy != PG_STRATEGY_BSDF_ONLY) {
+                    weight = strategy == PG_STRATEGY_LIGHT_ONLY
+                                 ? 0.0f
+                                 : pgPowerHeuristic(previousBsdfPdf,
+                                                    pgAreaPdf(uint(areaLight), previousPoint, si));
+                }
+                radiance += throughput * emitted * weight;
+                if (kTraining) {
+                    trainingCorrection = emitted * (misWeightedDirectLight ? 0.0f : 1.0f - weight);
+                    directLight = true;
+                }
+            }
+        }
+        if (kTraining) trainingSetNextVertex(hit.t, trainingCorrection, directLight);
+
+        const BsdfParams params = pgResolveBsdfParams(pgMaterialOfMesh(si.meshIndex), si.uv);
+        if (depth == 0) {
+            result.albedo = pgBsdfAlbedo(params);
+            result.normal = si.shadingNormal;
+        }
+
+        // Mitsuba's max depth: a vertex at index `depth` may only add paths of depth + 2
+        // segments (NEE or a further bounce) while depth + 1 < maxDepth.
+        if (frame.maxDepth >= 0 && depth + 1 >= frame.maxDepth) break;
+
+        const ShadingFrame shadingFrame = pgShadingFrameFromNormal(si.shadingNormal);
+        const vec3 woLocal = pgShadingFrameToLocal(shadingFrame, wo);
+        const uint flags = pgBsdfFlags(params);
+        const bool hasSmoothComponent = (flags & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY)) != 0u;
+        const uint dimension = PG_DIM_FIRST_VERTEX + uint(depth) * PG_DIM_PER_VERTEX;
+
+        // The direction directionSampler of this vertex: Eq. 3 where the field has a fitted region.
+        VertexSampler directionSampler;
+        directionSampler.guided = false;
+        directionSampler.alpha = 1.0f;
+        directionSampler.deltaProbability = 0.0f;
+        if (kGuided && hasSmoothComponent &&
+            buildGuidingDistribution(si.position.point, params, shadingFrame, woLocal)) {
+            const float deltaProbability = pgBsdfDeltaSelectionProbability(params, woLocal);
+            if (deltaProbability < 1.0f) {
+                directionSampler.guided = true;
+                directionSampler.alpha = clamp(frame.bsdfSelectionProbability, 0.0f, 1.0f);
+                directionSampler.deltaProbability = deltaProbability;
+                ++guidableVertexCount;
+            }
+        }
+
+        // Next-event estimation.
+        if (hasSmoothComponent) {
+            PgLightSample light;
+            const bool sampled = pgSampleLight(
+                si.position.point, pgRandom1D(rng, dimension + PG_DIM_LIGHT_SELECT),
+                pgRandom1D(rng, dimension + PG_DIM_LIGHT_TRIANGLE),
+                pgRandom2D(rng, dimension + PG_DIM_LIGHT_POINT), light);
+            const bool useSample = sampled && (light.isDelta || strategy != PG_STRATEGY_BSDF_ONLY);
+            if (useSample) {
+                const vec3 wiLocal = pgShadingFrameToLocal(shadingFrame, light.wi);
+                if (sidesAgree(wo, light.wi, ng, woLocal.z, wiLocal.z)) {
+                    const vec3 f = pgBsdfEval(params, woLocal, wiLocal) * abs(wiLocal.z);
+                    if (!isBlack(f)) {
+                        vec3 origin, direction;
+                        float tMax;
+                        if (light.isInfinite) {
+                            origin = pgOffsetRayOrigin(si.position, ng, light.wi);
+                            direction = light.wi;
+                            tMax = kInfinity;
+                        } else {
+                            const ShadowSegment segment =
+                                light.lightHasSurface
+                                    ? pgSpawnShadowSegment(si.position, ng, light.pointOnLight,
+                                                           light.lightNormal)
+                                    : pgSpawnShadowSegmentToPoint(si.position, ng,
+                                                                  light.pointOnLight.point);
+                            origin = segment.origin;
+                            direction = segment.direction;
+                            tMax = segment.tMax;
+                        }
+                        ++rayCount;
+                        if (!pgTraceOccluded(origin, direction, 0.0f, tMax)) {
+                            float weight = 1.0f;
+                            if (!light.isDelta && strategy == PG_STRATEGY_NEE_MIS) {
+                                weight = pgPowerHeuristic(
+                                    light.pdf,
+                                    vertexPdf(directionSampler, params, woLocal, light.wi, wiLocal));
+                            }
+                            radiance += throughput * f * light.value * (weight / light.pdf);
+                        }
+                    }
+                }
+            }
+        }
+
+        // The next direction: BSDF sampling, or Eq. 3 when the directionSampler is guided.
+        const float uComponent = pgRandom1D(rng, dimension + PG_DIM_BSDF_COMPONENT);
+        const vec2 uBsdf = pgRandom2D(rng, dimension + PG_DIM_BSDF_DIRECTION);
+        float uGuideSelect = 0.0f;
+        vec3 uGuide = vec3(0.0f);
+        if (kGuided && directionSampler.guided) {
+            const uint guideDimension =
+                PG_DIM_GUIDING_FIRST_VERTEX + uint(depth) * PG_DIM_GUIDING_PER_VERTEX;
+            uGuideSelect = pgRandom1D(rng, guideDimension + PG_DIM_GUIDE_SELECT);
+            const vec2 uv = pgRandom2D(rng, guideDimension + PG_DIM_GUIDE_DIRECTION);
+            uGuide = vec3(uv.x, uv.y, pgRandom1D(rng, guideDimension + PG_DIM_GUIDE_DIRECTION_Z));
+        }
+        VertexDirection next;
+        if (!sampleVertexDirection(directionSampler, params, shadingFrame, woLocal, uComponent, uBsdf,
+                                   uGuideSelect, uGuide, next))
+            break;
+        if (!(next.pdf > 0.0f)) break;
+        const vec3 wi = next.wi;
+        if (!sidesAgree(wo, wi, ng, woLocal.z, next.wiLocal.z)) break;
+        throughput *= next.f * (abs(next.wiLocal.z) / next.pdf);
+        if (isBlack(throughput) || !pgIsFiniteVec3(throughput)) break;
+        if (next.fromGuide) ++guidedVertexCount;
+        previousWasDelta = (next.flags & PG_BSDF_SPECULAR) != 0u;
+        previousBsdfPdf = next.pdf;
+        previousPoint = si.position.point;
+        etaScale *= next.etaScale;
+
+        rayOrigin = pgOffsetRayOrigin(si.position, ng, wi);
+        rayDirection = wi;
+        rayTMin = 0.0f;
+
+        // Russian roulette on throughput * etaScale (pbrt-v4), once depth + 1 vertices exist.
+        if ((frame.flags & PG_FRAME_RUSSIAN_ROULETTE) != 0u &&
+            depth + 1 >= int(frame.russianRouletteDepth)) {
+            const float rrThroughput = pgMaxComponent(throughput * etaScale);
+            if (rrThroughput < 1.0f) {
+                const float terminate = max(0.0f, 1.0f - rrThroughput);
+                if (pgRandom1D(rng, dimension + PG_DIM_RUSSIAN_ROULETTE) < terminate) break;
+                throughput /= 1.0f - terminate;
+            }
+        }
+        // The ray will be traced: a training sample for a non-delta direction (Eq. 9).
+        if (kTraining) {
+            if (previousWasDelta) {
+                trainingPendingNext = false;
+            } else {
+                trainingAddVertex(si.position.point, wi, next.pdf, throughput, radiance);
+            }
+        }
+    }
+
+    if (kTraining) trainingFinishPath(radiance, pixelIndex, pass);
+
+    if (!pgIsFiniteVec3(radiance)) {
+        ++nonFiniteCount;
+        radiance = vec3(0.0f);
+    }
+    result.radiance = radiance;
+    return result;
+}
+
+// Adds `value` to the 64-bit counter (low, high) of FrameCounters: carries when low wrapped.
+#define PG_ADD_WIDE(low, high, value)                          \
+    if ((value) != 0u) {                                        \
+        const uint previous = atomicAdd(counters.low, (value)); \
+        if (previous + (value) < previous) atomicAdd(counters.high, 1u); \
+    }
+
+void main() {
+    const uint invocation = gl_GlobalInvocationID.x;
+    if (invocation >= push.pixelCount) return;
+    const uint pixelIndex = push.firstPixel + invocation;
+    const uint x = pixelIndex % frame.width;
+    const uint y = pixelIndex / frame.width;
+    const bool keepAlbedo = (frame.flags & PG_FRAME_KEEP_ALBEDO) != 0u;
+    const bool keepNormal = (frame.flags & PG_FRAME_KEEP_NORMAL) != 0u;
+    const bool keepVariance = (frame.flags & PG_FRAME_KEEP_VARIANCE) != 0u;
+
+    FilmColorPixel color;
+    vec3 albedoMean = vec3(0.0f), normalMean = vec3(0.0f);
+    if (!kTraining) {
+        color = filmColor[pixelIndex];
+        if (keepAlbedo) albedoMean = filmAlbedo[pixelIndex];
+        if (keepNormal) normalMean = filmNormal[pixelIndex];
+    }
+    for (uint pass = 0u; pass < frame.passCount; ++pass) {
+        const uint sampleIndex = frame.firstSampleIndex + pass;
+        const SampleRngState rng = pgMakeSampleRng(frame.seedWord, pixelIndex, sampleIndex);
+        const vec2 offset = pgSampleFilterOffset(pgRandom2D(rng, PG_DIM_CAMERA_FILTER));
+        const vec2 filmPosition = vec2(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
+        const bool misWeighted = kTraining && sampleIndex >= frame.misWeightedFromSampleIndex;
+        const PathOutput path =
+            tracePath(pgGenerateCameraRay(filmPosition), rng, misWeighted, pixelIndex, pass);
+        if (!kTraining) {
+            // Welford's update in pass order (FilmAccumulator::addPass, there in double).
+            const float invCount = 1.0f / float(frame.filmPasses + pass + 1u);
+            const vec3 delta = path.radiance - color.mean;
+            color.mean += delta * invCount;
+            if (keepVariance) color.m2 += delta * (path.radiance - color.mean);
+            if (keepAlbedo) albedoMean += (path.albedo - albedoMean) * invCount;
+            if (keepNormal) normalMean += (path.normal - normalMean) * invCount;
+        }
+    }
+    if (!kTraining) {
+        filmColor[pixelIndex] = color;
+        if (keepAlbedo) filmAlbedo[pixelIndex] = albedoMean;
+        if (keepNormal) filmNormal[pixelIndex] = normalMean;
+    }
+
+    PG_ADD_WIDE(raysLow, raysHigh, rayCount)
+    PG_ADD_WIDE(verticesLow, verticesHigh, vertexCount)
+    PG_ADD_WIDE(guidableVerticesLow, guidableVerticesHigh, guidableVertexCount)
+    PG_ADD_WIDE(guidedVerticesLow, guidedVerticesHigh, guidedVertexCount)
+    if (nonFiniteCount != 0u) atomicAdd(counters.nonFiniteSamples, nonFiniteCount);
+    if (kTraining && trainingVerticesDropped != 0u)
+        atomicAdd(counters.trainingVerticesDropped, trainingVerticesDropped);
+}

@@ -1,0 +1,83 @@
+// The per-vertex pieces of guided direction sampling (paper Eq. 3 and Sec. 5) that do not touch
+// the field: which materials are guided, the normal of the sampled side, and the two-lobe
+// BSDF x cosine approximation of Sec. 5 that the BSDF product multiplies the mixture by. Common
+// subset of C++ and GLSL: the CPU sampler (host/cpu/guided_direction_sampler.cpp) and the
+// megakernel (shaders/path_trace.comp) call these same functions.
+#ifndef PG_SHADERS_SHARED_GUIDED_VERTEX_SHARED_H
+#define PG_SHADERS_SHARED_GUIDED_VERTEX_SHARED_H
+
+#include "shaders/shared/bsdf/dispatch.h"
+#include "shaders/shared/bsdf_params.h"
+#include "shaders/shared/common_subset.h"
+#include "shaders/shared/shading_frame.h"
+#include "shaders/shared/vmm_product_shared.h"
+
+PG_SHARED_BEGIN
+
+// Largest concentration of the glossy approximation lobe.
+const float kPgMaxGlossyKappa = 1e4f;
+
+PG_FN bool pgBsdfReflectionOnly(BsdfParams p) { return (pgBsdfFlags(p) & PG_BSDF_TRANSMISSION) == 0u; }
+PG_FN bool pgBsdfHasNonDeltaComponent(BsdfParams p) {
+    return (pgBsdfFlags(p) & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY)) != 0u;
+}
+
+// The shading normal on the side wo lies (two-sided materials seen from below sample below).
+PG_FN vec3 pgNormalOnOutgoingSide(ShadingFrame frame, vec3 woLocal) {
+    return woLocal.z < 0.0f ? -frame.n : frame.n;
+}
+
+// Concentration of a vMF that approximates the spread of GGX reflection directions around the
+// mirror direction: half vectors spread with variance ~ alpha^2 / 2 per axis, reflection doubles
+// angles (variance 2 alpha^2) and a vMF with kappa has variance 1 / kappa: kappa = 1 / (2 alpha^2),
+// clamped to [0, 1e4].
+PG_FN float pgGgxReflectionKappa(float alpha) {
+    const float a = max(alpha, PG_MIN_GGX_ALPHA);
+    return min(1.0f / (2.0f * a * a), kPgMaxGlossyKappa);
+}
+
+PG_FN float pgPositiveChannelMean(vec3 value) { return max(pgChannelMean(value), 0.0f); }
+
+// The Sec. 5 approximation of the BSDF x cosine of `p` seen from woLocal, in world space.
+// Returns false for materials it does not cover (transmission, or no non-delta component).
+//   diffuse part: weight = diffuse albedo (times the coating's 1 - F for rough plastic), lobe
+//                 around the normal on wo's side;
+//   glossy part (rough conductor, rough plastic coating): weight = Fresnel-weighted specular
+//                 albedo, mean = wo mirrored about the shading normal, kappa from the roughness.
+PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
+                             PG_OUT(PgBsdfApproximation) approximation) {
+    approximation.normal = pgNormalOnOutgoingSide(frame, woLocal);
+    approximation.diffuseWeight = 0.0f;
+    approximation.glossyMean = pgShadingFrameToWorld(frame, vec3(-woLocal.x, -woLocal.y, woLocal.z));
+    approximation.glossyKappa = 0.0f;
+    approximation.glossyWeight = 0.0f;
+    if (!pgBsdfReflectionOnly(p) || !pgBsdfHasNonDeltaComponent(p)) return false;
+    const float cosThetaO = min(abs(woLocal.z), 1.0f);
+    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const float alpha = sqrt(roughness.alphaX * roughness.alphaY);
+    if (p.type == PG_MATERIAL_DIFFUSE || p.type == PG_MATERIAL_PLASTIC) {
+        // (plastic: the delta coating is chosen before guiding)
+        approximation.diffuseWeight = max(pgPositiveChannelMean(p.reflectance), 1e-3f);
+        return true;
+    }
+    if (p.type == PG_MATERIAL_ROUGH_CONDUCTOR) {
+        approximation.glossyKappa = pgGgxReflectionKappa(alpha);
+        approximation.glossyWeight = 1.0f;
+        return true;
+    }
+    if (p.type == PG_MATERIAL_ROUGH_PLASTIC) {
+        const float fresnel = pgFresnelDielectric(cosThetaO, p.eta1);
+        approximation.diffuseWeight = (1.0f - fresnel) * pgPositiveChannelMean(p.reflectance);
+        approximation.glossyKappa = pgGgxReflectionKappa(alpha);
+        approximation.glossyWeight = fresnel * pgPositiveChannelMean(p.specularReflectance);
+        if (!(approximation.diffuseWeight + approximation.glossyWeight > 0.0f)) {
+            approximation.diffuseWeight = 1.0f;
+        }
+        return true;
+    }
+    return false;
+}
+
+PG_SHARED_END
+
+#endif  // PG_SHADERS_SHARED_GUIDED_VERTEX_SHARED_H

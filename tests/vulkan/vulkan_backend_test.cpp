@@ -1,0 +1,301 @@
+// The Vulkan path against the CPU path on the same scenes (host/vulkan/vulkan_backend.h): both
+// render the same estimator with the same counter-based random numbers, so with the same seed
+// the images agree up to float differences between the device's and the CPU's math (a rare path
+// that takes another branch), and with different seeds they agree within the noise their own
+// variance layers predict. Unguided and guided (cosine and BSDF products, overlapped training),
+// training samples in the CPU path's order, layers, frame sizes, the training buffer's overflow.
+// All on the shared validated context (no validation message allowed).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "host/cpu/cpu_backend.h"
+#include "host/render_session.h"
+#include "host/vulkan/vulkan_backend.h"
+#include "scenes/mitsuba/mitsuba_loader.h"
+#include "scenes/scene.h"
+#include "vulkan_test_support.h"
+
+namespace pg::vk {
+namespace {
+
+class VulkanBackendTest : public test::VulkanTest {
+protected:
+    RenderResult renderVulkan(const Scene& scene, const RenderOptions& options,
+                              VulkanBackendOptions backendOptions = {}) {
+        backendOptions.context = &context();
+        backendOptions.guiding = options.guiding.enabled;
+        backendOptions.product = options.guiding.product;
+        const auto start = std::chrono::steady_clock::now();
+        VulkanRenderBackend backend(scene, resolveIntegratorSettings(scene, options),
+                                    backendOptions);
+        return runRenderSession(scene, options, backend, start);
+    }
+    static RenderResult renderCpu(const Scene& scene, const RenderOptions& options) {
+        const auto start = std::chrono::steady_clock::now();
+        CpuRenderBackend backend(scene, resolveIntegratorSettings(scene, options), 2);
+        return runRenderSession(scene, options, backend, start);
+    }
+};
+
+Scene smallScene(Scene scene, int width, int height) {
+    scene.film.width = width;
+    scene.film.height = height;
+    return scene;
+}
+
+Scene sharedScene(const std::string& relativePath, int width, int height) {
+    return smallScene(loadMitsubaScene(std::string(PG_SHARED_DIR) + "/scenes/" + relativePath),
+                      width, height);
+}
+
+const char* const kSharedScenes[] = {"cornell-box/scene.xml", "cbox-mitsuba3/cbox.xml",
+                                     "matpreview/matpreview.xml", "torus/scene.xml",
+                                     "veach-mis/scene.xml"};
+
+struct ChannelStatistics {
+    double mean[3] = {0, 0, 0};
+    double variance[3] = {0, 0, 0};  // of the channel mean, from the variance layer
+};
+
+ChannelStatistics channelStatistics(const RenderResult& result) {
+    ChannelStatistics statistics;
+    const size_t pixels = result.color.rgb.size() / 3;
+    for (size_t i = 0; i < pixels; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            statistics.mean[c] += result.color.rgb[3 * i + size_t(c)];
+            if (!result.variance.empty())
+                statistics.variance[c] += result.variance[3 * i + size_t(c)];
+        }
+    }
+    for (int c = 0; c < 3; ++c) {
+        statistics.mean[c] /= double(pixels);
+        statistics.variance[c] /= double(pixels) * double(pixels);
+    }
+    return statistics;
+}
+
+// The same seed: per-channel means within 1e-3 relative, and at most 2% of the pixels differ by
+// more than 1e-3 relative (paths that took another branch because of a float difference).
+void expectSameSampleImage(const RenderResult& device, const RenderResult& cpu,
+                           const std::string& what) {
+    ASSERT_EQ(device.color.rgb.size(), cpu.color.rgb.size()) << what;
+    const ChannelStatistics a = channelStatistics(device), b = channelStatistics(cpu);
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(a.mean[c], b.mean[c], 1e-3 * b.mean[c] + 1e-6) << what << " channel " << c;
+    size_t differing = 0;
+    for (size_t i = 0; i < cpu.color.rgb.size(); ++i) {
+        const double x = device.color.rgb[i], y = cpu.color.rgb[i];
+        if (std::abs(x - y) > 1e-3 * (std::abs(y) + 1e-2)) ++differing;
+    }
+    EXPECT_LE(double(differing), 0.02 * double(cpu.color.rgb.size())) << what;
+}
+
+// Different seeds: per-channel means within 1% and within 4.5 standard errors of each other.
+void expectSameEstimator(const RenderResult& device, const RenderResult& cpu,
+                         const std::string& what) {
+    const ChannelStatistics a = channelStatistics(device), b = channelStatistics(cpu);
+    for (int c = 0; c < 3; ++c) {
+        const double difference = std::abs(a.mean[c] - b.mean[c]);
+        const double sigma = std::sqrt(a.variance[c] + b.variance[c]);
+        EXPECT_LE(difference, 4.5 * sigma + 1e-7) << what << " channel " << c;
+        EXPECT_LE(difference, 0.01 * b.mean[c] + 4.5 * sigma) << what << " channel " << c;
+    }
+}
+
+TEST_F(VulkanBackendTest, UnguidedImagesAreTheCpuPathsOnEverySharedScene) {
+    for (const char* path : kSharedScenes) {
+        const Scene scene = sharedScene(path, 32, 24);
+        RenderOptions options;
+        options.samplesPerPixel = 16;
+        options.seed = 5;
+        options.computeVariance = true;
+        const RenderResult device = renderVulkan(scene, options);
+        const RenderResult cpu = renderCpu(scene, options);
+        EXPECT_EQ(device.stats.samplesPerPixel, 16) << path;
+        EXPECT_EQ(device.stats.backend, "vulkan");
+        EXPECT_EQ(device.stats.nonFiniteSamples, 0u) << path;
+        expectSameSampleImage(device, cpu, path);
+        // Rays and vertices counted the same way (equal up to the rare diverging path).
+        EXPECT_NEAR(double(device.stats.rays), double(cpu.stats.rays), 0.01 * double(cpu.stats.rays))
+            << path;
+        options.seed = 6;
+        expectSameEstimator(device, renderCpu(scene, options), path);
+    }
+}
+
+TEST_F(VulkanBackendTest, LayersAgreeAndFramesDoNotChangeTheImage) {
+    const Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
+    RenderOptions options;
+    options.samplesPerPixel = 6;
+    options.seed = 11;
+    options.computeVariance = options.computeAlbedo = options.computeNormal = true;
+    VulkanBackendOptions onePass;
+    onePass.maxRenderPassesPerFrame = 1;
+    const RenderResult framesOfOne = renderVulkan(scene, options, onePass);
+    VulkanBackendOptions manyPasses;
+    manyPasses.maxRenderPassesPerFrame = 64;
+    manyPasses.targetFrameSeconds = 1e9;  // one frame as soon as the pass time is measured
+    const RenderResult largeFrames = renderVulkan(scene, options, manyPasses);
+    EXPECT_EQ(framesOfOne.color.rgb, largeFrames.color.rgb);
+    EXPECT_EQ(framesOfOne.variance, largeFrames.variance);
+    const RenderResult cpu = renderCpu(scene, options);
+    expectSameSampleImage(framesOfOne, cpu, "cornell box");
+    ASSERT_EQ(framesOfOne.albedo.size(), cpu.albedo.size());
+    ASSERT_EQ(framesOfOne.normal.size(), cpu.normal.size());
+    ASSERT_EQ(framesOfOne.variance.size(), cpu.variance.size());
+    size_t differing = 0;
+    for (size_t i = 0; i < cpu.albedo.size(); ++i) {
+        if (std::abs(framesOfOne.albedo[i] - cpu.albedo[i]) > 1e-4f ||
+            std::abs(framesOfOne.normal[i] - cpu.normal[i]) > 1e-4f)
+            ++differing;
+    }
+    EXPECT_LE(differing, cpu.albedo.size() / 100);
+    double varianceDevice = 0.0, varianceCpu = 0.0;
+    for (size_t i = 0; i < cpu.variance.size(); ++i) {
+        varianceDevice += framesOfOne.variance[i];
+        varianceCpu += cpu.variance[i];
+    }
+    EXPECT_NEAR(varianceDevice, varianceCpu, 1e-3 * varianceCpu);
+}
+
+TEST_F(VulkanBackendTest, GuidedImagesAndFieldsAreTheCpuPaths) {
+    const struct {
+        const char* path;
+        GuidingProduct product;
+    } cases[] = {{"cornell-box/scene.xml", GuidingProduct::Cosine},
+                 {"veach-mis/scene.xml", GuidingProduct::Bsdf}};
+    for (const auto& item : cases) {
+        const Scene scene = sharedScene(item.path, 32, 24);
+        RenderOptions options;
+        options.samplesPerPixel = 8;
+        options.seed = 21;
+        options.threads = 2;
+        options.computeVariance = true;
+        options.guiding.enabled = true;
+        options.guiding.product = item.product;
+        options.guiding.trainingSamplesPerPixel = 8;
+        options.guiding.field.splitSampleThreshold = 500;
+        const RenderResult device = renderVulkan(scene, options);
+        const RenderResult cpu = renderCpu(scene, options);
+        const GuidingStats& a = device.stats.guiding;
+        const GuidingStats& b = cpu.stats.guiding;
+        EXPECT_EQ(a.trainingIterations, b.trainingIterations) << item.path;
+        EXPECT_NEAR(double(a.trainingSamples), double(b.trainingSamples),
+                    1e-3 * double(b.trainingSamples))
+            << item.path;
+        EXPECT_EQ(a.droppedTrainingSamples, 0u) << item.path;
+        EXPECT_EQ(a.regions, b.regions) << item.path;
+        EXPECT_GT(a.regions, 1u) << item.path;
+        EXPECT_GT(a.guidedVertices, 0u) << item.path;
+        EXPECT_NEAR(double(a.guidedVertices), double(b.guidedVertices),
+                    0.02 * double(b.guidedVertices))
+            << item.path;
+        expectSameEstimator(device, cpu, item.path);
+        options.seed = 22;
+        expectSameEstimator(device, renderCpu(scene, options), item.path);
+    }
+}
+
+TEST_F(VulkanBackendTest, TrainingSamplesComeInTheCpuPathsOrder) {
+    const Scene scene = smallScene(makeCornellBoxScene(), 16, 12);
+    RenderOptions options;
+    options.seed = 3;
+    const IntegratorSettings settings = resolveIntegratorSettings(scene, options);
+    guiding::Field field(guiding::PositionBounds{glm::vec3(-1000.0f), glm::vec3(1000.0f)},
+                         guiding::FieldConfig{});
+    GuidingSetup setup;
+    setup.field = &field;
+    FrameRequest request;
+    request.firstSampleIndex = 0;
+    request.passCount = 3;
+    request.training = true;
+    request.guided = true;
+    request.misWeightedDirectLightFromSampleIndex = 1;
+
+    VulkanBackendOptions backendOptions;
+    backendOptions.context = &context();
+    backendOptions.guiding = true;
+    VulkanRenderBackend device(scene, settings, backendOptions);
+    device.setGuiding(setup);
+    const FrameResult onDevice = device.renderFrame(request, nullptr);
+    CpuRenderBackend cpu(scene, settings, 2);
+    cpu.setGuiding(setup);
+    const FrameResult onCpu = cpu.renderFrame(request, nullptr);
+
+    ASSERT_EQ(onDevice.trainingSamples.size(), onCpu.trainingSamples.size());
+    EXPECT_GT(onCpu.trainingSamples.size(), 16u * 12u * 3u);
+    size_t differing = 0;
+    for (size_t i = 0; i < onCpu.trainingSamples.size(); ++i) {
+        const guiding::TrainingSample& a = onDevice.trainingSamples[i];
+        const guiding::TrainingSample& b = onCpu.trainingSamples[i];
+        const bool same = glm::length(a.position - b.position) <= 1e-4f * (1.0f + glm::length(b.position)) &&
+                          glm::length(a.direction - b.direction) <= 1e-4f &&
+                          std::abs(a.pdf - b.pdf) <= 1e-4f * b.pdf &&
+                          std::abs(a.radiance - b.radiance) <= 1e-3f * b.radiance + 1e-6f &&
+                          a.flags == b.flags;
+        if (!same) ++differing;
+    }
+    EXPECT_LE(differing, onCpu.trainingSamples.size() / 200);
+    EXPECT_EQ(onDevice.droppedTrainingSamples, 0u);
+    EXPECT_EQ(onDevice.counters.rays, onCpu.counters.rays);
+}
+
+TEST_F(VulkanBackendTest, OverlappedTrainingRendersTheSameEstimator) {
+    const Scene scene = smallScene(makeCornellBoxScene(), 24, 18);
+    RenderOptions options;
+    options.samplesPerPixel = 8;
+    options.seed = 31;
+    options.computeVariance = true;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 12;
+    options.guiding.overlapTraining = true;
+    options.guiding.field.splitSampleThreshold = 2000;
+    const RenderResult overlapped = renderVulkan(scene, options);
+    EXPECT_TRUE(overlapped.stats.guiding.overlapped);
+    EXPECT_EQ(overlapped.stats.guiding.trainingIterations, 3);
+    EXPECT_GT(overlapped.stats.guiding.trainingFrameSeconds, 0.0);
+    EXPECT_GE(overlapped.stats.guiding.deviceIdleSeconds, 0.0);
+    options.guiding.overlapTraining = false;
+    options.seed = 32;
+    expectSameEstimator(overlapped, renderCpu(scene, options), "overlapped training");
+}
+
+TEST_F(VulkanBackendTest, AFullTrainingBufferIsCountedNotSilent) {
+    const Scene scene = smallScene(makeCornellBoxScene(), 16, 12);
+    RenderOptions options;
+    options.samplesPerPixel = 1;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 4;
+    VulkanBackendOptions small;
+    small.maxTrainingRecords = 100;
+    const RenderResult result = renderVulkan(scene, options, small);
+    EXPECT_EQ(result.stats.guiding.trainingSamples, 100u);
+    EXPECT_GT(result.stats.guiding.droppedTrainingSamples, 0u);
+}
+
+TEST_F(VulkanBackendTest, ASceneWithoutGeometryShowsItsEnvironment) {
+    Scene scene;
+    scene.film.width = 8;
+    scene.film.height = 6;
+    Emitter sky;
+    sky.type = EmitterType::Constant;
+    sky.radiance = Rgb(0.25f, 0.5f, 1.0f);
+    scene.addEmitter(sky);
+    RenderOptions options;
+    options.samplesPerPixel = 2;
+    const RenderResult result = renderVulkan(scene, options);
+    for (size_t i = 0; i < result.color.rgb.size(); i += 3) {
+        EXPECT_FLOAT_EQ(result.color.rgb[i], 0.25f);
+        EXPECT_FLOAT_EQ(result.color.rgb[i + 1], 0.5f);
+        EXPECT_FLOAT_EQ(result.color.rgb[i + 2], 1.0f);
+    }
+}
+
+}  // namespace
+}  // namespace pg::vk

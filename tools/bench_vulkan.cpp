@@ -1,0 +1,234 @@
+// bench_vulkan: the Vulkan path against the CPU path, side by side in one run, on the same
+// scenes (the built-in Cornell box and the shared scenes by default):
+//   1. unguided rendering: paths/s and rays/s of both paths (render frames only: scene upload,
+//      BVH build and pipeline creation are printed separately), the device's raw traversal rate
+//      on the CPU path tracer's own rays (our GLSL BVH traversal alone, shaders/tests/
+//      bvh_trace.comp) and the path tracer's ray rate over that ceiling;
+//   2. guided training, strictly in turn and overlapped: per frame the device time, the host's
+//      wait and readback, and the device idle time before it (the fit and the upload), then the
+//      totals with the fit (Field::update) and upload times, and the idle share of the frames.
+// Timings are wall/device seconds on this machine; compare only rows of one run.
+//
+//   bench_vulkan [SCENE.xml ...] [--res WxH] [--spp N] [--train-spp N] [--device D] [--threads N]
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "host/cpu/cpu_backend.h"
+#include "host/render_session.h"
+#include "host/vulkan/device_bvh.h"
+#include "host/vulkan/device_ray_tracer.h"
+#include "host/vulkan/vulkan_backend.h"
+#include "host/vulkan/vulkan_context.h"
+#include "scenes/mitsuba/mitsuba_loader.h"
+
+namespace {
+
+struct Arguments {
+    std::vector<std::string> scenes;
+    int width = 128, height = 96;
+    int spp = 16;
+    int trainingSpp = 16;
+    int threads = 2;
+    std::string device;
+};
+
+Arguments parseArguments(int argc, char** argv) {
+    Arguments arguments;
+    for (int i = 1; i < argc; ++i) {
+        const std::string argument = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "bench_vulkan: %s needs a value\n", argument.c_str());
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (argument == "--res") {
+            const std::string text = value();
+            if (std::sscanf(text.c_str(), "%dx%d", &arguments.width, &arguments.height) != 2 ||
+                arguments.width <= 0 || arguments.height <= 0) {
+                std::fprintf(stderr, "bench_vulkan: --res expects WxH, got '%s'\n", text.c_str());
+                std::exit(2);
+            }
+        } else if (argument == "--spp") {
+            arguments.spp = std::max(1, std::atoi(value().c_str()));
+        } else if (argument == "--train-spp") {
+            arguments.trainingSpp = std::max(1, std::atoi(value().c_str()));
+        } else if (argument == "--threads") {
+            arguments.threads = std::max(1, std::atoi(value().c_str()));
+        } else if (argument == "--device") {
+            arguments.device = value();
+        } else if (argument.rfind("--", 0) == 0) {
+            std::fprintf(stderr, "bench_vulkan: unknown option '%s'\n", argument.c_str());
+            std::exit(2);
+        } else {
+            arguments.scenes.push_back(argument);
+        }
+    }
+    if (arguments.scenes.empty()) {
+        arguments.scenes.push_back("<cornell-box>");
+        // The shared scenes: $PG_SHARED_DIR, else ../shared from the current directory (the
+        // repository root), else next to the repository the program was built in.
+        std::filesystem::path shared = "../shared/scenes";
+        if (const char* folder = std::getenv("PG_SHARED_DIR")) shared = std::filesystem::path(folder) / "scenes";
+        std::error_code error;
+        if (!std::filesystem::exists(shared, error)) {
+            const std::filesystem::path self = std::filesystem::canonical("/proc/self/exe", error);
+            shared = self.parent_path().parent_path().parent_path() / "shared" / "scenes";
+        }
+        for (const char* scene : {"veach-mis/scene.xml", "matpreview/matpreview.xml",
+                                  "torus/scene.xml", "cbox-mitsuba3/cbox.xml"}) {
+            if (std::filesystem::exists(shared / scene))
+                arguments.scenes.push_back((shared / scene).string());
+        }
+    }
+    return arguments;
+}
+
+pg::Scene loadScene(const std::string& name, const Arguments& arguments) {
+    pg::Scene scene = name == "<cornell-box>" ? pg::makeCornellBoxScene() : pg::loadMitsubaScene(name);
+    scene.film.width = arguments.width;
+    scene.film.height = arguments.height;
+    return scene;
+}
+
+std::string shortName(const std::string& path) {
+    if (path == "<cornell-box>") return "cornell-box (built-in)";
+    const std::filesystem::path p(path);
+    return p.parent_path().filename().string() + "/" + p.filename().string();
+}
+
+double sumDevice(const std::vector<pg::vk::VulkanFrameTiming>& timings, bool training) {
+    double sum = 0.0;
+    for (const auto& timing : timings)
+        if (timing.training == training) sum += timing.deviceSeconds;
+    return sum;
+}
+
+double sumHost(const std::vector<pg::vk::VulkanFrameTiming>& timings, bool training) {
+    double sum = 0.0;
+    for (const auto& timing : timings) {
+        if (timing.training == training)
+            sum += timing.recordSeconds + timing.waitSeconds + timing.readbackSeconds;
+    }
+    return sum;
+}
+
+void unguidedRow(const std::string& name, const Arguments& arguments, pg::vk::VulkanContext& context) {
+    const pg::Scene scene = loadScene(name, arguments);
+    pg::RenderOptions options;
+    options.samplesPerPixel = arguments.spp;
+    options.threads = arguments.threads;
+    std::vector<pg::RecordedRay> rays;
+    options.recordedRays = &rays;
+    options.maxRecordedRays = size_t(1) << 20;
+    const pg::IntegratorSettings settings = pg::resolveIntegratorSettings(scene, options);
+
+    auto start = std::chrono::steady_clock::now();
+    pg::CpuRenderBackend cpu(scene, settings, arguments.threads);
+    const double cpuSetup = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    start = std::chrono::steady_clock::now();
+    const pg::RenderResult cpuResult = pg::runRenderSession(scene, options, cpu, start);
+    const double cpuSeconds = cpuResult.stats.wallSeconds;
+
+    options.recordedRays = nullptr;
+    pg::vk::VulkanBackendOptions backendOptions;
+    backendOptions.context = &context;
+    start = std::chrono::steady_clock::now();
+    pg::vk::VulkanRenderBackend vulkan(scene, settings, backendOptions);
+    const double vulkanSetup =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const pg::RenderResult vulkanResult =
+        pg::runRenderSession(scene, options, vulkan, std::chrono::steady_clock::now());
+    const double vulkanSeconds = sumHost(vulkan.frameTimings(), false);
+    const double vulkanDevice = sumDevice(vulkan.frameTimings(), false);
+
+    pg::vk::DeviceRayTracer tracer(context, pg::buildDeviceBvh(scene));
+    const pg::vk::DeviceTraceTiming ceiling = tracer.traceTimed(rays, 3);
+
+    const double cpuPaths = double(cpuResult.stats.paths) / cpuSeconds;
+    const double vulkanPaths = double(vulkanResult.stats.paths) / vulkanSeconds;
+    const double vulkanRays = double(vulkanResult.stats.rays) / vulkanDevice;
+    std::printf("| %s | %.0f k | %.2f M | %.0f k | %.2f M | %.2fx | %.2f M | %.0f%% | %.2f s / %.2f s (scene %.2f, bvh %.2f, pipelines %.2f) |\n",
+                shortName(name).c_str(), cpuPaths * 1e-3,
+                double(cpuResult.stats.rays) / cpuSeconds * 1e-6, vulkanPaths * 1e-3,
+                vulkanRays * 1e-6, vulkanPaths / cpuPaths, ceiling.raysPerSecond() * 1e-6,
+                100.0 * vulkanRays / ceiling.raysPerSecond(), cpuSetup, vulkanSetup,
+                vulkan.sceneUploadSeconds(), vulkan.bvhSeconds(), vulkan.pipelineSeconds());
+    std::fflush(stdout);
+}
+
+void guidedRows(const std::string& name, const Arguments& arguments, pg::vk::VulkanContext& context) {
+    const pg::Scene scene = loadScene(name, arguments);
+    for (bool overlap : {false, true}) {
+        pg::RenderOptions options;
+        options.samplesPerPixel = 1;
+        options.threads = arguments.threads;
+        options.guiding.enabled = true;
+        options.guiding.trainingSamplesPerPixel = arguments.trainingSpp;
+        options.guiding.overlapTraining = overlap;
+        const pg::IntegratorSettings settings = pg::resolveIntegratorSettings(scene, options);
+        pg::vk::VulkanBackendOptions backendOptions;
+        backendOptions.context = &context;
+        backendOptions.guiding = true;
+        pg::vk::VulkanRenderBackend vulkan(scene, settings, backendOptions);
+        const pg::RenderResult result =
+            pg::runRenderSession(scene, options, vulkan, std::chrono::steady_clock::now());
+        const auto& timings = vulkan.frameTimings();
+        const std::vector<double> idle = pg::vk::deviceIdleBeforeFrames(timings);
+        std::printf("\n%s, guided training %s (%d spp in iterations of %d):\n\n",
+                    shortName(name).c_str(), overlap ? "overlapped" : "in turn",
+                    arguments.trainingSpp, options.guiding.samplesPerIteration);
+        std::printf("| frame | passes | device s | record ms | wait ms | readback ms | device idle before, ms | idle / frame |\n");
+        std::printf("|---|---|---|---|---|---|---|---|\n");
+        double worstShare = 0.0;
+        for (size_t i = 0; i < timings.size(); ++i) {
+            if (!timings[i].training) continue;
+            const double share = timings[i].deviceSeconds > 0.0 ? idle[i] / timings[i].deviceSeconds : 0.0;
+            if (i > 0) worstShare = std::max(worstShare, share);
+            std::printf("| %zu | %d | %.3f | %.2f | %.2f | %.2f | %.1f | %.1f%% |\n", i,
+                        timings[i].passes, timings[i].deviceSeconds, 1e3 * timings[i].recordSeconds,
+                        1e3 * timings[i].waitSeconds, 1e3 * timings[i].readbackSeconds,
+                        1e3 * idle[i], 100.0 * share);
+        }
+        const pg::GuidingStats& guiding = result.stats.guiding;
+        std::printf("\ntotals: training frames %.2f s on the device, fit (Field::update) %.2f s, "
+                    "export+upload %.3f s, device idle %.2f s (%.1f%% of the device time; worst "
+                    "frame %.1f%%), %llu samples (%llu dropped), %zu regions, %.1f lobes\n",
+                    guiding.trainingFrameSeconds, guiding.updateSeconds, guiding.uploadSeconds,
+                    guiding.deviceIdleSeconds,
+                    guiding.trainingFrameSeconds > 0.0
+                        ? 100.0 * guiding.deviceIdleSeconds / guiding.trainingFrameSeconds
+                        : 0.0,
+                    100.0 * worstShare, (unsigned long long)guiding.trainingSamples,
+                    (unsigned long long)guiding.droppedTrainingSamples, guiding.regions,
+                    guiding.averageLobeCount);
+        std::fflush(stdout);
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        const Arguments arguments = parseArguments(argc, argv);
+        pg::vk::VulkanContextOptions contextOptions;
+        contextOptions.device = arguments.device;
+        pg::vk::VulkanContext context(contextOptions);
+        std::printf("bench_vulkan: %dx%d, %d spp, CPU path on %d threads, Vulkan on %s\n\n",
+                    arguments.width, arguments.height, arguments.spp, arguments.threads,
+                    context.deviceName().c_str());
+        std::printf("| scene | CPU paths/s | CPU rays/s | Vulkan paths/s | Vulkan rays/s (device) | Vulkan / CPU paths | GLSL traversal alone, rays/s | path tracer / traversal | setup CPU / Vulkan |\n");
+        std::printf("|---|---|---|---|---|---|---|---|---|\n");
+        for (const std::string& scene : arguments.scenes) unguidedRow(scene, arguments, context);
+        for (const std::string& scene : arguments.scenes) guidedRows(scene, arguments, context);
+        return 0;
+    } catch (const std::exception& error) {
+        std::fprintf(stderr, "bench_vulkan: error: %s\n", error.what());
+        return 1;
+    }
+}
