@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One entry point for the README's two commands (the project's contract):
-#   bash tools/setup.sh render   install what is missing, build, render the default scene
+#   bash tools/setup.sh render   install what is missing, build, render the default scene with
+#                                guiding on the Vulkan path (lavapipe without a GPU)
 #   bash tools/setup.sh test     install what is missing, build, run the whole test suite:
 #                                the Release build's tests, the same tests built with clang's
 #                                AddressSanitizer + UndefinedBehaviorSanitizer, and every fuzz
@@ -109,7 +110,9 @@ case "$mode" in
     install_missing_packages
     build
     mkdir -p "$root/out"
-    "$build_dir/render" --out "$root/out/cornell-box.exr" --png "$root/out/cornell-box.png" "${@:2}"
+    # The default scene with guiding on, on the Vulkan path (lavapipe where there is no GPU).
+    "$build_dir/render" --guiding on --out "$root/out/cornell-box.exr" \
+      --png "$root/out/cornell-box.png" "${@:2}"
     ;;
   test)
     install_missing_packages
