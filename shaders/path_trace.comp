@@ -261,225 +261,268 @@ uint guidableVertexCount = 0u;
 uint guidedVertexCount = 0u;
 uint nonFiniteCount = 0u;
 
-// ---- One camera path ------------------------------------------------------------------------
+// ---- The path state machine ------------------------------------------------------------------
+//
+// Each invocation runs its frame's passes as one loop in which every iteration traces exactly
+// one ray (one call site of the traversal, for every lane of a SIMD group at once, whether it
+// extends its path or tests a shadow ray) and a lane whose path ended starts its next pass at
+// once (path regeneration), so lanes do not wait for the longest path of their group. The
+// estimator is the CPU path's step for step (host/cpu/path_tracer.cpp); only the order in which
+// a vertex's two rays are traced is decoupled: the vertex samples NEE, traces the shadow ray in
+// one iteration and then samples its next direction (so radiance recorded for training includes
+// that vertex's NEE, as on the CPU) and traces it in the next.
 
-struct PathOutput {
-    vec3 radiance;
-    vec3 albedo;  // first hit (0 if the ray escapes)
-    vec3 normal;  // first hit's shading normal (0 if the ray escapes)
-};
+const uint kPhaseExtend = 0u;  // the pending ray finds the next vertex
+const uint kPhaseShadow = 1u;  // the pending ray tests the NEE sample of the current vertex
 
-PathOutput tracePath(CameraRay cameraRay, SampleRngState rng, bool misWeightedDirectLight,
-                     uint pixelIndex, uint pass) {
-    PathOutput result;
-    result.radiance = vec3(0.0f);
-    result.albedo = vec3(0.0f);
-    result.normal = vec3(0.0f);
-    if (frame.maxDepth == 0) return result;  // Mitsuba: max depth 0 renders nothing
-    const uint strategy = frame.strategy;
-    vec3 radiance = vec3(0.0f);
-    vec3 throughput = vec3(1.0f);
-    float etaScale = 1.0f;
-    bool previousWasDelta = true;  // the camera counts as a delta "bounce": no MIS at depth 0
-    float previousBsdfPdf = 0.0f;
-    vec3 previousPoint = vec3(0.0f);
-    vec3 rayOrigin = cameraRay.origin;
-    vec3 rayDirection = cameraRay.direction;
-    float rayTMin = cameraRay.tMin;
+// The current path.
+uint pathPass;                 // pass within the frame
+SampleRngState pathRng;
+bool pathMisWeighted;          // NEE-aware training weighting of direct light
+vec3 pathRadiance;
+vec3 pathThroughput;
+float pathEtaScale;
+bool pathPreviousWasDelta;     // the camera counts as a delta "bounce": no MIS at depth 0
+float pathPreviousBsdfPdf;
+vec3 pathPreviousPoint;
+int pathDepth;                 // index of the vertex being found / shaded (0 = first hit)
+vec3 pathAlbedo;               // first hit (0 if the ray escapes)
+vec3 pathNormal;
+// The pending ray.
+uint rayPhase;
+vec3 rayOrigin;
+vec3 rayDirection;
+float rayTMin;
+float rayTMax;
+// Shadow phase: what the NEE sample adds if the shadow ray is unoccluded, and the vertex whose
+// next direction is sampled afterwards.
+vec3 shadowContribution;
+SurfaceInteraction vertexSurface;
+BsdfParams vertexParams;
+ShadingFrame vertexFrame;
+vec3 vertexWoLocal;
+VertexSampler vertexSampler;
+vec3 rayDirectionIn;  // the direction of the extension ray that found the current vertex
 
-    for (int depth = 0;; ++depth) {
-        PgHit hit;
-        const bool found = pgTraceClosest(rayOrigin, rayDirection, rayTMin, kInfinity, hit);
-        ++rayCount;
-        if (!found) {
-            vec3 correction = vec3(0.0f);
-            bool direct = false;
-            const uint environmentCount = kSceneHasEnvironmentLights ? pgEnvironmentLightCount() : 0u;
-            for (uint e = 0u; e < environmentCount; ++e) {
-                const uint lightIndex = pgEnvironmentLightIndex(e);
-                const vec3 emitted = pgEnvironmentRadiance(lightIndex, rayDirection);
-                if (isBlack(emitted)) continue;
-                float weight = 1.0f;
-                if (!previousWasDelta && strategy != PG_STRATEGY_BSDF_ONLY) {
-                    weight = strategy == PG_STRATEGY_LIGHT_ONLY
-                                 ? 0.0f
-                                 : pgPowerHeuristic(previousBsdfPdf,
-                                                    pgEnvironmentPdf(lightIndex, rayDirection));
-                }
-                radiance += throughput * emitted * weight;
-                if (kTraining) {
-                    correction += emitted * (misWeightedDirectLight ? 0.0f : 1.0f - weight);
-                    direct = true;
-                }
-            }
-            if (kTraining) trainingSetNextVertex(kInfinity, correction, direct);
-            break;
-        }
+void startPath(uint pixelIndex, uint x, uint y, uint pass) {
+    const uint sampleIndex = frame.firstSampleIndex + pass;
+    pathPass = pass;
+    pathRng = pgMakeSampleRng(frame.seedWord, pixelIndex, sampleIndex);
+    pathMisWeighted = kTraining && sampleIndex >= frame.misWeightedFromSampleIndex;
+    pathRadiance = vec3(0.0f);
+    pathThroughput = vec3(1.0f);
+    pathEtaScale = 1.0f;
+    pathPreviousWasDelta = true;
+    pathPreviousBsdfPdf = 0.0f;
+    pathPreviousPoint = vec3(0.0f);
+    pathDepth = 0;
+    pathAlbedo = vec3(0.0f);
+    pathNormal = vec3(0.0f);
+    const vec2 offset = pgSampleFilterOffset(pgRandom2D(pathRng, PG_DIM_CAMERA_FILTER));
+    const vec2 filmPosition = vec2(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
+    const CameraRay cameraRay = pgGenerateCameraRay(filmPosition);
+    rayPhase = kPhaseExtend;
+    rayOrigin = cameraRay.origin;
+    rayDirection = cameraRay.direction;
+    rayTMin = cameraRay.tMin;
+    rayTMax = kInfinity;
+}
 
-        const SurfaceInteraction si = pgSurfaceAtBarycentrics(hit.triangle, hit.u, hit.v);
-        const vec3 wo = -rayDirection;
-        const vec3 ng = si.geometricNormal;
-        ++vertexCount;
+// MIS weight of emission found by the ray that led here (0 when NEE alone counts it).
+float emissionWeight(float lightPdf) {
+    if (pathPreviousWasDelta || frame.strategy == PG_STRATEGY_BSDF_ONLY) return 1.0f;
+    if (frame.strategy == PG_STRATEGY_LIGHT_ONLY) return 0.0f;
+    return pgPowerHeuristic(pathPreviousBsdfPdf, lightPdf);
+}
 
-        // Emission of an area light at this vertex.
-        const int areaLight = kSceneHasAreaLights ? pgLightOfMesh(si.meshIndex) : -1;
-        vec3 trainingCorrection = vec3(0.0f);
-        bool directLight = false;
-        if (areaLight >= 0) {
-            const vec3 emitted = pgAreaRadiance(uint(areaLight), si, wo);
-            if (!isBlack(emitted)) {
-                float weight = 1.0f;
-                if (!previousWasDelta && strategy != PG_STRATEGY_BSDF_ONLY) {
-                    weight = strategy == PG_STRATEGY_LIGHT_ONLY
-                                 ? 0.0f
-                                 : pgPowerHeuristic(previousBsdfPdf,
-                                                    pgAreaPdf(uint(areaLight), previousPoint, si));
-                }
-                radiance += throughput * emitted * weight;
-                if (kTraining) {
-                    trainingCorrection = emitted * (misWeightedDirectLight ? 0.0f : 1.0f - weight);
-                    directLight = true;
-                }
-            }
-        }
-        if (kTraining) trainingSetNextVertex(hit.t, trainingCorrection, directLight);
-
-        const BsdfParams params = pgResolveBsdfParams(pgMaterialOfMesh(si.meshIndex), si.uv);
-        if (depth == 0) {
-            result.albedo = pgBsdfAlbedo(params);
-            result.normal = si.shadingNormal;
-        }
-
-        // Mitsuba's max depth: a vertex at index `depth` may only add paths of depth + 2
-        // segments (NEE or a further bounce) while depth + 1 < maxDepth.
-        if (frame.maxDepth >= 0 && depth + 1 >= frame.maxDepth) break;
-
-        const ShadingFrame shadingFrame = pgShadingFrameFromNormal(si.shadingNormal);
-        const vec3 woLocal = pgShadingFrameToLocal(shadingFrame, wo);
-        const uint flags = pgBsdfFlags(params);
-        const bool hasSmoothComponent = (flags & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY)) != 0u;
-        const uint dimension = PG_DIM_FIRST_VERTEX + uint(depth) * PG_DIM_PER_VERTEX;
-
-        // The direction directionSampler of this vertex: Eq. 3 where the field has a fitted region.
-        VertexSampler directionSampler;
-        directionSampler.guided = false;
-        directionSampler.alpha = 1.0f;
-        directionSampler.deltaProbability = 0.0f;
-        if (kGuided && hasSmoothComponent &&
-            buildGuidingDistribution(si.position.point, params, shadingFrame, woLocal)) {
-            const float deltaProbability = pgBsdfDeltaSelectionProbability(params, woLocal);
-            if (deltaProbability < 1.0f) {
-                directionSampler.guided = true;
-                directionSampler.alpha = clamp(frame.bsdfSelectionProbability, 0.0f, 1.0f);
-                directionSampler.deltaProbability = deltaProbability;
-                ++guidableVertexCount;
-            }
-        }
-
-        // Next-event estimation.
-        if (hasSmoothComponent) {
-            PgLightSample light;
-            const bool sampled = pgSampleLight(
-                si.position.point, pgRandom1D(rng, dimension + PG_DIM_LIGHT_SELECT),
-                pgRandom1D(rng, dimension + PG_DIM_LIGHT_TRIANGLE),
-                pgRandom2D(rng, dimension + PG_DIM_LIGHT_POINT), light);
-            const bool useSample = sampled && (light.isDelta || strategy != PG_STRATEGY_BSDF_ONLY);
-            if (useSample) {
-                const vec3 wiLocal = pgShadingFrameToLocal(shadingFrame, light.wi);
-                if (sidesAgree(wo, light.wi, ng, woLocal.z, wiLocal.z)) {
-                    const vec3 f = pgBsdfEval(params, woLocal, wiLocal) * abs(wiLocal.z);
-                    if (!isBlack(f)) {
-                        vec3 origin, direction;
-                        float tMax;
-                        if (light.isInfinite) {
-                            origin = pgOffsetRayOrigin(si.position, ng, light.wi);
-                            direction = light.wi;
-                            tMax = kInfinity;
-                        } else {
-                            const ShadowSegment segment =
-                                light.lightHasSurface
-                                    ? pgSpawnShadowSegment(si.position, ng, light.pointOnLight,
-                                                           light.lightNormal)
-                                    : pgSpawnShadowSegmentToPoint(si.position, ng,
-                                                                  light.pointOnLight.point);
-                            origin = segment.origin;
-                            direction = segment.direction;
-                            tMax = segment.tMax;
-                        }
-                        ++rayCount;
-                        if (!pgTraceOccluded(origin, direction, 0.0f, tMax)) {
-                            float weight = 1.0f;
-                            if (!light.isDelta && strategy == PG_STRATEGY_NEE_MIS) {
-                                weight = pgPowerHeuristic(
-                                    light.pdf,
-                                    vertexPdf(directionSampler, params, woLocal, light.wi, wiLocal));
-                            }
-                            radiance += throughput * f * light.value * (weight / light.pdf);
-                        }
-                    }
-                }
-            }
-        }
-
-        // The next direction: BSDF sampling, or Eq. 3 when the directionSampler is guided.
-        const float uComponent = pgRandom1D(rng, dimension + PG_DIM_BSDF_COMPONENT);
-        const vec2 uBsdf = pgRandom2D(rng, dimension + PG_DIM_BSDF_DIRECTION);
-        float uGuideSelect = 0.0f;
-        vec3 uGuide = vec3(0.0f);
-        if (kGuided && directionSampler.guided) {
-            const uint guideDimension =
-                PG_DIM_GUIDING_FIRST_VERTEX + uint(depth) * PG_DIM_GUIDING_PER_VERTEX;
-            uGuideSelect = pgRandom1D(rng, guideDimension + PG_DIM_GUIDE_SELECT);
-            const vec2 uv = pgRandom2D(rng, guideDimension + PG_DIM_GUIDE_DIRECTION);
-            uGuide = vec3(uv.x, uv.y, pgRandom1D(rng, guideDimension + PG_DIM_GUIDE_DIRECTION_Z));
-        }
-        VertexDirection next;
-        if (!sampleVertexDirection(directionSampler, params, shadingFrame, woLocal, uComponent, uBsdf,
-                                   uGuideSelect, uGuide, next))
-            break;
-        if (!(next.pdf > 0.0f)) break;
-        const vec3 wi = next.wi;
-        if (!sidesAgree(wo, wi, ng, woLocal.z, next.wiLocal.z)) break;
-        throughput *= next.f * (abs(next.wiLocal.z) / next.pdf);
-        if (isBlack(throughput) || !pgIsFiniteVec3(throughput)) break;
-        if (next.fromGuide) ++guidedVertexCount;
-        previousWasDelta = (next.flags & PG_BSDF_SPECULAR) != 0u;
-        previousBsdfPdf = next.pdf;
-        previousPoint = si.position.point;
-        etaScale *= next.etaScale;
-
-        rayOrigin = pgOffsetRayOrigin(si.position, ng, wi);
-        rayDirection = wi;
-        rayTMin = 0.0f;
-
-        // Russian roulette on throughput * etaScale (pbrt-v4), once depth + 1 vertices exist.
-        if ((frame.flags & PG_FRAME_RUSSIAN_ROULETTE) != 0u &&
-            depth + 1 >= int(frame.russianRouletteDepth)) {
-            const float rrThroughput = pgMaxComponent(throughput * etaScale);
-            if (rrThroughput < 1.0f) {
-                const float terminate = max(0.0f, 1.0f - rrThroughput);
-                if (pgRandom1D(rng, dimension + PG_DIM_RUSSIAN_ROULETTE) < terminate) break;
-                throughput /= 1.0f - terminate;
-            }
-        }
-        // The ray will be traced: a training sample for a non-delta direction (Eq. 9).
+// The extension ray escaped: environment emission. The path ends.
+void processMiss() {
+    vec3 correction = vec3(0.0f);
+    bool direct = false;
+    const uint environmentCount = kSceneHasEnvironmentLights ? pgEnvironmentLightCount() : 0u;
+    for (uint e = 0u; e < environmentCount; ++e) {
+        const uint lightIndex = pgEnvironmentLightIndex(e);
+        const vec3 emitted = pgEnvironmentRadiance(lightIndex, rayDirection);
+        if (isBlack(emitted)) continue;
+        const float weight =
+            emissionWeight(pathPreviousWasDelta ? 0.0f : pgEnvironmentPdf(lightIndex, rayDirection));
+        pathRadiance += pathThroughput * emitted * weight;
         if (kTraining) {
-            if (previousWasDelta) {
-                trainingPendingNext = false;
-            } else {
-                trainingAddVertex(si.position.point, wi, next.pdf, throughput, radiance);
+            correction += emitted * (pathMisWeighted ? 0.0f : 1.0f - weight);
+            direct = true;
+        }
+    }
+    if (kTraining) trainingSetNextVertex(kInfinity, correction, direct);
+}
+
+// Samples the next direction of the current vertex (after its NEE) and makes it the pending
+// extension ray. Returns false when the path ends here.
+bool continueFromVertex() {
+    const SurfaceInteraction si = vertexSurface;
+    const vec3 ng = si.geometricNormal;
+    const vec3 wo = -rayDirectionIn;
+    const uint dimension = PG_DIM_FIRST_VERTEX + uint(pathDepth) * PG_DIM_PER_VERTEX;
+    const float uComponent = pgRandom1D(pathRng, dimension + PG_DIM_BSDF_COMPONENT);
+    const vec2 uBsdf = pgRandom2D(pathRng, dimension + PG_DIM_BSDF_DIRECTION);
+    float uGuideSelect = 0.0f;
+    vec3 uGuide = vec3(0.0f);
+    if (kGuided && vertexSampler.guided) {
+        const uint guideDimension =
+            PG_DIM_GUIDING_FIRST_VERTEX + uint(pathDepth) * PG_DIM_GUIDING_PER_VERTEX;
+        uGuideSelect = pgRandom1D(pathRng, guideDimension + PG_DIM_GUIDE_SELECT);
+        const vec2 uv = pgRandom2D(pathRng, guideDimension + PG_DIM_GUIDE_DIRECTION);
+        uGuide = vec3(uv.x, uv.y, pgRandom1D(pathRng, guideDimension + PG_DIM_GUIDE_DIRECTION_Z));
+    }
+    VertexDirection next;
+    if (!sampleVertexDirection(vertexSampler, vertexParams, vertexFrame, vertexWoLocal, uComponent,
+                               uBsdf, uGuideSelect, uGuide, next))
+        return false;
+    if (!(next.pdf > 0.0f)) return false;
+    const vec3 wi = next.wi;
+    if (!sidesAgree(wo, wi, ng, vertexWoLocal.z, next.wiLocal.z)) return false;
+    pathThroughput *= next.f * (abs(next.wiLocal.z) / next.pdf);
+    if (isBlack(pathThroughput) || !pgIsFiniteVec3(pathThroughput)) return false;
+    if (next.fromGuide) ++guidedVertexCount;
+    pathPreviousWasDelta = (next.flags & PG_BSDF_SPECULAR) != 0u;
+    pathPreviousBsdfPdf = next.pdf;
+    pathPreviousPoint = si.position.point;
+    pathEtaScale *= next.etaScale;
+
+    rayPhase = kPhaseExtend;
+    rayOrigin = pgOffsetRayOrigin(si.position, ng, wi);
+    rayDirection = wi;
+    rayTMin = 0.0f;
+    rayTMax = kInfinity;
+
+    // Russian roulette on throughput * etaScale (pbrt-v4), once depth + 1 vertices exist.
+    if ((frame.flags & PG_FRAME_RUSSIAN_ROULETTE) != 0u &&
+        pathDepth + 1 >= int(frame.russianRouletteDepth)) {
+        const float rrThroughput = pgMaxComponent(pathThroughput * pathEtaScale);
+        if (rrThroughput < 1.0f) {
+            const float terminate = max(0.0f, 1.0f - rrThroughput);
+            if (pgRandom1D(pathRng, dimension + PG_DIM_RUSSIAN_ROULETTE) < terminate) return false;
+            pathThroughput /= 1.0f - terminate;
+        }
+    }
+    // The ray will be traced: a training sample for a non-delta direction (Eq. 9).
+    if (kTraining) {
+        if (pathPreviousWasDelta) {
+            trainingPendingNext = false;
+        } else {
+            trainingAddVertex(si.position.point, wi, next.pdf, pathThroughput, pathRadiance);
+        }
+    }
+    ++pathDepth;
+    return true;
+}
+
+// The extension ray found a vertex: emission, then the vertex's NEE (a pending shadow ray) or
+// directly its next direction. Returns false when the path ends here.
+bool processHit(PgHit hit) {
+    const SurfaceInteraction si = pgSurfaceAtBarycentrics(hit.triangle, hit.u, hit.v);
+    const vec3 wo = -rayDirection;
+    const vec3 ng = si.geometricNormal;
+    ++vertexCount;
+
+    // Emission of an area light at this vertex.
+    const int areaLight = kSceneHasAreaLights ? pgLightOfMesh(si.meshIndex) : -1;
+    vec3 trainingCorrection = vec3(0.0f);
+    bool directLight = false;
+    if (areaLight >= 0) {
+        const vec3 emitted = pgAreaRadiance(uint(areaLight), si, wo);
+        if (!isBlack(emitted)) {
+            const float weight = emissionWeight(
+                pathPreviousWasDelta ? 0.0f : pgAreaPdf(uint(areaLight), pathPreviousPoint, si));
+            pathRadiance += pathThroughput * emitted * weight;
+            if (kTraining) {
+                trainingCorrection = emitted * (pathMisWeighted ? 0.0f : 1.0f - weight);
+                directLight = true;
             }
         }
     }
+    if (kTraining) trainingSetNextVertex(hit.t, trainingCorrection, directLight);
 
-    if (kTraining) trainingFinishPath(radiance, pixelIndex, pass);
-
-    if (!pgIsFiniteVec3(radiance)) {
-        ++nonFiniteCount;
-        radiance = vec3(0.0f);
+    const BsdfParams params = pgResolveBsdfParams(pgMaterialOfMesh(si.meshIndex), si.uv);
+    if (pathDepth == 0) {
+        pathAlbedo = pgBsdfAlbedo(params);
+        pathNormal = si.shadingNormal;
     }
-    result.radiance = radiance;
-    return result;
+
+    // Mitsuba's max depth: a vertex at index `depth` may only add paths of depth + 2
+    // segments (NEE or a further bounce) while depth + 1 < maxDepth.
+    if (frame.maxDepth >= 0 && pathDepth + 1 >= frame.maxDepth) return false;
+
+    const ShadingFrame shadingFrame = pgShadingFrameFromNormal(si.shadingNormal);
+    const vec3 woLocal = pgShadingFrameToLocal(shadingFrame, wo);
+    const uint flags = pgBsdfFlags(params);
+    const bool hasSmoothComponent = (flags & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY)) != 0u;
+    const uint dimension = PG_DIM_FIRST_VERTEX + uint(pathDepth) * PG_DIM_PER_VERTEX;
+
+    // The direction sampler of this vertex: Eq. 3 where the field has a fitted region.
+    VertexSampler directionSampler;
+    directionSampler.guided = false;
+    directionSampler.alpha = 1.0f;
+    directionSampler.deltaProbability = 0.0f;
+    if (kGuided && hasSmoothComponent &&
+        buildGuidingDistribution(si.position.point, params, shadingFrame, woLocal)) {
+        const float deltaProbability = pgBsdfDeltaSelectionProbability(params, woLocal);
+        if (deltaProbability < 1.0f) {
+            directionSampler.guided = true;
+            directionSampler.alpha = clamp(frame.bsdfSelectionProbability, 0.0f, 1.0f);
+            directionSampler.deltaProbability = deltaProbability;
+            ++guidableVertexCount;
+        }
+    }
+    vertexSurface = si;
+    vertexParams = params;
+    vertexFrame = shadingFrame;
+    vertexWoLocal = woLocal;
+    vertexSampler = directionSampler;
+    rayDirectionIn = rayDirection;
+
+    // Next-event estimation: a shadow ray to trace next, if the sample can contribute.
+    if (hasSmoothComponent) {
+        PgLightSample light;
+        const bool sampled = pgSampleLight(
+            si.position.point, pgRandom1D(pathRng, dimension + PG_DIM_LIGHT_SELECT),
+            pgRandom1D(pathRng, dimension + PG_DIM_LIGHT_TRIANGLE),
+            pgRandom2D(pathRng, dimension + PG_DIM_LIGHT_POINT), light);
+        const bool useSample =
+            sampled && (light.isDelta || frame.strategy != PG_STRATEGY_BSDF_ONLY);
+        if (useSample) {
+            const vec3 wiLocal = pgShadingFrameToLocal(shadingFrame, light.wi);
+            if (sidesAgree(wo, light.wi, ng, woLocal.z, wiLocal.z)) {
+                const vec3 f = pgBsdfEval(params, woLocal, wiLocal) * abs(wiLocal.z);
+                if (!isBlack(f)) {
+                    if (light.isInfinite) {
+                        rayOrigin = pgOffsetRayOrigin(si.position, ng, light.wi);
+                        rayDirection = light.wi;
+                        rayTMax = kInfinity;
+                    } else {
+                        const ShadowSegment segment =
+                            light.lightHasSurface
+                                ? pgSpawnShadowSegment(si.position, ng, light.pointOnLight,
+                                                       light.lightNormal)
+                                : pgSpawnShadowSegmentToPoint(si.position, ng,
+                                                              light.pointOnLight.point);
+                        rayOrigin = segment.origin;
+                        rayDirection = segment.direction;
+                        rayTMax = segment.tMax;
+                    }
+                    rayTMin = 0.0f;
+                    float weight = 1.0f;
+                    if (!light.isDelta && frame.strategy == PG_STRATEGY_NEE_MIS) {
+                        weight = pgPowerHeuristic(
+                            light.pdf, vertexPdf(directionSampler, params, woLocal, light.wi, wiLocal));
+                    }
+                    shadowContribution = pathThroughput * f * light.value * (weight / light.pdf);
+                    rayPhase = kPhaseShadow;
+                    return true;
+                }
+            }
+        }
+    }
+    return continueFromVertex();
 }
 
 // Adds `value` to the 64-bit counter (low, high) of FrameCounters: carries when low wrapped.
@@ -506,23 +549,50 @@ void main() {
         if (keepAlbedo) albedoMean = filmAlbedo[pixelIndex];
         if (keepNormal) normalMean = filmNormal[pixelIndex];
     }
-    for (uint pass = 0u; pass < frame.passCount; ++pass) {
-        const uint sampleIndex = frame.firstSampleIndex + pass;
-        const SampleRngState rng = pgMakeSampleRng(frame.seedWord, pixelIndex, sampleIndex);
-        const vec2 offset = pgSampleFilterOffset(pgRandom2D(rng, PG_DIM_CAMERA_FILTER));
-        const vec2 filmPosition = vec2(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
-        const bool misWeighted = kTraining && sampleIndex >= frame.misWeightedFromSampleIndex;
-        const PathOutput path =
-            tracePath(pgGenerateCameraRay(filmPosition), rng, misWeighted, pixelIndex, pass);
+    // Mitsuba: max depth 0 renders nothing (no ray is traced).
+    const bool tracing = frame.maxDepth != 0;
+    uint pass = 0u;
+    if (tracing) startPath(pixelIndex, x, y, 0u);
+    while (pass < frame.passCount) {
+        bool pathEnded = !tracing;
+        if (tracing) {
+            // The one traversal call site: extension (closest hit) or shadow (any hit) ray.
+            PgHit hit;
+            const bool found = pgTrace(rayOrigin, rayDirection, rayTMin, rayTMax,
+                                       rayPhase == kPhaseShadow, hit);
+            ++rayCount;
+            if (rayPhase == kPhaseShadow) {
+                if (!found) pathRadiance += shadowContribution;
+                pathEnded = !continueFromVertex();
+            } else if (!found) {
+                processMiss();
+                pathEnded = true;
+            } else {
+                pathEnded = !processHit(hit);
+            }
+        }
+        if (!pathEnded) continue;
+
+        // The path of pass `pass` is complete: its samples and its film update.
+        if (kTraining && tracing) trainingFinishPath(pathRadiance, pixelIndex, pass);
+        vec3 radiance = tracing ? pathRadiance : vec3(0.0f);
+        if (!pgIsFiniteVec3(radiance)) {
+            ++nonFiniteCount;
+            radiance = vec3(0.0f);
+        }
         if (!kTraining) {
             // Welford's update in pass order (FilmAccumulator::addPass, there in double).
+            const vec3 albedo = tracing ? pathAlbedo : vec3(0.0f);
+            const vec3 normal = tracing ? pathNormal : vec3(0.0f);
             const float invCount = 1.0f / float(frame.filmPasses + pass + 1u);
-            const vec3 delta = path.radiance - color.mean;
+            const vec3 delta = radiance - color.mean;
             color.mean += delta * invCount;
-            if (keepVariance) color.m2 += delta * (path.radiance - color.mean);
-            if (keepAlbedo) albedoMean += (path.albedo - albedoMean) * invCount;
-            if (keepNormal) normalMean += (path.normal - normalMean) * invCount;
+            if (keepVariance) color.m2 += delta * (radiance - color.mean);
+            if (keepAlbedo) albedoMean += (albedo - albedoMean) * invCount;
+            if (keepNormal) normalMean += (normal - normalMean) * invCount;
         }
+        ++pass;
+        if (tracing && pass < frame.passCount) startPath(pixelIndex, x, y, pass);
     }
     if (!kTraining) {
         filmColor[pixelIndex] = color;

@@ -132,7 +132,9 @@ void unguidedRow(const std::string& name, const Arguments& arguments, pg::vk::Vu
     pg::CpuRenderBackend cpu(scene, settings, arguments.threads);
     const double cpuSetup = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     start = std::chrono::steady_clock::now();
+    double cpuTime = pg::vk::processCpuTimeSeconds();
     const pg::RenderResult cpuResult = pg::runRenderSession(scene, options, cpu, start);
+    cpuTime = pg::vk::processCpuTimeSeconds() - cpuTime;
     const double cpuSeconds = cpuResult.stats.wallSeconds;
 
     options.recordedRays = nullptr;
@@ -142,8 +144,10 @@ void unguidedRow(const std::string& name, const Arguments& arguments, pg::vk::Vu
     pg::vk::VulkanRenderBackend vulkan(scene, settings, backendOptions);
     const double vulkanSetup =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    double vulkanTime = pg::vk::processCpuTimeSeconds();
     const pg::RenderResult vulkanResult =
         pg::runRenderSession(scene, options, vulkan, std::chrono::steady_clock::now());
+    vulkanTime = pg::vk::processCpuTimeSeconds() - vulkanTime;
     const double vulkanSeconds = sumHost(vulkan.frameTimings(), false);
     const double vulkanDevice = sumDevice(vulkan.frameTimings(), false);
 
@@ -153,12 +157,41 @@ void unguidedRow(const std::string& name, const Arguments& arguments, pg::vk::Vu
     const double cpuPaths = double(cpuResult.stats.paths) / cpuSeconds;
     const double vulkanPaths = double(vulkanResult.stats.paths) / vulkanSeconds;
     const double vulkanRays = double(vulkanResult.stats.rays) / vulkanDevice;
-    std::printf("| %s | %.0f k | %.2f M | %.0f k | %.2f M | %.2fx | %.2f M | %.0f%% | %.2f s / %.2f s (scene %.2f, bvh %.2f, pipelines %.2f) |\n",
+    // Per CPU-second of this process (lavapipe runs in it): less sensitive to other processes
+    // than wall time; both paths use the same cores.
+    const double cpuPathsPerCpuSecond = double(cpuResult.stats.paths) / cpuTime;
+    const double vulkanPathsPerCpuSecond = double(vulkanResult.stats.paths) / vulkanTime;
+    std::printf("| %s | %.0f k | %.2f M | %.0f k | %.2f M | %.2fx | %.2fx | %.2f M | %.0f%% | %.2f s / %.2f s (scene %.2f, bvh %.2f, pipelines %.2f) |\n",
                 shortName(name).c_str(), cpuPaths * 1e-3,
                 double(cpuResult.stats.rays) / cpuSeconds * 1e-6, vulkanPaths * 1e-3,
-                vulkanRays * 1e-6, vulkanPaths / cpuPaths, ceiling.raysPerSecond() * 1e-6,
+                vulkanRays * 1e-6, vulkanPaths / cpuPaths,
+                vulkanPathsPerCpuSecond / cpuPathsPerCpuSecond, ceiling.raysPerSecond() * 1e-6,
                 100.0 * vulkanRays / ceiling.raysPerSecond(), cpuSetup, vulkanSetup,
                 vulkan.sceneUploadSeconds(), vulkan.bvhSeconds(), vulkan.pipelineSeconds());
+    std::fflush(stdout);
+}
+
+// The megakernel specialised to the scene's features against the generic one.
+void specializationRow(const std::string& name, const Arguments& arguments,
+                       pg::vk::VulkanContext& context) {
+    const pg::Scene scene = loadScene(name, arguments);
+    pg::RenderOptions options;
+    options.samplesPerPixel = arguments.spp;
+    const pg::IntegratorSettings settings = pg::resolveIntegratorSettings(scene, options);
+    double pathsPerSecond[2] = {0, 0}, pipelineSeconds[2] = {0, 0};
+    for (int specialized = 0; specialized < 2; ++specialized) {
+        pg::vk::VulkanBackendOptions backendOptions;
+        backendOptions.context = &context;
+        backendOptions.specializeToScene = specialized != 0;
+        pg::vk::VulkanRenderBackend vulkan(scene, settings, backendOptions);
+        const pg::RenderResult result =
+            pg::runRenderSession(scene, options, vulkan, std::chrono::steady_clock::now());
+        pathsPerSecond[specialized] = double(result.stats.paths) / sumDevice(vulkan.frameTimings(), false);
+        pipelineSeconds[specialized] = vulkan.pipelineSeconds();
+    }
+    std::printf("| %s | %.0f k | %.0f k | %.2fx | %.2f s | %.2f s |\n", shortName(name).c_str(),
+                pathsPerSecond[0] * 1e-3, pathsPerSecond[1] * 1e-3,
+                pathsPerSecond[1] / pathsPerSecond[0], pipelineSeconds[0], pipelineSeconds[1]);
     std::fflush(stdout);
 }
 
@@ -222,9 +255,13 @@ int main(int argc, char** argv) {
         std::printf("bench_vulkan: %dx%d, %d spp, CPU path on %d threads, Vulkan on %s\n\n",
                     arguments.width, arguments.height, arguments.spp, arguments.threads,
                     context.deviceName().c_str());
-        std::printf("| scene | CPU paths/s | CPU rays/s | Vulkan paths/s | Vulkan rays/s (device) | Vulkan / CPU paths | GLSL traversal alone, rays/s | path tracer / traversal | setup CPU / Vulkan |\n");
-        std::printf("|---|---|---|---|---|---|---|---|---|\n");
+        std::printf("| scene | CPU paths/s | CPU rays/s | Vulkan paths/s | Vulkan rays/s (device) | Vulkan / CPU paths (wall) | Vulkan / CPU paths (per CPU-second) | GLSL traversal alone, rays/s | path tracer / traversal | setup CPU / Vulkan |\n");
+        std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
         for (const std::string& scene : arguments.scenes) unguidedRow(scene, arguments, context);
+        std::printf("\nWhat specialising the megakernel to the scene saves (unguided, device time):\n\n");
+        std::printf("| scene | generic paths/s | specialised paths/s | speed-up | generic pipeline | specialised pipeline |\n");
+        std::printf("|---|---|---|---|---|---|\n");
+        for (const std::string& scene : arguments.scenes) specializationRow(scene, arguments, context);
         for (const std::string& scene : arguments.scenes) guidedRows(scene, arguments, context);
         return 0;
     } catch (const std::exception& error) {

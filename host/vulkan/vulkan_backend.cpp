@@ -133,7 +133,8 @@ void VulkanRenderBackend::createPipelines() {
     bindings.push_back({PG_BINDING_FRAME_COUNTERS, DescriptorKind::StorageBuffer});
 
     const std::vector<SpecializationConstant> sceneConstants =
-        sceneSpecializationConstants(sceneBuffers_->features());
+        options_.specializeToScene ? sceneSpecializationConstants(sceneBuffers_->features())
+                                   : std::vector<SpecializationConstant>{};
     for (int v = 0; v < kVariantCount; ++v) {
         const Variant variant = Variant(v);
         if (variant != kUnguided && !options_.guiding) continue;

@@ -50,6 +50,10 @@ struct VulkanBackendOptions {
     double targetFrameSeconds = 0.25;
     // Most passes of one render frame.
     int maxRenderPassesPerFrame = 64;
+    // Specialise the megakernel to what the scene uses (material and light types, textures,
+    // vertex attributes, envmap, filter). Off: the generic kernel that handles every scene (for
+    // measuring what the specialisation saves).
+    bool specializeToScene = true;
     // Most training records a frame may keep (0: as many as one storage buffer can hold,
     // maxStorageBufferRange / 48 bytes); the rest are counted as dropped. For tests.
     size_t maxTrainingRecords = 0;
