@@ -223,7 +223,7 @@ int VulkanRenderBackend::maxPassesPerFrame(bool training) const {
     const int cap = training ? 64 : options_.maxRenderPassesPerFrame;
     if (!(secondsPerPassPixel_ > 0.0)) return training ? cap : 1;  // measure first
     const double passes = options_.targetFrameSeconds / (secondsPerPassPixel_ * pixels);
-    return std::clamp(int(passes), 1, cap);
+    return int(std::clamp(passes, 1.0, double(cap)));  // (clamped as a double: may be huge)
 }
 
 void VulkanRenderBackend::setGuiding(const GuidingSetup& setup) {

@@ -289,8 +289,14 @@ PG_FN PgVmfLobe pgVmfWeightedProduct(PgVmfLobe a, PgVmfLobe b) {
                    meanDifference.z * meanDifference.z) /
                   kappaSum
             : 0.0f;
-    const float scale = pgVmfNormalization(kappaA) * pgVmfNormalization(kappaB) /
-                        pgVmfNormalization(kappaAB) * exp(exponent);  // Eq. 40
+    // Eq. 40. Where exp(exponent) alone would be a float denormal (below e^-87.3) it is folded
+    // into one exp with the normalisation: devices may flush denormal intermediates to zero
+    // (lavapipe does; Vulkan allows it), which would lose product weights that are normal
+    // floats once multiplied by C_a C_b / C_ab (the library keeps the denormal: same result).
+    const float normalization =
+        pgVmfNormalization(kappaA) * pgVmfNormalization(kappaB) / pgVmfNormalization(kappaAB);
+    const float scale = exponent > kPgVmfMinPdfExponent ? normalization * exp(exponent)
+                                                        : exp(exponent + log(normalization));
     const float weight = a.weight * b.weight * scale;
     const float overflowed = weight > 0.0f ? kPgFloatMax : 0.0f;  // +inf or NaN
     return pgMakeVmfLobe(meanAB, min(kappaAB, kPgVmfMaxKappa),

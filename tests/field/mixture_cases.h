@@ -121,23 +121,30 @@ inline MixtureCase makeMixtureCase(CaseRandom& random, int index) {
         if (k > 0 && random.chance(0.1f)) mean = laneMean(c.mixture, random.integer(0, k - 1));
         if (k > 0 && random.chance(0.05f)) mean = -laneMean(c.mixture, random.integer(0, k - 1));
         const float weight = random.chance(0.05f) ? 0.0f : random.logUniform(1e-4f, 1.0f);
-        setLobe(c.mixture, k, VMFLobe{mean, randomKappa(random), weight}, randomDistance(random));
+        const float kappa = randomKappa(random);
+        const float distance = randomDistance(random);
+        setLobe(c.mixture, k, VMFLobe{mean, kappa, weight}, distance);
     }
     normalizeWeights(c.mixture);
     c.valid = index % 101 != 7;
     c.parallax = random.chance(0.85f);
     // Reference and query points: at, near, far, on a lobe's origin o_k = p + mu_k d_k.
     const float extent = random.chance(0.1f) ? 1e5f : 100.0f;
-    c.referencePoint = extent * (2.0f * glm::vec3(random.uniform(), random.uniform(), random.uniform()) - 1.0f);
+    // Braced initialisers (and named steps below) fix the order of the random draws: function
+    // arguments and operator operands are evaluated in an unspecified order (GCC and clang
+    // differ), which would give the two compilers different cases.
+    c.referencePoint = extent * (2.0f * glm::vec3{random.uniform(), random.uniform(), random.uniform()} - 1.0f);
     const int where = random.integer(0, 9);
     if (where == 0) {
         c.queryPoint = c.referencePoint;
     } else if (where == 1 && lobeCount > 0 && std::isfinite(c.mixture.distance[0])) {
         c.queryPoint = c.referencePoint + laneMean(c.mixture, 0) * c.mixture.distance[0];
     } else if (where == 2) {
-        c.queryPoint = c.referencePoint + random.direction() * random.logUniform(1e5f, 1e7f);
+        const glm::vec3 direction = random.direction();
+        c.queryPoint = c.referencePoint + direction * random.logUniform(1e5f, 1e7f);
     } else {
-        c.queryPoint = c.referencePoint + random.direction() * random.logUniform(1e-6f, 1e3f);
+        const glm::vec3 direction = random.direction();
+        c.queryPoint = c.referencePoint + direction * random.logUniform(1e-6f, 1e3f);
     }
     // Directions, relative to the warped lobes the library computes.
     const VMFMixture warped = warpedReference(c);
@@ -157,11 +164,12 @@ inline MixtureCase makeMixtureCase(CaseRandom& random, int index) {
     c.directions[6] = random.chance(0.5f) ? glm::vec3(0.0f, 0.0f, -1.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
     c.directions[7] = lobeCount > 0 ? laneMean(c.mixture, other) : random.direction();
     // Sample uniforms, with the ends of [0, 1) now and then.
-    for (glm::vec3& u : c.uniforms) u = glm::vec3(random.uniform(), random.uniform(), random.uniform());
+    for (glm::vec3& u : c.uniforms) u = glm::vec3{random.uniform(), random.uniform(), random.uniform()};
     if (index % 7 == 0) c.uniforms[0] = glm::vec3(0.0f);
     if (index % 11 == 0) c.uniforms[1] = glm::vec3(1.0f - 0x1p-24f);
     // Product inputs: normals sometimes unnormalised or zero (the fallback (0,0,1)).
-    c.cosineNormal = random.direction() * (random.chance(0.1f) ? 3.0f : 1.0f);
+    c.cosineNormal = random.direction();
+    c.cosineNormal *= random.chance(0.1f) ? 3.0f : 1.0f;
     if (index % 89 == 3) c.cosineNormal = glm::vec3(0.0f);
     c.bsdf.normal = random.direction();
     c.bsdf.diffuseWeight = random.chance(0.75f) ? random.logUniform(1e-3f, 1.0f) : 0.0f;

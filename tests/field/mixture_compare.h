@@ -234,6 +234,7 @@ struct CaseTrackers {
     ErrorTracker productSample{"product sample", 1e-4, 1e-4};
     size_t skippedProductSamples = 0;  // near a CDF boundary, or lobes in another order
     size_t mergedMixtures = 0;
+    size_t denormalProducts = 0;  // products not compared: every weight a float denormal
 
     bool ok() const {
         const ErrorTracker* plain[] = {&valid, &count, &warpedPdf, &cosinePdf, &bsdfPdf,
@@ -248,9 +249,46 @@ struct CaseTrackers {
                "\n" + cosinePdf.summary() + "\n" + bsdf.summary() + "\n" + merged.summary() +
                "\n" + bsdfPdf.summary() + "\n" + productSample.summary() +
                "\n  product samples skipped " + std::to_string(skippedProductSamples) +
-               ", mixtures with a merged lobe " + std::to_string(mergedMixtures);
+               ", mixtures with a merged lobe " + std::to_string(mergedMixtures) +
+               ", products whose weights are all float denormals (not compared) " +
+               std::to_string(denormalProducts);
     }
 };
+
+// True when every unnormalised product weight of `mixture`'s lobes with the factor lobes is a
+// float denormal (below FLT_MIN) and at least one is not zero: the library keeps such weights
+// and normalises them, while a device that flushes denormals to zero (lavapipe does; Vulkan
+// allows it unless shaderDenormPreserveFloat32) sees only zeros and takes the product's fallback
+// (the factor lobes). Both are the documented behaviour of their arithmetic; such products are
+// not compared.
+inline bool productWeightsAllDenormal(const VMFMixture& mixture, const std::vector<VMFLobe>& factors) {
+    bool anyNonZero = false;
+    for (int k = 0; k < std::clamp(mixture.lobeCount, 0, kMaxLobes); ++k) {
+        VMFLobe lobe = getLobe(mixture, k);
+        lobe.weight = (lobe.weight > 0.0f && std::isfinite(lobe.weight)) ? lobe.weight : 0.0f;
+        for (const VMFLobe& factor : factors) {
+            const float weight = vmfWeightedProductFloat(lobe, factor).weight;
+            if (weight >= std::numeric_limits<float>::min()) return false;
+            if (weight > 0.0f) anyNonZero = true;
+        }
+    }
+    return anyNonZero;
+}
+
+inline glm::vec3 unitOrZ(glm::vec3 v) {
+    const float length = glm::length(v);
+    return length > 0.0f && std::isfinite(length) ? v / length : glm::vec3(0.0f, 0.0f, 1.0f);
+}
+
+inline std::vector<VMFLobe> bsdfFactorLobes(const BsdfApproximation& bsdf) {
+    std::vector<VMFLobe> lobes;
+    auto positive = [](float w) { return w > 0.0f && std::isfinite(w); };
+    if (positive(bsdf.diffuseWeight))
+        lobes.push_back(VMFLobe{unitOrZ(bsdf.normal), kClampedCosineKappa, bsdf.diffuseWeight});
+    if (positive(bsdf.glossy.weight))
+        lobes.push_back(VMFLobe{unitOrZ(bsdf.glossy.mean), bsdf.glossy.kappa, bsdf.glossy.weight});
+    return lobes;
+}
 
 inline int activeBsdfLobeCount(const BsdfApproximation& bsdf) {
     auto positive = [](float w) { return w > 0.0f && std::isfinite(w); };
@@ -295,13 +333,19 @@ inline void compareCase(const MixtureCase& c, const ReferenceResults& want, cons
                                     where + " sample " + std::to_string(s),
                                     sampleSlack(want.warped, c.uniforms[s], want.warpedSamples[s]));
 
-    const MixtureMatch cosine =
-        compareMixture(got.cosine, want.cosine, t.cosine, nullptr, -1, t.count, where + " cosine");
+    const bool cosineDenormal = productWeightsAllDenormal(
+        want.warped, {VMFLobe{unitOrZ(c.cosineNormal), kClampedCosineKappa, 1.0f}});
+    const bool bsdfDenormal = productWeightsAllDenormal(want.warped, bsdfFactorLobes(c.bsdf));
+    t.denormalProducts += (cosineDenormal ? 1 : 0) + (bsdfDenormal ? 1 : 0);
+    MixtureMatch cosine{false, false};  // (not compared: pdfs and samples skipped too)
+    if (!cosineDenormal)
+        cosine = compareMixture(got.cosine, want.cosine, t.cosine, nullptr, -1, t.count, where + " cosine");
     const int productCount = want.warped.lobeCount * activeBsdfLobeCount(c.bsdf);
     const int mergedLane = (productCount > kMaxLobes && want.bsdf.lobeCount == kMaxLobes) ? kMaxLobes - 1 : -1;
-    if (mergedLane >= 0) ++t.mergedMixtures;
-    const MixtureMatch bsdf =
-        compareMixture(got.bsdf, want.bsdf, t.bsdf, &t.merged, mergedLane, t.count, where + " bsdf");
+    if (mergedLane >= 0 && !bsdfDenormal) ++t.mergedMixtures;
+    MixtureMatch bsdf{false, false};
+    if (!bsdfDenormal)
+        bsdf = compareMixture(got.bsdf, want.bsdf, t.bsdf, &t.merged, mergedLane, t.count, where + " bsdf");
     for (int d = 0; d < kDirections; ++d) {
         const std::string at = where + " direction " + std::to_string(d);
         if (cosine.comparable) t.cosinePdf.add(got.cosinePdf[d], want.cosinePdf[d], at);

@@ -236,7 +236,7 @@ TEST_F(RenderCommandTest, RendersASharedSceneWithOverrides) {
     std::string scene = std::string(PG_SHARED_DIR) + "/scenes/cornell-box/scene.xml";
     CommandOutcome outcome =
         run({scene, "-D", "resx=12", "-D", "resy=8", "-D", "max_depth=3", "--spp", "1", "--out",
-             file("shared.exr"), "--stats", file("shared.json")});
+             file("shared.exr"), "--stats", file("shared.json"), "--backend", "cpu"});
     ASSERT_EQ(outcome.status, kExitSuccess) << outcome.messages;
     EXPECT_NE(outcome.messages.find("render: warning: "), std::string::npos) << outcome.messages;
     Image image = readImage(file("shared.exr"));
