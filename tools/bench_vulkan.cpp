@@ -10,6 +10,7 @@
 // Timings are wall/device seconds on this machine; compare only rows of one run.
 //
 //   bench_vulkan [SCENE.xml ...] [--res WxH] [--spp N] [--train-spp N] [--device D] [--threads N]
+//                [--only unguided,specialization,guided]
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "host/cpu/cpu_backend.h"
+#include "host/image_metrics.h"
 #include "host/render_session.h"
 #include "host/vulkan/device_bvh.h"
 #include "host/vulkan/device_ray_tracer.h"
@@ -34,6 +36,8 @@ struct Arguments {
     int trainingSpp = 16;
     int threads = 2;
     std::string device;
+    // Which tables to print (--only unguided,specialization,guided; default all).
+    bool unguided = true, specialization = true, guided = true;
 };
 
 Arguments parseArguments(int argc, char** argv) {
@@ -62,6 +66,17 @@ Arguments parseArguments(int argc, char** argv) {
             arguments.threads = std::max(1, std::atoi(value().c_str()));
         } else if (argument == "--device") {
             arguments.device = value();
+        } else if (argument == "--only") {
+            const std::string list = "," + value() + ",";
+            arguments.unguided = list.find(",unguided,") != std::string::npos;
+            arguments.specialization = list.find(",specialization,") != std::string::npos;
+            arguments.guided = list.find(",guided,") != std::string::npos;
+            if (!arguments.unguided && !arguments.specialization && !arguments.guided) {
+                std::fprintf(stderr, "bench_vulkan: --only expects a list of unguided, "
+                                     "specialization, guided; got '%s'\n",
+                             list.substr(1, list.size() - 2).c_str());
+                std::exit(2);
+            }
         } else if (argument.rfind("--", 0) == 0) {
             std::fprintf(stderr, "bench_vulkan: unknown option '%s'\n", argument.c_str());
             std::exit(2);
@@ -197,9 +212,21 @@ void specializationRow(const std::string& name, const Arguments& arguments,
 
 void guidedRows(const std::string& name, const Arguments& arguments, pg::vk::VulkanContext& context) {
     const pg::Scene scene = loadScene(name, arguments);
+    // The reference: the CPU path, guided, 8x the spp (same training).
+    pg::RenderOptions referenceOptions;
+    referenceOptions.samplesPerPixel = 8 * arguments.spp;
+    referenceOptions.threads = arguments.threads;
+    referenceOptions.seed = 977;
+    referenceOptions.guiding.enabled = true;
+    referenceOptions.guiding.trainingSamplesPerPixel = arguments.trainingSpp;
+    const pg::RenderResult reference = [&] {
+        pg::CpuRenderBackend cpu(scene, pg::resolveIntegratorSettings(scene, referenceOptions),
+                                 arguments.threads);
+        return pg::runRenderSession(scene, referenceOptions, cpu, std::chrono::steady_clock::now());
+    }();
     for (bool overlap : {false, true}) {
         pg::RenderOptions options;
-        options.samplesPerPixel = 1;
+        options.samplesPerPixel = arguments.spp;
         options.threads = arguments.threads;
         options.guiding.enabled = true;
         options.guiding.trainingSamplesPerPixel = arguments.trainingSpp;
@@ -213,9 +240,9 @@ void guidedRows(const std::string& name, const Arguments& arguments, pg::vk::Vul
             pg::runRenderSession(scene, options, vulkan, std::chrono::steady_clock::now());
         const auto& timings = vulkan.frameTimings();
         const std::vector<double> idle = pg::vk::deviceIdleBeforeFrames(timings);
-        std::printf("\n%s, guided training %s (%d spp in iterations of %d):\n\n",
+        std::printf("\n%s, guided training %s (%d spp in iterations of %d, then %d spp):\n\n",
                     shortName(name).c_str(), overlap ? "overlapped" : "in turn",
-                    arguments.trainingSpp, options.guiding.samplesPerIteration);
+                    arguments.trainingSpp, options.guiding.samplesPerIteration, arguments.spp);
         std::printf("| frame | passes | device s | record ms | wait ms | readback ms | device idle before, ms | idle / frame |\n");
         std::printf("|---|---|---|---|---|---|---|---|\n");
         double worstShare = 0.0;
@@ -229,17 +256,20 @@ void guidedRows(const std::string& name, const Arguments& arguments, pg::vk::Vul
                         1e3 * idle[i], 100.0 * share);
         }
         const pg::GuidingStats& guiding = result.stats.guiding;
-        std::printf("\ntotals: training frames %.2f s on the device, fit (Field::update) %.2f s, "
-                    "export+upload %.3f s, device idle %.2f s (%.1f%% of the device time; worst "
-                    "frame %.1f%%), %llu samples (%llu dropped), %zu regions, %.1f lobes\n",
-                    guiding.trainingFrameSeconds, guiding.updateSeconds, guiding.uploadSeconds,
-                    guiding.deviceIdleSeconds,
+        std::printf("\ntotals: training %.2f s wall, training frames %.2f s on the device, fit "
+                    "(Field::update) %.2f s, export+upload %.3f s, device idle %.2f s (%.1f%% of "
+                    "the device time; worst frame %.1f%%), %llu samples (%llu dropped), %zu "
+                    "regions, %.1f lobes; rendering %.2f s; relMSE %.4f against the CPU path's "
+                    "guided %d spp\n",
+                    guiding.trainingSeconds, guiding.trainingFrameSeconds, guiding.updateSeconds,
+                    guiding.uploadSeconds, guiding.deviceIdleSeconds,
                     guiding.trainingFrameSeconds > 0.0
                         ? 100.0 * guiding.deviceIdleSeconds / guiding.trainingFrameSeconds
                         : 0.0,
                     100.0 * worstShare, (unsigned long long)guiding.trainingSamples,
                     (unsigned long long)guiding.droppedTrainingSamples, guiding.regions,
-                    guiding.averageLobeCount);
+                    guiding.averageLobeCount, result.stats.wallSeconds - guiding.trainingSeconds,
+                    pg::relMse(result.color, reference.color), referenceOptions.samplesPerPixel);
         std::fflush(stdout);
     }
 }
@@ -255,14 +285,19 @@ int main(int argc, char** argv) {
         std::printf("bench_vulkan: %dx%d, %d spp, CPU path on %d threads, Vulkan on %s\n\n",
                     arguments.width, arguments.height, arguments.spp, arguments.threads,
                     context.deviceName().c_str());
-        std::printf("| scene | CPU paths/s | CPU rays/s | Vulkan paths/s | Vulkan rays/s (device) | Vulkan / CPU paths (wall) | Vulkan / CPU paths (per CPU-second) | GLSL traversal alone, rays/s | path tracer / traversal | setup CPU / Vulkan |\n");
-        std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-        for (const std::string& scene : arguments.scenes) unguidedRow(scene, arguments, context);
-        std::printf("\nWhat specialising the megakernel to the scene saves (unguided, device time):\n\n");
-        std::printf("| scene | generic paths/s | specialised paths/s | speed-up | generic pipeline | specialised pipeline |\n");
-        std::printf("|---|---|---|---|---|---|\n");
-        for (const std::string& scene : arguments.scenes) specializationRow(scene, arguments, context);
-        for (const std::string& scene : arguments.scenes) guidedRows(scene, arguments, context);
+        if (arguments.unguided) {
+            std::printf("| scene | CPU paths/s | CPU rays/s | Vulkan paths/s | Vulkan rays/s (device) | Vulkan / CPU paths (wall) | Vulkan / CPU paths (per CPU-second) | GLSL traversal alone, rays/s | path tracer / traversal | setup CPU / Vulkan |\n");
+            std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+            for (const std::string& scene : arguments.scenes) unguidedRow(scene, arguments, context);
+        }
+        if (arguments.specialization) {
+            std::printf("\nWhat specialising the megakernel to the scene saves (unguided, device time):\n\n");
+            std::printf("| scene | generic paths/s | specialised paths/s | speed-up | generic pipeline | specialised pipeline |\n");
+            std::printf("|---|---|---|---|---|---|\n");
+            for (const std::string& scene : arguments.scenes) specializationRow(scene, arguments, context);
+        }
+        if (arguments.guided)
+            for (const std::string& scene : arguments.scenes) guidedRows(scene, arguments, context);
         return 0;
     } catch (const std::exception& error) {
         std::fprintf(stderr, "bench_vulkan: error: %s\n", error.what());
