@@ -261,19 +261,23 @@ uint guidableVertexCount = 0u;
 uint guidedVertexCount = 0u;
 uint nonFiniteCount = 0u;
 
-// ---- The path state machine ------------------------------------------------------------------
+// ---- The path loop ------------------------------------------------------------------------
 //
-// Each invocation runs its frame's passes as one loop in which every iteration traces exactly
-// one ray (one call site of the traversal, for every lane of a SIMD group at once, whether it
-// extends its path or tests a shadow ray) and a lane whose path ended starts its next pass at
-// once (path regeneration), so lanes do not wait for the longest path of their group. The
-// estimator is the CPU path's step for step (host/cpu/path_tracer.cpp); only the order in which
-// a vertex's two rays are traced is decoupled: the vertex samples NEE, traces the shadow ray in
-// one iteration and then samples its next direction (so radiance recorded for training includes
-// that vertex's NEE, as on the CPU) and traces it in the next.
-
-const uint kPhaseExtend = 0u;  // the pending ray finds the next vertex
-const uint kPhaseShadow = 1u;  // the pending ray tests the NEE sample of the current vertex
+// Each invocation runs its frame's passes as one loop. An iteration is one vertex of the current
+// path: trace its extension ray, shade what it found (emission, NEE: a shadow ray), trace the
+// shadow ray, then sample the next direction. A lane whose path ended starts its next pass at
+// once (path regeneration), so lanes do not wait for the longest path of their SIMD group. The
+// estimator is the CPU path's step for step (host/cpu/path_tracer.cpp), in the same order:
+// the shadow ray is traced before the next direction is sampled, so radiance recorded for
+// training includes that vertex's NEE, as on the CPU.
+//
+// Why this shape, on lavapipe: llvmpipe compiles a shader to SIMD code in which an `if` does
+// not branch: both sides run under an execution mask, whatever the lanes decide (only loops
+// stop, when no lane is left in them). So the cost of an iteration is all the code in it, and
+// what matters is how often each piece of code runs: here the shading of a vertex and its
+// direction sampling are written once and run once per vertex. (An earlier state machine that
+// traced one ray per iteration, extension or shadow, at a single call site ran all the shading
+// code twice per vertex, and its direction sampling, inlined at two call sites, four times.)
 
 // The current path.
 uint pathPass;                 // pass within the frame
@@ -288,14 +292,17 @@ vec3 pathPreviousPoint;
 int pathDepth;                 // index of the vertex being found / shaded (0 = first hit)
 vec3 pathAlbedo;               // first hit (0 if the ray escapes)
 vec3 pathNormal;
-// The pending ray.
-uint rayPhase;
+// The pending extension ray.
 vec3 rayOrigin;
 vec3 rayDirection;
 float rayTMin;
 float rayTMax;
-// Shadow phase: what the NEE sample adds if the shadow ray is unoccluded, and the vertex whose
-// next direction is sampled afterwards.
+// The NEE shadow ray of the current vertex (from its offset origin, tMin 0) and what it adds
+// when unoccluded; then the vertex whose next direction is sampled after it.
+bool hasShadowRay;
+vec3 shadowOrigin;
+vec3 shadowDirection;
+float shadowTMax;
 vec3 shadowContribution;
 SurfaceInteraction vertexSurface;
 BsdfParams vertexParams;
@@ -321,7 +328,6 @@ void startPath(uint pixelIndex, uint x, uint y, uint pass) {
     const vec2 offset = pgSampleFilterOffset(pgRandom2D(pathRng, PG_DIM_CAMERA_FILTER));
     const vec2 filmPosition = vec2(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
     const CameraRay cameraRay = pgGenerateCameraRay(filmPosition);
-    rayPhase = kPhaseExtend;
     rayOrigin = cameraRay.origin;
     rayDirection = cameraRay.direction;
     rayTMin = cameraRay.tMin;
@@ -388,7 +394,6 @@ bool continueFromVertex() {
     pathPreviousPoint = si.position.point;
     pathEtaScale *= next.etaScale;
 
-    rayPhase = kPhaseExtend;
     rayOrigin = pgOffsetRayOrigin(si.position, ng, wi);
     rayDirection = wi;
     rayTMin = 0.0f;
@@ -416,8 +421,9 @@ bool continueFromVertex() {
     return true;
 }
 
-// The extension ray found a vertex: emission, then the vertex's NEE (a pending shadow ray) or
-// directly its next direction. Returns false when the path ends here.
+// The extension ray found a vertex: its emission and its NEE sample (hasShadowRay and the
+// shadow ray when the sample can contribute). Returns false when the path ends here (max depth);
+// otherwise the caller traces the shadow ray and then samples the next direction.
 bool processHit(PgHit hit) {
     const SurfaceInteraction si = pgSurfaceAtBarycentrics(hit.triangle, hit.u, hit.v);
     const vec3 wo = -rayDirection;
@@ -495,9 +501,9 @@ bool processHit(PgHit hit) {
                 const vec3 f = pgBsdfEval(params, woLocal, wiLocal) * abs(wiLocal.z);
                 if (!isBlack(f)) {
                     if (light.isInfinite) {
-                        rayOrigin = pgOffsetRayOrigin(si.position, ng, light.wi);
-                        rayDirection = light.wi;
-                        rayTMax = kInfinity;
+                        shadowOrigin = pgOffsetRayOrigin(si.position, ng, light.wi);
+                        shadowDirection = light.wi;
+                        shadowTMax = kInfinity;
                     } else {
                         const ShadowSegment segment =
                             light.lightHasSurface
@@ -505,24 +511,22 @@ bool processHit(PgHit hit) {
                                                        light.lightNormal)
                                 : pgSpawnShadowSegmentToPoint(si.position, ng,
                                                               light.pointOnLight.point);
-                        rayOrigin = segment.origin;
-                        rayDirection = segment.direction;
-                        rayTMax = segment.tMax;
+                        shadowOrigin = segment.origin;
+                        shadowDirection = segment.direction;
+                        shadowTMax = segment.tMax;
                     }
-                    rayTMin = 0.0f;
                     float weight = 1.0f;
                     if (!light.isDelta && frame.strategy == PG_STRATEGY_NEE_MIS) {
                         weight = pgPowerHeuristic(
                             light.pdf, vertexPdf(directionSampler, params, woLocal, light.wi, wiLocal));
                     }
                     shadowContribution = pathThroughput * f * light.value * (weight / light.pdf);
-                    rayPhase = kPhaseShadow;
-                    return true;
+                    hasShadowRay = true;
                 }
             }
         }
     }
-    return continueFromVertex();
+    return true;
 }
 
 // Adds `value` to the 64-bit counter (low, high) of FrameCounters: carries when low wrapped.
@@ -556,20 +560,25 @@ void main() {
     while (pass < frame.passCount) {
         bool pathEnded = !tracing;
         if (tracing) {
-            // The one traversal call site: extension (closest hit) or shadow (any hit) ray.
+            // The extension ray (closest hit) and what it found.
             PgHit hit;
-            const bool found = pgTrace(rayOrigin, rayDirection, rayTMin, rayTMax,
-                                       rayPhase == kPhaseShadow, hit);
+            const bool found = pgTrace(rayOrigin, rayDirection, rayTMin, rayTMax, false, hit);
             ++rayCount;
-            if (rayPhase == kPhaseShadow) {
-                if (!found) pathRadiance += shadowContribution;
-                pathEnded = !continueFromVertex();
-            } else if (!found) {
+            hasShadowRay = false;
+            bool atVertex = false;
+            if (!found) {
                 processMiss();
-                pathEnded = true;
             } else {
-                pathEnded = !processHit(hit);
+                atVertex = processHit(hit);
             }
+            // The vertex's NEE shadow ray (any hit), then its next direction.
+            if (hasShadowRay) {
+                PgHit occluder;
+                if (!pgTrace(shadowOrigin, shadowDirection, 0.0f, shadowTMax, true, occluder))
+                    pathRadiance += shadowContribution;
+                ++rayCount;
+            }
+            pathEnded = !(atVertex && continueFromVertex());
         }
         if (!pathEnded) continue;
 
