@@ -169,107 +169,129 @@ vec3 pgBvhStableNormal(vec3 e0, vec3 e1, vec3 e2, bool exact) {
 
 float pgBvhMaxAbs(vec3 v) { return max(abs(v.x), max(abs(v.y), abs(v.z))); }
 
-// Embree's Pluecker test of stored triangle `slot` for t in (tMin, tMax]; on a hit returns true
-// with t and the global triangle index. `directionL1` = |d.x| + |d.y| + |d.z|.
-//
-// Every decision (edge tests, tMin < t <= tMax) is Embree's, bit for bit: it is made in plain
-// float when a forward error bound shows that Embree's fused arithmetic cannot decide otherwise,
-// and redone in Embree's arithmetic (pgBvhFma, ~25 operations per fused operation) when it
-// could, which happens only for rays within ~2^-16 relative of an edge or of tMin / tMax (and
-// for rays whose origin is far from the triangle against its size). Embree's decisions are
-// watertight (a shared edge gives its two triangles exactly negated edge functions), so are
-// these. With `exactT` an accepted hit's t is Embree's too (closest hits; occlusion needs none;
-// carrying plain t's with error bounds and making only the final hit exact measured 1.3x slower
-// on lavapipe: the larger loop body costs more than the fused arithmetic it saves).
+// Outcomes of the plain-arithmetic triangle test.
+#define PG_BVH_TEST_MISS 0u       // Embree's test certainly rejects the triangle
+#define PG_BVH_TEST_HIT 1u        // certainly accepts it, at a t within [low, high]
+#define PG_BVH_TEST_UNCERTAIN 2u  // Embree's arithmetic must decide (pgBvhExactTest)
+
+// Embree's Pluecker test of stored triangle `slot` for t in (tMin, tMax], in plain float
+// arithmetic with forward error bounds: where the bounds show that Embree's fused arithmetic
+// cannot decide otherwise the answer is certain (a miss, or a hit with Embree's t bracketed by
+// [low, high]); else it is PG_BVH_TEST_UNCERTAIN, which happens only for rays within ~2^-16
+// relative of an edge or of tMin / tMax (and for rays whose origin is far from the triangle
+// against its size). `directionL1` = |d.x| + |d.y| + |d.z|.
 // Error bounds (u = 2^-24; e, s, v: edge, vertex-sum and vertex vectors relative to the origin,
 // |.| the max norm, m = |v0| + |e| >= every |v|): in plain or in fused arithmetic an edge function
 // dot(cross(e, s), d) is within 10 u |e| |s| |d|_1 of its real value, den = dot(n, d) within
 // 24 u |e|^2 |d|_1 and T = dot(v0, n) within 72 u m |e|^2 (n: the stable normal, |n| <= 2 |e|^2);
 // the tests allow 2^-16 |e| |s| |d|_1, 2^-16 |e|^2 |d|_1 and 2^-15 m |e|^2 (den and T doubled as
 // Embree's are) for the difference of the two, a margin of 3 or more.
-bool pgBvhIntersectTriangle(uint slot, vec3 origin, vec3 direction, float directionL1, float tMin,
-                            float tMax, bool exactT, out float t, out uint triangle) {
+uint pgBvhPlainTest(uint slot, vec3 origin, vec3 direction, float directionL1, float tMin,
+                    float tMax, out float low, out float high, out uint triangle) {
     const uvec4 texel0 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot);
     const uvec4 texel1 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 1u);
     const uvec4 texel2 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 2u);
     triangle = texel0.w;
-    t = 0.0f;
+    low = 0.0f;
+    high = 0.0f;
     precise vec3 v0 = uintBitsToFloat(texel0.xyz) - origin;
     precise vec3 v1 = uintBitsToFloat(texel1.xyz) - origin;
     precise vec3 v2 = uintBitsToFloat(texel2.xyz) - origin;
     precise vec3 e0 = v2 - v0;
     precise vec3 e1 = v0 - v1;
     precise vec3 e2 = v1 - v2;
-    precise vec3 s0 = v2 + v0;
-    precise vec3 s1 = v0 + v1;
-    precise vec3 s2 = v1 + v2;
     // |e| from the stored edge extent, plus the rounding of the origin-relative vertices.
     const float vertexExtent = pgBvhMaxAbs(v0);
     const float edgeExtent = uintBitsToFloat(texel1.w) * 1.0001f + 4.76837158203125e-7f * vertexExtent;
     const float sumExtent = 2.0f * (vertexExtent + edgeExtent);
     // Edge tests.
-    float U = pgBvhEdgeFunction(e0, s0, direction);
-    float V = pgBvhEdgeFunction(e1, s1, direction);
-    float W = pgBvhEdgeFunction(e2, s2, direction);
-    float eps = 1.1920928955078125e-7f * abs(U + V + W);  // Embree: ulp (2^-23) |U+V+W|
+    const float U = pgBvhEdgeFunction(e0, v2 + v0, direction);
+    const float V = pgBvhEdgeFunction(e1, v0 + v1, direction);
+    const float W = pgBvhEdgeFunction(e2, v1 + v2, direction);
+    const float eps = 1.1920928955078125e-7f * abs(U + V + W);  // Embree: ulp (2^-23) |U+V+W|
     const float edgeBound = 1.52587890625e-5f * edgeExtent * sumExtent * directionL1;  // 2^-16
-    if (min(abs(U), min(abs(V), abs(W))) <= edgeBound + 2.0f * eps) {
-        U = pgBvhDot(pgBvhCross(e0, s0), direction);
-        V = pgBvhDot(pgBvhCross(e1, s1), direction);
-        W = pgBvhDot(pgBvhCross(e2, s2), direction);
-        eps = 1.1920928955078125e-7f * abs(U + V + W);
-    }
-    if (!(min(U, min(V, W)) >= -eps || max(U, max(V, W)) <= eps)) return false;
+    const bool edgesUncertain = min(abs(U), min(abs(V), abs(W))) <= edgeBound + 2.0f * eps;
+    if (!edgesUncertain && !(min(U, min(V, W)) >= -eps || max(U, max(V, W)) <= eps))
+        return PG_BVH_TEST_MISS;
     // Depth test: Embree's tMin < T / den <= tMax without dividing.
-    vec3 normal = pgBvhStableNormal(e0, e1, e2, false);
-    float den = 2.0f * dot(normal, direction);
-    float T = 2.0f * dot(v0, normal);
+    const vec3 normal = pgBvhStableNormal(e0, e1, e2, false);
+    const float den = 2.0f * dot(normal, direction);
+    const float T = 2.0f * dot(v0, normal);
     const float edgeSquared = edgeExtent * edgeExtent;
     const float denBound = 1.52587890625e-5f * edgeSquared * directionL1;             // 2 x 2^-17
     const float tBound = 3.0517578125e-5f * (vertexExtent + edgeExtent) * edgeSquared;  // 2 x 2^-16
-    float signedT = den < 0.0f ? -T : T;
-    float absDen = abs(den);
+    const float signedT = den < 0.0f ? -T : T;
+    const float absDen = abs(den);
     const bool certain = absDen > denBound &&
                          abs(signedT - absDen * tMin) > tBound + denBound * tMin &&
                          (isinf(tMax) || abs(signedT - absDen * tMax) > tBound + denBound * tMax);
-    const bool plainAccept =
-        absDen * tMin < signedT && signedT <= absDen * tMax && den != 0.0f;
-    if (certain && !plainAccept) return false;
-    if (!certain || exactT) {
-        normal = pgBvhStableNormal(e0, e1, e2, true);
-        den = 2.0f * pgBvhDot(normal, direction);
-        T = 2.0f * pgBvhDot(v0, normal);
-        signedT = den < 0.0f ? -T : T;
-        absDen = abs(den);
-        if (!(absDen * tMin < signedT && signedT <= absDen * tMax) || den == 0.0f) return false;
-    }
+    const bool plainAccept = absDen * tMin < signedT && signedT <= absDen * tMax && den != 0.0f;
+    if (certain && !plainAccept) return PG_BVH_TEST_MISS;
+    if (edgesUncertain || !certain) return PG_BVH_TEST_UNCERTAIN;
+    // Embree's T and den lie within tBound and denBound of these (signedT > 0 here); the two
+    // divisions rounded outwards.
+    low = max(signedT - tBound, 0.0f) / (absDen + denBound) * (1.0f - 2.384185791015625e-7f);
+    high = (signedT + tBound) / (absDen - denBound) * (1.0f + 2.384185791015625e-7f);
+    return PG_BVH_TEST_HIT;
+}
+
+// Embree's Pluecker test of stored triangle `slot` for t in (tMin, tMax] in Embree's own
+// arithmetic (its fused multiply-adds reproduced by pgBvhFma): every decision and the reported
+// t and barycentrics are Embree's bit for bit but for Embree's approximate reciprocal. A shared
+// edge gives its two triangles exactly negated edge functions, so a ray through the edge hits
+// at least one of them: watertight. About 25 operations per fused one: run once or a few times
+// per ray, after the traversal (pgTrace), never inside it.
+bool pgBvhExactTest(uint slot, vec3 origin, vec3 direction, float tMin, float tMax, out float t,
+                    out vec2 barycentrics, out uint triangle) {
+    const uvec4 texel0 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot);
+    const uvec4 texel1 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 1u);
+    const uvec4 texel2 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 2u);
+    triangle = texel0.w;
+    t = 0.0f;
+    barycentrics = vec2(0.0f);
+    precise vec3 v0 = uintBitsToFloat(texel0.xyz) - origin;
+    precise vec3 v1 = uintBitsToFloat(texel1.xyz) - origin;
+    precise vec3 v2 = uintBitsToFloat(texel2.xyz) - origin;
+    precise vec3 e0 = v2 - v0;
+    precise vec3 e1 = v0 - v1;
+    precise vec3 e2 = v1 - v2;
+    precise float U = pgBvhDot(pgBvhCross(e0, v2 + v0), direction);
+    precise float V = pgBvhDot(pgBvhCross(e1, v0 + v1), direction);
+    precise float W = pgBvhDot(pgBvhCross(e2, v1 + v2), direction);
+    precise float sum = U + V + W;
+    const float eps = 1.1920928955078125e-7f * abs(sum);
+    if (!(min(U, min(V, W)) >= -eps || max(U, max(V, W)) <= eps)) return false;
+    const vec3 normal = pgBvhStableNormal(e0, e1, e2, true);
+    const float den = 2.0f * pgBvhDot(normal, direction);
+    const float T = 2.0f * pgBvhDot(v0, normal);
+    const float signedT = den < 0.0f ? -T : T;
+    const float absDen = abs(den);
+    if (!(absDen * tMin < signedT && signedT <= absDen * tMax) || den == 0.0f) return false;
     t = T / den;
+    // Embree's barycentrics u = U / (U+V+W), v = V / (U+V+W), or 0, 0 when |U+V+W| < 1e-18.
+    barycentrics = abs(sum) >= kPgBvhMinRcpInput ? vec2(U, V) / sum : vec2(0.0f);
     return true;
 }
 
-// Embree's barycentrics of the ray's hit on stored triangle `slot` (its fused arithmetic):
-// u = U / (U+V+W), v = V / (U+V+W), or 0, 0 when |U+V+W| < 1e-18 (as Embree does). Once per
-// closest hit, after the traversal.
-vec2 pgBvhBarycentrics(uint slot, vec3 origin, vec3 direction) {
-    precise vec3 v0 = uintBitsToFloat(pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot).xyz) - origin;
-    precise vec3 v1 =
-        uintBitsToFloat(pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 1u).xyz) - origin;
-    precise vec3 v2 =
-        uintBitsToFloat(pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 2u).xyz) - origin;
-    precise float U = pgBvhDot(pgBvhCross(v2 - v0, v2 + v0), direction);
-    precise float V = pgBvhDot(pgBvhCross(v0 - v1, v0 + v1), direction);
-    precise float W = pgBvhDot(pgBvhCross(v1 - v2, v1 + v2), direction);
-    precise float sum = U + V + W;
-    return abs(sum) >= kPgBvhMinRcpInput ? vec2(U, V) / sum : vec2(0.0f);
-}
+// Triangles the exact test decides after a traversal pass (pgTrace); more in a further pass.
+#define PG_BVH_DEFERRED 4
 
 // The traversal both queries share: the closest hit (anyHit false) or the first hit found
 // (anyHit true: an occlusion query) along origin + t * direction, t in [tMin, tMax]. Returns
 // whether anything was hit; `hit` as pgTraceClosest describes (anyHit: t and triangle of the hit
-// found, u = v = 0). One loop for both kinds, so that a workgroup mixing them (a path tracer's
-// camera, bounce and shadow rays) runs one traversal instead of two after each other: 1.2x the
-// rays/s of two separate loops on the path tracer's recorded rays (lavapipe), the same on rays of
-// one kind.
+// found, u = v = 0). One loop for both kinds, so that a workgroup mixing them runs one
+// traversal instead of two after each other.
+//
+// The traversal tests triangles in plain arithmetic only (pgBvhPlainTest) and defers what it
+// cannot decide to Embree's arithmetic (pgBvhExactTest) after the loop: the closest certain hit,
+// the uncertain triangles, and certain hits whose t brackets overlap the closest one's. This is
+// about SIMD code, not about how often rays are uncertain: lavapipe runs every instruction of
+// an `if` under an execution mask whatever the lanes decide, so an exact fallback inside the
+// loop cost its ~600 operations at every triangle test (half of the traversal's time); after the
+// loop it runs once per ray. Deferred triangles are kept as the PG_BVH_DEFERRED smallest
+// stored-triangle slots (a sorting network of min/max): when more are deferred, a further pass
+// traverses again (against the closest exact hit so far) and defers only larger slots, so every
+// deferred triangle is decided exactly, in as many passes as needed (normally one).
 bool pgTrace(vec3 origin, vec3 direction, float tMin, float tMax, bool anyHit, out PgHit hit) {
     hit.t = tMax;
     hit.u = 0.0f;
@@ -277,52 +299,100 @@ bool pgTrace(vec3 origin, vec3 direction, float tMin, float tMax, bool anyHit, o
     hit.triangle = PG_BVH_NO_TRIANGLE;
     const vec3 inverseDirection = pgBvhSafeInverse(direction);
     const float directionL1 = abs(direction.x) + abs(direction.y) + abs(direction.z);
-    // Entries to visit later. (Also keeping their entry distances, to drop those beyond a closer
-    // hit without reading them, measured no faster on lavapipe.)
-    uint stack[PG_BVH_STACK_SIZE];
-    uint stackSize = 0u;
-    uint entry = 0u;  // the root: inner node 0
-    uint hitSlot = 0u;
-    while (true) {
-        const uint code = entry >> PG_BVH_INDEX_BITS;
-        const uint index = entry & PG_BVH_INDEX_MASK;
-        if (code == PG_BVH_CODE_INNER) {
-            uint entry0, entry1;
-            bvec2 entered;
-            vec2 entryT;
-            pgBvhTestChildren(index, origin, inverseDirection, tMin, hit.t, entry0, entry1,
-                              entered, entryT);
-            if (entered.x && entered.y) {
-                const bool secondNearer = entryT.y < entryT.x;
-                entry = secondNearer ? entry1 : entry0;
-                stack[stackSize++] = secondNearer ? entry0 : entry1;
-                continue;
-            }
-            if (entered.x || entered.y) {
-                entry = entered.x ? entry0 : entry1;
-                continue;
-            }
-        } else {
-            for (uint k = 0u; k < code; ++k) {
-                float t;
-                uint triangle;
-                if (pgBvhIntersectTriangle(index + k, origin, direction, directionL1, tMin, hit.t,
-                                           !anyHit, t, triangle)) {
-                    hit.t = t;
-                    hit.triangle = triangle;
-                    hitSlot = index + k;
-                    if (anyHit) return true;
+    uint firstDeferrableSlot = 0u;
+    bool anotherPass = true;
+    while (anotherPass) {
+        anotherPass = false;
+        uint deferred[PG_BVH_DEFERRED];
+        for (int i = 0; i < PG_BVH_DEFERRED; ++i) deferred[i] = PG_BVH_NO_TRIANGLE;
+        uint deferredCount = 0u;
+        // The closest certain hit: its slot and the bracket of its t (bestHigh bounds the search).
+        uint bestSlot = PG_BVH_NO_TRIANGLE;
+        float bestLow = 0.0f;
+        float bestHigh = hit.t;
+        // Entries to visit later. (Also keeping their entry distances, to drop those beyond a
+        // closer hit without reading them, measured no faster on lavapipe.)
+        uint stack[PG_BVH_STACK_SIZE];
+        uint stackSize = 0u;
+        uint entry = 0u;  // the root: inner node 0
+        while (true) {
+            const uint code = entry >> PG_BVH_INDEX_BITS;
+            const uint index = entry & PG_BVH_INDEX_MASK;
+            if (code == PG_BVH_CODE_INNER) {
+                uint entry0, entry1;
+                bvec2 entered;
+                vec2 entryT;
+                pgBvhTestChildren(index, origin, inverseDirection, tMin, bestHigh, entry0, entry1,
+                                  entered, entryT);
+                if (entered.x && entered.y) {
+                    const bool secondNearer = entryT.y < entryT.x;
+                    entry = secondNearer ? entry1 : entry0;
+                    stack[stackSize++] = secondNearer ? entry0 : entry1;
+                    continue;
+                }
+                if (entered.x || entered.y) {
+                    entry = entered.x ? entry0 : entry1;
+                    continue;
+                }
+            } else {
+                for (uint k = 0u; k < code; ++k) {
+                    const uint slot = index + k;
+                    float low, high;
+                    uint triangle;
+                    const uint outcome = pgBvhPlainTest(slot, origin, direction, directionL1, tMin,
+                                                        bestHigh, low, high, triangle);
+                    uint toDefer = PG_BVH_NO_TRIANGLE;
+                    if (outcome == PG_BVH_TEST_HIT) {
+                        if (anyHit) {
+                            hit.t = 0.5f * (low + high);
+                            hit.triangle = triangle;
+                            return true;
+                        }
+                        // Brackets that overlap: Embree's arithmetic orders the two later.
+                        if (bestSlot != PG_BVH_NO_TRIANGLE && !(high < bestLow))
+                            toDefer = high < bestHigh ? bestSlot : slot;
+                        if (high < bestHigh) {
+                            bestSlot = slot;
+                            bestLow = low;
+                            bestHigh = high;
+                        }
+                    } else if (outcome == PG_BVH_TEST_UNCERTAIN) {
+                        toDefer = slot;
+                    }
+                    if (toDefer != PG_BVH_NO_TRIANGLE && toDefer >= firstDeferrableSlot) {
+                        // Keep the smallest slots, sorted: the largest falls out to a later pass.
+                        uint carry = toDefer;
+                        for (int i = 0; i < PG_BVH_DEFERRED; ++i) {
+                            const uint smaller = min(deferred[i], carry);
+                            carry = max(deferred[i], carry);
+                            deferred[i] = smaller;
+                        }
+                        deferredCount = min(deferredCount + 1u, uint(PG_BVH_DEFERRED));
+                        if (carry != PG_BVH_NO_TRIANGLE) anotherPass = true;
+                    }
                 }
             }
+            if (stackSize == 0u) break;
+            entry = stack[--stackSize];
         }
-        if (stackSize == 0u) break;
-        entry = stack[--stackSize];
+        // Embree's decisions: the closest certain hit first, then the deferred triangles.
+        for (uint c = 0u; c <= deferredCount; ++c) {
+            const uint slot = c == 0u ? bestSlot : deferred[c - 1u];
+            if (slot == PG_BVH_NO_TRIANGLE) continue;
+            float t;
+            vec2 barycentrics;
+            uint triangle;
+            if (pgBvhExactTest(slot, origin, direction, tMin, hit.t, t, barycentrics, triangle)) {
+                hit.t = t;
+                hit.triangle = triangle;
+                if (anyHit) return true;
+                hit.u = barycentrics.x;
+                hit.v = barycentrics.y;
+            }
+        }
+        if (anotherPass) firstDeferrableSlot = deferred[PG_BVH_DEFERRED - 1] + 1u;
     }
-    if (hit.triangle == PG_BVH_NO_TRIANGLE) return false;
-    const vec2 uv = pgBvhBarycentrics(hitSlot, origin, direction);
-    hit.u = uv.x;
-    hit.v = uv.y;
-    return true;
+    return hit.triangle != PG_BVH_NO_TRIANGLE;
 }
 
 // Closest hit along origin + t * direction, t in [tMin, tMax]. On a miss returns false with
