@@ -273,6 +273,9 @@ bool pgBvhExactTest(uint slot, vec3 origin, vec3 direction, float tMin, float tM
     return true;
 }
 
+// An entry no node or leaf has (code PG_BVH_CODE_EMPTY): nothing left to visit.
+const uint kPgBvhTraversalDone = 0xFFFFFFFFu;
+
 // Triangles the exact test decides after a traversal pass (pgTrace); more in a further pass.
 #define PG_BVH_DEFERRED 4
 
@@ -316,25 +319,31 @@ bool pgTrace(vec3 origin, vec3 direction, float tMin, float tMax, bool anyHit, o
         uint stackSize = 0u;
         uint entry = 0u;  // the root: inner node 0
         while (true) {
-            const uint code = entry >> PG_BVH_INDEX_BITS;
-            const uint index = entry & PG_BVH_INDEX_MASK;
-            if (code == PG_BVH_CODE_INNER) {
+            // Down through inner nodes until this lane holds a leaf or has nothing left to visit
+            // (lanes that reach a leaf wait for the others: each step of this loop is a node test
+            // only, not also a masked triangle test).
+            while ((entry >> PG_BVH_INDEX_BITS) == PG_BVH_CODE_INNER) {
                 uint entry0, entry1;
                 bvec2 entered;
                 vec2 entryT;
-                pgBvhTestChildren(index, origin, inverseDirection, tMin, bestHigh, entry0, entry1,
-                                  entered, entryT);
+                pgBvhTestChildren(entry & PG_BVH_INDEX_MASK, origin, inverseDirection, tMin,
+                                  bestHigh, entry0, entry1, entered, entryT);
                 if (entered.x && entered.y) {
                     const bool secondNearer = entryT.y < entryT.x;
                     entry = secondNearer ? entry1 : entry0;
                     stack[stackSize++] = secondNearer ? entry0 : entry1;
-                    continue;
-                }
-                if (entered.x || entered.y) {
+                } else if (entered.x || entered.y) {
                     entry = entered.x ? entry0 : entry1;
-                    continue;
+                } else if (stackSize > 0u) {
+                    entry = stack[--stackSize];
+                } else {
+                    entry = kPgBvhTraversalDone;
                 }
-            } else {
+            }
+            if (entry == kPgBvhTraversalDone) break;
+            const uint code = entry >> PG_BVH_INDEX_BITS;
+            const uint index = entry & PG_BVH_INDEX_MASK;
+            {
                 for (uint k = 0u; k < code; ++k) {
                     const uint slot = index + k;
                     float low, high;
