@@ -165,11 +165,20 @@ TEST_F(VulkanBackendTest, LayersAgreeAndFramesDoNotChangeTheImage) {
 }
 
 TEST_F(VulkanBackendTest, GuidedImagesAndFieldsAreTheCpuPaths) {
+    // sampleTolerance: relative difference allowed between the training-sample counts. The
+    // torus's glass (rough dielectric, alpha 0.01) turns the last-bit differences of lavapipe's
+    // sin, cos and sqrt into other refraction branches; the field fitted from those samples then
+    // differs slightly and guided paths differ from there (1-2% fewer or more samples measured).
     const struct {
         const char* path;
         GuidingProduct product;
-    } cases[] = {{"cornell-box/scene.xml", GuidingProduct::Cosine},
-                 {"veach-mis/scene.xml", GuidingProduct::Bsdf}};
+        double sampleTolerance;
+    } cases[] = {{"cornell-box/scene.xml", GuidingProduct::Cosine, 1e-3},
+                 {"cbox-mitsuba3/cbox.xml", GuidingProduct::Radiance, 1e-3},
+                 {"matpreview/matpreview.xml", GuidingProduct::Bsdf, 1e-3},
+                 {"torus/scene.xml", GuidingProduct::Cosine, 0.03},
+                 {"veach-mis/scene.xml", GuidingProduct::Bsdf, 1e-3}};
+    static_assert(std::size(cases) == std::size(kSharedScenes), "every shared scene, guided");
     for (const auto& item : cases) {
         const Scene scene = sharedScene(item.path, 32, 24);
         RenderOptions options;
@@ -187,7 +196,7 @@ TEST_F(VulkanBackendTest, GuidedImagesAndFieldsAreTheCpuPaths) {
         const GuidingStats& b = cpu.stats.guiding;
         EXPECT_EQ(a.trainingIterations, b.trainingIterations) << item.path;
         EXPECT_NEAR(double(a.trainingSamples), double(b.trainingSamples),
-                    1e-3 * double(b.trainingSamples))
+                    item.sampleTolerance * double(b.trainingSamples))
             << item.path;
         EXPECT_EQ(a.droppedTrainingSamples, 0u) << item.path;
         EXPECT_EQ(a.regions, b.regions) << item.path;
