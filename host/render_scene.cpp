@@ -53,6 +53,7 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
         vulkan.device = options.device;
         vulkan.guiding = options.guiding.enabled;
         vulkan.product = options.guiding.product;
+        vulkan.maxLobes = options.guiding.field.fit.maxLobes;
         try {
             backend = std::make_unique<vk::VulkanRenderBackend>(scene, settings, vulkan);
         } catch (const vk::VulkanUnavailable& error) {

@@ -16,13 +16,19 @@
 // ceiling).
 //
 // Specialization constants select what is compiled in: guiding on/off, training on/off, the
-// guiding product, and (scene_access.glsl) the material types, light types, textures and
+// guiding product, the guiding mixture's capacity, and (scene_access.glsl) the material types, light types, textures and
 // attributes the scene uses.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
 
 #include "shaders/shared/path_tracer_layout.h"
+#include "shaders/shared/guiding_layout.h"
+
+// The guiding mixture's arrays sized to what the field and the product can need (vmm_shared.h).
+layout(constant_id = PG_PATH_TRACE_MIXTURE_CAPACITY_ID) const uint kMixtureCapacity = GUIDING_MAX_LOBES;
+#define PG_MIXTURE_CAPACITY kMixtureCapacity
+
 #include "shaders/shared/sample_rng.h"
 #include "shaders/include/scene_access.glsl"
 #include "shaders/include/bvh_traversal.glsl"

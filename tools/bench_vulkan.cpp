@@ -4,13 +4,16 @@
 //      BVH build and pipeline creation are printed separately), the device's raw traversal rate
 //      on the CPU path tracer's own rays (our GLSL BVH traversal alone, shaders/tests/
 //      bvh_trace.comp) and the path tracer's ray rate over that ceiling;
-//   2. guided training, strictly in turn and overlapped: per frame the device time, the host's
+//   2. what specialising the kernel to the scene saves, and what sizing the guiding mixture's
+//      arrays to the field's most lobes saves (a field fitted with at most 8 lobes, cosine and
+//      BSDF products, kernels made for 8 and for 32 lobes);
+//   3. guided training, strictly in turn and overlapped: per frame the device time, the host's
 //      wait and readback, and the device idle time before it (the fit and the upload), then the
 //      totals with the fit (Field::update) and upload times, and the idle share of the frames.
 // Timings are wall/device seconds on this machine; compare only rows of one run.
 //
 //   bench_vulkan [SCENE.xml ...] [--res WxH] [--spp N] [--train-spp N] [--device D] [--threads N]
-//                [--only unguided,specialization,guided]
+//                [--only unguided,specialization,capacity,guided]
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -36,8 +39,8 @@ struct Arguments {
     int trainingSpp = 16;
     int threads = 2;
     std::string device;
-    // Which tables to print (--only unguided,specialization,guided; default all).
-    bool unguided = true, specialization = true, guided = true;
+    // Which tables to print (--only unguided,specialization,capacity,guided; default all).
+    bool unguided = true, specialization = true, capacity = true, guided = true;
 };
 
 Arguments parseArguments(int argc, char** argv) {
@@ -67,13 +70,17 @@ Arguments parseArguments(int argc, char** argv) {
         } else if (argument == "--device") {
             arguments.device = value();
         } else if (argument == "--only") {
-            const std::string list = "," + value() + ",";
+            std::string list = ",";  // (appended: GCC 12 warns falsely on "," + value() + ",")
+            list += value();
+            list += ",";
             arguments.unguided = list.find(",unguided,") != std::string::npos;
             arguments.specialization = list.find(",specialization,") != std::string::npos;
+            arguments.capacity = list.find(",capacity,") != std::string::npos;
             arguments.guided = list.find(",guided,") != std::string::npos;
-            if (!arguments.unguided && !arguments.specialization && !arguments.guided) {
+            if (!arguments.unguided && !arguments.specialization && !arguments.capacity &&
+                !arguments.guided) {
                 std::fprintf(stderr, "bench_vulkan: --only expects a list of unguided, "
-                                     "specialization, guided; got '%s'\n",
+                                     "specialization, capacity, guided; got '%s'\n",
                              list.substr(1, list.size() - 2).c_str());
                 std::exit(2);
             }
@@ -210,6 +217,47 @@ void specializationRow(const std::string& name, const Arguments& arguments,
     std::fflush(stdout);
 }
 
+// Guided rendering with a field of at most 8 lobes per region: the kernels' mixture arrays
+// sized to it (capacity 8, or 16 with the BSDF product) against the library's 32.
+void capacityRow(const std::string& name, const Arguments& arguments, pg::vk::VulkanContext& context) {
+    const pg::Scene scene = loadScene(name, arguments);
+    for (const pg::GuidingProduct product : {pg::GuidingProduct::Cosine, pg::GuidingProduct::Bsdf}) {
+        pg::RenderOptions options;
+        options.samplesPerPixel = arguments.spp;
+        options.threads = arguments.threads;
+        options.guiding.enabled = true;
+        options.guiding.product = product;
+        options.guiding.trainingSamplesPerPixel = arguments.trainingSpp;
+        options.guiding.field.fit.maxLobes = 8;
+        options.guiding.field.fit.initialLobes = 8;
+        const pg::IntegratorSettings settings = pg::resolveIntegratorSettings(scene, options);
+        double pathsPerSecond[2] = {0, 0}, pipelineSeconds[2] = {0, 0};
+        uint32_t capacity[2] = {0, 0};
+        double lobes = 0.0;
+        for (int sized = 0; sized < 2; ++sized) {
+            pg::vk::VulkanBackendOptions backendOptions;
+            backendOptions.context = &context;
+            backendOptions.guiding = true;
+            backendOptions.product = product;
+            backendOptions.maxLobes = sized != 0 ? 8 : 32;
+            pg::vk::VulkanRenderBackend vulkan(scene, settings, backendOptions);
+            const pg::RenderResult result =
+                pg::runRenderSession(scene, options, vulkan, std::chrono::steady_clock::now());
+            const double renderPaths = double(settings.width) * double(settings.height) * arguments.spp;
+            pathsPerSecond[sized] = renderPaths / sumDevice(vulkan.frameTimings(), false);
+            pipelineSeconds[sized] = vulkan.pipelineSeconds();
+            capacity[sized] = vulkan.mixtureCapacity();
+            lobes = result.stats.guiding.averageLobeCount;
+        }
+        std::printf("| %s | %s | %.1f | %u: %.0f k | %u: %.0f k | %.2fx | %.2f s / %.2f s |\n",
+                    shortName(name).c_str(), product == pg::GuidingProduct::Bsdf ? "bsdf" : "cosine",
+                    lobes, capacity[0], pathsPerSecond[0] * 1e-3, capacity[1],
+                    pathsPerSecond[1] * 1e-3, pathsPerSecond[1] / pathsPerSecond[0],
+                    pipelineSeconds[0], pipelineSeconds[1]);
+        std::fflush(stdout);
+    }
+}
+
 void guidedRows(const std::string& name, const Arguments& arguments, pg::vk::VulkanContext& context) {
     const pg::Scene scene = loadScene(name, arguments);
     // The reference: the CPU path, guided, 8x the spp (same training).
@@ -295,6 +343,12 @@ int main(int argc, char** argv) {
             std::printf("| scene | generic paths/s | specialised paths/s | speed-up | generic pipeline | specialised pipeline |\n");
             std::printf("|---|---|---|---|---|---|\n");
             for (const std::string& scene : arguments.scenes) specializationRow(scene, arguments, context);
+        }
+        if (arguments.capacity) {
+            std::printf("\nWhat sizing the guiding mixture's arrays to the field saves (fit with at most 8 lobes; guided render frames, device time):\n\n");
+            std::printf("| scene | product | avg lobes | capacity 32: paths/s | sized: paths/s | speed-up | pipeline creation 32 / sized (either may come from the shader cache) |\n");
+            std::printf("|---|---|---|---|---|---|---|\n");
+            for (const std::string& scene : arguments.scenes) capacityRow(scene, arguments, context);
         }
         if (arguments.guided)
             for (const std::string& scene : arguments.scenes) guidedRows(scene, arguments, context);

@@ -54,6 +54,13 @@ std::vector<double> deviceIdleBeforeFrames(const std::vector<VulkanFrameTiming>&
 VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSettings& settings,
                                          const VulkanBackendOptions& options)
     : scene_(scene), settings_(settings), options_(options) {
+    if (options.maxLobes < 1 || options.maxLobes > GUIDING_MAX_LOBES) {
+        throw std::invalid_argument("Vulkan backend: maxLobes must be in 1.." +
+                                    std::to_string(GUIDING_MAX_LOBES) + ", got " +
+                                    std::to_string(options.maxLobes));
+    }
+    const uint32_t bsdfLobes = options.product == GuidingProduct::Bsdf ? 2u : 1u;
+    mixtureCapacity_ = std::min<uint32_t>(GUIDING_MAX_LOBES, uint32_t(options.maxLobes) * bsdfLobes);
     if (options.context != nullptr) {
         context_ = options.context;
     } else {
@@ -149,8 +156,13 @@ void VulkanRenderBackend::createPipelines() {
             {PG_PATH_TRACE_GUIDED_ID, variant != kUnguided ? 1u : 0u});
         description.specialization.push_back(
             {PG_PATH_TRACE_TRAINING_ID, variant == kGuidedTraining ? 1u : 0u});
-        description.specialization.push_back(
-            {PG_PATH_TRACE_PRODUCT_ID, uint32_t(options_.product)});
+        // (The unguided kernel keeps the defaults: one pipeline, cached, for every backend.)
+        if (variant != kUnguided) {
+            description.specialization.push_back(
+                {PG_PATH_TRACE_PRODUCT_ID, uint32_t(options_.product)});
+            description.specialization.push_back(
+                {PG_PATH_TRACE_MIXTURE_CAPACITY_ID, mixtureCapacity_});
+        }
         description.maxDescriptorSets = 2;
         pipelines_[size_t(v)] = std::make_unique<ComputePipeline>(*context_, description);
         for (int f = 0; f < 2; ++f) descriptorSet(variant, f);
@@ -229,9 +241,26 @@ int VulkanRenderBackend::maxPassesPerFrame(bool training) const {
 void VulkanRenderBackend::setGuiding(const GuidingSetup& setup) {
     guiding_ = setup;
     if (setup.field == nullptr) return;
+    const guiding::FieldExport exported = guiding::exportField(*setup.field);
+    // The kernels' mixtures hold mixtureCapacity_ lobes; a product of a region's K lobes with
+    // M BSDF lobes must fit unless the capacity is the library's (then the merge keeps 32).
+    if (mixtureCapacity_ < GUIDING_MAX_LOBES) {
+        const uint32_t bsdfLobes = setup.product == GuidingProduct::Bsdf ? 2u : 1u;
+        for (size_t r = 0; r < exported.regions.size(); ++r) {
+            const uint32_t lobes = exported.regions[r].lobeCount;
+            if (lobes * bsdfLobes > mixtureCapacity_) {
+                throw std::runtime_error(
+                    "Vulkan backend: region " + std::to_string(r) + " of the guiding field has " +
+                    std::to_string(lobes) + " lobes, more than the " +
+                    std::to_string(options_.maxLobes) +
+                    " the guided kernels were made for (VulkanBackendOptions::maxLobes, "
+                    "the fit's maxLobes)");
+            }
+        }
+    }
     // Upload into the copy the frame in flight (if any) does not read.
     const int target = pending_.active ? 1 - pending_.fieldIndex : nextField_;
-    if (fields_[size_t(target)]->upload(guiding::exportField(*setup.field))) {
+    if (fields_[size_t(target)]->upload(exported)) {
         for (auto& variantSets : sets_) {
             if (variantSets[size_t(target)]) fields_[size_t(target)]->bind(*variantSets[size_t(target)]);
         }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "host/render_backend.h"
+#include "shaders/shared/guiding_layout.h"
 #include "scenes/scene.h"
 
 namespace pg::vk {
@@ -45,6 +46,10 @@ struct VulkanBackendOptions {
     // Pipelines to prepare: guiding on (the guided variants) and its product.
     bool guiding = false;
     GuidingProduct product = GuidingProduct::Cosine;
+    // Most lobes per region the fit may produce (guiding::FitConfig::maxLobes, 1..32): the
+    // guided kernels' mixture arrays hold this many times the product's BSDF lobes (at most
+    // GUIDING_MAX_LOBES), and a field with more lobes in a region is refused by setGuiding.
+    int maxLobes = GUIDING_MAX_LOBES;
     // Frames aim at this much device time (passes per frame adapt to it), so that progress,
     // SIGINT and the time limit respond within about this long.
     double targetFrameSeconds = 0.25;
@@ -87,6 +92,9 @@ public:
     std::string deviceDescription() const override;
     int cpuThreads() const override { return 0; }
     int maxPassesPerFrame(bool training) const override;
+    // Lobes the guided kernels' mixture arrays hold (PG_MIXTURE_CAPACITY): maxLobes times the
+    // product's BSDF lobes, at most GUIDING_MAX_LOBES.
+    uint32_t mixtureCapacity() const { return mixtureCapacity_; }
     void setGuiding(const GuidingSetup& setup) override;
     FrameResult renderFrame(const FrameRequest& request,
                             const std::atomic<bool>* cancel) override;
@@ -126,6 +134,7 @@ private:
     const Scene& scene_;
     IntegratorSettings settings_;
     VulkanBackendOptions options_;
+    uint32_t mixtureCapacity_ = GUIDING_MAX_LOBES;
     std::unique_ptr<VulkanContext> ownedContext_;
     VulkanContext* context_ = nullptr;
     std::unique_ptr<DeviceSceneBuffers> sceneBuffers_;

@@ -111,7 +111,7 @@ bool pgLoadGuidingRegion(uint regionIndex, vec3 position) {
     if (regionIndex >= guidingFieldHeader.regionCount) return false;
     const GuidingRegion region = pgGuidingRegion(regionIndex);
     if ((region.flags & GUIDING_REGION_VALID) == 0u) return false;
-    if (region.lobeCount > uint(GUIDING_MAX_LOBES) ||
+    if (region.lobeCount > uint(PG_MIXTURE_CAPACITY) ||
         region.firstLobe > guidingFieldHeader.lobeCount ||
         region.lobeCount > guidingFieldHeader.lobeCount - region.firstLobe) return false;
     // pgWarpMixture fused with the loads: one store per lobe.

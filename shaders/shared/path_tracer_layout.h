@@ -32,6 +32,9 @@ using vec3 = glm::vec3;
 #define PG_PATH_TRACE_GUIDED_ID 1    // bool: guide with the field (Eq. 3)
 #define PG_PATH_TRACE_TRAINING_ID 2  // bool: record training samples, leave the film alone
 #define PG_PATH_TRACE_PRODUCT_ID 3   // uint: PG_GUIDING_PRODUCT_*
+// uint: lobes of the guiding mixture arrays (PG_MIXTURE_CAPACITY, vmm_shared.h), 1..32: the
+// field's most lobes per region times the BSDF product's 2, at most GUIDING_MAX_LOBES.
+#define PG_PATH_TRACE_MIXTURE_CAPACITY_ID 4
 
 // Most training vertices one path keeps (paths beyond it drop their deeper samples, counted in
 // FrameCounters::trainingVerticesDropped).

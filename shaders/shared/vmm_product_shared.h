@@ -1,6 +1,6 @@
 // Products of a guiding mixture with the clamped cosine and with the two-lobe BSDF
 // approximation of Sec. 5 (Eq. 4 right, Eq. 5 with Eq. 38-40), and the moment-preserving merge
-// (Appendix A.3) that keeps the BSDF product within GUIDING_MAX_LOBES lobes: the common subset
+// (Appendix A.3) that keeps the BSDF product within PG_MIXTURE_CAPACITY lobes: the common subset
 // of C++ and GLSL, with the semantics of guiding::productWithCosineScalar,
 // productWithBsdfApproximationScalar and mergeLobes (guiding/vmm_math.h, vmf_lobe.h). Both
 // products replace the mixture in place (vmm_shared.h: the mixture is the GLSL global
@@ -10,6 +10,12 @@
 // so that nothing cancels: 1 - rbar of the merged lobe is summed from per-lobe terms that are
 // each small and exact to a few ulps (see pgMergeProductLobes), and the inverse of Eq. 43 is
 // pgMeanCosineToKappaExact.
+//
+// The capacity C (vmm_shared.h) is GUIDING_MAX_LOBES (the library's kMaxLobes) in C++ and by
+// default in shaders, where the semantics are the library's. A shader specialised to a smaller
+// C must guarantee that no product needs more: C >= (the field's most lobes per region) x
+// (BSDF lobes: 2 for the BSDF product); then K * M <= C always and the merge never runs, so the
+// result is still the library's.
 #ifndef PG_SHADERS_SHARED_VMM_PRODUCT_SHARED_H
 #define PG_SHADERS_SHARED_VMM_PRODUCT_SHARED_H
 
@@ -19,7 +25,7 @@
 #include "shaders/shared/vmm_shared.h"
 
 // Product lobes before keep-heaviest-and-merge: K mixture lobes times at most 2 BSDF lobes.
-#define PG_MAX_PRODUCT_LOBES (2 * GUIDING_MAX_LOBES)
+#define PG_MAX_PRODUCT_LOBES (2 * PG_MIXTURE_CAPACITY)
 
 PG_SHARED_BEGIN
 
@@ -34,7 +40,7 @@ struct PgBsdfApproximation {
     float glossyWeight;   // >= 0; 0: no glossy part
 };
 
-// The 2K product lobes of the BSDF product when they exceed GUIDING_MAX_LOBES, ranked.
+// The 2K product lobes of the BSDF product when they exceed PG_MIXTURE_CAPACITY, ranked.
 struct PgProductLobes {
     PgVmfLobe lobes[PG_MAX_PRODUCT_LOBES];
     float weights[PG_MAX_PRODUCT_LOBES];  // lobes[i].weight, for the ranking
@@ -163,7 +169,7 @@ PG_FN void pgApplyCosineProduct(PG_MIXTURE_INOUT vec3 normal) {
     }
 }
 
-// The heaviest GUIDING_MAX_LOBES - 1 of the 2K products of the mixture with two BSDF lobes,
+// The heaviest PG_MIXTURE_CAPACITY - 1 of the 2K products of the mixture with two BSDF lobes,
 // heaviest first (ties in product order, as std::stable_sort), and the merge of the others
 // (pgMergeProductLobes), into the mixture. Returns false (mixture untouched) if every product
 // weight is 0. `pgProducts` is the scratch (in C++ the caller's).
@@ -195,8 +201,8 @@ PG_FN bool pgMergedBsdfProduct(PG_MIXTURE_INOUT PG_PRODUCTS_INOUT PgVmfLobe bsdf
         }
         pgProducts.order[rank] = i;
     }
-    const uint kept = uint(GUIDING_MAX_LOBES) - 1u;
-    pgMixture.lobeCount = uint(GUIDING_MAX_LOBES);
+    const uint kept = uint(PG_MIXTURE_CAPACITY) - 1u;
+    pgMixture.lobeCount = uint(PG_MIXTURE_CAPACITY);
     PG_NO_UNROLL for (uint r = 0u; r < kept; ++r) pgMixture.lobes[r] = pgProducts.lobes[pgProducts.order[r]];
     pgMixture.lobes[kept] = pgMergeProductLobes(PG_PRODUCTS kept);
     return true;
@@ -204,8 +210,8 @@ PG_FN bool pgMergedBsdfProduct(PG_MIXTURE_INOUT PG_PRODUCTS_INOUT PgVmfLobe bsdf
 
 // Replaces the mixture by its normalised product with the BSDF approximation
 // (productWithBsdfApproximationScalar): every mixture lobe k times every BSDF lobe m (Eq. 5,
-// 38-40) becomes lobe k * M + m. If K * M <= GUIDING_MAX_LOBES all are kept; otherwise the
-// GUIDING_MAX_LOBES - 1 heaviest are kept and the rest merged into the last lobe
+// 38-40) becomes lobe k * M + m. If K * M <= PG_MIXTURE_CAPACITY all are kept; otherwise the
+// PG_MIXTURE_CAPACITY - 1 heaviest are kept and the rest merged into the last lobe
 // (pgMergedBsdfProduct, distance +inf). Weights renormalised. Fallbacks: no BSDF lobe -> the
 // mixture with normalised weights; every product weight 0 -> the BSDF lobes, normalised.
 PG_FN void pgApplyBsdfProduct(PG_MIXTURE_INOUT PgBsdfApproximation bsdf) {
@@ -214,7 +220,7 @@ PG_FN void pgApplyBsdfProduct(PG_MIXTURE_INOUT PgBsdfApproximation bsdf) {
     const uint bsdfCount = pgActiveBsdfLobes(bsdf, bsdfFirst, bsdfSecond);
     const uint count = pgLobeCount(PG_MIXTURE_ONLY);
     bool productsPositive = true;
-    if (bsdfCount > 0u && count * bsdfCount <= uint(GUIDING_MAX_LOBES)) {
+    if (bsdfCount > 0u && count * bsdfCount <= uint(PG_MIXTURE_CAPACITY)) {
         // In place from the last lobe down: lobe k only overwrites lanes >= k.
         PG_NO_UNROLL for (uint i = count; i > 0u; --i) {
             const uint k = i - 1u;

@@ -33,11 +33,19 @@
 #include "shaders/shared/guiding_layout.h"
 #include "shaders/shared/vmf_shared.h"
 
+// Lobes a PgVmfMixture can hold. C++: GUIDING_MAX_LOBES. A shader may define it before the
+// include as a specialization constant (path_trace.comp sizes the arrays to the field's maximum:
+// fewer registers or less local memory per invocation on a GPU); products and the merge then
+// keep within it (vmm_product_shared.h).
+#ifndef PG_MIXTURE_CAPACITY
+#define PG_MIXTURE_CAPACITY GUIDING_MAX_LOBES
+#endif
+
 PG_SHARED_BEGIN
 
 struct PgVmfMixture {
-    PgVmfLobe lobes[GUIDING_MAX_LOBES];
-    uint lobeCount;  // 0 .. GUIDING_MAX_LOBES; 0: the uniform distribution 1/(4 pi)
+    PgVmfLobe lobes[PG_MIXTURE_CAPACITY];
+    uint lobeCount;  // 0 .. PG_MIXTURE_CAPACITY; 0: the uniform distribution 1/(4 pi)
 };
 
 PG_SHARED_END
@@ -62,9 +70,9 @@ PgVmfMixture pgMixture;
 
 PG_SHARED_BEGIN
 
-// lobeCount clamped to GUIDING_MAX_LOBES (a corrupted count must not index out of range).
+// lobeCount clamped to PG_MIXTURE_CAPACITY (a corrupted count must not index out of range).
 PG_FN uint pgLobeCount(PG_MIXTURE_IN_ONLY) {
-    return min(pgMixture.lobeCount, uint(GUIDING_MAX_LOBES));
+    return min(pgMixture.lobeCount, uint(PG_MIXTURE_CAPACITY));
 }
 
 // A lobe from the two vec4 of a guiding_layout GuidingLobe (meanAndKappa, weightAndDistance).

@@ -31,6 +31,7 @@ protected:
         backendOptions.context = &context();
         backendOptions.guiding = options.guiding.enabled;
         backendOptions.product = options.guiding.product;
+        backendOptions.maxLobes = options.guiding.field.fit.maxLobes;
         const auto start = std::chrono::steady_clock::now();
         VulkanRenderBackend backend(scene, resolveIntegratorSettings(scene, options),
                                     backendOptions);
@@ -273,6 +274,58 @@ TEST_F(VulkanBackendTest, OverlappedTrainingRendersTheSameEstimator) {
     options.guiding.overlapTraining = false;
     options.seed = 32;
     expectSameEstimator(overlapped, renderCpu(scene, options), "overlapped training");
+}
+
+// The guided kernels' mixture arrays sized to the field (capacity = max lobes x BSDF lobes)
+// compute what the library-sized ones do: the same image bit for bit; a field with more lobes
+// than the kernels were made for is refused, naming the region.
+TEST_F(VulkanBackendTest, MixtureArraysSizedToTheFieldRenderTheSameImage) {
+    const Scene scene = smallScene(makeCornellBoxScene(), 24, 18);
+    RenderOptions options;
+    options.samplesPerPixel = 4;
+    options.seed = 41;
+    options.guiding.enabled = true;
+    options.guiding.product = GuidingProduct::Bsdf;  // the product needs max lobes x 2
+    options.guiding.trainingSamplesPerPixel = 8;
+    options.guiding.field.splitSampleThreshold = 2000;
+    options.guiding.field.fit.maxLobes = 4;
+    options.guiding.field.fit.initialLobes = 4;
+    const IntegratorSettings settings = resolveIntegratorSettings(scene, options);
+    RenderResult images[2];
+    uint32_t capacities[2] = {0, 0};
+    for (int sized = 0; sized < 2; ++sized) {
+        VulkanBackendOptions backendOptions;
+        backendOptions.context = &context();
+        backendOptions.guiding = true;
+        backendOptions.product = options.guiding.product;
+        backendOptions.maxLobes = sized != 0 ? 4 : GUIDING_MAX_LOBES;
+        VulkanRenderBackend backend(scene, settings, backendOptions);
+        capacities[sized] = backend.mixtureCapacity();
+        images[sized] = runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    }
+    EXPECT_EQ(capacities[0], uint32_t(GUIDING_MAX_LOBES));
+    EXPECT_EQ(capacities[1], 8u);
+    EXPECT_GT(images[1].stats.guiding.guidedVertices, 0u);
+    EXPECT_EQ(images[0].stats.guiding.guidedVertices, images[1].stats.guiding.guidedVertices);
+    EXPECT_EQ(images[0].color.rgb, images[1].color.rgb);
+
+    // Kernels made for 2 lobes (cosine product: capacity 2), a fit that may make 4: refused at
+    // the first update.
+    options.guiding.product = GuidingProduct::Cosine;
+    VulkanBackendOptions tooSmall;
+    tooSmall.context = &context();
+    tooSmall.guiding = true;
+    tooSmall.product = GuidingProduct::Cosine;
+    tooSmall.maxLobes = 2;
+    VulkanRenderBackend backend(scene, settings, tooSmall);
+    EXPECT_EQ(backend.mixtureCapacity(), 2u);
+    try {
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+        ADD_FAILURE() << "a field with more lobes than the kernels hold was accepted";
+    } catch (const std::runtime_error& error) {
+        EXPECT_NE(std::string(error.what()).find("lobes, more than the 2"), std::string::npos)
+            << error.what();
+    }
 }
 
 TEST_F(VulkanBackendTest, AFullTrainingBufferIsCountedNotSilent) {
