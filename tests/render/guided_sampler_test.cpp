@@ -174,7 +174,9 @@ TEST(GuidedSampler, SampledDensityMatchesPdf) {
                     const bool transmission =
                         transmits && sample.wiLocal.z * material.woLocal.z < 0.0f;
                     ASSERT_EQ((sample.flags & BsdfFlags::Transmission) != 0, transmission);
-                    if (!transmits) ASSERT_NE(sample.flags & BsdfFlags::Reflection, 0u);
+                    if (!transmits) {
+                        ASSERT_NE(sample.flags & BsdfFlags::Reflection, 0u);
+                    }
                     if (transmission && material.params.type == MaterialType::RoughDielectric) {
                         // etaScale = (IOR on wi's side / IOR on wo's side)^2, as bsdfSample.
                         const float expected = material.woLocal.z > 0.0f ? 2.25f : 1.0f / 2.25f;

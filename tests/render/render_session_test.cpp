@@ -167,8 +167,9 @@ TEST(RenderSession, NeeAwareTrainingOffNeverWeightsDirectLight) {
     options.guiding.neeAwareTraining = false;
     runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
     for (const FrameRequest& request : backend.requests) {
-        if (request.training)
+        if (request.training) {
             EXPECT_EQ(request.misWeightedDirectLightFromSampleIndex, UINT32_MAX);
+        }
     }
 }
 
