@@ -10,10 +10,15 @@
 // per-vertex dimensions (shaders/shared/sample_rng.h), so an unguided Vulkan image is a sample of
 // the very same estimator as the CPU path's.
 //
-// Megakernel rather than wavefront: on lavapipe memory bandwidth is the bottleneck (7-8 GB/s),
-// and wavefront queues move every path's state through memory at every bounce; the megakernel
-// keeps it in registers (tools/bench_vulkan measures the kernel against its own traversal
-// ceiling).
+// Megakernel rather than wavefront (per-stage queues, as pbrt-v4's wavefront integrator): a
+// choice, not yet measured against a wavefront build. What was measured on lavapipe: its
+// traversal is bound by per-lane work (4-wide SIMD renders as fast as 8-wide), and an `if` does
+// not branch (see the path loop below), so this kernel pays for all the code in its loop at
+// every vertex, while a wavefront stage would run only over its own queue (per material, say).
+// Against that, a wavefront moves each path's state (~200 bytes) through memory at every
+// bounce: ~0.3 GB/s at 0.25 M paths/s and 3 bounces, of lavapipe's 7-8 GB/s of buffer
+// bandwidth, so it is not ruled out (tools/bench_vulkan measures this kernel against its own
+// traversal ceiling).
 //
 // Specialization constants select what is compiled in: guiding on/off, training on/off, the
 // guiding product, the guiding mixture's capacity, and (scene_access.glsl) the material types, light types, textures and
