@@ -169,6 +169,29 @@ vec3 pgBvhStableNormal(vec3 e0, vec3 e1, vec3 e2, bool exact) {
 
 float pgBvhMaxAbs(vec3 v) { return max(abs(v.x), max(abs(v.y), abs(v.z))); }
 
+// Stored triangle `slot` (PG_BVH_TRIANGLE_TEXELS texels): its vertices relative to the ray
+// origin, as both triangle tests start from them, its global index and its stored edge extent.
+struct PgBvhStoredTriangle {
+    vec3 v0, v1, v2;
+    float edgeExtent;
+    uint triangle;
+};
+PgBvhStoredTriangle pgBvhLoadTriangle(uint slot, vec3 origin) {
+    const uvec4 texel0 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot);
+    const uvec4 texel1 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 1u);
+    const uvec4 texel2 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 2u);
+    PgBvhStoredTriangle stored;
+    precise vec3 v0 = uintBitsToFloat(texel0.xyz) - origin;
+    precise vec3 v1 = uintBitsToFloat(texel1.xyz) - origin;
+    precise vec3 v2 = uintBitsToFloat(texel2.xyz) - origin;
+    stored.v0 = v0;
+    stored.v1 = v1;
+    stored.v2 = v2;
+    stored.edgeExtent = uintBitsToFloat(texel1.w);
+    stored.triangle = texel0.w;
+    return stored;
+}
+
 // Outcomes of the plain-arithmetic triangle test.
 #define PG_BVH_TEST_MISS 0u       // Embree's test certainly rejects the triangle
 #define PG_BVH_TEST_HIT 1u        // certainly accepts it, at a t within [low, high]
@@ -188,21 +211,19 @@ float pgBvhMaxAbs(vec3 v) { return max(abs(v.x), max(abs(v.y), abs(v.z))); }
 // Embree's are) for the difference of the two, a margin of 3 or more.
 uint pgBvhPlainTest(uint slot, vec3 origin, vec3 direction, float directionL1, float tMin,
                     float tMax, out float low, out float high, out uint triangle) {
-    const uvec4 texel0 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot);
-    const uvec4 texel1 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 1u);
-    const uvec4 texel2 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 2u);
-    triangle = texel0.w;
+    const PgBvhStoredTriangle stored = pgBvhLoadTriangle(slot, origin);
+    triangle = stored.triangle;
     low = 0.0f;
     high = 0.0f;
-    precise vec3 v0 = uintBitsToFloat(texel0.xyz) - origin;
-    precise vec3 v1 = uintBitsToFloat(texel1.xyz) - origin;
-    precise vec3 v2 = uintBitsToFloat(texel2.xyz) - origin;
+    precise vec3 v0 = stored.v0;
+    precise vec3 v1 = stored.v1;
+    precise vec3 v2 = stored.v2;
     precise vec3 e0 = v2 - v0;
     precise vec3 e1 = v0 - v1;
     precise vec3 e2 = v1 - v2;
     // |e| from the stored edge extent, plus the rounding of the origin-relative vertices.
     const float vertexExtent = pgBvhMaxAbs(v0);
-    const float edgeExtent = uintBitsToFloat(texel1.w) * 1.0001f + 4.76837158203125e-7f * vertexExtent;
+    const float edgeExtent = stored.edgeExtent * 1.0001f + 4.76837158203125e-7f * vertexExtent;
     const float sumExtent = 2.0f * (vertexExtent + edgeExtent);
     // Edge tests.
     const float U = pgBvhEdgeFunction(e0, v2 + v0, direction);
@@ -243,15 +264,13 @@ uint pgBvhPlainTest(uint slot, vec3 origin, vec3 direction, float directionL1, f
 // per ray, after the traversal (pgTrace), never inside it.
 bool pgBvhExactTest(uint slot, vec3 origin, vec3 direction, float tMin, float tMax, out float t,
                     out vec2 barycentrics, out uint triangle) {
-    const uvec4 texel0 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot);
-    const uvec4 texel1 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 1u);
-    const uvec4 texel2 = pgBvhTriangleTexel(PG_BVH_TRIANGLE_TEXELS * slot + 2u);
-    triangle = texel0.w;
+    const PgBvhStoredTriangle stored = pgBvhLoadTriangle(slot, origin);
+    triangle = stored.triangle;
     t = 0.0f;
     barycentrics = vec2(0.0f);
-    precise vec3 v0 = uintBitsToFloat(texel0.xyz) - origin;
-    precise vec3 v1 = uintBitsToFloat(texel1.xyz) - origin;
-    precise vec3 v2 = uintBitsToFloat(texel2.xyz) - origin;
+    precise vec3 v0 = stored.v0;
+    precise vec3 v1 = stored.v1;
+    precise vec3 v2 = stored.v2;
     precise vec3 e0 = v2 - v0;
     precise vec3 e1 = v0 - v1;
     precise vec3 e2 = v1 - v2;
