@@ -25,12 +25,21 @@ PG_FN vec2 pgSampleUniformTriangle(vec2 u) {
     return vec2(1.0f - su0, u.y * su0);
 }
 
-// Power heuristic with beta = 2 (Veach 1997) for the strategy with density pdfA.
+// Power heuristic with beta = 2 (Veach 1997) for the strategy with density pdfA. Finite densities
+// whose squares overflow (above ~1.8e19: an area light's d^2 / cos at grazing angles on a small
+// emitter) are weighted by the ratio of the two, 1 / (1 + (pdfB / pdfA)^2), instead of inf / inf
+// = NaN (pbrt-v4 tests the squares too); an infinite pdfA weighs 1, an infinite pdfB 0.
 PG_FN float pgPowerHeuristic(float pdfA, float pdfB) {
     if (isinf(pdfA)) return 1.0f;
     const float a = pdfA * pdfA;
     const float b = pdfB * pdfB;
-    return a + b > 0.0f ? a / (a + b) : 0.0f;
+    if (!isinf(a + b)) return a + b > 0.0f ? a / (a + b) : 0.0f;
+    if (pdfA >= pdfB) {
+        const float r = pdfB / pdfA;
+        return 1.0f / (1.0f + r * r);
+    }
+    const float r = pdfA / pdfB;  // 0 when pdfB is infinite
+    return r * r / (1.0f + r * r);
 }
 
 PG_SHARED_END
