@@ -48,7 +48,10 @@ double relMsePixel(const float* test, const float* reference) {
 }
 
 size_t relMseDiscardCount(size_t pixelCount) {
-    return size_t(std::floor(double(pixelCount) * kRelMseDiscardFraction));
+    if (pixelCount == 0) return 0;
+    // int(0.999 * N) as the authors' Python computes it: a double product, truncated.
+    const size_t kept = std::max<size_t>(1, size_t(kRelMseKeptFraction * double(pixelCount)));
+    return pixelCount - kept;
 }
 
 ImageComparison compareImages(const Image& test, const Image& reference) {

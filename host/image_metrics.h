@@ -1,7 +1,8 @@
 // Image error metrics for convergence tests and the `compare` tool. relMSE is computed as the
 // authors of the paper (Ruppert et al. 2020, Sec. 6) compute it: per channel
 // (ref - x)^2 / (ref * (ref + 2e) + e^2) with e = 1e-3, the three channels summed per pixel,
-// the highest 0.1% of the per-pixel values discarded, and the mean of the rest.
+// the per-pixel values sorted and the lowest int(0.999 * N) of the N kept (their reproduction
+// script's rule, to the pixel: 0.999 * N in double, truncated), and the mean of those.
 #pragma once
 
 #include <cstddef>
@@ -12,8 +13,8 @@ namespace pg {
 
 // e in the relMSE denominator (keeps black reference pixels from dividing by zero).
 constexpr double kRelMseEpsilon = 1e-3;
-// Fraction of the highest per-pixel relMSE values (fireflies) left out of the mean.
-constexpr double kRelMseDiscardFraction = 0.001;
+// Fraction of the per-pixel relMSE values kept in the mean (the highest are fireflies).
+constexpr double kRelMseKeptFraction = 0.999;
 // e in the MAPE denominator |x - ref| / (|ref| + e).
 constexpr double kMapeEpsilon = 1e-3;
 
@@ -21,12 +22,13 @@ constexpr double kMapeEpsilon = 1e-3;
 // `test` and `reference` point at three floats each.
 double relMsePixel(const float* test, const float* reference);
 
-// How many of `pixelCount` per-pixel values the 0.1% discard removes: floor(0.001 * count).
-// (Fewer than 1000 pixels: none.)
+// How many of `pixelCount` per-pixel values the discard removes: pixelCount - int(0.999 *
+// pixelCount), e.g. 17 of 128 x 128 (floor(0.001 * N) would be 16) and 1 of 6. At least one
+// value is kept (for a single pixel the authors' rule keeps none and its mean is undefined).
 size_t relMseDiscardCount(size_t pixelCount);
 
 struct ImageComparison {
-    double relMse = 0;         // mean per-pixel relMSE after discarding the highest 0.1%
+    double relMse = 0;         // mean per-pixel relMSE of the lowest int(0.999 N) values
     double mse = 0;            // mean over pixels and channels of (x - ref)^2
     double mape = 0;           // mean over pixels and channels of |x - ref| / (|ref| + 1e-3)
     Rgb testMean{0.0f};        // per-channel mean of the test image

@@ -16,7 +16,7 @@ void printUsage(std::FILE* stream) {
                  "usage: compare TEST.exr REF.exr\n"
                  "  Compares a test image against a reference (EXR, HDR, PNG or JPEG) and prints\n"
                  "  relMSE (per channel (ref-x)^2 / (ref*(ref+2e)+e^2), e = 1e-3, summed over\n"
-                 "  R, G, B, highest 0.1%% of pixels discarded), MSE, MAPE and the means.\n");
+                 "  R, G, B, lowest int(0.999 N) of the N per-pixel values kept), MSE, MAPE and the means.\n");
 }
 
 }  // namespace

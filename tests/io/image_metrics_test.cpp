@@ -1,9 +1,11 @@
 // relMSE as the paper's authors compute it, checked against hand-computed values, including
-// the discard of the highest 0.1% of pixels; plus MSE, MAPE, means and the error cases.
+// the authors' discard (keep the lowest int(0.999 N) of N per-pixel values); plus MSE, MAPE,
+// means and the error cases.
 #include "host/image_metrics.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "io_test_files.h"
@@ -40,12 +42,33 @@ TEST(ImageMetrics, PixelRelMseMatchesTheFormula) {
     EXPECT_NEAR(expected, 1.0 + 1.0 / 4.004001, 1e-6);  // the same by hand
 }
 
-TEST(ImageMetrics, DiscardCountIsFloorOfOnePerMille) {
-    EXPECT_EQ(relMseDiscardCount(999), 0u);
-    EXPECT_EQ(relMseDiscardCount(1000), 1u);
+TEST(ImageMetrics, DiscardCountIsTheAuthorsKeepTheLowestPointNineNineNine) {
+    // N - int(0.999 * N), with 0.999 * N a double product as in the authors' Python.
+    EXPECT_EQ(relMseDiscardCount(0), 0u);
+    EXPECT_EQ(relMseDiscardCount(1), 0u);  // one value is always kept
+    EXPECT_EQ(relMseDiscardCount(6), 1u);       // int(5.994) = 5
+    EXPECT_EQ(relMseDiscardCount(999), 1u);     // int(998.001) = 998
+    EXPECT_EQ(relMseDiscardCount(1000), 1u);    // 0.999 * 1000 rounds to 999.0
     EXPECT_EQ(relMseDiscardCount(2000), 2u);
-    EXPECT_EQ(relMseDiscardCount(2999), 2u);
-    EXPECT_EQ(relMseDiscardCount(1280 * 720), 921u);
+    EXPECT_EQ(relMseDiscardCount(2999), 3u);    // int(2996.001); floor(0.001 N) would be 2
+    EXPECT_EQ(relMseDiscardCount(128 * 128), 17u);    // int(16367.616); floor(0.001 N): 16
+    EXPECT_EQ(relMseDiscardCount(1280 * 720), 922u);  // int(920678.4); floor(0.001 N): 921
+    for (size_t n = 1; n <= 20000; ++n) {
+        const size_t kept = n - relMseDiscardCount(n);
+        ASSERT_EQ(kept, std::max<size_t>(1, size_t(0.999 * double(n)))) << n;
+    }
+}
+
+TEST(ImageMetrics, At128By128TheSeventeenthFireflyIsDiscardedToo) {
+    // 128 x 128 black reference pixels, 17 fireflies: the authors keep 16367 values, so all 17
+    // go (keeping N - floor(0.001 N) = 16368 would keep one and give ~183 instead of 3 / 16367).
+    const Image reference = constantImage(128, 128, 0.0f);
+    Image test = constantImage(128, 128, 0.0f);
+    setPixel(test, 100, 1e-3f, 1e-3f, 1e-3f);  // relMSE 3
+    for (size_t k = 0; k < 17; ++k) setPixel(test, 1000 + 37 * k, 1.0f, 1.0f, 1.0f);
+    const ImageComparison result = compareImages(test, reference);
+    EXPECT_EQ(result.discardedPixels, 17u);
+    EXPECT_NEAR(result.relMse, 3.0 / 16367.0, 1e-9);
 }
 
 TEST(ImageMetrics, HighestTenthOfAPercentIsDiscarded) {
@@ -80,7 +103,7 @@ TEST(ImageMetrics, IdenticalImagesHaveZeroError) {
     EXPECT_EQ(result.relMse, 0.0);
     EXPECT_EQ(result.mse, 0.0);
     EXPECT_EQ(result.mape, 0.0);
-    EXPECT_EQ(result.discardedPixels, 0u);
+    EXPECT_EQ(result.discardedPixels, 1u);  // int(0.999 * 6) = 5 of 6 kept
     EXPECT_NEAR(result.referenceMean.g, (0.25 * 5 + 7.0) / 6.0, 1e-7);
 }
 
