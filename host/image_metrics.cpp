@@ -81,7 +81,7 @@ ImageComparison compareImages(const Image& test, const Image& reference) {
             referenceSum[c] += ref[c];
         }
     }
-    // Discard the highest 0.1% (fireflies), average the rest.
+    // Keep the lowest int(0.999 N) values (the highest are fireflies), average them.
     std::sort(perPixel.begin(), perPixel.end());
     result.discardedPixels = relMseDiscardCount(result.pixelCount);
     const size_t kept = result.pixelCount - result.discardedPixels;

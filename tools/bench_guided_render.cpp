@@ -11,8 +11,8 @@
 //      reference keeps fireflies that dominate every relMSE (the guided integrator is
 //      unbiased, the tests check it, so either reference converges to the same image);
 //   2. every configuration below renders N spp (after its training passes) with K seeds; the
-//      table shows the mean relMSE against the reference (paper's metric, highest 0.1% of
-//      pixels dropped), the mean training and render wall times, and two ratios against the
+//      table shows the mean relMSE against the reference (paper's metric, the lowest
+//      int(0.999 N) per-pixel values kept), the mean training and render wall times, and two ratios against the
 //      unguided row of the same run: relMSE ratio at equal render spp, and efficiency =
 //      1 / (relMSE * total time) relative to unguided (> 1: better in equal time, training
 //      time included).
