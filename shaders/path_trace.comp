@@ -116,10 +116,9 @@ struct VertexSampler {
     float deltaProbability;  // P_delta: the delta components are chosen first with it
 };
 
-// Density of Eq. 3 for a non-delta direction: alpha p_bsdf + (1 - alpha)(1 - P_delta) p_g.
-float vertexPdf(VertexSampler directionSampler, BsdfParams params, vec3 woLocal, vec3 wiWorld,
-                vec3 wiLocal) {
-    const float bsdfDensity = pgBsdfPdf(params, woLocal, wiLocal);
+// Density of Eq. 3 for a non-delta direction: alpha p_bsdf + (1 - alpha)(1 - P_delta) p_g, given
+// p_bsdf = bsdfDensity (from pgBsdfEvalPdf, which computes it with the BSDF value).
+float vertexPdf(VertexSampler directionSampler, float bsdfDensity, vec3 wiWorld) {
     if (!kGuided || !directionSampler.guided) return bsdfDensity;
     return directionSampler.alpha * bsdfDensity +
            (1.0f - directionSampler.alpha) * (1.0f - directionSampler.deltaProbability) * pgMixturePdf(wiWorld);
@@ -165,8 +164,9 @@ bool sampleVertexDirection(VertexSampler directionSampler, BsdfParams params, Sh
     result.wi = wi;
     result.wiLocal = pgShadingFrameToLocal(shadingFrame, wi);
     result.fromGuide = true;
-    result.f = pgBsdfEval(params, woLocal, result.wiLocal);
-    result.pdf = vertexPdf(directionSampler, params, woLocal, result.wi, result.wiLocal);
+    float bsdfDensity = 0.0f;
+    result.f = pgBsdfEvalPdf(params, woLocal, result.wiLocal, bsdfDensity);
+    result.pdf = vertexPdf(directionSampler, bsdfDensity, result.wi);
     // A direction on the far side of a reflection-only surface stays a (zero-valued) reflection.
     const bool transmission = result.wiLocal.z * woLocal.z < 0.0f && !pgBsdfReflectionOnly(params);
     result.flags = (transmission ? PG_BSDF_TRANSMISSION : PG_BSDF_REFLECTION) |
@@ -509,7 +509,8 @@ bool processHit(PgHit hit) {
         if (useSample) {
             const vec3 wiLocal = pgShadingFrameToLocal(shadingFrame, light.wi);
             if (sidesAgree(wo, light.wi, ng, woLocal.z, wiLocal.z)) {
-                const vec3 f = pgBsdfEval(params, woLocal, wiLocal) * abs(wiLocal.z);
+                float bsdfDensity = 0.0f;  // for MIS: value and density in one call
+                const vec3 f = pgBsdfEvalPdf(params, woLocal, wiLocal, bsdfDensity) * abs(wiLocal.z);
                 if (!isBlack(f)) {
                     if (light.isInfinite) {
                         shadowOrigin = pgOffsetRayOrigin(si.position, ng, light.wi);
@@ -528,8 +529,8 @@ bool processHit(PgHit hit) {
                     }
                     float weight = 1.0f;
                     if (!light.isDelta && frame.strategy == PG_STRATEGY_NEE_MIS) {
-                        weight = pgPowerHeuristic(
-                            light.pdf, vertexPdf(directionSampler, params, woLocal, light.wi, wiLocal));
+                        weight = pgPowerHeuristic(light.pdf,
+                                                  vertexPdf(directionSampler, bsdfDensity, light.wi));
                     }
                     shadowContribution = pathThroughput * f * light.value * (weight / light.pdf);
                     hasShadowRay = true;

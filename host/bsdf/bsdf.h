@@ -65,6 +65,10 @@ uint32_t bsdfFlags(const BsdfParams& params);
 
 Rgb bsdfEval(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi);
 float bsdfPdf(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi);
+// bsdfEval, and bsdfPdf into *pdf, bit for bit, in one call: the microfacet terms the two share
+// are computed once (Mitsuba 3's eval_pdf). For NEE and for the MIS density of a direction that
+// was not sampled from the BSDF.
+Rgb bsdfEvalPdf(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi, float* pdf);
 // `uComponent` picks the component, `u` samples within it. Returns false (and leaves `out`
 // unspecified) when no direction can be produced (e.g. a one-sided material seen from below).
 bool bsdfSample(const BsdfParams& params, glm::vec3 wo, float uComponent, glm::vec2 u,

@@ -19,6 +19,10 @@ float bsdfPdf(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi) {
     return pg_shared::pgBsdfPdf(toSharedBsdfParams(params), wo, wi);
 }
 
+Rgb bsdfEvalPdf(const BsdfParams& params, glm::vec3 wo, glm::vec3 wi, float* pdf) {
+    return pg_shared::pgBsdfEvalPdf(toSharedBsdfParams(params), wo, wi, *pdf);
+}
+
 bool bsdfSample(const BsdfParams& params, glm::vec3 wo, float uComponent, glm::vec2 u,
                 BsdfSample* out) {
     pg_shared::BsdfSample sample;

@@ -78,7 +78,10 @@ void VertexDirectionSampler::enableGuiding(const guiding::GuidingDistribution* d
 }
 
 float VertexDirectionSampler::pdf(const glm::vec3& wiWorld, const glm::vec3& wiLocal) const {
-    const float bsdfDensity = bsdfPdf(params_, woLocal_, wiLocal);
+    return pdfWithBsdfDensity(wiWorld, bsdfPdf(params_, woLocal_, wiLocal));
+}
+
+float VertexDirectionSampler::pdfWithBsdfDensity(const glm::vec3& wiWorld, float bsdfDensity) const {
     if (distribution_ == nullptr) return bsdfDensity;
     return alpha_ * bsdfDensity +
            (1.0f - alpha_) * (1.0f - deltaProbability_) * distribution_->pdf(wiWorld);
@@ -112,8 +115,9 @@ bool VertexDirectionSampler::sample(const VertexDirectionRandom& random,
     out->wi = wi;
     out->wiLocal = frame_.toLocal(wi);
     out->fromGuide = true;
-    out->f = bsdfEval(params_, woLocal_, out->wiLocal);
-    out->pdf = pdf(out->wi, out->wiLocal);
+    float bsdfDensity = 0.0f;
+    out->f = bsdfEvalPdf(params_, woLocal_, out->wiLocal, &bsdfDensity);
+    out->pdf = pdfWithBsdfDensity(out->wi, bsdfDensity);
     // A direction on the far side of a reflection-only surface stays a (zero-valued) reflection.
     const bool transmission =
         out->wiLocal.z * woLocal_.z < 0.0f && !reflectionOnly(params_);

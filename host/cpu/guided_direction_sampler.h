@@ -91,6 +91,9 @@ public:
     // Density of Eq. 3 for a non-delta direction (world and shading-frame forms of the same
     // direction): what MIS against light sampling must use.
     float pdf(const glm::vec3& wiWorld, const glm::vec3& wiLocal) const;
+    // The same given bsdfDensity = bsdfPdf(wiLocal) (from bsdfEvalPdf, which computes it with
+    // the BSDF value).
+    float pdfWithBsdfDensity(const glm::vec3& wiWorld, float bsdfDensity) const;
 
 private:
     const BsdfParams& params_;

@@ -167,7 +167,9 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
             if (useSample) {
                 const glm::vec3 wiLocal = frame.toLocal(light.wi);
                 if (sidesAgree(wo, light.wi, ng, woLocal.z, wiLocal.z)) {
-                    const Rgb f = bsdfEval(params, woLocal, wiLocal) * std::abs(wiLocal.z);
+                    float bsdfDensity = 0.0f;  // for MIS: value and density in one call
+                    const Rgb f =
+                        bsdfEvalPdf(params, woLocal, wiLocal, &bsdfDensity) * std::abs(wiLocal.z);
                     if (!isBlack(f)) {
                         glm::vec3 origin, direction;
                         float tMax;
@@ -191,7 +193,8 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                         if (!embree_.occluded(origin, direction, 0.0f, tMax)) {
                             float weight = 1.0f;
                             if (!light.isDelta && strategy == LightingStrategy::NeeMis) {
-                                weight = powerHeuristic(light.pdf, sampler.pdf(light.wi, wiLocal));
+                                weight = powerHeuristic(
+                                    light.pdf, sampler.pdfWithBsdfDensity(light.wi, bsdfDensity));
                             }
                             radiance += throughput * f * light.value * (weight / light.pdf);
                         }

@@ -4,11 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bsdf_test_support.h"
 #include "host/bsdf/bsdf_components.h"
+#include "host/sampling.h"
 
 namespace pg::test {
 namespace {
@@ -97,6 +101,40 @@ TEST(BsdfProperties, SampleAgreesWithEvalAndPdf) {
             const bool black = isOneSidedType(m.params.type) && !m.params.twoSided && wo.z <= 0.0f;
             if (seesNonDelta && !black && m.params.reflectance.x > 0.0f) {
                 EXPECT_GT(checked, 100) << m.name;
+            }
+        }
+    }
+}
+
+// The fused eval + pdf (NEE, MIS) is eval and pdf bit for bit: on sampled directions, on
+// random ones of both hemispheres, at grazing angles and with non-finite inputs.
+TEST(BsdfProperties, FusedEvalPdfIsEvalAndPdfBitForBit) {
+    const float inf = std::numeric_limits<float>::infinity();
+    for (const NamedParams& m : allMaterials()) {
+        TestRandom random(7);
+        std::vector<std::pair<glm::vec3, glm::vec3>> pairs;
+        for (int i = 0; i < 2000; ++i) {
+            const glm::vec3 wo = sampleUniformSphere(random.uniform2());
+            pairs.push_back({wo, sampleUniformSphere(random.uniform2())});
+            BsdfSample s;
+            if (bsdfSample(m.params, wo, random.uniform(), random.uniform2(), &s))
+                pairs.push_back({wo, s.wi});
+        }
+        pairs.push_back({glm::vec3(0.0f, 0.0f, 1.0f), glm::vec3(1.0f, 0.0f, 0.0f)});
+        pairs.push_back({glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(0.0f, 0.0f, 1.0f)});
+        pairs.push_back({glm::vec3(0.6f, 0.0f, 0.8f), glm::vec3(-0.6f, 0.0f, 0.8f)});
+        pairs.push_back({glm::vec3(0.6f, 0.0f, 0.8f), glm::vec3(-0.6f, 0.0f, -0.8f)});
+        pairs.push_back({glm::vec3(0.0f, 0.0f, 1.0f), glm::vec3(inf, 0.0f, 1.0f)});
+        for (const auto& [wo, wi] : pairs) {
+            float pdf = -1.0f;
+            const Rgb f = bsdfEvalPdf(m.params, wo, wi, &pdf);
+            const Rgb expectedF = bsdfEval(m.params, wo, wi);
+            const float expectedPdf = bsdfPdf(m.params, wo, wi);
+            ASSERT_EQ(std::memcmp(&pdf, &expectedPdf, sizeof pdf), 0)
+                << m.name << " pdf " << pdf << " vs " << expectedPdf;
+            for (int c = 0; c < 3; ++c) {
+                ASSERT_EQ(std::memcmp(&f[c], &expectedF[c], sizeof(float)), 0)
+                    << m.name << " f " << f[c] << " vs " << expectedF[c];
             }
         }
     }

@@ -68,6 +68,26 @@ PG_FN float pgRoughConductorPdf(BsdfParams p, vec3 wo, vec3 wi) {
     return pgRoughConductorDensity(wo, wm, pgBsdfRoughness(p));
 }
 
+// pgRoughConductorEval, and pgRoughConductorPdf into pdf, with the half vector, D and the
+// stretched lengths computed once (the same arithmetic as the two, so the same bits).
+PG_FN vec3 pgRoughConductorEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+    pdf = 0.0f;
+    if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
+    vec3 wm;
+    if (!pgReflectionHalfVector(wo, wi, wm)) return vec3(0.0f);
+    const float cosineOm = dot(wo, wm);
+    if (cosineOm <= 0.0f) return vec3(0.0f);
+    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const GgxTerms terms = pgGgxTerms(wo, wi, wm, roughness);
+    pdf = pgGgxVisibleNormalPdfFromTerms(wo, wm, terms.stretchedO, terms.distribution) /
+          (4.0f * cosineOm);
+    const vec3 fresnel = pgFresnelConductorRgb(cosineOm, p.eta, p.k);
+    const float scalar = terms.distribution *
+                         pgGgxMaskingShadowingFromLengths(wo, wi, terms.stretchedO, terms.stretchedI) /
+                         (4.0f * wo.z * wi.z);
+    return p.specularReflectance * fresnel * scalar;
+}
+
 // u in [0,1)^2 samples the visible normal. False when the reflection leaves the upper side.
 PG_FN bool pgRoughConductorSample(BsdfParams p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;

@@ -19,6 +19,12 @@ PG_FN float pgDiffusePdf(BsdfParams p, vec3 wo, vec3 wi) {
     return pgCosineHemispherePdf(wi.z);
 }
 
+// pgDiffuseEval, and pgDiffusePdf into pdf.
+PG_FN vec3 pgDiffuseEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+    pdf = pgDiffusePdf(p, wo, wi);
+    return pgDiffuseEval(p, wo, wi);
+}
+
 // u in [0,1)^2. Returns false (s unspecified) for wo.z <= 0 or a sample on the horizon.
 PG_FN bool pgDiffuseSample(BsdfParams p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;

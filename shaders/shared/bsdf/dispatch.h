@@ -133,6 +133,32 @@ PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
     return 0.0f;
 }
 
+// pgBsdfEval(p, wo, wi), and pgBsdfPdf(p, wo, wi) into pdf, bit for bit, in one call (as
+// Mitsuba 3's eval_pdf): the microfacet terms the two share are computed once. For NEE and for
+// the MIS density of a direction that was not sampled from the BSDF.
+PG_FN vec3 pgBsdfEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+    pdf = 0.0f;
+    if (!pgIsFiniteVec3(wo) || !pgIsFiniteVec3(wi)) return vec3(0.0f);
+    bool mirrored;
+    if (!pgBsdfToUpperSide(p, wo, wi, mirrored)) return vec3(0.0f);
+    if (pgBsdfIsIndexMatchedRoughDielectric(p)) return vec3(0.0f);
+    switch (p.type) {
+        case PG_MATERIAL_DIFFUSE:
+            return pgDiffuseEvalPdf(p, wo, wi, pdf);
+        case PG_MATERIAL_ROUGH_CONDUCTOR:
+            return pgRoughConductorEvalPdf(p, wo, wi, pdf);
+        case PG_MATERIAL_ROUGH_DIELECTRIC:
+            return pgRoughDielectricEvalPdf(p, wo, wi, pdf);
+        case PG_MATERIAL_PLASTIC:
+            return pgPlasticEvalPdf(p, wo, wi, pdf);
+        case PG_MATERIAL_ROUGH_PLASTIC:
+            return pgRoughPlasticEvalPdf(p, wo, wi, pdf);
+        default:
+            break;  // conductor, dielectric, thin dielectric: delta only
+    }
+    return vec3(0.0f);
+}
+
 // Samples a direction: uComponent in [0,1) picks the component, u in [0,1)^2 samples within
 // it. Returns false (s unspecified) when no direction can be produced (e.g. a one-sided
 // material seen from below) and never hands out a non-finite f or wi or a pdf that is not > 0.

@@ -76,17 +76,38 @@ PG_FN float pgGgxMasking(vec3 w, GgxRoughness roughness) {
     return 2.0f * absZ / denominator;
 }
 
-// Height-correlated masking-shadowing G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in
-// [0, 1]; 0 when either direction is grazing. Symmetric in its arguments.
-PG_FN float pgGgxMaskingShadowing(vec3 wo, vec3 wi, GgxRoughness roughness) {
+// The terms a microfacet BSDF's value and density share at (wo, wi, wm), computed once by the
+// fused eval + pdf functions (pgBsdfEvalPdf): D(wm) and the stretched lengths of wo and wi.
+struct GgxTerms {
+    float distribution;  // pgGgxDistribution(wm)
+    float stretchedO;    // pgGgxStretchedLength(wo)
+    float stretchedI;    // pgGgxStretchedLength(wi)
+};
+
+PG_FN GgxTerms pgGgxTerms(vec3 wo, vec3 wi, vec3 wm, GgxRoughness roughness) {
+    GgxTerms terms;
+    terms.distribution = pgGgxDistribution(wm, roughness);
+    terms.stretchedO = pgGgxStretchedLength(wo, roughness);
+    terms.stretchedI = pgGgxStretchedLength(wi, roughness);
+    return terms;
+}
+
+// pgGgxMaskingShadowing from the stretched lengths of wo and wi.
+PG_FN float pgGgxMaskingShadowingFromLengths(vec3 wo, vec3 wi, float stretchedO, float stretchedI) {
     // 1 / (1 + Lambda_o + Lambda_i) multiplied through by 2 |zo| |zi|:
     //   G2 = 2 |zo| |zi| / (L_o |zi| + L_i |zo|), L = stretchedLength.
     const float absZo = pgBsdfAbs(wo.z);
     const float absZi = pgBsdfAbs(wi.z);
-    const float denominator = pgGgxStretchedLength(wo, roughness) * absZi +
-                              pgGgxStretchedLength(wi, roughness) * absZo;
+    const float denominator = stretchedO * absZi + stretchedI * absZo;
     if (!(denominator > 0.0f)) return 0.0f;
     return min(1.0f, 2.0f * absZo * absZi / denominator);
+}
+
+// Height-correlated masking-shadowing G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in
+// [0, 1]; 0 when either direction is grazing. Symmetric in its arguments.
+PG_FN float pgGgxMaskingShadowing(vec3 wo, vec3 wi, GgxRoughness roughness) {
+    return pgGgxMaskingShadowingFromLengths(wo, wi, pgGgxStretchedLength(wo, roughness),
+                                            pgGgxStretchedLength(wi, roughness));
 }
 
 // Samples a microfacet normal (wm.z >= 0) from the distribution of normals visible from w,
@@ -126,13 +147,19 @@ PG_FN vec3 pgGgxSampleVisibleNormal(vec3 w, vec2 u, GgxRoughness roughness) {
 //   G1(w) |w . wm| D(wm) / |w.z|,
 // or 0 if wm faces away from the side w is sampled for (sign(w.z) (w . wm) <= 0).
 // Finite for w.z == 0 (the grazing limit of G1(w) / |w.z| is used).
-PG_FN float pgGgxVisibleNormalPdf(vec3 w, vec3 wm, GgxRoughness roughness) {
+// pgGgxVisibleNormalPdf from w's stretched length and D(wm).
+PG_FN float pgGgxVisibleNormalPdfFromTerms(vec3 w, vec3 wm, float stretched, float distribution) {
     const float cosine = w.z < 0.0f ? -dot(w, wm) : dot(w, wm);
     if (cosine <= 0.0f) return 0.0f;
     // G1(w) / |w.z| = 2 / (|w.z| + stretchedLength(w)), finite at grazing angles.
-    const float denominator = pgBsdfAbs(w.z) + pgGgxStretchedLength(w, roughness);
+    const float denominator = pgBsdfAbs(w.z) + stretched;
     if (!(denominator > 0.0f)) return 0.0f;
-    return 2.0f * cosine * pgGgxDistribution(wm, roughness) / denominator;
+    return 2.0f * cosine * distribution / denominator;
+}
+
+PG_FN float pgGgxVisibleNormalPdf(vec3 w, vec3 wm, GgxRoughness roughness) {
+    return pgGgxVisibleNormalPdfFromTerms(w, wm, pgGgxStretchedLength(w, roughness),
+                                          pgGgxDistribution(wm, roughness));
 }
 
 PG_SHARED_END

@@ -63,6 +63,12 @@ PG_FN float pgPlasticPdf(BsdfParams p, vec3 wo, vec3 wi) {
     return (1.0f - pgPlasticSpecularProbability(p, wo.z)) * pgCosineHemispherePdf(wi.z);
 }
 
+// pgPlasticEval, and pgPlasticPdf into pdf (nothing microfacet to share).
+PG_FN vec3 pgPlasticEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+    pdf = pgPlasticPdf(p, wo, wi);
+    return pgPlasticEval(p, wo, wi);
+}
+
 // uComponent in [0,1) picks the coating (< pgPlasticSpecularProbability) or the base; u in
 // [0,1)^2 samples the base.
 PG_FN bool pgPlasticSample(BsdfParams p, vec3 wo, float uComponent, vec2 u,

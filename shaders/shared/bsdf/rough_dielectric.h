@@ -101,6 +101,37 @@ PG_FN float pgRoughDielectricPdf(BsdfParams p, vec3 wo, vec3 wi) {
     return pgRoughDielectricTransmissionDensity(wo, wi, wm, etap, fresnel, roughness);
 }
 
+// pgRoughDielectricEval, and pgRoughDielectricPdf into pdf, with the generalized half vector,
+// the Fresnel term, D and the stretched lengths computed once (the same arithmetic as the two).
+PG_FN vec3 pgRoughDielectricEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+    pdf = 0.0f;
+    vec3 wm;
+    float etap;
+    if (!pgGeneralizedHalfVector(p, wo, wi, wm, etap)) return vec3(0.0f);
+    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const float fresnel = pgMicrofacetFresnel(p, wo, wm);
+    const GgxTerms terms = pgGgxTerms(wo, wi, wm, roughness);
+    const float visible =
+        pgGgxVisibleNormalPdfFromTerms(wo, wm, terms.stretchedO, terms.distribution);
+    const float masking =
+        pgGgxMaskingShadowingFromLengths(wo, wi, terms.stretchedO, terms.stretchedI);
+    if (pgSameHemisphere(wo, wi)) {
+        pdf = visible / (4.0f * pgBsdfAbs(dot(wo, wm))) * fresnel;
+        return p.specularReflectance *
+               (terms.distribution * masking * fresnel / pgBsdfAbs(4.0f * wo.z * wi.z));
+    }
+    const float transmissionDenominator = pgTransmissionDenominator(wo, wi, wm, etap);
+    if (transmissionDenominator > 0.0f) {
+        const float jacobian = pgBsdfAbs(dot(wi, wm)) / transmissionDenominator;
+        pdf = visible * jacobian * (1.0f - fresnel);
+    }
+    const float denominator = transmissionDenominator * wo.z * wi.z;
+    if (denominator == 0.0f) return vec3(0.0f);
+    const float value = terms.distribution * (1.0f - fresnel) * masking *
+                        pgBsdfAbs(dot(wi, wm) * dot(wo, wm) / denominator) / (etap * etap);
+    return p.specularTransmittance * value;
+}
+
 // u in [0,1)^2 samples the visible normal of wo's side, uComponent in [0,1) picks reflection
 // (< F(wo . wm)) or refraction. False for wo.z == 0 and lost samples.
 PG_FN bool pgRoughDielectricSample(BsdfParams p, vec3 wo, float uComponent, vec2 u,

@@ -79,6 +79,42 @@ PG_FN float pgRoughPlasticPdf(BsdfParams p, vec3 wo, vec3 wi) {
     return coating * coatingPdf + (1.0f - coating) * pgCosineHemispherePdf(wi.z);
 }
 
+// pgRoughPlasticEval, and pgRoughPlasticPdf into pdf, with the half vector, D, the stretched
+// lengths and the coating transmittance at wo computed once (the same arithmetic as the two).
+PG_FN vec3 pgRoughPlasticEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+    pdf = 0.0f;
+    if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
+    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const float transmittanceO = pgRoughCoatingTransmittance(p, wo.z, roughness);
+    const float coating = pgRoughPlasticCoatingProbability(p, transmittanceO);
+    vec3 value = vec3(0.0f);
+    float coatingPdf = 0.0f;
+    const vec3 sum = wo + wi;
+    const float lengthSquared = dot(sum, sum);
+    if (lengthSquared > 0.0f) {
+        const vec3 wm = sum / sqrt(lengthSquared);
+        const float cosineOm = dot(wo, wm);
+        const GgxTerms terms = pgGgxTerms(wo, wi, wm, roughness);
+        const float fresnel = pgFresnelDielectric(cosineOm, p.eta1);
+        value += p.specularReflectance *
+                 (terms.distribution * fresnel *
+                  pgGgxMaskingShadowingFromLengths(wo, wi, terms.stretchedO, terms.stretchedI) /
+                  (4.0f * wo.z * wi.z));
+        if (cosineOm > 0.0f) {
+            coatingPdf =
+                pgGgxVisibleNormalPdfFromTerms(wo, wm, terms.stretchedO, terms.distribution) /
+                (4.0f * cosineOm);
+        }
+    }
+    const float internalReflectance =
+        pgRoughCoatingInternalReflectance(pgRoughCoatingAlpha(roughness), p.eta1);
+    const vec3 corrected = pgPlasticCorrectedAlbedo(p, internalReflectance);
+    const float transmittance = transmittanceO * pgRoughCoatingTransmittance(p, wi.z, roughness);
+    value += corrected * (kPgInvPi * transmittance / pgSqr(p.eta1));
+    pdf = coating * coatingPdf + (1.0f - coating) * pgCosineHemispherePdf(wi.z);
+    return value;
+}
+
 // uComponent in [0,1) picks the coating or the base, u in [0,1)^2 samples the chosen lobe; f
 // and pdf are the full mixture's at the sampled direction.
 PG_FN bool pgRoughPlasticSample(BsdfParams p, vec3 wo, float uComponent, vec2 u,
