@@ -5,6 +5,11 @@
 
 namespace guiding {
 
+// The shader layout's constants are the library's (the layout's sizes and offsets are
+// static_asserted in guiding_layout.h itself).
+static_assert(GUIDING_MAX_LOBES == kMaxLobes);
+static_assert(GUIDING_NODE_LEAF == KdNode::kLeaf);
+
 size_t FieldExport::byteSize() const {
     return sizeof(header) + nodes.size() * sizeof(guiding_layout::GuidingKdNode) +
            regions.size() * sizeof(guiding_layout::GuidingRegion) +

@@ -16,24 +16,6 @@ namespace {
 
 using namespace guiding_layout;
 
-TEST(FieldExportLayout, SizesAndOffsetsMatchTheShaderLayout) {
-    // std430 / scalar: vec4 members on 16-byte boundaries, structs multiples of 16 bytes.
-    EXPECT_EQ(sizeof(GuidingFieldHeader), 48u);
-    EXPECT_EQ(offsetof(GuidingFieldHeader, sceneUpper), 16u);
-    EXPECT_EQ(offsetof(GuidingFieldHeader, nodeCount), 32u);
-    EXPECT_EQ(offsetof(GuidingFieldHeader, layoutVersion), 44u);
-    EXPECT_EQ(sizeof(GuidingKdNode), 16u);
-    EXPECT_EQ(offsetof(GuidingKdNode, splitPosition), 4u);
-    EXPECT_EQ(offsetof(GuidingKdNode, payload), 8u);
-    EXPECT_EQ(sizeof(GuidingRegion), 32u);
-    EXPECT_EQ(offsetof(GuidingRegion, firstLobe), 16u);
-    EXPECT_EQ(offsetof(GuidingRegion, flags), 24u);
-    EXPECT_EQ(sizeof(GuidingLobe), 32u);
-    EXPECT_EQ(offsetof(GuidingLobe, weightAndDistance), 16u);
-    EXPECT_EQ(GUIDING_MAX_LOBES, kMaxLobes);
-    EXPECT_EQ(GUIDING_NODE_LEAF, KdNode::kLeaf);
-}
-
 // The part of the header GLSL sees (outside `#ifdef __cplusplus`) uses only the shared subset:
 // no C++ tokens, no vec3 (whose std430 alignment differs from its size).
 TEST(FieldExportLayout, HeaderOutsideCppGuardsIsGlslSubset) {

@@ -114,7 +114,10 @@ TEST(GuidedSampler, DensityIntegratesToOneMinusDeltaProbability) {
                 worstDeviation);
 }
 
-TEST(GuidedSampler, SampledDensityMatchesPdf) {
+// What sample() reports (density, value, flags, etaScale) is what pdf() and the BSDF evaluate
+// for the direction it returns; that the density is the right one is tested by
+// DensityIntegratesToOneMinusDeltaProbability and SampledDirectionsFollowPdfChiSquare.
+TEST(GuidedSampler, SamplesReportWhatPdfAndTheBsdfEvaluate) {
     const ShadingFrame frame = tiltedShadingFrame();
     for (const GuidedTestMaterial& material : guidableTestMaterials()) {
         const float deltaProbability =
