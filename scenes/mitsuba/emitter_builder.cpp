@@ -64,7 +64,8 @@ void buildEnvmap(BuildContext& context, PluginProperties& plugin, Emitter& emitt
     if (!file) plugin.fail("missing parameter 'filename'");
     std::string path = resolveScenePath(plugin.getString("filename", ""), file->node->location,
                                         context.document.mainPath,
-                                        plugin.label() + ": parameter 'filename'");
+                                        plugin.label() + ": parameter 'filename'",
+                                        context.document.searchPaths);
     emitter.image = context.loadImage(path, true, plugin.where());
     emitter.scale = plugin.getFloat("scale", 1.0f);
     if (!(emitter.scale >= 0.0f)) plugin.fail(*plugin.find("scale"), "must be >= 0");

@@ -22,7 +22,8 @@ MeshReadResult readMeshFile(BuildContext& context, PluginProperties& plugin) {
     if (!file) plugin.fail("missing parameter 'filename'");
     std::string path = resolveScenePath(plugin.getString("filename", ""), file->node->location,
                                         context.document.mainPath,
-                                        plugin.label() + ": parameter 'filename'");
+                                        plugin.label() + ": parameter 'filename'",
+                                        context.document.searchPaths);
     try {
         if (plugin.type() == "obj") {
             MeshReadResult result = readObj(path);

@@ -126,7 +126,8 @@ TextureId buildBitmap(BuildContext& context, PluginProperties& plugin) {
     if (!file) plugin.fail("missing parameter 'filename'");
     std::string fileName = plugin.getString("filename", "");
     std::string path = resolveScenePath(fileName, file->node->location, context.document.mainPath,
-                                        plugin.label() + ": parameter 'filename'");
+                                        plugin.label() + ": parameter 'filename'",
+                                        context.document.searchPaths);
     bool raw = plugin.getBoolean("raw", false);
     if (auto gamma = plugin.findFloat("gamma")) {  // 0.6: gamma 1 means linear data
         if (*gamma == 1.0f) raw = true;

@@ -81,6 +81,7 @@ public:
         XmlDocument document;
         document.mainPath = mainPath_;
         std::vector<XmlNode> top = parseFileText(text, path, /*depth=*/0);
+        document.searchPaths = searchPaths_;
         if (top.size() != 1 || top[0].tag != "scene") {
             SourceLocation where{path, top.empty() ? 1 : top[0].location.line};
             throw SceneError(where.str() + ": the root element must be <scene>, found <" +
@@ -195,15 +196,35 @@ private:
             spliceInclude(converted, depth, out);
             return;
         }
+        if (tag == "path") {
+            addSearchPath(converted);
+            return;
+        }
         for (pugi::xml_node child : node.children())
             if (child.type() == pugi::node_element)
                 convert(child, context, depth, elementDepth + 1, converted.children);
         out.push_back(std::move(converted));
     }
 
+    // Mitsuba 3's <path value="folder"/>: a folder the file resolver searches, relative to the
+    // file that has the element.
+    void addSearchPath(const XmlNode& node) {
+        const std::string& value = node.requireAttribute("value");
+        if (value.empty()) throw SceneError(node.location.str() + ": <path value=\"\">: empty folder");
+        fs::path folder(value);
+        if (!folder.is_absolute()) folder = fs::path(node.location.file).parent_path() / folder;
+        folder = folder.lexically_normal();
+        std::error_code error;
+        if (!fs::is_directory(folder, error))
+            throw SceneError(node.location.str() + ": <path value=\"" + value + "\">: '" +
+                             folder.string() + "' is not a folder");
+        searchPaths_.insert(searchPaths_.begin(), folder.string());
+    }
+
     void spliceInclude(const XmlNode& include, int depth, std::vector<XmlNode>& out) {
         const std::string& fileName = include.requireAttribute("filename");
-        std::string path = resolveScenePath(fileName, include.location, mainPath_, "include");
+        std::string path =
+            resolveScenePath(fileName, include.location, mainPath_, "include", searchPaths_);
         std::string canonical = fs::weakly_canonical(path).string();
         if (std::find(includeStack_.begin(), includeStack_.end(), canonical) != includeStack_.end()) {
             std::string chain;
@@ -241,12 +262,14 @@ private:
     std::set<std::string> unusedOverrides_;
     std::string mainPath_;
     std::vector<std::string> includeStack_;
+    std::vector<std::string> searchPaths_;  // <path> folders, the most recent first
 };
 
 }  // namespace
 
 std::string resolveScenePath(const std::string& fileName, const SourceLocation& mentionedAt,
-                             const std::string& mainPath, const std::string& what) {
+                             const std::string& mainPath, const std::string& what,
+                             const std::vector<std::string>& searchPaths) {
     if (fileName.empty())
         throw SceneError(mentionedAt.str() + ": " + what + ": empty file name");
     fs::path name(fileName);
@@ -257,8 +280,10 @@ std::string resolveScenePath(const std::string& fileName, const SourceLocation& 
     }
     std::vector<fs::path> candidates;
     candidates.push_back(fs::path(mentionedAt.file).parent_path() / name);
+    for (const std::string& folder : searchPaths) candidates.push_back(fs::path(folder) / name);
     fs::path fromMain = fs::path(mainPath).parent_path() / name;
-    if (fromMain != candidates[0]) candidates.push_back(fromMain);
+    if (std::find(candidates.begin(), candidates.end(), fromMain) == candidates.end())
+        candidates.push_back(fromMain);
     for (const fs::path& candidate : candidates) {
         std::error_code error;
         if (fs::exists(candidate, error)) return candidate.lexically_normal().string();

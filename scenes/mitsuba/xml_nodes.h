@@ -39,6 +39,9 @@ struct XmlDocument {
     std::string version;        // <scene version="..."> ("" when missing)
     int majorVersion = 3;       // 0 for "0.6.0", 3 for "3.0.0"; 3 when missing
     std::vector<std::string> warnings;  // textual-stage warnings (unused -D, missing version)
+    // Folders added by Mitsuba 3's <path value="..."/> (relative to the file that has the
+    // element), the most recent first, as Mitsuba's file resolver prepends them.
+    std::vector<std::string> searchPaths;
 };
 
 // Parameters for $name substitution: -D overrides (win) plus <default> values.
@@ -54,11 +57,12 @@ XmlDocument parseXmlString(const std::string& xml, const std::string& virtualPat
                            const ParameterMap& overrides);
 
 // Resolves a file name written in the scene: absolute paths as they are; relative ones against
-// the directory of the file that mentions them first, then against the main scene's directory
-// (Mitsuba's file resolver knows the main scene's folder, so fragments may name meshes relative
-// to it). Returns the first candidate that exists; throws SceneError listing the candidates
-// when none does.
+// the directory of the file that mentions them first, then against the <path> search folders
+// (most recent first), then against the main scene's directory (Mitsuba's file resolver knows
+// the main scene's folder, so fragments may name meshes relative to it). Returns the first
+// candidate that exists; throws SceneError listing the candidates when none does.
 std::string resolveScenePath(const std::string& fileName, const SourceLocation& mentionedAt,
-                             const std::string& mainPath, const std::string& what);
+                             const std::string& mainPath, const std::string& what,
+                             const std::vector<std::string>& searchPaths = {});
 
 }  // namespace pg::mitsuba

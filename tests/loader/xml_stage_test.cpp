@@ -113,6 +113,45 @@ TEST(XmlStage, IncludeIsRelativeToTheIncludingFile) {
     EXPECT_EQ(scene.meshes[0].source.line, 2);
 }
 
+// Mitsuba 3's <path value="..."/> (the test suite's scenes start with
+// <path value="../../../common"/>): a folder relative to the file that has the element, searched
+// for meshes, textures and includes after the file's own folder.
+TEST(XmlStage, PathElementAddsASearchFolder) {
+    TemporaryFolder folder;
+    folder.write("common/meshes/triangle.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    folder.write("common/fragments/material.xml",
+                 "<scene version=\"3.0.0\">\n<bsdf type=\"diffuse\" id=\"grey\"/>\n</scene>");
+    const std::string main = folder.write(
+        "tests/scenes/one/scene.xml",
+        "<scene version=\"3.0.0\">\n<path value=\"../../../common\"/>\n"
+        "<include filename=\"fragments/material.xml\"/>\n"
+        "<shape type=\"obj\"><string name=\"filename\" value=\"meshes/triangle.obj\"/>"
+        "<ref id=\"grey\"/></shape>\n</scene>");
+    const Scene scene = loadMitsubaScene(main);
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    EXPECT_EQ(scene.meshes[0].triangles.size(), 1u);
+    EXPECT_EQ(scene.materials[size_t(scene.meshes[0].material)].name, "grey");
+
+    // A file next to the scene wins over the search folder.
+    folder.write("tests/scenes/one/meshes/triangle.obj",
+                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n");
+    EXPECT_EQ(loadMitsubaScene(main).meshes[0].triangles.size(), 2u);
+
+    // A folder that does not exist is an error naming the file, the line and the folder.
+    const std::string broken = folder.write(
+        "tests/scenes/two/scene.xml",
+        "<scene version=\"3.0.0\">\n\n<path value=\"../nowhere\"/>\n</scene>");
+    try {
+        loadMitsubaScene(broken);
+        FAIL() << "a missing <path> folder was accepted";
+    } catch (const SceneError& error) {
+        EXPECT_THAT(error.what(), HasSubstr("scene.xml:3"));
+        EXPECT_THAT(error.what(), HasSubstr("nowhere"));
+        EXPECT_THAT(error.what(), HasSubstr("is not a folder"));
+    }
+    EXPECT_THAT(loadError("<path/>"), HasSubstr("value"));
+}
+
 TEST(XmlStage, IncludeCycleIsDetected) {
     TemporaryFolder folder;
     folder.write("a.xml", "<scene version=\"3.0.0\">\n<include filename=\"b.xml\"/>\n</scene>");
