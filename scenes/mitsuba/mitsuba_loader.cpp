@@ -54,12 +54,23 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
             throw SceneError(emitter->describe() +
                              ": an area emitter must be inside a <shape> or referenced by one");
     }
+    // Mitsuba instantiates every object declared at scene level, used or not, so an unused bsdf
+    // or texture with an unknown type or a bad parameter makes it refuse the scene: ours are
+    // built too (into a scratch scene: the render carries none of them) and their errors stop
+    // the load; their warnings are kept.
     for (const XmlNode* declaration : declarations) {
         bool used = context.referencedNodes.count(declaration) ||
                     context.materialsByNode.count(declaration) ||
                     context.texturesByNode.count(declaration);
-        if (!used)
-            context.warn(declaration->describe() + ": declared but never used (ignored)");
+        if (used) continue;
+        Scene scratch;
+        MitsubaLoadOptions scratchOptions = options;
+        scratchOptions.warningCallback = nullptr;
+        BuildContext scratchContext(scratch, document, scratchOptions);
+        if (declaration->tag == "bsdf") mitsuba::buildMaterial(scratchContext, *declaration);
+        else mitsuba::buildTexture(scratchContext, *declaration);
+        for (const std::string& warning : scratch.warnings) context.warn(warning);
+        context.warn(declaration->describe() + ": declared but never used (ignored)");
     }
     validateScene(scene);
     return scene;

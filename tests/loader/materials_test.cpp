@@ -307,5 +307,28 @@ TEST(Textures, MissingBitmapIsAnErrorNamingTheParameter) {
                 HasSubstr("gridtexture"));
 }
 
+// Mitsuba instantiates every declared object, used or not: an unused bsdf or texture with an
+// unknown type or a bad parameter stops the load (naming the element and line); a good unused
+// one is only reported, and the render carries none of it.
+TEST(Materials, UnusedDeclarationsAreCheckedButNotRendered) {
+    const std::string unknown = loadError(
+        "<bsdf type=\"diffuse\" id=\"used\"/>\n<bsdf type=\"principledx\" id=\"spare\"/>\n"
+        "<shape type=\"rectangle\"><ref id=\"used\"/></shape>");
+    EXPECT_THAT(unknown, HasSubstr("test.xml:3"));
+    EXPECT_THAT(unknown, HasSubstr("principledx"));
+    EXPECT_THAT(unknown, HasSubstr("unsupported bsdf type"));
+    EXPECT_THAT(loadError("<texture type=\"noise\" id=\"spare\"/>\n<shape type=\"rectangle\"/>"),
+                HasSubstr("unsupported texture type"));
+    EXPECT_THAT(loadError("<bsdf type=\"dielectric\" id=\"spare\">"
+                          "<string name=\"int_ior\" value=\"unobtainium\"/></bsdf>\n"
+                          "<shape type=\"rectangle\"/>"),
+                HasSubstr("unobtainium"));
+    const Scene scene = load(
+        "<bsdf type=\"roughplastic\" id=\"spare\"/>\n<shape type=\"rectangle\"/>");
+    EXPECT_EQ(countWarningsContaining(scene, "declared but never used"), 1);
+    for (const Material& material : scene.materials)
+        EXPECT_NE(material.type, MaterialType::RoughPlastic) << "the unused bsdf was rendered";
+}
+
 }  // namespace
 }  // namespace pg::loader_test
