@@ -1,6 +1,8 @@
 #include "scenes/mitsuba/material_tables.h"
 
+#include <cctype>
 #include <cstring>
+#include <string>
 
 namespace pg::mitsuba {
 namespace {
@@ -52,9 +54,20 @@ const ConductorPreset kConductorPresets[] = {
 
 }  // namespace
 
+namespace {
+
+std::string lowercase(std::string text) {
+    for (char& c : text) c = char(std::tolower((unsigned char)c));
+    return text;
+}
+
+}  // namespace
+
+// Mitsuba (0.6 lookupIOR, 3 lookup_ior) lower-cases the name before the table lookup.
 bool lookupNamedIor(const std::string& name, float* ior) {
+    const std::string key = lowercase(name);
     for (const NamedIor& entry : kNamedIors) {
-        if (name == entry.name) {
+        if (key == entry.name) {
             *ior = entry.ior;
             return true;
         }
@@ -68,9 +81,12 @@ std::string namedIorList() {
     return list;
 }
 
+// Element names as Mitsuba's data files spell them (case matters: "Cu", not "cu"); "none" in any
+// case, as Mitsuba 0.6 compares it lower-cased.
 const ConductorPreset* lookupConductorPreset(const std::string& name) {
     for (const ConductorPreset& preset : kConductorPresets)
         if (name == preset.name) return &preset;
+    if (lowercase(name) == "none") return &kConductorPresets[0];
     return nullptr;
 }
 

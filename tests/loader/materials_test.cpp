@@ -330,5 +330,27 @@ TEST(Materials, UnusedDeclarationsAreCheckedButNotRendered) {
         EXPECT_NE(material.type, MaterialType::RoughPlastic) << "the unused bsdf was rendered";
 }
 
+// Mitsuba's case rules for names: IOR names are looked up lower-cased, conductor presets by the
+// data files' spelling ("Cu", not "cu"), and "none" in any case means no preset.
+TEST(Materials, NamedIorsAndConductorPresetsFollowMitsubasCaseRules) {
+    const Scene iors = load(
+        "<bsdf type=\"dielectric\" id=\"glass\"><string name=\"int_ior\" value=\"BK7\"/>"
+        "<string name=\"ext_ior\" value=\"Air\"/></bsdf>\n"
+        "<shape type=\"rectangle\"><ref id=\"glass\"/></shape>");
+    const Material& glass = iors.materials[size_t(iors.meshes[0].material)];
+    EXPECT_FLOAT_EQ(glass.intIor, 1.5046f);
+    EXPECT_FLOAT_EQ(glass.extIor, 1.000277f);
+    for (const char* none : {"none", "None", "NONE"}) {
+        const Scene scene = load(std::string("<bsdf type=\"conductor\" id=\"m\"><string name=\"material\" value=\"") +
+                                 none + "\"/></bsdf>\n<shape type=\"rectangle\"><ref id=\"m\"/></shape>");
+        const Material& mirror = scene.materials[size_t(scene.meshes[0].material)];
+        EXPECT_EQ(mirror.eta, Rgb(0.0f)) << none;
+        EXPECT_EQ(mirror.k, Rgb(1.0f)) << none;
+    }
+    EXPECT_THAT(loadError("<bsdf type=\"conductor\"><string name=\"material\" value=\"cu\"/></bsdf>\n"
+                          "<shape type=\"rectangle\"/>"),
+                HasSubstr("unknown conductor 'cu'"));
+}
+
 }  // namespace
 }  // namespace pg::loader_test
