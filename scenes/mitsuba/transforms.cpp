@@ -99,7 +99,8 @@ glm::mat4 parseOperation(const XmlNode& op) {
         }
         return m;
     }
-    if (op.tag == "lookat") {
+    // (Mitsuba's schema accepts the camel-case spelling too.)
+    if (op.tag == "lookat" || op.tag == "lookAt") {
         checkAttributes(op, {"origin", "target", "up"});
         glm::vec3 origin = readPoint(op, "origin");
         glm::vec3 target = readPoint(op, "target");

@@ -115,6 +115,10 @@ TEST(Transforms, LookAtHasMitsubaColumns) {
     glm::mat4 parsed = parseTransform(
         transformOf("<lookat origin=\"1, 2, 3\" target=\"1, 2, 10\" up=\"0, 1, 0\"/>"));
     for (int c = 0; c < 4; ++c) expectNear(glm::vec3(parsed[c]), glm::vec3(m[c]));
+    // The camel-case spelling Mitsuba's schema also accepts.
+    const glm::mat4 camel = parseTransform(
+        transformOf("<lookAt origin=\"1, 2, 3\" target=\"1, 2, 10\" up=\"0, 1, 0\"/>"));
+    for (int c = 0; c < 4; ++c) expectNear(glm::vec3(camel[c]), glm::vec3(m[c]));
 }
 
 TEST(Transforms, BadOperationsNameLineAndAttribute) {
