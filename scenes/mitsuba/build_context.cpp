@@ -9,7 +9,9 @@ namespace pg::mitsuba {
 namespace {
 
 void indexIds(const XmlNode& node, std::map<std::string, const XmlNode*>& index) {
-    if (const std::string* id = node.findAttribute("id"); id && node.tag != "ref") {
+    // (<ref id> and <alias id> name an object; they do not declare one.)
+    if (const std::string* id = node.findAttribute("id");
+        id && node.tag != "ref" && node.tag != "alias") {
         if (id->empty()) throw SceneError(node.describe() + ": empty id attribute");
         auto [it, inserted] = index.emplace(*id, &node);
         if (!inserted)
@@ -25,6 +27,22 @@ BuildContext::BuildContext(Scene& scene_, const XmlDocument& document_,
                            const MitsubaLoadOptions& options_)
     : scene(scene_), document(document_), options(options_) {
     indexIds(document.root, nodesById);
+    // <alias id="existing" as="other"/> (Mitsuba 0.x and 3): a second id for the same object,
+    // usable by <ref> anywhere (aliases may chain, in document order).
+    for (const XmlNode& node : document.root.children) {
+        if (node.tag != "alias") continue;
+        const std::string& id = node.requireAttribute("id");
+        const std::string& as = node.requireAttribute("as");
+        if (as.empty()) throw SceneError(node.describe() + ": empty 'as' attribute");
+        auto target = nodesById.find(id);
+        if (target == nodesById.end())
+            throw SceneError(node.describe() + ": no object with id \"" + id + "\" (declare it "
+                             "before or after the alias, at any level)");
+        auto [it, inserted] = nodesById.emplace(as, target->second);
+        if (!inserted)
+            throw SceneError(node.describe() + ": id \"" + as + "\" is already used at " +
+                             it->second->location.str());
+    }
 }
 
 void BuildContext::warn(const std::string& message) {

@@ -35,9 +35,11 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
         else if (node.tag == "shape") shapes.push_back(&node);
         else if (node.tag == "emitter") emitters.push_back(&node);
         else if (node.tag == "bsdf" || node.tag == "texture") declarations.push_back(&node);
+        else if (node.tag == "alias") continue;  // resolved with the ids (BuildContext)
         else
             throw SceneError(node.describe() + ": unsupported element at scene level (supported: "
-                             "sensor, integrator, shape, emitter, bsdf, texture, default, include)");
+                             "sensor, integrator, shape, emitter, bsdf, texture, default, include, "
+                             "path, alias)");
     }
     if (integrators.size() > 1)
         context.warn(integrators[1]->describe() + ": more than one <integrator>; using the first (" +

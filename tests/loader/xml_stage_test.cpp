@@ -152,6 +152,24 @@ TEST(XmlStage, PathElementAddsASearchFolder) {
     EXPECT_THAT(loadError("<path/>"), HasSubstr("value"));
 }
 
+// <alias id="a" as="b"/>: a second id for the same object.
+TEST(XmlStage, AliasGivesAnObjectASecondId) {
+    const Scene scene = load(
+        "<bsdf type=\"diffuse\" id=\"grey\"><rgb name=\"reflectance\" value=\"0.25\"/></bsdf>\n"
+        "<alias id=\"grey\" as=\"wall\"/>\n<alias id=\"wall\" as=\"floor\"/>\n"
+        "<shape type=\"rectangle\"><ref id=\"floor\"/></shape>");
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    EXPECT_EQ(scene.materials[size_t(scene.meshes[0].material)].name, "grey");
+    EXPECT_EQ(countWarningsContaining(scene, "never used"), 0) << allWarnings(scene);
+    const std::string unknown = loadError("<alias id=\"nothing\" as=\"x\"/>");
+    EXPECT_THAT(unknown, HasSubstr("test.xml:2"));
+    EXPECT_THAT(unknown, HasSubstr("no object with id \"nothing\""));
+    EXPECT_THAT(loadError("<bsdf type=\"diffuse\" id=\"a\"/>\n<bsdf type=\"diffuse\" id=\"b\"/>\n"
+                          "<alias id=\"a\" as=\"b\"/>\n<shape type=\"rectangle\"><ref id=\"a\"/>"
+                          "</shape>"),
+                HasSubstr("id \"b\" is already used"));
+}
+
 TEST(XmlStage, IncludeCycleIsDetected) {
     TemporaryFolder folder;
     folder.write("a.xml", "<scene version=\"3.0.0\">\n<include filename=\"b.xml\"/>\n</scene>");
