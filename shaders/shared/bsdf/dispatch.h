@@ -87,12 +87,19 @@ PG_FN uint pgBsdfFlags(BsdfParams p) {
     return 0u;
 }
 
+// The start eval and pdf share: false when (wo, wi) has no non-delta value or density (a
+// non-finite direction, a one-sided material seen from below, an index-matched rough
+// dielectric, which is delta only); otherwise wo and wi are mapped to the upper side.
+PG_FN bool pgBsdfEvaluable(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi) {
+    if (!pgIsFiniteVec3(wo) || !pgIsFiniteVec3(wi)) return false;
+    bool mirrored;
+    if (!pgBsdfToUpperSide(p, wo, wi, mirrored)) return false;
+    return !pgBsdfIsIndexMatchedRoughDielectric(p);
+}
+
 // f(wo, wi) of the non-delta components, without the cosine.
 PG_FN vec3 pgBsdfEval(BsdfParams p, vec3 wo, vec3 wi) {
-    if (!pgIsFiniteVec3(wo) || !pgIsFiniteVec3(wi)) return vec3(0.0f);
-    bool mirrored;
-    if (!pgBsdfToUpperSide(p, wo, wi, mirrored)) return vec3(0.0f);
-    if (pgBsdfIsIndexMatchedRoughDielectric(p)) return vec3(0.0f);
+    if (!pgBsdfEvaluable(p, wo, wi)) return vec3(0.0f);
     switch (p.type) {
         case PG_MATERIAL_DIFFUSE:
             return pgDiffuseEval(p, wo, wi);
@@ -112,10 +119,7 @@ PG_FN vec3 pgBsdfEval(BsdfParams p, vec3 wo, vec3 wi) {
 
 // Solid-angle pdf of pgBsdfSample producing wi through a non-delta component.
 PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
-    if (!pgIsFiniteVec3(wo) || !pgIsFiniteVec3(wi)) return 0.0f;
-    bool mirrored;
-    if (!pgBsdfToUpperSide(p, wo, wi, mirrored)) return 0.0f;
-    if (pgBsdfIsIndexMatchedRoughDielectric(p)) return 0.0f;
+    if (!pgBsdfEvaluable(p, wo, wi)) return 0.0f;
     switch (p.type) {
         case PG_MATERIAL_DIFFUSE:
             return pgDiffusePdf(p, wo, wi);
@@ -138,10 +142,7 @@ PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
 // the MIS density of a direction that was not sampled from the BSDF.
 PG_FN vec3 pgBsdfEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
-    if (!pgIsFiniteVec3(wo) || !pgIsFiniteVec3(wi)) return vec3(0.0f);
-    bool mirrored;
-    if (!pgBsdfToUpperSide(p, wo, wi, mirrored)) return vec3(0.0f);
-    if (pgBsdfIsIndexMatchedRoughDielectric(p)) return vec3(0.0f);
+    if (!pgBsdfEvaluable(p, wo, wi)) return vec3(0.0f);
     switch (p.type) {
         case PG_MATERIAL_DIFFUSE:
             return pgDiffuseEvalPdf(p, wo, wi, pdf);
