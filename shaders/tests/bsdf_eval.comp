@@ -46,6 +46,9 @@ void main() {
     BsdfTestResult r;
     r.f = pgBsdfEval(p, c.wo, c.wi);
     r.pdf = pgBsdfPdf(p, c.wo, c.wi);
+    float fusedPdf = 0.0f;
+    r.fusedF = pgBsdfEvalPdf(p, c.wo, c.wi, fusedPdf);
+    r.fusedPdf = fusedPdf;
     BsdfSample s;
     const bool produced = pgBsdfSample(p, c.wo, c.uComponent, c.u, s);
     r.sampleProduced = produced ? 1u : 0u;

@@ -191,6 +191,10 @@ BsdfTestResult cpuResult(const BsdfParams& params, const BsdfTestCase& c) {
     BsdfTestResult r{};
     r.f = bsdfEval(params, c.wo, c.wi);
     r.pdf = bsdfPdf(params, c.wo, c.wi);
+    float fusedPdf = 0.0f;
+    const Rgb fused = bsdfEvalPdf(params, c.wo, c.wi, &fusedPdf);
+    r.fusedF = glm::vec3(fused.x, fused.y, fused.z);
+    r.fusedPdf = fusedPdf;
     BsdfSample s;
     if (bsdfSample(params, c.wo, c.uComponent, c.u, &s)) {
         r.sampleProduced = 1;
@@ -317,6 +321,8 @@ MaterialAgreement compareResults(const std::vector<BsdfTestCase>& cases,
         Agreement& direct = agreement.direct;
         compareRgb("eval", gpu.f, cpu.f, none, i, c, &direct);
         compareValue("pdf", gpu.pdf, cpu.pdf, 0.0, i, c, &direct);
+        compareRgb("fused eval", gpu.fusedF, cpu.f, none, i, c, &direct);
+        compareValue("fused pdf", gpu.fusedPdf, cpu.pdf, 0.0, i, c, &direct);
         compareDiscrete("flags", gpu.flags, cpu.flags, i, c, &agreement);
         compareValue("deltaProbability", gpu.deltaProbability, cpu.deltaProbability, 0.0, i, c,
                      &direct);

@@ -35,7 +35,7 @@ struct BsdfTestCase {
 
 // What the shader computed: pgBsdfEval / pgBsdfPdf at (wo, wi), pgBsdfSample(wo, uComponent,
 // u) (the sample's members are 0 when it failed), pgBsdfFlags, pgBsdfDeltaSelectionProbability
-// at wo, pgBsdfAlbedo and pgBsdfRoughness.
+// at wo, pgBsdfAlbedo and pgBsdfRoughness, and the fused pgBsdfEvalPdf at (wo, wi).
 struct BsdfTestResult {
     vec3 f;
     float pdf;
@@ -50,6 +50,8 @@ struct BsdfTestResult {
     vec3 albedo;
     float roughnessX;
     float roughnessY;
+    vec3 fusedF;      // pgBsdfEvalPdf's value
+    float fusedPdf;   // and its density
 };
 
 struct BsdfTestPush {
@@ -66,7 +68,9 @@ static_assert(offsetof(pg_shared::BsdfTestCase, alphaU) == 76);
 static_assert(offsetof(pg_shared::BsdfTestCase, wo) == 84);
 static_assert(offsetof(pg_shared::BsdfTestCase, u) == 108);
 static_assert(offsetof(pg_shared::BsdfTestCase, uComponent) == 116);
-static_assert(sizeof(pg_shared::BsdfTestResult) == 84);
+static_assert(sizeof(pg_shared::BsdfTestResult) == 100);
+static_assert(offsetof(pg_shared::BsdfTestResult, fusedF) == 84);
+static_assert(offsetof(pg_shared::BsdfTestResult, fusedPdf) == 96);
 static_assert(offsetof(pg_shared::BsdfTestResult, sampleWi) == 16);
 static_assert(offsetof(pg_shared::BsdfTestResult, sampleF) == 32);
 static_assert(offsetof(pg_shared::BsdfTestResult, sampleProduced) == 48);
