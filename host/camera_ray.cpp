@@ -12,6 +12,7 @@ CameraRayGenerator::CameraRayGenerator(const Camera& camera, int width, int heig
     camera_.cameraToWorldY = cameraToWorldLinear[1];
     camera_.cameraToWorldZ = cameraToWorldLinear[2];
     camera_.nearClip = camera.nearClip;
+    camera_.farClip = camera.farClip;
     camera_.filmWidth = float(width);
     camera_.filmHeight = float(height);
     float fovX = 0.0f, fovY = 0.0f;
@@ -26,7 +27,7 @@ Ray CameraRayGenerator::generate(glm::vec2 filmPosition) const {
     ray.origin = shared.origin;
     ray.direction = shared.direction;
     ray.tMin = shared.tMin;
-    ray.tMax = std::numeric_limits<float>::infinity();
+    ray.tMax = shared.tMax;
     return ray;
 }
 

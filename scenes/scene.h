@@ -137,6 +137,7 @@ struct Camera {
     float fovDegrees = 39.3077f;
     FovAxis fovAxis = FovAxis::X;
     float nearClip = 1e-2f;
+    float farClip = 1e4f;  // Mitsuba's default far_clip; +inf: no far clip plane
     // Full field of view angle along x and y (radians) for a film of the given size.
     void fieldOfView(int width, int height, float* fovX, float* fovY) const;
 };

@@ -342,7 +342,7 @@ void startPath(uint pixelIndex, uint x, uint y, uint pass) {
     rayOrigin = cameraRay.origin;
     rayDirection = cameraRay.direction;
     rayTMin = cameraRay.tMin;
-    rayTMax = kInfinity;
+    rayTMax = cameraRay.tMax;
 }
 
 // MIS weight of emission found by the ray that led here (0 when NEE alone counts it).

@@ -134,6 +134,15 @@ void buildSensor(BuildContext& context, const XmlNode& node) {
     }
     camera.nearClip = plugin.getFloat("near_clip", 1e-2f);
     if (!(camera.nearClip > 0.0f)) plugin.fail(*plugin.find("near_clip"), "must be > 0");
+    // Primary rays end at the far clip plane (Mitsuba: default 1e4); farther geometry is not
+    // seen directly (the ray counts as escaped), only through bounces.
+    camera.farClip = plugin.getFloat("far_clip", 1e4f);
+    if (!(camera.farClip > camera.nearClip)) {
+        const std::string message =
+            "must be greater than near_clip (" + std::to_string(camera.nearClip) + ")";
+        if (PluginParameter* farClip = plugin.find("far_clip")) plugin.fail(*farClip, message);
+        plugin.fail("far_clip (default 10000) " + message);
+    }
     // Mitsuba's pinhole ignores focus_distance too (it only matters to thinlens).
     plugin.getFloat("focus_distance", 0.0f);
     camera.cameraToWorld = plugin.getTransform("to_world");

@@ -15,6 +15,7 @@ struct CameraRay {
     vec3 origin;
     vec3 direction;  // unit
     float tMin;      // distance of the near clip plane along the ray
+    float tMax;      // distance of the far clip plane along the ray (+inf without one)
 };
 
 // The ray through film position `filmPosition` in pixels ((0, 0): top-left corner of the image,
@@ -36,6 +37,9 @@ PG_FN CameraRay pgCameraRayThrough(SceneCamera camera, vec2 filmPosition) {
     // The near clip plane is at camera-space z = nearClip.
     PG_PRECISE float tMin = camera.nearClip / cameraDirection.z * worldLength;
     ray.tMin = tMin;
+    // The far clip plane at camera-space z = farClip (Mitsuba's maxt = far_clip / d.z).
+    PG_PRECISE float tMax = camera.farClip / cameraDirection.z * worldLength;
+    ray.tMax = tMax;
     return ray;
 }
 

@@ -122,7 +122,7 @@ struct SceneCamera {
     vec3 cameraToWorldZ;
     float filmWidth;      // pixels
     float filmHeight;     // pixels
-    float padding0;
+    float farClip;        // camera-space z of the far clip plane (+inf: none)
     float padding1;
     float padding2;
 };

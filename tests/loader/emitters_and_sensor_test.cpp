@@ -176,10 +176,24 @@ TEST(Sensor, LegacyDialectAndFilters) {
 }
 
 TEST(Sensor, UnusedParametersAreReportedWithLocation) {
-    Scene scene = load("<sensor type=\"perspective\">\n<float name=\"far_clip\" value=\"100\"/>\n</sensor>");
-    ASSERT_EQ(countWarningsContaining(scene, "far_clip"), 1) << allWarnings(scene);
+    Scene scene = load("<sensor type=\"perspective\">\n<float name=\"shutter_open\" value=\"0\"/>\n</sensor>");
+    ASSERT_EQ(countWarningsContaining(scene, "shutter_open"), 1) << allWarnings(scene);
     EXPECT_EQ(countWarningsContaining(scene, "test.xml:3"), 1);
     EXPECT_EQ(countWarningsContaining(scene, "sensor 'perspective'"), 1);
+}
+
+TEST(Sensor, FarClipIsReadWithMitsubasDefault) {
+    EXPECT_FLOAT_EQ(load("<sensor type=\"perspective\"/>").camera.farClip, 1e4f);
+    const Scene scene = load(
+        "<sensor type=\"perspective\"><float name=\"near_clip\" value=\"0.5\"/>"
+        "<float name=\"far_clip\" value=\"80\"/></sensor>");
+    EXPECT_FLOAT_EQ(scene.camera.farClip, 80.0f);
+    EXPECT_EQ(countWarningsContaining(scene, "far_clip"), 0) << allWarnings(scene);
+    const std::string error = loadError(
+        "<sensor type=\"perspective\">\n<float name=\"near_clip\" value=\"2\"/>"
+        "<float name=\"far_clip\" value=\"1\"/></sensor>");
+    EXPECT_THAT(error, HasSubstr("far_clip"));
+    EXPECT_THAT(error, HasSubstr("greater than near_clip"));
 }
 
 TEST(Sensor, FocalLengthUsesTheFilmDiagonal) {

@@ -118,6 +118,7 @@ void transformScene(Scene& scene, float scale, const glm::vec3& offset) {
     glm::mat4& toWorld = scene.camera.cameraToWorld;
     toWorld[3] = glm::vec4(scale * glm::vec3(toWorld[3]) + offset, 1.0f);
     scene.camera.nearClip *= scale;
+    scene.camera.farClip *= scale;
 }
 
 RenderResult renderWith(const Scene& scene, int spp, int threads, uint64_t seed,

@@ -126,6 +126,20 @@ TEST(Renderer, CancellationKeepsWholePasses) {
     EXPECT_EQ(result.color.rgb, renderWith(scene, 3, 1, 1).color.rgb);
 }
 
+// Camera rays end at the far clip plane (Mitsuba's far_clip): with the plane in front of every
+// surface the image is black (no environment), with the default 1e4 it is not.
+TEST(Renderer, FarClipPlaneEndsCameraRays) {
+    Scene scene = makeSmallCornellBox(16, 16);
+    const RenderResult seen = renderWith(scene, 2, 2, 1);
+    double seenSum = 0.0;
+    for (float value : seen.color.rgb) seenSum += value;
+    EXPECT_GT(seenSum, 0.0);
+    scene.camera.farClip = 1.5f * scene.camera.nearClip;
+    const RenderResult clipped = renderWith(scene, 2, 2, 1);
+    for (float value : clipped.color.rgb) ASSERT_EQ(value, 0.0f);
+    EXPECT_EQ(clipped.stats.rays, clipped.stats.paths);  // one camera ray each, nothing hit
+}
+
 TEST(Renderer, TimeLimitWithoutSppStopsAfterAPass) {
     const Scene scene = makeSmallCornellBox(16, 16);
     RenderOptions options;

@@ -130,6 +130,24 @@ TEST_F(VulkanBackendTest, UnguidedImagesAreTheCpuPathsOnEverySharedScene) {
     }
 }
 
+// A far clip plane through the Cornell box (the back wall beyond it, the blocks before it):
+// camera rays end there on both paths, the same samples.
+TEST_F(VulkanBackendTest, FarClipPlaneIsTheCpuPaths) {
+    Scene scene = smallScene(makeCornellBoxScene(), 32, 24);
+    scene.camera.farClip = 1200.0f;  // camera-space z; the back wall is at ~1359
+    RenderOptions options;
+    options.samplesPerPixel = 4;
+    options.seed = 8;
+    const RenderResult device = renderVulkan(scene, options);
+    const RenderResult cpu = renderCpu(scene, options);
+    expectSameSampleImage(device, cpu, "far clip");
+    size_t black = 0;
+    for (size_t i = 0; i < cpu.color.rgb.size(); i += 3)
+        if (cpu.color.rgb[i] == 0.0f && cpu.color.rgb[i + 1] == 0.0f && cpu.color.rgb[i + 2] == 0.0f)
+            ++black;
+    EXPECT_GT(black, cpu.color.rgb.size() / 3 / 10) << "the plane should hide the back wall";
+}
+
 TEST_F(VulkanBackendTest, LayersAgreeAndFramesDoNotChangeTheImage) {
     const Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
     RenderOptions options;
