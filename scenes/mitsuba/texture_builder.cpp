@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "scenes/mitsuba/spectrum_to_rgb.h"
 #include "scenes/mitsuba/value_parsing.h"
+#include "scenes/mitsuba/xml_nodes.h"
 #include "scenes/scene_error.h"
 
 namespace pg::mitsuba {
@@ -39,14 +42,41 @@ Rgb parseHexColor(const std::string& text, const XmlNode& element, const std::st
     return color;
 }
 
+// A spectrum file as Mitsuba 0.6 (.spd) and 3 read them: one "wavelength value" pair per line
+// (nm, any whitespace between), '#' starts a comment, blank lines are skipped. Throws
+// SceneError naming the file and line of anything else.
+void readSpectrumFile(const std::string& path, std::vector<float>* wavelengths,
+                      std::vector<float>* values) {
+    std::ifstream stream(path);
+    if (!stream) throw SceneError(path + ": cannot read the spectrum file");
+    std::string line;
+    int lineNumber = 0;
+    while (std::getline(stream, line)) {
+        ++lineNumber;
+        const size_t comment = line.find('#');
+        if (comment != std::string::npos) line.erase(comment);
+        const std::string text = trim(line);
+        if (text.empty()) continue;
+        std::istringstream fields(text);
+        std::string wavelength, value, extra;
+        fields >> wavelength >> value;
+        const SourceLocation where{path, lineNumber};
+        if (value.empty() || (fields >> extra))
+            throw SceneError(where.str() + ": expected 'wavelength value', found '" + text + "'");
+        wavelengths->push_back(parseFiniteFloat(wavelength, where, "spectrum file wavelength"));
+        values->push_back(parseFiniteFloat(value, where, "spectrum file value"));
+    }
+}
+
 Rgb parseSpectrum(const XmlNode& element, const std::string& what, bool bounded,
                   BuildContext& context) {
-    if (element.findAttribute("filename"))
-        throw SceneError(element.location.str() + ": " + what +
-                         ": spectra from files (<spectrum filename=...>) are not supported; "
-                         "write wavelength:value pairs instead");
     std::vector<float> wavelengths, values;
-    if (const std::string* list = element.findAttribute("wavelengths")) {
+    if (const std::string* fileName = element.findAttribute("filename")) {
+        readSpectrumFile(resolveScenePath(*fileName, element.location, context.document.mainPath,
+                                          what + ": <spectrum filename>",
+                                          context.document.searchPaths),
+                         &wavelengths, &values);
+    } else if (const std::string* list = element.findAttribute("wavelengths")) {
         wavelengths = parseFloatList(*list, element.location, what + " wavelengths");
         values = parseFloatList(element.requireAttribute("values"), element.location,
                                 what + " values");

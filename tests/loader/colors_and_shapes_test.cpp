@@ -2,8 +2,10 @@
 // against an independent numerical reference.
 #include <cmath>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "loader_test_helpers.h"
 #include "scenes/builtin_shapes.h"
 #include "scenes/mitsuba/spectrum_to_rgb.h"
 
@@ -11,6 +13,8 @@ namespace pg {
 namespace {
 
 using namespace pg::mitsuba;
+using loader_test::TemporaryFolder;
+using ::testing::HasSubstr;
 
 TEST(SpectrumToRgb, ColorMatchingIntegralsMatchCie1931) {
     // Tabulated CIE 1931 integrals over 360-830 nm are 106.86 (x), 106.86 (y), 106.77 (z);
@@ -62,6 +66,40 @@ TEST(SpectrumToRgb, MatchesMitsubaDataRgbVersionsOfTheSameCornellBox) {
     glm::vec3 light = sampledSpectrumToLinearSrgb({400, 500, 600, 700}, {0, 8, 15.6f, 18.4f});
     EXPECT_NEAR(light.y, 10.9873f, 0.02f * 10.9873f);
     EXPECT_NEAR(light.z, 2.75357f, 0.02f * 2.75357f);
+}
+
+// <spectrum filename="..."/> (Mitsuba 0.6 .spd, Mitsuba 3): "wavelength value" lines with '#'
+// comments; the same RGB as the same samples written inline; bad lines name file and line.
+TEST(SpectrumToRgb, SpectrumFilesReadAsTheirInlineSamples) {
+    TemporaryFolder folder;
+    folder.write("spectra/warm.spd",
+                 "# a warm emitter\n400 0.5\n\n500\t1.0   # green\n600 2.0\n700 2.5\n");
+    folder.write("spectra/bad.spd", "400 0.5\n500 one\n");
+    auto scene = [&](const std::string& spectrum) {
+        return folder.write("scene.xml",
+                            "<scene version=\"3.0.0\">\n<shape type=\"rectangle\"><emitter type=\"area\">" +
+                                spectrum + "</emitter></shape>\n</scene>");
+    };
+    const Scene fromFile =
+        loadMitsubaScene(scene("<spectrum name=\"radiance\" filename=\"spectra/warm.spd\"/>"));
+    const Scene inline_ = loadMitsubaScene(
+        scene("<spectrum name=\"radiance\" value=\"400:0.5, 500:1.0, 600:2.0, 700:2.5\"/>"));
+    ASSERT_EQ(fromFile.emitters.size(), 1u);
+    EXPECT_EQ(fromFile.emitters[0].radiance, inline_.emitters[0].radiance);
+    EXPECT_GT(fromFile.emitters[0].radiance.x, fromFile.emitters[0].radiance.z);  // warm
+    try {
+        loadMitsubaScene(scene("<spectrum name=\"radiance\" filename=\"spectra/bad.spd\"/>"));
+        FAIL() << "a malformed spectrum file was accepted";
+    } catch (const SceneError& error) {
+        EXPECT_THAT(error.what(), HasSubstr("bad.spd:2"));
+    }
+    try {
+        loadMitsubaScene(scene("<spectrum name=\"radiance\" filename=\"spectra/none.spd\"/>"));
+        FAIL() << "a missing spectrum file was accepted";
+    } catch (const SceneError& error) {
+        EXPECT_THAT(error.what(), HasSubstr("none.spd"));
+        EXPECT_THAT(error.what(), HasSubstr("scene.xml:2"));
+    }
 }
 
 TEST(SpectrumToRgb, SrgbCurve) {
