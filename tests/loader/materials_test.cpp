@@ -5,6 +5,7 @@
 
 #include "loader_test_helpers.h"
 #include "scenes/io/image_io.h"
+#include "host/bsdf/fresnel.h"
 #include "scenes/mitsuba/material_tables.h"
 
 namespace pg::loader_test {
@@ -350,6 +351,30 @@ TEST(Materials, NamedIorsAndConductorPresetsFollowMitsubasCaseRules) {
     EXPECT_THAT(loadError("<bsdf type=\"conductor\"><string name=\"material\" value=\"cu\"/></bsdf>\n"
                           "<shape type=\"rectangle\"/>"),
                 HasSubstr("unknown conductor 'cu'"));
+}
+
+// Every conductor preset Mitsuba's data knows (a-C ... W, the *_palik names) loads, and its
+// Fresnel reflectance is finite and in [0, 1] at every angle (some RGB reductions have k or, for
+// AlSb, eta slightly below 0).
+TEST(Materials, EveryConductorPresetLoadsWithAFiniteFresnelTerm) {
+    for (const char* name : {"a-C", "Ag", "Al", "AlAs", "AlSb", "Au", "Be", "Cr", "CsI", "Cu",
+                             "Cu2O", "CuO", "d-C", "Hg", "HgTe", "Ir", "K", "Li", "MgO", "Mo",
+                             "Na_palik", "Nb", "Ni_palik", "Rh", "Se", "Se-e", "SiC", "SnTe", "Ta",
+                             "Te", "Te-e", "ThF4", "TiC", "TiN", "TiO2", "TiO2-e", "VC",
+                             "V_palik", "VN", "W"}) {
+        const Scene scene = load(std::string("<bsdf type=\"roughconductor\" id=\"m\">"
+                                             "<string name=\"material\" value=\"") +
+                                 name + "\"/></bsdf>\n<shape type=\"rectangle\"><ref id=\"m\"/></shape>");
+        const Material& metal = scene.materials[size_t(scene.meshes[0].material)];
+        for (float cosine : {0.0f, 0.05f, 0.3f, 0.7f, 1.0f}) {
+            const Rgb reflectance = fresnelConductorRgb(cosine, metal.eta, metal.k);
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_TRUE(std::isfinite(reflectance[c])) << name << " at cos " << cosine;
+                EXPECT_GE(reflectance[c], 0.0f) << name;
+                EXPECT_LE(reflectance[c], 1.0f) << name;
+            }
+        }
+    }
 }
 
 }  // namespace
