@@ -141,6 +141,10 @@ bool sampleVertexDirection(VertexSampler directionSampler, BsdfParams params, Sh
     result.etaScale = 1.0f;
     const bool useGuide = kGuided && directionSampler.guided && uComponent >= directionSampler.deltaProbability &&
                           uGuideSelect >= directionSampler.alpha;
+    // The direction and p_bsdf(wi), from the BSDF's sample or from the guide; the density of
+    // Eq. 3 is formed once below (one mixture evaluation in the kernel, not one per branch).
+    float bsdfDensity = 0.0f;
+    bool specular = false;
     if (!useGuide) {
         BsdfSample bsdf;
         if (!pgBsdfSample(params, woLocal, uComponent, uBsdf, bsdf)) return false;
@@ -149,32 +153,27 @@ bool sampleVertexDirection(VertexSampler directionSampler, BsdfParams params, Sh
         result.f = bsdf.f;
         result.flags = bsdf.flags;
         result.etaScale = bsdf.etaScale;
-        if ((bsdf.flags & PG_BSDF_SPECULAR) != 0u || !kGuided || !directionSampler.guided) {
-            result.pdf = bsdf.pdf;
-        } else {
-            // bsdf.pdf is p_bsdf(wi); add the guide's share of Eq. 3.
-            result.pdf = directionSampler.alpha * bsdf.pdf + (1.0f - directionSampler.alpha) *
-                                                        (1.0f - directionSampler.deltaProbability) *
-                                                        pgMixturePdf(result.wi);
+        bsdfDensity = bsdf.pdf;
+        specular = (bsdf.flags & PG_BSDF_SPECULAR) != 0u;
+    } else {
+        const vec3 wi = pgSampleMixture(uGuide);
+        if (!pgIsFiniteVec3(wi)) return false;
+        result.wi = wi;
+        result.wiLocal = pgShadingFrameToLocal(shadingFrame, wi);
+        result.fromGuide = true;
+        result.f = pgBsdfEvalPdf(params, woLocal, result.wiLocal, bsdfDensity);
+        // A direction on the far side of a reflection-only surface stays a (zero-valued)
+        // reflection.
+        const bool transmission = result.wiLocal.z * woLocal.z < 0.0f && !pgBsdfReflectionOnly(params);
+        result.flags = (transmission ? PG_BSDF_TRANSMISSION : PG_BSDF_REFLECTION) |
+                       (pgBsdfFlags(params) & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY));
+        if (transmission && params.type == PG_MATERIAL_ROUGH_DIELECTRIC) {
+            const float etap = woLocal.z > 0.0f ? params.eta1 : 1.0f / params.eta1;
+            result.etaScale = etap * etap;
         }
-        return result.pdf > 0.0f && pgIsFinite(result.pdf);
     }
-    const vec3 wi = pgSampleMixture(uGuide);
-    if (!pgIsFiniteVec3(wi)) return false;
-    result.wi = wi;
-    result.wiLocal = pgShadingFrameToLocal(shadingFrame, wi);
-    result.fromGuide = true;
-    float bsdfDensity = 0.0f;
-    result.f = pgBsdfEvalPdf(params, woLocal, result.wiLocal, bsdfDensity);
-    result.pdf = vertexPdf(directionSampler, bsdfDensity, result.wi);
-    // A direction on the far side of a reflection-only surface stays a (zero-valued) reflection.
-    const bool transmission = result.wiLocal.z * woLocal.z < 0.0f && !pgBsdfReflectionOnly(params);
-    result.flags = (transmission ? PG_BSDF_TRANSMISSION : PG_BSDF_REFLECTION) |
-                   (pgBsdfFlags(params) & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY));
-    if (transmission && params.type == PG_MATERIAL_ROUGH_DIELECTRIC) {
-        const float etap = woLocal.z > 0.0f ? params.eta1 : 1.0f / params.eta1;
-        result.etaScale = etap * etap;
-    }
+    // A delta component keeps its discrete probability; else Eq. 3 (vertexPdf).
+    result.pdf = specular ? bsdfDensity : vertexPdf(directionSampler, bsdfDensity, result.wi);
     return result.pdf > 0.0f && pgIsFinite(result.pdf);
 }
 

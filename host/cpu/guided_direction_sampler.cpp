@@ -100,13 +100,10 @@ bool VertexDirectionSampler::sample(const VertexDirectionRandom& random,
         out->flags = bsdf.flags;
         out->etaScale = bsdf.etaScale;
         out->fromGuide = false;
-        if ((bsdf.flags & BsdfFlags::Specular) != 0 || distribution_ == nullptr) {
-            out->pdf = bsdf.pdf;
-        } else {
-            // bsdf.pdf is bsdfPdf(wi); add the guide's share of Eq. 3.
-            out->pdf = alpha_ * bsdf.pdf +
-                       (1.0f - alpha_) * (1.0f - deltaProbability_) * distribution_->pdf(out->wi);
-        }
+        // bsdf.pdf is bsdfPdf(wi): Eq. 3 adds the guide's share, a delta component keeps its
+        // discrete probability.
+        out->pdf = (bsdf.flags & BsdfFlags::Specular) != 0 ? bsdf.pdf
+                                                           : pdfWithBsdfDensity(out->wi, bsdf.pdf);
         return out->pdf > 0.0f && std::isfinite(out->pdf);
     }
 

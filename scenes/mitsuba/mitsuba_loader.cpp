@@ -4,6 +4,7 @@
 #include "scenes/mitsuba/mitsuba_loader.h"
 
 #include <exception>
+#include <memory>
 
 #include "scenes/mitsuba/bsdf_builder.h"
 #include "scenes/mitsuba/build_context.h"
@@ -60,18 +61,22 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
     // or texture with an unknown type or a bad parameter makes it refuse the scene: ours are
     // built too (into a scratch scene: the render carries none of them) and their errors stop
     // the load; their warnings are kept.
+    // (One scratch context for all of them: ids indexed and images read once.)
+    Scene scratch;
+    MitsubaLoadOptions scratchOptions = options;
+    scratchOptions.warningCallback = nullptr;
+    std::unique_ptr<BuildContext> scratchContext;
     for (const XmlNode* declaration : declarations) {
         bool used = context.referencedNodes.count(declaration) ||
                     context.materialsByNode.count(declaration) ||
                     context.texturesByNode.count(declaration);
         if (used) continue;
-        Scene scratch;
-        MitsubaLoadOptions scratchOptions = options;
-        scratchOptions.warningCallback = nullptr;
-        BuildContext scratchContext(scratch, document, scratchOptions);
-        if (declaration->tag == "bsdf") mitsuba::buildMaterial(scratchContext, *declaration);
-        else mitsuba::buildTexture(scratchContext, *declaration);
-        for (const std::string& warning : scratch.warnings) context.warn(warning);
+        if (!scratchContext)
+            scratchContext = std::make_unique<BuildContext>(scratch, document, scratchOptions);
+        const size_t firstWarning = scratch.warnings.size();
+        if (declaration->tag == "bsdf") mitsuba::buildMaterial(*scratchContext, *declaration);
+        else mitsuba::buildTexture(*scratchContext, *declaration);
+        for (size_t w = firstWarning; w < scratch.warnings.size(); ++w) context.warn(scratch.warnings[w]);
         context.warn(declaration->describe() + ": declared but never used (ignored)");
     }
     validateScene(scene);

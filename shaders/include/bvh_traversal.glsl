@@ -362,42 +362,40 @@ bool pgTrace(vec3 origin, vec3 direction, float tMin, float tMax, bool anyHit, o
             if (entry == kPgBvhTraversalDone) break;
             const uint code = entry >> PG_BVH_INDEX_BITS;
             const uint index = entry & PG_BVH_INDEX_MASK;
-            {
-                for (uint k = 0u; k < code; ++k) {
-                    const uint slot = index + k;
-                    float low, high;
-                    uint triangle;
-                    const uint outcome = pgBvhPlainTest(slot, origin, direction, directionL1, tMin,
-                                                        bestHigh, low, high, triangle);
-                    uint toDefer = PG_BVH_NO_TRIANGLE;
-                    if (outcome == PG_BVH_TEST_HIT) {
-                        if (anyHit) {
-                            hit.t = 0.5f * (low + high);
-                            hit.triangle = triangle;
-                            return true;
-                        }
-                        // Brackets that overlap: Embree's arithmetic orders the two later.
-                        if (bestSlot != PG_BVH_NO_TRIANGLE && !(high < bestLow))
-                            toDefer = high < bestHigh ? bestSlot : slot;
-                        if (high < bestHigh) {
-                            bestSlot = slot;
-                            bestLow = low;
-                            bestHigh = high;
-                        }
-                    } else if (outcome == PG_BVH_TEST_UNCERTAIN) {
-                        toDefer = slot;
+            for (uint k = 0u; k < code; ++k) {
+                const uint slot = index + k;
+                float low, high;
+                uint triangle;
+                const uint outcome = pgBvhPlainTest(slot, origin, direction, directionL1, tMin,
+                                                    bestHigh, low, high, triangle);
+                uint toDefer = PG_BVH_NO_TRIANGLE;
+                if (outcome == PG_BVH_TEST_HIT) {
+                    if (anyHit) {
+                        hit.t = 0.5f * (low + high);
+                        hit.triangle = triangle;
+                        return true;
                     }
-                    if (toDefer != PG_BVH_NO_TRIANGLE && toDefer >= firstDeferrableSlot) {
-                        // Keep the smallest slots, sorted: the largest falls out to a later pass.
-                        uint carry = toDefer;
-                        for (int i = 0; i < PG_BVH_DEFERRED; ++i) {
-                            const uint smaller = min(deferred[i], carry);
-                            carry = max(deferred[i], carry);
-                            deferred[i] = smaller;
-                        }
-                        deferredCount = min(deferredCount + 1u, uint(PG_BVH_DEFERRED));
-                        if (carry != PG_BVH_NO_TRIANGLE) anotherPass = true;
+                    // Brackets that overlap: Embree's arithmetic orders the two later.
+                    if (bestSlot != PG_BVH_NO_TRIANGLE && !(high < bestLow))
+                        toDefer = high < bestHigh ? bestSlot : slot;
+                    if (high < bestHigh) {
+                        bestSlot = slot;
+                        bestLow = low;
+                        bestHigh = high;
                     }
+                } else if (outcome == PG_BVH_TEST_UNCERTAIN) {
+                    toDefer = slot;
+                }
+                if (toDefer != PG_BVH_NO_TRIANGLE && toDefer >= firstDeferrableSlot) {
+                    // Keep the smallest slots, sorted: the largest falls out to a later pass.
+                    uint carry = toDefer;
+                    for (int i = 0; i < PG_BVH_DEFERRED; ++i) {
+                        const uint smaller = min(deferred[i], carry);
+                        carry = max(deferred[i], carry);
+                        deferred[i] = smaller;
+                    }
+                    deferredCount = min(deferredCount + 1u, uint(PG_BVH_DEFERRED));
+                    if (carry != PG_BVH_NO_TRIANGLE) anotherPass = true;
                 }
             }
             if (stackSize == 0u) break;

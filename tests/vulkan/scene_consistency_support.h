@@ -19,6 +19,7 @@
 #include "host/vulkan/compute_pipeline.h"
 #include "host/vulkan/device_scene.h"
 #include "scenes/scene.h"
+#include "tests/vulkan/vulkan_test_support.h"
 
 namespace pg::vk {
 class DeviceSceneBuffers;
@@ -77,6 +78,20 @@ private:
                   uint32_t count, const std::vector<vk::SpecializationConstant>& specialization);
     vk::VulkanContext& context_;
     std::map<std::string, std::unique_ptr<vk::ComputePipeline>> pipelines_;
+};
+
+// A test on the shared validated context whose SceneShaderRunner (and so its compiled
+// pipelines) lives for the whole test suite.
+class SceneShaderTest : public vk::test::VulkanTest {
+protected:
+    static void TearDownTestSuite() { runner_.reset(); }
+    SceneShaderRunner& runner() {
+        if (!runner_) runner_ = std::make_unique<SceneShaderRunner>(context());
+        return *runner_;
+    }
+
+private:
+    static inline std::unique_ptr<SceneShaderRunner> runner_;
 };
 
 // The largest relative difference seen, and where.

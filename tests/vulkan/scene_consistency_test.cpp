@@ -25,17 +25,7 @@ namespace {
 
 using namespace pg_shared;
 
-class SceneConsistencyTest : public vk::test::VulkanTest {
-protected:
-    static void TearDownTestSuite() { runner_.reset(); }
-    SceneShaderRunner& runner() {
-        if (!runner_) runner_ = std::make_unique<SceneShaderRunner>(context());
-        return *runner_;
-    }
-
-private:
-    static inline std::unique_ptr<SceneShaderRunner> runner_;
-};
+class SceneConsistencyTest : public SceneShaderTest {};
 
 bool sameBits(const glm::vec3& a, const glm::vec3& b) {
     return std::bit_cast<glm::uvec3>(a) == std::bit_cast<glm::uvec3>(b);

@@ -22,17 +22,7 @@ namespace {
 
 using namespace pg_shared;
 
-class SceneLightConsistencyTest : public vk::test::VulkanTest {
-protected:
-    static void TearDownTestSuite() { runner_.reset(); }
-    SceneShaderRunner& runner() {
-        if (!runner_) runner_ = std::make_unique<SceneShaderRunner>(context());
-        return *runner_;
-    }
-
-private:
-    static inline std::unique_ptr<SceneShaderRunner> runner_;
-};
+class SceneLightConsistencyTest : public SceneShaderTest {};
 
 const char* lightTypeName(EmitterType type) {
     static const char* const kNames[] = {"area", "point", "spot", "constant", "envmap", "directional"};
