@@ -188,8 +188,10 @@ struct FileCloser {
 
 }  // namespace
 
-std::vector<uint8_t> serializeField(const Field& field) {
+std::vector<uint8_t> serializeField(const Field& field, const std::string& provenance) {
     ByteWriter payload;
+    payload.put(static_cast<uint32_t>(provenance.size()));
+    payload.bytes.insert(payload.bytes.end(), provenance.begin(), provenance.end());
     putConfig(payload, field.config());
     payload.putBounds(field.sceneBounds());
     const Field::PersistentState state = field.persistentState();
@@ -231,7 +233,8 @@ std::vector<uint8_t> serializeField(const Field& field) {
     return std::move(file.bytes);
 }
 
-Field deserializeField(std::span<const uint8_t> bytes, const std::string& sourceName) {
+Field deserializeField(std::span<const uint8_t> bytes, const std::string& sourceName,
+                       std::string* provenance) {
     auto fail = [&](const std::string& what) -> void {
         throw FieldFileError(sourceName + ": " + what);
     };
@@ -245,9 +248,9 @@ Field deserializeField(std::span<const uint8_t> bytes, const std::string& source
     std::memcpy(&version, bytes.data() + 8, 4);
     std::memcpy(&payloadSize, bytes.data() + 16, 8);
     std::memcpy(&checksum, bytes.data() + 24, 8);
-    if (version != kFieldFileVersion)
+    if (version != 1 && version != kFieldFileVersion)
         fail("format version " + std::to_string(version) + " is not supported (this build reads " +
-             std::to_string(kFieldFileVersion) + ")");
+             "1 to " + std::to_string(kFieldFileVersion) + ")");
     const uint64_t available = bytes.size() - kFileHeaderBytes;
     if (payloadSize > available)
         fail("truncated: the header declares " + std::to_string(payloadSize) +
@@ -258,6 +261,14 @@ Field deserializeField(std::span<const uint8_t> bytes, const std::string& source
     if (fnv1a64(payload) != checksum) fail("checksum mismatch (the file is corrupted)");
 
     ByteReader in(payload, sourceName);
+    std::string provenanceText;
+    if (version >= 2) {
+        const uint32_t length = in.get<uint32_t>("provenance length");
+        if (length > payload.size() - in.offset()) in.fail("truncated provenance");
+        provenanceText.assign(reinterpret_cast<const char*>(payload.data() + in.offset()), length);
+        in.offset() += length;
+    }
+    if (provenance) *provenance = provenanceText;
     const FieldConfig config = getConfig(in);
     const PositionBounds sceneBounds = in.getBounds("scene bounds");
     Field::PersistentState state;
@@ -305,8 +316,8 @@ Field deserializeField(std::span<const uint8_t> bytes, const std::string& source
     }
 }
 
-void saveField(const Field& field, const std::string& path) {
-    const std::vector<uint8_t> bytes = serializeField(field);
+void saveField(const Field& field, const std::string& path, const std::string& provenance) {
+    const std::vector<uint8_t> bytes = serializeField(field, provenance);
     std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
     if (!file) throw FieldFileError(path + ": cannot open for writing (" + std::strerror(errno) + ")");
     if (std::fwrite(bytes.data(), 1, bytes.size(), file.get()) != bytes.size())
@@ -314,7 +325,7 @@ void saveField(const Field& field, const std::string& path) {
     if (std::fclose(file.release()) != 0) throw FieldFileError(path + ": close failed");
 }
 
-Field loadField(const std::string& path, int threadsOverride) {
+Field loadField(const std::string& path, int threadsOverride, std::string* provenance) {
     std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
     if (!file) throw FieldFileError(path + ": cannot open (" + std::strerror(errno) + ")");
     std::vector<uint8_t> bytes;
@@ -323,9 +334,9 @@ Field loadField(const std::string& path, int threadsOverride) {
     while ((read = std::fread(chunk, 1, sizeof(chunk), file.get())) > 0)
         bytes.insert(bytes.end(), chunk, chunk + read);
     if (std::ferror(file.get())) throw FieldFileError(path + ": read error");
-    if (threadsOverride < 0) return deserializeField(bytes, path);
+    if (threadsOverride < 0) return deserializeField(bytes, path, provenance);
     // Rebuild with another thread count (it never changes results).
-    Field field = deserializeField(bytes, path);
+    Field field = deserializeField(bytes, path, provenance);
     if (field.config().threads == threadsOverride) return field;
     FieldConfig config = field.config();
     config.threads = threadsOverride;

@@ -7,9 +7,13 @@
 //         12   uint32   reserved, 0
 //         16   uint64   payload size in bytes
 //         24   uint64   FNV-1a 64 checksum of the payload
-//         32   payload: configuration, scene bounds, counters, kd-tree nodes, regions (cell,
+//         32   payload: (version 2) uint32 byte count + that many bytes of provenance text,
+//                       then configuration, scene bounds, counters, kd-tree nodes, regions (cell,
 //                       position statistics, fit state via serializeRegionState), kept and queued
-//                       samples.
+//                       samples. Version 1 files (no provenance) are still read.
+// The provenance is text the caller attaches and gets back unchanged (the renderer stores the
+// scene and settings the field was trained for, host/render_fingerprint.h); the library does
+// not interpret it.
 // A file that is not a field file, has another version, is truncated, has trailing bytes or a
 // wrong checksum is rejected with FieldFileError naming the file and the problem.
 #pragma once
@@ -30,20 +34,23 @@ public:
 };
 
 constexpr char kFieldFileMagic[9] = "PGFIELD\x01";
-constexpr uint32_t kFieldFileVersion = 1;
+constexpr uint32_t kFieldFileVersion = 2;
 
 // The complete file image of `field`.
-std::vector<uint8_t> serializeField(const Field& field);
+std::vector<uint8_t> serializeField(const Field& field, const std::string& provenance = {});
 
 // Rebuilds a field from a file image. `sourceName` names the data in error messages.
 // Throws FieldFileError on any problem.
-Field deserializeField(std::span<const uint8_t> bytes, const std::string& sourceName);
+// `provenance` (optional) receives the provenance text (empty for version 1 files).
+Field deserializeField(std::span<const uint8_t> bytes, const std::string& sourceName,
+                       std::string* provenance = nullptr);
 
 // Writes `field` to `path`. Throws FieldFileError if the file cannot be written.
-void saveField(const Field& field, const std::string& path);
+void saveField(const Field& field, const std::string& path, const std::string& provenance = {});
 
 // Reads a field from `path`. Throws FieldFileError (file named) on any problem.
 // threadsOverride >= 0 replaces the saved thread count (it never changes results).
-Field loadField(const std::string& path, int threadsOverride = -1);
+Field loadField(const std::string& path, int threadsOverride = -1,
+                std::string* provenance = nullptr);
 
 }  // namespace guiding
