@@ -73,65 +73,43 @@ float sampleFilter1D(FilterType type, float radius, float gaussianStddev, float 
 }
 
 FilmAccumulator::FilmAccumulator(int width, int height, bool variance, bool albedo, bool normal)
-    : width_(width), height_(height) {
-    const size_t pixels = size_t(width) * size_t(height);
-    colorMean_.assign(pixels, glm::dvec3(0.0));
-    if (variance) colorM2_.assign(pixels, glm::dvec3(0.0));
-    if (albedo) albedoMean_.assign(pixels, glm::dvec3(0.0));
-    if (normal) normalMean_.assign(pixels, glm::dvec3(0.0));
-}
+    : sums_(FilmSums::zero(width, height, variance, albedo, normal)) {}
 
 FilmPass FilmAccumulator::makePass() const {
     FilmPass pass;
-    const size_t pixels = colorMean_.size();
+    const size_t pixels = sums_.pixelCount();
     pass.color.assign(pixels, glm::vec3(0.0f));
-    if (!albedoMean_.empty()) pass.albedo.assign(pixels, glm::vec3(0.0f));
-    if (!normalMean_.empty()) pass.normal.assign(pixels, glm::vec3(0.0f));
+    if (!sums_.albedo.empty()) pass.albedo.assign(pixels, glm::vec3(0.0f));
+    if (!sums_.normal.empty()) pass.normal.assign(pixels, glm::vec3(0.0f));
     return pass;
 }
 
 void FilmAccumulator::addPass(const FilmPass& pass) {
-    ++passes_;
-    const double invCount = 1.0 / double(passes_);
-    for (size_t i = 0; i < colorMean_.size(); ++i) {
-        // Welford's update: numerically stable running mean and sum of squared deviations.
-        const glm::dvec3 value(pass.color[i]);
-        const glm::dvec3 delta = value - colorMean_[i];
-        colorMean_[i] += delta * invCount;
-        if (!colorM2_.empty()) colorM2_[i] += delta * (value - colorMean_[i]);
+    ++sums_.passes;
+    const bool squares = !sums_.colorSquares.empty();
+    for (size_t i = 0; i < pass.color.size(); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            pg_shared::pgExactSumAdd(sums_.color[3 * i + size_t(c)], pass.color[i][c]);
+            if (squares) pg_shared::pgExactSumAddSquare(sums_.colorSquares[3 * i + size_t(c)],
+                                                        pass.color[i][c]);
+        }
     }
-    for (size_t i = 0; i < albedoMean_.size(); ++i) {
-        albedoMean_[i] += (glm::dvec3(pass.albedo[i]) - albedoMean_[i]) * invCount;
+    for (size_t i = 0; i < pass.albedo.size(); ++i) {
+        for (int c = 0; c < 3; ++c)
+            pg_shared::pgExactSumAdd(sums_.albedo[3 * i + size_t(c)], pass.albedo[i][c]);
     }
-    for (size_t i = 0; i < normalMean_.size(); ++i) {
-        normalMean_[i] += (glm::dvec3(pass.normal[i]) - normalMean_[i]) * invCount;
+    for (size_t i = 0; i < pass.normal.size(); ++i) {
+        for (int c = 0; c < 3; ++c)
+            pg_shared::pgExactSumAdd(sums_.normal[3 * i + size_t(c)], pass.normal[i][c]);
     }
 }
 
-namespace {
-std::vector<float> flatten(const std::vector<glm::dvec3>& values) {
-    std::vector<float> out(3 * values.size());
-    for (size_t i = 0; i < values.size(); ++i) {
-        for (int c = 0; c < 3; ++c) out[3 * i + size_t(c)] = float(values[i][c]);
-    }
-    return out;
-}
-}  // namespace
-
-std::vector<float> FilmAccumulator::colorMean() const { return flatten(colorMean_); }
+std::vector<float> FilmAccumulator::colorMean() const { return filmImageFromSums(sums_).color; }
 
 std::vector<float> FilmAccumulator::varianceOfMean() const {
-    std::vector<float> out(3 * colorMean_.size(), 0.0f);
-    if (colorM2_.empty() || passes_ < 2) return out;
-    const double n = double(passes_);
-    for (size_t i = 0; i < colorM2_.size(); ++i) {
-        for (int c = 0; c < 3; ++c) out[3 * i + size_t(c)] = float(colorM2_[i][c] / ((n - 1.0) * n));
-    }
-    return out;
+    if (sums_.colorSquares.empty()) return std::vector<float>(sums_.color.size(), 0.0f);
+    return filmImageFromSums(sums_).variance;
 }
-
-std::vector<float> FilmAccumulator::albedoMean() const { return flatten(albedoMean_); }
-std::vector<float> FilmAccumulator::normalMean() const { return flatten(normalMean_); }
 
 FilterSampler::FilterSampler(const Film& film)
     : type_(film.filter), radius_(film.filterRadius), stddev_(film.gaussianStddev) {

@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include "host/film_sums.h"
 #include "scenes/scene.h"
 
 namespace pg {
@@ -57,35 +58,29 @@ struct FilmPass {
     std::vector<glm::vec3> normal;  // empty unless requested
 };
 
-// Running per-pixel statistics over whole passes: the mean (and Welford's M2 for the sample
-// variance) in double precision, in pass order, so results are independent of threading.
+// Per-pixel exact sums over whole passes (film_sums.h): the image does not depend on the order
+// passes are added in, on threading, or on whether the passes were rendered in one process.
 class FilmAccumulator {
 public:
     FilmAccumulator(int width, int height, bool variance, bool albedo, bool normal);
 
     // A FilmPass with the right buffer sizes.
     FilmPass makePass() const;
-    // Adds one completed pass (one sample for every pixel).
+    // Adds one completed pass (one sample for every pixel; finite values).
     void addPass(const FilmPass& pass);
 
-    int width() const { return width_; }
-    int height() const { return height_; }
-    int passes() const { return passes_; }
+    int width() const { return sums_.width; }
+    int height() const { return sums_.height; }
+    int passes() const { return int(sums_.passes); }
+    const FilmSums& sums() const { return sums_; }
 
     // Mean of the samples per pixel (3 * w * h floats, rows top to bottom).
     std::vector<float> colorMean() const;
-    // Variance of each pixel's mean: M2 / (n - 1) / n per channel (0 while n < 2).
+    // Variance of each pixel's mean, (S2 - S1^2 / n) / ((n - 1) n) per channel (0 while n < 2).
     std::vector<float> varianceOfMean() const;
-    std::vector<float> albedoMean() const;
-    std::vector<float> normalMean() const;
 
 private:
-    int width_, height_;
-    int passes_ = 0;
-    std::vector<glm::dvec3> colorMean_;
-    std::vector<glm::dvec3> colorM2_;
-    std::vector<glm::dvec3> albedoMean_;
-    std::vector<glm::dvec3> normalMean_;
+    FilmSums sums_;
 };
 
 }  // namespace pg

@@ -18,6 +18,7 @@
 
 #include "guiding/field.h"
 #include "guiding/training_sample.h"
+#include "host/film_sums.h"
 #include "host/guiding_options.h"
 #include "host/recorded_ray.h"
 #include "host/render_options.h"
@@ -95,15 +96,6 @@ struct GuidingSetup {
     float bsdfSelectionProbability = 0.5f;  // alpha of Eq. 3
 };
 
-// The film layers of everything added so far.
-struct FilmImage {
-    int passes = 0;
-    std::vector<float> color;     // mean, 3 * w * h, rows top to bottom
-    std::vector<float> variance;  // variance of the mean per channel (if the film keeps it)
-    std::vector<float> albedo;    // first-hit albedo mean (if kept)
-    std::vector<float> normal;    // first-hit shading-normal mean (if kept)
-};
-
 class RenderBackend {
 public:
     virtual ~RenderBackend() = default;
@@ -139,8 +131,8 @@ public:
     }
     virtual FrameResult finishFrame() { return std::move(pendingResult_); }
 
-    // The film of all non-training passes so far.
-    virtual FilmImage readFilm() = 0;
+    // The film of all non-training passes so far: its exact sums (film_sums.h).
+    virtual FilmSums readFilm() = 0;
 
 private:
     FrameResult pendingResult_;  // the synchronous default of beginFrame / finishFrame

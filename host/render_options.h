@@ -6,11 +6,13 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "guiding/vmm_simd_level.h"
+#include "host/film_sums.h"
 #include "host/guiding_options.h"
 #include "host/recorded_ray.h"
 #include "scenes/scene.h"
@@ -67,6 +69,22 @@ struct RenderOptions {
     // for raw traversal throughput. CPU path only.
     std::vector<RecordedRay>* recordedRays = nullptr;
     size_t maxRecordedRays = size_t(1) << 22;
+    // A shard of the image (render --sample-range A:B): render only the image's passes
+    // sampleRangeBegin .. sampleRangeEnd - 1 (instead of 0 .. spp - 1), so that renders of
+    // disjoint ranges merge exactly into the image of all of them (film_sums.h). Unset when
+    // sampleRangeEnd < 0. Not with a time limit.
+    int sampleRangeBegin = 0;
+    int sampleRangeEnd = -1;
+    // A field trained before (render --load-field; guiding.enabled must be set): training is
+    // skipped and the image is rendered with this field, its passes starting at sample index
+    // loadedFieldTrainingPasses, as in the run that trained it, so the image is the same as if
+    // this render had trained the field itself.
+    std::shared_ptr<const guiding::Field> loadedField;
+    int loadedFieldTrainingPasses = 0;
+    // Called once, from the calling thread, when training has finished (before the image's
+    // passes), with the trained field (render --save-field). With it set and guiding on, 0
+    // samples per pixel is allowed: train only.
+    std::function<void(const guiding::Field&)> onFieldTrained;
     // Path guiding (guiding_options.h): off by default. Training passes use sample indices
     // 0..trainingSamplesPerPixel-1 and the render passes the ones after, so a guided render
     // never reuses a training path's random numbers.
@@ -102,6 +120,9 @@ struct RenderResult {
     std::vector<float> variance;     // 3 * w * h: sample variance of the pixel estimate (if asked)
     std::vector<float> albedo;       // 3 * w * h (if asked)
     std::vector<float> normal;       // 3 * w * h (if asked)
+    // The film's exact sums (film_sums.h): what the layers above are computed from, and what a
+    // shard of a render (RenderOptions::sampleRange) hands to the merge.
+    FilmSums filmSums;
     RenderStats stats;
 };
 

@@ -30,7 +30,11 @@ bool timeOnly(const RenderOptions& options) {
     return options.timeLimitSeconds > 0.0 && options.samplesPerPixel < 0;
 }
 
+bool hasSampleRange(const RenderOptions& options) { return options.sampleRangeEnd >= 0; }
+
+// Passes of the image this render adds to its film.
 int targetSamplesPerPixel(const Scene& scene, const RenderOptions& options) {
+    if (hasSampleRange(options)) return options.sampleRangeEnd - options.sampleRangeBegin;
     if (timeOnly(options)) return INT_MAX;
     return options.samplesPerPixel >= 0 ? options.samplesPerPixel
                                         : scene.settings.samplesPerPixel;
@@ -75,8 +79,26 @@ IntegratorSettings resolveIntegratorSettings(const Scene& scene, const RenderOpt
 }
 
 void checkRenderOptions(const Scene& scene, const RenderOptions& options) {
+    if (hasSampleRange(options)) {
+        if (options.sampleRangeBegin < 0 || options.sampleRangeEnd <= options.sampleRangeBegin) {
+            throw std::runtime_error("renderScene: sample range " +
+                                     std::to_string(options.sampleRangeBegin) + ":" +
+                                     std::to_string(options.sampleRangeEnd) +
+                                     " is empty or negative (want 0 <= A < B)");
+        }
+        if (options.timeLimitSeconds > 0.0)
+            throw std::runtime_error("renderScene: a sample range and a time limit exclude each "
+                                     "other (a shard renders exactly its range)");
+    }
+    if (options.loadedField && !options.guiding.enabled)
+        throw std::runtime_error("renderScene: a loaded guiding field needs guiding enabled");
+    if (options.loadedField && options.loadedFieldTrainingPasses < 0)
+        throw std::runtime_error("renderScene: the loaded field's training passes are negative");
     const int samplesPerPixel = targetSamplesPerPixel(scene, options);
-    if (samplesPerPixel < 1) {
+    const bool trainOnly = samplesPerPixel == 0 && options.guiding.enabled &&
+                           options.onFieldTrained && !options.loadedField &&
+                           !hasSampleRange(options);
+    if (samplesPerPixel < 1 && !trainOnly) {
         throw std::runtime_error("renderScene: samples per pixel must be >= 1 (got " +
                                  std::to_string(samplesPerPixel) + ")");
     }
@@ -109,7 +131,22 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
 
     // --- Training (guiding on): iterations of samplesPerIteration passes, one update each. ---
     std::unique_ptr<guiding::Field> field;
-    if (guidingOptions.enabled) {
+    if (guidingOptions.enabled && options.loadedField) {
+        // Rendering with a field trained before: no training; the image's passes start where
+        // they started in the run that trained it.
+        guidingStats.enabled = true;
+        guidingStats.bsdfSelectionProbability = guidingOptions.resolvedBsdfSelectionProbability();
+        GuidingSetup setup;
+        setup.field = options.loadedField.get();
+        setup.product = guidingOptions.product;
+        setup.bsdfSelectionProbability = guidingStats.bsdfSelectionProbability;
+        const auto uploadStart = std::chrono::steady_clock::now();
+        backend.setGuiding(setup);
+        guidingStats.uploadSeconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - uploadStart).count();
+        summarizeField(*options.loadedField, &guidingStats);
+        nextSampleIndex = uint32_t(options.loadedFieldTrainingPasses);
+    } else if (guidingOptions.enabled) {
         guiding::FieldConfig fieldConfig = guidingOptions.field;
         fieldConfig.threads = threadCount;
         fieldConfig.seed = settings.seed ^ fieldConfig.seed;
@@ -230,6 +267,7 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
         }
         guidingStats.trainingSeconds = elapsedSeconds();
         summarizeField(*field, &guidingStats);
+        if (options.onFieldTrained && !stats.cancelled) options.onFieldTrained(*field);
         // The render phase counts its own guided vertices.
         total.guidableVertices = 0;
         total.guidedVertices = 0;
@@ -246,7 +284,8 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
             break;
         }
         FrameRequest request;
-        request.firstSampleIndex = nextSampleIndex + uint32_t(rendered);
+        request.firstSampleIndex =
+            nextSampleIndex + uint32_t(options.sampleRangeBegin) + uint32_t(rendered);
         request.passCount = std::min(samplesPerPixel - rendered, backend.maxPassesPerFrame(false));
         request.guided = guidingOptions.enabled;
         if (recordRays) {
@@ -276,7 +315,8 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
     guidingStats.guidableVertices = total.guidableVertices;
     guidingStats.guidedVertices = total.guidedVertices;
 
-    FilmImage film = backend.readFilm();
+    result.filmSums = backend.readFilm();
+    FilmImage film = filmImageFromSums(result.filmSums);
     result.color.width = settings.width;
     result.color.height = settings.height;
     result.color.rgb = std::move(film.color);

@@ -41,6 +41,7 @@ layout(constant_id = PG_PATH_TRACE_MIXTURE_CAPACITY_ID) const uint kMixtureCapac
 #include "shaders/shared/bsdf/dispatch.h"
 #include "shaders/include/guiding_field.glsl"
 #include "shaders/shared/guided_vertex_shared.h"
+#include "shaders/shared/exact_sum_shared.h"
 
 layout(local_size_x_id = PG_PATH_TRACE_WORKGROUP_SIZE_ID,
        local_size_x = PG_PATH_TRACE_WORKGROUP_SIZE) in;
@@ -52,14 +53,18 @@ layout(constant_id = PG_PATH_TRACE_PRODUCT_ID) const uint kGuidingProduct = PG_G
 layout(set = 0, binding = PG_BINDING_FRAME_PARAMS, scalar) uniform FrameParamsBlock {
     FrameParams frame;
 };
+// The film's exact sums (exact_sum_shared.h), three per pixel.
 layout(set = 0, binding = PG_BINDING_FILM_COLOR, scalar) buffer FilmColorBlock {
-    FilmColorPixel filmColor[];
+    PgExactSum filmColor[];
+};
+layout(set = 0, binding = PG_BINDING_FILM_SQUARES, scalar) buffer FilmSquaresBlock {
+    PgExactSum filmSquares[];
 };
 layout(set = 0, binding = PG_BINDING_FILM_ALBEDO, scalar) buffer FilmAlbedoBlock {
-    vec3 filmAlbedo[];
+    PgExactSum filmAlbedo[];
 };
 layout(set = 0, binding = PG_BINDING_FILM_NORMAL, scalar) buffer FilmNormalBlock {
-    vec3 filmNormal[];
+    PgExactSum filmNormal[];
 };
 layout(set = 0, binding = PG_BINDING_TRAINING_SAMPLES, scalar) writeonly buffer TrainingBlock {
     TrainingSampleRecord trainingRecords[];
@@ -557,13 +562,6 @@ void main() {
     const bool keepNormal = (frame.flags & PG_FRAME_KEEP_NORMAL) != 0u;
     const bool keepVariance = (frame.flags & PG_FRAME_KEEP_VARIANCE) != 0u;
 
-    FilmColorPixel color;
-    vec3 albedoMean = vec3(0.0f), normalMean = vec3(0.0f);
-    if (!kTraining) {
-        color = filmColor[pixelIndex];
-        if (keepAlbedo) albedoMean = filmAlbedo[pixelIndex];
-        if (keepNormal) normalMean = filmNormal[pixelIndex];
-    }
     // Mitsuba: max depth 0 renders nothing (no ray is traced).
     const bool tracing = frame.maxDepth != 0;
     uint pass = 0u;
@@ -601,23 +599,20 @@ void main() {
             radiance = vec3(0.0f);
         }
         if (!kTraining) {
-            // Welford's update in pass order (FilmAccumulator::addPass, there in double).
+            // The film's exact sums (FilmAccumulator::addPass): order-independent, so the same
+            // samples give the same bits however passes are split into frames or shards.
             const vec3 albedo = tracing ? pathAlbedo : vec3(0.0f);
             const vec3 normal = tracing ? pathNormal : vec3(0.0f);
-            const float invCount = 1.0f / float(frame.filmPasses + pass + 1u);
-            const vec3 delta = radiance - color.mean;
-            color.mean += delta * invCount;
-            if (keepVariance) color.m2 += delta * (radiance - color.mean);
-            if (keepAlbedo) albedoMean += (albedo - albedoMean) * invCount;
-            if (keepNormal) normalMean += (normal - normalMean) * invCount;
+            for (uint c = 0u; c < 3u; ++c) {
+                const uint slot = 3u * pixelIndex + c;
+                pgExactSumAdd(filmColor[slot], radiance[c]);
+                if (keepVariance) pgExactSumAddSquare(filmSquares[slot], radiance[c]);
+                if (keepAlbedo) pgExactSumAdd(filmAlbedo[slot], albedo[c]);
+                if (keepNormal) pgExactSumAdd(filmNormal[slot], normal[c]);
+            }
         }
         ++pass;
         if (tracing && pass < frame.passCount) startPath(pixelIndex, x, y, pass);
-    }
-    if (!kTraining) {
-        filmColor[pixelIndex] = color;
-        if (keepAlbedo) filmAlbedo[pixelIndex] = albedoMean;
-        if (keepNormal) filmNormal[pixelIndex] = normalMean;
     }
 
     PG_ADD_WIDE(raysLow, raysHigh, rayCount)

@@ -131,14 +131,6 @@ FrameResult CpuRenderBackend::renderFrame(const FrameRequest& request,
     return result;
 }
 
-FilmImage CpuRenderBackend::readFilm() {
-    FilmImage image;
-    image.passes = film_.passes();
-    image.color = film_.colorMean();
-    if (settings_.computeVariance) image.variance = film_.varianceOfMean();
-    if (settings_.computeAlbedo) image.albedo = film_.albedoMean();
-    if (settings_.computeNormal) image.normal = film_.normalMean();
-    return image;
-}
+FilmSums CpuRenderBackend::readFilm() { return film_.sums(); }
 
 }  // namespace pg

@@ -34,7 +34,7 @@ public:
     void setGuiding(const GuidingSetup& setup) override;
     FrameResult renderFrame(const FrameRequest& request,
                             const std::atomic<bool>* cancel) override;
-    FilmImage readFilm() override;
+    FilmSums readFilm() override;
 
 private:
     struct alignas(64) ThreadState {

@@ -136,6 +136,7 @@ void VulkanRenderBackend::createPipelines() {
     bindings.push_back({PG_BINDING_FILM_COLOR, DescriptorKind::StorageBuffer});
     bindings.push_back({PG_BINDING_FILM_ALBEDO, DescriptorKind::StorageBuffer});
     bindings.push_back({PG_BINDING_FILM_NORMAL, DescriptorKind::StorageBuffer});
+    bindings.push_back({PG_BINDING_FILM_SQUARES, DescriptorKind::StorageBuffer});
     bindings.push_back({PG_BINDING_TRAINING_SAMPLES, DescriptorKind::StorageBuffer});
     bindings.push_back({PG_BINDING_FRAME_COUNTERS, DescriptorKind::StorageBuffer});
 
@@ -201,6 +202,7 @@ DescriptorSet& VulkanRenderBackend::descriptorSet(Variant variant, int fieldInde
         set->bindBuffer(PG_BINDING_FILM_COLOR, film_->color());
         set->bindBuffer(PG_BINDING_FILM_ALBEDO, film_->albedo());
         set->bindBuffer(PG_BINDING_FILM_NORMAL, film_->normal());
+        set->bindBuffer(PG_BINDING_FILM_SQUARES, film_->squares());
         set->bindBuffer(PG_BINDING_TRAINING_SAMPLES, *trainingRecords_);
         set->bindBuffer(PG_BINDING_FRAME_COUNTERS, *counters_);
     }
@@ -311,7 +313,6 @@ void VulkanRenderBackend::beginFrame(const FrameRequest& request, const std::ato
     params.seedWord = foldSeed(settings_.seed);
     params.firstSampleIndex = request.firstSampleIndex;
     params.passCount = uint32_t(request.passCount);
-    params.filmPasses = uint32_t(film_->passes());
     params.maxDepth = settings_.maxDepth;
     params.russianRouletteDepth = uint32_t(std::max(settings_.russianRouletteDepth, 0));
     params.flags = (request.training ? PG_FRAME_TRAINING : 0u) | (guided ? PG_FRAME_GUIDED : 0u) |
@@ -394,6 +395,6 @@ FrameResult VulkanRenderBackend::renderFrame(const FrameRequest& request,
     return finishFrame();
 }
 
-FilmImage VulkanRenderBackend::readFilm() { return film_->read(); }
+FilmSums VulkanRenderBackend::readFilm() { return film_->read(); }
 
 }  // namespace pg::vk

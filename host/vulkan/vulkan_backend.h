@@ -101,7 +101,7 @@ public:
     bool supportsAsyncFrames() const override { return true; }
     void beginFrame(const FrameRequest& request, const std::atomic<bool>* cancel) override;
     FrameResult finishFrame() override;
-    FilmImage readFilm() override;
+    FilmSums readFilm() override;
 
     VulkanContext& context() { return *context_; }
     const std::vector<VulkanFrameTiming>& frameTimings() const { return timings_; }

@@ -18,11 +18,14 @@ using vec3 = glm::vec3;
 #endif
 
 #define PG_BINDING_FRAME_PARAMS 30      // uniform buffer: FrameParams
-#define PG_BINDING_FILM_COLOR 31        // storage: FilmColorPixel[width * height]
-#define PG_BINDING_FILM_ALBEDO 32       // storage: vec3[width * height] (mean), when kept
-#define PG_BINDING_FILM_NORMAL 33       // storage: vec3[width * height] (mean), when kept
+// The film: exact sums (shaders/shared/exact_sum_shared.h), PgExactSum[3 * width * height]
+// each (R, G, B of pixel i at 3 i .. 3 i + 2), the optional ones when kept.
+#define PG_BINDING_FILM_COLOR 31        // the samples
+#define PG_BINDING_FILM_ALBEDO 32       // first-hit albedo, when kept
+#define PG_BINDING_FILM_NORMAL 33       // first-hit shading normal, when kept
 #define PG_BINDING_TRAINING_SAMPLES 34  // storage: TrainingSampleRecord[trainingCapacity]
 #define PG_BINDING_FRAME_COUNTERS 35    // storage: FrameCounters (zeroed before every frame)
+#define PG_BINDING_FILM_SQUARES 36      // the samples' squares, when the variance is kept
 
 // Workgroup size of the megakernel (one invocation per pixel; multiple of 8 for lavapipe's
 // subgroups) and its specialization constant id.
@@ -44,7 +47,7 @@ using vec3 = glm::vec3;
 #define PG_FRAME_TRAINING 1u          // record training samples; do not touch the film
 #define PG_FRAME_GUIDED 2u            // guide with the uploaded field (valid regions only)
 #define PG_FRAME_RUSSIAN_ROULETTE 4u
-#define PG_FRAME_KEEP_VARIANCE 8u     // accumulate M2 of the color
+#define PG_FRAME_KEEP_VARIANCE 8u     // accumulate the squares of the color
 #define PG_FRAME_KEEP_ALBEDO 16u
 #define PG_FRAME_KEEP_NORMAL 32u
 
@@ -64,7 +67,7 @@ struct FrameParams {
     uint seedWord;               // pg::foldSeed(seed)
     uint firstSampleIndex;       // pass p of the frame uses sample index firstSampleIndex + p
     uint passCount;              // passes of this frame (each invocation renders them in order)
-    uint filmPasses;             // passes already in the film (Welford's n before this frame)
+    uint padding2;
     int maxDepth;                // Mitsuba semantics; -1 unbounded
     uint russianRouletteDepth;
     uint flags;                  // PG_FRAME_*
@@ -82,13 +85,6 @@ struct FrameParams {
 struct PathTracePush {
     uint firstPixel;  // this dispatch renders pixels firstPixel .. firstPixel + pixelCount - 1
     uint pixelCount;
-};
-
-// Running per-pixel statistics of the color over whole passes (Welford: mean and M2), in the
-// order of the passes, as host/film.h FilmAccumulator keeps them (there in double).
-struct FilmColorPixel {
-    vec3 mean;
-    vec3 m2;
 };
 
 // One training sample (guiding::TrainingSample) with the key that restores the CPU path's
@@ -126,8 +122,6 @@ static_assert(sizeof(FrameParams) == 64);
 static_assert(offsetof(FrameParams, maxDepth) == 24);
 static_assert(offsetof(FrameParams, bsdfSelectionProbability) == 48);
 static_assert(sizeof(PathTracePush) == 8);
-static_assert(sizeof(FilmColorPixel) == 24);
-static_assert(offsetof(FilmColorPixel, m2) == 12);
 static_assert(sizeof(TrainingSampleRecord) == 48);
 static_assert(offsetof(TrainingSampleRecord, pdf) == 24);
 static_assert(offsetof(TrainingSampleRecord, flags) == 36);

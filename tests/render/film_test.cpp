@@ -72,7 +72,7 @@ TEST(Film, GaussianWeightReachesZeroAtTheRadius) {
     EXPECT_EQ(filterWeight1D(FilterType::Tent, 1.0f, 0.5f, 0.5f), 0.5f);
 }
 
-TEST(Film, WelfordStatisticsMatchDirectComputation) {
+TEST(Film, ExactSumStatisticsMatchDirectComputation) {
     FilmAccumulator film(2, 1, true, true, false);
     const std::vector<float> values = {1.0f, 4.0f, 2.5f, 8.0f, 0.5f};
     for (float v : values) {
@@ -94,8 +94,9 @@ TEST(Film, WelfordStatisticsMatchDirectComputation) {
     EXPECT_NEAR(variance[0], m2 / (n - 1.0) / n, 1e-6);
     EXPECT_NEAR(variance[1], 4.0 * m2 / (n - 1.0) / n, 1e-5);
     EXPECT_EQ(variance[3], 0.0f);  // a constant pixel
-    EXPECT_NEAR(film.albedoMean()[0], 0.5f, 1e-7f);
-    EXPECT_TRUE(film.normalMean().empty());
+    const FilmImage image = filmImageFromSums(film.sums());
+    EXPECT_EQ(image.albedo[0], 0.5f);
+    EXPECT_TRUE(image.normal.empty());
 }
 
 }  // namespace

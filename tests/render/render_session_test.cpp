@@ -68,11 +68,12 @@ public:
         return result;
     }
 
-    FilmImage readFilm() override {
-        FilmImage image;
-        image.passes = renderPasses;
-        image.color.assign(3 * size_t(width) * size_t(height), 0.5f);
-        return image;
+    FilmSums readFilm() override {
+        FilmSums sums = FilmSums::zero(width, height, false, false, false);
+        sums.passes = uint32_t(renderPasses);
+        for (ExactSum& sum : sums.color)
+            for (int p = 0; p < renderPasses; ++p) pg_shared::pgExactSumAdd(sum, 0.5f);
+        return sums;
     }
 };
 

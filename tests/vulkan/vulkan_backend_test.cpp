@@ -11,9 +11,12 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "guiding/field_io.h"
 #include "host/cpu/cpu_backend.h"
 #include "host/render_session.h"
 #include "host/vulkan/vulkan_backend.h"
@@ -181,6 +184,48 @@ TEST_F(VulkanBackendTest, LayersAgreeAndFramesDoNotChangeTheImage) {
         varianceCpu += cpu.variance[i];
     }
     EXPECT_NEAR(varianceDevice, varianceCpu, 1e-3 * varianceCpu);
+}
+
+TEST_F(VulkanBackendTest, SampleRangesMergeIntoTheSingleRenderBitForBit) {
+    // The device film's exact sums (exact_sum_shared.h) are the CPU film's: shards of unequal
+    // size, merged in any order, are the film of one render of all their samples, guided with
+    // a field trained once (render --load-field's path: RenderOptions::loadedField).
+    const Scene scene = smallScene(makeCornellBoxScene(), 20, 16);
+    RenderOptions train;
+    train.seed = 5;
+    train.guiding.enabled = true;
+    train.guiding.trainingSamplesPerPixel = 4;
+    train.computeVariance = train.computeAlbedo = train.computeNormal = true;
+    train.samplesPerPixel = 7;
+    std::shared_ptr<const guiding::Field> field;
+    train.onFieldTrained = [&](const guiding::Field& trained) {
+        // (Fields do not copy; a saved and loaded one is the same, field_io.h.)
+        field = std::make_shared<guiding::Field>(
+            guiding::deserializeField(guiding::serializeField(trained), "trained field"));
+    };
+    const RenderResult single = renderVulkan(scene, train);
+    ASSERT_TRUE(field);
+    RenderOptions shardOptions = train;
+    shardOptions.onFieldTrained = nullptr;
+    shardOptions.samplesPerPixel = -1;
+    shardOptions.loadedField = field;
+    shardOptions.loadedFieldTrainingPasses = 4;
+    std::vector<FilmSums> shards;
+    for (const auto& [begin, end] : {std::pair{4, 7}, std::pair{0, 1}, std::pair{1, 4}}) {
+        shardOptions.sampleRangeBegin = begin;
+        shardOptions.sampleRangeEnd = end;
+        shards.push_back(renderVulkan(scene, shardOptions).filmSums);
+        EXPECT_EQ(shards.back().passes, uint32_t(end - begin));
+    }
+    FilmSums merged = shards[0];
+    mergeFilmSums(merged, shards[1]);
+    mergeFilmSums(merged, shards[2]);
+    EXPECT_TRUE(filmSumsEqual(merged, single.filmSums));
+    const FilmImage image = filmImageFromSums(merged);
+    EXPECT_EQ(image.color, single.color.rgb);
+    EXPECT_EQ(image.variance, single.variance);
+    EXPECT_EQ(image.albedo, single.albedo);
+    EXPECT_EQ(image.normal, single.normal);
 }
 
 TEST_F(VulkanBackendTest, GuidedImagesAndFieldsAreTheCpuPaths) {

@@ -1,0 +1,134 @@
+#include "host/film_sums.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pg {
+namespace {
+
+// Knuth's TwoSum: a + b = s + e exactly.
+DoubleDouble twoSum(double a, double b) {
+    const double s = a + b;
+    const double bb = s - a;
+    return {s, (a - (s - bb)) + (b - bb)};
+}
+
+DoubleDouble add(DoubleDouble a, double b) {
+    const DoubleDouble s = twoSum(a.hi, b);
+    return twoSum(s.hi, s.lo + a.lo);
+}
+
+}  // namespace
+
+DoubleDouble exactSumValue(const ExactSum& sum, int bias) {
+    // Digit base + i is counter i: high word (signed) * 2^32 + low word, both exact doubles,
+    // added from the most significant term down.
+    DoubleDouble value;
+    for (int i = int(PG_EXACT_SUM_WINDOW) - 1; i >= 0; --i) {
+        const int digit = int(sum.base) + i;
+        const int exponent = 32 * digit - bias;
+        const double high = double(int32_t(sum.words[2 * i + 1]));
+        const double low = double(sum.words[2 * i]);
+        value = add(value, std::ldexp(high, exponent + 32));
+        value = add(value, std::ldexp(low, exponent));
+    }
+    return value;
+}
+
+bool exactSumsEqual(const ExactSum& a, const ExactSum& b) {
+    if (a.base != b.base) return false;
+    return std::equal(std::begin(a.words), std::end(a.words), std::begin(b.words));
+}
+
+float exactMean(const ExactSum& sum, uint64_t count) {
+    if (count == 0) return 0.0f;
+    const DoubleDouble value = exactSumValue(sum, PG_EXACT_SUM_VALUE_BIAS);
+    const double n = double(count);
+    const double quotient = value.hi / n;
+    // One correction step: the remainder of value - quotient * n, exactly via fma.
+    const double remainder = std::fma(-quotient, n, value.hi) + value.lo;
+    return float(quotient + remainder / n);
+}
+
+float exactVarianceOfMean(const ExactSum& sum, const ExactSum& squares, uint64_t count) {
+    if (count < 2) return 0.0f;
+    const DoubleDouble s1 = exactSumValue(sum, PG_EXACT_SUM_VALUE_BIAS);
+    const DoubleDouble s2 = exactSumValue(squares, PG_EXACT_SUM_SQUARE_BIAS);
+    const double n = double(count);
+    const double mean = (s1.hi + s1.lo) / n;
+    // M2 = S2 - S1 * mean, with the product's rounding error taken back exactly (fma), so
+    // that samples that are all equal give exactly 0.
+    const double product = s1.hi * mean;
+    const double productError = std::fma(s1.hi, mean, -product);
+    const double m2 = ((s2.hi - product) - productError) + (s2.lo - s1.lo * mean);
+    return float(std::max(m2, 0.0) / ((n - 1.0) * n));
+}
+
+FilmSums FilmSums::zero(int width, int height, bool variance, bool albedo, bool normal) {
+    FilmSums sums;
+    sums.width = width;
+    sums.height = height;
+    const size_t values = 3 * size_t(width) * size_t(height);
+    const ExactSum zeroSum = pg_shared::pgExactSumZero();
+    sums.color.assign(values, zeroSum);
+    if (variance) sums.colorSquares.assign(values, zeroSum);
+    if (albedo) sums.albedo.assign(values, zeroSum);
+    if (normal) sums.normal.assign(values, zeroSum);
+    return sums;
+}
+
+void mergeFilmSums(FilmSums& into, const FilmSums& other) {
+    if (into.width != other.width || into.height != other.height) {
+        throw std::invalid_argument("film sizes differ: " + std::to_string(into.width) + "x" +
+                                    std::to_string(into.height) + " and " +
+                                    std::to_string(other.width) + "x" +
+                                    std::to_string(other.height));
+    }
+    auto mergeLayer = [](std::vector<ExactSum>& a, const std::vector<ExactSum>& b,
+                         const char* name) {
+        if (a.size() != b.size()) {
+            throw std::invalid_argument(std::string("one film has the ") + name +
+                                        " layer and the other does not");
+        }
+        for (size_t i = 0; i < a.size(); ++i) pg_shared::pgExactSumMerge(a[i], b[i]);
+    };
+    mergeLayer(into.color, other.color, "color");
+    mergeLayer(into.colorSquares, other.colorSquares, "variance");
+    mergeLayer(into.albedo, other.albedo, "albedo");
+    mergeLayer(into.normal, other.normal, "normal");
+    into.passes += other.passes;
+}
+
+bool filmSumsEqual(const FilmSums& a, const FilmSums& b) {
+    auto equal = [](const std::vector<ExactSum>& x, const std::vector<ExactSum>& y) {
+        return x.size() == y.size() &&
+               std::equal(x.begin(), x.end(), y.begin(), exactSumsEqual);
+    };
+    return a.width == b.width && a.height == b.height && a.passes == b.passes &&
+           equal(a.color, b.color) && equal(a.colorSquares, b.colorSquares) &&
+           equal(a.albedo, b.albedo) && equal(a.normal, b.normal);
+}
+
+FilmImage filmImageFromSums(const FilmSums& sums) {
+    FilmImage image;
+    image.passes = int(sums.passes);
+    auto means = [&](const std::vector<ExactSum>& layer) {
+        std::vector<float> values(layer.size());
+        for (size_t i = 0; i < layer.size(); ++i) values[i] = exactMean(layer[i], sums.passes);
+        return values;
+    };
+    image.color = means(sums.color);
+    image.albedo = means(sums.albedo);
+    image.normal = means(sums.normal);
+    if (!sums.colorSquares.empty()) {
+        image.variance.resize(sums.colorSquares.size());
+        for (size_t i = 0; i < sums.colorSquares.size(); ++i) {
+            image.variance[i] =
+                exactVarianceOfMean(sums.color[i], sums.colorSquares[i], sums.passes);
+        }
+    }
+    return image;
+}
+
+}  // namespace pg
