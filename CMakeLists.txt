@@ -77,7 +77,9 @@ target_include_directories(pg_host PUBLIC ${CMAKE_SOURCE_DIR})
 # The Vulkan commands are pg::vk function pointers (host/vulkan/vulkan_api.h): nothing links
 # libvulkan, a call to a global vk* prototype fails to link.
 target_link_libraries(pg_host PUBLIC pg_scenes pg_guiding pg_shaders embree Threads::Threads
-  Vulkan::Headers ${CMAKE_DL_LIBS})
+  Vulkan::Headers ${CMAKE_DL_LIBS}
+  # host/film_shard_file.cpp: shard EXRs with UINT channels and header attributes.
+  PRIVATE OpenEXR::OpenEXR Imath::Imath)
 
 # --- tools/: one executable per tools/*.cpp ------------------------------------------------
 file(GLOB PG_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
@@ -128,4 +130,13 @@ if(PG_FUZZ)
     target_link_libraries(${fuzz_name} PRIVATE pg_scenes pg_guiding)
     target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
   endforeach()
+endif()
+
+# --- tools/slurm/: the job-array scripts on a one-node Slurm cluster the test starts -----------
+# (needs root and the slurm-wlm and munge packages; skipped with exit code 77 otherwise)
+if(PG_BUILD_TESTS)
+  add_test(NAME slurm_local_cluster
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tools/slurm/test_local_cluster.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(slurm_local_cluster PROPERTIES LABELS slurm SKIP_RETURN_CODE 77
+    TIMEOUT 600)
 endif()

@@ -181,7 +181,8 @@ bool isOptionWithValue(const std::string& name) {
     static const char* const kOptions[] = {"--spp",  "--time",    "--out",       "--png",
                                            "--seed", "--threads", "--max-depth", "--res",
                                            "--rr",   "--layers",  "--stats",     "--guiding",
-                                           "--backend", "--device", "--simd"};
+                                           "--backend", "--device", "--simd",
+                                           "--save-field", "--load-field", "--sample-range"};
     for (const char* option : kOptions) {
         if (name == option) return true;
     }
@@ -190,8 +191,24 @@ bool isOptionWithValue(const std::string& name) {
 
 void applyOption(const std::string& name, const std::string& value, RenderCommandLine* out) {
     if (name == "--spp") {
-        out->samplesPerPixel = int(
-            parseInteger(name, value, 1, std::numeric_limits<int>::max(), "a positive integer"));
+        // 0 (train only) is allowed with --save-field, checked once all options are known.
+        out->samplesPerPixel = int(parseInteger(name, value, 0, std::numeric_limits<int>::max(),
+                                                "a positive integer"));
+    } else if (name == "--save-field" || name == "--load-field") {
+        if (value.empty()) throw CommandLineError(name + " expects a file name, got ''");
+        (name == "--save-field" ? out->saveFieldPath : out->loadFieldPath) = value;
+    } else if (name == "--sample-range") {
+        const size_t colon = value.find(':');
+        const char* expectation = "A:B with integers 0 <= A < B (sample indices A..B-1)";
+        if (colon == std::string::npos)
+            throw CommandLineError(name + " expects " + expectation + ", got " + quoted(value));
+        const int maximum = std::numeric_limits<int>::max();
+        const int64_t begin = parseInteger(name, value.substr(0, colon), 0, maximum, expectation);
+        const int64_t end = parseInteger(name, value.substr(colon + 1), 1, maximum, expectation);
+        if (end <= begin)
+            throw CommandLineError(name + " expects " + expectation + ", got " + quoted(value));
+        out->sampleRangeBegin = int(begin);
+        out->sampleRangeEnd = int(end);
     } else if (name == "--time") {
         out->timeLimitSeconds = parsePositiveSeconds(name, value);
     } else if (name == "--out") {
@@ -293,6 +310,29 @@ RenderCommandLine parseRenderCommandLine(const std::vector<std::string>& argumen
         throw CommandLineError(result.guidingOptionGiven +
                                " has no effect without --guiding on (see --help)");
     }
+    if (!result.guiding.enabled && (!result.saveFieldPath.empty() || !result.loadFieldPath.empty()))
+        throw CommandLineError(std::string(result.saveFieldPath.empty() ? "--load-field"
+                                                                        : "--save-field") +
+                               " needs --guiding on and the guiding options of the training run");
+    if (!result.saveFieldPath.empty() && !result.loadFieldPath.empty())
+        throw CommandLineError("--save-field and --load-field exclude each other (a loaded "
+                               "field is not trained again)");
+    if (result.samplesPerPixel == 0 && result.saveFieldPath.empty())
+        throw CommandLineError("--spp expects a positive integer, got '0' (0 only with "
+                               "--save-field: train the field and render nothing)");
+    if (result.sampleRangeEnd >= 0) {
+        if (result.timeLimitSeconds > 0.0)
+            throw CommandLineError("--sample-range and --time exclude each other");
+        if (result.samplesPerPixel >= 0)
+            throw CommandLineError("--sample-range and --spp exclude each other (the range "
+                                   "sets the samples)");
+        if (!result.saveFieldPath.empty())
+            throw CommandLineError("--sample-range renders a shard with a trained field: train "
+                                   "it with --save-field first, then pass --load-field");
+        if (result.guiding.enabled && result.loadFieldPath.empty())
+            throw CommandLineError("--sample-range with guiding needs --load-field (every shard "
+                                   "must render with the same field)");
+    }
     return result;
 }
 
@@ -354,6 +394,15 @@ std::string renderUsage(const std::string& programName) {
             "  --guide-overlap on|off     Vulkan path: render the next training frame while the\n"
             "                             CPU fits the last one (one update of lag; default off)\n"
             "\n"
+            "rendering in pieces (README \"Rendering on a cluster\"):\n"
+            "  --save-field F.pgf   write the trained field after training (with --spp 0:\n"
+            "                       train only); it records the scene and the settings\n"
+            "  --load-field F.pgf   render with a saved field instead of training; refused\n"
+            "                       when trained for another scene or other settings\n"
+            "  --sample-range A:B   render only sample indices A..B-1 of every pixel (after the\n"
+            "                       field's training passes); the EXR carries the exact sums\n"
+            "                       that `merge` adds into the image of all the ranges\n"
+            "\n"
             "  -h, --help           show this help\n"
             "\n"
             "Ctrl-C stops after the current pass and writes the completed passes; a second\n"
@@ -378,6 +427,8 @@ RenderOptions makeRenderOptions(const RenderCommandLine& commandLine,
     options.backend = commandLine.backend;
     options.device = commandLine.device;
     options.simd = commandLine.simd;
+    options.sampleRangeBegin = commandLine.sampleRangeEnd >= 0 ? commandLine.sampleRangeBegin : 0;
+    options.sampleRangeEnd = commandLine.sampleRangeEnd;
     return options;
 }
 

@@ -3,7 +3,8 @@
 //          [--threads N] [--max-depth D] [--res WxH] [--rr on|off]
 //          [--layers variance,albedo,normal] [--stats F.json] [-D name=value ...]
 //          [--backend auto|vulkan|cpu] [--device D] [--simd scalar|sse4|avx2]
-//          [--guiding on|off] [--guide-* ...] [--help]
+//          [--guiding on|off] [--guide-* ...] [--save-field F.pgf] [--load-field F.pgf]
+//          [--sample-range A:B] [--help]
 // Parsing is pure (no I/O): it turns the argument list into a RenderCommandLine or throws
 // CommandLineError with a message that names the offending argument and value.
 #pragma once
@@ -49,6 +50,9 @@ struct RenderCommandLine {
     GuidingOptions guiding;                         // --guiding, --guide-* (see renderUsage)
     std::string guidingOptionGiven;                 // last --guide-* seen (for the error if
                                                     // guiding stays off)
+    std::string saveFieldPath;                      // --save-field: write the trained field
+    std::string loadFieldPath;                      // --load-field: render with this field
+    int sampleRangeBegin = 0, sampleRangeEnd = -1;  // --sample-range A:B; end -1: not given
 };
 
 // Parses `arguments` (argv[1..], without the program name). Options may be written

@@ -10,7 +10,10 @@
 #include <system_error>
 #include <vector>
 
+#include "guiding/field_io.h"
+#include "host/film_shard_file.h"
 #include "host/progress_bar.h"
+#include "host/render_fingerprint.h"
 #include "host/render_stats_json.h"
 #include "scenes/io/image_io.h"
 #include "scenes/mitsuba/mitsuba_loader.h"
@@ -88,7 +91,20 @@ std::string summaryLine(const RenderCommandLine& commandLine, const RenderResult
     if (!commandLine.pngPath.empty()) line += ", " + commandLine.pngPath;
     if (!commandLine.statsPath.empty()) line += ", " + commandLine.statsPath;
     if (stats.cancelled) line += " (interrupted)";
-    if (stats.guiding.enabled) {
+    if (stats.guiding.enabled && !commandLine.loadFieldPath.empty()) {
+        char guiding[256];
+        std::snprintf(guiding, sizeof guiding,
+                      "\nrender: guiding: field loaded from %s, %zu regions (%zu fitted, %.1f "
+                      "lobes avg), %.1f KiB; %.1f%% of render vertices guided",
+                      commandLine.loadFieldPath.c_str(), stats.guiding.regions,
+                      stats.guiding.validRegions, stats.guiding.averageLobeCount,
+                      double(stats.guiding.fieldBytes) / 1024.0,
+                      stats.guiding.guidableVertices > 0
+                          ? 100.0 * double(stats.guiding.guidedVertices) /
+                                double(stats.guiding.guidableVertices)
+                          : 0.0);
+        line += guiding;
+    } else if (stats.guiding.enabled) {
         char guiding[256];
         std::snprintf(guiding, sizeof guiding,
                       "\nrender: guiding: %d training spp in %d iterations, %.2f s (%.2f s "
@@ -114,6 +130,8 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
     if (!commandLine.statsPath.empty()) {
         checkOutputPath("--stats", commandLine.statsPath, ".json");
     }
+    if (!commandLine.saveFieldPath.empty())
+        checkOutputPath("--save-field", commandLine.saveFieldPath, ".pgf");
 
     Scene scene = loadRequestedScene(commandLine);
     if (io.messages) {
@@ -129,6 +147,41 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
     validateScene(scene);
 
     RenderOptions options = makeRenderOptions(commandLine, io.cancel);
+    const bool trainOnly = commandLine.samplesPerPixel == 0;
+    const bool shard = commandLine.sampleRangeEnd >= 0;
+    std::string fingerprint;
+    if (!commandLine.saveFieldPath.empty() || !commandLine.loadFieldPath.empty() || shard)
+        fingerprint = sceneFingerprint(scene, commandLine.parameters);
+    std::string fieldFingerprint = "none";
+    if (!commandLine.loadFieldPath.empty()) {
+        // A field trained before: only for the scene and settings it was trained with.
+        std::string provenanceText;
+        auto field = std::make_shared<guiding::Field>(
+            guiding::loadField(commandLine.loadFieldPath, commandLine.threads, &provenanceText));
+        const Provenance saved = parseProvenance(provenanceText, commandLine.loadFieldPath);
+        const auto passes = saved.find("training_passes");
+        if (passes == saved.end()) {
+            throw std::runtime_error(commandLine.loadFieldPath +
+                                     " does not record the scene and settings it was trained "
+                                     "for (not written by render --save-field)");
+        }
+        const int trainingPasses = std::stoi(passes->second);
+        const std::string mismatch = provenanceMismatch(
+            saved, fieldProvenance(scene, fingerprint, options, trainingPasses),
+            commandLine.loadFieldPath);
+        if (!mismatch.empty()) throw std::runtime_error(mismatch);
+        options.loadedField = std::move(field);
+        options.loadedFieldTrainingPasses = trainingPasses;
+        fieldFingerprint = fileFingerprint(commandLine.loadFieldPath);
+    }
+    if (!commandLine.saveFieldPath.empty()) {
+        options.onFieldTrained = [&](const guiding::Field& field) {
+            guiding::saveField(field, commandLine.saveFieldPath,
+                               formatProvenance(fieldProvenance(
+                                   scene, fingerprint, options,
+                                   options.guiding.trainingSamplesPerPixel)));
+        };
+    }
     ProgressBar progressBar(io.progressStream, io.progressInteractive);
     options.onProgress = [&](const RenderProgress& progress) {
         progressBar.update(progress);
@@ -140,6 +193,15 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
         *io.messages << "render: notice: " << result.stats.backendNotice << std::endl;
     }
 
+    if (trainOnly && !result.stats.cancelled) {
+        if (io.out) {
+            *io.out << "render: trained the field in " << result.stats.guiding.trainingSeconds
+                    << " s (" << result.stats.guiding.trainingPasses << " training spp, "
+                    << result.stats.guiding.validRegions << " fitted regions) -> "
+                    << commandLine.saveFieldPath << std::endl;
+        }
+        return kExitSuccess;
+    }
     if (result.stats.samplesPerPixel <= 0) {
         if (!result.stats.cancelled) throw std::runtime_error("the renderer completed no samples");
         if (io.messages) {
@@ -153,8 +215,23 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
                      << " samples had a NaN or infinite radiance and were counted as black"
                      << std::endl;
     }
-    std::vector<ExrLayer> layers = requestedLayers(commandLine, result);
-    writeExr(commandLine.exrPath, result.color, layers);
+    if (shard) {
+        // A shard of the image: the EXR also carries the exact sums and the render's identity,
+        // for `merge`.
+        if (result.stats.cancelled) {
+            throw std::runtime_error("interrupted: a shard must render its whole sample range "
+                                     "(nothing written)");
+        }
+        FilmShard shardFile;
+        shardFile.sums = std::move(result.filmSums);
+        shardFile.sampleRangeBegin = commandLine.sampleRangeBegin;
+        shardFile.sampleRangeEnd = commandLine.sampleRangeEnd;
+        shardFile.identity = shardIdentity(scene, fingerprint, options, fieldFingerprint);
+        writeFilmShard(commandLine.exrPath, shardFile);
+    } else {
+        std::vector<ExrLayer> layers = requestedLayers(commandLine, result);
+        writeExr(commandLine.exrPath, result.color, layers);
+    }
     if (!commandLine.pngPath.empty()) writePngPreview(commandLine.pngPath, result.color);
     if (!commandLine.statsPath.empty()) {
         RenderStatsContext context;

@@ -1,7 +1,12 @@
 // compare TEST.exr REF.exr: prints relMSE the way the paper's authors compute it (see
 // host/image_metrics.h), plus MSE, MAPE and each image's mean. Exit status: 0 on success,
 // 1 when an image cannot be read or the sizes differ, 2 on a usage error.
+// compare --exact TEST.exr REF.exr: bit-for-bit equality of R, G, B and of every float layer
+// both files have (e.g. a merged render against a single one); exit 0 when identical, 3 when
+// not (the first difference is printed).
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 
@@ -16,12 +21,72 @@ void printUsage(std::FILE* stream) {
                  "usage: compare TEST.exr REF.exr\n"
                  "  Compares a test image against a reference (EXR, HDR, PNG or JPEG) and prints\n"
                  "  relMSE (per channel (ref-x)^2 / (ref*(ref+2e)+e^2), e = 1e-3, summed over\n"
-                 "  R, G, B, lowest int(0.999 N) of the N per-pixel values kept), MSE, MAPE and the means.\n");
+                 "  R, G, B, lowest int(0.999 N) of the N per-pixel values kept), MSE, MAPE and the means.\n"
+                 "usage: compare --exact TEST.exr REF.exr\n"
+                 "  Exit 0 when R, G, B and every float layer both EXRs have are bit-for-bit\n"
+                 "  identical (layers only one of them has are listed), 3 when they differ.\n");
+}
+
+// Bit-for-bit comparison of two float arrays; prints the first difference.
+bool identical(const char* what, const std::vector<float>& a, const std::vector<float>& b,
+               int width, int channels) {
+    if (a.size() != b.size()) {
+        std::printf("%s: %zu values vs %zu\n", what, a.size(), b.size());
+        return false;
+    }
+    for (size_t i = 0; i < a.size(); ++i) {
+        if (std::memcmp(&a[i], &b[i], sizeof(float)) != 0) {
+            const size_t pixel = i / size_t(channels);
+            std::printf("%s differs first at pixel (%zu, %zu) channel %zu: %.9g vs %.9g\n", what,
+                        pixel % size_t(width), pixel / size_t(width), i % size_t(channels),
+                        double(a[i]), double(b[i]));
+            return false;
+        }
+    }
+    return true;
+}
+
+int compareExact(const char* testPath, const char* referencePath) {
+    int width = 0, height = 0, referenceWidth = 0, referenceHeight = 0;
+    const pg::Image test = pg::readImage(testPath);
+    const pg::Image reference = pg::readImage(referencePath);
+    const std::vector<pg::ExrLayer> testLayers = pg::readExrLayers(testPath, &width, &height);
+    const std::vector<pg::ExrLayer> referenceLayers =
+        pg::readExrLayers(referencePath, &referenceWidth, &referenceHeight);
+    if (test.width != reference.width || test.height != reference.height) {
+        std::printf("size %d x %d vs %d x %d\n", test.width, test.height, reference.width,
+                    reference.height);
+        return 3;
+    }
+    bool same = identical("RGB", test.rgb, reference.rgb, test.width, 3);
+    size_t layersCompared = 0;
+    for (const pg::ExrLayer& layer : testLayers) {
+        const auto match = std::find_if(referenceLayers.begin(), referenceLayers.end(),
+                                        [&](const pg::ExrLayer& l) { return l.name == layer.name; });
+        if (match == referenceLayers.end()) {
+            std::printf("layer %s only in %s\n", layer.name.c_str(), testPath);
+            continue;
+        }
+        ++layersCompared;
+        same = identical(layer.name.c_str(), layer.values, match->values, test.width,
+                         layer.channels) && same;
+    }
+    std::printf("%s: RGB and %zu layers of %d x %d pixels\n", same ? "identical" : "different",
+                layersCompared, test.width, test.height);
+    return same ? 0 : 3;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc == 4 && std::string(argv[1]) == "--exact") {
+        try {
+            return compareExact(argv[2], argv[3]);
+        } catch (const std::exception& error) {
+            std::fprintf(stderr, "compare: error: %s\n", error.what());
+            return 1;
+        }
+    }
     if (argc == 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
         printUsage(stdout);
         return 0;

@@ -22,7 +22,13 @@ packages=(
   libtinyobjloader-dev libgtest-dev libstb-dev libjpeg62-turbo-dev zlib1g-dev
   clang libclang-rt-14-dev
   mesa-vulkan-drivers libvulkan-dev glslang-tools vulkan-validationlayers spirv-tools vulkan-tools
+  slurm-wlm munge
 )
+# slurm-wlm and munge: tools/slurm/ and its test (which starts its own munged, slurmctld and
+# slurmd in a temporary folder). Their install starts nothing that can fail: without a
+# configured /etc/slurm/slurm.conf the slurmd and slurmctld services do not start (systemd
+# ConditionPathExists, the init scripts exit 0), and in a container without an init system
+# invoke-rc.d starts no service at all (munge included).
 
 install_missing_packages() {
   local missing=()
@@ -73,6 +79,11 @@ run_all_tests() {
   # The packages above include a Vulkan driver (lavapipe), so the Vulkan tests must run here:
   # with this set they fail instead of skipping when no device can be created.
   export PG_REQUIRE_VULKAN="${PG_REQUIRE_VULKAN:-1}"
+  # The same for the Slurm test where it can run (as root, the packages above installed): it
+  # fails instead of skipping when its daemons do not start.
+  if [ "$(id -u)" -eq 0 ]; then
+    export PG_REQUIRE_SLURM="${PG_REQUIRE_SLURM:-1}"
+  fi
   echo "== Release tests" >&2
   run_ctest "$build_dir" "$@" || status=1
   if [ "${PG_SKIP_SANITIZERS:-0}" != 1 ]; then
@@ -82,7 +93,9 @@ run_all_tests() {
       -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPG_SANITIZE=ON >/dev/null
     cmake --build "$asan_dir" --parallel "$jobs"
     ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1" \
-      run_ctest "$asan_dir" -LE '^vulkan$' "$@" || status=1
+      run_ctest "$asan_dir" -LE '^(vulkan|slurm)$' "$@" || status=1
+    # (The Slurm test runs once, above: it drives the same render and merge code that
+    # frontend/render_shards_test covers here.)
     # The Vulkan tests: the loader dlcloses the driver and the validation layer in
     # vkDestroyInstance, after which LeakSanitizer can neither see what their globals still
     # reference nor name their frames; preloading keeps them mapped until exit, and
@@ -94,14 +107,18 @@ run_all_tests() {
     PG_FUZZ_BUILD_DIR="${PG_FUZZ_BUILD_DIR:-$root/build-fuzz}" \
       bash "$root/tools/run_fuzzers.sh" regression 2>&1 | tee -a "$summary_log" || status=1
   fi
-  local passed failed
+  local passed failed skipped
   passed=$(grep -cE '^ *[0-9]+/[0-9]+ Test +#[0-9]+: .* Passed' "$summary_log" || true)
-  failed=$(grep -cE '^ *[0-9]+/[0-9]+ Test +#[0-9]+: .*(\*\*\*|Failed|Not Run|Timeout)' "$summary_log" || true)
+  failed=$(grep -E '^ *[0-9]+/[0-9]+ Test +#[0-9]+: .*(\*\*\*|Failed|Not Run|Timeout)' "$summary_log" |
+    grep -vc '\*\*\*Skipped' || true)
+  skipped=$(grep -cE '^ *[0-9]+/[0-9]+ Test +#[0-9]+: .*\*\*\*Skipped' "$summary_log" || true)
   local fuzz_passed fuzz_failed
   fuzz_passed=$(grep -c '^fuzz regression passed' "$summary_log" || true)
   fuzz_failed=$(grep -c '^fuzz regression FAILED' "$summary_log" || true)
   rm -f "$summary_log"
-  echo "test: $((passed + fuzz_passed)) passed, $((failed + fuzz_failed)) failed"
+  local closing="test: $((passed + fuzz_passed)) passed, $((failed + fuzz_failed)) failed"
+  [ "$skipped" = 0 ] || closing+=", $skipped skipped"
+  echo "$closing"
   return $status
 }
 

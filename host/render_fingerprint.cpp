@@ -1,0 +1,216 @@
+#include "host/render_fingerprint.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+namespace pg {
+namespace {
+
+class Fnv1a64 {
+public:
+    void bytes(const void* data, size_t size) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (size_t i = 0; i < size; ++i) {
+            hash_ ^= p[i];
+            hash_ *= 0x100000001B3ull;
+        }
+    }
+    template <typename T>
+    void vector(const std::vector<T>& values) {
+        const uint64_t count = values.size();
+        bytes(&count, sizeof count);
+        if (!values.empty()) bytes(values.data(), values.size() * sizeof(T));
+    }
+    void text(const std::string& value) {
+        vector(std::vector<char>(value.begin(), value.end()));
+    }
+    std::string hex() const {
+        char out[17];
+        std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(hash_));
+        return out;
+    }
+
+private:
+    uint64_t hash_ = 0xCBF29CE484222325ull;
+};
+
+std::string number(double value) {
+    char text[40];
+    std::snprintf(text, sizeof text, "%.9g", value);
+    return text;
+}
+
+const char* strategyName(LightingStrategy strategy) {
+    switch (strategy) {
+        case LightingStrategy::NeeMis: return "nee-mis";
+        case LightingStrategy::BsdfSamplingOnly: return "bsdf-only";
+        case LightingStrategy::LightSamplingOnly: return "light-only";
+    }
+    return "?";
+}
+
+}  // namespace
+
+std::string sceneFingerprint(const Scene& scene,
+                             const std::map<std::string, std::string>& parameters) {
+    Fnv1a64 hash;
+    std::ifstream file(scene.sourcePath, std::ios::binary);
+    if (file) {
+        const std::string content((std::istreambuf_iterator<char>(file)),
+                                  std::istreambuf_iterator<char>());
+        hash.text(content);
+    } else {
+        hash.text(scene.sourcePath);  // the built-in scene
+    }
+    for (const auto& [name, value] : parameters) hash.text(name + "=" + value);
+    for (const Mesh& mesh : scene.meshes) {
+        hash.vector(mesh.positions);
+        hash.vector(mesh.normals);
+        hash.vector(mesh.uvs);
+        hash.vector(mesh.triangles);
+    }
+    for (const Image& image : scene.images) hash.vector(image.rgb);
+    return hash.hex();
+}
+
+Provenance renderSettings(const Scene& scene, const RenderOptions& options) {
+    Provenance settings;
+    settings["film"] = std::to_string(scene.film.width) + "x" + std::to_string(scene.film.height);
+    settings["seed"] =
+        std::to_string(options.seed >= 0 ? uint64_t(options.seed) : scene.settings.seed);
+    settings["max_depth"] =
+        std::to_string(options.maxDepth >= -1 ? options.maxDepth : scene.settings.maxDepth);
+    settings["rr"] = (options.russianRoulette < 0 ? scene.settings.russianRoulette
+                                                  : options.russianRoulette != 0)
+                         ? "on"
+                         : "off";
+    settings["rr_depth"] = std::to_string(scene.settings.russianRouletteDepth);
+    settings["strategy"] = strategyName(options.lightingStrategy);
+    const GuidingOptions& g = options.guiding;
+    settings["guiding"] = g.enabled ? "on" : "off";
+    if (!g.enabled) return settings;
+    settings["guide_train_spp"] = std::to_string(g.trainingSamplesPerPixel);
+    settings["guide_iteration_spp"] = std::to_string(g.samplesPerIteration);
+    settings["guide_product"] = guidingProductName(g.product);
+    settings["guide_bsdf_prob"] = number(g.resolvedBsdfSelectionProbability());
+    settings["guide_nee_aware"] = g.neeAwareTraining ? "on" : "off";
+    settings["guide_nee_burn_in"] = std::to_string(g.neeBurnInSamplesPerPixel);
+    settings["guide_overlap"] = g.overlapTraining ? "on" : "off";
+    const guiding::FieldConfig& f = g.field;
+    settings["guide_tree_threshold"] = std::to_string(f.splitSampleThreshold);
+    settings["guide_max_tree_depth"] = std::to_string(f.maxTreeDepth);
+    settings["guide_splatting"] = f.spatialSplatting ? "on" : "off";
+    settings["guide_splatting_size"] = number(f.splattingRelativeSize);
+    settings["guide_scheme"] = std::to_string(uint32_t(f.scheme));
+    settings["guide_field_seed"] = std::to_string(f.seed);
+    const guiding::FitConfig& fit = f.fit;
+    settings["guide_initial_lobes"] = std::to_string(fit.initialLobes);
+    settings["guide_max_lobes"] = std::to_string(fit.maxLobes);
+    settings["guide_split_threshold"] = number(fit.splitThreshold);
+    settings["guide_merge_threshold"] = number(fit.mergeThreshold);
+    settings["guide_split_merge"] = fit.splitAndMerge ? "on" : "off";
+    settings["guide_parallax"] = fit.parallax ? "on" : "off";
+    settings["guide_weight_prior"] = number(fit.weightPrior);
+    settings["guide_mean_cosine_prior"] = number(fit.meanCosinePrior);
+    settings["guide_prior_samples"] = number(fit.priorSampleCount);
+    settings["guide_loglik_threshold"] = number(fit.relativeLogLikelihoodThreshold);
+    settings["guide_max_em_iterations"] = std::to_string(fit.maxEmIterations);
+    settings["guide_subdivision_decay"] = number(fit.subdivisionDecay);
+    settings["guide_initial_kappa"] = number(fit.initialKappa);
+    settings["guide_max_split_rounds"] = std::to_string(fit.maxSplitRounds);
+    settings["guide_max_partial_em"] = std::to_string(fit.maxPartialEmIterations);
+    settings["guide_merge_check_points"] = std::to_string(fit.mergeCheckPoints);
+    return settings;
+}
+
+Provenance fieldProvenance(const Scene& scene, const std::string& fingerprint,
+                           const RenderOptions& options, int trainingPasses) {
+    Provenance provenance;
+    provenance["scene"] = fingerprint;
+    provenance["scene_file"] = scene.sourcePath;
+    provenance["training_passes"] = std::to_string(trainingPasses);
+    for (const auto& [key, value] : renderSettings(scene, options))
+        provenance["setting." + key] = value;
+    return provenance;
+}
+
+std::string fileFingerprint(const std::string& path) {
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw std::runtime_error(path + ": cannot open");
+    const std::string content((std::istreambuf_iterator<char>(file)),
+                              std::istreambuf_iterator<char>());
+    if (file.bad()) throw std::runtime_error(path + ": read error");
+    Fnv1a64 hash;
+    hash.text(content);
+    return hash.hex();
+}
+
+Provenance shardIdentity(const Scene& scene, const std::string& fingerprint,
+                         const RenderOptions& options, const std::string& fieldFingerprint) {
+    const Provenance settings = renderSettings(scene, options);
+    Fnv1a64 settingsHash;
+    settingsHash.text(formatProvenance(settings));
+    Provenance identity;
+    identity["seed"] = settings.at("seed");
+    identity["scene"] = fingerprint;
+    identity["settings"] = settingsHash.hex();
+    identity["field"] = fieldFingerprint;
+    identity["info_scene_file"] = scene.sourcePath;
+    return identity;
+}
+
+std::string formatProvenance(const Provenance& provenance) {
+    std::string text;
+    for (const auto& [key, value] : provenance) text += key + "=" + value + "\n";
+    return text;
+}
+
+Provenance parseProvenance(const std::string& text, const std::string& source) {
+    Provenance provenance;
+    std::istringstream lines(text);
+    std::string line;
+    int number = 0;
+    while (std::getline(lines, line)) {
+        ++number;
+        if (line.empty()) continue;
+        const size_t equals = line.find('=');
+        if (equals == std::string::npos || equals == 0) {
+            throw std::runtime_error(source + ": provenance line " + std::to_string(number) +
+                                     " is not key=value: '" + line + "'");
+        }
+        provenance[line.substr(0, equals)] = line.substr(equals + 1);
+    }
+    return provenance;
+}
+
+std::string provenanceMismatch(const Provenance& saved, const Provenance& current,
+                               const std::string& fieldPath) {
+    auto value = [](const Provenance& p, const std::string& key) {
+        const auto it = p.find(key);
+        return it == p.end() ? std::string("(none)") : it->second;
+    };
+    if (value(saved, "scene") != value(current, "scene")) {
+        return fieldPath + " was trained for another scene (fingerprint " + value(saved, "scene") +
+               " of '" + value(saved, "scene_file") + "'; this render's scene is " +
+               value(current, "scene") + " of '" + value(current, "scene_file") +
+               "'): train it again for this scene";
+    }
+    std::string differences;
+    Provenance keys = saved;
+    keys.insert(current.begin(), current.end());
+    for (const auto& [key, unused] : keys) {
+        if (key.rfind("setting.", 0) != 0) continue;
+        const std::string a = value(saved, key), b = value(current, key);
+        if (a == b) continue;
+        if (!differences.empty()) differences += ", ";
+        differences += key.substr(8) + " " + a + " (this render: " + b + ")";
+    }
+    if (differences.empty()) return "";
+    return fieldPath + " was trained with other settings: " + differences +
+           "; pass the same options as the training run";
+}
+
+}  // namespace pg

@@ -1,0 +1,56 @@
+// What a saved guiding field (render --save-field) was trained for, so that a render that loads
+// it (--load-field) or a merge of shards can refuse a field or shard of another scene or other
+// settings with a message that says what differs. Stored as the field file's provenance text
+// (guiding/field_io.h) and as shard EXR header attributes (host/film_shard_file.h).
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "host/render_options.h"
+#include "scenes/scene.h"
+
+namespace pg {
+
+// "key=value" lines, keys sorted.
+using Provenance = std::map<std::string, std::string>;
+
+// 16 hex digits: FNV-1a 64 over the scene file's bytes (none for the built-in box), the -D
+// parameters, and every mesh's positions, normals, uvs and triangles and every image's pixels
+// (so a changed OBJ, PLY or texture file changes it too).
+std::string sceneFingerprint(const Scene& scene,
+                             const std::map<std::string, std::string>& parameters);
+
+// The settings that shape the trained field and the image rendered with it: film size, seed,
+// max depth, Russian roulette, lighting strategy and every guiding knob (training budget,
+// product, alpha, NEE-aware training, the field's tree, fit and splatting configuration). Not
+// the thread count, the backend or the output files, which change no result of the field.
+Provenance renderSettings(const Scene& scene, const RenderOptions& options);
+
+// The provenance a field trained by this render carries: "scene" (sceneFingerprint),
+// "scene_file" (informational), "training_passes", and renderSettings under "setting.<key>".
+Provenance fieldProvenance(const Scene& scene, const std::string& sceneFingerprint,
+                           const RenderOptions& options, int trainingPasses);
+
+// 16 hex digits: FNV-1a 64 of a file's bytes. Throws std::runtime_error naming an unreadable
+// file.
+std::string fileFingerprint(const std::string& path);
+
+// What a shard of this render must share with every other shard it merges with
+// (FilmShard::identity): seed, scene fingerprint, settings (a fingerprint of renderSettings),
+// the field (fileFingerprint of --load-field, "none" unguided) and, not compared, the scene
+// file's name as "info_scene_file".
+Provenance shardIdentity(const Scene& scene, const std::string& sceneFingerprint,
+                         const RenderOptions& options, const std::string& fieldFingerprint);
+
+std::string formatProvenance(const Provenance& provenance);
+// Parses formatProvenance's text; throws std::runtime_error naming `source` and the line.
+Provenance parseProvenance(const std::string& text, const std::string& source);
+
+// Checks that a field saved with `saved` fits the render whose provenance is `current` (the
+// same scene fingerprint and settings); returns "" when it does, otherwise the whole reason,
+// naming `fieldPath` and every setting that differs with both values.
+std::string provenanceMismatch(const Provenance& saved, const Provenance& current,
+                               const std::string& fieldPath);
+
+}  // namespace pg
