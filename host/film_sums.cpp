@@ -24,21 +24,21 @@ DoubleDouble add(DoubleDouble a, double b) {
 DoubleDouble exactSumValue(const ExactSum& sum, int bias) {
     // Digit base + i is counter i: high word (signed) * 2^32 + low word, both exact doubles,
     // added from the most significant term down.
+    const uint32_t lows[3] = {sum.low0, sum.low1, sum.low2};
+    const uint32_t highs[3] = {sum.high0, sum.high1, sum.high2};
     DoubleDouble value;
     for (int i = int(PG_EXACT_SUM_WINDOW) - 1; i >= 0; --i) {
         const int digit = int(sum.base) + i;
         const int exponent = 32 * digit - bias;
-        const double high = double(int32_t(sum.words[2 * i + 1]));
-        const double low = double(sum.words[2 * i]);
-        value = add(value, std::ldexp(high, exponent + 32));
-        value = add(value, std::ldexp(low, exponent));
+        value = add(value, std::ldexp(double(int32_t(highs[i])), exponent + 32));
+        value = add(value, std::ldexp(double(lows[i]), exponent));
     }
     return value;
 }
 
 bool exactSumsEqual(const ExactSum& a, const ExactSum& b) {
-    if (a.base != b.base) return false;
-    return std::equal(std::begin(a.words), std::end(a.words), std::begin(b.words));
+    return a.base == b.base && a.low0 == b.low0 && a.high0 == b.high0 && a.low1 == b.low1 &&
+           a.high1 == b.high1 && a.low2 == b.low2 && a.high2 == b.high2;
 }
 
 float exactMean(const ExactSum& sum, uint64_t count) {

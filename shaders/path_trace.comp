@@ -49,6 +49,10 @@ layout(local_size_x_id = PG_PATH_TRACE_WORKGROUP_SIZE_ID,
 layout(constant_id = PG_PATH_TRACE_GUIDED_ID) const bool kGuided = false;
 layout(constant_id = PG_PATH_TRACE_TRAINING_ID) const bool kTraining = false;
 layout(constant_id = PG_PATH_TRACE_PRODUCT_ID) const uint kGuidingProduct = PG_GUIDING_PRODUCT_COSINE;
+layout(constant_id = PG_PATH_TRACE_FILM_LAYERS_ID) const uint kFilmLayers = 0u;
+const bool kKeepVariance = (kFilmLayers & PG_FILM_LAYER_VARIANCE) != 0u;
+const bool kKeepAlbedo = (kFilmLayers & PG_FILM_LAYER_ALBEDO) != 0u;
+const bool kKeepNormal = (kFilmLayers & PG_FILM_LAYER_NORMAL) != 0u;
 
 layout(set = 0, binding = PG_BINDING_FRAME_PARAMS, scalar) uniform FrameParamsBlock {
     FrameParams frame;
@@ -464,10 +468,8 @@ bool processHit(PgHit hit) {
     if (kTraining) trainingSetNextVertex(hit.t, trainingCorrection, directLight);
 
     const BsdfParams params = pgResolveBsdfParams(pgMaterialOfMesh(si.meshIndex), si.uv);
-    if (pathDepth == 0) {
-        pathAlbedo = pgBsdfAlbedo(params);
-        pathNormal = si.shadingNormal;
-    }
+    if (kKeepAlbedo && pathDepth == 0) pathAlbedo = pgBsdfAlbedo(params);
+    if (kKeepNormal && pathDepth == 0) pathNormal = si.shadingNormal;
 
     // Mitsuba's max depth: a vertex at index `depth` may only add paths of depth + 2
     // segments (NEE or a further bounce) while depth + 1 < maxDepth.
@@ -558,9 +560,30 @@ void main() {
     const uint pixelIndex = push.firstPixel + invocation;
     const uint x = pixelIndex % frame.width;
     const uint y = pixelIndex / frame.width;
-    const bool keepAlbedo = (frame.flags & PG_FRAME_KEEP_ALBEDO) != 0u;
-    const bool keepNormal = (frame.flags & PG_FRAME_KEEP_NORMAL) != 0u;
-    const bool keepVariance = (frame.flags & PG_FRAME_KEEP_VARIANCE) != 0u;
+    // The pixel's film sums, in registers for the whole frame (exact_sum_shared.h: adding a
+    // pass is order-independent, so frames and shards give the same bits).
+    PgExactSum colorR, colorG, colorB, squareR, squareG, squareB;
+    PgExactSum albedoR, albedoG, albedoB, normalR, normalG, normalB;
+    if (!kTraining) {
+        colorR = filmColor[3u * pixelIndex];
+        colorG = filmColor[3u * pixelIndex + 1u];
+        colorB = filmColor[3u * pixelIndex + 2u];
+        if (kKeepVariance) {
+            squareR = filmSquares[3u * pixelIndex];
+            squareG = filmSquares[3u * pixelIndex + 1u];
+            squareB = filmSquares[3u * pixelIndex + 2u];
+        }
+        if (kKeepAlbedo) {
+            albedoR = filmAlbedo[3u * pixelIndex];
+            albedoG = filmAlbedo[3u * pixelIndex + 1u];
+            albedoB = filmAlbedo[3u * pixelIndex + 2u];
+        }
+        if (kKeepNormal) {
+            normalR = filmNormal[3u * pixelIndex];
+            normalG = filmNormal[3u * pixelIndex + 1u];
+            normalB = filmNormal[3u * pixelIndex + 2u];
+        }
+    }
 
     // Mitsuba: max depth 0 renders nothing (no ray is traced).
     const bool tracing = frame.maxDepth != 0;
@@ -601,18 +624,49 @@ void main() {
         if (!kTraining) {
             // The film's exact sums (FilmAccumulator::addPass): order-independent, so the same
             // samples give the same bits however passes are split into frames or shards.
-            const vec3 albedo = tracing ? pathAlbedo : vec3(0.0f);
-            const vec3 normal = tracing ? pathNormal : vec3(0.0f);
-            for (uint c = 0u; c < 3u; ++c) {
-                const uint slot = 3u * pixelIndex + c;
-                pgExactSumAdd(filmColor[slot], radiance[c]);
-                if (keepVariance) pgExactSumAddSquare(filmSquares[slot], radiance[c]);
-                if (keepAlbedo) pgExactSumAdd(filmAlbedo[slot], albedo[c]);
-                if (keepNormal) pgExactSumAdd(filmNormal[slot], normal[c]);
+            pgExactSumAdd(colorR, radiance.x);
+            pgExactSumAdd(colorG, radiance.y);
+            pgExactSumAdd(colorB, radiance.z);
+            if (kKeepVariance) {
+                pgExactSumAddSquare(squareR, radiance.x);
+                pgExactSumAddSquare(squareG, radiance.y);
+                pgExactSumAddSquare(squareB, radiance.z);
+            }
+            if (kKeepAlbedo) {
+                const vec3 albedo = tracing ? pathAlbedo : vec3(0.0f);
+                pgExactSumAdd(albedoR, albedo.x);
+                pgExactSumAdd(albedoG, albedo.y);
+                pgExactSumAdd(albedoB, albedo.z);
+            }
+            if (kKeepNormal) {
+                const vec3 normal = tracing ? pathNormal : vec3(0.0f);
+                pgExactSumAdd(normalR, normal.x);
+                pgExactSumAdd(normalG, normal.y);
+                pgExactSumAdd(normalB, normal.z);
             }
         }
         ++pass;
         if (tracing && pass < frame.passCount) startPath(pixelIndex, x, y, pass);
+    }
+    if (!kTraining) {
+        filmColor[3u * pixelIndex] = colorR;
+        filmColor[3u * pixelIndex + 1u] = colorG;
+        filmColor[3u * pixelIndex + 2u] = colorB;
+        if (kKeepVariance) {
+            filmSquares[3u * pixelIndex] = squareR;
+            filmSquares[3u * pixelIndex + 1u] = squareG;
+            filmSquares[3u * pixelIndex + 2u] = squareB;
+        }
+        if (kKeepAlbedo) {
+            filmAlbedo[3u * pixelIndex] = albedoR;
+            filmAlbedo[3u * pixelIndex + 1u] = albedoG;
+            filmAlbedo[3u * pixelIndex + 2u] = albedoB;
+        }
+        if (kKeepNormal) {
+            filmNormal[3u * pixelIndex] = normalR;
+            filmNormal[3u * pixelIndex + 1u] = normalG;
+            filmNormal[3u * pixelIndex + 2u] = normalB;
+        }
     }
 
     PG_ADD_WIDE(raysLow, raysHigh, rayCount)

@@ -157,6 +157,11 @@ void VulkanRenderBackend::createPipelines() {
             {PG_PATH_TRACE_GUIDED_ID, variant != kUnguided ? 1u : 0u});
         description.specialization.push_back(
             {PG_PATH_TRACE_TRAINING_ID, variant == kGuidedTraining ? 1u : 0u});
+        description.specialization.push_back(
+            {PG_PATH_TRACE_FILM_LAYERS_ID,
+             (settings_.computeVariance ? PG_FILM_LAYER_VARIANCE : 0u) |
+                 (settings_.computeAlbedo ? PG_FILM_LAYER_ALBEDO : 0u) |
+                 (settings_.computeNormal ? PG_FILM_LAYER_NORMAL : 0u)});
         // (The unguided kernel keeps the defaults: one pipeline, cached, for every backend.)
         if (variant != kUnguided) {
             description.specialization.push_back(
@@ -316,10 +321,7 @@ void VulkanRenderBackend::beginFrame(const FrameRequest& request, const std::ato
     params.maxDepth = settings_.maxDepth;
     params.russianRouletteDepth = uint32_t(std::max(settings_.russianRouletteDepth, 0));
     params.flags = (request.training ? PG_FRAME_TRAINING : 0u) | (guided ? PG_FRAME_GUIDED : 0u) |
-                   (settings_.russianRoulette ? PG_FRAME_RUSSIAN_ROULETTE : 0u) |
-                   (settings_.computeVariance ? PG_FRAME_KEEP_VARIANCE : 0u) |
-                   (settings_.computeAlbedo ? PG_FRAME_KEEP_ALBEDO : 0u) |
-                   (settings_.computeNormal ? PG_FRAME_KEEP_NORMAL : 0u);
+                   (settings_.russianRoulette ? PG_FRAME_RUSSIAN_ROULETTE : 0u);
     params.strategy = uint32_t(settings_.strategy);
     params.misWeightedFromSampleIndex = request.misWeightedDirectLightFromSampleIndex;
     params.trainingCapacity = uint32_t(std::min<size_t>(trainingCapacity_, UINT32_MAX));

@@ -34,55 +34,74 @@
 
 PG_SHARED_BEGIN
 
-// All-zero memory is the zero sum.
+// All-zero memory is the zero sum. Seven words in this order (host/film_shard_file.h stores
+// them as channels w = 0..6).
 struct PgExactSum {
-    uint base;      // the window's lowest digit (digit d covers grid bits 32 d .. 32 d + 31)
-    uint words[6];  // digit base + i as a 64-bit two's-complement counter:
-                    // words[2 i] its low word, words[2 i + 1] its high word
+    uint base;   // the window's lowest digit (digit d covers grid bits 32 d .. 32 d + 31)
+    uint low0;   // digit base + i as a 64-bit two's-complement counter (low, high words)
+    uint high0;
+    uint low1;
+    uint high1;
+    uint low2;
+    uint high2;
 };
 
 PG_FN PgExactSum pgExactSumZero() {
     PgExactSum sum;
     sum.base = 0u;
-    for (uint i = 0u; i < 6u; ++i) sum.words[i] = 0u;
+    sum.low0 = 0u;
+    sum.high0 = 0u;
+    sum.low1 = 0u;
+    sum.high1 = 0u;
+    sum.low2 = 0u;
+    sum.high2 = 0u;
     return sum;
+}
+
+// The code below selects instead of branching or indexing: a GPU runs it without divergence,
+// and llvmpipe (lavapipe), which executes both sides of every `if` under a mask and spills
+// dynamically indexed arrays to memory, runs it as straight-line SIMD code.
+
+// Adds the signed 64-bit value (high:low) to the counter (high:low), modulo 2^64.
+PG_FN void pgExactSumAddCounter(PG_INOUT(uint) low, PG_INOUT(uint) high, uint addLow,
+                                uint addHigh) {
+    const uint newLow = low + addLow;
+    high = high + addHigh + (newLow < low ? 1u : 0u);
+    low = newLow;
 }
 
 // Moves the window up so that its lowest digit is `base` (no-op when it already is or is
 // higher): digits that fall below the window are dropped.
 PG_FN void pgExactSumRaiseBase(PG_INOUT(PgExactSum) sum, uint base) {
-    if (base <= sum.base) return;
-    const uint shift = base - sum.base;
-    for (uint i = 0u; i < PG_EXACT_SUM_WINDOW; ++i) {
-        const uint source = i + shift;
-        const bool kept = source < PG_EXACT_SUM_WINDOW;
-        sum.words[2u * i] = kept ? sum.words[2u * source] : 0u;
-        sum.words[2u * i + 1u] = kept ? sum.words[2u * source + 1u] : 0u;
-    }
-    sum.base = base;
+    const uint shift = max(base, sum.base) - sum.base;  // 0, 1, 2, or >= 3: all dropped
+    const uint low0 = shift == 0u ? sum.low0 : (shift == 1u ? sum.low1 : (shift == 2u ? sum.low2 : 0u));
+    const uint high0 = shift == 0u ? sum.high0 : (shift == 1u ? sum.high1 : (shift == 2u ? sum.high2 : 0u));
+    const uint low1 = shift == 0u ? sum.low1 : (shift == 1u ? sum.low2 : 0u);
+    const uint high1 = shift == 0u ? sum.high1 : (shift == 1u ? sum.high2 : 0u);
+    sum.low2 = shift == 0u ? sum.low2 : 0u;
+    sum.high2 = shift == 0u ? sum.high2 : 0u;
+    sum.low0 = low0;
+    sum.high0 = high0;
+    sum.low1 = low1;
+    sum.high1 = high1;
+    sum.base += shift;
 }
 
-// Adds (or, `negative`, subtracts) the 32-bit piece `piece` to the counter of digit `digit`
-// if that digit is inside the window.
-PG_FN void pgExactSumAddPiece(PG_INOUT(PgExactSum) sum, uint digit, uint piece, bool negative) {
-    if (piece == 0u || digit < sum.base || digit >= sum.base + PG_EXACT_SUM_WINDOW) return;
-    const uint i = digit - sum.base;
-    const uint low = sum.words[2u * i];
-    if (negative) {
-        sum.words[2u * i] = low - piece;
-        sum.words[2u * i + 1u] -= low < piece ? 1u : 0u;
-    } else {
-        const uint newLow = low + piece;
-        sum.words[2u * i] = newLow;
-        sum.words[2u * i + 1u] += newLow < low ? 1u : 0u;
-    }
+// The piece of a value whose lowest piece is in digit `digit` that falls into digit
+// `slotDigit`, as a signed 64-bit (low, high) pair: piece k of (piece0, piece1, piece2) for
+// slotDigit = digit + k, 0 outside.
+PG_FN uvec2 pgExactSumSlotPiece(uint slotDigit, uint digit, uint piece0, uint piece1,
+                                uint piece2, bool negative) {
+    const uint k = slotDigit - digit;  // wraps to a huge value below `digit`
+    const uint piece = k == 0u ? piece0 : (k == 1u ? piece1 : (k == 2u ? piece2 : 0u));
+    // -piece as a 64-bit two's complement: (0 - piece, all ones unless piece is 0).
+    return negative ? uvec2(0u - piece, piece != 0u ? 0xFFFFFFFFu : 0u) : uvec2(piece, 0u);
 }
 
-// Adds (or subtracts) the non-negative integer (high:low, below 2^56) times grid bit
-// `position`.
+// Adds (or, `negative`, subtracts) the non-negative integer (high:low, below 2^56) times grid
+// bit `position`.
 PG_FN void pgExactSumAddScaled(PG_INOUT(PgExactSum) sum, uint low, uint high, uint position,
                                bool negative) {
-    if (low == 0u && high == 0u) return;
     const uint digit = position >> 5u;
     const uint shift = position & 31u;
     // The integer shifted left by `shift`, as three 32-bit pieces (x >> 1 >> (31 - shift) is
@@ -91,10 +110,16 @@ PG_FN void pgExactSumAddScaled(PG_INOUT(PgExactSum) sum, uint low, uint high, ui
     const uint piece1 = ((low >> 1u) >> (31u - shift)) | (high << shift);
     const uint piece2 = (high >> 1u) >> (31u - shift);
     const uint highest = digit + (piece2 != 0u ? 2u : (piece1 != 0u ? 1u : 0u));
-    pgExactSumRaiseBase(sum, max(highest, PG_EXACT_SUM_WINDOW - 1u) - (PG_EXACT_SUM_WINDOW - 1u));
-    pgExactSumAddPiece(sum, digit, piece0, negative);
-    pgExactSumAddPiece(sum, digit + 1u, piece1, negative);
-    pgExactSumAddPiece(sum, digit + 2u, piece2, negative);
+    // A zero value leaves the window where it is.
+    const bool zero = (low | high) == 0u;
+    pgExactSumRaiseBase(sum, zero ? 0u : max(highest, PG_EXACT_SUM_WINDOW - 1u) -
+                                             (PG_EXACT_SUM_WINDOW - 1u));
+    const uvec2 add0 = pgExactSumSlotPiece(sum.base, digit, piece0, piece1, piece2, negative);
+    const uvec2 add1 = pgExactSumSlotPiece(sum.base + 1u, digit, piece0, piece1, piece2, negative);
+    const uvec2 add2 = pgExactSumSlotPiece(sum.base + 2u, digit, piece0, piece1, piece2, negative);
+    pgExactSumAddCounter(sum.low0, sum.high0, add0.x, add0.y);
+    pgExactSumAddCounter(sum.low1, sum.high1, add1.x, add1.y);
+    pgExactSumAddCounter(sum.low2, sum.high2, add2.x, add2.y);
 }
 
 // A finite float as integer m < 2^24 and grid bit position E - 1 (E: the biased exponent, 1 for
@@ -137,12 +162,9 @@ PG_FN void pgExactSumAddSquare(PG_INOUT(PgExactSum) sum, float value) {
 PG_FN void pgExactSumMerge(PG_INOUT(PgExactSum) sum, PgExactSum other) {
     pgExactSumRaiseBase(sum, other.base);
     pgExactSumRaiseBase(other, sum.base);
-    for (uint i = 0u; i < PG_EXACT_SUM_WINDOW; ++i) {
-        const uint low = sum.words[2u * i];
-        const uint newLow = low + other.words[2u * i];
-        sum.words[2u * i] = newLow;
-        sum.words[2u * i + 1u] += other.words[2u * i + 1u] + (newLow < low ? 1u : 0u);
-    }
+    pgExactSumAddCounter(sum.low0, sum.high0, other.low0, other.high0);
+    pgExactSumAddCounter(sum.low1, sum.high1, other.low1, other.high1);
+    pgExactSumAddCounter(sum.low2, sum.high2, other.low2, other.high2);
 }
 
 PG_SHARED_END

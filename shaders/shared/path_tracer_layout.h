@@ -38,6 +38,12 @@ using vec3 = glm::vec3;
 // uint: lobes of the guiding mixture arrays (PG_MIXTURE_CAPACITY, vmm_shared.h), 1..32: the
 // field's most lobes per region times the BSDF product's 2, at most GUIDING_MAX_LOBES.
 #define PG_PATH_TRACE_MIXTURE_CAPACITY_ID 4
+// uint: the film layers beyond the color that the film keeps, PG_FILM_LAYER_* bits (compiled
+// in only when kept: on llvmpipe a masked-off `if` still costs its code).
+#define PG_PATH_TRACE_FILM_LAYERS_ID 5
+#define PG_FILM_LAYER_VARIANCE 1u  // the squares of the color
+#define PG_FILM_LAYER_ALBEDO 2u    // first-hit albedo
+#define PG_FILM_LAYER_NORMAL 4u    // first-hit shading normal
 
 // Most training vertices one path keeps (paths beyond it drop their deeper samples, counted in
 // FrameCounters::trainingVerticesDropped).
@@ -47,9 +53,6 @@ using vec3 = glm::vec3;
 #define PG_FRAME_TRAINING 1u          // record training samples; do not touch the film
 #define PG_FRAME_GUIDED 2u            // guide with the uploaded field (valid regions only)
 #define PG_FRAME_RUSSIAN_ROULETTE 4u
-#define PG_FRAME_KEEP_VARIANCE 8u     // accumulate the squares of the color
-#define PG_FRAME_KEEP_ALBEDO 16u
-#define PG_FRAME_KEEP_NORMAL 32u
 
 // FrameParams::strategy: LightingStrategy (host/render_options.h), same integers.
 #define PG_STRATEGY_NEE_MIS 0u

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -14,6 +16,8 @@
 
 namespace pg {
 namespace {
+
+using PgExactSumWords = std::array<uint32_t, 7>;
 
 ExactSum sumOf(const std::vector<float>& values) {
     ExactSum sum = pg_shared::pgExactSumZero();
@@ -50,7 +54,8 @@ std::vector<float> mixedSamples(size_t count, unsigned seed) {
 TEST(ExactSum, ZeroIsAllZeroMemory) {
     const ExactSum zero = pg_shared::pgExactSumZero();
     EXPECT_EQ(zero.base, 0u);
-    for (uint32_t w : zero.words) EXPECT_EQ(w, 0u);
+    const PgExactSumWords words = std::bit_cast<PgExactSumWords>(zero);
+    for (uint32_t w : words) EXPECT_EQ(w, 0u);
     EXPECT_EQ(valueOf(zero, PG_EXACT_SUM_VALUE_BIAS), 0.0);
     EXPECT_EQ(exactMean(zero, 0), 0.0f);
 }
