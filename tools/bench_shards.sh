@@ -11,7 +11,8 @@
 # merge, and `compare --exact` of the merged image against the single one. Prints a table:
 # wall time of each step, per-shard start-up (a shard's process wall time minus its render
 # phase, from --stats), and the overhead of sharding as a fraction of the single render:
-#   (sum of shard wall times + merge - single render wall time) / single render wall time.
+#   (sum of shard wall times + merge - single render wall time) / single render wall time,
+# with the single render timed before and after the shards (their spread is the noise).
 # Defaults: the built-in Cornell box (256x256), 256 spp, 4 shards, the CPU path, all threads,
 # guiding with the renderer's default training budget.
 set -euo pipefail
@@ -80,6 +81,15 @@ for ((k = 0; k < shards; ++k)); do
   shard_files+=("$work/shard$k.exr")
 done
 merge_s=$(timed "$build/merge" --out "$work/merged.exr" "${shard_files[@]}")
+# The fixed cost of one shard (process start, scene and field load, backend set-up: for the
+# Vulkan path the device, pipelines, BVH and field upload; the EXR write): a 1-sample shard
+# minus one pass of the single render.
+one_s=$(timed "$build/render" "${common[@]}" --load-field "$work/field.pgf" --sample-range 0:1 \
+  --out "$work/one.exr")
+# The single render again, after the shards: the spread of the two is the machine's noise.
+single2_s=$(timed "$build/render" "${common[@]}" --load-field "$work/field.pgf" --spp "$spp" \
+  --out "$work/single2.exr")
+single_mean_s=$(calc "($single_s + $single2_s) / 2")
 if "$build/compare" --exact "$work/merged.exr" "$work/single.exr" > "$work/compare.log"; then
   identical=yes
 else
@@ -93,11 +103,13 @@ printf 'bench_shards: %s, %s spp in %s shards, backend %s, on %s\n' \
   "${scene[*]:-built-in Cornell box}" "$spp" "$shards" "$backend" "$cpu"
 printf '| step | wall s | note |\n|---|---|---|\n'
 printf '| train (--save-field --spp 0) | %.2f | field %s KiB |\n' "$train_s" "$field_kib"
-printf '| single render (--load-field --spp %s) | %.2f | renderer wall %.2f s |\n' \
-  "$spp" "$single_s" "$single_render_s"
-printf '| %s shards, sum | %.2f | start-up per shard %.2f s (process - renderer wall: scene and field load, EXR write) |\n' \
+printf '| single render (--load-field --spp %s) | %.2f | renderer wall %.2f s; again after the shards: %.2f s |\n' \
+  "$spp" "$single_s" "$single_render_s" "$single2_s"
+printf '| %s shards, sum | %.2f | of which outside the renderer (process start, scene and field load, EXR write): %.2f s per shard |\n' \
   "$shards" "$shard_sum" "$(calc "$startup_sum / $shards")"
+printf '| fixed cost of a shard | %.2f | a 1-spp shard (%.2f s) minus one pass of the single render; %.2f%% of the single render |\n' \
+  "$(calc "$one_s - $single_mean_s / $spp")" "$one_s" "$(calc "100 * ($one_s - $single_mean_s / $spp) / $single_mean_s")"
 printf '| merge | %.2f | shard EXR %s KiB each |\n' "$merge_s" "$shard_kib"
-printf '| sharding overhead | %.1f%% | (shards + merge - single) / single |\n' \
-  "$(calc "100 * ($shard_sum + $merge_s - $single_s) / $single_s")"
+printf '| sharding overhead | %.1f%% | (shards + merge - single) / single, single: the mean of both runs |\n' \
+  "$(calc "100 * ($shard_sum + $merge_s - $single_mean_s) / $single_mean_s")"
 printf '| merged == single, bit for bit | %s | |\n' "$identical"
