@@ -21,7 +21,7 @@ void prepareKernelLobes(const VMFMixture& mixture, int laneWidth, KernelLobes& l
     for (int k = 0; k < kMaxLobes; ++k) {
         const bool active = k < mixture.lobeCount && mixture.weight[k] > 0.0f;
         const double kappa = active ? static_cast<double>(mixture.kappa[k]) : 0.0;
-        lobes.kappa[k] = static_cast<float>(kappa);
+        lobes.negativeHalfKappa[k] = static_cast<float>(-0.5 * kappa);
         lobes.meanX[k] = active ? mixture.meanX[k] : 0.0f;
         lobes.meanY[k] = active ? mixture.meanY[k] : 0.0f;
         lobes.meanZ[k] = active ? mixture.meanZ[k] : 1.0f;
@@ -166,11 +166,16 @@ void expectationStepScalar(const VMFMixture& mixture, const PreparedBatch& batch
     for (size_t n = 0; n < sampleCount; ++n) {
         const float x = batch.directionX[n], y = batch.directionY[n], z = batch.directionZ[n];
         const float weight = batch.weight[n];
-        // Eq. 13 in the log domain: e_k = log(pi_k C_k) + kappa_k (mu_k . omega - 1).
+        // Eq. 13 in the log domain: e_k = log(pi_k C_k) + kappa_k (mu_k . omega - 1), with
+        // mu . omega - 1 = -|omega - mu|^2 / 2 (unit vectors; the lobe evaluation's Eq. 6 form):
+        // the dot product minus 1 loses everything below float's 6e-8 spacing at 1, an error of
+        // kappa * 6e-8 in the exponent (0.6 at kappa 1e7), the difference keeps it relative.
         float maxExponent = -FLT_MAX;
         for (int k = 0; k < laneCount; ++k) {
-            const float cosine = lobes.meanX[k] * x + lobes.meanY[k] * y + lobes.meanZ[k] * z;
-            exponent[k] = lobes.logWeightedNormalization[k] + lobes.kappa[k] * (cosine - 1.0f);
+            const float dx = x - lobes.meanX[k], dy = y - lobes.meanY[k], dz = z - lobes.meanZ[k];
+            const float squaredDistance = (dx * dx + dy * dy) + dz * dz;
+            exponent[k] =
+                lobes.logWeightedNormalization[k] + lobes.negativeHalfKappa[k] * squaredDistance;
             maxExponent = std::max(maxExponent, exponent[k]);
         }
         for (int k = 0; k < laneCount; ++k) {

@@ -28,11 +28,11 @@ enum Accumulator : int {
     kAccumulatorCount
 };
 
-// Per-lobe constants of the kernel: log(pi_k C(kappa_k)) (Eq. 6), kappa, mean, 1/pi_k.
+// Per-lobe constants of the kernel: log(pi_k C(kappa_k)) (Eq. 6), -kappa_k / 2, mean, 1/pi_k.
 // Lanes >= lobeCount (and lobes of weight 0) are inactive: log weight kLogZero.
 struct alignas(32) KernelLobes {
     float logWeightedNormalization[kMaxLobes];
-    float kappa[kMaxLobes];
+    float negativeHalfKappa[kMaxLobes];  // -kappa_k / 2: the exponent is -kappa |omega - mu|^2 / 2
     float meanX[kMaxLobes];
     float meanY[kMaxLobes];
     float meanZ[kMaxLobes];

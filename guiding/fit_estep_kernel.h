@@ -30,21 +30,24 @@ void expectationStepVectorized(const VMFMixture& mixture, const PreparedBatch& b
     block.clear();
     alignas(32) float exponent[kMaxLobes];
     alignas(32) float shifted[kMaxLobes];
-    const Vec one = Ops::set1(1.0f);
     const size_t sampleCount = batch.size();
     for (size_t n = 0; n < sampleCount; ++n) {
         const float weight = batch.weight[n];
         const Vec x = Ops::set1(batch.directionX[n]);
         const Vec y = Ops::set1(batch.directionY[n]);
         const Vec z = Ops::set1(batch.directionZ[n]);
-        // Eq. 13 in the log domain: e_k = log(pi_k C_k) + kappa_k (mu_k . omega - 1).
+        // Eq. 13 in the log domain, e_k = log(pi_k C_k) - kappa_k |omega - mu_k|^2 / 2 (the
+        // stable form of kappa_k (mu_k . omega - 1); expectationStepScalar says why).
         Vec maxExponent = Ops::set1(-FLT_MAX);
         for (int k = 0; k < laneCount; k += kWidth) {
-            const Vec cosine = Ops::add(Ops::add(Ops::mul(Ops::load(lobes.meanX + k), x),
-                                                 Ops::mul(Ops::load(lobes.meanY + k), y)),
-                                        Ops::mul(Ops::load(lobes.meanZ + k), z));
-            const Vec value = Ops::add(Ops::load(lobes.logWeightedNormalization + k),
-                                       Ops::mul(Ops::load(lobes.kappa + k), Ops::sub(cosine, one)));
+            const Vec dx = Ops::sub(x, Ops::load(lobes.meanX + k));
+            const Vec dy = Ops::sub(y, Ops::load(lobes.meanY + k));
+            const Vec dz = Ops::sub(z, Ops::load(lobes.meanZ + k));
+            const Vec squaredDistance =
+                Ops::add(Ops::add(Ops::mul(dx, dx), Ops::mul(dy, dy)), Ops::mul(dz, dz));
+            const Vec value =
+                Ops::add(Ops::load(lobes.logWeightedNormalization + k),
+                         Ops::mul(Ops::load(lobes.negativeHalfKappa + k), squaredDistance));
             Ops::store(exponent + k, value);
             maxExponent = Ops::max(maxExponent, value);
         }

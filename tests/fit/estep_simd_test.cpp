@@ -113,3 +113,68 @@ TEST(EStepSimd, FarFromEveryConcentratedLobeStaysFinite) {
 
 }  // namespace
 }  // namespace fit_test
+
+namespace fit_test {
+namespace {
+
+// The responsibility of lobe 0 for one sample, in double from the same float vectors (each
+// normalised in double, the angle from atan2 of the cross and dot products).
+double referenceResponsibility(const VMFMixture& mixture, glm::vec3 direction) {
+    const glm::dvec3 w = glm::normalize(glm::dvec3(direction));
+    double exponents[2];
+    for (int k = 0; k < 2; ++k) {
+        const glm::dvec3 mu = glm::normalize(
+            glm::dvec3(mixture.meanX[k], mixture.meanY[k], mixture.meanZ[k]));
+        const double angle = std::atan2(glm::length(glm::cross(mu, w)), glm::dot(mu, w));
+        const double oneMinusCos = 2.0 * std::sin(0.5 * angle) * std::sin(0.5 * angle);
+        exponents[k] = std::log(double(mixture.weight[k])) +
+                       vmfLogNormalization(double(mixture.kappa[k])) -
+                       double(mixture.kappa[k]) * oneMinusCos;
+    }
+    return 1.0 / (1.0 + std::exp(exponents[1] - exponents[0]));
+}
+
+TEST(EStepPrecision, ResponsibilitiesStayAccurateAtLargeKappa) {
+    // Two lobes of concentration kappa two standard deviations apart and a sample a quarter of
+    // the way from the first to the second: kappa (mu . omega - 1) formed in float loses
+    // kappa * 6e-8 in the exponent (0.6 at kappa 1e7, a responsibility off by 0.15); the
+    // -kappa |omega - mu|^2 / 2 form keeps it to float's relative precision.
+    for (float kappa : {1e5f, 1e6f, 1e7f}) {
+        SCOPED_TRACE(kappa);
+        const float separation = 2.0f / std::sqrt(kappa);
+        auto at = [](float angle) {
+            return glm::vec3(std::sin(angle), 0.0f, std::cos(angle));
+        };
+        const VMFMixture mixture = mixtureOf({VMFLobe{at(-0.5f * separation), kappa, 0.5f},
+                                              VMFLobe{at(0.5f * separation), kappa, 0.5f}});
+        for (float fraction : {0.25f, 0.4f, 0.5f}) {
+            const glm::vec3 direction = at((fraction - 0.5f) * separation);
+            TrainingSample sample;
+            sample.position = glm::vec3(0.5f);
+            sample.direction = direction;
+            sample.pdf = 1.0f;
+            sample.radiance = 1.0f;
+            sample.distance = 1.0f;
+            PreparedBatch batch;
+            FitReport report;
+            const std::vector<TrainingSample> samples{sample};
+            prepareBatch(samples, glm::vec3(0.5f), false, batch, report);
+            ASSERT_EQ(batch.size(), 1u);
+            const double expected = referenceResponsibility(
+                mixture, glm::vec3(batch.directionX[0], batch.directionY[0], batch.directionZ[0]));
+            EStepResult scalar, sse, avx2;
+            expectationStepScalar(mixture, batch, scalar);
+            expectationStepSse(mixture, batch, sse);
+            const double total = scalar.statistics.weightSum[0] + scalar.statistics.weightSum[1];
+            EXPECT_NEAR(scalar.statistics.weightSum[0] / total, expected, 1e-4) << fraction;
+            EXPECT_NEAR(sse.statistics.weightSum[0] / total, expected, 1e-4) << fraction;
+            if (cpuSupportsAvx2()) {
+                expectationStepAvx2(mixture, batch, avx2);
+                EXPECT_NEAR(avx2.statistics.weightSum[0] / total, expected, 1e-4) << fraction;
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace fit_test
