@@ -193,7 +193,7 @@ struct TrainingVertex {
     vec3 direction;
     float pdf;
     vec3 throughputAfter;     // T_{k+1}
-    vec3 radianceBefore;      // radiance gathered up to and including vertex k's NEE
+    vec3 gatheredBefore;      // radiance the path gathered between vertex k-1 and vertex k
     vec3 emissionCorrection;  // Le * (w_train - w_path) found at the next vertex
     float distanceToNext;     // 0: the next vertex was never reached; +inf: escaped
     bool directLight;
@@ -203,10 +203,12 @@ TrainingVertex trainingVertices[PG_MAX_TRAINING_VERTICES];  // unused (removed) 
 uint trainingVertexCount = 0u;
 bool trainingPendingNext = false;  // the last vertex waits for its next vertex
 uint trainingVerticesDropped = 0u;
+// Radiance gathered since the last recorded vertex (TrainingPathRecorder::addRadiance).
+vec3 trainingSegment = vec3(0.0f);
 
-void trainingAddVertex(vec3 position, vec3 direction, float pdf, vec3 throughputAfter,
-                       vec3 radianceSoFar) {
+void trainingAddVertex(vec3 position, vec3 direction, float pdf, vec3 throughputAfter) {
     if (trainingVertexCount >= uint(PG_MAX_TRAINING_VERTICES)) {
+        // (What the path gathers from here on still counts for the vertices kept.)
         ++trainingVerticesDropped;
         trainingPendingNext = false;
         return;
@@ -216,7 +218,8 @@ void trainingAddVertex(vec3 position, vec3 direction, float pdf, vec3 throughput
     vertex.direction = direction;
     vertex.pdf = pdf;
     vertex.throughputAfter = throughputAfter;
-    vertex.radianceBefore = radianceSoFar;
+    vertex.gatheredBefore = trainingSegment;
+    trainingSegment = vec3(0.0f);
     vertex.emissionCorrection = vec3(0.0f);
     vertex.distanceToNext = 0.0f;
     vertex.directLight = false;
@@ -248,13 +251,17 @@ vec3 incidentRadianceEstimate(vec3 radianceAfter, vec3 throughputAfter, vec3 emi
     return estimate;
 }
 
-void trainingFinishPath(vec3 finalRadiance, uint pixelIndex, uint pass) {
-    for (uint k = 0u; k < trainingVertexCount; ++k) {
+// The path's samples (TrainingPathRecorder::finishPath): the radiance after vertex k summed
+// backwards from what each segment gathered (no final - before cancellation).
+void trainingFinishPath(uint pixelIndex, uint pass) {
+    vec3 after = trainingSegment;
+    for (uint i = trainingVertexCount; i > 0u; --i) {
+        const uint k = i - 1u;
         const TrainingVertex vertex = trainingVertices[k];
-        if (!(vertex.distanceToNext > 0.0f)) continue;  // its ray was never traced
-        const vec3 after = max(finalRadiance - vertex.radianceBefore, vec3(0.0f));
         const vec3 estimate =
             incidentRadianceEstimate(after, vertex.throughputAfter, vertex.emissionCorrection);
+        after += vertex.gatheredBefore;
+        if (!(vertex.distanceToNext > 0.0f)) continue;  // its ray was never traced
         const uint slot = atomicAdd(counters.trainingSamples, 1u);
         if (slot >= frame.trainingCapacity) continue;  // counted: the host reports the overflow
         TrainingSampleRecord record;
@@ -270,6 +277,7 @@ void trainingFinishPath(vec3 finalRadiance, uint pixelIndex, uint pass) {
     }
     trainingVertexCount = 0u;
     trainingPendingNext = false;
+    trainingSegment = vec3(0.0f);
 }
 
 // ---- Counters ----------------------------------------------------------------------------------
@@ -330,12 +338,19 @@ vec3 vertexWoLocal;
 VertexSampler vertexSampler;
 vec3 rayDirectionIn;  // the direction of the extension ray that found the current vertex
 
+// The path added `radiance` to its estimate (and, training, to its current segment).
+void gatherRadiance(vec3 radiance) {
+    pathRadiance += radiance;
+    if (kTraining) trainingSegment += radiance;
+}
+
 void startPath(uint pixelIndex, uint x, uint y, uint pass) {
     const uint sampleIndex = frame.firstSampleIndex + pass;
     pathPass = pass;
     pathRng = pgMakeSampleRng(frame.seedWord, pixelIndex, sampleIndex);
     pathMisWeighted = kTraining && sampleIndex >= frame.misWeightedFromSampleIndex;
     pathRadiance = vec3(0.0f);
+    trainingSegment = vec3(0.0f);
     pathThroughput = vec3(1.0f);
     pathEtaScale = 1.0f;
     pathPreviousWasDelta = true;
@@ -371,7 +386,7 @@ void processMiss() {
         if (isBlack(emitted)) continue;
         const float weight =
             emissionWeight(pathPreviousWasDelta ? 0.0f : pgEnvironmentPdf(lightIndex, rayDirection));
-        pathRadiance += pathThroughput * emitted * weight;
+        gatherRadiance(pathThroughput * emitted * weight);
         if (kTraining) {
             correction += emitted * (pathMisWeighted ? 0.0f : 1.0f - weight);
             direct = true;
@@ -433,7 +448,7 @@ bool continueFromVertex() {
         if (pathPreviousWasDelta) {
             trainingPendingNext = false;
         } else {
-            trainingAddVertex(si.position.point, wi, next.pdf, pathThroughput, pathRadiance);
+            trainingAddVertex(si.position.point, wi, next.pdf, pathThroughput);
         }
     }
     ++pathDepth;
@@ -458,7 +473,7 @@ bool processHit(PgHit hit) {
         if (!isBlack(emitted)) {
             const float weight = emissionWeight(
                 pathPreviousWasDelta ? 0.0f : pgAreaPdf(uint(areaLight), pathPreviousPoint, si));
-            pathRadiance += pathThroughput * emitted * weight;
+            gatherRadiance(pathThroughput * emitted * weight);
             if (kTraining) {
                 trainingCorrection = emitted * (pathMisWeighted ? 0.0f : 1.0f - weight);
                 directLight = true;
@@ -607,7 +622,7 @@ void main() {
             if (hasShadowRay) {
                 PgHit occluder;
                 if (!pgTrace(shadowOrigin, shadowDirection, 0.0f, shadowTMax, true, occluder))
-                    pathRadiance += shadowContribution;
+                    gatherRadiance(shadowContribution);
                 ++rayCount;
             }
             pathEnded = !(atVertex && continueFromVertex());
@@ -615,7 +630,7 @@ void main() {
         if (!pathEnded) continue;
 
         // The path of pass `pass` is complete: its samples and its film update.
-        if (kTraining && tracing) trainingFinishPath(pathRadiance, pixelIndex, pass);
+        if (kTraining && tracing) trainingFinishPath(pixelIndex, pass);
         vec3 radiance = tracing ? pathRadiance : vec3(0.0f);
         if (!pgIsFiniteVec3(radiance)) {
             ++nonFiniteCount;

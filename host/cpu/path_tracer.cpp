@@ -90,8 +90,10 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                 if (isBlack(emitted)) continue;
                 const float weight = emissionWeight(
                     previousWasDelta ? 0.0f : lights_.environmentPdf(lightIndex, ray.direction));
-                radiance += throughput * emitted * weight;
+                const Rgb gathered = throughput * emitted * weight;
+                radiance += gathered;
                 if (training != nullptr) {
+                    training->addRadiance(gathered);
                     correction += emitted * trainingWeightExcess(weight);
                     direct = true;
                 }
@@ -116,8 +118,10 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
             if (!isBlack(emitted)) {
                 const float weight = emissionWeight(
                     previousWasDelta ? 0.0f : lights_.areaPdf(areaLight, previousPoint, si));
-                radiance += throughput * emitted * weight;
+                const Rgb gathered = throughput * emitted * weight;
+                radiance += gathered;
                 if (training != nullptr) {
+                    training->addRadiance(gathered);
                     trainingCorrection = emitted * trainingWeightExcess(weight);
                     directLight = true;
                 }
@@ -196,7 +200,9 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                                 weight = powerHeuristic(
                                     light.pdf, sampler.pdfWithBsdfDensity(light.wi, bsdfDensity));
                             }
-                            radiance += throughput * f * light.value * (weight / light.pdf);
+                            const Rgb gathered = throughput * f * light.value * (weight / light.pdf);
+                            radiance += gathered;
+                            if (training != nullptr) training->addRadiance(gathered);
                         }
                     }
                 }
@@ -246,12 +252,12 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
             if (previousWasDelta) {
                 training->clearPending();
             } else {
-                training->addVertex(si.position.point, wi, next.pdf, throughput, radiance);
+                training->addVertex(si.position.point, wi, next.pdf, throughput);
             }
         }
     }
 
-    if (training != nullptr) training->finishPath(radiance, *guiding->trainingSamples);
+    if (training != nullptr) training->finishPath(*guiding->trainingSamples);
 
     if (!isFinite(radiance)) {
         ++counters->nonFiniteSamples;

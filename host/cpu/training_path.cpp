@@ -19,14 +19,14 @@ Rgb incidentRadianceEstimate(const Rgb& radianceAfter, const Rgb& throughputAfte
 }
 
 void TrainingPathRecorder::addVertex(const glm::vec3& position, const glm::vec3& direction,
-                                     float pdf, const Rgb& throughputAfter,
-                                     const Rgb& radianceSoFar) {
+                                     float pdf, const Rgb& throughputAfter) {
     Vertex vertex;
     vertex.position = position;
     vertex.direction = direction;
     vertex.pdf = pdf;
     vertex.throughputAfter = throughputAfter;
-    vertex.radianceBefore = radianceSoFar;
+    vertex.gatheredBefore = segment_;
+    segment_ = Rgb(0.0f);
     vertices_.push_back(vertex);
     pendingNext_ = true;
 }
@@ -41,24 +41,33 @@ void TrainingPathRecorder::setNextVertex(float distance, const Rgb& emissionCorr
     pendingNext_ = false;
 }
 
-void TrainingPathRecorder::finishPath(const Rgb& finalRadiance,
-                                      std::vector<guiding::TrainingSample>& out) {
-    for (const Vertex& vertex : vertices_) {
-        if (!(vertex.distance > 0.0f)) continue;  // its ray was never traced
-        const Rgb after = glm::max(finalRadiance - vertex.radianceBefore, Rgb(0.0f));
-        const Rgb estimate =
-            incidentRadianceEstimate(after, vertex.throughputAfter, vertex.emissionCorrection);
-        guiding::TrainingSample sample;
-        sample.position = vertex.position;
-        sample.direction = vertex.direction;
-        sample.pdf = vertex.pdf;
-        sample.radiance = luminance(estimate);
-        sample.distance = vertex.distance;
-        sample.flags = vertex.directLight ? guiding::TrainingSampleFlags::DirectLight : 0u;
-        out.push_back(sample);
+void TrainingPathRecorder::finishPath(std::vector<guiding::TrainingSample>& out) {
+    // The radiance after vertex k, summed from the end of the path: what the last recorded
+    // vertex's segment gathered, plus each earlier segment on the way back.
+    const size_t first = out.size();
+    size_t made = 0;
+    for (const Vertex& vertex : vertices_) made += vertex.distance > 0.0f ? 1 : 0;
+    out.resize(first + made);
+    Rgb after = segment_;
+    size_t slot = first + made;
+    for (size_t k = vertices_.size(); k-- > 0;) {
+        const Vertex& vertex = vertices_[k];
+        if (vertex.distance > 0.0f) {  // else its ray was never traced: no sample
+            const Rgb estimate =
+                incidentRadianceEstimate(after, vertex.throughputAfter, vertex.emissionCorrection);
+            guiding::TrainingSample& sample = out[--slot];
+            sample.position = vertex.position;
+            sample.direction = vertex.direction;
+            sample.pdf = vertex.pdf;
+            sample.radiance = luminance(estimate);
+            sample.distance = vertex.distance;
+            sample.flags = vertex.directLight ? guiding::TrainingSampleFlags::DirectLight : 0u;
+        }
+        after += vertex.gatheredBefore;
     }
     vertices_.clear();
     pendingNext_ = false;
+    segment_ = Rgb(0.0f);
 }
 
 }  // namespace pg

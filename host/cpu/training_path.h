@@ -8,6 +8,10 @@
 //
 // per channel, where T_{k+1} is the path throughput after vertex k's bounce (including Russian
 // roulette's 1/(1-q)), and the sample's scalar radiance is the luminance of that RGB estimate.
+// The radiance after vertex k is summed backwards along the path from what each segment
+// gathered (as openpgl's path segment storage does), not formed as the path's final radiance
+// minus what it had gathered before vertex k: that difference cancels when an early vertex
+// gathered far more light than the later ones (a float keeps 24 bits).
 // No samples are made for NEE directions (Sec. 5: "sample data is only generated for the
 // primary light transport paths").
 //
@@ -35,13 +39,18 @@ public:
     void beginPath() {
         vertices_.clear();
         pendingNext_ = false;
+        segment_ = Rgb(0.0f);
     }
 
+    // The path added `radiance` to its estimate (emission found, a NEE contribution): it counts
+    // for every vertex recorded so far.
+    void addRadiance(const Rgb& radiance) { segment_ += radiance; }
+
     // Vertex k sampled non-delta direction `direction` (unit) with density `pdf`; the path now
-    // carries `throughputAfter` (T_{k+1}) and has gathered `radianceSoFar` (everything up to
+    // carries `throughputAfter` (T_{k+1}) (and has reported, with addRadiance, everything up to
     // and including vertex k's NEE). Call only once the next ray will be traced.
     void addVertex(const glm::vec3& position, const glm::vec3& direction, float pdf,
-                   const Rgb& throughputAfter, const Rgb& radianceSoFar);
+                   const Rgb& throughputAfter);
 
     // The ray of the vertex most recently added by addVertex (if it is still waiting: the
     // previous vertex) reached the next vertex at `distance` (+inf: escaped).
@@ -54,10 +63,10 @@ public:
     // next emission is not the direct light of a recorded vertex.
     void clearPending() { pendingNext_ = false; }
 
-    // Appends the samples of the finished path, whose total gathered radiance is
-    // `finalRadiance`, to `out`. Vertices whose ray never reached a next vertex (it was not
-    // traced) are skipped. Values are as computed: the field refuses and counts invalid ones.
-    void finishPath(const Rgb& finalRadiance, std::vector<guiding::TrainingSample>& out);
+    // Appends the samples of the finished path to `out`, in vertex order. Vertices whose ray
+    // never reached a next vertex (it was not traced) are skipped. Values are as computed: the
+    // field refuses and counts invalid ones.
+    void finishPath(std::vector<guiding::TrainingSample>& out);
 
     size_t vertexCount() const { return vertices_.size(); }
 
@@ -67,13 +76,14 @@ private:
         glm::vec3 direction{0.0f};
         float pdf = 0.0f;
         Rgb throughputAfter{0.0f};
-        Rgb radianceBefore{0.0f};
+        Rgb gatheredBefore{0.0f};      // what the path gathered between vertex k-1 and vertex k
         Rgb emissionCorrection{0.0f};  // Le * (w_train - w_path), not yet times T_{k+1}
         float distance = 0.0f;         // 0: the next vertex was never reached
         bool directLight = false;
     };
     std::vector<Vertex> vertices_;
     bool pendingNext_ = false;  // the last vertex waits for setNextVertex
+    Rgb segment_{0.0f};         // gathered since the last addVertex
 };
 
 // The incident radiance estimate of one recorded vertex: per channel

@@ -21,13 +21,12 @@ constexpr float kInfinity = std::numeric_limits<float>::infinity();
 using guiding::TrainingSample;
 using guiding::TrainingSampleFlags::DirectLight;
 
-// L_i per channel from the definition: (final - before) / T + correction, 0 where T == 0.
-Rgb expectedIncident(const Rgb& finalRadiance, const Rgb& before, const Rgb& throughput,
-                     const Rgb& correction) {
+// L_i per channel from the definition: (radiance gathered after the vertex) / T + correction,
+// 0 where T == 0.
+Rgb expectedIncident(const Rgb& after, const Rgb& throughput, const Rgb& correction) {
     Rgb out(0.0f);
     for (int c = 0; c < 3; ++c) {
-        if (throughput[c] > 0.0f)
-            out[c] = (finalRadiance[c] - before[c]) / throughput[c] + correction[c];
+        if (throughput[c] > 0.0f) out[c] = after[c] / throughput[c] + correction[c];
     }
     return out;
 }
@@ -43,20 +42,31 @@ struct HandBuiltPath {
                                glm::normalize(glm::vec3(-1, 1, 0))};
     float pdfs[3] = {0.3f, 1.7f, 0.05f};
     Rgb throughputs[3] = {Rgb(0.5f, 0.4f, 0.3f), Rgb(0.2f, 0.1f, 0.05f), Rgb(0.1f, 0.05f, 0.02f)};
-    Rgb before[3] = {Rgb(0.1f, 0.1f, 0.1f), Rgb(0.3f, 0.2f, 0.1f), Rgb(0.45f, 0.26f, 0.15f)};
+    // What the path gathered before x0 (x0's NEE, the camera ray's emission) and after each
+    // vertex (until the next one is recorded).
+    Rgb gatheredBeforeX0 = Rgb(0.1f, 0.1f, 0.1f);
+    Rgb gathered[3] = {Rgb(0.2f, 0.1f, 0.0f), Rgb(0.15f, 0.06f, 0.05f), Rgb(0.05f, 0.04f, 0.05f)};
     float distances[3] = {2.0f, 1.5f, kInfinity};
-    Rgb finalRadiance = Rgb(0.5f, 0.3f, 0.2f);
+
+    // Radiance gathered after vertex k: the sum of the segments from k on.
+    Rgb after(int k) const {
+        Rgb sum(0.0f);
+        for (int j = k; j < 3; ++j) sum += gathered[j];
+        return sum;
+    }
 
     std::vector<TrainingSample> record(TrainingPathRecorder& recorder,
                                        const Rgb& correctionAtX2) const {
         recorder.beginPath();
+        recorder.addRadiance(gatheredBeforeX0);
         for (int k = 0; k < 3; ++k) {
-            recorder.addVertex(positions[k], directions[k], pdfs[k], throughputs[k], before[k]);
+            recorder.addVertex(positions[k], directions[k], pdfs[k], throughputs[k]);
             const bool emitter = k == 1;
             recorder.setNextVertex(distances[k], emitter ? correctionAtX2 : Rgb(0.0f), emitter);
+            recorder.addRadiance(gathered[k]);
         }
         std::vector<TrainingSample> samples;
-        recorder.finishPath(finalRadiance, samples);
+        recorder.finishPath(samples);
         return samples;
     }
 };
@@ -105,9 +115,8 @@ TEST(TrainingPathRecorder, OneSamplePerTracedVertexWithItsIncidentRadiance) {
         EXPECT_EQ(sample.direction, path.directions[k]);
         EXPECT_EQ(sample.pdf, path.pdfs[k]);
         EXPECT_EQ(sample.distance, path.distances[k]);
-        const Rgb incident = expectedIncident(path.finalRadiance, path.before[k],
-                                              path.throughputs[k],
-                                              k == 1 ? correction : Rgb(0.0f));
+        const Rgb incident =
+            expectedIncident(path.after(k), path.throughputs[k], k == 1 ? correction : Rgb(0.0f));
         EXPECT_NEAR(sample.radiance, rec709Luminance(incident), 1e-5f * rec709Luminance(incident));
         EXPECT_GT(sample.radiance, 0.0f);
         EXPECT_EQ(sample.flags, k == 1 ? DirectLight : 0u);
@@ -142,46 +151,48 @@ TEST(TrainingPathRecorder, VerticesWhoseRayWasNeverTracedMakeNoSample) {
     const HandBuiltPath path;
     TrainingPathRecorder recorder;
     recorder.beginPath();
-    recorder.addVertex(path.positions[0], path.directions[0], path.pdfs[0], path.throughputs[0],
-                       path.before[0]);
+    recorder.addVertex(path.positions[0], path.directions[0], path.pdfs[0], path.throughputs[0]);
     recorder.setNextVertex(3.0f, Rgb(0.0f), false);
+    recorder.addRadiance(path.gathered[0]);
     // The last vertex's ray was never traced (e.g. the render was cut): no setNextVertex.
-    recorder.addVertex(path.positions[1], path.directions[1], path.pdfs[1], path.throughputs[1],
-                       path.before[1]);
+    recorder.addVertex(path.positions[1], path.directions[1], path.pdfs[1], path.throughputs[1]);
+    recorder.addRadiance(path.gathered[1]);
     EXPECT_EQ(recorder.vertexCount(), 2u);
     std::vector<TrainingSample> samples;
-    recorder.finishPath(path.finalRadiance, samples);
+    recorder.finishPath(samples);
     ASSERT_EQ(samples.size(), 1u);
     EXPECT_EQ(samples[0].position, path.positions[0]);
     EXPECT_EQ(samples[0].distance, 3.0f);
+    // Its radiance still counts what the path gathered after the untraced vertex.
+    const Rgb incident = expectedIncident(path.gathered[0] + path.gathered[1],
+                                          path.throughputs[0], Rgb(0.0f));
+    EXPECT_NEAR(samples[0].radiance, rec709Luminance(incident), 1e-5f);
 }
 
 TEST(TrainingPathRecorder, EmissionAfterADeltaBounceIsNotDirectLightOfAnEarlierVertex) {
     const HandBuiltPath path;
     TrainingPathRecorder recorder;
     recorder.beginPath();
-    recorder.addVertex(path.positions[0], path.directions[0], path.pdfs[0], path.throughputs[0],
-                       path.before[0]);
+    recorder.addVertex(path.positions[0], path.directions[0], path.pdfs[0], path.throughputs[0]);
     recorder.setNextVertex(2.0f, Rgb(0.0f), false);  // x1: a mirror, no sample
     recorder.clearPending();
     recorder.setNextVertex(5.0f, Rgb(1.0f), true);   // the light seen in the mirror: ignored
+    recorder.addRadiance(path.gathered[0]);          // (as indirect light of x0, it counts)
     std::vector<TrainingSample> samples;
-    recorder.finishPath(path.finalRadiance, samples);
+    recorder.finishPath(samples);
     ASSERT_EQ(samples.size(), 1u);
     EXPECT_EQ(samples[0].distance, 2.0f);
     EXPECT_EQ(samples[0].flags, 0u);
-    const Rgb incident =
-        expectedIncident(path.finalRadiance, path.before[0], path.throughputs[0], Rgb(0.0f));
+    const Rgb incident = expectedIncident(path.gathered[0], path.throughputs[0], Rgb(0.0f));
     EXPECT_NEAR(samples[0].radiance, rec709Luminance(incident), 1e-5f);
 
     // A ray set to the next vertex twice keeps the first (the vertex it actually reached).
     recorder.beginPath();
-    recorder.addVertex(path.positions[0], path.directions[0], path.pdfs[0], path.throughputs[0],
-                       path.before[0]);
+    recorder.addVertex(path.positions[0], path.directions[0], path.pdfs[0], path.throughputs[0]);
     recorder.setNextVertex(2.0f, Rgb(0.0f), false);
     recorder.setNextVertex(7.0f, Rgb(0.5f), true);
     samples.clear();
-    recorder.finishPath(path.finalRadiance, samples);
+    recorder.finishPath(samples);
     ASSERT_EQ(samples.size(), 1u);
     EXPECT_EQ(samples[0].distance, 2.0f);
     EXPECT_EQ(samples[0].flags, 0u);
@@ -191,27 +202,31 @@ TEST(TrainingPathRecorder, SetNextVertexWithoutVerticesAndBeginPathForget) {
     TrainingPathRecorder recorder;
     recorder.beginPath();
     recorder.setNextVertex(1.0f, Rgb(1.0f), true);  // camera ray hit: nothing to attach it to
+    recorder.addRadiance(Rgb(1.0f));
     std::vector<TrainingSample> samples;
-    recorder.finishPath(Rgb(1.0f), samples);
+    recorder.finishPath(samples);
     EXPECT_TRUE(samples.empty());
 
     const HandBuiltPath path;
     recorder.beginPath();
-    recorder.addVertex(path.positions[0], path.directions[0], path.pdfs[0], path.throughputs[0],
-                       path.before[0]);
+    recorder.addVertex(path.positions[0], path.directions[0], path.pdfs[0], path.throughputs[0]);
     recorder.setNextVertex(1.0f, Rgb(0.0f), false);
-    recorder.beginPath();  // a new camera path: the old vertex is gone
+    recorder.addRadiance(Rgb(5.0f));
+    recorder.beginPath();  // a new camera path: the old vertex and its radiance are gone
     EXPECT_EQ(recorder.vertexCount(), 0u);
-    recorder.finishPath(Rgb(1.0f), samples);
+    recorder.finishPath(samples);
     EXPECT_TRUE(samples.empty());
     // finishPath appends: earlier samples in the output stay.
     samples.push_back(TrainingSample{});
     recorder.beginPath();
-    recorder.addVertex(path.positions[0], path.directions[0], path.pdfs[0], path.throughputs[0],
-                       path.before[0]);
+    recorder.addVertex(path.positions[0], path.directions[0], path.pdfs[0], path.throughputs[0]);
     recorder.setNextVertex(1.0f, Rgb(0.0f), false);
-    recorder.finishPath(Rgb(1.0f), samples);
-    EXPECT_EQ(samples.size(), 2u);
+    recorder.addRadiance(Rgb(0.5f));
+    recorder.finishPath(samples);
+    ASSERT_EQ(samples.size(), 2u);
+    EXPECT_NEAR(samples[1].radiance,
+                rec709Luminance(expectedIncident(Rgb(0.5f), path.throughputs[0], Rgb(0.0f))),
+                1e-5f);
 }
 
 TEST(TrainingPathRecorder, ZeroThroughputChannelsGiveZeroNotNan) {
@@ -219,10 +234,12 @@ TEST(TrainingPathRecorder, ZeroThroughputChannelsGiveZeroNotNan) {
     recorder.beginPath();
     // Only green survives (e.g. after a green wall): red and blue carry nothing.
     const Rgb throughput(0.0f, 0.25f, 0.0f);
-    recorder.addVertex(glm::vec3(0.0f), glm::vec3(0, 0, 1), 0.5f, throughput, Rgb(0.2f));
+    recorder.addRadiance(Rgb(0.2f));
+    recorder.addVertex(glm::vec3(0.0f), glm::vec3(0, 0, 1), 0.5f, throughput);
     recorder.setNextVertex(1.0f, Rgb(3.0f, 0.0f, 3.0f), true);
+    recorder.addRadiance(Rgb(0.0f, 0.25f, 0.0f));
     std::vector<TrainingSample> samples;
-    recorder.finishPath(Rgb(0.2f, 0.45f, 0.2f), samples);
+    recorder.finishPath(samples);
     ASSERT_EQ(samples.size(), 1u);
     EXPECT_TRUE(std::isfinite(samples[0].radiance));
     EXPECT_NEAR(samples[0].radiance, 0.7152f * (0.25f / 0.25f), 1e-5f);
@@ -230,25 +247,33 @@ TEST(TrainingPathRecorder, ZeroThroughputChannelsGiveZeroNotNan) {
 
     // All channels black: radiance 0 (a valid zero sample), never NaN.
     recorder.beginPath();
-    recorder.addVertex(glm::vec3(0.0f), glm::vec3(0, 0, 1), 0.5f, Rgb(0.0f), Rgb(0.0f));
+    recorder.addVertex(glm::vec3(0.0f), glm::vec3(0, 0, 1), 0.5f, Rgb(0.0f));
     recorder.setNextVertex(kInfinity, Rgb(0.0f), false);
     samples.clear();
-    recorder.finishPath(Rgb(0.0f), samples);
+    recorder.finishPath(samples);
     ASSERT_EQ(samples.size(), 1u);
     EXPECT_EQ(samples[0].radiance, 0.0f);
     EXPECT_EQ(guiding::classifyTrainingSample(samples[0]), guiding::SampleRejection::None);
 }
 
-TEST(TrainingPathRecorder, RadianceBelowWhatWasGatheredBeforeIsClamped) {
-    // Rounding can make final - before slightly negative: the estimate stays >= 0.
+TEST(TrainingPathRecorder, LightGatheredLaterSurvivesABrightFirstVertex) {
+    // The first vertex's ray finds a bright light (1e8 times the rest); the second vertex then
+    // gathers 1e-3. Formed as final - before, the second vertex's radiance cancels to 0 in
+    // float (1e8 has a spacing of 8); summed backwards along the path it is exact.
     TrainingPathRecorder recorder;
     recorder.beginPath();
-    recorder.addVertex(glm::vec3(0.0f), glm::vec3(0, 0, 1), 1.0f, Rgb(1.0f), Rgb(0.5f));
-    recorder.setNextVertex(1.0f, Rgb(0.0f), false);
+    recorder.addVertex(glm::vec3(0.0f), glm::vec3(0, 0, 1), 1.0f, Rgb(1.0f));
+    recorder.setNextVertex(1.0f, Rgb(0.0f), true);
+    recorder.addRadiance(Rgb(1e8f));  // the light the first direction found
+    recorder.addVertex(glm::vec3(0.0f, 0.0f, 1.0f), glm::vec3(1, 0, 0), 1.0f, Rgb(0.5f));
+    recorder.setNextVertex(2.0f, Rgb(0.0f), false);
+    recorder.addRadiance(Rgb(1e-3f));  // what the second direction gathered
     std::vector<TrainingSample> samples;
-    recorder.finishPath(Rgb(0.49999f), samples);
-    ASSERT_EQ(samples.size(), 1u);
-    EXPECT_EQ(samples[0].radiance, 0.0f);
+    recorder.finishPath(samples);
+    ASSERT_EQ(samples.size(), 2u);
+    EXPECT_FLOAT_EQ(samples[1].radiance, 1e-3f / 0.5f);
+    EXPECT_FLOAT_EQ(samples[0].radiance, 1e8f);
+    EXPECT_EQ(samples[0].flags, DirectLight);
 }
 
 }  // namespace
