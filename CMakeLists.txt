@@ -90,6 +90,8 @@ foreach(tool_source ${PG_TOOL_SOURCES})
   target_link_libraries(${tool_name} PRIVATE pg_host)
   list(APPEND PG_TOOL_TARGETS ${tool_name})
 endforeach()
+# merge sets OpenEXR's thread pool (the shards' ZIP decoding on all cores).
+target_link_libraries(merge PRIVATE OpenEXR::OpenEXR)
 
 # --- tests/: one GoogleTest executable per folder tests/<area>/ (named <area>_tests) --------
 if(PG_BUILD_TESTS)

@@ -94,13 +94,21 @@ void FilmAccumulator::addPass(const FilmPass& pass) {
                                                         pass.color[i][c]);
         }
     }
+    // The first-hit layers: a non-finite value (degenerate geometry) counts as 0, as in the
+    // megakernel; the exact sums take finite values only.
+    auto finite = [](const glm::vec3& v) {
+        return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) ? v
+                                                                               : glm::vec3(0.0f);
+    };
     for (size_t i = 0; i < pass.albedo.size(); ++i) {
+        const glm::vec3 albedo = finite(pass.albedo[i]);
         for (int c = 0; c < 3; ++c)
-            pg_shared::pgExactSumAdd(sums_.albedo[3 * i + size_t(c)], pass.albedo[i][c]);
+            pg_shared::pgExactSumAdd(sums_.albedo[3 * i + size_t(c)], albedo[c]);
     }
     for (size_t i = 0; i < pass.normal.size(); ++i) {
+        const glm::vec3 normal = finite(pass.normal[i]);
         for (int c = 0; c < 3; ++c)
-            pg_shared::pgExactSumAdd(sums_.normal[3 * i + size_t(c)], pass.normal[i][c]);
+            pg_shared::pgExactSumAdd(sums_.normal[3 * i + size_t(c)], normal[c]);
     }
 }
 

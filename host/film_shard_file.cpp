@@ -44,7 +44,22 @@ Imf::Slice wordSlice(std::vector<ExactSum>& sums, int width, int channel, int wo
 
 static_assert(sizeof(ExactSum) == kWordsPerSum * sizeof(uint32_t));
 
+// As readImage's limit (scenes/io/image_io.h): no header makes the reader allocate beyond it.
+constexpr int64_t kMaxShardPixels = int64_t(1) << 27;
+// The highest window base of each grid: values reach digit 8 (2^-149 .. 2^128 plus 32 bits of
+// headroom), squares digit 17.
+constexpr uint32_t kMaxValueBase = 6;
+constexpr uint32_t kMaxSquareBase = 15;
+
 }  // namespace
+
+std::string filmSumLayers(const FilmSums& sums) {
+    std::string layers = "color";
+    if (!sums.colorSquares.empty()) layers += ",squares";
+    if (!sums.albedo.empty()) layers += ",albedo";
+    if (!sums.normal.empty()) layers += ",normal";
+    return layers;
+}
 
 void writeFilmShard(const std::string& path, const FilmShard& shard) {
     const FilmSums& sums = shard.sums;
@@ -101,7 +116,7 @@ void writeFilmShard(const std::string& path, const FilmShard& shard) {
     }
 }
 
-FilmShard readFilmShard(const std::string& path) {
+FilmShard readFilmShard(const std::string& path, bool withSums) {
     FilmShard shard;
     try {
         Imf::InputFile file(path.c_str());
@@ -128,6 +143,10 @@ FilmShard readFilmShard(const std::string& path) {
         }
         shard.sampleRangeBegin = begin;
         shard.sampleRangeEnd = end;
+        const std::string spp = attribute("pg.spp");
+        if (spp != std::to_string(end - begin))
+            throw std::runtime_error("pg.spp '" + spp + "' does not match pg.sample_range '" +
+                                     range + "'");
         for (auto it = header.begin(); it != header.end(); ++it) {
             const std::string name = it.name();
             if (name.rfind("pg.", 0) != 0 || name == "pg.sample_range" || name == "pg.spp" ||
@@ -139,14 +158,27 @@ FilmShard readFilmShard(const std::string& path) {
         const Imath::Box2i window = header.dataWindow();
         if (window.min.x != 0 || window.min.y != 0)
             throw std::runtime_error("the data window does not start at (0, 0)");
-        const int width = window.max.x + 1, height = window.max.y + 1;
+        const int64_t width = int64_t(window.max.x) + 1, height = int64_t(window.max.y) + 1;
+        if (width < 1 || height < 1 || width * height > kMaxShardPixels) {
+            throw std::runtime_error("a film of " + std::to_string(width) + "x" +
+                                     std::to_string(height) + " (at most 2^27 pixels)");
+        }
         const Imf::ChannelList& channels = header.channels();
         auto has = [&](const SumLayer& layer) {
             return channels.findChannel(sumChannel(layer.name, 0, 0)) != nullptr;
         };
         if (!has(kSumLayers[0])) throw std::runtime_error("no pgsum.color channels");
-        shard.sums = FilmSums::zero(width, height, has(kSumLayers[1]), has(kSumLayers[2]),
-                                    has(kSumLayers[3]));
+        shard.layers = "color";
+        for (int l = 1; l < 4; ++l)
+            if (has(kSumLayers[l])) shard.layers += std::string(",") + kSumLayers[l].name;
+        if (!withSums) {
+            shard.sums.width = int(width);
+            shard.sums.height = int(height);
+            shard.sums.passes = uint32_t(end - begin);
+            return shard;
+        }
+        shard.sums = FilmSums::zero(int(width), int(height), has(kSumLayers[1]),
+                                    has(kSumLayers[2]), has(kSumLayers[3]));
         shard.sums.passes = uint32_t(end - begin);
         Imf::FrameBuffer frameBuffer;
         for (const SumLayer& layer : kSumLayers) {
@@ -158,12 +190,26 @@ FilmShard readFilmShard(const std::string& path) {
                     const Imf::Channel* channel = channels.findChannel(name);
                     if (!channel || channel->type != Imf::UINT)
                         throw std::runtime_error("channel " + name + " is missing or not UINT");
-                    frameBuffer.insert(name, wordSlice(values, width, c, w));
+                    frameBuffer.insert(name, wordSlice(values, int(width), c, w));
                 }
             }
         }
         file.setFrameBuffer(frameBuffer);
-        file.readPixels(0, height - 1);
+        file.readPixels(0, int(height) - 1);
+        for (const SumLayer& layer : kSumLayers) {
+            const std::vector<ExactSum>& values = shard.sums.*layer.member;
+            const uint32_t maxBase =
+                layer.member == &FilmSums::colorSquares ? kMaxSquareBase : kMaxValueBase;
+            for (size_t i = 0; i < values.size(); ++i) {
+                if (values[i].base > maxBase) {
+                    throw std::runtime_error(
+                        "pgsum." + std::string(layer.name) + " of pixel " +
+                        std::to_string(i / 3) + " has window base " +
+                        std::to_string(values[i].base) + ", beyond its grid (at most " +
+                        std::to_string(maxBase) + "): the file is corrupt");
+                }
+            }
+        }
     } catch (const std::exception& error) {
         throw std::runtime_error(path + ": " + error.what());
     }

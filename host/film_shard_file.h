@@ -21,9 +21,10 @@
 namespace pg {
 
 struct FilmShard {
-    FilmSums sums;
+    FilmSums sums;           // (readFilmShard without sums: width, height and passes only)
     int sampleRangeBegin = 0;
     int sampleRangeEnd = 0;  // sums.passes == end - begin
+    std::string layers;      // the kept sum layers, e.g. "color,squares,albedo" (filmSumLayers)
     // What must match between shards (keys without the "pg." prefix): seed, scene, settings,
     // field, and informational ones whose names start with "info_" (not compared).
     Provenance identity;
@@ -33,8 +34,14 @@ struct FilmShard {
 // naming the file on failure or when the shard is inconsistent (passes != range length).
 void writeFilmShard(const std::string& path, const FilmShard& shard);
 
-// Reads a file written by writeFilmShard. Throws std::runtime_error naming the file and what
-// is missing or malformed (not a shard: no sums; a channel or attribute missing; bad range).
-FilmShard readFilmShard(const std::string& path);
+// Reads a file written by writeFilmShard; `withSums` false reads the header only (identity,
+// range, size, layers), for checking many shards before holding any of their sums. Throws
+// std::runtime_error naming the file and what is missing or malformed (not a shard: no sums;
+// a channel or attribute missing; a bad range or spp; more than 2^27 pixels; a sum whose
+// window lies outside its grid).
+FilmShard readFilmShard(const std::string& path, bool withSums = true);
+
+// "color" plus ",squares", ",albedo", ",normal" for the layers `sums` keeps.
+std::string filmSumLayers(const FilmSums& sums);
 
 }  // namespace pg

@@ -12,8 +12,11 @@ std::string rangeText(const FilmShard& shard) {
 
 }  // namespace
 
-FilmShard mergeFilmShards(std::vector<NamedFilmShard> shards) {
+std::vector<NamedFilmShard> checkFilmShards(std::vector<NamedFilmShard> shards) {
     if (shards.empty()) throw std::runtime_error("no shards to merge");
+    for (NamedFilmShard& input : shards) {
+        if (input.shard.layers.empty()) input.shard.layers = filmSumLayers(input.shard.sums);
+    }
     // The same render: every identity entry but the informational ones.
     const NamedFilmShard& first = shards.front();
     for (const NamedFilmShard& input : shards) {
@@ -34,6 +37,21 @@ FilmShard mergeFilmShards(std::vector<NamedFilmShard> shards) {
                      : key == "settings" ? " (other render or guiding settings)"
                                          : ""));
             }
+        }
+    }
+    for (const NamedFilmShard& input : shards) {
+        const FilmSums& a = input.shard.sums;
+        const FilmSums& b = first.shard.sums;
+        if (a.width != b.width || a.height != b.height) {
+            throw std::runtime_error(input.name + " and " + first.name +
+                                     " have different film sizes: " + std::to_string(a.width) +
+                                     "x" + std::to_string(a.height) + " vs " +
+                                     std::to_string(b.width) + "x" + std::to_string(b.height));
+        }
+        if (input.shard.layers != first.shard.layers) {
+            throw std::runtime_error(input.name + " and " + first.name +
+                                     " keep different layers: " + input.shard.layers + " vs " +
+                                     first.shard.layers);
         }
     }
     // Ranges tiling one interval.
@@ -57,7 +75,13 @@ FilmShard mergeFilmShards(std::vector<NamedFilmShard> shards) {
                 " (" + rangeText(next.shard) + "))");
         }
     }
+    return shards;
+}
+
+FilmShard mergeFilmShards(std::vector<NamedFilmShard> shards) {
+    shards = checkFilmShards(std::move(shards));
     FilmShard merged;
+    merged.layers = shards.front().shard.layers;
     merged.sums = shards.front().shard.sums;
     merged.identity = shards.front().shard.identity;
     merged.sampleRangeBegin = shards.front().shard.sampleRangeBegin;
@@ -67,6 +91,26 @@ FilmShard mergeFilmShards(std::vector<NamedFilmShard> shards) {
             mergeFilmSums(merged.sums, shards[i].shard.sums);
         } catch (const std::invalid_argument& error) {
             throw std::runtime_error(shards[i].name + " does not fit " + shards.front().name +
+                                     ": " + error.what());
+        }
+    }
+    return merged;
+}
+
+FilmShard mergeFilmShardFiles(const std::vector<std::string>& paths) {
+    std::vector<NamedFilmShard> headers;
+    for (const std::string& path : paths) headers.push_back({path, readFilmShard(path, false)});
+    headers = checkFilmShards(std::move(headers));
+    FilmShard merged = readFilmShard(headers.front().name);
+    merged.sampleRangeEnd = headers.back().shard.sampleRangeEnd;
+    for (size_t i = 1; i < headers.size(); ++i) {
+        const FilmShard next = readFilmShard(headers[i].name);
+        if (next.identity != headers[i].shard.identity || next.layers != merged.layers)
+            throw std::runtime_error(headers[i].name + " changed while it was being merged");
+        try {
+            mergeFilmSums(merged.sums, next.sums);
+        } catch (const std::invalid_argument& error) {
+            throw std::runtime_error(headers[i].name + " does not fit " + headers.front().name +
                                      ": " + error.what());
         }
     }

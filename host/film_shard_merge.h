@@ -15,10 +15,19 @@ struct NamedFilmShard {
     FilmShard shard;
 };
 
-// The merged shard (range: the union). Throws std::runtime_error naming the files when two
-// shards belong to different renders (identity: seed, scene, settings, field; the "info_"
-// entries are not compared), have different film sizes or layers, overlap, or leave a gap.
-// The order of `shards` does not matter.
+// Checks that the shards are pieces of one render: the same identity (scene, settings, field,
+// backend, SIMD level; the "info_" entries are not compared), film size and layers, and
+// ranges that tile one interval without overlaps or gaps. Returns them sorted by range;
+// throws std::runtime_error naming the files otherwise. Needs only the headers
+// (readFilmShard without sums).
+std::vector<NamedFilmShard> checkFilmShards(std::vector<NamedFilmShard> shards);
+
+// The merged shard (range: the union) of shards held in memory, after checkFilmShards. The
+// order of `shards` does not matter.
 FilmShard mergeFilmShards(std::vector<NamedFilmShard> shards);
+
+// The same for shard files, holding one shard's sums at a time besides the result: every
+// header is checked first, then the files are read and added one by one.
+FilmShard mergeFilmShardFiles(const std::vector<std::string>& paths);
 
 }  // namespace pg

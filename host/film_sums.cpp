@@ -56,12 +56,17 @@ float exactVarianceOfMean(const ExactSum& sum, const ExactSum& squares, uint64_t
     const DoubleDouble s1 = exactSumValue(sum, PG_EXACT_SUM_VALUE_BIAS);
     const DoubleDouble s2 = exactSumValue(squares, PG_EXACT_SUM_SQUARE_BIAS);
     const double n = double(count);
-    const double mean = (s1.hi + s1.lo) / n;
-    // M2 = S2 - S1 * mean, with the product's rounding error taken back exactly (fma), so
-    // that samples that are all equal give exactly 0.
-    const double product = s1.hi * mean;
-    const double productError = std::fma(s1.hi, mean, -product);
-    const double m2 = ((s2.hi - product) - productError) + (s2.lo - s1.lo * mean);
+    // M2 = S2 - S1^2 / n in double-double (fma for the products' rounding errors): M2 cancels
+    // by (mean / sigma)^2, so in plain double a pixel with sigma / mean = 1e-7 would keep no
+    // digit; here the relative error is (mean / sigma)^2 * 2^-104.
+    const double square = s1.hi * s1.hi;
+    const DoubleDouble s1Squared =
+        twoSum(square, std::fma(s1.hi, s1.hi, -square) + 2.0 * s1.hi * s1.lo);
+    const double quotient = s1Squared.hi / n;
+    const double quotientLow =
+        (std::fma(-quotient, n, s1Squared.hi) + s1Squared.lo) / n;  // S1^2 / n = quotient + low
+    const DoubleDouble difference = twoSum(s2.hi, -quotient);
+    const double m2 = difference.hi + (difference.lo + (s2.lo - quotientLow));
     return float(std::max(m2, 0.0) / ((n - 1.0) * n));
 }
 
@@ -93,6 +98,11 @@ void mergeFilmSums(FilmSums& into, const FilmSums& other) {
         }
         for (size_t i = 0; i < a.size(); ++i) pg_shared::pgExactSumMerge(a[i], b[i]);
     };
+    if (uint64_t(into.passes) + uint64_t(other.passes) > uint64_t(INT32_MAX)) {
+        throw std::invalid_argument("the merged film would hold " +
+                                    std::to_string(uint64_t(into.passes) + other.passes) +
+                                    " passes, more than the exact sums count (2^31 - 1)");
+    }
     mergeLayer(into.color, other.color, "color");
     mergeLayer(into.colorSquares, other.colorSquares, "variance");
     mergeLayer(into.albedo, other.albedo, "albedo");

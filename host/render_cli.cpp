@@ -320,6 +320,15 @@ RenderCommandLine parseRenderCommandLine(const std::vector<std::string>& argumen
     if (result.samplesPerPixel == 0 && result.saveFieldPath.empty())
         throw CommandLineError("--spp expects a positive integer, got '0' (0 only with "
                                "--save-field: train the field and render nothing)");
+    if (result.samplesPerPixel == 0 &&
+        (!result.pngPath.empty() || !result.statsPath.empty() || result.varianceLayer ||
+         result.albedoLayer || result.normalLayer)) {
+        throw CommandLineError(std::string("--spp 0 renders no image: ") +
+                               (!result.pngPath.empty()     ? "--png"
+                                : !result.statsPath.empty() ? "--stats"
+                                                            : "--layers") +
+                               " has nothing to write (only --save-field is written)");
+    }
     if (result.sampleRangeEnd >= 0) {
         if (result.timeLimitSeconds > 0.0)
             throw CommandLineError("--sample-range and --time exclude each other");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "guiding/field_io.h"
+#include "guiding/vmm_simd_level.h"
 #include "host/film_shard_file.h"
 #include "host/progress_bar.h"
 #include "host/render_fingerprint.h"
@@ -165,14 +166,26 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
                                      " does not record the scene and settings it was trained "
                                      "for (not written by render --save-field)");
         }
-        const int trainingPasses = std::stoi(passes->second);
+        int trainingPasses = -1;
+        try {
+            size_t used = 0;
+            trainingPasses = std::stoi(passes->second, &used);
+            if (used != passes->second.size()) trainingPasses = -1;
+        } catch (const std::exception&) {
+        }
+        if (trainingPasses < 0) {
+            throw std::runtime_error(commandLine.loadFieldPath + ": training_passes '" +
+                                     passes->second + "' is not a non-negative integer");
+        }
         const std::string mismatch = provenanceMismatch(
             saved, fieldProvenance(scene, fingerprint, options, trainingPasses),
             commandLine.loadFieldPath);
         if (!mismatch.empty()) throw std::runtime_error(mismatch);
         options.loadedField = std::move(field);
         options.loadedFieldTrainingPasses = trainingPasses;
-        fieldFingerprint = fileFingerprint(commandLine.loadFieldPath);
+        // The field's identity without its thread count (which changes no result).
+        fieldFingerprint = bytesFingerprint(
+            guiding::serializeField(guiding::loadField(commandLine.loadFieldPath, 0)));
     }
     if (!commandLine.saveFieldPath.empty()) {
         options.onFieldTrained = [&](const guiding::Field& field) {
@@ -226,7 +239,12 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
         shardFile.sums = std::move(result.filmSums);
         shardFile.sampleRangeBegin = commandLine.sampleRangeBegin;
         shardFile.sampleRangeEnd = commandLine.sampleRangeEnd;
-        shardFile.identity = shardIdentity(scene, fingerprint, options, fieldFingerprint);
+        const std::string backend = result.stats.backend == "vulkan"
+                                        ? "vulkan: " + result.stats.device
+                                        : result.stats.backend;
+        shardFile.identity =
+            shardIdentity(scene, fingerprint, options, fieldFingerprint, backend,
+                          guiding::simdLevelName(guiding::activeSimdLevel()));
         writeFilmShard(commandLine.exrPath, shardFile);
     } else {
         std::vector<ExrLayer> layers = requestedLayers(commandLine, result);

@@ -57,13 +57,24 @@ const char* strategyName(LightingStrategy strategy) {
 std::string sceneFingerprint(const Scene& scene,
                              const std::map<std::string, std::string>& parameters) {
     Fnv1a64 hash;
-    std::ifstream file(scene.sourcePath, std::ios::binary);
-    if (file) {
+    if (scene.sourcePath.empty() || scene.sourcePath.front() == '<') {
+        hash.text(scene.sourcePath);  // the built-in scene ("<built-in>")
+    } else {
+        std::ifstream file(scene.sourcePath, std::ios::binary);
+        if (!file) {
+            throw std::runtime_error(scene.sourcePath +
+                                     ": cannot reopen the scene file to fingerprint it");
+        }
         const std::string content((std::istreambuf_iterator<char>(file)),
                                   std::istreambuf_iterator<char>());
         hash.text(content);
-    } else {
-        hash.text(scene.sourcePath);  // the built-in scene
+    }
+    for (const std::string& included : scene.includedFiles) {
+        std::ifstream file(included, std::ios::binary);
+        if (!file) throw std::runtime_error(included + ": cannot reopen the included scene file "
+                                            "to fingerprint it");
+        hash.text(std::string((std::istreambuf_iterator<char>(file)),
+                              std::istreambuf_iterator<char>()));
     }
     for (const auto& [name, value] : parameters) hash.text(name + "=" + value);
     for (const Mesh& mesh : scene.meshes) {
@@ -137,27 +148,22 @@ Provenance fieldProvenance(const Scene& scene, const std::string& fingerprint,
     return provenance;
 }
 
-std::string fileFingerprint(const std::string& path) {
-    std::ifstream file(path, std::ios::binary);
-    if (!file) throw std::runtime_error(path + ": cannot open");
-    const std::string content((std::istreambuf_iterator<char>(file)),
-                              std::istreambuf_iterator<char>());
-    if (file.bad()) throw std::runtime_error(path + ": read error");
+std::string bytesFingerprint(const std::vector<uint8_t>& bytes) {
     Fnv1a64 hash;
-    hash.text(content);
+    hash.vector(bytes);
     return hash.hex();
 }
 
 Provenance shardIdentity(const Scene& scene, const std::string& fingerprint,
-                         const RenderOptions& options, const std::string& fieldFingerprint) {
-    const Provenance settings = renderSettings(scene, options);
-    Fnv1a64 settingsHash;
-    settingsHash.text(formatProvenance(settings));
+                         const RenderOptions& options, const std::string& fieldFingerprint,
+                         const std::string& backend, const std::string& simd) {
     Provenance identity;
-    identity["seed"] = settings.at("seed");
+    for (const auto& [key, value] : renderSettings(scene, options))
+        identity["setting." + key] = value;
     identity["scene"] = fingerprint;
-    identity["settings"] = settingsHash.hex();
     identity["field"] = fieldFingerprint;
+    identity["backend"] = backend;
+    identity["simd"] = simd;
     identity["info_scene_file"] = scene.sourcePath;
     return identity;
 }

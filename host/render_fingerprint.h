@@ -6,6 +6,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "host/render_options.h"
 #include "scenes/scene.h"
@@ -15,16 +16,19 @@ namespace pg {
 // "key=value" lines, keys sorted.
 using Provenance = std::map<std::string, std::string>;
 
-// 16 hex digits: FNV-1a 64 over the scene file's bytes (none for the built-in box), the -D
-// parameters, and every mesh's positions, normals, uvs and triangles and every image's pixels
-// (so a changed OBJ, PLY or texture file changes it too).
+// 16 hex digits: FNV-1a 64 over the scene file's bytes (none for the built-in box) and those
+// of every file it <include>s, the -D parameters, and every mesh's positions, normals, uvs and
+// triangles and every image's pixels (so a changed OBJ, PLY or texture file changes it too).
+// Not covered: spectrum files (<spectrum filename>), whose values end up in materials and
+// emitters that are not hashed. Throws std::runtime_error when a scene file cannot be reread.
 std::string sceneFingerprint(const Scene& scene,
                              const std::map<std::string, std::string>& parameters);
 
 // The settings that shape the trained field and the image rendered with it: film size, seed,
 // max depth, Russian roulette, lighting strategy and every guiding knob (training budget,
 // product, alpha, NEE-aware training, the field's tree, fit and splatting configuration). Not
-// the thread count, the backend or the output files, which change no result of the field.
+// the thread count, the backend or the output files, which change no result of the field
+// (the backend does change the image's bits: shardIdentity adds it).
 Provenance renderSettings(const Scene& scene, const RenderOptions& options);
 
 // The provenance a field trained by this render carries: "scene" (sceneFingerprint),
@@ -32,16 +36,19 @@ Provenance renderSettings(const Scene& scene, const RenderOptions& options);
 Provenance fieldProvenance(const Scene& scene, const std::string& sceneFingerprint,
                            const RenderOptions& options, int trainingPasses);
 
-// 16 hex digits: FNV-1a 64 of a file's bytes. Throws std::runtime_error naming an unreadable
-// file.
-std::string fileFingerprint(const std::string& path);
+// 16 hex digits: FNV-1a 64 of bytes (a field's serialisation, for the shard identity).
+std::string bytesFingerprint(const std::vector<uint8_t>& bytes);
 
 // What a shard of this render must share with every other shard it merges with
-// (FilmShard::identity): seed, scene fingerprint, settings (a fingerprint of renderSettings),
-// the field (fileFingerprint of --load-field, "none" unguided) and, not compared, the scene
-// file's name as "info_scene_file".
+// (FilmShard::identity) for the merge to be one render's image bit for bit: the scene
+// fingerprint, every renderSettings entry (as "setting.<key>", so a refusal names the value),
+// the field (bytesFingerprint of its serialisation with the thread count cleared, "none"
+// unguided), what computed the samples (`backend`: "cpu", or "vulkan: <device>"; `simd`: the
+// CPU kernels' instruction set, which the guided CPU path's numbers depend on) and, not
+// compared, the scene file's name as "info_scene_file".
 Provenance shardIdentity(const Scene& scene, const std::string& sceneFingerprint,
-                         const RenderOptions& options, const std::string& fieldFingerprint);
+                         const RenderOptions& options, const std::string& fieldFingerprint,
+                         const std::string& backend, const std::string& simd);
 
 std::string formatProvenance(const Provenance& provenance);
 // Parses formatProvenance's text; throws std::runtime_error naming `source` and the line.

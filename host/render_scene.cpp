@@ -62,6 +62,12 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
             }
             notice = std::string("no Vulkan device (") + error.what() +
                      "); rendering on the CPU path";
+        } catch (const vk::VulkanDeviceTooSmall& error) {
+            if (options.backend == RenderBackendKind::Vulkan) {
+                throw std::runtime_error(std::string("--backend vulkan: ") + error.what());
+            }
+            notice = std::string("the Vulkan device is too small for this render (") +
+                     error.what() + "); rendering on the CPU path";
         }
     }
     if (!backend) backend = std::make_unique<CpuRenderBackend>(scene, settings, options.threads);

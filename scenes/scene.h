@@ -163,6 +163,9 @@ struct RenderSettings {
 
 struct Scene {
     std::string sourcePath;  // the scene file ("<built-in>" for the default scene)
+    // Other files whose text the scene was read from (Mitsuba <include>s), so that a
+    // fingerprint of the scene (host/render_fingerprint.h) can cover them.
+    std::vector<std::string> includedFiles;
     std::vector<Mesh> meshes;
     std::vector<Material> materials;
     std::vector<Texture> textures;

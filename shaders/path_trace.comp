@@ -57,19 +57,23 @@ const bool kKeepNormal = (kFilmLayers & PG_FILM_LAYER_NORMAL) != 0u;
 layout(set = 0, binding = PG_BINDING_FRAME_PARAMS, scalar) uniform FrameParamsBlock {
     FrameParams frame;
 };
-// The film's exact sums (exact_sum_shared.h), three per pixel.
-layout(set = 0, binding = PG_BINDING_FILM_COLOR, scalar) buffer FilmColorBlock {
-    PgExactSum filmColor[];
-};
-layout(set = 0, binding = PG_BINDING_FILM_SQUARES, scalar) buffer FilmSquaresBlock {
-    PgExactSum filmSquares[];
-};
-layout(set = 0, binding = PG_BINDING_FILM_ALBEDO, scalar) buffer FilmAlbedoBlock {
-    PgExactSum filmAlbedo[];
-};
-layout(set = 0, binding = PG_BINDING_FILM_NORMAL, scalar) buffer FilmNormalBlock {
-    PgExactSum filmNormal[];
-};
+// The film's exact sums (exact_sum_shared.h), one plane per channel.
+#define PG_FILM_PLANE(binding_, name_)                                      \
+    layout(set = 0, binding = binding_, scalar) buffer name_##Block {     \
+        PgExactSum name_[];                                                \
+    };
+PG_FILM_PLANE(PG_BINDING_FILM_COLOR, filmColorR)
+PG_FILM_PLANE(PG_BINDING_FILM_COLOR_G, filmColorG)
+PG_FILM_PLANE(PG_BINDING_FILM_COLOR_B, filmColorB)
+PG_FILM_PLANE(PG_BINDING_FILM_SQUARES, filmSquaresR)
+PG_FILM_PLANE(PG_BINDING_FILM_SQUARES_G, filmSquaresG)
+PG_FILM_PLANE(PG_BINDING_FILM_SQUARES_B, filmSquaresB)
+PG_FILM_PLANE(PG_BINDING_FILM_ALBEDO, filmAlbedoR)
+PG_FILM_PLANE(PG_BINDING_FILM_ALBEDO_G, filmAlbedoG)
+PG_FILM_PLANE(PG_BINDING_FILM_ALBEDO_B, filmAlbedoB)
+PG_FILM_PLANE(PG_BINDING_FILM_NORMAL, filmNormalR)
+PG_FILM_PLANE(PG_BINDING_FILM_NORMAL_G, filmNormalG)
+PG_FILM_PLANE(PG_BINDING_FILM_NORMAL_B, filmNormalB)
 layout(set = 0, binding = PG_BINDING_TRAINING_SAMPLES, scalar) writeonly buffer TrainingBlock {
     TrainingSampleRecord trainingRecords[];
 };
@@ -580,23 +584,23 @@ void main() {
     PgExactSum colorR, colorG, colorB, squareR, squareG, squareB;
     PgExactSum albedoR, albedoG, albedoB, normalR, normalG, normalB;
     if (!kTraining) {
-        colorR = filmColor[3u * pixelIndex];
-        colorG = filmColor[3u * pixelIndex + 1u];
-        colorB = filmColor[3u * pixelIndex + 2u];
+        colorR = filmColorR[pixelIndex];
+        colorG = filmColorG[pixelIndex];
+        colorB = filmColorB[pixelIndex];
         if (kKeepVariance) {
-            squareR = filmSquares[3u * pixelIndex];
-            squareG = filmSquares[3u * pixelIndex + 1u];
-            squareB = filmSquares[3u * pixelIndex + 2u];
+            squareR = filmSquaresR[pixelIndex];
+            squareG = filmSquaresG[pixelIndex];
+            squareB = filmSquaresB[pixelIndex];
         }
         if (kKeepAlbedo) {
-            albedoR = filmAlbedo[3u * pixelIndex];
-            albedoG = filmAlbedo[3u * pixelIndex + 1u];
-            albedoB = filmAlbedo[3u * pixelIndex + 2u];
+            albedoR = filmAlbedoR[pixelIndex];
+            albedoG = filmAlbedoG[pixelIndex];
+            albedoB = filmAlbedoB[pixelIndex];
         }
         if (kKeepNormal) {
-            normalR = filmNormal[3u * pixelIndex];
-            normalG = filmNormal[3u * pixelIndex + 1u];
-            normalB = filmNormal[3u * pixelIndex + 2u];
+            normalR = filmNormalR[pixelIndex];
+            normalG = filmNormalG[pixelIndex];
+            normalB = filmNormalB[pixelIndex];
         }
     }
 
@@ -648,13 +652,14 @@ void main() {
                 pgExactSumAddSquare(squareB, radiance.z);
             }
             if (kKeepAlbedo) {
-                const vec3 albedo = tracing ? pathAlbedo : vec3(0.0f);
+                // (Non-finite first-hit values count as 0, as on the CPU: FilmAccumulator.)
+                const vec3 albedo = tracing && pgIsFiniteVec3(pathAlbedo) ? pathAlbedo : vec3(0.0f);
                 pgExactSumAdd(albedoR, albedo.x);
                 pgExactSumAdd(albedoG, albedo.y);
                 pgExactSumAdd(albedoB, albedo.z);
             }
             if (kKeepNormal) {
-                const vec3 normal = tracing ? pathNormal : vec3(0.0f);
+                const vec3 normal = tracing && pgIsFiniteVec3(pathNormal) ? pathNormal : vec3(0.0f);
                 pgExactSumAdd(normalR, normal.x);
                 pgExactSumAdd(normalG, normal.y);
                 pgExactSumAdd(normalB, normal.z);
@@ -664,23 +669,23 @@ void main() {
         if (tracing && pass < frame.passCount) startPath(pixelIndex, x, y, pass);
     }
     if (!kTraining) {
-        filmColor[3u * pixelIndex] = colorR;
-        filmColor[3u * pixelIndex + 1u] = colorG;
-        filmColor[3u * pixelIndex + 2u] = colorB;
+        filmColorR[pixelIndex] = colorR;
+        filmColorG[pixelIndex] = colorG;
+        filmColorB[pixelIndex] = colorB;
         if (kKeepVariance) {
-            filmSquares[3u * pixelIndex] = squareR;
-            filmSquares[3u * pixelIndex + 1u] = squareG;
-            filmSquares[3u * pixelIndex + 2u] = squareB;
+            filmSquaresR[pixelIndex] = squareR;
+            filmSquaresG[pixelIndex] = squareG;
+            filmSquaresB[pixelIndex] = squareB;
         }
         if (kKeepAlbedo) {
-            filmAlbedo[3u * pixelIndex] = albedoR;
-            filmAlbedo[3u * pixelIndex + 1u] = albedoG;
-            filmAlbedo[3u * pixelIndex + 2u] = albedoB;
+            filmAlbedoR[pixelIndex] = albedoR;
+            filmAlbedoG[pixelIndex] = albedoG;
+            filmAlbedoB[pixelIndex] = albedoB;
         }
         if (kKeepNormal) {
-            filmNormal[3u * pixelIndex] = normalR;
-            filmNormal[3u * pixelIndex + 1u] = normalG;
-            filmNormal[3u * pixelIndex + 2u] = normalB;
+            filmNormalR[pixelIndex] = normalR;
+            filmNormalG[pixelIndex] = normalG;
+            filmNormalB[pixelIndex] = normalB;
         }
     }
 

@@ -1,9 +1,9 @@
 // compare TEST.exr REF.exr: prints relMSE the way the paper's authors compute it (see
 // host/image_metrics.h), plus MSE, MAPE and each image's mean. Exit status: 0 on success,
 // 1 when an image cannot be read or the sizes differ, 2 on a usage error.
-// compare --exact TEST.exr REF.exr: bit-for-bit equality of R, G, B and of every float layer
-// both files have (e.g. a merged render against a single one); exit 0 when identical, 3 when
-// not (the first difference is printed).
+// compare --exact TEST.exr REF.exr: bit-for-bit equality of R, G, B and of every float layer,
+// and the same set of layers (e.g. a merged render against a single one); exit 0 when
+// identical, 3 when not (the first difference is printed).
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -23,8 +23,9 @@ void printUsage(std::FILE* stream) {
                  "  relMSE (per channel (ref-x)^2 / (ref*(ref+2e)+e^2), e = 1e-3, summed over\n"
                  "  R, G, B, lowest int(0.999 N) of the N per-pixel values kept), MSE, MAPE and the means.\n"
                  "usage: compare --exact TEST.exr REF.exr\n"
-                 "  Exit 0 when R, G, B and every float layer both EXRs have are bit-for-bit\n"
-                 "  identical (layers only one of them has are listed), 3 when they differ.\n");
+                 "  Exit 0 when both EXRs have the same float layers and R, G, B and every layer\n"
+                 "  are bit-for-bit identical, 3 when they differ (the first difference, or the\n"
+                 "  layers only one of them has, is printed).\n");
 }
 
 // Bit-for-bit comparison of two float arrays; prints the first difference.
@@ -60,11 +61,22 @@ int compareExact(const char* testPath, const char* referencePath) {
     }
     bool same = identical("RGB", test.rgb, reference.rgb, test.width, 3);
     size_t layersCompared = 0;
+    auto find = [](const std::vector<pg::ExrLayer>& layers, const std::string& name) {
+        return std::find_if(layers.begin(), layers.end(),
+                            [&](const pg::ExrLayer& l) { return l.name == name; });
+    };
+    // A layer only one of the files has is a difference.
+    for (const pg::ExrLayer& layer : referenceLayers) {
+        if (find(testLayers, layer.name) == testLayers.end()) {
+            std::printf("layer %s only in %s\n", layer.name.c_str(), referencePath);
+            same = false;
+        }
+    }
     for (const pg::ExrLayer& layer : testLayers) {
-        const auto match = std::find_if(referenceLayers.begin(), referenceLayers.end(),
-                                        [&](const pg::ExrLayer& l) { return l.name == layer.name; });
+        const auto match = find(referenceLayers, layer.name);
         if (match == referenceLayers.end()) {
             std::printf("layer %s only in %s\n", layer.name.c_str(), testPath);
+            same = false;
             continue;
         }
         ++layersCompared;

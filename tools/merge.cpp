@@ -11,7 +11,10 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <ImfThreading.h>
 
 #include "host/film_shard_file.h"
 #include "host/film_shard_merge.h"
@@ -74,12 +77,11 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
+        // OpenEXR decodes (ZIP) and encodes the shards' scanlines on all cores.
+        Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency())));
         const auto start = std::chrono::steady_clock::now();
-        std::vector<pg::NamedFilmShard> inputs;
-        for (const std::string& path : arguments.shards)
-            inputs.push_back({path, pg::readFilmShard(path)});
-        const size_t count = inputs.size();
-        const pg::FilmShard merged = pg::mergeFilmShards(std::move(inputs));
+        const size_t count = arguments.shards.size();
+        const pg::FilmShard merged = pg::mergeFilmShardFiles(arguments.shards);
         pg::writeFilmShard(arguments.outPath, merged);
         if (!arguments.pngPath.empty()) {
             pg::Image image;

@@ -2,7 +2,8 @@
 // color samples, their squares when the variance is kept, the first-hit albedo and normal when
 // kept; shaders/shared/exact_sum_shared.h), added to by the megakernel pass after pass
 // (shaders/shared/path_tracer_layout.h) and read back once at the end as a FilmSums, the same
-// state the CPU path's FilmAccumulator keeps.
+// state the CPU path's FilmAccumulator keeps. Each layer is one buffer of three planes (R, G,
+// B), each plane bound on its own, so that one binding holds 28 bytes per pixel.
 #pragma once
 
 #include <cstdint>
@@ -14,22 +15,22 @@
 
 namespace pg::vk {
 
+class DescriptorSet;
 class VulkanContext;
 
 static_assert(sizeof(ExactSum) == 28, "PgExactSum is 7 words in the shader's scalar layout");
 
 class DeviceFilm {
 public:
-    // Buffers for width x height pixels, zeroed (all-zero memory is the zero sum). The
-    // optional buffers exist only when kept (otherwise a minimal buffer is bound so the
-    // descriptor set is complete).
+    // Buffers for width x height pixels, zeroed (all-zero memory is the zero sum); the layers
+    // that are not kept get a minimal buffer so the descriptor set is complete. Throws
+    // VulkanDeviceTooSmall when a plane exceeds the device's maxStorageBufferRange (naming the
+    // film size, the limit and what fits).
     DeviceFilm(VulkanContext& context, int width, int height, bool keepVariance, bool keepAlbedo,
                bool keepNormal);
 
-    const VulkanBuffer& color() const { return color_; }
-    const VulkanBuffer& squares() const { return squares_; }
-    const VulkanBuffer& albedo() const { return albedo_; }
-    const VulkanBuffer& normal() const { return normal_; }
+    // Binds the twelve planes (PG_BINDING_FILM_*).
+    void bind(DescriptorSet& set) const;
     int passes() const { return passes_; }
     // Called after a frame of `count` passes completed on the device.
     void addPasses(int count) { passes_ += count; }
@@ -41,6 +42,7 @@ private:
     int width_, height_;
     bool keepVariance_, keepAlbedo_, keepNormal_;
     int passes_ = 0;
+    VkDeviceSize planeStride_ = 0;  // bytes from one plane to the next (offset alignment)
     VulkanBuffer color_;
     VulkanBuffer squares_;
     VulkanBuffer albedo_;

@@ -133,10 +133,12 @@ void VulkanRenderBackend::createPipelines() {
     for (const PipelineBinding& binding : GuidingFieldBuffers::pipelineBindings())
         bindings.push_back(binding);
     bindings.push_back({PG_BINDING_FRAME_PARAMS, DescriptorKind::UniformBuffer});
-    bindings.push_back({PG_BINDING_FILM_COLOR, DescriptorKind::StorageBuffer});
-    bindings.push_back({PG_BINDING_FILM_ALBEDO, DescriptorKind::StorageBuffer});
-    bindings.push_back({PG_BINDING_FILM_NORMAL, DescriptorKind::StorageBuffer});
-    bindings.push_back({PG_BINDING_FILM_SQUARES, DescriptorKind::StorageBuffer});
+    for (uint32_t binding :
+         {PG_BINDING_FILM_COLOR, PG_BINDING_FILM_COLOR_G, PG_BINDING_FILM_COLOR_B,
+          PG_BINDING_FILM_SQUARES, PG_BINDING_FILM_SQUARES_G, PG_BINDING_FILM_SQUARES_B,
+          PG_BINDING_FILM_ALBEDO, PG_BINDING_FILM_ALBEDO_G, PG_BINDING_FILM_ALBEDO_B,
+          PG_BINDING_FILM_NORMAL, PG_BINDING_FILM_NORMAL_G, PG_BINDING_FILM_NORMAL_B})
+        bindings.push_back({binding, DescriptorKind::StorageBuffer});
     bindings.push_back({PG_BINDING_TRAINING_SAMPLES, DescriptorKind::StorageBuffer});
     bindings.push_back({PG_BINDING_FRAME_COUNTERS, DescriptorKind::StorageBuffer});
 
@@ -204,10 +206,7 @@ DescriptorSet& VulkanRenderBackend::descriptorSet(Variant variant, int fieldInde
         bvhBuffers_->bind(*set);
         fields_[size_t(fieldIndex)]->bind(*set);
         set->bindBuffer(PG_BINDING_FRAME_PARAMS, *frameParams_);
-        set->bindBuffer(PG_BINDING_FILM_COLOR, film_->color());
-        set->bindBuffer(PG_BINDING_FILM_ALBEDO, film_->albedo());
-        set->bindBuffer(PG_BINDING_FILM_NORMAL, film_->normal());
-        set->bindBuffer(PG_BINDING_FILM_SQUARES, film_->squares());
+        film_->bind(*set);
         set->bindBuffer(PG_BINDING_TRAINING_SAMPLES, *trainingRecords_);
         set->bindBuffer(PG_BINDING_FRAME_COUNTERS, *counters_);
     }

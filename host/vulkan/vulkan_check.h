@@ -27,6 +27,14 @@ public:
     explicit VulkanUnavailable(const std::string& message) : std::runtime_error(message) {}
 };
 
+// The scene or film does not fit the device's limits (a buffer binding beyond
+// maxStorageBufferRange). `render --backend auto` falls back to the CPU for it too, with a
+// notice; with --backend vulkan it is an error that says what to change.
+class VulkanDeviceTooSmall : public std::runtime_error {
+public:
+    explicit VulkanDeviceTooSmall(const std::string& message) : std::runtime_error(message) {}
+};
+
 }  // namespace pg::vk
 
 #define PG_VK_CHECK(call)                                                     \

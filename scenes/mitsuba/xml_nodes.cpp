@@ -82,6 +82,7 @@ public:
         document.mainPath = mainPath_;
         std::vector<XmlNode> top = parseFileText(text, path, /*depth=*/0);
         document.searchPaths = searchPaths_;
+        document.includedFiles = includedFiles_;
         if (top.size() != 1 || top[0].tag != "scene") {
             SourceLocation where{path, top.empty() ? 1 : top[0].location.line};
             throw SceneError(where.str() + ": the root element must be <scene>, found <" +
@@ -241,6 +242,7 @@ private:
         std::stringstream buffer;
         buffer << stream.rdbuf();
         includeStack_.push_back(canonical);
+        includedFiles_.push_back(path);
         std::vector<XmlNode> included = parseFileText(buffer.str(), path, depth + 1);
         includeStack_.pop_back();
         for (XmlNode& node : included) {
@@ -263,6 +265,7 @@ private:
     std::string mainPath_;
     std::vector<std::string> includeStack_;
     std::vector<std::string> searchPaths_;  // <path> folders, the most recent first
+    std::vector<std::string> includedFiles_;  // XmlDocument::includedFiles
 };
 
 }  // namespace

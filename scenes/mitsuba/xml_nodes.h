@@ -42,6 +42,8 @@ struct XmlDocument {
     // Folders added by Mitsuba 3's <path value="..."/> (relative to the file that has the
     // element), the most recent first, as Mitsuba's file resolver prepends them.
     std::vector<std::string> searchPaths;
+    // Every file an <include> spliced in, in the order read (their text is part of the scene).
+    std::vector<std::string> includedFiles;
 };
 
 // Parameters for $name substitution: -D overrides (win) plus <default> values.

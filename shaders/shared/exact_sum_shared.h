@@ -12,7 +12,8 @@
 // one any sample has reached and the two below (digits 0-2 until a sample reaches digit 3),
 // each as a 64-bit two's-complement
 // counter of the 32-bit pieces samples put into that digit; counters never carry into one
-// another, so a digit's counter is the plain integer sum of its pieces (2^32 of them fit).
+// another, so a digit's counter is the plain integer sum of its pieces (signed: 2^31 of them
+// fit; a film holds at most INT_MAX passes, the renderer's sample counts being ints).
 // Pieces below the window are dropped. Because the window only moves up and a digit inside the
 // final window was inside it ever since any sample reached it, the final state is a function
 // of the set of samples only: each digit of the final window holds the sum of every sample's

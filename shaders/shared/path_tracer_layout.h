@@ -1,6 +1,6 @@
 // Layout of the path-tracing megakernel's own inputs and outputs (shaders/path_trace.comp,
 // host/vulkan/vulkan_backend.cpp): the frame parameters, the film accumulation buffers, the
-// training-sample records the device appends (Eq. 9) and the frame counters. Bindings 30-39 of the
+// training-sample records the device appends (Eq. 9) and the frame counters. Bindings 30-44 of the
 // megakernel's descriptor set (0-19 scene, 20-24 BVH, 25-29 guiding field). Common subset of C++
 // and GLSL; buffers use layout(scalar).
 #ifndef PG_SHADERS_SHARED_PATH_TRACER_LAYOUT_H
@@ -18,14 +18,25 @@ using vec3 = glm::vec3;
 #endif
 
 #define PG_BINDING_FRAME_PARAMS 30      // uniform buffer: FrameParams
-// The film: exact sums (shaders/shared/exact_sum_shared.h), PgExactSum[3 * width * height]
-// each (R, G, B of pixel i at 3 i .. 3 i + 2), the optional ones when kept.
+// The film: exact sums (shaders/shared/exact_sum_shared.h), one plane PgExactSum[width *
+// height] per channel (R at the binding named here, G and B at the two of ..._G / ..._B), so
+// that a binding holds 28 bytes per pixel (devices with a 128 MiB maxStorageBufferRange, as
+// lavapipe, take 4.8 megapixels). The optional layers are bound (to a minimal buffer) always
+// and written only when kept.
 #define PG_BINDING_FILM_COLOR 31        // the samples
 #define PG_BINDING_FILM_ALBEDO 32       // first-hit albedo, when kept
 #define PG_BINDING_FILM_NORMAL 33       // first-hit shading normal, when kept
 #define PG_BINDING_TRAINING_SAMPLES 34  // storage: TrainingSampleRecord[trainingCapacity]
 #define PG_BINDING_FRAME_COUNTERS 35    // storage: FrameCounters (zeroed before every frame)
 #define PG_BINDING_FILM_SQUARES 36      // the samples' squares, when the variance is kept
+#define PG_BINDING_FILM_COLOR_G 37
+#define PG_BINDING_FILM_COLOR_B 38
+#define PG_BINDING_FILM_SQUARES_G 39
+#define PG_BINDING_FILM_SQUARES_B 40
+#define PG_BINDING_FILM_ALBEDO_G 41
+#define PG_BINDING_FILM_ALBEDO_B 42
+#define PG_BINDING_FILM_NORMAL_G 43
+#define PG_BINDING_FILM_NORMAL_B 44
 
 // Workgroup size of the megakernel (one invocation per pixel; multiple of 8 for lavapipe's
 // subgroups) and its specialization constant id.

@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "host/film_shard_merge.h"
 #include "host/render_cli.h"
 #include "host/render_command.h"
+#include "host/render_fingerprint.h"
 #include "scenes/io/image_io.h"
 
 namespace pg {
@@ -56,6 +58,12 @@ protected:
         return {"--res",    "16x12", "--threads", std::to_string(threads), "--max-depth", "4",
                 "--seed",   "3",     "--layers",  "variance,albedo,normal", "--backend",  "cpu",
                 "--out",    file(exr)};
+    }
+    // Training only, into field.pgf, with base()'s render settings (no image, no layers).
+    std::vector<std::string> trainOnly() const {
+        return {"--res",  "16x12", "--threads", "2",           "--max-depth",        "4",
+                "--seed", "3",     "--backend", "cpu",         "--spp",              "0",
+                "--save-field", file("field.pgf")};
     }
     static std::vector<std::string> guided() {
         return {"--guiding", "on", "--guide-train-spp", "8", "--guide-iteration-spp", "4"};
@@ -117,6 +125,10 @@ TEST_F(RenderShardsTest, UnguidedShardsOfUnequalSizeMergeIntoTheSingleRenderInAn
         writeFilmShard(file("merged.exr"), merged);
         expectSameBits(file("merged.exr"), file("single.exr"));
     }
+    // The merge program's streaming path (headers first, one shard's sums at a time).
+    std::vector<std::string> paths = {file("b.exr"), file("a.exr"), file("c.exr")};
+    writeFilmShard(file("streamed.exr"), mergeFilmShardFiles(paths));
+    expectSameBits(file("streamed.exr"), file("single.exr"));
     // A merged file is a shard again: (a + b) + c is the same image.
     writeFilmShard(file("ab.exr"), mergeFiles({"a.exr", "b.exr"}));
     writeFilmShard(file("abc.exr"), mergeFiles({"ab.exr", "c.exr"}));
@@ -126,8 +138,11 @@ TEST_F(RenderShardsTest, UnguidedShardsOfUnequalSizeMergeIntoTheSingleRenderInAn
     EXPECT_EQ(b.sampleRangeBegin, 2);
     EXPECT_EQ(b.sampleRangeEnd, 7);
     EXPECT_EQ(b.sums.passes, 5u);
-    EXPECT_EQ(b.identity.at("seed"), "3");
+    EXPECT_EQ(b.identity.at("setting.seed"), "3");
+    EXPECT_EQ(b.identity.at("setting.film"), "16x12");
     EXPECT_EQ(b.identity.at("field"), "none");
+    EXPECT_EQ(b.identity.at("backend"), "cpu");
+    EXPECT_FALSE(b.identity.at("simd").empty());
     EXPECT_EQ(b.identity.at("scene").size(), 16u);
 }
 
@@ -152,8 +167,7 @@ TEST_F(RenderShardsTest, GuidedShardsWithTheSavedFieldMergeIntoTheRunThatTrained
 }
 
 TEST_F(RenderShardsTest, TrainOnlyWritesTheFieldAndNoImage) {
-    const Outcome outcome = run(plus(plus(base("none.exr"), guided()),
-                                     {"--spp", "0", "--save-field", file("field.pgf")}));
+    const Outcome outcome = run(plus(plus(trainOnly(), guided()), {"--out", file("none.exr")}));
     ASSERT_EQ(outcome.status, kExitSuccess) << outcome.messages;
     EXPECT_NE(outcome.out.find("trained the field"), std::string::npos) << outcome.out;
     EXPECT_FALSE(fs::exists(file("none.exr")));
@@ -165,10 +179,7 @@ TEST_F(RenderShardsTest, TrainOnlyWritesTheFieldAndNoImage) {
 }
 
 TEST_F(RenderShardsTest, AFieldOfAnotherSceneOrOtherSettingsIsRefused) {
-    ASSERT_EQ(run(plus(plus(base("none.exr"), guided()),
-                       {"--spp", "0", "--save-field", file("field.pgf")}))
-                  .status,
-              kExitSuccess);
+    ASSERT_EQ(run(plus(trainOnly(), guided())).status, kExitSuccess);
     const std::vector<std::string> load = {"--load-field", file("field.pgf"), "--spp", "2"};
     // Other guiding settings: named with both values.
     Outcome outcome = run(plus(plus(plus(base("x.exr"), guided()), {"--guide-max-lobes", "8"}),
@@ -194,6 +205,27 @@ TEST_F(RenderShardsTest, AFieldOfAnotherSceneOrOtherSettingsIsRefused) {
     EXPECT_FALSE(fs::exists(file("x.exr")));
 }
 
+TEST_F(RenderShardsTest, TheSceneFingerprintCoversIncludedFiles) {
+    const auto write = [&](const std::string& name, const std::string& text) {
+        std::ofstream(file(name)) << text;
+        return file(name);
+    };
+    Scene scene;
+    scene.sourcePath = write("main.xml", "<scene version=\"3.0.0\"/>");
+    scene.includedFiles = {write("part.xml", "<bsdf type=\"diffuse\"/>")};
+    const std::string before = sceneFingerprint(scene, {});
+    write("part.xml", "<bsdf type=\"conductor\"/>");
+    EXPECT_NE(sceneFingerprint(scene, {}), before);
+    EXPECT_NE(sceneFingerprint(scene, {{"x", "1"}}), sceneFingerprint(scene, {}));
+    fs::remove(file("part.xml"));
+    try {
+        sceneFingerprint(scene, {});
+        FAIL() << "fingerprinted a scene whose included file is gone";
+    } catch (const std::runtime_error& error) {
+        EXPECT_NE(std::string(error.what()).find("part.xml"), std::string::npos) << error.what();
+    }
+}
+
 TEST_F(RenderShardsTest, MergeRefusesOverlapsGapsAndShardsOfOtherRenders) {
     ASSERT_EQ(run(plus(base("a.exr"), {"--sample-range", "0:2"})).status, 0);
     ASSERT_EQ(run(plus(base("b.exr"), {"--sample-range", "1:3"})).status, 0);
@@ -209,7 +241,15 @@ TEST_F(RenderShardsTest, MergeRefusesOverlapsGapsAndShardsOfOtherRenders) {
               "gap in the sample ranges: samples 2..3 are in no shard (between a.exr (0:2) and "
               "c.exr (4:5))");
     EXPECT_NE(mergeError({shard("a.exr"), shard("d.exr")}).find("d.exr and a.exr are shards of "
-                                                                "different renders: seed 9 vs 3"),
+                                                                "different renders: setting.seed "
+                                                                "9 vs 3"),
+              std::string::npos);
+    // Samples computed by another backend (or SIMD level) are other numbers: refused.
+    NamedFilmShard otherBackend = shard("b.exr");
+    otherBackend.shard.identity["backend"] = "vulkan: llvmpipe";
+    otherBackend.shard.sampleRangeBegin = 2;
+    otherBackend.shard.sampleRangeEnd = 4;
+    EXPECT_NE(mergeError({shard("a.exr"), otherBackend}).find("backend vulkan: llvmpipe vs cpu"),
               std::string::npos);
     NamedFilmShard otherField = shard("c.exr");
     otherField.shard.identity["field"] = "0123456789abcdef";
@@ -224,6 +264,29 @@ TEST_F(RenderShardsTest, MergeRefusesOverlapsGapsAndShardsOfOtherRenders) {
                   .status,
               0);
     EXPECT_NE(mergeError({shard("a.exr"), shard("e.exr")}).find("e.exr"), std::string::npos);
+    // Different layers are named.
+    try {
+        mergeFilmShardFiles({file("a.exr"), file("e.exr")});
+        FAIL() << "merged shards with different layers";
+    } catch (const std::runtime_error& error) {
+        EXPECT_NE(std::string(error.what()).find("keep different layers: color vs "
+                                                 "color,squares,albedo,normal"),
+                  std::string::npos)
+            << error.what();
+    }
+    // A sum whose window lies outside its grid is a corrupt file, named.
+    FilmShard corrupt = readFilmShard(file("a.exr"));
+    corrupt.sums.color[5].base = 100;
+    writeFilmShard(file("corrupt.exr"), corrupt);
+    try {
+        readFilmShard(file("corrupt.exr"));
+        FAIL() << "read a corrupt shard";
+    } catch (const std::runtime_error& error) {
+        EXPECT_NE(std::string(error.what()).find("corrupt.exr: pgsum.color of pixel 1 has window "
+                                                 "base 100"),
+                  std::string::npos)
+            << error.what();
+    }
     // A plain render's EXR is not a shard.
     ASSERT_EQ(run(plus(base("plain.exr"), {"--spp", "1"})).status, 0);
     try {
@@ -250,6 +313,9 @@ TEST_F(RenderShardsTest, CommandLineRefusesContradictions) {
     EXPECT_NE(error({"--sample-range", "0:4", "--time", "3"}).find("exclude"), std::string::npos);
     EXPECT_NE(error({"--load-field", "f.pgf"}).find("needs --guiding on"), std::string::npos);
     EXPECT_NE(error({"--spp", "0"}).find("0 only with --save-field"), std::string::npos);
+    EXPECT_NE(error({"--guiding", "on", "--save-field", "f.pgf", "--spp", "0", "--png", "a.png"})
+                  .find("--png has nothing to write"),
+              std::string::npos);
     EXPECT_NE(error({"--guiding", "on", "--sample-range", "0:4"}).find("needs --load-field"),
               std::string::npos);
     EXPECT_NE(error({"--guiding", "on", "--save-field", "a.pgf", "--load-field", "b.pgf"})

@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -81,6 +82,32 @@ TEST_F(CompareToolTest, UnreadableFilesAndUsageErrors) {
     EXPECT_EQ(run(a, &output), 2);
     EXPECT_NE(output.find("usage: compare"), std::string::npos) << output;
     EXPECT_EQ(run("--help", &output), 0);
+}
+
+TEST_F(CompareToolTest, ExactComparesEveryBitAndTheSetOfLayers) {
+    Image image;
+    image.width = 3;
+    image.height = 2;
+    image.rgb = {0.1f, 0.2f, 0.3f, 1.0f, 2.0f, 3.0f, 0.0f, 0.5f, 0.25f,
+                 4.0f, 5.0f, 6.0f, 7.0f, 8.0f, 9.0f, 0.125f, 0.0625f, 1e-8f};
+    const ExrLayer variance{"variance", 3, std::vector<float>(18, 0.5f)};
+    writeExr(path("a.exr"), image, {variance});
+    writeExr(path("b.exr"), image, {variance});
+    std::string output;
+    EXPECT_EQ(run("--exact " + path("a.exr") + " " + path("b.exr"), &output), 0) << output;
+    EXPECT_NE(output.find("identical: RGB and 1 layers"), std::string::npos) << output;
+    // One bit of one value.
+    Image changed = image;
+    changed.rgb[7] = std::nextafter(changed.rgb[7], 10.0f);
+    writeExr(path("c.exr"), changed, {variance});
+    EXPECT_EQ(run("--exact " + path("c.exr") + " " + path("a.exr"), &output), 3) << output;
+    EXPECT_NE(output.find("RGB differs first at pixel (2, 0) channel 1"), std::string::npos)
+        << output;
+    // A layer only one of them has, either way round.
+    writeExr(path("d.exr"), image);
+    EXPECT_EQ(run("--exact " + path("d.exr") + " " + path("a.exr"), &output), 3) << output;
+    EXPECT_NE(output.find("layer variance only in"), std::string::npos) << output;
+    EXPECT_EQ(run("--exact " + path("a.exr") + " " + path("d.exr"), &output), 3) << output;
 }
 
 }  // namespace

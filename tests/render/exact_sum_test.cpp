@@ -70,8 +70,8 @@ TEST(ExactSum, SmallIntegerSumsAreExact) {
 }
 
 TEST(ExactSum, MatchesLongDoubleReferenceOnOrdinaryRadiance) {
-    // Values in [0, 1) with 24-bit mantissas: a long double (64-bit mantissa on x86) sums 4096
-    // of them exactly (they span 2^-24 .. 2^12 with 2^-48 steps at worst), as does the window.
+    // Values in [0.5, 1) with 24-bit mantissas: a long double (64-bit mantissa on x86) sums
+    // 4096 of them exactly (partial sums below 2^12 in steps of 2^-24), as does the window.
     std::mt19937 random(3);
     std::uniform_real_distribution<float> unit(0.5f, 1.0f);
     std::vector<float> values(4096);
@@ -182,6 +182,24 @@ TEST(ExactSum, VarianceOfMean) {
     EXPECT_NEAR(exactVarianceOfMean(sumOf(values), squaresOf(values), values.size()), expected,
                 1e-6 * expected);
     EXPECT_EQ(exactVarianceOfMean(sumOf({2.0f}), squaresOf({2.0f}), 1), 0.0f);
+    // Nearly constant pixels (sigma / mean down to 1e-7, samples a few ulp apart): the
+    // cancellation of S2 - S1^2 / n by (mean / sigma)^2 stays far below float's precision.
+    for (float spread : {1e-3f, 1e-5f, 1e-6f, 1.2e-7f}) {
+        std::mt19937 random(37);
+        std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+        std::vector<float> near(1000);
+        for (float& v : near) v = 0.7f * (1.0f + spread * unit(random));
+        long double m = 0.0L;
+        for (float v : near) m += (long double)v;
+        m /= (long double)near.size();
+        long double d2 = 0.0L;
+        for (float v : near) d2 += ((long double)v - m) * ((long double)v - m);
+        const long double count = (long double)near.size();
+        const double reference = double(d2 / ((count - 1.0L) * count));
+        EXPECT_NEAR(exactVarianceOfMean(sumOf(near), squaresOf(near), near.size()), reference,
+                    1e-5 * reference)
+            << "spread " << spread;
+    }
 }
 
 TEST(FilmSums, MergeNamesWhatDiffers) {
