@@ -39,18 +39,31 @@
 #   --dry-run             write the work dir and print the sbatch commands, submit nothing
 #                         (--resubmit WORKDIR submits it later)
 #   -h, --help            this help
-# The render arguments (after --) are the scene and render's options (see render --help); the
-# script adds --spp, --sample-range, --out, --save-field and --load-field itself and refuses
-# them there (and --png, --time, --stats), except --load-field FIELD, which uses an existing
-# field and skips the training job.
+# The render arguments (after --) are the scene and render's options (see render --help), in
+# either form render accepts: --name value or --name=value (-D name=value and -Dname=value are
+# scene parameters and pass as they are). The script adds --spp, --sample-range, --out,
+# --save-field and --load-field itself and refuses them there, in both forms (and --png, --time,
+# --stats), except --load-field FIELD, which uses an existing field and skips the training job.
+# Every shard must render on the same backend, device and SIMD level (merge refuses shards that
+# differ), so the script pins them in the recorded render arguments:
+#   --backend             cpu unless the render arguments set it (with a note); --backend auto
+#                         is refused (it may pick another backend on another node); pass
+#                         --backend vulkan --device NAME for the Vulkan path (without --device
+#                         each node picks its own, with a note)
+#   --simd                sse4 unless the render arguments set it (with a note): the default,
+#                         the widest level each node has, may differ between nodes
 #
 # Resubmission (after a shard failed; uses only what WORKDIR/manifest.sh recorded):
-#   --resubmit WORKDIR    rerun the shards whose EXR is missing (and the training job first
-#                         if the field is missing), then the merge
+#   --resubmit WORKDIR    rerun the shards whose EXR is missing, then the merge; when the
+#                         trained field is missing, the training job runs first and EVERY shard
+#                         is rendered again (a retrained field need not equal the first one, and
+#                         merge refuses shards of different fields); the old shards are moved to
+#                         WORKDIR/shards-old-field-DATE/
 #   --shard LIST          with --resubmit: rerun exactly these shards, e.g. 3 or 1,4-6
 #   --partition, --time, --sbatch-arg, --dry-run apply to the resubmitted jobs (partition and
 #   time replace the recorded ones, sbatch arguments are added).
-# It refuses while a job of the work dir is still pending or running (scancel it first).
+# It refuses while a job of the work dir is still pending or running (scancel it first), and
+# when squeue fails (it cannot tell then; with --dry-run that is a warning).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -202,6 +215,15 @@ expand_shard_list() {
   done
 }
 
+# Writes the sorted shard numbers given one a line as an array spec of ranges: 0-3,5,7-8.
+array_spec() {
+  awk 'NF { if (NR > 1 && $1 == last + 1) { last = $1; next }
+            if (NR > 1) spec = spec (spec == "" ? "" : ",") (first == last ? first : first "-" last)
+            first = last = $1 }
+       END { if (NR > 0) spec = spec (spec == "" ? "" : ",") (first == last ? first : first "-" last)
+             print spec }'
+}
+
 # --- resubmission ---------------------------------------------------------------------------
 if [ -n "$resubmit" ]; then
   [ ${#render_args[@]} -eq 0 ] || die "--resubmit takes no render arguments: it reruns what $resubmit/manifest.sh recorded"
@@ -219,14 +241,30 @@ if [ -n "$resubmit" ]; then
   [ -z "$override_partition" ] || partition="$override_partition"
   [ -z "$override_time" ] || time_limit="$override_time"
   sbatch_args+=("${override_sbatch[@]}")
-  cp "$job_script_source" "$workdir/job.sh"
 
-  if [ "$dry_run" = 0 ] && [ -f "$workdir/jobs.txt" ]; then
+  # First of all: no job of the work dir may still be queued or running. squeue lists every job
+  # and the ids are matched here (squeue -j fails for ids the controller has forgotten, which
+  # would look like an unreachable controller); a failing squeue refuses the resubmission.
+  if [ -f "$workdir/jobs.txt" ]; then
     recorded="$(awk '{print $4}' "$workdir/jobs.txt" | paste -sd, -)"
-    active="$(squeue -h -o '%i %j %T' -j "$recorded" 2>/dev/null || true)"
-    if [ -n "$active" ]; then
-      die "jobs of $workdir are still queued or running; wait or scancel them first:
+    listing="" squeue_error=""
+    if ! command -v squeue >/dev/null; then
+      squeue_error="squeue not found"
+    elif ! listing="$(timeout 120 squeue -h -a -o '%F %A %i %j %T' 2>&1)"; then
+      squeue_error="squeue failed: $listing"
+    fi
+    if [ -n "$squeue_error" ]; then
+      [ "$dry_run" = 1 ] || die "cannot tell whether jobs of $workdir ($recorded) are still queued or running, so nothing was resubmitted: $squeue_error
+(is the Slurm controller reachable? check with: scontrol ping)"
+      echo "$me: warning: cannot tell whether jobs of $workdir are still queued or running ($squeue_error); a real --resubmit refuses until squeue works" >&2
+    else
+      active="$(awk -v ids="$recorded" '
+        BEGIN { n = split(ids, list, ","); for (j = 1; j <= n; j++) wanted[list[j]] = 1 }
+        ($1 in wanted) || ($2 in wanted) { print $3, $4, $5 }' <<<"$listing")"
+      if [ -n "$active" ]; then
+        die "jobs of $workdir are still queued or running; wait or scancel them first:
 $active"
+      fi
     fi
   fi
 
@@ -235,8 +273,17 @@ $active"
     [ "$field_given" = 0 ] || die "the guiding field $field given with --load-field no longer exists"
     train=1
   fi
-  selected=()
-  if [ -n "$shard_list" ]; then
+  selected=() old_shards=()
+  if [ "$train" = 1 ]; then
+    # A retrained field need not equal the first (the thread count of the fit, the node, ...),
+    # and merge refuses shards of different fields: every shard is rendered again.
+    for ((k = 0; k < shards; k++)); do
+      selected+=("$k")
+      [ ! -f "$(shard_file "$k")" ] || old_shards+=("$(shard_file "$k")")
+    done
+    echo "$me: the guiding field $field is missing; the training job runs first, and every shard" \
+      "is rendered again with the new field (shards of another field do not merge)${shard_list:+, not only --shard $shard_list}"
+  elif [ -n "$shard_list" ]; then
     expanded="$(expand_shard_list "$shard_list" | sort -nu)"
     mapfile -t selected <<<"$expanded"
   else
@@ -248,12 +295,27 @@ $active"
     echo "$me: nothing to resubmit: every shard and $out_exr exist (--shard K reruns shard K)"
     exit 0
   fi
-  array="$(IFS=,; echo "${selected[*]}")"
+  if [ ${#old_shards[@]} -gt 0 ]; then
+    old_dir="$workdir/shards-old-field-$(date +%Y%m%d-%H%M%S)"
+    if [ "$dry_run" = 1 ]; then
+      echo "$me: would move the ${#old_shards[@]} shards of the old field to $old_dir/"
+    else
+      mkdir -p "$old_dir"
+      mv -f "${old_shards[@]}" "$old_dir/"
+      echo "$me: moved the ${#old_shards[@]} shards of the old field to $old_dir/"
+    fi
+  fi
+  # The current job script, copied only for a real submission (a dry run changes nothing).
+  if [ "$dry_run" = 0 ]; then
+    cp "$job_script_source" "$workdir/job.sh"
+    chmod +x "$workdir/job.sh"
+  fi
+  array=""
+  [ ${#selected[@]} -eq 0 ] || array="$(printf '%s\n' "${selected[@]}" | array_spec)"
   for k in "${selected[@]}"; do
     echo "$me: shard $k (samples $(shard_begin "$k")..$(( $(shard_end "$k") - 1 ))) will be rerendered"
   done
   [ ${#selected[@]} -gt 0 ] || echo "$me: every shard exists; only the merge will run"
-  [ "$train" = 0 ] || echo "$me: the guiding field $field is missing; the training job runs first"
   submit_all "$train" "$array"
   exit 0
 fi
@@ -273,31 +335,62 @@ merge="$(absolute "${merge:-$root/build/merge}")"
 [ -x "$render" ] || die "render program not found or not executable: $render (build it, or pass --render PATH)"
 [ -x "$merge" ] || die "merge program not found or not executable: $merge (build it, or pass --merge PATH)"
 
-guided=0 field_given=0 field="" has_threads=0
+# Reads the render arguments the way render does: -D takes the next argument, -Dname=value is
+# one, every other --name takes a value, as the next argument or after '=' (normalised here to
+# --name value, so both forms are inspected alike).
+guided=0 field_given=0 field="" has_threads=0 backend="" device="" simd=""
 kept=()
-for ((i = 0; i < ${#render_args[@]}; i++)); do
+count=${#render_args[@]}
+i=0
+while [ "$i" -lt "$count" ]; do
   arg="${render_args[i]}"
-  next="${render_args[i + 1]:-}"
   case "$arg" in
-    --spp|--spp=*) die "render argument $arg: give the total with --spp N before --" ;;
-    --out|--out=*|--png|--png=*) die "render argument $arg: give the merged image with --out/--png before --" ;;
-    --sample-range|--sample-range=*|--save-field|--save-field=*)
-      die "render argument $arg: the script sets it for each job" ;;
-    --time|--time=*) die "render argument $arg: a time-limited render is not reproducible, so shards of it cannot merge exactly; use --spp" ;;
-    --stats|--stats=*) die "render argument $arg: shards would overwrite one statistics file; per-job output is in the logs" ;;
-    -h|--help) die "render argument $arg: see render --help" ;;
+    -h|--help|--help=*) die "render argument $arg: see render --help" ;;
+    -D)
+      [ $((i + 1)) -lt "$count" ] || die "render argument -D needs name=value after it"
+      kept+=(-D "${render_args[i + 1]}")
+      i=$((i + 2))
+      continue ;;
+    -D?*) kept+=("$arg"); i=$((i + 1)); continue ;;
+    --*=*) name="${arg%%=*}" value="${arg#*=}"; i=$((i + 1)) ;;
+    --*)
+      [ $((i + 1)) -lt "$count" ] || die "render argument $arg needs a value after it (see render --help)"
+      name="$arg" value="${render_args[i + 1]}"
+      i=$((i + 2)) ;;
+    *) kept+=("$arg"); i=$((i + 1)); continue ;;  # the scene (render judges anything else)
+  esac
+  case "$name" in
+    --spp) die "render argument $arg: give the total with --spp N before --" ;;
+    --out|--png) die "render argument $arg: give the merged image with --out/--png before --" ;;
+    --sample-range|--save-field) die "render argument $arg: the script sets it for each job" ;;
+    --time) die "render argument $arg: a time-limited render is not reproducible, so shards of it cannot merge exactly; use --spp" ;;
+    --stats) die "render argument $arg: shards would overwrite one statistics file; per-job output is in the logs" ;;
     --load-field)
-      [ -n "$next" ] || die "render argument --load-field needs a file"
-      field="$(absolute "$next")" field_given=1
-      [ -f "$field" ] || die "render argument --load-field: no such file: $next"
-      i=$((i + 1))
+      [ -n "$value" ] || die "render argument --load-field needs a file"
+      field="$(absolute "$value")" field_given=1
+      [ -f "$field" ] || die "render argument --load-field: no such file: $value"
       continue ;;
     --guiding)
-      [ "$next" != on ] || guided=1
-      [ "$next" != off ] || guided=0 ;;
+      case "$value" in
+        on) guided=1 ;;
+        off) guided=0 ;;
+        *) die "render argument $arg: --guiding expects on or off" ;;
+      esac ;;
     --threads) has_threads=1 ;;
+    --backend)
+      case "$value" in
+        cpu|vulkan) backend="$value" ;;
+        auto) die "render argument $arg: auto may pick another backend on another node, and merge refuses shards of different backends; pass --backend cpu or --backend vulkan --device NAME" ;;
+        *) die "render argument $arg: --backend expects cpu or vulkan" ;;
+      esac ;;
+    --device) device="$value" ;;
+    --simd)
+      case "$value" in
+        scalar|sse4|avx2) simd="$value" ;;
+        *) die "render argument $arg: --simd expects scalar, sse4 or avx2" ;;
+      esac ;;
   esac
-  kept+=("$arg")
+  kept+=("$name" "$value")
 done
 render_args=("${kept[@]}")
 if [ "$field_given" = 1 ] && [ "$guided" = 0 ]; then
@@ -305,6 +398,20 @@ if [ "$field_given" = 1 ] && [ "$guided" = 0 ]; then
 fi
 if [ -n "$cpus" ] && [ "$has_threads" = 0 ]; then
   render_args+=(--threads "$cpus")
+fi
+# Pin the backend and the SIMD level: shards of different ones do not merge.
+if [ -z "$backend" ]; then
+  render_args+=(--backend cpu)
+  echo "$me: note: added --backend cpu: every shard must run on the same backend and device" \
+    "(for the Vulkan path pass --backend vulkan --device NAME in the render arguments)"
+elif [ "$backend" = vulkan ] && [ -z "$device" ]; then
+  echo "$me: note: --backend vulkan without --device: each node picks its own device, and merge" \
+    "refuses shards of different devices; pass --device NAME unless every node has the same GPU"
+fi
+if [ -z "$simd" ]; then
+  render_args+=(--simd sse4)
+  echo "$me: note: added --simd sse4: every shard must use the same SIMD level, and the widest a" \
+    "node has may differ between nodes (pass --simd avx2 where every node has AVX2)"
 fi
 
 workdir="$(absolute "${workdir:-pg-render-$(date +%Y%m%d-%H%M%S)}")"

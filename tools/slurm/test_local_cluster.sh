@@ -5,15 +5,20 @@
 # 1. starts munged (a fresh key, socket, pid and log files in a temporary folder), slurmctld and
 #    slurmd on this host (slurm.conf in the same folder: one node with CPUs=$(nproc), no cgroups,
 #    no accounting; SLURM_CONF points the client commands at it; free ports picked at random),
-# 2. submits the built-in Cornell box (32x24, CPU path, guided with an 8 spp training budget) as
-#    a training job, 4 shards of 10 spp (ranges 0:2, 2:5, 5:7, 7:10) and a merge, waits for them,
-#    checks every job COMPLETED under its name (pg-train, pg-shard, pg-merge), the shard files
-#    and the per-task logs,
+# 2. submits the built-in Cornell box (32x24, guided with an 8 spp training budget, render
+#    arguments partly in --name=value form, --guiding=on among them, no --backend or --simd, so
+#    the script pins --backend cpu --simd sse4) as a training job, 4 shards of 10 spp (ranges
+#    0:2, 2:5, 5:7, 7:10) and a merge, waits for them, checks every job COMPLETED under its name
+#    (pg-train, pg-shard, pg-merge), the shard files, the per-task logs and the pinned arguments,
 # 3. checks the merged EXR against one `render --load-field FIELD --spp 10` bit for bit
 #    (compare --exact),
-# 4. deletes shard 1 and the image, checks that a dry-run --resubmit finds exactly shard 1,
-#    resubmits shard 1 for real and checks the new merge bit for bit again,
+# 4. deletes shard 1 and the image, checks that a dry-run --resubmit finds exactly shard 1 and
+#    leaves job.sh alone, that a --resubmit refuses (nothing submitted) while squeue cannot reach
+#    the controller, resubmits shard 1 for real and checks the new merge bit for bit again,
 # 5. checks that an unguided submission has no training job (dry run),
+# 6. render arguments in --name=value form (dry runs): --spp=4 is refused (non-zero, no work
+#    dir), --threads=1 is kept under --cpus-per-task 2 and --load-field=F skips training,
+# 7. deletes the field: a dry-run --resubmit plans training and every shard,
 # and on exit cancels its jobs, stops every daemon it started and removes the folder
 # (PG_SLURM_TEST_KEEP=1 keeps it). Every wait has a deadline (PG_SLURM_TEST_TIMEOUT seconds
 # in all, default 300); the daemons run under `timeout` too, so they end even if this script is
@@ -147,8 +152,12 @@ compare="$build_dir/compare"
 for program in "$render" "$merge" "$compare"; do
   [ -x "$program" ] || fail "$program not found: build the project first (or pass BUILD_DIR)"
 done
-"$render" --help 2>&1 | grep -q -- --sample-range || fail "$render --help lists no --sample-range"
-"$compare" --help 2>&1 | grep -q -- --exact || fail "$compare --help lists no --exact"
+# (The help is read whole first: under pipefail, `--help | grep -q` fails when grep stops reading
+# before the program has written everything and the program dies of SIGPIPE.)
+help="$("$render" --help 2>&1)"
+grep -q -- --sample-range <<<"$help" || fail "$render --help lists no --sample-range"
+help="$("$compare" --help 2>&1)"
+grep -q -- --exact <<<"$help" || fail "$compare --help lists no --exact"
 
 trap cleanup EXIT
 trap 'exit 1' INT TERM HUP
@@ -267,7 +276,9 @@ $2"
 recorded_ids() { awk -v role="$1" '$3 == role { print $4 }' "$tmp/work/jobs.txt" | tail -n 1; }
 
 submit="$root/tools/slurm/submit_render.sh"
-render_args=(--res 32x24 --backend cpu --threads 1 --seed 7 --guiding on --guide-train-spp 8)
+render_args=(--res=32x24 --threads 1 --seed=7 --guiding=on --guide-train-spp 8)
+# What submit_render.sh records for them: normalised, with the backend and SIMD level pinned.
+recorded_args="render_args=( --res 32x24 --threads 1 --seed 7 --guiding on --guide-train-spp 8 --backend cpu --simd sse4 )"
 cd "$tmp" || fail "cannot enter $tmp"
 
 # --- 2. train, 4 shards, merge -------------------------------------------------------------------
@@ -296,9 +307,14 @@ for file in field.pgf image.exr image.png shards/shard_0_2.exr shards/shard_2_5.
   [ -s "$tmp/work/$file" ] || fail "work/$file is missing or empty"
 done
 [ "$(find "$tmp/work/shards" -name '*.exr' | wc -l)" = 4 ] || fail "work/shards holds other files than the 4 shards"
+grep -qxF -- "$recorded_args" "$tmp/work/manifest.sh" || fail "work/manifest.sh does not record
+$recorded_args:
+$(grep render_args "$tmp/work/manifest.sh")"
+echo "$output" | grep -q "note: added --backend cpu" || fail "no note on the added --backend cpu"
+echo "$output" | grep -q "note: added --simd sse4" || fail "no note on the added --simd sse4"
 
 # --- 3. the merged image against one render of all samples ---------------------------------------
-timeout 120 "$render" "${render_args[@]}" --load-field "$tmp/work/field.pgf" --spp 10 \
+timeout 120 "$render" "${render_args[@]}" --backend cpu --simd sse4 --load-field "$tmp/work/field.pgf" --spp 10 \
   --out "$tmp/reference.exr" >"$tmp/log/reference.out" 2>&1 ||
   fail "the single render failed: $(cat "$tmp/log/reference.out")"
 result="$(timeout 60 "$compare" --exact "$tmp/work/image.exr" "$tmp/reference.exr" 2>&1)" ||
@@ -308,6 +324,7 @@ say "merged image == single render, bit for bit"
 # --- 4. resubmission of one shard ---------------------------------------------------------------
 rm -f "$tmp/work/shards/shard_2_5.exr" "$tmp/work/image.exr" "$tmp/work/image.png"
 jobs_before="$(wc -l <"$tmp/work/jobs.txt")"
+echo "# stale" >>"$tmp/work/job.sh"  # a resubmission that submits nothing must not replace it
 output="$(timeout 60 bash "$submit" --resubmit "$tmp/work" --dry-run 2>&1)" ||
   fail "submit_render.sh --resubmit --dry-run failed:
 $output"
@@ -318,6 +335,20 @@ $output"
   fail "--resubmit --dry-run would rerender more than shard 1:
 $output"
 [ "$(wc -l <"$tmp/work/jobs.txt")" = "$jobs_before" ] || fail "--dry-run submitted jobs"
+# A controller nobody listens on: squeue fails, so the resubmission must refuse. (The short
+# MessageTimeout spares the 9 s the client otherwise spends retrying the refused connection.)
+dead_port="$(pick_port "$ctld_port")" || fail "no free TCP port found"
+sed "s/^SlurmctldPort=.*/SlurmctldPort=$dead_port/" "$SLURM_CONF" >"$tmp/dead.conf"
+echo "MessageTimeout=1" >>"$tmp/dead.conf"
+output="$(SLURM_CONF="$tmp/dead.conf" timeout 120 bash "$submit" --resubmit "$tmp/work" 2>&1)" &&
+  fail "--resubmit went ahead while squeue could not reach the controller:
+$output"
+echo "$output" | grep -q "cannot tell whether jobs of .* are still queued or running" ||
+  fail "--resubmit without a controller did not say why it refused:
+$output"
+[ "$(wc -l <"$tmp/work/jobs.txt")" = "$jobs_before" ] || fail "--resubmit without a controller submitted jobs"
+[ "$(tail -n 1 "$tmp/work/job.sh")" = "# stale" ] || fail "a resubmission that submitted nothing replaced job.sh"
+say "resubmit refused while squeue failed, at $((SECONDS - started_at)) s"
 output="$(timeout 60 bash "$submit" --resubmit "$tmp/work" --shard 1 2>&1)" ||
   fail "submit_render.sh --resubmit --shard 1 failed:
 $output"
@@ -345,3 +376,43 @@ fi
 echo "$output" | grep -q -- "--array=0-1" || fail "unguided dry run has no array 0-1:
 $output"
 say "unguided submission: no training job"
+
+# --- 6. render arguments in --name=value form (dry runs) ------------------------------------------
+output="$(timeout 60 bash "$submit" --dry-run --shards 2 --spp 4 --workdir "$tmp/refused" \
+  --render "$render" --merge "$merge" -- --res=32x24 --spp=4 2>&1)" &&
+  fail "render argument --spp=4 was not refused:
+$output"
+echo "$output" | grep -q -- "render argument --spp=4: give the total with --spp N before --" ||
+  fail "render argument --spp=4 refused without the reason:
+$output"
+[ ! -e "$tmp/refused" ] || fail "a refused submission wrote its work dir"
+output="$(timeout 60 bash "$submit" --dry-run --shards 2 --spp 4 --cpus-per-task 2 \
+  --workdir "$tmp/loaded" --render "$render" --merge "$merge" -- --res=32x24 --threads=1 \
+  --guiding=on --load-field="$tmp/work/field.pgf" 2>&1)" ||
+  fail "dry run with --threads=1 --load-field=F failed:
+$output"
+if echo "$output" | grep -q "pg-train"; then
+  fail "a submission with --load-field=F has a training job:
+$output"
+fi
+grep -qxF "render_args=( --res 32x24 --threads 1 --guiding on --backend cpu --simd sse4 )" \
+  "$tmp/loaded/manifest.sh" || fail "--threads=1 --load-field=F recorded wrong render arguments:
+$(grep render_args "$tmp/loaded/manifest.sh")"
+grep -qxF "field=$tmp/work/field.pgf" "$tmp/loaded/manifest.sh" ||
+  fail "--load-field=F did not record the field: $(grep '^field=' "$tmp/loaded/manifest.sh")"
+say "--spp=4 refused; --threads=1 kept, --load-field=F used"
+
+# --- 7. the field lost: a resubmission retrains and renders every shard ---------------------------
+rm -f "$tmp/work/field.pgf"
+output="$(timeout 60 bash "$submit" --resubmit "$tmp/work" --shard 2 --dry-run 2>&1)" ||
+  fail "--resubmit --dry-run without the field failed:
+$output"
+echo "$output" | grep -q "every shard is rendered again" ||
+  fail "--resubmit without the field does not say it renders every shard again:
+$output"
+echo "$output" | grep -q -- "--array=0-3 " || fail "--resubmit without the field does not render all 4 shards:
+$output"
+echo "$output" | grep -q "pg-train" || fail "--resubmit without the field has no training job:
+$output"
+[ "$(find "$tmp/work/shards" -name '*.exr' | wc -l)" = 4 ] || fail "a dry run moved the old shards"
+say "lost field: training and all 4 shards planned"
