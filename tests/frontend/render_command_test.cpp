@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "frontend/json_checker.h"
+#include "frontend/render_command_runner.h"
 #include "host/interrupt.h"
 #include "host/render_cli.h"
 #include "scenes/io/image_io.h"
@@ -26,11 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandOutcome {
-    int status = -1;
-    std::string out;
-    std::string messages;
-};
+using test::CommandOutcome;
 
 class RenderCommandTest : public ::testing::Test {
 protected:
@@ -47,16 +44,7 @@ protected:
     // Runs the command line; `setup` may add hooks (cancel flag, progress observer) to io.
     CommandOutcome run(const std::vector<std::string>& arguments,
                        const std::function<void(RenderCommandIo&)>& setup = {}) {
-        std::ostringstream out, messages;
-        RenderCommandIo io;
-        io.out = &out;
-        io.messages = &messages;
-        if (setup) setup(io);
-        CommandOutcome outcome;
-        outcome.status = runRenderCommand(parseRenderCommandLine(arguments), io);
-        outcome.out = out.str();
-        outcome.messages = messages.str();
-        return outcome;
+        return test::runRenderArguments(arguments, setup);
     }
 
     std::map<std::string, test::JsonMember> readStats(const std::string& path) {

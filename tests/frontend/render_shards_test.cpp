@@ -15,6 +15,7 @@
 #include "host/film_shard_file.h"
 #include "host/film_shard_merge.h"
 #include "host/render_cli.h"
+#include "frontend/render_command_runner.h"
 #include "host/render_command.h"
 #include "host/render_fingerprint.h"
 #include "scenes/io/image_io.h"
@@ -24,10 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-    int status = -1;
-    std::string out, messages;
-};
+using Outcome = test::CommandOutcome;
 
 class RenderShardsTest : public ::testing::Test {
 protected:
@@ -41,16 +39,8 @@ protected:
 
     std::string file(const std::string& name) const { return (folder_ / name).string(); }
 
-    Outcome run(std::vector<std::string> arguments) {
-        std::ostringstream out, messages;
-        RenderCommandIo io;
-        io.out = &out;
-        io.messages = &messages;
-        Outcome outcome;
-        outcome.status = runRenderCommand(parseRenderCommandLine(arguments), io);
-        outcome.out = out.str();
-        outcome.messages = messages.str();
-        return outcome;
+    Outcome run(const std::vector<std::string>& arguments) {
+        return test::runRenderArguments(arguments);
     }
 
     // The built-in Cornell box, tiny, on the CPU path, with every layer.

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "frontend/render_command_runner.h"
 #include "host/render_cli.h"
 #include "host/render_command.h"
 #include "vulkan_test_support.h"
@@ -34,20 +35,9 @@ protected:
     }
     std::string file(const std::string& name) const { return (folder_ / name).string(); }
 
-    struct Outcome {
-        int status = -1;
-        std::string out, messages;
-    };
+    using Outcome = pg::test::CommandOutcome;
     Outcome run(const std::vector<std::string>& arguments) {
-        std::ostringstream out, messages;
-        RenderCommandIo io;
-        io.out = &out;
-        io.messages = &messages;
-        Outcome outcome;
-        outcome.status = runRenderCommand(parseRenderCommandLine(arguments), io);
-        outcome.out = out.str();
-        outcome.messages = messages.str();
-        return outcome;
+        return pg::test::runRenderArguments(arguments);
     }
     fs::path folder_;
 };
