@@ -22,7 +22,8 @@ std::vector<NamedFilmShard> checkFilmShards(std::vector<NamedFilmShard> shards) 
     for (const NamedFilmShard& input : shards) {
         Provenance keys = first.shard.identity;
         keys.insert(input.shard.identity.begin(), input.shard.identity.end());
-        for (const auto& [key, unused] : keys) {
+        for (const auto& entry : keys) {
+            const std::string& key = entry.first;  // (clang 14 cannot capture a binding)
             if (key.rfind("info_", 0) == 0) continue;
             auto value = [&](const FilmShard& shard) {
                 const auto it = shard.identity.find(key);

@@ -69,9 +69,9 @@ std::string sceneFingerprint(const Scene& scene,
                                   std::istreambuf_iterator<char>());
         hash.text(content);
     }
-    for (const std::string& included : scene.includedFiles) {
+    for (const std::string& included : scene.sourceFiles) {
         std::ifstream file(included, std::ios::binary);
-        if (!file) throw std::runtime_error(included + ": cannot reopen the included scene file "
+        if (!file) throw std::runtime_error(included + ": cannot reopen this file of the scene "
                                             "to fingerprint it");
         hash.text(std::string((std::istreambuf_iterator<char>(file)),
                               std::istreambuf_iterator<char>()));

@@ -17,10 +17,10 @@ namespace pg {
 using Provenance = std::map<std::string, std::string>;
 
 // 16 hex digits: FNV-1a 64 over the scene file's bytes (none for the built-in box) and those
-// of every file it <include>s, the -D parameters, and every mesh's positions, normals, uvs and
-// triangles and every image's pixels (so a changed OBJ, PLY or texture file changes it too).
-// Not covered: spectrum files (<spectrum filename>), whose values end up in materials and
-// emitters that are not hashed. Throws std::runtime_error when a scene file cannot be reread.
+// of every other file its text came from (Scene::sourceFiles: <include>s, spectrum files), the
+// -D parameters, and every mesh's positions, normals, uvs and triangles and every image's
+// pixels (so a changed OBJ, PLY or texture file changes it too). Throws std::runtime_error when
+// a scene file cannot be reread.
 std::string sceneFingerprint(const Scene& scene,
                              const std::map<std::string, std::string>& parameters);
 

@@ -163,9 +163,10 @@ struct RenderSettings {
 
 struct Scene {
     std::string sourcePath;  // the scene file ("<built-in>" for the default scene)
-    // Other files whose text the scene was read from (Mitsuba <include>s), so that a
-    // fingerprint of the scene (host/render_fingerprint.h) can cover them.
-    std::vector<std::string> includedFiles;
+    // Other files the scene was read from: <include>d XML and spectrum files (meshes and
+    // images are kept as data), so that a fingerprint of the scene (host/render_fingerprint.h)
+    // can cover them.
+    std::vector<std::string> sourceFiles;
     std::vector<Mesh> meshes;
     std::vector<Material> materials;
     std::vector<Texture> textures;

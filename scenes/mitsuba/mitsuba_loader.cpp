@@ -25,7 +25,7 @@ using mitsuba::XmlNode;
 Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options) {
     Scene scene;
     scene.sourcePath = document.mainPath;
-    scene.includedFiles = document.includedFiles;
+    scene.sourceFiles = document.includedFiles;
     scene.settings.samplesPerPixel = 4;  // Mitsuba's default sample_count
     BuildContext context(scene, document, options);
     for (const std::string& warning : document.warnings) context.warn(warning);

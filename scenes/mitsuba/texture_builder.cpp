@@ -72,10 +72,11 @@ Rgb parseSpectrum(const XmlNode& element, const std::string& what, bool bounded,
                   BuildContext& context) {
     std::vector<float> wavelengths, values;
     if (const std::string* fileName = element.findAttribute("filename")) {
-        readSpectrumFile(resolveScenePath(*fileName, element.location, context.document.mainPath,
-                                          what + ": <spectrum filename>",
-                                          context.document.searchPaths),
-                         &wavelengths, &values);
+        const std::string path =
+            resolveScenePath(*fileName, element.location, context.document.mainPath,
+                             what + ": <spectrum filename>", context.document.searchPaths);
+        readSpectrumFile(path, &wavelengths, &values);
+        context.scene.sourceFiles.push_back(path);
     } else if (const std::string* list = element.findAttribute("wavelengths")) {
         wavelengths = parseFloatList(*list, element.location, what + " wavelengths");
         values = parseFloatList(element.requireAttribute("values"), element.location,

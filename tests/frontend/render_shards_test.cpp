@@ -202,7 +202,7 @@ TEST_F(RenderShardsTest, TheSceneFingerprintCoversIncludedFiles) {
     };
     Scene scene;
     scene.sourcePath = write("main.xml", "<scene version=\"3.0.0\"/>");
-    scene.includedFiles = {write("part.xml", "<bsdf type=\"diffuse\"/>")};
+    scene.sourceFiles = {write("part.xml", "<bsdf type=\"diffuse\"/>")};
     const std::string before = sceneFingerprint(scene, {});
     write("part.xml", "<bsdf type=\"conductor\"/>");
     EXPECT_NE(sceneFingerprint(scene, {}), before);

@@ -87,6 +87,10 @@ TEST(SpectrumToRgb, SpectrumFilesReadAsTheirInlineSamples) {
     ASSERT_EQ(fromFile.emitters.size(), 1u);
     EXPECT_EQ(fromFile.emitters[0].radiance, inline_.emitters[0].radiance);
     EXPECT_GT(fromFile.emitters[0].radiance.x, fromFile.emitters[0].radiance.z);  // warm
+    // The file is one of the scene's sources (its fingerprint covers it).
+    ASSERT_EQ(fromFile.sourceFiles.size(), 1u);
+    EXPECT_THAT(fromFile.sourceFiles[0], HasSubstr("warm.spd"));
+    EXPECT_TRUE(inline_.sourceFiles.empty());
     try {
         loadMitsubaScene(scene("<spectrum name=\"radiance\" filename=\"spectra/bad.spd\"/>"));
         FAIL() << "a malformed spectrum file was accepted";

@@ -112,9 +112,9 @@ TEST(XmlStage, IncludeIsRelativeToTheIncludingFile) {
     EXPECT_THAT(scene.meshes[0].source.file, HasSubstr("shape.xml"));
     EXPECT_EQ(scene.meshes[0].source.line, 2);
     // Both included files are listed, in the order read (for the scene's fingerprint).
-    ASSERT_EQ(scene.includedFiles.size(), 2u);
-    EXPECT_THAT(scene.includedFiles[0], HasSubstr("materials.xml"));
-    EXPECT_THAT(scene.includedFiles[1], HasSubstr("shape.xml"));
+    ASSERT_EQ(scene.sourceFiles.size(), 2u);
+    EXPECT_THAT(scene.sourceFiles[0], HasSubstr("materials.xml"));
+    EXPECT_THAT(scene.sourceFiles[1], HasSubstr("shape.xml"));
 }
 
 // Mitsuba 3's <path value="..."/> (the test suite's scenes start with
