@@ -8,6 +8,8 @@
 #include <memory>
 #include <type_traits>
 
+#include "guiding/fnv1a_hash.h"
+
 namespace guiding {
 
 static_assert(std::endian::native == std::endian::little, "field files are little-endian");
@@ -15,15 +17,6 @@ static_assert(std::endian::native == std::endian::little, "field files are littl
 namespace {
 
 constexpr size_t kFileHeaderBytes = 32;
-
-uint64_t fnv1a64(std::span<const uint8_t> bytes) {
-    uint64_t hash = 0xCBF29CE484222325ull;
-    for (uint8_t byte : bytes) {
-        hash ^= byte;
-        hash *= 0x100000001B3ull;
-    }
-    return hash;
-}
 
 class ByteWriter {
 public:

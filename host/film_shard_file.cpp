@@ -35,9 +35,10 @@ std::string sumChannel(const char* layer, int channel, int word) {
 }
 
 // A slice over the words of an ExactSum array (3 per pixel): word w of channel c.
-Imf::Slice wordSlice(std::vector<ExactSum>& sums, int width, int channel, int word) {
-    char* base = reinterpret_cast<char*>(sums.data()) + size_t(channel) * sizeof(ExactSum) +
-                 size_t(word) * sizeof(uint32_t);
+// (OpenEXR's slices take non-const pointers even for writing; a written slice is only read.)
+Imf::Slice wordSlice(const std::vector<ExactSum>& sums, int width, int channel, int word) {
+    char* base = const_cast<char*>(reinterpret_cast<const char*>(sums.data())) +
+                 size_t(channel) * sizeof(ExactSum) + size_t(word) * sizeof(uint32_t);
     const size_t xStride = 3 * sizeof(ExactSum);
     return Imf::Slice(Imf::UINT, base, xStride, xStride * size_t(width));
 }
@@ -70,7 +71,6 @@ void writeFilmShard(const std::string& path, const FilmShard& shard) {
                                  std::to_string(sums.passes) + " passes");
     }
     FilmImage image = filmImageFromSums(sums);
-    FilmSums writable = sums;  // OpenEXR's slices take non-const pointers
     try {
         Imf::Header header(sums.width, sums.height);
         header.compression() = Imf::ZIP_COMPRESSION;
@@ -98,7 +98,7 @@ void writeFilmShard(const std::string& path, const FilmShard& shard) {
         if (!image.albedo.empty()) addFloats(image.albedo, "albedo.");
         if (!image.normal.empty()) addFloats(image.normal, "normal.");
         for (const SumLayer& layer : kSumLayers) {
-            std::vector<ExactSum>& values = writable.*layer.member;
+            const std::vector<ExactSum>& values = sums.*layer.member;
             if (values.empty()) continue;
             for (int c = 0; c < 3; ++c) {
                 for (int w = 0; w < kWordsPerSum; ++w) {

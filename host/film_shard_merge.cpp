@@ -33,10 +33,9 @@ std::vector<NamedFilmShard> checkFilmShards(std::vector<NamedFilmShard> shards) 
                 throw std::runtime_error(
                     input.name + " and " + first.name + " are shards of different renders: " +
                     key + " " + value(input.shard) + " vs " + value(first.shard) +
-                    (key == "scene"      ? " (another scene)"
-                     : key == "field"    ? " (rendered with another guiding field)"
-                     : key == "settings" ? " (other render or guiding settings)"
-                                         : ""));
+                    (key == "scene"   ? " (another scene)"
+                     : key == "field" ? " (rendered with another guiding field)"
+                                      : ""));
             }
         }
     }
@@ -79,22 +78,26 @@ std::vector<NamedFilmShard> checkFilmShards(std::vector<NamedFilmShard> shards) 
     return shards;
 }
 
+namespace {
+
+// Adds `next` (the shard named `name`) into `merged`, whose first shard was `firstName`.
+void addShard(FilmShard& merged, const FilmSums& next, const std::string& name,
+              const std::string& firstName) {
+    try {
+        mergeFilmSums(merged.sums, next);
+    } catch (const std::invalid_argument& error) {
+        throw std::runtime_error(name + " does not fit " + firstName + ": " + error.what());
+    }
+}
+
+}  // namespace
+
 FilmShard mergeFilmShards(std::vector<NamedFilmShard> shards) {
     shards = checkFilmShards(std::move(shards));
-    FilmShard merged;
-    merged.layers = shards.front().shard.layers;
-    merged.sums = shards.front().shard.sums;
-    merged.identity = shards.front().shard.identity;
-    merged.sampleRangeBegin = shards.front().shard.sampleRangeBegin;
+    FilmShard merged = shards.front().shard;
     merged.sampleRangeEnd = shards.back().shard.sampleRangeEnd;
-    for (size_t i = 1; i < shards.size(); ++i) {
-        try {
-            mergeFilmSums(merged.sums, shards[i].shard.sums);
-        } catch (const std::invalid_argument& error) {
-            throw std::runtime_error(shards[i].name + " does not fit " + shards.front().name +
-                                     ": " + error.what());
-        }
-    }
+    for (size_t i = 1; i < shards.size(); ++i)
+        addShard(merged, shards[i].shard.sums, shards[i].name, shards.front().name);
     return merged;
 }
 
@@ -108,12 +111,7 @@ FilmShard mergeFilmShardFiles(const std::vector<std::string>& paths) {
         const FilmShard next = readFilmShard(headers[i].name);
         if (next.identity != headers[i].shard.identity || next.layers != merged.layers)
             throw std::runtime_error(headers[i].name + " changed while it was being merged");
-        try {
-            mergeFilmSums(merged.sums, next.sums);
-        } catch (const std::invalid_argument& error) {
-            throw std::runtime_error(headers[i].name + " does not fit " + headers.front().name +
-                                     ": " + error.what());
-        }
+        addShard(merged, next.sums, headers[i].name, headers.front().name);
     }
     return merged;
 }

@@ -92,34 +92,27 @@ std::string summaryLine(const RenderCommandLine& commandLine, const RenderResult
     if (!commandLine.pngPath.empty()) line += ", " + commandLine.pngPath;
     if (!commandLine.statsPath.empty()) line += ", " + commandLine.statsPath;
     if (stats.cancelled) line += " (interrupted)";
-    if (stats.guiding.enabled && !commandLine.loadFieldPath.empty()) {
-        char guiding[256];
-        std::snprintf(guiding, sizeof guiding,
-                      "\nrender: guiding: field loaded from %s, %zu regions (%zu fitted, %.1f "
-                      "lobes avg), %.1f KiB; %.1f%% of render vertices guided",
-                      commandLine.loadFieldPath.c_str(), stats.guiding.regions,
-                      stats.guiding.validRegions, stats.guiding.averageLobeCount,
-                      double(stats.guiding.fieldBytes) / 1024.0,
-                      stats.guiding.guidableVertices > 0
-                          ? 100.0 * double(stats.guiding.guidedVertices) /
-                                double(stats.guiding.guidableVertices)
-                          : 0.0);
-        line += guiding;
-    } else if (stats.guiding.enabled) {
-        char guiding[256];
-        std::snprintf(guiding, sizeof guiding,
-                      "\nrender: guiding: %d training spp in %d iterations, %.2f s (%.2f s "
-                      "updating), %zu regions (%zu fitted, %.1f lobes avg), %.1f KiB; "
+    if (stats.guiding.enabled) {
+        const GuidingStats& guiding = stats.guiding;
+        std::string trained = "field loaded from " + commandLine.loadFieldPath;
+        if (commandLine.loadFieldPath.empty()) {
+            char text[128];
+            std::snprintf(text, sizeof text,
+                          "%d training spp in %d iterations, %.2f s (%.2f s updating)",
+                          guiding.trainingPasses, guiding.trainingIterations,
+                          guiding.trainingSeconds, guiding.updateSeconds);
+            trained = text;
+        }
+        char summary[256];
+        std::snprintf(summary, sizeof summary,
+                      ", %zu regions (%zu fitted, %.1f lobes avg), %.1f KiB; "
                       "%.1f%% of render vertices guided",
-                      stats.guiding.trainingPasses, stats.guiding.trainingIterations,
-                      stats.guiding.trainingSeconds, stats.guiding.updateSeconds,
-                      stats.guiding.regions, stats.guiding.validRegions,
-                      stats.guiding.averageLobeCount, double(stats.guiding.fieldBytes) / 1024.0,
-                      stats.guiding.guidableVertices > 0
-                          ? 100.0 * double(stats.guiding.guidedVertices) /
-                                double(stats.guiding.guidableVertices)
-                          : 0.0);
-        line += guiding;
+                      guiding.regions, guiding.validRegions, guiding.averageLobeCount,
+                      double(guiding.fieldBytes) / 1024.0,
+                      guiding.guidableVertices > 0 ? 100.0 * double(guiding.guidedVertices) /
+                                                         double(guiding.guidableVertices)
+                                                   : 0.0);
+        line += "\nrender: guiding: " + trained + summary;
     }
     return line;
 }
@@ -156,9 +149,12 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
     std::string fieldFingerprint = "none";
     if (!commandLine.loadFieldPath.empty()) {
         // A field trained before: only for the scene and settings it was trained with.
+        // (Loaded with one thread, whatever it was trained with: a fixed field is never
+        // updated, so its update threads would only idle, and with the count fixed its
+        // serialisation is the field's identity for the shards.)
         std::string provenanceText;
         auto field = std::make_shared<guiding::Field>(
-            guiding::loadField(commandLine.loadFieldPath, commandLine.threads, &provenanceText));
+            guiding::loadField(commandLine.loadFieldPath, 1, &provenanceText));
         const Provenance saved = parseProvenance(provenanceText, commandLine.loadFieldPath);
         const auto passes = saved.find("training_passes");
         if (passes == saved.end()) {
@@ -181,11 +177,9 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
             saved, fieldProvenance(scene, fingerprint, options, trainingPasses),
             commandLine.loadFieldPath);
         if (!mismatch.empty()) throw std::runtime_error(mismatch);
+        if (shard) fieldFingerprint = bytesFingerprint(guiding::serializeField(*field));
         options.loadedField = std::move(field);
         options.loadedFieldTrainingPasses = trainingPasses;
-        // The field's identity without its thread count (which changes no result).
-        fieldFingerprint = bytesFingerprint(
-            guiding::serializeField(guiding::loadField(commandLine.loadFieldPath, 0)));
     }
     if (!commandLine.saveFieldPath.empty()) {
         options.onFieldTrained = [&](const guiding::Field& field) {

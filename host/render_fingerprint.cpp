@@ -6,35 +6,42 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "guiding/fnv1a_hash.h"
+
 namespace pg {
 namespace {
 
-class Fnv1a64 {
+// Feeds lengths before contents, so that ("ab", "c") and ("a", "bc") hash differently.
+class FingerprintHash {
 public:
-    void bytes(const void* data, size_t size) {
-        const auto* p = static_cast<const unsigned char*>(data);
-        for (size_t i = 0; i < size; ++i) {
-            hash_ ^= p[i];
-            hash_ *= 0x100000001B3ull;
-        }
-    }
     template <typename T>
     void vector(const std::vector<T>& values) {
         const uint64_t count = values.size();
-        bytes(&count, sizeof count);
-        if (!values.empty()) bytes(values.data(), values.size() * sizeof(T));
+        hash_.add(&count, sizeof count);
+        if (!values.empty()) hash_.add(values.data(), values.size() * sizeof(T));
     }
     void text(const std::string& value) {
-        vector(std::vector<char>(value.begin(), value.end()));
+        const uint64_t count = value.size();
+        hash_.add(&count, sizeof count);
+        hash_.add(value.data(), value.size());
+    }
+    // A file's bytes; `what` names it in the error when it cannot be read.
+    void file(const std::string& path, const char* what) {
+        std::ifstream stream(path, std::ios::binary);
+        if (!stream)
+            throw std::runtime_error(path + ": cannot reopen " + what + " to fingerprint it");
+        text(std::string((std::istreambuf_iterator<char>(stream)),
+                         std::istreambuf_iterator<char>()));
     }
     std::string hex() const {
         char out[17];
-        std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(hash_));
+        std::snprintf(out, sizeof out, "%016llx",
+                      static_cast<unsigned long long>(hash_.value()));
         return out;
     }
 
 private:
-    uint64_t hash_ = 0xCBF29CE484222325ull;
+    guiding::Fnv1a64 hash_;
 };
 
 std::string number(double value) {
@@ -56,26 +63,13 @@ const char* strategyName(LightingStrategy strategy) {
 
 std::string sceneFingerprint(const Scene& scene,
                              const std::map<std::string, std::string>& parameters) {
-    Fnv1a64 hash;
+    FingerprintHash hash;
     if (scene.sourcePath.empty() || scene.sourcePath.front() == '<') {
         hash.text(scene.sourcePath);  // the built-in scene ("<built-in>")
     } else {
-        std::ifstream file(scene.sourcePath, std::ios::binary);
-        if (!file) {
-            throw std::runtime_error(scene.sourcePath +
-                                     ": cannot reopen the scene file to fingerprint it");
-        }
-        const std::string content((std::istreambuf_iterator<char>(file)),
-                                  std::istreambuf_iterator<char>());
-        hash.text(content);
+        hash.file(scene.sourcePath, "the scene file");
     }
-    for (const std::string& included : scene.sourceFiles) {
-        std::ifstream file(included, std::ios::binary);
-        if (!file) throw std::runtime_error(included + ": cannot reopen this file of the scene "
-                                            "to fingerprint it");
-        hash.text(std::string((std::istreambuf_iterator<char>(file)),
-                              std::istreambuf_iterator<char>()));
-    }
+    for (const std::string& path : scene.sourceFiles) hash.file(path, "this file of the scene");
     for (const auto& [name, value] : parameters) hash.text(name + "=" + value);
     for (const Mesh& mesh : scene.meshes) {
         hash.vector(mesh.positions);
@@ -137,19 +131,27 @@ Provenance renderSettings(const Scene& scene, const RenderOptions& options) {
     return settings;
 }
 
+namespace {
+
+// renderSettings as "setting.<key>" entries of `out`.
+void addSettings(const Scene& scene, const RenderOptions& options, Provenance& out) {
+    for (const auto& [key, value] : renderSettings(scene, options)) out["setting." + key] = value;
+}
+
+}  // namespace
+
 Provenance fieldProvenance(const Scene& scene, const std::string& fingerprint,
                            const RenderOptions& options, int trainingPasses) {
     Provenance provenance;
     provenance["scene"] = fingerprint;
     provenance["scene_file"] = scene.sourcePath;
     provenance["training_passes"] = std::to_string(trainingPasses);
-    for (const auto& [key, value] : renderSettings(scene, options))
-        provenance["setting." + key] = value;
+    addSettings(scene, options, provenance);
     return provenance;
 }
 
 std::string bytesFingerprint(const std::vector<uint8_t>& bytes) {
-    Fnv1a64 hash;
+    FingerprintHash hash;
     hash.vector(bytes);
     return hash.hex();
 }
@@ -158,8 +160,7 @@ Provenance shardIdentity(const Scene& scene, const std::string& fingerprint,
                          const RenderOptions& options, const std::string& fieldFingerprint,
                          const std::string& backend, const std::string& simd) {
     Provenance identity;
-    for (const auto& [key, value] : renderSettings(scene, options))
-        identity["setting." + key] = value;
+    addSettings(scene, options, identity);
     identity["scene"] = fingerprint;
     identity["field"] = fieldFingerprint;
     identity["backend"] = backend;

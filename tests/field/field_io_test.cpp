@@ -8,6 +8,7 @@
 #include "field_test_support.h"
 #include "guiding/field_export.h"
 #include "guiding/field_io.h"
+#include "guiding/fnv1a_hash.h"
 #include "guiding/sample_files.h"
 
 namespace guiding {
@@ -139,15 +140,6 @@ TEST(FieldIo, InconsistentContentIsRejectedEvenWithAValidChecksum) {
 namespace guiding {
 namespace {
 
-uint64_t testFnv1a64(const uint8_t* bytes, size_t size) {
-    uint64_t hash = 0xCBF29CE484222325ull;
-    for (size_t i = 0; i < size; ++i) {
-        hash ^= bytes[i];
-        hash *= 0x100000001B3ull;
-    }
-    return hash;
-}
-
 TEST(FieldIo, ProvenanceTravelsWithTheFieldAndVersionOneFilesStillLoad) {
     const Field original = trainedField();
     const std::string provenance = "scene=0123456789abcdef\nsetting.seed=3\n";
@@ -162,7 +154,7 @@ TEST(FieldIo, ProvenanceTravelsWithTheFieldAndVersionOneFilesStillLoad) {
     v1.insert(v1.end(), plain.begin() + 36, plain.end());  // drop the empty provenance's length
     const uint32_t version = 1;
     const uint64_t payloadSize = v1.size() - 32;
-    const uint64_t checksum = testFnv1a64(v1.data() + 32, v1.size() - 32);
+    const uint64_t checksum = fnv1a64(std::span<const uint8_t>(v1).subspan(32));
     std::memcpy(v1.data() + 8, &version, 4);
     std::memcpy(v1.data() + 16, &payloadSize, 8);
     std::memcpy(v1.data() + 24, &checksum, 8);
@@ -174,7 +166,7 @@ TEST(FieldIo, ProvenanceTravelsWithTheFieldAndVersionOneFilesStillLoad) {
     std::vector<uint8_t> broken = bytes;
     const uint32_t huge = 1u << 30;
     std::memcpy(broken.data() + 32, &huge, 4);
-    const uint64_t brokenChecksum = testFnv1a64(broken.data() + 32, broken.size() - 32);
+    const uint64_t brokenChecksum = fnv1a64(std::span<const uint8_t>(broken).subspan(32));
     std::memcpy(broken.data() + 24, &brokenChecksum, 8);
     EXPECT_NE(errorOf([&] { deserializeField(broken, "broken.pgf"); }).find("truncated provenance"),
               std::string::npos);
