@@ -7,6 +7,7 @@
 
 #include "guiding/seed_hash.h"
 #include "guiding/spatial_splatting.h"
+#include "guiding/fit_estep.h"
 #include "guiding/thread_pool.h"
 
 namespace guiding {
@@ -311,10 +312,14 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
     });
     std::vector<glm::vec3>().swap(fitPosition);
 
-    // Fit every touched region in parallel; each fit is keyed by (seed, iteration, region).
+    // Fit every touched region; each fit is keyed by (seed, iteration, region). Regions are
+    // fitted in parallel, except those holding a large share of the samples: they would leave
+    // the other threads idle (the first update has one region), so they are fitted one after
+    // another with their E-steps' sample chunks spread over the pool. Both give the same
+    // result (the E-step splits its work the same way on any number of threads).
     const std::vector<uint32_t> touched = regionsWithSamples(offsets);
     std::vector<uint8_t> updated(touched.size(), 0);
-    pool_->parallelFor(touched.size(), [&](size_t t) {
+    auto fitTouched = [&](size_t t, const ChunkParallelFor& parallelFor) {
         const uint32_t regionIndex = touched[t];
         FieldRegion& region = regions_[regionIndex];
         const std::span<const TrainingSample> regionSamples(
@@ -327,11 +332,26 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
             initializeRegion(region.fit, config_.fit, center);
         }
         const FitReport fitReport =
-            fromScratch
-                ? fitRegionBatch(region.fit, regionSamples, bounds, config_.fit, seed)
-                : updateRegionIncremental(region.fit, regionSamples, bounds, config_.fit, seed);
+            fromScratch ? fitRegionBatch(region.fit, regionSamples, bounds, config_.fit, seed,
+                                         parallelFor)
+                        : updateRegionIncremental(region.fit, regionSamples, bounds, config_.fit,
+                                                  seed, parallelFor);
         updated[t] = fitReport.updated ? 1 : 0;
-    });
+    };
+    const int threads = pool_->threadCount();
+    std::vector<size_t> alone, together;
+    for (size_t t = 0; t < touched.size(); ++t) {
+        const size_t count = offsets[touched[t] + 1] - offsets[touched[t]];
+        const bool large = threads > 1 && count >= 2 * kEStepChunkSize &&
+                           count * 2 * static_cast<size_t>(threads) > samples.size();
+        (large ? alone : together).push_back(t);
+    }
+    const ChunkParallelFor poolFor = [this](size_t count,
+                                            const std::function<void(size_t)>& body) {
+        pool_->parallelFor(count, body);
+    };
+    for (size_t t : alone) fitTouched(t, poolFor);
+    pool_->parallelFor(together.size(), [&](size_t i) { fitTouched(together[i], {}); });
     report.regionsFitted += static_cast<uint32_t>(touched.size());
     for (uint8_t flag : updated) report.regionsUpdated += flag;
 }

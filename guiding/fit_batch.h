@@ -27,6 +27,9 @@ struct PreparedBatch {
     std::vector<float> inverseDistance;  // 1 / d'_n (0: environment or parallax off)
     uint64_t validSampleCount = 0;       // N' of Eq. 29 (zero-valued samples included)
     double weightSum = 0.0;              // sum of the stored weights (== N' up to rounding)
+    // How the E-step runs its chunks of kEStepChunkSize samples (fit_estep.h); the result
+    // does not depend on it.
+    ChunkParallelFor parallelFor;
 
     size_t size() const { return weight.size(); }
 };
@@ -34,7 +37,10 @@ struct PreparedBatch {
 // Fills `batch` from `samples`. Rejections (classifyTrainingSample) and zero-valued samples are
 // counted into `report` (rejectedSamples, validSamples, zeroValuedSamples).
 //   referencePoint: p of Eq. 33.  parallax: reproject (true) or keep omega_n with 1/d' = 0.
+//   parallelFor: runs chunks of kEStepChunkSize samples (the result does not depend on it);
+//   it is kept in batch.parallelFor for the E-steps.
 void prepareBatch(std::span<const TrainingSample> samples, glm::vec3 referencePoint,
-                  bool parallax, PreparedBatch& batch, FitReport& report);
+                  bool parallax, PreparedBatch& batch, FitReport& report,
+                  const ChunkParallelFor& parallelFor = {});
 
 }  // namespace guiding

@@ -85,6 +85,13 @@ void flushBlock(const BlockAccumulators& block, int lobeCount, EStepResult& resu
     }
 }
 
+void addChunkResult(const EStepResult& chunk, EStepResult& result) {
+    addStatistics(result.statistics, chunk.statistics);
+    for (int k = 0; k < result.statistics.lobeCount; ++k) result.splitSum[k] += chunk.splitSum[k];
+    result.logLikelihood += chunk.logLikelihood;
+    result.weightSum += chunk.weightSum;
+}
+
 void resetResult(const VMFMixture& mixture, EStepResult& result) {
     clearStatistics(result.statistics, mixture.lobeCount);
     std::fill(std::begin(result.splitSum), std::end(result.splitSum), 0.0);
@@ -110,6 +117,17 @@ struct SseOps {
     static Vec sub(Vec a, Vec b) { return _mm_sub_ps(a, b); }
     static Vec mul(Vec a, Vec b) { return _mm_mul_ps(a, b); }
     static Vec max(Vec a, Vec b) { return _mm_max_ps(a, b); }
+    static Vec div(Vec a, Vec b) { return _mm_div_ps(a, b); }
+    static Vec min(Vec a, Vec b) { return _mm_min_ps(a, b); }
+    static Vec lessMask(Vec a, Vec b) { return _mm_cmplt_ps(a, b); }
+    static Vec bitAnd(Vec a, Vec b) { return _mm_and_ps(a, b); }
+    static bool anyNotGreater(Vec a, Vec b) { return _mm_movemask_ps(_mm_cmpngt_ps(a, b)) != 0; }
+    static Vec frexp(Vec x, Vec& exponent) {
+        const __m128i bits = _mm_castps_si128(x);
+        exponent = _mm_cvtepi32_ps(_mm_sub_epi32(_mm_srli_epi32(bits, 23), _mm_set1_epi32(126)));
+        return _mm_castsi128_ps(_mm_or_si128(_mm_and_si128(bits, _mm_set1_epi32(0x007fffff)),
+                                             _mm_set1_epi32(0x3f000000)));
+    }
     // e^x for 4 floats (Cephes-style range reduction x = n ln2 + r, degree-6 polynomial).
     // Inputs below ~-87.3 give exactly 0; inputs above ~88.4 are clamped.
     static Vec exp(Vec x) {
@@ -152,8 +170,10 @@ struct SseOps {
 
 }  // namespace
 
-void expectationStepScalar(const VMFMixture& mixture, const PreparedBatch& batch,
-                           EStepResult& result) {
+namespace {
+
+void expectationStepScalarRange(const VMFMixture& mixture, const PreparedBatch& batch,
+                                size_t begin, size_t end, EStepResult& result) {
     resetResult(mixture, result);
     KernelLobes lobes;
     prepareKernelLobes(mixture, 4, lobes);
@@ -162,8 +182,7 @@ void expectationStepScalar(const VMFMixture& mixture, const PreparedBatch& batch
     block.clear();
     float exponent[kMaxLobes];
     float shifted[kMaxLobes];
-    const size_t sampleCount = batch.size();
-    for (size_t n = 0; n < sampleCount; ++n) {
+    for (size_t n = begin; n < end; ++n) {
         const float x = batch.directionX[n], y = batch.directionY[n], z = batch.directionZ[n];
         const float weight = batch.weight[n];
         // Eq. 13 in the log domain: e_k = log(pi_k C_k) + kappa_k (mu_k . omega - 1), with
@@ -206,16 +225,23 @@ void expectationStepScalar(const VMFMixture& mixture, const PreparedBatch& batch
             block.values[kDistanceWeight][k] += distanceWeight;
             block.values[kSplit][k] += shifted[k] * factors.splitOverSum;
         }
-        if ((n + 1) % kEStepBlockSize == 0 || n + 1 == sampleCount) {
+        if ((n + 1 - begin) % kEStepBlockSize == 0 || n + 1 == end) {
             flushBlock(block, mixture.lobeCount, result);
             block.clear();
         }
     }
 }
 
+}  // namespace
+
+void expectationStepScalar(const VMFMixture& mixture, const PreparedBatch& batch,
+                           EStepResult& result) {
+    runChunked(mixture, batch, result, expectationStepScalarRange);
+}
+
 void expectationStepSse(const VMFMixture& mixture, const PreparedBatch& batch,
                         EStepResult& result) {
-    expectationStepVectorized<SseOps>(mixture, batch, result);
+    runChunked(mixture, batch, result, expectationStepVectorized<SseOps>);
 }
 
 void expectationStep(const VMFMixture& mixture, const PreparedBatch& batch,

@@ -16,6 +16,11 @@
 namespace guiding {
 
 constexpr int kEStepBlockSize = 64;
+// The batch is processed in chunks of this many samples, each summed on its own and the chunk
+// sums added in chunk order, so that a big region's E-step can run on several threads
+// (PreparedBatch::parallelFor) with the same result as on one.
+constexpr size_t kEStepChunkSize = 16384;
+static_assert(kEStepChunkSize % kEStepBlockSize == 0, "chunks are whole blocks");
 
 struct EStepResult {
     // Sums over the batch with gamma_k from the mixture passed in (Eq. 14, 34, A.4).

@@ -32,6 +32,20 @@ struct Avx2Ops {
     static Vec sub(Vec a, Vec b) { return _mm256_sub_ps(a, b); }
     static Vec mul(Vec a, Vec b) { return _mm256_mul_ps(a, b); }
     static Vec max(Vec a, Vec b) { return _mm256_max_ps(a, b); }
+    static Vec div(Vec a, Vec b) { return _mm256_div_ps(a, b); }
+    static Vec min(Vec a, Vec b) { return _mm256_min_ps(a, b); }
+    static Vec lessMask(Vec a, Vec b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
+    static Vec bitAnd(Vec a, Vec b) { return _mm256_and_ps(a, b); }
+    static bool anyNotGreater(Vec a, Vec b) {
+        return _mm256_movemask_ps(_mm256_cmp_ps(a, b, _CMP_NGT_UQ)) != 0;
+    }
+    static Vec frexp(Vec x, Vec& exponent) {
+        const __m256i bits = _mm256_castps_si256(x);
+        exponent = _mm256_cvtepi32_ps(
+            _mm256_sub_epi32(_mm256_srli_epi32(bits, 23), _mm256_set1_epi32(126)));
+        return _mm256_castsi256_ps(_mm256_or_si256(
+            _mm256_and_si256(bits, _mm256_set1_epi32(0x007fffff)), _mm256_set1_epi32(0x3f000000)));
+    }
     // e^x for 8 floats, the same range reduction and polynomial as the SSE version.
     static Vec exp(Vec x) {
         const __m256 underflow = _mm256_cmp_ps(x, _mm256_set1_ps(kExpLowerLimit), _CMP_LT_OQ);
@@ -77,7 +91,11 @@ struct Avx2Ops {
 
 void expectationStepAvx2(const VMFMixture& mixture, const PreparedBatch& batch,
                          EStepResult& result) {
-    estep_detail::expectationStepVectorized<Avx2Ops>(mixture, batch, result);
+    estep_detail::runChunked(mixture, batch, result, [](const VMFMixture& m, const PreparedBatch& b,
+                                                        size_t begin, size_t end,
+                                                        EStepResult& r) {
+        estep_detail::expectationStepVectorized<Avx2Ops>(m, b, begin, end, r);
+    });
 }
 
 }  // namespace guiding

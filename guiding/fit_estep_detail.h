@@ -2,6 +2,10 @@
 // kernel constants, the per-sample factors, the float block accumulators. Not part of the API.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
 #include "guiding/fit_estep.h"
 
 namespace guiding::estep_detail {
@@ -70,5 +74,34 @@ void flushBlock(const BlockAccumulators& block, int lobeCount, EStepResult& resu
 
 // Zeroes `result` for a mixture of mixture.lobeCount lobes.
 void resetResult(const VMFMixture& mixture, EStepResult& result);
+
+// Adds the sums of `chunk` to `result` (same lobe count).
+void addChunkResult(const EStepResult& chunk, EStepResult& result);
+
+// The E-step of the whole batch from a kernel over sample ranges: kernel(mixture, batch,
+// begin, end, result) for each chunk of kEStepChunkSize samples (through batch.parallelFor
+// when it is set), the chunk sums then added in chunk order.
+template <typename RangeKernel>
+void runChunked(const VMFMixture& mixture, const PreparedBatch& batch, EStepResult& result,
+                const RangeKernel& kernel) {
+    const size_t size = batch.size();
+    const size_t chunkCount = std::max<size_t>(1, (size + kEStepChunkSize - 1) / kEStepChunkSize);
+    if (chunkCount == 1) {
+        kernel(mixture, batch, 0, size, result);
+        return;
+    }
+    std::vector<EStepResult> chunks(chunkCount);
+    const auto runChunk = [&](size_t c) {
+        kernel(mixture, batch, c * kEStepChunkSize, std::min(size, (c + 1) * kEStepChunkSize),
+               chunks[c]);
+    };
+    if (batch.parallelFor) {
+        batch.parallelFor(chunkCount, runChunk);
+    } else {
+        for (size_t c = 0; c < chunkCount; ++c) runChunk(c);
+    }
+    result = chunks[0];
+    for (size_t c = 1; c < chunkCount; ++c) addChunkResult(chunks[c], result);
+}
 
 }  // namespace guiding::estep_detail

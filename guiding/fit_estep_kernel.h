@@ -1,101 +1,190 @@
 // The vectorised E-step (fit_estep.h) written once over a lane-width abstraction `Ops`
 // (SseOps: 4 lobes per register, Avx2Ops: 8), instantiated in fit_estep.cpp and
 // fit_estep_avx2.cpp. Ops provides: Vec, kWidth, load, store, set1, zero, add, sub, mul, max,
-// exp (accurate to < 2 ulp, 0 below kExpLowerLimit), horizontalMax, horizontalSum.
+// exp (accurate to < 2 ulp, 0 below kExpLowerLimit), div, min, frexp (x = m 2^e, m in
+// [0.5, 1), e as a float), lessMask, bitAnd, anyNotGreater(a, b) (some lane has !(a > b)), horizontalMax, horizontalSum.
 // Include only after every header it uses (the AVX2 translation unit includes it under a
 // target pragma).
 #pragma once
 
+#include <algorithm>
 #include <cfloat>
 
 #include "guiding/fit_estep_detail.h"
 
 namespace guiding::estep_detail {
 
+// log(x) for positive normal floats (Cephes' logf: x = m 2^e with m in [sqrt(1/2), sqrt(2)),
+// log(m) by a degree-9 polynomial in m - 1; < 2 ulp). Ops supplies frexp (m in [0.5, 1) and e
+// as a float), lessMask and bitAnd.
+template <typename Ops>
+typename Ops::Vec logPositive(typename Ops::Vec x) {
+    using Vec = typename Ops::Vec;
+    Vec exponent;
+    Vec m = Ops::frexp(x, exponent);
+    const Vec small = Ops::lessMask(m, Ops::set1(0.707106781186547524f));
+    exponent = Ops::sub(exponent, Ops::bitAnd(small, Ops::set1(1.0f)));
+    m = Ops::add(Ops::sub(m, Ops::set1(1.0f)), Ops::bitAnd(small, m));
+    const Vec z = Ops::mul(m, m);
+    Vec y = Ops::set1(7.0376836292e-2f);
+    y = Ops::add(Ops::mul(y, m), Ops::set1(-1.1514610310e-1f));
+    y = Ops::add(Ops::mul(y, m), Ops::set1(1.1676998740e-1f));
+    y = Ops::add(Ops::mul(y, m), Ops::set1(-1.2420140846e-1f));
+    y = Ops::add(Ops::mul(y, m), Ops::set1(1.4249322787e-1f));
+    y = Ops::add(Ops::mul(y, m), Ops::set1(-1.6668057665e-1f));
+    y = Ops::add(Ops::mul(y, m), Ops::set1(2.0000714765e-1f));
+    y = Ops::add(Ops::mul(y, m), Ops::set1(-2.4999993993e-1f));
+    y = Ops::add(Ops::mul(y, m), Ops::set1(3.3333331174e-1f));
+    y = Ops::mul(Ops::mul(y, m), z);
+    y = Ops::add(y, Ops::mul(exponent, Ops::set1(-2.12194440e-4f)));
+    y = Ops::sub(y, Ops::mul(z, Ops::set1(0.5f)));
+    return Ops::add(Ops::add(m, y), Ops::mul(exponent, Ops::set1(0.693359375f)));
+}
+
 template <typename Ops>
 void accumulate(float* row, int offset, typename Ops::Vec value) {
     Ops::store(row + offset, Ops::add(Ops::load(row + offset), value));
 }
 
+// The kernel runs block by block (kEStepBlockSize samples) in four passes, so that no pass is
+// one long dependency chain per sample (exponents -> max -> exp -> sum -> log and divisions ->
+// sums was ~150 cycles of latency per sample, and samples could not overlap):
+//   1. per sample, the exponents of all lobes and their maximum (lobes across lanes);
+//   2. per sample, the shifted exponentials t_k and their sum S;
+//   3. the per-sample factors, samples across lanes (vector log, exp and divisions; a sample
+//      whose maximum exponent lies below -80 takes sampleFactors' double path);
+//   4. per sample, the sums (lobes across lanes), in sample order as the scalar reference.
+// The float block sums and the double sums are added in the same order as before; only the
+// factors' exp and log differ from std::exp / std::log (< 2 ulp).
 template <typename Ops>
 void expectationStepVectorized(const VMFMixture& mixture, const PreparedBatch& batch,
-                               EStepResult& result) {
+                               size_t begin, size_t end, EStepResult& result) {
     using Vec = typename Ops::Vec;
     constexpr int kWidth = Ops::kWidth;
+    static_assert(kEStepBlockSize % kWidth == 0, "a block is a whole number of registers");
     resetResult(mixture, result);
     KernelLobes lobes;
     prepareKernelLobes(mixture, kWidth, lobes);
     const int laneCount = lobes.paddedCount;
     BlockAccumulators block;
     block.clear();
-    alignas(32) float exponent[kMaxLobes];
-    alignas(32) float shifted[kMaxLobes];
-    const size_t sampleCount = batch.size();
-    for (size_t n = 0; n < sampleCount; ++n) {
-        const float weight = batch.weight[n];
-        const Vec x = Ops::set1(batch.directionX[n]);
-        const Vec y = Ops::set1(batch.directionY[n]);
-        const Vec z = Ops::set1(batch.directionZ[n]);
-        // Eq. 13 in the log domain, e_k = log(pi_k C_k) - kappa_k |omega - mu_k|^2 / 2 (the
+    alignas(32) float shifted[kEStepBlockSize][kMaxLobes];
+    alignas(32) float maxExponent[kEStepBlockSize];
+    alignas(32) float shiftedSum[kEStepBlockSize];
+    alignas(32) float weight[kEStepBlockSize];
+    alignas(32) float weightTimesPdf[kEStepBlockSize];
+    alignas(32) float weightOverSum[kEStepBlockSize];
+    alignas(32) float exponentScale[kEStepBlockSize];
+    alignas(32) float splitOverSum[kEStepBlockSize];
+    alignas(32) float logTerm[kEStepBlockSize];
+    for (size_t first = begin; first < end; first += kEStepBlockSize) {
+        const int count = static_cast<int>(std::min<size_t>(kEStepBlockSize, end - first));
+        // 1. Eq. 13 in the log domain, e_k = log(pi_k C_k) - kappa_k |omega - mu_k|^2 / 2 (the
         // stable form of kappa_k (mu_k . omega - 1); expectationStepScalar says why).
-        Vec maxExponent = Ops::set1(-FLT_MAX);
-        for (int k = 0; k < laneCount; k += kWidth) {
-            const Vec dx = Ops::sub(x, Ops::load(lobes.meanX + k));
-            const Vec dy = Ops::sub(y, Ops::load(lobes.meanY + k));
-            const Vec dz = Ops::sub(z, Ops::load(lobes.meanZ + k));
-            const Vec squaredDistance =
-                Ops::add(Ops::add(Ops::mul(dx, dx), Ops::mul(dy, dy)), Ops::mul(dz, dz));
-            const Vec value =
-                Ops::add(Ops::load(lobes.logWeightedNormalization + k),
-                         Ops::mul(Ops::load(lobes.negativeHalfKappa + k), squaredDistance));
-            Ops::store(exponent + k, value);
-            maxExponent = Ops::max(maxExponent, value);
+        for (int i = 0; i < count; ++i) {
+            const size_t n = first + i;
+            const Vec x = Ops::set1(batch.directionX[n]);
+            const Vec y = Ops::set1(batch.directionY[n]);
+            const Vec z = Ops::set1(batch.directionZ[n]);
+            Vec maximum = Ops::set1(-FLT_MAX);
+            for (int k = 0; k < laneCount; k += kWidth) {
+                const Vec dx = Ops::sub(x, Ops::load(lobes.meanX + k));
+                const Vec dy = Ops::sub(y, Ops::load(lobes.meanY + k));
+                const Vec dz = Ops::sub(z, Ops::load(lobes.meanZ + k));
+                const Vec squaredDistance =
+                    Ops::add(Ops::add(Ops::mul(dx, dx), Ops::mul(dy, dy)), Ops::mul(dz, dz));
+                const Vec value =
+                    Ops::add(Ops::load(lobes.logWeightedNormalization + k),
+                             Ops::mul(Ops::load(lobes.negativeHalfKappa + k), squaredDistance));
+                Ops::store(shifted[i] + k, value);
+                maximum = Ops::max(maximum, value);
+            }
+            maxExponent[i] = Ops::horizontalMax(maximum);
+            weight[i] = batch.weight[n];
+            weightTimesPdf[i] = batch.weightTimesPdf[n];
         }
-        const float maxValue = Ops::horizontalMax(maxExponent);
-        const Vec maxBroadcast = Ops::set1(maxValue);
-        Vec laneSums = Ops::zero();
-        for (int k = 0; k < laneCount; k += kWidth) {
-            const Vec value = Ops::exp(Ops::sub(Ops::load(exponent + k), maxBroadcast));
-            Ops::store(shifted + k, value);
-            laneSums = Ops::add(laneSums, value);
+        // 2. t_k = exp(e_k - max) and S = sum_k t_k.
+        for (int i = 0; i < count; ++i) {
+            const Vec maxBroadcast = Ops::set1(maxExponent[i]);
+            Vec laneSums = Ops::zero();
+            for (int k = 0; k < laneCount; k += kWidth) {
+                const Vec value = Ops::exp(Ops::sub(Ops::load(shifted[i] + k), maxBroadcast));
+                Ops::store(shifted[i] + k, value);
+                laneSums = Ops::add(laneSums, value);
+            }
+            shiftedSum[i] = Ops::horizontalSum(laneSums);
         }
-        const float shiftedSum = Ops::horizontalSum(laneSums);
-        const SampleFactors factors = sampleFactors(maxValue, shiftedSum, weight,
-                                                    batch.weightTimesPdf[n],
-                                                    result.logLikelihood);
-        result.weightSum += weight;
-        const Vec weightOverSum = Ops::set1(factors.weightOverSum);
-        const Vec exponentScale = Ops::set1(factors.exponentScale);
-        const Vec splitOverSum = Ops::set1(factors.splitOverSum);
-        const Vec inverseDistance = Ops::set1(batch.inverseDistance[n]);
-        for (int k = 0; k < laneCount; k += kWidth) {
-            const Vec t = Ops::load(shifted + k);
-            const Vec soft = Ops::mul(t, weightOverSum);  // w_n gamma_k
-            const Vec lobePdf =
-                Ops::mul(Ops::mul(t, exponentScale), Ops::load(lobes.inverseWeight + k));
-            const Vec distanceWeight = Ops::mul(soft, lobePdf);  // Eq. 34 weight
-            const Vec softX = Ops::mul(soft, x);
-            const Vec softY = Ops::mul(soft, y);
-            const Vec softZ = Ops::mul(soft, z);
-            accumulate<Ops>(block.values[kWeight], k, soft);
-            accumulate<Ops>(block.values[kDirectionX], k, softX);
-            accumulate<Ops>(block.values[kDirectionY], k, softY);
-            accumulate<Ops>(block.values[kDirectionZ], k, softZ);
-            accumulate<Ops>(block.values[kMomentXX], k, Ops::mul(softX, x));
-            accumulate<Ops>(block.values[kMomentYY], k, Ops::mul(softY, y));
-            accumulate<Ops>(block.values[kMomentZZ], k, Ops::mul(softZ, z));
-            accumulate<Ops>(block.values[kMomentXY], k, Ops::mul(softX, y));
-            accumulate<Ops>(block.values[kMomentXZ], k, Ops::mul(softX, z));
-            accumulate<Ops>(block.values[kMomentYZ], k, Ops::mul(softY, z));
-            accumulate<Ops>(block.values[kInverseDistance], k,
-                            Ops::mul(distanceWeight, inverseDistance));
-            accumulate<Ops>(block.values[kDistanceWeight], k, distanceWeight);
-            accumulate<Ops>(block.values[kSplit], k, Ops::mul(t, splitOverSum));
+        // 3. The factors of sampleFactors, kWidth samples at a time (the tail of a short last
+        // block is padded with a harmless sample: max 0, S 1, weight 0).
+        for (int i = count; i < kEStepBlockSize; ++i) {
+            maxExponent[i] = 0.0f;
+            shiftedSum[i] = 1.0f;
+            weight[i] = 0.0f;
+            weightTimesPdf[i] = 0.0f;
         }
-        if ((n + 1) % kEStepBlockSize == 0 || n + 1 == sampleCount) {
-            flushBlock(block, mixture.lobeCount, result);
-            block.clear();
+        for (int i = 0; i < count; i += kWidth) {
+            const Vec maximum = Ops::load(maxExponent + i);
+            const Vec sum = Ops::load(shiftedSum + i);
+            const Vec w = Ops::load(weight + i);
+            Ops::store(weightOverSum + i, Ops::div(w, sum));
+            const Vec scale = Ops::exp(maximum);
+            Ops::store(exponentScale + i, scale);
+            Ops::store(logTerm + i, Ops::mul(w, Ops::add(maximum, logPositive<Ops>(sum))));
+            const Vec inversePdf = Ops::div(Ops::set1(1.0f), Ops::mul(scale, sum));
+            const Vec split =
+                Ops::div(Ops::mul(Ops::mul(w, Ops::load(weightTimesPdf + i)), inversePdf), sum);
+            Ops::store(splitOverSum + i, Ops::min(split, Ops::set1(1.0e30f)));
+            if (Ops::anyNotGreater(maximum, Ops::set1(-80.0f))) {
+                for (int j = i; j < std::min(i + kWidth, count); ++j) {
+                    if (maxExponent[j] > -80.0f) continue;
+                    double term = 0.0;
+                    const SampleFactors factors = sampleFactors(
+                        maxExponent[j], shiftedSum[j], weight[j], weightTimesPdf[j], term);
+                    weightOverSum[j] = factors.weightOverSum;
+                    exponentScale[j] = factors.exponentScale;
+                    splitOverSum[j] = factors.splitOverSum;
+                    logTerm[j] = static_cast<float>(term);
+                }
+            }
         }
+        // 4. The sums, sample by sample.
+        for (int i = 0; i < count; ++i) {
+            const size_t n = first + i;
+            result.logLikelihood += static_cast<double>(logTerm[i]);
+            result.weightSum += weight[i];
+            const Vec x = Ops::set1(batch.directionX[n]);
+            const Vec y = Ops::set1(batch.directionY[n]);
+            const Vec z = Ops::set1(batch.directionZ[n]);
+            const Vec soft0 = Ops::set1(weightOverSum[i]);
+            const Vec scale = Ops::set1(exponentScale[i]);
+            const Vec split = Ops::set1(splitOverSum[i]);
+            const Vec inverseDistance = Ops::set1(batch.inverseDistance[n]);
+            for (int k = 0; k < laneCount; k += kWidth) {
+                const Vec t = Ops::load(shifted[i] + k);
+                const Vec soft = Ops::mul(t, soft0);  // w_n gamma_k
+                const Vec lobePdf = Ops::mul(Ops::mul(t, scale), Ops::load(lobes.inverseWeight + k));
+                const Vec distanceWeight = Ops::mul(soft, lobePdf);  // Eq. 34 weight
+                const Vec softX = Ops::mul(soft, x);
+                const Vec softY = Ops::mul(soft, y);
+                const Vec softZ = Ops::mul(soft, z);
+                accumulate<Ops>(block.values[kWeight], k, soft);
+                accumulate<Ops>(block.values[kDirectionX], k, softX);
+                accumulate<Ops>(block.values[kDirectionY], k, softY);
+                accumulate<Ops>(block.values[kDirectionZ], k, softZ);
+                accumulate<Ops>(block.values[kMomentXX], k, Ops::mul(softX, x));
+                accumulate<Ops>(block.values[kMomentYY], k, Ops::mul(softY, y));
+                accumulate<Ops>(block.values[kMomentZZ], k, Ops::mul(softZ, z));
+                accumulate<Ops>(block.values[kMomentXY], k, Ops::mul(softX, y));
+                accumulate<Ops>(block.values[kMomentXZ], k, Ops::mul(softX, z));
+                accumulate<Ops>(block.values[kMomentYZ], k, Ops::mul(softY, z));
+                accumulate<Ops>(block.values[kInverseDistance], k,
+                                Ops::mul(distanceWeight, inverseDistance));
+                accumulate<Ops>(block.values[kDistanceWeight], k, distanceWeight);
+                accumulate<Ops>(block.values[kSplit], k, Ops::mul(t, split));
+            }
+        }
+        flushBlock(block, mixture.lobeCount, result);
+        block.clear();
     }
 }
 

@@ -20,8 +20,9 @@ ReprojectedSample reprojectToReferencePoint(glm::vec3 position, glm::vec3 direct
         result.inverseDistance = 1.0f / distance;  // origin on p: direction undefined, keep it
         return result;
     }
-    result.direction = glm::vec3(originFromReference / reprojectedDistance);
-    result.inverseDistance = static_cast<float>(1.0 / reprojectedDistance);
+    const double inverseDistance = 1.0 / reprojectedDistance;
+    result.direction = glm::vec3(originFromReference * inverseDistance);
+    result.inverseDistance = static_cast<float>(inverseDistance);
     return result;
 }
 

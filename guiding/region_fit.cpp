@@ -124,21 +124,22 @@ void initializeRegion(RegionFitState& state, const FitConfig& config, glm::vec3 
 
 FitReport updateRegionIncremental(RegionFitState& state, std::span<const TrainingSample> batch,
                                   const RegionBounds& bounds, const FitConfig& config,
-                                  uint64_t seed) {
+                                  uint64_t seed, const ChunkParallelFor& parallelFor) {
     if (state.mixture.lobeCount <= 0) initializeRegion(state, config, state.referencePoint);
     FitReport report;
     PreparedBatch prepared;
-    prepareBatch(batch, state.referencePoint, config.parallax, prepared, report);
+    prepareBatch(batch, state.referencePoint, config.parallax, prepared, report, parallelFor);
     report.lobeCount = state.mixture.lobeCount;
     if (prepared.size() == 0) return report;  // nothing to learn: keep the distribution
     return fitPreparedBatch(state, prepared, bounds, config, seed, report);
 }
 
 FitReport fitRegionBatch(RegionFitState& state, std::span<const TrainingSample> samples,
-                         const RegionBounds& bounds, const FitConfig& config, uint64_t seed) {
+                         const RegionBounds& bounds, const FitConfig& config, uint64_t seed,
+                         const ChunkParallelFor& parallelFor) {
     FitReport report;
     PreparedBatch prepared;
-    prepareBatch(samples, state.referencePoint, config.parallax, prepared, report);
+    prepareBatch(samples, state.referencePoint, config.parallax, prepared, report, parallelFor);
     report.lobeCount = state.mixture.lobeCount;
     if (prepared.size() == 0) return report;  // nothing to learn: keep the distribution
     initializeRegion(state, config, state.referencePoint);

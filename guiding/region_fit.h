@@ -12,6 +12,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -22,6 +23,12 @@
 #include "guiding/vmm.h"
 
 namespace guiding {
+
+// Runs body(i) for every i in [0, count), possibly on several threads, and returns when all
+// have finished (Field passes its thread pool's parallelFor). An empty one runs them in order.
+// A fit given one computes exactly what it computes without (the work is split the same way).
+using ChunkParallelFor =
+    std::function<void(size_t count, const std::function<void(size_t item)>& body)>;
 
 struct FitConfig {
     int initialLobes = 16;            // spherical Fibonacci initialisation (Sec. 5)
@@ -104,18 +111,20 @@ void initializeRegion(RegionFitState& state, const FitConfig& config, glm::vec3 
 //   batch  : samples of this region for this iteration (any may be invalid).
 //   bounds : the region's box, for the random merge-check points.
 //   seed   : seeds the merge-check points; same inputs + seed -> same result.
+//   parallelFor: runs the E-steps' sample chunks (fit_estep.h), e.g. on a thread pool.
 // Returns what happened; when no valid sample with non-zero weight exists the state is left
 // unchanged (report.updated == false).
 FitReport updateRegionIncremental(RegionFitState& state, std::span<const TrainingSample> batch,
                                   const RegionBounds& bounds, const FitConfig& config,
-                                  uint64_t seed);
+                                  uint64_t seed, const ChunkParallelFor& parallelFor = {});
 
 // Batch fit from scratch (Sec. 4.1; the exponential baseline scheme and the tests): the state
 // is re-initialised (keeping state.referencePoint), then wEM on all samples, merge, split.
 // Afterwards state.statistics hold the statistics of `samples` and state.sampleCount their
 // valid count, so incremental updates can follow. Parameters and return as above.
 FitReport fitRegionBatch(RegionFitState& state, std::span<const TrainingSample> samples,
-                         const RegionBounds& bounds, const FitConfig& config, uint64_t seed);
+                         const RegionBounds& bounds, const FitConfig& config, uint64_t seed,
+                         const ChunkParallelFor& parallelFor = {});
 
 // Eq. 30: statistics scaled by alpha (0 <= alpha <= 1) when the region is split and its state
 // passed to the children. sampleCount (the N of the priors) is not decayed (Sec. 5); the

@@ -22,7 +22,10 @@ SampleRejection classifyTrainingSample(const TrainingSample& sample) {
     const double lengthSquared = double(sample.direction.x) * sample.direction.x +
                                  double(sample.direction.y) * sample.direction.y +
                                  double(sample.direction.z) * sample.direction.z;
-    if (std::abs(std::sqrt(lengthSquared) - 1.0) > kUnitLengthTolerance) {
+    // |length - 1| > tolerance, on the square (no square root).
+    constexpr double kLongest = (1.0 + double(kUnitLengthTolerance)) * (1.0 + double(kUnitLengthTolerance));
+    constexpr double kShortest = (1.0 - double(kUnitLengthTolerance)) * (1.0 - double(kUnitLengthTolerance));
+    if (lengthSquared > kLongest || lengthSquared < kShortest) {
         return SampleRejection::NonUnitDirection;
     }
     if (!(sample.distance > 0.0f)) return SampleRejection::NonPositiveDistance;  // +inf is valid

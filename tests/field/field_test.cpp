@@ -96,6 +96,32 @@ TEST(Field, BitIdenticalForAnyThreadCount) {
     EXPECT_EQ(serializeField(one), serializeField(twoAsOne));
 }
 
+// A region holding most of a big batch is fitted alone with its E-steps spread over the pool
+// (the first update has one region): still bit-identical to one thread, fit from scratch
+// (exponential scheme) and incrementally.
+TEST(Field, OneBigRegionIsBitIdenticalOnTwoThreads) {
+    const SyntheticTarget target = makeMultiLobeTarget(4, glm::vec3(0.5f), 2.0f, 3);
+    const auto batches = syntheticBatches(target, unitBox(), 2, 40000);
+    for (TrainingScheme scheme : {TrainingScheme::Incremental, TrainingScheme::Exponential}) {
+        FieldConfig oneThread = smallConfig(1u << 30, 1);
+        oneThread.scheme = scheme;
+        FieldConfig twoThreads = oneThread;
+        twoThreads.threads = 2;
+        Field one(unitBox(), oneThread), two(unitBox(), twoThreads);
+        for (const auto& batch : batches) {
+            one.addSamples(batch);
+            two.addSamples(batch);
+            one.update();
+            two.update();
+        }
+        ASSERT_EQ(two.regions().size(), 1u);
+        ASSERT_TRUE(two.regions()[0].fit.valid);
+        const Field twoAsOne = Field::fromParts(two.sceneBounds(), oneThread, two.tree().nodes(),
+                                                two.regions(), two.persistentState());
+        EXPECT_EQ(serializeField(one), serializeField(twoAsOne));
+    }
+}
+
 // Both schemes learn: the divergence to the target shrinks from the first to the last update.
 void expectSchemeImproves(TrainingScheme scheme) {
     const SyntheticTarget target = makeMultiLobeTarget(4, glm::vec3(0.5f), 0.0f, 8);

@@ -2,9 +2,14 @@
 // within 1e-6 relative (signed sums relative to the lobe's weight sum, which bounds them).
 #include <gtest/gtest.h>
 
+#include <cstddef>
+#include <cstring>
+#include <functional>
+
 #include "fit_test_support.h"
 #include "guiding/fit_batch.h"
 #include "guiding/fit_estep.h"
+#include "guiding/thread_pool.h"
 #include "guiding/vmm_simd.h"
 
 namespace fit_test {
@@ -173,6 +178,107 @@ TEST(EStepPrecision, ResponsibilitiesStayAccurateAtLargeKappa) {
                 EXPECT_NEAR(avx2.statistics.weightSum[0] / total, expected, 1e-4) << fraction;
             }
         }
+    }
+}
+
+}  // namespace
+}  // namespace fit_test
+
+namespace fit_test {
+namespace {
+
+// The E-step and prepareBatch split a batch into chunks of kEStepChunkSize samples whose sums
+// are added in chunk order, so that a big region's E-step runs on several threads (Field): on
+// a thread pool they must give exactly what they give in one thread, for every kernel.
+ChunkParallelFor poolParallelFor(ThreadPool& pool) {
+    return [&pool](size_t count, const std::function<void(size_t)>& body) {
+        pool.parallelFor(count, body);
+    };
+}
+
+std::vector<TrainingSample> chunkedSamples(const VMFMixture& mixture, int count, uint64_t seed) {
+    auto samples = drawWeightedSamples(mixture, blurredProposal(mixture), count, seed);
+    FitRandom random(seed + 1);
+    for (auto& sample : samples) {
+        sample.distance = 0.5f + 4.0f * random.nextFloat();
+        sample.position = glm::vec3{random.nextFloat(), random.nextFloat(), random.nextFloat()};
+    }
+    samples[5].radiance = 0.0f;  // counted in N, not stored
+    samples[70000 % count].pdf = -1.0f;  // rejected
+    return samples;
+}
+
+void expectBitIdentical(const EStepResult& a, const EStepResult& b) {
+    EXPECT_EQ(std::memcmp(&a.statistics, &b.statistics, offsetof(SufficientStatistics, lobeCount)),
+              0);
+    EXPECT_EQ(std::memcmp(a.splitSum, b.splitSum, sizeof a.splitSum), 0);
+    EXPECT_EQ(a.logLikelihood, b.logLikelihood);
+    EXPECT_EQ(a.weightSum, b.weightSum);
+}
+
+TEST(EStepChunks, ThreadedChunksGiveTheSequentialResultForEveryKernel) {
+    const VMFMixture mixture = randomMixture(13, 5);
+    const std::vector<TrainingSample> samples = chunkedSamples(mixture, 3 * 16384 + 1000, 9);
+    ThreadPool pool(3);
+    PreparedBatch sequential, threaded;
+    FitReport sequentialReport, threadedReport;
+    prepareBatch(samples, glm::vec3(0.5f), true, sequential, sequentialReport);
+    prepareBatch(samples, glm::vec3(0.5f), true, threaded, threadedReport, poolParallelFor(pool));
+    ASSERT_GT(sequential.size(), 3 * kEStepChunkSize);
+    EXPECT_EQ(sequential.directionX, threaded.directionX);
+    EXPECT_EQ(sequential.weight, threaded.weight);
+    EXPECT_EQ(sequential.weightTimesPdf, threaded.weightTimesPdf);
+    EXPECT_EQ(sequential.inverseDistance, threaded.inverseDistance);
+    EXPECT_EQ(sequential.weightSum, threaded.weightSum);
+    EXPECT_EQ(sequential.validSampleCount, threaded.validSampleCount);
+    EXPECT_EQ(sequentialReport.rejectedSamples, threadedReport.rejectedSamples);
+    EXPECT_EQ(sequentialReport.zeroValuedSamples, 1u);
+    EXPECT_EQ(threadedReport.zeroValuedSamples, 1u);
+    ASSERT_TRUE(threaded.parallelFor);
+
+    using Kernel = void (*)(const VMFMixture&, const PreparedBatch&, EStepResult&);
+    std::vector<Kernel> kernels{expectationStepScalar, expectationStepSse};
+    if (cpuSupportsAvx2()) kernels.push_back(expectationStepAvx2);
+    EStepResult scalar;
+    expectationStepScalar(mixture, sequential, scalar);
+    for (Kernel kernel : kernels) {
+        EStepResult one, many;
+        kernel(mixture, sequential, one);
+        kernel(mixture, threaded, many);
+        expectBitIdentical(one, many);
+        compareResults(many, scalar, mixture.lobeCount);  // SIMD within 1e-6 over many chunks
+    }
+}
+
+// Samples whose every lobe exponent lies below -80 take the double path of the sample factors
+// inside a register of ordinary samples: each kernel keeps the two kinds apart.
+TEST(EStepChunks, FarSamplesAmongOrdinaryOnesMatchTheReference) {
+    const VMFMixture mixture = mixtureOf({VMFLobe{{0, 0, 1}, 1e6f, 0.5f},
+                                          VMFLobe{glm::normalize(glm::vec3(1, 0, 1)), 1e4f, 0.5f}});
+    std::vector<TrainingSample> samples;
+    for (int i = 0; i < 203; ++i) {
+        TrainingSample sample;
+        const float angle = (i % 3 == 0) ? 3.0f : 0.01f * static_cast<float>(i % 7);
+        sample.direction = glm::vec3(std::sin(angle), 0.0f, std::cos(angle));
+        if (i % 3 == 0) sample.direction = glm::vec3(0.0f, -1.0f, 0.0f);  // far from both
+        sample.radiance = 1.0f + static_cast<float>(i % 5);
+        sample.pdf = 0.5f;
+        sample.distance = std::numeric_limits<float>::infinity();
+        samples.push_back(sample);
+    }
+    PreparedBatch batch;
+    FitReport report;
+    prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
+    ASSERT_EQ(batch.size(), 203u);
+    EStepResult scalar, sse;
+    expectationStepScalar(mixture, batch, scalar);
+    expectationStepSse(mixture, batch, sse);
+    EXPECT_TRUE(statisticsAreFinite(sse.statistics));
+    compareResults(sse, scalar, 2);
+    if (cpuSupportsAvx2()) {
+        EStepResult wide;
+        expectationStepAvx2(mixture, batch, wide);
+        compareResults(wide, scalar, 2);
     }
 }
 
