@@ -140,9 +140,10 @@ void putConfig(ByteWriter& out, const FieldConfig& config) {
     out.put(static_cast<int32_t>(fit.maxSplitRounds));
     out.put(static_cast<int32_t>(fit.maxPartialEmIterations));
     out.put(static_cast<int32_t>(fit.mergeCheckPoints));
+    out.put(fit.splitSignificance);  // version 3
 }
 
-FieldConfig getConfig(ByteReader& in) {
+FieldConfig getConfig(ByteReader& in, uint32_t version) {
     FieldConfig config;
     config.splitSampleThreshold = in.get<uint64_t>("split threshold");
     config.maxTreeDepth = in.get<uint32_t>("max tree depth");
@@ -168,6 +169,7 @@ FieldConfig getConfig(ByteReader& in) {
     fit.maxSplitRounds = in.get<int32_t>("max split rounds");
     fit.maxPartialEmIterations = in.get<int32_t>("max partial EM iterations");
     fit.mergeCheckPoints = in.get<int32_t>("merge check points");
+    fit.splitSignificance = version >= 3 ? in.getFinite("split significance") : 0.0f;
     const std::string problem = validateFieldConfig(config);
     if (!problem.empty()) in.fail("invalid configuration: " + problem);
     return config;
@@ -241,7 +243,7 @@ Field deserializeField(std::span<const uint8_t> bytes, const std::string& source
     std::memcpy(&version, bytes.data() + 8, 4);
     std::memcpy(&payloadSize, bytes.data() + 16, 8);
     std::memcpy(&checksum, bytes.data() + 24, 8);
-    if (version != 1 && version != kFieldFileVersion)
+    if (version < 1 || version > kFieldFileVersion)
         fail("format version " + std::to_string(version) + " is not supported (this build reads " +
              "1 to " + std::to_string(kFieldFileVersion) + ")");
     const uint64_t available = bytes.size() - kFileHeaderBytes;
@@ -262,7 +264,7 @@ Field deserializeField(std::span<const uint8_t> bytes, const std::string& source
         in.offset() += length;
     }
     if (provenance) *provenance = provenanceText;
-    const FieldConfig config = getConfig(in);
+    const FieldConfig config = getConfig(in, version);
     const PositionBounds sceneBounds = in.getBounds("scene bounds");
     Field::PersistentState state;
     state.iteration = in.get<uint32_t>("iteration");

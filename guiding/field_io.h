@@ -7,10 +7,12 @@
 //         12   uint32   reserved, 0
 //         16   uint64   payload size in bytes
 //         24   uint64   FNV-1a 64 checksum of the payload
-//         32   payload: (version 2) uint32 byte count + that many bytes of provenance text,
-//                       then configuration, scene bounds, counters, kd-tree nodes, regions (cell,
-//                       position statistics, fit state via serializeRegionState), kept and queued
-//                       samples. Version 1 files (no provenance) are still read.
+//         32   payload: (version >= 2) uint32 byte count + that many bytes of provenance text,
+//                       then configuration (version 3 adds the split significance at its end),
+//                       scene bounds, counters, kd-tree nodes, regions (cell, position
+//                       statistics, fit state via serializeRegionState), kept and queued samples.
+//                       Version 1 and 2 files are still read (their fields were trained without
+//                       the significance test: it reads as 0).
 // The provenance is text the caller attaches and gets back unchanged (the renderer stores the
 // scene and settings the field was trained for, host/render_fingerprint.h); the library does
 // not interpret it.
@@ -34,7 +36,7 @@ public:
 };
 
 constexpr char kFieldFileMagic[9] = "PGFIELD\x01";
-constexpr uint32_t kFieldFileVersion = 2;
+constexpr uint32_t kFieldFileVersion = 3;
 
 // The complete file image of `field`.
 std::vector<uint8_t> serializeField(const Field& field, const std::string& provenance = {});

@@ -82,12 +82,16 @@ void flushBlock(const BlockAccumulators& block, int lobeCount, EStepResult& resu
         statistics.inverseDistanceSum[k] += block.values[kInverseDistance][k];
         statistics.distanceWeightSum[k] += block.values[kDistanceWeight][k];
         result.splitSum[k] += block.values[kSplit][k];
+        result.splitSquareSum[k] += block.values[kSplitSquare][k];
     }
 }
 
 void addChunkResult(const EStepResult& chunk, EStepResult& result) {
     addStatistics(result.statistics, chunk.statistics);
-    for (int k = 0; k < result.statistics.lobeCount; ++k) result.splitSum[k] += chunk.splitSum[k];
+    for (int k = 0; k < result.statistics.lobeCount; ++k) {
+        result.splitSum[k] += chunk.splitSum[k];
+        result.splitSquareSum[k] += chunk.splitSquareSum[k];
+    }
     result.logLikelihood += chunk.logLikelihood;
     result.weightSum += chunk.weightSum;
 }
@@ -95,6 +99,7 @@ void addChunkResult(const EStepResult& chunk, EStepResult& result) {
 void resetResult(const VMFMixture& mixture, EStepResult& result) {
     clearStatistics(result.statistics, mixture.lobeCount);
     std::fill(std::begin(result.splitSum), std::end(result.splitSum), 0.0);
+    std::fill(std::begin(result.splitSquareSum), std::end(result.splitSquareSum), 0.0);
     result.logLikelihood = 0.0;
     result.weightSum = 0.0;
 }
@@ -223,7 +228,10 @@ void expectationStepScalarRange(const VMFMixture& mixture, const PreparedBatch& 
             block.values[kMomentYZ][k] += soft * y * z;
             block.values[kInverseDistance][k] += distanceWeight * inverseDistance;
             block.values[kDistanceWeight][k] += distanceWeight;
-            block.values[kSplit][k] += shifted[k] * factors.splitOverSum;
+            const float splitTerm = shifted[k] * factors.splitOverSum;
+            block.values[kSplit][k] += splitTerm;
+            const float clampedTerm = std::min(splitTerm, kSplitTermLimit);
+            block.values[kSplitSquare][k] += clampedTerm * clampedTerm;
         }
         if ((n + 1 - begin) % kEStepBlockSize == 0 || n + 1 == end) {
             flushBlock(block, mixture.lobeCount, result);

@@ -16,6 +16,9 @@
 namespace guiding {
 
 constexpr int kEStepBlockSize = 64;
+// Eq. 22 terms are clamped to this before squaring, so that a block of float squares stays
+// finite (64 x 1e36 < FLT_MAX); a term this large makes the estimate insignificant anyway.
+constexpr float kSplitTermLimit = 1.0e18f;
 // The batch is processed in chunks of this many samples, each summed on its own and the chunk
 // sums added in chunk order, so that a big region's E-step can run on several threads
 // (PreparedBatch::parallelFor) with the same result as on one.
@@ -28,6 +31,9 @@ struct EStepResult {
     // Eq. 22 numerator per lobe: sum_n gamma_k(omega_n) w_n^2 p_n / V(omega_n). With
     // sum w = N, C_split(k) = splitSum[k] / N - pi_k.
     double splitSum[kMaxLobes]{};
+    // The squares of the same terms (each term clamped to kSplitTermLimit first), for the
+    // standard error of the estimate of Eq. 22: the split test of lobe_splitting.h.
+    double splitSquareSum[kMaxLobes]{};
     double logLikelihood = 0.0;  // Eq. 12: sum_n w_n log V(omega_n | Theta)
     double weightSum = 0.0;      // sum_n w_n over the batch
 };

@@ -29,6 +29,7 @@ enum Accumulator : int {
     kInverseDistance,
     kDistanceWeight,
     kSplit,
+    kSplitSquare,
     kAccumulatorCount
 };
 

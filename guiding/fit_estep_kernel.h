@@ -180,7 +180,10 @@ void expectationStepVectorized(const VMFMixture& mixture, const PreparedBatch& b
                 accumulate<Ops>(block.values[kInverseDistance], k,
                                 Ops::mul(distanceWeight, inverseDistance));
                 accumulate<Ops>(block.values[kDistanceWeight], k, distanceWeight);
-                accumulate<Ops>(block.values[kSplit], k, Ops::mul(t, split));
+                const Vec splitTerm = Ops::mul(t, split);
+                accumulate<Ops>(block.values[kSplit], k, splitTerm);
+                const Vec clampedTerm = Ops::min(splitTerm, Ops::set1(kSplitTermLimit));
+                accumulate<Ops>(block.values[kSplitSquare], k, Ops::mul(clampedTerm, clampedTerm));
             }
         }
         flushBlock(block, mixture.lobeCount, result);

@@ -30,10 +30,13 @@ std::optional<SplitPlane> chooseSplitPlane(const PositionStatistics& statistics)
 KdTree::KdTree() { nodes_.push_back(KdNode{KdNode::kLeaf, 0.0f, 0}); }
 
 uint32_t KdTree::findLeafNode(const glm::vec3& point) const {
+    // The coordinates as an array: glm's operator[] is a switch on the index (a branch per
+    // level that the axis pattern of a random point defeats).
+    const float coordinates[3] = {point.x, point.y, point.z};
     uint32_t node = 0;
     while (!nodes_[node].isLeaf()) {
         const KdNode& inner = nodes_[node];
-        node = inner.payload + (point[inner.axis] < inner.splitPosition ? 0u : 1u);
+        node = inner.payload + (coordinates[inner.axis] < inner.splitPosition ? 0u : 1u);
     }
     return node;
 }

@@ -120,6 +120,29 @@ void splitCriteria(const VMFMixture& mixture, const EStepResult& current,
     }
 }
 
+void splitStandardErrors(const VMFMixture& mixture, const EStepResult& current,
+                         std::span<float> errors) {
+    const double sampleCount = current.weightSum;
+    for (int k = 0; k < mixture.lobeCount && k < static_cast<int>(errors.size()); ++k) {
+        if (!(sampleCount > 0.0)) {
+            errors[k] = 0.0f;
+            continue;
+        }
+        const double mean = current.splitSum[k] / sampleCount;
+        const double meanSquare = current.splitSquareSum[k] / sampleCount;
+        const double variance = std::max(0.0, meanSquare - mean * mean);
+        errors[k] = static_cast<float>(std::sqrt(variance / sampleCount));
+    }
+}
+
+bool lobeShouldSplit(float criterion, float standardError, const FitConfig& config) {
+    const float significance = std::max(config.splitSignificance, 0.0f);
+    // Written so that a NaN or infinite error never splits (with significance 0 it is unused).
+    if (!(criterion > config.splitThreshold)) return false;
+    if (significance == 0.0f) return true;
+    return criterion - significance * standardError > config.splitThreshold;
+}
+
 int splitLobeWithStatistics(VMFMixture& mixture, int lobe, SufficientStatistics& priorStatistics,
                             SufficientStatistics& batchStatistics) {
     const int appended = mixture.lobeCount;
@@ -153,14 +176,16 @@ int splitLobesIteratively(VMFMixture& mixture, SufficientStatistics& priorStatis
     const int lobeLimit = std::clamp(config.maxLobes, 1, kMaxLobes);
     int splits = 0;
     float criteria[kMaxLobes];
+    float errors[kMaxLobes];
     std::vector<int> candidates;
     std::vector<int> newLobes;
     for (int round = 0; round < config.maxSplitRounds; ++round) {
         if (mixture.lobeCount >= lobeLimit) break;
         splitCriteria(mixture, current, criteria);
+        splitStandardErrors(mixture, current, errors);
         candidates.clear();
         for (int k = 0; k < mixture.lobeCount; ++k) {
-            if (criteria[k] > config.splitThreshold) candidates.push_back(k);
+            if (lobeShouldSplit(criteria[k], errors[k], config)) candidates.push_back(k);
         }
         if (candidates.empty()) break;
         std::stable_sort(candidates.begin(), candidates.end(),

@@ -22,6 +22,16 @@ namespace guiding {
 void splitCriteria(const VMFMixture& mixture, const EStepResult& current,
                    std::span<float> criteria);
 
+// The standard error of each estimate of splitCriteria: the estimate is the mean of N terms
+// X_n = gamma_k(omega_n) w_n^2 p_n / V(omega_n) (zero for zero-valued samples), so its error
+// is sqrt((mean(X^2) - mean(X)^2) / N) (current.splitSquareSum holds sum X^2).
+//   errors: receives mixture.lobeCount values (0 when the batch is empty).
+void splitStandardErrors(const VMFMixture& mixture, const EStepResult& current,
+                         std::span<float> errors);
+
+// The split test: C_split(k) - config.splitSignificance * error(k) > config.splitThreshold.
+bool lobeShouldSplit(float criterion, float standardError, const FitConfig& config);
+
 // Replaces lobe `lobe` by two lobes (A.4, splitLobe of vmf_lobe.h): the PCA input is the
 // second moment of the summed statistics (prior + batch) of the lobe; the first new lobe takes
 // slot `lobe`, the second is appended. Both statistics are split alongside: weight sums and
@@ -33,7 +43,7 @@ int splitLobeWithStatistics(VMFMixture& mixture, int lobe, SufficientStatistics&
                             SufficientStatistics& batchStatistics);
 
 // The split loop of Sec. 4.1: up to config.maxSplitRounds rounds of
-//   criteria (Eq. 22) -> split every lobe above t_split (largest first, while fewer than
+//   criteria (Eq. 22) -> split every lobe that passes lobeShouldSplit (largest first, while fewer than
 //   config.maxLobes lobes) -> partial wEM on the new lobes (others fixed) -> re-check.
 //   current: E-step of the current mixture on `batch` on entry; kept current on return.
 //   partialIterations: incremented by the partial M-steps performed.

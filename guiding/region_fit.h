@@ -34,6 +34,10 @@ struct FitConfig {
     int initialLobes = 16;            // spherical Fibonacci initialisation (Sec. 5)
     int maxLobes = kMaxLobes;         // split never exceeds this
     float splitThreshold = 0.5f;      // t_split (Sec. 4.1)
+    // A lobe splits only when its Eq. 22 estimate exceeds t_split by this many standard errors
+    // of the estimate (lobe_splitting.h): on path-traced samples the estimate of a lobe that
+    // holds a few dozen noisy samples is mostly their noise. 0: the paper's plain test.
+    float splitSignificance = 2.0f;
     float mergeThreshold = 0.025f;    // t_merge (Sec. 4.1)
     bool splitAndMerge = true;        // off: plain weighted EM (the baseline of Fig. 2)
     bool parallax = true;             // Sec. 4.3 reprojection + warping

@@ -1,7 +1,9 @@
 // bench_guiding: benchmark of the guiding field (not a test). Prints tables of
 //  1. field update throughput (samples/s) for batches of 64k, 256k and 1M synthetic samples over
 //     8 incremental iterations, on 1 and 2 threads, first iteration and steady state (mean of
-//     iterations 2..8) separately;
+//     iterations 2..8) separately: (a) one region and a 5-lobe parallax target (the case
+//     compared with openpgl), with the chi-square (Eq. 19) and KL of the fit after the 8
+//     batches; (b) a 10-unit scene with 6 emitters and the kd-tree splitting;
 //  2. query throughput (find leaf + warp + cosine product + sample + pdf), scalar vs SIMD;
 //  3. memory of the field and of the sample buffers, incremental vs exponential scheme;
 //  4. fit quality: chi-square divergence (Eq. 19) and KL of the fitted pdf against the known
@@ -99,6 +101,70 @@ Field runUpdateBenchmark(const std::vector<std::vector<TrainingSample>>& batches
     return field;
 }
 
+// ---- 1a. one region, 5-lobe parallax target -----------------------------------------------------
+// Positions in a unit box around the centre, 5 emitters at distance 3 (fitQuality's target),
+// no spatial split: the whole batch is one region's fit.
+PositionBounds unitRegionBox() {
+    PositionBounds box;
+    box.lower = glm::vec3(-0.5f);
+    box.upper = glm::vec3(0.5f);
+    return box;
+}
+SyntheticTarget oneRegionTarget() { return makeMultiLobeTarget(5, glm::vec3(0.0f), 3.0f, 77); }  // as fitQuality's
+
+struct DivergenceResult {
+    double chiSquare = 0.0, kl = 0.0, lobes = 0.0;
+};
+
+// Mean chi-square (Eq. 19) and KL of the field's distribution against the target at 16 points.
+DivergenceResult fieldDivergence(const Field& field, const SyntheticTarget& target,
+                                 const PositionBounds& box, int monteCarloSamples) {
+    DivergenceResult result;
+    const int points = 16;
+    for (int i = 0; i < points; ++i) {
+        const glm::vec3 x = box.lower + box.extent() * glm::vec3(uniformFloat(3, 3 * i),
+                                                                 uniformFloat(3, 3 * i + 1),
+                                                                 uniformFloat(3, 3 * i + 2));
+        GuidingDistribution distribution;
+        if (!field.findDistribution(x, distribution)) throw std::runtime_error("no fit");
+        const VMFMixture targetMixture = target.mixtureAt(x);
+        result.chiSquare +=
+            chiSquareDivergence(distribution.mixture(), targetMixture, monteCarloSamples, i).value;
+        result.kl += klDivergence(distribution.mixture(), targetMixture, monteCarloSamples, i).value;
+        result.lobes += distribution.mixture().lobeCount;
+    }
+    result.chiSquare /= points;
+    result.kl /= points;
+    result.lobes /= points;
+    return result;
+}
+
+void runOneRegionBenchmark(size_t batchSize, int iterations, int threads) {
+    const SyntheticTarget target = oneRegionTarget();
+    std::vector<std::vector<TrainingSample>> batches;
+    for (int iteration = 0; iteration < iterations; ++iteration)
+        batches.push_back(generateSyntheticSamples(target, unitRegionBox(), batchSize, 5, 0.5f,
+                                                   uint64_t(iteration) * batchSize));
+    FieldConfig config;
+    config.threads = threads;
+    config.splitSampleThreshold = ~0ull;
+    Field field(unitRegionBox(), config);
+    double firstSeconds = 0.0, steadySeconds = 0.0;
+    for (int iteration = 0; iteration < iterations; ++iteration) {
+        const auto start = Clock::now();
+        field.addSamples(batches[iteration]);
+        field.update();
+        (iteration == 0 ? firstSeconds : steadySeconds) += secondsSince(start);
+    }
+    const DivergenceResult divergence = fieldDivergence(field, target, unitRegionBox(), 100000);
+    const double steadyRate = iterations > 1 ? batchSize * (iterations - 1) / steadySeconds : 0.0;
+    std::printf("| %6s | %7d | %14s | %15s | %15s | %10.5f | %8.5f | %5.1f |\n",
+                humanCount(double(batchSize)).c_str(), threads,
+                humanCount(batchSize / firstSeconds).c_str(), humanCount(steadyRate).c_str(),
+                humanCount(steadyRate / threads).c_str(), divergence.chiSquare, divergence.kl,
+                divergence.lobes);
+}
+
 // ---- 2. query throughput ----------------------------------------------------------------------
 struct QueryInput {
     glm::vec3 position, normal, u;
@@ -120,17 +186,10 @@ double queryRate(const Field& field, const std::vector<QueryInput>& queries, Mix
 }
 
 // ---- 4. fit quality -------------------------------------------------------------------------
-struct QualityResult {
-    double chiSquare = 0.0, kl = 0.0;
-    double averageLobes = 0.0;
-};
-
-QualityResult fitQuality(float emitterDistance, bool parallaxFit, TrainingScheme scheme,
-                         size_t batchSize, int iterations) {
+DivergenceResult fitQuality(float emitterDistance, bool parallaxFit, TrainingScheme scheme,
+                            size_t batchSize, int iterations) {
     // One region (no spatial split), positions in a unit box around the centre.
-    PositionBounds box;
-    box.lower = glm::vec3(-0.5f);
-    box.upper = glm::vec3(0.5f);
+    const PositionBounds box = unitRegionBox();
     const SyntheticTarget target = makeMultiLobeTarget(5, glm::vec3(0.0f), emitterDistance, 77);
     FieldConfig config;
     config.splitSampleThreshold = ~0ull;
@@ -143,22 +202,7 @@ QualityResult fitQuality(float emitterDistance, bool parallaxFit, TrainingScheme
                                                   uint64_t(iteration) * batchSize));
         field.update();
     }
-    QualityResult result;
-    const int points = 16;
-    for (int i = 0; i < points; ++i) {
-        const glm::vec3 x = box.lower + glm::vec3(uniformFloat(3, 3 * i), uniformFloat(3, 3 * i + 1),
-                                                  uniformFloat(3, 3 * i + 2));
-        GuidingDistribution distribution;
-        if (!field.findDistribution(x, distribution)) throw std::runtime_error("no fit");
-        const VMFMixture targetMixture = target.mixtureAt(x);
-        result.chiSquare += chiSquareDivergence(distribution.mixture(), targetMixture, 100000, i).value;
-        result.kl += klDivergence(distribution.mixture(), targetMixture, 100000, i).value;
-        result.averageLobes += distribution.mixture().lobeCount;
-    }
-    result.chiSquare /= points;
-    result.kl /= points;
-    result.averageLobes /= points;
-    return result;
+    return fieldDivergence(field, target, box, 100000);
 }
 
 void writeSyntheticFiles(const std::string& samplesPath, const std::string& queriesPath) {
@@ -209,6 +253,16 @@ int run(int argc, char** argv) {
     const std::vector<size_t> batchSizes =
         quick ? std::vector<size_t>{16384, 65536} : std::vector<size_t>{65536, 262144, 1048576};
     const int iterations = quick ? 3 : 8;
+    std::printf("## Field update throughput, one region (%d incremental iterations, 5-lobe target, "
+                "emitters at distance 3 around a unit box; chi-square and KL after the last "
+                "batch, 16 points x 100k MC samples)\n\n",
+                iterations);
+    std::printf("| batch  | threads | first (smp/s)  | steady (smp/s)  | steady per core | chi-square | KL       | lobes |\n");
+    std::printf("|--------|---------|----------------|-----------------|-----------------|------------|----------|-------|\n");
+    for (size_t batchSize : batchSizes) {
+        for (int threads : {1, 2}) runOneRegionBenchmark(batchSize, iterations, threads);
+    }
+    std::printf("\n");
     std::printf("## Field update throughput (%d incremental iterations, scene %gx%gx%g, 6 emitters "
                 "at distance 3, split at 32k non-zero samples)\n\n",
                 iterations, kSceneSize, kSceneSize, kSceneSize);
@@ -311,11 +365,11 @@ int run(int argc, char** argv) {
         {"emitters at distance 3", 3.0f, true, "parallax-aware", TrainingScheme::Exponential},
     };
     for (const Case& c : cases) {
-        const QualityResult result =
+        const DivergenceResult result =
             fitQuality(c.distance, c.parallax, c.scheme, qualityBatch, qualityIterations);
         std::printf("| %-23s | %-14s | %-11s | %10.5f | %7.5f | %5.1f |\n", c.target, c.fit,
                     c.scheme == TrainingScheme::Incremental ? "incremental" : "exponential",
-                    result.chiSquare, result.kl, result.averageLobes);
+                    result.chiSquare, result.kl, result.lobes);
     }
     return 0;
 }

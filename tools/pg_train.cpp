@@ -4,7 +4,8 @@
 //   pg_train SAMPLES.pgs --out FIELD.pgf [--scheme incremental|exponential] [--threads N]
 //            [--seed S] [--split-threshold N] [--max-depth D] [--no-splatting]
 //            [--splat-size F] [--no-parallax] [--no-split-merge] [--max-lobes K]
-//            [--initial-lobes K] [--split-t F] [--merge-t F] [--decay A]
+//            [--initial-lobes K] [--split-t F] [--split-significance Z] [--merge-t F]
+//            [--decay A]
 //            [--bounds X0 Y0 Z0 X1 Y1 Z1]
 //
 // Prints one line per iteration: samples used and skipped, update time, regions, average lobe
@@ -67,7 +68,8 @@ Options parseOptions(int argc, char** argv) {
                 "usage: pg_train SAMPLES.pgs --out FIELD.pgf [--scheme incremental|exponential]\n"
                 "  [--threads N] [--seed S] [--split-threshold N] [--max-depth D]\n"
                 "  [--no-splatting] [--splat-size F] [--no-parallax] [--no-split-merge]\n"
-                "  [--max-lobes K] [--initial-lobes K] [--split-t F] [--merge-t F] [--decay A]\n"
+                "  [--max-lobes K] [--initial-lobes K] [--split-t F] [--split-significance Z]\n"
+                "  [--merge-t F] [--decay A]\n"
                 "  [--bounds X0 Y0 Z0 X1 Y1 Z1]\n");
             std::exit(0);
         } else if (arg == "--out") {
@@ -99,6 +101,8 @@ Options parseOptions(int argc, char** argv) {
             options.config.fit.initialLobes = static_cast<int>(parseInteger(arg, next(), 1));
         } else if (arg == "--split-t") {
             options.config.fit.splitThreshold = static_cast<float>(parseNumber(arg, next()));
+        } else if (arg == "--split-significance") {
+            options.config.fit.splitSignificance = static_cast<float>(parseNumber(arg, next()));
         } else if (arg == "--merge-t") {
             options.config.fit.mergeThreshold = static_cast<float>(parseNumber(arg, next()));
         } else if (arg == "--decay") {

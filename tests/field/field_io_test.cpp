@@ -140,7 +140,7 @@ TEST(FieldIo, InconsistentContentIsRejectedEvenWithAValidChecksum) {
 namespace guiding {
 namespace {
 
-TEST(FieldIo, ProvenanceTravelsWithTheFieldAndVersionOneFilesStillLoad) {
+TEST(FieldIo, ProvenanceTravelsWithTheFieldAndOlderVersionsStillLoad) {
     const Field original = trainedField();
     const std::string provenance = "scene=0123456789abcdef\nsetting.seed=3\n";
     const std::vector<uint8_t> bytes = serializeField(original, provenance);
@@ -148,20 +148,41 @@ TEST(FieldIo, ProvenanceTravelsWithTheFieldAndVersionOneFilesStillLoad) {
     const Field loaded = deserializeField(bytes, "with provenance", &read);
     EXPECT_EQ(read, provenance);
     EXPECT_EQ(serializeField(loaded, provenance), bytes);
-    // The same field as a version 1 file (no provenance section), as older builds wrote it.
+    // The same field as older builds wrote it: version 2 has no split significance (the last
+    // configuration value, after 91 bytes of configuration), version 1 no provenance either.
+    // Both load with significance 0 (their fields were trained with the plain split test).
     const std::vector<uint8_t> plain = serializeField(original);
-    std::vector<uint8_t> v1(plain.begin(), plain.begin() + 32);
-    v1.insert(v1.end(), plain.begin() + 36, plain.end());  // drop the empty provenance's length
-    const uint32_t version = 1;
-    const uint64_t payloadSize = v1.size() - 32;
-    const uint64_t checksum = fnv1a64(std::span<const uint8_t>(v1).subspan(32));
-    std::memcpy(v1.data() + 8, &version, 4);
-    std::memcpy(v1.data() + 16, &payloadSize, 8);
-    std::memcpy(v1.data() + 24, &checksum, 8);
+    constexpr size_t kSignificanceOffset = 32 + 4 + 91;
+    float significance = -1.0f;
+    std::memcpy(&significance, plain.data() + kSignificanceOffset, 4);
+    ASSERT_EQ(significance, original.config().fit.splitSignificance) << "layout changed";
+    ASSERT_GT(significance, 0.0f);
+    FieldConfig plainTest = original.config();
+    plainTest.fit.splitSignificance = 0.0f;
+    const std::vector<uint8_t> expected =
+        serializeField(Field::fromParts(original.sceneBounds(), plainTest, original.tree().nodes(),
+                                        original.regions(), original.persistentState()));
+    auto withHeader = [](std::vector<uint8_t> file, uint32_t version) {
+        const uint64_t payloadSize = file.size() - 32;
+        const uint64_t checksum = fnv1a64(std::span<const uint8_t>(file).subspan(32));
+        std::memcpy(file.data() + 8, &version, 4);
+        std::memcpy(file.data() + 16, &payloadSize, 8);
+        std::memcpy(file.data() + 24, &checksum, 8);
+        return file;
+    };
+    std::vector<uint8_t> v2(plain.begin(), plain.begin() + kSignificanceOffset);
+    v2.insert(v2.end(), plain.begin() + kSignificanceOffset + 4, plain.end());
+    std::vector<uint8_t> v1(v2.begin(), v2.begin() + 32);
+    v1.insert(v1.end(), v2.begin() + 36, v2.end());  // drop the empty provenance's length
     read = "not cleared";
-    const Field fromV1 = deserializeField(v1, "v1 file", &read);
+    const Field fromV2 = deserializeField(withHeader(v2, 2), "v2 file", &read);
     EXPECT_EQ(read, "");
-    EXPECT_EQ(serializeField(fromV1), plain);
+    EXPECT_EQ(fromV2.config().fit.splitSignificance, 0.0f);
+    EXPECT_EQ(serializeField(fromV2), expected);
+    read = "not cleared";
+    const Field fromV1 = deserializeField(withHeader(v1, 1), "v1 file", &read);
+    EXPECT_EQ(read, "");
+    EXPECT_EQ(serializeField(fromV1), expected);
     // A provenance length beyond the payload is refused.
     std::vector<uint8_t> broken = bytes;
     const uint32_t huge = 1u << 30;

@@ -65,6 +65,8 @@ void compareResults(const EStepResult& simd, const EStepResult& scalar, int lobe
         expectRelativeNear(a.inverseDistanceSum[k], b.inverseDistanceSum[k],
                            b.inverseDistanceSum[k], "inverse distance", k);
         expectRelativeNear(simd.splitSum[k], scalar.splitSum[k], scalar.splitSum[k], "split", k);
+        expectRelativeNear(simd.splitSquareSum[k], scalar.splitSquareSum[k],
+                           scalar.splitSquareSum[k], "split square", k);
     }
 }
 
@@ -212,6 +214,7 @@ void expectBitIdentical(const EStepResult& a, const EStepResult& b) {
     EXPECT_EQ(std::memcmp(&a.statistics, &b.statistics, offsetof(SufficientStatistics, lobeCount)),
               0);
     EXPECT_EQ(std::memcmp(a.splitSum, b.splitSum, sizeof a.splitSum), 0);
+    EXPECT_EQ(std::memcmp(a.splitSquareSum, b.splitSquareSum, sizeof a.splitSquareSum), 0);
     EXPECT_EQ(a.logLikelihood, b.logLikelihood);
     EXPECT_EQ(a.weightSum, b.weightSum);
 }

@@ -135,6 +135,95 @@ TEST(LobeSplitting, BimodalDataSplitsOneLobeTowardsBothModes) {
     for (int k = 0; k < state.mixture.lobeCount; ++k) EXPECT_LT(criteria[k], config.splitThreshold);
 }
 
+// The split test (lobe_splitting.h): C_split - z * error > t_split, where the error is the
+// standard error of the mean of the Eq. 22 terms X_n, computed here directly per sample.
+TEST(LobeSplitting, StandardErrorIsThatOfTheMeanOfTheTerms) {
+    const VMFMixture mixture = mixtureOf({VMFLobe{directionFromDegrees(10, 0), 40.0f, 0.6f},
+                                          VMFLobe{directionFromDegrees(80, 90), 5.0f, 0.4f}});
+    const VMFMixture target = mixtureOf({VMFLobe{directionFromDegrees(15, 0), 200.0f, 0.5f},
+                                         VMFLobe{directionFromDegrees(70, 90), 20.0f, 0.5f}});
+    const auto samples = drawWeightedSamples(target, blurredProposal(target), 3000, 12);
+    PreparedBatch batch;
+    FitReport report;
+    prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
+    EStepResult current;
+    expectationStepScalar(mixture, batch, current);
+    float criteria[kMaxLobes], errors[kMaxLobes];
+    splitCriteria(mixture, current, criteria);
+    splitStandardErrors(mixture, current, errors);
+    const double n = static_cast<double>(batch.validSampleCount);
+    for (int k = 0; k < 2; ++k) {
+        double sum = 0.0, squares = 0.0;
+        for (size_t i = 0; i < batch.size(); ++i) {
+            const glm::vec3 w(batch.directionX[i], batch.directionY[i], batch.directionZ[i]);
+            const double mixturePdfValue = mixturePdfScalar(mixture, w);
+            const double lobe = mixture.weight[k] * vmfPdf(getLobe(mixture, k), w) /
+                                mixture.weight[k] * mixture.weight[k];
+            const double term = lobe / mixturePdfValue * double(batch.weight[i]) *
+                                double(batch.weightTimesPdf[i]) / mixturePdfValue;
+            sum += term;
+            squares += term * term;
+        }
+        const double mean = sum / n;
+        const double expectedError = std::sqrt((squares / n - mean * mean) / n);
+        EXPECT_NEAR(criteria[k], mean - mixture.weight[k], 2e-4 * mean) << k;
+        EXPECT_NEAR(errors[k], expectedError, 2e-3 * expectedError) << k;
+        EXPECT_GT(errors[k], 0.0f);
+    }
+    EStepResult simd;
+    expectationStepSse(mixture, batch, simd);
+    for (int k = 0; k < 2; ++k)
+        EXPECT_NEAR(simd.splitSquareSum[k], current.splitSquareSum[k], 1e-5 * current.splitSquareSum[k]);
+}
+
+TEST(LobeSplitting, TheTestNeedsSignificanceAndNeverSplitsOnANonFiniteError) {
+    FitConfig config;
+    config.splitThreshold = 0.5f;
+    config.splitSignificance = 2.0f;
+    EXPECT_TRUE(lobeShouldSplit(1.0f, 0.2f, config));    // 1.0 - 0.4 > 0.5
+    EXPECT_FALSE(lobeShouldSplit(1.0f, 0.3f, config));   // 1.0 - 0.6 < 0.5
+    EXPECT_FALSE(lobeShouldSplit(0.4f, 0.0f, config));   // below t_split
+    EXPECT_FALSE(lobeShouldSplit(1e30f, std::numeric_limits<float>::infinity(), config));
+    EXPECT_FALSE(lobeShouldSplit(1.0f, std::numeric_limits<float>::quiet_NaN(), config));
+    EXPECT_FALSE(lobeShouldSplit(std::numeric_limits<float>::quiet_NaN(), 0.0f, config));
+    config.splitSignificance = 0.0f;  // the paper's plain test
+    EXPECT_TRUE(lobeShouldSplit(1.0f, 0.3f, config));
+    EXPECT_TRUE(lobeShouldSplit(1.0f, std::numeric_limits<float>::quiet_NaN(), config));
+    EXPECT_FALSE(lobeShouldSplit(0.5f, 0.0f, config));
+}
+
+// Path-traced training radiance is noisy: the Eq. 22 estimate of a well-fitted lobe holding a
+// few hundred such samples is mostly their noise (E[L~^2] = L^2 (1 + relative variance)). With
+// the significance test a 3-lobe target seen through heavy-tailed noise, 8 incremental
+// batches of 600 samples, ends near 3 lobes; the plain test keeps splitting on the noise.
+TEST(LobeSplitting, NoisyRadianceDoesNotSplitWithoutSignificance) {
+    const VMFMixture target = separatedTarget(3);
+    auto lobeCountAfterTraining = [&](float significance) {
+        FitConfig config;
+        config.splitSignificance = significance;
+        RegionFitState state;
+        initializeRegion(state, config, glm::vec3(0.0f));
+        FitRandom noise(77);
+        for (int batch = 0; batch < 8; ++batch) {
+            auto samples = drawWeightedSamples(target, blurredProposal(target), 600, 40 + batch);
+            for (TrainingSample& sample : samples) {
+                // Log-normal noise of mean 1 and relative variance e^(1.5^2) - 1 = 8.5.
+                const float u1 = std::max(noise.nextFloat(), 1e-7f), u2 = noise.nextFloat();
+                const float gaussian =
+                    std::sqrt(-2.0f * std::log(u1)) * std::cos(6.2831853f * u2);
+                sample.radiance *= std::exp(1.5f * gaussian - 0.5f * 1.5f * 1.5f);
+            }
+            updateRegionIncremental(state, samples, unitBox(), config, batch);
+        }
+        return state.mixture.lobeCount;
+    };
+    const int withTest = lobeCountAfterTraining(2.0f);
+    const int plain = lobeCountAfterTraining(0.0f);
+    EXPECT_LE(withTest, 6);
+    EXPECT_GE(withTest, 3);
+    EXPECT_GT(plain, withTest) << "the plain test no longer splits on noise: revisit this test";
+}
+
 TEST(LobeSplitting, NeverExceedsTheLobeLimit) {
     // 40 sharp modes but at most 32 (and here 20) lobes.
     std::vector<VMFLobe> lobes;
