@@ -51,6 +51,14 @@ std::string formatPasses(const RenderProgress& progress) {
     return phase + std::to_string(progress.passesDone) + " spp";
 }
 
+// "1.2 s", or against a time limit "1.2 s / 3.0 s" (`separator` " / " or " of ").
+std::string formatElapsed(const RenderProgress& progress, const char* separator) {
+    std::string text = formatDuration(progress.elapsedSeconds);
+    if (progress.timeLimitSeconds > 0.0)
+        text += separator + formatDuration(progress.timeLimitSeconds);
+    return text;
+}
+
 }  // namespace
 
 std::string formatProgressBar(const RenderProgress& progress, int barWidth) {
@@ -67,7 +75,7 @@ std::string formatProgressBar(const RenderProgress& progress, int barWidth) {
     std::snprintf(percent, sizeof percent, "%3d%%", int(std::floor(fraction * 100.0)));
     line += percent;
     line += "  " + formatPasses(progress);
-    line += "  " + formatDuration(progress.elapsedSeconds);
+    line += "  " + formatElapsed(progress, " / ");
     double remaining = estimateRemainingSeconds(progress);
     line += "  ETA " + formatDuration(remaining);
     return line;
@@ -77,7 +85,7 @@ std::string formatProgressLine(const RenderProgress& progress) {
     double fraction = progressFraction(progress);
     std::string line = "render: " + formatPasses(progress) + " (" +
                        std::to_string(int(std::floor(fraction * 100.0))) + "%), " +
-                       formatDuration(progress.elapsedSeconds) + " elapsed";
+                       formatElapsed(progress, " of ") + " elapsed";
     double remaining = estimateRemainingSeconds(progress);
     if (remaining >= 0.0 && fraction < 1.0) line += ", ETA " + formatDuration(remaining);
     return line;

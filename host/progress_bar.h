@@ -1,5 +1,6 @@
 // Render progress on stderr. On a terminal: one line redrawn in place ("[#####.....]  50%
-// 32/64 spp  1.2 s  ETA 1.2 s"; "training 8/32 spp" while a guiding field is trained). Otherwise (a pipe, a log file, CI): a plain line at each
+// 32/64 spp  1.2 s  ETA 1.2 s"; "training 8/32 spp" while a guiding field is trained; against
+// a time budget "1.2 s / 2.4 s"). Otherwise (a pipe, a log file, CI): a plain line at each
 // quarter of the work once the render has run for a second, so logs stay short. The formatting is
 // pure and tested; only ProgressBar touches the stream.
 #pragma once
@@ -27,10 +28,12 @@ double estimateRemainingSeconds(const RenderProgress& progress);
 // "12.3 s", "4 min 05 s", "1 h 02 min": short human durations for the progress line.
 std::string formatDuration(double seconds);
 
-// The terminal line: a bar of `barWidth` cells, percentage, passes, elapsed time, ETA.
+// The terminal line: a bar of `barWidth` cells, percentage, passes, elapsed time (and the time
+// limit, when there is one: "1.2 s / 3.0 s"), ETA.
 std::string formatProgressBar(const RenderProgress& progress, int barWidth);
 
-// The plain (non-terminal) line: "render: 16/64 spp (25%), 1.2 s elapsed, ETA 3.6 s".
+// The plain (non-terminal) line: "render: 16/64 spp (25%), 1.2 s elapsed, ETA 3.6 s"; with a
+// time limit "render: training 12 spp (40%), 1.2 s of 3.0 s elapsed, ETA 1.8 s".
 std::string formatProgressLine(const RenderProgress& progress);
 
 class ProgressBar {

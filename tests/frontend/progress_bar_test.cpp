@@ -53,7 +53,21 @@ TEST(ProgressBar, PlainLine) {
     EXPECT_EQ(formatProgressLine(progressOf(16, 64, 1.2)),
               "render: 16/64 spp (25%), 1.2 s elapsed, ETA 3.6 s");
     EXPECT_EQ(formatProgressLine(progressOf(7, 0, 5.0, 10.0)),
-              "render: 7 spp (50%), 5.0 s elapsed, ETA 5.0 s");
+              "render: 7 spp (50%), 5.0 s of 10.0 s elapsed, ETA 5.0 s");
+}
+
+// Training to a time budget (render --guide-train-time): elapsed against the budget, and the
+// ETA from the time, also when the spp budget is unbounded (passesTotal 0) or far away.
+TEST(ProgressBar, TrainingAgainstATimeBudget) {
+    RenderProgress progress = progressOf(12, 0, 1.5, 3.0);
+    progress.training = true;
+    EXPECT_EQ(formatProgressLine(progress),
+              "render: training 12 spp (50%), 1.5 s of 3.0 s elapsed, ETA 1.5 s");
+    EXPECT_EQ(formatProgressBar(progress, 10),
+              "[#####.....]  50%  training 12 spp  1.5 s / 3.0 s  ETA 1.5 s");
+    progress.passesTotal = 100000;  // an spp cap the time runs out long before
+    EXPECT_EQ(formatProgressBar(progress, 10),
+              "[#####.....]  50%  training 12/100000 spp  1.5 s / 3.0 s  ETA 1.5 s");
 }
 
 // A non-terminal stream gets one plain line per quarter reached (25, 50, 75%), no control
