@@ -28,6 +28,20 @@ bool parseGuidingProduct(const std::string& name, GuidingProduct* product) {
     return false;
 }
 
+const char* trainingEndName(TrainingEnd end) {
+    switch (end) {
+        case TrainingEnd::NotRun:
+            return "none";
+        case TrainingEnd::SppBudget:
+            return "spp";
+        case TrainingEnd::TimeBudget:
+            return "time";
+        case TrainingEnd::Cancelled:
+            return "cancelled";
+    }
+    return "unknown";
+}
+
 std::string validateGuidingOptions(const GuidingOptions& options) {
     std::ostringstream problem;
     if (options.trainingSamplesPerPixel < 0) {
@@ -36,6 +50,13 @@ std::string validateGuidingOptions(const GuidingOptions& options) {
     } else if (options.samplesPerIteration < 1) {
         problem << "samples per training iteration " << options.samplesPerIteration
                 << " must be >= 1";
+    } else if (!std::isfinite(options.trainingTimeSeconds) || options.trainingTimeSeconds < 0.0) {
+        problem << "training time " << options.trainingTimeSeconds
+                << " s must be finite and >= 0 (0: none)";
+    } else if (!(options.trainingShareOfTotalTime > 0.0 &&
+                 options.trainingShareOfTotalTime < 1.0)) {
+        problem << "training share of the total time " << options.trainingShareOfTotalTime
+                << " must be in (0, 1)";
     } else if (options.neeBurnInSamplesPerPixel < 0) {
         problem << "NEE burn-in samples per pixel " << options.neeBurnInSamplesPerPixel
                 << " must be >= 0";

@@ -4,15 +4,18 @@
 // --guide-* options (render_cli.h).
 //
 // Rendering with guiding on runs in two phases:
-//  1. Training: trainingSamplesPerPixel passes, in iterations of samplesPerIteration passes.
-//     Every iteration renders with the field as it is, records one training sample per
-//     non-delta path vertex (Eq. 9: position, sampled direction, its pdf, an estimate of the
-//     incident radiance along it, the distance to where that radiance came from) and then runs
-//     one field update on them (Sec. 4.2 incremental, or the exponential baseline). The
-//     training images are not part of the result (as in the paper's evaluation, Sec. 6).
+//  1. Training: trainingSamplesPerPixel passes, in iterations of samplesPerIteration passes
+//     (with a time budget, trainingTimeSeconds, until the iteration during which it ran out:
+//     the number of iterations is then not known in advance). Every iteration renders with
+//     the field as it is, records one training sample per non-delta path vertex (Eq. 9:
+//     position, sampled direction, its pdf, an estimate of the incident radiance along it, the
+//     distance to where that radiance came from) and then runs one field update on them
+//     (Sec. 4.2 incremental, or the exponential baseline). The training images are not part
+//     of the result (as in the paper's evaluation, Sec. 6).
 //  2. Rendering: the requested samples per pixel with the field fixed.
 #pragma once
 
+#include <climits>
 #include <cstdint>
 #include <string>
 
@@ -32,11 +35,27 @@ const char* guidingProductName(GuidingProduct product);
 // Parses a name of guidingProductName; returns false for anything else.
 bool parseGuidingProduct(const std::string& name, GuidingProduct* product);
 
+// GuidingOptions::trainingSamplesPerPixel with no budget in samples per pixel: only a time
+// budget (trainingTimeSeconds, or RenderOptions::totalTimeSeconds) ends training.
+constexpr int kUnboundedTrainingPasses = INT_MAX;
+
 struct GuidingOptions {
     bool enabled = false;
     // Training budget: passes (samples per pixel) spent on training before rendering. 0 with
     // guiding enabled renders with an untrained field (pure BSDF sampling): allowed, to measure.
+    // kUnboundedTrainingPasses: none (a time budget must then be given).
     int trainingSamplesPerPixel = 32;
+    // Training budget in seconds of training wall time (the training frames and the field
+    // updates; render --guide-train-time), > 0: training stops after the iteration during which
+    // this much time has elapsed, or after trainingSamplesPerPixel passes if that comes first.
+    // Every iteration is a whole one (samplesPerIteration passes, the last one capped by the
+    // spp budget), so the field is the one a run with an spp budget of the passes it ran
+    // trains. 0: none. Not with RenderOptions::totalTimeSeconds (which gives training a share
+    // of the total instead).
+    double trainingTimeSeconds = 0.0;
+    // With RenderOptions::totalTimeSeconds: the share of the time left when training begins
+    // that training gets, in (0, 1) (render --guide-train-share); the rest renders.
+    double trainingShareOfTotalTime = 0.3;
     // Passes per training iteration (Sec. 6: 4 spp per incremental iteration).
     int samplesPerIteration = 4;
     // alpha of Eq. 3, the probability of sampling the BSDF instead of the guiding distribution.
@@ -70,12 +89,29 @@ struct GuidingOptions {
 // knob and its value). Includes validateFieldConfig of the field part.
 std::string validateGuidingOptions(const GuidingOptions& options);
 
+// What ended the training phase (GuidingStats::trainingEnd).
+enum class TrainingEnd : uint32_t {
+    NotRun = 0,      // guiding off, or a loaded field
+    SppBudget = 1,   // trainingSamplesPerPixel passes are done
+    TimeBudget = 2,  // the iteration during which the time budget ran out is done
+    Cancelled = 3,   // RenderOptions::cancel (an unfinished iteration is not used)
+};
+
+// "none" | "spp" | "time" | "cancelled".
+const char* trainingEndName(TrainingEnd end);
+
 // What guided rendering did, for RenderStats.
 struct GuidingStats {
     bool enabled = false;
     int trainingPasses = 0;          // training samples per pixel completed
     int trainingIterations = 0;      // field updates
-    double trainingSeconds = 0.0;    // wall time of the training phase (rendering + updates)
+    double trainingSeconds = 0.0;    // wall time of the training phase (rendering + updates;
+                                     // from the first training frame's set-up, the backend's
+                                     // construction not included: RenderStats::setupSeconds)
+    int trainingPassesBudget = 0;    // the spp budget (kUnboundedTrainingPasses: none)
+    // The time budget training had (0: none; with a total time budget, training's share of it).
+    double trainingTimeBudgetSeconds = 0.0;
+    TrainingEnd trainingEnd = TrainingEnd::NotRun;  // what ended training
     double updateSeconds = 0.0;      // of which spent in Field::update
     double uploadSeconds = 0.0;      // of which spent handing the field to the backend (the
                                      // Vulkan path: export + upload)

@@ -41,6 +41,19 @@ double parsePositiveSeconds(const std::string& option, const std::string& text) 
     return value;
 }
 
+// A share strictly between 0 and 1 (both phases of a total time budget get some of it).
+double parseOpenFraction(const std::string& option, const std::string& text) {
+    double value = 0.0;
+    const char* begin = text.data();
+    const char* end = text.data() + text.size();
+    auto [next, error] = std::from_chars(begin, end, value);
+    if (text.empty() || error != std::errc() || next != end || !(value > 0.0 && value < 1.0)) {
+        throw CommandLineError(option + " expects a fraction strictly between 0 and 1 (e.g. "
+                               "0.3), got " + quoted(text));
+    }
+    return value;
+}
+
 void parseResolution(const std::string& option, const std::string& text, int* width, int* height) {
     size_t separator = text.find_first_of("xX");
     if (separator == std::string::npos) {
@@ -115,7 +128,7 @@ const char* const kGuidingOptions[] = {
     "--guide-train-spp", "--guide-iteration-spp", "--guide-bsdf-prob", "--guide-product",
     "--guide-nee-aware", "--guide-burn-in",       "--guide-max-lobes", "--guide-split",
     "--guide-merge",     "--guide-tree-threshold", "--guide-scheme",   "--guide-parallax",
-    "--guide-splatting", "--guide-overlap"};
+    "--guide-splatting", "--guide-overlap",       "--guide-train-time", "--guide-train-share"};
 
 bool isGuidingOption(const std::string& name) {
     for (const char* option : kGuidingOptions) {
@@ -129,6 +142,10 @@ void applyGuidingOption(const std::string& name, const std::string& value, Guidi
     if (name == "--guide-train-spp") {
         out->trainingSamplesPerPixel =
             int(parseInteger(name, value, 0, kMaxInt, "a non-negative integer"));
+    } else if (name == "--guide-train-time") {
+        out->trainingTimeSeconds = parsePositiveSeconds(name, value);
+    } else if (name == "--guide-train-share") {
+        out->trainingShareOfTotalTime = parseOpenFraction(name, value);
     } else if (name == "--guide-iteration-spp") {
         out->samplesPerIteration = int(parseInteger(name, value, 1, kMaxInt, "a positive integer"));
     } else if (name == "--guide-bsdf-prob") {
@@ -182,7 +199,8 @@ bool isOptionWithValue(const std::string& name) {
                                            "--seed", "--threads", "--max-depth", "--res",
                                            "--rr",   "--layers",  "--stats",     "--guiding",
                                            "--backend", "--device", "--simd",
-                                           "--save-field", "--load-field", "--sample-range"};
+                                           "--save-field", "--load-field", "--sample-range",
+                                           "--total-time"};
     for (const char* option : kOptions) {
         if (name == option) return true;
     }
@@ -211,6 +229,8 @@ void applyOption(const std::string& name, const std::string& value, RenderComman
         out->sampleRangeEnd = int(end);
     } else if (name == "--time") {
         out->timeLimitSeconds = parsePositiveSeconds(name, value);
+    } else if (name == "--total-time") {
+        out->totalTimeSeconds = parsePositiveSeconds(name, value);
     } else if (name == "--out") {
         if (value.empty()) throw CommandLineError("--out expects a file name, got ''");
         out->exrPath = value;
@@ -256,6 +276,8 @@ void applyOption(const std::string& name, const std::string& value, RenderComman
     } else if (isGuidingOption(name)) {
         applyGuidingOption(name, value, &out->guiding);
         out->guidingOptionGiven = name;
+        if (name == "--guide-train-spp") out->trainingSppGiven = true;
+        if (name == "--guide-train-share") out->trainingShareGiven = true;
     }
 }
 
@@ -329,9 +351,31 @@ RenderCommandLine parseRenderCommandLine(const std::vector<std::string>& argumen
                                                             : "--layers") +
                                " has nothing to write (only --save-field is written)");
     }
+    if (result.totalTimeSeconds > 0.0) {
+        if (result.timeLimitSeconds > 0.0)
+            throw CommandLineError("--total-time and --time exclude each other: --total-time S "
+                                   "covers training and rendering, --time S only the rendering "
+                                   "after training");
+        if (result.guiding.trainingTimeSeconds > 0.0)
+            throw CommandLineError("--total-time and --guide-train-time exclude each other: "
+                                   "with --total-time, training gets --guide-train-share of it "
+                                   "(default 0.3); or give --guide-train-time S and --time S");
+        if (result.samplesPerPixel == 0)
+            throw CommandLineError("--spp 0 trains only: give its budget with --guide-train-time "
+                                   "S, not --total-time");
+    }
+    if (result.trainingShareGiven && !(result.totalTimeSeconds > 0.0))
+        throw CommandLineError("--guide-train-share has no effect without --total-time (it is "
+                               "the share of the total time that training gets)");
     if (result.sampleRangeEnd >= 0) {
         if (result.timeLimitSeconds > 0.0)
             throw CommandLineError("--sample-range and --time exclude each other");
+        if (result.totalTimeSeconds > 0.0 || result.guiding.trainingTimeSeconds > 0.0)
+            throw CommandLineError(std::string("--sample-range and ") +
+                                   (result.totalTimeSeconds > 0.0 ? "--total-time"
+                                                                  : "--guide-train-time") +
+                                   " exclude each other (a shard renders exactly its range "
+                                   "with a field trained to a fixed spp)");
         if (result.samplesPerPixel >= 0)
             throw CommandLineError("--sample-range and --spp exclude each other (the range "
                                    "sets the samples)");
@@ -342,6 +386,23 @@ RenderCommandLine parseRenderCommandLine(const std::vector<std::string>& argumen
             throw CommandLineError("--sample-range with guiding needs --load-field (every shard "
                                    "must render with the same field)");
     }
+    if (!result.loadFieldPath.empty()) {
+        if (result.guiding.trainingTimeSeconds > 0.0)
+            throw CommandLineError("--guide-train-time has no effect with --load-field: a loaded "
+                                   "field is not trained again (a field trained to a time budget "
+                                   "records the passes it ran as its --guide-train-spp: pass "
+                                   "that instead)");
+        if (result.trainingShareGiven)
+            throw CommandLineError("--guide-train-share has no effect with --load-field: a loaded "
+                                   "field is not trained again (--total-time renders for the "
+                                   "whole time)");
+    }
+    // A training time budget alone: no spp budget (training runs until the time is up).
+    const bool trainingTimed =
+        result.guiding.trainingTimeSeconds > 0.0 ||
+        (result.totalTimeSeconds > 0.0 && result.loadFieldPath.empty());
+    if (result.guiding.enabled && trainingTimed && !result.trainingSppGiven)
+        result.guiding.trainingSamplesPerPixel = kUnboundedTrainingPasses;
     return result;
 }
 
@@ -359,6 +420,11 @@ std::string renderUsage(const std::string& programName) {
             "  --time S             stop after the pass during which S seconds elapse; without\n"
             "                       --spp the render runs until then, with it at whichever\n"
             "                       comes first\n"
+            "  --total-time S       training and rendering together take about S seconds (the\n"
+            "                       render stops after the pass during which they are up; with\n"
+            "                       --spp at whichever comes first); with --guiding on training\n"
+            "                       gets --guide-train-share of it. Not with --time or\n"
+            "                       --guide-train-time\n"
             "  --out F.exr          output image (default: render.exr)\n"
             "  --png F.png          also write an sRGB preview PNG\n"
             "  --seed S             random seed, a non-negative integer (default: the scene's)\n"
@@ -384,7 +450,13 @@ std::string renderUsage(const std::string& programName) {
             "their images are discarded; --time counts from the end of training):\n"
             "  --guiding on|off           guide path directions with a trained VMM field\n"
             "                             (default off)\n"
-            "  --guide-train-spp N        training budget in samples per pixel (default 32)\n"
+            "  --guide-train-spp N        training budget in samples per pixel (default 32;\n"
+            "                             with --guide-train-time: none unless given)\n"
+            "  --guide-train-time S       training budget in seconds: stop after the iteration\n"
+            "                             during which S seconds of training elapse (with\n"
+            "                             --guide-train-spp at whichever comes first)\n"
+            "  --guide-train-share F      with --total-time: the share of it that training\n"
+            "                             gets, 0 < F < 1 (default 0.3)\n"
             "  --guide-iteration-spp N    samples per pixel per training iteration (default 4)\n"
             "  --guide-bsdf-prob A        BSDF selection probability alpha of Eq. 3 (default:\n"
             "                             0.25 with --guide-product bsdf, else 0.5)\n"
@@ -424,6 +496,7 @@ RenderOptions makeRenderOptions(const RenderCommandLine& commandLine,
     RenderOptions options;
     options.samplesPerPixel = commandLine.samplesPerPixel;
     options.timeLimitSeconds = commandLine.timeLimitSeconds;
+    options.totalTimeSeconds = commandLine.totalTimeSeconds;
     options.threads = commandLine.threads;
     options.seed = commandLine.seed;
     options.maxDepth = commandLine.maxDepth;

@@ -1,5 +1,5 @@
 // Command line of the `render` tool:
-//   render [SCENE.xml] [--spp N | --time S] [--out F.exr] [--png F.png] [--seed S]
+//   render [SCENE.xml] [--spp N] [--time S | --total-time S] [--out F.exr] [--png F.png] [--seed S]
 //          [--threads N] [--max-depth D] [--res WxH] [--rr on|off]
 //          [--layers variance,albedo,normal] [--stats F.json] [-D name=value ...]
 //          [--backend auto|vulkan|cpu] [--device D] [--simd scalar|sse4|avx2]
@@ -33,6 +33,7 @@ struct RenderCommandLine {
     std::string scenePath;               // empty: the built-in Cornell box
     int samplesPerPixel = -1;            // --spp; -1: scene's (or unbounded with --time)
     double timeLimitSeconds = 0.0;       // --time; 0: none
+    double totalTimeSeconds = 0.0;       // --total-time; 0: none
     std::string exrPath = "render.exr";  // --out
     std::string pngPath;                 // --png; empty: no preview
     int64_t seed = -1;                   // --seed; -1: scene's
@@ -47,9 +48,16 @@ struct RenderCommandLine {
     RenderBackendKind backend = RenderBackendKind::Auto;  // --backend
     std::string device;                             // --device; empty: auto
     std::optional<guiding::SimdLevel> simd;         // --simd; unset: the widest the CPU has
-    GuidingOptions guiding;                         // --guiding, --guide-* (see renderUsage)
+    GuidingOptions guiding;                         // --guiding, --guide-* (see renderUsage);
+                                                    // with a training time budget (--guide-
+                                                    // train-time, or --total-time with guiding
+                                                    // and no --load-field) and no --guide-
+                                                    // train-spp, trainingSamplesPerPixel is
+                                                    // kUnboundedTrainingPasses
     std::string guidingOptionGiven;                 // last --guide-* seen (for the error if
                                                     // guiding stays off)
+    bool trainingSppGiven = false;                  // --guide-train-spp was given
+    bool trainingShareGiven = false;                // --guide-train-share was given
     std::string saveFieldPath;                      // --save-field: write the trained field
     std::string loadFieldPath;                      // --load-field: render with this field
     int sampleRangeBegin = 0, sampleRangeEnd = -1;  // --sample-range A:B; end -1: not given

@@ -77,6 +77,37 @@ std::string formatRate(double perSecondValue, const char* unit) {
     return text;
 }
 
+// "32 training spp in 8 iterations, 1.20 s (0.30 s updating)"; with a time budget
+// "... 1.23 s of a 1.20 s budget (...)".
+std::string trainingSummary(const GuidingStats& guiding) {
+    char budget[64] = "";
+    if (guiding.trainingTimeBudgetSeconds > 0.0 || guiding.trainingEnd == TrainingEnd::TimeBudget)
+        std::snprintf(budget, sizeof budget, " of a %.2f s budget",
+                      guiding.trainingTimeBudgetSeconds);
+    char text[192];
+    std::snprintf(text, sizeof text, "%d training spp in %d iterations, %.2f s%s (%.2f s updating)",
+                  guiding.trainingPasses, guiding.trainingIterations, guiding.trainingSeconds,
+                  budget, guiding.updateSeconds);
+    return text;
+}
+
+// A field saved after training to a time budget records the passes it ran as its spp budget:
+// the renders that load it must pass that (a line saying so), "" otherwise.
+std::string loadFieldHint(const RenderCommandLine& commandLine, const RenderOptions& options,
+                          const GuidingStats& guiding) {
+    if (commandLine.saveFieldPath.empty() ||
+        !(options.guiding.trainingTimeSeconds > 0.0 || options.totalTimeSeconds > 0.0))
+        return "";
+    const bool share = commandLine.trainingShareGiven;
+    return "render: to render with this field: --load-field " + commandLine.saveFieldPath +
+           " --guide-train-spp " + std::to_string(guiding.trainingPasses) +
+           " and this run's other guiding options" +
+           (options.guiding.trainingTimeSeconds > 0.0 ? " (not --guide-train-time)"
+            : share                                   ? " (not --guide-train-share)"
+                                                      : "") +
+           "\n";
+}
+
 std::string summaryLine(const RenderCommandLine& commandLine, const RenderResult& result) {
     const RenderStats& stats = result.stats;
     char time[32];
@@ -95,14 +126,7 @@ std::string summaryLine(const RenderCommandLine& commandLine, const RenderResult
     if (stats.guiding.enabled) {
         const GuidingStats& guiding = stats.guiding;
         std::string trained = "field loaded from " + commandLine.loadFieldPath;
-        if (commandLine.loadFieldPath.empty()) {
-            char text[128];
-            std::snprintf(text, sizeof text,
-                          "%d training spp in %d iterations, %.2f s (%.2f s updating)",
-                          guiding.trainingPasses, guiding.trainingIterations,
-                          guiding.trainingSeconds, guiding.updateSeconds);
-            trained = text;
-        }
+        if (commandLine.loadFieldPath.empty()) trained = trainingSummary(guiding);
         char summary[256];
         std::snprintf(summary, sizeof summary,
                       ", %zu regions (%zu fitted, %.1f lobes avg), %.1f KiB; "
@@ -113,6 +137,17 @@ std::string summaryLine(const RenderCommandLine& commandLine, const RenderResult
                                                          double(guiding.guidableVertices)
                                                    : 0.0);
         line += "\nrender: guiding: " + trained + summary;
+    }
+    if (stats.totalTimeBudgetSeconds > 0.0) {
+        // Where the total went: set-up (the backend), training, the image's passes.
+        char text[256];
+        std::snprintf(text, sizeof text,
+                      "\nrender: total time %.2f s of a %.2f s budget: %.2f s set-up, %.2f s "
+                      "training (%d spp), %.2f s rendering (%d spp)",
+                      stats.wallSeconds, stats.totalTimeBudgetSeconds, stats.setupSeconds,
+                      stats.guiding.trainingSeconds, stats.guiding.trainingPasses,
+                      stats.renderSeconds, stats.samplesPerPixel);
+        line += text;
     }
     return line;
 }
@@ -182,11 +217,10 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
         options.loadedFieldTrainingPasses = trainingPasses;
     }
     if (!commandLine.saveFieldPath.empty()) {
-        options.onFieldTrained = [&](const guiding::Field& field) {
+        options.onFieldTrained = [&](const guiding::Field& field, const GuidingStats& training) {
             guiding::saveField(field, commandLine.saveFieldPath,
-                               formatProvenance(fieldProvenance(
-                                   scene, fingerprint, options,
-                                   options.guiding.trainingSamplesPerPixel)));
+                               formatProvenance(trainedFieldProvenance(scene, fingerprint,
+                                                                       options, training)));
         };
     }
     ProgressBar progressBar(io.progressStream, io.progressInteractive);
@@ -202,10 +236,11 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
 
     if (trainOnly && !result.stats.cancelled) {
         if (io.out) {
-            *io.out << "render: trained the field in " << result.stats.guiding.trainingSeconds
-                    << " s (" << result.stats.guiding.trainingPasses << " training spp, "
-                    << result.stats.guiding.validRegions << " fitted regions) -> "
-                    << commandLine.saveFieldPath << std::endl;
+            const GuidingStats& guiding = result.stats.guiding;
+            *io.out << "render: trained the field: " << trainingSummary(guiding) << ", "
+                    << guiding.validRegions << " fitted regions -> " << commandLine.saveFieldPath
+                    << std::endl;
+            *io.out << loadFieldHint(commandLine, options, guiding);
         }
         return kExitSuccess;
     }
@@ -256,7 +291,11 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
         context.outputPath = commandLine.exrPath;
         writeRenderStatsJson(commandLine.statsPath, result.stats, context);
     }
-    if (io.out) *io.out << summaryLine(commandLine, result) << std::endl;
+    if (io.out) {
+        *io.out << summaryLine(commandLine, result) << std::endl;
+        if (!result.stats.cancelled)
+            *io.out << loadFieldHint(commandLine, options, result.stats.guiding);
+    }
     return result.stats.cancelled ? kExitInterrupted : kExitSuccess;
 }
 

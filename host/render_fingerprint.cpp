@@ -97,7 +97,9 @@ Provenance renderSettings(const Scene& scene, const RenderOptions& options) {
     const GuidingOptions& g = options.guiding;
     settings["guiding"] = g.enabled ? "on" : "off";
     if (!g.enabled) return settings;
-    settings["guide_train_spp"] = std::to_string(g.trainingSamplesPerPixel);
+    settings["guide_train_spp"] = g.trainingSamplesPerPixel == kUnboundedTrainingPasses
+                                      ? std::string("none")
+                                      : std::to_string(g.trainingSamplesPerPixel);
     settings["guide_iteration_spp"] = std::to_string(g.samplesPerIteration);
     settings["guide_product"] = guidingProductName(g.product);
     settings["guide_bsdf_prob"] = number(g.resolvedBsdfSelectionProbability());
@@ -147,6 +149,18 @@ Provenance fieldProvenance(const Scene& scene, const std::string& fingerprint,
     provenance["scene_file"] = scene.sourcePath;
     provenance["training_passes"] = std::to_string(trainingPasses);
     addSettings(scene, options, provenance);
+    return provenance;
+}
+
+Provenance trainedFieldProvenance(const Scene& scene, const std::string& fingerprint,
+                                  const RenderOptions& options, const GuidingStats& training) {
+    if (!(options.guiding.trainingTimeSeconds > 0.0 || options.totalTimeSeconds > 0.0))
+        return fieldProvenance(scene, fingerprint, options, training.trainingPasses);
+    RenderOptions asTrained = options;
+    asTrained.guiding.trainingSamplesPerPixel = training.trainingPasses;
+    Provenance provenance = fieldProvenance(scene, fingerprint, asTrained, training.trainingPasses);
+    provenance["training_time_budget"] = number(training.trainingTimeBudgetSeconds);
+    provenance["training_iterations"] = std::to_string(training.trainingIterations);
     return provenance;
 }
 

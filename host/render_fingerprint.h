@@ -36,6 +36,17 @@ Provenance renderSettings(const Scene& scene, const RenderOptions& options);
 Provenance fieldProvenance(const Scene& scene, const std::string& sceneFingerprint,
                            const RenderOptions& options, int trainingPasses);
 
+// The provenance of the field this render trained, from what its training did (`training`:
+// the passes it ran, and its time budget if options gave one: guiding.trainingTimeSeconds or
+// totalTimeSeconds). With a time budget the field is the
+// one an spp budget of the passes it ran trains (the same whole iterations, bit for bit), so
+// that is its setting.guide_train_spp, which a render loading it must match (with
+// --guide-train-spp); the time budget and the iterations are recorded, not compared, as
+// "training_time_budget" and "training_iterations". Without one this is
+// fieldProvenance(scene, sceneFingerprint, options, training.trainingPasses).
+Provenance trainedFieldProvenance(const Scene& scene, const std::string& sceneFingerprint,
+                                  const RenderOptions& options, const GuidingStats& training);
+
 // 16 hex digits: FNV-1a 64 of bytes (a field's serialisation, for the shard identity).
 std::string bytesFingerprint(const std::vector<uint8_t>& bytes);
 

@@ -44,13 +44,21 @@ struct RenderProgress {
     int passesDone = 0;       // completed samples per pixel
     int passesTotal = 0;      // target spp (0 when only a time limit is set)
     double elapsedSeconds = 0.0;    // since this phase (training, or rendering) began
-    double timeLimitSeconds = 0.0;  // 0: none
+    double timeLimitSeconds = 0.0;  // this phase's time limit (training: its time budget;
+                                    // rendering: --time, or what a total budget left); 0: none
 };
 
 struct RenderOptions {
     int samplesPerPixel = -1;        // -1: use scene.settings.samplesPerPixel
     double timeLimitSeconds = 0.0;   // > 0: stop after the render frame during which this much
                                      // time has elapsed since rendering (after training) began
+    // > 0: training plus rendering take about this long (render --total-time): counted from
+    // when the render began (RenderStats::wallSeconds; the backend's set-up included), training
+    // gets guiding.trainingShareOfTotalTime of what is left when it begins (as its time budget,
+    // with guiding on and no loaded field) and the render stops after the frame during which
+    // the total is reached (or at samplesPerPixel, if given, whichever first). Excludes
+    // timeLimitSeconds and guiding.trainingTimeSeconds. Not with a sample range.
+    double totalTimeSeconds = 0.0;
     int threads = 0;                 // 0: all hardware threads (CPU path and the field's fit)
     int64_t seed = -1;               // -1: use scene.settings.seed
     int maxDepth = -2;               // -2: use scene.settings.maxDepth (-1 = unbounded)
@@ -82,9 +90,10 @@ struct RenderOptions {
     std::shared_ptr<const guiding::Field> loadedField;
     int loadedFieldTrainingPasses = 0;
     // Called once, from the calling thread, when training has finished (before the image's
-    // passes), with the trained field (render --save-field). With it set and guiding on, 0
-    // samples per pixel is allowed: train only.
-    std::function<void(const guiding::Field&)> onFieldTrained;
+    // passes), with the trained field and what training did (its passes, iterations and
+    // budgets: render --save-field records them). With it set and guiding on, 0 samples per
+    // pixel is allowed: train only.
+    std::function<void(const guiding::Field&, const GuidingStats&)> onFieldTrained;
     // Path guiding (guiding_options.h): off by default. Training passes use sample indices
     // 0..trainingSamplesPerPixel-1 and the render passes the ones after, so a guided render
     // never reuses a training path's random numbers.
@@ -100,7 +109,13 @@ struct RenderOptions {
 };
 
 struct RenderStats {
-    double wallSeconds = 0.0;
+    double wallSeconds = 0.0;        // setupSeconds + guiding.trainingSeconds + renderSeconds
+    double setupSeconds = 0.0;       // building the backend (BVH, device, pipelines)
+    double renderSeconds = 0.0;      // the image's passes after training (reading the film back
+                                     // included)
+    double renderTimeBudgetSeconds = 0.0;  // the render passes' time limit (timeLimitSeconds, or
+                                           // what totalTimeSeconds left them; 0: none)
+    double totalTimeBudgetSeconds = 0.0;   // RenderOptions::totalTimeSeconds (0: none)
     int samplesPerPixel = 0;         // completed
     uint64_t paths = 0;              // camera paths of the image (training paths not included)
     uint64_t rays = 0;               // intersection + occlusion rays (training included)

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <climits>
+#include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -27,7 +29,8 @@ guiding::PositionBounds fieldBounds(const SceneBounds& bounds) {
 }
 
 bool timeOnly(const RenderOptions& options) {
-    return options.timeLimitSeconds > 0.0 && options.samplesPerPixel < 0;
+    return (options.timeLimitSeconds > 0.0 || options.totalTimeSeconds > 0.0) &&
+           options.samplesPerPixel < 0;
 }
 
 bool hasSampleRange(const RenderOptions& options) { return options.sampleRangeEnd >= 0; }
@@ -38,6 +41,31 @@ int targetSamplesPerPixel(const Scene& scene, const RenderOptions& options) {
     if (timeOnly(options)) return INT_MAX;
     return options.samplesPerPixel >= 0 ? options.samplesPerPixel
                                         : scene.settings.samplesPerPixel;
+}
+
+// One frame of training passes.
+struct TrainingFrame {
+    uint32_t firstSampleIndex;
+    int passCount;
+    int iterationEndPasses;  // > 0: last frame of an iteration ending after this many passes
+};
+
+// The training frames in order, one at a time (with a time budget the number of iterations is
+// not known in advance): iteration i covers passes [i * samplesPerIteration, ...) up to the spp
+// budget `trainingPasses`, split into frames of at most `maxPassesPerFrame`. Returns the frame
+// after `previous` (the first one when there is none), or nothing once the budget is spent.
+std::optional<TrainingFrame> nextTrainingFrame(const std::optional<TrainingFrame>& previous,
+                                               int trainingPasses, int samplesPerIteration,
+                                               int maxPassesPerFrame) {
+    const int64_t start =
+        previous ? int64_t(previous->firstSampleIndex) + previous->passCount : 0;
+    if (start >= trainingPasses) return std::nullopt;
+    const int64_t iterationStart = start - start % samplesPerIteration;
+    const int64_t iterationEnd =
+        std::min<int64_t>(iterationStart + samplesPerIteration, trainingPasses);
+    const int count = int(std::min<int64_t>(iterationEnd - start, maxPassesPerFrame));
+    return TrainingFrame{uint32_t(start), count,
+                         start + count == iterationEnd ? int(iterationEnd) : 0};
 }
 
 // The field's summary after training (GuidingStats).
@@ -86,10 +114,17 @@ void checkRenderOptions(const Scene& scene, const RenderOptions& options) {
                                      std::to_string(options.sampleRangeEnd) +
                                      " is empty or negative (want 0 <= A < B)");
         }
-        if (options.timeLimitSeconds > 0.0)
+        if (options.timeLimitSeconds > 0.0 || options.totalTimeSeconds > 0.0 ||
+            (options.guiding.enabled && options.guiding.trainingTimeSeconds > 0.0))
             throw std::runtime_error("renderScene: a sample range and a time limit exclude each "
                                      "other (a shard renders exactly its range)");
     }
+    if (!std::isfinite(options.timeLimitSeconds) || options.timeLimitSeconds < 0.0 ||
+        !std::isfinite(options.totalTimeSeconds) || options.totalTimeSeconds < 0.0)
+        throw std::runtime_error("renderScene: time limits must be finite and >= 0 (0: none)");
+    if (options.totalTimeSeconds > 0.0 && options.timeLimitSeconds > 0.0)
+        throw std::runtime_error("renderScene: a total time budget and a render time limit "
+                                 "exclude each other");
     if (options.loadedField && !options.guiding.enabled)
         throw std::runtime_error("renderScene: a loaded guiding field needs guiding enabled");
     if (options.loadedField && options.loadedFieldTrainingPasses < 0)
@@ -103,8 +138,20 @@ void checkRenderOptions(const Scene& scene, const RenderOptions& options) {
                                  std::to_string(samplesPerPixel) + ")");
     }
     if (options.guiding.enabled) {
-        const std::string problem = validateGuidingOptions(options.guiding);
+        const GuidingOptions& guiding = options.guiding;
+        const std::string problem = validateGuidingOptions(guiding);
         if (!problem.empty()) throw std::runtime_error("renderScene: guiding: " + problem);
+        if (options.totalTimeSeconds > 0.0 && guiding.trainingTimeSeconds > 0.0)
+            throw std::runtime_error("renderScene: guiding: a total time budget and a training "
+                                     "time budget exclude each other (training gets its share "
+                                     "of the total)");
+        if (options.loadedField && guiding.trainingTimeSeconds > 0.0)
+            throw std::runtime_error("renderScene: guiding: a loaded field is not trained: no "
+                                     "training time budget");
+        if (!options.loadedField && guiding.trainingSamplesPerPixel == kUnboundedTrainingPasses &&
+            guiding.trainingTimeSeconds <= 0.0 && options.totalTimeSeconds <= 0.0)
+            throw std::runtime_error("renderScene: guiding: unbounded training samples per pixel "
+                                     "need a training time budget");
     }
 }
 
@@ -128,6 +175,8 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
     GuidingStats& guidingStats = stats.guiding;
     FrameCounters total;
     uint32_t nextSampleIndex = 0;
+    stats.setupSeconds = elapsedSeconds();
+    stats.totalTimeBudgetSeconds = options.totalTimeSeconds;
 
     // --- Training (guiding on): iterations of samplesPerIteration passes, one update each. ---
     std::unique_ptr<guiding::Field> field;
@@ -147,6 +196,20 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
         summarizeField(*options.loadedField, &guidingStats);
         nextSampleIndex = uint32_t(options.loadedFieldTrainingPasses);
     } else if (guidingOptions.enabled) {
+        // Training time counts from here (the field's construction and first hand-over
+        // included). A total time budget gives training its share of what is left of it.
+        const double trainingStart = elapsedSeconds();
+        auto trainingElapsed = [&] { return elapsedSeconds() - trainingStart; };
+        const bool timeBudgeted =
+            guidingOptions.trainingTimeSeconds > 0.0 || options.totalTimeSeconds > 0.0;
+        const double timeBudget =
+            options.totalTimeSeconds > 0.0
+                ? guidingOptions.trainingShareOfTotalTime *
+                      std::max(0.0, options.totalTimeSeconds - trainingStart)
+                : guidingOptions.trainingTimeSeconds;
+        guidingStats.trainingTimeBudgetSeconds = timeBudgeted ? timeBudget : 0.0;
+        guidingStats.trainingPassesBudget = guidingOptions.trainingSamplesPerPixel;
+
         guiding::FieldConfig fieldConfig = guidingOptions.field;
         fieldConfig.threads = threadCount;
         fieldConfig.seed = settings.seed ^ fieldConfig.seed;
@@ -160,24 +223,11 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
         setup.bsdfSelectionProbability = guidingStats.bsdfSelectionProbability;
         backend.setGuiding(setup);
 
-        // The frames of all training iterations, in order: iteration i covers passes
-        // [i * samplesPerIteration, ...), split into frames the backend can take.
-        struct TrainingFrame {
-            uint32_t firstSampleIndex;
-            int passCount;
-            int iterationEndPasses;  // > 0: last frame of an iteration ending after this many
-        };
         const int trainingPasses = guidingOptions.trainingSamplesPerPixel;
-        std::vector<TrainingFrame> frames;
-        for (int done = 0; done < trainingPasses;) {
-            const int passes = std::min(guidingOptions.samplesPerIteration, trainingPasses - done);
-            for (int p = 0; p < passes;) {
-                const int count = std::min(passes - p, backend.maxPassesPerFrame(true));
-                frames.push_back({uint32_t(done + p), count, p + count == passes ? done + passes : 0});
-                p += count;
-            }
-            done += passes;
-        }
+        auto frameAfter = [&](const std::optional<TrainingFrame>& previous) {
+            return nextTrainingFrame(previous, trainingPasses, guidingOptions.samplesPerIteration,
+                                     backend.maxPassesPerFrame(true));
+        };
         const uint32_t misWeightedFrom =
             guidingOptions.neeAwareTraining
                 ? uint32_t(std::max(guidingOptions.neeBurnInSamplesPerPixel, 0))
@@ -213,18 +263,27 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
                     .count();
             samples.clear();
         };
+        // The time budget ends training with the iteration during which it ran out: no frame
+        // of another iteration is begun (so every iteration is whole and none is thrown away).
+        auto stopAtTimeBudget = [&](std::optional<TrainingFrame>& next) {
+            if (next && timeBudgeted && trainingElapsed() >= timeBudget) {
+                next.reset();
+                guidingStats.trainingEnd = TrainingEnd::TimeBudget;
+            }
+        };
 
         std::vector<guiding::TrainingSample> iterationSamples, completedIteration;
         const auto framesStart = std::chrono::steady_clock::now();
         double deviceSeconds = 0.0;
-        if (!frames.empty()) {
+        std::optional<TrainingFrame> current = frameAfter(std::nullopt);
+        if (current) {
             if (cancelled()) {
                 stats.cancelled = true;
             } else {
-                beginTrainingFrame(frames[0]);
+                beginTrainingFrame(*current);
             }
         }
-        for (size_t f = 0; f < frames.size() && !stats.cancelled; ++f) {
+        while (current && !stats.cancelled) {
             FrameResult frame = backend.finishFrame();
             total += frame.counters;
             deviceSeconds += frame.deviceSeconds;
@@ -235,28 +294,33 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
             if (frame.passesCompleted > 0 && options.onProgress) {
                 RenderProgress progress;
                 progress.training = true;
-                progress.passesDone = int(frames[f].firstSampleIndex) + frame.passesCompleted;
-                progress.passesTotal = trainingPasses;
-                progress.elapsedSeconds = elapsedSeconds();
+                progress.passesDone = int(current->firstSampleIndex) + frame.passesCompleted;
+                progress.passesTotal =
+                    trainingPasses == kUnboundedTrainingPasses ? 0 : trainingPasses;
+                progress.elapsedSeconds = trainingElapsed();
+                progress.timeLimitSeconds = timeBudgeted ? std::max(timeBudget, 1e-9) : 0.0;
                 options.onProgress(progress);
             }
-            if (frame.passesCompleted < frames[f].passCount) {
+            if (frame.passesCompleted < current->passCount) {
                 stats.cancelled = true;  // the unfinished iteration is not used
                 break;
             }
-            const int iterationEnd = frames[f].iterationEndPasses;
+            const int iterationEnd = current->iterationEndPasses;
             if (iterationEnd > 0) completedIteration.swap(iterationSamples);
-            const bool more = f + 1 < frames.size();
-            if (more && cancelled()) stats.cancelled = true;
+            std::optional<TrainingFrame> next = frameAfter(current);
+            if (next && cancelled()) stats.cancelled = true;
             if (overlap) {
                 // The device renders the next frame (with the field it has) while the CPU
-                // fits the iteration that just finished.
-                if (more && !stats.cancelled) beginTrainingFrame(frames[f + 1]);
+                // fits the iteration that just finished; the budget is looked at before.
+                if (iterationEnd > 0) stopAtTimeBudget(next);
+                if (next && !stats.cancelled) beginTrainingFrame(*next);
                 if (iterationEnd > 0) updateField(completedIteration, iterationEnd);
             } else {
                 if (iterationEnd > 0) updateField(completedIteration, iterationEnd);
-                if (more && !stats.cancelled) beginTrainingFrame(frames[f + 1]);
+                if (iterationEnd > 0) stopAtTimeBudget(next);
+                if (next && !stats.cancelled) beginTrainingFrame(*next);
             }
+            current = next;
         }
         if (backend.supportsAsyncFrames() && deviceSeconds > 0.0) {
             guidingStats.trainingFrameSeconds = deviceSeconds;
@@ -265,17 +329,29 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
                              .count() -
                          deviceSeconds);
         }
-        guidingStats.trainingSeconds = elapsedSeconds();
+        if (stats.cancelled) {
+            guidingStats.trainingEnd = TrainingEnd::Cancelled;
+        } else if (guidingStats.trainingEnd != TrainingEnd::TimeBudget) {
+            guidingStats.trainingEnd = TrainingEnd::SppBudget;
+        }
+        guidingStats.trainingSeconds = trainingElapsed();
         summarizeField(*field, &guidingStats);
-        if (options.onFieldTrained && !stats.cancelled) options.onFieldTrained(*field);
+        if (options.onFieldTrained && !stats.cancelled)
+            options.onFieldTrained(*field, guidingStats);
         // The render phase counts its own guided vertices.
         total.guidableVertices = 0;
         total.guidedVertices = 0;
     }
 
     // --- Rendering: the image's passes (after training, with the field fixed). The time limit
-    // and progress count from here; rays and vertices above stay in the totals.
+    // and progress count from here (a total time budget leaves the rendering what training did
+    // not use of it); rays and vertices above stay in the totals.
     const double renderStart = elapsedSeconds();
+    const bool renderTimed = options.timeLimitSeconds > 0.0 || options.totalTimeSeconds > 0.0;
+    const double renderTimeLimit = options.timeLimitSeconds > 0.0
+                                       ? options.timeLimitSeconds
+                                       : options.totalTimeSeconds - renderStart;
+    if (renderTimed) stats.renderTimeBudgetSeconds = std::max(renderTimeLimit, 0.0);
     int rendered = 0;
     bool recordRays = options.recordedRays != nullptr;
     while (rendered < samplesPerPixel && !stats.cancelled) {
@@ -305,12 +381,10 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
             progress.passesDone = rendered;
             progress.passesTotal = timeOnly(options) ? 0 : samplesPerPixel;
             progress.elapsedSeconds = elapsedSeconds() - renderStart;
-            progress.timeLimitSeconds = options.timeLimitSeconds;
+            progress.timeLimitSeconds = renderTimed ? std::max(renderTimeLimit, 1e-9) : 0.0;
             options.onProgress(progress);
         }
-        if (options.timeLimitSeconds > 0.0 &&
-            elapsedSeconds() - renderStart >= options.timeLimitSeconds)
-            break;
+        if (renderTimed && elapsedSeconds() - renderStart >= renderTimeLimit) break;
     }
     guidingStats.guidableVertices = total.guidableVertices;
     guidingStats.guidedVertices = total.guidedVertices;
@@ -326,6 +400,7 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
     if (options.computeNormal) result.normal = std::move(film.normal);
 
     stats.wallSeconds = elapsedSeconds();
+    stats.renderSeconds = stats.wallSeconds - renderStart;
     stats.samplesPerPixel = film.passes;
     stats.paths = uint64_t(film.passes) * uint64_t(settings.width) * uint64_t(settings.height);
     // Training paths are traced too (rays and vertices below include them).

@@ -2,11 +2,15 @@
 // resolve the options against the scene, then with guiding on train first (Sec. 3.2 forward
 // learning, Sec. 6 set-up):
 //
-//   for each training iteration (samplesPerIteration passes):
+//   for each training iteration (samplesPerIteration passes), until the spp budget is spent or
+//   the iteration during which the training time budget ran out is done:
 //       frames of training passes -> training samples (Eq. 9) -> Field::addSamples
 //       Field::update (incremental Sec. 4.2, or the exponential baseline)
 //       backend.setGuiding(field)      (the Vulkan path exports and uploads it here)
 //   render frames with the field fixed until the spp or the time limit is reached
+//
+// A total time budget (RenderOptions::totalTimeSeconds) gives training its share of what is
+// left of it when training begins and the render frames the rest.
 //
 // and gather the statistics. The backend (render_backend.h) only renders frames; everything
 // about budgets, iterations, progress, cancellation and stats lives here.

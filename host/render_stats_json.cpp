@@ -58,6 +58,11 @@ std::string jsonNumber(double value) {
     return std::string(text, end);
 }
 
+// A time budget: its seconds when `given`, else null.
+std::string budgetNumber(double seconds, bool given) {
+    return given ? jsonNumber(seconds) : std::string("null");
+}
+
 class ObjectWriter {
 public:
     void field(const char* key, const std::string& rawValue) {
@@ -92,6 +97,16 @@ std::string renderStatsToJson(const RenderStats& stats, const RenderStatsContext
     object.field("device", jsonString(stats.device));
     object.field("threads", std::to_string(stats.threads));
     object.field("wall_seconds", jsonNumber(stats.wallSeconds));
+    object.field("setup_seconds", jsonNumber(stats.setupSeconds));
+    object.field("render_seconds", jsonNumber(stats.renderSeconds));
+    // Time budgets asked for (null: none): the render passes' limit (--time, or what
+    // --total-time left them) and the total.
+    object.field("render_time_budget_seconds",
+                 budgetNumber(stats.renderTimeBudgetSeconds,
+                              stats.renderTimeBudgetSeconds > 0.0 ||
+                                  stats.totalTimeBudgetSeconds > 0.0));
+    object.field("total_time_budget_seconds",
+                 budgetNumber(stats.totalTimeBudgetSeconds, stats.totalTimeBudgetSeconds > 0.0));
     object.field("paths", std::to_string(stats.paths));
     object.field("rays", std::to_string(stats.rays));
     object.field("paths_per_second", jsonNumber(perSecond(stats.paths, stats.wallSeconds)));
@@ -105,6 +120,16 @@ std::string renderStatsToJson(const RenderStats& stats, const RenderStatsContext
         object.field("guiding_training_spp", std::to_string(guiding.trainingPasses));
         object.field("guiding_training_iterations", std::to_string(guiding.trainingIterations));
         object.field("guiding_training_seconds", jsonNumber(guiding.trainingSeconds));
+        object.field("guiding_training_spp_budget",
+                     guiding.trainingPassesBudget == kUnboundedTrainingPasses ||
+                             guiding.trainingEnd == TrainingEnd::NotRun
+                         ? std::string("null")
+                         : std::to_string(guiding.trainingPassesBudget));
+        object.field("guiding_training_time_budget_seconds",
+                     budgetNumber(guiding.trainingTimeBudgetSeconds,
+                                  guiding.trainingTimeBudgetSeconds > 0.0 ||
+                                      guiding.trainingEnd == TrainingEnd::TimeBudget));
+        object.field("guiding_training_end", jsonString(trainingEndName(guiding.trainingEnd)));
         object.field("guiding_update_seconds", jsonNumber(guiding.updateSeconds));
         object.field("guiding_upload_seconds", jsonNumber(guiding.uploadSeconds));
         object.field("guiding_training_samples", std::to_string(guiding.trainingSamples));

@@ -228,7 +228,7 @@ void benchScene(const std::string& path, const BenchConfig& config) {
             const double train = result.stats.guiding.trainingSeconds;
             row.relMse += pg::relMse(result.color, reference.color) / config.seeds;
             row.trainSeconds += train / config.seeds;
-            row.renderSeconds += (result.stats.wallSeconds - train) / config.seeds;
+            row.renderSeconds += result.stats.renderSeconds / config.seeds;
             row.regions += double(result.stats.guiding.regions) / config.seeds;
             row.lobes += result.stats.guiding.averageLobeCount / config.seeds;
         }

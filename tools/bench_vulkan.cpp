@@ -316,7 +316,7 @@ void guidedRows(const std::string& name, const Arguments& arguments, pg::vk::Vul
                         : 0.0,
                     100.0 * worstShare, (unsigned long long)guiding.trainingSamples,
                     (unsigned long long)guiding.droppedTrainingSamples, guiding.regions,
-                    guiding.averageLobeCount, result.stats.wallSeconds - guiding.trainingSeconds,
+                    guiding.averageLobeCount, result.stats.renderSeconds,
                     pg::relMse(result.color, reference.color), referenceOptions.samplesPerPixel);
         std::fflush(stdout);
     }

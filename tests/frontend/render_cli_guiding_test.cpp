@@ -205,7 +205,8 @@ TEST(RenderCliGuiding, GuideOptionsWithoutGuidingOnAreAnError) {
         {"--guide-max-lobes", "4"},      {"--guide-split", "0.4"},
         {"--guide-merge", "0.02"},       {"--guide-tree-threshold", "100"},
         {"--guide-scheme", "incremental"}, {"--guide-parallax", "on"},
-        {"--guide-splatting", "on"},     {"--guide-overlap", "on"}};
+        {"--guide-splatting", "on"},     {"--guide-overlap", "on"},
+        {"--guide-train-time", "2"}};
     for (const auto& option : options) {
         const std::string name = option[0];
         expectError({name, option[1]}, {name, "has no effect without --guiding on"});
@@ -246,7 +247,8 @@ TEST(RenderCliGuiding, UsageListsEveryGuidingOption) {
          {"--guiding on|off", "--guide-train-spp", "--guide-iteration-spp", "--guide-bsdf-prob",
           "--guide-product", "--guide-nee-aware", "--guide-burn-in", "--guide-max-lobes",
           "--guide-split", "--guide-merge", "--guide-tree-threshold", "--guide-scheme",
-          "--guide-parallax", "--guide-splatting", "--guide-overlap"}) {
+          "--guide-parallax", "--guide-splatting", "--guide-overlap", "--guide-train-time",
+          "--guide-train-share"}) {
         EXPECT_NE(usage.find(option), std::string::npos) << option;
     }
 }

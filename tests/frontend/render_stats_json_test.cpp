@@ -25,6 +25,8 @@ RenderStats sampleStats() {
     stats.nonFiniteSamples = 3;
     stats.backend = "vulkan";
     stats.device = "llvmpipe";
+    stats.setupSeconds = 0.25;
+    stats.renderSeconds = 1.75;
     return stats;
 }
 
@@ -64,7 +66,12 @@ TEST(RenderStatsJson, IsWellFormedWithEveryField) {
     EXPECT_EQ(members.at("cancelled").text, "false");
     EXPECT_EQ(members.at("non_finite_samples").text, "3");
     EXPECT_EQ(members.at("guiding").text, "false");
-    EXPECT_EQ(members.size(), 19u);
+    // No time budget asked for: null; the phases' times are numbers.
+    EXPECT_EQ(members.at("render_time_budget_seconds").kind, Kind::Null);
+    EXPECT_EQ(members.at("total_time_budget_seconds").kind, Kind::Null);
+    EXPECT_DOUBLE_EQ(std::stod(members.at("setup_seconds").text), 0.25);
+    EXPECT_DOUBLE_EQ(std::stod(members.at("render_seconds").text), 1.75);
+    EXPECT_EQ(members.size(), 23u);
     EXPECT_EQ(json.back(), '\n');
 }
 
@@ -74,6 +81,8 @@ TEST(RenderStatsJson, GuidedRenderAddsTheGuidingFields) {
     stats.guiding.trainingPasses = 32;
     stats.guiding.trainingIterations = 8;
     stats.guiding.trainingSeconds = 1.5;
+    stats.guiding.trainingPassesBudget = 32;
+    stats.guiding.trainingEnd = TrainingEnd::SppBudget;
     stats.guiding.updateSeconds = 0.25;
     stats.guiding.trainingSamples = 123456;
     stats.guiding.rejectedSamples = 7;
@@ -103,7 +112,39 @@ TEST(RenderStatsJson, GuidedRenderAddsTheGuidingFields) {
     EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_bsdf_selection_probability").text), 0.25);
     EXPECT_EQ(members.at("guiding_guidable_vertices").text, "1000");
     EXPECT_EQ(members.at("guiding_guided_vertices").text, "750");
-    EXPECT_EQ(members.size(), 19u + 15u);
+    EXPECT_EQ(members.at("guiding_training_spp_budget").text, "32");
+    EXPECT_EQ(members.at("guiding_training_time_budget_seconds").kind,
+              test::JsonMember::Kind::Null);
+    EXPECT_EQ(members.at("guiding_training_end").text, "spp");
+    EXPECT_EQ(members.size(), 23u + 18u);
+}
+
+// Time budgets (render --guide-train-time, --total-time): what was asked and what ended
+// training; an unbounded spp budget is null.
+TEST(RenderStatsJson, TimeBudgetsAndWhatEndedTraining) {
+    RenderStats stats = sampleStats();
+    stats.totalTimeBudgetSeconds = 60.0;
+    stats.renderTimeBudgetSeconds = 41.5;
+    stats.guiding.enabled = true;
+    stats.guiding.trainingPasses = 96;
+    stats.guiding.trainingIterations = 24;
+    stats.guiding.trainingPassesBudget = kUnboundedTrainingPasses;
+    stats.guiding.trainingTimeBudgetSeconds = 18.0;
+    stats.guiding.trainingEnd = TrainingEnd::TimeBudget;
+    auto members = test::JsonChecker::parseObject(renderStatsToJson(stats, sampleContext()));
+    EXPECT_DOUBLE_EQ(std::stod(members.at("total_time_budget_seconds").text), 60.0);
+    EXPECT_DOUBLE_EQ(std::stod(members.at("render_time_budget_seconds").text), 41.5);
+    EXPECT_EQ(members.at("guiding_training_spp").text, "96");
+    EXPECT_EQ(members.at("guiding_training_iterations").text, "24");
+    EXPECT_EQ(members.at("guiding_training_spp_budget").kind, test::JsonMember::Kind::Null);
+    EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_training_time_budget_seconds").text), 18.0);
+    EXPECT_EQ(members.at("guiding_training_end").text, "time");
+    // A render with a loaded field trained nothing.
+    stats.guiding.trainingEnd = TrainingEnd::NotRun;
+    stats.guiding.trainingTimeBudgetSeconds = 0.0;
+    members = test::JsonChecker::parseObject(renderStatsToJson(stats, sampleContext()));
+    EXPECT_EQ(members.at("guiding_training_end").text, "none");
+    EXPECT_EQ(members.at("guiding_training_spp_budget").kind, test::JsonMember::Kind::Null);
 }
 
 TEST(RenderStatsJson, NonFiniteAndZeroTimeStayValid) {

@@ -4,8 +4,11 @@
 // statistics it derives from the frames.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -312,6 +315,238 @@ TEST(RenderSession, OverlapIsIgnoredByBackendsWithoutAsynchronousFrames) {
         runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
     EXPECT_FALSE(result.stats.guiding.overlapped);
     EXPECT_EQ(result.stats.guiding.trainingIterations, 2);
+}
+
+// --- Time budgets (render --guide-train-time, --total-time) ---
+
+// The training progress reports of one run: passes done and training seconds at each frame.
+struct TrainingTrace {
+    std::vector<int> passes;
+    std::vector<double> seconds;
+    std::vector<double> limits;
+};
+
+TEST(RenderSession, TrainingTimeBudgetEndsWithTheIterationDuringWhichItRanOut) {
+    ScriptedBackend backend;
+    backend.secondsPerFrame = 0.01;  // 2 frames per iteration: >= 0.02 s each
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.samplesPerPixel = 2;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = kUnboundedTrainingPasses;
+    options.guiding.samplesPerIteration = 4;
+    options.guiding.trainingTimeSeconds = 0.05;
+    TrainingTrace trace;
+    options.onProgress = [&](const RenderProgress& progress) {
+        if (!progress.training) return;
+        trace.passes.push_back(progress.passesDone);
+        trace.seconds.push_back(progress.elapsedSeconds);
+        trace.limits.push_back(progress.timeLimitSeconds);
+        EXPECT_EQ(progress.passesTotal, 0) << "no spp budget";
+    };
+    const RenderResult result =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    const GuidingStats& guiding = result.stats.guiding;
+    EXPECT_FALSE(result.stats.cancelled);
+    EXPECT_EQ(guiding.trainingEnd, TrainingEnd::TimeBudget);
+    EXPECT_DOUBLE_EQ(guiding.trainingTimeBudgetSeconds, 0.05);
+    EXPECT_EQ(guiding.trainingPassesBudget, kUnboundedTrainingPasses);
+    // At least one iteration; whole iterations only; no more than the budget allows (each
+    // iteration sleeps >= 0.02 s, so three are past 0.05 s whatever the machine).
+    EXPECT_GE(guiding.trainingIterations, 1);
+    EXPECT_LE(guiding.trainingIterations, 3);
+    EXPECT_EQ(guiding.trainingPasses, 4 * guiding.trainingIterations);
+    EXPECT_GE(guiding.trainingSeconds, 0.05);
+    // Training went on while the budget lasted: every iteration before the last ended before it.
+    ASSERT_EQ(trace.passes.size(), size_t(2 * guiding.trainingIterations));
+    for (size_t i = 0; i < trace.passes.size(); ++i) {
+        EXPECT_EQ(trace.passes[i], 2 * int(i + 1));
+        EXPECT_DOUBLE_EQ(trace.limits[i], 0.05);
+        if (trace.passes[i] % 4 == 0 && trace.passes[i] < guiding.trainingPasses) {
+            EXPECT_LT(trace.seconds[i], 0.05) << "an iteration began after the budget ran out";
+        }
+    }
+    // Every training frame the backend rendered was used; the image's passes come after them.
+    // (NEE-aware training keeps its burn-in: a sample index, whatever ends training.)
+    uint32_t next = 0;
+    for (const FrameRequest& request : backend.requests) {
+        EXPECT_EQ(request.firstSampleIndex, next);
+        if (request.training) {
+            EXPECT_EQ(request.misWeightedDirectLightFromSampleIndex, 12u);
+        }
+        next += uint32_t(request.passCount);
+    }
+    EXPECT_EQ(next, uint32_t(guiding.trainingPasses + 2));
+    EXPECT_EQ(result.stats.samplesPerPixel, 2);
+    EXPECT_EQ(backend.fieldsGiven.size(), size_t(1 + guiding.trainingIterations));
+}
+
+TEST(RenderSession, AnSppBudgetReachedFirstEndsATimedTraining) {
+    ScriptedBackend backend;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.samplesPerPixel = 1;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 6;  // iterations of 4 and 2
+    options.guiding.samplesPerIteration = 4;
+    options.guiding.trainingTimeSeconds = 100.0;
+    int lastTotal = -1;
+    double lastLimit = -1.0;
+    options.onProgress = [&](const RenderProgress& progress) {
+        if (!progress.training) return;
+        lastTotal = progress.passesTotal;
+        lastLimit = progress.timeLimitSeconds;
+    };
+    const RenderResult result =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    EXPECT_EQ(result.stats.guiding.trainingEnd, TrainingEnd::SppBudget);
+    EXPECT_EQ(result.stats.guiding.trainingPasses, 6);
+    EXPECT_EQ(result.stats.guiding.trainingIterations, 2);
+    EXPECT_EQ(lastTotal, 6);
+    EXPECT_DOUBLE_EQ(lastLimit, 100.0);
+}
+
+TEST(RenderSession, OverlappedTrainingBeginsNoFrameAfterTheTimeBudgetRanOut) {
+    AsyncScriptedBackend backend;
+    backend.trainingFrameLimit = 4;
+    backend.secondsPerFrame = 0.02;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.samplesPerPixel = 1;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = kUnboundedTrainingPasses;
+    options.guiding.samplesPerIteration = 4;
+    options.guiding.trainingTimeSeconds = 0.03;
+    options.guiding.overlapTraining = true;
+    const RenderResult result =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    const GuidingStats& guiding = result.stats.guiding;
+    EXPECT_TRUE(guiding.overlapped);
+    EXPECT_EQ(guiding.trainingEnd, TrainingEnd::TimeBudget);
+    EXPECT_GE(guiding.trainingIterations, 1);
+    EXPECT_LE(guiding.trainingIterations, 2);  // >= 0.02 s per frame, one frame per iteration
+    // Every frame begun was finished and its iteration fitted: begin/finish pairs, one field
+    // hand-over per iteration, and the last event is the last iteration's update.
+    int begun = 0, finished = 0, fields = 0;
+    for (const std::string& event : backend.events) {
+        begun += event.rfind("begin", 0) == 0;
+        finished += event == "finish";
+        fields += event == "field";
+    }
+    EXPECT_EQ(begun, guiding.trainingIterations);
+    EXPECT_EQ(finished, guiding.trainingIterations);
+    EXPECT_EQ(fields, 1 + guiding.trainingIterations);
+    EXPECT_EQ(backend.events.back(), "field");
+    EXPECT_EQ(guiding.trainingPasses, 4 * guiding.trainingIterations);
+}
+
+TEST(RenderSession, ATotalTimeBudgetGivesTrainingItsShareAndTheRenderTheRest) {
+    ScriptedBackend backend;
+    backend.secondsPerFrame = 0.01;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.totalTimeSeconds = 0.2;  // no spp given: the render runs until the total is up
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = kUnboundedTrainingPasses;
+    options.guiding.samplesPerIteration = 2;
+    options.guiding.trainingShareOfTotalTime = 0.25;
+    std::vector<double> renderSeconds;
+    double renderLimit = 0.0;
+    options.onProgress = [&](const RenderProgress& progress) {
+        if (progress.training) return;
+        EXPECT_EQ(progress.passesTotal, 0);
+        renderSeconds.push_back(progress.elapsedSeconds);
+        renderLimit = progress.timeLimitSeconds;
+    };
+    const auto start = std::chrono::steady_clock::now();
+    const RenderResult result = runRenderSession(scene, options, backend, start);
+    const RenderStats& stats = result.stats;
+    EXPECT_DOUBLE_EQ(stats.totalTimeBudgetSeconds, 0.2);
+    // Training's budget: a quarter of what was left when it began (nearly all of it here).
+    EXPECT_LE(stats.guiding.trainingTimeBudgetSeconds, 0.05);
+    EXPECT_GT(stats.guiding.trainingTimeBudgetSeconds, 0.0);
+    EXPECT_EQ(stats.guiding.trainingEnd, TrainingEnd::TimeBudget);
+    EXPECT_GE(stats.guiding.trainingIterations, 1);
+    EXPECT_GE(stats.guiding.trainingSeconds, stats.guiding.trainingTimeBudgetSeconds);
+    // The render got the rest: its limit is what training left of the total, and it ran until
+    // the total was reached, stopping after the frame that reached it.
+    EXPECT_GE(stats.samplesPerPixel, 1);
+    EXPECT_LE(stats.renderTimeBudgetSeconds,
+              std::max(0.0, 0.2 - stats.setupSeconds - stats.guiding.trainingSeconds) + 1e-9);
+    EXPECT_DOUBLE_EQ(renderLimit, std::max(stats.renderTimeBudgetSeconds, 1e-9));
+    EXPECT_GE(stats.wallSeconds, 0.2);
+    ASSERT_FALSE(renderSeconds.empty());
+    for (size_t i = 0; i + 1 < renderSeconds.size(); ++i)
+        EXPECT_LT(renderSeconds[i], stats.renderTimeBudgetSeconds);
+    // The phases are disjoint parts of the wall time.
+    EXPECT_LE(stats.setupSeconds + stats.guiding.trainingSeconds + stats.renderSeconds,
+              stats.wallSeconds + 1e-9);
+}
+
+TEST(RenderSession, ATotalTimeBudgetWithoutGuidingRendersTheWholeTime) {
+    ScriptedBackend backend;
+    backend.secondsPerFrame = 0.01;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.totalTimeSeconds = 0.05;
+    options.samplesPerPixel = 1000000;  // a cap the time runs out long before
+    const RenderResult result =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    EXPECT_EQ(result.stats.guiding.trainingPasses, 0);
+    EXPECT_GE(result.stats.wallSeconds, 0.05);
+    EXPECT_LE(result.stats.renderTimeBudgetSeconds, 0.05);
+    EXPECT_GE(result.stats.renderSeconds, result.stats.renderTimeBudgetSeconds);
+    EXPECT_LT(result.stats.samplesPerPixel, 1000000);
+    // With a cap that comes first, the cap ends it.
+    ScriptedBackend capped;
+    options.samplesPerPixel = 4;
+    options.totalTimeSeconds = 100.0;
+    EXPECT_EQ(runRenderSession(scene, options, capped, std::chrono::steady_clock::now())
+                  .stats.samplesPerPixel,
+              4);
+}
+
+TEST(RenderSession, TimeBudgetsThatContradictEachOtherAreRefused) {
+    ScriptedBackend backend;
+    const Scene scene = scriptedScene(backend);
+    auto message = [&](const RenderOptions& options) -> std::string {
+        try {
+            runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+        } catch (const std::runtime_error& error) {
+            return error.what();
+        }
+        return "";
+    };
+    RenderOptions options;
+    options.samplesPerPixel = 1;
+    options.totalTimeSeconds = 1.0;
+    options.timeLimitSeconds = 1.0;
+    EXPECT_NE(message(options).find("exclude each other"), std::string::npos);
+    options.timeLimitSeconds = 0.0;
+    options.guiding.enabled = true;
+    options.guiding.trainingTimeSeconds = 1.0;
+    EXPECT_NE(message(options).find("a total time budget and a training time budget"),
+              std::string::npos);
+    options.totalTimeSeconds = 0.0;
+    options.guiding.trainingTimeSeconds = 0.0;
+    options.guiding.trainingSamplesPerPixel = kUnboundedTrainingPasses;
+    EXPECT_NE(message(options).find("need a training time budget"), std::string::npos);
+    options.guiding.trainingSamplesPerPixel = 4;
+    options.guiding.trainingTimeSeconds = std::nan("");
+    EXPECT_NE(message(options).find("training time nan s"), std::string::npos)
+        << message(options);
+    options.guiding.trainingTimeSeconds = 1.0;
+    options.samplesPerPixel = -1;
+    options.sampleRangeBegin = 0;
+    options.sampleRangeEnd = 2;
+    EXPECT_NE(message(options).find("a sample range and a time limit"), std::string::npos);
+    options.sampleRangeEnd = -1;
+    options.samplesPerPixel = 1;
+    options.guiding.trainingTimeSeconds = 0.0;
+    options.totalTimeSeconds = 1.0;
+    options.guiding.trainingShareOfTotalTime = 1.0;
+    EXPECT_NE(message(options).find("training share of the total time 1"), std::string::npos);
+    EXPECT_TRUE(backend.requests.empty());
 }
 
 }  // namespace

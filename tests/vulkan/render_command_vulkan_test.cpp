@@ -75,6 +75,42 @@ TEST_F(RenderCommandVulkanTest, GuidedRenderTrainsOnTheDevice) {
         << outcome.out;
 }
 
+// --guide-train-time on the device (issue #9): training stops with the iteration during which
+// its budget ran out, whole iterations only, with the device's overlapped schedule (no frame
+// is begun once the budget has run out; the CPU path's tests cover the schedule in turn). Only
+// bounds no machine can break.
+TEST_F(RenderCommandVulkanTest, TrainingTimeBudgetWorksOnTheDevice) {
+    for (const char* overlap : {"on"}) {
+        const std::string stats = file(std::string("stats_") + overlap + ".json");
+        const Outcome outcome =
+            run({"--res", "16x12", "--spp", "1", "--max-depth", "4", "--backend", "vulkan",
+                 "--out", file("timed.exr"), "--guiding", "on", "--guide-train-time", "0.3",
+                 "--guide-iteration-spp", "2", "--guide-tree-threshold", "200",
+                 "--guide-overlap", overlap, "--stats", stats});
+        ASSERT_EQ(outcome.status, kExitSuccess) << outcome.messages;
+        EXPECT_NE(outcome.out.find(" on vulkan ("), std::string::npos) << outcome.out;
+        EXPECT_NE(outcome.out.find(" s of a 0.30 s budget"), std::string::npos) << outcome.out;
+        std::ifstream stream(stats);
+        std::stringstream text;
+        text << stream.rdbuf();
+        const std::string json = text.str();
+        auto value = [&](const std::string& key) {
+            const size_t at = json.find("\"" + key + "\": ");
+            EXPECT_NE(at, std::string::npos) << key;
+            return at == std::string::npos ? std::string()
+                                           : json.substr(at + key.size() + 4,
+                                                         json.find_first_of(",\n", at) -
+                                                             (at + key.size() + 4));
+        };
+        const int iterations = std::stoi(value("guiding_training_iterations"));
+        EXPECT_GE(iterations, 1) << overlap;
+        EXPECT_EQ(std::stoi(value("guiding_training_spp")), 2 * iterations) << overlap;
+        EXPECT_GE(std::stod(value("guiding_training_seconds")), 0.3) << overlap;
+        EXPECT_EQ(value("guiding_training_end"), "\"time\"") << overlap;
+        EXPECT_EQ(value("spp"), "1") << overlap;
+    }
+}
+
 // Without a Vulkan driver, auto renders on the CPU path with a one-line notice, and vulkan
 // fails with a message saying what is missing.
 TEST(RenderCommandWithoutVulkan, AutoFallsBackToTheCpuPathAndVulkanFailsClearly) {

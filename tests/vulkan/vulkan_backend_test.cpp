@@ -198,7 +198,7 @@ TEST_F(VulkanBackendTest, SampleRangesMergeIntoTheSingleRenderBitForBit) {
     train.computeVariance = train.computeAlbedo = train.computeNormal = true;
     train.samplesPerPixel = 7;
     std::shared_ptr<const guiding::Field> field;
-    train.onFieldTrained = [&](const guiding::Field& trained) {
+    train.onFieldTrained = [&](const guiding::Field& trained, const GuidingStats&) {
         // (Fields do not copy; a saved and loaded one is the same, field_io.h.)
         field = std::make_shared<guiding::Field>(
             guiding::deserializeField(guiding::serializeField(trained), "trained field"));
