@@ -43,7 +43,8 @@
 # either form render accepts: --name value or --name=value (-D name=value and -Dname=value are
 # scene parameters and pass as they are). The script adds --spp, --sample-range, --out,
 # --save-field and --load-field itself and refuses them there, in both forms (and --png, --time,
-# --stats), except --load-field FIELD, which uses an existing field and skips the training job.
+# --total-time, the time budgets of training, --stats), except --load-field FIELD, which uses an
+# existing field and skips the training job.
 # Every shard must render on the same backend, device and SIMD level (merge refuses shards that
 # differ), so the script pins them in the recorded render arguments:
 #   --backend             cpu unless the render arguments set it (with a note); --backend auto
@@ -363,7 +364,8 @@ while [ "$i" -lt "$count" ]; do
     --spp) die "render argument $arg: give the total with --spp N before --" ;;
     --out|--png) die "render argument $arg: give the merged image with --out/--png before --" ;;
     --sample-range|--save-field) die "render argument $arg: the script sets it for each job" ;;
-    --time) die "render argument $arg: a time-limited render is not reproducible, so shards of it cannot merge exactly; use --spp" ;;
+    --time|--total-time|--guide-train-share) die "render argument $arg: a time-limited render is not reproducible, so shards of it cannot merge exactly; use --spp" ;;
+    --guide-train-time) die "render argument $arg: every job must know the field's training spp; use --guide-train-spp, or train with render --guide-train-time S --save-field F first and pass --load-field F with the --guide-train-spp it prints" ;;
     --stats) die "render argument $arg: shards would overwrite one statistics file; per-job output is in the logs" ;;
     --load-field)
       [ -n "$value" ] || die "render argument --load-field needs a file"
