@@ -128,7 +128,8 @@ const char* const kGuidingOptions[] = {
     "--guide-train-spp", "--guide-iteration-spp", "--guide-bsdf-prob", "--guide-product",
     "--guide-nee-aware", "--guide-burn-in",       "--guide-max-lobes", "--guide-split",
     "--guide-merge",     "--guide-tree-threshold", "--guide-scheme",   "--guide-parallax",
-    "--guide-splatting", "--guide-overlap",       "--guide-train-time", "--guide-train-share"};
+    "--guide-splatting", "--guide-overlap",       "--guide-train-time", "--guide-train-share",
+    "--guide-split-significance"};
 
 bool isGuidingOption(const std::string& name) {
     for (const char* option : kGuidingOptions) {
@@ -170,6 +171,8 @@ void applyGuidingOption(const std::string& name, const std::string& value, Guidi
     } else if (name == "--guide-split") {
         out->field.fit.splitThreshold =
             parseNumber(name, value, 1e-6, 1e30, "a positive number");
+    } else if (name == "--guide-split-significance") {
+        out->field.fit.splitSignificance = parseNumber(name, value, 0.0, 1e3, "a number in 0..1000");
     } else if (name == "--guide-merge") {
         out->field.fit.mergeThreshold = parseNumber(name, value, 0.0, 1e30, "a number >= 0");
     } else if (name == "--guide-tree-threshold") {
@@ -466,6 +469,11 @@ std::string renderUsage(const std::string& programName) {
             "  --guide-burn-in N          training spp before NEE-aware weighting (default 12)\n"
             "  --guide-max-lobes K        most lobes per region mixture, 1..32 (default 32)\n"
             "  --guide-split T            split threshold t_split (default 0.5)\n"
+            "  --guide-split-significance Z\n"
+            "                             a lobe splits only when its chi-square estimate\n"
+            "                             exceeds t_split by Z standard errors (default 2;\n"
+            "                             0: the paper's plain test, which splits on the noise\n"
+            "                             of path-traced samples)\n"
             "  --guide-merge T            merge threshold t_merge (default 0.025)\n"
             "  --guide-tree-threshold N   non-zero samples before a region splits (default 32768)\n"
             "  --guide-scheme S           incremental or exponential training (default\n"

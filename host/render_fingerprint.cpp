@@ -117,6 +117,7 @@ Provenance renderSettings(const Scene& scene, const RenderOptions& options) {
     settings["guide_initial_lobes"] = std::to_string(fit.initialLobes);
     settings["guide_max_lobes"] = std::to_string(fit.maxLobes);
     settings["guide_split_threshold"] = number(fit.splitThreshold);
+    settings["guide_split_significance"] = number(fit.splitSignificance);
     settings["guide_merge_threshold"] = number(fit.mergeThreshold);
     settings["guide_split_merge"] = fit.splitAndMerge ? "on" : "off";
     settings["guide_parallax"] = fit.parallax ? "on" : "off";

@@ -82,6 +82,10 @@ std::vector<Configuration> configurations() {
              g.field.fit.initialLobes = 8;
          })},
         {"split 2.0", guided([](auto& g) { g.field.fit.splitThreshold = 2.0f; })},
+        {"split significance 0",
+         guided([](auto& g) { g.field.fit.splitSignificance = 0.0f; })},
+        {"split significance 1",
+         guided([](auto& g) { g.field.fit.splitSignificance = 1.0f; })},
         {"merge 0.1", guided([](auto& g) { g.field.fit.mergeThreshold = 0.1f; })},
         {"tree 4k", guided([](auto& g) { g.field.splitSampleThreshold = 4096; })},
         {"tree 128k", guided([](auto& g) { g.field.splitSampleThreshold = 131072; })},

@@ -179,6 +179,12 @@ TEST_F(RenderShardsTest, AFieldOfAnotherSceneOrOtherSettingsIsRefused) {
                                     "render: 8), guide_max_lobes 32 (this render: 8)"),
               std::string::npos)
         << outcome.messages;
+    // The split test's significance is a setting of its own.
+    outcome = run(plus(plus(plus(base("x.exr"), guided()), {"--guide-split-significance", "0"}),
+                       load));
+    EXPECT_NE(outcome.messages.find("guide_split_significance 2 (this render: 0)"),
+              std::string::npos)
+        << outcome.messages;
     // Another seed.
     outcome = run(plus(plus(plus(base("x.exr"), guided()), {"--seed", "4"}), load));
     EXPECT_NE(outcome.messages.find("seed 3 (this render: 4)"), std::string::npos)
