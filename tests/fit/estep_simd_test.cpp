@@ -70,6 +70,20 @@ void compareResults(const EStepResult& simd, const EStepResult& scalar, int lobe
     }
 }
 
+// Every SIMD kernel the CPU has against the scalar reference on `batch`.
+void expectSimdKernelsMatchTheReference(const VMFMixture& mixture, const PreparedBatch& batch) {
+    EStepResult scalar, sse;
+    expectationStepScalar(mixture, batch, scalar);
+    expectationStepSse(mixture, batch, sse);
+    EXPECT_TRUE(statisticsAreFinite(sse.statistics));
+    compareResults(sse, scalar, mixture.lobeCount);
+    if (cpuSupportsAvx2()) {
+        EStepResult wide;
+        expectationStepAvx2(mixture, batch, wide);
+        compareResults(wide, scalar, mixture.lobeCount);
+    }
+}
+
 TEST(EStepSimd, MatchesScalarReferenceForAllLobeCounts) {
     for (int lobeCount : {1, 3, 4, 13, 16, 31, 32}) {
         SCOPED_TRACE(lobeCount);
@@ -110,12 +124,7 @@ TEST(EStepSimd, FarFromEveryConcentratedLobeStaysFinite) {
     EXPECT_NEAR(totalWeight(simd.statistics), 10.0, 1e-4);
     EXPECT_TRUE(statisticsAreFinite(simd.statistics));
     EXPECT_TRUE(std::isfinite(simd.splitSum[0]) && std::isfinite(simd.splitSum[1]));
-    compareResults(simd, scalar, 2);
-    if (cpuSupportsAvx2()) {
-        EStepResult wide;
-        expectationStepAvx2(mixture, batch, wide);
-        compareResults(wide, scalar, 2);
-    }
+    expectSimdKernelsMatchTheReference(mixture, batch);
 }
 
 }  // namespace
@@ -273,16 +282,7 @@ TEST(EStepChunks, FarSamplesAmongOrdinaryOnesMatchTheReference) {
     FitReport report;
     prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
     ASSERT_EQ(batch.size(), 203u);
-    EStepResult scalar, sse;
-    expectationStepScalar(mixture, batch, scalar);
-    expectationStepSse(mixture, batch, sse);
-    EXPECT_TRUE(statisticsAreFinite(sse.statistics));
-    compareResults(sse, scalar, 2);
-    if (cpuSupportsAvx2()) {
-        EStepResult wide;
-        expectationStepAvx2(mixture, batch, wide);
-        compareResults(wide, scalar, 2);
-    }
+    expectSimdKernelsMatchTheReference(mixture, batch);
 }
 
 }  // namespace

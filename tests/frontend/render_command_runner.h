@@ -3,6 +3,9 @@
 // tests/vulkan/).
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <filesystem>
 #include <functional>
 #include <sstream>
 #include <string>
@@ -33,5 +36,26 @@ inline CommandOutcome runRenderArguments(const std::vector<std::string>& argumen
     outcome.messages = messages.str();
     return outcome;
 }
+
+// A fixture with a fresh output folder per test: PG_BINARY_DIR/<area>/<test name>, emptied
+// before the test and removed after it.
+class OutputFolderTest : public ::testing::Test {
+protected:
+    explicit OutputFolderTest(const char* area) : area_(area) {}
+    void SetUp() override {
+        folder_ = std::filesystem::path(PG_BINARY_DIR) / area_ /
+                  ::testing::UnitTest::GetInstance()->current_test_info()->name();
+        std::filesystem::remove_all(folder_);
+        std::filesystem::create_directories(folder_);
+    }
+    void TearDown() override { std::filesystem::remove_all(folder_); }
+
+    std::string file(const std::string& name) const { return (folder_ / name).string(); }
+
+    std::filesystem::path folder_;
+
+private:
+    const char* area_;
+};
 
 }  // namespace pg::test

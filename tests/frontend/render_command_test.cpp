@@ -29,17 +29,9 @@ namespace fs = std::filesystem;
 
 using test::CommandOutcome;
 
-class RenderCommandTest : public ::testing::Test {
+class RenderCommandTest : public test::OutputFolderTest {
 protected:
-    void SetUp() override {
-        folder_ = fs::path(PG_BINARY_DIR) / "frontend_test_output" /
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name();
-        fs::remove_all(folder_);
-        fs::create_directories(folder_);
-    }
-    void TearDown() override { fs::remove_all(folder_); }
-
-    std::string file(const std::string& name) const { return (folder_ / name).string(); }
+    RenderCommandTest() : OutputFolderTest("frontend_test_output") {}
 
     // Runs the command line; `setup` may add hooks (cancel flag, progress observer) to io.
     CommandOutcome run(const std::vector<std::string>& arguments,
@@ -61,7 +53,6 @@ protected:
                 "4",           "--out", file(exrName),    "--backend", "cpu"};
     }
 
-    fs::path folder_;
 };
 
 TEST_F(RenderCommandTest, WritesExrPngAndStatsAndPrintsTheSummary) {

@@ -27,17 +27,9 @@ namespace fs = std::filesystem;
 
 using Outcome = test::CommandOutcome;
 
-class RenderShardsTest : public ::testing::Test {
+class RenderShardsTest : public test::OutputFolderTest {
 protected:
-    void SetUp() override {
-        folder_ = fs::path(PG_BINARY_DIR) / "shard_test_output" /
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name();
-        fs::remove_all(folder_);
-        fs::create_directories(folder_);
-    }
-    void TearDown() override { fs::remove_all(folder_); }
-
-    std::string file(const std::string& name) const { return (folder_ / name).string(); }
+    RenderShardsTest() : OutputFolderTest("shard_test_output") {}
 
     Outcome run(const std::vector<std::string>& arguments) {
         return test::runRenderArguments(arguments);
@@ -97,7 +89,6 @@ protected:
         return "";
     }
 
-    fs::path folder_;
 };
 
 TEST_F(RenderShardsTest, UnguidedShardsOfUnequalSizeMergeIntoTheSingleRenderInAnyOrder) {

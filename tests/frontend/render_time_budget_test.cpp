@@ -160,17 +160,9 @@ TEST(RenderTimeBudgetCli, UsageDocumentsTheBudgets) {
         EXPECT_NE(usage.find(text), std::string::npos) << text;
 }
 
-class RenderTimeBudgetTest : public ::testing::Test {
+class RenderTimeBudgetTest : public test::OutputFolderTest {
 protected:
-    void SetUp() override {
-        folder_ = fs::path(PG_BINARY_DIR) / "frontend_test_output" /
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name();
-        fs::remove_all(folder_);
-        fs::create_directories(folder_);
-    }
-    void TearDown() override { fs::remove_all(folder_); }
-
-    std::string file(const std::string& name) const { return (folder_ / name).string(); }
+    RenderTimeBudgetTest() : OutputFolderTest("frontend_test_output") {}
 
     // The built-in Cornell box, tiny, guided, on the CPU path.
     std::vector<std::string> guided(const std::string& exr) const {
@@ -193,7 +185,6 @@ protected:
         return std::stod(stats.at(key).text);
     }
 
-    fs::path folder_;
 };
 
 TEST_F(RenderTimeBudgetTest, TrainingStopsWithTheIterationDuringWhichItsTimeRanOut) {
