@@ -95,6 +95,8 @@ std::string validateFieldConfig(const FieldConfig& config) {
     if (!(fit.subdivisionDecay >= 0.0f && fit.subdivisionDecay <= 1.0f))
         return "fit.subdivisionDecay " + std::to_string(fit.subdivisionDecay) +
                " outside [0, 1]";
+    if (!(fit.weightPrior >= 0.0f && fit.weightPrior <= 1.0f))
+        return "fit.weightPrior " + std::to_string(fit.weightPrior) + " outside [0, 1]";
     if (!std::isfinite(fit.splitSignificance) || fit.splitSignificance < 0.0f)
         return "fit.splitSignificance " + std::to_string(fit.splitSignificance) +
                " must be finite and >= 0";

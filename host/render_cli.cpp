@@ -129,7 +129,7 @@ const char* const kGuidingOptions[] = {
     "--guide-nee-aware", "--guide-burn-in",       "--guide-max-lobes", "--guide-split",
     "--guide-merge",     "--guide-tree-threshold", "--guide-scheme",   "--guide-parallax",
     "--guide-splatting", "--guide-overlap",       "--guide-train-time", "--guide-train-share",
-    "--guide-split-significance"};
+    "--guide-split-significance", "--guide-weight-prior"};
 
 bool isGuidingOption(const std::string& name) {
     for (const char* option : kGuidingOptions) {
@@ -173,6 +173,8 @@ void applyGuidingOption(const std::string& name, const std::string& value, Guidi
             parseNumber(name, value, 1e-6, 1e30, "a positive number");
     } else if (name == "--guide-split-significance") {
         out->field.fit.splitSignificance = parseNumber(name, value, 0.0, 1e3, "a number in 0..1000");
+    } else if (name == "--guide-weight-prior") {
+        out->field.fit.weightPrior = parseNumber(name, value, 0.0, 1.0, "a number in 0..1");
     } else if (name == "--guide-merge") {
         out->field.fit.mergeThreshold = parseNumber(name, value, 0.0, 1e30, "a number >= 0");
     } else if (name == "--guide-tree-threshold") {
@@ -475,6 +477,9 @@ std::string renderUsage(const std::string& programName) {
             "                             0: the paper's plain test, which splits on the noise\n"
             "                             of path-traced samples)\n"
             "  --guide-merge T            merge threshold t_merge (default 0.025)\n"
+            "  --guide-weight-prior P     MAP weight prior pi_prior of Eq. 37 (default 0.01):\n"
+            "                             every lobe keeps about P of the weight, whatever the\n"
+            "                             sample count (0: weights follow the data alone)\n"
             "  --guide-tree-threshold N   non-zero samples before a region splits (default 32768)\n"
             "  --guide-scheme S           incremental or exponential training (default\n"
             "                             incremental)\n"

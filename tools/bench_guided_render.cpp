@@ -86,6 +86,7 @@ std::vector<Configuration> configurations() {
          guided([](auto& g) { g.field.fit.splitSignificance = 0.0f; })},
         {"split significance 1",
          guided([](auto& g) { g.field.fit.splitSignificance = 1.0f; })},
+        {"weight prior 0.001", guided([](auto& g) { g.field.fit.weightPrior = 0.001f; })},
         {"merge 0.1", guided([](auto& g) { g.field.fit.mergeThreshold = 0.1f; })},
         {"tree 4k", guided([](auto& g) { g.field.splitSampleThreshold = 4096; })},
         {"tree 128k", guided([](auto& g) { g.field.splitSampleThreshold = 131072; })},

@@ -38,6 +38,16 @@ TEST(Field, RejectsInvalidConfigurationAndBounds) {
     config = FieldConfig{};
     config.splattingRelativeSize = std::numeric_limits<float>::quiet_NaN();
     EXPECT_THROW(Field(unitBox(), config), std::invalid_argument);
+    for (float weightPrior : {-0.01f, 1.5f, std::numeric_limits<float>::quiet_NaN()}) {
+        config = FieldConfig{};
+        config.fit.weightPrior = weightPrior;
+        EXPECT_THROW(Field(unitBox(), config), std::invalid_argument) << weightPrior;
+    }
+    for (float significance : {-1.0f, std::numeric_limits<float>::infinity()}) {
+        config = FieldConfig{};
+        config.fit.splitSignificance = significance;
+        EXPECT_THROW(Field(unitBox(), config), std::invalid_argument) << significance;
+    }
     PositionBounds bad = unitBox();
     bad.upper.x = std::numeric_limits<float>::infinity();
     EXPECT_THROW(Field(bad, FieldConfig{}), std::invalid_argument);
