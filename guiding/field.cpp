@@ -5,9 +5,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "guiding/fit_estep.h"
 #include "guiding/seed_hash.h"
 #include "guiding/spatial_splatting.h"
-#include "guiding/fit_estep.h"
 #include "guiding/thread_pool.h"
 
 namespace guiding {

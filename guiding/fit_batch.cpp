@@ -23,15 +23,6 @@ struct ChunkCensus {
     double weightSum = 0.0;
 };
 
-void runChunks(size_t count, const ChunkParallelFor& parallelFor,
-               const std::function<void(size_t)>& body) {
-    if (parallelFor) {
-        parallelFor(count, body);
-    } else {
-        for (size_t c = 0; c < count; ++c) body(c);
-    }
-}
-
 }  // namespace
 
 void prepareBatch(std::span<const TrainingSample> samples, glm::vec3 referencePoint,
@@ -46,7 +37,7 @@ void prepareBatch(std::span<const TrainingSample> samples, glm::vec3 referencePo
     auto chunkBegin = [](size_t c) { return c * kEStepChunkSize; };
     auto chunkEnd = [&](size_t c) { return std::min(samples.size(), (c + 1) * kEStepChunkSize); };
     // Pass 1: classify, and Eq. 17 Phi = (1/N) sum L/p over the valid samples, in double.
-    runChunks(chunkCount, parallelFor, [&](size_t c) {
+    runChunkItems(parallelFor, chunkCount, [&](size_t c) {
         ChunkCensus& census = chunks[c];
         census.nonZeroIndices.reserve(chunkEnd(c) - chunkBegin(c));
         census.radianceOverPdf.reserve(chunkEnd(c) - chunkBegin(c));
@@ -94,7 +85,7 @@ void prepareBatch(std::span<const TrainingSample> samples, glm::vec3 referencePo
     batch.weightTimesPdf.resize(nonZeroCount);
     batch.inverseDistance.resize(nonZeroCount);
     // Pass 2: weights and reprojected directions, each chunk from its prefix offset on.
-    runChunks(chunkCount, parallelFor, [&](size_t c) {
+    runChunkItems(parallelFor, chunkCount, [&](size_t c) {
         ChunkCensus& census = chunks[c];
         size_t slot = census.firstStored;
         for (size_t i = 0; i < census.nonZeroIndices.size(); ++i) {

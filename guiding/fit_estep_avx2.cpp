@@ -91,11 +91,8 @@ struct Avx2Ops {
 
 void expectationStepAvx2(const VMFMixture& mixture, const PreparedBatch& batch,
                          EStepResult& result) {
-    estep_detail::runChunked(mixture, batch, result, [](const VMFMixture& m, const PreparedBatch& b,
-                                                        size_t begin, size_t end,
-                                                        EStepResult& r) {
-        estep_detail::expectationStepVectorized<Avx2Ops>(m, b, begin, end, r);
-    });
+    estep_detail::runChunked(mixture, batch, result,
+                             estep_detail::expectationStepVectorized<Avx2Ops>);
 }
 
 }  // namespace guiding

@@ -96,11 +96,7 @@ void runChunked(const VMFMixture& mixture, const PreparedBatch& batch, EStepResu
         kernel(mixture, batch, c * kEStepChunkSize, std::min(size, (c + 1) * kEStepChunkSize),
                chunks[c]);
     };
-    if (batch.parallelFor) {
-        batch.parallelFor(chunkCount, runChunk);
-    } else {
-        for (size_t c = 0; c < chunkCount; ++c) runChunk(c);
-    }
+    runChunkItems(batch.parallelFor, chunkCount, runChunk);
     result = chunks[0];
     for (size_t c = 1; c < chunkCount; ++c) addChunkResult(chunks[c], result);
 }

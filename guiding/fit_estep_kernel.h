@@ -2,7 +2,8 @@
 // (SseOps: 4 lobes per register, Avx2Ops: 8), instantiated in fit_estep.cpp and
 // fit_estep_avx2.cpp. Ops provides: Vec, kWidth, load, store, set1, zero, add, sub, mul, max,
 // exp (accurate to < 2 ulp, 0 below kExpLowerLimit), div, min, frexp (x = m 2^e, m in
-// [0.5, 1), e as a float), lessMask, bitAnd, anyNotGreater(a, b) (some lane has !(a > b)), horizontalMax, horizontalSum.
+// [0.5, 1), e as a float), lessMask, bitAnd, anyNotGreater(a, b) (some lane has !(a > b)),
+// horizontalMax, horizontalSum.
 // Include only after every header it uses (the AVX2 translation unit includes it under a
 // target pragma).
 #pragma once

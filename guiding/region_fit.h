@@ -30,6 +30,16 @@ namespace guiding {
 using ChunkParallelFor =
     std::function<void(size_t count, const std::function<void(size_t item)>& body)>;
 
+// body(i) for every i in [0, count): through parallelFor when it is set, else in order.
+inline void runChunkItems(const ChunkParallelFor& parallelFor, size_t count,
+                          const std::function<void(size_t item)>& body) {
+    if (parallelFor) {
+        parallelFor(count, body);
+    } else {
+        for (size_t item = 0; item < count; ++item) body(item);
+    }
+}
+
 struct FitConfig {
     int initialLobes = 16;            // spherical Fibonacci initialisation (Sec. 5)
     int maxLobes = kMaxLobes;         // split never exceeds this
