@@ -75,10 +75,6 @@ std::string validateGuidingOptions(const GuidingOptions& options) {
                !(options.field.fit.splitThreshold > 0.0f)) {
         problem << "split threshold " << options.field.fit.splitThreshold
                 << " must be finite and > 0";
-    } else if (!std::isfinite(options.field.fit.splitSignificance) ||
-               options.field.fit.splitSignificance < 0.0f) {
-        problem << "split significance " << options.field.fit.splitSignificance
-                << " must be finite and >= 0";
     } else if (!std::isfinite(options.field.fit.mergeThreshold) ||
                options.field.fit.mergeThreshold < 0.0f) {
         problem << "merge threshold " << options.field.fit.mergeThreshold

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace pg {
@@ -28,30 +29,35 @@ int64_t parseInteger(const std::string& option, const std::string& text, int64_t
     return value;
 }
 
-double parsePositiveSeconds(const std::string& option, const std::string& text) {
+// All of `text` as a finite number; nothing for anything else (empty, trailing characters,
+// NaN, infinities, out of double's range).
+std::optional<double> parseFiniteNumber(const std::string& text) {
     double value = 0.0;
     const char* begin = text.data();
     const char* end = text.data() + text.size();
     auto [next, error] = std::from_chars(begin, end, value);
-    if (text.empty() || error != std::errc() || next != end || !std::isfinite(value) ||
-        value <= 0.0) {
+    if (text.empty() || error != std::errc() || next != end || !std::isfinite(value))
+        return std::nullopt;
+    return value;
+}
+
+double parsePositiveSeconds(const std::string& option, const std::string& text) {
+    const std::optional<double> value = parseFiniteNumber(text);
+    if (!value || *value <= 0.0) {
         throw CommandLineError(option + " expects a positive number of seconds, got " +
                                quoted(text));
     }
-    return value;
+    return *value;
 }
 
 // A share strictly between 0 and 1 (both phases of a total time budget get some of it).
 double parseOpenFraction(const std::string& option, const std::string& text) {
-    double value = 0.0;
-    const char* begin = text.data();
-    const char* end = text.data() + text.size();
-    auto [next, error] = std::from_chars(begin, end, value);
-    if (text.empty() || error != std::errc() || next != end || !(value > 0.0 && value < 1.0)) {
+    const std::optional<double> value = parseFiniteNumber(text);
+    if (!value || !(*value > 0.0 && *value < 1.0)) {
         throw CommandLineError(option + " expects a fraction strictly between 0 and 1 (e.g. "
                                "0.3), got " + quoted(text));
     }
-    return value;
+    return *value;
 }
 
 void parseResolution(const std::string& option, const std::string& text, int* width, int* height) {
@@ -112,15 +118,11 @@ void parseDefinition(const std::string& text, RenderCommandLine* out) {
 // Parses all of `text` as a finite number in [minimum, maximum]; throws naming `option`.
 float parseNumber(const std::string& option, const std::string& text, double minimum,
                   double maximum, const char* expectation) {
-    double value = 0.0;
-    const char* begin = text.data();
-    const char* end = text.data() + text.size();
-    auto [next, error] = std::from_chars(begin, end, value);
-    if (text.empty() || error != std::errc() || next != end || !std::isfinite(value) ||
-        value < minimum || value > maximum) {
+    const std::optional<double> value = parseFiniteNumber(text);
+    if (!value || *value < minimum || *value > maximum) {
         throw CommandLineError(option + " expects " + expectation + ", got " + quoted(text));
     }
-    return float(value);
+    return float(*value);
 }
 
 // The path-guiding options (guiding_options.h); all but --guiding need --guiding on.
