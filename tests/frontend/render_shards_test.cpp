@@ -80,13 +80,18 @@ protected:
         return mergeFilmShards(std::move(shards));
     }
 
-    static std::string mergeError(std::vector<NamedFilmShard> shards) {
+    // The message of the std::runtime_error `action` throws ("" when it throws none).
+    static std::string errorOf(const std::function<void()>& action) {
         try {
-            mergeFilmShards(std::move(shards));
+            action();
         } catch (const std::runtime_error& error) {
             return error.what();
         }
         return "";
+    }
+
+    static std::string mergeError(std::vector<NamedFilmShard> shards) {
+        return errorOf([&] { mergeFilmShards(std::move(shards)); });
     }
 
 };
@@ -205,12 +210,8 @@ TEST_F(RenderShardsTest, TheSceneFingerprintCoversIncludedFiles) {
     EXPECT_NE(sceneFingerprint(scene, {}), before);
     EXPECT_NE(sceneFingerprint(scene, {{"x", "1"}}), sceneFingerprint(scene, {}));
     fs::remove(file("part.xml"));
-    try {
-        sceneFingerprint(scene, {});
-        FAIL() << "fingerprinted a scene whose included file is gone";
-    } catch (const std::runtime_error& error) {
-        EXPECT_NE(std::string(error.what()).find("part.xml"), std::string::npos) << error.what();
-    }
+    const std::string error = errorOf([&] { sceneFingerprint(scene, {}); });
+    EXPECT_NE(error.find("part.xml"), std::string::npos) << error;
 }
 
 TEST_F(RenderShardsTest, MergeRefusesOverlapsGapsAndShardsOfOtherRenders) {
@@ -252,37 +253,23 @@ TEST_F(RenderShardsTest, MergeRefusesOverlapsGapsAndShardsOfOtherRenders) {
               0);
     EXPECT_NE(mergeError({shard("a.exr"), shard("e.exr")}).find("e.exr"), std::string::npos);
     // Different layers are named.
-    try {
-        mergeFilmShardFiles({file("a.exr"), file("e.exr")});
-        FAIL() << "merged shards with different layers";
-    } catch (const std::runtime_error& error) {
-        EXPECT_NE(std::string(error.what()).find("keep different layers: color vs "
-                                                 "color,squares,albedo,normal"),
-                  std::string::npos)
-            << error.what();
-    }
+    const std::string layersError =
+        errorOf([&] { mergeFilmShardFiles({file("a.exr"), file("e.exr")}); });
+    EXPECT_NE(layersError.find("keep different layers: color vs color,squares,albedo,normal"),
+              std::string::npos)
+        << layersError;
     // A sum whose window lies outside its grid is a corrupt file, named.
     FilmShard corrupt = readFilmShard(file("a.exr"));
     corrupt.sums.color[5].base = 100;
     writeFilmShard(file("corrupt.exr"), corrupt);
-    try {
-        readFilmShard(file("corrupt.exr"));
-        FAIL() << "read a corrupt shard";
-    } catch (const std::runtime_error& error) {
-        EXPECT_NE(std::string(error.what()).find("corrupt.exr: pgsum.color of pixel 1 has window "
-                                                 "base 100"),
-                  std::string::npos)
-            << error.what();
-    }
+    const std::string corruptError = errorOf([&] { readFilmShard(file("corrupt.exr")); });
+    EXPECT_NE(corruptError.find("corrupt.exr: pgsum.color of pixel 1 has window base 100"),
+              std::string::npos)
+        << corruptError;
     // A plain render's EXR is not a shard.
     ASSERT_EQ(run(plus(base("plain.exr"), {"--spp", "1"})).status, 0);
-    try {
-        readFilmShard(file("plain.exr"));
-        FAIL() << "read a plain render as a shard";
-    } catch (const std::runtime_error& error) {
-        EXPECT_NE(std::string(error.what()).find("not a shard"), std::string::npos)
-            << error.what();
-    }
+    const std::string plainError = errorOf([&] { readFilmShard(file("plain.exr")); });
+    EXPECT_NE(plainError.find("not a shard"), std::string::npos) << plainError;
 }
 
 TEST_F(RenderShardsTest, CommandLineRefusesContradictions) {

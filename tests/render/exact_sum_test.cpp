@@ -166,19 +166,24 @@ TEST(ExactSum, NegativeValuesCancelExactly) {
     EXPECT_EQ(exactMean(sumOf({-0.0f, 0.0f}), 2), 0.0f);
 }
 
-TEST(ExactSum, VarianceOfMean) {
-    // All equal: exactly 0, even when the sum of squares does not fit a double exactly.
-    const std::vector<float> constant(1000, 0.1f);
-    EXPECT_EQ(exactVarianceOfMean(sumOf(constant), squaresOf(constant), constant.size()), 0.0f);
-    // Against the two-pass formula in long double.
-    const std::vector<float> values = mixedSamples(777, 29);
+// The variance of the mean, M2 / ((n - 1) n), by the two-pass formula in long double.
+double twoPassVarianceOfMean(const std::vector<float>& values) {
     long double mean = 0.0L;
     for (float v : values) mean += (long double)v;
     mean /= (long double)values.size();
     long double m2 = 0.0L;
     for (float v : values) m2 += ((long double)v - mean) * ((long double)v - mean);
     const long double n = (long double)values.size();
-    const double expected = double(m2 / ((n - 1.0L) * n));
+    return double(m2 / ((n - 1.0L) * n));
+}
+
+TEST(ExactSum, VarianceOfMean) {
+    // All equal: exactly 0, even when the sum of squares does not fit a double exactly.
+    const std::vector<float> constant(1000, 0.1f);
+    EXPECT_EQ(exactVarianceOfMean(sumOf(constant), squaresOf(constant), constant.size()), 0.0f);
+    // Against the two-pass formula in long double.
+    const std::vector<float> values = mixedSamples(777, 29);
+    const double expected = twoPassVarianceOfMean(values);
     EXPECT_NEAR(exactVarianceOfMean(sumOf(values), squaresOf(values), values.size()), expected,
                 1e-6 * expected);
     EXPECT_EQ(exactVarianceOfMean(sumOf({2.0f}), squaresOf({2.0f}), 1), 0.0f);
@@ -189,13 +194,7 @@ TEST(ExactSum, VarianceOfMean) {
         std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
         std::vector<float> near(1000);
         for (float& v : near) v = 0.7f * (1.0f + spread * unit(random));
-        long double m = 0.0L;
-        for (float v : near) m += (long double)v;
-        m /= (long double)near.size();
-        long double d2 = 0.0L;
-        for (float v : near) d2 += ((long double)v - m) * ((long double)v - m);
-        const long double count = (long double)near.size();
-        const double reference = double(d2 / ((count - 1.0L) * count));
+        const double reference = twoPassVarianceOfMean(near);
         EXPECT_NEAR(exactVarianceOfMean(sumOf(near), squaresOf(near), near.size()), reference,
                     1e-5 * reference)
             << "spread " << spread;

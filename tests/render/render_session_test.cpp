@@ -319,6 +319,16 @@ TEST(RenderSession, OverlapIsIgnoredByBackendsWithoutAsynchronousFrames) {
 
 // --- Time budgets (render --guide-train-time, --total-time) ---
 
+// Guided options for the scripted backends: the spp budget `trainingSpp`
+// (kUnboundedTrainingPasses: none) in iterations of `iterationSpp` passes.
+RenderOptions guidedOptions(int trainingSpp, int iterationSpp) {
+    RenderOptions options;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = trainingSpp;
+    options.guiding.samplesPerIteration = iterationSpp;
+    return options;
+}
+
 // The training progress reports of one run: passes done and training seconds at each frame.
 struct TrainingTrace {
     std::vector<int> passes;
@@ -330,11 +340,8 @@ TEST(RenderSession, TrainingTimeBudgetEndsWithTheIterationDuringWhichItRanOut) {
     ScriptedBackend backend;
     backend.secondsPerFrame = 0.01;  // 2 frames per iteration: >= 0.02 s each
     const Scene scene = scriptedScene(backend);
-    RenderOptions options;
+    RenderOptions options = guidedOptions(kUnboundedTrainingPasses, 4);
     options.samplesPerPixel = 2;
-    options.guiding.enabled = true;
-    options.guiding.trainingSamplesPerPixel = kUnboundedTrainingPasses;
-    options.guiding.samplesPerIteration = 4;
     options.guiding.trainingTimeSeconds = 0.05;
     TrainingTrace trace;
     options.onProgress = [&](const RenderProgress& progress) {
@@ -384,11 +391,8 @@ TEST(RenderSession, TrainingTimeBudgetEndsWithTheIterationDuringWhichItRanOut) {
 TEST(RenderSession, AnSppBudgetReachedFirstEndsATimedTraining) {
     ScriptedBackend backend;
     const Scene scene = scriptedScene(backend);
-    RenderOptions options;
+    RenderOptions options = guidedOptions(6, 4);  // iterations of 4 and 2
     options.samplesPerPixel = 1;
-    options.guiding.enabled = true;
-    options.guiding.trainingSamplesPerPixel = 6;  // iterations of 4 and 2
-    options.guiding.samplesPerIteration = 4;
     options.guiding.trainingTimeSeconds = 100.0;
     int lastTotal = -1;
     double lastLimit = -1.0;
@@ -411,11 +415,8 @@ TEST(RenderSession, OverlappedTrainingBeginsNoFrameAfterTheTimeBudgetRanOut) {
     backend.trainingFrameLimit = 4;
     backend.secondsPerFrame = 0.02;
     const Scene scene = scriptedScene(backend);
-    RenderOptions options;
+    RenderOptions options = guidedOptions(kUnboundedTrainingPasses, 4);
     options.samplesPerPixel = 1;
-    options.guiding.enabled = true;
-    options.guiding.trainingSamplesPerPixel = kUnboundedTrainingPasses;
-    options.guiding.samplesPerIteration = 4;
     options.guiding.trainingTimeSeconds = 0.03;
     options.guiding.overlapTraining = true;
     const RenderResult result =
@@ -444,11 +445,8 @@ TEST(RenderSession, ATotalTimeBudgetGivesTrainingItsShareAndTheRenderTheRest) {
     ScriptedBackend backend;
     backend.secondsPerFrame = 0.01;
     const Scene scene = scriptedScene(backend);
-    RenderOptions options;
+    RenderOptions options = guidedOptions(kUnboundedTrainingPasses, 2);
     options.totalTimeSeconds = 0.2;  // no spp given: the render runs until the total is up
-    options.guiding.enabled = true;
-    options.guiding.trainingSamplesPerPixel = kUnboundedTrainingPasses;
-    options.guiding.samplesPerIteration = 2;
     options.guiding.trainingShareOfTotalTime = 0.25;
     std::vector<double> renderSeconds;
     double renderLimit = 0.0;
