@@ -105,13 +105,25 @@ std::string validateFieldConfig(const FieldConfig& config) {
 
 // ---------------------------------------------------------------------------------------------
 void GuidingDistribution::applyCosineProduct(const glm::vec3& normal) {
-    mixture_ = kernels_ == MixtureKernels::Simd ? productWithCosine(mixture_, normal)
-                                                : productWithCosineScalar(mixture_, normal);
+    if (kernels_ == MixtureKernels::ScalarReference) {
+        mixture_ = productWithCosineScalar(mixture_, normal);
+        return;
+    }
+    ensureNormalizations();
+    productWithCosineInto(mixture_, normalizations_, normal, mixture_, normalizations_);
 }
 
 void GuidingDistribution::applyBsdfProduct(const BsdfApproximation& bsdf) {
-    mixture_ = kernels_ == MixtureKernels::Simd ? productWithBsdfApproximation(mixture_, bsdf)
-                                                : productWithBsdfApproximationScalar(mixture_, bsdf);
+    if (kernels_ == MixtureKernels::ScalarReference) {
+        mixture_ = productWithBsdfApproximationScalar(mixture_, bsdf);
+        return;
+    }
+    ensureNormalizations();
+    // Each lobe gives two product lobes: not formed in place.
+    const VMFMixture factor = mixture_;
+    const LobeNormalizations factorNormalizations = normalizations_;
+    productWithBsdfApproximationInto(factor, factorNormalizations, bsdf, mixture_,
+                                     normalizations_);
 }
 
 glm::vec3 GuidingDistribution::sample(const glm::vec3& u) const {
@@ -119,8 +131,15 @@ glm::vec3 GuidingDistribution::sample(const glm::vec3& u) const {
 }
 
 float GuidingDistribution::pdf(const glm::vec3& direction) const {
-    return kernels_ == MixtureKernels::Simd ? mixturePdf(mixture_, direction)
-                                            : mixturePdfScalar(mixture_, direction);
+    if (kernels_ == MixtureKernels::ScalarReference) return mixturePdfScalar(mixture_, direction);
+    ensureNormalizations();
+    return mixturePdf(mixture_, normalizations_, direction);
+}
+
+void GuidingDistribution::ensureNormalizations() const {
+    if (hasNormalizations_) return;
+    mixtureNormalizations(mixture_, normalizations_);
+    hasNormalizations_ = true;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -134,6 +153,7 @@ Field::Field(const PositionBounds& sceneBounds, const FieldConfig& config)
     root.cell = sceneBounds;
     regions_.push_back(std::move(root));
     leafNodeOfRegion_.push_back(0);
+    refreshRegionNormalizations();
     nextRefitSampleCount_ = 0;
     pool_ = std::make_unique<ThreadPool>(config.threads);
 }
@@ -186,6 +206,7 @@ FieldUpdateReport Field::update() {
         report.keptSamples = kept_.size();
     }
 
+    refreshRegionNormalizations();
     report.regionCount = regions_.size();
     uint64_t lobeSum = 0;
     for (const FieldRegion& region : regions_) {
@@ -368,13 +389,19 @@ bool Field::findDistribution(const glm::vec3& position, GuidingDistribution& dis
     const RegionFitState& fit = regions_[regionIndex].fit;
     if (!fit.valid) return false;
     // Eq. 31-32: lobes fitted at the reference point, warped to the query point.
-    if (config_.fit.parallax) {
-        distribution.mixture_ = kernels == MixtureKernels::Simd
-                                    ? warpMixture(fit.mixture, fit.referencePoint, position)
-                                    : warpMixtureScalar(fit.mixture, fit.referencePoint, position);
-    } else {
+    if (!config_.fit.parallax) {
         distribution.mixture_ = fit.mixture;
+    } else if (kernels == MixtureKernels::Simd) {
+        warpMixtureInto(fit.mixture, fit.referencePoint, position, distribution.mixture_);
+    } else {
+        distribution.mixture_ = warpMixtureScalar(fit.mixture, fit.referencePoint, position);
     }
+    // The warp leaves every kappa as it is: the region's C(kappa_k), where they were computed
+    // with the kernels now active.
+    distribution.hasNormalizations_ =
+        kernels == MixtureKernels::Simd && normalizationsLevel_ == activeSimdLevel();
+    if (distribution.hasNormalizations_)
+        distribution.normalizations_ = regionNormalizations_[regionIndex];
     distribution.regionIndex_ = regionIndex;
     distribution.kernels_ = kernels;
     return true;
@@ -389,6 +416,7 @@ float Field::pdf(const glm::vec3& position, const glm::vec3& direction) const {
 size_t Field::fieldMemoryBytes() const {
     return sizeof(Field) + tree_.nodes().capacity() * sizeof(KdNode) +
            regions_.capacity() * sizeof(FieldRegion) +
+           regionNormalizations_.capacity() * sizeof(LobeNormalizations) +
            leafNodeOfRegion_.capacity() * sizeof(uint32_t);
 }
 
@@ -425,7 +453,15 @@ Field Field::fromParts(const PositionBounds& sceneBounds, const FieldConfig& con
     field.queued_ = std::move(state.queuedSamples);
     field.pendingRejected_ = state.pendingRejected;
     field.totalRejected_ = state.totalRejected;
+    field.refreshRegionNormalizations();
     return field;
+}
+
+void Field::refreshRegionNormalizations() {
+    regionNormalizations_.resize(regions_.size());
+    for (size_t region = 0; region < regions_.size(); ++region)
+        mixtureNormalizations(regions_[region].fit.mixture, regionNormalizations_[region]);
+    normalizationsLevel_ = activeSimdLevel();
 }
 
 }  // namespace guiding

@@ -33,6 +33,7 @@
 #include "guiding/training_sample.h"
 #include "guiding/vmm.h"
 #include "guiding/vmm_math.h"
+#include "guiding/vmm_simd_level.h"
 
 namespace guiding {
 
@@ -100,7 +101,8 @@ enum class MixtureKernels { Simd, ScalarReference };
 
 // The guiding distribution at one point: the region's mixture warped to the point (Eq. 31-32),
 // optionally multiplied by a clamped cosine or a BSDF approximation (Eq. 4 right, Eq. 5).
-// A small value object (one VMFMixture), cheap to keep per path vertex.
+// A small value object (one VMFMixture and its lobes' normalisations), cheap to keep per path
+// vertex.
 class GuidingDistribution {
 public:
     // The current mixture (normalised weights, lobes at the query point).
@@ -121,7 +123,12 @@ public:
 
 private:
     friend class Field;
+    void ensureNormalizations() const;
     VMFMixture mixture_{};
+    // C(kappa_k) of mixture_'s lanes for the products and pdf() (SIMD kernels only): the
+    // region's (findDistribution), then the product's.
+    mutable LobeNormalizations normalizations_;
+    mutable bool hasNormalizations_ = false;
     uint32_t regionIndex_ = 0;
     MixtureKernels kernels_ = MixtureKernels::Simd;
 };
@@ -181,6 +188,7 @@ public:
                            PersistentState state);
 
 private:
+    void refreshRegionNormalizations();
     void accumulateAndSubdivide(std::span<const TrainingSample> samples,
                                 std::vector<uint32_t>& regionOfSample, FieldUpdateReport& report);
     void subdivideRecursively(uint32_t region, std::vector<uint32_t>& sampleIndices,
@@ -195,6 +203,10 @@ private:
     KdTree tree_;
     std::vector<FieldRegion> regions_;
     std::vector<uint32_t> leafNodeOfRegion_;  // kd-tree leaf node of every region
+    // C(kappa_k) of every region's mixture (findDistribution hands them on: the warp keeps
+    // kappa), computed after each update with the SIMD level recorded here.
+    std::vector<LobeNormalizations> regionNormalizations_;
+    SimdLevel normalizationsLevel_ = SimdLevel::Scalar;
     uint32_t iteration_ = 0;
     std::vector<TrainingSample> queued_;
     std::vector<TrainingSample> kept_;  // exponential scheme

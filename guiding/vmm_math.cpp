@@ -11,6 +11,13 @@
 
 namespace guiding {
 
+// Defined below, with the products (the dispatch table names them).
+template <int Width>
+void productWithCosineSimdInto(const VMFMixture&, const float*, glm::vec3, VMFMixture&, float*);
+template <int Width>
+void productWithBsdfApproximationSimdInto(const VMFMixture&, const float*,
+                                          const BsdfApproximation&, VMFMixture&, float*);
+
 namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
@@ -67,35 +74,83 @@ bool buildNormalizedMixture(ProductLobes& lobes, VMFMixture& out) {
 
 using LobePdfsFunction = float (*)(const VMFMixture&, glm::vec3, float*);
 using PdfFunction = float (*)(const VMFMixture&, glm::vec3);
+using PdfWithNormalizationsFunction = float (*)(const VMFMixture&, const float*, glm::vec3);
+using NormalizationsFunction = void (*)(const VMFMixture&, float*);
 using WarpFunction = void (*)(const VMFMixture&, glm::vec3, glm::vec3, VMFMixture&);
-using CosineProductFunction = VMFMixture (*)(const VMFMixture&, glm::vec3);
-using BsdfProductFunction = VMFMixture (*)(const VMFMixture&, const BsdfApproximation&);
+using CosineProductFunction = void (*)(const VMFMixture&, const float*, glm::vec3, VMFMixture&,
+                                       float*);
+using BsdfProductFunction = void (*)(const VMFMixture&, const float*, const BsdfApproximation&,
+                                     VMFMixture&, float*);
 
 struct SimdDispatch {
     LobePdfsFunction lobePdfs;
     PdfFunction pdf;
+    PdfWithNormalizationsFunction pdfWithNormalizations;
+    NormalizationsFunction normalizations;
     WarpFunction warp;
     CosineProductFunction cosineProduct;
     BsdfProductFunction bsdfProduct;
 };
 
-// warpMixtureScalar in the form of the SIMD warp kernels.
+// The scalar references in the forms of the SIMD dispatch. At the scalar level the cached
+// normalisations are not used: the pdf is mixturePdfScalar's, so it equals mixturePdf there too.
 void warpMixtureScalarInto(const VMFMixture& mixture, glm::vec3 referencePoint,
                            glm::vec3 queryPoint, VMFMixture& warped) {
     warped = warpMixtureScalar(mixture, referencePoint, queryPoint);
 }
 
+void mixtureNormalizationsScalar(const VMFMixture& mixture, float* normalization) {
+    const int count = clampedLobeCount(mixture);
+    for (int lane = 0; lane < kMaxLobes; ++lane) {
+        normalization[lane] =
+            lane < count ? vmfNormalization(mixture.kappa[lane] > 0.0f
+                                                ? std::min(mixture.kappa[lane], kMaxKappa)
+                                                : 0.0f)
+                         : 0.0f;
+    }
+}
+
+float mixturePdfWithNormalizationsScalar(const VMFMixture& mixture, const float*,
+                                         glm::vec3 direction) {
+    return mixturePdfScalar(mixture, direction);
+}
+
+void productWithCosineScalarInto(const VMFMixture& mixture, const float*, glm::vec3 normal,
+                                 VMFMixture& product, float* normalization) {
+    product = productWithCosineScalar(mixture, normal);
+    if (normalization != nullptr) mixtureNormalizationsScalar(product, normalization);
+}
+
+void productWithBsdfApproximationScalarInto(const VMFMixture& mixture, const float*,
+                                            const BsdfApproximation& bsdf, VMFMixture& product,
+                                            float* normalization) {
+    product = productWithBsdfApproximationScalar(mixture, bsdf);
+    if (normalization != nullptr) mixtureNormalizationsScalar(product, normalization);
+}
+
 // The kernels of the active SIMD level (vmm_simd_level.h); Scalar is the *Scalar references.
 // Avx2 is only ever active on a CPU with AVX2 and FMA (setSimdLevel refuses it otherwise).
+template <int Width>
+SimdDispatch simdDispatchOfWidth() {
+    return SimdDispatch{&mixtureLobePdfsSimd<Width>,
+                        &mixturePdfSimd<Width>,
+                        &mixturePdfWithNormalizationsSimd<Width>,
+                        &mixtureNormalizationsSimd<Width>,
+                        &warpMixtureSimd<Width>,
+                        &productWithCosineSimdInto<Width>,
+                        &productWithBsdfApproximationSimdInto<Width>};
+}
+
 const SimdDispatch& simdDispatch() {
-    static const SimdDispatch scalar{&mixtureLobePdfsScalar, &mixturePdfScalar,
-                                     &warpMixtureScalarInto, &productWithCosineScalar,
-                                     &productWithBsdfApproximationScalar};
-    static const SimdDispatch sse{&mixtureLobePdfsSimd<4>, &mixturePdfSimd<4>, &warpMixtureSimd<4>,
-                                  &productWithCosineSimd<4>, &productWithBsdfApproximationSimd<4>};
-    static const SimdDispatch avx2{&mixtureLobePdfsSimd<8>, &mixturePdfSimd<8>,
-                                   &warpMixtureSimd<8>, &productWithCosineSimd<8>,
-                                   &productWithBsdfApproximationSimd<8>};
+    static const SimdDispatch scalar{&mixtureLobePdfsScalar,
+                                     &mixturePdfScalar,
+                                     &mixturePdfWithNormalizationsScalar,
+                                     &mixtureNormalizationsScalar,
+                                     &warpMixtureScalarInto,
+                                     &productWithCosineScalarInto,
+                                     &productWithBsdfApproximationScalarInto};
+    static const SimdDispatch sse = simdDispatchOfWidth<4>();
+    static const SimdDispatch avx2 = simdDispatchOfWidth<8>();
     switch (activeSimdLevel()) {
         case SimdLevel::Scalar: return scalar;
         case SimdLevel::Avx2: return avx2;
@@ -278,14 +333,17 @@ VMFMixture warpMixtureScalar(const VMFMixture& mixture, glm::vec3 referencePoint
                              glm::vec3 queryPoint) {
     // Same operations, in the same order, as warpMixtureKernel (vmm_simd_kernels.h).
     const WarpOffset offset = makeWarpOffset(referencePoint, queryPoint);
-    VMFMixture warped = mixture;
-    for (int lane = 0; lane < kMaxLobes; ++lane) {
+    VMFMixture warped;  // every lane padding
+    warped.lobeCount = clampedLobeCount(mixture);
+    for (int lane = 0; lane < warped.lobeCount; ++lane) {
+        warped.weight[lane] = mixture.weight[lane];
+        warped.kappa[lane] = mixture.kappa[lane];
+        warped.meanX[lane] = mixture.meanX[lane];
+        warped.meanY[lane] = mixture.meanY[lane];
+        warped.meanZ[lane] = mixture.meanZ[lane];
         const float distance = mixture.distance[lane];
         const bool valid = distance < kInfinity && distance > 1e-30f;
-        if (!valid) {
-            warped.distance[lane] = kInfinity;
-            continue;
-        }
+        if (!valid) continue;  // keeps mu_k, distance +inf
         // Eq. 32: o_k - x = (p - x) + mu_k d_k, scaled by s = 1 / max(d_k, |p - x|_inf).
         const float scale = 1.0f / std::max(distance, offset.maxAbs);
         const float scaledDistance = distance * scale;
@@ -312,6 +370,11 @@ VMFMixture warpMixture(const VMFMixture& mixture, glm::vec3 referencePoint,
     VMFMixture warped;
     simdDispatch().warp(mixture, referencePoint, queryPoint, warped);
     return warped;
+}
+
+void warpMixtureInto(const VMFMixture& mixture, glm::vec3 referencePoint, glm::vec3 queryPoint,
+                     VMFMixture& warped) {
+    simdDispatch().warp(mixture, referencePoint, queryPoint, warped);
 }
 
 // ---- Products ------------------------------------------------------------------------------------
@@ -352,53 +415,79 @@ VMFMixture productWithBsdfApproximationScalar(const VMFMixture& mixture,
     return result;
 }
 
+// inputNormalization: null, or C(kappa) of `mixture`'s lanes; normalization: null, or receives
+// those of the product (as below). One factor: product and normalization may alias the inputs.
 template <int Width>
-VMFMixture productWithCosineSimd(const VMFMixture& mixture, glm::vec3 normal) {
+void productWithCosineSimdInto(const VMFMixture& mixture, const float* inputNormalization,
+                               glm::vec3 normal, VMFMixture& product, float* normalization) {
     const VMFLobe lobe = cosineLobe(normal);
     const ProductFactor factor = makeProductFactor(lobe);
-    VMFMixture result;
-    if (!normalizedProductSimd<Width>(mixture, &factor, 1, result)) {
+    if (!normalizedProductSimd<Width>(mixture, &factor, 1, product, inputNormalization,
+                                      normalization)) {
         const VMFLobe only[1] = {lobe};
-        makeMixture(only, result);
+        product = VMFMixture();
+        makeMixture(only, product);
+        if (normalization != nullptr) mixtureNormalizationsSimd<Width>(product, normalization);
     }
-    return result;
 }
 
 template <int Width>
-VMFMixture productWithBsdfApproximationSimd(const VMFMixture& mixture,
-                                            const BsdfApproximation& bsdf) {
+VMFMixture productWithCosineSimd(const VMFMixture& mixture, glm::vec3 normal) {
+    VMFMixture result;
+    productWithCosineSimdInto<Width>(mixture, nullptr, normal, result, nullptr);
+    return result;
+}
+
+// The product of productWithBsdfApproximationSimd into `product`; nothing may alias.
+template <int Width>
+void productWithBsdfApproximationSimdInto(const VMFMixture& mixture,
+                                          const float* inputNormalization,
+                                          const BsdfApproximation& bsdf, VMFMixture& product,
+                                          float* normalization) {
     const BsdfLobes bsdfLobes = activeBsdfLobes(bsdf);
-    if (bsdfLobes.count == 0) return normalizedCopy(mixture);
     std::array<ProductFactor, 2> factors;
     for (int index = 0; index < bsdfLobes.count; ++index) {
         factors[index] = makeProductFactor(bsdfLobes.lobes[index]);
     }
     const int count = clampedLobeCount(mixture);
-    VMFMixture result;
-    if (count * bsdfLobes.count <= kMaxLobes) {
+    if (bsdfLobes.count == 0) {
+        product = normalizedCopy(mixture);
+    } else if (count * bsdfLobes.count <= kMaxLobes) {
         // All K * M product lobes fit: computed, interleaved and normalised in SIMD.
-        if (!normalizedProductSimd<Width>(mixture, factors.data(), bsdfLobes.count, result)) {
-            return mixtureOfLobes(bsdfLobes.active());
+        if (normalizedProductSimd<Width>(mixture, factors.data(), bsdfLobes.count, product,
+                                         inputNormalization, normalization)) {
+            return;
         }
-        return result;
-    }
-    // More than kMaxLobes: SIMD products, then the scalar keep-heaviest + merge (A.3), with
-    // the lobes in the order of the scalar reference (mixture lobe k, BSDF lobe m).
-    std::array<ProductLanes, 2> lanes;
-    for (int index = 0; index < bsdfLobes.count; ++index) {
-        productLanesSimd<Width>(mixture, factors[index], lanes[index]);
-    }
-    ProductLobes products;
-    for (int lane = 0; lane < count; ++lane) {
+        product = mixtureOfLobes(bsdfLobes.active());
+    } else {
+        // More than kMaxLobes: SIMD products, then the scalar keep-heaviest + merge (A.3), with
+        // the lobes in the order of the scalar reference (mixture lobe k, BSDF lobe m).
+        std::array<ProductLanes, 2> lanes;
         for (int index = 0; index < bsdfLobes.count; ++index) {
-            const ProductLanes& factorLanes = lanes[index];
-            const VMFLobe lobe{glm::vec3(factorLanes.meanX[lane], factorLanes.meanY[lane],
-                                         factorLanes.meanZ[lane]),
-                               factorLanes.kappa[lane], factorLanes.weight[lane]};
-            products.add(lobe, mixture.distance[lane]);
+            productLanesSimd<Width>(mixture, factors[index], lanes[index]);
+        }
+        ProductLobes products;
+        for (int lane = 0; lane < count; ++lane) {
+            for (int index = 0; index < bsdfLobes.count; ++index) {
+                const ProductLanes& factorLanes = lanes[index];
+                const VMFLobe lobe{glm::vec3(factorLanes.meanX[lane], factorLanes.meanY[lane],
+                                             factorLanes.meanZ[lane]),
+                                   factorLanes.kappa[lane], factorLanes.weight[lane]};
+                products.add(lobe, mixture.distance[lane]);
+            }
+        }
+        if (!buildNormalizedMixture(products, product)) {
+            product = mixtureOfLobes(bsdfLobes.active());
         }
     }
-    if (!buildNormalizedMixture(products, result)) return mixtureOfLobes(bsdfLobes.active());
+    if (normalization != nullptr) mixtureNormalizationsSimd<Width>(product, normalization);
+}
+
+template <int Width>
+VMFMixture productWithBsdfApproximationSimd(const VMFMixture& mixture,
+                                            const BsdfApproximation& bsdf) {
+    VMFMixture result;
+    productWithBsdfApproximationSimdInto<Width>(mixture, nullptr, bsdf, result, nullptr);
     return result;
 }
 
@@ -410,12 +499,41 @@ template VMFMixture productWithBsdfApproximationSimd<8>(const VMFMixture&,
                                                         const BsdfApproximation&);
 
 VMFMixture productWithCosine(const VMFMixture& mixture, glm::vec3 normal) {
-    return simdDispatch().cosineProduct(mixture, normal);
+    VMFMixture result;
+    simdDispatch().cosineProduct(mixture, nullptr, normal, result, nullptr);
+    return result;
 }
 
 VMFMixture productWithBsdfApproximation(const VMFMixture& mixture,
                                         const BsdfApproximation& bsdf) {
-    return simdDispatch().bsdfProduct(mixture, bsdf);
+    VMFMixture result;
+    simdDispatch().bsdfProduct(mixture, nullptr, bsdf, result, nullptr);
+    return result;
+}
+
+void productWithCosineInto(const VMFMixture& mixture, const LobeNormalizations& normalizations,
+                           glm::vec3 normal, VMFMixture& product,
+                           LobeNormalizations& productNormalizations) {
+    simdDispatch().cosineProduct(mixture, normalizations.value, normal, product,
+                                 productNormalizations.value);
+}
+
+void productWithBsdfApproximationInto(const VMFMixture& mixture,
+                                      const LobeNormalizations& normalizations,
+                                      const BsdfApproximation& bsdf, VMFMixture& product,
+                                      LobeNormalizations& productNormalizations) {
+    simdDispatch().bsdfProduct(mixture, normalizations.value, bsdf, product,
+                               productNormalizations.value);
+}
+
+void mixtureNormalizations(const VMFMixture& mixture, LobeNormalizations& normalizations) {
+    simdDispatch().normalizations(mixture, normalizations.value);
+}
+
+float mixturePdf(const VMFMixture& mixture, const LobeNormalizations& normalizations,
+                 glm::vec3 direction) {
+    if (clampedLobeCount(mixture) == 0) return kInvFourPi;
+    return simdDispatch().pdfWithNormalizations(mixture, normalizations.value, direction);
 }
 
 }  // namespace guiding

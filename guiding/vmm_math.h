@@ -60,6 +60,21 @@ float mixtureLobePdfs(const VMFMixture& mixture, glm::vec3 direction,
 float mixtureLobePdfsScalar(const VMFMixture& mixture, glm::vec3 direction,
                             float* weightedLobePdf);                    // reference
 
+// The Eq. 6 normalisation C(kappa_k) of every lane of one mixture (0 on padding lanes), kept
+// next to a mixture that is evaluated more than once (a guided vertex evaluates its
+// distribution for the light sample and the sampled direction): each evaluation then costs one
+// exp per lane instead of two and a division.
+struct alignas(64) LobeNormalizations {
+    float value[kMaxLobes];
+};
+// C(kappa_k) for every lane of `mixture`, as the dispatched mixturePdf computes them.
+void mixtureNormalizations(const VMFMixture& mixture, LobeNormalizations& normalizations);
+// mixturePdf(mixture, direction), bit for bit, given the normalisations that
+// mixtureNormalizations or the *Into products below wrote for this mixture at the same SIMD
+// level (at the scalar level they are not read: the result is mixturePdfScalar's).
+float mixturePdf(const VMFMixture& mixture, const LobeNormalizations& normalizations,
+                 glm::vec3 direction);
+
 // Index of the lobe selected by uLobe in [0, 1) from the weight CDF (weights need not be
 // normalised; zero-weight lobes are never chosen unless all weights are 0, then lobe 0).
 int selectLobe(const VMFMixture& mixture, float uLobe);
@@ -85,6 +100,9 @@ VMFMixture warpMixture(const VMFMixture& mixture, glm::vec3 referencePoint,
                        glm::vec3 queryPoint);                           // SIMD (dispatch)
 VMFMixture warpMixtureScalar(const VMFMixture& mixture, glm::vec3 referencePoint,
                              glm::vec3 queryPoint);                     // reference
+// warpMixture written into `warped` (not aliasing `mixture`), without a temporary.
+void warpMixtureInto(const VMFMixture& mixture, glm::vec3 referencePoint, glm::vec3 queryPoint,
+                     VMFMixture& warped);                               // SIMD (dispatch)
 
 // ---- Products for cosine and BSDF guiding (Eq. 4 right, Eq. 5, Sec. 5) ----------------------
 
@@ -109,6 +127,13 @@ constexpr float kClampedCosineAmplitude = kPi;
 //   bit (only the SIMD exp and Eq. 6 normalisation differ, by ~1e-6).
 VMFMixture productWithCosine(const VMFMixture& mixture, glm::vec3 normal);        // SIMD (dispatch)
 VMFMixture productWithCosineScalar(const VMFMixture& mixture, glm::vec3 normal);  // reference
+// productWithCosine written into `product`, given the normalisations of `mixture`'s lanes (as
+// mixtureNormalizations writes them: not recomputed) and writing those of the result's lanes
+// (for mixturePdf with LobeNormalizations). product and productNormalizations may be the
+// inputs themselves (the product is formed lane by lane).
+void productWithCosineInto(const VMFMixture& mixture, const LobeNormalizations& normalizations,
+                           glm::vec3 normal, VMFMixture& product,
+                           LobeNormalizations& productNormalizations);  // SIMD (dispatch)
 
 // Rough BSDF-times-cosine approximation of Sec. 5 (one lobe for the diffuse part, one for the
 // glossy part), as a function of the incident direction w:
@@ -137,5 +162,11 @@ VMFMixture productWithBsdfApproximation(const VMFMixture& mixture,
                                         const BsdfApproximation& bsdf);        // SIMD (dispatch)
 VMFMixture productWithBsdfApproximationScalar(const VMFMixture& mixture,
                                               const BsdfApproximation& bsdf);  // reference
+// productWithBsdfApproximation in the form of productWithCosineInto; here the outputs must not
+// alias the inputs (each mixture lobe gives two product lobes).
+void productWithBsdfApproximationInto(const VMFMixture& mixture,
+                                      const LobeNormalizations& normalizations,
+                                      const BsdfApproximation& bsdf, VMFMixture& product,
+                                      LobeNormalizations& productNormalizations);  // SIMD
 
 }  // namespace guiding

@@ -25,8 +25,19 @@ float mixtureLobePdfsSimd(const VMFMixture& mixture, glm::vec3 direction,
 template <int Width>
 float mixturePdfSimd(const VMFMixture& mixture, glm::vec3 direction);
 
-// Eq. 31-32 for every lane, with the semantics of warpMixtureScalar (vmm_math.h). `warped` must
-// be a distinct mixture; every lane of it is written (lobeCount copied).
+// mixturePdfSimd with each lane's Eq. 6 normalisation C(kappa_k) given (as
+// mixtureNormalizationsSimd of the same width writes them): the same result bit for bit.
+template <int Width>
+float mixturePdfWithNormalizationsSimd(const VMFMixture& mixture, const float* normalization,
+                                       glm::vec3 direction);
+
+// C(kappa_k) of Eq. 6 for every lane, kappa clamped to [0, kMaxKappa] as the evaluation does;
+// 0 on lanes >= lobeCount.  normalization: kMaxLobes floats, 64-byte aligned, written.
+template <int Width>
+void mixtureNormalizationsSimd(const VMFMixture& mixture, float* normalization);
+
+// Eq. 31-32 for the lanes < lobeCount, with the semantics of warpMixtureScalar (vmm_math.h);
+// lanes >= lobeCount are written as padding. `warped` must be a distinct mixture.
 template <int Width>
 void warpMixtureSimd(const VMFMixture& mixture, glm::vec3 referencePoint, glm::vec3 queryPoint,
                      VMFMixture& warped);
@@ -34,9 +45,13 @@ void warpMixtureSimd(const VMFMixture& mixture, glm::vec3 referencePoint, glm::v
 template <> float mixtureLobePdfsSimd<4>(const VMFMixture&, glm::vec3, float*);
 template <> float mixturePdfSimd<4>(const VMFMixture&, glm::vec3);
 template <> void warpMixtureSimd<4>(const VMFMixture&, glm::vec3, glm::vec3, VMFMixture&);
+template <> float mixturePdfWithNormalizationsSimd<4>(const VMFMixture&, const float*, glm::vec3);
+template <> void mixtureNormalizationsSimd<4>(const VMFMixture&, float*);
 template <> float mixtureLobePdfsSimd<8>(const VMFMixture&, glm::vec3, float*);
 template <> float mixturePdfSimd<8>(const VMFMixture&, glm::vec3);
 template <> void warpMixtureSimd<8>(const VMFMixture&, glm::vec3, glm::vec3, VMFMixture&);
+template <> float mixturePdfWithNormalizationsSimd<8>(const VMFMixture&, const float*, glm::vec3);
+template <> void mixtureNormalizationsSimd<8>(const VMFMixture&, float*);
 
 // ---- Products (Eq. 5 with Eq. 38-40) ----------------------------------------------------------
 
@@ -57,12 +72,19 @@ struct ProductFactor {
 // vmfWeightedProductFloat (input weights sanitised: negative / non-finite -> 0; product weight
 // overflow -> FLT_MAX, NaN -> 0), distance copied from lobe k; then the weights are divided by
 // their sum (in double, as normalizeWeights). Lanes >= K * factorCount are padding and
-// product.lobeCount = K * factorCount. `product` must not alias `mixture`.
+// product.lobeCount = K * factorCount. `product` may alias `mixture` for one factor only.
+//   inputNormalization: null, or C(kappa) of the mixture's lanes as mixtureNormalizationsSimd
+//   writes them (then not recomputed; the result is the same).
+//   normalization: null, or kMaxLobes floats (64-byte aligned) that receive C(kappa) of every
+//   product lane as mixturePdfWithNormalizationsSimd reads them (0 on padding lanes); it may
+//   alias inputNormalization where `product` may alias `mixture`.
 //   returns false if every product weight is 0 (product's weights are then unnormalised zeros;
 //   the caller substitutes its fallback), else true.
 template <int Width>
 bool normalizedProductSimd(const VMFMixture& mixture, const ProductFactor* factors,
-                           int factorCount, VMFMixture& product);
+                           int factorCount, VMFMixture& product,
+                           const float* inputNormalization = nullptr,
+                           float* normalization = nullptr);
 
 // Unnormalised product lobes of every lane with one factor, for the case that K * factorCount
 // exceeds kMaxLobes and the caller keeps the heaviest and merges the rest: lane k of `lanes`
@@ -77,8 +99,10 @@ struct ProductLanes {
 template <int Width>
 void productLanesSimd(const VMFMixture& mixture, const ProductFactor& factor, ProductLanes& lanes);
 
-template <> bool normalizedProductSimd<4>(const VMFMixture&, const ProductFactor*, int, VMFMixture&);
-template <> bool normalizedProductSimd<8>(const VMFMixture&, const ProductFactor*, int, VMFMixture&);
+template <> bool normalizedProductSimd<4>(const VMFMixture&, const ProductFactor*, int, VMFMixture&,
+                                          const float*, float*);
+template <> bool normalizedProductSimd<8>(const VMFMixture&, const ProductFactor*, int, VMFMixture&,
+                                          const float*, float*);
 template <> void productLanesSimd<4>(const VMFMixture&, const ProductFactor&, ProductLanes&);
 template <> void productLanesSimd<8>(const VMFMixture&, const ProductFactor&, ProductLanes&);
 

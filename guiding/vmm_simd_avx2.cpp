@@ -34,9 +34,23 @@ void warpMixtureSimd<8>(const VMFMixture& mixture, glm::vec3 referencePoint,
 }
 
 template <>
+float mixturePdfWithNormalizationsSimd<8>(const VMFMixture& mixture, const float* normalization,
+                                          glm::vec3 direction) {
+    return mixturePdfWithNormalizationsKernel<Avx2Ops>(mixture, normalization, direction.x,
+                                                   direction.y, direction.z);
+}
+
+template <>
+void mixtureNormalizationsSimd<8>(const VMFMixture& mixture, float* normalization) {
+    mixtureNormalizationsKernel<Avx2Ops>(mixture, normalization);
+}
+
+template <>
 bool normalizedProductSimd<8>(const VMFMixture& mixture, const ProductFactor* factors,
-                              int factorCount, VMFMixture& product) {
-    return normalizedProductKernel<Avx2Ops>(mixture, factors, factorCount, product);
+                              int factorCount, VMFMixture& product,
+                              const float* inputNormalization, float* normalization) {
+    return normalizedProductKernel<Avx2Ops>(mixture, inputNormalization, factors, factorCount,
+                                        product, normalization);
 }
 
 template <>

@@ -5,6 +5,8 @@
 // exp is replaced by vectorExp below.
 #pragma once
 
+#include <algorithm>
+
 #include "guiding/vmf_lobe.h"
 #include "guiding/vmm.h"
 
@@ -61,10 +63,21 @@ typename Ops::Float vectorVmfNormalization(typename Ops::Float kappa) {
     return Ops::select(Ops::lessThan(x, Ops::set1(0.5f)), series, direct);
 }
 
-// pi_k v(w | mu_k, kappa_k) for lanes [first, first + Width), Eq. 6 with 1 - mu.w = |w-mu|^2/2.
+// kappa as every evaluation uses it: clamped to [0, kMaxKappa] (max first: NaN becomes 0).
 template <class Ops>
-typename Ops::Float weightedLobePdfLanes(const VMFMixture& mixture, int first, float directionX,
-                                         float directionY, float directionZ) {
+typename Ops::Float sanitizedKappaLanes(const VMFMixture& mixture, int first) {
+    return Ops::min(Ops::max(Ops::load(mixture.kappa + first), Ops::set1(0.0f)),
+                    Ops::set1(kMaxKappa));
+}
+
+// pi_k v(w | mu_k, kappa_k) for lanes [first, first + Width), Eq. 6 with 1 - mu.w = |w-mu|^2/2,
+// given the lanes' Eq. 6 normalisations C(kappa_k).
+template <class Ops>
+typename Ops::Float weightedLobePdfLanesWithNormalization(const VMFMixture& mixture, int first,
+                                                          typename Ops::Float kappa,
+                                                          typename Ops::Float normalization,
+                                                          float directionX, float directionY,
+                                                          float directionZ) {
     using F = typename Ops::Float;
     const F differenceX = Ops::sub(Ops::set1(directionX), Ops::load(mixture.meanX + first));
     const F differenceY = Ops::sub(Ops::set1(directionY), Ops::load(mixture.meanY + first));
@@ -73,17 +86,30 @@ typename Ops::Float weightedLobePdfLanes(const VMFMixture& mixture, int first, f
     distanceSquared = Ops::add(distanceSquared, Ops::mul(differenceY, differenceY));
     distanceSquared = Ops::add(distanceSquared, Ops::mul(differenceZ, differenceZ));
     const F oneMinusCos = Ops::min(Ops::set1(2.0f), Ops::mul(Ops::set1(0.5f), distanceSquared));
-    const F kappa = Ops::min(Ops::max(Ops::load(mixture.kappa + first), Ops::set1(0.0f)),
-                             Ops::set1(kMaxKappa));
     // Exponents below kMinPdfExponent give 0 (as in vmfPdf); clamping first keeps every
     // intermediate in the normal float range (denormal arithmetic is ~100x slower).
     const F exponent = Ops::sub(Ops::set1(0.0f), Ops::mul(kappa, oneMinusCos));
     const F inRange = Ops::greaterThan(exponent, Ops::set1(kMinPdfExponent));
     const F exponential = Ops::maskAnd(
         inRange, vectorExp<Ops>(Ops::max(exponent, Ops::set1(kMinPdfExponent))));
-    const F pdf = Ops::mul(vectorVmfNormalization<Ops>(kappa), exponential);
+    const F pdf = Ops::mul(normalization, exponential);
     return Ops::mul(Ops::load(mixture.weight + first), pdf);
 }
+
+// The same, computing C(kappa_k) on the way.
+template <class Ops>
+typename Ops::Float weightedLobePdfLanes(const VMFMixture& mixture, int first, float directionX,
+                                         float directionY, float directionZ) {
+    const typename Ops::Float kappa = sanitizedKappaLanes<Ops>(mixture, first);
+    return weightedLobePdfLanesWithNormalization<Ops>(mixture, first, kappa,
+                                                      vectorVmfNormalization<Ops>(kappa),
+                                                      directionX, directionY, directionZ);
+}
+
+// Lane indices as floats, for the mask lane < lobeCount.
+alignas(64) constexpr float kLaneIndex[kMaxLobes] = {
+    0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14, 15,
+    16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31};
 
 // Number of lanes to process: lobeCount rounded up to the width (padding lanes give 0).
 template <class Ops>
@@ -104,6 +130,36 @@ float mixturePdfKernel(const VMFMixture& mixture, float x, float y, float z) {
     return Ops::horizontalSum(sum);
 }
 
+// mixturePdfKernel with the lanes' normalisations given (mixtureNormalizationsKernel): the
+// same operations on the same values, so the same result bit for bit.
+template <class Ops>
+float mixturePdfWithNormalizationsKernel(const VMFMixture& mixture, const float* normalization,
+                                         float x, float y, float z) {
+    typename Ops::Float sum = Ops::set1(0.0f);
+    const int lanes = activeLaneCount<Ops>(mixture);
+    for (int first = 0; first < lanes; first += Ops::kWidth) {
+        sum = Ops::add(sum, weightedLobePdfLanesWithNormalization<Ops>(
+                                mixture, first, sanitizedKappaLanes<Ops>(mixture, first),
+                                Ops::load(normalization + first), x, y, z));
+    }
+    return Ops::horizontalSum(sum);
+}
+
+// C(kappa_k) of Eq. 6 for every lane (kappa sanitised as the evaluation does; 0 on lanes >=
+// lobeCount).
+template <class Ops>
+void mixtureNormalizationsKernel(const VMFMixture& mixture, float* normalization) {
+    const int count = std::clamp(mixture.lobeCount, 0, kMaxLobes);
+    const typename Ops::Float lobeCount = Ops::set1(float(count));
+    for (int first = 0; first < kMaxLobes; first += Ops::kWidth) {
+        const typename Ops::Float active =
+            Ops::lessThan(Ops::load(kLaneIndex + first), lobeCount);
+        Ops::store(normalization + first,
+                   Ops::maskAnd(active, vectorVmfNormalization<Ops>(
+                                            sanitizedKappaLanes<Ops>(mixture, first))));
+    }
+}
+
 template <class Ops>
 float mixtureLobePdfsKernel(const VMFMixture& mixture, float x, float y, float z,
                             float* weightedLobePdf) {
@@ -120,7 +176,8 @@ float mixtureLobePdfsKernel(const VMFMixture& mixture, float x, float y, float z
     return Ops::horizontalSum(sum);
 }
 
-// Eq. 31-32 per lane; see warpMixtureScalar (vmm_math.cpp) for the scalar twin.
+// Eq. 31-32 per lane; see warpMixtureScalar (vmm_math.cpp) for the scalar twin. Only the blocks
+// holding lanes < lobeCount are computed; lanes >= lobeCount are written as padding.
 template <class Ops>
 void warpMixtureKernel(const VMFMixture& mixture, float offsetX, float offsetY, float offsetZ,
                        float offsetMaxAbs, VMFMixture& warped) {
@@ -129,7 +186,11 @@ void warpMixtureKernel(const VMFMixture& mixture, float offsetX, float offsetY, 
     const F offsetXs = Ops::set1(offsetX);
     const F offsetYs = Ops::set1(offsetY);
     const F offsetZs = Ops::set1(offsetZ);
-    for (int first = 0; first < kMaxLobes; first += Ops::kWidth) {
+    const int count = std::clamp(mixture.lobeCount, 0, kMaxLobes);
+    const int lanes = activeLaneCount<Ops>(mixture);
+    const F lobeCount = Ops::set1(float(count));
+    for (int first = 0; first < lanes; first += Ops::kWidth) {
+        const F active = Ops::lessThan(Ops::load(kLaneIndex + first), lobeCount);
         const F distance = Ops::load(mixture.distance + first);
         const F meanX = Ops::load(mixture.meanX + first);
         const F meanY = Ops::load(mixture.meanY + first);
@@ -152,19 +213,27 @@ void warpMixtureKernel(const VMFMixture& mixture, float offsetX, float offsetY, 
         const F moves = Ops::maskAnd(
             valid, Ops::greaterThan(length, Ops::mul(Ops::set1(1e-6f), scaledDistance)));
         const F inverseLength = Ops::div(Ops::set1(1.0f), Ops::select(moves, length, Ops::set1(1.0f)));
-        Ops::store(warped.meanX + first,
-                   Ops::select(moves, Ops::mul(toOriginX, inverseLength), meanX));
-        Ops::store(warped.meanY + first,
-                   Ops::select(moves, Ops::mul(toOriginY, inverseLength), meanY));
-        Ops::store(warped.meanZ + first,
-                   Ops::select(moves, Ops::mul(toOriginZ, inverseLength), meanZ));
+        const F newMeanX = Ops::select(moves, Ops::mul(toOriginX, inverseLength), meanX);
+        const F newMeanY = Ops::select(moves, Ops::mul(toOriginY, inverseLength), meanY);
+        const F newMeanZ = Ops::select(moves, Ops::mul(toOriginZ, inverseLength), meanZ);
         const F newDistance = Ops::min(Ops::div(length, scale), Ops::set1(3.40282347e38f));
+        Ops::store(warped.meanX + first, Ops::maskAnd(active, newMeanX));
+        Ops::store(warped.meanY + first, Ops::maskAnd(active, newMeanY));
+        Ops::store(warped.meanZ + first, Ops::select(active, newMeanZ, Ops::set1(1.0f)));
         Ops::store(warped.distance + first,
-                   Ops::select(valid, newDistance, Ops::set1(infinity)));
-        Ops::store(warped.weight + first, Ops::load(mixture.weight + first));
-        Ops::store(warped.kappa + first, Ops::load(mixture.kappa + first));
+                   Ops::select(Ops::maskAnd(active, valid), newDistance, Ops::set1(infinity)));
+        Ops::store(warped.weight + first, Ops::maskAnd(active, Ops::load(mixture.weight + first)));
+        Ops::store(warped.kappa + first, Ops::maskAnd(active, Ops::load(mixture.kappa + first)));
     }
-    warped.lobeCount = mixture.lobeCount;
+    for (int first = lanes; first < kMaxLobes; first += Ops::kWidth) {
+        Ops::store(warped.meanX + first, Ops::set1(0.0f));
+        Ops::store(warped.meanY + first, Ops::set1(0.0f));
+        Ops::store(warped.meanZ + first, Ops::set1(1.0f));
+        Ops::store(warped.distance + first, Ops::set1(infinity));
+        Ops::store(warped.weight + first, Ops::set1(0.0f));
+        Ops::store(warped.kappa + first, Ops::set1(0.0f));
+    }
+    warped.lobeCount = count;
 }
 
 }  // namespace

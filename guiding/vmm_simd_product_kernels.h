@@ -16,11 +16,6 @@
 namespace guiding {
 namespace {
 
-// Lane indices as floats, for the mask lane < lobeCount.
-alignas(64) constexpr float kLaneIndex[kMaxLobes] = {
-    0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14, 15,
-    16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31};
-
 // Mixture lanes [first, first + Width) prepared for the products with every factor: the Eq. 6
 // normalisation of the lobe kappa is shared by all factors.
 template <class Ops>
@@ -29,8 +24,11 @@ struct ProductInputLanes {
     typename Ops::Float weight, kappa, meanX, meanY, meanZ, normalization, distance;
 };
 
+// inputNormalization: null, or C(kappa) of the mixture's lanes as mixtureNormalizationsKernel
+// writes them (the same values this computes).
 template <class Ops>
-ProductInputLanes<Ops> loadProductInput(const VMFMixture& mixture, int first, int lobeCount) {
+ProductInputLanes<Ops> loadProductInput(const VMFMixture& mixture, int first, int lobeCount,
+                                        const float* inputNormalization = nullptr) {
     using F = typename Ops::Float;
     ProductInputLanes<Ops> lanes;
     lanes.valid = Ops::lessThan(Ops::load(kLaneIndex + first), Ops::set1(float(lobeCount)));
@@ -46,7 +44,9 @@ ProductInputLanes<Ops> loadProductInput(const VMFMixture& mixture, int first, in
     lanes.meanX = Ops::load(mixture.meanX + first);
     lanes.meanY = Ops::load(mixture.meanY + first);
     lanes.meanZ = Ops::load(mixture.meanZ + first);
-    lanes.normalization = vectorVmfNormalization<Ops>(lanes.kappa);
+    lanes.normalization = inputNormalization != nullptr
+                              ? Ops::load(inputNormalization + first)
+                              : vectorVmfNormalization<Ops>(lanes.kappa);
     lanes.distance = Ops::load(mixture.distance + first);
     return lanes;
 }
@@ -56,6 +56,7 @@ ProductInputLanes<Ops> loadProductInput(const VMFMixture& mixture, int first, in
 template <class Ops>
 struct ProductOutputLanes {
     typename Ops::Float weight, kappa, meanX, meanY, meanZ, distance;
+    typename Ops::Float normalization;  // C(kappa) of Eq. 6 (0 on padding lanes)
 };
 
 // Eq. 38-40 per lane: a = mixture lane, b = factor, as vmfWeightedProductFloat.
@@ -114,11 +115,15 @@ ProductOutputLanes<Ops> weightedProductLanes(const ProductInputLanes<Ops>& a,
     out.meanY = Ops::maskAnd(a.valid, meanY);
     out.meanZ = Ops::select(a.valid, meanZ, Ops::set1(1.0f));
     out.distance = Ops::select(a.valid, a.distance, Ops::set1(__builtin_inff()));
+    // The sanitised kappa above is the one mixturePdf evaluates: C(kappa) for reuse.
+    out.normalization = Ops::maskAnd(a.valid, normalizationAB);
     return out;
 }
 
 template <class Ops>
-void storeProductLanes(VMFMixture& product, int first, const ProductOutputLanes<Ops>& lanes) {
+void storeProductLanes(VMFMixture& product, float* normalization, int first,
+                       const ProductOutputLanes<Ops>& lanes) {
+    if (normalization != nullptr) Ops::store(normalization + first, lanes.normalization);
     Ops::store(product.weight + first, lanes.weight);
     Ops::store(product.kappa + first, lanes.kappa);
     Ops::store(product.meanX + first, lanes.meanX);
@@ -129,7 +134,7 @@ void storeProductLanes(VMFMixture& product, int first, const ProductOutputLanes<
 
 // Output lanes 2i, 2i + 1 = (a_i, b_i): the scalar order k * 2 + m for two factors.
 template <class Ops>
-void storeInterleavedProductLanes(VMFMixture& product, int first,
+void storeInterleavedProductLanes(VMFMixture& product, float* normalization, int first,
                                   const ProductOutputLanes<Ops>& a,
                                   const ProductOutputLanes<Ops>& b) {
     constexpr int kWidth = Ops::kWidth;
@@ -137,6 +142,7 @@ void storeInterleavedProductLanes(VMFMixture& product, int first,
         Ops::store(target + first, Ops::interleaveLow(x, y));
         Ops::store(target + first + kWidth, Ops::interleaveHigh(x, y));
     };
+    if (normalization != nullptr) store(normalization, a.normalization, b.normalization);
     store(product.weight, a.weight, b.weight);
     store(product.kappa, a.kappa, b.kappa);
     store(product.meanX, a.meanX, b.meanX);
@@ -146,7 +152,8 @@ void storeInterleavedProductLanes(VMFMixture& product, int first,
 }
 
 template <class Ops>
-void storePaddingLanes(VMFMixture& product, int first) {
+void storePaddingLanes(VMFMixture& product, float* normalization, int first) {
+    if (normalization != nullptr) Ops::store(normalization + first, Ops::set1(0.0f));
     Ops::store(product.weight + first, Ops::set1(0.0f));
     Ops::store(product.kappa + first, Ops::set1(0.0f));
     Ops::store(product.meanX + first, Ops::set1(0.0f));
@@ -161,29 +168,34 @@ int clampedProductLobeCount(const VMFMixture& mixture) {
 }
 
 // See normalizedProductSimd (vmm_simd.h). factorCount is 1 or 2 and lobeCount * factorCount
-// <= kMaxLobes.
+// <= kMaxLobes. With one factor, output lane k depends on input lane k alone and each block is
+// loaded before it is stored, so `product` may alias `mixture` (and `normalization`
+// `inputNormalization`).
 template <class Ops>
-bool normalizedProductKernel(const VMFMixture& mixture, const ProductFactor* factors,
-                             int factorCount, VMFMixture& product) {
+bool normalizedProductKernel(const VMFMixture& mixture, const float* inputNormalization,
+                             const ProductFactor* factors, int factorCount, VMFMixture& product,
+                             float* normalization) {
     constexpr int kWidth = Ops::kWidth;
     const int lobeCount = clampedProductLobeCount(mixture);
     const int inputLanes = (lobeCount + kWidth - 1) / kWidth * kWidth;
     const int outputLanes = inputLanes * factorCount;
     typename Ops::Double total = Ops::zeroDouble();
     for (int first = 0; first < inputLanes; first += kWidth) {
-        const ProductInputLanes<Ops> input = loadProductInput<Ops>(mixture, first, lobeCount);
+        const ProductInputLanes<Ops> input =
+            loadProductInput<Ops>(mixture, first, lobeCount, inputNormalization);
         const ProductOutputLanes<Ops> withFirst = weightedProductLanes<Ops>(input, factors[0]);
         total = Ops::addAsDouble(total, withFirst.weight);
         if (factorCount == 1) {
-            storeProductLanes<Ops>(product, first, withFirst);
+            storeProductLanes<Ops>(product, normalization, first, withFirst);
         } else {
             const ProductOutputLanes<Ops> withSecond = weightedProductLanes<Ops>(input, factors[1]);
             total = Ops::addAsDouble(total, withSecond.weight);
-            storeInterleavedProductLanes<Ops>(product, 2 * first, withFirst, withSecond);
+            storeInterleavedProductLanes<Ops>(product, normalization, 2 * first, withFirst,
+                                              withSecond);
         }
     }
     for (int first = outputLanes; first < kMaxLobes; first += kWidth) {
-        storePaddingLanes<Ops>(product, first);
+        storePaddingLanes<Ops>(product, normalization, first);
     }
     product.lobeCount = lobeCount * factorCount;
     const double sum = Ops::horizontalSumDouble(total);

@@ -27,9 +27,23 @@ void warpMixtureSimd<4>(const VMFMixture& mixture, glm::vec3 referencePoint,
 }
 
 template <>
+float mixturePdfWithNormalizationsSimd<4>(const VMFMixture& mixture, const float* normalization,
+                                          glm::vec3 direction) {
+    return mixturePdfWithNormalizationsKernel<SseOps>(mixture, normalization, direction.x,
+                                                   direction.y, direction.z);
+}
+
+template <>
+void mixtureNormalizationsSimd<4>(const VMFMixture& mixture, float* normalization) {
+    mixtureNormalizationsKernel<SseOps>(mixture, normalization);
+}
+
+template <>
 bool normalizedProductSimd<4>(const VMFMixture& mixture, const ProductFactor* factors,
-                              int factorCount, VMFMixture& product) {
-    return normalizedProductKernel<SseOps>(mixture, factors, factorCount, product);
+                              int factorCount, VMFMixture& product,
+                              const float* inputNormalization, float* normalization) {
+    return normalizedProductKernel<SseOps>(mixture, inputNormalization, factors, factorCount,
+                                        product, normalization);
 }
 
 template <>

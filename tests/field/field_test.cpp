@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "guiding/fit_quality.h"
 #include "guiding/seed_hash.h"
 #include "guiding/sphere_utils.h"
+#include "guiding/vmm_simd_level.h"
 
 namespace guiding {
 namespace {
@@ -250,6 +252,50 @@ TEST(Field, ScalarAndSimdQueriesAgree) {
         ASSERT_TRUE(field.findDistribution(x, scalar, MixtureKernels::ScalarReference));
         EXPECT_NEAR(simd.pdf(w), scalar.pdf(w), 1e-5f * scalar.pdf(w) + 1e-30f);
     }
+}
+
+// A query keeps the lobes' Eq. 6 normalisations (the region's, then the product's) so that its
+// two or three pdf evaluations per vertex do not recompute them: its pdf must still be exactly
+// mixturePdf of its mixture, on every SIMD level, also when the level changes after the update
+// that computed the region's normalisations.
+TEST(Field, QueryPdfIsMixturePdfOfItsMixtureBitForBit) {
+    const SimdLevel saved = activeSimdLevel();
+    const SyntheticTarget target = makeMultiLobeTarget(5, glm::vec3(0.5f), 1.5f, 4);
+    Field field(unitBox(), smallConfig(1000));
+    for (const auto& batch : syntheticBatches(target, unitBox(), 2, 1500)) {
+        field.addSamples(batch);
+        field.update();
+    }
+    BsdfApproximation bsdf;
+    bsdf.normal = glm::normalize(glm::vec3(0.3f, -0.2f, 1.0f));
+    bsdf.diffuseWeight = 0.4f;
+    bsdf.glossy = VMFLobe{glm::normalize(glm::vec3(-0.5f, 0.1f, 1.0f)), 40.0f, 0.6f};
+    std::vector<SimdLevel> levels = {SimdLevel::Scalar, SimdLevel::Sse4};
+    if (simdLevelSupported(SimdLevel::Avx2)) levels.push_back(SimdLevel::Avx2);
+    int compared = 0;
+    for (SimdLevel level : levels) {
+        setSimdLevel(level);
+        for (int i = 0; i < 100; ++i) {
+            const glm::vec3 x(uniformFloat(6, 3 * i), uniformFloat(6, 3 * i + 1),
+                              uniformFloat(6, 3 * i + 2));
+            for (int product = 0; product < 3; ++product) {
+                GuidingDistribution distribution;
+                ASSERT_TRUE(field.findDistribution(x, distribution));
+                if (product == 1) distribution.applyCosineProduct(bsdf.normal);
+                if (product == 2) distribution.applyBsdfProduct(bsdf);
+                for (int j = 0; j < 4; ++j) {
+                    const glm::vec3 w = sphericalFibonacciPoint(i * 4 + j, 400);
+                    const float expected = mixturePdf(distribution.mixture(), w);
+                    const float actual = distribution.pdf(w);
+                    ASSERT_EQ(std::memcmp(&expected, &actual, sizeof actual), 0)
+                        << simdLevelName(level) << " point " << i << " product " << product;
+                    ++compared;
+                }
+            }
+        }
+    }
+    setSimdLevel(saved);
+    EXPECT_EQ(compared, int(levels.size()) * 100 * 3 * 4);
 }
 
 }  // namespace

@@ -163,6 +163,85 @@ TEST_F(SimdLevelTest, MixtureKernelsFollowTheLevel) {
     }
 }
 
+// The cached-normalisation forms of the guided vertex (vmm_math.h: mixtureNormalizations,
+// mixturePdf with LobeNormalizations, the *Into products, warpMixtureInto) give the results of
+// the plain forms bit for bit on every level; the cosine product may be formed in place.
+TEST_F(SimdLevelTest, CachedNormalizationsAndInPlaceProductsChangeNoBit) {
+    std::mt19937_64 engine(11);
+    std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+    for (SimdLevel level : supportedLevels()) {
+        SCOPED_TRACE(simdLevelName(level));
+        setSimdLevel(level);
+        for (int trial = 0; trial < 300; ++trial) {
+            const VMFMixture mixture = randomMixture(engine, trial % (kMaxLobes + 1));
+            const glm::vec3 direction = glm::normalize(
+                glm::vec3(uniform(engine), uniform(engine), uniform(engine)) - 0.5f);
+            const glm::vec3 reference(uniform(engine), uniform(engine), uniform(engine));
+            const glm::vec3 query = reference + 3.0f * (glm::vec3(uniform(engine), uniform(engine),
+                                                                  uniform(engine)) - 0.5f);
+            const glm::vec3 normal = glm::normalize(glm::vec3(0.2f, -0.3f, 1.0f));
+            BsdfApproximation bsdf;
+            bsdf.normal = normal;
+            bsdf.diffuseWeight = trial % 5 == 0 ? 0.0f : 0.6f;
+            bsdf.glossy = VMFLobe{glm::normalize(glm::vec3(0.5f, 0.1f, 0.8f)), 50.0f,
+                                  trial % 7 == 0 ? 0.0f : 0.4f};
+
+            VMFMixture warped;
+            warpMixtureInto(mixture, reference, query, warped);
+            ASSERT_TRUE(sameBits(warped, warpMixture(mixture, reference, query))) << trial;
+            LobeNormalizations normalizations;
+            mixtureNormalizations(warped, normalizations);
+            const float pdf = mixturePdf(warped, direction);
+            const float cachedPdf = mixturePdf(warped, normalizations, direction);
+            ASSERT_EQ(std::memcmp(&pdf, &cachedPdf, sizeof pdf), 0) << trial;
+
+            VMFMixture cosine = warped;  // in place
+            LobeNormalizations cosineNormalizations = normalizations;
+            productWithCosineInto(cosine, cosineNormalizations, normal, cosine,
+                                  cosineNormalizations);
+            ASSERT_TRUE(sameBits(cosine, productWithCosine(warped, normal))) << trial;
+            const float cosinePdf = mixturePdf(cosine, direction);
+            const float cachedCosinePdf = mixturePdf(cosine, cosineNormalizations, direction);
+            ASSERT_EQ(std::memcmp(&cosinePdf, &cachedCosinePdf, sizeof cosinePdf), 0) << trial;
+
+            VMFMixture product;
+            LobeNormalizations productNormalizations;
+            productWithBsdfApproximationInto(warped, normalizations, bsdf, product,
+                                             productNormalizations);
+            ASSERT_TRUE(sameBits(product, productWithBsdfApproximation(warped, bsdf))) << trial;
+            const float productPdf = mixturePdf(product, direction);
+            const float cachedProductPdf = mixturePdf(product, productNormalizations, direction);
+            ASSERT_EQ(std::memcmp(&productPdf, &cachedProductPdf, sizeof productPdf), 0) << trial;
+        }
+    }
+}
+
+// The warp writes padding into every lane >= lobeCount, whatever those lanes held, on every
+// level and in the scalar reference alike.
+TEST_F(SimdLevelTest, WarpWritesPaddingBeyondTheLobeCount) {
+    std::mt19937_64 engine(12);
+    for (SimdLevel level : supportedLevels()) {
+        SCOPED_TRACE(simdLevelName(level));
+        setSimdLevel(level);
+        for (int lobeCount : {0, 1, 3, 4, 5, 8, 9, 31}) {
+            VMFMixture mixture = randomMixture(engine, kMaxLobes);
+            mixture.lobeCount = lobeCount;  // lanes beyond hold lobes, not padding
+            VMFMixture warped = randomMixture(engine, kMaxLobes);  // stale contents
+            warpMixtureInto(mixture, glm::vec3(0.1f, 0.2f, 0.3f), glm::vec3(1.0f, -0.5f, 0.25f),
+                            warped);
+            ASSERT_TRUE(sameBits(warped, warpMixtureScalar(mixture, glm::vec3(0.1f, 0.2f, 0.3f),
+                                                           glm::vec3(1.0f, -0.5f, 0.25f))));
+            ASSERT_EQ(warped.lobeCount, lobeCount);
+            for (int lane = lobeCount; lane < kMaxLobes; ++lane) {
+                EXPECT_EQ(warped.weight[lane], 0.0f) << lane;
+                EXPECT_EQ(warped.kappa[lane], 0.0f) << lane;
+                EXPECT_EQ(warped.meanZ[lane], 1.0f) << lane;
+                EXPECT_TRUE(std::isinf(warped.distance[lane])) << lane;
+            }
+        }
+    }
+}
+
 PreparedBatch randomBatch(std::mt19937_64& engine, size_t count) {
     std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
     PreparedBatch batch;
