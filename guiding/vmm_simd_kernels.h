@@ -48,6 +48,9 @@ template <class Ops>
 typename Ops::Float vectorVmfNormalization(typename Ops::Float kappa) {
     using F = typename Ops::Float;
     const F x = Ops::add(kappa, kappa);
+    // For x > 18, e^-x < 1.6e-8 is below half an ulp of 1 (2^-25): 1 - e^-x rounds to 1 and
+    // the general form below gives kappa / (2 pi) exactly. Concentrated lobes skip the exp.
+    if (Ops::allGreaterThan(x, Ops::set1(18.0f))) return Ops::div(kappa, Ops::set1(2.0f * kPi));
     const F x2 = Ops::mul(x, x);
     F series = Ops::set1(-1.0f / 1209600.0f);
     series = Ops::mulAdd(series, x2, Ops::set1(1.0f / 30240.0f));

@@ -26,6 +26,10 @@ struct Avx2Ops {
     static Float sqrt(Float a) { return _mm256_sqrt_ps(a); }
     static Float lessThan(Float a, Float b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
     static Float greaterThan(Float a, Float b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
+    // True when every lane has a > b (NaN lanes count as not greater).
+    static bool allGreaterThan(Float a, Float b) {
+        return _mm256_movemask_ps(_mm256_cmp_ps(a, b, _CMP_GT_OQ)) == 0xff;
+    }
     static Float maskAnd(Float a, Float b) { return _mm256_and_ps(a, b); }
     static Float select(Float mask, Float ifTrue, Float ifFalse) {
         return _mm256_blendv_ps(ifFalse, ifTrue, mask);

@@ -25,6 +25,10 @@ struct SseOps {
     static Float sqrt(Float a) { return _mm_sqrt_ps(a); }
     static Float lessThan(Float a, Float b) { return _mm_cmplt_ps(a, b); }
     static Float greaterThan(Float a, Float b) { return _mm_cmpgt_ps(a, b); }
+    // True when every lane has a > b (NaN lanes count as not greater).
+    static bool allGreaterThan(Float a, Float b) {
+        return _mm_movemask_ps(_mm_cmpgt_ps(a, b)) == 0xf;
+    }
     static Float maskAnd(Float a, Float b) { return _mm_and_ps(a, b); }
     // mask ? ifTrue : ifFalse (mask lanes all-ones or all-zeros)
     static Float select(Float mask, Float ifTrue, Float ifFalse) {

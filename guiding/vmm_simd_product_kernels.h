@@ -93,9 +93,11 @@ ProductOutputLanes<Ops> weightedProductLanes(const ProductInputLanes<Ops>& a,
         hasExponent,
         Ops::div(Ops::mul(Ops::sub(zero, Ops::mul(a.kappa, kappaB)), differenceSquared),
                  Ops::select(hasExponent, kappaSum, Ops::set1(1.0f))));
-    // C(kappa_ab) with kappa_ab sanitised as vmfNormalization does (NaN -> 0, cap).
-    const F normalizationAB = vectorVmfNormalization<Ops>(
-        Ops::min(Ops::max(kappaAB, zero), Ops::set1(kMaxKappa)));
+    // C(kappa_ab) with kappa_ab sanitised as vmfNormalization does (NaN -> 0, cap). Padding
+    // lanes, whose results are masked out below, take kappa 100 so that a block of
+    // concentrated lobes takes vectorVmfNormalization's path without the exp.
+    const F normalizationAB = vectorVmfNormalization<Ops>(Ops::select(
+        a.valid, Ops::min(Ops::max(kappaAB, zero), Ops::set1(kMaxKappa)), Ops::set1(100.0f)));
     // s = C_a C_b / C_ab exp(exponent); weight = (w_a w_b) s.
     const F scale = Ops::mul(
         Ops::div(Ops::mul(a.normalization, Ops::set1(b.normalization)), normalizationAB),

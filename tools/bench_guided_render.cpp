@@ -244,16 +244,18 @@ void benchScene(const std::string& path, const BenchConfig& config) {
     const Row& unguided = rows.front();
     const double unguidedEfficiency =
         1.0 / (unguided.relMse * (unguided.trainSeconds + unguided.renderSeconds));
-    std::printf("| configuration | relMSE | train s | render s | relMSE / unguided | "
-                "efficiency vs unguided | regions | avg lobes |\n");
-    std::printf("|---|---|---|---|---|---|---|---|\n");
+    // "render / unguided": the render pass's time over the unguided render's at the same spp,
+    // the cost of a guided vertex (the target: <= 1.5x).
+    std::printf("| configuration | relMSE | train s | render s | render / unguided | "
+                "relMSE / unguided | efficiency vs unguided | regions | avg lobes |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
     for (const Row& row : rows) {
         const double total = row.trainSeconds + row.renderSeconds;
         const double efficiency = 1.0 / (row.relMse * total);
-        std::printf("| %s | %.4f | %.2f | %.2f | %.3f | %.2fx | %.0f | %.1f |\n",
+        std::printf("| %s | %.4f | %.2f | %.2f | %.2fx | %.3f | %.2fx | %.0f | %.1f |\n",
                     row.name.c_str(), row.relMse, row.trainSeconds, row.renderSeconds,
-                    row.relMse / unguided.relMse, efficiency / unguidedEfficiency, row.regions,
-                    row.lobes);
+                    row.renderSeconds / unguided.renderSeconds, row.relMse / unguided.relMse,
+                    efficiency / unguidedEfficiency, row.regions, row.lobes);
     }
     std::fflush(stdout);
 }

@@ -71,6 +71,8 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
     glm::vec3 previousPoint(0.0f);  // reference point of that direction (for light pdfs)
     Ray ray = cameraRay;
 
+    // Rebuilt at every guided vertex (one object per path: its mixture is 1 KiB).
+    guiding::GuidingDistribution distribution;
     for (int depth = 0;; ++depth) {
         // Emission is weighted by MIS against NEE only when NEE could have produced it.
         auto emissionWeight = [&](float lightPdf) {
@@ -151,7 +153,6 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
 
         // The direction sampler of this vertex: Eq. 3 where the field has a fitted region.
         VertexDirectionSampler sampler(params, frame, woLocal);
-        guiding::GuidingDistribution distribution;
         if (field != nullptr && hasSmoothComponent &&
             buildVertexGuidingDistribution(*field, si.position.point, params, frame, woLocal,
                                            guiding->product, &distribution)) {

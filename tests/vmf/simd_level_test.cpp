@@ -216,6 +216,36 @@ TEST_F(SimdLevelTest, CachedNormalizationsAndInPlaceProductsChangeNoBit) {
     }
 }
 
+// vectorVmfNormalization skips its exp when every lane of a block has 2 kappa > 18 (1 - e^-2k
+// rounds to 1 there): a lane's C(kappa) must not depend on whether its neighbours took that
+// path, so each kappa is normalised once in a block of equals and once next to a broad lobe.
+TEST_F(SimdLevelTest, NormalisationDoesNotDependOnTheNeighbouringLanes) {
+    for (SimdLevel level : supportedLevels()) {
+        SCOPED_TRACE(simdLevelName(level));
+        setSimdLevel(level);
+        for (float kappa = 8.5f; kappa < 9.5f; kappa += 0.0137f) {
+            for (float scale : {1.0f, 10.0f, 1e3f, 1e5f}) {
+                VMFMixture uniform, mixed;
+                uniform.lobeCount = mixed.lobeCount = kMaxLobes;
+                for (int lane = 0; lane < kMaxLobes; ++lane) {
+                    uniform.kappa[lane] = mixed.kappa[lane] = kappa * scale;
+                }
+                for (int lane = 0; lane < kMaxLobes; lane += 4) mixed.kappa[lane] = 0.1f;
+                LobeNormalizations a, b;
+                mixtureNormalizations(uniform, a);
+                mixtureNormalizations(mixed, b);
+                for (int lane = 0; lane < kMaxLobes; ++lane) {
+                    if (lane % 4 == 0) continue;
+                    ASSERT_EQ(std::memcmp(&a.value[lane], &b.value[lane], sizeof(float)), 0)
+                        << kappa * scale << " lane " << lane;
+                }
+                const double expected = vmfNormalization(double(kappa * scale));
+                EXPECT_NEAR(a.value[1], expected, 2e-6 * expected) << kappa * scale;
+            }
+        }
+    }
+}
+
 // The warp writes padding into every lane >= lobeCount, whatever those lanes held, on every
 // level and in the scalar reference alike.
 TEST_F(SimdLevelTest, WarpWritesPaddingBeyondTheLobeCount) {
