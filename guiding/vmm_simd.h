@@ -124,12 +124,29 @@ extern template VMFMixture productWithBsdfApproximationSimd<8>(const VMFMixture&
 
 // p - x of Eq. 32 (reference point minus query point) with each component clamped to
 // [-FLT_MAX, FLT_MAX], and its largest absolute component: the common input of the scalar and
-// SIMD warps (defined once, in vmm_simd_sse.cpp, so every ISA sees the same values).
+// SIMD warps (inline for the warp kernels; only subtractions and comparisons, so every ISA
+// computes the same values: vmm_simd_avx2.cpp includes this header before its target pragma).
 struct WarpOffset {
     float x, y, z;
     float maxAbs;
 };
-WarpOffset makeWarpOffset(glm::vec3 referencePoint, glm::vec3 queryPoint);
+inline WarpOffset makeWarpOffset(glm::vec3 referencePoint, glm::vec3 queryPoint) {
+    constexpr float kLargest = 3.40282347e38f;
+    auto clampedDifference = [](float a, float b) {
+        const float difference = a - b;
+        return difference > kLargest ? kLargest : (difference < -kLargest ? -kLargest : difference);
+    };
+    WarpOffset offset;
+    offset.x = clampedDifference(referencePoint.x, queryPoint.x);
+    offset.y = clampedDifference(referencePoint.y, queryPoint.y);
+    offset.z = clampedDifference(referencePoint.z, queryPoint.z);
+    const float absX = offset.x < 0.0f ? -offset.x : offset.x;
+    const float absY = offset.y < 0.0f ? -offset.y : offset.y;
+    const float absZ = offset.z < 0.0f ? -offset.z : offset.z;
+    offset.maxAbs = absX > absY ? (absX > absZ ? absX : absZ) : (absY > absZ ? absY : absZ);
+    if (!(offset.maxAbs == offset.maxAbs)) offset.maxAbs = 0.0f;  // NaN input
+    return offset;
+}
 
 // True if the running CPU has AVX2 and FMA (checked once with __builtin_cpu_supports).
 bool cpuSupportsAvx2();

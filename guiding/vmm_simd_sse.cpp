@@ -52,24 +52,6 @@ void productLanesSimd<4>(const VMFMixture& mixture, const ProductFactor& factor,
     productLanesKernel<SseOps>(mixture, factor, lanes);
 }
 
-WarpOffset makeWarpOffset(glm::vec3 referencePoint, glm::vec3 queryPoint) {
-    constexpr float kLargest = 3.40282347e38f;
-    auto clampedDifference = [](float a, float b) {
-        const float difference = a - b;
-        return difference > kLargest ? kLargest : (difference < -kLargest ? -kLargest : difference);
-    };
-    WarpOffset offset;
-    offset.x = clampedDifference(referencePoint.x, queryPoint.x);
-    offset.y = clampedDifference(referencePoint.y, queryPoint.y);
-    offset.z = clampedDifference(referencePoint.z, queryPoint.z);
-    const float absX = offset.x < 0.0f ? -offset.x : offset.x;
-    const float absY = offset.y < 0.0f ? -offset.y : offset.y;
-    const float absZ = offset.z < 0.0f ? -offset.z : offset.z;
-    offset.maxAbs = absX > absY ? (absX > absZ ? absX : absZ) : (absY > absZ ? absY : absZ);
-    if (!(offset.maxAbs == offset.maxAbs)) offset.maxAbs = 0.0f;  // NaN input
-    return offset;
-}
-
 bool cpuSupportsAvx2() {
     static const bool supported = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
     return supported;
