@@ -313,6 +313,10 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
     std::vector<uint32_t> fitRegionOfSample(samples.size());
     std::vector<glm::vec3> fitPosition(samples.size());
     const bool splat = config_.spatialSplatting && config_.splattingRelativeSize > 0.0f;
+    // A splatted sample that stays in the box its region receives needs no tree walk (most
+    // do: the ellipsoid is a fraction of the region's extent); the box test is exact.
+    const std::vector<RoutingBox> routingBoxes =
+        splat ? tree_.regionRoutingBoxes() : std::vector<RoutingBox>{};
     pool_->parallelForRanges(samples.size(), kSampleGrain, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             if (!splat) {
@@ -320,10 +324,13 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
                 fitRegionOfSample[i] = regionOfSample[i];
                 continue;
             }
-            const glm::vec3 semiAxes = splattingSemiAxes(
-                regions_[regionOfSample[i]].positions.bounds(), config_.splattingRelativeSize);
+            const uint32_t region = regionOfSample[i];
+            const glm::vec3 semiAxes =
+                splattingSemiAxes(regions_[region].positions.bounds(), config_.splattingRelativeSize);
             fitPosition[i] = splatPosition(samples[i].position, semiAxes, splatSeed, i);
-            fitRegionOfSample[i] = tree_.findRegion(fitPosition[i]);
+            fitRegionOfSample[i] = routingBoxes[region].contains(fitPosition[i])
+                                       ? region
+                                       : tree_.findRegion(fitPosition[i]);
         }
     });
     std::vector<uint32_t> offsets, order;

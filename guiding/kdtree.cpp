@@ -41,6 +41,28 @@ uint32_t KdTree::findLeafNode(const glm::vec3& point) const {
     return node;
 }
 
+std::vector<RoutingBox> KdTree::regionRoutingBoxes() const {
+    std::vector<RoutingBox> boxes(leafCount());
+    // Depth-first from the root, each node with the box its ancestors' planes leave it.
+    std::vector<std::pair<uint32_t, RoutingBox>> stack{{0u, RoutingBox{}}};
+    while (!stack.empty()) {
+        const auto [node, box] = stack.back();
+        stack.pop_back();
+        const KdNode& current = nodes_[node];
+        if (current.isLeaf()) {
+            if (current.payload < boxes.size()) boxes[current.payload] = box;
+            continue;
+        }
+        RoutingBox left = box, right = box;
+        const int axis = static_cast<int>(current.axis);
+        left.upper[axis] = std::min(left.upper[axis], current.splitPosition);
+        right.lower[axis] = std::max(right.lower[axis], current.splitPosition);
+        stack.push_back({current.payload, left});
+        stack.push_back({current.payload + 1, right});
+    }
+    return boxes;
+}
+
 uint32_t KdTree::splitLeaf(uint32_t leafNode, const SplitPlane& plane, uint32_t leftRegion,
                            uint32_t rightRegion) {
     if (leafNode >= nodes_.size() || !nodes_[leafNode].isLeaf())

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -40,6 +41,19 @@ struct SplitPlane {
 // receive at least one of the samples seen so far.
 std::optional<SplitPlane> chooseSplitPlane(const PositionStatistics& statistics);
 
+// The box of the points a leaf receives: lower <= p < upper on every axis (the tree sends a
+// point left of a plane when p[axis] < position). For finite points contains(p) is exactly
+// "findRegion(p) is this leaf"; a point with an infinite or NaN coordinate may be contained
+// nowhere (+inf is not below the outermost upper bound), never in a box of another leaf.
+struct RoutingBox {
+    glm::vec3 lower{-std::numeric_limits<float>::infinity()};
+    glm::vec3 upper{std::numeric_limits<float>::infinity()};
+    bool contains(const glm::vec3& p) const {
+        return p.x >= lower.x && p.x < upper.x && p.y >= lower.y && p.y < upper.y &&
+               p.z >= lower.z && p.z < upper.z;
+    }
+};
+
 class KdTree {
 public:
     // A tree of one leaf (node 0) referring to region 0.
@@ -55,6 +69,9 @@ public:
     // (the right one is that + 1). Throws std::invalid_argument if `leafNode` is not a leaf.
     uint32_t splitLeaf(uint32_t leafNode, const SplitPlane& plane, uint32_t leftRegion,
                        uint32_t rightRegion);
+
+    // The routing box of every region (indexed by region: the leaves' payloads).
+    std::vector<RoutingBox> regionRoutingBoxes() const;
 
     const std::vector<KdNode>& nodes() const { return nodes_; }
     size_t leafCount() const { return (nodes_.size() + 1) / 2; }

@@ -1,4 +1,6 @@
 #include <cmath>
+#include <limits>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -68,6 +70,58 @@ TEST(KdTree, FindLeafFollowsSplitConvention) {
     EXPECT_EQ(tree.findRegion(glm::vec3(0, 0, 3)), 2u);
     EXPECT_EQ(tree.leafCount(), 3u);
     EXPECT_THROW(tree.splitLeaf(0, SplitPlane{0, 0.0f}, 3, 4), std::invalid_argument);
+}
+
+// The routing box of a region contains exactly the points findRegion sends to it: random trees
+// (repeated planes on one axis, planes outside earlier ones), random points and points on every
+// split plane and its neighbouring floats, points far outside; NaN points are in no box.
+TEST(KdTree, RoutingBoxesContainExactlyThePointsOfTheirRegion) {
+    std::mt19937 engine(3);
+    std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
+    for (int trial = 0; trial < 20; ++trial) {
+        KdTree tree;
+        uint32_t regions = 1;
+        std::vector<float> planes;
+        for (int split = 0; split < 40; ++split) {
+            const std::vector<KdNode>& nodes = tree.nodes();
+            std::vector<uint32_t> leaves;
+            for (uint32_t n = 0; n < nodes.size(); ++n)
+                if (nodes[n].isLeaf()) leaves.push_back(n);
+            const uint32_t leaf = leaves[engine() % leaves.size()];
+            const SplitPlane plane{int(engine() % 3), uniform(engine)};
+            planes.push_back(plane.position);
+            tree.splitLeaf(leaf, plane, nodes[leaf].payload, regions++);
+        }
+        const std::vector<RoutingBox> boxes = tree.regionRoutingBoxes();
+        ASSERT_EQ(boxes.size(), regions);
+        std::vector<glm::vec3> points;
+        for (int i = 0; i < 2000; ++i)
+            points.push_back(2.0f * glm::vec3(uniform(engine), uniform(engine), uniform(engine)));
+        for (float plane : planes) {
+            for (float value : {plane, std::nextafter(plane, -2.0f), std::nextafter(plane, 2.0f)}) {
+                for (int axis = 0; axis < 3; ++axis) {
+                    glm::vec3 point(uniform(engine), uniform(engine), uniform(engine));
+                    point[axis] = value;
+                    points.push_back(point);
+                }
+            }
+        }
+        points.push_back(glm::vec3(3e38f, -1e30f, 0.0f));
+        for (const glm::vec3& point : points) {
+            const uint32_t region = tree.findRegion(point);
+            for (uint32_t r = 0; r < regions; ++r)
+                ASSERT_EQ(boxes[r].contains(point), r == region) << trial << " region " << r;
+        }
+        // Non-finite points: never in the box of a leaf they are not sent to.
+        const float infinity = std::numeric_limits<float>::infinity();
+        for (const glm::vec3& point :
+             {glm::vec3(infinity, 0.0f, 0.0f), glm::vec3(-infinity, 0.5f, -0.5f),
+              glm::vec3(0.0f, std::numeric_limits<float>::quiet_NaN(), 0.0f)}) {
+            const uint32_t region = tree.findRegion(point);
+            for (uint32_t r = 0; r < regions; ++r)
+                if (r != region) EXPECT_FALSE(boxes[r].contains(point)) << trial;
+        }
+    }
 }
 
 TEST(KdTree, SetNodesRejectsMalformedTrees) {
