@@ -129,6 +129,9 @@ struct GuidingStats {
     size_t validRegions = 0;         // of which have a fitted mixture
     double averageLobeCount = 0.0;   // over the valid regions
     size_t fieldBytes = 0;           // Field::fieldMemoryBytes after training
+    // Largest Field::sampleBufferBytes during training (the queued batch, and the exponential
+    // scheme's kept samples): the sample memory of the paper's Table 1.
+    size_t peakSampleBytes = 0;
     float bsdfSelectionProbability = 0.0f;  // alpha used
 };
 

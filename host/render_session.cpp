@@ -248,6 +248,8 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
         auto updateField = [&](std::vector<guiding::TrainingSample>& samples, int passesDone) {
             const auto updateStart = std::chrono::steady_clock::now();
             field->addSamples(samples);
+            guidingStats.peakSampleBytes =
+                std::max(guidingStats.peakSampleBytes, field->sampleBufferBytes());
             const guiding::FieldUpdateReport report = field->update();
             guidingStats.updateSeconds +=
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - updateStart)

@@ -139,6 +139,7 @@ std::string renderStatsToJson(const RenderStats& stats, const RenderStatsContext
         object.field("guiding_fitted_regions", std::to_string(guiding.validRegions));
         object.field("guiding_average_lobes", jsonNumber(guiding.averageLobeCount));
         object.field("guiding_field_bytes", std::to_string(guiding.fieldBytes));
+        object.field("guiding_peak_sample_bytes", std::to_string(guiding.peakSampleBytes));
         object.field("guiding_bsdf_selection_probability",
                      jsonNumber(guiding.bsdfSelectionProbability));
         object.field("guiding_guidable_vertices", std::to_string(guiding.guidableVertices));

@@ -92,6 +92,7 @@ TEST(RenderStatsJson, GuidedRenderAddsTheGuidingFields) {
     stats.guiding.validRegions = 28;
     stats.guiding.averageLobeCount = 6.5;
     stats.guiding.fieldBytes = 4096;
+    stats.guiding.peakSampleBytes = 8192;
     stats.guiding.bsdfSelectionProbability = 0.25f;
     stats.guiding.guidableVertices = 1000;
     stats.guiding.guidedVertices = 750;
@@ -109,6 +110,7 @@ TEST(RenderStatsJson, GuidedRenderAddsTheGuidingFields) {
     EXPECT_EQ(members.at("guiding_fitted_regions").text, "28");
     EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_average_lobes").text), 6.5);
     EXPECT_EQ(members.at("guiding_field_bytes").text, "4096");
+    EXPECT_EQ(members.at("guiding_peak_sample_bytes").text, "8192");
     EXPECT_DOUBLE_EQ(std::stod(members.at("guiding_bsdf_selection_probability").text), 0.25);
     EXPECT_EQ(members.at("guiding_guidable_vertices").text, "1000");
     EXPECT_EQ(members.at("guiding_guided_vertices").text, "750");
@@ -116,7 +118,7 @@ TEST(RenderStatsJson, GuidedRenderAddsTheGuidingFields) {
     EXPECT_EQ(members.at("guiding_training_time_budget_seconds").kind,
               test::JsonMember::Kind::Null);
     EXPECT_EQ(members.at("guiding_training_end").text, "spp");
-    EXPECT_EQ(members.size(), 23u + 18u);
+    EXPECT_EQ(members.size(), 23u + 19u);
 }
 
 // Time budgets (render --guide-train-time, --total-time): what was asked and what ended
