@@ -34,6 +34,7 @@
 #include "host/image_metrics.h"
 #include "scenes/mitsuba/mitsuba_loader.h"
 #include "scenes/scene.h"
+#include "tools/guiding_configurations.h"
 
 namespace {
 
@@ -50,54 +51,9 @@ struct BenchConfig {
     std::vector<std::string> scenes;  // empty: the defaults
 };
 
-// One row of the table: a name and how it changes the render options.
-struct Configuration {
-    std::string name;
-    std::function<void(pg::RenderOptions&)> apply;
-};
-
-std::vector<Configuration> configurations() {
-    using pg::GuidingProduct;
-    auto guided = [](std::function<void(pg::GuidingOptions&)> change) {
-        return [change](pg::RenderOptions& options) {
-            options.guiding.enabled = true;
-            if (change) change(options.guiding);
-        };
-    };
-    return {
-        {"unguided", [](pg::RenderOptions&) {}},
-        {"guided (defaults)", guided(nullptr)},
-        {"product radiance", guided([](auto& g) { g.product = GuidingProduct::Radiance; })},
-        {"product bsdf", guided([](auto& g) { g.product = GuidingProduct::Bsdf; })},
-        {"alpha 0.25", guided([](auto& g) { g.bsdfSelectionProbability = 0.25f; })},
-        {"alpha 0.75", guided([](auto& g) { g.bsdfSelectionProbability = 0.75f; })},
-        {"train 8 spp", guided([](auto& g) { g.trainingSamplesPerPixel = 8; })},
-        {"train 128 spp", guided([](auto& g) { g.trainingSamplesPerPixel = 128; })},
-        {"max lobes 4", guided([](auto& g) {
-             g.field.fit.maxLobes = 4;
-             g.field.fit.initialLobes = 4;
-         })},
-        {"max lobes 8", guided([](auto& g) {
-             g.field.fit.maxLobes = 8;
-             g.field.fit.initialLobes = 8;
-         })},
-        {"split 2.0", guided([](auto& g) { g.field.fit.splitThreshold = 2.0f; })},
-        {"split significance 0",
-         guided([](auto& g) { g.field.fit.splitSignificance = 0.0f; })},
-        {"split significance 1",
-         guided([](auto& g) { g.field.fit.splitSignificance = 1.0f; })},
-        {"weight prior 0.001", guided([](auto& g) { g.field.fit.weightPrior = 0.001f; })},
-        {"merge 0.1", guided([](auto& g) { g.field.fit.mergeThreshold = 0.1f; })},
-        {"tree 4k", guided([](auto& g) { g.field.splitSampleThreshold = 4096; })},
-        {"tree 128k", guided([](auto& g) { g.field.splitSampleThreshold = 131072; })},
-        {"NEE-aware off", guided([](auto& g) { g.neeAwareTraining = false; })},
-        {"exponential", guided([](auto& g) {
-             g.field.scheme = guiding::TrainingScheme::Exponential;
-         })},
-        {"parallax off", guided([](auto& g) { g.field.fit.parallax = false; })},
-        {"splatting off", guided([](auto& g) { g.field.spatialSplatting = false; })},
-    };
-}
+// The rows of the table: the knob set of guiding_configurations.h.
+using Configuration = pg::tools::GuidingConfiguration;
+std::vector<Configuration> configurations() { return pg::tools::knobConfigurations(); }
 
 int parseCount(const char* name, const char* text, int minimum) {
     char* end = nullptr;

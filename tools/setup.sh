@@ -6,6 +6,9 @@
 #                                the Release build's tests, the same tests built with clang's
 #                                AddressSanitizer + UndefinedBehaviorSanitizer, and every fuzz
 #                                target over its committed corpus (regression only)
+#   bash tools/setup.sh evaluate [pg_evaluate arguments]
+#                                the same set-up plus python3-matplotlib, then the evaluation
+#                                program and its plots (hours with the default arguments)
 # PG_SKIP_SANITIZERS=1 runs only the Release tests (a quick local loop; CI runs everything).
 # Installing is idempotent and fast when nothing is missing: only packages that dpkg does not
 # report as installed are handed to apt-get.
@@ -136,8 +139,32 @@ case "$mode" in
     build
     run_all_tests "${@:2}"
     ;;
+  evaluate)
+    # The evaluation program (README "Evaluating the speed/accuracy trade"): pg_evaluate with
+    # the given arguments (default: the Fig. 8 ladder on the default scene, the three guiding
+    # scenes and the shared ones, equal spp and three time budgets), then the PNG/SVG plots.
+    packages+=(python3-matplotlib)
+    install_missing_packages
+    build
+    if [ $# -gt 1 ]; then
+      evaluate_arguments=("${@:2}")
+    else
+      evaluate_arguments=(--out "$root/out/evaluation" --set ladder --modes spp,time --spp 32
+        --time 5,10,20 --width 128 --seeds 2 builtin "$root"/scenes/guiding/*.xml)
+      for scene in cornell-box/scene.xml veach-mis/scene.xml torus/scene.xml \
+                   matpreview/matpreview.xml; do
+        [ -f "$root/../shared/scenes/$scene" ] && evaluate_arguments+=("$root/../shared/scenes/$scene")
+      done
+    fi
+    "$build_dir/pg_evaluate" "${evaluate_arguments[@]}"
+    out_dir="evaluation"  # pg_evaluate's default, relative to the working folder
+    for ((i = 0; i < ${#evaluate_arguments[@]}; ++i)); do
+      [ "${evaluate_arguments[$i]}" = "--out" ] && out_dir="${evaluate_arguments[$((i + 1))]}"
+    done
+    /usr/bin/python3 "$root/tools/plot_trade.py" "$out_dir/results.csv"
+    ;;
   *)
-    echo "usage: bash tools/setup.sh render|test [extra arguments]" >&2
+    echo "usage: bash tools/setup.sh render|test|evaluate [extra arguments]" >&2
     exit 2
     ;;
 esac
