@@ -32,13 +32,13 @@
 
 #include "host/render_scene.h"
 #include "host/image_metrics.h"
-#include "scenes/mitsuba/mitsuba_loader.h"
 #include "scenes/scene.h"
 #include "tools/guiding_configurations.h"
+#include "tools/tool_scenes.h"
 
 namespace {
 
-const char* const kBuiltInName = "builtin";
+const char* const kBuiltInName = pg::tools::kBuiltInSceneName;
 
 struct BenchConfig {
     int width = 128;
@@ -135,16 +135,6 @@ BenchConfig parseArguments(int argc, char** argv) {
     return config;
 }
 
-pg::Scene loadBenchScene(const std::string& path, int width) {
-    pg::Scene scene =
-        path == kBuiltInName ? pg::makeCornellBoxScene() : pg::loadMitsubaScene(path);
-    pg::validateScene(scene);
-    const double aspect = double(scene.film.height) / double(scene.film.width);
-    scene.film.width = width;
-    scene.film.height = std::max(1, int(std::lround(width * aspect)));
-    return scene;
-}
-
 struct Row {
     std::string name;
     double relMse = 0, trainSeconds = 0, renderSeconds = 0;
@@ -152,7 +142,7 @@ struct Row {
 };
 
 void benchScene(const std::string& path, const BenchConfig& config) {
-    const pg::Scene scene = loadBenchScene(path, config.width);
+    const pg::Scene scene = pg::tools::loadToolScene(path, config.width);
     std::printf("\n## %s (%dx%d), %d spp per render after training, reference %d spp %s, "
                 "%d seeds\n\n",
                 path == kBuiltInName ? "built-in Cornell box" : path.c_str(), scene.film.width,

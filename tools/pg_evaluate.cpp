@@ -3,7 +3,8 @@
 //
 //   pg_evaluate [--out DIR] [--references DIR] [--set knobs|ladder|table1|all]
 //               [--configs NAME,...] [--modes spp,time] [--spp N,...] [--time S,...]
-//               [--width W] [--ref-spp N] [--seeds K] [--threads N] [SCENE.xml|builtin ...]
+//               [--width W] [--ref-spp N] [--ref-guided] [--seeds K] [--threads N]
+//               [SCENE.xml|builtin ...]
 //
 // For every scene (default: the built-in Cornell box), mode, budget, configuration and seed it
 // renders once on the CPU path and appends a row to DIR/results.csv (evaluation_records.h):
@@ -20,7 +21,9 @@
 // as PNG and SVG with matplotlib).
 //
 // References: rendered once per scene file contents (sceneFingerprint), film size, max depth,
-// Russian roulette, filter and --ref-spp, unguided, as two halves with different seeds, and
+// Russian roulette, filter and --ref-spp, unguided (or with --ref-guided guided, defaults and
+// 128 training spp: the guided estimator is unbiased too, and converges far faster where light
+// arrives indirectly), as two halves with different seeds, and
 // cached in the references folder (default DIR/references) as EXR with a .txt beside it. The
 // halves estimate the reference's own error: E|(A+B)/2 - truth|^2 = E|A - B|^2 / 4, so its
 // relMSE is about relMSE(A, B) / 4; every row carries that next to the relMSE it bounds.
@@ -43,10 +46,10 @@
 #include "host/render_fingerprint.h"
 #include "host/render_scene.h"
 #include "scenes/io/image_io.h"
-#include "scenes/mitsuba/mitsuba_loader.h"
 #include "scenes/scene.h"
 #include "tools/evaluation_records.h"
 #include "tools/guiding_configurations.h"
+#include "tools/tool_scenes.h"
 
 namespace {
 
@@ -55,7 +58,7 @@ using pg::tools::GuidingConfiguration;
 using pg::tools::RunRecord;
 using pg::tools::RunSummary;
 
-const char* const kBuiltInName = "builtin";
+const char* const kBuiltInName = pg::tools::kBuiltInSceneName;
 
 struct EvaluationConfig {
     std::string outputFolder = "evaluation";
@@ -67,6 +70,7 @@ struct EvaluationConfig {
     std::vector<double> timeBudgets = {10};
     int width = 128;
     int referenceSpp = 1024;
+    bool guidedReference = false;
     int seeds = 2;
     int threads = 0;
     std::vector<std::string> scenes;
@@ -120,7 +124,7 @@ void printUsage() {
     std::printf(
         "usage: pg_evaluate [--out DIR] [--references DIR] [--set knobs|ladder|table1|all]\n"
         "                   [--configs NAME,...] [--modes spp,time] [--spp N,...] [--time S,...]\n"
-        "                   [--width W] [--ref-spp N] [--seeds K] [--threads N]\n"
+        "                   [--width W] [--ref-spp N] [--ref-guided] [--seeds K] [--threads N]\n"
         "                   [SCENE.xml|builtin ...]\n"
         "configurations (--set all):");
     for (const GuidingConfiguration& c : pg::tools::allConfigurations())
@@ -158,6 +162,8 @@ EvaluationConfig parseArguments(int argc, char** argv) {
             config.timeBudgets = parseBudgets(argument, value(), false);
         } else if (argument == "--width") {
             config.width = int(parseNumber(argument, value(), 8, true));
+        } else if (argument == "--ref-guided") {
+            config.guidedReference = true;
         } else if (argument == "--ref-spp") {
             config.referenceSpp = int(parseNumber(argument, value(), 2, true));
         } else if (argument == "--seeds") {
@@ -198,16 +204,6 @@ std::vector<GuidingConfiguration> selectedConfigurations(const EvaluationConfig&
     return selected;
 }
 
-pg::Scene loadScene(const std::string& path, int width) {
-    pg::Scene scene =
-        path == kBuiltInName ? pg::makeCornellBoxScene() : pg::loadMitsubaScene(path);
-    pg::validateScene(scene);
-    const double aspect = double(scene.film.height) / double(scene.film.width);
-    scene.film.width = width;
-    scene.film.height = std::max(1, int(std::lround(width * aspect)));
-    return scene;
-}
-
 const char* filterName(pg::FilterType filter) {
     switch (filter) {
         case pg::FilterType::Box: return "box";
@@ -236,7 +232,7 @@ Reference referenceFor(const pg::Scene& scene, const std::string& scenePath,
          << scene.film.height << "-depth"
          << (depth < 0 ? std::string("unbounded") : std::to_string(depth)) << "-rr"
          << (scene.settings.russianRoulette ? 1 : 0) << '-' << filterName(scene.film.filter)
-         << '-' << config.referenceSpp << "spp";
+         << '-' << config.referenceSpp << "spp" << (config.guidedReference ? "-guided" : "");
     const fs::path folder(config.referenceFolder);
     const fs::path imagePath = folder / (name.str() + ".exr");
     const fs::path notePath = folder / (name.str() + ".txt");
@@ -270,6 +266,12 @@ Reference referenceFor(const pg::Scene& scene, const std::string& scenePath,
         options.samplesPerPixel = config.referenceSpp / 2;
         options.threads = config.threads;
         options.seed = 987654321u + uint64_t(half);
+        if (config.guidedReference) {
+            // Unbiased like the plain estimator, and far less noisy where light arrives
+            // indirectly: each half trains its own field (128 spp) first.
+            options.guiding.enabled = true;
+            options.guiding.trainingSamplesPerPixel = 128;
+        }
         std::fprintf(stderr, "pg_evaluate: reference %s, half %d of 2 (%d spp)...\n",
                      name.str().c_str(), half + 1, options.samplesPerPixel);
         halves[half] = pg::renderScene(scene, options);
@@ -438,7 +440,7 @@ int evaluate(const EvaluationConfig& config) {
     std::vector<pg::Scene> scenes;
     std::vector<std::string> fingerprints;
     for (const std::string& path : config.scenes) {
-        scenes.push_back(loadScene(path, config.width));
+        scenes.push_back(pg::tools::loadToolScene(path, config.width));
         fingerprints.push_back(pg::sceneFingerprint(scenes.back(), {}));
     }
     std::vector<PlannedRun> plan;

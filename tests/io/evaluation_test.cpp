@@ -201,6 +201,22 @@ TEST_F(EvaluationProgramTest, RunsResumesAndCachesItsReference) {
     EXPECT_EQ(readRunRecords(results).size(), 8u);
 }
 
+TEST_F(EvaluationProgramTest, GuidedReferenceIsCachedUnderItsOwnName) {
+    std::string output;
+    ASSERT_EQ(run("--width 16 --modes spp --spp 2 --ref-spp 8 --ref-guided --seeds 1 "
+                  "--threads 1 --configs unguided builtin",
+                  &output),
+              0)
+        << output;
+    bool guidedReference = false;
+    for (const auto& entry : std::filesystem::directory_iterator(path("out/references")))
+        guidedReference = guidedReference ||
+                          entry.path().filename().string().find("-8spp-guided.exr") !=
+                              std::string::npos;
+    EXPECT_TRUE(guidedReference) << output;
+    ASSERT_EQ(readRunRecords(path("out/results.csv")).size(), 1u);
+}
+
 TEST_F(EvaluationProgramTest, RefusesUnknownNamesAndBadBudgets) {
     std::string output;
     EXPECT_EQ(run("--configs 'no such thing' builtin", &output), 1);
