@@ -10,12 +10,13 @@
 //      --ref-guided guided (defaults, 128 training spp): for caustics, where an unguided
 //      reference keeps fireflies that dominate every relMSE (the guided integrator is
 //      unbiased, the tests check it, so either reference converges to the same image);
-//   2. every configuration below renders N spp (after its training passes) with K seeds; the
-//      table shows the mean relMSE against the reference (paper's metric, the lowest
-//      int(0.999 N) per-pixel values kept), the mean training and render wall times, and two ratios against the
-//      unguided row of the same run: relMSE ratio at equal render spp, and efficiency =
-//      1 / (relMSE * total time) relative to unguided (> 1: better in equal time, training
-//      time included).
+//   2. every configuration of the knob set (tools/guiding_configurations.h) renders N spp
+//      (after its training passes) with K seeds; the table shows the mean relMSE against the
+//      reference (paper's metric, the lowest int(0.999 N) per-pixel values kept), the mean
+//      training and render wall times, and three ratios against the unguided row of the same
+//      run: the render pass's time (the cost of a guided vertex), relMSE at equal render spp,
+//      and efficiency = 1 / (relMSE * total time) relative to unguided (> 1: better in equal
+//      time, training time included).
 // The reference's own noise bounds what relMSE can show: keep --ref-spp >= 16 N.
 #include <algorithm>
 #include <chrono>
