@@ -51,6 +51,11 @@ inline std::vector<GuidingConfiguration> knobConfigurations() {
         {"guided (defaults)", guided()},
         {"product radiance", guided([](auto& g) { g.product = GuidingProduct::Radiance; })},
         {"product bsdf", guided([](auto& g) { g.product = GuidingProduct::Bsdf; })},
+        // The BSDF product with the cosine product's alpha (its own default is 0.25).
+        {"product bsdf alpha 0.5", guided([](auto& g) {
+             g.product = GuidingProduct::Bsdf;
+             g.bsdfSelectionProbability = 0.5f;
+         })},
         {"alpha 0.25", guided([](auto& g) { g.bsdfSelectionProbability = 0.25f; })},
         {"alpha 0.75", guided([](auto& g) { g.bsdfSelectionProbability = 0.75f; })},
         {"train 8 spp", guided([](auto& g) { g.trainingSamplesPerPixel = 8; })},

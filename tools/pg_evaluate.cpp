@@ -384,27 +384,42 @@ std::string markdownReport(const std::vector<RunSummary>& summaries) {
                 std::snprintf(text, sizeof text, "%.2fx", efficiency(*s) / efficiency(*other));
                 return text;
             };
+            char error[64];
+            if (s->seeds > 1) {
+                std::snprintf(error, sizeof error, "%.4g ± %.2g", s->relMse,
+                              s->relMseStandardError);
+            } else {
+                std::snprintf(error, sizeof error, "%.4g (1 seed)", s->relMse);
+            }
             std::snprintf(line, sizeof line,
-                          "| %s | %.0f/%.0f | %.2f | %.1f | %.0f | %s | %s | %.2f | %.4g ± %.2g | "
-                          "%.2g | %s | %s |\n",
+                          "| %s | %.0f/%.0f | %.2f | %.1f | %.0f | %s | %s | %.2f | %s | %.2g | "
+                          "%s | %s |\n",
                           s->configuration.c_str(), s->trainingSpp, s->renderSpp,
                           s->averagePathLength, s->averageLobes, s->regions,
                           kib(s->fieldBytes).c_str(), kib(s->sampleBytes).c_str(),
-                          s->totalSeconds, s->relMse, s->relMseStandardError,
-                          s->referenceNoise, ratio(plain).c_str(), ratio(baseline).c_str());
+                          s->totalSeconds, error, s->referenceNoise, ratio(plain).c_str(),
+                          ratio(baseline).c_str());
             md << line;
         }
-        // The Pareto front of this table: configurations no other beats in time and error.
         std::vector<double> time, error;
         for (const RunSummary* s : rows) {
             time.push_back(s->totalSeconds);
             error.push_back(s->relMse);
         }
-        md << "\nPareto front (time, relMSE):";
-        for (size_t i : pg::tools::paretoFront(time, error))
-            md << " " << rows[i]->configuration << " (" << pg::tools::formatNumber(time[i])
-               << " s, " << pg::tools::formatNumber(error[i]) << ");";
-        md << "\n";
+        if (rows.front()->mode == "time") {
+            // Equal time: the times differ by a frame at most, so the answer is the lowest
+            // error (the Pareto front over budgets is the plot's).
+            const size_t best = size_t(std::min_element(error.begin(), error.end()) - error.begin());
+            md << "\nLowest relMSE at this time: " << rows[best]->configuration << " ("
+               << pg::tools::formatNumber(error[best]) << ").\n";
+        } else {
+            // The Pareto front of this table: configurations no other beats in time and error.
+            md << "\nPareto front (time, relMSE):";
+            for (size_t i : pg::tools::paretoFront(time, error))
+                md << " " << rows[i]->configuration << " (" << pg::tools::formatNumber(time[i])
+                   << " s, " << pg::tools::formatNumber(error[i]) << ");";
+            md << "\n";
+        }
     }
     return md.str();
 }

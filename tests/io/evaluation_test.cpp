@@ -176,7 +176,9 @@ TEST_F(EvaluationProgramTest, RunsResumesAndCachesItsReference) {
     const std::string markdown(std::istreambuf_iterator<char>(report), {});
     EXPECT_NE(markdown.find("| guided (defaults) | "), std::string::npos) << markdown;
     EXPECT_NE(markdown.find("equal time: 0.1 s"), std::string::npos) << markdown;
-    EXPECT_NE(markdown.find("Pareto front"), std::string::npos) << markdown;
+    EXPECT_NE(markdown.find("Pareto front"), std::string::npos) << markdown;  // equal spp
+    EXPECT_NE(markdown.find("Lowest relMSE at this time: "), std::string::npos) << markdown;
+    EXPECT_NE(markdown.find("(1 seed)"), std::string::npos) << markdown;
     EXPECT_TRUE(std::filesystem::exists(path("out/trade-builtin.svg")));
 
     // Everything is done: nothing runs again, the reference comes from the cache.
