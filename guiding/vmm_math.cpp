@@ -102,11 +102,8 @@ void warpMixtureScalarInto(const VMFMixture& mixture, glm::vec3 referencePoint,
 void mixtureNormalizationsScalar(const VMFMixture& mixture, float* normalization) {
     const int count = clampedLobeCount(mixture);
     for (int lane = 0; lane < kMaxLobes; ++lane) {
-        normalization[lane] =
-            lane < count ? vmfNormalization(mixture.kappa[lane] > 0.0f
-                                                ? std::min(mixture.kappa[lane], kMaxKappa)
-                                                : 0.0f)
-                         : 0.0f;
+        // vmfNormalization clamps kappa as the evaluation does (NaN / negative: 0).
+        normalization[lane] = lane < count ? vmfNormalization(mixture.kappa[lane]) : 0.0f;
     }
 }
 

@@ -179,6 +179,19 @@ float mixtureLobePdfsKernel(const VMFMixture& mixture, float x, float y, float z
     return Ops::horizontalSum(sum);
 }
 
+// Lanes [first, first + Width) of `mixture` as padding (weight 0, kappa 0, mean (0,0,1),
+// distance +inf), and of `normalization` (if given) as 0.
+template <class Ops>
+void storePaddingLanes(VMFMixture& mixture, float* normalization, int first) {
+    if (normalization != nullptr) Ops::store(normalization + first, Ops::set1(0.0f));
+    Ops::store(mixture.weight + first, Ops::set1(0.0f));
+    Ops::store(mixture.kappa + first, Ops::set1(0.0f));
+    Ops::store(mixture.meanX + first, Ops::set1(0.0f));
+    Ops::store(mixture.meanY + first, Ops::set1(0.0f));
+    Ops::store(mixture.meanZ + first, Ops::set1(1.0f));
+    Ops::store(mixture.distance + first, Ops::set1(__builtin_inff()));
+}
+
 // Eq. 31-32 per lane; see warpMixtureScalar (vmm_math.cpp) for the scalar twin. Only the blocks
 // holding lanes < lobeCount are computed; lanes >= lobeCount are written as padding.
 template <class Ops>
@@ -229,12 +242,7 @@ void warpMixtureKernel(const VMFMixture& mixture, float offsetX, float offsetY, 
         Ops::store(warped.kappa + first, Ops::maskAnd(active, Ops::load(mixture.kappa + first)));
     }
     for (int first = lanes; first < kMaxLobes; first += Ops::kWidth) {
-        Ops::store(warped.meanX + first, Ops::set1(0.0f));
-        Ops::store(warped.meanY + first, Ops::set1(0.0f));
-        Ops::store(warped.meanZ + first, Ops::set1(1.0f));
-        Ops::store(warped.distance + first, Ops::set1(infinity));
-        Ops::store(warped.weight + first, Ops::set1(0.0f));
-        Ops::store(warped.kappa + first, Ops::set1(0.0f));
+        storePaddingLanes<Ops>(warped, nullptr, first);
     }
     warped.lobeCount = count;
 }

@@ -153,17 +153,6 @@ void storeInterleavedProductLanes(VMFMixture& product, float* normalization, int
     store(product.distance, a.distance, b.distance);
 }
 
-template <class Ops>
-void storePaddingLanes(VMFMixture& product, float* normalization, int first) {
-    if (normalization != nullptr) Ops::store(normalization + first, Ops::set1(0.0f));
-    Ops::store(product.weight + first, Ops::set1(0.0f));
-    Ops::store(product.kappa + first, Ops::set1(0.0f));
-    Ops::store(product.meanX + first, Ops::set1(0.0f));
-    Ops::store(product.meanY + first, Ops::set1(0.0f));
-    Ops::store(product.meanZ + first, Ops::set1(1.0f));
-    Ops::store(product.distance + first, Ops::set1(__builtin_inff()));
-}
-
 int clampedProductLobeCount(const VMFMixture& mixture) {
     const int count = mixture.lobeCount;
     return count < 0 ? 0 : (count > kMaxLobes ? kMaxLobes : count);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -115,17 +116,14 @@ inline std::vector<std::string> splitCsvLine(const std::string& line) {
 inline std::vector<RunRecord> readRunRecords(const std::string& path,
                                              bool* droppedLastLine = nullptr) {
     if (droppedLastLine) *droppedLastLine = false;
-    std::ifstream file(path);
     std::vector<RunRecord> records;
+    std::ifstream file(path, std::ios::binary);
     if (!file) return records;
+    const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    const bool endsWithNewline = text.empty() || text.back() == '\n';
     std::vector<std::string> lines;
-    for (std::string line; std::getline(file, line);) lines.push_back(line);
-    const bool endsWithNewline = [&] {
-        std::ifstream raw(path, std::ios::binary | std::ios::ate);
-        if (raw.tellg() <= 0) return true;
-        raw.seekg(-1, std::ios::end);
-        return raw.get() == '\n';
-    }();
+    std::istringstream stream(text);
+    for (std::string line; std::getline(stream, line);) lines.push_back(line);
     if (lines.empty()) return records;
     if (lines.front() != runRecordHeader())
         throw std::runtime_error(path + ":1: not a pg_evaluate results file (header differs)");
