@@ -105,4 +105,48 @@ double relMse(const Image& test, const Image& reference) {
     return compareImages(test, reference).relMse;
 }
 
+Image cropImage(const Image& image, int x0, int y0, int width, int height) {
+    if (x0 < 0 || y0 < 0 || width <= 0 || height <= 0 || x0 + width > image.width ||
+        y0 + height > image.height)
+        throw SceneError(imageName(image, "image") + ": region " + std::to_string(width) + " x " +
+                         std::to_string(height) + " at (" + std::to_string(x0) + ", " +
+                         std::to_string(y0) + ") is not inside its " + std::to_string(image.width) +
+                         " x " + std::to_string(image.height) + " pixels");
+    requireUsable(image, "image");
+    Image crop;
+    crop.width = width;
+    crop.height = height;
+    crop.path = image.path;
+    crop.rgb.resize(3 * size_t(width) * size_t(height));
+    for (int y = 0; y < height; ++y) {
+        const float* row = &image.rgb[3 * (size_t(y0 + y) * size_t(image.width) + size_t(x0))];
+        std::copy(row, row + 3 * size_t(width), &crop.rgb[3 * size_t(y) * size_t(width)]);
+    }
+    return crop;
+}
+
+std::vector<RegionComparison> compareRegions(const Image& test, const Image& reference, int columns,
+                                             int rows) {
+    compareImages(test, reference);  // the size and value checks, with their messages
+    if (columns <= 0 || rows <= 0 || columns > test.width || rows > test.height)
+        throw SceneError("a " + std::to_string(columns) + " x " + std::to_string(rows) +
+                         " grid of regions does not fit " + std::to_string(test.width) + " x " +
+                         std::to_string(test.height) + " pixels (at least one pixel per region)");
+    std::vector<RegionComparison> regions;
+    for (int row = 0; row < rows; ++row) {
+        for (int column = 0; column < columns; ++column) {
+            RegionComparison region;
+            region.x0 = column * test.width / columns;
+            region.y0 = row * test.height / rows;
+            region.width = (column + 1) * test.width / columns - region.x0;
+            region.height = (row + 1) * test.height / rows - region.y0;
+            region.comparison = compareImages(
+                cropImage(test, region.x0, region.y0, region.width, region.height),
+                cropImage(reference, region.x0, region.y0, region.width, region.height));
+            regions.push_back(region);
+        }
+    }
+    return regions;
+}
+
 }  // namespace pg

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "scenes/scene.h"
 
@@ -46,5 +47,22 @@ ImageComparison compareImages(const Image& test, const Image& reference);
 
 // Shortcut: compareImages(test, reference).relMse.
 double relMse(const Image& test, const Image& reference);
+
+// The pixels [x0, x0 + width) x [y0, y0 + height) of `image` (inside it; throws SceneError
+// naming the image otherwise), with the same path.
+Image cropImage(const Image& image, int x0, int y0, int width, int height);
+
+// One cell of a columns x rows grid over the image and its comparison.
+struct RegionComparison {
+    int x0 = 0, y0 = 0, width = 0, height = 0;
+    ImageComparison comparison;
+};
+
+// compareImages on each cell of a columns x rows grid (cells as equal as integer division
+// makes them, row by row from the top left): means per region are how renders with different
+// pixel filters are compared (a splatting filter correlates pixels, but keeps region means).
+// Throws SceneError when the grid has a cell without pixels or the images differ in size.
+std::vector<RegionComparison> compareRegions(const Image& test, const Image& reference, int columns,
+                                             int rows);
 
 }  // namespace pg

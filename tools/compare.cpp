@@ -1,14 +1,19 @@
 // compare TEST.exr REF.exr: prints relMSE the way the paper's authors compute it (see
 // host/image_metrics.h), plus MSE, MAPE and each image's mean. Exit status: 0 on success,
 // 1 when an image cannot be read or the sizes differ, 2 on a usage error.
+// compare --regions CxR TEST.exr REF.exr: the same per cell of a C x R grid, one line each
+// (how renders with different pixel filters are compared: region means, not pixels).
 // compare --exact TEST.exr REF.exr: bit-for-bit equality of R, G, B and of every float layer,
 // and the same set of layers (e.g. a merged render against a single one); exit 0 when
 // identical, 3 when not (the first difference is printed).
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "host/image_metrics.h"
 #include "scenes/io/image_io.h"
@@ -23,6 +28,9 @@ void printUsage(std::FILE* stream) {
                  "  relMSE (per channel (ref-x)^2 / (ref*(ref+2e)+e^2), e = 1e-3, summed over\n"
                  "  R, G, B, lowest int(0.999 N) of the N per-pixel values kept), MSE, MAPE and the means.\n"
                  "usage: compare --exact TEST.exr REF.exr\n"
+        "usage: compare --regions CxR TEST.exr REF.exr\n"
+        "  The same per cell of a C x R grid (row by row from the top left): the cell,\n"
+        "  its mean test / reference ratio per channel and its relMSE.\n"
                  "  Exit 0 when both EXRs have the same float layers and R, G, B and every layer\n"
                  "  are bit-for-bit identical, 3 when they differ (the first difference, or the\n"
                  "  layers only one of them has, is printed).\n");
@@ -88,12 +96,71 @@ int compareExact(const char* testPath, const char* referencePath) {
     return same ? 0 : 3;
 }
 
+// "CxR" -> columns, rows (positive integers); false when malformed.
+bool parseGrid(const std::string& text, int* columns, int* rows) {
+    const size_t x = text.find('x');
+    if (x == std::string::npos || x == 0 || x + 1 == text.size()) return false;
+    for (size_t i = 0; i < text.size(); ++i)
+        if (i != x && !std::isdigit(static_cast<unsigned char>(text[i]))) return false;
+    if (x > 6 || text.size() - x - 1 > 6) return false;
+    *columns = std::stoi(text.substr(0, x));
+    *rows = std::stoi(text.substr(x + 1));
+    return *columns > 0 && *rows > 0;
+}
+
+double ratio(double test, double reference) {
+    return reference != 0.0 ? test / reference : (test == 0.0 ? 1.0 : INFINITY);
+}
+
+int compareByRegion(const std::string& grid, const char* testPath, const char* referencePath) {
+    int columns = 0, rows = 0;
+    if (!parseGrid(grid, &columns, &rows)) {
+        std::fprintf(stderr, "compare: error: --regions wants CxR (e.g. 4x3), got '%s'\n",
+                     grid.c_str());
+        return 2;
+    }
+    const pg::Image test = pg::readImage(testPath);
+    const pg::Image reference = pg::readImage(referencePath);
+    const std::vector<pg::RegionComparison> regions =
+        pg::compareRegions(test, reference, columns, rows);
+    std::printf("%-9s %-9s %-11s %9s %9s %9s %9s %11s\n", "region", "pixels", "at", "ratio", "R",
+                "G", "B", "relMSE");
+    for (size_t i = 0; i < regions.size(); ++i) {
+        const pg::RegionComparison& r = regions[i];
+        const pg::ImageComparison& c = r.comparison;
+        const std::string cell =
+            std::to_string(i % size_t(columns)) + "," + std::to_string(i / size_t(columns));
+        const std::string size = std::to_string(r.width) + "x" + std::to_string(r.height);
+        const std::string at = "(" + std::to_string(r.x0) + "," + std::to_string(r.y0) + ")";
+        std::printf("%-9s %-9s %-11s %9.5f %9.5f %9.5f %9.5f %11.5g\n", cell.c_str(), size.c_str(),
+                    at.c_str(), ratio(c.testMeanAll, c.referenceMeanAll),
+                    ratio(c.testMean.r, c.referenceMean.r), ratio(c.testMean.g, c.referenceMean.g),
+                    ratio(c.testMean.b, c.referenceMean.b), c.relMse);
+    }
+    const pg::ImageComparison whole = pg::compareImages(test, reference);
+    std::printf("%-9s %-9s %-11s %9.5f %9.5f %9.5f %9.5f %11.5g\n", "all",
+                (std::to_string(test.width) + "x" + std::to_string(test.height)).c_str(), "",
+                ratio(whole.testMeanAll, whole.referenceMeanAll),
+                ratio(whole.testMean.r, whole.referenceMean.r),
+                ratio(whole.testMean.g, whole.referenceMean.g),
+                ratio(whole.testMean.b, whole.referenceMean.b), whole.relMse);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     if (argc == 4 && std::string(argv[1]) == "--exact") {
         try {
             return compareExact(argv[2], argv[3]);
+        } catch (const std::exception& error) {
+            std::fprintf(stderr, "compare: error: %s\n", error.what());
+            return 1;
+        }
+    }
+    if (argc == 5 && std::string(argv[1]) == "--regions") {
+        try {
+            return compareByRegion(argv[2], argv[3], argv[4]);
         } catch (const std::exception& error) {
             std::fprintf(stderr, "compare: error: %s\n", error.what());
             return 1;

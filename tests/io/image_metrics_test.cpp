@@ -123,5 +123,43 @@ TEST(ImageMetrics, SizeMismatchAndBadImagesAreErrors) {
     EXPECT_SCENE_ERROR_CONTAINING(compareImages(shortBuffer, a), "holds 5 floats");
 }
 
+TEST(ImageMetrics, RegionsCoverTheImageAndCompareEachCell) {
+    // 5 x 3 pixels in a 2 x 2 grid: cells of 2 and 3 columns, 1 and 2 rows; the test image is
+    // twice the reference in the bottom-right cell only.
+    Image reference = constantImage(5, 3, 1.0f);
+    Image test = constantImage(5, 3, 1.0f);
+    for (int y = 1; y < 3; ++y)
+        for (int x = 2; x < 5; ++x) setPixel(test, size_t(y * 5 + x), 2.0f, 2.0f, 2.0f);
+    const std::vector<RegionComparison> regions = compareRegions(test, reference, 2, 2);
+    ASSERT_EQ(regions.size(), 4u);
+    EXPECT_EQ(regions[0].x0, 0);
+    EXPECT_EQ(regions[0].width, 2);
+    EXPECT_EQ(regions[0].height, 1);
+    EXPECT_EQ(regions[3].x0, 2);
+    EXPECT_EQ(regions[3].y0, 1);
+    EXPECT_EQ(regions[3].width, 3);
+    EXPECT_EQ(regions[3].height, 2);
+    size_t pixels = 0;
+    for (const RegionComparison& region : regions) pixels += region.comparison.pixelCount;
+    EXPECT_EQ(pixels, 15u);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(regions[size_t(i)].comparison.relMse, 0.0);
+    EXPECT_DOUBLE_EQ(regions[3].comparison.testMeanAll, 2.0);
+    EXPECT_DOUBLE_EQ(regions[3].comparison.referenceMeanAll, 1.0);
+    // One discarded pixel of six (the authors' rule), the rest all relMSE 3 / (1 + 2e + e^2) ...
+    EXPECT_NEAR(regions[3].comparison.relMse, 3.0 / (1.0 + 2e-3 + 1e-6), 1e-9);
+    // A crop is the pixels themselves.
+    const Image crop = cropImage(test, 2, 1, 3, 2);
+    EXPECT_EQ(crop.rgb, std::vector<float>(18, 2.0f));
+}
+
+TEST(ImageMetrics, RegionGridsThatDoNotFitAreErrors) {
+    const Image image = constantImage(4, 2, 1.0f);
+    EXPECT_THROW(compareRegions(image, image, 5, 1), SceneError);
+    EXPECT_THROW(compareRegions(image, image, 0, 1), SceneError);
+    EXPECT_THROW(compareRegions(image, constantImage(4, 3, 1.0f), 1, 1), SceneError);
+    EXPECT_THROW(cropImage(image, 3, 0, 2, 1), SceneError);
+    EXPECT_NO_THROW(compareRegions(image, image, 4, 2));
+}
+
 }  // namespace
 }  // namespace pg
