@@ -58,16 +58,26 @@ struct Texture {
 
 // Closed set of materials (STYLE.md 3): a type tag, the same integer goes to the GPU later.
 enum class MaterialType : uint32_t {
-    Diffuse = 0,         // Lambertian, `reflectance`
-    Conductor = 1,       // smooth conductor, complex IOR eta + i k, `specularReflectance` scale
-    RoughConductor = 2,  // GGX microfacet conductor (visible-normal sampling), alphaU/alphaV
-    Dielectric = 3,      // smooth dielectric interface, eta = intIor / extIor
-    ThinDielectric = 4,  // thin slab: reflection + straight transmission, interreflections summed
-    RoughDielectric = 5, // GGX microfacet dielectric
-    Plastic = 6,         // smooth dielectric coating over a diffuse base (Mitsuba `plastic`)
-    RoughPlastic = 7,    // GGX coating over a diffuse base (Mitsuba `roughplastic`)
+    Diffuse = 0,          // Lambertian, `reflectance`
+    Conductor = 1,        // smooth conductor, complex IOR eta + i k, `specularReflectance` scale
+    RoughConductor = 2,   // microfacet conductor (visible-normal sampling), alphaU/alphaV
+    Dielectric = 3,       // smooth dielectric interface, eta = intIor / extIor
+    ThinDielectric = 4,   // thin slab: reflection + straight transmission, interreflections summed
+    RoughDielectric = 5,  // microfacet dielectric
+    Plastic = 6,          // smooth dielectric coating over a diffuse base (Mitsuba `plastic`)
+    RoughPlastic = 7,     // microfacet coating over a diffuse base (Mitsuba `roughplastic`)
 };
 constexpr int kMaterialTypeCount = 8;
+
+// The normal distribution of the rough materials (shaders/shared/bsdf_params.h PG_MICROFACET_*,
+// same integers). Mitsuba's default is Beckmann; a Material built in code is GGX unless it says.
+enum class MicrofacetDistribution : uint32_t { Ggx = 0, Beckmann = 1 };
+
+// The materials with a microfacet distribution (Material::distribution applies to them).
+inline bool isRoughMaterial(MaterialType type) {
+    return type == MaterialType::RoughConductor || type == MaterialType::RoughDielectric ||
+           type == MaterialType::RoughPlastic;
+}
 
 struct Material {
     MaterialType type = MaterialType::Diffuse;
@@ -82,8 +92,9 @@ struct Material {
     Rgb eta{0.0f}, k{1.0f};                   // conductors: complex index of refraction per channel
     float intIor = 1.5046f;                   // dielectric/plastic interior IOR (bk7)
     float extIor = 1.000277f;                 // exterior IOR (air)
-    float alphaU = 0.1f, alphaV = 0.1f;       // GGX roughness (rough* types)
-    bool nonlinear = false;                   // plastic: Mitsuba's `nonlinear` flag
+    float alphaU = 0.1f, alphaV = 0.1f;       // microfacet roughness (rough* types)
+    MicrofacetDistribution distribution = MicrofacetDistribution::Ggx;  // rough* types
+    bool nonlinear = false;  // plastic: Mitsuba's `nonlinear` flag
     SourceLocation source;
 };
 

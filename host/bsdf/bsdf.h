@@ -44,6 +44,7 @@ struct BsdfParams {
     Rgb eta{0.0f}, k{1.0f};           // conductor complex IOR (relative to the exterior)
     float eta1 = 1.5f;                // dielectric/plastic relative IOR: intIor / extIor
     float alphaU = 0.1f, alphaV = 0.1f;
+    MicrofacetDistribution distribution = MicrofacetDistribution::Ggx;  // rough materials
     bool nonlinear = false;
 };
 

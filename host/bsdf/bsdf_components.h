@@ -5,7 +5,7 @@
 #pragma once
 
 #include "host/bsdf/bsdf.h"
-#include "host/bsdf/microfacet_ggx.h"
+#include "host/bsdf/microfacet.h"
 
 namespace pg {
 
@@ -14,7 +14,8 @@ namespace pg {
 // w_s = mean(specular) / (mean(specular) + mean(diffuse))).
 float plasticSpecularProbability(const BsdfParams& params, float cosThetaO);
 
-// Roughness of the rough materials: alphaU, alphaV, each clamped to [kMinGgxAlpha, 1e4].
-GgxRoughness bsdfRoughness(const BsdfParams& params);
+// Roughness of the rough materials: alphaU, alphaV, each clamped to [kMinGgxAlpha, 1e4], and
+// their distribution.
+MicrofacetRoughness bsdfRoughness(const BsdfParams& params);
 
 }  // namespace pg

@@ -44,7 +44,7 @@ float plasticSpecularProbability(const BsdfParams& params, float cosThetaO) {
     return pg_shared::pgPlasticSpecularProbability(toSharedBsdfParams(params), cosThetaO);
 }
 
-GgxRoughness bsdfRoughness(const BsdfParams& params) {
+MicrofacetRoughness bsdfRoughness(const BsdfParams& params) {
     return pg_shared::pgBsdfRoughness(toSharedBsdfParams(params));
 }
 

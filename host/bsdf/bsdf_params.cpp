@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "host/bsdf/bsdf.h"
-#include "shaders/shared/bsdf/microfacet_ggx.h"
+#include "shaders/shared/bsdf/microfacet_roughness.h"
 
 namespace pg {
 namespace {
@@ -33,6 +33,7 @@ BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::
     params.eta1 = positiveOr(material.intIor, 1.5046f) / exteriorIor;
     params.alphaU = pg_shared::pgClampGgxAlpha(material.alphaU);
     params.alphaV = pg_shared::pgClampGgxAlpha(material.alphaV);
+    params.distribution = material.distribution;
     params.nonlinear = material.nonlinear;
     return params;
 }

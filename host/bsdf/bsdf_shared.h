@@ -35,6 +35,7 @@ inline pg_shared::BsdfParams toSharedBsdfParams(const BsdfParams& params) {
     shared.eta1 = params.eta1;
     shared.alphaU = params.alphaU;
     shared.alphaV = params.alphaV;
+    shared.distribution = uint32_t(params.distribution);
     shared.nonlinear = params.nonlinear;
     return shared;
 }

@@ -7,43 +7,40 @@
 
 #include <glm/glm.hpp>
 
+#include "host/bsdf/microfacet.h"
 #include "shaders/shared/bsdf/microfacet_ggx.h"
 
 namespace pg {
 
-// {alphaX, alphaY}, each > 0 (the BSDFs clamp to >= kMinGgxAlpha).
-using GgxRoughness = pg_shared::GgxRoughness;
-
-// Smallest roughness the rough BSDFs use; smaller inputs are clamped to it.
-constexpr float kMinGgxAlpha = PG_MIN_GGX_ALPHA;
+// These read only the alphas of the roughness (its distribution is ignored).
 
 // Normal distribution D(wm) for a unit microfacet normal wm; 0 for wm.z <= 0.
-inline float ggxDistribution(glm::vec3 wm, GgxRoughness roughness) {
+inline float ggxDistribution(glm::vec3 wm, MicrofacetRoughness roughness) {
     return pg_shared::pgGgxDistribution(wm, roughness);
 }
 
 // Smith Lambda(w) (uses |w.z|); a large finite value (1e30) for w.z == 0.
-inline float ggxLambda(glm::vec3 w, GgxRoughness roughness) {
+inline float ggxLambda(glm::vec3 w, MicrofacetRoughness roughness) {
     return pg_shared::pgGgxLambda(w, roughness);
 }
 
 // Smith masking G1(w) = 1 / (1 + Lambda(w)) in [0, 1]; 0 at w.z == 0.
-inline float ggxMasking(glm::vec3 w, GgxRoughness roughness) {
+inline float ggxMasking(glm::vec3 w, MicrofacetRoughness roughness) {
     return pg_shared::pgGgxMasking(w, roughness);
 }
 
 // Height-correlated G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in [0, 1]; symmetric.
-inline float ggxMaskingShadowing(glm::vec3 wo, glm::vec3 wi, GgxRoughness roughness) {
+inline float ggxMaskingShadowing(glm::vec3 wo, glm::vec3 wi, MicrofacetRoughness roughness) {
     return pg_shared::pgGgxMaskingShadowing(wo, wi, roughness);
 }
 
 // A microfacet normal (wm.z >= 0) from the normals visible from w (from -w for w.z < 0).
-inline glm::vec3 ggxSampleVisibleNormal(glm::vec3 w, glm::vec2 u, GgxRoughness roughness) {
+inline glm::vec3 ggxSampleVisibleNormal(glm::vec3 w, glm::vec2 u, MicrofacetRoughness roughness) {
     return pg_shared::pgGgxSampleVisibleNormal(w, u, roughness);
 }
 
 // Density G1(w) |w . wm| D(wm) / |w.z| of ggxSampleVisibleNormal; 0 if wm faces away.
-inline float ggxVisibleNormalPdf(glm::vec3 w, glm::vec3 wm, GgxRoughness roughness) {
+inline float ggxVisibleNormalPdf(glm::vec3 w, glm::vec3 wm, MicrofacetRoughness roughness) {
     return pg_shared::pgGgxVisibleNormalPdf(w, wm, roughness);
 }
 

@@ -7,7 +7,7 @@
 
 #include "host/bsdf/bsdf_math.h"
 #include "host/bsdf/fresnel.h"
-#include "host/bsdf/microfacet_ggx.h"
+#include "host/bsdf/microfacet.h"
 #include "shaders/shared/bsdf/rough_coating.h"
 #include "shaders/shared/bsdf_layout.h"
 
@@ -32,24 +32,33 @@ float etaNode(int i) { return kEtaMin + (kEtaMax - kEtaMin) * float(i) / float(k
 float cosineNode(int i) { return float(i) / float(kCosineNodes - 1); }
 
 // Flat indices into the table (the layout of shaders/shared/bsdf_layout.h).
-size_t reflectanceIndex(int eta, int sqrtAlpha, int cosine) {
-    return size_t((eta * kSqrtAlphaNodes + sqrtAlpha) * kCosineNodes + cosine);
+size_t blockOffset(MicrofacetDistribution distribution) {
+    return size_t(pg_shared::pgRoughCoatingBlock(uint32_t(distribution)));
 }
-size_t internalIndex(int eta, int sqrtAlpha) {
-    return size_t(PG_ROUGH_COATING_INTERNAL_OFFSET + eta * kSqrtAlphaNodes + sqrtAlpha);
+size_t reflectanceIndex(MicrofacetDistribution distribution, int eta, int sqrtAlpha, int cosine) {
+    return blockOffset(distribution) +
+           size_t((eta * kSqrtAlphaNodes + sqrtAlpha) * kCosineNodes + cosine);
+}
+size_t internalIndex(MicrofacetDistribution distribution, int eta, int sqrtAlpha) {
+    return blockOffset(distribution) +
+           size_t(PG_ROUGH_COATING_INTERNAL_OFFSET + eta * kSqrtAlphaNodes + sqrtAlpha);
 }
 
 std::vector<float> buildTable() {
     std::vector<float> table(PG_ROUGH_COATING_TABLE_SIZE);
-    for (int e = 0; e < kEtaNodes; ++e) {
-        for (int a = 0; a < kSqrtAlphaNodes; ++a) {
-            const float alpha = sqr(sqrtAlphaNode(a));
-            for (int c = 0; c < kCosineNodes; ++c) {
-                table[reflectanceIndex(e, a, c)] = integrateRoughCoatingReflectance(
-                    cosineNode(c), alpha, etaNode(e), kTableStrata);
+    for (MicrofacetDistribution distribution :
+         {MicrofacetDistribution::Ggx, MicrofacetDistribution::Beckmann}) {
+        for (int e = 0; e < kEtaNodes; ++e) {
+            for (int a = 0; a < kSqrtAlphaNodes; ++a) {
+                const float alpha = sqr(sqrtAlphaNode(a));
+                for (int c = 0; c < kCosineNodes; ++c) {
+                    table[reflectanceIndex(distribution, e, a, c)] =
+                        integrateRoughCoatingReflectance(cosineNode(c), alpha, etaNode(e),
+                                                         kTableStrata, distribution);
+                }
+                table[internalIndex(distribution, e, a)] = integrateRoughCoatingInternalReflectance(
+                    alpha, etaNode(e), kTableStrata, distribution);
             }
-            table[internalIndex(e, a)] =
-                integrateRoughCoatingInternalReflectance(alpha, etaNode(e), kTableStrata);
         }
     }
     return table;
@@ -62,11 +71,13 @@ const std::vector<float>& coatingTable() {
 
 }  // namespace
 
-float integrateRoughCoatingReflectance(float cosTheta, float alpha, float eta, int strataPerAxis) {
+float integrateRoughCoatingReflectance(float cosTheta, float alpha, float eta, int strataPerAxis,
+                                       MicrofacetDistribution distribution) {
     const float mu = std::clamp(cosTheta, kMinCosine, 1.0f);
     const glm::vec3 wo(safeSqrt(1.0f - mu * mu), 0.0f, mu);
-    const GgxRoughness roughness{std::max(alpha, kMinGgxAlpha), std::max(alpha, kMinGgxAlpha)};
-    const float maskingO = ggxMasking(wo, roughness);
+    const MicrofacetRoughness roughness{std::max(alpha, kMinGgxAlpha),
+                                        std::max(alpha, kMinGgxAlpha), uint32_t(distribution)};
+    const float maskingO = microfacetMasking(wo, roughness);
     if (!(maskingO > 0.0f)) return 0.0f;
     // rho_s = E_{wm ~ D_wo}[F(wo . wm) G2(wo, wi) / G1(wo)], wi = reflect(wo, wm).
     double sum = 0.0;
@@ -74,30 +85,32 @@ float integrateRoughCoatingReflectance(float cosTheta, float alpha, float eta, i
         for (int j = 0; j < strataPerAxis; ++j) {
             const glm::vec2 u((float(i) + 0.5f) / float(strataPerAxis),
                               (float(j) + 0.5f) / float(strataPerAxis));
-            const glm::vec3 wm = ggxSampleVisibleNormal(wo, u, roughness);
+            const glm::vec3 wm = microfacetSampleVisibleNormal(wo, u, roughness);
             const glm::vec3 wi = reflectAboutNormal(wo, wm);
             if (wi.z <= 0.0f) continue;
             const float fresnel = fresnelDielectric(glm::dot(wo, wm), eta);
-            sum += double(fresnel * ggxMaskingShadowing(wo, wi, roughness) / maskingO);
+            sum += double(fresnel * microfacetMaskingShadowing(wo, wi, roughness) / maskingO);
         }
     }
     return float(sum / double(strataPerAxis * strataPerAxis));
 }
 
-float integrateRoughCoatingInternalReflectance(float alpha, float eta, int strataPerAxis) {
+float integrateRoughCoatingInternalReflectance(float alpha, float eta, int strataPerAxis,
+                                               MicrofacetDistribution distribution) {
     // 2 integral_0^1 rho_s(mu, alpha, 1/eta) mu dmu, midpoint rule in mu.
     double sum = 0.0;
     for (int c = 0; c < kInternalCosineNodes; ++c) {
         const float mu = (float(c) + 0.5f) / float(kInternalCosineNodes);
-        sum += double(mu * integrateRoughCoatingReflectance(mu, alpha, 1.0f / eta, strataPerAxis));
+        sum += double(mu * integrateRoughCoatingReflectance(mu, alpha, 1.0f / eta, strataPerAxis,
+                                                            distribution));
     }
     return float(2.0 * sum / double(kInternalCosineNodes));
 }
 
 std::span<const float> roughCoatingTableData() { return coatingTable(); }
 
-RoughCoatingTableView roughCoatingTableView() {
-    const float* table = coatingTable().data();
+RoughCoatingTableView roughCoatingTableView(MicrofacetDistribution distribution) {
+    const float* table = coatingTable().data() + blockOffset(distribution);
     return RoughCoatingTableView{table,
                                  table + PG_ROUGH_COATING_INTERNAL_OFFSET,
                                  kCosineNodes,
@@ -109,12 +122,13 @@ RoughCoatingTableView roughCoatingTableView() {
                                  kEtaMax};
 }
 
-float roughCoatingReflectance(float cosTheta, float alpha, float eta) {
-    return pg_shared::pgRoughCoatingReflectance(cosTheta, alpha, eta);
+float roughCoatingReflectance(float cosTheta, float alpha, float eta,
+                              MicrofacetDistribution distribution) {
+    return pg_shared::pgRoughCoatingReflectance(cosTheta, alpha, eta, uint32_t(distribution));
 }
 
-float roughCoatingInternalReflectance(float alpha, float eta) {
-    return pg_shared::pgRoughCoatingInternalReflectance(alpha, eta);
+float roughCoatingInternalReflectance(float alpha, float eta, MicrofacetDistribution distribution) {
+    return pg_shared::pgRoughCoatingInternalReflectance(alpha, eta, uint32_t(distribution));
 }
 
 }  // namespace pg

@@ -1,6 +1,7 @@
-// Tabulated energy terms of a GGX rough dielectric coating, for the rough plastic (Mitsuba's
-// `roughplastic` precomputes the same two quantities per material; here one table serves all
-// materials). Isotropic roughness alpha, height-correlated Smith G2 (microfacet_ggx.h).
+// Tabulated energy terms of a rough dielectric coating, for the rough plastic (Mitsuba's
+// `roughplastic` precomputes the same two quantities per material; here one table per microfacet
+// distribution, GGX and Beckmann, serves all materials). Isotropic roughness alpha,
+// height-correlated Smith G2 (shaders/shared/bsdf/microfacet.h).
 //
 //   coating reflectance   rho_s(mu, alpha, eta) = integral over wi of the coating's specular
 //                         reflection f_s(wo, wi) cos(theta_i), for cos(theta_o) = mu: the
@@ -21,32 +22,41 @@
 
 #include <span>
 
+#include "scenes/scene.h"
+
 namespace pg {
 
 // Interpolated rho_s(cosTheta, alpha, eta) in [0, 1].
-float roughCoatingReflectance(float cosTheta, float alpha, float eta);
+float roughCoatingReflectance(float cosTheta, float alpha, float eta,
+                              MicrofacetDistribution distribution = MicrofacetDistribution::Ggx);
 
 // Interpolated R_int(alpha, eta) in [0, 1].
-float roughCoatingInternalReflectance(float alpha, float eta);
+float roughCoatingInternalReflectance(
+    float alpha, float eta, MicrofacetDistribution distribution = MicrofacetDistribution::Ggx);
 
 // The whole table as the shaders read it (PG_ROUGH_COATING_TABLE_SIZE floats in the layout of
 // shaders/shared/bsdf_layout.h): upload it as is to the buffer at PG_BINDING_ROUGH_COATING_TABLE.
 std::span<const float> roughCoatingTableData();
 
-// The raw tables as two arrays (views into roughCoatingTableData()).
+// One distribution's raw tables as two arrays (views into roughCoatingTableData()).
 struct RoughCoatingTableView {
     const float* reflectance;          // [eta][sqrtAlpha][cosine], cosine fastest
     const float* internalReflectance;  // [eta][sqrtAlpha]
     int cosineNodes, sqrtAlphaNodes, etaNodes;
     float sqrtAlphaMin, sqrtAlphaMax, etaMin, etaMax;  // node ranges (cosine: [0, 1])
 };
-RoughCoatingTableView roughCoatingTableView();
+RoughCoatingTableView roughCoatingTableView(
+    MicrofacetDistribution distribution = MicrofacetDistribution::Ggx);
 
 // Direct quadrature of rho_s with strataPerAxis^2 visible-normal strata (what the table
 // stores; exposed for tests). cosTheta in (0, 1], alpha > 0, eta > 0 (eta < 1: from inside).
-float integrateRoughCoatingReflectance(float cosTheta, float alpha, float eta, int strataPerAxis);
+float integrateRoughCoatingReflectance(
+    float cosTheta, float alpha, float eta, int strataPerAxis,
+    MicrofacetDistribution distribution = MicrofacetDistribution::Ggx);
 
 // Direct quadrature of R_int (exposed for tests).
-float integrateRoughCoatingInternalReflectance(float alpha, float eta, int strataPerAxis);
+float integrateRoughCoatingInternalReflectance(
+    float alpha, float eta, int strataPerAxis,
+    MicrofacetDistribution distribution = MicrofacetDistribution::Ggx);
 
 }  // namespace pg

@@ -132,8 +132,10 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         const BsdfParams params = resolveBsdfParams(scene, material, glm::vec2(0.0f));
         pg_shared::SceneMaterial flat{};
         flat.type = uint32_t(params.type);
-        flat.flags = (params.twoSided ? PG_MATERIAL_TWO_SIDED : 0u) |
-                     (params.nonlinear ? PG_MATERIAL_NONLINEAR : 0u);
+        flat.flags =
+            (params.twoSided ? PG_MATERIAL_TWO_SIDED : 0u) |
+            (params.nonlinear ? PG_MATERIAL_NONLINEAR : 0u) |
+            (params.distribution == MicrofacetDistribution::Beckmann ? PG_MATERIAL_BECKMANN : 0u);
         flat.reflectanceTexture = slot(material.reflectance, defaultHalf);
         flat.specularReflectanceTexture = slot(material.specularReflectance, defaultOne);
         flat.specularTransmittanceTexture = slot(material.specularTransmittance, defaultOne);
@@ -241,6 +243,11 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
         if ((mesh.flags & PG_MESH_HAS_UVS) != 0u) features.flags |= PG_SCENE_FEATURE_UVS;
         const Material& material = scene.materials[mesh.material];
         features.materialTypes |= 1u << uint32_t(material.type);
+        if (isRoughMaterial(material.type)) {
+            features.flags |= material.distribution == MicrofacetDistribution::Beckmann
+                                  ? PG_SCENE_FEATURE_BECKMANN
+                                  : PG_SCENE_FEATURE_GGX;
+        }
         useTexture(material.reflectance);
         useTexture(material.specularReflectance);
         useTexture(material.specularTransmittance);
@@ -354,10 +361,16 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
     std::string attributes;
     if (features.flags & PG_SCENE_FEATURE_SHADING_NORMALS) attributes += "normals";
     if (features.flags & PG_SCENE_FEATURE_UVS) attributes += attributes.empty() ? "uvs" : ", uvs";
+    std::string microfacets;
+    if (features.flags & PG_SCENE_FEATURE_GGX) microfacets += "ggx";
+    if (features.flags & PG_SCENE_FEATURE_BECKMANN) {
+        microfacets += (microfacets.empty() ? "" : ", ") + std::string("beckmann");
+    }
     return "materials " + names(features.materialTypes, kMaterialNames, PG_MATERIAL_TYPE_COUNT) +
            "; lights " + names(features.lightTypes, kLightNames, PG_LIGHT_TYPE_COUNT) +
            "; textures " + (textures.empty() ? "constant only" : textures) + "; vertex " +
-           (attributes.empty() ? "positions only" : attributes) + "; filter " +
+           (attributes.empty() ? "positions only" : attributes) + "; microfacets " +
+           (microfacets.empty() ? "none" : microfacets) + "; filter " +
            (features.filterType <= PG_FILTER_GAUSSIAN ? kFilterNames[features.filterType] : "?");
 }
 

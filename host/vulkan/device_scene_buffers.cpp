@@ -8,6 +8,7 @@
 #include "host/vulkan/device_scene.h"
 #include "host/vulkan/vulkan_buffer.h"
 #include "host/vulkan/vulkan_context.h"
+#include "shaders/shared/bsdf_params.h"
 
 namespace pg::vk {
 
@@ -87,6 +88,9 @@ std::vector<SpecializationConstant> sceneSpecializationConstants(
         {PG_SCENE_HAS_UVS_ID, flag(PG_SCENE_FEATURE_UVS)},
         {PG_SCENE_HAS_ENVMAP_ID, flag(PG_SCENE_FEATURE_ENVMAP)},
         {PG_SCENE_FILTER_TYPE_ID, features.filterType},
+        {PG_SCENE_MICROFACET_DISTRIBUTIONS_ID,
+         (flag(PG_SCENE_FEATURE_GGX) << PG_MICROFACET_GGX) |
+             (flag(PG_SCENE_FEATURE_BECKMANN) << PG_MICROFACET_BECKMANN)},
     };
 }
 

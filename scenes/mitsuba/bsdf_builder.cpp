@@ -1,5 +1,6 @@
 #include "scenes/mitsuba/bsdf_builder.h"
 
+#include <cctype>
 #include <cmath>
 
 #include "scenes/mitsuba/material_tables.h"
@@ -35,18 +36,18 @@ float readIor(PluginProperties& plugin, const std::string& name, float fallback)
     return ior;
 }
 
-// GGX roughness. Mitsuba's default distribution is Beckmann; we render it as GGX with the same
-// alpha (close for small roughness, GGX has longer tails) and say so once per scene.
-void readRoughness(BuildContext& context, PluginProperties& plugin, Material& material,
-                   bool allowAnisotropy) {
+// Microfacet roughness and distribution: Mitsuba's `distribution` (default beckmann, as both
+// Mitsuba 0.6 and 3 have it; case-insensitive, as 0.6 reads it), `alpha` or `alpha_u`/`alpha_v`.
+void readRoughness(PluginProperties& plugin, Material& material, bool allowAnisotropy) {
     std::string distribution = plugin.getString("distribution", "beckmann");
+    for (char& c : distribution) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (distribution == "beckmann") {
-        context.warnOnce("beckmann",
-                         plugin.where() + ": microfacet distribution 'beckmann' is rendered as "
-                         "GGX with the same alpha (this warning is shown once for all bsdfs)");
-    } else if (distribution != "ggx") {
-        plugin.fail(*plugin.find("distribution"), "unsupported distribution '" + distribution +
-                                                      "' (supported: ggx, beckmann as ggx)");
+        material.distribution = MicrofacetDistribution::Beckmann;
+    } else if (distribution == "ggx") {
+        material.distribution = MicrofacetDistribution::Ggx;
+    } else {
+        plugin.fail(*plugin.find("distribution"),
+                    "unsupported distribution '" + distribution + "' (supported: beckmann, ggx)");
     }
     plugin.getBoolean("sample_visible", true);  // we always sample visible normals
     float alpha = plugin.getFloat("alpha", 0.1f);
@@ -150,17 +151,17 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
     } else if (type == "conductor" || type == "roughconductor") {
         material.type = type == "conductor" ? MaterialType::Conductor : MaterialType::RoughConductor;
         readConductor(context, plugin, material);
-        if (type == "roughconductor") readRoughness(context, plugin, material, true);
+        if (type == "roughconductor") readRoughness(plugin, material, true);
     } else if (type == "dielectric" || type == "thindielectric" || type == "roughdielectric") {
         material.type = type == "dielectric"       ? MaterialType::Dielectric
                         : type == "thindielectric" ? MaterialType::ThinDielectric
                                                    : MaterialType::RoughDielectric;
         readDielectric(context, plugin, material);
-        if (type == "roughdielectric") readRoughness(context, plugin, material, true);
+        if (type == "roughdielectric") readRoughness(plugin, material, true);
     } else if (type == "plastic" || type == "roughplastic") {
         material.type = type == "plastic" ? MaterialType::Plastic : MaterialType::RoughPlastic;
         readPlastic(context, plugin, material);
-        if (type == "roughplastic") readRoughness(context, plugin, material, false);
+        if (type == "roughplastic") readRoughness(plugin, material, false);
     } else {
         plugin.fail(std::string("unsupported bsdf type (supported: ") + kSupportedTypes + ")");
     }

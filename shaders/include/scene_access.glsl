@@ -33,6 +33,8 @@ layout(constant_id = PG_SCENE_HAS_CHECKERBOARD_TEXTURES_ID) const bool kSceneHas
 layout(constant_id = PG_SCENE_HAS_SHADING_NORMALS_ID) const bool kSceneHasShadingNormals = true;
 layout(constant_id = PG_SCENE_HAS_UVS_ID) const bool kSceneHasUvs = true;
 layout(constant_id = PG_SCENE_HAS_ENVMAP_ID) const bool kSceneHasEnvmap = true;
+// bit (1 << PG_MICROFACET_*) for each distribution a rough material uses.
+layout(constant_id = PG_SCENE_MICROFACET_DISTRIBUTIONS_ID) const uint kSceneMicrofacetDistributions = 0xFFFFFFFFu;
 // PG_FILTER_* of the film, or any other value: read the type from the header at run time.
 layout(constant_id = PG_SCENE_FILTER_TYPE_ID) const uint kSceneFilterType = 0xFFFFFFFFu;
 
@@ -46,6 +48,12 @@ const bool kSceneHasDirectionalLights = (kSceneLightTypes & (1u << PG_LIGHT_DIRE
 
 // Does some mesh use a material of `type` (PG_MATERIAL_*)? For the BSDF dispatch.
 bool pgSceneUsesMaterialType(uint type) { return (kSceneMaterialTypes & (1u << type)) != 0u; }
+
+// The hook of shaders/shared/bsdf/microfacet.h: a distribution no rough material uses is
+// compiled out of the BSDFs.
+bool pgMicrofacetDistributionEnabled(uint distribution) {
+    return (kSceneMicrofacetDistributions & (1u << distribution)) != 0u;
+}
 
 layout(set = 0, binding = PG_SCENE_HEADER_BINDING, scalar) readonly buffer PgSceneHeaderBlock {
     SceneHeader pgScene;
@@ -186,6 +194,7 @@ BsdfParams pgResolveBsdfParams(uint materialIndex, vec2 uv) {
     p.alphaU = m.alphaU;
     p.alphaV = m.alphaV;
     p.nonlinear = (m.flags & PG_MATERIAL_NONLINEAR) != 0u;
+    p.distribution = (m.flags & PG_MATERIAL_BECKMANN) != 0u ? PG_MICROFACET_BECKMANN : PG_MICROFACET_GGX;
     return p;
 }
 

@@ -3,7 +3,8 @@
 // interpolates them). Binding in the scene range 0-19 of the path-tracing megakernel's set 0.
 //
 // The table buffer is one float array of PG_ROUGH_COATING_TABLE_SIZE values (std430 and scalar
-// agree for float[]):
+// agree for float[]): one block of PG_ROUGH_COATING_DISTRIBUTION_STRIDE values per microfacet
+// distribution (PG_MICROFACET_GGX first, then PG_MICROFACET_BECKMANN), each
 //   [0, PG_ROUGH_COATING_REFLECTANCE_COUNT)    rho_s[eta][sqrtAlpha][cosine], cosine fastest
 //   [PG_ROUGH_COATING_INTERNAL_OFFSET, ...)    R_int[eta][sqrtAlpha]
 // on uniform grids: cosine in [0, 1], sqrt(alpha) in [PG_ROUGH_COATING_SQRT_ALPHA_MIN,
@@ -27,11 +28,14 @@
 #define PG_ROUGH_COATING_INTERNAL_OFFSET PG_ROUGH_COATING_REFLECTANCE_COUNT
 #define PG_ROUGH_COATING_INTERNAL_COUNT \
     (PG_ROUGH_COATING_ETA_NODES * PG_ROUGH_COATING_SQRT_ALPHA_NODES)
-#define PG_ROUGH_COATING_TABLE_SIZE \
+#define PG_ROUGH_COATING_DISTRIBUTION_STRIDE \
     (PG_ROUGH_COATING_REFLECTANCE_COUNT + PG_ROUGH_COATING_INTERNAL_COUNT)
+#define PG_ROUGH_COATING_DISTRIBUTION_COUNT 2
+#define PG_ROUGH_COATING_TABLE_SIZE \
+    (PG_ROUGH_COATING_DISTRIBUTION_COUNT * PG_ROUGH_COATING_DISTRIBUTION_STRIDE)
 
 #ifdef __cplusplus
-static_assert(PG_ROUGH_COATING_TABLE_SIZE == 33 * 16 * 17 + 16 * 17);
+static_assert(PG_ROUGH_COATING_TABLE_SIZE == 2 * (33 * 16 * 17 + 16 * 17));
 #endif
 
 #endif  // PG_SHADERS_SHARED_BSDF_LAYOUT_H

@@ -18,6 +18,11 @@
 #define PG_MATERIAL_ROUGH_PLASTIC 7u
 #define PG_MATERIAL_TYPE_COUNT 8u
 
+// MicrofacetDistribution (scenes/scene.h), same integers: the normal distribution of the rough
+// materials (rough conductor, rough dielectric, rough plastic).
+#define PG_MICROFACET_GGX 0u
+#define PG_MICROFACET_BECKMANN 1u
+
 // BsdfFlags (host/bsdf/bsdf.h), same bits.
 #define PG_BSDF_REFLECTION 1u
 #define PG_BSDF_TRANSMISSION 2u
@@ -36,9 +41,10 @@ struct BsdfParams {
     vec3 eta;                    // conductor complex IOR, real part (relative to the exterior)
     vec3 k;                      // conductor complex IOR, imaginary part
     float eta1;                  // dielectric/plastic relative IOR: intIor / extIor
-    float alphaU;                // GGX roughness, clamped as resolveBsdfParams does
+    float alphaU;                // microfacet roughness, clamped as resolveBsdfParams does
     float alphaV;
-    bool nonlinear;              // plastic: Mitsuba's `nonlinear`
+    uint distribution;  // PG_MICROFACET_* of the rough materials
+    bool nonlinear;     // plastic: Mitsuba's `nonlinear`
 };
 
 // One sampled direction (bsdf.h conventions: f without cosine; for a delta component f is the

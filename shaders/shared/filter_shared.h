@@ -26,6 +26,7 @@
 #include "shaders/shared/common_subset.h"
 #include "shaders/shared/precise_math.h"
 #include "shaders/shared/scene_layout.h"
+#include "shaders/shared/special_functions.h"
 
 #ifdef __cplusplus
 #define PG_FILTER_TABLE_PARAM const float *filterTable,
@@ -48,21 +49,6 @@ PG_FN float pgSampleBoxFilter1D(float radius, float u) { return radius * (2.0f *
 PG_FN float pgSampleTentFilter1D(float radius, float u) {
     if (u < 0.5f) return radius * (sqrt(2.0f * u) - 1.0f);
     return radius * (1.0f - sqrt(2.0f - 2.0f * u));
-}
-
-// erfc(z) for z >= 0, fractional error below 1.2e-7 (Numerical Recipes' Chebyshev fit erfcc).
-PG_FN float pgErfc(float z) {
-    const float t = 1.0f / (1.0f + 0.5f * z);
-    const float poly =
-        -1.26551223f +
-        t * (1.00002368f +
-             t * (0.37409196f +
-                  t * (0.09678418f +
-                       t * (-0.18628806f +
-                            t * (0.27886807f +
-                                 t * (-1.13520398f +
-                                      t * (1.48851587f + t * (-0.82215223f + t * 0.17087277f))))))));
-    return t * exp(-z * z + poly);
 }
 
 // expm1 accurate to a few ulps without relying on exp and log agreeing near 1 (GLSL's do not

@@ -53,7 +53,7 @@ PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
     approximation.glossyWeight = 0.0f;
     if (!pgBsdfReflectionOnly(p) || !pgBsdfHasNonDeltaComponent(p)) return false;
     const float cosThetaO = min(abs(woLocal.z), 1.0f);
-    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     const float alpha = sqrt(roughness.alphaX * roughness.alphaY);
     if (p.type == PG_MATERIAL_DIFFUSE || p.type == PG_MATERIAL_PLASTIC) {
         // (plastic: the delta coating is chosen before guiding)

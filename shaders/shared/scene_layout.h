@@ -65,6 +65,8 @@
 #define PG_SCENE_HAS_UVS_ID 15              // bool: a mesh has vertex uvs
 #define PG_SCENE_HAS_ENVMAP_ID 16           // bool: an Envmap light exists
 #define PG_SCENE_FILTER_TYPE_ID 17          // uint: PG_FILTER_* of the film
+#define PG_SCENE_MICROFACET_DISTRIBUTIONS_ID \
+    18  // uint: bit (1 << PG_MICROFACET_*) of rough materials
 
 // SceneFeatures::flags
 #define PG_SCENE_FEATURE_BITMAP_TEXTURES 1u
@@ -73,6 +75,8 @@
 #define PG_SCENE_FEATURE_UVS 8u
 #define PG_SCENE_FEATURE_ENVMAP 16u
 #define PG_SCENE_FEATURE_ENVIRONMENT 32u  // a Constant or Envmap light: escaped rays see light
+#define PG_SCENE_FEATURE_GGX 64u          // a rough material with the GGX distribution
+#define PG_SCENE_FEATURE_BECKMANN 128u    // a rough material with the Beckmann distribution
 
 // SceneMesh::flags, SceneMaterial::flags, SceneLight::flags
 #define PG_MESH_HAS_NORMALS 1u
@@ -80,6 +84,7 @@
 #define PG_MESH_IN_BVH 4u  // has triangles and positions: its triangles are numbered globally
 #define PG_MATERIAL_TWO_SIDED 1u
 #define PG_MATERIAL_NONLINEAR 2u
+#define PG_MATERIAL_BECKMANN 4u  // the rough materials' distribution (else GGX)
 #define PG_LIGHT_TWO_SIDED 1u
 
 #define PG_SCENE_NONE 0xFFFFFFFFu  // "no index" in the uint fields below

@@ -18,6 +18,7 @@
 #define SCENE_TEST_HAS_SURFACE 8u
 #define SCENE_TEST_TWO_SIDED 16u
 #define SCENE_TEST_NONLINEAR 32u
+#define SCENE_TEST_BECKMANN 64u
 
 PG_SHARED_BEGIN
 
@@ -58,7 +59,7 @@ struct SceneMaterialResult {
     float alphaU;
     float alphaV;
     uint type;
-    uint flags;  // SCENE_TEST_TWO_SIDED | SCENE_TEST_NONLINEAR
+    uint flags;  // SCENE_TEST_TWO_SIDED | SCENE_TEST_NONLINEAR | SCENE_TEST_BECKMANN
 };
 
 // scene_light_sample.comp: pgSampleLight.

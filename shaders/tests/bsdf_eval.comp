@@ -22,6 +22,9 @@ layout(push_constant, scalar) uniform Push {
     BsdfTestPush push;
 };
 
+// microfacet.h's hook: every distribution is compiled in.
+bool pgMicrofacetDistributionEnabled(uint distribution) { return true; }
+
 BsdfParams paramsOf(BsdfTestCase c) {
     BsdfParams p;
     p.type = c.type;
@@ -35,6 +38,7 @@ BsdfParams paramsOf(BsdfTestCase c) {
     p.alphaU = c.alphaU;
     p.alphaV = c.alphaV;
     p.nonlinear = c.nonlinear != 0u;
+    p.distribution = c.distribution;
     return p;
 }
 
@@ -60,7 +64,7 @@ void main() {
     r.flags = pgBsdfFlags(p);
     r.deltaProbability = pgBsdfDeltaSelectionProbability(p, c.wo);
     r.albedo = pgBsdfAlbedo(p);
-    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     r.roughnessX = roughness.alphaX;
     r.roughnessY = roughness.alphaY;
     results[i] = r;

@@ -34,6 +34,7 @@ void main() {
     r.alphaU = p.alphaU;
     r.alphaV = p.alphaV;
     r.type = p.type;
-    r.flags = (p.twoSided ? SCENE_TEST_TWO_SIDED : 0u) | (p.nonlinear ? SCENE_TEST_NONLINEAR : 0u);
+    r.flags = (p.twoSided ? SCENE_TEST_TWO_SIDED : 0u) | (p.nonlinear ? SCENE_TEST_NONLINEAR : 0u) |
+              (p.distribution == PG_MICROFACET_BECKMANN ? SCENE_TEST_BECKMANN : 0u);
     results[i] = r;
 }

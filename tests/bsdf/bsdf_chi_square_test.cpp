@@ -62,6 +62,24 @@ std::vector<ChiSquareCase> chiSquareCases() {
                  plasticParams(true, Rgb(0.5f, 0.3f, 0.2f), 1.5f, alpha), theta});
         }
     }
+    // Beckmann (Mitsuba's default distribution): its visible-slope sampler at normal,
+    // oblique and grazing views, anisotropic, through both sides of the dielectric.
+    for (float alpha : {0.05f, 0.5f}) {
+        for (float theta : {0.0f, 50.0f, 85.0f}) {
+            cases.push_back({"roughconductor_beckmann_a" + std::to_string(alpha) + "_" +
+                                 std::to_string(int(theta)),
+                             beckmann(conductorParams(true, alpha, alpha)), theta});
+        }
+    }
+    cases.push_back({"roughconductor_beckmann_aniso_0.08_0.4_60",
+                     beckmann(conductorParams(true, 0.08f, 0.4f)), 60});
+    for (float theta : {30.0f, 150.0f}) {
+        cases.push_back(
+            {"roughdielectric_beckmann_eta1.5_a0.3_" + std::to_string(int(theta)),
+             beckmann(dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f)), theta});
+    }
+    cases.push_back({"roughplastic_beckmann_a0.2_60",
+                     beckmann(plasticParams(true, Rgb(0.5f, 0.3f, 0.2f), 1.5f, 0.2f)), 60});
     return cases;
 }
 

@@ -67,41 +67,53 @@ TEST(BsdfFurnace, ThinDielectricConservesEnergy) {
     }
 }
 
+constexpr MicrofacetDistribution kDistributions[] = {MicrofacetDistribution::Ggx,
+                                                     MicrofacetDistribution::Beckmann};
+const char* distributionName(MicrofacetDistribution d) {
+    return d == MicrofacetDistribution::Beckmann ? "beckmann" : "ggx";
+}
+
 TEST(BsdfFurnace, RoughPerfectReflectorLosesOnlyWhatSingleScatteringMisses) {
     const int n = 200000;
-    for (float alpha : {1e-4f, 0.01f, 0.05f, 0.3f, 1.0f}) {
-        const BsdfParams metal = conductorParams(true, alpha, alpha, Rgb(0.0f), Rgb(1.0f));
-        for (float theta : kViewAngles) {
-            const float albedo = estimateAlbedo(metal, directionFromAngles(theta, 0.3f), n, 16).x;
-            std::printf("[furnace] roughconductor alpha %.4g theta %.2f: %.5f\n", alpha, theta,
-                        albedo);
-            EXPECT_LE(albedo, 1.0f + 1e-3f);
-            if (alpha <= 0.05f) {
-                EXPECT_GT(albedo, theta < 1.4f ? 0.99f : 0.9f);
+    for (MicrofacetDistribution distribution : kDistributions)
+        for (float alpha : {1e-4f, 0.01f, 0.05f, 0.3f, 1.0f}) {
+            BsdfParams metal = conductorParams(true, alpha, alpha, Rgb(0.0f), Rgb(1.0f));
+            metal.distribution = distribution;
+            for (float theta : kViewAngles) {
+                const float albedo =
+                    estimateAlbedo(metal, directionFromAngles(theta, 0.3f), n, 16).x;
+                std::printf("[furnace] roughconductor %s alpha %.4g theta %.2f: %.5f\n",
+                            distributionName(distribution), alpha, theta, albedo);
+                EXPECT_LE(albedo, 1.0f + 1e-3f);
+                if (alpha <= 0.05f) {
+                    EXPECT_GT(albedo, theta < 1.4f ? 0.99f : 0.9f);
+                }
+                // alpha = 1 at normal incidence: the visible normals are cosine distributed, half
+                // of the reflections go below the horizon and G2 masks more: ~0.31.
+                EXPECT_GT(albedo, 0.25f);
             }
-            // alpha = 1 at normal incidence: the visible normals are cosine distributed, half of
-            // the reflections go below the horizon and G2 masks more: ~0.31.
-            EXPECT_GT(albedo, 0.25f);
         }
-    }
 }
 
 TEST(BsdfFurnace, RoughDielectricConservesEnergyUpToSingleScatteringLoss) {
     const int n = 200000;
-    for (float alpha : {1e-4f, 0.02f, 0.1f, 0.5f}) {
-        const BsdfParams glass =
-            dielectricParams(MaterialType::RoughDielectric, 1.5f, alpha, alpha);
-        for (float theta : {0.0f, 0.6f, 1.2f, 3.14159f - 0.2f, 3.14159f - 0.9f, 3.14159f - 1.3f}) {
-            const float albedo = estimateAlbedo(glass, directionFromAngles(theta, 0.3f), n, 17).x;
-            std::printf("[furnace] roughdielectric alpha %.4g theta %.2f: %.5f\n", alpha, theta,
-                        albedo);
-            EXPECT_LE(albedo, 1.0f + 2e-3f);
-            if (alpha <= 0.02f) {
-                EXPECT_GT(albedo, 0.98f);
+    for (MicrofacetDistribution distribution : kDistributions)
+        for (float alpha : {1e-4f, 0.02f, 0.1f, 0.5f}) {
+            BsdfParams glass = dielectricParams(MaterialType::RoughDielectric, 1.5f, alpha, alpha);
+            glass.distribution = distribution;
+            for (float theta :
+                 {0.0f, 0.6f, 1.2f, 3.14159f - 0.2f, 3.14159f - 0.9f, 3.14159f - 1.3f}) {
+                const float albedo =
+                    estimateAlbedo(glass, directionFromAngles(theta, 0.3f), n, 17).x;
+                std::printf("[furnace] roughdielectric %s alpha %.4g theta %.2f: %.5f\n",
+                            distributionName(distribution), alpha, theta, albedo);
+                EXPECT_LE(albedo, 1.0f + 2e-3f);
+                if (alpha <= 0.02f) {
+                    EXPECT_GT(albedo, 0.98f);
+                }
+                EXPECT_GT(albedo, 0.6f);
             }
-            EXPECT_GT(albedo, 0.6f);
         }
-    }
 }
 
 TEST(BsdfFurnace, PlasticNeverCreatesEnergyAndWhitePlasticIsNearlyLossless) {
@@ -122,19 +134,22 @@ TEST(BsdfFurnace, PlasticNeverCreatesEnergyAndWhitePlasticIsNearlyLossless) {
 }
 
 TEST(BsdfFurnace, RoughPlasticNeverCreatesEnergy) {
-    for (float alpha : {0.05f, 0.3f}) {
-        const BsdfParams white = plasticParams(true, Rgb(1.0f), 1.5f, alpha);
-        for (float theta : kViewAngles) {
-            const float albedo =
-                estimateAlbedo(white, directionFromAngles(theta, 0.3f), 200000, 20).x;
-            std::printf("[furnace] roughplastic alpha %.4g theta %.2f: %.5f\n", alpha, theta,
-                        albedo);
-            EXPECT_LE(albedo, 1.01f);
-            // Mitsuba's model loses what the single-scattering coating terms miss (rho_s and R_int
-            // count masked energy as neither reflected nor transmitted): ~0.74 at alpha 0.3.
-            EXPECT_GT(albedo, alpha <= 0.05f ? 0.95f : 0.7f);
+    for (MicrofacetDistribution distribution : kDistributions)
+        for (float alpha : {0.05f, 0.3f}) {
+            BsdfParams white = plasticParams(true, Rgb(1.0f), 1.5f, alpha);
+            white.distribution = distribution;
+            for (float theta : kViewAngles) {
+                const float albedo =
+                    estimateAlbedo(white, directionFromAngles(theta, 0.3f), 200000, 20).x;
+                std::printf("[furnace] roughplastic %s alpha %.4g theta %.2f: %.5f\n",
+                            distributionName(distribution), alpha, theta, albedo);
+                EXPECT_LE(albedo, 1.01f);
+                // Mitsuba's model loses what the single-scattering coating terms miss (rho_s and
+                // R_int count masked energy as neither reflected nor transmitted): ~0.74 at alpha
+                // 0.3.
+                EXPECT_GT(albedo, alpha <= 0.05f ? 0.95f : 0.7f);
+            }
         }
-    }
 }
 
 TEST(BsdfFurnace, SampledAlbedoEqualsQuadratureOfEval) {
@@ -153,6 +168,13 @@ TEST(BsdfFurnace, SampledAlbedoEqualsQuadratureOfEval) {
         {"roughdielectric_inside",
          dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f), 2.6f},
         {"roughplastic", plasticParams(true, Rgb(0.6f), 1.5f, 0.2f), 0.9f},
+        {"roughconductor_beckmann", beckmann(conductorParams(true, 0.2f, 0.2f)), 0.8f},
+        {"roughconductor_beckmann_aniso", beckmann(conductorParams(true, 0.1f, 0.5f)), 1.2f},
+        {"roughdielectric_beckmann_outside",
+         beckmann(dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f)), 0.5f},
+        {"roughdielectric_beckmann_inside",
+         beckmann(dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f)), 2.6f},
+        {"roughplastic_beckmann", beckmann(plasticParams(true, Rgb(0.6f), 1.5f, 0.2f)), 0.9f},
     };
     for (const Case& c : cases) {
         const glm::vec3 wo = directionFromAngles(c.theta, 0.4f);

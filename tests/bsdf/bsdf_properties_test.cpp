@@ -49,6 +49,12 @@ std::vector<NamedParams> allMaterials() {
     for (float alpha : {1e-4f, 0.2f, 1.0f})
         all.push_back(
             {"roughplastic_" + std::to_string(alpha), plasticParams(true, Rgb(0.5f), 1.5f, alpha)});
+    // Every rough material once more with the Beckmann distribution.
+    const size_t ggxCount = all.size();
+    for (size_t i = 0; i < ggxCount; ++i) {
+        if (!isRoughMaterial(all[i].params.type)) continue;
+        all.push_back({all[i].name + "_beckmann", beckmann(all[i].params)});
+    }
     std::vector<NamedParams> withTwoSided = all;
     for (NamedParams p : all) {
         p.params.twoSided = true;

@@ -85,6 +85,12 @@ inline BsdfParams plasticParams(bool rough, Rgb reflectance, float eta, float al
     return p;
 }
 
+// The same material with the Beckmann distribution (the helpers above make GGX).
+inline BsdfParams beckmann(BsdfParams p) {
+    p.distribution = MicrofacetDistribution::Beckmann;
+    return p;
+}
+
 inline bool isFiniteRgb(Rgb c) {
     return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z);
 }

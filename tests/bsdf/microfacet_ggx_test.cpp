@@ -13,11 +13,14 @@
 namespace pg::test {
 namespace {
 
-const GgxRoughness kRoughnesses[] = {{0.05f, 0.05f}, {0.3f, 0.3f}, {0.1f, 0.5f}, {1.0f, 1.0f}};
+const MicrofacetRoughness kRoughnesses[] = {{0.05f, 0.05f, PG_MICROFACET_GGX},
+                                            {0.3f, 0.3f, PG_MICROFACET_GGX},
+                                            {0.1f, 0.5f, PG_MICROFACET_GGX},
+                                            {1.0f, 1.0f, PG_MICROFACET_GGX}};
 
 TEST(GgxDistribution, ProjectedAreaIntegratesToOne) {
     // integral D(wm) cos(theta_m) dwm = 1 (Walter et al. 2007, Eq. 4).
-    for (GgxRoughness r : kRoughnesses) {
+    for (MicrofacetRoughness r : kRoughnesses) {
         const double integral = integrateOverSphere(
             [&](glm::vec3 wm) { return double(ggxDistribution(wm, r) * std::max(wm.z, 0.0f)); }, 24,
             8, 1e-9);
@@ -28,7 +31,7 @@ TEST(GgxDistribution, ProjectedAreaIntegratesToOne) {
 TEST(GgxDistribution, VisibleNormalsIntegrateToOne) {
     // integral G1(wo) max(0, wo.wm) D(wm) / cos(theta_o) dwm = 1 (Heitz 2014, Eq. 7): the masking
     // function and the distribution agree.
-    for (GgxRoughness r : kRoughnesses) {
+    for (MicrofacetRoughness r : kRoughnesses) {
         for (float theta : {0.0f, 0.6f, 1.2f, 1.5f}) {
             const glm::vec3 wo = directionFromAngles(theta, 0.7f);
             const double integral = integrateOverSphere(
@@ -44,14 +47,15 @@ TEST(GgxDistribution, LambdaMatchesTheIsotropicClosedForm) {
         const float tanTheta = std::tan(theta);
         const float expected =
             0.5f * (-1.0f + std::sqrt(1.0f + alpha * alpha * tanTheta * tanTheta));
-        EXPECT_NEAR(ggxLambda(directionFromAngles(theta, 2.0f), {alpha, alpha}), expected, 1e-5f);
-        EXPECT_NEAR(ggxMasking(directionFromAngles(theta, 2.0f), {alpha, alpha}),
+        EXPECT_NEAR(ggxLambda(directionFromAngles(theta, 2.0f), {alpha, alpha, PG_MICROFACET_GGX}),
+                    expected, 1e-5f);
+        EXPECT_NEAR(ggxMasking(directionFromAngles(theta, 2.0f), {alpha, alpha, PG_MICROFACET_GGX}),
                     1.0f / (1.0f + expected), 1e-5f);
     }
 }
 
 TEST(GgxDistribution, MaskingShadowingIsBoundedSymmetricAndFiniteAtGrazing) {
-    const GgxRoughness r{0.2f, 0.6f};
+    const MicrofacetRoughness r{0.2f, 0.6f, PG_MICROFACET_GGX};
     const glm::vec3 a = directionFromAngles(1.1f, 0.3f), b = directionFromAngles(0.4f, 2.5f);
     const float g2 = ggxMaskingShadowing(a, b, r);
     EXPECT_FLOAT_EQ(g2, ggxMaskingShadowing(b, a, r));
@@ -61,18 +65,19 @@ TEST(GgxDistribution, MaskingShadowingIsBoundedSymmetricAndFiniteAtGrazing) {
     EXPECT_EQ(ggxMasking(grazing, r), 0.0f);
     EXPECT_EQ(ggxMaskingShadowing(grazing, b, r), 0.0f);
     EXPECT_TRUE(std::isfinite(ggxVisibleNormalPdf(grazing, glm::normalize(glm::vec3(1, 0, 1)), r)));
-    const GgxRoughness tiny{1e-4f, 1e-4f};
+    const MicrofacetRoughness tiny{1e-4f, 1e-4f, PG_MICROFACET_GGX};
     EXPECT_TRUE(std::isfinite(ggxDistribution(glm::vec3(0, 0, 1), tiny)));
     EXPECT_TRUE(std::isfinite(ggxDistribution(glm::vec3(1, 0, 0), tiny)));
     EXPECT_TRUE(std::isfinite(ggxLambda(grazing, tiny)));
 }
 
 TEST(GgxDistribution, VisibleNormalSamplingMatchesItsPdf) {
-    const GgxRoughness cases[] = {{0.1f, 0.1f}, {0.5f, 0.2f}};
-    const float thetas[] = {0.3f, 1.4f};
+    const MicrofacetRoughness cases[] = {{0.1f, 0.1f, PG_MICROFACET_GGX},
+                                         {0.5f, 0.2f, PG_MICROFACET_GGX}};
+    const float thetas[] = {0.3f, 1.4f, PG_MICROFACET_GGX};
     const double significance = sidakSignificance(0.01, 4);
     uint64_t seed = 77;
-    for (GgxRoughness r : cases) {
+    for (MicrofacetRoughness r : cases) {
         for (float theta : thetas) {
             const glm::vec3 wo = directionFromAngles(theta, 1.0f);
             ChiSquareConfig config;
@@ -95,7 +100,7 @@ TEST(GgxDistribution, VisibleNormalSamplingMatchesItsPdf) {
 
 TEST(GgxDistribution, SamplingFromBelowMirrorsTheDirection) {
     // For wo.z < 0 the sampler draws the normals visible from -wo (used by refraction from inside).
-    const GgxRoughness r{0.3f, 0.3f};
+    const MicrofacetRoughness r{0.3f, 0.3f, PG_MICROFACET_GGX};
     const glm::vec3 wo = directionFromAngles(2.2f, 0.5f);
     TestRandom random(5);
     for (int i = 0; i < 1000; ++i) {

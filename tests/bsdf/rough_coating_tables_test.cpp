@@ -12,21 +12,42 @@
 namespace pg {
 namespace {
 
+constexpr MicrofacetDistribution kDistributions[] = {MicrofacetDistribution::Ggx,
+                                                     MicrofacetDistribution::Beckmann};
+
 TEST(RoughCoatingTables, InterpolationMatchesDirectQuadrature) {
-    for (float eta : {1.3f, 1.5f, 2.1f})
-        for (float alpha : {0.02f, 0.15f, 0.6f})
-            for (float mu : {0.05f, 0.3f, 0.77f, 1.0f}) {
-                const float direct = integrateRoughCoatingReflectance(mu, alpha, eta, 24);
-                EXPECT_NEAR(roughCoatingReflectance(mu, alpha, eta), direct, 0.01f + 0.03f * direct)
-                    << eta << " " << alpha << " " << mu;
-            }
+    for (MicrofacetDistribution distribution : kDistributions)
+        for (float eta : {1.3f, 1.5f, 2.1f})
+            for (float alpha : {0.02f, 0.15f, 0.6f})
+                for (float mu : {0.05f, 0.3f, 0.77f, 1.0f}) {
+                    const float direct =
+                        integrateRoughCoatingReflectance(mu, alpha, eta, 24, distribution);
+                    EXPECT_NEAR(roughCoatingReflectance(mu, alpha, eta, distribution), direct,
+                                0.01f + 0.03f * direct)
+                        << int(distribution) << " " << eta << " " << alpha << " " << mu;
+                }
+}
+
+TEST(RoughCoatingTables, EachDistributionHasItsOwnTable) {
+    // Beckmann has shorter tails than GGX: at grazing incidence and large alpha the coatings
+    // reflect measurably different amounts, at normal incidence and small alpha the same.
+    const float ggx = integrateRoughCoatingReflectance(0.1f, 0.6f, 1.5f, 24);
+    const float beckmann =
+        integrateRoughCoatingReflectance(0.1f, 0.6f, 1.5f, 24, MicrofacetDistribution::Beckmann);
+    EXPECT_GT(std::abs(ggx - beckmann), 0.01f) << ggx << " " << beckmann;
+    EXPECT_NEAR(roughCoatingReflectance(1.0f, 1e-3f, 1.5f),
+                roughCoatingReflectance(1.0f, 1e-3f, 1.5f, MicrofacetDistribution::Beckmann),
+                1e-3f);
+    EXPECT_NE(roughCoatingInternalReflectance(0.6f, 1.5f),
+              roughCoatingInternalReflectance(0.6f, 1.5f, MicrofacetDistribution::Beckmann));
 }
 
 TEST(RoughCoatingTables, SmoothLimitIsTheFresnelReflectance) {
     // As alpha -> 0 the coating reflectance becomes F(mu), and R_int becomes Fdr(1/eta).
-    for (float mu : {0.2f, 0.5f, 1.0f})
-        EXPECT_NEAR(integrateRoughCoatingReflectance(mu, 1e-4f, 1.5f, 16),
-                    fresnelDielectric(mu, 1.5f), 2e-3f);
+    for (MicrofacetDistribution distribution : kDistributions)
+        for (float mu : {0.2f, 0.5f, 1.0f})
+            EXPECT_NEAR(integrateRoughCoatingReflectance(mu, 1e-4f, 1.5f, 16, distribution),
+                        fresnelDielectric(mu, 1.5f), 2e-3f);
     EXPECT_NEAR(integrateRoughCoatingInternalReflectance(1e-4f, 1.5f, 8),
                 fresnelDiffuseReflectance(1.0f / 1.5f), 5e-3f);
     EXPECT_NEAR(roughCoatingInternalReflectance(1e-4f, 1.5f),
@@ -65,6 +86,10 @@ TEST(RoughCoatingTables, FlatDataIsWhatTheSharedAccessorAndTheViewRead) {
     const RoughCoatingTableView view = roughCoatingTableView();
     EXPECT_EQ(view.reflectance, data.data());
     EXPECT_EQ(view.internalReflectance, data.data() + PG_ROUGH_COATING_INTERNAL_OFFSET);
+    const RoughCoatingTableView beckmann = roughCoatingTableView(MicrofacetDistribution::Beckmann);
+    EXPECT_EQ(beckmann.reflectance, data.data() + PG_ROUGH_COATING_DISTRIBUTION_STRIDE);
+    EXPECT_EQ(beckmann.internalReflectance, data.data() + PG_ROUGH_COATING_DISTRIBUTION_STRIDE +
+                                                PG_ROUGH_COATING_INTERNAL_OFFSET);
     EXPECT_EQ(view.cosineNodes * view.sqrtAlphaNodes * view.etaNodes,
               PG_ROUGH_COATING_REFLECTANCE_COUNT);
     for (size_t i = 0; i < data.size(); ++i) {

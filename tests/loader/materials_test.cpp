@@ -124,18 +124,25 @@ TEST(Materials, RoughConductorGgxBeckmannAndAnisotropy) {
         "<shape type=\"cube\"><bsdf type=\"roughconductor\"><string name=\"distribution\" value=\"ggx\"/>"
         "<float name=\"alpha_u\" value=\"0.2\"/><float name=\"alpha_v\" value=\"0.05\"/></bsdf></shape>\n"
         "<shape type=\"cube\"><bsdf type=\"roughconductor\"><float name=\"alpha\" value=\"0.3\"/></bsdf></shape>\n"
-        "<shape type=\"cube\"><bsdf type=\"roughconductor\"><float name=\"alpha\" value=\"0.4\"/></bsdf></shape>");
+        "<shape type=\"cube\"><bsdf type=\"roughconductor\"><string name=\"distribution\" value=\"Beckmann\"/>"
+        "<float name=\"alpha\" value=\"0.4\"/></bsdf></shape>");
     const Material& ggx = scene.materials[size_t(scene.meshes[0].material)];
     EXPECT_EQ(ggx.type, MaterialType::RoughConductor);
     EXPECT_FLOAT_EQ(ggx.alphaU, 0.2f);
     EXPECT_FLOAT_EQ(ggx.alphaV, 0.05f);
+    EXPECT_EQ(ggx.distribution, MicrofacetDistribution::Ggx);
     const Material& beckmann = scene.materials[size_t(scene.meshes[1].material)];
     EXPECT_FLOAT_EQ(beckmann.alphaU, 0.3f);
     EXPECT_FLOAT_EQ(beckmann.alphaV, 0.3f);
-    // Beckmann (the default) maps to GGX with exactly one warning for the scene.
-    EXPECT_EQ(countWarningsContaining(scene, "beckmann"), 1) << allWarnings(scene);
-    EXPECT_THAT(bsdfError("<bsdf type=\"roughconductor\">\n<string name=\"distribution\" value=\"phong\"/>\n</bsdf>"),
-                HasSubstr("test.xml:4"));
+    // Beckmann is Mitsuba's default (and read in any case, as Mitsuba 0.6 does); no warning.
+    EXPECT_EQ(beckmann.distribution, MicrofacetDistribution::Beckmann);
+    EXPECT_EQ(scene.materials[size_t(scene.meshes[2].material)].distribution,
+              MicrofacetDistribution::Beckmann);
+    EXPECT_EQ(countWarningsContaining(scene, "beckmann"), 0) << allWarnings(scene);
+    const std::string phong = bsdfError(
+        "<bsdf type=\"roughconductor\">\n<string name=\"distribution\" value=\"phong\"/>\n</bsdf>");
+    EXPECT_THAT(phong, HasSubstr("test.xml:4"));
+    EXPECT_THAT(phong, HasSubstr("'phong' (supported: beckmann, ggx)"));
     EXPECT_THAT(bsdfError("<bsdf type=\"roughconductor\">\n<float name=\"alpha\" value=\"-1\"/>\n</bsdf>"),
                 HasSubstr("alpha"));
     // Textured roughness is not supported: an error naming the parameter.

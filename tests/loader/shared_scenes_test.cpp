@@ -86,7 +86,15 @@ TEST(SharedScenes, DepthOverrideReachesTheIntegrator) {
     EXPECT_EQ(scene.settings.maxDepth, 2);
     EXPECT_EQ(scene.settings.samplesPerPixel, 4);
     for (const Emitter& emitter : scene.emitters) EXPECT_EQ(emitter.type, EmitterType::Area);
-    EXPECT_EQ(countWarningsContaining(scene, "beckmann"), 1);
+    // The plates' Beckmann distribution is rendered as such (no warning).
+    EXPECT_EQ(countWarningsContaining(scene, "beckmann"), 0);
+    int beckmannPlates = 0;
+    for (const Material& material : scene.materials) {
+        if (material.type == MaterialType::RoughConductor &&
+            material.distribution == MicrofacetDistribution::Beckmann)
+            ++beckmannPlates;
+    }
+    EXPECT_EQ(beckmannPlates, 4);
 }
 
 TEST(SharedScenes, TorusMaterialsAndSun) {

@@ -211,7 +211,7 @@ TEST(GuidedSamplerHelpers, BsdfApproximationCoversReflectionOnlyMaterials) {
                 glm::vec3(-material.woLocal.x, -material.woLocal.y, material.woLocal.z));
             EXPECT_NEAR(glm::length(approximation.glossy.mean - mirror), 0.0f, 1e-5f)
                 << material.name;
-            const GgxRoughness roughness = bsdfRoughness(material.params);
+            const MicrofacetRoughness roughness = bsdfRoughness(material.params);
             EXPECT_FLOAT_EQ(approximation.glossy.kappa,
                             ggxReflectionKappa(std::sqrt(roughness.alphaX * roughness.alphaY)))
                 << material.name;

@@ -94,6 +94,21 @@ std::vector<NamedMaterial> testMaterials() {
     all.push_back({"roughplastic_tiny", material(MaterialType::RoughPlastic, 1e-4f, 1e-4f, 1.5f)});
     all.push_back({"roughplastic_huge", material(MaterialType::RoughPlastic, 2.0f, 8.0f, 3.5f)});
     all.push_back({"roughplastic_0.8", material(MaterialType::RoughPlastic, 0.2f, 0.2f, 0.8f)});
+    // The rough materials once more with the Beckmann distribution (its erf-based masking and
+    // Newton-inverted visible-slope sampler).
+    for (const char* name : {"roughconductor_0.3", "roughconductor_aniso", "roughconductor_tiny",
+                             "roughconductor_huge", "roughdielectric_1.5", "roughdielectric_0.7",
+                             "roughdielectric_huge", "roughplastic_0.1", "roughplastic_aniso",
+                             "roughplastic_nonlinear"}) {
+        for (size_t i = 0; i < all.size(); ++i) {
+            if (all[i].name != name) continue;
+            NamedMaterial beckmann = all[i];
+            beckmann.name += "_beckmann";
+            beckmann.params.distribution = MicrofacetDistribution::Beckmann;
+            all.push_back(beckmann);
+            break;
+        }
+    }
     std::vector<NamedMaterial> withTwoSided;
     for (NamedMaterial m : all) {
         withTwoSided.push_back(m);
@@ -160,6 +175,7 @@ public:
         c.k = params.k;
         c.alphaU = params.alphaU;
         c.alphaV = params.alphaV;
+        c.distribution = uint32_t(params.distribution);
         c.wo = wo;
         c.wi = wi;
         c.uComponent = uniform();
@@ -207,7 +223,7 @@ BsdfTestResult cpuResult(const BsdfParams& params, const BsdfTestCase& c) {
     r.flags = bsdfFlags(params);
     r.deltaProbability = bsdfDeltaSelectionProbability(params, c.wo);
     r.albedo = bsdfAlbedo(params);
-    const GgxRoughness roughness = bsdfRoughness(params);
+    const MicrofacetRoughness roughness = bsdfRoughness(params);
     r.roughnessX = roughness.alphaX;
     r.roughnessY = roughness.alphaY;
     return r;

@@ -5,16 +5,22 @@
 #include <cmath>
 #include <cstring>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "host/ray_offset.h"
 #include "host/scene_bounds.h"
+#include "host/vulkan/device_scene_buffers.h"
 #include "shaders/shared/bsdf_params.h"
 #include "shaders/shared/filter_shared.h"
 #include "tests/vulkan/scene_consistency_support.h"
 
 namespace pg::test {
 namespace {
+
+using ::testing::HasSubstr;
+using vk::SpecializationConstant;
+using vk::sceneSpecializationConstants;
 
 TEST(DeviceScene, FollowsTheGlobalTriangleNumbering) {
     for (const Scene& scene : {makeCornellBoxScene(), makeEveryLightScene(), makeEveryTextureScene()}) {
@@ -117,13 +123,25 @@ TEST(DeviceScene, FeaturesSayWhatTheSceneUses) {
     EXPECT_EQ(lights.features().filterType, PG_FILTER_GAUSSIAN);
     EXPECT_EQ(describeSceneFeatures(lights.features()),
               "materials diffuse; lights area, point, spot, constant, envmap, directional; textures "
-              "constant only; vertex normals, uvs; filter gaussian");
+              "constant only; vertex normals, uvs; microfacets none; filter gaussian");
 
     const DeviceSceneData textures = flattenScene(makeEveryTextureScene(), 8, 8);
     EXPECT_EQ(textures.features().materialTypes, 0xFFu);
     EXPECT_EQ(textures.features().lightTypes, 1u << PG_LIGHT_AREA);
-    EXPECT_EQ(textures.features().flags, PG_SCENE_FEATURE_BITMAP_TEXTURES |
-                                             PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES | PG_SCENE_FEATURE_UVS);
+    EXPECT_EQ(textures.features().flags,
+              PG_SCENE_FEATURE_BITMAP_TEXTURES | PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES |
+                  PG_SCENE_FEATURE_UVS | PG_SCENE_FEATURE_GGX | PG_SCENE_FEATURE_BECKMANN);
+    EXPECT_THAT(describeSceneFeatures(textures.features()),
+                HasSubstr("; microfacets ggx, beckmann;"));
+    const std::vector<SpecializationConstant> constants =
+        sceneSpecializationConstants(textures.features());
+    bool sawDistributions = false;
+    for (const SpecializationConstant& constant : constants) {
+        if (constant.id != PG_SCENE_MICROFACET_DISTRIBUTIONS_ID) continue;
+        EXPECT_EQ(constant.value, (1u << PG_MICROFACET_GGX) | (1u << PG_MICROFACET_BECKMANN));
+        sawDistributions = true;
+    }
+    EXPECT_TRUE(sawDistributions);
     EXPECT_EQ(textures.features().filterType, PG_FILTER_BOX);
 
     const DeviceSceneData cornell = flattenScene(makeCornellBoxScene(), 8, 8);

@@ -131,6 +131,9 @@ TEST_F(SceneConsistencyTest, TexturesAndBsdfParamsMatchTheCpu) {
             ASSERT_EQ(gpu.type, uint32_t(cpu.type)) << where;
             ASSERT_EQ((gpu.flags & SCENE_TEST_TWO_SIDED) != 0u, cpu.twoSided) << where;
             ASSERT_EQ((gpu.flags & SCENE_TEST_NONLINEAR) != 0u, cpu.nonlinear) << where;
+            ASSERT_EQ((gpu.flags & SCENE_TEST_BECKMANN) != 0u,
+                      cpu.distribution == MicrofacetDistribution::Beckmann)
+                << where;
         }
     }
     std::printf("textures and BsdfParams: worst relative difference %.3g (%s)\n", worst.relative,

@@ -28,9 +28,10 @@ struct BsdfTestCase {
     float alphaU;
     float alphaV;
     vec3 wo;
-    vec3 wi;           // for eval and pdf
-    vec2 u;            // for sample
-    float uComponent;  // for sample
+    vec3 wi;            // for eval and pdf
+    vec2 u;             // for sample
+    float uComponent;   // for sample
+    uint distribution;  // PG_MICROFACET_*
 };
 
 // What the shader computed: pgBsdfEval / pgBsdfPdf at (wo, wi), pgBsdfSample(wo, uComponent,
@@ -62,7 +63,7 @@ PG_SHARED_END
 
 #ifdef __cplusplus
 #include <cstddef>
-static_assert(sizeof(pg_shared::BsdfTestCase) == 120);
+static_assert(sizeof(pg_shared::BsdfTestCase) == 124);
 static_assert(offsetof(pg_shared::BsdfTestCase, reflectance) == 16);
 static_assert(offsetof(pg_shared::BsdfTestCase, alphaU) == 76);
 static_assert(offsetof(pg_shared::BsdfTestCase, wo) == 84);

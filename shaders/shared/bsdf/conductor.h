@@ -3,15 +3,16 @@
 //  - Smooth conductor: a perfect mirror whose reflectance is the exact complex Fresnel term of
 //    each RGB channel (eta + i k relative to the exterior), scaled by specularReflectance.
 //    Delta only (eval and pdf are 0).
-//  - GGX rough conductor (Cook-Torrance): f = D(wm) F(wo . wm) G2(wo, wi) / (4 cos_o cos_i)
-//    with the complex Fresnel term per channel, sampled through the visible normals of wo
-//    (Heitz 2018): pdf = D_wo(wm) / (4 wo . wm).
+//  - Rough conductor (Cook-Torrance; GGX or Beckmann, microfacet.h):
+//    f = D(wm) F(wo . wm) G2(wo, wi) / (4 cos_o cos_i) with the complex Fresnel term per
+//    channel, sampled through the visible normals of wo (Heitz 2018 for GGX, Heitz and d'Eon
+//    2014 for Beckmann): pdf = D_wo(wm) / (4 wo . wm).
 #ifndef PG_SHADERS_SHARED_BSDF_CONDUCTOR_H
 #define PG_SHADERS_SHARED_BSDF_CONDUCTOR_H
 
 #include "shaders/shared/bsdf/bsdf_math.h"
 #include "shaders/shared/bsdf/fresnel.h"
-#include "shaders/shared/bsdf/microfacet_ggx.h"
+#include "shaders/shared/bsdf/microfacet.h"
 #include "shaders/shared/bsdf_params.h"
 
 PG_SHARED_BEGIN
@@ -38,20 +39,21 @@ PG_FN bool pgReflectionHalfVector(vec3 wo, vec3 wi, PG_OUT(vec3) wm) {
     return true;
 }
 
-PG_FN vec3 pgRoughConductorValue(BsdfParams p, vec3 wo, vec3 wi, vec3 wm, GgxRoughness roughness) {
+PG_FN vec3 pgRoughConductorValue(BsdfParams p, vec3 wo, vec3 wi, vec3 wm,
+                                 MicrofacetRoughness roughness) {
     const float cosineOm = dot(wo, wm);
     if (cosineOm <= 0.0f) return vec3(0.0f);
     const vec3 fresnel = pgFresnelConductorRgb(cosineOm, p.eta, p.k);
-    const float scalar = pgGgxDistribution(wm, roughness) *
-                         pgGgxMaskingShadowing(wo, wi, roughness) / (4.0f * wo.z * wi.z);
+    const float scalar = pgMicrofacetDistribution(wm, roughness) *
+                         pgMicrofacetMaskingShadowing(wo, wi, roughness) / (4.0f * wo.z * wi.z);
     return p.specularReflectance * fresnel * scalar;
 }
 
-PG_FN float pgRoughConductorDensity(vec3 wo, vec3 wm, GgxRoughness roughness) {
+PG_FN float pgRoughConductorDensity(vec3 wo, vec3 wm, MicrofacetRoughness roughness) {
     const float cosineOm = dot(wo, wm);
     if (cosineOm <= 0.0f) return 0.0f;
     // Jacobian of the reflection map: dwm / dwi = 1 / (4 wo . wm).
-    return pgGgxVisibleNormalPdf(wo, wm, roughness) / (4.0f * cosineOm);
+    return pgMicrofacetVisibleNormalPdf(wo, wm, roughness) / (4.0f * cosineOm);
 }
 
 PG_FN vec3 pgRoughConductorEval(BsdfParams p, vec3 wo, vec3 wi) {
@@ -69,7 +71,7 @@ PG_FN float pgRoughConductorPdf(BsdfParams p, vec3 wo, vec3 wi) {
 }
 
 // pgRoughConductorEval, and pgRoughConductorPdf into pdf, with the half vector, D and the
-// stretched lengths computed once (the same arithmetic as the two, so the same bits).
+// masking terms computed once (the same arithmetic as the two, so the same bits).
 PG_FN vec3 pgRoughConductorEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
@@ -77,13 +79,12 @@ PG_FN vec3 pgRoughConductorEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float)
     if (!pgReflectionHalfVector(wo, wi, wm)) return vec3(0.0f);
     const float cosineOm = dot(wo, wm);
     if (cosineOm <= 0.0f) return vec3(0.0f);
-    const GgxRoughness roughness = pgBsdfRoughness(p);
-    const GgxTerms terms = pgGgxTerms(wo, wi, wm, roughness);
-    pdf = pgGgxVisibleNormalPdfFromTerms(wo, wm, terms.stretchedO, terms.distribution) /
-          (4.0f * cosineOm);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
+    const MicrofacetTerms terms = pgMicrofacetTerms(wo, wi, wm, roughness);
+    pdf = pgMicrofacetVisibleNormalPdfFromTerms(wo, wm, terms, roughness) / (4.0f * cosineOm);
     const vec3 fresnel = pgFresnelConductorRgb(cosineOm, p.eta, p.k);
     const float scalar = terms.distribution *
-                         pgGgxMaskingShadowingFromLengths(wo, wi, terms.stretchedO, terms.stretchedI) /
+                         pgMicrofacetMaskingShadowingFromTerms(wo, wi, terms, roughness) /
                          (4.0f * wo.z * wi.z);
     return p.specularReflectance * fresnel * scalar;
 }
@@ -91,8 +92,8 @@ PG_FN vec3 pgRoughConductorEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float)
 // u in [0,1)^2 samples the visible normal. False when the reflection leaves the upper side.
 PG_FN bool pgRoughConductorSample(BsdfParams p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
-    const GgxRoughness roughness = pgBsdfRoughness(p);
-    const vec3 wm = pgGgxSampleVisibleNormal(wo, u, roughness);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
+    const vec3 wm = pgMicrofacetSampleVisibleNormal(wo, u, roughness);
     const vec3 wi = pgReflectAboutNormal(wo, wm);
     if (wi.z <= 0.0f) return false;  // reflected below the surface: the sample is lost
     const float pdf = pgRoughConductorDensity(wo, wm, roughness);

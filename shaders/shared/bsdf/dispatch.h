@@ -24,7 +24,7 @@
 #include "shaders/shared/bsdf/dielectric.h"
 #include "shaders/shared/bsdf/diffuse.h"
 #include "shaders/shared/bsdf/fresnel.h"
-#include "shaders/shared/bsdf/microfacet_ggx.h"
+#include "shaders/shared/bsdf/microfacet.h"
 #include "shaders/shared/bsdf/plastic.h"
 #include "shaders/shared/bsdf/rough_dielectric.h"
 #include "shaders/shared/bsdf/rough_plastic.h"

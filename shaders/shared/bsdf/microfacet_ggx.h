@@ -10,47 +10,19 @@
 #define PG_SHADERS_SHARED_BSDF_MICROFACET_GGX_H
 
 #include "shaders/shared/bsdf/bsdf_math.h"
-#include "shaders/shared/bsdf_params.h"
-
-// Range of roughness the rough BSDFs use: smaller alphas (and NaN) become PG_MIN_GGX_ALPHA,
-// larger ones PG_MAX_GGX_ALPHA.
-#define PG_MIN_GGX_ALPHA 1e-4f
-#define PG_MAX_GGX_ALPHA 1e4f
+#include "shaders/shared/bsdf/microfacet_roughness.h"
 
 PG_SHARED_BEGIN
 
-struct GgxRoughness {
-    float alphaX;  // > 0 (the BSDFs clamp to >= PG_MIN_GGX_ALPHA)
-    float alphaY;
-};
-
-PG_FN GgxRoughness pgMakeGgxRoughness(float alphaX, float alphaY) {
-    GgxRoughness roughness;
-    roughness.alphaX = alphaX;
-    roughness.alphaY = alphaY;
-    return roughness;
-}
-
-// alpha clamped to [PG_MIN_GGX_ALPHA, PG_MAX_GGX_ALPHA]; NaN gives PG_MIN_GGX_ALPHA.
-PG_FN float pgClampGgxAlpha(float alpha) {
-    if (!(alpha >= PG_MIN_GGX_ALPHA)) return PG_MIN_GGX_ALPHA;  // also NaN
-    return min(alpha, PG_MAX_GGX_ALPHA);
-}
-
-// Roughness of the rough materials: alphaU along x, alphaV along y, each clamped.
-PG_FN GgxRoughness pgBsdfRoughness(BsdfParams p) {
-    return pgMakeGgxRoughness(pgClampGgxAlpha(p.alphaU), pgClampGgxAlpha(p.alphaV));
-}
-
 // sqrt(z^2 + (ax x)^2 + (ay y)^2): the length of w in the "stretched" configuration.
 // Lambda = (stretchedLength / |z| - 1) / 2.
-PG_FN float pgGgxStretchedLength(vec3 w, GgxRoughness roughness) {
+PG_FN float pgGgxStretchedLength(vec3 w, MicrofacetRoughness roughness) {
     return sqrt(pgSqr(w.z) + pgSqr(roughness.alphaX * w.x) + pgSqr(roughness.alphaY * w.y));
 }
 
 // Normal distribution D(wm) for a unit microfacet normal wm; 0 for wm.z <= 0.
 //   D = 1 / (pi ax ay ((x/ax)^2 + (y/ay)^2 + z^2)^2), per unit projected area.
-PG_FN float pgGgxDistribution(vec3 wm, GgxRoughness roughness) {
+PG_FN float pgGgxDistribution(vec3 wm, MicrofacetRoughness roughness) {
     if (wm.z <= 0.0f) return 0.0f;
     const float ax = roughness.alphaX;
     const float ay = roughness.alphaY;
@@ -60,7 +32,7 @@ PG_FN float pgGgxDistribution(vec3 wm, GgxRoughness roughness) {
 
 // Smith masking Lambda(w) for a unit direction w (either hemisphere; uses |w.z|).
 // Returns a large finite value (1e30) for w.z == 0.
-PG_FN float pgGgxLambda(vec3 w, GgxRoughness roughness) {
+PG_FN float pgGgxLambda(vec3 w, MicrofacetRoughness roughness) {
     const float absZ = pgBsdfAbs(w.z);
     const float stretched = pgGgxStretchedLength(w, roughness);
     if (absZ == 0.0f) return 1e30f;
@@ -68,28 +40,12 @@ PG_FN float pgGgxLambda(vec3 w, GgxRoughness roughness) {
 }
 
 // Smith masking G1(w) = 1 / (1 + Lambda(w)) in [0, 1]; 0 at w.z == 0.
-PG_FN float pgGgxMasking(vec3 w, GgxRoughness roughness) {
+PG_FN float pgGgxMasking(vec3 w, MicrofacetRoughness roughness) {
     // 1 / (1 + Lambda) = 2 |z| / (|z| + stretchedLength): no division by |z|.
     const float absZ = pgBsdfAbs(w.z);
     const float denominator = absZ + pgGgxStretchedLength(w, roughness);
     if (!(denominator > 0.0f)) return 0.0f;
     return 2.0f * absZ / denominator;
-}
-
-// The terms a microfacet BSDF's value and density share at (wo, wi, wm), computed once by the
-// fused eval + pdf functions (pgBsdfEvalPdf): D(wm) and the stretched lengths of wo and wi.
-struct GgxTerms {
-    float distribution;  // pgGgxDistribution(wm)
-    float stretchedO;    // pgGgxStretchedLength(wo)
-    float stretchedI;    // pgGgxStretchedLength(wi)
-};
-
-PG_FN GgxTerms pgGgxTerms(vec3 wo, vec3 wi, vec3 wm, GgxRoughness roughness) {
-    GgxTerms terms;
-    terms.distribution = pgGgxDistribution(wm, roughness);
-    terms.stretchedO = pgGgxStretchedLength(wo, roughness);
-    terms.stretchedI = pgGgxStretchedLength(wi, roughness);
-    return terms;
 }
 
 // pgGgxMaskingShadowing from the stretched lengths of wo and wi.
@@ -105,7 +61,7 @@ PG_FN float pgGgxMaskingShadowingFromLengths(vec3 wo, vec3 wi, float stretchedO,
 
 // Height-correlated masking-shadowing G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in
 // [0, 1]; 0 when either direction is grazing. Symmetric in its arguments.
-PG_FN float pgGgxMaskingShadowing(vec3 wo, vec3 wi, GgxRoughness roughness) {
+PG_FN float pgGgxMaskingShadowing(vec3 wo, vec3 wi, MicrofacetRoughness roughness) {
     return pgGgxMaskingShadowingFromLengths(wo, wi, pgGgxStretchedLength(wo, roughness),
                                             pgGgxStretchedLength(wi, roughness));
 }
@@ -114,7 +70,7 @@ PG_FN float pgGgxMaskingShadowing(vec3 wo, vec3 wi, GgxRoughness roughness) {
 //   D_w(wm) = G1(w) max(0, w . wm) D(wm) / |w.z|.
 // A direction below the surface (w.z < 0) samples the normals visible from -w (as pbrt-v4),
 // which is what refraction from inside needs. u in [0,1)^2.
-PG_FN vec3 pgGgxSampleVisibleNormal(vec3 w, vec2 u, GgxRoughness roughness) {
+PG_FN vec3 pgGgxSampleVisibleNormal(vec3 w, vec2 u, MicrofacetRoughness roughness) {
     const float ax = roughness.alphaX;
     const float ay = roughness.alphaY;
     // Stretch the view direction to the configuration with unit roughness (hemisphere).
@@ -157,7 +113,7 @@ PG_FN float pgGgxVisibleNormalPdfFromTerms(vec3 w, vec3 wm, float stretched, flo
     return 2.0f * cosine * distribution / denominator;
 }
 
-PG_FN float pgGgxVisibleNormalPdf(vec3 w, vec3 wm, GgxRoughness roughness) {
+PG_FN float pgGgxVisibleNormalPdf(vec3 w, vec3 wm, MicrofacetRoughness roughness) {
     return pgGgxVisibleNormalPdfFromTerms(w, wm, pgGgxStretchedLength(w, roughness),
                                           pgGgxDistribution(wm, roughness));
 }

@@ -1,5 +1,6 @@
-// Lookups of the tabulated energy terms of a GGX rough dielectric coating (the rough plastic's
-// rho_s and R_int, host/bsdf/rough_coating_tables.h defines them), in the common subset of C++
+// Lookups of the tabulated energy terms of a rough dielectric coating, one table per microfacet
+// distribution (the rough plastic's rho_s and R_int, host/bsdf/rough_coating_tables.h defines
+// them; `distribution` is PG_MICROFACET_GGX or PG_MICROFACET_BECKMANN), in the common subset of C++
 // and GLSL: (tri)linear interpolation on the grids of shaders/shared/bsdf_layout.h, arguments
 // outside the domain clamped to the nearest edge (NaN to the lower edge).
 //
@@ -15,6 +16,7 @@
 #define PG_SHADERS_SHARED_BSDF_ROUGH_COATING_H
 
 #include "shaders/shared/bsdf_layout.h"
+#include "shaders/shared/bsdf_params.h"
 #include "shaders/shared/common_subset.h"
 
 PG_SHARED_BEGIN
@@ -35,19 +37,25 @@ PG_FN void pgRoughCoatingGridCoordinate(float x, float lo, float hi, int count, 
 
 PG_FN float pgRoughCoatingLerp(float a, float b, float t) { return a + (b - a) * t; }
 
-PG_FN float pgRoughCoatingReflectanceNode(int eta, int sqrtAlpha, int cosine) {
-    return pgRoughCoatingTable(
-        uint((eta * PG_ROUGH_COATING_SQRT_ALPHA_NODES + sqrtAlpha) * PG_ROUGH_COATING_COSINE_NODES +
-             cosine));
+// First value of a distribution's block of the table.
+PG_FN uint pgRoughCoatingBlock(uint distribution) {
+    return distribution == PG_MICROFACET_BECKMANN ? uint(PG_ROUGH_COATING_DISTRIBUTION_STRIDE) : 0u;
 }
 
-PG_FN float pgRoughCoatingInternalNode(int eta, int sqrtAlpha) {
-    return pgRoughCoatingTable(
-        uint(PG_ROUGH_COATING_INTERNAL_OFFSET + eta * PG_ROUGH_COATING_SQRT_ALPHA_NODES + sqrtAlpha));
+PG_FN float pgRoughCoatingReflectanceNode(uint block, int eta, int sqrtAlpha, int cosine) {
+    return pgRoughCoatingTable(block + uint((eta * PG_ROUGH_COATING_SQRT_ALPHA_NODES + sqrtAlpha) *
+                                                PG_ROUGH_COATING_COSINE_NODES +
+                                            cosine));
+}
+
+PG_FN float pgRoughCoatingInternalNode(uint block, int eta, int sqrtAlpha) {
+    return pgRoughCoatingTable(block + uint(PG_ROUGH_COATING_INTERNAL_OFFSET +
+                                            eta * PG_ROUGH_COATING_SQRT_ALPHA_NODES + sqrtAlpha));
 }
 
 // Interpolated coating reflectance rho_s(cosTheta, alpha, eta) in [0, 1] (isotropic alpha).
-PG_FN float pgRoughCoatingReflectance(float cosTheta, float alpha, float eta) {
+PG_FN float pgRoughCoatingReflectance(float cosTheta, float alpha, float eta, uint distribution) {
+    const uint block = pgRoughCoatingBlock(distribution);
     int e;
     int a;
     int c;
@@ -60,21 +68,22 @@ PG_FN float pgRoughCoatingReflectance(float cosTheta, float alpha, float eta) {
                                  PG_ROUGH_COATING_SQRT_ALPHA_MAX, PG_ROUGH_COATING_SQRT_ALPHA_NODES,
                                  a, fa);
     pgRoughCoatingGridCoordinate(cosTheta, 0.0f, 1.0f, PG_ROUGH_COATING_COSINE_NODES, c, fc);
-    const float v00 = pgRoughCoatingLerp(pgRoughCoatingReflectanceNode(e, a, c),
-                                         pgRoughCoatingReflectanceNode(e, a, c + 1), fc);
-    const float v01 = pgRoughCoatingLerp(pgRoughCoatingReflectanceNode(e, a + 1, c),
-                                         pgRoughCoatingReflectanceNode(e, a + 1, c + 1), fc);
-    const float v10 = pgRoughCoatingLerp(pgRoughCoatingReflectanceNode(e + 1, a, c),
-                                         pgRoughCoatingReflectanceNode(e + 1, a, c + 1), fc);
-    const float v11 = pgRoughCoatingLerp(pgRoughCoatingReflectanceNode(e + 1, a + 1, c),
-                                         pgRoughCoatingReflectanceNode(e + 1, a + 1, c + 1), fc);
+    const float v00 = pgRoughCoatingLerp(pgRoughCoatingReflectanceNode(block, e, a, c),
+                                         pgRoughCoatingReflectanceNode(block, e, a, c + 1), fc);
+    const float v01 = pgRoughCoatingLerp(pgRoughCoatingReflectanceNode(block, e, a + 1, c),
+                                         pgRoughCoatingReflectanceNode(block, e, a + 1, c + 1), fc);
+    const float v10 = pgRoughCoatingLerp(pgRoughCoatingReflectanceNode(block, e + 1, a, c),
+                                         pgRoughCoatingReflectanceNode(block, e + 1, a, c + 1), fc);
+    const float v11 = pgRoughCoatingLerp(pgRoughCoatingReflectanceNode(block, e + 1, a + 1, c),
+                                         pgRoughCoatingReflectanceNode(block, e + 1, a + 1, c + 1), fc);
     const float value = pgRoughCoatingLerp(pgRoughCoatingLerp(v00, v01, fa),
                                            pgRoughCoatingLerp(v10, v11, fa), fe);
     return clamp(value, 0.0f, 1.0f);
 }
 
 // Interpolated internal reflectance R_int(alpha, eta) in [0, 1].
-PG_FN float pgRoughCoatingInternalReflectance(float alpha, float eta) {
+PG_FN float pgRoughCoatingInternalReflectance(float alpha, float eta, uint distribution) {
+    const uint block = pgRoughCoatingBlock(distribution);
     int e;
     int a;
     float fe;
@@ -84,10 +93,10 @@ PG_FN float pgRoughCoatingInternalReflectance(float alpha, float eta) {
     pgRoughCoatingGridCoordinate(sqrt(max(alpha, 0.0f)), PG_ROUGH_COATING_SQRT_ALPHA_MIN,
                                  PG_ROUGH_COATING_SQRT_ALPHA_MAX, PG_ROUGH_COATING_SQRT_ALPHA_NODES,
                                  a, fa);
-    const float low = pgRoughCoatingLerp(pgRoughCoatingInternalNode(e, a),
-                                         pgRoughCoatingInternalNode(e, a + 1), fa);
-    const float high = pgRoughCoatingLerp(pgRoughCoatingInternalNode(e + 1, a),
-                                          pgRoughCoatingInternalNode(e + 1, a + 1), fa);
+    const float low = pgRoughCoatingLerp(pgRoughCoatingInternalNode(block, e, a),
+                                         pgRoughCoatingInternalNode(block, e, a + 1), fa);
+    const float high = pgRoughCoatingLerp(pgRoughCoatingInternalNode(block, e + 1, a),
+                                          pgRoughCoatingInternalNode(block, e + 1, a + 1), fa);
     return clamp(pgRoughCoatingLerp(low, high, fe), 0.0f, 1.0f);
 }
 

@@ -1,5 +1,6 @@
-// GGX rough dielectric (Walter, Marschner, Li, Torrance 2007, "Microfacet Models for Refraction
-// through Rough Surfaces"), with visible-normal sampling and the height-correlated Smith G2, in
+// Rough dielectric (Walter, Marschner, Li, Torrance 2007, "Microfacet Models for Refraction
+// through Rough Surfaces"), GGX or Beckmann (microfacet.h), with visible-normal sampling and the
+// height-correlated Smith G2, in
 // the common subset of C++ and GLSL; conventions of dispatch.h. eta = intIor / extIor; wo.z > 0
 // is outside, wo.z < 0 inside. The microfacet normal wm is always taken on the upper side.
 //   reflection:   f = D F G2 / (4 |cos_o cos_i|)                                 (Walter Eq. 20)
@@ -14,7 +15,7 @@
 
 #include "shaders/shared/bsdf/bsdf_math.h"
 #include "shaders/shared/bsdf/fresnel.h"
-#include "shaders/shared/bsdf/microfacet_ggx.h"
+#include "shaders/shared/bsdf/microfacet.h"
 #include "shaders/shared/bsdf_params.h"
 
 PG_SHARED_BEGIN
@@ -44,10 +45,10 @@ PG_FN float pgMicrofacetFresnel(BsdfParams p, vec3 wo, vec3 wm) {
     return pgFresnelDielectric(dot(wo, wm), p.eta1);
 }
 
-PG_FN vec3 pgRoughDielectricReflectionValue(BsdfParams p, vec3 wo, vec3 wi, vec3 wm,
-                                            float fresnel, GgxRoughness roughness) {
-    const float value = pgGgxDistribution(wm, roughness) *
-                        pgGgxMaskingShadowing(wo, wi, roughness) * fresnel /
+PG_FN vec3 pgRoughDielectricReflectionValue(BsdfParams p, vec3 wo, vec3 wi, vec3 wm, float fresnel,
+                                            MicrofacetRoughness roughness) {
+    const float value = pgMicrofacetDistribution(wm, roughness) *
+                        pgMicrofacetMaskingShadowing(wo, wi, roughness) * fresnel /
                         pgBsdfAbs(4.0f * wo.z * wi.z);
     return p.specularReflectance * value;
 }
@@ -58,33 +59,34 @@ PG_FN float pgTransmissionDenominator(vec3 wo, vec3 wi, vec3 wm, float etap) {
 }
 
 PG_FN vec3 pgRoughDielectricTransmissionValue(BsdfParams p, vec3 wo, vec3 wi, vec3 wm, float etap,
-                                              float fresnel, GgxRoughness roughness) {
+                                              float fresnel, MicrofacetRoughness roughness) {
     const float denominator = pgTransmissionDenominator(wo, wi, wm, etap) * wo.z * wi.z;
     if (denominator == 0.0f) return vec3(0.0f);
-    const float value = pgGgxDistribution(wm, roughness) * (1.0f - fresnel) *
-                        pgGgxMaskingShadowing(wo, wi, roughness) *
+    const float value = pgMicrofacetDistribution(wm, roughness) * (1.0f - fresnel) *
+                        pgMicrofacetMaskingShadowing(wo, wi, roughness) *
                         pgBsdfAbs(dot(wi, wm) * dot(wo, wm) / denominator) / (etap * etap);
     return p.specularTransmittance * value;
 }
 
 PG_FN float pgRoughDielectricReflectionDensity(vec3 wo, vec3 wm, float fresnel,
-                                               GgxRoughness roughness) {
-    return pgGgxVisibleNormalPdf(wo, wm, roughness) / (4.0f * pgBsdfAbs(dot(wo, wm))) * fresnel;
+                                               MicrofacetRoughness roughness) {
+    return pgMicrofacetVisibleNormalPdf(wo, wm, roughness) / (4.0f * pgBsdfAbs(dot(wo, wm))) *
+           fresnel;
 }
 
 PG_FN float pgRoughDielectricTransmissionDensity(vec3 wo, vec3 wi, vec3 wm, float etap,
-                                                 float fresnel, GgxRoughness roughness) {
+                                                 float fresnel, MicrofacetRoughness roughness) {
     const float denominator = pgTransmissionDenominator(wo, wi, wm, etap);
     if (!(denominator > 0.0f)) return 0.0f;
     const float jacobian = pgBsdfAbs(dot(wi, wm)) / denominator;
-    return pgGgxVisibleNormalPdf(wo, wm, roughness) * jacobian * (1.0f - fresnel);
+    return pgMicrofacetVisibleNormalPdf(wo, wm, roughness) * jacobian * (1.0f - fresnel);
 }
 
 PG_FN vec3 pgRoughDielectricEval(BsdfParams p, vec3 wo, vec3 wi) {
     vec3 wm;
     float etap;
     if (!pgGeneralizedHalfVector(p, wo, wi, wm, etap)) return vec3(0.0f);
-    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     const float fresnel = pgMicrofacetFresnel(p, wo, wm);
     if (pgSameHemisphere(wo, wi))
         return pgRoughDielectricReflectionValue(p, wo, wi, wm, fresnel, roughness);
@@ -95,26 +97,24 @@ PG_FN float pgRoughDielectricPdf(BsdfParams p, vec3 wo, vec3 wi) {
     vec3 wm;
     float etap;
     if (!pgGeneralizedHalfVector(p, wo, wi, wm, etap)) return 0.0f;
-    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     const float fresnel = pgMicrofacetFresnel(p, wo, wm);
     if (pgSameHemisphere(wo, wi)) return pgRoughDielectricReflectionDensity(wo, wm, fresnel, roughness);
     return pgRoughDielectricTransmissionDensity(wo, wi, wm, etap, fresnel, roughness);
 }
 
 // pgRoughDielectricEval, and pgRoughDielectricPdf into pdf, with the generalized half vector,
-// the Fresnel term, D and the stretched lengths computed once (the same arithmetic as the two).
+// the Fresnel term, D and the masking terms computed once (the same arithmetic as the two).
 PG_FN vec3 pgRoughDielectricEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     vec3 wm;
     float etap;
     if (!pgGeneralizedHalfVector(p, wo, wi, wm, etap)) return vec3(0.0f);
-    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     const float fresnel = pgMicrofacetFresnel(p, wo, wm);
-    const GgxTerms terms = pgGgxTerms(wo, wi, wm, roughness);
-    const float visible =
-        pgGgxVisibleNormalPdfFromTerms(wo, wm, terms.stretchedO, terms.distribution);
-    const float masking =
-        pgGgxMaskingShadowingFromLengths(wo, wi, terms.stretchedO, terms.stretchedI);
+    const MicrofacetTerms terms = pgMicrofacetTerms(wo, wi, wm, roughness);
+    const float visible = pgMicrofacetVisibleNormalPdfFromTerms(wo, wm, terms, roughness);
+    const float masking = pgMicrofacetMaskingShadowingFromTerms(wo, wi, terms, roughness);
     if (pgSameHemisphere(wo, wi)) {
         pdf = visible / (4.0f * pgBsdfAbs(dot(wo, wm))) * fresnel;
         return p.specularReflectance *
@@ -137,8 +137,8 @@ PG_FN vec3 pgRoughDielectricEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float
 PG_FN bool pgRoughDielectricSample(BsdfParams p, vec3 wo, float uComponent, vec2 u,
                                    PG_OUT(BsdfSample) s) {
     if (wo.z == 0.0f) return false;
-    const GgxRoughness roughness = pgBsdfRoughness(p);
-    const vec3 wm = pgGgxSampleVisibleNormal(wo, u, roughness);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
+    const vec3 wm = pgMicrofacetSampleVisibleNormal(wo, u, roughness);
     // The sampled normal must face wo's side (it does up to rounding).
     if (dot(wo, wm) * wo.z <= 0.0f) return false;
     const float fresnel = pgMicrofacetFresnel(p, wo, wm);

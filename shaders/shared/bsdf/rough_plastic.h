@@ -1,34 +1,36 @@
 // Rough plastic (Mitsuba's `roughplastic`), in the common subset of C++ and GLSL; conventions of
-// dispatch.h, upper side only. A GGX rough dielectric coating (eta = intIor / extIor) over a
-// Lambertian base:
+// dispatch.h, upper side only. A rough dielectric coating (GGX or Beckmann, microfacet.h;
+// eta = intIor / extIor) over a Lambertian base:
 //   f = f_coating + f_base,
 //   f_coating = specularReflectance D(wm) F(wo . wm) G2(wo, wi) / (4 cos_o cos_i),
 //   f_base    = rho' / pi * t(cos_o) t(cos_i) / eta^2,  t = 1 - rho_s (coating transmittance),
 //   rho' = rho / (1 - R_int) (linear) or rho / (1 - rho R_int) (nonlinear),
-// with rho_s and R_int from the rough-coating tables (rough_coating.h) at the isotropic alpha
-// sqrt(alphaU alphaV) (the coating lobe itself keeps alphaU, alphaV). Sampling chooses the
-// coating (visible-normal sampling) with Mitsuba's probability (1 - t_o) w_s / ((1 - t_o) w_s +
-// t_o (1 - w_s)), w_s = mean(specular) / (mean(specular) + mean(diffuse)), else the base
+// with rho_s and R_int from the distribution's rough-coating tables (rough_coating.h) at the
+// isotropic alpha sqrt(alphaU alphaV) (the coating lobe itself keeps alphaU, alphaV). Sampling
+// chooses the coating (visible-normal sampling) with Mitsuba's probability (1 - t_o) w_s / ((1 -
+// t_o) w_s + t_o (1 - w_s)), w_s = mean(specular) / (mean(specular) + mean(diffuse)), else the base
 // (cosine-weighted); both lobes are non-delta, so eval and pdf are the full mixtures.
 #ifndef PG_SHADERS_SHARED_BSDF_ROUGH_PLASTIC_H
 #define PG_SHADERS_SHARED_BSDF_ROUGH_PLASTIC_H
 
 #include "shaders/shared/bsdf/bsdf_math.h"
 #include "shaders/shared/bsdf/fresnel.h"
-#include "shaders/shared/bsdf/microfacet_ggx.h"
+#include "shaders/shared/bsdf/microfacet.h"
 #include "shaders/shared/bsdf/plastic.h"
 #include "shaders/shared/bsdf/rough_coating.h"
 #include "shaders/shared/bsdf_params.h"
 
 PG_SHARED_BEGIN
 
-PG_FN float pgRoughCoatingAlpha(GgxRoughness roughness) {
+PG_FN float pgRoughCoatingAlpha(MicrofacetRoughness roughness) {
     return sqrt(roughness.alphaX * roughness.alphaY);
 }
 
 // 1 - rho_s(cosTheta): the fraction of light from that direction the coating lets through.
-PG_FN float pgRoughCoatingTransmittance(BsdfParams p, float cosTheta, GgxRoughness roughness) {
-    return 1.0f - pgRoughCoatingReflectance(cosTheta, pgRoughCoatingAlpha(roughness), p.eta1);
+PG_FN float pgRoughCoatingTransmittance(BsdfParams p, float cosTheta,
+                                        MicrofacetRoughness roughness) {
+    return 1.0f - pgRoughCoatingReflectance(cosTheta, pgRoughCoatingAlpha(roughness), p.eta1,
+                                            roughness.distribution);
 }
 
 // Probability of sampling the coating given its transmittance t_o for wo.
@@ -42,7 +44,7 @@ PG_FN float pgRoughPlasticCoatingProbability(BsdfParams p, float transmittanceO)
 
 PG_FN vec3 pgRoughPlasticEval(BsdfParams p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
-    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     vec3 value = vec3(0.0f);
     const vec3 sum = wo + wi;
     const float lengthSquared = dot(sum, sum);
@@ -50,11 +52,11 @@ PG_FN vec3 pgRoughPlasticEval(BsdfParams p, vec3 wo, vec3 wi) {
         const vec3 wm = sum / sqrt(lengthSquared);
         const float fresnel = pgFresnelDielectric(dot(wo, wm), p.eta1);
         value += p.specularReflectance *
-                 (pgGgxDistribution(wm, roughness) * fresnel *
-                  pgGgxMaskingShadowing(wo, wi, roughness) / (4.0f * wo.z * wi.z));
+                 (pgMicrofacetDistribution(wm, roughness) * fresnel *
+                  pgMicrofacetMaskingShadowing(wo, wi, roughness) / (4.0f * wo.z * wi.z));
     }
-    const float internalReflectance =
-        pgRoughCoatingInternalReflectance(pgRoughCoatingAlpha(roughness), p.eta1);
+    const float internalReflectance = pgRoughCoatingInternalReflectance(
+        pgRoughCoatingAlpha(roughness), p.eta1, roughness.distribution);
     const vec3 corrected = pgPlasticCorrectedAlbedo(p, internalReflectance);
     const float transmittance = pgRoughCoatingTransmittance(p, wo.z, roughness) *
                                 pgRoughCoatingTransmittance(p, wi.z, roughness);
@@ -64,7 +66,7 @@ PG_FN vec3 pgRoughPlasticEval(BsdfParams p, vec3 wo, vec3 wi) {
 
 PG_FN float pgRoughPlasticPdf(BsdfParams p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
-    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     const float coating =
         pgRoughPlasticCoatingProbability(p, pgRoughCoatingTransmittance(p, wo.z, roughness));
     float coatingPdf = 0.0f;
@@ -74,7 +76,7 @@ PG_FN float pgRoughPlasticPdf(BsdfParams p, vec3 wo, vec3 wi) {
         const vec3 wm = sum / sqrt(lengthSquared);
         const float cosineOm = dot(wo, wm);
         if (cosineOm > 0.0f)
-            coatingPdf = pgGgxVisibleNormalPdf(wo, wm, roughness) / (4.0f * cosineOm);
+            coatingPdf = pgMicrofacetVisibleNormalPdf(wo, wm, roughness) / (4.0f * cosineOm);
     }
     return coating * coatingPdf + (1.0f - coating) * pgCosineHemispherePdf(wi.z);
 }
@@ -84,7 +86,7 @@ PG_FN float pgRoughPlasticPdf(BsdfParams p, vec3 wo, vec3 wi) {
 PG_FN vec3 pgRoughPlasticEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
-    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     const float transmittanceO = pgRoughCoatingTransmittance(p, wo.z, roughness);
     const float coating = pgRoughPlasticCoatingProbability(p, transmittanceO);
     vec3 value = vec3(0.0f);
@@ -94,20 +96,19 @@ PG_FN vec3 pgRoughPlasticEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) p
     if (lengthSquared > 0.0f) {
         const vec3 wm = sum / sqrt(lengthSquared);
         const float cosineOm = dot(wo, wm);
-        const GgxTerms terms = pgGgxTerms(wo, wi, wm, roughness);
+        const MicrofacetTerms terms = pgMicrofacetTerms(wo, wi, wm, roughness);
         const float fresnel = pgFresnelDielectric(cosineOm, p.eta1);
         value += p.specularReflectance *
                  (terms.distribution * fresnel *
-                  pgGgxMaskingShadowingFromLengths(wo, wi, terms.stretchedO, terms.stretchedI) /
+                  pgMicrofacetMaskingShadowingFromTerms(wo, wi, terms, roughness) /
                   (4.0f * wo.z * wi.z));
         if (cosineOm > 0.0f) {
             coatingPdf =
-                pgGgxVisibleNormalPdfFromTerms(wo, wm, terms.stretchedO, terms.distribution) /
-                (4.0f * cosineOm);
+                pgMicrofacetVisibleNormalPdfFromTerms(wo, wm, terms, roughness) / (4.0f * cosineOm);
         }
     }
-    const float internalReflectance =
-        pgRoughCoatingInternalReflectance(pgRoughCoatingAlpha(roughness), p.eta1);
+    const float internalReflectance = pgRoughCoatingInternalReflectance(
+        pgRoughCoatingAlpha(roughness), p.eta1, roughness.distribution);
     const vec3 corrected = pgPlasticCorrectedAlbedo(p, internalReflectance);
     const float transmittance = transmittanceO * pgRoughCoatingTransmittance(p, wi.z, roughness);
     value += corrected * (kPgInvPi * transmittance / pgSqr(p.eta1));
@@ -120,12 +121,12 @@ PG_FN vec3 pgRoughPlasticEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) p
 PG_FN bool pgRoughPlasticSample(BsdfParams p, vec3 wo, float uComponent, vec2 u,
                                 PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
-    const GgxRoughness roughness = pgBsdfRoughness(p);
+    const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     const float coating =
         pgRoughPlasticCoatingProbability(p, pgRoughCoatingTransmittance(p, wo.z, roughness));
     vec3 wi;
     if (uComponent < coating) {
-        wi = pgReflectAboutNormal(wo, pgGgxSampleVisibleNormal(wo, u, roughness));
+        wi = pgReflectAboutNormal(wo, pgMicrofacetSampleVisibleNormal(wo, u, roughness));
     } else {
         wi = pgSampleCosineHemisphere(u);
     }
