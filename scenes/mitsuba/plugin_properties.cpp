@@ -9,8 +9,9 @@
 namespace pg::mitsuba {
 namespace {
 
-const char* const kParameterTags[] = {"float", "integer", "boolean", "string", "rgb", "srgb",
-                                      "spectrum", "point", "vector", "transform", "color"};
+const char* const kParameterTags[] = {"float", "integer", "boolean", "string",   "rgb",
+                                      "srgb",  "spectrum", "blackbody", "point", "vector",
+                                      "transform", "color"};
 const char* const kPluginTags[] = {"shape", "bsdf", "texture", "emitter", "sensor", "film",
                                    "sampler", "rfilter", "integrator", "medium", "phase",
                                    "volume", "subsurface"};
@@ -34,7 +35,7 @@ PluginProperties::PluginProperties(const XmlNode& plugin, BuildContext& context)
         const XmlNode* value = &child;
         if (child.tag == "ref") {
             value = &context.resolveId(child.requireAttribute("id"), child.location);
-        } else if (child.tag == "blackbody" || child.tag == "animation") {
+        } else if (child.tag == "animation") {
             throw SceneError(child.location.str() + ": " + label() + ": <" + child.tag +
                              "> parameters are not supported");
         } else if (!isParameterTag(child.tag) && !isPluginTag(child.tag)) {

@@ -77,4 +77,23 @@ glm::vec3 sampledSpectrumToLinearSrgb(const std::vector<float>& wavelengthsNm,
     return xyzToLinearSrgb(glm::vec3(xyz));
 }
 
+double blackBodyRadiance(double wavelengthNm, double temperatureKelvin) {
+    constexpr double c = 299792458.0;       // m / s
+    constexpr double h = 6.62606957e-34;    // J s
+    constexpr double k = 1.3806488e-23;     // J / K
+    const double lambda = wavelengthNm * 1e-9;  // m
+    const double perMetre = 2.0 * h * c * c / std::pow(lambda, 5.0) /
+                            std::expm1(h * c / (lambda * k * temperatureKelvin));
+    return perMetre * 1e-9;  // W / (m^2 sr m) -> W / (m^2 sr nm)
+}
+
+glm::vec3 blackBodyToLinearSrgb(float temperatureKelvin) {
+    std::vector<float> wavelengths, values;
+    for (int nm = int(kCieMinWavelength); nm <= int(kCieMaxWavelength); ++nm) {
+        wavelengths.push_back(float(nm));
+        values.push_back(float(blackBodyRadiance(double(nm), double(temperatureKelvin))));
+    }
+    return sampledSpectrumToLinearSrgb(wavelengths, values);
+}
+
 }  // namespace pg::mitsuba

@@ -35,4 +35,13 @@ glm::vec3 xyzToLinearSrgb(glm::vec3 xyz);
 glm::vec3 sampledSpectrumToLinearSrgb(const std::vector<float>& wavelengthsNm,
                                       const std::vector<float>& values);
 
+// Planck's black-body spectral radiance at `temperatureKelvin`, in W / (m^2 sr nm) (Mitsuba 0.6's
+// BlackBodySpectrum units).
+double blackBodyRadiance(double wavelengthNm, double temperatureKelvin);
+
+// A black body at `temperatureKelvin` (> 0) in linear sRGB, the way Mitsuba 0.6 reads
+// <blackbody temperature="T" scale="s"/> in its RGB builds (Planck's spectrum converted as the
+// sampled spectra above, 1 nm steps over the CIE range), before the scale.
+glm::vec3 blackBodyToLinearSrgb(float temperatureKelvin);
+
 }  // namespace pg::mitsuba

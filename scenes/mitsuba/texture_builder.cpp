@@ -127,6 +127,36 @@ Rgb parseSpectrum(const XmlNode& element, const std::string& what, bool bounded,
     return rgb;
 }
 
+// Mitsuba 0.6's <blackbody temperature="5000K" scale="2"/> (the temperature in kelvin, with or
+// without the unit; scale defaults to 1): Planck's spectrum in W / (m^2 sr nm) times the scale,
+// converted to RGB. A reflectance (bounded) outside [0, 1] is clamped with a warning, as spectra are.
+Rgb parseBlackBody(const XmlNode& element, const std::string& what, bool bounded,
+                   BuildContext& context) {
+    std::string temperature = trim(element.requireAttribute("temperature"));
+    if (!temperature.empty() && (temperature.back() == 'K' || temperature.back() == 'k'))
+        temperature = trim(temperature.substr(0, temperature.size() - 1));
+    const float kelvin = parseFiniteFloat(temperature, element.location, what + " temperature");
+    if (!(kelvin > 0.0f))
+        throw SceneError(element.location.str() + ": " + what + ": temperature must be positive, got " +
+                         element.requireAttribute("temperature"));
+    float scale = 1.0f;
+    if (const std::string* scaleText = element.findAttribute("scale"))
+        scale = parseFiniteFloat(*scaleText, element.location, what + " scale");
+    Rgb rgb = blackBodyToLinearSrgb(kelvin) * scale;
+    if (!std::isfinite(rgb.r) || !std::isfinite(rgb.g) || !std::isfinite(rgb.b))
+        throw SceneError(element.location.str() + ": " + what + ": black body at " + temperature +
+                         " K times " + std::to_string(scale) + " is not a finite colour");
+    if (bounded) {
+        const Rgb clamped = glm::clamp(rgb, Rgb(0.0f), Rgb(1.0f));
+        if (clamped != rgb) {
+            context.warn(element.location.str() + ": " + what +
+                         ": the black body converts to RGB outside [0, 1]; clamped (as Mitsuba does)");
+            rgb = clamped;
+        }
+    }
+    return rgb;
+}
+
 // Mitsuba's to_uv is a 4x4 transform applied to (u, v, 0, 1): keep rows and columns 0, 1, 3.
 glm::mat3 uvTransformFrom4x4(const glm::mat4& m) {
     glm::mat3 uv(1.0f);
@@ -217,10 +247,11 @@ Rgb parseColorElement(const XmlNode& element, const std::string& what, bool boun
         return srgbToLinear(encoded);
     }
     if (element.tag == "spectrum") return parseSpectrum(element, what, bounded, context);
+    if (element.tag == "blackbody") return parseBlackBody(element, what, bounded, context);
     if (element.tag == "float" || element.tag == "integer")
         return Rgb(parseFiniteFloat(element.requireAttribute("value"), element.location, what));
     throw SceneError(element.location.str() + ": " + what + ": expected a colour (<rgb>, <srgb>, "
-                     "<spectrum>, <float>), found <" + element.tag + ">");
+                     "<spectrum>, <blackbody>, <float>), found <" + element.tag + ">");
 }
 
 TextureId buildColorParameter(BuildContext& context, PluginProperties& plugin,

@@ -106,6 +106,59 @@ TEST(SpectrumToRgb, SpectrumFilesReadAsTheirInlineSamples) {
     }
 }
 
+TEST(SpectrumToRgb, BlackBodyFollowsPlancksLaw) {
+    // 2 h c^2 / lambda^5 / (exp(h c / (lambda k T)) - 1) at 500 nm and 5000 K, by hand:
+    // 1.191043e-16 / 3.125e-32 / (e^5.755083 - 1) = 1.21069e13 W / (m^2 sr m) = 1.21069e4 per nm.
+    EXPECT_NEAR(blackBodyRadiance(500.0, 5000.0), 1.21069e4, 1e-4 * 1.21069e4);
+    // Wien's displacement law: the peak at 2.8978e6 nm K / T.
+    for (double kelvin : {4000.0, 5000.0, 6000.0}) {
+        double peakNm = 0.0, peak = 0.0;
+        for (double nm = 300.0; nm <= 1000.0; nm += 0.25) {
+            if (blackBodyRadiance(nm, kelvin) > peak) {
+                peak = blackBodyRadiance(nm, kelvin);
+                peakNm = nm;
+            }
+        }
+        EXPECT_NEAR(peakNm, 2.8978e6 / kelvin, 0.5) << kelvin;
+    }
+    // Colour: a 2000 K body is red-orange, a 6500 K body close to the D65 white of sRGB (the
+    // Planckian locus passes near D65), a 15000 K body blue.
+    const glm::vec3 warm = blackBodyToLinearSrgb(2000.0f);
+    EXPECT_GT(warm.x, warm.y);
+    EXPECT_GT(warm.y, warm.z);
+    const glm::vec3 daylight = blackBodyToLinearSrgb(6500.0f);
+    EXPECT_NEAR(daylight.x / daylight.y, 1.0, 0.1);
+    EXPECT_NEAR(daylight.z / daylight.y, 1.0, 0.1);
+    const glm::vec3 hot = blackBodyToLinearSrgb(15000.0f);
+    EXPECT_GT(hot.z, hot.x);
+}
+
+// Mitsuba 0.6's <blackbody temperature scale/>, wherever a colour is read.
+TEST(SpectrumToRgb, BlackBodyElementIsReadWithItsScale) {
+    auto scene = [](const std::string& element) {
+        return loader_test::load(
+            "<shape type=\"rectangle\"><emitter type=\"area\">" + element + "</emitter></shape>",
+            {}, "0.6.0");
+    };
+    const Scene withUnit = scene("<blackbody name=\"radiance\" temperature=\"5000K\" scale=\"2\"/>");
+    ASSERT_EQ(withUnit.emitters.size(), 1u);
+    const glm::vec3 expected = 2.0f * blackBodyToLinearSrgb(5000.0f);
+    EXPECT_EQ(withUnit.emitters[0].radiance, expected);
+    const Scene plain = scene("<blackbody name=\"radiance\" temperature=\"5000\"/>");
+    EXPECT_EQ(plain.emitters[0].radiance, blackBodyToLinearSrgb(5000.0f));
+    for (const char* bad : {"<blackbody name=\"radiance\" temperature=\"-5K\"/>",
+                            "<blackbody name=\"radiance\" temperature=\"hot\"/>",
+                            "<blackbody name=\"radiance\"/>"}) {
+        try {
+            scene(bad);
+            FAIL() << bad << " was accepted";
+        } catch (const SceneError& error) {
+            EXPECT_THAT(error.what(), HasSubstr("test.xml:2")) << bad;
+            EXPECT_THAT(error.what(), HasSubstr("radiance")) << bad;
+        }
+    }
+}
+
 TEST(SpectrumToRgb, SrgbCurve) {
     EXPECT_FLOAT_EQ(srgbToLinear(0.0f), 0.0f);
     EXPECT_NEAR(srgbToLinear(1.0f), 1.0f, 1e-6f);
