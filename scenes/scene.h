@@ -66,8 +66,9 @@ enum class MaterialType : uint32_t {
     RoughDielectric = 5,  // microfacet dielectric
     Plastic = 6,          // smooth dielectric coating over a diffuse base (Mitsuba `plastic`)
     RoughPlastic = 7,     // microfacet coating over a diffuse base (Mitsuba `roughplastic`)
+    DiffuseTransmitter = 8,  // Lambertian transmission only (Mitsuba 0.6 `difftrans`), both sides
 };
-constexpr int kMaterialTypeCount = 8;
+constexpr int kMaterialTypeCount = 9;
 
 // The normal distribution of the rough materials (shaders/shared/bsdf_params.h PG_MICROFACET_*,
 // same integers). Mitsuba's default is Beckmann; a Material built in code is GGX unless it says.
@@ -88,7 +89,7 @@ struct Material {
 
     TextureId reflectance = kNone;            // Diffuse reflectance; Plastic diffuse_reflectance
     TextureId specularReflectance = kNone;    // scale of the specular lobe (conductor/dielectric/plastic)
-    TextureId specularTransmittance = kNone;  // dielectrics: scale of transmission
+    TextureId specularTransmittance = kNone;  // transmission scale (dielectrics, difftrans)
     Rgb eta{0.0f}, k{1.0f};                   // conductors: complex index of refraction per channel
     float intIor = 1.5046f;                   // dielectric/plastic interior IOR (bk7)
     float extIor = 1.000277f;                 // exterior IOR (air)

@@ -16,6 +16,7 @@ static_assert(uint32_t(MaterialType::ThinDielectric) == PG_MATERIAL_THIN_DIELECT
 static_assert(uint32_t(MaterialType::RoughDielectric) == PG_MATERIAL_ROUGH_DIELECTRIC);
 static_assert(uint32_t(MaterialType::Plastic) == PG_MATERIAL_PLASTIC);
 static_assert(uint32_t(MaterialType::RoughPlastic) == PG_MATERIAL_ROUGH_PLASTIC);
+static_assert(uint32_t(MaterialType::DiffuseTransmitter) == PG_MATERIAL_DIFFUSE_TRANSMITTER);
 static_assert(uint32_t(kMaterialTypeCount) == PG_MATERIAL_TYPE_COUNT);
 static_assert(BsdfFlags::Reflection == PG_BSDF_REFLECTION);
 static_assert(BsdfFlags::Transmission == PG_BSDF_TRANSMISSION);

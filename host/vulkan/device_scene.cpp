@@ -341,7 +341,8 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
     static const char* const kMaterialNames[] = {"diffuse",         "conductor",
                                                  "roughconductor",  "dielectric",
                                                  "thindielectric",  "roughdielectric",
-                                                 "plastic",         "roughplastic"};
+                                                 "plastic",         "roughplastic",
+                                                 "difftrans"};
     static const char* const kLightNames[] = {"area",     "point",  "spot",
                                               "constant", "envmap", "directional"};
     static const char* const kFilterNames[] = {"box", "tent", "gaussian"};

@@ -13,8 +13,8 @@ namespace pg::mitsuba {
 namespace {
 
 constexpr const char* kSupportedTypes =
-    "diffuse, twosided, conductor, roughconductor, dielectric, thindielectric, roughdielectric, "
-    "plastic, roughplastic, mask, bumpmap, normalmap";
+    "diffuse, difftrans, twosided, conductor, roughconductor, dielectric, thindielectric, "
+    "roughdielectric, plastic, roughplastic, mask, bumpmap, normalmap";
 
 Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf);
 
@@ -148,6 +148,10 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
     } else if (type == "diffuse") {
         material.type = MaterialType::Diffuse;
         material.reflectance = buildColorParameter(context, plugin, "reflectance", Rgb(0.5f));
+    } else if (type == "difftrans") {
+        material.type = MaterialType::DiffuseTransmitter;
+        material.specularTransmittance =
+            buildColorParameter(context, plugin, "transmittance", Rgb(0.5f));
     } else if (type == "conductor" || type == "roughconductor") {
         material.type = type == "conductor" ? MaterialType::Conductor : MaterialType::RoughConductor;
         readConductor(context, plugin, material);

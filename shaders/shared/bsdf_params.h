@@ -16,7 +16,8 @@
 #define PG_MATERIAL_ROUGH_DIELECTRIC 5u
 #define PG_MATERIAL_PLASTIC 6u
 #define PG_MATERIAL_ROUGH_PLASTIC 7u
-#define PG_MATERIAL_TYPE_COUNT 8u
+#define PG_MATERIAL_DIFFUSE_TRANSMITTER 8u
+#define PG_MATERIAL_TYPE_COUNT 9u
 
 // MicrofacetDistribution (scenes/scene.h), same integers: the normal distribution of the rough
 // materials (rough conductor, rough dielectric, rough plastic).
@@ -37,7 +38,7 @@ struct BsdfParams {
     bool twoSided;
     vec3 reflectance;            // diffuse albedo (Diffuse, Plastic, RoughPlastic)
     vec3 specularReflectance;    // specular lobe scale
-    vec3 specularTransmittance;  // dielectric transmission scale
+    vec3 specularTransmittance;  // transmission scale (dielectrics; DiffuseTransmitter's albedo)
     vec3 eta;                    // conductor complex IOR, real part (relative to the exterior)
     vec3 k;                      // conductor complex IOR, imaginary part
     float eta1;                  // dielectric/plastic relative IOR: intIor / extIor

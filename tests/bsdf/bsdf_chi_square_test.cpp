@@ -28,6 +28,8 @@ std::vector<ChiSquareCase> chiSquareCases() {
     BsdfParams twoSidedDiffuse = diffuseParams(Rgb(0.8f));
     twoSidedDiffuse.twoSided = true;
     cases.push_back({"diffuse_twosided_below_130", twoSidedDiffuse, 130});
+    cases.push_back({"difftrans_40", diffuseTransmitterParams(Rgb(0.7f)), 40});
+    cases.push_back({"difftrans_below_150", diffuseTransmitterParams(Rgb(0.7f)), 150});
     for (float alpha : {0.05f, 0.3f, 1.0f}) {
         for (float theta : {0.0f, 40.0f, 80.0f}) {
             cases.push_back(

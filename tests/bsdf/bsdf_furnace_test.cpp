@@ -28,6 +28,18 @@ TEST(BsdfFurnace, WhiteDiffuseReflectsEverything) {
     }
 }
 
+TEST(BsdfFurnace, WhiteDiffuseTransmitterTransmitsEverythingFromBothSides) {
+    for (float theta : {0.2f, 1.0f, 1.5f, 2.0f, 3.0f}) {
+        const glm::vec3 wo = directionFromAngles(theta, 0.3f);
+        const Rgb white = estimateAlbedo(diffuseTransmitterParams(Rgb(1.0f)), wo, 20000, 13);
+        EXPECT_NEAR(minChannel(white), 1.0f, 1e-5f) << theta;
+        EXPECT_NEAR(maxChannel(white), 1.0f, 1e-5f) << theta;
+        const Rgb tinted = estimateAlbedo(diffuseTransmitterParams(Rgb(0.2f, 0.5f, 0.8f)), wo, 2000, 14);
+        EXPECT_NEAR(tinted.x, 0.2f, 1e-5f);
+        EXPECT_NEAR(tinted.z, 0.8f, 1e-5f);
+    }
+}
+
 TEST(BsdfFurnace, PerfectReflectorConductorReflectsEverything) {
     const BsdfParams mirror = conductorParams(false, 0, 0, Rgb(0.0f), Rgb(1.0f));
     for (float theta : kViewAngles) {

@@ -26,6 +26,7 @@ struct NamedParams {
 std::vector<NamedParams> allMaterials() {
     std::vector<NamedParams> all;
     all.push_back({"diffuse", diffuseParams(Rgb(0.7f))});
+    all.push_back({"difftrans", diffuseTransmitterParams(Rgb(0.6f, 0.3f, 0.9f))});
     all.push_back({"conductor", conductorParams(false, 0.1f, 0.1f)});
     for (float alpha : {1e-4f, 0.05f, 0.5f, 2.0f})
         all.push_back(
@@ -66,7 +67,7 @@ std::vector<NamedParams> allMaterials() {
 
 bool isOneSidedType(MaterialType type) {
     return type != MaterialType::Dielectric && type != MaterialType::ThinDielectric &&
-           type != MaterialType::RoughDielectric;
+           type != MaterialType::RoughDielectric && type != MaterialType::DiffuseTransmitter;
 }
 
 float relativeDifference(float a, float b) {
@@ -241,6 +242,31 @@ TEST(BsdfProperties, RoughTransmissionObeysGeneralizedReciprocity) {
     EXPECT_GT(nonZero, 100);
 }
 
+TEST(BsdfProperties, DiffuseTransmitterTransmitsOnlyAndFromBothSides) {
+    // Mitsuba 0.6's difftrans: T / pi to the other side, nothing back to wo's side, the same
+    // from above and from below, never mirrored by the one-sided rule.
+    const BsdfParams sheet = diffuseTransmitterParams(Rgb(0.6f, 0.3f, 0.9f));
+    const glm::vec3 above = directionFromAngles(0.6f, 1.9f), below = directionFromAngles(2.2f, 0.4f);
+    for (glm::vec3 wo : {above, below}) {
+        const glm::vec3 across = wo.z > 0.0f ? below : above;
+        const glm::vec3 same = wo.z > 0.0f ? directionFromAngles(1.0f, 3.0f)
+                                           : directionFromAngles(2.0f, 3.0f);
+        EXPECT_EQ(bsdfEval(sheet, wo, across), sheet.specularTransmittance * (1.0f / kTestPi));
+        EXPECT_FLOAT_EQ(bsdfPdf(sheet, wo, across), std::abs(across.z) / kTestPi);
+        EXPECT_EQ(bsdfEval(sheet, wo, same), Rgb(0.0f));
+        EXPECT_EQ(bsdfPdf(sheet, wo, same), 0.0f);
+        BsdfSample s;
+        ASSERT_TRUE(bsdfSample(sheet, wo, 0.5f, glm::vec2(0.3f, 0.6f), &s));
+        EXPECT_LT(s.wi.z * wo.z, 0.0f);
+        EXPECT_EQ(s.flags, uint32_t(BsdfFlags::Transmission | BsdfFlags::Diffuse));
+        EXPECT_EQ(s.etaScale, 1.0f);
+    }
+    EXPECT_EQ(bsdfDeltaSelectionProbability(sheet, above), 0.0f);
+    EXPECT_EQ(bsdfAlbedo(sheet), sheet.specularTransmittance);
+    BsdfSample s;
+    EXPECT_FALSE(bsdfSample(sheet, glm::vec3(1, 0, 0), 0.5f, glm::vec2(0.3f), &s));
+}
+
 TEST(BsdfProperties, OneSidedMaterialsAreBlackFromBelow) {
     const glm::vec3 below = directionFromAngles(2.2f, 0.4f),
                     above = directionFromAngles(0.6f, 1.9f);
@@ -375,6 +401,7 @@ TEST(BsdfProperties, IndexMatchedRoughDielectricPassesStraightThrough) {
 TEST(BsdfProperties, FlagsDescribeEachMaterial) {
     using namespace BsdfFlags;
     EXPECT_EQ(bsdfFlags(diffuseParams(Rgb(0.5f))), uint32_t(Reflection | Diffuse));
+    EXPECT_EQ(bsdfFlags(diffuseTransmitterParams(Rgb(0.5f))), uint32_t(Transmission | Diffuse));
     EXPECT_EQ(bsdfFlags(conductorParams(false, 0, 0)), uint32_t(Reflection | Specular));
     EXPECT_EQ(bsdfFlags(conductorParams(true, 0.1f, 0.1f)), uint32_t(Reflection | Glossy));
     EXPECT_EQ(bsdfFlags(dielectricParams(MaterialType::Dielectric, 1.5f)),

@@ -85,6 +85,14 @@ inline BsdfParams plasticParams(bool rough, Rgb reflectance, float eta, float al
     return p;
 }
 
+// Mitsuba 0.6's difftrans with the given transmittance.
+inline BsdfParams diffuseTransmitterParams(Rgb transmittance) {
+    BsdfParams p;
+    p.type = MaterialType::DiffuseTransmitter;
+    p.specularTransmittance = transmittance;
+    return p;
+}
+
 // The same material with the Beckmann distribution (the helpers above make GGX).
 inline BsdfParams beckmann(BsdfParams p) {
     p.distribution = MicrofacetDistribution::Beckmann;

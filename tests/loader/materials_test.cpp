@@ -82,6 +82,16 @@ TEST(Materials, OutOfRangeSpectralReflectanceIsClampedWithWarning) {
     EXPECT_EQ(countWarningsContaining(scene, "clamped"), 1);
 }
 
+TEST(Materials, DiffuseTransmitterReadsItsTransmittance) {
+    const Material sheet = materialOf(loadBsdf(
+        "<bsdf type=\"difftrans\"><rgb name=\"transmittance\" value=\"0.2, 0.4, 0.6\"/></bsdf>"));
+    EXPECT_EQ(sheet.type, MaterialType::DiffuseTransmitter);
+    Scene defaults = loadBsdf("<bsdf type=\"difftrans\"/>");
+    EXPECT_EQ(constantOf(defaults, materialOf(defaults).specularTransmittance), Rgb(0.5f));
+    EXPECT_THAT(bsdfError("<bsdf type=\"difftrans\">\n<rgb name=\"transmittance\" value=\"x\"/>\n</bsdf>"),
+                HasSubstr("test.xml:4"));
+}
+
 TEST(Materials, TwoSidedWrapsItsInnerBsdf) {
     Scene scene = load(
         "<bsdf type=\"twosided\" id=\"wall\"><bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.2\"/></bsdf></bsdf>\n"

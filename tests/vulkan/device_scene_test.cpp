@@ -126,7 +126,7 @@ TEST(DeviceScene, FeaturesSayWhatTheSceneUses) {
               "constant only; vertex normals, uvs; microfacets none; filter gaussian");
 
     const DeviceSceneData textures = flattenScene(makeEveryTextureScene(), 8, 8);
-    EXPECT_EQ(textures.features().materialTypes, 0xFFu);
+    EXPECT_EQ(textures.features().materialTypes, (1u << PG_MATERIAL_TYPE_COUNT) - 1u);
     EXPECT_EQ(textures.features().lightTypes, 1u << PG_LIGHT_AREA);
     EXPECT_EQ(textures.features().flags,
               PG_SCENE_FEATURE_BITMAP_TEXTURES | PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES |

@@ -23,6 +23,7 @@
 #include "shaders/shared/bsdf/conductor.h"
 #include "shaders/shared/bsdf/dielectric.h"
 #include "shaders/shared/bsdf/diffuse.h"
+#include "shaders/shared/bsdf/diffuse_transmitter.h"
 #include "shaders/shared/bsdf/fresnel.h"
 #include "shaders/shared/bsdf/microfacet.h"
 #include "shaders/shared/bsdf/plastic.h"
@@ -45,13 +46,18 @@ PG_FN bool pgBsdfIsIndexMatchedRoughDielectric(BsdfParams p) {
     return p.type == PG_MATERIAL_ROUGH_DIELECTRIC && pgBsdfAbs(p.eta1 - 1.0f) < 1e-4f;
 }
 
+// The materials that handle both sides themselves: the interfaces and the diffuse transmitter.
+PG_FN bool pgBsdfHandlesBothSides(uint type) {
+    return pgBsdfIsInterface(type) || type == PG_MATERIAL_DIFFUSE_TRANSMITTER;
+}
+
 // Maps (wo, wi) of a one-sided material to its upper side. Returns false when the material is
 // black for this wo (one-sided and not wo.z > 0 unless twoSided with wo.z < 0). mirrored tells
 // whether z was negated.
 PG_FN bool pgBsdfToUpperSide(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi,
                              PG_OUT(bool) mirrored) {
     mirrored = false;
-    if (pgBsdfIsInterface(p.type)) return true;
+    if (pgBsdfHandlesBothSides(p.type)) return true;
     if (wo.z > 0.0f) return true;
     if (!p.twoSided || !(wo.z < 0.0f)) return false;
     wo.z = -wo.z;
@@ -81,6 +87,8 @@ PG_FN uint pgBsdfFlags(BsdfParams p) {
             return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE | PG_BSDF_SPECULAR;
         case PG_MATERIAL_ROUGH_PLASTIC:
             return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY;
+        case PG_MATERIAL_DIFFUSE_TRANSMITTER:
+            return PG_BSDF_TRANSMISSION | PG_BSDF_DIFFUSE;
         default:
             break;
     }
@@ -111,6 +119,8 @@ PG_FN vec3 pgBsdfEval(BsdfParams p, vec3 wo, vec3 wi) {
             return pgPlasticEval(p, wo, wi);
         case PG_MATERIAL_ROUGH_PLASTIC:
             return pgRoughPlasticEval(p, wo, wi);
+        case PG_MATERIAL_DIFFUSE_TRANSMITTER:
+            return pgDiffuseTransmitterEval(p, wo, wi);
         default:
             break;  // conductor, dielectric, thin dielectric: delta only
     }
@@ -131,6 +141,8 @@ PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
             return pgPlasticPdf(p, wo, wi);
         case PG_MATERIAL_ROUGH_PLASTIC:
             return pgRoughPlasticPdf(p, wo, wi);
+        case PG_MATERIAL_DIFFUSE_TRANSMITTER:
+            return pgDiffuseTransmitterPdf(p, wo, wi);
         default:
             break;
     }
@@ -154,6 +166,8 @@ PG_FN vec3 pgBsdfEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
             return pgPlasticEvalPdf(p, wo, wi, pdf);
         case PG_MATERIAL_ROUGH_PLASTIC:
             return pgRoughPlasticEvalPdf(p, wo, wi, pdf);
+        case PG_MATERIAL_DIFFUSE_TRANSMITTER:
+            return pgDiffuseTransmitterEvalPdf(p, wo, wi, pdf);
         default:
             break;  // conductor, dielectric, thin dielectric: delta only
     }
@@ -196,6 +210,9 @@ PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(
                 break;
             case PG_MATERIAL_ROUGH_PLASTIC:
                 produced = pgRoughPlasticSample(p, wo, uComponent, u, s);
+                break;
+            case PG_MATERIAL_DIFFUSE_TRANSMITTER:
+                produced = pgDiffuseTransmitterSample(p, wo, u, s);
                 break;
             default:
                 break;
@@ -260,6 +277,8 @@ PG_FN vec3 pgBsdfAlbedo(BsdfParams p) {
             const float reflectance = pgFresnelDielectric(1.0f, p.eta1);
             return p.specularReflectance * reflectance + p.reflectance * (1.0f - reflectance);
         }
+        case PG_MATERIAL_DIFFUSE_TRANSMITTER:
+            return p.specularTransmittance;
         default:
             break;
     }
