@@ -67,8 +67,13 @@ enum class MaterialType : uint32_t {
     Plastic = 6,          // smooth dielectric coating over a diffuse base (Mitsuba `plastic`)
     RoughPlastic = 7,     // microfacet coating over a diffuse base (Mitsuba `roughplastic`)
     DiffuseTransmitter = 8,  // Lambertian transmission only (Mitsuba 0.6 `difftrans`), both sides
+    Phong = 9,  // modified Phong (Mitsuba 0.6 `phong`): diffuse + cos^exponent lobe
+    Ward = 10,  // anisotropic Ward (Mitsuba 0.6 `ward`), alphaU/alphaV, wardVariant
 };
-constexpr int kMaterialTypeCount = 9;
+constexpr int kMaterialTypeCount = 11;
+
+// Mitsuba 0.6's Ward variants (shaders/shared/bsdf_params.h PG_WARD_*, same integers).
+enum class WardVariant : uint32_t { Original = 0, Duer = 1, Balanced = 2 };
 
 // The normal distribution of the rough materials (shaders/shared/bsdf_params.h PG_MICROFACET_*,
 // same integers). Mitsuba's default is Beckmann; a Material built in code is GGX unless it says.
@@ -95,6 +100,8 @@ struct Material {
     float extIor = 1.000277f;                 // exterior IOR (air)
     float alphaU = 0.1f, alphaV = 0.1f;       // microfacet roughness (rough* types)
     MicrofacetDistribution distribution = MicrofacetDistribution::Ggx;  // rough* types
+    float exponent = 30.0f;                              // Phong exponent
+    WardVariant wardVariant = WardVariant::Balanced;     // Ward
     bool nonlinear = false;  // plastic: Mitsuba's `nonlinear` flag
     SourceLocation source;
 };

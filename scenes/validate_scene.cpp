@@ -71,7 +71,8 @@ void validateMaterial(const Scene& scene, size_t index) {
     if (uint32_t(material.type) >= uint32_t(kMaterialTypeCount)) fail(what, material.source, "unknown type");
     const bool usesReflectance =
         material.type == MaterialType::Diffuse || material.type == MaterialType::Plastic ||
-        material.type == MaterialType::RoughPlastic;
+        material.type == MaterialType::RoughPlastic || material.type == MaterialType::Phong ||
+        material.type == MaterialType::Ward;
     checkTextureId(scene, material.reflectance, !usesReflectance, what + " reflectance", material.source);
     checkTextureId(scene, material.specularReflectance, true, what + " specular reflectance",
                    material.source);

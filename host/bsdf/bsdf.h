@@ -45,6 +45,8 @@ struct BsdfParams {
     float eta1 = 1.5f;                // dielectric/plastic relative IOR: intIor / extIor
     float alphaU = 0.1f, alphaV = 0.1f;
     MicrofacetDistribution distribution = MicrofacetDistribution::Ggx;  // rough materials
+    float exponent = 30.0f;                           // Phong
+    WardVariant wardVariant = WardVariant::Balanced;  // Ward
     bool nonlinear = false;
 };
 

@@ -34,6 +34,8 @@ BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::
     params.alphaU = pg_shared::pgClampGgxAlpha(material.alphaU);
     params.alphaV = pg_shared::pgClampGgxAlpha(material.alphaV);
     params.distribution = material.distribution;
+    params.exponent = std::isfinite(material.exponent) ? std::max(material.exponent, 0.0f) : 0.0f;
+    params.wardVariant = material.wardVariant;
     params.nonlinear = material.nonlinear;
     return params;
 }

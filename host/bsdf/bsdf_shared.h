@@ -17,7 +17,12 @@ static_assert(uint32_t(MaterialType::RoughDielectric) == PG_MATERIAL_ROUGH_DIELE
 static_assert(uint32_t(MaterialType::Plastic) == PG_MATERIAL_PLASTIC);
 static_assert(uint32_t(MaterialType::RoughPlastic) == PG_MATERIAL_ROUGH_PLASTIC);
 static_assert(uint32_t(MaterialType::DiffuseTransmitter) == PG_MATERIAL_DIFFUSE_TRANSMITTER);
+static_assert(uint32_t(MaterialType::Phong) == PG_MATERIAL_PHONG);
+static_assert(uint32_t(MaterialType::Ward) == PG_MATERIAL_WARD);
 static_assert(uint32_t(kMaterialTypeCount) == PG_MATERIAL_TYPE_COUNT);
+static_assert(uint32_t(WardVariant::Original) == PG_WARD_ORIGINAL);
+static_assert(uint32_t(WardVariant::Duer) == PG_WARD_DUER);
+static_assert(uint32_t(WardVariant::Balanced) == PG_WARD_BALANCED);
 static_assert(BsdfFlags::Reflection == PG_BSDF_REFLECTION);
 static_assert(BsdfFlags::Transmission == PG_BSDF_TRANSMISSION);
 static_assert(BsdfFlags::Diffuse == PG_BSDF_DIFFUSE);
@@ -37,6 +42,8 @@ inline pg_shared::BsdfParams toSharedBsdfParams(const BsdfParams& params) {
     shared.alphaU = params.alphaU;
     shared.alphaV = params.alphaV;
     shared.distribution = uint32_t(params.distribution);
+    shared.exponent = params.exponent;
+    shared.variant = uint32_t(params.wardVariant);
     shared.nonlinear = params.nonlinear;
     return shared;
 }

@@ -144,6 +144,8 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         flat.eta1 = params.eta1;
         flat.alphaU = params.alphaU;
         flat.alphaV = params.alphaV;
+        flat.exponent = params.exponent;
+        flat.variant = uint32_t(params.wardVariant);
         data.materials.push_back(flat);
     }
     for (const Image& image : scene.images) {
@@ -342,7 +344,8 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
                                                  "roughconductor",  "dielectric",
                                                  "thindielectric",  "roughdielectric",
                                                  "plastic",         "roughplastic",
-                                                 "difftrans"};
+                                                 "difftrans",       "phong",
+                                                 "ward"};
     static const char* const kLightNames[] = {"area",     "point",  "spot",
                                               "constant", "envmap", "directional"};
     static const char* const kFilterNames[] = {"box", "tent", "gaussian"};

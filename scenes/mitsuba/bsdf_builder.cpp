@@ -13,8 +13,8 @@ namespace pg::mitsuba {
 namespace {
 
 constexpr const char* kSupportedTypes =
-    "diffuse, difftrans, twosided, conductor, roughconductor, dielectric, thindielectric, "
-    "roughdielectric, plastic, roughplastic, mask, bumpmap, normalmap";
+    "diffuse, difftrans, phong, ward, twosided, conductor, roughconductor, dielectric, "
+    "thindielectric, roughdielectric, plastic, roughplastic, mask, bumpmap, normalmap";
 
 Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf);
 
@@ -36,6 +36,8 @@ float readIor(PluginProperties& plugin, const std::string& name, float fallback)
     return ior;
 }
 
+void readAlphas(PluginProperties& plugin, Material& material, bool allowAnisotropy);
+
 // Microfacet roughness and distribution: Mitsuba's `distribution` (default beckmann, as both
 // Mitsuba 0.6 and 3 have it; case-insensitive, as 0.6 reads it), `alpha` or `alpha_u`/`alpha_v`.
 void readRoughness(PluginProperties& plugin, Material& material, bool allowAnisotropy) {
@@ -50,6 +52,11 @@ void readRoughness(PluginProperties& plugin, Material& material, bool allowAniso
                     "unsupported distribution '" + distribution + "' (supported: beckmann, ggx)");
     }
     plugin.getBoolean("sample_visible", true);  // we always sample visible normals
+    readAlphas(plugin, material, allowAnisotropy);
+}
+
+// `alpha`, or `alpha_u` and `alpha_v` where anisotropy is allowed (default 0.1), each > 0.
+void readAlphas(PluginProperties& plugin, Material& material, bool allowAnisotropy) {
     float alpha = plugin.getFloat("alpha", 0.1f);
     float alphaU = alpha, alphaV = alpha;
     if (plugin.has("alpha_u") || plugin.has("alpha_v")) {
@@ -101,6 +108,13 @@ void readDielectric(BuildContext& context, PluginProperties& plugin, Material& m
         buildColorParameter(context, plugin, "specular_transmittance", Rgb(1.0f));
 }
 
+// Mitsuba 0.6's phong and ward: diffuse_reflectance (0.5) and specular_reflectance (0.2).
+void readGlossyReflectances(BuildContext& context, PluginProperties& plugin, Material& material) {
+    material.reflectance = buildColorParameter(context, plugin, "diffuse_reflectance", Rgb(0.5f));
+    material.specularReflectance =
+        buildColorParameter(context, plugin, "specular_reflectance", Rgb(0.2f));
+}
+
 void readPlastic(BuildContext& context, PluginProperties& plugin, Material& material) {
     material.reflectance = buildColorParameter(context, plugin, "diffuse_reflectance", Rgb(0.5f));
     material.specularReflectance =
@@ -148,6 +162,22 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
     } else if (type == "diffuse") {
         material.type = MaterialType::Diffuse;
         material.reflectance = buildColorParameter(context, plugin, "reflectance", Rgb(0.5f));
+    } else if (type == "phong") {
+        material.type = MaterialType::Phong;
+        material.exponent = plugin.getFloat("exponent", 30.0f);
+        if (!(material.exponent >= 0.0f) || !std::isfinite(material.exponent))
+            plugin.fail(*plugin.find("exponent"), "exponent must be a finite value >= 0");
+        readGlossyReflectances(context, plugin, material);
+    } else if (type == "ward") {
+        material.type = MaterialType::Ward;
+        const std::string variant = plugin.getString("variant", "balanced");
+        if (variant == "ward") material.wardVariant = WardVariant::Original;
+        else if (variant == "ward-duer") material.wardVariant = WardVariant::Duer;
+        else if (variant == "balanced") material.wardVariant = WardVariant::Balanced;
+        else plugin.fail(*plugin.find("variant"), "unknown variant '" + variant +
+                                                      "' (expected ward, ward-duer or balanced)");
+        readGlossyReflectances(context, plugin, material);
+        readAlphas(plugin, material, true);
     } else if (type == "difftrans") {
         material.type = MaterialType::DiffuseTransmitter;
         material.specularTransmittance =

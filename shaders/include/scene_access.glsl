@@ -194,6 +194,8 @@ BsdfParams pgResolveBsdfParams(uint materialIndex, vec2 uv) {
     p.alphaU = m.alphaU;
     p.alphaV = m.alphaV;
     p.nonlinear = (m.flags & PG_MATERIAL_NONLINEAR) != 0u;
+    p.exponent = m.exponent;
+    p.variant = m.variant;
     p.distribution = (m.flags & PG_MATERIAL_BECKMANN) != 0u ? PG_MICROFACET_BECKMANN : PG_MICROFACET_GGX;
     return p;
 }

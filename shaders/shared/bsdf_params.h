@@ -17,12 +17,19 @@
 #define PG_MATERIAL_PLASTIC 6u
 #define PG_MATERIAL_ROUGH_PLASTIC 7u
 #define PG_MATERIAL_DIFFUSE_TRANSMITTER 8u
-#define PG_MATERIAL_TYPE_COUNT 9u
+#define PG_MATERIAL_PHONG 9u
+#define PG_MATERIAL_WARD 10u
+#define PG_MATERIAL_TYPE_COUNT 11u
 
 // MicrofacetDistribution (scenes/scene.h), same integers: the normal distribution of the rough
 // materials (rough conductor, rough dielectric, rough plastic).
 #define PG_MICROFACET_GGX 0u
 #define PG_MICROFACET_BECKMANN 1u
+
+// WardVariant (scenes/scene.h), same integers: Mitsuba 0.6's `variant` of the Ward BRDF.
+#define PG_WARD_ORIGINAL 0u  // "ward"
+#define PG_WARD_DUER 1u      // "ward-duer"
+#define PG_WARD_BALANCED 2u  // "balanced" (Mitsuba's default)
 
 // BsdfFlags (host/bsdf/bsdf.h), same bits.
 #define PG_BSDF_REFLECTION 1u
@@ -45,6 +52,8 @@ struct BsdfParams {
     float alphaU;                // microfacet roughness, clamped as resolveBsdfParams does
     float alphaV;
     uint distribution;  // PG_MICROFACET_* of the rough materials
+    float exponent;     // Phong exponent n
+    uint variant;       // PG_WARD_* of the Ward BRDF
     bool nonlinear;     // plastic: Mitsuba's `nonlinear`
 };
 

@@ -65,6 +65,19 @@ PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
         approximation.glossyWeight = 1.0f;
         return true;
     }
+    if (p.type == PG_MATERIAL_PHONG || p.type == PG_MATERIAL_WARD) {
+        // Diffuse + glossy around the mirror direction: Phong's cos^n is a vMF of kappa ~ n
+        // near its peak (cos^n a ~ exp(n (cos a - 1))), Ward's spread is that of its alphas.
+        approximation.diffuseWeight = pgPositiveChannelMean(p.reflectance);
+        approximation.glossyKappa = p.type == PG_MATERIAL_PHONG
+                                        ? min(max(p.exponent, 0.0f), kPgMaxGlossyKappa)
+                                        : pgGgxReflectionKappa(alpha);
+        approximation.glossyWeight = pgPositiveChannelMean(p.specularReflectance);
+        if (!(approximation.diffuseWeight + approximation.glossyWeight > 0.0f)) {
+            approximation.diffuseWeight = 1.0f;
+        }
+        return true;
+    }
     if (p.type == PG_MATERIAL_ROUGH_PLASTIC) {
         const float fresnel = pgFresnelDielectric(cosThetaO, p.eta1);
         approximation.diffuseWeight = (1.0f - fresnel) * pgPositiveChannelMean(p.reflectance);

@@ -208,6 +208,8 @@ struct SceneMaterial {
     float eta1;                         // intIor / extIor, as resolveBsdfParams computes it
     float alphaU;                       // clamped as resolveBsdfParams clamps
     float alphaV;
+    float exponent;                     // Phong, as resolveBsdfParams makes it
+    uint variant;                       // Ward: PG_WARD_*
 };
 
 struct SceneTexture {
@@ -280,7 +282,7 @@ static_assert(offsetof(SceneHeader, camera) == 64);
 static_assert(offsetof(SceneHeader, pixelFilter) == 144);
 static_assert(sizeof(SceneMesh) == 36);
 static_assert(offsetof(SceneMesh, flags) == 32);
-static_assert(sizeof(SceneMaterial) == 56);
+static_assert(sizeof(SceneMaterial) == 64);
 static_assert(offsetof(SceneMaterial, eta) == 20);
 static_assert(offsetof(SceneMaterial, k) == 32);
 static_assert(offsetof(SceneMaterial, eta1) == 44);

@@ -60,6 +60,8 @@ struct SceneMaterialResult {
     float alphaV;
     uint type;
     uint flags;  // SCENE_TEST_TWO_SIDED | SCENE_TEST_NONLINEAR | SCENE_TEST_BECKMANN
+    float exponent;
+    uint variant;
 };
 
 // scene_light_sample.comp: pgSampleLight.
@@ -141,7 +143,7 @@ static_assert(sizeof(SceneSurfaceQuery) == 12);
 static_assert(sizeof(SceneSurfaceResult) == 4 * 12 + 8 + 8);
 static_assert(offsetof(SceneSurfaceResult, uv) == 48);
 static_assert(sizeof(SceneMaterialQuery) == 16);
-static_assert(sizeof(SceneMaterialResult) == 6 * 12 + 5 * 4);
+static_assert(sizeof(SceneMaterialResult) == 6 * 12 + 7 * 4);
 static_assert(offsetof(SceneMaterialResult, eta1) == 72);
 static_assert(sizeof(SceneLightSampleQuery) == 28);
 static_assert(sizeof(SceneLightSampleResult) == 16 + 5 * 12);

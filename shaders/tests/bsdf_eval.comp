@@ -39,6 +39,8 @@ BsdfParams paramsOf(BsdfTestCase c) {
     p.alphaV = c.alphaV;
     p.nonlinear = c.nonlinear != 0u;
     p.distribution = c.distribution;
+    p.exponent = c.exponent;
+    p.variant = c.variant;
     return p;
 }
 

@@ -36,5 +36,7 @@ void main() {
     r.type = p.type;
     r.flags = (p.twoSided ? SCENE_TEST_TWO_SIDED : 0u) | (p.nonlinear ? SCENE_TEST_NONLINEAR : 0u) |
               (p.distribution == PG_MICROFACET_BECKMANN ? SCENE_TEST_BECKMANN : 0u);
+    r.exponent = p.exponent;
+    r.variant = p.variant;
     results[i] = r;
 }

@@ -30,6 +30,12 @@ std::vector<ChiSquareCase> chiSquareCases() {
     cases.push_back({"diffuse_twosided_below_130", twoSidedDiffuse, 130});
     cases.push_back({"difftrans_40", diffuseTransmitterParams(Rgb(0.7f)), 40});
     cases.push_back({"difftrans_below_150", diffuseTransmitterParams(Rgb(0.7f)), 150});
+    cases.push_back({"phong_n10_30", phongParams(10.0f), 30});
+    cases.push_back({"phong_n200_70", phongParams(200.0f, Rgb(0.2f), Rgb(0.7f)), 70});
+    cases.push_back({"ward_original_0.2_40", wardParams(WardVariant::Original, 0.2f, 0.2f), 40});
+    cases.push_back({"ward_duer_aniso_0.05_0.4_60",
+                     wardParams(WardVariant::Duer, 0.05f, 0.4f, Rgb(0.1f), Rgb(0.8f)), 60});
+    cases.push_back({"ward_balanced_0.3_80", wardParams(WardVariant::Balanced, 0.3f, 0.3f), 80});
     for (float alpha : {0.05f, 0.3f, 1.0f}) {
         for (float theta : {0.0f, 40.0f, 80.0f}) {
             cases.push_back(

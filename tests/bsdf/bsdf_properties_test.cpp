@@ -27,6 +27,13 @@ std::vector<NamedParams> allMaterials() {
     std::vector<NamedParams> all;
     all.push_back({"diffuse", diffuseParams(Rgb(0.7f))});
     all.push_back({"difftrans", diffuseTransmitterParams(Rgb(0.6f, 0.3f, 0.9f))});
+    for (float exponent : {0.0f, 20.0f, 1e4f})
+        all.push_back({"phong_" + std::to_string(exponent), phongParams(exponent)});
+    all.push_back({"phong_specular_only", phongParams(50.0f, Rgb(0.0f), Rgb(0.8f))});
+    all.push_back({"ward", wardParams(WardVariant::Original, 0.2f, 0.2f)});
+    all.push_back({"ward_duer_aniso", wardParams(WardVariant::Duer, 0.05f, 0.5f)});
+    all.push_back({"ward_balanced", wardParams(WardVariant::Balanced, 0.3f, 0.1f)});
+    all.push_back({"ward_balanced_tiny", wardParams(WardVariant::Balanced, 1e-4f, 1e-4f)});
     all.push_back({"conductor", conductorParams(false, 0.1f, 0.1f)});
     for (float alpha : {1e-4f, 0.05f, 0.5f, 2.0f})
         all.push_back(
@@ -402,6 +409,9 @@ TEST(BsdfProperties, FlagsDescribeEachMaterial) {
     using namespace BsdfFlags;
     EXPECT_EQ(bsdfFlags(diffuseParams(Rgb(0.5f))), uint32_t(Reflection | Diffuse));
     EXPECT_EQ(bsdfFlags(diffuseTransmitterParams(Rgb(0.5f))), uint32_t(Transmission | Diffuse));
+    EXPECT_EQ(bsdfFlags(phongParams(10.0f)), uint32_t(Reflection | Diffuse | Glossy));
+    EXPECT_EQ(bsdfFlags(wardParams(WardVariant::Balanced, 0.1f, 0.1f)),
+              uint32_t(Reflection | Diffuse | Glossy));
     EXPECT_EQ(bsdfFlags(conductorParams(false, 0, 0)), uint32_t(Reflection | Specular));
     EXPECT_EQ(bsdfFlags(conductorParams(true, 0.1f, 0.1f)), uint32_t(Reflection | Glossy));
     EXPECT_EQ(bsdfFlags(dielectricParams(MaterialType::Dielectric, 1.5f)),

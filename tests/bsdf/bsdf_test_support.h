@@ -93,6 +93,29 @@ inline BsdfParams diffuseTransmitterParams(Rgb transmittance) {
     return p;
 }
 
+// Mitsuba 0.6's phong (diffuse 0.5, specular 0.2 unless given).
+inline BsdfParams phongParams(float exponent, Rgb diffuse = Rgb(0.5f), Rgb specular = Rgb(0.2f)) {
+    BsdfParams p;
+    p.type = MaterialType::Phong;
+    p.exponent = exponent;
+    p.reflectance = diffuse;
+    p.specularReflectance = specular;
+    return p;
+}
+
+// Mitsuba 0.6's ward.
+inline BsdfParams wardParams(WardVariant variant, float alphaU, float alphaV,
+                             Rgb diffuse = Rgb(0.5f), Rgb specular = Rgb(0.2f)) {
+    BsdfParams p;
+    p.type = MaterialType::Ward;
+    p.wardVariant = variant;
+    p.alphaU = alphaU;
+    p.alphaV = alphaV;
+    p.reflectance = diffuse;
+    p.specularReflectance = specular;
+    return p;
+}
+
 // The same material with the Beckmann distribution (the helpers above make GGX).
 inline BsdfParams beckmann(BsdfParams p) {
     p.distribution = MicrofacetDistribution::Beckmann;

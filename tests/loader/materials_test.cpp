@@ -92,6 +92,38 @@ TEST(Materials, DiffuseTransmitterReadsItsTransmittance) {
                 HasSubstr("test.xml:4"));
 }
 
+TEST(Materials, PhongAndWardReadTheirParameters) {
+    Scene phong = loadBsdf(
+        "<bsdf type=\"phong\"><float name=\"exponent\" value=\"80\"/>"
+        "<rgb name=\"specularReflectance\" value=\"0.3\"/><rgb name=\"diffuseReflectance\" value=\"0.1\"/></bsdf>");
+    EXPECT_EQ(materialOf(phong).type, MaterialType::Phong);
+    EXPECT_EQ(materialOf(phong).exponent, 80.0f);
+    EXPECT_EQ(constantOf(phong, materialOf(phong).specularReflectance), Rgb(0.3f));
+    EXPECT_EQ(constantOf(phong, materialOf(phong).reflectance), Rgb(0.1f));
+    Scene defaults = loadBsdf("<bsdf type=\"phong\"/>");
+    EXPECT_EQ(materialOf(defaults).exponent, 30.0f);
+    EXPECT_EQ(constantOf(defaults, materialOf(defaults).specularReflectance), Rgb(0.2f));
+    EXPECT_EQ(constantOf(defaults, materialOf(defaults).reflectance), Rgb(0.5f));
+    EXPECT_THAT(bsdfError("<bsdf type=\"phong\">\n<float name=\"exponent\" value=\"-2\"/>\n</bsdf>"),
+                HasSubstr("test.xml:4"));
+
+    Scene ward = loadBsdf(
+        "<bsdf type=\"ward\"><string name=\"variant\" value=\"ward-duer\"/>"
+        "<float name=\"alphaU\" value=\"0.05\"/><float name=\"alphaV\" value=\"0.3\"/></bsdf>");
+    EXPECT_EQ(materialOf(ward).type, MaterialType::Ward);
+    EXPECT_EQ(materialOf(ward).wardVariant, WardVariant::Duer);
+    EXPECT_FLOAT_EQ(materialOf(ward).alphaU, 0.05f);
+    EXPECT_FLOAT_EQ(materialOf(ward).alphaV, 0.3f);
+    EXPECT_EQ(materialOf(loadBsdf("<bsdf type=\"ward\"/>")).wardVariant, WardVariant::Balanced);
+    EXPECT_EQ(materialOf(loadBsdf("<bsdf type=\"ward\"><string name=\"variant\" value=\"ward\"/></bsdf>"))
+                  .wardVariant,
+              WardVariant::Original);
+    const std::string bad =
+        bsdfError("<bsdf type=\"ward\">\n<string name=\"variant\" value=\"duer\"/>\n</bsdf>");
+    EXPECT_THAT(bad, HasSubstr("test.xml:4"));
+    EXPECT_THAT(bad, HasSubstr("ward, ward-duer or balanced"));
+}
+
 TEST(Materials, TwoSidedWrapsItsInnerBsdf) {
     Scene scene = load(
         "<bsdf type=\"twosided\" id=\"wall\"><bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.2\"/></bsdf></bsdf>\n"

@@ -190,6 +190,8 @@ Scene makeEveryTextureScene() {
         material.extIor = type == 5 ? 1.33f : 1.000277f;
         material.alphaU = 1e-6f + 0.1f * float(type);  // the first is clamped
         material.alphaV = 0.05f + 0.2f * float(type);
+        material.exponent = 5.0f + float(type);
+        material.wardVariant = WardVariant(uint32_t(type) % 3u);
         // The rough dielectric takes the Beckmann distribution, the other rough materials GGX.
         if (material.type == MaterialType::RoughDielectric)
             material.distribution = MicrofacetDistribution::Beckmann;

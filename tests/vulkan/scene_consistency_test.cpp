@@ -124,13 +124,15 @@ TEST_F(SceneConsistencyTest, TexturesAndBsdfParamsMatchTheCpu) {
                  relativeDifference(gpu.specularTransmittance, cpu.specularTransmittance),
                  relativeDifference(gpu.eta, cpu.eta), relativeDifference(gpu.k, cpu.k),
                  relativeDifference(gpu.eta1, cpu.eta1), relativeDifference(gpu.alphaU, cpu.alphaU),
-                 relativeDifference(gpu.alphaV, cpu.alphaV)});
+                 relativeDifference(gpu.alphaV, cpu.alphaV),
+                 relativeDifference(gpu.exponent, cpu.exponent)});
             worst.add(difference, where + ": texture " + format(gpu.texture) + " vs " + format(texture));
             ASSERT_LE(difference, 1e-5) << where << ": texture " << format(gpu.texture) << " vs "
                                         << format(texture);
             ASSERT_EQ(gpu.type, uint32_t(cpu.type)) << where;
             ASSERT_EQ((gpu.flags & SCENE_TEST_TWO_SIDED) != 0u, cpu.twoSided) << where;
             ASSERT_EQ((gpu.flags & SCENE_TEST_NONLINEAR) != 0u, cpu.nonlinear) << where;
+            ASSERT_EQ(gpu.variant, uint32_t(cpu.wardVariant)) << where;
             ASSERT_EQ((gpu.flags & SCENE_TEST_BECKMANN) != 0u,
                       cpu.distribution == MicrofacetDistribution::Beckmann)
                 << where;

@@ -32,6 +32,8 @@ struct BsdfTestCase {
     vec2 u;             // for sample
     float uComponent;   // for sample
     uint distribution;  // PG_MICROFACET_*
+    float exponent;     // Phong
+    uint variant;       // Ward: PG_WARD_*
 };
 
 // What the shader computed: pgBsdfEval / pgBsdfPdf at (wo, wi), pgBsdfSample(wo, uComponent,
@@ -63,7 +65,7 @@ PG_SHARED_END
 
 #ifdef __cplusplus
 #include <cstddef>
-static_assert(sizeof(pg_shared::BsdfTestCase) == 124);
+static_assert(sizeof(pg_shared::BsdfTestCase) == 132);
 static_assert(offsetof(pg_shared::BsdfTestCase, reflectance) == 16);
 static_assert(offsetof(pg_shared::BsdfTestCase, alphaU) == 76);
 static_assert(offsetof(pg_shared::BsdfTestCase, wo) == 84);

@@ -26,9 +26,11 @@
 #include "shaders/shared/bsdf/diffuse_transmitter.h"
 #include "shaders/shared/bsdf/fresnel.h"
 #include "shaders/shared/bsdf/microfacet.h"
+#include "shaders/shared/bsdf/phong.h"
 #include "shaders/shared/bsdf/plastic.h"
 #include "shaders/shared/bsdf/rough_dielectric.h"
 #include "shaders/shared/bsdf/rough_plastic.h"
+#include "shaders/shared/bsdf/ward.h"
 #include "shaders/shared/bsdf_params.h"
 
 PG_SHARED_BEGIN
@@ -89,6 +91,9 @@ PG_FN uint pgBsdfFlags(BsdfParams p) {
             return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY;
         case PG_MATERIAL_DIFFUSE_TRANSMITTER:
             return PG_BSDF_TRANSMISSION | PG_BSDF_DIFFUSE;
+        case PG_MATERIAL_PHONG:
+        case PG_MATERIAL_WARD:
+            return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY;
         default:
             break;
     }
@@ -121,6 +126,10 @@ PG_FN vec3 pgBsdfEval(BsdfParams p, vec3 wo, vec3 wi) {
             return pgRoughPlasticEval(p, wo, wi);
         case PG_MATERIAL_DIFFUSE_TRANSMITTER:
             return pgDiffuseTransmitterEval(p, wo, wi);
+        case PG_MATERIAL_PHONG:
+            return pgPhongEval(p, wo, wi);
+        case PG_MATERIAL_WARD:
+            return pgWardEval(p, wo, wi);
         default:
             break;  // conductor, dielectric, thin dielectric: delta only
     }
@@ -143,6 +152,10 @@ PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
             return pgRoughPlasticPdf(p, wo, wi);
         case PG_MATERIAL_DIFFUSE_TRANSMITTER:
             return pgDiffuseTransmitterPdf(p, wo, wi);
+        case PG_MATERIAL_PHONG:
+            return pgPhongPdf(p, wo, wi);
+        case PG_MATERIAL_WARD:
+            return pgWardPdf(p, wo, wi);
         default:
             break;
     }
@@ -168,6 +181,10 @@ PG_FN vec3 pgBsdfEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
             return pgRoughPlasticEvalPdf(p, wo, wi, pdf);
         case PG_MATERIAL_DIFFUSE_TRANSMITTER:
             return pgDiffuseTransmitterEvalPdf(p, wo, wi, pdf);
+        case PG_MATERIAL_PHONG:
+            return pgPhongEvalPdf(p, wo, wi, pdf);
+        case PG_MATERIAL_WARD:
+            return pgWardEvalPdf(p, wo, wi, pdf);
         default:
             break;  // conductor, dielectric, thin dielectric: delta only
     }
@@ -213,6 +230,12 @@ PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(
                 break;
             case PG_MATERIAL_DIFFUSE_TRANSMITTER:
                 produced = pgDiffuseTransmitterSample(p, wo, u, s);
+                break;
+            case PG_MATERIAL_PHONG:
+                produced = pgPhongSample(p, wo, uComponent, u, s);
+                break;
+            case PG_MATERIAL_WARD:
+                produced = pgWardSample(p, wo, uComponent, u, s);
                 break;
             default:
                 break;
@@ -279,6 +302,9 @@ PG_FN vec3 pgBsdfAlbedo(BsdfParams p) {
         }
         case PG_MATERIAL_DIFFUSE_TRANSMITTER:
             return p.specularTransmittance;
+        case PG_MATERIAL_PHONG:
+        case PG_MATERIAL_WARD:
+            return p.reflectance + p.specularReflectance;
         default:
             break;
     }
