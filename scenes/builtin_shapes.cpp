@@ -111,4 +111,26 @@ Mesh makeDiskMesh(int segments) {
     return mesh;
 }
 
+Mesh makeCylinderMesh(int segments) {
+    if (segments < 3) segments = 3;
+    Mesh mesh;
+    mesh.name = "cylinder";
+    for (int s = 0; s <= segments; ++s) {
+        const double phi = 2.0 * kPi * s / segments;
+        const glm::vec3 radial(float(std::cos(phi)), float(std::sin(phi)), 0.0f);
+        for (float z : {0.0f, 1.0f}) {
+            mesh.positions.push_back(glm::vec3(radial.x, radial.y, z));
+            mesh.normals.push_back(radial);
+            mesh.uvs.push_back(glm::vec2(float(double(s) / segments), z));
+        }
+    }
+    for (int s = 0; s < segments; ++s) {
+        const uint32_t a = uint32_t(2 * s), d = a + 1, b = a + 2, c = a + 3;  // a, b at z = 0
+        // (b - a) x (c - a) points away from the axis.
+        mesh.triangles.push_back({a, b, c});
+        mesh.triangles.push_back({a, c, d});
+    }
+    return mesh;
+}
+
 }  // namespace pg

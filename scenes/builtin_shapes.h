@@ -24,6 +24,13 @@ Mesh makeCubeMesh();
 // radii.
 Mesh makeSphereMesh(int rings = 96, int segments = 192);
 
+// Mitsuba `cylinder` (analytic there, tessellated here): the open tube of radius 1 around the
+// z axis from z = 0 to z = 1, no caps, outward normals (the exact ones, smooth shading),
+// uv = (phi / 2 pi, z) as in Mitsuba; `segments` flat quads around (the seam's vertices are
+// doubled for the uvs). The inscribed prism's area is 2 pi sin(pi / s) / (pi / s) of the tube's
+// (2.5e-5 below at the default 256).
+Mesh makeCylinderMesh(int segments = 256);
+
 // Mitsuba `disk`: the unit disk in the z = 0 plane, normal +z, as a fan of `segments` triangles
 // around the centre; uv = (r, phi / 2 pi) as in Mitsuba.
 Mesh makeDiskMesh(int segments = 256);

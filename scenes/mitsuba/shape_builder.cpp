@@ -47,6 +47,32 @@ Mesh makeBuiltinMesh(PluginProperties& plugin, glm::mat4* objectToWorld) {
     if (type == "rectangle") return makeRectangleMesh();
     if (type == "cube") return makeCubeMesh();
     if (type == "disk") return makeDiskMesh();
+    if (type == "cylinder") {
+        // Mitsuba: the unit tube scaled by radius and |p1 - p0|, its axis turned onto p1 - p0
+        // and moved to p0, before to_world.
+        const glm::vec3 p0 = plugin.findVector("p0").value_or(glm::vec3(0.0f));
+        const glm::vec3 p1 = plugin.findVector("p1").value_or(glm::vec3(0.0f, 0.0f, 1.0f));
+        const float radius = plugin.getFloat("radius", 1.0f);
+        if (!(radius > 0.0f) || !std::isfinite(radius))
+            plugin.fail(*plugin.find("radius"), "must be a finite value > 0");
+        const glm::vec3 axis = p1 - p0;
+        const float length = glm::length(axis);
+        if (!(length > 0.0f) || !std::isfinite(length))
+            plugin.fail("p0 and p1 must be distinct finite points (the cylinder's axis)");
+        const glm::vec3 n = axis / length;
+        // Duff et al.'s basis (tangent x bitangent = n keeps the normals outward).
+        const float sign = std::copysign(1.0f, n.z);
+        const float a = -1.0f / (sign + n.z), b = n.x * n.y * a;
+        const glm::vec3 tangent(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x);
+        const glm::vec3 bitangent(b, sign + n.y * n.y * a, -n.y);
+        glm::mat4 local(1.0f);
+        local[0] = glm::vec4(radius * tangent, 0.0f);
+        local[1] = glm::vec4(radius * bitangent, 0.0f);
+        local[2] = glm::vec4(axis, 0.0f);
+        local[3] = glm::vec4(p0, 1.0f);
+        *objectToWorld = *objectToWorld * local;
+        return makeCylinderMesh();
+    }
     // sphere: Mitsuba applies center and radius before to_world.
     glm::vec3 center = plugin.findVector("center").value_or(glm::vec3(0.0f));
     float radius = plugin.getFloat("radius", 1.0f);
@@ -122,11 +148,12 @@ void buildShape(BuildContext& context, const XmlNode& node) {
         MeshReadResult result = readMeshFile(context, plugin);
         mesh = std::move(result.mesh);
         dropped = result.droppedDegenerateTriangles;
-    } else if (type == "rectangle" || type == "cube" || type == "sphere" || type == "disk") {
+    } else if (type == "rectangle" || type == "cube" || type == "sphere" || type == "disk" ||
+               type == "cylinder") {
         mesh = makeBuiltinMesh(plugin, &objectToWorld);
     } else {
         plugin.fail("unsupported shape type (supported: obj, ply, serialized, rectangle, cube, "
-                    "sphere, disk)");
+                    "sphere, disk, cylinder)");
     }
     for (int row = 0; row < 4; ++row)
         for (int column = 0; column < 4; ++column)

@@ -226,5 +226,57 @@ TEST(BuiltinShapes, DiskApproximatesTheUnitDisk) {
     expectConsistentOutwardNormals(mesh, false);
 }
 
+TEST(BuiltinShapes, CylinderIsTheOpenUnitTube) {
+    Mesh mesh = makeCylinderMesh();
+    // Inscribed prism: 2 pi sin(pi / 256) / (pi / 256) of the tube's area 2 pi.
+    const double expected = 2.0 * 256.0 * std::sin(M_PI / 256.0);
+    EXPECT_NEAR(meshArea(mesh), expected, 1e-4 * expected);
+    EXPECT_GT(meshArea(mesh), 2.0 * M_PI * (1.0 - 3e-5));
+    ASSERT_EQ(mesh.normals.size(), mesh.positions.size());
+    ASSERT_EQ(mesh.uvs.size(), mesh.positions.size());
+    for (const glm::uvec3& t : mesh.triangles) {
+        const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
+        const glm::vec3 n = glm::cross(b - a, c - a);
+        ASSERT_GT(glm::length(n), 0.0f);
+        const glm::vec3 centroid = (a + b + c) / 3.0f;
+        EXPECT_GT(glm::dot(n, glm::vec3(centroid.x, centroid.y, 0.0f)), 0.0f);  // away from the axis
+        EXPECT_NEAR(n.z, 0.0f, 1e-6f);
+        for (int i = 0; i < 3; ++i) EXPECT_GT(glm::dot(n, mesh.normals[t[i]]), 0.0f);
+    }
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        const glm::vec3 p = mesh.positions[i];
+        EXPECT_NEAR(p.x * p.x + p.y * p.y, 1.0f, 1e-6f);
+        EXPECT_TRUE(p.z == 0.0f || p.z == 1.0f);
+        EXPECT_EQ(mesh.uvs[i].y, p.z);  // Mitsuba's uv = (phi / 2 pi, z)
+    }
+}
+
+TEST(BuiltinShapes, CylinderShapeFollowsItsAxisAndRadius) {
+    const Scene scene = loader_test::load(
+        "<shape type=\"cylinder\"><point name=\"p0\" x=\"1\" y=\"2\" z=\"3\"/>"
+        "<point name=\"p1\" x=\"1\" y=\"5\" z=\"3\"/><float name=\"radius\" value=\"0.5\"/></shape>");
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    const Mesh& tube = scene.meshes[0];
+    double area = 0.0;
+    for (const glm::uvec3& t : tube.triangles) {
+        const glm::vec3 a = tube.positions[t.x], b = tube.positions[t.y], c = tube.positions[t.z];
+        area += 0.5 * glm::length(glm::cross(b - a, c - a));
+        // Outward: the face normal points away from the axis x = 1, z = 3.
+        const glm::vec3 centroid = (a + b + c) / 3.0f;
+        EXPECT_GT(glm::dot(glm::cross(b - a, c - a),
+                           glm::vec3(centroid.x - 1.0f, 0.0f, centroid.z - 3.0f)),
+                  0.0f);
+    }
+    EXPECT_NEAR(area, 2.0 * M_PI * 0.5 * 3.0, 1e-3);
+    for (const glm::vec3& p : tube.positions) {
+        EXPECT_NEAR(std::hypot(p.x - 1.0f, p.z - 3.0f), 0.5f, 1e-5f);
+        EXPECT_TRUE(std::fabs(p.y - 2.0f) < 1e-5f || std::fabs(p.y - 5.0f) < 1e-5f) << p.y;
+    }
+    EXPECT_THAT(loader_test::loadError("<shape type=\"cylinder\">\n<point name=\"p1\" x=\"0\" y=\"0\" z=\"0\"/>\n</shape>"),
+                HasSubstr("p0 and p1"));
+    EXPECT_THAT(loader_test::loadError("<shape type=\"cylinder\">\n<float name=\"radius\" value=\"0\"/>\n</shape>"),
+                HasSubstr("test.xml:3"));
+}
+
 }  // namespace
 }  // namespace pg
