@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "shaders/shared/scene_layout.h"
+
 namespace pg {
 
 CameraRayGenerator::CameraRayGenerator(const Camera& camera, int width, int height) {
@@ -15,6 +17,13 @@ CameraRayGenerator::CameraRayGenerator(const Camera& camera, int width, int heig
     camera_.farClip = camera.farClip;
     camera_.filmWidth = float(width);
     camera_.filmHeight = float(height);
+    camera_.projection = uint32_t(camera.projection);
+    if (camera.projection == CameraProjection::Orthographic) {
+        // Mitsuba: camera-space x in [-1, 1], y in [-1 / aspect, 1 / aspect].
+        camera_.tanHalfFovX = 1.0f;
+        camera_.tanHalfFovY = float(height) / float(width);
+        return;
+    }
     float fovX = 0.0f, fovY = 0.0f;
     camera.fieldOfView(width, height, &fovX, &fovY);
     camera_.tanHalfFovX = std::tan(0.5f * fovX);

@@ -151,8 +151,13 @@ enum class FovAxis : uint32_t { X = 0, Y = 1, Diagonal = 2, Smaller = 3, Larger 
 
 // Perspective pinhole camera. Camera space: the camera looks along +z, +y is up, and +x points
 // to the image's LEFT (Mitsuba's convention, which `lookat` produces: columns left, up, dir).
+// Mitsuba's `perspective` (pinhole) and `orthographic` sensors (shaders/shared/scene_layout.h
+// PG_CAMERA_*, same integers).
+enum class CameraProjection : uint32_t { Perspective = 0, Orthographic = 1 };
+
 struct Camera {
     glm::mat4 cameraToWorld{1.0f};
+    CameraProjection projection = CameraProjection::Perspective;  // orthographic: no fov
     float fovDegrees = 39.3077f;
     FovAxis fovAxis = FovAxis::X;
     float nearClip = 1e-2f;

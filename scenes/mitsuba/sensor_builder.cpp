@@ -116,12 +116,16 @@ void buildSensor(BuildContext& context, const XmlNode& node) {
         plugin.getFloat("aperture_radius", 0.0f);
         context.warn(plugin.where() + ": 'thinlens' is rendered as a pinhole 'perspective' camera "
                      "(no depth of field)");
+    } else if (type == "orthographic") {
+        camera.projection = CameraProjection::Orthographic;
     } else if (type != "perspective") {
-        plugin.fail("unsupported sensor type (supported: perspective)");
+        plugin.fail("unsupported sensor type (supported: perspective, orthographic)");
     }
-    if (plugin.has("fov") && plugin.has("focal_length"))
+    if (camera.projection == CameraProjection::Orthographic) {
+        // No field of view: the film spans x in [-1, 1] of camera space, to_world sizes it.
+    } else if (plugin.has("fov") && plugin.has("focal_length")) {
         plugin.fail("give either 'fov' or 'focal_length', not both");
-    if (auto fov = plugin.findFloat("fov")) {
+    } else if (auto fov = plugin.findFloat("fov")) {
         camera.fovDegrees = *fov;
         if (!(*fov > 0.0f && *fov < 180.0f)) plugin.fail(*plugin.find("fov"), "must be in (0, 180) degrees");
         camera.fovAxis = parseFovAxis(plugin);

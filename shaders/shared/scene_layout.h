@@ -68,6 +68,10 @@
 #define PG_SCENE_MICROFACET_DISTRIBUTIONS_ID \
     18  // uint: bit (1 << PG_MICROFACET_*) of rough materials
 
+// CameraProjection (scenes/scene.h), same integers.
+#define PG_CAMERA_PERSPECTIVE 0u
+#define PG_CAMERA_ORTHOGRAPHIC 1u
+
 // SceneFeatures::flags
 #define PG_SCENE_FEATURE_BITMAP_TEXTURES 1u
 #define PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES 2u
@@ -117,9 +121,11 @@ PG_SHARED_BEGIN
 
 // The camera of one film size (scalar layout, 80 bytes; part of SceneHeader). The tangents come
 // from Camera::fieldOfView on the host (std::tan, std::atan), so both sides use the same floats.
+// An orthographic camera keeps in tanHalfFovX / Y the camera-space half extent of the film
+// (Mitsuba's: 1 along x, height / width along y).
 struct SceneCamera {
     vec3 origin;          // camera position, world space
-    float tanHalfFovX;    // tan of half the horizontal field of view
+    float tanHalfFovX;    // tan of half the horizontal field of view (orthographic: half width)
     vec3 cameraToWorldX;  // columns of the linear part of Camera::cameraToWorld
     float tanHalfFovY;
     vec3 cameraToWorldY;
@@ -128,7 +134,7 @@ struct SceneCamera {
     float filmWidth;      // pixels
     float filmHeight;     // pixels
     float farClip;        // camera-space z of the far clip plane (+inf: none)
-    float padding1;
+    uint projection;      // PG_CAMERA_PERSPECTIVE or PG_CAMERA_ORTHOGRAPHIC
     float padding2;
 };
 

@@ -151,6 +151,21 @@ TEST(Sensor, PerspectiveFilmFilterSampler) {
     EXPECT_TRUE(scene.warnings.empty()) << allWarnings(scene);
 }
 
+TEST(Sensor, OrthographicHasNoFieldOfView) {
+    Scene scene = load(
+        "<sensor type=\"orthographic\">\n"
+        "  <float name=\"near_clip\" value=\"0.1\"/><float name=\"far_clip\" value=\"50\"/>\n"
+        "  <transform name=\"to_world\"><scale x=\"2\" y=\"2\"/><lookat origin=\"0, 0, -5\" target=\"0, 0, 0\" up=\"0, 1, 0\"/></transform>\n"
+        "</sensor>");
+    EXPECT_EQ(scene.camera.projection, CameraProjection::Orthographic);
+    EXPECT_FLOAT_EQ(scene.camera.nearClip, 0.1f);
+    EXPECT_FLOAT_EQ(scene.camera.farClip, 50.0f);
+    EXPECT_NEAR(glm::length(glm::vec3(scene.camera.cameraToWorld[0])), 2.0f, 1e-6f);  // the film's size
+    EXPECT_TRUE(scene.warnings.empty()) << allWarnings(scene);
+    EXPECT_EQ(load("<sensor type=\"perspective\"/>").camera.projection, CameraProjection::Perspective);
+    EXPECT_THAT(loadError("<sensor type=\"fisheye\"/>"), HasSubstr("perspective, orthographic"));
+}
+
 TEST(Sensor, LegacyDialectAndFilters) {
     Scene scene = load(
         "<sensor type=\"perspective\"><float name=\"fov\" value=\"30\"/><string name=\"fovAxis\" value=\"y\"/>"
@@ -226,7 +241,7 @@ TEST(Sensor, BadValuesNameLineAndParameter) {
     EXPECT_THAT(loadError("<sensor type=\"perspective\"><sampler type=\"independent\">\n"
                           "<integer name=\"sample_count\" value=\"2.5\"/>\n</sampler></sensor>"),
                 HasSubstr("sample_count"));
-    EXPECT_THAT(loadError("<sensor type=\"orthographic\"/>"), HasSubstr("orthographic"));
+    EXPECT_THAT(loadError("<sensor type=\"irradiancemeter\"/>"), HasSubstr("irradiancemeter"));
 }
 
 TEST(Integrator, UnknownTypesMapToThePathTracerWithAWarning) {

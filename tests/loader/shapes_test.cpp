@@ -144,9 +144,10 @@ TEST(Shapes, SphereCenterRadiusThenToWorld) {
 }
 
 TEST(Shapes, UnsupportedAndAmbiguousShapes) {
-    std::string message = loadError("<shape type=\"cylinder\"/>");
+    std::string message = loadError("<shape type=\"linearcurve\"/>");
     EXPECT_THAT(message, HasSubstr("test.xml:2"));
-    EXPECT_THAT(message, HasSubstr("cylinder"));
+    EXPECT_THAT(message, HasSubstr("linearcurve"));
+    EXPECT_THAT(message, HasSubstr("disk, cylinder"));
     EXPECT_THAT(loadError("<shape type=\"cube\"><bsdf type=\"diffuse\"/><bsdf type=\"diffuse\"/></shape>"),
                 HasSubstr("more than one bsdf"));
     EXPECT_THAT(loadError("<shape type=\"cube\"><transform name=\"to_world\"><scale value=\"0\"/></transform></shape>"),

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "host/camera_ray.h"
 #include "host/cpu/embree_scene.h"
 #include "render_test_scenes.h"
 
@@ -138,6 +139,55 @@ TEST(Renderer, FarClipPlaneEndsCameraRays) {
     const RenderResult clipped = renderWith(scene, 2, 2, 1);
     for (float value : clipped.color.rgb) ASSERT_EQ(value, 0.0f);
     EXPECT_EQ(clipped.stats.rays, clipped.stats.paths);  // one camera ray each, nothing hit
+}
+
+TEST(Renderer, OrthographicCameraShootsParallelRaysFromTheScaledFilm) {
+    // Mitsuba's orthographic sensor: camera-space x in [-1, 1] (the image's left at +x), y in
+    // [-h / w, h / w] (up at +y), rays along camera +z from the near plane, maxt = far - near;
+    // to_world's scale sizes the film.
+    Camera camera;
+    camera.projection = CameraProjection::Orthographic;
+    camera.nearClip = 0.5f;
+    camera.farClip = 20.0f;
+    glm::mat4 toWorld(1.0f);
+    toWorld[0] = glm::vec4(3.0f, 0.0f, 0.0f, 0.0f);
+    toWorld[1] = glm::vec4(0.0f, 3.0f, 0.0f, 0.0f);
+    toWorld[3] = glm::vec4(1.0f, 2.0f, -5.0f, 1.0f);
+    camera.cameraToWorld = toWorld;
+    const CameraRayGenerator rays(camera, 40, 20);
+    const Ray centre = rays.generate(glm::vec2(20.0f, 10.0f));
+    EXPECT_NEAR(glm::length(centre.origin - glm::vec3(1.0f, 2.0f, -4.5f)), 0.0f, 1e-6f);
+    EXPECT_EQ(centre.direction, glm::vec3(0.0f, 0.0f, 1.0f));
+    EXPECT_EQ(centre.tMin, 0.0f);
+    EXPECT_EQ(centre.tMax, 19.5f);
+    const Ray topLeft = rays.generate(glm::vec2(0.0f, 0.0f));
+    EXPECT_NEAR(glm::length(topLeft.origin - glm::vec3(1.0f + 3.0f, 2.0f + 1.5f, -4.5f)), 0.0f, 1e-5f);
+    EXPECT_EQ(topLeft.direction, centre.direction);
+    const Ray bottomRight = rays.generate(glm::vec2(40.0f, 20.0f));
+    EXPECT_NEAR(glm::length(bottomRight.origin - glm::vec3(1.0f - 3.0f, 2.0f - 1.5f, -4.5f)), 0.0f,
+                1e-5f);
+}
+
+TEST(Renderer, OrthographicImageOfTheBoxIsIndependentOfDistance) {
+    // Moving an orthographic camera back along its axis changes nothing it sees (no
+    // perspective): the same pixels, up to the path tracer's noise (same seed, same sampling).
+    Scene near = makeSmallCornellBox(16, 16);
+    near.camera.projection = CameraProjection::Orthographic;
+    glm::mat4 toWorld = near.camera.cameraToWorld;
+    toWorld[0] *= 0.3f;
+    toWorld[1] *= 0.3f;
+    near.camera.cameraToWorld = toWorld;
+    Scene far = near;
+    far.camera.cameraToWorld[3] -= 0.5f * far.camera.cameraToWorld[2];  // half a unit further back
+    const RenderResult a = renderWith(near, 8, 2, 1);
+    const RenderResult b = renderWith(far, 8, 2, 1);
+    double sumA = 0.0, sumB = 0.0;
+    for (float value : a.color.rgb) sumA += value;
+    for (float value : b.color.rgb) sumB += value;
+    EXPECT_GT(sumA, 0.0);
+    EXPECT_NEAR(sumA / sumB, 1.0, 0.02);
+    const double leftRed = columnRange(a, 0, 3, 0), leftGreen = columnRange(a, 0, 3, 1);
+    EXPECT_GT(leftRed, leftGreen);  // still the red wall on the left
 }
 
 TEST(Renderer, TimeLimitWithoutSppStopsAfterAPass) {

@@ -172,6 +172,36 @@ float filterUniform(std::mt19937& rng, int index) {
     return float(rng() >> 8) * ulp;
 }
 
+TEST_F(SceneConsistencyTest, OrthographicCameraRaysMatchTheCpu) {
+    // The every-light scene seen by a scaled orthographic camera: same origins (to the rounding
+    // of the film point's transform), same directions and near distance.
+    Scene scene = makeEveryLightScene();
+    scene.camera.projection = CameraProjection::Orthographic;
+    scene.camera.cameraToWorld[0] *= 2.5f;
+    scene.camera.cameraToWorld[1] *= 2.5f;
+    FlattenedScene flat(scene, scene.film.width, scene.film.height);
+    vk::DeviceSceneBuffers buffers(context(), flat.data);
+    std::mt19937 rng(37);
+    std::uniform_real_distribution<float> x(0.0f, float(scene.film.width));
+    std::uniform_real_distribution<float> y(0.0f, float(scene.film.height));
+    std::vector<SceneCameraQuery> queries(1024);
+    for (SceneCameraQuery& query : queries) query = {glm::vec2(x(rng), y(rng)), glm::vec2(0.5f)};
+    const auto results =
+        runner().run<SceneCameraQuery, SceneCameraResult>("scene_camera.comp", buffers, queries);
+    double worst = 0.0;
+    for (size_t i = 0; i < queries.size(); ++i) {
+        const Ray cpu = flat.camera.generate(queries[i].filmPosition);
+        const SceneCameraResult& gpu = results[i];
+        const double origin = double(glm::length(gpu.origin - cpu.origin)) /
+                              std::max(1.0, double(glm::length(cpu.origin)));
+        worst = std::max({worst, origin, relativeDifference(gpu.direction, cpu.direction)});
+        ASSERT_LE(origin, 1e-6) << i;
+        ASSERT_LE(relativeDifference(gpu.direction, cpu.direction), 1e-6) << i;
+        ASSERT_EQ(gpu.tMin, cpu.tMin) << i;
+    }
+    std::printf("orthographic camera rays: worst relative difference %.3g\n", worst);
+}
+
 TEST_F(SceneConsistencyTest, CameraRaysAndFilterOffsetsMatchTheCpu) {
     WorstCase worstRay, worstOffset[3];
     std::vector<std::pair<std::string, Film>> runs;
