@@ -116,6 +116,12 @@ struct Mesh {
     std::vector<glm::uvec3> triangles;
     int32_t material = kNone;  // index into Scene::materials (always set after loading)
     int32_t emitter = kNone;   // index into Scene::emitters if this mesh is an area light
+    // A tessellated sphere with outward normals (Mitsuba `sphere` under a similarity transform):
+    // its world-space centre and radius, for solid-angle sampling when it emits
+    // (shaders/shared/sphere_light_shared.h). The triangles stay what rays hit.
+    bool analyticSphere = false;
+    glm::vec3 sphereCenter{0.0f};
+    float sphereRadius = 0.0f;
     SourceLocation source;
 };
 

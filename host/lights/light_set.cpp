@@ -72,6 +72,9 @@ LightSet::LightSet(const Scene& scene, glm::vec3 sceneCenter, float sceneRadius)
                 light.area = float(totalArea);
                 light.twoSided = emitter.twoSided;
                 light.triangleDistribution = int(triangleDistributions_.size());
+                light.sphere = mesh.analyticSphere && mesh.sphereRadius > 0.0f;
+                light.sphereCenter = mesh.sphereCenter;
+                light.sphereRadius = mesh.sphereRadius;
                 triangleDistributions_.emplace_back(std::move(areas));
                 power = kPi * light.area * luminance(light.emission) * (light.twoSided ? 2.0f : 1.0f);
                 lightOfMesh_[size_t(emitter.mesh)] = int(lights_.size());
@@ -149,6 +152,20 @@ bool LightSet::sample(const glm::vec3& reference, float uSelect, float uTriangle
     sample.isInfinite = isInfiniteLight(light.type);
     switch (light.type) {
         case EmitterType::Area: {
+            if (light.sphere &&
+                pg_shared::pgSphereConeApplies(reference, light.sphereCenter, light.sphereRadius)) {
+                const pg_shared::SphereConeSample cone = pg_shared::pgSampleSphereCone(
+                    reference, light.sphereCenter, light.sphereRadius, uPoint);
+                sample.wi = cone.direction;
+                // Outward normals (Mesh::analyticSphere): the visible cap emits.
+                sample.value = light.emission;
+                sample.pdf = selectionPdf * cone.pdf;
+                sample.pointOnLight.point = cone.point.point;
+                sample.pointOnLight.error = cone.point.error;
+                sample.lightNormal = cone.normal;
+                sample.lightHasSurface = true;
+                break;
+            }
             const int triangle = triangleDistributions_[size_t(light.triangleDistribution)]
                                      .sampleDiscrete(uTriangle, nullptr);
             const glm::vec2 b = sampleUniformTriangle(uPoint);
@@ -216,6 +233,11 @@ Rgb LightSet::areaRadiance(int lightIndex, const SurfaceInteraction& hit,
 float LightSet::areaPdf(int lightIndex, const glm::vec3& reference,
                         const SurfaceInteraction& hit) const {
     const Light& light = lights_[size_t(lightIndex)];
+    if (light.sphere &&
+        pg_shared::pgSphereConeApplies(reference, light.sphereCenter, light.sphereRadius)) {
+        return selectionProbability(lightIndex) *
+               pg_shared::pgSphereConePdf(reference, light.sphereCenter, light.sphereRadius);
+    }
     const glm::vec3 toLight = hit.position.point - reference;
     const float distanceSquared = glm::dot(toLight, toLight);
     if (!(distanceSquared > 0.0f)) return 0.0f;

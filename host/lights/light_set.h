@@ -4,7 +4,9 @@
 //
 // Conventions (scenes/scene.h):
 //  - Area: uniform area sampling over the mesh (triangle by area, then uniform in it); emits
-//    Emitter::radiance on the side of the shading normal, or both sides when twoSided.
+//    Emitter::radiance on the side of the shading normal, or both sides when twoSided. A mesh
+//    that is a tessellated sphere (Mesh::analyticSphere) is sampled by solid angle from points
+//    outside it (shaders/shared/sphere_light_shared.h), by area from inside.
 //  - Point: intensity / distance^2. Spot: intensity * Mitsuba's falloff (1 inside the beam
 //    width, linear in angle down to 0 at the cutoff).
 //  - Constant: uniform environment, sampled uniformly over the sphere.
@@ -26,6 +28,7 @@
 #include "host/lights/piecewise_constant.h"
 #include "scenes/scene.h"
 #include "shaders/shared/light_math_shared.h"
+#include "shaders/shared/sphere_light_shared.h"
 
 namespace pg {
 
@@ -48,6 +51,9 @@ struct Light {
     float area = 0.0f;
     bool twoSided = false;
     int triangleDistribution = -1;  // index into LightSet's per-mesh triangle distributions
+    bool sphere = false;            // Mesh::analyticSphere: solid-angle sampling from outside
+    glm::vec3 sphereCenter{0.0f};
+    float sphereRadius = 0.0f;
     // Point, Spot
     glm::vec3 position{0.0f};
     ShadingFrame spotFrame;           // z = beam axis

@@ -199,6 +199,11 @@ void flattenLights(const Scene& scene, const LightSet& lights, DeviceSceneData& 
                 flat.area = light.area;
                 flat.distribution =
                     appendDistribution(data, lights.triangleDistribution(light.triangleDistribution));
+                if (light.sphere) {
+                    flat.flags |= PG_LIGHT_SPHERE;
+                    flat.position = light.sphereCenter;
+                    flat.sphereRadius = light.sphereRadius;
+                }
                 break;
             case EmitterType::Point:
                 flat.position = light.position;
@@ -254,7 +259,10 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
         useTexture(material.specularReflectance);
         useTexture(material.specularTransmittance);
     }
-    for (const pg_shared::SceneLight& light : data.lights) features.lightTypes |= 1u << light.type;
+    for (const pg_shared::SceneLight& light : data.lights) {
+        features.lightTypes |= 1u << light.type;
+        if ((light.flags & PG_LIGHT_SPHERE) != 0u) features.flags |= PG_SCENE_FEATURE_SPHERE_LIGHTS;
+    }
     if ((features.lightTypes & (1u << PG_LIGHT_ENVMAP)) != 0u) features.flags |= PG_SCENE_FEATURE_ENVMAP;
     if (!data.environmentLights.empty()) features.flags |= PG_SCENE_FEATURE_ENVIRONMENT;
     features.filterType = data.header.pixelFilter.type;
@@ -365,13 +373,15 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
     std::string attributes;
     if (features.flags & PG_SCENE_FEATURE_SHADING_NORMALS) attributes += "normals";
     if (features.flags & PG_SCENE_FEATURE_UVS) attributes += attributes.empty() ? "uvs" : ", uvs";
+    const std::string sphereLights =
+        (features.flags & PG_SCENE_FEATURE_SPHERE_LIGHTS) != 0u ? " (spheres by solid angle)" : "";
     std::string microfacets;
     if (features.flags & PG_SCENE_FEATURE_GGX) microfacets += "ggx";
     if (features.flags & PG_SCENE_FEATURE_BECKMANN) {
         microfacets += (microfacets.empty() ? "" : ", ") + std::string("beckmann");
     }
     return "materials " + names(features.materialTypes, kMaterialNames, PG_MATERIAL_TYPE_COUNT) +
-           "; lights " + names(features.lightTypes, kLightNames, PG_LIGHT_TYPE_COUNT) +
+           "; lights " + names(features.lightTypes, kLightNames, PG_LIGHT_TYPE_COUNT) + sphereLights +
            "; textures " + (textures.empty() ? "constant only" : textures) + "; vertex " +
            (attributes.empty() ? "positions only" : attributes) + "; microfacets " +
            (microfacets.empty() ? "none" : microfacets) + "; filter " +

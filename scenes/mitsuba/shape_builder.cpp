@@ -94,6 +94,24 @@ void transformMesh(Mesh& mesh, const glm::mat4& m) {
     }
 }
 
+// A unit sphere's mesh under `objectToWorld` is still a sphere when the transform is a
+// similarity (orthogonal columns of one length): then it records the centre and radius.
+void describeAnalyticSphere(const glm::mat4& objectToWorld, Mesh* mesh) {
+    const glm::vec3 x(objectToWorld[0]), y(objectToWorld[1]), z(objectToWorld[2]);
+    const float scale = glm::length(x);
+    if (!(scale > 0.0f) || !std::isfinite(scale)) return;
+    const float tolerance = 1e-5f * scale;
+    if (std::fabs(glm::length(y) - scale) > tolerance || std::fabs(glm::length(z) - scale) > tolerance)
+        return;
+    const float squareTolerance = 1e-5f * scale * scale;
+    if (std::fabs(glm::dot(x, y)) > squareTolerance || std::fabs(glm::dot(x, z)) > squareTolerance ||
+        std::fabs(glm::dot(y, z)) > squareTolerance)
+        return;
+    mesh->analyticSphere = true;
+    mesh->sphereCenter = glm::vec3(objectToWorld[3]);
+    mesh->sphereRadius = scale;
+}
+
 void flipNormals(Mesh& mesh) {
     for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
     for (glm::vec3& n : mesh.normals) n = -n;
@@ -168,7 +186,9 @@ void buildShape(BuildContext& context, const XmlNode& node) {
     else if (mesh.normals.empty() && !mesh.triangles.empty() && type != "serialized")
         mesh.normals = computeVertexNormals(mesh);
     transformMesh(mesh, objectToWorld);
-    if (plugin.getBoolean("flip_normals", false)) flipNormals(mesh);
+    const bool flipped = plugin.getBoolean("flip_normals", false);
+    if (flipped) flipNormals(mesh);
+    if (type == "sphere" && !flipped) describeAnalyticSphere(objectToWorld, &mesh);
     dropped += dropDegenerateTriangles(mesh);  // the transform may have collapsed some
     if (dropped > 0)
         context.warn(plugin.where() + ": dropped " + std::to_string(dropped) +

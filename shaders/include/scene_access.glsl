@@ -33,6 +33,7 @@ layout(constant_id = PG_SCENE_HAS_CHECKERBOARD_TEXTURES_ID) const bool kSceneHas
 layout(constant_id = PG_SCENE_HAS_SHADING_NORMALS_ID) const bool kSceneHasShadingNormals = true;
 layout(constant_id = PG_SCENE_HAS_UVS_ID) const bool kSceneHasUvs = true;
 layout(constant_id = PG_SCENE_HAS_ENVMAP_ID) const bool kSceneHasEnvmap = true;
+layout(constant_id = PG_SCENE_HAS_SPHERE_LIGHTS_ID) const bool kSceneHasSphereLights = true;
 // bit (1 << PG_MICROFACET_*) for each distribution a rough material uses.
 layout(constant_id = PG_SCENE_MICROFACET_DISTRIBUTIONS_ID) const uint kSceneMicrofacetDistributions = 0xFFFFFFFFu;
 // PG_FILTER_* of the film, or any other value: read the type from the header at run time.
@@ -121,6 +122,7 @@ float pgFilterTable(uint index) { return pgSceneFilterTable[index]; }
 #include "shaders/shared/sampling_shared.h"
 #include "shaders/shared/shading_frame.h"
 #include "shaders/shared/surface_shared.h"
+#include "shaders/shared/sphere_light_shared.h"
 #include "shaders/shared/texture_shared.h"
 
 // ---- Geometry -------------------------------------------------------------------------------

@@ -113,6 +113,11 @@ vec3 pgAreaRadiance(uint lightIndex, SurfaceInteraction hit, vec3 wo) {
 // area light `lightIndex` (selection probability included).
 float pgAreaPdf(uint lightIndex, vec3 reference, SurfaceInteraction hit) {
     const SceneLight light = pgSceneLights[lightIndex];
+    if (kSceneHasSphereLights && (light.flags & PG_LIGHT_SPHERE) != 0u &&
+        pgSphereConeApplies(reference, light.position, light.sphereRadius)) {
+        return light.selectionProbability *
+               pgSphereConePdf(reference, light.position, light.sphereRadius);
+    }
     const vec3 toLight = hit.position.point - reference;
     const float distanceSquared = dot(toLight, toLight);
     if (!(distanceSquared > 0.0f)) return 0.0f;
@@ -169,7 +174,18 @@ bool pgSampleLight(vec3 reference, float uSelect, float uTriangle, vec2 uPoint,
     s.lightIndex = lightIndex;
     s.isDelta = pgIsDeltaLight(light.type);
     s.isInfinite = pgIsInfiniteLight(light.type);
-    if (kSceneHasAreaLights && light.type == PG_LIGHT_AREA) {
+    if (kSceneHasAreaLights && kSceneHasSphereLights && light.type == PG_LIGHT_AREA &&
+        (light.flags & PG_LIGHT_SPHERE) != 0u &&
+        pgSphereConeApplies(reference, light.position, light.sphereRadius)) {
+        const SphereConeSample cone =
+            pgSampleSphereCone(reference, light.position, light.sphereRadius, uPoint);
+        s.wi = cone.direction;
+        s.value = light.emission;  // outward normals: the visible cap emits
+        s.pdf = selectionPdf * cone.pdf;
+        s.pointOnLight = cone.point;
+        s.lightNormal = cone.normal;
+        s.lightHasSurface = true;
+    } else if (kSceneHasAreaLights && light.type == PG_LIGHT_AREA) {
         float triangleProbability, triangleRemapped;
         const int triangle = pgDistributionSampleDiscrete(pgSceneDistributions[light.distribution],
                                                           uTriangle, triangleProbability,

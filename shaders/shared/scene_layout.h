@@ -67,6 +67,7 @@
 #define PG_SCENE_FILTER_TYPE_ID 17          // uint: PG_FILTER_* of the film
 #define PG_SCENE_MICROFACET_DISTRIBUTIONS_ID \
     18  // uint: bit (1 << PG_MICROFACET_*) of rough materials
+#define PG_SCENE_HAS_SPHERE_LIGHTS_ID 19    // bool: an area light is an analytic sphere
 
 // CameraProjection (scenes/scene.h), same integers.
 #define PG_CAMERA_PERSPECTIVE 0u
@@ -81,6 +82,7 @@
 #define PG_SCENE_FEATURE_ENVIRONMENT 32u  // a Constant or Envmap light: escaped rays see light
 #define PG_SCENE_FEATURE_GGX 64u          // a rough material with the GGX distribution
 #define PG_SCENE_FEATURE_BECKMANN 128u    // a rough material with the Beckmann distribution
+#define PG_SCENE_FEATURE_SPHERE_LIGHTS 256u  // an area light sampled by solid angle (a sphere)
 
 // SceneMesh::flags, SceneMaterial::flags, SceneLight::flags
 #define PG_MESH_HAS_NORMALS 1u
@@ -90,6 +92,7 @@
 #define PG_MATERIAL_NONLINEAR 2u
 #define PG_MATERIAL_BECKMANN 4u  // the rough materials' distribution (else GGX)
 #define PG_LIGHT_TWO_SIDED 1u
+#define PG_LIGHT_SPHERE 2u  // Area: a sphere (centre in position, sphereRadius), cone-sampled
 
 #define PG_SCENE_NONE 0xFFFFFFFFu  // "no index" in the uint fields below
 
@@ -241,12 +244,12 @@ struct SceneImage {
 // One Light of the LightSet (host/lights/light_set.h), with the fields its type uses.
 struct SceneLight {
     uint type;              // PG_LIGHT_*
-    uint flags;             // PG_LIGHT_TWO_SIDED
+    uint flags;             // PG_LIGHT_TWO_SIDED, PG_LIGHT_SPHERE
     uint mesh;              // Area: Scene mesh index
     uint distribution;      // Area: its triangle distribution (DISTRIBUTIONS)
     vec3 emission;          // radiance (Area, Constant), intensity (Point, Spot), irradiance
     float area;             // Area: total area
-    vec3 position;          // Point, Spot
+    vec3 position;          // Point, Spot; Area with PG_LIGHT_SPHERE: the sphere's centre
     float cosCutoff;        // Spot
     vec3 direction;         // Spot: beam axis; Directional: direction of travel (unit)
     float cosBeamWidth;     // Spot
@@ -254,6 +257,7 @@ struct SceneLight {
     float beamWidthRadians; // Spot
     uint environmentMap;    // Envmap: into ENVIRONMENT_MAPS
     float selectionProbability;  // LightSet::selectionProbability (as the CDF gives it)
+    float sphereRadius;     // Area with PG_LIGHT_SPHERE: the sphere's radius
 };
 
 // An EnvironmentMap: its image, the PiecewiseConstant2D over it (a marginal over rows and one
@@ -297,7 +301,7 @@ static_assert(offsetof(SceneTexture, color0) == 16);
 static_assert(offsetof(SceneTexture, uvColumn0) == 40);
 static_assert(offsetof(SceneTexture, uvColumn2) == 56);
 static_assert(sizeof(SceneImage) == 16);
-static_assert(sizeof(SceneLight) == 80);
+static_assert(sizeof(SceneLight) == 84);
 static_assert(offsetof(SceneLight, emission) == 16);
 static_assert(offsetof(SceneLight, position) == 32);
 static_assert(offsetof(SceneLight, direction) == 48);

@@ -123,6 +123,26 @@ TEST(Shapes, BuiltinsWithToWorld) {
     EXPECT_EQ(scene.meshes[2].name, "disk@test.xml:4");
 }
 
+TEST(Shapes, SpheresUnderSimilaritiesKeepTheirAnalyticCentreAndRadius) {
+    // What the sphere lights' solid-angle sampling needs: centre and radius in world space,
+    // only while the shape is still a sphere with outward normals.
+    Scene scene = load(
+        "<shape type=\"sphere\"><point name=\"center\" x=\"1\" y=\"2\" z=\"3\"/><float name=\"radius\" value=\"0.5\"/>"
+        "<transform name=\"to_world\"><rotate y=\"1\" angle=\"30\"/><scale value=\"2\"/><translate x=\"10\"/></transform></shape>\n"
+        "<shape type=\"sphere\"><transform name=\"to_world\"><scale x=\"1\" y=\"2\" z=\"1\"/></transform></shape>\n"
+        "<shape type=\"sphere\"><boolean name=\"flip_normals\" value=\"true\"/></shape>\n"
+        "<shape type=\"cube\"/>");
+    ASSERT_EQ(scene.meshes.size(), 4u);
+    const Mesh& similar = scene.meshes[0];
+    ASSERT_TRUE(similar.analyticSphere);
+    EXPECT_NEAR(similar.sphereRadius, 1.0f, 1e-5f);
+    for (size_t i = 0; i < similar.positions.size(); i += 53)
+        EXPECT_NEAR(glm::length(similar.positions[i] - similar.sphereCenter), similar.sphereRadius, 1e-4f);
+    EXPECT_FALSE(scene.meshes[1].analyticSphere);  // an ellipsoid
+    EXPECT_FALSE(scene.meshes[2].analyticSphere);  // emits inwards
+    EXPECT_FALSE(scene.meshes[3].analyticSphere);
+}
+
 TEST(Shapes, SphereCenterRadiusThenToWorld) {
     Scene scene = load(
         "<shape type=\"sphere\"><point name=\"center\" x=\"1\" y=\"2\" z=\"3\"/><float name=\"radius\" value=\"0.5\"/>"

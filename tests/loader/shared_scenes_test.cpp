@@ -95,6 +95,12 @@ TEST(SharedScenes, DepthOverrideReachesTheIntegrator) {
             ++beckmannPlates;
     }
     EXPECT_EQ(beckmannPlates, 4);
+    // Its spherical lights are analytic spheres (solid-angle sampling).
+    int sphereLights = 0;
+    for (const Emitter& emitter : scene.emitters) {
+        if (emitter.mesh >= 0 && scene.meshes[size_t(emitter.mesh)].analyticSphere) ++sphereLights;
+    }
+    EXPECT_EQ(sphereLights, 3);
 }
 
 TEST(SharedScenes, TorusMaterialsAndSun) {

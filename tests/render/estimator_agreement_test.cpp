@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "render_test_scenes.h"
+#include "scenes/builtin_shapes.h"
 
 namespace pg::test {
 namespace {
@@ -74,6 +75,42 @@ TEST(EstimatorAgreement, NeeMisBsdfOnlyAndLightOnlyAgree) {
     expectAgree(mis, light, "NEE+MIS vs light sampling only");
     // MIS should not be worse than either pure strategy at equal spp (here: 4x fewer than BSDF).
     EXPECT_LT(mis.standardError, 2.0 * bsdf.standardError);
+}
+
+// The small box lit only by a small sphere (the ceiling quad's light switched off) near the
+// back wall: the case where the sphere's solid-angle sampling matters.
+Scene makeSphereLitBox(bool analytic) {
+    Scene scene = makeSmallCornellBox(24, 24);
+    for (Emitter& emitter : scene.emitters) emitter.radiance = Rgb(0.0f);
+    Mesh sphere = makeSphereMesh(48, 96);
+    const glm::vec3 center(0.35f, 0.2f, 0.55f);
+    const float radius = 0.08f;
+    for (glm::vec3& p : sphere.positions) p = center + radius * p;
+    sphere.analyticSphere = analytic;
+    sphere.sphereCenter = center;
+    sphere.sphereRadius = radius;
+    sphere.material = addDiffuseMaterial(scene, Rgb(0.0f), false);
+    const int32_t mesh = scene.addMesh(std::move(sphere));
+    makeAreaLight(scene, mesh, Rgb(60.0f, 50.0f, 40.0f));
+    return scene;
+}
+
+TEST(EstimatorAgreement, SphereLightsSampledBySolidAngleStayUnbiased) {
+    // Cone sampling of the analytic sphere (what a Mitsuba sphere light gets) against BSDF
+    // sampling alone (which never looks at the light) and against area sampling of the same
+    // triangles (the variance is compared in lights_test.cpp, without the indirect light).
+    const Scene cone = makeSphereLitBox(true);
+    const Scene triangles = makeSphereLitBox(false);
+    const MeanWithError mis = imageMeanWithError(renderStrategy(cone, LightingStrategy::NeeMis, 1, 128, 21));
+    const MeanWithError bsdf =
+        imageMeanWithError(renderStrategy(cone, LightingStrategy::BsdfSamplingOnly, 1, 256, 12));
+    const MeanWithError coneLight =
+        imageMeanWithError(renderStrategy(cone, LightingStrategy::LightSamplingOnly, 1, 64, 13));
+    const MeanWithError areaLight =
+        imageMeanWithError(renderStrategy(triangles, LightingStrategy::LightSamplingOnly, 1, 64, 13));
+    expectAgree(mis, bsdf, "sphere light: NEE+MIS vs BSDF only");
+    expectAgree(coneLight, bsdf, "sphere light: cone vs BSDF only");
+    expectAgree(coneLight, areaLight, "sphere light: cone vs area sampling");
 }
 
 TEST(EstimatorAgreement, RussianRouletteOnAndOffAgree) {

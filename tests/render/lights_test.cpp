@@ -14,6 +14,7 @@
 #include "host/lights/light_set.h"
 #include "host/lights/piecewise_constant.h"
 #include "render_test_scenes.h"
+#include "scenes/builtin_shapes.h"
 
 namespace pg::test {
 namespace {
@@ -228,6 +229,111 @@ TEST(Lights, AreaLightSamplingEstimatesIrradiance) {
         }
     }
     EXPECT_NEAR(estimate, quadrature, 0.01 * quadrature);
+}
+
+// A sphere light of radius r around `center` (the tessellated sphere, flagged analytic or not).
+Scene makeSphereLightScene(glm::vec3 center, float radius, bool analytic, bool twoSided = false) {
+    Scene scene;
+    Mesh sphere = makeSphereMesh(48, 96);
+    for (glm::vec3& p : sphere.positions) p = center + radius * p;
+    sphere.analyticSphere = analytic;
+    sphere.sphereCenter = center;
+    sphere.sphereRadius = radius;
+    sphere.material = addDiffuseMaterial(scene, Rgb(0.0f), false);
+    const int32_t mesh = scene.addMesh(std::move(sphere));
+    makeAreaLight(scene, mesh, Rgb(3.0f), twoSided);
+    return scene;
+}
+
+TEST(Lights, SphereLightsAreSampledBySolidAngleFromOutside) {
+    // Irradiance at a point facing a sphere of radiance L: E = pi L sin^2(theta_max) exactly.
+    // Cone sampling and area sampling of the triangles both estimate it; the cone with a small
+    // fraction of the variance (no back-facing half, no 1 / cos).
+    const glm::vec3 center(0.0f, 2.0f, 0.0f);
+    const float radius = 0.25f;
+    const double exact = kPi * 3.0 * (radius * radius) / (2.0 * 2.0);
+    double mean[2] = {0, 0}, meanSquare[2] = {0, 0};
+    const int n = 20000;
+    for (int analytic = 0; analytic < 2; ++analytic) {
+        const Scene scene = makeSphereLightScene(center, radius, analytic == 1);
+        const LightSet lights(scene, glm::vec3(0.0f), 3.0f);
+        for (int i = 0; i < n; ++i) {
+            const SampleRng rng(9, uint32_t(i), 0);
+            LightSample sample;
+            if (!lights.sample(glm::vec3(0.0f), rng.get1D(0), rng.get1D(1), rng.get2D(2), &sample))
+                continue;
+            const double value = sample.value.x * std::max(sample.wi.y, 0.0f) / sample.pdf;
+            mean[analytic] += value / n;
+            meanSquare[analytic] += value * value / n;
+            if (analytic == 1) {
+                // The point lies on the analytic sphere, faces the reference, and MIS's density of
+                // that direction (at any hit of the mesh) is the sample's.
+                ASSERT_NEAR(glm::length(sample.pointOnLight.point - center), radius, 1e-5f);
+                ASSERT_GT(glm::dot(sample.lightNormal, -sample.wi), 0.0f);
+                SurfaceInteraction anyHit;
+                anyHit.position.point = sample.pointOnLight.point;
+                anyHit.geometricNormal = sample.lightNormal;
+                ASSERT_FLOAT_EQ(lights.areaPdf(0, glm::vec3(0.0f), anyHit), sample.pdf);
+            }
+        }
+    }
+    const double variance[2] = {meanSquare[0] - mean[0] * mean[0], meanSquare[1] - mean[1] * mean[1]};
+    for (int analytic = 0; analytic < 2; ++analytic) {
+        // The triangles' area is 0.07 % below the sphere's: the area estimate is that much low.
+        EXPECT_NEAR(mean[analytic], exact, 4.0 * std::sqrt(variance[analytic] / n) + 1e-3 * exact)
+            << analytic;
+    }
+    std::printf("sphere light irradiance %.6f: cone %.6f (variance %.3g), area %.6f (variance %.3g)\n",
+                exact, mean[1], variance[1], mean[0], variance[0]);
+    EXPECT_LT(variance[1], 0.1 * variance[0]);
+}
+
+TEST(Lights, SphereLightsUseAreaSamplingFromInsideOrOnThem) {
+    const glm::vec3 center(0.0f, 0.0f, 0.0f);
+    // (Two-sided, so that its inside emits towards the references in it.)
+    const Scene scene = makeSphereLightScene(center, 1.0f, true, true);
+    const LightSet lights(scene, glm::vec3(0.0f), 3.0f);
+    for (const glm::vec3 reference : {glm::vec3(0.0f), glm::vec3(0.5f, 0.0f, 0.0f), glm::vec3(0.0f, 1.0005f, 0.0f)}) {
+        const SampleRng rng(3, 7, 0);
+        LightSample sample;
+        ASSERT_TRUE(lights.sample(reference, rng.get1D(0), rng.get1D(1), rng.get2D(2), &sample));
+        // A point of the triangles (inside the analytic sphere), with the area density.
+        EXPECT_LE(glm::length(sample.pointOnLight.point - center), 1.0f + 1e-6f);
+        EXPECT_FALSE(pg_shared::pgSphereConeApplies(reference, center, 1.0f));
+    }
+    EXPECT_TRUE(pg_shared::pgSphereConeApplies(glm::vec3(0.0f, 1.01f, 0.0f), center, 1.0f));
+}
+
+TEST(Lights, SphereConeSamplesAreUniformInTheCone) {
+    // The cone's directions against its constant density, also for a far, tiny sphere (the
+    // small-angle regime where 1 - cos(theta_max) must not cancel).
+    for (float distance : {1.5f, 4000.0f}) {
+        const glm::vec3 center(0.3f, -0.2f, distance);
+        const float radius = 1.0f;
+        const glm::vec3 axis = glm::normalize(center);
+        const float sin2 = radius * radius / glm::dot(center, center);
+        const double oneMinusCosMax = double(sin2) / (1.0 + std::sqrt(1.0 - double(sin2)));
+        EXPECT_NEAR(pg_shared::pgSphereConeOneMinusCos(sin2), oneMinusCosMax, 1e-6 * oneMinusCosMax);
+        EXPECT_FLOAT_EQ(pg_shared::pgSphereConePdf(glm::vec3(0.0f), center, radius),
+                        float(1.0 / (2.0 * kPi * oneMinusCosMax)));
+        // Histogram of 1 - cos(angle to the axis) in 10 bins: uniform on [0, 1 - cos max].
+        int bins[10] = {};
+        const int n = 50000;
+        for (int i = 0; i < n; ++i) {
+            const SampleRng rng(4, uint32_t(i), 0);
+            const pg_shared::SphereConeSample s =
+                pg_shared::pgSampleSphereCone(glm::vec3(0.0f), center, radius, rng.get2D(0));
+            const double oneMinusCos = 1.0 - double(glm::dot(glm::dvec3(s.direction), glm::dvec3(axis)));
+            const int bin = std::min(9, int(10.0 * std::max(oneMinusCos, 0.0) / oneMinusCosMax));
+            ++bins[bin];
+            ASSERT_NEAR(glm::length(s.point.point - center), radius, 2e-6f * distance) << i;
+            // The direction reaches the point.
+            ASSERT_GT(glm::dot(s.direction, glm::normalize(s.point.point)), 1.0f - 1e-5f) << i;
+        }
+        if (distance < 10.0f) {  // (far away, float directions cannot resolve the cone's bins)
+            for (int b = 0; b < 10; ++b) EXPECT_NEAR(bins[b], n / 10, 5.0 * std::sqrt(n / 10.0)) << b;
+        }
+    }
 }
 
 }  // namespace

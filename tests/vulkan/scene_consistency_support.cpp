@@ -1,5 +1,7 @@
 #include "tests/vulkan/scene_consistency_support.h"
 
+#include "scenes/builtin_shapes.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -107,6 +109,17 @@ Scene makeEveryLightScene() {
         scene, {{3, 1, 0}, {3, 2.5f, 0.2f}, {3.2f, 2, 1}, {3, 1.2f, 1.6f}, {2.9f, 0.5f, 1.0f}},
         {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}}, grey, "two-sided fan light");
     addAreaLight(scene, fan, Rgb(1.0f, 2.0f, 3.0f), true);
+    // A small sphere light, sampled by solid angle (Mesh::analyticSphere).
+    Mesh sphere = makeSphereMesh(12, 24);
+    const glm::vec3 sphereCenter(-1.5f, 1.5f, 1.5f);
+    for (glm::vec3& p : sphere.positions) p = sphereCenter + 0.3f * p;
+    sphere.name = "sphere light";
+    sphere.analyticSphere = true;
+    sphere.sphereCenter = sphereCenter;
+    sphere.sphereRadius = 0.3f;
+    sphere.material = grey;
+    const int32_t sphereMesh = scene.addMesh(std::move(sphere));
+    addAreaLight(scene, sphereMesh, Rgb(20.0f, 18.0f, 15.0f), false);
     // Intensities balance the selection by power, so that every light is sampled often.
     Emitter point;
     point.type = EmitterType::Point;

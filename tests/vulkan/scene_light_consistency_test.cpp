@@ -53,6 +53,7 @@ std::vector<glm::vec3> referencePoints(const FlattenedScene& flat, size_t count,
 TEST_F(SceneLightConsistencyTest, LightSamplesMatchTheCpu) {
     WorstCase worst[kEmitterTypeCount];
     size_t samples[kEmitterTypeCount] = {};
+    size_t coneSamples = 0;
     for (const NamedScene& named : consistencyScenes()) {
         SCOPED_TRACE(named.name);
         const Scene& scene = *named.scene;
@@ -78,9 +79,14 @@ TEST_F(SceneLightConsistencyTest, LightSamplesMatchTheCpu) {
             ASSERT_EQ(gpu.lightIndex, cpu.lightIndex) << "query " << i;
             const Light& light = flat.lights.lights()[size_t(cpu.lightIndex)];
             if (light.type == EmitterType::Area) {
-                const int triangle = flat.lights.triangleDistribution(light.triangleDistribution)
-                                         .sampleDiscrete(q.uTriangle, nullptr);
+                // A sphere seen from outside is sampled by solid angle: no triangle.
+                const bool cone = light.sphere && pg_shared::pgSphereConeApplies(
+                                                      q.reference, light.sphereCenter, light.sphereRadius);
+                const int triangle = cone ? -1
+                                          : flat.lights.triangleDistribution(light.triangleDistribution)
+                                                .sampleDiscrete(q.uTriangle, nullptr);
                 ASSERT_EQ(gpu.triangle, triangle) << "query " << i;
+                if (cone) ++coneSamples;
             }
             ASSERT_EQ((gpu.flags & SCENE_TEST_DELTA) != 0u, cpu.isDelta);
             ASSERT_EQ((gpu.flags & SCENE_TEST_INFINITE) != 0u, cpu.isInfinite);
@@ -112,6 +118,8 @@ TEST_F(SceneLightConsistencyTest, LightSamplesMatchTheCpu) {
                     lightTypeName(EmitterType(type)), samples[type], worst[type].relative,
                     worst[type].where.c_str());
     }
+    EXPECT_GT(coneSamples, 100u) << "sphere lights barely sampled by solid angle";
+    std::printf("of the area light samples, %zu by a sphere's cone\n", coneSamples);
 }
 
 // Per-channel range of a CPU quantity over directions within `epsilon` radians of `direction`
