@@ -9,6 +9,7 @@
 #include "scenes/mitsuba/bsdf_builder.h"
 #include "scenes/mitsuba/build_context.h"
 #include "scenes/mitsuba/emitter_builder.h"
+#include "scenes/mitsuba/legacy_upgrade.h"
 #include "scenes/mitsuba/sensor_builder.h"
 #include "scenes/mitsuba/shape_builder.h"
 #include "scenes/mitsuba/texture_builder.h"
@@ -100,6 +101,7 @@ Scene withErrorContext(const std::string& path, Function&& load) {
 Scene loadMitsubaScene(const std::string& path, const MitsubaLoadOptions& options) {
     return withErrorContext(path, [&] {
         XmlDocument document = mitsuba::parseXmlFile(path, options.parameters);
+        mitsuba::upgradeLegacyScene(document);
         return buildScene(document, options);
     });
 }
@@ -108,6 +110,7 @@ Scene loadMitsubaSceneFromString(const std::string& xml, const std::string& virt
                                  const MitsubaLoadOptions& options) {
     return withErrorContext(virtualPath, [&] {
         XmlDocument document = mitsuba::parseXmlString(xml, virtualPath, options.parameters);
+        mitsuba::upgradeLegacyScene(document);
         return buildScene(document, options);
     });
 }
