@@ -39,10 +39,16 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
         else if (node.tag == "emitter") emitters.push_back(&node);
         else if (node.tag == "bsdf" || node.tag == "texture") declarations.push_back(&node);
         else if (node.tag == "alias") continue;  // resolved with the ids (BuildContext)
+        else if (node.tag == "null") {
+            // Mitsuba 0.x's <null id="..."/>: an id bound to no object; a <ref> to it adds
+            // nothing (PluginProperties skips it).
+            node.requireAttribute("id");
+            continue;
+        }
         else
             throw SceneError(node.describe() + ": unsupported element at scene level (supported: "
                              "sensor, integrator, shape, emitter, bsdf, texture, default, include, "
-                             "path, alias)");
+                             "path, alias, null)");
     }
     if (integrators.size() > 1)
         context.warn(integrators[1]->describe() + ": more than one <integrator>; using the first (" +

@@ -35,6 +35,7 @@ PluginProperties::PluginProperties(const XmlNode& plugin, BuildContext& context)
         const XmlNode* value = &child;
         if (child.tag == "ref") {
             value = &context.resolveId(child.requireAttribute("id"), child.location);
+            if (value->tag == "null") continue;  // a <null id> object: nothing to add
         } else if (child.tag == "animation") {
             throw SceneError(child.location.str() + ": " + label() + ": <" + child.tag +
                              "> parameters are not supported");

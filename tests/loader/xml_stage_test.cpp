@@ -174,6 +174,22 @@ TEST(XmlStage, AliasGivesAnObjectASecondId) {
                 HasSubstr("id \"b\" is already used"));
 }
 
+// Mitsuba 0.x's <null id="..."/>: an id bound to no object; references to it add nothing.
+TEST(XmlStage, NullObjectsAreIdsThatReferToNothing) {
+    const Scene scene = load(
+        "<null id=\"off\"/>\n"
+        "<shape type=\"rectangle\"><ref id=\"off\"/></shape>\n"
+        "<shape type=\"rectangle\"><ref name=\"bsdf\" id=\"off\"/><emitter type=\"area\"/></shape>",
+        {}, "0.6.0");
+    ASSERT_EQ(scene.meshes.size(), 2u);
+    // No bsdf was added: both get the default diffuse material.
+    for (const Mesh& mesh : scene.meshes)
+        EXPECT_EQ(scene.materials[size_t(mesh.material)].type, MaterialType::Diffuse);
+    EXPECT_THAT(loadError("<null/>"), HasSubstr("test.xml:2"));
+    EXPECT_THAT(loadError("<null id=\"a\"/>\n<bsdf type=\"diffuse\" id=\"a\"/>"),
+                HasSubstr("already used"));
+}
+
 TEST(XmlStage, IncludeCycleIsDetected) {
     TemporaryFolder folder;
     folder.write("a.xml", "<scene version=\"3.0.0\">\n<include filename=\"b.xml\"/>\n</scene>");
