@@ -1,5 +1,6 @@
 #include "host/surface_interaction.h"
 
+#include "shaders/shared/normal_map_shared.h"
 #include "shaders/shared/surface_shared.h"
 
 namespace pg {
@@ -29,6 +30,31 @@ SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
     si.shadingNormal = shared.shadingNormal;
     si.uv = shared.uv;
     return si;
+}
+
+glm::vec3 triangleDpDu(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex) {
+    const Mesh& mesh = scene.meshes[meshIndex];
+    const glm::uvec3 triangle = mesh.triangles[triangleIndex];
+    const bool hasUvs = !mesh.uvs.empty();
+    const glm::vec2 noUv(0.0f);
+    return pg_shared::pgTriangleDpDu(mesh.positions[triangle.x], mesh.positions[triangle.y],
+                                     mesh.positions[triangle.z], hasUvs,
+                                     hasUvs ? mesh.uvs[triangle.x] : noUv,
+                                     hasUvs ? mesh.uvs[triangle.y] : noUv,
+                                     hasUvs ? mesh.uvs[triangle.z] : noUv);
+}
+
+ShadingFrame materialShadingFrame(const Scene& scene, const Material& material,
+                                  const SurfaceInteraction& si) {
+    if (material.normalMap == kNone) return ShadingFrame::fromNormal(si.shadingNormal);
+    const pg_shared::ShadingFrame shared = pg_shared::pgNormalMappedFrame(
+        si.shadingNormal, triangleDpDu(scene, si.meshIndex, si.triangleIndex),
+        evalTexture(scene, material.normalMap, si.uv));
+    ShadingFrame frame;
+    frame.s = shared.s;
+    frame.t = shared.t;
+    frame.n = shared.n;
+    return frame;
 }
 
 }  // namespace pg

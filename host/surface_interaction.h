@@ -49,4 +49,13 @@ struct SurfaceInteraction {
 SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
                                          uint32_t triangleIndex, float b1, float b2);
 
+// dp/du of triangle `triangleIndex` of `scene.meshes[meshIndex]` (shaders/shared/
+// normal_map_shared.h pgTriangleDpDu: from its vertex uvs, else p1 - p0).
+glm::vec3 triangleDpDu(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex);
+
+// The shading frame the BSDF of `material` sees at `si`: around the shading normal, or the
+// normal its normal map encodes (Material::normalMap, Mitsuba's `normalmap`).
+ShadingFrame materialShadingFrame(const Scene& scene, const Material& material,
+                                  const SurfaceInteraction& si);
+
 }  // namespace pg

@@ -103,6 +103,9 @@ struct Material {
     float exponent = 30.0f;                              // Phong exponent
     WardVariant wardVariant = WardVariant::Balanced;     // Ward
     bool nonlinear = false;  // plastic: Mitsuba's `nonlinear` flag
+    // Mitsuba's `normalmap` around this material: the texture encodes the shading normal in
+    // the tangent frame (shaders/shared/normal_map_shared.h); kNone: none.
+    TextureId normalMap = kNone;
     SourceLocation source;
 };
 

@@ -78,6 +78,7 @@ void validateMaterial(const Scene& scene, size_t index) {
                    material.source);
     checkTextureId(scene, material.specularTransmittance, true, what + " specular transmittance",
                    material.source);
+    checkTextureId(scene, material.normalMap, true, what + " normal map", material.source);
     if (!finite(material.eta) || !finite(material.k))
         fail(what, material.source, "conductor eta/k not finite");
     if (!(material.intIor > 0.0f) || !(material.extIor > 0.0f) || !std::isfinite(material.intIor) ||

@@ -494,7 +494,7 @@ bool processHit(PgHit hit) {
     // segments (NEE or a further bounce) while depth + 1 < maxDepth.
     if (frame.maxDepth >= 0 && pathDepth + 1 >= frame.maxDepth) return false;
 
-    const ShadingFrame shadingFrame = pgShadingFrameFromNormal(si.shadingNormal);
+    const ShadingFrame shadingFrame = pgMaterialShadingFrame(pgMaterialOfMesh(si.meshIndex), si);
     const vec3 woLocal = pgShadingFrameToLocal(shadingFrame, wo);
     const uint flags = pgBsdfFlags(params);
     const bool hasSmoothComponent = (flags & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY)) != 0u;

@@ -143,7 +143,8 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         // segments (NEE or a further bounce) while depth + 1 < maxDepth.
         if (settings_.maxDepth >= 0 && depth + 1 >= settings_.maxDepth) break;
 
-        const ShadingFrame frame = ShadingFrame::fromNormal(si.shadingNormal);
+        const ShadingFrame frame =
+            materialShadingFrame(scene_, scene_.materials[size_t(mesh.material)], si);
         const glm::vec3 woLocal = frame.toLocal(wo);
         const uint32_t flags = bsdfFlags(params);
         const bool hasSmoothComponent =

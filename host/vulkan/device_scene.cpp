@@ -146,6 +146,7 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         flat.alphaV = params.alphaV;
         flat.exponent = params.exponent;
         flat.variant = uint32_t(params.wardVariant);
+        flat.normalMapTexture = slot(material.normalMap, PG_SCENE_NONE);
         data.materials.push_back(flat);
     }
     for (const Image& image : scene.images) {
@@ -258,6 +259,8 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
         useTexture(material.reflectance);
         useTexture(material.specularReflectance);
         useTexture(material.specularTransmittance);
+        useTexture(material.normalMap);
+        if (material.normalMap != kNone) features.flags |= PG_SCENE_FEATURE_NORMAL_MAPS;
     }
     for (const pg_shared::SceneLight& light : data.lights) {
         features.lightTypes |= 1u << light.type;
@@ -373,6 +376,7 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
     std::string attributes;
     if (features.flags & PG_SCENE_FEATURE_SHADING_NORMALS) attributes += "normals";
     if (features.flags & PG_SCENE_FEATURE_UVS) attributes += attributes.empty() ? "uvs" : ", uvs";
+    if (features.flags & PG_SCENE_FEATURE_NORMAL_MAPS) textures += textures.empty() ? "normal maps" : ", normal maps";
     const std::string sphereLights =
         (features.flags & PG_SCENE_FEATURE_SPHERE_LIGHTS) != 0u ? " (spheres by solid angle)" : "";
     std::string microfacets;

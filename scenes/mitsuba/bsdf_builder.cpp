@@ -152,7 +152,20 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
     material.source = bsdf.location;
     if (type == "twosided") {
         material = buildTwoSided(context, plugin);
-    } else if (type == "mask" || type == "bumpmap" || type == "normalmap") {
+    } else if (type == "normalmap") {
+        // Mitsuba 3 (and 0.6 ports): <texture name="normalmap" type="bitmap" raw="true"/> and
+        // the nested bsdf it perturbs.
+        const XmlNode& inner = singleInnerBsdf(plugin);
+        PluginParameter* map = plugin.find("normalmap");
+        if (!map) plugin.fail("missing parameter 'normalmap' (a bitmap texture)");
+        if (map->value->tag != "texture")
+            plugin.fail(*map, "expected a <texture> (a bitmap of encoded normals)");
+        const TextureId normals = buildTexture(context, *map->value);
+        material = buildMaterialValue(context, inner);
+        if (material.normalMap != kNone)
+            plugin.fail("a normalmap inside another normalmap is not supported");
+        material.normalMap = normals;
+    } else if (type == "mask" || type == "bumpmap") {
         const XmlNode& inner = singleInnerBsdf(plugin);
         plugin.markAllUsed();
         context.warn(plugin.where() + ": '" + type + "' is not supported; rendered as its inner "

@@ -34,6 +34,7 @@ layout(constant_id = PG_SCENE_HAS_SHADING_NORMALS_ID) const bool kSceneHasShadin
 layout(constant_id = PG_SCENE_HAS_UVS_ID) const bool kSceneHasUvs = true;
 layout(constant_id = PG_SCENE_HAS_ENVMAP_ID) const bool kSceneHasEnvmap = true;
 layout(constant_id = PG_SCENE_HAS_SPHERE_LIGHTS_ID) const bool kSceneHasSphereLights = true;
+layout(constant_id = PG_SCENE_HAS_NORMAL_MAPS_ID) const bool kSceneHasNormalMaps = true;
 // bit (1 << PG_MICROFACET_*) for each distribution a rough material uses.
 layout(constant_id = PG_SCENE_MICROFACET_DISTRIBUTIONS_ID) const uint kSceneMicrofacetDistributions = 0xFFFFFFFFu;
 // PG_FILTER_* of the film, or any other value: read the type from the header at run time.
@@ -117,6 +118,7 @@ float pgFilterTable(uint index) { return pgSceneFilterTable[index]; }
 #include "shaders/shared/camera_shared.h"
 #include "shaders/shared/filter_shared.h"
 #include "shaders/shared/light_math_shared.h"
+#include "shaders/shared/normal_map_shared.h"
 #include "shaders/shared/piecewise_constant_shared.h"
 #include "shaders/shared/ray_offset_shared.h"
 #include "shaders/shared/sampling_shared.h"
@@ -159,6 +161,38 @@ SurfaceInteraction pgSurfaceAtBarycentrics(uint globalTriangle, float b1, float 
     si.meshIndex = triangle.w;
     si.triangleIndex = globalTriangle - mesh.firstTriangle;
     return si;
+}
+
+// dp/du of the triangle of `si`, as triangleDpDu (surface_interaction.h).
+vec3 pgSurfaceDpDu(SurfaceInteraction si) {
+    const SceneMesh mesh = pgSceneMeshes[si.meshIndex];
+    const uvec4 triangle = pgSceneTriangles[mesh.firstTriangle + si.triangleIndex];
+    const vec3 p0 = pgScenePositions[mesh.firstVertex + triangle.x];
+    const vec3 p1 = pgScenePositions[mesh.firstVertex + triangle.y];
+    const vec3 p2 = pgScenePositions[mesh.firstVertex + triangle.z];
+    const bool hasUvs = kSceneHasUvs && (mesh.flags & PG_MESH_HAS_UVS) != 0u;
+    vec2 uv0 = vec2(0.0f), uv1 = vec2(0.0f), uv2 = vec2(0.0f);
+    if (hasUvs) {
+        uv0 = pgSceneUvs[mesh.firstUv + triangle.x];
+        uv1 = pgSceneUvs[mesh.firstUv + triangle.y];
+        uv2 = pgSceneUvs[mesh.firstUv + triangle.z];
+    }
+    return pgTriangleDpDu(p0, p1, p2, hasUvs, uv0, uv1, uv2);
+}
+
+vec3 pgEvalTexture(uint textureIndex, vec2 uv);
+
+// The shading frame the BSDF of material `materialIndex` sees at `si`, as materialShadingFrame:
+// around the shading normal, or around the normal its normal map encodes.
+ShadingFrame pgMaterialShadingFrame(uint materialIndex, SurfaceInteraction si) {
+    if (kSceneHasNormalMaps) {
+        const uint normalMap = pgSceneMaterials[materialIndex].normalMapTexture;
+        if (normalMap != PG_SCENE_NONE) {
+            return pgNormalMappedFrame(si.shadingNormal, pgSurfaceDpDu(si),
+                                       pgEvalTexture(normalMap, si.uv));
+        }
+    }
+    return pgShadingFrameFromNormal(si.shadingNormal);
 }
 
 // ---- Materials and textures ----------------------------------------------------------------

@@ -68,6 +68,7 @@
 #define PG_SCENE_MICROFACET_DISTRIBUTIONS_ID \
     18  // uint: bit (1 << PG_MICROFACET_*) of rough materials
 #define PG_SCENE_HAS_SPHERE_LIGHTS_ID 19    // bool: an area light is an analytic sphere
+#define PG_SCENE_HAS_NORMAL_MAPS_ID 20      // bool: a material has a normal map
 
 // CameraProjection (scenes/scene.h), same integers.
 #define PG_CAMERA_PERSPECTIVE 0u
@@ -83,6 +84,7 @@
 #define PG_SCENE_FEATURE_GGX 64u          // a rough material with the GGX distribution
 #define PG_SCENE_FEATURE_BECKMANN 128u    // a rough material with the Beckmann distribution
 #define PG_SCENE_FEATURE_SPHERE_LIGHTS 256u  // an area light sampled by solid angle (a sphere)
+#define PG_SCENE_FEATURE_NORMAL_MAPS 512u    // a material of a mesh has a normal map
 
 // SceneMesh::flags, SceneMaterial::flags, SceneLight::flags
 #define PG_MESH_HAS_NORMALS 1u
@@ -219,6 +221,7 @@ struct SceneMaterial {
     float alphaV;
     float exponent;                     // Phong, as resolveBsdfParams makes it
     uint variant;                       // Ward: PG_WARD_*
+    uint normalMapTexture;              // into TEXTURES, or PG_SCENE_NONE (Material::normalMap)
 };
 
 struct SceneTexture {
@@ -292,7 +295,7 @@ static_assert(offsetof(SceneHeader, camera) == 64);
 static_assert(offsetof(SceneHeader, pixelFilter) == 144);
 static_assert(sizeof(SceneMesh) == 36);
 static_assert(offsetof(SceneMesh, flags) == 32);
-static_assert(sizeof(SceneMaterial) == 64);
+static_assert(sizeof(SceneMaterial) == 68);
 static_assert(offsetof(SceneMaterial, eta) == 20);
 static_assert(offsetof(SceneMaterial, k) == 32);
 static_assert(offsetof(SceneMaterial, eta1) == 44);

@@ -246,7 +246,7 @@ TEST(Materials, PlasticAndRoughPlastic) {
     expectRgbNear(constantOf(scene, rough.reflectance), Rgb(0.5f));
 }
 
-TEST(Materials, MaskAndBumpmapWarnAndUseTheInnerBsdf) {
+TEST(Materials, MaskAndBumpmapWarnAndUseTheInnerBsdf) {  // (normalmap is read: see below)
     Scene scene = load(
         "<shape type=\"cube\"><bsdf type=\"mask\"><float name=\"opacity\" value=\"0.5\"/>"
         "<bsdf type=\"conductor\"/></bsdf></shape>\n"
@@ -256,6 +256,25 @@ TEST(Materials, MaskAndBumpmapWarnAndUseTheInnerBsdf) {
     EXPECT_EQ(scene.materials[size_t(scene.meshes[1].material)].type, MaterialType::Plastic);
     EXPECT_EQ(countWarningsContaining(scene, "'mask' is not supported"), 1) << allWarnings(scene);
     EXPECT_EQ(countWarningsContaining(scene, "'bumpmap' is not supported"), 1) << allWarnings(scene);
+}
+
+TEST(Materials, NormalmapPerturbsItsInnerBsdfWithItsTexture) {
+    Scene scene = load(
+        "<shape type=\"cube\"><bsdf type=\"normalmap\"><texture name=\"normalmap\" type=\"checkerboard\"/>"
+        "<bsdf type=\"roughplastic\"/></bsdf></shape>");
+    const Material& material = scene.materials[size_t(scene.meshes[0].material)];
+    EXPECT_EQ(material.type, MaterialType::RoughPlastic);
+    ASSERT_NE(material.normalMap, kNone);
+    EXPECT_EQ(scene.textures[size_t(material.normalMap)].type, TextureType::Checkerboard);
+    EXPECT_EQ(countWarningsContaining(scene, "normalmap"), 0) << allWarnings(scene);
+    EXPECT_THAT(bsdfError("<bsdf type=\"normalmap\">\n<bsdf type=\"diffuse\"/>\n</bsdf>"),
+                HasSubstr("missing parameter 'normalmap'"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"normalmap\">\n<rgb name=\"normalmap\" value=\"0.5\"/><bsdf type=\"diffuse\"/>\n</bsdf>"),
+                HasSubstr("test.xml:4"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"normalmap\"><texture name=\"normalmap\" type=\"checkerboard\"/>\n"
+                          "<bsdf type=\"normalmap\"><texture name=\"normalmap\" type=\"checkerboard\"/>"
+                          "<bsdf type=\"diffuse\"/></bsdf></bsdf>"),
+                HasSubstr("inside another normalmap"));
 }
 
 TEST(Materials, UnknownTypeAndUnusedParameters) {

@@ -151,6 +151,43 @@ TEST_F(VulkanBackendTest, FarClipPlaneIsTheCpuPaths) {
     EXPECT_GT(black, cpu.color.rgb.size() / 3 / 10) << "the plane should hide the back wall";
 }
 
+// Normal-mapped walls (a checkerboard of two tilted normals on every material), an orthographic
+// camera, and a Ward / Phong / difftrans / Beckmann set of materials: the same samples on both
+// paths.
+TEST_F(VulkanBackendTest, NormalMapsNewMaterialsAndTheOrthographicCameraAreTheCpuPaths) {
+    Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
+    Texture checker;
+    checker.type = TextureType::Checkerboard;
+    checker.color0 = Rgb(0.75f, 0.5f, 0.93f);  // tilted towards +s
+    checker.color1 = Rgb(0.5f, 0.2f, 0.9f);    // tilted towards -t
+    checker.uvTransform = glm::mat3(4.0f, 0.0f, 0.0f, 0.0f, 4.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    const TextureId normals = scene.addTexture(checker);
+    const MaterialType types[] = {MaterialType::Ward, MaterialType::Phong,
+                                  MaterialType::DiffuseTransmitter, MaterialType::RoughConductor};
+    for (size_t i = 0; i < scene.materials.size(); ++i) {
+        Material& material = scene.materials[i];
+        if (material.type != MaterialType::Diffuse) continue;
+        material.normalMap = normals;
+        if (i % 2 == 1) {
+            material.type = types[(i / 2) % 4];
+            material.alphaU = 0.1f;
+            material.alphaV = 0.3f;
+            material.exponent = 40.0f;
+            material.distribution = MicrofacetDistribution::Beckmann;
+            material.specularReflectance = scene.addConstantTexture(Rgb(0.3f));
+            material.specularTransmittance = scene.addConstantTexture(Rgb(0.6f));
+        }
+    }
+    RenderOptions options;
+    options.samplesPerPixel = 8;
+    options.seed = 9;
+    expectSameSampleImage(renderVulkan(scene, options), renderCpu(scene, options), "normal maps");
+    scene.camera.projection = CameraProjection::Orthographic;
+    scene.camera.cameraToWorld[0] *= 300.0f;
+    scene.camera.cameraToWorld[1] *= 300.0f;
+    expectSameSampleImage(renderVulkan(scene, options), renderCpu(scene, options), "orthographic");
+}
+
 TEST_F(VulkanBackendTest, LayersAgreeAndFramesDoNotChangeTheImage) {
     const Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
     RenderOptions options;

@@ -1,0 +1,56 @@
+// Normal mapping (Mitsuba's `normalmap` bsdf), written once for both backends: the shading
+// frame of a normal-mapped material is rebuilt around the normal a texture encodes in the
+// surface's tangent frame, as Mitsuba 3 does (normalmap.cpp: n = 2 rgb - 1 in the frame whose s
+// axis is dp/du, then s made orthogonal to the new n again). Materials without a normal map
+// keep the frame of pgShadingFrameFromNormal.
+#ifndef PG_SHADERS_SHARED_NORMAL_MAP_SHARED_H
+#define PG_SHADERS_SHARED_NORMAL_MAP_SHARED_H
+
+#include "shaders/shared/common_subset.h"
+#include "shaders/shared/precise_math.h"
+#include "shaders/shared/shading_frame.h"
+
+PG_SHARED_BEGIN
+
+// dp/du of the triangle p0 p1 p2 with vertex uvs (without uvs, Mitsuba's parameterisation
+// uv = (b1, b2) gives p1 - p0; so does a triangle whose uvs are degenerate).
+PG_FN vec3 pgTriangleDpDu(vec3 p0, vec3 p1, vec3 p2, bool hasUvs, vec2 uv0, vec2 uv1, vec2 uv2) {
+    if (!hasUvs) return p1 - p0;
+    const vec2 duv1 = uv1 - uv0;
+    const vec2 duv2 = uv2 - uv0;
+    const float determinant = duv1.x * duv2.y - duv1.y * duv2.x;
+    if (!(abs(determinant) > 1e-20f)) return p1 - p0;
+    return ((p1 - p0) * duv2.y - (p2 - p0) * duv1.y) / determinant;
+}
+
+// The frame around unit n whose s axis is dp/du made orthogonal to n (Mitsuba's tangent frame);
+// the frame of pgShadingFrameFromNormal when dp/du is (within 1e-5 rad) parallel to n, zero or
+// not finite.
+PG_FN ShadingFrame pgTangentFrame(vec3 n, vec3 dpdu) {
+    const vec3 s = dpdu - n * dot(n, dpdu);
+    const float lengthSquared = dot(s, s);
+    // (Relative to dp/du: what remains of a dp/du along n is rounding, not a direction.)
+    if (!(lengthSquared > 1e-10f * dot(dpdu, dpdu)) || !pgIsFinite(lengthSquared))
+        return pgShadingFrameFromNormal(n);
+    ShadingFrame frame;
+    frame.n = n;
+    frame.s = s / sqrt(lengthSquared);
+    frame.t = cross(n, frame.s);
+    return frame;
+}
+
+// The shading frame of a normal-mapped surface: `encoded` is the texture's value, 2 encoded - 1
+// the normal in the tangent frame of (shadingNormal, dpdu). An encoding of zero length (or not
+// finite) leaves the tangent frame unperturbed.
+PG_FN ShadingFrame pgNormalMappedFrame(vec3 shadingNormal, vec3 dpdu, vec3 encoded) {
+    const ShadingFrame tangent = pgTangentFrame(shadingNormal, dpdu);
+    const vec3 local = 2.0f * encoded - vec3(1.0f);
+    const float lengthSquared = dot(local, local);
+    if (!(lengthSquared > 0.0f) || !pgIsFinite(lengthSquared)) return tangent;
+    const vec3 mapped = pgShadingFrameToWorld(tangent, local / sqrt(lengthSquared));
+    return pgTangentFrame(mapped / sqrt(dot(mapped, mapped)), dpdu);
+}
+
+PG_SHARED_END
+
+#endif  // PG_SHADERS_SHARED_NORMAL_MAP_SHARED_H
