@@ -134,6 +134,21 @@ uint pgTriangleMesh(uint globalTriangle) { return pgSceneTriangles[globalTriangl
 // Material (into pgSceneMaterials) of a scene mesh.
 uint pgMaterialOfMesh(uint meshIndex) { return pgSceneMeshes[meshIndex].material; }
 
+// The vertex uvs of `triangle` (a SCENE_TRIANGLES entry) of `mesh`; false (and zeros) when the
+// mesh has none.
+bool pgTriangleUvs(SceneMesh mesh, uvec4 triangle, out vec2 uv0, out vec2 uv1, out vec2 uv2) {
+    uv0 = vec2(0.0f);
+    uv1 = vec2(0.0f);
+    uv2 = vec2(0.0f);
+    const bool hasUvs = kSceneHasUvs && (mesh.flags & PG_MESH_HAS_UVS) != 0u;
+    if (hasUvs) {
+        uv0 = pgSceneUvs[mesh.firstUv + triangle.x];
+        uv1 = pgSceneUvs[mesh.firstUv + triangle.y];
+        uv2 = pgSceneUvs[mesh.firstUv + triangle.z];
+    }
+    return hasUvs;
+}
+
 // The surface at barycentrics (1 - b1 - b2, b1, b2) of global triangle `globalTriangle`, exactly
 // as surfaceAtBarycentrics computes it (meshIndex and the mesh-local triangleIndex set).
 SurfaceInteraction pgSurfaceAtBarycentrics(uint globalTriangle, float b1, float b2) {
@@ -149,13 +164,8 @@ SurfaceInteraction pgSurfaceAtBarycentrics(uint globalTriangle, float b1, float 
         n1 = pgSceneNormals[mesh.firstNormal + triangle.y];
         n2 = pgSceneNormals[mesh.firstNormal + triangle.z];
     }
-    const bool hasUvs = kSceneHasUvs && (mesh.flags & PG_MESH_HAS_UVS) != 0u;
-    vec2 uv0 = vec2(0.0f), uv1 = vec2(0.0f), uv2 = vec2(0.0f);
-    if (hasUvs) {
-        uv0 = pgSceneUvs[mesh.firstUv + triangle.x];
-        uv1 = pgSceneUvs[mesh.firstUv + triangle.y];
-        uv2 = pgSceneUvs[mesh.firstUv + triangle.z];
-    }
+    vec2 uv0, uv1, uv2;
+    const bool hasUvs = pgTriangleUvs(mesh, triangle, uv0, uv1, uv2);
     SurfaceInteraction si =
         pgInterpolateSurface(p0, p1, p2, hasNormals, n0, n1, n2, hasUvs, uv0, uv1, uv2, b1, b2);
     si.meshIndex = triangle.w;
@@ -170,13 +180,8 @@ vec3 pgSurfaceDpDu(SurfaceInteraction si) {
     const vec3 p0 = pgScenePositions[mesh.firstVertex + triangle.x];
     const vec3 p1 = pgScenePositions[mesh.firstVertex + triangle.y];
     const vec3 p2 = pgScenePositions[mesh.firstVertex + triangle.z];
-    const bool hasUvs = kSceneHasUvs && (mesh.flags & PG_MESH_HAS_UVS) != 0u;
-    vec2 uv0 = vec2(0.0f), uv1 = vec2(0.0f), uv2 = vec2(0.0f);
-    if (hasUvs) {
-        uv0 = pgSceneUvs[mesh.firstUv + triangle.x];
-        uv1 = pgSceneUvs[mesh.firstUv + triangle.y];
-        uv2 = pgSceneUvs[mesh.firstUv + triangle.z];
-    }
+    vec2 uv0, uv1, uv2;
+    const bool hasUvs = pgTriangleUvs(mesh, triangle, uv0, uv1, uv2);
     return pgTriangleDpDu(p0, p1, p2, hasUvs, uv0, uv1, uv2);
 }
 

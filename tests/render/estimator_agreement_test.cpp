@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include "render_test_scenes.h"
-#include "scenes/builtin_shapes.h"
 
 namespace pg::test {
 namespace {
@@ -82,16 +81,7 @@ TEST(EstimatorAgreement, NeeMisBsdfOnlyAndLightOnlyAgree) {
 Scene makeSphereLitBox(bool analytic) {
     Scene scene = makeSmallCornellBox(24, 24);
     for (Emitter& emitter : scene.emitters) emitter.radiance = Rgb(0.0f);
-    Mesh sphere = makeSphereMesh(48, 96);
-    const glm::vec3 center(0.35f, 0.2f, 0.55f);
-    const float radius = 0.08f;
-    for (glm::vec3& p : sphere.positions) p = center + radius * p;
-    sphere.analyticSphere = analytic;
-    sphere.sphereCenter = center;
-    sphere.sphereRadius = radius;
-    sphere.material = addDiffuseMaterial(scene, Rgb(0.0f), false);
-    const int32_t mesh = scene.addMesh(std::move(sphere));
-    makeAreaLight(scene, mesh, Rgb(60.0f, 50.0f, 40.0f));
+    addSphereLight(scene, glm::vec3(0.35f, 0.2f, 0.55f), 0.08f, Rgb(60.0f, 50.0f, 40.0f), analytic);
     return scene;
 }
 

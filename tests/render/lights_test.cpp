@@ -14,7 +14,6 @@
 #include "host/lights/light_set.h"
 #include "host/lights/piecewise_constant.h"
 #include "render_test_scenes.h"
-#include "scenes/builtin_shapes.h"
 
 namespace pg::test {
 namespace {
@@ -231,17 +230,9 @@ TEST(Lights, AreaLightSamplingEstimatesIrradiance) {
     EXPECT_NEAR(estimate, quadrature, 0.01 * quadrature);
 }
 
-// A sphere light of radius r around `center` (the tessellated sphere, flagged analytic or not).
 Scene makeSphereLightScene(glm::vec3 center, float radius, bool analytic, bool twoSided = false) {
     Scene scene;
-    Mesh sphere = makeSphereMesh(48, 96);
-    for (glm::vec3& p : sphere.positions) p = center + radius * p;
-    sphere.analyticSphere = analytic;
-    sphere.sphereCenter = center;
-    sphere.sphereRadius = radius;
-    sphere.material = addDiffuseMaterial(scene, Rgb(0.0f), false);
-    const int32_t mesh = scene.addMesh(std::move(sphere));
-    makeAreaLight(scene, mesh, Rgb(3.0f), twoSided);
+    addSphereLight(scene, center, radius, Rgb(3.0f), analytic, twoSided);
     return scene;
 }
 

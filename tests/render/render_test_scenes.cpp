@@ -1,5 +1,7 @@
 #include "render_test_scenes.h"
 
+#include "scenes/builtin_shapes.h"
+
 #include <cmath>
 
 namespace pg::test {
@@ -60,6 +62,20 @@ void makeAreaLight(Scene& scene, int32_t mesh, Rgb radiance, bool twoSided) {
     emitter.mesh = mesh;
     emitter.twoSided = twoSided;
     scene.meshes[size_t(mesh)].emitter = scene.addEmitter(emitter);
+}
+
+int32_t addSphereLight(Scene& scene, const glm::vec3& center, float radius, Rgb radiance,
+                       bool analytic, bool twoSided) {
+    Mesh sphere = makeSphereMesh(48, 96);
+    for (glm::vec3& p : sphere.positions) p = center + radius * p;
+    sphere.name = "sphere light";
+    sphere.analyticSphere = analytic;
+    sphere.sphereCenter = center;
+    sphere.sphereRadius = radius;
+    sphere.material = addDiffuseMaterial(scene, Rgb(0.0f), false);
+    const int32_t mesh = scene.addMesh(std::move(sphere));
+    makeAreaLight(scene, mesh, radiance, twoSided);
+    return mesh;
 }
 
 Camera lookAtCamera(const glm::vec3& position, const glm::vec3& target, const glm::vec3& up,

@@ -32,6 +32,12 @@ int32_t addClosedBox(Scene& scene, const glm::vec3& lower, const glm::vec3& uppe
 // Attaches an area emitter of `radiance` to mesh `mesh`.
 void makeAreaLight(Scene& scene, int32_t mesh, Rgb radiance, bool twoSided = false);
 
+// Appends a tessellated sphere (48 x 96 quads) of `radius` around `center` with a black one-sided
+// diffuse material and an area emitter of `radiance`; `analytic`: flagged as a Mitsuba sphere
+// (Mesh::analyticSphere), so its light is sampled by solid angle. Returns the mesh index.
+int32_t addSphereLight(Scene& scene, const glm::vec3& center, float radius, Rgb radiance,
+                       bool analytic, bool twoSided = false);
+
 // A camera at `position` looking at `target` (Mitsuba lookat: columns left, up, dir).
 Camera lookAtCamera(const glm::vec3& position, const glm::vec3& target, const glm::vec3& up,
                     float fovDegrees);
