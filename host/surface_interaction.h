@@ -52,9 +52,12 @@ SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
 // dp/du of triangle `triangleIndex` of `scene.meshes[meshIndex]` (shaders/shared/
 // normal_map_shared.h pgTriangleDpDu: from its vertex uvs, else p1 - p0).
 glm::vec3 triangleDpDu(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex);
+// dp/dv likewise (pgTriangleDpDv: from the vertex uvs, else p2 - p0).
+glm::vec3 triangleDpDv(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex);
 
-// The shading frame the BSDF of `material` sees at `si`: around the shading normal, or the
-// normal its normal map encodes (Material::normalMap, Mitsuba's `normalmap`).
+// The shading frame the BSDF of `material` sees at `si`: around the shading normal, the normal
+// its normal map encodes (Material::normalMap, Mitsuba's `normalmap`) or its bump map's
+// (Material::bumpMap, `bumpmap`).
 ShadingFrame materialShadingFrame(const Scene& scene, const Material& material,
                                   const SurfaceInteraction& si);
 

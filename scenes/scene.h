@@ -106,6 +106,10 @@ struct Material {
     // Mitsuba's `normalmap` around this material: the texture encodes the shading normal in
     // the tangent frame (shaders/shared/normal_map_shared.h); kNone: none.
     TextureId normalMap = kNone;
+    // Mitsuba's `bumpmap` around this material: the luminance of this texture is a height field
+    // whose gradient (times bumpScale, Mitsuba 3's `scale`) displaces the surface; kNone: none.
+    TextureId bumpMap = kNone;
+    float bumpScale = 1.0f;
     SourceLocation source;
 };
 
@@ -225,6 +229,9 @@ struct Scene {
 
 // Evaluates an RGB texture at a surface uv (texture.cpp). Pure; the Vulkan path mirrors it.
 Rgb evalTexture(const Scene& scene, TextureId id, glm::vec2 uv);
+// d/du and d/dv of the luminance of texture `id` at uv (bilinear bitmaps; 0 for constants,
+// checkerboards and nearest filtering, which are piecewise constant).
+glm::vec2 evalTextureLuminanceGradient(const Scene& scene, TextureId id, glm::vec2 uv);
 
 // Throws SceneError naming the object if the scene violates the model's invariants (indices in
 // range, finite data, every mesh has a material, area emitters point back at their mesh).

@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "scenes/scene.h"
+#include "shaders/shared/normal_map_shared.h"
 #include "shaders/shared/texture_shared.h"
 
 namespace pg {
@@ -29,6 +30,23 @@ Rgb evalTexture(const Scene& scene, TextureId id, glm::vec2 uv) {
     const Image& image = scene.images[size_t(texture.image)];
     return pg_shared::pgBitmapLookup(image.rgb.data(), 0, image.width, image.height,
                                      uint32_t(texture.filter), uint32_t(texture.wrap), transformed);
+}
+
+glm::vec2 evalTextureLuminanceGradient(const Scene& scene, TextureId id, glm::vec2 uv) {
+    if (id < 0 || size_t(id) >= scene.textures.size()) return glm::vec2(0.0f);
+    const Texture& texture = scene.textures[size_t(id)];
+    if (texture.type != TextureType::Bitmap) return glm::vec2(0.0f);
+    if (texture.image < 0 || size_t(texture.image) >= scene.images.size()) return glm::vec2(0.0f);
+    const glm::vec3 st = texture.uvTransform * glm::vec3(uv, 1.0f);
+    const Image& image = scene.images[size_t(texture.image)];
+    glm::vec3 dds(0.0f), ddt(0.0f);
+    pg_shared::pgBitmapGradient(image.rgb.data(), 0, image.width, image.height,
+                                uint32_t(texture.filter), uint32_t(texture.wrap),
+                                glm::vec2(st.x, st.y), dds, ddt);
+    const float hs = pg_shared::pgHeightLuminance(dds), ht = pg_shared::pgHeightLuminance(ddt);
+    // st = M (u, v, 1): d/du = d/ds M[0][0] + d/dt M[0][1], d/dv = d/ds M[1][0] + d/dt M[1][1].
+    const glm::mat3& m = texture.uvTransform;
+    return glm::vec2(hs * m[0][0] + ht * m[0][1], hs * m[1][0] + ht * m[1][1]);
 }
 
 void Camera::fieldOfView(int width, int height, float* fovX, float* fovY) const {

@@ -79,6 +79,10 @@ void validateMaterial(const Scene& scene, size_t index) {
     checkTextureId(scene, material.specularTransmittance, true, what + " specular transmittance",
                    material.source);
     checkTextureId(scene, material.normalMap, true, what + " normal map", material.source);
+    checkTextureId(scene, material.bumpMap, true, what + " bump map", material.source);
+    if (material.normalMap != kNone && material.bumpMap != kNone)
+        fail(what, material.source, "has both a normal map and a bump map");
+    if (!std::isfinite(material.bumpScale)) fail(what, material.source, "bump scale is not finite");
     if (!finite(material.eta) || !finite(material.k))
         fail(what, material.source, "conductor eta/k not finite");
     if (!(material.intIor > 0.0f) || !(material.extIor > 0.0f) || !std::isfinite(material.intIor) ||

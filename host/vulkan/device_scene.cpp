@@ -147,6 +147,8 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         flat.exponent = params.exponent;
         flat.variant = uint32_t(params.wardVariant);
         flat.normalMapTexture = slot(material.normalMap, PG_SCENE_NONE);
+        flat.bumpMapTexture = slot(material.bumpMap, PG_SCENE_NONE);
+        flat.bumpScale = material.bumpScale;
         data.materials.push_back(flat);
     }
     for (const Image& image : scene.images) {
@@ -261,6 +263,8 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
         useTexture(material.specularTransmittance);
         useTexture(material.normalMap);
         if (material.normalMap != kNone) features.flags |= PG_SCENE_FEATURE_NORMAL_MAPS;
+        useTexture(material.bumpMap);
+        if (material.bumpMap != kNone) features.flags |= PG_SCENE_FEATURE_BUMP_MAPS;
     }
     for (const pg_shared::SceneLight& light : data.lights) {
         features.lightTypes |= 1u << light.type;
@@ -377,6 +381,7 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
     if (features.flags & PG_SCENE_FEATURE_SHADING_NORMALS) attributes += "normals";
     if (features.flags & PG_SCENE_FEATURE_UVS) attributes += attributes.empty() ? "uvs" : ", uvs";
     if (features.flags & PG_SCENE_FEATURE_NORMAL_MAPS) textures += textures.empty() ? "normal maps" : ", normal maps";
+    if (features.flags & PG_SCENE_FEATURE_BUMP_MAPS) textures += textures.empty() ? "bump maps" : ", bump maps";
     const std::string sphereLights =
         (features.flags & PG_SCENE_FEATURE_SPHERE_LIGHTS) != 0u ? " (spheres by solid angle)" : "";
     std::string microfacets;

@@ -90,6 +90,7 @@ std::vector<SpecializationConstant> sceneSpecializationConstants(
         {PG_SCENE_FILTER_TYPE_ID, features.filterType},
         {PG_SCENE_HAS_SPHERE_LIGHTS_ID, flag(PG_SCENE_FEATURE_SPHERE_LIGHTS)},
         {PG_SCENE_HAS_NORMAL_MAPS_ID, flag(PG_SCENE_FEATURE_NORMAL_MAPS)},
+        {PG_SCENE_HAS_BUMP_MAPS_ID, flag(PG_SCENE_FEATURE_BUMP_MAPS)},
         {PG_SCENE_MICROFACET_DISTRIBUTIONS_ID,
          (flag(PG_SCENE_FEATURE_GGX) << PG_MICROFACET_GGX) |
              (flag(PG_SCENE_FEATURE_BECKMANN) << PG_MICROFACET_BECKMANN)},

@@ -162,15 +162,38 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
             plugin.fail(*map, "expected a <texture> (a bitmap of encoded normals)");
         const TextureId normals = buildTexture(context, *map->value);
         material = buildMaterialValue(context, inner);
-        if (material.normalMap != kNone)
-            plugin.fail("a normalmap inside another normalmap is not supported");
+        if (material.normalMap != kNone || material.bumpMap != kNone)
+            plugin.fail("a normalmap around another normalmap or bumpmap is not supported");
         material.normalMap = normals;
-    } else if (type == "mask" || type == "bumpmap") {
+    } else if (type == "bumpmap") {
+        // Mitsuba 0.6 and 3: a nested height texture (any or no name) and the nested bsdf it
+        // perturbs; 3's `scale` multiplies the gradient.
+        const XmlNode& inner = singleInnerBsdf(plugin);
+        std::vector<const XmlNode*> heights = plugin.takeNested("texture");
+        for (const char* name : {"texture", "bumpmap", "displacement"}) {
+            if (PluginParameter* named = plugin.find(name)) {
+                if (named->value->tag != "texture")
+                    plugin.fail(*named, "expected a <texture> (the height field)");
+                heights.push_back(named->value);
+            }
+        }
+        if (heights.size() != 1)
+            plugin.fail("expects exactly one nested <texture> (the height field), found " +
+                        std::to_string(heights.size()));
+        const float scale = plugin.getFloat("scale", 1.0f);
+        if (!std::isfinite(scale)) plugin.fail(*plugin.find("scale"), "must be finite");
+        const TextureId height = buildTexture(context, *heights[0]);
+        material = buildMaterialValue(context, inner);
+        if (material.normalMap != kNone || material.bumpMap != kNone)
+            plugin.fail("a bumpmap around another bumpmap or normalmap is not supported");
+        material.bumpMap = height;
+        material.bumpScale = scale;
+    } else if (type == "mask") {
         const XmlNode& inner = singleInnerBsdf(plugin);
         plugin.markAllUsed();
         context.warn(plugin.where() + ": '" + type + "' is not supported; rendered as its inner "
                      "bsdf (" + inner.location.str() + ")" +
-                     (type == "mask" ? ", fully opaque" : ", without the normal perturbation"));
+                     ", fully opaque");
         material = buildMaterialValue(context, inner);
     } else if (type == "diffuse") {
         material.type = MaterialType::Diffuse;

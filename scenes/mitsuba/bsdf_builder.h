@@ -1,7 +1,7 @@
 // <bsdf> elements -> Scene::materials: diffuse, difftrans, twosided, conductor, roughconductor,
 // dielectric, thindielectric, roughdielectric, plastic, roughplastic (Beckmann or GGX), normalmap
-// (Material::normalMap on its inner bsdf); mask and bumpmap warn once and fall back to their
-// inner bsdf. Unsupported types fail with file, line and type.
+// and bumpmap (Material::normalMap / bumpMap on their inner bsdf); mask warns once and falls back
+// to its inner bsdf. Unsupported types fail with file, line and type.
 #pragma once
 
 #include "scenes/mitsuba/build_context.h"

@@ -35,6 +35,7 @@ layout(constant_id = PG_SCENE_HAS_UVS_ID) const bool kSceneHasUvs = true;
 layout(constant_id = PG_SCENE_HAS_ENVMAP_ID) const bool kSceneHasEnvmap = true;
 layout(constant_id = PG_SCENE_HAS_SPHERE_LIGHTS_ID) const bool kSceneHasSphereLights = true;
 layout(constant_id = PG_SCENE_HAS_NORMAL_MAPS_ID) const bool kSceneHasNormalMaps = true;
+layout(constant_id = PG_SCENE_HAS_BUMP_MAPS_ID) const bool kSceneHasBumpMaps = true;
 // bit (1 << PG_MICROFACET_*) for each distribution a rough material uses.
 layout(constant_id = PG_SCENE_MICROFACET_DISTRIBUTIONS_ID) const uint kSceneMicrofacetDistributions = 0xFFFFFFFFu;
 // PG_FILTER_* of the film, or any other value: read the type from the header at run time.
@@ -185,6 +186,20 @@ vec3 pgSurfaceDpDu(SurfaceInteraction si) {
     return pgTriangleDpDu(p0, p1, p2, hasUvs, uv0, uv1, uv2);
 }
 
+// dp/dv of the triangle of `si`, as triangleDpDv.
+vec3 pgSurfaceDpDv(SurfaceInteraction si) {
+    const SceneMesh mesh = pgSceneMeshes[si.meshIndex];
+    const uvec4 triangle = pgSceneTriangles[mesh.firstTriangle + si.triangleIndex];
+    const vec3 p0 = pgScenePositions[mesh.firstVertex + triangle.x];
+    const vec3 p1 = pgScenePositions[mesh.firstVertex + triangle.y];
+    const vec3 p2 = pgScenePositions[mesh.firstVertex + triangle.z];
+    vec2 uv0, uv1, uv2;
+    const bool hasUvs = pgTriangleUvs(mesh, triangle, uv0, uv1, uv2);
+    return pgTriangleDpDv(p0, p1, p2, hasUvs, uv0, uv1, uv2);
+}
+
+vec2 pgEvalTextureLuminanceGradient(uint textureIndex, vec2 uv);
+
 vec3 pgEvalTexture(uint textureIndex, vec2 uv);
 
 // The shading frame the BSDF of material `materialIndex` sees at `si`, as materialShadingFrame:
@@ -197,10 +212,34 @@ ShadingFrame pgMaterialShadingFrame(uint materialIndex, SurfaceInteraction si) {
                                        pgEvalTexture(normalMap, si.uv));
         }
     }
+    if (kSceneHasBumpMaps) {
+        const SceneMaterial m = pgSceneMaterials[materialIndex];
+        if (m.bumpMapTexture != PG_SCENE_NONE) {
+            return pgBumpMappedFrame(si.shadingNormal, si.geometricNormal, pgSurfaceDpDu(si),
+                                     pgSurfaceDpDv(si),
+                                     m.bumpScale * pgEvalTextureLuminanceGradient(m.bumpMapTexture, si.uv));
+        }
+    }
     return pgShadingFrameFromNormal(si.shadingNormal);
 }
 
 // ---- Materials and textures ----------------------------------------------------------------
+
+// d/du and d/dv of the luminance of texture `textureIndex` at uv, as
+// evalTextureLuminanceGradient (bilinear bitmaps only; 0 otherwise).
+vec2 pgEvalTextureLuminanceGradient(uint textureIndex, vec2 uv) {
+    const SceneTexture t = pgSceneTextures[textureIndex];
+    if (!kSceneHasBitmapTextures || t.type != PG_TEXTURE_BITMAP) return vec2(0.0f);
+    precise vec2 st = t.uvColumn0 * uv.x + t.uvColumn1 * uv.y + t.uvColumn2;
+    const SceneImage image = pgSceneImages[t.image];
+    vec3 dds, ddt;
+    pgBitmapGradient(image.firstFloat, int(image.width), int(image.height), t.filterMode,
+                     t.wrapMode, st, dds, ddt);
+    const float hs = pgHeightLuminance(dds);
+    const float ht = pgHeightLuminance(ddt);
+    // st = uvColumn0 u + uvColumn1 v + uvColumn2.
+    return vec2(hs * t.uvColumn0.x + ht * t.uvColumn0.y, hs * t.uvColumn1.x + ht * t.uvColumn1.y);
+}
 
 // Texture `textureIndex` (into pgSceneTextures) at surface uv, as evalTexture.
 vec3 pgEvalTexture(uint textureIndex, vec2 uv) {

@@ -69,6 +69,7 @@
     18  // uint: bit (1 << PG_MICROFACET_*) of rough materials
 #define PG_SCENE_HAS_SPHERE_LIGHTS_ID 19    // bool: an area light is an analytic sphere
 #define PG_SCENE_HAS_NORMAL_MAPS_ID 20      // bool: a material has a normal map
+#define PG_SCENE_HAS_BUMP_MAPS_ID 21        // bool: a material has a bump map
 
 // CameraProjection (scenes/scene.h), same integers.
 #define PG_CAMERA_PERSPECTIVE 0u
@@ -85,6 +86,7 @@
 #define PG_SCENE_FEATURE_BECKMANN 128u    // a rough material with the Beckmann distribution
 #define PG_SCENE_FEATURE_SPHERE_LIGHTS 256u  // an area light sampled by solid angle (a sphere)
 #define PG_SCENE_FEATURE_NORMAL_MAPS 512u    // a material of a mesh has a normal map
+#define PG_SCENE_FEATURE_BUMP_MAPS 1024u     // a material of a mesh has a bump map
 
 // SceneMesh::flags, SceneMaterial::flags, SceneLight::flags
 #define PG_MESH_HAS_NORMALS 1u
@@ -222,6 +224,8 @@ struct SceneMaterial {
     float exponent;                     // Phong, as resolveBsdfParams makes it
     uint variant;                       // Ward: PG_WARD_*
     uint normalMapTexture;              // into TEXTURES, or PG_SCENE_NONE (Material::normalMap)
+    uint bumpMapTexture;                // into TEXTURES, or PG_SCENE_NONE (Material::bumpMap)
+    float bumpScale;                    // Material::bumpScale
 };
 
 struct SceneTexture {
@@ -295,7 +299,7 @@ static_assert(offsetof(SceneHeader, camera) == 64);
 static_assert(offsetof(SceneHeader, pixelFilter) == 144);
 static_assert(sizeof(SceneMesh) == 36);
 static_assert(offsetof(SceneMesh, flags) == 32);
-static_assert(sizeof(SceneMaterial) == 68);
+static_assert(sizeof(SceneMaterial) == 76);
 static_assert(offsetof(SceneMaterial, eta) == 20);
 static_assert(offsetof(SceneMaterial, k) == 32);
 static_assert(offsetof(SceneMaterial, eta1) == 44);

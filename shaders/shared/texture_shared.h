@@ -87,6 +87,39 @@ PG_FN vec3 pgBitmapLookup(PG_IMAGE_TABLE_PARAM uint firstFloat, int width, int h
     return (1.0f - ty) * top + ty * bottom;
 }
 
+// d/ds and d/dt (the columns) of pgBitmapLookup at transformed coordinates uv: the derivative
+// of the bilinear interpolation (per channel), zero for nearest filtering (piecewise constant),
+// an empty image or non-finite coordinates. For bump maps (shaders/shared/normal_map_shared.h).
+PG_FN void pgBitmapGradient(PG_IMAGE_TABLE_PARAM uint firstFloat, int width, int height,
+                            uint filterMode, uint wrapMode, vec2 uv, PG_OUT(vec3) dds,
+                            PG_OUT(vec3) ddt) {
+    dds = vec3(0.0f);
+    ddt = vec3(0.0f);
+    if (width <= 0 || height <= 0 || filterMode == PG_TEXTURE_FILTER_NEAREST) return;
+    PG_PRECISE float x = uv.x * float(width);
+    PG_PRECISE float y = (1.0f - uv.y) * float(height);
+    if (!pgIsFinite(x) || !pgIsFinite(y)) return;
+    x = pgFmod(x, float(width) * 2.0f);
+    y = pgFmod(y, float(height) * 2.0f);
+    PG_PRECISE float fx = x - 0.5f;
+    PG_PRECISE float fy = y - 0.5f;
+    const int x0 = int(floor(fx));
+    const int y0 = int(floor(fy));
+    PG_PRECISE float tx = fx - float(x0);
+    PG_PRECISE float ty = fy - float(y0);
+    const int xa = pgWrapTexelCoordinate(x0, width, wrapMode);
+    const int xb = pgWrapTexelCoordinate(x0 + 1, width, wrapMode);
+    const int ya = pgWrapTexelCoordinate(y0, height, wrapMode);
+    const int yb = pgWrapTexelCoordinate(y0 + 1, height, wrapMode);
+    const vec3 a = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xa, ya);
+    const vec3 b = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xb, ya);
+    const vec3 c = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xa, yb);
+    const vec3 d = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xb, yb);
+    // x = s width, y = (1 - t) height.
+    dds = ((1.0f - ty) * (b - a) + ty * (d - c)) * float(width);
+    ddt = ((1.0f - tx) * (c - a) + tx * (d - b)) * -float(height);
+}
+
 // A lat-long environment image at uv in [0, 1)^2: bilinear between pixel centres, u wrapping
 // around, v clamped at the poles (host/lights/environment_map.h), times `scale`.
 PG_FN vec3 pgEnvironmentImageLookup(PG_IMAGE_TABLE_PARAM uint firstFloat, int width, int height,

@@ -108,11 +108,11 @@ TEST(LegacyUpgrade, OldLookAtAttributesAndWhatCannotBeUpgraded) {
         {}, "0.2.0");
     EXPECT_THAT(amount, HasSubstr("test.xml:3"));
     EXPECT_THAT(amount, HasSubstr("diffuseAmount"));
-    // 0.4 -> 0.5: bump became bumpmap (rendered as its inner bsdf, with the usual warning).
+    // 0.4 -> 0.5: bump became bumpmap.
     const Scene bump = load(
         "<shape type=\"cube\"><bsdf type=\"bump\"><texture type=\"checkerboard\"/><bsdf type=\"diffuse\"/></bsdf></shape>",
         {}, "0.4.2");
-    EXPECT_EQ(countWarningsContaining(bump, "'bumpmap' is not supported"), 1) << allWarnings(bump);
+    EXPECT_NE(bump.materials[size_t(bump.meshes[0].material)].bumpMap, kNone);
     // 0.5 and later: untouched.
     EXPECT_EQ(countWarningsContaining(load("<shape type=\"cube\"/>", {}, "0.5.0"), "upgraded"), 0);
 }

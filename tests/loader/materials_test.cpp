@@ -246,16 +246,34 @@ TEST(Materials, PlasticAndRoughPlastic) {
     expectRgbNear(constantOf(scene, rough.reflectance), Rgb(0.5f));
 }
 
-TEST(Materials, MaskAndBumpmapWarnAndUseTheInnerBsdf) {  // (normalmap is read: see below)
+TEST(Materials, MaskWarnsAndUsesTheInnerBsdf) {
     Scene scene = load(
         "<shape type=\"cube\"><bsdf type=\"mask\"><float name=\"opacity\" value=\"0.5\"/>"
-        "<bsdf type=\"conductor\"/></bsdf></shape>\n"
-        "<shape type=\"cube\"><bsdf type=\"bumpmap\"><texture type=\"checkerboard\"/>"
-        "<bsdf type=\"plastic\"/></bsdf></shape>");
+        "<bsdf type=\"conductor\"/></bsdf></shape>");
     EXPECT_EQ(scene.materials[size_t(scene.meshes[0].material)].type, MaterialType::Conductor);
-    EXPECT_EQ(scene.materials[size_t(scene.meshes[1].material)].type, MaterialType::Plastic);
     EXPECT_EQ(countWarningsContaining(scene, "'mask' is not supported"), 1) << allWarnings(scene);
-    EXPECT_EQ(countWarningsContaining(scene, "'bumpmap' is not supported"), 1) << allWarnings(scene);
+}
+
+TEST(Materials, BumpmapDisplacesItsInnerBsdfByItsHeightTexture) {
+    Scene scene = load(
+        "<shape type=\"cube\"><bsdf type=\"bumpmap\"><texture type=\"checkerboard\"/>"
+        "<float name=\"scale\" value=\"0.25\"/><bsdf type=\"plastic\"/></bsdf></shape>\n"
+        "<shape type=\"cube\"><bsdf type=\"bumpmap\"><texture name=\"bumpmap\" type=\"checkerboard\"/>"
+        "<bsdf type=\"diffuse\"/></bsdf></shape>");
+    const Material& plastic = scene.materials[size_t(scene.meshes[0].material)];
+    EXPECT_EQ(plastic.type, MaterialType::Plastic);
+    ASSERT_NE(plastic.bumpMap, kNone);
+    EXPECT_FLOAT_EQ(plastic.bumpScale, 0.25f);
+    const Material& diffuse = scene.materials[size_t(scene.meshes[1].material)];
+    ASSERT_NE(diffuse.bumpMap, kNone);
+    EXPECT_FLOAT_EQ(diffuse.bumpScale, 1.0f);
+    EXPECT_EQ(countWarningsContaining(scene, "bumpmap"), 0) << allWarnings(scene);
+    EXPECT_THAT(bsdfError("<bsdf type=\"bumpmap\">\n<bsdf type=\"diffuse\"/>\n</bsdf>"),
+                HasSubstr("exactly one nested <texture>"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"bumpmap\"><texture type=\"checkerboard\"/>\n"
+                          "<bsdf type=\"normalmap\"><texture name=\"normalmap\" type=\"checkerboard\"/>"
+                          "<bsdf type=\"diffuse\"/></bsdf></bsdf>"),
+                HasSubstr("around another"));
 }
 
 TEST(Materials, NormalmapPerturbsItsInnerBsdfWithItsTexture) {
@@ -274,7 +292,7 @@ TEST(Materials, NormalmapPerturbsItsInnerBsdfWithItsTexture) {
     EXPECT_THAT(bsdfError("<bsdf type=\"normalmap\"><texture name=\"normalmap\" type=\"checkerboard\"/>\n"
                           "<bsdf type=\"normalmap\"><texture name=\"normalmap\" type=\"checkerboard\"/>"
                           "<bsdf type=\"diffuse\"/></bsdf></bsdf>"),
-                HasSubstr("inside another normalmap"));
+                HasSubstr("around another normalmap"));
 }
 
 TEST(Materials, UnknownTypeAndUnusedParameters) {

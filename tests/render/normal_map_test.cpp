@@ -1,5 +1,6 @@
-// Normal mapping (Mitsuba's `normalmap`): the tangent frame from dp/du, the frame a texture's
-// encoded normal gives, and what a tilted normal does to a lit diffuse plane.
+// Normal and bump mapping (Mitsuba's `normalmap`, `bumpmap`): the tangent frame from dp/du, the
+// frame a texture's encoded normal gives, the bitmap height gradient, the bumped frame, and what
+// a tilted normal does to a lit diffuse plane.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 namespace pg::test {
 namespace {
 
+using pg_shared::pgBumpMappedFrame;
 using pg_shared::pgNormalMappedFrame;
 using pg_shared::pgTangentFrame;
 using pg_shared::pgTriangleDpDu;
@@ -67,7 +69,8 @@ TEST(NormalMap, FramesAreOrthonormalAndFollowTheEncodedNormal) {
 // A unit-albedo diffuse floor under a directional light from straight above, seen from above:
 // its radiance is E cos(theta) / pi with theta the angle between the (mapped) normal and the
 // light, so a map tilting the normal by 60 degrees halves it.
-Scene makeLitFloor(bool mapped) {
+Scene makeLitFloor(bool mapped, TextureId bump = kNone, float bumpScale = 1.0f,
+                   Image* bumpImage = nullptr) {
     Scene scene;
     Material floor;
     floor.type = MaterialType::Diffuse;
@@ -77,6 +80,16 @@ Scene makeLitFloor(bool mapped) {
         const glm::vec3 local(std::sin(1.0471976f), 0.0f, std::cos(1.0471976f));
         floor.normalMap = scene.addConstantTexture(0.5f * (local + 1.0f));
     }
+    if (bumpImage != nullptr) {
+        scene.images.push_back(*bumpImage);
+        Texture height;
+        height.type = TextureType::Bitmap;
+        height.image = int32_t(scene.images.size() - 1);
+        height.wrap = TextureWrap::Clamp;
+        bump = scene.addTexture(height);
+    }
+    floor.bumpMap = bump;
+    floor.bumpScale = bumpScale;
     const int32_t material = scene.addMaterial(floor);
     Mesh quad;
     quad.name = "floor";
@@ -104,6 +117,81 @@ TEST(NormalMap, ATiltedNormalChangesTheCosineOfDirectLight) {
     const double plainMean = imageMean(plain.color.rgb), mappedMean = imageMean(mapped.color.rgb);
     EXPECT_NEAR(plainMean, 3.0 / M_PI, 1e-4);
     EXPECT_NEAR(mappedMean, 0.5 * 3.0 / M_PI, 1e-4);
+}
+
+// A grey ramp image: texel i of `width` holds i / width in all channels, so its bilinear
+// interpolation is h(u) = u - 1 / (2 width) between the first and last texel centres.
+Image makeRamp(int width) {
+    Image image;
+    image.width = width;
+    image.height = 2;
+    image.rgb.resize(size_t(3 * width * 2));
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < width; ++x)
+            for (int c = 0; c < 3; ++c) image.rgb[size_t(3 * (y * width + x) + c)] = float(x) / float(width);
+    return image;
+}
+
+TEST(BumpMap, BitmapGradientIsTheDerivativeOfTheBilinearLookup) {
+    Scene scene;
+    Image image;
+    image.width = 5;
+    image.height = 3;
+    for (int i = 0; i < 5 * 3 * 3; ++i) image.rgb.push_back(float((i * 37) % 11) / 11.0f);
+    scene.images.push_back(image);
+    for (TextureWrap wrap : {TextureWrap::Repeat, TextureWrap::Mirror, TextureWrap::Clamp}) {
+        Texture texture;
+        texture.type = TextureType::Bitmap;
+        texture.image = 0;
+        texture.wrap = wrap;
+        texture.uvTransform = glm::mat3(1.7f, 0.4f, 0.0f, -0.3f, 1.2f, 0.0f, 0.1f, 0.2f, 1.0f);
+        const TextureId id = scene.addTexture(texture);
+        for (glm::vec2 uv : {glm::vec2(0.31f, 0.47f), glm::vec2(0.83f, 0.12f), glm::vec2(1.37f, -0.61f)}) {
+            const glm::vec2 gradient = evalTextureLuminanceGradient(scene, id, uv);
+            const float h = 1e-3f;
+            auto height = [&](glm::vec2 at) {
+                return double(pg_shared::pgHeightLuminance(evalTexture(scene, id, at)));
+            };
+            const double du = (height(uv + glm::vec2(h, 0)) - height(uv - glm::vec2(h, 0))) / (2 * h);
+            const double dv = (height(uv + glm::vec2(0, h)) - height(uv - glm::vec2(0, h))) / (2 * h);
+            EXPECT_NEAR(gradient.x, du, 2e-3 * (1.0 + std::abs(du))) << int(wrap) << " " << uv.x;
+            EXPECT_NEAR(gradient.y, dv, 2e-3 * (1.0 + std::abs(dv))) << int(wrap) << " " << uv.x;
+        }
+    }
+    // Constants, checkerboards and nearest filtering are piecewise constant: no gradient.
+    EXPECT_EQ(evalTextureLuminanceGradient(scene, scene.addConstantTexture(Rgb(0.3f)), {0.5f, 0.5f}),
+              glm::vec2(0.0f));
+    Texture nearest;
+    nearest.type = TextureType::Bitmap;
+    nearest.image = 0;
+    nearest.filter = TextureFilter::Nearest;
+    EXPECT_EQ(evalTextureLuminanceGradient(scene, scene.addTexture(nearest), {0.5f, 0.5f}), glm::vec2(0.0f));
+}
+
+TEST(BumpMap, FramesTiltWithTheHeightGradient) {
+    const glm::vec3 n(0, 1, 0), dpdu(8, 0, 0), dpdv(0, 0, 8);
+    const pg_shared::ShadingFrame flat = pgBumpMappedFrame(n, n, dpdu, dpdv, glm::vec2(0.0f));
+    expectOrthonormal(flat);
+    EXPECT_NEAR(glm::length(flat.n - n), 0.0f, 1e-6f);
+    // h = 8 u: the surface rises by 8 per 8 units along x, 45 degrees, the normal leans to -x.
+    const pg_shared::ShadingFrame tilted = pgBumpMappedFrame(n, n, dpdu, dpdv, glm::vec2(8.0f, 0.0f));
+    expectOrthonormal(tilted);
+    EXPECT_NEAR(tilted.n.x, -std::sqrt(0.5f), 1e-6f);
+    EXPECT_NEAR(tilted.n.y, std::sqrt(0.5f), 1e-6f);
+    // Kept on the geometric normal's side whatever the uv orientation.
+    EXPECT_GT(pgBumpMappedFrame(n, n, dpdv, dpdu, glm::vec2(3.0f, -2.0f)).n.y, 0.0f);
+    expectOrthonormal(pgBumpMappedFrame(n, n, dpdu, dpdu, glm::vec2(1.0f)));  // degenerate dp/dv
+    expectOrthonormal(pgBumpMappedFrame(n, n, dpdu, dpdv, glm::vec2(std::nanf(""))));
+}
+
+TEST(BumpMap, ARampTiltsTheLitFloorByItsSlope) {
+    // The ramp's h(u) = u (slope 1 per unit u) times scale 8 on a floor of 8 units per u: a
+    // 45-degree tilt, cos = 1 / sqrt(2) of the flat floor's E / pi.
+    Image ramp = makeRamp(16);
+    const RenderResult bumped = renderWith(makeLitFloor(false, kNone, 8.0f, &ramp), 4, 2, 1);
+    EXPECT_NEAR(imageMean(bumped.color.rgb), 3.0 / M_PI * std::sqrt(0.5), 2e-4);
+    const RenderResult flat = renderWith(makeLitFloor(false, kNone, 0.0f, &ramp), 4, 2, 1);
+    EXPECT_NEAR(imageMean(flat.color.rgb), 3.0 / M_PI, 1e-4);
 }
 
 }  // namespace

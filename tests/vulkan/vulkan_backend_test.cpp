@@ -151,7 +151,8 @@ TEST_F(VulkanBackendTest, FarClipPlaneIsTheCpuPaths) {
     EXPECT_GT(black, cpu.color.rgb.size() / 3 / 10) << "the plane should hide the back wall";
 }
 
-// Normal-mapped walls (a checkerboard of two tilted normals on every material), an orthographic
+// Normal- and bump-mapped walls (a checkerboard of two tilted normals, a bilinear height
+// bitmap), an orthographic
 // camera, and a Ward / Phong / difftrans / Beckmann set of materials: the same samples on both
 // paths.
 TEST_F(VulkanBackendTest, NormalMapsNewMaterialsAndTheOrthographicCameraAreTheCpuPaths) {
@@ -162,12 +163,29 @@ TEST_F(VulkanBackendTest, NormalMapsNewMaterialsAndTheOrthographicCameraAreTheCp
     checker.color1 = Rgb(0.5f, 0.2f, 0.9f);    // tilted towards -t
     checker.uvTransform = glm::mat3(4.0f, 0.0f, 0.0f, 0.0f, 4.0f, 0.0f, 0.0f, 0.0f, 1.0f);
     const TextureId normals = scene.addTexture(checker);
+    // A bilinear height bitmap for the bump-mapped materials.
+    Image heights;
+    heights.width = 7;
+    heights.height = 5;
+    for (int i = 0; i < 7 * 5 * 3; ++i) heights.rgb.push_back(float((i * 29) % 13) / 13.0f);
+    scene.images.push_back(heights);
+    Texture height;
+    height.type = TextureType::Bitmap;
+    height.image = int32_t(scene.images.size() - 1);
+    height.wrap = TextureWrap::Mirror;
+    height.uvTransform = glm::mat3(3.0f, 0.0f, 0.0f, 0.0f, 2.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    const TextureId bumps = scene.addTexture(height);
     const MaterialType types[] = {MaterialType::Ward, MaterialType::Phong,
                                   MaterialType::DiffuseTransmitter, MaterialType::RoughConductor};
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         Material& material = scene.materials[i];
         if (material.type != MaterialType::Diffuse) continue;
-        material.normalMap = normals;
+        if (i % 3 == 0) {
+            material.bumpMap = bumps;
+            material.bumpScale = 40.0f;
+        } else {
+            material.normalMap = normals;
+        }
         if (i % 2 == 1) {
             material.type = types[(i / 2) % 4];
             material.alphaU = 0.1f;
