@@ -39,6 +39,9 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
         else if (node.tag == "emitter") emitters.push_back(&node);
         else if (node.tag == "bsdf" || node.tag == "texture") declarations.push_back(&node);
         else if (node.tag == "alias") continue;  // resolved with the ids (BuildContext)
+        else if (node.tag == "medium" || node.tag == "phase" || node.tag == "subsurface")
+            throw SceneError(node.describe() + ": participating media and subsurface scattering "
+                             "are not supported (<" + node.tag + ">)");
         else if (node.tag == "null") {
             // Mitsuba 0.x's <null id="..."/>: an id bound to no object; a <ref> to it adds
             // nothing (PluginProperties skips it).

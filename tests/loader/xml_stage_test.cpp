@@ -190,6 +190,16 @@ TEST(XmlStage, NullObjectsAreIdsThatReferToNothing) {
                 HasSubstr("already used"));
 }
 
+// Media elements at scene level: refused as what they are, naming the line.
+TEST(XmlStage, MediaElementsAreRefusedAsMedia) {
+    for (const char* element : {"<medium type=\"homogeneous\" id=\"fog\"/>", "<phase type=\"hg\" id=\"p\"/>",
+                                "<subsurface type=\"dipole\" id=\"s\"/>"}) {
+        const std::string message = loadError(element);
+        EXPECT_THAT(message, HasSubstr("test.xml:2"));
+        EXPECT_THAT(message, HasSubstr("participating media and subsurface scattering are not supported"));
+    }
+}
+
 TEST(XmlStage, IncludeCycleIsDetected) {
     TemporaryFolder folder;
     folder.write("a.xml", "<scene version=\"3.0.0\">\n<include filename=\"b.xml\"/>\n</scene>");
