@@ -32,48 +32,32 @@ SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
     return si;
 }
 
-glm::vec3 triangleDpDu(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex) {
+void triangleUvDerivatives(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex,
+                           glm::vec3* dpdu, glm::vec3* dpdv) {
     const Mesh& mesh = scene.meshes[meshIndex];
     const glm::uvec3 triangle = mesh.triangles[triangleIndex];
     const bool hasUvs = !mesh.uvs.empty();
     const glm::vec2 noUv(0.0f);
-    return pg_shared::pgTriangleDpDu(mesh.positions[triangle.x], mesh.positions[triangle.y],
-                                     mesh.positions[triangle.z], hasUvs,
-                                     hasUvs ? mesh.uvs[triangle.x] : noUv,
-                                     hasUvs ? mesh.uvs[triangle.y] : noUv,
-                                     hasUvs ? mesh.uvs[triangle.z] : noUv);
-}
-
-glm::vec3 triangleDpDv(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex) {
-    const Mesh& mesh = scene.meshes[meshIndex];
-    const glm::uvec3 triangle = mesh.triangles[triangleIndex];
-    const bool hasUvs = !mesh.uvs.empty();
-    const glm::vec2 noUv(0.0f);
-    return pg_shared::pgTriangleDpDv(mesh.positions[triangle.x], mesh.positions[triangle.y],
-                                     mesh.positions[triangle.z], hasUvs,
-                                     hasUvs ? mesh.uvs[triangle.x] : noUv,
-                                     hasUvs ? mesh.uvs[triangle.y] : noUv,
-                                     hasUvs ? mesh.uvs[triangle.z] : noUv);
+    pg_shared::pgTriangleUvDerivatives(mesh.positions[triangle.x], mesh.positions[triangle.y],
+                                       mesh.positions[triangle.z], hasUvs,
+                                       hasUvs ? mesh.uvs[triangle.x] : noUv,
+                                       hasUvs ? mesh.uvs[triangle.y] : noUv,
+                                       hasUvs ? mesh.uvs[triangle.z] : noUv, *dpdu, *dpdv);
 }
 
 ShadingFrame materialShadingFrame(const Scene& scene, const Material& material,
                                   const SurfaceInteraction& si) {
     if (material.normalMap == kNone && material.bumpMap == kNone)
         return ShadingFrame::fromNormal(si.shadingNormal);
-    const glm::vec3 dpdu = triangleDpDu(scene, si.meshIndex, si.triangleIndex);
-    const pg_shared::ShadingFrame shared =
-        material.normalMap != kNone
-            ? pg_shared::pgNormalMappedFrame(si.shadingNormal, dpdu,
-                                             evalTexture(scene, material.normalMap, si.uv))
-            : pg_shared::pgBumpMappedFrame(
-                  si.shadingNormal, si.geometricNormal, dpdu,
-                  triangleDpDv(scene, si.meshIndex, si.triangleIndex),
-                  material.bumpScale * evalTextureLuminanceGradient(scene, material.bumpMap, si.uv));
-    ShadingFrame frame;
-    frame.s = shared.s;
-    frame.t = shared.t;
-    frame.n = shared.n;
-    return frame;
+    glm::vec3 dpdu, dpdv;
+    triangleUvDerivatives(scene, si.meshIndex, si.triangleIndex, &dpdu, &dpdv);
+    if (material.normalMap != kNone) {
+        return ShadingFrame::fromShared(pg_shared::pgNormalMappedFrame(
+            si.shadingNormal, dpdu, evalTexture(scene, material.normalMap, si.uv)));
+    }
+    return ShadingFrame::fromShared(pg_shared::pgBumpMappedFrame(
+        si.shadingNormal, si.geometricNormal, dpdu, dpdv,
+        material.bumpScale * evalTextureLuminanceGradient(scene, material.bumpMap, si.uv)));
 }
 
 }  // namespace pg

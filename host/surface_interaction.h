@@ -20,7 +20,9 @@ struct ShadingFrame {
     glm::vec3 s{1, 0, 0}, t{0, 1, 0}, n{0, 0, 1};
 
     static ShadingFrame fromNormal(const glm::vec3& n) {
-        const pg_shared::ShadingFrame shared = pg_shared::pgShadingFrameFromNormal(n);
+        return fromShared(pg_shared::pgShadingFrameFromNormal(n));
+    }
+    static ShadingFrame fromShared(const pg_shared::ShadingFrame& shared) {
         ShadingFrame frame;
         frame.s = shared.s;
         frame.t = shared.t;
@@ -49,11 +51,10 @@ struct SurfaceInteraction {
 SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
                                          uint32_t triangleIndex, float b1, float b2);
 
-// dp/du of triangle `triangleIndex` of `scene.meshes[meshIndex]` (shaders/shared/
-// normal_map_shared.h pgTriangleDpDu: from its vertex uvs, else p1 - p0).
-glm::vec3 triangleDpDu(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex);
-// dp/dv likewise (pgTriangleDpDv: from the vertex uvs, else p2 - p0).
-glm::vec3 triangleDpDv(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex);
+// dp/du and dp/dv of triangle `triangleIndex` of `scene.meshes[meshIndex]` (shaders/shared/
+// normal_map_shared.h pgTriangleUvDerivatives: from its vertex uvs, else p1 - p0 and p2 - p0).
+void triangleUvDerivatives(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex,
+                           glm::vec3* dpdu, glm::vec3* dpdv);
 
 // The shading frame the BSDF of `material` sees at `si`: around the shading normal, the normal
 // its normal map encodes (Material::normalMap, Mitsuba's `normalmap`) or its bump map's

@@ -123,27 +123,23 @@ int compareByRegion(const std::string& grid, const char* testPath, const char* r
     const pg::Image reference = pg::readImage(referencePath);
     const std::vector<pg::RegionComparison> regions =
         pg::compareRegions(test, reference, columns, rows);
-    std::printf("%-9s %-9s %-11s %9s %9s %9s %9s %11s\n", "region", "pixels", "at", "ratio", "R",
-                "G", "B", "relMSE");
-    for (size_t i = 0; i < regions.size(); ++i) {
-        const pg::RegionComparison& r = regions[i];
-        const pg::ImageComparison& c = r.comparison;
-        const std::string cell =
-            std::to_string(i % size_t(columns)) + "," + std::to_string(i / size_t(columns));
-        const std::string size = std::to_string(r.width) + "x" + std::to_string(r.height);
-        const std::string at = "(" + std::to_string(r.x0) + "," + std::to_string(r.y0) + ")";
+    auto printRow = [](const std::string& cell, const std::string& size, const std::string& at,
+                       const pg::ImageComparison& c) {
         std::printf("%-9s %-9s %-11s %9.5f %9.5f %9.5f %9.5f %11.5g\n", cell.c_str(), size.c_str(),
                     at.c_str(), ratio(c.testMeanAll, c.referenceMeanAll),
                     ratio(c.testMean.r, c.referenceMean.r), ratio(c.testMean.g, c.referenceMean.g),
                     ratio(c.testMean.b, c.referenceMean.b), c.relMse);
+    };
+    std::printf("%-9s %-9s %-11s %9s %9s %9s %9s %11s\n", "region", "pixels", "at", "ratio", "R",
+                "G", "B", "relMSE");
+    for (size_t i = 0; i < regions.size(); ++i) {
+        const pg::RegionComparison& r = regions[i];
+        printRow(std::to_string(i % size_t(columns)) + "," + std::to_string(i / size_t(columns)),
+                 std::to_string(r.width) + "x" + std::to_string(r.height),
+                 "(" + std::to_string(r.x0) + "," + std::to_string(r.y0) + ")", r.comparison);
     }
-    const pg::ImageComparison whole = pg::compareImages(test, reference);
-    std::printf("%-9s %-9s %-11s %9.5f %9.5f %9.5f %9.5f %11.5g\n", "all",
-                (std::to_string(test.width) + "x" + std::to_string(test.height)).c_str(), "",
-                ratio(whole.testMeanAll, whole.referenceMeanAll),
-                ratio(whole.testMean.r, whole.referenceMean.r),
-                ratio(whole.testMean.g, whole.referenceMean.g),
-                ratio(whole.testMean.b, whole.referenceMean.b), whole.relMse);
+    printRow("all", std::to_string(test.width) + "x" + std::to_string(test.height), "",
+             pg::compareImages(test, reference));
     return 0;
 }
 

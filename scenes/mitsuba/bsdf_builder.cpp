@@ -108,17 +108,17 @@ void readDielectric(BuildContext& context, PluginProperties& plugin, Material& m
         buildColorParameter(context, plugin, "specular_transmittance", Rgb(1.0f));
 }
 
-// Mitsuba 0.6's phong and ward: diffuse_reflectance (0.5) and specular_reflectance (0.2).
-void readGlossyReflectances(BuildContext& context, PluginProperties& plugin, Material& material) {
+// diffuse_reflectance (default 0.5) and specular_reflectance: plastics' default 1, Mitsuba 0.6's
+// phong and ward 0.2.
+void readDiffuseAndSpecular(BuildContext& context, PluginProperties& plugin, Material& material,
+                            float specularDefault) {
     material.reflectance = buildColorParameter(context, plugin, "diffuse_reflectance", Rgb(0.5f));
     material.specularReflectance =
-        buildColorParameter(context, plugin, "specular_reflectance", Rgb(0.2f));
+        buildColorParameter(context, plugin, "specular_reflectance", Rgb(specularDefault));
 }
 
 void readPlastic(BuildContext& context, PluginProperties& plugin, Material& material) {
-    material.reflectance = buildColorParameter(context, plugin, "diffuse_reflectance", Rgb(0.5f));
-    material.specularReflectance =
-        buildColorParameter(context, plugin, "specular_reflectance", Rgb(1.0f));
+    readDiffuseAndSpecular(context, plugin, material, 1.0f);
     material.intIor = readIor(plugin, "int_ior", 1.49f);  // polypropylene
     material.extIor = readIor(plugin, "ext_ior", 1.000277f);
     material.nonlinear = plugin.getBoolean("nonlinear", false);
@@ -203,7 +203,7 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
         material.exponent = plugin.getFloat("exponent", 30.0f);
         if (!(material.exponent >= 0.0f) || !std::isfinite(material.exponent))
             plugin.fail(*plugin.find("exponent"), "exponent must be a finite value >= 0");
-        readGlossyReflectances(context, plugin, material);
+        readDiffuseAndSpecular(context, plugin, material, 0.2f);
     } else if (type == "ward") {
         material.type = MaterialType::Ward;
         const std::string variant = plugin.getString("variant", "balanced");
@@ -212,7 +212,7 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
         else if (variant == "balanced") material.wardVariant = WardVariant::Balanced;
         else plugin.fail(*plugin.find("variant"), "unknown variant '" + variant +
                                                       "' (expected ward, ward-duer or balanced)");
-        readGlossyReflectances(context, plugin, material);
+        readDiffuseAndSpecular(context, plugin, material, 0.2f);
         readAlphas(plugin, material, true);
     } else if (type == "difftrans") {
         material.type = MaterialType::DiffuseTransmitter;

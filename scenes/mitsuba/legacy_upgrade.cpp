@@ -170,16 +170,8 @@ void upgradeTo040(XmlNode& node) {
         }
     }
     if (node.tag == "blackbody") {
-        if (std::string* multiplier = attributeOf(node, "multiplier")) {
-            const std::string value = *multiplier;
-            for (auto it = node.attributes.begin(); it != node.attributes.end(); ++it) {
-                if (it->first == "multiplier") {
-                    node.attributes.erase(it);
-                    break;
-                }
-            }
-            setAttribute(node, "scale", value);
-        }
+        for (auto& [name, value] : node.attributes)
+            if (name == "multiplier") name = "scale";
     }
     for (XmlNode& child : node.children) {
         if (child.tag != "float") continue;

@@ -8,6 +8,7 @@
 #include "scenes/mitsuba/emitter_builder.h"
 #include "scenes/mitsuba/plugin_properties.h"
 #include "scenes/scene_error.h"
+#include "shaders/shared/shading_frame.h"
 
 namespace pg::mitsuba {
 namespace {
@@ -59,15 +60,11 @@ Mesh makeBuiltinMesh(PluginProperties& plugin, glm::mat4* objectToWorld) {
         const float length = glm::length(axis);
         if (!(length > 0.0f) || !std::isfinite(length))
             plugin.fail("p0 and p1 must be distinct finite points (the cylinder's axis)");
-        const glm::vec3 n = axis / length;
-        // Duff et al.'s basis (tangent x bitangent = n keeps the normals outward).
-        const float sign = std::copysign(1.0f, n.z);
-        const float a = -1.0f / (sign + n.z), b = n.x * n.y * a;
-        const glm::vec3 tangent(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x);
-        const glm::vec3 bitangent(b, sign + n.y * n.y * a, -n.y);
+        // A right-handed basis around the axis (s x t = n keeps the normals outward).
+        const pg_shared::ShadingFrame basis = pg_shared::pgShadingFrameFromNormal(axis / length);
         glm::mat4 local(1.0f);
-        local[0] = glm::vec4(radius * tangent, 0.0f);
-        local[1] = glm::vec4(radius * bitangent, 0.0f);
+        local[0] = glm::vec4(radius * basis.s, 0.0f);
+        local[1] = glm::vec4(radius * basis.t, 0.0f);
         local[2] = glm::vec4(axis, 0.0f);
         local[3] = glm::vec4(p0, 1.0f);
         *objectToWorld = *objectToWorld * local;

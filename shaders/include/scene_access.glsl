@@ -174,8 +174,8 @@ SurfaceInteraction pgSurfaceAtBarycentrics(uint globalTriangle, float b1, float 
     return si;
 }
 
-// dp/du of the triangle of `si`, as triangleDpDu (surface_interaction.h).
-vec3 pgSurfaceDpDu(SurfaceInteraction si) {
+// dp/du and dp/dv of the triangle of `si`, as triangleUvDerivatives (surface_interaction.h).
+void pgSurfaceUvDerivatives(SurfaceInteraction si, out vec3 dpdu, out vec3 dpdv) {
     const SceneMesh mesh = pgSceneMeshes[si.meshIndex];
     const uvec4 triangle = pgSceneTriangles[mesh.firstTriangle + si.triangleIndex];
     const vec3 p0 = pgScenePositions[mesh.firstVertex + triangle.x];
@@ -183,19 +183,7 @@ vec3 pgSurfaceDpDu(SurfaceInteraction si) {
     const vec3 p2 = pgScenePositions[mesh.firstVertex + triangle.z];
     vec2 uv0, uv1, uv2;
     const bool hasUvs = pgTriangleUvs(mesh, triangle, uv0, uv1, uv2);
-    return pgTriangleDpDu(p0, p1, p2, hasUvs, uv0, uv1, uv2);
-}
-
-// dp/dv of the triangle of `si`, as triangleDpDv.
-vec3 pgSurfaceDpDv(SurfaceInteraction si) {
-    const SceneMesh mesh = pgSceneMeshes[si.meshIndex];
-    const uvec4 triangle = pgSceneTriangles[mesh.firstTriangle + si.triangleIndex];
-    const vec3 p0 = pgScenePositions[mesh.firstVertex + triangle.x];
-    const vec3 p1 = pgScenePositions[mesh.firstVertex + triangle.y];
-    const vec3 p2 = pgScenePositions[mesh.firstVertex + triangle.z];
-    vec2 uv0, uv1, uv2;
-    const bool hasUvs = pgTriangleUvs(mesh, triangle, uv0, uv1, uv2);
-    return pgTriangleDpDv(p0, p1, p2, hasUvs, uv0, uv1, uv2);
+    pgTriangleUvDerivatives(p0, p1, p2, hasUvs, uv0, uv1, uv2, dpdu, dpdv);
 }
 
 vec2 pgEvalTextureLuminanceGradient(uint textureIndex, vec2 uv);
@@ -203,20 +191,20 @@ vec2 pgEvalTextureLuminanceGradient(uint textureIndex, vec2 uv);
 vec3 pgEvalTexture(uint textureIndex, vec2 uv);
 
 // The shading frame the BSDF of material `materialIndex` sees at `si`, as materialShadingFrame:
-// around the shading normal, or around the normal its normal map encodes.
+// around the shading normal, its normal map's normal or its bump map's.
 ShadingFrame pgMaterialShadingFrame(uint materialIndex, SurfaceInteraction si) {
-    if (kSceneHasNormalMaps) {
-        const uint normalMap = pgSceneMaterials[materialIndex].normalMapTexture;
-        if (normalMap != PG_SCENE_NONE) {
-            return pgNormalMappedFrame(si.shadingNormal, pgSurfaceDpDu(si),
-                                       pgEvalTexture(normalMap, si.uv));
-        }
-    }
-    if (kSceneHasBumpMaps) {
+    if (kSceneHasNormalMaps || kSceneHasBumpMaps) {
         const SceneMaterial m = pgSceneMaterials[materialIndex];
-        if (m.bumpMapTexture != PG_SCENE_NONE) {
-            return pgBumpMappedFrame(si.shadingNormal, si.geometricNormal, pgSurfaceDpDu(si),
-                                     pgSurfaceDpDv(si),
+        const bool normalMapped = kSceneHasNormalMaps && m.normalMapTexture != PG_SCENE_NONE;
+        const bool bumpMapped = kSceneHasBumpMaps && m.bumpMapTexture != PG_SCENE_NONE;
+        if (normalMapped || bumpMapped) {
+            vec3 dpdu, dpdv;
+            pgSurfaceUvDerivatives(si, dpdu, dpdv);
+            if (normalMapped) {
+                return pgNormalMappedFrame(si.shadingNormal, dpdu,
+                                           pgEvalTexture(m.normalMapTexture, si.uv));
+            }
+            return pgBumpMappedFrame(si.shadingNormal, si.geometricNormal, dpdu, dpdv,
                                      m.bumpScale * pgEvalTextureLuminanceGradient(m.bumpMapTexture, si.uv));
         }
     }

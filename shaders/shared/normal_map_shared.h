@@ -13,25 +13,22 @@
 
 PG_SHARED_BEGIN
 
-// dp/dv of the triangle p0 p1 p2 with vertex uvs (p2 - p0 without uvs or for degenerate uvs).
-PG_FN vec3 pgTriangleDpDv(vec3 p0, vec3 p1, vec3 p2, bool hasUvs, vec2 uv0, vec2 uv1, vec2 uv2) {
-    if (!hasUvs) return p2 - p0;
+// dp/du and dp/dv of the triangle p0 p1 p2 with vertex uvs. Without uvs, Mitsuba's
+// parameterisation uv = (b1, b2) gives p1 - p0 and p2 - p0; so does a triangle whose uvs are
+// degenerate.
+PG_FN void pgTriangleUvDerivatives(vec3 p0, vec3 p1, vec3 p2, bool hasUvs, vec2 uv0, vec2 uv1,
+                                   vec2 uv2, PG_OUT(vec3) dpdu, PG_OUT(vec3) dpdv) {
+    const vec3 e1 = p1 - p0;
+    const vec3 e2 = p2 - p0;
+    dpdu = e1;
+    dpdv = e2;
+    if (!hasUvs) return;
     const vec2 duv1 = uv1 - uv0;
     const vec2 duv2 = uv2 - uv0;
     const float determinant = duv1.x * duv2.y - duv1.y * duv2.x;
-    if (!(abs(determinant) > 1e-20f)) return p2 - p0;
-    return ((p2 - p0) * duv1.x - (p1 - p0) * duv2.x) / determinant;
-}
-
-// dp/du of the triangle p0 p1 p2 with vertex uvs (without uvs, Mitsuba's parameterisation
-// uv = (b1, b2) gives p1 - p0; so does a triangle whose uvs are degenerate).
-PG_FN vec3 pgTriangleDpDu(vec3 p0, vec3 p1, vec3 p2, bool hasUvs, vec2 uv0, vec2 uv1, vec2 uv2) {
-    if (!hasUvs) return p1 - p0;
-    const vec2 duv1 = uv1 - uv0;
-    const vec2 duv2 = uv2 - uv0;
-    const float determinant = duv1.x * duv2.y - duv1.y * duv2.x;
-    if (!(abs(determinant) > 1e-20f)) return p1 - p0;
-    return ((p1 - p0) * duv2.y - (p2 - p0) * duv1.y) / determinant;
+    if (!(abs(determinant) > 1e-20f)) return;
+    dpdu = (e1 * duv2.y - e2 * duv1.y) / determinant;
+    dpdv = (e2 * duv1.x - e1 * duv2.x) / determinant;
 }
 
 // The frame around unit n whose s axis is dp/du made orthogonal to n (Mitsuba's tangent frame);

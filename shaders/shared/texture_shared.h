@@ -52,39 +52,66 @@ PG_FN bool pgCheckerboardIsColor0(vec2 st) {
     return (fu > 0.5f) == (fv > 0.5f);
 }
 
+// Position in texels of transformed coordinates uv on a width x height bitmap (Mitsuba: v = 0 is
+// the bottom row), its integer part kept in range (uv far outside [0, 1] with Repeat). False for
+// an empty image or non-finite coordinates.
+PG_FN bool pgBitmapTexelPosition(int width, int height, vec2 uv, PG_OUT(vec2) texel) {
+    texel = vec2(0.0f);
+    if (width <= 0 || height <= 0) return false;
+    PG_PRECISE float x = uv.x * float(width);
+    PG_PRECISE float y = (1.0f - uv.y) * float(height);
+    if (!pgIsFinite(x) || !pgIsFinite(y)) return false;
+    texel = vec2(pgFmod(x, float(width) * 2.0f), pgFmod(y, float(height) * 2.0f));
+    return true;
+}
+
+// The four texels around a texel position that bilinear filtering blends (wrapped) and the
+// blend weights along x and y.
+struct BilinearTexels {
+    int xa;
+    int xb;
+    int ya;
+    int yb;
+    float tx;
+    float ty;
+};
+
+PG_FN BilinearTexels pgBilinearTexels(int width, int height, uint wrapMode, vec2 texel) {
+    PG_PRECISE float fx = texel.x - 0.5f;
+    PG_PRECISE float fy = texel.y - 0.5f;
+    const int x0 = int(floor(fx));
+    const int y0 = int(floor(fy));
+    PG_PRECISE float tx = fx - float(x0);
+    PG_PRECISE float ty = fy - float(y0);
+    BilinearTexels b;
+    b.xa = pgWrapTexelCoordinate(x0, width, wrapMode);
+    b.xb = pgWrapTexelCoordinate(x0 + 1, width, wrapMode);
+    b.ya = pgWrapTexelCoordinate(y0, height, wrapMode);
+    b.yb = pgWrapTexelCoordinate(y0 + 1, height, wrapMode);
+    b.tx = tx;
+    b.ty = ty;
+    return b;
+}
+
 // The bitmap of width x height pixels starting at `firstFloat`, at transformed coordinates uv
 // (Mitsuba: v = 0 is the bottom row), nearest or bilinear (filterMode: PG_TEXTURE_FILTER_*) with
 // wrapMode (PG_TEXTURE_WRAP_*).
 // Black for an empty image or non-finite coordinates.
 PG_FN vec3 pgBitmapLookup(PG_IMAGE_TABLE_PARAM uint firstFloat, int width, int height,
                           uint filterMode, uint wrapMode, vec2 uv) {
-    if (width <= 0 || height <= 0) return vec3(0.0f);
-    PG_PRECISE float x = uv.x * float(width);
-    PG_PRECISE float y = (1.0f - uv.y) * float(height);
-    if (!pgIsFinite(x) || !pgIsFinite(y)) return vec3(0.0f);
-    // Keep the integer part in range before converting (uv far outside [0, 1] with Repeat).
-    x = pgFmod(x, float(width) * 2.0f);
-    y = pgFmod(y, float(height) * 2.0f);
+    vec2 texel;
+    if (!pgBitmapTexelPosition(width, height, uv, texel)) return vec3(0.0f);
     if (filterMode == PG_TEXTURE_FILTER_NEAREST) {
-        const int ix = pgWrapTexelCoordinate(int(floor(x)), width, wrapMode);
-        const int iy = pgWrapTexelCoordinate(int(floor(y)), height, wrapMode);
+        const int ix = pgWrapTexelCoordinate(int(floor(texel.x)), width, wrapMode);
+        const int iy = pgWrapTexelCoordinate(int(floor(texel.y)), height, wrapMode);
         return pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, ix, iy);
     }
-    PG_PRECISE float fx = x - 0.5f;
-    PG_PRECISE float fy = y - 0.5f;
-    const int x0 = int(floor(fx));
-    const int y0 = int(floor(fy));
-    PG_PRECISE float tx = fx - float(x0);
-    PG_PRECISE float ty = fy - float(y0);
-    const int xa = pgWrapTexelCoordinate(x0, width, wrapMode);
-    const int xb = pgWrapTexelCoordinate(x0 + 1, width, wrapMode);
-    const int ya = pgWrapTexelCoordinate(y0, height, wrapMode);
-    const int yb = pgWrapTexelCoordinate(y0 + 1, height, wrapMode);
-    const vec3 top = (1.0f - tx) * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xa, ya) +
-                     tx * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xb, ya);
-    const vec3 bottom = (1.0f - tx) * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xa, yb) +
-                        tx * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xb, yb);
-    return (1.0f - ty) * top + ty * bottom;
+    const BilinearTexels b = pgBilinearTexels(width, height, wrapMode, texel);
+    const vec3 top = (1.0f - b.tx) * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, b.xa, b.ya) +
+                     b.tx * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, b.xb, b.ya);
+    const vec3 bottom = (1.0f - b.tx) * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, b.xa, b.yb) +
+                        b.tx * pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, b.xb, b.yb);
+    return (1.0f - b.ty) * top + b.ty * bottom;
 }
 
 // d/ds and d/dt (the columns) of pgBitmapLookup at transformed coordinates uv: the derivative
@@ -95,29 +122,17 @@ PG_FN void pgBitmapGradient(PG_IMAGE_TABLE_PARAM uint firstFloat, int width, int
                             PG_OUT(vec3) ddt) {
     dds = vec3(0.0f);
     ddt = vec3(0.0f);
-    if (width <= 0 || height <= 0 || filterMode == PG_TEXTURE_FILTER_NEAREST) return;
-    PG_PRECISE float x = uv.x * float(width);
-    PG_PRECISE float y = (1.0f - uv.y) * float(height);
-    if (!pgIsFinite(x) || !pgIsFinite(y)) return;
-    x = pgFmod(x, float(width) * 2.0f);
-    y = pgFmod(y, float(height) * 2.0f);
-    PG_PRECISE float fx = x - 0.5f;
-    PG_PRECISE float fy = y - 0.5f;
-    const int x0 = int(floor(fx));
-    const int y0 = int(floor(fy));
-    PG_PRECISE float tx = fx - float(x0);
-    PG_PRECISE float ty = fy - float(y0);
-    const int xa = pgWrapTexelCoordinate(x0, width, wrapMode);
-    const int xb = pgWrapTexelCoordinate(x0 + 1, width, wrapMode);
-    const int ya = pgWrapTexelCoordinate(y0, height, wrapMode);
-    const int yb = pgWrapTexelCoordinate(y0 + 1, height, wrapMode);
-    const vec3 a = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xa, ya);
-    const vec3 b = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xb, ya);
-    const vec3 c = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xa, yb);
-    const vec3 d = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, xb, yb);
+    vec2 texel;
+    if (filterMode == PG_TEXTURE_FILTER_NEAREST || !pgBitmapTexelPosition(width, height, uv, texel))
+        return;
+    const BilinearTexels t = pgBilinearTexels(width, height, wrapMode, texel);
+    const vec3 a = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, t.xa, t.ya);
+    const vec3 b = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, t.xb, t.ya);
+    const vec3 c = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, t.xa, t.yb);
+    const vec3 d = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, t.xb, t.yb);
     // x = s width, y = (1 - t) height.
-    dds = ((1.0f - ty) * (b - a) + ty * (d - c)) * float(width);
-    ddt = ((1.0f - tx) * (c - a) + tx * (d - b)) * -float(height);
+    dds = ((1.0f - t.ty) * (b - a) + t.ty * (d - c)) * float(width);
+    ddt = ((1.0f - t.tx) * (c - a) + t.tx * (d - b)) * -float(height);
 }
 
 // A lat-long environment image at uv in [0, 1)^2: bilinear between pixel centres, u wrapping

@@ -15,7 +15,14 @@ namespace {
 using pg_shared::pgBumpMappedFrame;
 using pg_shared::pgNormalMappedFrame;
 using pg_shared::pgTangentFrame;
-using pg_shared::pgTriangleDpDu;
+
+// dp/du of pgTriangleUvDerivatives.
+glm::vec3 dpduOf(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, bool hasUvs, glm::vec2 uv0,
+                         glm::vec2 uv1, glm::vec2 uv2) {
+    glm::vec3 dpdu, dpdv;
+    pg_shared::pgTriangleUvDerivatives(p0, p1, p2, hasUvs, uv0, uv1, uv2, dpdu, dpdv);
+    return dpdu;
+}
 
 void expectOrthonormal(const pg_shared::ShadingFrame& f) {
     EXPECT_NEAR(glm::length(f.s), 1.0f, 1e-6f);
@@ -29,16 +36,16 @@ void expectOrthonormal(const pg_shared::ShadingFrame& f) {
 TEST(NormalMap, DpDuFollowsTheUvParameterisation) {
     // uv = (x / 2, z / 4) on a plane: dp/du = (2, 0, 0).
     const glm::vec3 p0(0, 0, 0), p1(2, 0, 0), p2(0, 0, 4);
-    EXPECT_NEAR(glm::length(pgTriangleDpDu(p0, p1, p2, true, {0, 0}, {1, 0}, {0, 1}) -
+    EXPECT_NEAR(glm::length(dpduOf(p0, p1, p2, true, {0, 0}, {1, 0}, {0, 1}) -
                             glm::vec3(2, 0, 0)),
                 0.0f, 1e-6f);
     // Rotated uvs: u runs along z.
-    EXPECT_NEAR(glm::length(pgTriangleDpDu(p0, p1, p2, true, {0, 0}, {0, 1}, {1, 0}) -
+    EXPECT_NEAR(glm::length(dpduOf(p0, p1, p2, true, {0, 0}, {0, 1}, {1, 0}) -
                             glm::vec3(0, 0, 4)),
                 0.0f, 1e-6f);
     // No uvs (Mitsuba's (b1, b2)) and degenerate uvs: p1 - p0.
-    EXPECT_EQ(pgTriangleDpDu(p0, p1, p2, false, {}, {}, {}), glm::vec3(2, 0, 0));
-    EXPECT_EQ(pgTriangleDpDu(p0, p1, p2, true, {0.5f, 0.5f}, {0.5f, 0.5f}, {0.5f, 0.5f}),
+    EXPECT_EQ(dpduOf(p0, p1, p2, false, {}, {}, {}), glm::vec3(2, 0, 0));
+    EXPECT_EQ(dpduOf(p0, p1, p2, true, {0.5f, 0.5f}, {0.5f, 0.5f}, {0.5f, 0.5f}),
               glm::vec3(2, 0, 0));
 }
 

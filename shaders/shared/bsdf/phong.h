@@ -33,6 +33,19 @@ PG_FN float pgPhongOneMinusCosine(vec3 wo, vec3 wi) {
     return 0.5f * dot(difference, difference);
 }
 
+// Writes a reflection sampled from the glossy (or the diffuse) lobe of a glossy + diffuse BRDF
+// (also Ward's), with the mixture's f and pdf at wi. False when the pdf is not > 0.
+PG_FN bool pgStoreGlossyDiffuseSample(vec3 wi, vec3 f, float pdf, bool glossy,
+                                      PG_OUT(BsdfSample) s) {
+    if (!(pdf > 0.0f)) return false;
+    s.wi = wi;
+    s.f = f;
+    s.pdf = pdf;
+    s.flags = PG_BSDF_REFLECTION | (glossy ? PG_BSDF_GLOSSY : PG_BSDF_DIFFUSE);
+    s.etaScale = 1.0f;
+    return true;
+}
+
 PG_FN float pgPhongExponent(BsdfParams p) { return max(p.exponent, 0.0f); }
 
 // cos^n(alpha) from 1 - cos(alpha) in [0, 1) as exp(n log1p(-(1 - cos))): large exponents do
@@ -84,14 +97,9 @@ PG_FN bool pgPhongSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT
         wi = pgSampleCosineHemisphere(u);
     }
     if (wi.z <= 0.0f) return false;  // the part of the lobe below the surface
-    const float pdf = pgPhongPdf(p, wo, wi);
-    if (!(pdf > 0.0f)) return false;
-    s.wi = wi;
-    s.f = pgPhongEval(p, wo, wi);
-    s.pdf = pdf;
-    s.flags = PG_BSDF_REFLECTION | (glossy ? PG_BSDF_GLOSSY : PG_BSDF_DIFFUSE);
-    s.etaScale = 1.0f;
-    return true;
+    float pdf;
+    const vec3 f = pgPhongEvalPdf(p, wo, wi, pdf);
+    return pgStoreGlossyDiffuseSample(wi, f, pdf, glossy, s);
 }
 
 PG_SHARED_END

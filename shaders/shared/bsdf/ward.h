@@ -92,14 +92,9 @@ PG_FN bool pgWardSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(
         wi = pgSampleCosineHemisphere(u);
     }
     if (wi.z <= 0.0f) return false;  // reflected below the surface
-    const float pdf = pgWardPdf(p, wo, wi);
-    if (!(pdf > 0.0f)) return false;
-    s.wi = wi;
-    s.f = pgWardEval(p, wo, wi);
-    s.pdf = pdf;
-    s.flags = PG_BSDF_REFLECTION | (glossy ? PG_BSDF_GLOSSY : PG_BSDF_DIFFUSE);
-    s.etaScale = 1.0f;
-    return true;
+    float pdf;
+    const vec3 f = pgWardEvalPdf(p, wo, wi, pdf);
+    return pgStoreGlossyDiffuseSample(wi, f, pdf, glossy, s);
 }
 
 PG_SHARED_END
