@@ -62,6 +62,11 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
             }
             notice = std::string("no Vulkan device (") + error.what() +
                      "); rendering on the CPU path";
+        } catch (const vk::VulkanUnsupportedScene& error) {
+            if (options.backend == RenderBackendKind::Vulkan) {
+                throw std::runtime_error(std::string("--backend vulkan: ") + error.what());
+            }
+            notice = std::string(error.what()) + "; rendering on the CPU path";
         } catch (const vk::VulkanDeviceTooSmall& error) {
             if (options.backend == RenderBackendKind::Vulkan) {
                 throw std::runtime_error(std::string("--backend vulkan: ") + error.what());

@@ -121,8 +121,16 @@ struct Mesh {
     std::vector<glm::vec3> normals;  // per-vertex shading normals, or empty (use face normals)
     std::vector<glm::vec2> uvs;      // per-vertex uvs, or empty
     std::vector<glm::uvec3> triangles;
-    int32_t material = kNone;  // index into Scene::materials (always set after loading)
+    // Index into Scene::materials; kNone: a null interface, a surface that does not scatter
+    // (Mitsuba's `null` bsdf, or a shape without a bsdf that only bounds a medium): rays pass
+    // straight through it, changing medium where it has one.
+    int32_t material = kNone;
     int32_t emitter = kNone;   // index into Scene::emitters if this mesh is an area light
+    // Participating media on either side (indices into Scene::media; kNone: a surface that does
+    // not change the medium). Interior is the side opposite the geometric normal
+    // (cross(p1 - p0, p2 - p0)), as in Mitsuba.
+    int32_t interiorMedium = kNone;
+    int32_t exteriorMedium = kNone;
     // A tessellated sphere with outward normals (Mitsuba `sphere` under a similarity transform):
     // its world-space centre and radius, for solid-angle sampling when it emits
     // (shaders/shared/sphere_light_shared.h). The triangles stay what rays hit.
@@ -160,6 +168,21 @@ struct Emitter {
     SourceLocation source;
 };
 
+// Phase functions of the media (Mitsuba's `isotropic` and `hg`).
+enum class PhaseFunctionType : uint32_t { Isotropic = 0, HenyeyGreenstein = 1 };
+
+// A homogeneous participating medium (Mitsuba's `homogeneous`): absorption and scattering
+// coefficients per unit of scene length (any `scale` already applied), and its phase function.
+struct Medium {
+    std::string name;
+    Rgb sigmaA{0.0f};
+    Rgb sigmaS{0.0f};
+    PhaseFunctionType phase = PhaseFunctionType::Isotropic;
+    float g = 0.0f;  // Henyey-Greenstein mean cosine, in (-1, 1); > 0 scatters forwards
+    SourceLocation source;
+    Rgb sigmaT() const { return sigmaA + sigmaS; }
+};
+
 enum class FovAxis : uint32_t { X = 0, Y = 1, Diagonal = 2, Smaller = 3, Larger = 4 };
 
 // Perspective pinhole camera. Camera space: the camera looks along +z, +y is up, and +x points
@@ -170,6 +193,7 @@ enum class CameraProjection : uint32_t { Perspective = 0, Orthographic = 1 };
 
 struct Camera {
     glm::mat4 cameraToWorld{1.0f};
+    int32_t medium = kNone;  // the medium the camera sits in (index into Scene::media)
     CameraProjection projection = CameraProjection::Perspective;  // orthographic: no fov
     float fovDegrees = 39.3077f;
     FovAxis fovAxis = FovAxis::X;
@@ -209,6 +233,7 @@ struct Scene {
     std::vector<Texture> textures;
     std::vector<Image> images;
     std::vector<Emitter> emitters;
+    std::vector<Medium> media;
     Camera camera;
     Film film;
     RenderSettings settings;
@@ -225,6 +250,19 @@ struct Scene {
     int32_t addMaterial(const Material& m) { materials.push_back(m); return int32_t(materials.size() - 1); }
     int32_t addEmitter(const Emitter& e) { emitters.push_back(e); return int32_t(emitters.size() - 1); }
     int32_t addMesh(Mesh m) { meshes.push_back(std::move(m)); return int32_t(meshes.size() - 1); }
+    int32_t addMedium(const Medium& m) { media.push_back(m); return int32_t(media.size() - 1); }
+
+    // Whether light transport leaves the surfaces: a medium or a null interface exists.
+    bool hasVolumetrics() const { return !describeVolumetrics().empty(); }
+    // What makes the scene volumetric, for messages ("medium 'fog' (scene.xml:4)"), or "".
+    std::string describeVolumetrics() const {
+        if (!media.empty())
+            return "participating medium '" + media[0].name + "' (" + media[0].source.str() + ")";
+        for (const Mesh& mesh : meshes)
+            if (mesh.material == kNone)
+                return "null interface '" + mesh.name + "' (" + mesh.source.str() + ")";
+        return "";
+    }
 };
 
 // Evaluates an RGB texture at a surface uv (texture.cpp). Pure; the Vulkan path mirrors it.

@@ -53,8 +53,14 @@ void validateMesh(const Scene& scene, size_t index) {
                 fail(what, mesh.source, "triangle " + std::to_string(t) + " uses vertex " +
                                             std::to_string(mesh.triangles[t][corner]) + " of " +
                                             std::to_string(mesh.positions.size()));
-    if (mesh.material < 0 || size_t(mesh.material) >= scene.materials.size())
+    if (mesh.material != kNone &&
+        (mesh.material < 0 || size_t(mesh.material) >= scene.materials.size()))
         fail(what, mesh.source, "material index " + std::to_string(mesh.material) + " out of range");
+    for (const int32_t medium : {mesh.interiorMedium, mesh.exteriorMedium})
+        if (medium != kNone && (medium < 0 || size_t(medium) >= scene.media.size()))
+            fail(what, mesh.source, "medium index " + std::to_string(medium) + " out of range");
+    if (mesh.emitter != kNone && mesh.material == kNone)
+        fail(what, mesh.source, "a null interface (no bsdf) cannot be an area emitter");
     if (mesh.emitter != kNone) {
         if (mesh.emitter < 0 || size_t(mesh.emitter) >= scene.emitters.size())
             fail(what, mesh.source, "emitter index " + std::to_string(mesh.emitter) + " out of range");
@@ -116,6 +122,23 @@ void validateEmitter(const Scene& scene, size_t index) {
         fail(what, emitter.source, "direction is not a unit vector");
 }
 
+void validateMedium(const Scene& scene, size_t index) {
+    const Medium& medium = scene.media[index];
+    const std::string what = "medium " + std::to_string(index) + " '" + medium.name + "'";
+    for (int c = 0; c < 3; ++c) {
+        if (!(medium.sigmaA[c] >= 0.0f) || !std::isfinite(medium.sigmaA[c]) ||
+            !(medium.sigmaS[c] >= 0.0f) || !std::isfinite(medium.sigmaS[c]))
+            fail(what, medium.source, "sigma_a and sigma_s must be finite and >= 0 (channel " +
+                                          std::to_string(c) + ": " + std::to_string(medium.sigmaA[c]) +
+                                          ", " + std::to_string(medium.sigmaS[c]) + ")");
+    }
+    if (uint32_t(medium.phase) > uint32_t(PhaseFunctionType::HenyeyGreenstein))
+        fail(what, medium.source, "unknown phase function");
+    if (!(medium.g > -1.0f && medium.g < 1.0f))
+        fail(what, medium.source, "phase function g = " + std::to_string(medium.g) +
+                                      " must be in (-1, 1)");
+}
+
 }  // namespace
 
 void validateScene(const Scene& scene) {
@@ -123,6 +146,11 @@ void validateScene(const Scene& scene) {
     for (size_t i = 0; i < scene.meshes.size(); ++i) validateMesh(scene, i);
     for (size_t i = 0; i < scene.materials.size(); ++i) validateMaterial(scene, i);
     for (size_t i = 0; i < scene.emitters.size(); ++i) validateEmitter(scene, i);
+    for (size_t i = 0; i < scene.media.size(); ++i) validateMedium(scene, i);
+    if (scene.camera.medium != kNone &&
+        (scene.camera.medium < 0 || size_t(scene.camera.medium) >= scene.media.size()))
+        fail("camera", sceneSource, "medium index " + std::to_string(scene.camera.medium) +
+                                        " out of range");
     for (size_t i = 0; i < scene.textures.size(); ++i) {
         const Texture& texture = scene.textures[i];
         const std::string what = "texture " + std::to_string(i);

@@ -7,6 +7,8 @@
 
 #include "host/bsdf/bsdf.h"
 #include "host/cpu/guided_direction_sampler.h"
+#include "host/media/homogeneous_medium.h"
+#include "host/media/phase_function.h"
 #include "host/ray_offset.h"
 #include "host/sampling.h"
 #include "host/surface_interaction.h"
@@ -15,6 +17,8 @@ namespace pg {
 namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
+// Null interfaces one ray may pass in a row before the path is given up (Mitsuba's limit).
+constexpr int kMaxNullCrossings = 100;
 
 bool isBlack(const Rgb& value) { return !(maxComponent(value) > 0.0f); }
 bool isFinite(const Rgb& value) {
@@ -30,6 +34,15 @@ bool sidesAgree(const glm::vec3& woWorld, const glm::vec3& wiWorld, const glm::v
     return geometricReflection == shadingReflection;
 }
 
+// The medium a ray leaving a surface of `mesh` along `direction` travels in: the side of the
+// geometric normal it points to if the surface bounds media (interior opposite the normal,
+// Mitsuba's convention), else the medium it was in.
+int32_t mediumAfterSurface(const Mesh& mesh, const glm::vec3& ng, const glm::vec3& direction,
+                           int32_t current) {
+    if (mesh.interiorMedium == kNone && mesh.exteriorMedium == kNone) return current;
+    return glm::dot(direction, ng) < 0.0f ? mesh.interiorMedium : mesh.exteriorMedium;
+}
+
 void record(RayRecorder* recorder, const glm::vec3& origin, const glm::vec3& direction,
             float tMin, float tMax, bool occlusion) {
     if (recorder != nullptr) recorder->add(origin, direction, tMin, tMax, occlusion);
@@ -39,15 +52,46 @@ void record(RayRecorder* recorder, const glm::vec3& origin, const glm::vec3& dir
 
 PathTracer::PathTracer(const Scene& scene, const EmbreeScene& embree, const LightSet& lights,
                        const PathTracerSettings& settings)
-    : scene_(scene), embree_(embree), lights_(lights), settings_(settings) {
+    : scene_(scene), embree_(embree), lights_(lights), settings_(settings),
+      volumetric_(scene.hasVolumetrics()) {
     for (const Mesh& mesh : scene.meshes) {
-        if (mesh.triangles.empty()) continue;
+        if (mesh.triangles.empty() || mesh.material == kNone) continue;  // kNone: null interface
         if (mesh.material < 0 || size_t(mesh.material) >= scene.materials.size()) {
             throw std::runtime_error("mesh '" + mesh.name + "' (" + mesh.source.str() +
                                      ") has no valid material (index " +
                                      std::to_string(mesh.material) + ")");
         }
     }
+}
+
+Rgb PathTracer::shadowTransmittance(const glm::vec3& origin, const glm::vec3& direction,
+                                    float tMax, int32_t medium, PathCounters* counters,
+                                    RayRecorder* recorder) const {
+    if (!volumetric_) {
+        ++counters->rays;
+        record(recorder, origin, direction, 0.0f, tMax, true);
+        return embree_.occluded(origin, direction, 0.0f, tMax) ? Rgb(0.0f) : Rgb(1.0f);
+    }
+    Rgb transmittance(1.0f);
+    glm::vec3 from = origin;
+    const float length = glm::length(direction);
+    for (int crossing = 0; crossing <= kMaxNullCrossings; ++crossing) {
+        const RayHit hit = embree_.intersect(from, direction, 0.0f, tMax);
+        ++counters->rays;
+        record(recorder, from, direction, 0.0f, tMax, false);
+        const float reach = hit.hit ? hit.t : tMax;
+        if (medium != kNone)
+            transmittance *= mediumTransmittance(scene_.media[size_t(medium)].sigmaT(), reach * length);
+        if (!hit.hit) return transmittance;
+        const Mesh& mesh = scene_.meshes[hit.meshIndex];
+        if (mesh.material != kNone || isBlack(transmittance)) return Rgb(0.0f);
+        const SurfaceInteraction si =
+            surfaceAtBarycentrics(scene_, hit.meshIndex, hit.triangleIndex, hit.u, hit.v);
+        medium = mediumAfterSurface(mesh, si.geometricNormal, direction, medium);
+        from = offsetRayOrigin(si.position, si.geometricNormal, direction);
+        tMax -= hit.t;  // the end point stays where it was (+inf stays +inf)
+    }
+    return Rgb(0.0f);
 }
 
 PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCounters* counters,
@@ -70,10 +114,16 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
     float previousBsdfPdf = 0.0f;   // solid-angle pdf of the direction that led here
     glm::vec3 previousPoint(0.0f);  // reference point of that direction (for light pdfs)
     Ray ray = cameraRay;
+    int32_t medium = scene_.camera.medium;  // the medium the current ray travels in
+    uint32_t vertexIndex = 0;   // vertices so far, the block of sample dimensions (== depth
+                                // unless null interfaces were crossed)
+    uint32_t segmentIndex = 0;  // ray segments through media (free-flight sample dimensions)
+    float travelled = 0.0f;     // distance along the ray before the last null interface
+    int nullCrossings = 0;      // null interfaces passed in a row
 
     // Rebuilt at every guided vertex (one object per path: its mixture is 1 KiB).
     guiding::GuidingDistribution distribution;
-    for (int depth = 0;; ++depth) {
+    for (int depth = 0;; ++depth, ++vertexIndex) {
         // Emission is weighted by MIS against NEE only when NEE could have produced it.
         auto emissionWeight = [&](float lightPdf) {
             if (previousWasDelta || strategy == LightingStrategy::BsdfSamplingOnly) return 1.0f;
@@ -84,6 +134,101 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         const RayHit hit = embree_.intersect(ray.origin, ray.direction, ray.tMin, ray.tMax);
         ++counters->rays;
         record(recorder, ray.origin, ray.direction, ray.tMin, ray.tMax, false);
+        const uint32_t dimension =
+            PathDimensions::kFirstVertex + vertexIndex * PathDimensions::kPerVertex;
+
+        // Free flight through the medium the ray travels in: a scattering event before the
+        // surface, or the weight of passing to it.
+        if (medium != kNone) {
+            const Medium& currentMedium = scene_.media[size_t(medium)];
+            const glm::vec2 u = rng.get2D(PathDimensions::kMediumFirstSegment + segmentIndex++);
+            const MediumDistanceSample flight =
+                sampleMediumDistance(currentMedium, hit.hit ? hit.t : kInfinity, u.x, u.y);
+            throughput *= flight.weight;
+            if (flight.scattered) {
+                if (training != nullptr)
+                    training->setNextVertex(travelled + flight.distance, Rgb(0.0f), false);
+                travelled = 0.0f;
+                nullCrossings = 0;
+                ++counters->vertices;
+                const glm::vec3 point = ray.origin + flight.distance * ray.direction;
+                if (depth == 0) {
+                    const Rgb sigmaT = currentMedium.sigmaT();
+                    for (int c = 0; c < 3; ++c)
+                        result.albedo[c] = sigmaT[c] > 0.0f ? currentMedium.sigmaS[c] / sigmaT[c] : 0.0f;
+                }
+                if (settings_.maxDepth >= 0 && depth + 1 >= settings_.maxDepth) break;
+                if (isBlack(throughput) || !isFinite(throughput)) break;
+                const PhaseFunction phase = PhaseFunction::of(currentMedium);
+
+                // Next-event estimation weighted by the phase function.
+                LightSample light;
+                const bool sampled = lights_.sample(
+                    point, rng.get1D(dimension + PathDimensions::kLightSelect),
+                    rng.get1D(dimension + PathDimensions::kLightTriangle),
+                    rng.get2D(dimension + PathDimensions::kLightPoint), &light);
+                if (sampled && (light.isDelta || strategy != LightingStrategy::BsdfSamplingOnly)) {
+                    const float phaseDensity = phaseValue(phase, glm::dot(ray.direction, light.wi));
+                    PointWithError exact;
+                    exact.point = point;
+                    glm::vec3 origin = point, direction = light.wi;
+                    float tMax = kInfinity;
+                    if (!light.isInfinite) {
+                        const ShadowSegment segment =
+                            light.lightHasSurface
+                                ? spawnShadowSegment(exact, light.wi, light.pointOnLight,
+                                                     light.lightNormal)
+                                : spawnShadowSegmentToPoint(exact, light.wi,
+                                                            light.pointOnLight.point);
+                        origin = segment.origin;
+                        direction = segment.direction;
+                        tMax = segment.tMax;
+                    }
+                    const Rgb transmittance =
+                        phaseDensity > 0.0f
+                            ? shadowTransmittance(origin, direction, tMax, medium, counters, recorder)
+                            : Rgb(0.0f);
+                    if (!isBlack(transmittance)) {
+                        float weight = 1.0f;
+                        if (!light.isDelta && strategy == LightingStrategy::NeeMis)
+                            weight = powerHeuristic(light.pdf, phaseDensity);
+                        const Rgb gathered = throughput * transmittance * light.value *
+                                             (phaseDensity * weight / light.pdf);
+                        radiance += gathered;
+                        if (training != nullptr) training->addRadiance(gathered);
+                    }
+                }
+
+                // The next direction from the phase function (value / pdf = 1).
+                float phasePdf = 0.0f;
+                const glm::vec3 wi = samplePhase(
+                    phase, ray.direction, rng.get2D(dimension + PathDimensions::kBsdfDirection),
+                    &phasePdf);
+                if (!(phasePdf > 0.0f)) break;
+                previousWasDelta = false;
+                previousBsdfPdf = phasePdf;
+                previousPoint = point;
+                ray.origin = point;
+                ray.direction = wi;
+                ray.tMin = 0.0f;
+                ray.tMax = kInfinity;
+                if (settings_.russianRoulette && depth + 1 >= settings_.russianRouletteDepth) {
+                    const float rrThroughput = maxComponent(throughput * etaScale);
+                    if (rrThroughput < 1.0f) {
+                        const float terminate = std::max(0.0f, 1.0f - rrThroughput);
+                        if (rng.get1D(dimension + PathDimensions::kRussianRoulette) < terminate) break;
+                        throughput /= 1.0f - terminate;
+                    }
+                }
+                continue;
+            }
+            if (isBlack(throughput)) {
+                if (training != nullptr)
+                    training->setNextVertex(travelled + (hit.hit ? hit.t : kInfinity), Rgb(0.0f), false);
+                break;
+            }
+        }
+
         if (!hit.hit) {
             Rgb correction(0.0f);
             bool direct = false;
@@ -109,6 +254,21 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
             surfaceAtBarycentrics(scene_, hit.meshIndex, hit.triangleIndex, b1, b2);
         const glm::vec3 wo = -ray.direction;
         const glm::vec3& ng = si.geometricNormal;
+        const Mesh& mesh = scene_.meshes[hit.meshIndex];
+        if (mesh.material == kNone) {
+            // A null interface: the ray goes on unchanged, in the medium on the far side; no
+            // vertex, no depth (the loop's increments are undone).
+            if (++nullCrossings > kMaxNullCrossings) break;
+            medium = mediumAfterSurface(mesh, ng, ray.direction, medium);
+            travelled += hit.t;
+            ray.origin = offsetRayOrigin(si.position, ng, ray.direction);
+            ray.tMin = 0.0f;
+            ray.tMax = kInfinity;
+            --depth;
+            --vertexIndex;
+            continue;
+        }
+        nullCrossings = 0;
         ++counters->vertices;
 
         // Emission of an area light at this vertex.
@@ -129,9 +289,10 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                 }
             }
         }
-        if (training != nullptr) training->setNextVertex(hit.t, trainingCorrection, directLight);
+        if (training != nullptr)
+            training->setNextVertex(travelled + hit.t, trainingCorrection, directLight);
+        travelled = 0.0f;
 
-        const Mesh& mesh = scene_.meshes[hit.meshIndex];
         const BsdfParams params =
             resolveBsdfParams(scene_, scene_.materials[size_t(mesh.material)], si.uv);
         if (depth == 0) {
@@ -149,9 +310,6 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         const uint32_t flags = bsdfFlags(params);
         const bool hasSmoothComponent =
             (flags & (BsdfFlags::Diffuse | BsdfFlags::Glossy)) != 0;
-        const uint32_t dimension =
-            PathDimensions::kFirstVertex + uint32_t(depth) * PathDimensions::kPerVertex;
-
         // The direction sampler of this vertex: Eq. 3 where the field has a fitted region.
         VertexDirectionSampler sampler(params, frame, woLocal);
         if (field != nullptr && hasSmoothComponent &&
@@ -194,15 +352,17 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                             direction = segment.direction;
                             tMax = segment.tMax;
                         }
-                        ++counters->rays;
-                        record(recorder, origin, direction, 0.0f, tMax, true);
-                        if (!embree_.occluded(origin, direction, 0.0f, tMax)) {
+                        const Rgb transmittance = shadowTransmittance(
+                            origin, direction, tMax, mediumAfterSurface(mesh, ng, light.wi, medium),
+                            counters, recorder);
+                        if (!isBlack(transmittance)) {
                             float weight = 1.0f;
                             if (!light.isDelta && strategy == LightingStrategy::NeeMis) {
                                 weight = powerHeuristic(
                                     light.pdf, sampler.pdfWithBsdfDensity(light.wi, bsdfDensity));
                             }
-                            const Rgb gathered = throughput * f * light.value * (weight / light.pdf);
+                            const Rgb gathered = throughput * f * light.value * transmittance *
+                                                 (weight / light.pdf);
                             radiance += gathered;
                             if (training != nullptr) training->addRadiance(gathered);
                         }
@@ -217,7 +377,7 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         random.bsdf = rng.get2D(dimension + PathDimensions::kBsdfDirection);
         if (sampler.guided()) {
             const uint32_t guideDimension = PathDimensions::kGuidingFirstVertex +
-                                            uint32_t(depth) * PathDimensions::kGuidingPerVertex;
+                                            vertexIndex * PathDimensions::kGuidingPerVertex;
             random.guideSelect = rng.get1D(guideDimension + PathDimensions::kGuideSelect);
             const glm::vec2 uv = rng.get2D(guideDimension + PathDimensions::kGuideDirection);
             random.guide = glm::vec3(uv, rng.get1D(guideDimension + PathDimensions::kGuideDirectionZ));
@@ -234,6 +394,7 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         previousBsdfPdf = next.pdf;
         previousPoint = si.position.point;
         etaScale *= next.etaScale;
+        medium = mediumAfterSurface(mesh, ng, wi, medium);
 
         ray.origin = offsetRayOrigin(si.position, ng, wi);
         ray.direction = wi;

@@ -8,6 +8,18 @@
 // transmission) carries nothing, in NEE and in BSDF sampling alike (pbrt-v3's rule), so
 // interpolated normals cannot leak light through a surface.
 //
+// Participating media (homogeneous, Scene::media): the camera ray starts in the camera's
+// medium; a surface with interior/exterior media changes it for the ray that leaves it (the
+// side the direction points to); a null interface (a mesh without material) is passed
+// straight through and counts no depth (Mitsuba 3's volpath). In a medium every ray segment
+// samples a free-flight distance (host/media/homogeneous_medium.h); a scattering event is a
+// path vertex that counts towards max depth and Russian roulette like a surface vertex, takes
+// NEE weighted by the phase function (MIS against phase sampling) and continues with a
+// phase-function sample. Shadow rays pass null interfaces, multiplying the transmittance of
+// every medium on the way; any other surface blocks them. Medium vertices are never guided
+// and make no training samples; a surface vertex's training sample records the distance to
+// the next vertex, medium or surface.
+//
 // Random numbers: each path vertex owns a fixed block of sample dimensions (see
 // PathDimensions), so every decision uses the same number whatever strategy is on.
 //
@@ -55,6 +67,7 @@ enum : uint32_t {
     kGuideDirection = PG_DIM_GUIDE_DIRECTION,
     kGuideDirectionZ = PG_DIM_GUIDE_DIRECTION_Z,
     kGuidingPerVertex = PG_DIM_GUIDING_PER_VERTEX,
+    kMediumFirstSegment = PG_DIM_MEDIUM_FIRST_SEGMENT,
 };
 }
 
@@ -68,7 +81,7 @@ struct PathTracerSettings {
 // Counters of one worker thread.
 struct PathCounters {
     uint64_t rays = 0;      // intersection + occlusion queries
-    uint64_t vertices = 0;  // surface hits
+    uint64_t vertices = 0;  // surface hits and medium scattering events
     uint64_t nonFiniteSamples = 0;
     uint64_t guidableVertices = 0;  // vertices that had a guiding distribution
     uint64_t guidedVertices = 0;    // of which took their direction from it
@@ -118,10 +131,17 @@ public:
                      RayRecorder* recorder, const PathGuiding* guiding = nullptr) const;
 
 private:
+    // What reaches the end of a shadow ray (origin + t * direction, t in [0, tMax]) that starts
+    // in `medium`: 1 or 0 (occluded) without media, else the transmittance through the media
+    // and null interfaces it crosses, 0 at any other surface.
+    Rgb shadowTransmittance(const glm::vec3& origin, const glm::vec3& direction, float tMax,
+                            int32_t medium, PathCounters* counters, RayRecorder* recorder) const;
+
     const Scene& scene_;
     const EmbreeScene& embree_;
     const LightSet& lights_;
     PathTracerSettings settings_;
+    bool volumetric_ = false;  // the scene has media or null interfaces
 };
 
 }  // namespace pg

@@ -54,6 +54,7 @@ std::vector<double> deviceIdleBeforeFrames(const std::vector<VulkanFrameTiming>&
 VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSettings& settings,
                                          const VulkanBackendOptions& options)
     : scene_(scene), settings_(settings), options_(options) {
+    if (scene.hasVolumetrics()) throw VulkanUnsupportedScene(scene.describeVolumetrics());
     if (options.maxLobes < 1 || options.maxLobes > GUIDING_MAX_LOBES) {
         throw std::invalid_argument("Vulkan backend: maxLobes must be in 1.." +
                                     std::to_string(GUIDING_MAX_LOBES) + ", got " +

@@ -35,6 +35,16 @@ public:
     explicit VulkanDeviceTooSmall(const std::string& message) : std::runtime_error(message) {}
 };
 
+// The scene needs what the Vulkan path does not render yet (participating media, null
+// interfaces): `render --backend auto` renders it on the CPU path with a notice; with
+// --backend vulkan it is an error naming what the scene has.
+class VulkanUnsupportedScene : public std::runtime_error {
+public:
+    explicit VulkanUnsupportedScene(const std::string& what)
+        : std::runtime_error("the Vulkan path does not render participating media or null "
+                             "interfaces yet, and the scene has " + what + " (use --backend cpu)") {}
+};
+
 }  // namespace pg::vk
 
 #define PG_VK_CHECK(call)                                                     \

@@ -195,6 +195,9 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
                      "bsdf (" + inner.location.str() + ")" +
                      ", fully opaque");
         material = buildMaterialValue(context, inner);
+    } else if (type == "null") {
+        plugin.fail("a null bsdf can only be a shape's own bsdf (it makes the shape a null "
+                    "interface), not nested in another bsdf");
     } else if (type == "diffuse") {
         material.type = MaterialType::Diffuse;
         material.reflectance = buildColorParameter(context, plugin, "reflectance", Rgb(0.5f));

@@ -25,6 +25,7 @@ struct BuildContext {
     std::set<const XmlNode*> referencedNodes;          // targets of <ref> that were resolved
     std::map<const XmlNode*, int32_t> materialsByNode;  // memoised bsdfs
     std::map<const XmlNode*, int32_t> texturesByNode;   // memoised textures
+    std::map<const XmlNode*, int32_t> mediaByNode;      // memoised media
     std::map<std::string, int32_t> imagesByPath;        // path + "|raw" / "|srgb" -> image
 
     // Records a warning (Scene::warnings and the callback); identical texts are reported once.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "scenes/mitsuba/medium_builder.h"
 #include "scenes/mitsuba/plugin_properties.h"
 #include "scenes/mitsuba/texture_builder.h"
 #include "scenes/scene_error.h"
@@ -126,6 +127,10 @@ void buildStandaloneEmitter(BuildContext& context, const XmlNode& node) {
         plugin.fail("unsupported emitter type (supported: area, point, spot, constant, envmap, "
                     "directional; sunsky falls back to constant)");
     }
+    // Mitsuba 0.6 tells an emitter inside a medium which one it is (<ref id="fog"/>). Ours
+    // needs no such hint (shadow rays start in the shading point's medium and change medium at
+    // the surfaces they cross), so the medium is built (checked) and otherwise not used.
+    for (const XmlNode* medium : plugin.takeNested("medium")) buildMedium(context, *medium);
     plugin.reportUnused();
     context.scene.addEmitter(emitter);
 }

@@ -10,6 +10,7 @@
 #include "scenes/mitsuba/build_context.h"
 #include "scenes/mitsuba/emitter_builder.h"
 #include "scenes/mitsuba/legacy_upgrade.h"
+#include "scenes/mitsuba/medium_builder.h"
 #include "scenes/mitsuba/sensor_builder.h"
 #include "scenes/mitsuba/shape_builder.h"
 #include "scenes/mitsuba/texture_builder.h"
@@ -22,6 +23,23 @@ namespace {
 using mitsuba::BuildContext;
 using mitsuba::XmlDocument;
 using mitsuba::XmlNode;
+
+// Mitsuba's `path` and `direct` integrators (and `path`, Mitsuba 3's default when the scene
+// has no integrator) ignore participating media: rays cross them unattenuated. So does ours
+// for such scenes, with a warning, so that the image is what Mitsuba renders; null interfaces
+// stay transparent.
+void ignoreMediaOutsideVolpath(BuildContext& context, bool defaultIntegrator) {
+    Scene& scene = context.scene;
+    const std::string& type = scene.settings.integratorType;
+    if (scene.media.empty() || !(defaultIntegrator || type == "path" || type == "direct")) return;
+    context.warn(scene.sourcePath + ": the '" + type + "' integrator" +
+                 (defaultIntegrator ? " (the default)" : "") + " ignores participating media, "
+                 "as Mitsuba's does: " + std::to_string(scene.media.size()) +
+                 " medium/media not rendered (use 'volpath' to render them)");
+    for (Mesh& mesh : scene.meshes) mesh.interiorMedium = mesh.exteriorMedium = kNone;
+    scene.camera.medium = kNone;
+    scene.media.clear();
+}
 
 Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options) {
     Scene scene;
@@ -37,11 +55,14 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
         else if (node.tag == "integrator") integrators.push_back(&node);
         else if (node.tag == "shape") shapes.push_back(&node);
         else if (node.tag == "emitter") emitters.push_back(&node);
-        else if (node.tag == "bsdf" || node.tag == "texture") declarations.push_back(&node);
+        else if (node.tag == "bsdf" || node.tag == "texture" || node.tag == "medium" ||
+                 node.tag == "phase")
+            declarations.push_back(&node);
         else if (node.tag == "alias") continue;  // resolved with the ids (BuildContext)
-        else if (node.tag == "medium" || node.tag == "phase" || node.tag == "subsurface")
-            throw SceneError(node.describe() + ": participating media and subsurface scattering "
-                             "are not supported (<" + node.tag + ">)");
+        else if (node.tag == "subsurface")
+            throw SceneError(node.describe() + ": subsurface scattering integrators are not "
+                             "supported (<subsurface>); bound a <medium> by a dielectric "
+                             "shape instead");
         else if (node.tag == "null") {
             // Mitsuba 0.x's <null id="..."/>: an id bound to no object; a <ref> to it adds
             // nothing (PluginProperties skips it).
@@ -80,16 +101,26 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
     for (const XmlNode* declaration : declarations) {
         bool used = context.referencedNodes.count(declaration) ||
                     context.materialsByNode.count(declaration) ||
-                    context.texturesByNode.count(declaration);
+                    context.texturesByNode.count(declaration) ||
+                    context.mediaByNode.count(declaration);
         if (used) continue;
         if (!scratchContext)
             scratchContext = std::make_unique<BuildContext>(scratch, document, scratchOptions);
         const size_t firstWarning = scratch.warnings.size();
-        if (declaration->tag == "bsdf") mitsuba::buildMaterial(*scratchContext, *declaration);
-        else mitsuba::buildTexture(*scratchContext, *declaration);
+        if (declaration->tag == "bsdf") {
+            if (declaration->attribute("type") != "null")
+                mitsuba::buildMaterial(*scratchContext, *declaration);
+        } else if (declaration->tag == "texture") {
+            mitsuba::buildTexture(*scratchContext, *declaration);
+        } else if (declaration->tag == "medium") {
+            mitsuba::buildMedium(*scratchContext, *declaration);
+        } else {
+            continue;  // a <phase> is built by the media that reference it
+        }
         for (size_t w = firstWarning; w < scratch.warnings.size(); ++w) context.warn(scratch.warnings[w]);
         context.warn(declaration->describe() + ": declared but never used (ignored)");
     }
+    ignoreMediaOutsideVolpath(context, integrators.empty());
     validateScene(scene);
     return scene;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "scenes/mitsuba/medium_builder.h"
 #include "scenes/mitsuba/plugin_properties.h"
 #include "scenes/mitsuba/value_parsing.h"
 #include "scenes/scene_error.h"
@@ -159,6 +160,14 @@ void buildSensor(BuildContext& context, const XmlNode& node) {
     std::vector<const XmlNode*> samplers = plugin.takeNested("sampler");
     if (samplers.size() > 1) plugin.fail("has more than one <sampler>");
     if (!samplers.empty()) buildSampler(context, *samplers[0]);
+    // The medium the camera sits in: <ref id="..."/> or a nested <medium> (any name).
+    std::vector<const XmlNode*> media = plugin.takeNested("medium");
+    if (PluginParameter* named = plugin.find("medium")) media.push_back(named->value);
+    if (media.size() > 1) plugin.fail("has more than one medium");
+    if (!media.empty()) {
+        if (media[0]->tag != "medium") plugin.fail("'medium' does not refer to a <medium>");
+        camera.medium = buildMedium(context, *media[0]);
+    }
     plugin.reportUnused();
 }
 
@@ -182,9 +191,8 @@ void buildIntegrator(BuildContext& context, const XmlNode& node) {
     if (settings.russianRouletteDepth <= 0) plugin.fail(*plugin.find("rr_depth"), "must be > 0");
     if (type == "path") {
         // our integrator
-    } else if (type == "volpath" || type == "volpathmis") {
-        context.warn(plugin.where() + ": '" + type + "' is rendered by our path tracer "
-                     "(surfaces only, no participating media)");
+    } else if (type == "volpath" || type == "volpath_simple" || type == "volpathmis") {
+        // our integrator, with participating media (Mitsuba 3's volpath semantics)
     } else if (type == "direct") {
         settings.maxDepth = 2;
         context.warn(plugin.where() + ": 'direct' is rendered by our path tracer with "

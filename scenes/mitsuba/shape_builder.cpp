@@ -6,6 +6,7 @@
 #include "scenes/io/mesh_io.h"
 #include "scenes/mitsuba/bsdf_builder.h"
 #include "scenes/mitsuba/emitter_builder.h"
+#include "scenes/mitsuba/medium_builder.h"
 #include "scenes/mitsuba/plugin_properties.h"
 #include "scenes/scene_error.h"
 #include "shaders/shared/shading_frame.h"
@@ -114,15 +115,35 @@ void flipNormals(Mesh& mesh) {
     for (glm::vec3& n : mesh.normals) n = -n;
 }
 
-int32_t shapeMaterial(BuildContext& context, PluginProperties& plugin) {
+int32_t shapeMaterial(BuildContext& context, PluginProperties& plugin, bool boundsMedium) {
     std::vector<const XmlNode*> bsdfs = plugin.takeNested("bsdf");
     if (PluginParameter* named = plugin.find("bsdf")) {  // <ref name="bsdf" id="..."/>
         if (named->value->tag != "bsdf") plugin.fail(*named, "does not refer to a <bsdf>");
         bsdfs.push_back(named->value);
     }
     if (bsdfs.size() > 1) plugin.fail("has more than one bsdf");
-    if (bsdfs.empty()) return defaultMaterial(context);
+    // Mitsuba's Shape::configure: a shape without bsdf that bounds a medium is a null interface.
+    if (bsdfs.empty()) return boundsMedium ? kNone : defaultMaterial(context);
+    if (bsdfs[0]->attribute("type") == "null") {  // Mitsuba 3's (and 0.6's internal) null bsdf
+        PluginProperties null(*bsdfs[0], context);
+        null.reportUnused();
+        return kNone;
+    }
     return buildMaterial(context, *bsdfs[0]);
+}
+
+// The shape's interior and exterior media: <ref name="interior" id="..."/> or a nested
+// <medium name="interior" ...>. A nested medium without a name is an error (as in Mitsuba).
+void readShapeMedia(BuildContext& context, PluginProperties& plugin, Mesh* mesh) {
+    if (!plugin.takeNested("medium").empty())
+        plugin.fail("a nested <medium> needs name=\"interior\" or name=\"exterior\"");
+    for (const char* side : {"interior", "exterior"}) {
+        PluginParameter* parameter = plugin.find(side);
+        if (parameter == nullptr) continue;
+        if (parameter->value->tag != "medium") plugin.fail(*parameter, "does not refer to a <medium>");
+        const int32_t medium = buildMedium(context, *parameter->value);
+        (std::string(side) == "interior" ? mesh->interiorMedium : mesh->exteriorMedium) = medium;
+    }
 }
 
 }  // namespace
@@ -152,10 +173,6 @@ std::vector<glm::vec3> computeVertexNormals(const Mesh& mesh) {
 void buildShape(BuildContext& context, const XmlNode& node) {
     PluginProperties plugin(node, context);
     const std::string& type = plugin.type();
-    for (const char* medium : {"interior", "exterior"})
-        if (plugin.has(medium)) plugin.fail(*plugin.find(medium), "participating media are not supported");
-    if (!plugin.takeNested("medium").empty()) plugin.fail("participating media are not supported");
-
     glm::mat4 objectToWorld = plugin.getTransform("to_world");
     Mesh mesh;
     size_t dropped = 0;
@@ -193,9 +210,13 @@ void buildShape(BuildContext& context, const XmlNode& node) {
 
     mesh.name = node.attribute("id", type + "@" + node.location.str());
     mesh.source = node.location;
-    mesh.material = shapeMaterial(context, plugin);
+    readShapeMedia(context, plugin, &mesh);
     std::vector<const XmlNode*> emitters = plugin.takeNested("emitter");
     if (emitters.size() > 1) plugin.fail("has more than one emitter");
+    const bool boundsMedium = mesh.interiorMedium != kNone || mesh.exteriorMedium != kNone;
+    mesh.material = shapeMaterial(context, plugin, boundsMedium && emitters.empty());
+    if (mesh.material == kNone && !emitters.empty())
+        plugin.fail("a shape with a null bsdf cannot be an area emitter");
     if (mesh.triangles.empty()) {
         plugin.markAllUsed();
         context.warn(plugin.where() + ": the shape has no triangles left; skipped" +

@@ -7,7 +7,9 @@
 // Sample dimensions: the camera uses PG_DIM_CAMERA_FILTER; vertex k (0 = first hit) uses
 // PG_DIM_FIRST_VERTEX + k * PG_DIM_PER_VERTEX + the offsets below; guiding decisions of vertex
 // k use PG_DIM_GUIDING_FIRST_VERTEX + k * PG_DIM_GUIDING_PER_VERTEX + offset, a range of their
-// own, so turning guiding on changes no other decision's number.
+// own, so turning guiding on changes no other decision's number. The free-flight distance of
+// the path's ray segment j through a medium (CPU path) uses PG_DIM_MEDIUM_FIRST_SEGMENT + j
+// (2D: channel, distance), a third range.
 #ifndef PG_SHADERS_SHARED_SAMPLE_RNG_H
 #define PG_SHADERS_SHARED_SAMPLE_RNG_H
 
@@ -27,6 +29,7 @@
 #define PG_DIM_GUIDE_DIRECTION 1u      // 2D + the 1D below: the mixture sample's three numbers
 #define PG_DIM_GUIDE_DIRECTION_Z 2u
 #define PG_DIM_GUIDING_PER_VERTEX 3u
+#define PG_DIM_MEDIUM_FIRST_SEGMENT 2097152u  // 1 << 21
 
 PG_SHARED_BEGIN
 

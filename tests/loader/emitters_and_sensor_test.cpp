@@ -261,7 +261,7 @@ TEST(Integrator, UnknownTypesMapToThePathTracerWithAWarning) {
 }
 
 TEST(SceneLevel, UnsupportedElementsAndUnusedDeclarations) {
-    EXPECT_THAT(loadError("<medium type=\"homogeneous\"/>"), HasSubstr("test.xml:2"));
+    EXPECT_THAT(loadError("<medium type=\"grid\"/>"), HasSubstr("test.xml:2"));
     Scene scene = load("<bsdf type=\"diffuse\" id=\"spare\"/>\n<shape type=\"cube\"/>");
     EXPECT_EQ(countWarningsContaining(scene, "spare"), 1) << allWarnings(scene);
     EXPECT_EQ(scene.materials.size(), 1u);  // only the default one is built

@@ -172,8 +172,8 @@ TEST(Shapes, UnsupportedAndAmbiguousShapes) {
                 HasSubstr("more than one bsdf"));
     EXPECT_THAT(loadError("<shape type=\"cube\"><transform name=\"to_world\"><scale value=\"0\"/></transform></shape>"),
                 HasSubstr("singular"));
-    EXPECT_THAT(loadError("<shape type=\"cube\"><ref name=\"interior\" id=\"m\"/></shape><medium type=\"homogeneous\" id=\"m\"/>"),
-                HasSubstr("test.xml:2"));
+    EXPECT_THAT(loadError("<shape type=\"cube\"><ref name=\"interior\" id=\"m\"/></shape><bsdf type=\"diffuse\" id=\"m\"/>"),
+                HasSubstr("test.xml:2: shape 'cube': parameter 'interior': does not refer to a <medium>"));
 }
 
 TEST(Shapes, ComputedNormalsAreAngleWeighted) {

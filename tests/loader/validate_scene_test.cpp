@@ -47,6 +47,39 @@ std::string validationError(const Scene& scene) {
 
 TEST(ValidateScene, ConsistentScenePasses) { EXPECT_NO_THROW(validateScene(makeValidScene())); }
 
+TEST(ValidateScene, MediumInvariants) {
+    Scene scene = makeValidScene();
+    Medium medium;
+    medium.name = "fog";
+    medium.sigmaA = Rgb(0.1f);
+    medium.sigmaS = Rgb(0.5f);
+    medium.source = {"valid.xml", 12};
+    scene.addMedium(medium);
+    scene.meshes[0].interiorMedium = 0;
+    scene.camera.medium = 0;
+    EXPECT_NO_THROW(validateScene(scene));
+    Scene broken = scene;
+    broken.media[0].sigmaS.y = -1.0f;
+    EXPECT_THAT(validationError(broken), HasSubstr("valid.xml:12: medium 0 'fog'"));
+    broken = scene;
+    broken.media[0].sigmaA.z = NAN;
+    EXPECT_THAT(validationError(broken), HasSubstr("channel 2"));
+    broken = scene;
+    broken.media[0].phase = PhaseFunctionType::HenyeyGreenstein;
+    broken.media[0].g = 1.0f;
+    EXPECT_THAT(validationError(broken), HasSubstr("must be in (-1, 1)"));
+    broken = scene;
+    broken.camera.medium = 3;
+    EXPECT_THAT(validationError(broken), HasSubstr("camera: medium index 3"));
+    // A null interface bounds media; it cannot emit.
+    broken = scene;
+    broken.meshes[0].material = kNone;
+    EXPECT_THAT(validationError(broken), HasSubstr("cannot be an area emitter"));
+    broken.meshes[0].emitter = kNone;
+    broken.emitters.clear();
+    EXPECT_NO_THROW(validateScene(broken));
+}
+
 TEST(ValidateScene, MeshInvariants) {
     Scene scene = makeValidScene();
     scene.meshes[0].positions[2].x = NAN;
@@ -61,8 +94,11 @@ TEST(ValidateScene, MeshInvariants) {
     scene.meshes[0].uvs[0].y = INFINITY;
     EXPECT_THAT(validationError(scene), HasSubstr("uv 0"));
     scene = makeValidScene();
-    scene.meshes[0].material = kNone;
-    EXPECT_THAT(validationError(scene), HasSubstr("material index"));
+    scene.meshes[0].material = 7;
+    EXPECT_THAT(validationError(scene), HasSubstr("material index 7"));
+    scene = makeValidScene();
+    scene.meshes[0].interiorMedium = 0;  // the scene has no media
+    EXPECT_THAT(validationError(scene), HasSubstr("medium index 0"));
     scene = makeValidScene();
     scene.meshes[0].triangles.clear();
     EXPECT_THAT(validationError(scene), HasSubstr("no triangles"));

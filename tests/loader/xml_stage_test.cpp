@@ -190,14 +190,17 @@ TEST(XmlStage, NullObjectsAreIdsThatReferToNothing) {
                 HasSubstr("already used"));
 }
 
-// Media elements at scene level: refused as what they are, naming the line.
-TEST(XmlStage, MediaElementsAreRefusedAsMedia) {
-    for (const char* element : {"<medium type=\"homogeneous\" id=\"fog\"/>", "<phase type=\"hg\" id=\"p\"/>",
-                                "<subsurface type=\"dipole\" id=\"s\"/>"}) {
-        const std::string message = loadError(element);
-        EXPECT_THAT(message, HasSubstr("test.xml:2"));
-        EXPECT_THAT(message, HasSubstr("participating media and subsurface scattering are not supported"));
-    }
+// Media and phase functions at scene level are declarations (referenced by id, reported when
+// unused); subsurface integrators are refused as what they are, naming the line.
+TEST(XmlStage, SceneLevelMediaAreDeclarationsSubsurfaceIsRefused) {
+    Scene scene = load("<integrator type=\"volpath\"/>\n<phase type=\"hg\" id=\"p\"/>\n"
+                       "<medium type=\"homogeneous\" id=\"fog\"><ref id=\"p\"/></medium>\n"
+                       "<sensor type=\"perspective\"><ref id=\"fog\"/></sensor>");
+    ASSERT_EQ(scene.media.size(), 1u);
+    EXPECT_EQ(scene.media[0].phase, PhaseFunctionType::HenyeyGreenstein);
+    const std::string message = loadError("<subsurface type=\"dipole\" id=\"s\"/>");
+    EXPECT_THAT(message, HasSubstr("test.xml:2"));
+    EXPECT_THAT(message, HasSubstr("subsurface scattering integrators are not supported"));
 }
 
 TEST(XmlStage, IncludeCycleIsDetected) {
