@@ -33,6 +33,7 @@ struct IntegratorSettings {
     int maxDepth = -1;              // Mitsuba semantics; -1 unbounded, 0 renders black
     bool russianRoulette = true;
     int russianRouletteDepth = 5;   // RR applies once depth (vertices so far) >= this
+    bool nullInterfacesCountDepth = false;  // RenderSettings::nullInterfacesCountDepth
     LightingStrategy strategy = LightingStrategy::NeeMis;
     bool computeVariance = false;   // film layers to keep
     bool computeAlbedo = false;

@@ -99,6 +99,7 @@ IntegratorSettings resolveIntegratorSettings(const Scene& scene, const RenderOpt
     settings.russianRoulette =
         options.russianRoulette < 0 ? scene.settings.russianRoulette : options.russianRoulette != 0;
     settings.russianRouletteDepth = scene.settings.russianRouletteDepth;
+    settings.nullInterfacesCountDepth = scene.settings.nullInterfacesCountDepth;
     settings.strategy = options.lightingStrategy;
     settings.computeVariance = options.computeVariance;
     settings.computeAlbedo = options.computeAlbedo;

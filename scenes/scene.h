@@ -218,6 +218,9 @@ struct RenderSettings {
     int maxDepth = -1;          // -1: unbounded (Mitsuba's convention); 1 = direct emission only
     int russianRouletteDepth = 5;  // start RR at this path depth (Mitsuba's rr_depth)
     bool russianRoulette = true;
+    // Mitsuba 0.6's volpath counts a crossing of a null interface as a path vertex (towards
+    // max depth and the null interfaces a shadow ray may cross); Mitsuba 3's does not.
+    bool nullInterfacesCountDepth = false;
     uint64_t seed = 0;
     std::string integratorType = "path";  // what the scene asked for (for messages)
 };

@@ -11,6 +11,7 @@ PathTracerSettings tracerSettings(const IntegratorSettings& settings) {
     tracer.maxDepth = settings.maxDepth;
     tracer.russianRoulette = settings.russianRoulette;
     tracer.russianRouletteDepth = settings.russianRouletteDepth;
+    tracer.nullInterfacesCountDepth = settings.nullInterfacesCountDepth;
     tracer.strategy = settings.strategy;
     return tracer;
 }

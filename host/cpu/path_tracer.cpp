@@ -65,8 +65,8 @@ PathTracer::PathTracer(const Scene& scene, const EmbreeScene& embree, const Ligh
 }
 
 Rgb PathTracer::shadowTransmittance(const glm::vec3& origin, const glm::vec3& direction,
-                                    float tMax, int32_t medium, PathCounters* counters,
-                                    RayRecorder* recorder) const {
+                                    float tMax, int32_t medium, int nullBudget,
+                                    PathCounters* counters, RayRecorder* recorder) const {
     if (!volumetric_) {
         ++counters->rays;
         record(recorder, origin, direction, 0.0f, tMax, true);
@@ -84,7 +84,8 @@ Rgb PathTracer::shadowTransmittance(const glm::vec3& origin, const glm::vec3& di
             transmittance *= mediumTransmittance(scene_.media[size_t(medium)].sigmaT(), reach * length);
         if (!hit.hit) return transmittance;
         const Mesh& mesh = scene_.meshes[hit.meshIndex];
-        if (mesh.material != kNone || isBlack(transmittance)) return Rgb(0.0f);
+        if (mesh.material != kNone || isBlack(transmittance) || crossing == nullBudget)
+            return Rgb(0.0f);
         const SurfaceInteraction si =
             surfaceAtBarycentrics(scene_, hit.meshIndex, hit.triangleIndex, hit.u, hit.v);
         medium = mediumAfterSurface(mesh, si.geometricNormal, direction, medium);
@@ -92,6 +93,11 @@ Rgb PathTracer::shadowTransmittance(const glm::vec3& origin, const glm::vec3& di
         tMax -= hit.t;  // the end point stays where it was (+inf stays +inf)
     }
     return Rgb(0.0f);
+}
+
+int PathTracer::shadowNullBudget(int depth) const {
+    if (!settings_.nullInterfacesCountDepth || settings_.maxDepth < 0) return -1;
+    return std::max(settings_.maxDepth - depth - 2, 0);
 }
 
 PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCounters* counters,
@@ -120,6 +126,7 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
     uint32_t segmentIndex = 0;  // ray segments through media (free-flight sample dimensions)
     float travelled = 0.0f;     // distance along the ray before the last null interface
     int nullCrossings = 0;      // null interfaces passed in a row
+    bool firstVertex = true;    // no surface or medium vertex yet (albedo and normal layers)
 
     // Rebuilt at every guided vertex (one object per path: its mixture is 1 KiB).
     guiding::GuidingDistribution distribution;
@@ -152,7 +159,8 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                 nullCrossings = 0;
                 ++counters->vertices;
                 const glm::vec3 point = ray.origin + flight.distance * ray.direction;
-                if (depth == 0) {
+                if (firstVertex) {  // the albedo layer: the single-scattering albedo
+                    firstVertex = false;
                     const Rgb sigmaT = currentMedium.sigmaT();
                     for (int c = 0; c < 3; ++c)
                         result.albedo[c] = sigmaT[c] > 0.0f ? currentMedium.sigmaS[c] / sigmaT[c] : 0.0f;
@@ -186,7 +194,8 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                     }
                     const Rgb transmittance =
                         phaseDensity > 0.0f
-                            ? shadowTransmittance(origin, direction, tMax, medium, counters, recorder)
+                            ? shadowTransmittance(origin, direction, tMax, medium,
+                                                  shadowNullBudget(depth), counters, recorder)
                             : Rgb(0.0f);
                     if (!isBlack(transmittance)) {
                         float weight = 1.0f;
@@ -256,16 +265,22 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         const glm::vec3& ng = si.geometricNormal;
         const Mesh& mesh = scene_.meshes[hit.meshIndex];
         if (mesh.material == kNone) {
-            // A null interface: the ray goes on unchanged, in the medium on the far side; no
-            // vertex, no depth (the loop's increments are undone).
+            // A null interface: the ray goes on unchanged, in the medium on the far side. It is
+            // no vertex (the loop's increments are undone), or with Mitsuba 0.6's semantics a
+            // vertex without NEE or Russian roulette.
             if (++nullCrossings > kMaxNullCrossings) break;
+            if (settings_.nullInterfacesCountDepth && settings_.maxDepth >= 0 &&
+                depth + 1 >= settings_.maxDepth)
+                break;
             medium = mediumAfterSurface(mesh, ng, ray.direction, medium);
             travelled += hit.t;
             ray.origin = offsetRayOrigin(si.position, ng, ray.direction);
             ray.tMin = 0.0f;
             ray.tMax = kInfinity;
-            --depth;
-            --vertexIndex;
+            if (!settings_.nullInterfacesCountDepth) {
+                --depth;
+                --vertexIndex;
+            }
             continue;
         }
         nullCrossings = 0;
@@ -295,7 +310,8 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
 
         const BsdfParams params =
             resolveBsdfParams(scene_, scene_.materials[size_t(mesh.material)], si.uv);
-        if (depth == 0) {
+        if (firstVertex) {
+            firstVertex = false;
             result.albedo = bsdfAlbedo(params);
             result.normal = si.shadingNormal;
         }
@@ -354,7 +370,7 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                         }
                         const Rgb transmittance = shadowTransmittance(
                             origin, direction, tMax, mediumAfterSurface(mesh, ng, light.wi, medium),
-                            counters, recorder);
+                            shadowNullBudget(depth), counters, recorder);
                         if (!isBlack(transmittance)) {
                             float weight = 1.0f;
                             if (!light.isDelta && strategy == LightingStrategy::NeeMis) {

@@ -11,7 +11,8 @@
 // Participating media (homogeneous, Scene::media): the camera ray starts in the camera's
 // medium; a surface with interior/exterior media changes it for the ray that leaves it (the
 // side the direction points to); a null interface (a mesh without material) is passed
-// straight through and counts no depth (Mitsuba 3's volpath). In a medium every ray segment
+// straight through and counts no depth (Mitsuba 3's volpath; 0.6's semantics on request,
+// PathTracerSettings::nullInterfacesCountDepth). In a medium every ray segment
 // samples a free-flight distance (host/media/homogeneous_medium.h); a scattering event is a
 // path vertex that counts towards max depth and Russian roulette like a surface vertex, takes
 // NEE weighted by the phase function (MIS against phase sampling) and continues with a
@@ -76,6 +77,10 @@ struct PathTracerSettings {
     bool russianRoulette = true;
     int russianRouletteDepth = 5;   // RR applies once depth (vertices so far) >= this
     LightingStrategy strategy = LightingStrategy::NeeMis;
+    // Mitsuba 0.6's volpath: a null interface crossed is a vertex for max depth (no NEE, no
+    // Russian roulette), and a shadow ray from vertex k may cross at most maxDepth - k - 2 of
+    // them (its `interactions` budget). Else (Mitsuba 3) they count nothing.
+    bool nullInterfacesCountDepth = false;
 };
 
 // Counters of one worker thread.
@@ -133,9 +138,13 @@ public:
 private:
     // What reaches the end of a shadow ray (origin + t * direction, t in [0, tMax]) that starts
     // in `medium`: 1 or 0 (occluded) without media, else the transmittance through the media
-    // and null interfaces it crosses, 0 at any other surface.
+    // and null interfaces it crosses, 0 at any other surface or past `nullBudget` null
+    // interfaces (< 0: any number).
     Rgb shadowTransmittance(const glm::vec3& origin, const glm::vec3& direction, float tMax,
-                            int32_t medium, PathCounters* counters, RayRecorder* recorder) const;
+                            int32_t medium, int nullBudget, PathCounters* counters,
+                            RayRecorder* recorder) const;
+    // The null interfaces a shadow ray from the vertex at `depth` may cross (-1: any number).
+    int shadowNullBudget(int depth) const;
 
     const Scene& scene_;
     const EmbreeScene& embree_;

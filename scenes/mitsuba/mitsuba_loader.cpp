@@ -47,6 +47,7 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
     scene.sourceFiles = document.includedFiles;
     scene.settings.samplesPerPixel = 4;  // Mitsuba's default sample_count
     BuildContext context(scene, document, options);
+    scene.settings.nullInterfacesCountDepth = context.isLegacyDialect();  // 0.6's volpath
     for (const std::string& warning : document.warnings) context.warn(warning);
 
     std::vector<const XmlNode*> sensors, integrators, shapes, emitters, declarations;

@@ -40,6 +40,7 @@ TEST(MediaLoader, LegacyHomogeneousOnShapeAndSensor) {
     EXPECT_FLOAT_EQ(fog.g, 0.3f);
     EXPECT_EQ(fog.source.line, 4);  // line 2: the integrator, 3: empty
     EXPECT_EQ(scene.camera.medium, 0);
+    EXPECT_TRUE(scene.settings.nullInterfacesCountDepth);  // 0.6's volpath
     ASSERT_EQ(scene.meshes.size(), 2u);
     // A shape without bsdf that bounds a medium is a null interface (Mitsuba's Shape::configure).
     EXPECT_EQ(scene.meshes[0].material, kNone);
@@ -107,6 +108,7 @@ TEST(MediaLoader, Mitsuba3HomogeneousNullBsdfAndConstVolume) {
     expectRgbNear(haze.sigmaS, Rgb(0.25f));  // sigma_t defaults to 1
     expectRgbNear(haze.sigmaA, Rgb(0.75f));
     EXPECT_EQ(scene.meshes[0].material, kNone);
+    EXPECT_FALSE(scene.settings.nullInterfacesCountDepth);  // Mitsuba 3's volpath
     // Defaults: albedo 0.75, sigma_t 1.
     const Scene defaults = load(std::string(kVolpath) +
                                 "<shape type=\"cube\"><medium type=\"homogeneous\" name=\"interior\"/></shape>");

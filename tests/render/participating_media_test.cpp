@@ -265,6 +265,53 @@ TEST(ParticipatingMedia, GuidedFoggyBoxAgreesWithUnguided) {
     EXPECT_GT(guided.stats.guiding.guidedVertices, 0u);
 }
 
+// Max depth through null interfaces: Mitsuba 3 counts them not at all; Mitsuba 0.6 counts each
+// crossing as a vertex, for the camera path and for the null interfaces a shadow ray may cross
+// (maxDepth - k - 2 from vertex k).
+TEST(ParticipatingMedia, NullInterfacesCountDepthOnlyWithMitsuba06Semantics) {
+    auto render = [](int maxDepth, bool countNulls, bool shadow) {
+        Scene scene;
+        addMediumBox(scene, {-2.0f, -2.0f, 0.5f}, {2.0f, 2.0f, 1.0f}, kNone, kNone);
+        if (shadow) {  // a floor lit by a point light above the null box, seen directly
+            const int32_t grey = addDiffuseMaterial(scene, Rgb(0.5f));
+            addQuad(scene, {-3.0f, -3.0f, 0.0f}, {3.0f, -3.0f, 0.0f}, {3.0f, 3.0f, 0.0f},
+                    {-3.0f, 3.0f, 0.0f}, grey, "floor");
+            Emitter point;
+            point.type = EmitterType::Point;
+            point.position = {0.0f, 0.0f, 2.0f};
+            point.radiance = Rgb(1.0f);
+            scene.addEmitter(point);
+            scene.camera = lookingDown(0.25f);  // below the box
+        } else {  // an emitter seen through the box's two faces
+            const int32_t black = addDiffuseMaterial(scene, Rgb(0.0f));
+            const int32_t light = addQuadFacing(scene, {-3.0f, -3.0f, 0.0f}, {3.0f, -3.0f, 0.0f},
+                                                {3.0f, 3.0f, 0.0f}, {-3.0f, 3.0f, 0.0f},
+                                                {0.0f, 0.0f, 1.0f}, black, "light");
+            makeAreaLight(scene, light, Rgb(1.0f));
+            scene.camera = lookingDown(3.0f);
+        }
+        scene.settings.maxDepth = maxDepth;
+        scene.settings.nullInterfacesCountDepth = countNulls;
+        useBoxFilter(scene, 4);
+        validateScene(scene);
+        return imageMean(renderWith(scene, 1, 1, 1).color.rgb);
+    };
+    // The emitter behind two null faces.
+    EXPECT_NEAR(render(1, false, false), 1.0, 1e-6);
+    EXPECT_EQ(render(1, true, false), 0.0);
+    EXPECT_EQ(render(2, true, false), 0.0);
+    EXPECT_NEAR(render(3, true, false), 1.0, 1e-6);
+    EXPECT_NEAR(render(-1, true, false), 1.0, 1e-6);
+    // Direct light from the point light through the box's two faces (0.5 / pi * cos / d^2,
+    // 1 / (8 pi) under the light).
+    const double lit = render(2, false, true);
+    EXPECT_GT(lit, 0.02);
+    EXPECT_LT(lit, 0.5 / kPiD / 4.0);
+    EXPECT_EQ(render(2, true, true), 0.0);  // budget 0
+    EXPECT_EQ(render(3, true, true), 0.0);  // budget 1
+    EXPECT_NEAR(render(4, true, true), lit, 1e-3 * lit);  // budget 2
+}
+
 TEST(ParticipatingMedia, ShippedSceneRendersGuidedAndNot) {
     MitsubaLoadOptions load;
     load.parameters = {{"res", "24"}, {"spp", "8"}};
