@@ -47,10 +47,13 @@ void triangleUvDerivatives(const Scene& scene, uint32_t meshIndex, uint32_t tria
 
 ShadingFrame materialShadingFrame(const Scene& scene, const Material& material,
                                   const SurfaceInteraction& si) {
-    if (material.normalMap == kNone && material.bumpMap == kNone)
+    const bool anisotropic = isAnisotropic(material);
+    if (material.normalMap == kNone && material.bumpMap == kNone && !anisotropic)
         return ShadingFrame::fromNormal(si.shadingNormal);
     glm::vec3 dpdu, dpdv;
     triangleUvDerivatives(scene, si.meshIndex, si.triangleIndex, &dpdu, &dpdv);
+    if (material.normalMap == kNone && material.bumpMap == kNone)
+        return ShadingFrame::fromShared(pg_shared::pgTangentFrame(si.shadingNormal, dpdu));
     if (material.normalMap != kNone) {
         return ShadingFrame::fromShared(pg_shared::pgNormalMappedFrame(
             si.shadingNormal, dpdu, evalTexture(scene, material.normalMap, si.uv)));

@@ -85,6 +85,12 @@ inline bool isRoughMaterial(MaterialType type) {
            type == MaterialType::RoughPlastic;
 }
 
+struct Material;
+// Whether the material's BSDF depends on the azimuth around the normal (alphaU != alphaV on a
+// rough material or Ward): its shading frame then follows dp/du (Mitsuba's tangent frame, so
+// alpha_u is the roughness along u); other materials use a frame of the normal alone.
+bool isAnisotropic(const Material& material);
+
 struct Material {
     MaterialType type = MaterialType::Diffuse;
     std::string name;  // the XML id, or a generated name
@@ -267,6 +273,11 @@ struct Scene {
         return "";
     }
 };
+
+inline bool isAnisotropic(const Material& material) {
+    return (isRoughMaterial(material.type) || material.type == MaterialType::Ward) &&
+           material.alphaU != material.alphaV;
+}
 
 // Evaluates an RGB texture at a surface uv (texture.cpp). Pure; the Vulkan path mirrors it.
 Rgb evalTexture(const Scene& scene, TextureId id, glm::vec2 uv);

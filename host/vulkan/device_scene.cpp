@@ -135,7 +135,8 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         flat.flags =
             (params.twoSided ? PG_MATERIAL_TWO_SIDED : 0u) |
             (params.nonlinear ? PG_MATERIAL_NONLINEAR : 0u) |
-            (params.distribution == MicrofacetDistribution::Beckmann ? PG_MATERIAL_BECKMANN : 0u);
+            (params.distribution == MicrofacetDistribution::Beckmann ? PG_MATERIAL_BECKMANN : 0u) |
+            (isAnisotropic(material) ? PG_MATERIAL_ANISOTROPIC : 0u);
         flat.reflectanceTexture = slot(material.reflectance, defaultHalf);
         flat.specularReflectanceTexture = slot(material.specularReflectance, defaultOne);
         flat.specularTransmittanceTexture = slot(material.specularTransmittance, defaultOne);
@@ -265,6 +266,7 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
         if (material.normalMap != kNone) features.flags |= PG_SCENE_FEATURE_NORMAL_MAPS;
         useTexture(material.bumpMap);
         if (material.bumpMap != kNone) features.flags |= PG_SCENE_FEATURE_BUMP_MAPS;
+        if (isAnisotropic(material)) features.flags |= PG_SCENE_FEATURE_ANISOTROPIC;
     }
     for (const pg_shared::SceneLight& light : data.lights) {
         features.lightTypes |= 1u << light.type;

@@ -36,6 +36,7 @@ layout(constant_id = PG_SCENE_HAS_ENVMAP_ID) const bool kSceneHasEnvmap = true;
 layout(constant_id = PG_SCENE_HAS_SPHERE_LIGHTS_ID) const bool kSceneHasSphereLights = true;
 layout(constant_id = PG_SCENE_HAS_NORMAL_MAPS_ID) const bool kSceneHasNormalMaps = true;
 layout(constant_id = PG_SCENE_HAS_BUMP_MAPS_ID) const bool kSceneHasBumpMaps = true;
+layout(constant_id = PG_SCENE_HAS_ANISOTROPIC_MATERIALS_ID) const bool kSceneHasAnisotropicMaterials = true;
 // bit (1 << PG_MICROFACET_*) for each distribution a rough material uses.
 layout(constant_id = PG_SCENE_MICROFACET_DISTRIBUTIONS_ID) const uint kSceneMicrofacetDistributions = 0xFFFFFFFFu;
 // PG_FILTER_* of the film, or any other value: read the type from the header at run time.
@@ -193,13 +194,16 @@ vec3 pgEvalTexture(uint textureIndex, vec2 uv);
 // The shading frame the BSDF of material `materialIndex` sees at `si`, as materialShadingFrame:
 // around the shading normal, its normal map's normal or its bump map's.
 ShadingFrame pgMaterialShadingFrame(uint materialIndex, SurfaceInteraction si) {
-    if (kSceneHasNormalMaps || kSceneHasBumpMaps) {
+    if (kSceneHasNormalMaps || kSceneHasBumpMaps || kSceneHasAnisotropicMaterials) {
         const SceneMaterial m = pgSceneMaterials[materialIndex];
         const bool normalMapped = kSceneHasNormalMaps && m.normalMapTexture != PG_SCENE_NONE;
         const bool bumpMapped = kSceneHasBumpMaps && m.bumpMapTexture != PG_SCENE_NONE;
-        if (normalMapped || bumpMapped) {
+        const bool anisotropic =
+            kSceneHasAnisotropicMaterials && (m.flags & PG_MATERIAL_ANISOTROPIC) != 0u;
+        if (normalMapped || bumpMapped || anisotropic) {
             vec3 dpdu, dpdv;
             pgSurfaceUvDerivatives(si, dpdu, dpdv);
+            if (!normalMapped && !bumpMapped) return pgTangentFrame(si.shadingNormal, dpdu);
             if (normalMapped) {
                 return pgNormalMappedFrame(si.shadingNormal, dpdu,
                                            pgEvalTexture(m.normalMapTexture, si.uv));

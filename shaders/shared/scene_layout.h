@@ -70,6 +70,7 @@
 #define PG_SCENE_HAS_SPHERE_LIGHTS_ID 19    // bool: an area light is an analytic sphere
 #define PG_SCENE_HAS_NORMAL_MAPS_ID 20      // bool: a material has a normal map
 #define PG_SCENE_HAS_BUMP_MAPS_ID 21        // bool: a material has a bump map
+#define PG_SCENE_HAS_ANISOTROPIC_MATERIALS_ID 22  // bool: a material is anisotropic
 
 // CameraProjection (scenes/scene.h), same integers.
 #define PG_CAMERA_PERSPECTIVE 0u
@@ -87,6 +88,7 @@
 #define PG_SCENE_FEATURE_SPHERE_LIGHTS 256u  // an area light sampled by solid angle (a sphere)
 #define PG_SCENE_FEATURE_NORMAL_MAPS 512u    // a material of a mesh has a normal map
 #define PG_SCENE_FEATURE_BUMP_MAPS 1024u     // a material of a mesh has a bump map
+#define PG_SCENE_FEATURE_ANISOTROPIC 2048u   // a material of a mesh is anisotropic (isAnisotropic)
 
 // SceneMesh::flags, SceneMaterial::flags, SceneLight::flags
 #define PG_MESH_HAS_NORMALS 1u
@@ -95,6 +97,7 @@
 #define PG_MATERIAL_TWO_SIDED 1u
 #define PG_MATERIAL_NONLINEAR 2u
 #define PG_MATERIAL_BECKMANN 4u  // the rough materials' distribution (else GGX)
+#define PG_MATERIAL_ANISOTROPIC 8u  // isAnisotropic: the shading frame's s follows dp/du
 #define PG_LIGHT_TWO_SIDED 1u
 #define PG_LIGHT_SPHERE 2u  // Area: a sphere (centre in position, sphereRadius), cone-sampled
 

@@ -203,3 +203,48 @@ TEST(BumpMap, ARampTiltsTheLitFloorByItsSlope) {
 
 }  // namespace
 }  // namespace pg::test
+
+namespace pg::test {
+namespace {
+
+// Anisotropic materials (alphaU != alphaV on a rough material, or Ward) get the tangent frame
+// of dp/du, so alpha_u is the roughness along u as in Mitsuba; isotropic ones keep the frame
+// of the normal alone. Turning the uvs by 90 degrees turns the frame with them.
+TEST(AnisotropicFrame, FollowsDpDuOnlyWhereTheBsdfIsAnisotropic) {
+    Scene scene;
+    Mesh quad;
+    quad.name = "plate";
+    quad.positions = {{-1, 0, -1}, {1, 0, -1}, {1, 0, 1}, {-1, 0, 1}};
+    quad.uvs = {{0, 0}, {0, 1}, {1, 1}, {1, 0}};  // u runs along +z, v along +x
+    quad.triangles = {{0, 2, 1}, {0, 3, 2}};
+    Material metal;
+    metal.type = MaterialType::RoughConductor;
+    metal.alphaU = 0.05f;
+    metal.alphaV = 0.4f;
+    quad.material = scene.addMaterial(metal);
+    scene.addMesh(std::move(quad));
+    const SurfaceInteraction si = surfaceAtBarycentrics(scene, 0, 0, 0.3f, 0.3f);
+    for (const MaterialType type : {MaterialType::RoughConductor, MaterialType::RoughDielectric,
+                                    MaterialType::Ward}) {
+        Material material = metal;
+        material.type = type;
+        ASSERT_TRUE(isAnisotropic(material));
+        const ShadingFrame frame = materialShadingFrame(scene, material, si);
+        EXPECT_NEAR(std::fabs(frame.n.y), 1.0f, 1e-6f);
+        EXPECT_NEAR(frame.s.z, 1.0f, 1e-6f) << "s along dp/du = +z, type " << int(type);
+        EXPECT_NEAR(glm::length(glm::cross(frame.s, frame.t) - frame.n), 0.0f, 1e-6f);
+    }
+    Material isotropic = metal;
+    isotropic.alphaV = isotropic.alphaU;
+    EXPECT_FALSE(isAnisotropic(isotropic));
+    const ShadingFrame plain = materialShadingFrame(scene, isotropic, si);
+    const ShadingFrame normalOnly = ShadingFrame::fromNormal(si.shadingNormal);
+    EXPECT_EQ(plain.s, normalOnly.s);
+    EXPECT_EQ(plain.t, normalOnly.t);
+    Material diffuse;
+    diffuse.alphaU = 0.05f;  // roughness means nothing to a diffuse material
+    EXPECT_FALSE(isAnisotropic(diffuse));
+}
+
+}  // namespace
+}  // namespace pg::test

@@ -206,6 +206,30 @@ TEST_F(VulkanBackendTest, NormalMapsNewMaterialsAndTheOrthographicCameraAreTheCp
     expectSameSampleImage(renderVulkan(scene, options), renderCpu(scene, options), "orthographic");
 }
 
+// Anisotropic rough conductors, dielectrics and Ward without normal or bump maps: their shading
+// frame follows dp/du on both paths (isotropic ones keep the normal's frame), the same samples.
+TEST_F(VulkanBackendTest, AnisotropicFramesAreTheCpuPaths) {
+    Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
+    const MaterialType types[] = {MaterialType::RoughConductor, MaterialType::Ward,
+                                  MaterialType::RoughDielectric};
+    size_t changed = 0;
+    for (size_t i = 0; i < scene.materials.size(); ++i) {
+        Material& material = scene.materials[i];
+        if (material.type != MaterialType::Diffuse) continue;
+        material.type = types[changed % 3];
+        material.alphaU = 0.05f;
+        material.alphaV = changed % 2 == 0 ? 0.4f : 0.05f;  // some stay isotropic
+        material.specularReflectance = scene.addConstantTexture(Rgb(0.7f));
+        material.specularTransmittance = scene.addConstantTexture(Rgb(0.8f));
+        ++changed;
+    }
+    ASSERT_GE(changed, 3u);
+    RenderOptions options;
+    options.samplesPerPixel = 8;
+    options.seed = 12;
+    expectSameSampleImage(renderVulkan(scene, options), renderCpu(scene, options), "anisotropic");
+}
+
 TEST_F(VulkanBackendTest, LayersAgreeAndFramesDoNotChangeTheImage) {
     const Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
     RenderOptions options;
