@@ -1,6 +1,7 @@
 #include "host/surface_interaction.h"
 
 #include "shaders/shared/normal_map_shared.h"
+#include "shaders/shared/opacity_mask_shared.h"
 #include "shaders/shared/surface_shared.h"
 
 namespace pg {
@@ -43,6 +44,11 @@ void triangleUvDerivatives(const Scene& scene, uint32_t meshIndex, uint32_t tria
                                        hasUvs ? mesh.uvs[triangle.x] : noUv,
                                        hasUvs ? mesh.uvs[triangle.y] : noUv,
                                        hasUvs ? mesh.uvs[triangle.z] : noUv, *dpdu, *dpdv);
+}
+
+float materialOpacity(const Scene& scene, const Material& material, glm::vec2 uv) {
+    if (material.opacity == kNone) return 1.0f;
+    return pg_shared::pgMaskOpacity(evalTexture(scene, material.opacity, uv));
 }
 
 ShadingFrame materialShadingFrame(const Scene& scene, const Material& material,

@@ -116,6 +116,10 @@ struct Material {
     // whose gradient (times bumpScale, Mitsuba 3's `scale`) displaces the surface; kNone: none.
     TextureId bumpMap = kNone;
     float bumpScale = 1.0f;
+    // Mitsuba's `mask` around this material: the luminance of this texture, clamped to [0, 1],
+    // is the surface's opacity; a ray passes the rest of the time (a stochastic alpha test, as
+    // pbrt-v4 does), a shadow ray is attenuated by 1 - opacity. kNone: opaque.
+    TextureId opacity = kNone;
     SourceLocation source;
 };
 
@@ -261,6 +265,12 @@ struct Scene {
     int32_t addMesh(Mesh m) { meshes.push_back(std::move(m)); return int32_t(meshes.size() - 1); }
     int32_t addMedium(const Medium& m) { media.push_back(m); return int32_t(media.size() - 1); }
 
+    // Whether a mesh's material has an opacity mask (Material::opacity).
+    bool hasOpacityMasks() const {
+        for (const Mesh& mesh : meshes)
+            if (mesh.material != kNone && materials[size_t(mesh.material)].opacity != kNone) return true;
+        return false;
+    }
     // Whether light transport leaves the surfaces: a medium or a null interface exists.
     bool hasVolumetrics() const { return !describeVolumetrics().empty(); }
     // What makes the scene volumetric, for messages ("medium 'fog' (scene.xml:4)"), or "".

@@ -61,6 +61,11 @@ void validateMesh(const Scene& scene, size_t index) {
             fail(what, mesh.source, "medium index " + std::to_string(medium) + " out of range");
     if (mesh.emitter != kNone && mesh.material == kNone)
         fail(what, mesh.source, "a null interface (no bsdf) cannot be an area emitter");
+    if (mesh.emitter != kNone && mesh.material != kNone &&
+        size_t(mesh.material) < scene.materials.size() &&
+        scene.materials[size_t(mesh.material)].opacity != kNone)
+        fail(what, mesh.source, "an area emitter cannot have an opacity mask (its light would "
+                                "be sampled where the surface is not)");
     if (mesh.emitter != kNone) {
         if (mesh.emitter < 0 || size_t(mesh.emitter) >= scene.emitters.size())
             fail(what, mesh.source, "emitter index " + std::to_string(mesh.emitter) + " out of range");
@@ -86,6 +91,7 @@ void validateMaterial(const Scene& scene, size_t index) {
                    material.source);
     checkTextureId(scene, material.normalMap, true, what + " normal map", material.source);
     checkTextureId(scene, material.bumpMap, true, what + " bump map", material.source);
+    checkTextureId(scene, material.opacity, true, what + " opacity", material.source);
     if (material.normalMap != kNone && material.bumpMap != kNone)
         fail(what, material.source, "has both a normal map and a bump map");
     if (!std::isfinite(material.bumpScale)) fail(what, material.source, "bump scale is not finite");

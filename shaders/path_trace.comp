@@ -341,6 +341,9 @@ ShadingFrame vertexFrame;
 vec3 vertexWoLocal;
 VertexSampler vertexSampler;
 vec3 rayDirectionIn;  // the direction of the extension ray that found the current vertex
+float rayTravelled;   // distance along the extension ray before the masked surfaces it passed
+uint pathMaskHits;    // hits on masked surfaces so far (alpha-test sample dimensions)
+uint pathCrossingsInRow;  // masked surfaces passed since the last vertex
 
 // The path added `radiance` to its estimate (and, training, to its current segment).
 void gatherRadiance(vec3 radiance) {
@@ -363,6 +366,9 @@ void startPath(uint pixelIndex, uint x, uint y, uint pass) {
     pathDepth = 0;
     pathAlbedo = vec3(0.0f);
     pathNormal = vec3(0.0f);
+    rayTravelled = 0.0f;
+    pathMaskHits = 0u;
+    pathCrossingsInRow = 0u;
     const vec2 offset = pgSampleFilterOffset(pgRandom2D(pathRng, PG_DIM_CAMERA_FILTER));
     const vec2 filmPosition = vec2(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
     const CameraRay cameraRay = pgGenerateCameraRay(filmPosition);
@@ -459,6 +465,53 @@ bool continueFromVertex() {
     return true;
 }
 
+// Null interfaces one ray may pass in a row before the path is given up (the CPU path's limit).
+#define PG_MAX_MASK_CROSSINGS 100
+
+// The extension ray hit a surface with an opacity mask (opacity_mask_shared.h): whether it
+// passes (the ray goes on from behind the surface; no vertex, no depth). `ended`: it passed too
+// many in a row, the path ends.
+bool passMaskedSurface(PgHit hit, out bool ended) {
+    ended = false;
+    const SurfaceInteraction si = pgSurfaceAtBarycentrics(hit.triangle, hit.u, hit.v);
+    const uint material = pgMaterialOfMesh(si.meshIndex);
+    if (!pgMaterialIsMasked(material)) return false;
+    const float u = pgRandom1D(pathRng, PG_DIM_MASK_FIRST_HIT + pathMaskHits++);
+    if (!pgMaskLetsThrough(pgMaterialOpacity(material, si.uv), u)) return false;
+    if (++pathCrossingsInRow > PG_MAX_MASK_CROSSINGS) {
+        ended = true;
+        return true;
+    }
+    rayTravelled += hit.t;
+    rayOrigin = pgOffsetRayOrigin(si.position, si.geometricNormal, rayDirection);
+    rayTMin = 0.0f;
+    rayTMax -= hit.t;  // a camera ray's far clip stays where it was
+    return true;
+}
+
+// What reaches the end of the shadow ray: 1 or 0 (occluded), and through masked surfaces
+// 1 - opacity each (the CPU path's shadowTransmittance without media).
+float shadowTransmittance(vec3 origin, vec3 direction, float tMax) {
+    PgHit hit;
+    if (!kSceneHasOpacityMasks) {
+        ++rayCount;
+        return pgTrace(origin, direction, 0.0f, tMax, true, hit) ? 0.0f : 1.0f;
+    }
+    float transmittance = 1.0f;
+    for (int crossing = 0; crossing <= PG_MAX_MASK_CROSSINGS; ++crossing) {
+        ++rayCount;
+        if (!pgTrace(origin, direction, 0.0f, tMax, false, hit)) return transmittance;
+        const SurfaceInteraction si = pgSurfaceAtBarycentrics(hit.triangle, hit.u, hit.v);
+        const uint material = pgMaterialOfMesh(si.meshIndex);
+        if (!pgMaterialIsMasked(material)) return 0.0f;
+        transmittance *= 1.0f - pgMaterialOpacity(material, si.uv);
+        if (!(transmittance > 0.0f)) return 0.0f;
+        origin = pgOffsetRayOrigin(si.position, si.geometricNormal, direction);
+        tMax -= hit.t;
+    }
+    return 0.0f;
+}
+
 // The extension ray found a vertex: its emission and its NEE sample (hasShadowRay and the
 // shadow ray when the sample can contribute). Returns false when the path ends here (max depth);
 // otherwise the caller traces the shadow ray and then samples the next direction.
@@ -467,6 +520,7 @@ bool processHit(PgHit hit) {
     const vec3 wo = -rayDirection;
     const vec3 ng = si.geometricNormal;
     ++vertexCount;
+    pathCrossingsInRow = 0u;
 
     // Emission of an area light at this vertex.
     const int areaLight = kSceneHasAreaLights ? pgLightOfMesh(si.meshIndex) : -1;
@@ -484,7 +538,8 @@ bool processHit(PgHit hit) {
             }
         }
     }
-    if (kTraining) trainingSetNextVertex(hit.t, trainingCorrection, directLight);
+    if (kTraining) trainingSetNextVertex(rayTravelled + hit.t, trainingCorrection, directLight);
+    rayTravelled = 0.0f;
 
     const BsdfParams params = pgResolveBsdfParams(pgMaterialOfMesh(si.meshIndex), si.uv);
     if (kKeepAlbedo && pathDepth == 0) pathAlbedo = pgBsdfAlbedo(params);
@@ -617,17 +672,19 @@ void main() {
             ++rayCount;
             hasShadowRay = false;
             bool atVertex = false;
+            bool maskEnded = false;
             if (!found) {
                 processMiss();
+            } else if (kSceneHasOpacityMasks && passMaskedSurface(hit, maskEnded)) {
+                if (!maskEnded) continue;  // the ray goes on behind the surface
             } else {
                 atVertex = processHit(hit);
             }
-            // The vertex's NEE shadow ray (any hit), then its next direction.
+            // The vertex's NEE shadow ray (any hit, or through masks), then its next direction.
             if (hasShadowRay) {
-                PgHit occluder;
-                if (!pgTrace(shadowOrigin, shadowDirection, 0.0f, shadowTMax, true, occluder))
-                    gatherRadiance(shadowContribution);
-                ++rayCount;
+                const float transmittance =
+                    shadowTransmittance(shadowOrigin, shadowDirection, shadowTMax);
+                if (transmittance > 0.0f) gatherRadiance(shadowContribution * transmittance);
             }
             pathEnded = !(atVertex && continueFromVertex());
         }

@@ -12,6 +12,7 @@
 #include "host/ray_offset.h"
 #include "host/sampling.h"
 #include "host/surface_interaction.h"
+#include "shaders/shared/opacity_mask_shared.h"
 
 namespace pg {
 namespace {
@@ -53,7 +54,7 @@ void record(RayRecorder* recorder, const glm::vec3& origin, const glm::vec3& dir
 PathTracer::PathTracer(const Scene& scene, const EmbreeScene& embree, const LightSet& lights,
                        const PathTracerSettings& settings)
     : scene_(scene), embree_(embree), lights_(lights), settings_(settings),
-      volumetric_(scene.hasVolumetrics()) {
+      passThrough_(scene.hasVolumetrics() || scene.hasOpacityMasks()) {
     for (const Mesh& mesh : scene.meshes) {
         if (mesh.triangles.empty() || mesh.material == kNone) continue;  // kNone: null interface
         if (mesh.material < 0 || size_t(mesh.material) >= scene.materials.size()) {
@@ -67,7 +68,7 @@ PathTracer::PathTracer(const Scene& scene, const EmbreeScene& embree, const Ligh
 Rgb PathTracer::shadowTransmittance(const glm::vec3& origin, const glm::vec3& direction,
                                     float tMax, int32_t medium, int nullBudget,
                                     PathCounters* counters, RayRecorder* recorder) const {
-    if (!volumetric_) {
+    if (!passThrough_) {
         ++counters->rays;
         record(recorder, origin, direction, 0.0f, tMax, true);
         return embree_.occluded(origin, direction, 0.0f, tMax) ? Rgb(0.0f) : Rgb(1.0f);
@@ -75,6 +76,7 @@ Rgb PathTracer::shadowTransmittance(const glm::vec3& origin, const glm::vec3& di
     Rgb transmittance(1.0f);
     glm::vec3 from = origin;
     const float length = glm::length(direction);
+    int nullsCrossed = 0;
     for (int crossing = 0; crossing <= kMaxNullCrossings; ++crossing) {
         const RayHit hit = embree_.intersect(from, direction, 0.0f, tMax);
         ++counters->rays;
@@ -84,10 +86,14 @@ Rgb PathTracer::shadowTransmittance(const glm::vec3& origin, const glm::vec3& di
             transmittance *= mediumTransmittance(scene_.media[size_t(medium)].sigmaT(), reach * length);
         if (!hit.hit) return transmittance;
         const Mesh& mesh = scene_.meshes[hit.meshIndex];
-        if (mesh.material != kNone || isBlack(transmittance) || crossing == nullBudget)
-            return Rgb(0.0f);
+        const Material* material =
+            mesh.material != kNone ? &scene_.materials[size_t(mesh.material)] : nullptr;
+        if (material != nullptr && material->opacity == kNone) return Rgb(0.0f);  // opaque
+        if (material == nullptr && nullsCrossed++ == nullBudget) return Rgb(0.0f);
         const SurfaceInteraction si =
             surfaceAtBarycentrics(scene_, hit.meshIndex, hit.triangleIndex, hit.u, hit.v);
+        if (material != nullptr) transmittance *= 1.0f - materialOpacity(scene_, *material, si.uv);
+        if (isBlack(transmittance)) return Rgb(0.0f);
         medium = mediumAfterSurface(mesh, si.geometricNormal, direction, medium);
         from = offsetRayOrigin(si.position, si.geometricNormal, direction);
         tMax -= hit.t;  // the end point stays where it was (+inf stays +inf)
@@ -125,7 +131,8 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                                 // unless null interfaces were crossed)
     uint32_t segmentIndex = 0;  // ray segments through media (free-flight sample dimensions)
     float travelled = 0.0f;     // distance along the ray before the last null interface
-    int nullCrossings = 0;      // null interfaces passed in a row
+    int nullCrossings = 0;      // null interfaces (and masks) passed in a row
+    uint32_t maskHits = 0;      // hits on masked surfaces (alpha-test sample dimensions)
     bool firstVertex = true;    // no surface or medium vertex yet (albedo and normal layers)
 
     // Rebuilt at every guided vertex (one object per path: its mixture is 1 KiB).
@@ -264,20 +271,26 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         const glm::vec3 wo = -ray.direction;
         const glm::vec3& ng = si.geometricNormal;
         const Mesh& mesh = scene_.meshes[hit.meshIndex];
-        if (mesh.material == kNone) {
-            // A null interface: the ray goes on unchanged, in the medium on the far side. It is
-            // no vertex (the loop's increments are undone), or with Mitsuba 0.6's semantics a
-            // vertex without NEE or Russian roulette.
+        // An opacity mask lets the ray through with probability 1 - opacity.
+        const bool masked = mesh.material != kNone &&
+                            scene_.materials[size_t(mesh.material)].opacity != kNone &&
+                            pg_shared::pgMaskLetsThrough(
+                                materialOpacity(scene_, scene_.materials[size_t(mesh.material)], si.uv),
+                                rng.get1D(PathDimensions::kMaskFirstHit + maskHits++));
+        if (mesh.material == kNone || masked) {
+            // A null interface (or a masked surface passed): the ray goes on unchanged, in the
+            // medium on the far side. It is no vertex (the loop's increments are undone), or,
+            // for a null interface with Mitsuba 0.6's semantics, a vertex without NEE or
+            // Russian roulette.
             if (++nullCrossings > kMaxNullCrossings) break;
-            if (settings_.nullInterfacesCountDepth && settings_.maxDepth >= 0 &&
-                depth + 1 >= settings_.maxDepth)
-                break;
+            const bool countsDepth = settings_.nullInterfacesCountDepth && !masked;
+            if (countsDepth && settings_.maxDepth >= 0 && depth + 1 >= settings_.maxDepth) break;
             medium = mediumAfterSurface(mesh, ng, ray.direction, medium);
             travelled += hit.t;
             ray.origin = offsetRayOrigin(si.position, ng, ray.direction);
             ray.tMin = 0.0f;
-            ray.tMax = kInfinity;
-            if (!settings_.nullInterfacesCountDepth) {
+            ray.tMax -= hit.t;  // a camera ray's far clip stays where it was
+            if (!countsDepth) {
                 --depth;
                 --vertexIndex;
             }
@@ -377,8 +390,9 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                                 weight = powerHeuristic(
                                     light.pdf, sampler.pdfWithBsdfDensity(light.wi, bsdfDensity));
                             }
-                            const Rgb gathered = throughput * f * light.value * transmittance *
-                                                 (weight / light.pdf);
+                            // (Transmittance last: the Vulkan path's order, the same bits.)
+                            const Rgb gathered =
+                                throughput * f * light.value * (weight / light.pdf) * transmittance;
                             radiance += gathered;
                             if (training != nullptr) training->addRadiance(gathered);
                         }

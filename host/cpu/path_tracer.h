@@ -21,6 +21,10 @@
 // and make no training samples; a surface vertex's training sample records the distance to
 // the next vertex, medium or surface.
 //
+// Opacity masks (Material::opacity, Mitsuba's `mask`): a hit passes with probability
+// 1 - opacity (shaders/shared/opacity_mask_shared.h), counting no depth; shadow rays are
+// attenuated by 1 - opacity.
+//
 // Random numbers: each path vertex owns a fixed block of sample dimensions (see
 // PathDimensions), so every decision uses the same number whatever strategy is on.
 //
@@ -69,6 +73,7 @@ enum : uint32_t {
     kGuideDirectionZ = PG_DIM_GUIDE_DIRECTION_Z,
     kGuidingPerVertex = PG_DIM_GUIDING_PER_VERTEX,
     kMediumFirstSegment = PG_DIM_MEDIUM_FIRST_SEGMENT,
+    kMaskFirstHit = PG_DIM_MASK_FIRST_HIT,
 };
 }
 
@@ -137,9 +142,9 @@ public:
 
 private:
     // What reaches the end of a shadow ray (origin + t * direction, t in [0, tMax]) that starts
-    // in `medium`: 1 or 0 (occluded) without media, else the transmittance through the media
-    // and null interfaces it crosses, 0 at any other surface or past `nullBudget` null
-    // interfaces (< 0: any number).
+    // in `medium`: 1 or 0 (occluded) without media, null interfaces and masks, else the
+    // transmittance through the media, null interfaces and masked surfaces (1 - opacity) it
+    // crosses, 0 at any other surface or past `nullBudget` null interfaces (< 0: any number).
     Rgb shadowTransmittance(const glm::vec3& origin, const glm::vec3& direction, float tMax,
                             int32_t medium, int nullBudget, PathCounters* counters,
                             RayRecorder* recorder) const;
@@ -150,7 +155,7 @@ private:
     const EmbreeScene& embree_;
     const LightSet& lights_;
     PathTracerSettings settings_;
-    bool volumetric_ = false;  // the scene has media or null interfaces
+    bool passThrough_ = false;  // the scene has media, null interfaces or opacity masks
 };
 
 }  // namespace pg

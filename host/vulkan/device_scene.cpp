@@ -150,6 +150,7 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         flat.normalMapTexture = slot(material.normalMap, PG_SCENE_NONE);
         flat.bumpMapTexture = slot(material.bumpMap, PG_SCENE_NONE);
         flat.bumpScale = material.bumpScale;
+        flat.opacityTexture = slot(material.opacity, PG_SCENE_NONE);
         data.materials.push_back(flat);
     }
     for (const Image& image : scene.images) {
@@ -267,6 +268,8 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
         useTexture(material.bumpMap);
         if (material.bumpMap != kNone) features.flags |= PG_SCENE_FEATURE_BUMP_MAPS;
         if (isAnisotropic(material)) features.flags |= PG_SCENE_FEATURE_ANISOTROPIC;
+        useTexture(material.opacity);
+        if (material.opacity != kNone) features.flags |= PG_SCENE_FEATURE_OPACITY_MASKS;
     }
     for (const pg_shared::SceneLight& light : data.lights) {
         features.lightTypes |= 1u << light.type;
@@ -384,6 +387,8 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
     if (features.flags & PG_SCENE_FEATURE_UVS) attributes += attributes.empty() ? "uvs" : ", uvs";
     if (features.flags & PG_SCENE_FEATURE_NORMAL_MAPS) textures += textures.empty() ? "normal maps" : ", normal maps";
     if (features.flags & PG_SCENE_FEATURE_BUMP_MAPS) textures += textures.empty() ? "bump maps" : ", bump maps";
+    if (features.flags & PG_SCENE_FEATURE_OPACITY_MASKS)
+        textures += textures.empty() ? "opacity masks" : ", opacity masks";
     const std::string sphereLights =
         (features.flags & PG_SCENE_FEATURE_SPHERE_LIGHTS) != 0u ? " (spheres by solid angle)" : "";
     std::string microfacets;

@@ -189,12 +189,13 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
         material.bumpMap = height;
         material.bumpScale = scale;
     } else if (type == "mask") {
+        // Mitsuba 0.6 and 3: `opacity` (a float, colour or texture; default 0.5) and the nested
+        // bsdf; the opacity is the texture's luminance (opacity_mask_shared.h).
         const XmlNode& inner = singleInnerBsdf(plugin);
-        plugin.markAllUsed();
-        context.warn(plugin.where() + ": '" + type + "' is not supported; rendered as its inner "
-                     "bsdf (" + inner.location.str() + ")" +
-                     ", fully opaque");
+        const TextureId opacity = buildColorParameter(context, plugin, "opacity", Rgb(0.5f), true);
         material = buildMaterialValue(context, inner);
+        if (material.opacity != kNone) plugin.fail("a mask around another mask is not supported");
+        material.opacity = opacity;
     } else if (type == "null") {
         plugin.fail("a null bsdf can only be a shape's own bsdf (it makes the shape a null "
                     "interface), not nested in another bsdf");

@@ -37,6 +37,7 @@ layout(constant_id = PG_SCENE_HAS_SPHERE_LIGHTS_ID) const bool kSceneHasSphereLi
 layout(constant_id = PG_SCENE_HAS_NORMAL_MAPS_ID) const bool kSceneHasNormalMaps = true;
 layout(constant_id = PG_SCENE_HAS_BUMP_MAPS_ID) const bool kSceneHasBumpMaps = true;
 layout(constant_id = PG_SCENE_HAS_ANISOTROPIC_MATERIALS_ID) const bool kSceneHasAnisotropicMaterials = true;
+layout(constant_id = PG_SCENE_HAS_OPACITY_MASKS_ID) const bool kSceneHasOpacityMasks = true;
 // bit (1 << PG_MICROFACET_*) for each distribution a rough material uses.
 layout(constant_id = PG_SCENE_MICROFACET_DISTRIBUTIONS_ID) const uint kSceneMicrofacetDistributions = 0xFFFFFFFFu;
 // PG_FILTER_* of the film, or any other value: read the type from the header at run time.
@@ -121,6 +122,7 @@ float pgFilterTable(uint index) { return pgSceneFilterTable[index]; }
 #include "shaders/shared/filter_shared.h"
 #include "shaders/shared/light_math_shared.h"
 #include "shaders/shared/normal_map_shared.h"
+#include "shaders/shared/opacity_mask_shared.h"
 #include "shaders/shared/piecewise_constant_shared.h"
 #include "shaders/shared/ray_offset_shared.h"
 #include "shaders/shared/sampling_shared.h"
@@ -190,6 +192,16 @@ void pgSurfaceUvDerivatives(SurfaceInteraction si, out vec3 dpdu, out vec3 dpdv)
 vec2 pgEvalTextureLuminanceGradient(uint textureIndex, vec2 uv);
 
 vec3 pgEvalTexture(uint textureIndex, vec2 uv);
+
+// Whether material `materialIndex` has an opacity mask, and its opacity at uv (as
+// materialOpacity: 1 without a mask).
+bool pgMaterialIsMasked(uint materialIndex) {
+    return kSceneHasOpacityMasks && pgSceneMaterials[materialIndex].opacityTexture != PG_SCENE_NONE;
+}
+float pgMaterialOpacity(uint materialIndex, vec2 uv) {
+    if (!pgMaterialIsMasked(materialIndex)) return 1.0f;
+    return pgMaskOpacity(pgEvalTexture(pgSceneMaterials[materialIndex].opacityTexture, uv));
+}
 
 // The shading frame the BSDF of material `materialIndex` sees at `si`, as materialShadingFrame:
 // around the shading normal, its normal map's normal or its bump map's.

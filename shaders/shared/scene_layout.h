@@ -71,6 +71,7 @@
 #define PG_SCENE_HAS_NORMAL_MAPS_ID 20      // bool: a material has a normal map
 #define PG_SCENE_HAS_BUMP_MAPS_ID 21        // bool: a material has a bump map
 #define PG_SCENE_HAS_ANISOTROPIC_MATERIALS_ID 22  // bool: a material is anisotropic
+#define PG_SCENE_HAS_OPACITY_MASKS_ID 23    // bool: a material has an opacity mask
 
 // CameraProjection (scenes/scene.h), same integers.
 #define PG_CAMERA_PERSPECTIVE 0u
@@ -89,6 +90,7 @@
 #define PG_SCENE_FEATURE_NORMAL_MAPS 512u    // a material of a mesh has a normal map
 #define PG_SCENE_FEATURE_BUMP_MAPS 1024u     // a material of a mesh has a bump map
 #define PG_SCENE_FEATURE_ANISOTROPIC 2048u   // a material of a mesh is anisotropic (isAnisotropic)
+#define PG_SCENE_FEATURE_OPACITY_MASKS 4096u  // a material of a mesh has an opacity mask
 
 // SceneMesh::flags, SceneMaterial::flags, SceneLight::flags
 #define PG_MESH_HAS_NORMALS 1u
@@ -229,6 +231,7 @@ struct SceneMaterial {
     uint normalMapTexture;              // into TEXTURES, or PG_SCENE_NONE (Material::normalMap)
     uint bumpMapTexture;                // into TEXTURES, or PG_SCENE_NONE (Material::bumpMap)
     float bumpScale;                    // Material::bumpScale
+    uint opacityTexture;                // into TEXTURES, or PG_SCENE_NONE (Material::opacity)
 };
 
 struct SceneTexture {
@@ -302,7 +305,7 @@ static_assert(offsetof(SceneHeader, camera) == 64);
 static_assert(offsetof(SceneHeader, pixelFilter) == 144);
 static_assert(sizeof(SceneMesh) == 36);
 static_assert(offsetof(SceneMesh, flags) == 32);
-static_assert(sizeof(SceneMaterial) == 76);
+static_assert(sizeof(SceneMaterial) == 80);
 static_assert(offsetof(SceneMaterial, eta) == 20);
 static_assert(offsetof(SceneMaterial, k) == 32);
 static_assert(offsetof(SceneMaterial, eta1) == 44);

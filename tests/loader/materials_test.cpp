@@ -246,12 +246,29 @@ TEST(Materials, PlasticAndRoughPlastic) {
     expectRgbNear(constantOf(scene, rough.reflectance), Rgb(0.5f));
 }
 
-TEST(Materials, MaskWarnsAndUsesTheInnerBsdf) {
+TEST(Materials, MaskGivesItsInnerBsdfAnOpacity) {
     Scene scene = load(
-        "<shape type=\"cube\"><bsdf type=\"mask\"><float name=\"opacity\" value=\"0.5\"/>"
-        "<bsdf type=\"conductor\"/></bsdf></shape>");
-    EXPECT_EQ(scene.materials[size_t(scene.meshes[0].material)].type, MaterialType::Conductor);
-    EXPECT_EQ(countWarningsContaining(scene, "'mask' is not supported"), 1) << allWarnings(scene);
+        "<shape type=\"cube\"><bsdf type=\"mask\"><float name=\"opacity\" value=\"0.25\"/>"
+        "<bsdf type=\"conductor\"/></bsdf></shape>\n"
+        "<shape type=\"cube\"><bsdf type=\"mask\"><texture name=\"opacity\" type=\"checkerboard\"/>"
+        "<bsdf type=\"diffuse\"/></bsdf></shape>\n"
+        "<shape type=\"cube\"><bsdf type=\"mask\"><bsdf type=\"diffuse\"/></bsdf></shape>");
+    EXPECT_TRUE(scene.warnings.empty()) << allWarnings(scene);
+    const Material& metal = scene.materials[size_t(scene.meshes[0].material)];
+    EXPECT_EQ(metal.type, MaterialType::Conductor);
+    expectRgbNear(constantOf(scene, metal.opacity), Rgb(0.25f));
+    const Material& checkered = scene.materials[size_t(scene.meshes[1].material)];
+    EXPECT_EQ(scene.textures[size_t(checkered.opacity)].type, TextureType::Checkerboard);
+    expectRgbNear(constantOf(scene, scene.materials[size_t(scene.meshes[2].material)].opacity),
+                  Rgb(0.5f));  // Mitsuba's default opacity
+    EXPECT_TRUE(scene.hasOpacityMasks());
+    EXPECT_FALSE(scene.hasVolumetrics());
+    EXPECT_THAT(loadError("<shape type=\"cube\"><bsdf type=\"mask\"><bsdf type=\"mask\">"
+                          "<bsdf type=\"diffuse\"/></bsdf></bsdf></shape>"),
+                HasSubstr("a mask around another mask is not supported"));
+    EXPECT_THAT(loadError("<shape type=\"rectangle\"><bsdf type=\"mask\"><bsdf type=\"diffuse\"/></bsdf>"
+                          "<emitter type=\"area\"/></shape>"),
+                HasSubstr("an area emitter cannot have an opacity mask"));
 }
 
 TEST(Materials, BumpmapDisplacesItsInnerBsdfByItsHeightTexture) {

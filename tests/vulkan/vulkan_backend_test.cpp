@@ -230,6 +230,39 @@ TEST_F(VulkanBackendTest, AnisotropicFramesAreTheCpuPaths) {
     expectSameSampleImage(renderVulkan(scene, options), renderCpu(scene, options), "anisotropic");
 }
 
+// Opacity masks (a constant and a checkerboard opacity on some of the Cornell box's materials,
+// the blocks and walls seen and lit through them): the same alpha tests and shadow-ray
+// attenuation on both paths, guided (training included).
+TEST_F(VulkanBackendTest, OpacityMasksAreTheCpuPaths) {
+    Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
+    Texture checker;
+    checker.type = TextureType::Checkerboard;
+    checker.color0 = Rgb(1.0f);
+    checker.color1 = Rgb(0.1f);
+    checker.uvTransform = glm::mat3(6.0f, 0.0f, 0.0f, 0.0f, 6.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    const TextureId checkered = scene.addTexture(checker);
+    const TextureId half = scene.addConstantTexture(Rgb(0.6f));
+    size_t masked = 0;
+    for (size_t m = 0; m < scene.meshes.size(); ++m) {
+        Mesh& mesh = scene.meshes[m];
+        if (mesh.emitter != kNone || m % 2 == 1) continue;
+        Material material = scene.materials[size_t(mesh.material)];
+        material.opacity = masked % 2 == 0 ? checkered : half;
+        mesh.material = scene.addMaterial(material);
+        ++masked;
+    }
+    ASSERT_GE(masked, 2u);
+    ASSERT_TRUE(scene.hasOpacityMasks());
+    RenderOptions options;
+    options.samplesPerPixel = 8;
+    options.seed = 13;
+    options.guiding.enabled = true;  // training records cross the masks too
+    options.guiding.trainingSamplesPerPixel = 4;
+    const RenderResult device = renderVulkan(scene, options);
+    EXPECT_GT(device.stats.guiding.trainingSamples, 0u);
+    expectSameSampleImage(device, renderCpu(scene, options), "masks, guided");
+}
+
 TEST_F(VulkanBackendTest, LayersAgreeAndFramesDoNotChangeTheImage) {
     const Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
     RenderOptions options;
