@@ -101,6 +101,17 @@ Rgb PathTracer::shadowTransmittance(const glm::vec3& origin, const glm::vec3& di
     return Rgb(0.0f);
 }
 
+bool PathTracer::survivesRussianRoulette(const SampleRng& rng, uint32_t dimension, int depth,
+                                         float etaScale, Rgb* throughput) const {
+    if (!settings_.russianRoulette || depth + 1 < settings_.russianRouletteDepth) return true;
+    const float rrThroughput = maxComponent(*throughput * etaScale);
+    if (rrThroughput >= 1.0f) return true;
+    const float terminate = std::max(0.0f, 1.0f - rrThroughput);
+    if (rng.get1D(dimension + PathDimensions::kRussianRoulette) < terminate) return false;
+    *throughput /= 1.0f - terminate;
+    return true;
+}
+
 int PathTracer::shadowNullBudget(int depth) const {
     if (!settings_.nullInterfacesCountDepth || settings_.maxDepth < 0) return -1;
     return std::max(settings_.maxDepth - depth - 2, 0);
@@ -228,14 +239,7 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                 ray.direction = wi;
                 ray.tMin = 0.0f;
                 ray.tMax = kInfinity;
-                if (settings_.russianRoulette && depth + 1 >= settings_.russianRouletteDepth) {
-                    const float rrThroughput = maxComponent(throughput * etaScale);
-                    if (rrThroughput < 1.0f) {
-                        const float terminate = std::max(0.0f, 1.0f - rrThroughput);
-                        if (rng.get1D(dimension + PathDimensions::kRussianRoulette) < terminate) break;
-                        throughput /= 1.0f - terminate;
-                    }
-                }
+                if (!survivesRussianRoulette(rng, dimension, depth, etaScale, &throughput)) break;
                 continue;
             }
             if (isBlack(throughput)) {
@@ -431,15 +435,7 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         ray.tMin = 0.0f;
         ray.tMax = kInfinity;
 
-        // Russian roulette on throughput * etaScale (pbrt-v4), once depth + 1 vertices exist.
-        if (settings_.russianRoulette && depth + 1 >= settings_.russianRouletteDepth) {
-            const float rrThroughput = maxComponent(throughput * etaScale);
-            if (rrThroughput < 1.0f) {
-                const float terminate = std::max(0.0f, 1.0f - rrThroughput);
-                if (rng.get1D(dimension + PathDimensions::kRussianRoulette) < terminate) break;
-                throughput /= 1.0f - terminate;
-            }
-        }
+        if (!survivesRussianRoulette(rng, dimension, depth, etaScale, &throughput)) break;
         // The ray will be traced: a training sample for a non-delta direction (Eq. 9).
         if (training != nullptr) {
             if (previousWasDelta) {

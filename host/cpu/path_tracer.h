@@ -148,6 +148,11 @@ private:
     Rgb shadowTransmittance(const glm::vec3& origin, const glm::vec3& direction, float tMax,
                             int32_t medium, int nullBudget, PathCounters* counters,
                             RayRecorder* recorder) const;
+    // Russian roulette on throughput * etaScale (pbrt-v4) at the vertex at `depth` (whose
+    // sample dimensions start at `dimension`), once depth + 1 vertices exist: false when the
+    // path ends, else `throughput` is divided by the survival probability.
+    bool survivesRussianRoulette(const SampleRng& rng, uint32_t dimension, int depth,
+                                 float etaScale, Rgb* throughput) const;
     // The null interfaces a shadow ray from the vertex at `depth` may cross (-1: any number).
     int shadowNullBudget(int depth) const;
 

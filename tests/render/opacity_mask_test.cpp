@@ -13,12 +13,6 @@
 namespace pg::test {
 namespace {
 
-Camera orthographicDown(float height) {
-    Camera camera = lookAtCamera({0.0f, 0.0f, height}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, 30.0f);
-    camera.projection = CameraProjection::Orthographic;
-    return camera;
-}
-
 // A black diffuse quad over [-2, 2]^2 at height z with the given opacity texture.
 int32_t addMaskedQuad(Scene& scene, float z, TextureId opacity) {
     Material black;
@@ -31,24 +25,13 @@ int32_t addMaskedQuad(Scene& scene, float z, TextureId opacity) {
                    material, "masked quad");
 }
 
-void boxFilm(Scene& scene, int size) {
-    scene.film.width = size;
-    scene.film.height = size;
-    scene.film.filter = FilterType::Box;
-    scene.film.filterRadius = 0.5f;
-}
-
 TEST(OpacityMask, LetsOneMinusOpacityOfTheLightBehindThrough) {
     for (const float opacity : {0.0f, 0.3f, 1.0f}) {
         Scene scene;
         addMaskedQuad(scene, 1.0f, scene.addConstantTexture(Rgb(opacity)));
-        const int32_t black = addDiffuseMaterial(scene, Rgb(0.0f));
-        const int32_t light = addQuadFacing(scene, {-3.0f, -3.0f, 0.0f}, {3.0f, -3.0f, 0.0f},
-                                            {3.0f, 3.0f, 0.0f}, {-3.0f, 3.0f, 0.0f},
-                                            {0.0f, 0.0f, 1.0f}, black, "light");
-        makeAreaLight(scene, light, Rgb(1.0f));
-        scene.camera = orthographicDown(3.0f);
-        boxFilm(scene, 16);
+        addFloorLight(scene);
+        scene.camera = orthographicCameraLookingDown(3.0f);
+        useBoxFilter(scene, 16);
         validateScene(scene);
         const RenderResult result = renderWith(scene, 64, 2, 4);
         const double mean = imageMean(result.color.rgb);
@@ -64,17 +47,10 @@ TEST(OpacityMask, AttenuatesShadowRaysByOneMinusOpacity) {
     auto render = [](bool withMask) {
         Scene scene;
         if (withMask) addMaskedQuad(scene, 1.0f, scene.addConstantTexture(Rgb(0.25f)));
-        const int32_t grey = addDiffuseMaterial(scene, Rgb(0.5f));
-        addQuad(scene, {-3.0f, -3.0f, 0.0f}, {3.0f, -3.0f, 0.0f}, {3.0f, 3.0f, 0.0f},
-                {-3.0f, 3.0f, 0.0f}, grey, "floor");
-        Emitter point;
-        point.type = EmitterType::Point;
-        point.position = {0.0f, 0.0f, 2.0f};
-        point.radiance = Rgb(1.0f);
-        scene.addEmitter(point);
-        scene.camera = orthographicDown(0.5f);
+        addFloorUnderPointLight(scene);
+        scene.camera = orthographicCameraLookingDown(0.5f);
         scene.settings.maxDepth = 2;
-        boxFilm(scene, 8);
+        useBoxFilter(scene, 8);
         validateScene(scene);
         return renderWith(scene, 2, 2, 6).color.rgb;
     };

@@ -78,20 +78,6 @@ Medium makeMedium(Rgb sigmaA, Rgb sigmaS, float g = 0.0f) {
     return medium;
 }
 
-// An orthographic camera at height `z` looking down -z, film 2 x 2 units.
-Camera lookingDown(float z) {
-    Camera camera = lookAtCamera({0.0f, 0.0f, z}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, 30.0f);
-    camera.projection = CameraProjection::Orthographic;
-    return camera;
-}
-
-void useBoxFilter(Scene& scene, int size) {
-    scene.film.width = size;
-    scene.film.height = size;
-    scene.film.filter = FilterType::Box;
-    scene.film.filterRadius = 0.5f;
-}
-
 TEST(ParticipatingMedia, AbsorbingSlabFollowsBeerLambertExactly) {
     Scene scene;
     const Rgb sigmaA(0.5f, 1.0f, 2.0f);
@@ -99,7 +85,7 @@ TEST(ParticipatingMedia, AbsorbingSlabFollowsBeerLambertExactly) {
     addMediumBox(scene, {-3.0f, -3.0f, -0.25f}, {3.0f, 3.0f, 0.75f}, kNone, medium);
     const Rgb sky(1.0f, 0.5f, 0.25f);
     addSky(scene, sky);
-    scene.camera = lookingDown(4.0f);
+    scene.camera = orthographicCameraLookingDown(4.0f);
     useBoxFilter(scene, 8);
     validateScene(scene);
     const RenderResult result = renderWith(scene, 4, 2, 7);
@@ -184,7 +170,7 @@ TEST(ParticipatingMedia, SingleScatteringInASlabMatchesTheIntegral) {
     const int32_t medium = scene.addMedium(makeMedium(sigmaT * (Rgb(1.0f) - albedo), sigmaT * albedo, g));
     addMediumBox(scene, {-200.0f, -200.0f, 0.0f}, {200.0f, 200.0f, 1.0f}, kNone, medium);
     addSky(scene, Rgb(1.0f));
-    scene.camera = lookingDown(3.0f);
+    scene.camera = orthographicCameraLookingDown(3.0f);
     useBoxFilter(scene, 8);
     scene.settings.maxDepth = 2;  // emission seen, or after one scattering event
     validateScene(scene);
@@ -213,7 +199,7 @@ TEST(ParticipatingMedia, MediumVerticesMakeNoTrainingSamples) {
                     {-0.5f, 0.5f, -0.5f}, grey, "floor");
         }
         addSky(scene, Rgb(1.0f));
-        scene.camera = lookingDown(3.0f);
+        scene.camera = orthographicCameraLookingDown(3.0f);
         validateScene(scene);
         const EmbreeScene embree(scene);
         const LightSet lights(scene, embree.bounds().center(), embree.bounds().radius());
@@ -273,22 +259,11 @@ TEST(ParticipatingMedia, NullInterfacesCountDepthOnlyWithMitsuba06Semantics) {
         Scene scene;
         addMediumBox(scene, {-2.0f, -2.0f, 0.5f}, {2.0f, 2.0f, 1.0f}, kNone, kNone);
         if (shadow) {  // a floor lit by a point light above the null box, seen directly
-            const int32_t grey = addDiffuseMaterial(scene, Rgb(0.5f));
-            addQuad(scene, {-3.0f, -3.0f, 0.0f}, {3.0f, -3.0f, 0.0f}, {3.0f, 3.0f, 0.0f},
-                    {-3.0f, 3.0f, 0.0f}, grey, "floor");
-            Emitter point;
-            point.type = EmitterType::Point;
-            point.position = {0.0f, 0.0f, 2.0f};
-            point.radiance = Rgb(1.0f);
-            scene.addEmitter(point);
-            scene.camera = lookingDown(0.25f);  // below the box
+            addFloorUnderPointLight(scene);
+            scene.camera = orthographicCameraLookingDown(0.25f);  // below the box
         } else {  // an emitter seen through the box's two faces
-            const int32_t black = addDiffuseMaterial(scene, Rgb(0.0f));
-            const int32_t light = addQuadFacing(scene, {-3.0f, -3.0f, 0.0f}, {3.0f, -3.0f, 0.0f},
-                                                {3.0f, 3.0f, 0.0f}, {-3.0f, 3.0f, 0.0f},
-                                                {0.0f, 0.0f, 1.0f}, black, "light");
-            makeAreaLight(scene, light, Rgb(1.0f));
-            scene.camera = lookingDown(3.0f);
+            addFloorLight(scene);
+            scene.camera = orthographicCameraLookingDown(3.0f);
         }
         scene.settings.maxDepth = maxDepth;
         scene.settings.nullInterfacesCountDepth = countNulls;

@@ -92,6 +92,38 @@ Camera lookAtCamera(const glm::vec3& position, const glm::vec3& target, const gl
     return camera;
 }
 
+void addFloorUnderPointLight(Scene& scene) {
+    const int32_t grey = addDiffuseMaterial(scene, Rgb(0.5f));
+    addQuad(scene, {-3.0f, -3.0f, 0.0f}, {3.0f, -3.0f, 0.0f}, {3.0f, 3.0f, 0.0f},
+            {-3.0f, 3.0f, 0.0f}, grey, "floor");
+    Emitter point;
+    point.type = EmitterType::Point;
+    point.position = {0.0f, 0.0f, 2.0f};
+    point.radiance = Rgb(1.0f);
+    scene.addEmitter(point);
+}
+
+void addFloorLight(Scene& scene) {
+    const int32_t black = addDiffuseMaterial(scene, Rgb(0.0f));
+    const int32_t light = addQuadFacing(scene, {-3.0f, -3.0f, 0.0f}, {3.0f, -3.0f, 0.0f},
+                                        {3.0f, 3.0f, 0.0f}, {-3.0f, 3.0f, 0.0f},
+                                        {0.0f, 0.0f, 1.0f}, black, "light");
+    makeAreaLight(scene, light, Rgb(1.0f));
+}
+
+Camera orthographicCameraLookingDown(float height) {
+    Camera camera = lookAtCamera({0.0f, 0.0f, height}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, 30.0f);
+    camera.projection = CameraProjection::Orthographic;
+    return camera;
+}
+
+void useBoxFilter(Scene& scene, int size) {
+    scene.film.width = size;
+    scene.film.height = size;
+    scene.film.filter = FilterType::Box;
+    scene.film.filterRadius = 0.5f;
+}
+
 Scene makeSmallCornellBox(int width, int height) {
     Scene scene;
     scene.sourcePath = "<test cornell box>";

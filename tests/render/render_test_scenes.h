@@ -42,6 +42,19 @@ int32_t addSphereLight(Scene& scene, const glm::vec3& center, float radius, Rgb 
 Camera lookAtCamera(const glm::vec3& position, const glm::vec3& target, const glm::vec3& up,
                     float fovDegrees);
 
+// A grey (0.5) diffuse floor over [-3, 3]^2 at z = 0 lit by a point light of intensity 1 at
+// (0, 0, 2): the scene of the tests that look at direct light through something in between.
+void addFloorUnderPointLight(Scene& scene);
+
+// A black quad over [-3, 3]^2 at z = 0 emitting radiance 1 upwards (+z).
+void addFloorLight(Scene& scene);
+
+// An orthographic camera at (0, 0, height) looking down -z, its film 2 x 2 units wide.
+Camera orthographicCameraLookingDown(float height);
+
+// A square film of `size` pixels with a box filter (one pixel per sample, no footprint).
+void useBoxFilter(Scene& scene, int size);
+
 // A small closed box (2 x 2 x 2, centred at the origin) with a coloured left/right wall, a
 // ceiling light and the camera in the open front: a Cornell box of a few triangles.
 Scene makeSmallCornellBox(int width, int height);
