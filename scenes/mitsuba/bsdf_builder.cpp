@@ -255,17 +255,15 @@ int32_t buildMaterial(BuildContext& context, const XmlNode& bsdf) {
     return index;
 }
 
-int32_t defaultMaterial(BuildContext& context) {
-    static const XmlNode* const kDefaultKey = nullptr;
-    if (auto it = context.materialsByNode.find(kDefaultKey); it != context.materialsByNode.end())
-        return it->second;
+int32_t defaultMaterial(BuildContext& context, bool emitter) {
+    int32_t& index = emitter ? context.defaultEmitterMaterial : context.defaultMaterial;
+    if (index != kNone) return index;
     Material material;
     material.type = MaterialType::Diffuse;
-    material.name = "default-diffuse";
-    material.reflectance = context.scene.addConstantTexture(Rgb(0.5f));
+    material.name = emitter ? "default-black-diffuse" : "default-diffuse";
+    material.reflectance = context.scene.addConstantTexture(Rgb(emitter ? 0.0f : 0.5f));
     material.source = SourceLocation{context.document.mainPath, 0};
-    int32_t index = context.scene.addMaterial(material);
-    context.materialsByNode.emplace(kDefaultKey, index);
+    index = context.scene.addMaterial(material);
     return index;
 }
 

@@ -12,7 +12,8 @@ namespace pg::mitsuba {
 // its index in Scene::materials.
 int32_t buildMaterial(BuildContext& context, const XmlNode& bsdf);
 
-// Mitsuba's material for a shape without a bsdf: diffuse, reflectance 0.5 (created once).
-int32_t defaultMaterial(BuildContext& context);
+// Mitsuba's material for a shape without a bsdf (Shape::configure in 0.6, the Shape
+// constructor in 3): diffuse of reflectance 0.5, or 0 for an emitter's shape (created once each).
+int32_t defaultMaterial(BuildContext& context, bool emitter);
 
 }  // namespace pg::mitsuba

@@ -26,6 +26,8 @@ struct BuildContext {
     std::map<const XmlNode*, int32_t> materialsByNode;  // memoised bsdfs
     std::map<const XmlNode*, int32_t> texturesByNode;   // memoised textures
     std::map<const XmlNode*, int32_t> mediaByNode;      // memoised media
+    int32_t defaultMaterial = kNone;         // shapes without bsdf (bsdf_builder.h)
+    int32_t defaultEmitterMaterial = kNone;  // emitting shapes without bsdf
     std::map<std::string, int32_t> imagesByPath;        // path + "|raw" / "|srgb" -> image
 
     // Records a warning (Scene::warnings and the callback); identical texts are reported once.

@@ -115,15 +115,25 @@ void flipNormals(Mesh& mesh) {
     for (glm::vec3& n : mesh.normals) n = -n;
 }
 
-int32_t shapeMaterial(BuildContext& context, PluginProperties& plugin, bool boundsMedium) {
+int32_t shapeMaterial(BuildContext& context, PluginProperties& plugin, bool boundsMedium,
+                      bool emits) {
     std::vector<const XmlNode*> bsdfs = plugin.takeNested("bsdf");
     if (PluginParameter* named = plugin.find("bsdf")) {  // <ref name="bsdf" id="..."/>
         if (named->value->tag != "bsdf") plugin.fail(*named, "does not refer to a <bsdf>");
         bsdfs.push_back(named->value);
     }
     if (bsdfs.size() > 1) plugin.fail("has more than one bsdf");
-    // Mitsuba's Shape::configure: a shape without bsdf that bounds a medium is a null interface.
-    if (bsdfs.empty()) return boundsMedium ? kNone : defaultMaterial(context);
+    if (bsdfs.empty()) {
+        // Mitsuba 0.6's Shape::configure: a shape without bsdf that bounds a medium (and does
+        // not emit) is a null interface. Mitsuba 3 gives every shape without bsdf a diffuse
+        // one, medium boundaries included (its scenes say <bsdf type="null"/>).
+        if (boundsMedium && !emits && context.isLegacyDialect()) return kNone;
+        if (boundsMedium && !emits)
+            context.warn(plugin.where() + ": bounds a medium but has no bsdf: Mitsuba 3 makes it "
+                         "an opaque diffuse surface, and so does this renderer; add "
+                         "<bsdf type=\"null\"/> for an invisible medium boundary");
+        return defaultMaterial(context, emits);
+    }
     if (bsdfs[0]->attribute("type") == "null") {  // Mitsuba 3's (and 0.6's internal) null bsdf
         PluginProperties null(*bsdfs[0], context);
         null.reportUnused();
@@ -214,7 +224,7 @@ void buildShape(BuildContext& context, const XmlNode& node) {
     std::vector<const XmlNode*> emitters = plugin.takeNested("emitter");
     if (emitters.size() > 1) plugin.fail("has more than one emitter");
     const bool boundsMedium = mesh.interiorMedium != kNone || mesh.exteriorMedium != kNone;
-    mesh.material = shapeMaterial(context, plugin, boundsMedium && emitters.empty());
+    mesh.material = shapeMaterial(context, plugin, boundsMedium, !emitters.empty());
     if (mesh.material == kNone && !emitters.empty())
         plugin.fail("a shape with a null bsdf cannot be an area emitter");
     if (mesh.triangles.empty()) {

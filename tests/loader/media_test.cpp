@@ -125,7 +125,7 @@ TEST(MediaLoader, IntegratorsThatIgnoreMediaDropThemWithAWarning) {
     for (const std::string integrator : {"", "<integrator type=\"path\"/>", "<integrator type=\"direct\"/>"}) {
         const Scene scene = load(integrator + R"(
 <sensor type="perspective"><medium type="homogeneous"/></sensor>
-<shape type="cube"><medium type="homogeneous" name="interior"/></shape>)");
+<shape type="cube"><bsdf type="null"/><medium type="homogeneous" name="interior"/></shape>)");
         EXPECT_TRUE(scene.media.empty()) << integrator;
         EXPECT_EQ(scene.camera.medium, kNone);
         EXPECT_EQ(scene.meshes[0].interiorMedium, kNone);
@@ -136,6 +136,33 @@ TEST(MediaLoader, IntegratorsThatIgnoreMediaDropThemWithAWarning) {
                                "<shape type=\"cube\"><medium type=\"homogeneous\" name=\"interior\"/></shape>");
     EXPECT_EQ(volpath.media.size(), 1u);
     EXPECT_EQ(countWarningsContaining(volpath, "ignores participating media"), 0);
+}
+
+// Shapes without a bsdf: Mitsuba 0.6 makes a medium boundary a null interface, Mitsuba 3 gives
+// it a diffuse bsdf like every other shape (with a warning here); both give an emitter's shape
+// a black diffuse one, and other shapes a 0.5 grey one.
+TEST(MediaLoader, ShapesWithoutBsdfFollowTheirDialect) {
+    const std::string body = std::string(kVolpath) + R"(
+<shape type="cube"><medium type="homogeneous" name="interior"/></shape>
+<shape type="rectangle"><emitter type="area"/></shape>
+<shape type="sphere"/>)";
+    for (const char* version : {"0.6.0", "3.0.0"}) {
+        const Scene scene = load(body, {}, version);
+        ASSERT_EQ(scene.meshes.size(), 3u);
+        const bool legacy = std::string(version) == "0.6.0";
+        EXPECT_EQ(scene.meshes[0].material == kNone, legacy) << version;
+        EXPECT_EQ(scene.meshes[0].interiorMedium, 0);
+        EXPECT_EQ(countWarningsContaining(scene, "bounds a medium but has no bsdf"), legacy ? 0 : 1)
+            << allWarnings(scene);
+        auto reflectance = [&](size_t mesh) {
+            const Material& material = scene.materials[size_t(scene.meshes[mesh].material)];
+            EXPECT_EQ(material.type, MaterialType::Diffuse);
+            return scene.textures[size_t(material.reflectance)].value;
+        };
+        EXPECT_EQ(reflectance(1), Rgb(0.0f)) << version;
+        EXPECT_EQ(reflectance(2), Rgb(0.5f)) << version;
+        if (!legacy) EXPECT_EQ(reflectance(0), Rgb(0.5f));
+    }
 }
 
 TEST(MediaLoader, UnusedDeclarationsAreBuiltAndReported) {
