@@ -68,6 +68,22 @@ void readSpectrumFile(const std::string& path, std::vector<float>* wavelengths,
     }
 }
 
+// How the conversion treats this spectrum (spectrum_to_rgb.h). Mitsuba 3 decides by the
+// parameter's name and whether it sits directly in an emitter (is_unbounded_spectrum and
+// within_emitter in src/core/xml.cpp); here every unbounded colour that is not one of its named
+// coefficients is an emitter's.
+SpectrumRole spectrumRole(const XmlNode& element, bool bounded) {
+    if (bounded) return SpectrumRole::Reflectance;
+    const std::string name = element.attribute("name");
+    if (name == "eta" || name == "k" || name == "int_ior" || name == "ext_ior" || name == "sigma_t")
+        return SpectrumRole::UnboundedCoefficient;
+    return SpectrumRole::Emission;
+}
+
+SpectrumDialect spectrumDialect(const BuildContext& context) {
+    return context.isLegacyDialect() ? SpectrumDialect::Mitsuba06 : SpectrumDialect::Mitsuba3;
+}
+
 Rgb parseSpectrum(const XmlNode& element, const std::string& what, bool bounded,
                   BuildContext& context) {
     std::vector<float> wavelengths, values;
@@ -88,7 +104,9 @@ Rgb parseSpectrum(const XmlNode& element, const std::string& what, bool bounded,
     } else {
         const std::string& text = element.requireAttribute("value");
         if (text.find(':') == std::string::npos) {
-            return Rgb(parseFiniteFloat(text, element.location, what));  // uniform spectrum
+            return uniformSpectrumToLinearSrgb(parseFiniteFloat(text, element.location, what),
+                                               spectrumRole(element, bounded),
+                                               spectrumDialect(context));
         }
         size_t start = 0;
         while (start <= text.size()) {
@@ -115,14 +133,16 @@ Rgb parseSpectrum(const XmlNode& element, const std::string& what, bool bounded,
                              ": wavelengths must be positive and strictly increasing (" +
                              std::to_string(wavelengths[i]) + " nm)");
     }
-    Rgb rgb = sampledSpectrumToLinearSrgb(wavelengths, values);
-    if (bounded) {
-        Rgb clamped = glm::clamp(rgb, Rgb(0.0f), Rgb(1.0f));
-        if (clamped != rgb) {
-            context.warn(element.location.str() + ": " + what +
-                         ": the spectrum converts to RGB outside [0, 1]; clamped (as Mitsuba does)");
-            rgb = clamped;
-        }
+    Rgb rgb = sampledSpectrumToLinearSrgb(wavelengths, values, spectrumRole(element, bounded),
+                                          spectrumDialect(context));
+    // Both Mitsubas clamp negative components (Mitsuba 0.6's clampNegative, Mitsuba 3's
+    // spectrum_list_to_srgb); Mitsuba 3 clamps a reflectance to [0, 1] too. (Mitsuba 0.6 leaves a
+    // reflectance above 1 alone; it is clamped here as well, the renderer's reflectances being <= 1.)
+    const Rgb clamped = bounded ? glm::clamp(rgb, Rgb(0.0f), Rgb(1.0f)) : glm::max(rgb, Rgb(0.0f));
+    if (clamped != rgb) {
+        context.warn(element.location.str() + ": " + what + ": the spectrum converts to RGB outside " +
+                     (bounded ? "[0, 1]" : "[0, inf)") + "; clamped (as Mitsuba does)");
+        rgb = clamped;
     }
     return rgb;
 }
@@ -142,7 +162,8 @@ Rgb parseBlackBody(const XmlNode& element, const std::string& what, bool bounded
     float scale = 1.0f;
     if (const std::string* scaleText = element.findAttribute("scale"))
         scale = parseFiniteFloat(*scaleText, element.location, what + " scale");
-    Rgb rgb = blackBodyToLinearSrgb(kelvin) * scale;
+    // Mitsuba 0.6 clamps the converted black body to >= 0 before applying the scale.
+    Rgb rgb = glm::max(blackBodyToLinearSrgb(kelvin), Rgb(0.0f)) * scale;
     if (!std::isfinite(rgb.r) || !std::isfinite(rgb.g) || !std::isfinite(rgb.b))
         throw SceneError(element.location.str() + ": " + what + ": black body at " + temperature +
                          " K times " + std::to_string(scale) + " is not a finite colour");

@@ -17,8 +17,8 @@ using loader_test::TemporaryFolder;
 using ::testing::HasSubstr;
 
 TEST(SpectrumToRgb, ColorMatchingIntegralsMatchCie1931) {
-    // Tabulated CIE 1931 integrals over 360-830 nm are 106.86 (x), 106.86 (y), 106.77 (z);
-    // the analytic fit is within half a percent.
+    // Tabulated CIE 1931 integrals over 360-830 nm are 106.86 (x), 106.86 (y), 106.89 (z);
+    // Mitsuba 3's linearly interpolated 5 nm table gives them to within a few 1e-3.
     glm::dvec3 integral(0.0);
     for (double nm = 360.0; nm < 830.0; nm += 0.5) integral += glm::dvec3(cieColorMatching(float(nm + 0.25))) * 0.5;
     EXPECT_NEAR(integral.x, 106.86, 0.6);
@@ -29,19 +29,24 @@ TEST(SpectrumToRgb, ColorMatchingIntegralsMatchCie1931) {
 }
 
 TEST(SpectrumToRgb, ConstantSpectrumHasUnitLuminance) {
-    glm::vec3 rgb = sampledSpectrumToLinearSrgb({360.0f, 830.0f}, {1.0f, 1.0f});
+    glm::vec3 rgb = sampledSpectrumToLinearSrgb({360.0f, 830.0f}, {1.0f, 1.0f}, SpectrumRole::Emission,
+                                                SpectrumDialect::Mitsuba3);
     float luminance = 0.2126f * rgb.x + 0.7152f * rgb.y + 0.0722f * rgb.z;
     EXPECT_NEAR(luminance, 1.0f, 0.01f);
     // Equal-energy white is slightly red in sRGB (its white point is E, not D65).
     EXPECT_GT(rgb.x, rgb.z);
     // A single sample is a constant spectrum and passes through unchanged.
-    EXPECT_EQ(sampledSpectrumToLinearSrgb({550.0f}, {0.3f}), glm::vec3(0.3f));
+    EXPECT_EQ(sampledSpectrumToLinearSrgb({550.0f}, {0.3f}, SpectrumRole::Reflectance,
+                                          SpectrumDialect::Mitsuba3),
+              glm::vec3(0.3f));
 }
 
 TEST(SpectrumToRgb, MatchesMitsubaDataRgbVersionsOfTheSameCornellBox) {
     // mitsuba-data's cbox ships spectral and RGB variants of the same materials; the RGB
     // reflectances are Mitsuba's own conversion of the spectral ones (bsdfs-spectral.xml vs
-    // bsdfs-rgb.xml), so they pin the conversion down to a few 1e-3.
+    // bsdfs-rgb.xml), so they pin the conversion down to a few 1e-3. Those files predate Mitsuba
+    // 3's D65 weighting of reflectances: they are the unweighted rule, which Mitsuba 3 still
+    // applies to emitters (SpectrumRole::Emission).
     std::vector<float> wavelengths;
     for (int nm = 400; nm <= 700; nm += 4) wavelengths.push_back(float(nm));
     const std::vector<float> red = {
@@ -53,17 +58,20 @@ TEST(SpectrumToRgb, MatchesMitsubaDataRgbVersionsOfTheSameCornellBox) {
         0.513f, 0.558f, 0.584f, 0.62f,  0.606f, 0.609f, 0.651f, 0.612f, 0.61f,  0.65f,  0.638f,
         0.627f, 0.62f,  0.63f,  0.628f, 0.642f, 0.639f, 0.657f, 0.639f, 0.635f, 0.642f};
     ASSERT_EQ(red.size(), wavelengths.size());
-    glm::vec3 redRgb = sampledSpectrumToLinearSrgb(wavelengths, red);
+    const auto unweighted = [](const std::vector<float>& nm, const std::vector<float>& v) {
+        return sampledSpectrumToLinearSrgb(nm, v, SpectrumRole::Emission, SpectrumDialect::Mitsuba3);
+    };
+    glm::vec3 redRgb = unweighted(wavelengths, red);
     EXPECT_NEAR(redRgb.x, 0.570068f, 0.005f);
     EXPECT_NEAR(redRgb.y, 0.0430135f, 0.003f);
     EXPECT_NEAR(redRgb.z, 0.0443706f, 0.003f);
-    glm::vec3 lightReflectance = sampledSpectrumToLinearSrgb({400, 500, 600, 700}, {0.78f, 0.78f, 0.78f, 0.78f});
+    glm::vec3 lightReflectance = unweighted({400, 500, 600, 700}, {0.78f, 0.78f, 0.78f, 0.78f});
     EXPECT_NEAR(lightReflectance.x, 0.936461f, 0.003f);
     EXPECT_NEAR(lightReflectance.y, 0.740433f, 0.003f);
     EXPECT_NEAR(lightReflectance.z, 0.705267f, 0.003f);
-    // The light: green and blue agree with cbox-rgb.xml; its red (18.387) is 11 % below what
-    // the same integral gives (20.64), so the two files' lights are not one conversion apart.
-    glm::vec3 light = sampledSpectrumToLinearSrgb({400, 500, 600, 700}, {0, 8, 15.6f, 18.4f});
+    // The light: green and blue agree with cbox-rgb.xml to 1.2 %; its red (18.387) is 11 % below
+    // what the same integral gives (20.71), so the two files' lights are not one conversion apart.
+    glm::vec3 light = unweighted({400, 500, 600, 700}, {0, 8, 15.6f, 18.4f});
     EXPECT_NEAR(light.y, 10.9873f, 0.02f * 10.9873f);
     EXPECT_NEAR(light.z, 2.75357f, 0.02f * 2.75357f);
 }

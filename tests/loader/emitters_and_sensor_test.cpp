@@ -41,7 +41,9 @@ TEST(Emitters, AreaEmitterByRefMayBeSharedAndDeclaredAfterTheShapes) {
     ASSERT_EQ(scene.emitters.size(), 2u);  // one per shape
     EXPECT_EQ(scene.emitters[0].mesh, 0);
     EXPECT_EQ(scene.emitters[1].mesh, 1);
-    glm::vec3 expected = mitsuba::sampledSpectrumToLinearSrgb({400, 500, 600, 700}, {0, 8, 15.6f, 18.4f});
+    glm::vec3 expected = mitsuba::sampledSpectrumToLinearSrgb(
+        {400, 500, 600, 700}, {0, 8, 15.6f, 18.4f}, mitsuba::SpectrumRole::Emission,
+        mitsuba::SpectrumDialect::Mitsuba3);
     expectNear(scene.emitters[0].radiance, expected);
     EXPECT_EQ(scene.emitters[0].radiance, scene.emitters[1].radiance);
 }

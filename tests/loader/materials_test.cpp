@@ -56,7 +56,15 @@ TEST(Materials, DiffuseReflectanceInEveryColourForm) {
     expectRgbNear(reflectance("<spectrum name=\"reflectance\" value=\"0.3\"/>"), Rgb(0.3f));
     expectRgbNear(reflectance("<float name=\"reflectance\" value=\"0.7\"/>"), Rgb(0.7f));
     Rgb spectral = reflectance("<spectrum name=\"reflectance\" value=\"400:0.78, 500:0.78, 600:0.78, 700:0.78\"/>");
-    expectRgbNear(spectral, {0.936461f, 0.740433f, 0.705267f}, 0.02f);  // Mitsuba's own numbers
+    // Mitsuba 3 weights a reflectance spectrum by D65 (spectrum_list_to_srgb(..., d65 = true)):
+    // numbers from an independent Python re-implementation (spectrum_conversion_test.cpp). (The
+    // unweighted (0.936461, 0.740433, 0.705267) of mitsuba-data's cbox-rgb.xml is what Mitsuba
+    // gave before that weighting, and what a 0.6 scene still gets, checked below.)
+    expectRgbNear(spectral, {0.776367f, 0.77981f, 0.776029f}, 1e-4f);
+    const Scene legacy = loadBsdf(
+        "<bsdf type=\"diffuse\"><spectrum name=\"reflectance\" value=\"400:0.78, 500:0.78, 600:0.78, 700:0.78\"/></bsdf>",
+        "0.6.0");
+    expectRgbNear(constantOf(legacy, materialOf(legacy).reflectance), {0.939291f, 0.739718f, 0.708882f}, 1e-4f);
     Rgb listed = reflectance(
         "<spectrum name=\"reflectance\" wavelengths=\"400, 500, 600, 700\" values=\"0.78, 0.78, 0.78, 0.78\"/>");
     expectRgbNear(listed, spectral);

@@ -146,7 +146,12 @@ TEST(SharedScenes, CboxSpectralAndRgbVariantsAgree) {
         if (rgb.materials[i].name == "box") continue;  // the RGB file recolours the boxes
         Rgb a = rgb.textures[size_t(rgb.materials[i].reflectance)].value;
         Rgb b = spectral.textures[size_t(spectral.materials[i].reflectance)].value;
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], b[c], 0.005f) << rgb.materials[i].name;
+        // The RGB file was converted before Mitsuba 3 weighted reflectance spectra by D65, which
+        // shifts their chromaticity and their luminance by up to 8 % here (red), so only the
+        // luminance is compared, loosely. The unweighted conversion is checked against the RGB
+        // file's numbers in SpectrumToRgb.MatchesMitsubaDataRgbVersionsOfTheSameCornellBox.
+        const auto luminance = [](Rgb c) { return 0.212671f * c.r + 0.715160f * c.g + 0.072169f * c.b; };
+        EXPECT_NEAR(luminance(a), luminance(b), 0.1f * luminance(a)) << rgb.materials[i].name;
     }
     ASSERT_EQ(rgb.emitters.size(), 1u);
     ASSERT_EQ(spectral.emitters.size(), 1u);
