@@ -7,6 +7,18 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// Mitsuba's uv of point p on the cube face with outward normal n (its cube.cpp texcoord
+// tables, 0.6 and 3 alike): every face covers [0, 1]^2, with dp/du x dp/dv = -n.
+glm::vec2 mitsubaCubeUv(const glm::vec3& n, const glm::vec3& p) {
+    auto unit = [](float c) { return 0.5f * (c + 1.0f); };  // [-1, 1] -> [0, 1]
+    if (n.y < -0.5f) return {unit(p.z), unit(p.x)};
+    if (n.y > 0.5f) return {unit(-p.x), unit(-p.z)};
+    if (n.x > 0.5f) return {unit(p.y), unit(-p.z)};
+    if (n.x < -0.5f) return {unit(p.y), unit(p.z)};
+    if (n.z > 0.5f) return {unit(p.y), unit(p.x)};
+    return {unit(-p.y), unit(p.x)};  // -z
+}
+
 }  // namespace
 
 Mesh makeRectangleMesh() {
@@ -36,9 +48,10 @@ Mesh makeCubeMesh() {
         uint32_t base = uint32_t(mesh.positions.size());
         const glm::vec2 corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
         for (const glm::vec2& c : corners) {
-            mesh.positions.push_back(face.n + c.x * face.u + c.y * face.v);
+            const glm::vec3 p = face.n + c.x * face.u + c.y * face.v;
+            mesh.positions.push_back(p);
             mesh.normals.push_back(face.n);
-            mesh.uvs.push_back((c + glm::vec2(1.0f)) * 0.5f);
+            mesh.uvs.push_back(mitsubaCubeUv(face.n, p));
         }
         mesh.triangles.push_back({base, base + 1, base + 2});
         mesh.triangles.push_back({base, base + 2, base + 3});

@@ -11,7 +11,8 @@ namespace pg {
 Mesh makeRectangleMesh();
 
 // Mitsuba `cube`: [-1, 1]^3 with flat faces (4 vertices per face so normals do not blend),
-// outward normals, each face's uvs spanning [0, 1]^2. 24 vertices, 12 triangles.
+// outward normals, each face's uvs spanning [0, 1]^2 laid out as Mitsuba's cube.cpp tables lay
+// them (e.g. +z: u = (y + 1) / 2, v = (x + 1) / 2). 24 vertices, 12 triangles.
 Mesh makeCubeMesh();
 
 // Mitsuba `sphere` (analytic there, tessellated here): a UV sphere of radius 1 around the

@@ -29,12 +29,19 @@ MeshReadResult readMeshFile(BuildContext& context, PluginProperties& plugin) {
     try {
         if (plugin.type() == "obj") {
             MeshReadResult result = readObj(path);
-            // Mitsuba flips v for OBJ files by default (most OBJ files put v = 0 at the top).
+            // Mitsuba flips v for OBJ files by default (their v = 0 is the image's bottom row,
+            // the lookup's is its top: texture_shared.h).
             if (plugin.getBoolean("flip_tex_coords", true))
                 for (glm::vec2& uv : result.mesh.uvs) uv.y = 1.0f - uv.y;
             return result;
         }
-        if (plugin.type() == "ply") return readPly(path);
+        if (plugin.type() == "ply") {
+            MeshReadResult result = readPly(path);
+            // Mitsuba 3's ply reads flip_tex_coords too, false by default.
+            if (plugin.getBoolean("flip_tex_coords", false))
+                for (glm::vec2& uv : result.mesh.uvs) uv.y = 1.0f - uv.y;
+            return result;
+        }
         int shapeIndex = plugin.getInteger("shape_index", 0);
         if (shapeIndex < 0) plugin.fail(*plugin.find("shape_index"), "must be >= 0");
         return readSerialized(path, shapeIndex);

@@ -52,14 +52,16 @@ PG_FN bool pgCheckerboardIsColor0(vec2 st) {
     return (fu > 0.5f) == (fv > 0.5f);
 }
 
-// Position in texels of transformed coordinates uv on a width x height bitmap (Mitsuba: v = 0 is
-// the bottom row), its integer part kept in range (uv far outside [0, 1] with Repeat). False for
-// an empty image or non-finite coordinates.
+// Position in texels of transformed coordinates uv on a width x height bitmap: x = u width,
+// y = v height, so v = 0 is the image's top row (Mitsuba 0.6 and 3 index their bitmaps so; OBJ
+// files, whose v = 0 is the bottom, are flipped when read: flip_tex_coords), its integer part
+// kept in range (uv far outside [0, 1] with Repeat). False for an empty image or non-finite
+// coordinates.
 PG_FN bool pgBitmapTexelPosition(int width, int height, vec2 uv, PG_OUT(vec2) texel) {
     texel = vec2(0.0f);
     if (width <= 0 || height <= 0) return false;
     PG_PRECISE float x = uv.x * float(width);
-    PG_PRECISE float y = (1.0f - uv.y) * float(height);
+    PG_PRECISE float y = uv.y * float(height);
     if (!pgIsFinite(x) || !pgIsFinite(y)) return false;
     texel = vec2(pgFmod(x, float(width) * 2.0f), pgFmod(y, float(height) * 2.0f));
     return true;
@@ -94,7 +96,7 @@ PG_FN BilinearTexels pgBilinearTexels(int width, int height, uint wrapMode, vec2
 }
 
 // The bitmap of width x height pixels starting at `firstFloat`, at transformed coordinates uv
-// (Mitsuba: v = 0 is the bottom row), nearest or bilinear (filterMode: PG_TEXTURE_FILTER_*) with
+// (v = 0 is the top row, as in Mitsuba), nearest or bilinear (filterMode: PG_TEXTURE_FILTER_*) with
 // wrapMode (PG_TEXTURE_WRAP_*).
 // Black for an empty image or non-finite coordinates.
 PG_FN vec3 pgBitmapLookup(PG_IMAGE_TABLE_PARAM uint firstFloat, int width, int height,
@@ -130,9 +132,9 @@ PG_FN void pgBitmapGradient(PG_IMAGE_TABLE_PARAM uint firstFloat, int width, int
     const vec3 b = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, t.xb, t.ya);
     const vec3 c = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, t.xa, t.yb);
     const vec3 d = pgImagePixel(PG_IMAGE_TABLE_ARG firstFloat, width, t.xb, t.yb);
-    // x = s width, y = (1 - t) height.
+    // x = s width, y = t height.
     dds = ((1.0f - t.ty) * (b - a) + t.ty * (d - c)) * float(width);
-    ddt = ((1.0f - t.tx) * (c - a) + t.tx * (d - b)) * -float(height);
+    ddt = ((1.0f - t.tx) * (c - a) + t.tx * (d - b)) * float(height);
 }
 
 // A lat-long environment image at uv in [0, 1)^2: bilinear between pixel centres, u wrapping

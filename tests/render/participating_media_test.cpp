@@ -53,13 +53,6 @@ ChannelMeans channelMeans(const RenderResult& result) {
     return out;
 }
 
-void addSky(Scene& scene, Rgb radiance) {
-    Emitter sky;
-    sky.type = EmitterType::Constant;
-    sky.radiance = radiance;
-    scene.addEmitter(sky);
-}
-
 // The six walls of [lower, upper] facing outwards (so the box's inside is their interior),
 // bounding `medium`, with `material` (kNone: a null interface).
 void addMediumBox(Scene& scene, const glm::vec3& lower, const glm::vec3& upper, int32_t material,

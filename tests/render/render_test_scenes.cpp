@@ -103,6 +103,13 @@ void addFloorUnderPointLight(Scene& scene) {
     scene.addEmitter(point);
 }
 
+void addSky(Scene& scene, Rgb radiance) {
+    Emitter sky;
+    sky.type = EmitterType::Constant;
+    sky.radiance = radiance;
+    scene.addEmitter(sky);
+}
+
 void addFloorLight(Scene& scene) {
     const int32_t black = addDiffuseMaterial(scene, Rgb(0.0f));
     const int32_t light = addQuadFacing(scene, {-3.0f, -3.0f, 0.0f}, {3.0f, -3.0f, 0.0f},

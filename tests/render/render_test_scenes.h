@@ -46,6 +46,9 @@ Camera lookAtCamera(const glm::vec3& position, const glm::vec3& target, const gl
 // (0, 0, 2): the scene of the tests that look at direct light through something in between.
 void addFloorUnderPointLight(Scene& scene);
 
+// A uniform environment (constant emitter) of `radiance`.
+void addSky(Scene& scene, Rgb radiance);
+
 // A black quad over [-3, 3]^2 at z = 0 emitting radiance 1 upwards (+z).
 void addFloorLight(Scene& scene);
 

@@ -132,7 +132,8 @@ TEST(DeviceScene, FeaturesSayWhatTheSceneUses) {
     EXPECT_EQ(textures.features().lightTypes, 1u << PG_LIGHT_AREA);
     EXPECT_EQ(textures.features().flags,
               PG_SCENE_FEATURE_BITMAP_TEXTURES | PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES |
-                  PG_SCENE_FEATURE_UVS | PG_SCENE_FEATURE_GGX | PG_SCENE_FEATURE_BECKMANN);
+                  PG_SCENE_FEATURE_UVS | PG_SCENE_FEATURE_GGX | PG_SCENE_FEATURE_BECKMANN |
+                  PG_SCENE_FEATURE_ANISOTROPIC);  // (its Ward is anisotropic)
     EXPECT_THAT(describeSceneFeatures(textures.features()),
                 HasSubstr("; microfacets ggx, beckmann;"));
     const std::vector<SpecializationConstant> constants =
