@@ -169,9 +169,13 @@ struct Emitter {
     glm::vec3 direction{0, 0, 1};     // Spot: beam axis; Directional: direction light travels
     float cutoffAngleDegrees = 20.f;  // Spot (Mitsuba defaults)
     float beamWidthDegrees = 15.f;    // Spot
+    // Spot: Mitsuba's projected `texture`, multiplying the intensity, looked up at
+    // uv = 0.5 + 0.5 (x, y) / (z tan(cutoff)) of the emitted direction in the light's frame
+    // (toWorld's: +z the beam axis); kNone: none.
+    TextureId texture = kNone;
     int32_t image = kNone;            // Envmap: index into Scene::images (lat-long)
     float scale = 1.0f;               // Envmap radiance scale
-    // Envmap: maps Mitsuba's environment-local directions to world. In local space +y is up and
+    // Envmap: maps Mitsuba's environment-local directions to world; Spot: the light's frame. In local space +y is up and
     // the image's u = atan2(d.x, -d.z) / (2 pi) wrapped to [0, 1), v = acos(d.y) / pi (Mitsuba
     // 0.6 and 3 envmap.cpp: the left edge looks along -z, the centre column along +z).
     glm::mat4 toWorld{1.0f};

@@ -97,6 +97,12 @@ LightSet::LightSet(const Scene& scene, glm::vec3 sceneCenter, float sceneRadius)
                     std::min(glm::radians(std::max(emitter.beamWidthDegrees, 0.0f)), light.cutoffRadians);
                 light.cosCutoff = std::cos(light.cutoffRadians);
                 light.cosBeamWidth = std::cos(light.beamWidthRadians);
+                if (emitter.texture != kNone) {
+                    light.spotTexture = emitter.texture;
+                    const glm::mat3 worldToLocal = glm::transpose(glm::inverse(glm::mat3(emitter.toWorld)));
+                    for (int row = 0; row < 3; ++row) light.spotWorldToLocal[row] = worldToLocal[row];
+                    light.tanCutoff = std::tan(light.cutoffRadians);
+                }
                 power = luminance(light.emission) *
                         spotSolidAngleWeight(light.cutoffRadians, light.beamWidthRadians);
                 break;
@@ -191,11 +197,19 @@ bool LightSet::sample(const glm::vec3& reference, float uSelect, float uTriangle
             if (!(distanceSquared > 0.0f)) return false;
             sample.wi = toLight / std::sqrt(distanceSquared);
             float falloff = 1.0f;
+            Rgb projected(1.0f);  // a spot's texture
             if (light.type == EmitterType::Spot) {
                 const float cosTheta = glm::dot(-sample.wi, light.spotFrame.n);
                 falloff = spotFalloff(cosTheta, light.cutoffRadians, light.beamWidthRadians);
+                if (light.spotTexture != kNone && falloff > 0.0f) {
+                    const glm::vec3 local(glm::dot(light.spotWorldToLocal[0], -sample.wi),
+                                          glm::dot(light.spotWorldToLocal[1], -sample.wi),
+                                          glm::dot(light.spotWorldToLocal[2], -sample.wi));
+                    projected = evalTexture(*scene_, light.spotTexture,
+                                            pg_shared::pgSpotTextureUv(local, light.tanCutoff));
+                }
             }
-            sample.value = light.emission * (falloff / distanceSquared);
+            sample.value = light.emission * projected * (falloff / distanceSquared);
             sample.pdf = selectionPdf;
             sample.pointOnLight.point = light.position;
             break;

@@ -58,6 +58,11 @@ struct Light {
     glm::vec3 position{0.0f};
     ShadingFrame spotFrame;           // z = beam axis
     float cosCutoff = 0.0f, cutoffRadians = 0.0f, beamWidthRadians = 0.0f, cosBeamWidth = 1.0f;
+    // Spot with a projected texture (Emitter::texture): rows of the inverse of toWorld's linear
+    // part (world direction -> the light's frame) and tan(cutoff).
+    TextureId spotTexture = kNone;
+    glm::vec3 spotWorldToLocal[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    float tanCutoff = 0.0f;
     // Directional: direction light travels (unit)
     glm::vec3 direction{0, 0, 1};
     // Envmap: index into LightSet's environment maps

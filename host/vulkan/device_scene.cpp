@@ -196,6 +196,7 @@ void flattenLights(const Scene& scene, const LightSet& lights, DeviceSceneData& 
         flat.mesh = PG_SCENE_NONE;
         flat.distribution = PG_SCENE_NONE;
         flat.environmentMap = PG_SCENE_NONE;
+        flat.texture = PG_SCENE_NONE;
         flat.emission = light.emission;
         flat.selectionProbability = lights.selectionProbability(int(lightIndex));
         switch (light.type) {
@@ -220,6 +221,13 @@ void flattenLights(const Scene& scene, const LightSet& lights, DeviceSceneData& 
                 flat.cosBeamWidth = light.cosBeamWidth;
                 flat.cutoffRadians = light.cutoffRadians;
                 flat.beamWidthRadians = light.beamWidthRadians;
+                if (light.spotTexture != kNone) {
+                    flat.texture = uint32_t(light.spotTexture);
+                    flat.worldToLocal0 = light.spotWorldToLocal[0];
+                    flat.worldToLocal1 = light.spotWorldToLocal[1];
+                    flat.worldToLocal2 = light.spotWorldToLocal[2];
+                    flat.tanCutoff = light.tanCutoff;
+                }
                 break;
             case EmitterType::Constant:
                 break;
@@ -271,6 +279,7 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
         useTexture(material.opacity);
         if (material.opacity != kNone) features.flags |= PG_SCENE_FEATURE_OPACITY_MASKS;
     }
+    for (const Emitter& emitter : scene.emitters) useTexture(emitter.texture);  // spot textures
     for (const pg_shared::SceneLight& light : data.lights) {
         features.lightTypes |= 1u << light.type;
         if ((light.flags & PG_LIGHT_SPHERE) != 0u) features.flags |= PG_SCENE_FEATURE_SPHERE_LIGHTS;

@@ -38,6 +38,9 @@ void buildSpot(BuildContext& context, PluginProperties& plugin, Emitter& emitter
     emitter.position = transformPoint(toWorld, glm::vec3(0.0f));
     emitter.direction = transformedDirection(plugin, toWorld);
     emitter.toWorld = toWorld;
+    // Mitsuba's projected texture multiplies the intensity (light_math_shared.h pgSpotTextureUv).
+    if (plugin.has("texture"))
+        emitter.texture = buildColorParameter(context, plugin, "texture", Rgb(1.0f), false);
     emitter.cutoffAngleDegrees = plugin.getFloat("cutoff_angle", 20.0f);
     emitter.beamWidthDegrees = plugin.getFloat("beam_width", emitter.cutoffAngleDegrees * 0.75f);
     if (!(emitter.cutoffAngleDegrees > 0.0f && emitter.cutoffAngleDegrees <= 90.0f))

@@ -212,12 +212,18 @@ bool pgSampleLight(vec3 reference, float uSelect, float uTriangle, vec2 uPoint,
         if (!(distanceSquared > 0.0f)) return false;
         s.wi = toLight / sqrt(distanceSquared);
         float falloff = 1.0f;
+        vec3 projected = vec3(1.0f);  // a spot's texture
         if (light.type == PG_LIGHT_SPOT) {
             falloff = pgSpotFalloff(dot(-s.wi, light.direction), light.cosCutoff,
                                     light.cosBeamWidth, light.cutoffRadians,
                                     light.beamWidthRadians);
+            if (light.texture != PG_SCENE_NONE && falloff > 0.0f) {
+                const vec3 local = vec3(dot(light.worldToLocal0, -s.wi), dot(light.worldToLocal1, -s.wi),
+                                        dot(light.worldToLocal2, -s.wi));
+                projected = pgEvalTexture(light.texture, pgSpotTextureUv(local, light.tanCutoff));
+            }
         }
-        s.value = light.emission * (falloff / distanceSquared);
+        s.value = light.emission * projected * (falloff / distanceSquared);
         s.pdf = selectionPdf;
         s.pointOnLight.point = light.position;
     } else if (kSceneHasConstantLights && light.type == PG_LIGHT_CONSTANT) {

@@ -31,6 +31,14 @@ PG_FN float pgSpotFalloff(float cosTheta, float cosCutoff, float cosBeamWidth, f
     return clamp((cutoffRadians - angle) / (cutoffRadians - beamWidthRadians), 0.0f, 1.0f);
 }
 
+// Mitsuba's spot texture coordinates (spot.cpp, 0.6 and 3) of an emitted direction `local` in
+// the light's frame (+z the beam axis; any length, z > 0): uv = 0.5 + 0.5 (x, y) / (z tan(cutoff)),
+// so [0, 1]^2 is the square around the cutoff cone on the plane z = 1.
+PG_FN vec2 pgSpotTextureUv(vec3 local, float tanCutoff) {
+    const float scale = 0.5f / (local.z * tanCutoff);
+    return vec2(0.5f + local.x * scale, 0.5f + local.y * scale);
+}
+
 // Environment-local direction (unit, +y up) -> image coordinates in [0, 1)^2 (Mitsuba 0.6 and
 // 3 envmap.cpp): u = atan2(d.x, -d.z) / (2 pi) wrapped to [0, 1), v = acos(d.y) / pi, so the
 // image's left edge looks along -z, its centre column along +z and v = 0 is the top row.

@@ -271,6 +271,11 @@ struct SceneLight {
     uint environmentMap;    // Envmap: into ENVIRONMENT_MAPS
     float selectionProbability;  // LightSet::selectionProbability (as the CDF gives it)
     float sphereRadius;     // Area with PG_LIGHT_SPHERE: the sphere's radius
+    uint texture;           // Spot: projected texture (into TEXTURES), or PG_SCENE_NONE
+    vec3 worldToLocal0;     // Spot with a texture: rows of world -> the light's frame
+    vec3 worldToLocal1;
+    vec3 worldToLocal2;
+    float tanCutoff;        // Spot with a texture
 };
 
 // An EnvironmentMap: its image, the PiecewiseConstant2D over it (a marginal over rows and one
@@ -314,7 +319,8 @@ static_assert(offsetof(SceneTexture, color0) == 16);
 static_assert(offsetof(SceneTexture, uvColumn0) == 40);
 static_assert(offsetof(SceneTexture, uvColumn2) == 56);
 static_assert(sizeof(SceneImage) == 16);
-static_assert(sizeof(SceneLight) == 84);
+static_assert(sizeof(SceneLight) == 128);
+static_assert(offsetof(SceneLight, worldToLocal0) == 88);
 static_assert(offsetof(SceneLight, emission) == 16);
 static_assert(offsetof(SceneLight, position) == 32);
 static_assert(offsetof(SceneLight, direction) == 48);

@@ -133,6 +133,17 @@ Scene makeEveryLightScene() {
     spot.cutoffAngleDegrees = 55.0f;
     spot.beamWidthDegrees = 20.0f;
     spot.radiance = Rgb(300, 280, 250);
+    {  // with a projected checkerboard, in the frame of its beam axis
+        Texture checker;
+        checker.type = TextureType::Checkerboard;
+        checker.color0 = Rgb(1.0f, 0.8f, 0.6f);
+        checker.color1 = Rgb(0.3f, 0.5f, 0.9f);
+        checker.uvTransform = glm::mat3(3.0f, 0.0f, 0.0f, 0.0f, 3.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+        spot.texture = scene.addTexture(checker);
+        const ShadingFrame beam = ShadingFrame::fromNormal(spot.direction);
+        spot.toWorld = glm::mat4(glm::vec4(beam.s, 0.0f), glm::vec4(beam.t, 0.0f),
+                                 glm::vec4(beam.n, 0.0f), glm::vec4(spot.position, 1.0f));
+    }
     scene.addEmitter(spot);
     Emitter directional;
     directional.type = EmitterType::Directional;
