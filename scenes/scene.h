@@ -171,7 +171,8 @@ struct Emitter {
     float beamWidthDegrees = 15.f;    // Spot
     // Spot: Mitsuba's projected `texture`, multiplying the intensity, looked up at
     // uv = 0.5 + 0.5 (x, y) / (z tan(cutoff)) of the emitted direction in the light's frame
-    // (toWorld's: +z the beam axis); kNone: none.
+    // (toWorld's: +z the beam axis). Area: the radiance as a texture (Mitsuba's `radiance`
+    // given as one) at the surface's uv, times `radiance`. kNone: none.
     TextureId texture = kNone;
     int32_t image = kNone;            // Envmap: index into Scene::images (lat-long)
     float scale = 1.0f;               // Envmap radiance scale

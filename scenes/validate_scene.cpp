@@ -121,8 +121,9 @@ void validateEmitter(const Scene& scene, size_t index) {
         fail(what, emitter.source, "only area emitters may have a mesh");
     }
     checkTextureId(scene, emitter.texture, true, what + " texture", emitter.source);
-    if (emitter.texture != kNone && emitter.type != EmitterType::Spot)
-        fail(what, emitter.source, "only spot lights project a texture");
+    if (emitter.texture != kNone && emitter.type != EmitterType::Spot &&
+        emitter.type != EmitterType::Area)
+        fail(what, emitter.source, "only spot and area lights have a texture");
     if (emitter.type == EmitterType::Envmap &&
         (emitter.image < 0 || size_t(emitter.image) >= scene.images.size()))
         fail(what, emitter.source, "envmap image index out of range");

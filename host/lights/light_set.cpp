@@ -30,6 +30,22 @@ float spotSolidAngleWeight(float cutoffRadians, float beamWidthRadians) {
     return float(2.0 * double(kPi) * sum * double(step));
 }
 
+// The mean luminance of a light's texture over its image or pattern (1 without one): the light
+// selection's estimate of what the texture does to the light's power.
+float meanTextureLuminance(const Scene& scene, TextureId id) {
+    if (id == kNone) return 1.0f;
+    const Texture& texture = scene.textures[size_t(id)];
+    if (texture.type == TextureType::Constant) return std::max(luminance(texture.value), 0.0f);
+    if (texture.type == TextureType::Checkerboard)
+        return std::max(0.5f * (luminance(texture.color0) + luminance(texture.color1)), 0.0f);
+    const Image& image = scene.images[size_t(texture.image)];
+    double sum = 0.0;
+    for (size_t i = 0; i + 2 < image.rgb.size(); i += 3)
+        sum += double(luminance(Rgb(image.rgb[i], image.rgb[i + 1], image.rgb[i + 2])));
+    const size_t pixels = image.rgb.size() / 3;
+    return pixels > 0 ? float(std::max(sum / double(pixels), 0.0)) : 0.0f;
+}
+
 }  // namespace
 
 float spotFalloff(float cosTheta, float cutoffRadians, float beamWidthRadians) {
@@ -72,11 +88,14 @@ LightSet::LightSet(const Scene& scene, glm::vec3 sceneCenter, float sceneRadius)
                 light.area = float(totalArea);
                 light.twoSided = emitter.twoSided;
                 light.triangleDistribution = int(triangleDistributions_.size());
-                light.sphere = mesh.analyticSphere && mesh.sphereRadius > 0.0f;
+                // (A textured sphere is sampled by area: the cone's points carry no uv.)
+                light.texture = emitter.texture;
+                light.sphere = mesh.analyticSphere && mesh.sphereRadius > 0.0f && light.texture == kNone;
                 light.sphereCenter = mesh.sphereCenter;
                 light.sphereRadius = mesh.sphereRadius;
                 triangleDistributions_.emplace_back(std::move(areas));
-                power = kPi * light.area * luminance(light.emission) * (light.twoSided ? 2.0f : 1.0f);
+                power = kPi * light.area * luminance(light.emission) * (light.twoSided ? 2.0f : 1.0f) *
+                        meanTextureLuminance(scene, light.texture);
                 lightOfMesh_[size_t(emitter.mesh)] = int(lights_.size());
                 break;
             }
@@ -98,13 +117,14 @@ LightSet::LightSet(const Scene& scene, glm::vec3 sceneCenter, float sceneRadius)
                 light.cosCutoff = std::cos(light.cutoffRadians);
                 light.cosBeamWidth = std::cos(light.beamWidthRadians);
                 if (emitter.texture != kNone) {
-                    light.spotTexture = emitter.texture;
+                    light.texture = emitter.texture;
                     const glm::mat3 worldToLocal = glm::transpose(glm::inverse(glm::mat3(emitter.toWorld)));
                     for (int row = 0; row < 3; ++row) light.spotWorldToLocal[row] = worldToLocal[row];
                     light.tanCutoff = std::tan(light.cutoffRadians);
                 }
                 power = luminance(light.emission) *
-                        spotSolidAngleWeight(light.cutoffRadians, light.beamWidthRadians);
+                        spotSolidAngleWeight(light.cutoffRadians, light.beamWidthRadians) *
+                        meanTextureLuminance(scene, emitter.texture);
                 break;
             }
             case EmitterType::Constant:
@@ -201,11 +221,11 @@ bool LightSet::sample(const glm::vec3& reference, float uSelect, float uTriangle
             if (light.type == EmitterType::Spot) {
                 const float cosTheta = glm::dot(-sample.wi, light.spotFrame.n);
                 falloff = spotFalloff(cosTheta, light.cutoffRadians, light.beamWidthRadians);
-                if (light.spotTexture != kNone && falloff > 0.0f) {
+                if (light.texture != kNone && falloff > 0.0f) {
                     const glm::vec3 local(glm::dot(light.spotWorldToLocal[0], -sample.wi),
                                           glm::dot(light.spotWorldToLocal[1], -sample.wi),
                                           glm::dot(light.spotWorldToLocal[2], -sample.wi));
-                    projected = evalTexture(*scene_, light.spotTexture,
+                    projected = evalTexture(*scene_, light.texture,
                                             pg_shared::pgSpotTextureUv(local, light.tanCutoff));
                 }
             }
@@ -240,8 +260,9 @@ bool LightSet::sample(const glm::vec3& reference, float uSelect, float uTriangle
 Rgb LightSet::areaRadiance(int lightIndex, const SurfaceInteraction& hit,
                            const glm::vec3& wo) const {
     const Light& light = lights_[size_t(lightIndex)];
-    if (light.twoSided || glm::dot(hit.shadingNormal, wo) > 0.0f) return light.emission;
-    return Rgb(0.0f);
+    if (!light.twoSided && !(glm::dot(hit.shadingNormal, wo) > 0.0f)) return Rgb(0.0f);
+    if (light.texture == kNone) return light.emission;
+    return light.emission * evalTexture(*scene_, light.texture, hit.uv);
 }
 
 float LightSet::areaPdf(int lightIndex, const glm::vec3& reference,

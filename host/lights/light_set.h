@@ -51,16 +51,17 @@ struct Light {
     float area = 0.0f;
     bool twoSided = false;
     int triangleDistribution = -1;  // index into LightSet's per-mesh triangle distributions
-    bool sphere = false;            // Mesh::analyticSphere: solid-angle sampling from outside
+    bool sphere = false;  // Mesh::analyticSphere without texture: solid-angle sampling from outside
     glm::vec3 sphereCenter{0.0f};
     float sphereRadius = 0.0f;
     // Point, Spot
     glm::vec3 position{0.0f};
     ShadingFrame spotFrame;           // z = beam axis
     float cosCutoff = 0.0f, cutoffRadians = 0.0f, beamWidthRadians = 0.0f, cosBeamWidth = 1.0f;
-    // Spot with a projected texture (Emitter::texture): rows of the inverse of toWorld's linear
-    // part (world direction -> the light's frame) and tan(cutoff).
-    TextureId spotTexture = kNone;
+    // Emitter::texture (Area: the radiance's texture; Spot: the projected one) and, for a spot,
+    // the rows of the inverse of toWorld's linear part (world direction -> the light's frame)
+    // and tan(cutoff).
+    TextureId texture = kNone;
     glm::vec3 spotWorldToLocal[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     float tanCutoff = 0.0f;
     // Directional: direction light travels (unit)

@@ -205,6 +205,7 @@ void flattenLights(const Scene& scene, const LightSet& lights, DeviceSceneData& 
                 flat.area = light.area;
                 flat.distribution =
                     appendDistribution(data, lights.triangleDistribution(light.triangleDistribution));
+                if (light.texture != kNone) flat.texture = uint32_t(light.texture);
                 if (light.sphere) {
                     flat.flags |= PG_LIGHT_SPHERE;
                     flat.position = light.sphereCenter;
@@ -221,8 +222,8 @@ void flattenLights(const Scene& scene, const LightSet& lights, DeviceSceneData& 
                 flat.cosBeamWidth = light.cosBeamWidth;
                 flat.cutoffRadians = light.cutoffRadians;
                 flat.beamWidthRadians = light.beamWidthRadians;
-                if (light.spotTexture != kNone) {
-                    flat.texture = uint32_t(light.spotTexture);
+                if (light.texture != kNone) {
+                    flat.texture = uint32_t(light.texture);
                     flat.worldToLocal0 = light.spotWorldToLocal[0];
                     flat.worldToLocal1 = light.spotWorldToLocal[1];
                     flat.worldToLocal2 = light.spotWorldToLocal[2];

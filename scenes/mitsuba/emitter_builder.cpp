@@ -95,7 +95,13 @@ int32_t buildAreaEmitter(BuildContext& context, const XmlNode& node, int32_t mes
     Emitter emitter;
     emitter.type = EmitterType::Area;
     emitter.source = node.location;
-    emitter.radiance = getColorParameter(context, plugin, "radiance", Rgb(1.0f), false);
+    // Mitsuba 3's radiance may be a texture (evaluated at the surface's uv).
+    if (PluginParameter* radiance = plugin.find("radiance"); radiance && radiance->value->tag == "texture") {
+        emitter.texture = buildColorParameter(context, plugin, "radiance", Rgb(1.0f), false);
+        emitter.radiance = Rgb(1.0f);
+    } else {
+        emitter.radiance = getColorParameter(context, plugin, "radiance", Rgb(1.0f), false);
+    }
     emitter.mesh = meshIndex;
     emitter.twoSided = false;  // Mitsuba's area lights emit on the normal side only
     plugin.reportUnused();

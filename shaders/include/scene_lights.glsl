@@ -103,10 +103,10 @@ vec3 pgEnvironmentMapSample(SceneEnvironmentMap map, vec2 u, out vec3 direction,
 // Radiance area light `lightIndex` emits from surface point `hit` towards `wo` (unit, away).
 vec3 pgAreaRadiance(uint lightIndex, SurfaceInteraction hit, vec3 wo) {
     const SceneLight light = pgSceneLights[lightIndex];
-    if ((light.flags & PG_LIGHT_TWO_SIDED) != 0u || dot(hit.shadingNormal, wo) > 0.0f) {
-        return light.emission;
-    }
-    return vec3(0.0f);
+    if ((light.flags & PG_LIGHT_TWO_SIDED) == 0u && !(dot(hit.shadingNormal, wo) > 0.0f))
+        return vec3(0.0f);
+    if (light.texture == PG_SCENE_NONE) return light.emission;
+    return light.emission * pgEvalTexture(light.texture, hit.uv);
 }
 
 // Solid-angle density with which pgSampleLight from `reference` produces the point `hit` on

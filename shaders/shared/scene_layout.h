@@ -271,7 +271,8 @@ struct SceneLight {
     uint environmentMap;    // Envmap: into ENVIRONMENT_MAPS
     float selectionProbability;  // LightSet::selectionProbability (as the CDF gives it)
     float sphereRadius;     // Area with PG_LIGHT_SPHERE: the sphere's radius
-    uint texture;           // Spot: projected texture (into TEXTURES), or PG_SCENE_NONE
+    uint texture;           // Area: radiance texture; Spot: projected texture (into TEXTURES)
+                            // or PG_SCENE_NONE
     vec3 worldToLocal0;     // Spot with a texture: rows of world -> the light's frame
     vec3 worldToLocal1;
     vec3 worldToLocal2;

@@ -109,6 +109,14 @@ Scene makeEveryLightScene() {
         scene, {{3, 1, 0}, {3, 2.5f, 0.2f}, {3.2f, 2, 1}, {3, 1.2f, 1.6f}, {2.9f, 0.5f, 1.0f}},
         {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}}, grey, "two-sided fan light");
     addAreaLight(scene, fan, Rgb(1.0f, 2.0f, 3.0f), true);
+    {  // whose radiance is a checkerboard over its uvs (Mitsuba's (b1, b2) here)
+        Texture checker;
+        checker.type = TextureType::Checkerboard;
+        checker.color0 = Rgb(1.5f, 1.0f, 0.5f);
+        checker.color1 = Rgb(0.2f, 0.6f, 1.2f);
+        checker.uvTransform = glm::mat3(4.0f, 0.0f, 0.0f, 0.0f, 4.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+        scene.emitters.back().texture = scene.addTexture(checker);
+    }
     // A small sphere light, sampled by solid angle (Mesh::analyticSphere).
     Mesh sphere = makeSphereMesh(12, 24);
     const glm::vec3 sphereCenter(-1.5f, 1.5f, 1.5f);
