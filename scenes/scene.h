@@ -270,10 +270,13 @@ struct Scene {
     int32_t addMesh(Mesh m) { meshes.push_back(std::move(m)); return int32_t(meshes.size() - 1); }
     int32_t addMedium(const Medium& m) { media.push_back(m); return int32_t(media.size() - 1); }
 
-    // Whether a mesh's material has an opacity mask (Material::opacity).
+    // Whether a mesh's material has an opacity mask (Material::opacity). Safe on scenes that
+    // validateScene would refuse (material indices out of range count as unmasked).
     bool hasOpacityMasks() const {
         for (const Mesh& mesh : meshes)
-            if (mesh.material != kNone && materials[size_t(mesh.material)].opacity != kNone) return true;
+            if (mesh.material >= 0 && size_t(mesh.material) < materials.size() &&
+                materials[size_t(mesh.material)].opacity != kNone)
+                return true;
         return false;
     }
     // Whether light transport leaves the surfaces: a medium or a null interface exists.
