@@ -53,13 +53,11 @@ float materialOpacity(const Scene& scene, const Material& material, glm::vec2 uv
 
 ShadingFrame materialShadingFrame(const Scene& scene, const Material& material,
                                   const SurfaceInteraction& si) {
-    const bool anisotropic = isAnisotropic(material);
-    if (material.normalMap == kNone && material.bumpMap == kNone && !anisotropic)
-        return ShadingFrame::fromNormal(si.shadingNormal);
+    const bool mapped = material.normalMap != kNone || material.bumpMap != kNone;
+    if (!mapped && !isAnisotropic(material)) return ShadingFrame::fromNormal(si.shadingNormal);
     glm::vec3 dpdu, dpdv;
     triangleUvDerivatives(scene, si.meshIndex, si.triangleIndex, &dpdu, &dpdv);
-    if (material.normalMap == kNone && material.bumpMap == kNone)
-        return ShadingFrame::fromShared(pg_shared::pgTangentFrame(si.shadingNormal, dpdu));
+    if (!mapped) return ShadingFrame::fromShared(pg_shared::pgTangentFrame(si.shadingNormal, dpdu));
     if (material.normalMap != kNone) {
         return ShadingFrame::fromShared(pg_shared::pgNormalMappedFrame(
             si.shadingNormal, dpdu, evalTexture(scene, material.normalMap, si.uv)));

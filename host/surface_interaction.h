@@ -56,13 +56,13 @@ SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
 void triangleUvDerivatives(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex,
                            glm::vec3* dpdu, glm::vec3* dpdv);
 
-// The shading frame the BSDF of `material` sees at `si`: around the shading normal, the normal
-// its normal map encodes (Material::normalMap, Mitsuba's `normalmap`) or its bump map's
-// (Material::bumpMap, `bumpmap`); with s along dp/du where the BSDF is anisotropic or mapped.
 // The opacity of `material` at `uv` (Material::opacity, shaders/shared/opacity_mask_shared.h):
 // 1 without a mask.
 float materialOpacity(const Scene& scene, const Material& material, glm::vec2 uv);
 
+// The shading frame the BSDF of `material` sees at `si`: around the shading normal, the normal
+// its normal map encodes (Material::normalMap, Mitsuba's `normalmap`) or its bump map's
+// (Material::bumpMap, `bumpmap`); with s along dp/du where the BSDF is anisotropic or mapped.
 ShadingFrame materialShadingFrame(const Scene& scene, const Material& material,
                                   const SurfaceInteraction& si);
 

@@ -465,7 +465,8 @@ bool continueFromVertex() {
     return true;
 }
 
-// Null interfaces one ray may pass in a row before the path is given up (the CPU path's limit).
+// Masked surfaces one ray may pass in a row before the path is given up (the CPU path's limit
+// for null interfaces and masks).
 #define PG_MAX_MASK_CROSSINGS 100
 
 // The extension ray hit a surface with an opacity mask (opacity_mask_shared.h): whether it

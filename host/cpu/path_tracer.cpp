@@ -275,13 +275,14 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         const glm::vec3 wo = -ray.direction;
         const glm::vec3& ng = si.geometricNormal;
         const Mesh& mesh = scene_.meshes[hit.meshIndex];
+        const Material* material =
+            mesh.material != kNone ? &scene_.materials[size_t(mesh.material)] : nullptr;
         // An opacity mask lets the ray through with probability 1 - opacity.
-        const bool masked = mesh.material != kNone &&
-                            scene_.materials[size_t(mesh.material)].opacity != kNone &&
+        const bool masked = material != nullptr && material->opacity != kNone &&
                             pg_shared::pgMaskLetsThrough(
-                                materialOpacity(scene_, scene_.materials[size_t(mesh.material)], si.uv),
+                                materialOpacity(scene_, *material, si.uv),
                                 rng.get1D(PathDimensions::kMaskFirstHit + maskHits++));
-        if (mesh.material == kNone || masked) {
+        if (material == nullptr || masked) {
             // A null interface (or a masked surface passed): the ray goes on unchanged, in the
             // medium on the far side. It is no vertex (the loop's increments are undone), or,
             // for a null interface with Mitsuba 0.6's semantics, a vertex without NEE or
@@ -326,7 +327,7 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         travelled = 0.0f;
 
         const BsdfParams params =
-            resolveBsdfParams(scene_, scene_.materials[size_t(mesh.material)], si.uv);
+            resolveBsdfParams(scene_, *material, si.uv);
         if (firstVertex) {
             firstVertex = false;
             result.albedo = bsdfAlbedo(params);
@@ -338,7 +339,7 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         if (settings_.maxDepth >= 0 && depth + 1 >= settings_.maxDepth) break;
 
         const ShadingFrame frame =
-            materialShadingFrame(scene_, scene_.materials[size_t(mesh.material)], si);
+            materialShadingFrame(scene_, *material, si);
         const glm::vec3 woLocal = frame.toLocal(wo);
         const uint32_t flags = bsdfFlags(params);
         const bool hasSmoothComponent =

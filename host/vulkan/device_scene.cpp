@@ -387,25 +387,24 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
         }
         return text.empty() ? std::string("none") : text;
     };
+    // Appends `name` to the comma-separated `list` when the feature flag `bit` is set.
+    auto addIf = [&](std::string& list, uint32_t bit, const char* name) {
+        if ((features.flags & bit) != 0u) list += (list.empty() ? "" : ", ") + std::string(name);
+    };
     std::string textures;
-    if (features.flags & PG_SCENE_FEATURE_BITMAP_TEXTURES) textures += "bitmap";
-    if (features.flags & PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES) {
-        textures += (textures.empty() ? "" : ", ") + std::string("checkerboard");
-    }
+    addIf(textures, PG_SCENE_FEATURE_BITMAP_TEXTURES, "bitmap");
+    addIf(textures, PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES, "checkerboard");
     std::string attributes;
-    if (features.flags & PG_SCENE_FEATURE_SHADING_NORMALS) attributes += "normals";
-    if (features.flags & PG_SCENE_FEATURE_UVS) attributes += attributes.empty() ? "uvs" : ", uvs";
-    if (features.flags & PG_SCENE_FEATURE_NORMAL_MAPS) textures += textures.empty() ? "normal maps" : ", normal maps";
-    if (features.flags & PG_SCENE_FEATURE_BUMP_MAPS) textures += textures.empty() ? "bump maps" : ", bump maps";
-    if (features.flags & PG_SCENE_FEATURE_OPACITY_MASKS)
-        textures += textures.empty() ? "opacity masks" : ", opacity masks";
+    addIf(attributes, PG_SCENE_FEATURE_SHADING_NORMALS, "normals");
+    addIf(attributes, PG_SCENE_FEATURE_UVS, "uvs");
+    addIf(textures, PG_SCENE_FEATURE_NORMAL_MAPS, "normal maps");
+    addIf(textures, PG_SCENE_FEATURE_BUMP_MAPS, "bump maps");
+    addIf(textures, PG_SCENE_FEATURE_OPACITY_MASKS, "opacity masks");
     const std::string sphereLights =
         (features.flags & PG_SCENE_FEATURE_SPHERE_LIGHTS) != 0u ? " (spheres by solid angle)" : "";
     std::string microfacets;
-    if (features.flags & PG_SCENE_FEATURE_GGX) microfacets += "ggx";
-    if (features.flags & PG_SCENE_FEATURE_BECKMANN) {
-        microfacets += (microfacets.empty() ? "" : ", ") + std::string("beckmann");
-    }
+    addIf(microfacets, PG_SCENE_FEATURE_GGX, "ggx");
+    addIf(microfacets, PG_SCENE_FEATURE_BECKMANN, "beckmann");
     return "materials " + names(features.materialTypes, kMaterialNames, PG_MATERIAL_TYPE_COUNT) +
            "; lights " + names(features.lightTypes, kLightNames, PG_LIGHT_TYPE_COUNT) + sphereLights +
            "; textures " + (textures.empty() ? "constant only" : textures) + "; vertex " +

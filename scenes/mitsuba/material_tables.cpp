@@ -87,6 +87,14 @@ std::string lowercase(std::string text) {
     return text;
 }
 
+// The names of a table's entries, comma separated (for error messages).
+template <typename Table>
+std::string nameList(const Table& table) {
+    std::string list;
+    for (const auto& entry : table) list += (list.empty() ? "" : ", ") + std::string(entry.name);
+    return list;
+}
+
 }  // namespace
 
 // Mitsuba (0.6 lookupIOR, 3 lookup_ior) lower-cases the name before the table lookup.
@@ -101,11 +109,7 @@ bool lookupNamedIor(const std::string& name, float* ior) {
     return false;
 }
 
-std::string namedIorList() {
-    std::string list;
-    for (const NamedIor& entry : kNamedIors) list += (list.empty() ? "" : ", ") + std::string(entry.name);
-    return list;
-}
+std::string namedIorList() { return nameList(kNamedIors); }
 
 // Element names as Mitsuba's data files spell them (case matters: "Cu", not "cu"); "none" in any
 // case, as Mitsuba 0.6 compares it lower-cased.
@@ -116,12 +120,7 @@ const ConductorPreset* lookupConductorPreset(const std::string& name) {
     return nullptr;
 }
 
-std::string conductorPresetList() {
-    std::string list;
-    for (const ConductorPreset& preset : kConductorPresets)
-        list += (list.empty() ? "" : ", ") + std::string(preset.name);
-    return list;
-}
+std::string conductorPresetList() { return nameList(kConductorPresets); }
 
 // Mitsuba 0.6's src/medium/materials.h, in its order and spelling ("Budweiser Beder" is
 // Mitsuba's own typo). Jensen et al. 2001 first (g = 0), then Narasimhan et al. 2006.
@@ -182,11 +181,6 @@ const MediumPreset* lookupMediumPreset(const std::string& name) {
     return nullptr;
 }
 
-std::string mediumPresetList() {
-    std::string list;
-    for (const MediumPreset& preset : kMediumPresets)
-        list += (list.empty() ? "" : ", ") + std::string(preset.name);
-    return list;
-}
+std::string mediumPresetList() { return nameList(kMediumPresets); }
 
 }  // namespace pg::mitsuba

@@ -1,6 +1,7 @@
 #include "scenes/mitsuba/shape_builder.h"
 
 #include <cmath>
+#include <utility>
 
 #include "scenes/builtin_shapes.h"
 #include "scenes/io/mesh_io.h"
@@ -154,12 +155,13 @@ int32_t shapeMaterial(BuildContext& context, PluginProperties& plugin, bool boun
 void readShapeMedia(BuildContext& context, PluginProperties& plugin, Mesh* mesh) {
     if (!plugin.takeNested("medium").empty())
         plugin.fail("a nested <medium> needs name=\"interior\" or name=\"exterior\"");
-    for (const char* side : {"interior", "exterior"}) {
-        PluginParameter* parameter = plugin.find(side);
+    const std::pair<const char*, int32_t*> sides[] = {{"interior", &mesh->interiorMedium},
+                                                      {"exterior", &mesh->exteriorMedium}};
+    for (const auto& [name, medium] : sides) {
+        PluginParameter* parameter = plugin.find(name);
         if (parameter == nullptr) continue;
         if (parameter->value->tag != "medium") plugin.fail(*parameter, "does not refer to a <medium>");
-        const int32_t medium = buildMedium(context, *parameter->value);
-        (std::string(side) == "interior" ? mesh->interiorMedium : mesh->exteriorMedium) = medium;
+        *medium = buildMedium(context, *parameter->value);
     }
 }
 
