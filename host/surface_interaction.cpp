@@ -1,6 +1,7 @@
 #include "host/surface_interaction.h"
 
 #include "shaders/shared/normal_map_shared.h"
+#include "shaders/shared/blend_shared.h"
 #include "shaders/shared/opacity_mask_shared.h"
 #include "shaders/shared/surface_shared.h"
 
@@ -49,6 +50,20 @@ void triangleUvDerivatives(const Scene& scene, uint32_t meshIndex, uint32_t tria
 float materialOpacity(const Scene& scene, const Material& material, glm::vec2 uv) {
     if (material.opacity == kNone) return 1.0f;
     return pg_shared::pgMaskOpacity(evalTexture(scene, material.opacity, uv));
+}
+
+static_assert(kMaxBlendDepth == PG_MAX_BLEND_DEPTH);
+
+const Material& blendedMaterial(const Scene& scene, const Material& material, glm::vec2 uv,
+                                float u) {
+    const Material* current = &material;
+    for (int level = 0; level < kMaxBlendDepth && current->type == MaterialType::Blend; ++level) {
+        const float weight = pg_shared::pgBlendWeight(evalTexture(scene, current->blendWeight, uv),
+                                                      current->blendWeightIsAverage);
+        const bool second = pg_shared::pgBlendPicksSecond(weight, u);
+        current = &scene.materials[size_t(current->blendMaterials[second ? 1 : 0])];
+    }
+    return *current;
 }
 
 ShadingFrame materialShadingFrame(const Scene& scene, const Material& material,

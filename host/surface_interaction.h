@@ -60,6 +60,11 @@ void triangleUvDerivatives(const Scene& scene, uint32_t meshIndex, uint32_t tria
 // 1 without a mask.
 float materialOpacity(const Scene& scene, const Material& material, glm::vec2 uv);
 
+// The material a hit on `material` shades with: itself, or for a blend (Mitsuba's `blendbsdf`)
+// the leaf its weights at uv pick for the uniform number u in [0, 1) (blend_shared.h).
+const Material& blendedMaterial(const Scene& scene, const Material& material, glm::vec2 uv,
+                                float u);
+
 // The shading frame the BSDF of `material` sees at `si`: around the shading normal, the normal
 // its normal map encodes (Material::normalMap, Mitsuba's `normalmap`) or its bump map's
 // (Material::bumpMap, `bumpmap`); with s along dp/du where the BSDF is anisotropic or mapped.

@@ -69,8 +69,13 @@ enum class MaterialType : uint32_t {
     DiffuseTransmitter = 8,  // Lambertian transmission only (Mitsuba 0.6 `difftrans`), both sides
     Phong = 9,  // modified Phong (Mitsuba 0.6 `phong`): diffuse + cos^exponent lobe
     Ward = 10,  // anisotropic Ward (Mitsuba 0.6 `ward`), alphaU/alphaV, wardVariant
+    // Mitsuba's `blendbsdf`: (1 - w) f0 + w f1 of two other materials (blendMaterials), w the
+    // blendWeight texture; a hit picks one of them with these probabilities (blend_shared.h).
+    Blend = 11,
 };
-constexpr int kMaterialTypeCount = 11;
+constexpr int kMaterialTypeCount = 12;
+// Blends nested in blends, at most (validateScene checks it; the device walks this many).
+constexpr int kMaxBlendDepth = 8;  // PG_MAX_BLEND_DEPTH (blend_shared.h)
 
 // Mitsuba 0.6's Ward variants (shaders/shared/bsdf_params.h PG_WARD_*, same integers).
 enum class WardVariant : uint32_t { Original = 0, Duer = 1, Balanced = 2 };
@@ -120,6 +125,13 @@ struct Material {
     // is the surface's opacity; a ray passes the rest of the time (a stochastic alpha test, as
     // pbrt-v4 does), a shadow ray is attenuated by 1 - opacity. kNone: opaque.
     TextureId opacity = kNone;
+    // Blend: the weight w of the second material, this texture's luminance (or, blendWeightIsAverage,
+    // its channel average: Mitsuba 0.6) clamped to [0, 1], and the two materials (indices into
+    // Scene::materials below this one's; not masked). The blend itself has no normal map, bump
+    // map or two-sidedness: wrappers around a blend apply to the materials it picks.
+    TextureId blendWeight = kNone;
+    int32_t blendMaterials[2] = {kNone, kNone};
+    bool blendWeightIsAverage = false;
     SourceLocation source;
 };
 
@@ -291,6 +303,10 @@ struct Scene {
         return "";
     }
 };
+
+// Material `index` and, for a blend, every material below it, blends and the leaves a hit may
+// shade with (each once per path to it; for indices validateScene accepts).
+std::vector<int32_t> materialTree(const Scene& scene, int32_t index);
 
 inline bool isAnisotropic(const Material& material) {
     return (isRoughMaterial(material.type) || material.type == MaterialType::Ward) &&

@@ -1,5 +1,6 @@
 // validateScene (scene.h): the invariants every consumer of a Scene may rely on. Whatever a
 // loader produced, a violation is reported as a SceneError naming the object and its source.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -76,6 +77,38 @@ void validateMesh(const Scene& scene, size_t index) {
     }
 }
 
+// Blends along the deepest chain from material `index` (0: not a blend). Children have lower
+// indices (checked before this is asked), so the recursion ends.
+int blendDepth(const Scene& scene, size_t index) {
+    const Material& material = scene.materials[index];
+    if (material.type != MaterialType::Blend) return 0;
+    return 1 + std::max(blendDepth(scene, size_t(material.blendMaterials[0])),
+                        blendDepth(scene, size_t(material.blendMaterials[1])));
+}
+
+// A blend picks between two materials listed before it (so blends form trees, no cycles), at
+// most kMaxBlendDepth deep, none of them masked (a mask is a property of the surface hit).
+void validateBlend(const Scene& scene, size_t index, const std::string& what) {
+    const Material& blend = scene.materials[index];
+    checkTextureId(scene, blend.blendWeight, false, what + " blend weight", blend.source);
+    if (blend.normalMap != kNone || blend.bumpMap != kNone || blend.twoSided)
+        fail(what, blend.source, "a blend has no normal map, bump map or two-sidedness of its own "
+                                 "(they belong to the materials it blends)");
+    for (const int32_t child : blend.blendMaterials) {
+        if (child < 0 || size_t(child) >= index)
+            fail(what, blend.source, "blended material index " + std::to_string(child) +
+                                         " is not a material listed before the blend");
+        if (scene.materials[size_t(child)].opacity != kNone)
+            fail(what, blend.source, "blended material '" + scene.materials[size_t(child)].name +
+                                         "' has an opacity mask (masks are only supported around "
+                                         "the whole material of a surface)");
+    }
+    const int depth = blendDepth(scene, index);
+    if (depth > kMaxBlendDepth)
+        fail(what, blend.source, "blends are nested " + std::to_string(depth) + " deep (at most " +
+                                     std::to_string(kMaxBlendDepth) + ")");
+}
+
 void validateMaterial(const Scene& scene, size_t index) {
     const Material& material = scene.materials[index];
     const std::string what = "material " + std::to_string(index) + " '" + material.name + "'";
@@ -103,6 +136,7 @@ void validateMaterial(const Scene& scene, size_t index) {
     if (!(material.alphaU > 0.0f) || !(material.alphaV > 0.0f) || !std::isfinite(material.alphaU) ||
         !std::isfinite(material.alphaV))
         fail(what, material.source, "roughness must be positive and finite");
+    if (material.type == MaterialType::Blend) validateBlend(scene, index, what);
 }
 
 void validateEmitter(const Scene& scene, size_t index) {

@@ -542,7 +542,13 @@ bool processHit(PgHit hit) {
     if (kTraining) trainingSetNextVertex(rayTravelled + hit.t, trainingCorrection, directLight);
     rayTravelled = 0.0f;
 
-    const BsdfParams params = pgResolveBsdfParams(pgMaterialOfMesh(si.meshIndex), si.uv);
+    // A blended material picks the material this vertex shades with.
+    uint material = pgMaterialOfMesh(si.meshIndex);
+    if (kSceneHasBlendMaterials) {
+        material = pgBlendedMaterial(
+            material, si.uv, pgRandom1D(pathRng, PG_DIM_BLEND_FIRST_VERTEX + uint(pathDepth)));
+    }
+    const BsdfParams params = pgResolveBsdfParams(material, si.uv);
     if (kKeepAlbedo && pathDepth == 0) pathAlbedo = pgBsdfAlbedo(params);
     if (kKeepNormal && pathDepth == 0) pathNormal = si.shadingNormal;
 
@@ -550,7 +556,7 @@ bool processHit(PgHit hit) {
     // segments (NEE or a further bounce) while depth + 1 < maxDepth.
     if (frame.maxDepth >= 0 && pathDepth + 1 >= frame.maxDepth) return false;
 
-    const ShadingFrame shadingFrame = pgMaterialShadingFrame(pgMaterialOfMesh(si.meshIndex), si);
+    const ShadingFrame shadingFrame = pgMaterialShadingFrame(material, si);
     const vec3 woLocal = pgShadingFrameToLocal(shadingFrame, wo);
     const uint flags = pgBsdfFlags(params);
     const bool hasSmoothComponent = (flags & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY)) != 0u;

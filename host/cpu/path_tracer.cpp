@@ -326,8 +326,12 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
             training->setNextVertex(travelled + hit.t, trainingCorrection, directLight);
         travelled = 0.0f;
 
-        const BsdfParams params =
-            resolveBsdfParams(scene_, *material, si.uv);
+        // A blended material picks the material this vertex shades with.
+        if (material->type == MaterialType::Blend) {
+            material = &blendedMaterial(scene_, *material, si.uv,
+                                        rng.get1D(PathDimensions::kBlendFirstVertex + vertexIndex));
+        }
+        const BsdfParams params = resolveBsdfParams(scene_, *material, si.uv);
         if (firstVertex) {
             firstVertex = false;
             result.albedo = bsdfAlbedo(params);

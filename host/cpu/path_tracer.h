@@ -74,6 +74,7 @@ enum : uint32_t {
     kGuidingPerVertex = PG_DIM_GUIDING_PER_VERTEX,
     kMediumFirstSegment = PG_DIM_MEDIUM_FIRST_SEGMENT,
     kMaskFirstHit = PG_DIM_MASK_FIRST_HIT,
+    kBlendFirstVertex = PG_DIM_BLEND_FIRST_VERTEX,
 };
 }
 

@@ -1,6 +1,7 @@
 #include "host/vulkan/device_scene.h"
 
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
@@ -151,6 +152,11 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         flat.bumpMapTexture = slot(material.bumpMap, PG_SCENE_NONE);
         flat.bumpScale = material.bumpScale;
         flat.opacityTexture = slot(material.opacity, PG_SCENE_NONE);
+        const bool blend = material.type == MaterialType::Blend;
+        if (blend && material.blendWeightIsAverage) flat.flags |= PG_MATERIAL_BLEND_WEIGHT_AVERAGE;
+        flat.blendWeightTexture = blend ? slot(material.blendWeight, defaultHalf) : PG_SCENE_NONE;
+        flat.blendFirst = blend ? uint32_t(material.blendMaterials[0]) : PG_SCENE_NONE;
+        flat.blendSecond = blend ? uint32_t(material.blendMaterials[1]) : PG_SCENE_NONE;
         data.materials.push_back(flat);
     }
     for (const Image& image : scene.images) {
@@ -262,23 +268,28 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
         if ((mesh.flags & PG_MESH_IN_BVH) == 0u || mesh.material == PG_SCENE_NONE) continue;
         if ((mesh.flags & PG_MESH_HAS_NORMALS) != 0u) features.flags |= PG_SCENE_FEATURE_SHADING_NORMALS;
         if ((mesh.flags & PG_MESH_HAS_UVS) != 0u) features.flags |= PG_SCENE_FEATURE_UVS;
-        const Material& material = scene.materials[mesh.material];
-        features.materialTypes |= 1u << uint32_t(material.type);
-        if (isRoughMaterial(material.type)) {
-            features.flags |= material.distribution == MicrofacetDistribution::Beckmann
-                                  ? PG_SCENE_FEATURE_BECKMANN
-                                  : PG_SCENE_FEATURE_GGX;
+        const Material& surface = scene.materials[mesh.material];
+        useTexture(surface.opacity);
+        if (surface.opacity != kNone) features.flags |= PG_SCENE_FEATURE_OPACITY_MASKS;
+        // The mesh's material and, for a blend, every material it may pick.
+        for (const int32_t node : materialTree(scene, int32_t(mesh.material))) {
+            const Material& material = scene.materials[size_t(node)];
+            features.materialTypes |= 1u << uint32_t(material.type);
+            useTexture(material.blendWeight);
+            if (isRoughMaterial(material.type)) {
+                features.flags |= material.distribution == MicrofacetDistribution::Beckmann
+                                      ? PG_SCENE_FEATURE_BECKMANN
+                                      : PG_SCENE_FEATURE_GGX;
+            }
+            useTexture(material.reflectance);
+            useTexture(material.specularReflectance);
+            useTexture(material.specularTransmittance);
+            useTexture(material.normalMap);
+            if (material.normalMap != kNone) features.flags |= PG_SCENE_FEATURE_NORMAL_MAPS;
+            useTexture(material.bumpMap);
+            if (material.bumpMap != kNone) features.flags |= PG_SCENE_FEATURE_BUMP_MAPS;
+            if (isAnisotropic(material)) features.flags |= PG_SCENE_FEATURE_ANISOTROPIC;
         }
-        useTexture(material.reflectance);
-        useTexture(material.specularReflectance);
-        useTexture(material.specularTransmittance);
-        useTexture(material.normalMap);
-        if (material.normalMap != kNone) features.flags |= PG_SCENE_FEATURE_NORMAL_MAPS;
-        useTexture(material.bumpMap);
-        if (material.bumpMap != kNone) features.flags |= PG_SCENE_FEATURE_BUMP_MAPS;
-        if (isAnisotropic(material)) features.flags |= PG_SCENE_FEATURE_ANISOTROPIC;
-        useTexture(material.opacity);
-        if (material.opacity != kNone) features.flags |= PG_SCENE_FEATURE_OPACITY_MASKS;
     }
     for (const Emitter& emitter : scene.emitters) useTexture(emitter.texture);  // spot textures
     for (const pg_shared::SceneLight& light : data.lights) {
@@ -375,7 +386,8 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
                                                  "thindielectric",  "roughdielectric",
                                                  "plastic",         "roughplastic",
                                                  "difftrans",       "phong",
-                                                 "ward"};
+                                                 "ward",            "blendbsdf"};
+    static_assert(std::size(kMaterialNames) == PG_MATERIAL_TYPE_COUNT);
     static const char* const kLightNames[] = {"area",     "point",  "spot",
                                               "constant", "envmap", "directional"};
     static const char* const kFilterNames[] = {"box", "tent", "gaussian"};

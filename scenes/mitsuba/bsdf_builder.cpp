@@ -2,21 +2,67 @@
 
 #include <cctype>
 #include <cmath>
+#include <functional>
 
 #include "scenes/mitsuba/material_tables.h"
 #include "scenes/mitsuba/plugin_properties.h"
 #include "scenes/mitsuba/texture_builder.h"
 #include "scenes/mitsuba/value_parsing.h"
 #include "scenes/scene_error.h"
+#include "shaders/shared/blend_shared.h"
 
 namespace pg::mitsuba {
 namespace {
 
 constexpr const char* kSupportedTypes =
     "diffuse, difftrans, phong, ward, twosided, conductor, roughconductor, dielectric, "
-    "thindielectric, roughdielectric, plastic, roughplastic, mask, bumpmap, normalmap";
+    "thindielectric, roughdielectric, plastic, roughplastic, blendbsdf, mask, bumpmap, normalmap";
 
 Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf);
+
+// Applies a wrapper's change (two-sidedness, a normal or bump map) to `material`, or, for a
+// blend, to copies of the materials it picks: a blend shades with one of them, so the change
+// belongs to each (Mitsuba's twosided/bumpmap around a blendbsdf change both BSDFs it blends).
+void wrapMaterial(BuildContext& context, Material& material,
+                  const std::function<void(Material&)>& wrap) {
+    if (material.type != MaterialType::Blend) {
+        wrap(material);
+        return;
+    }
+    for (int32_t& picked : material.blendMaterials) {
+        Material copy = context.scene.materials[size_t(picked)];
+        wrapMaterial(context, copy, wrap);
+        picked = context.scene.addMaterial(copy);
+    }
+}
+
+// Mitsuba's blendbsdf: two nested bsdfs and `weight` (a float or texture, default 0.5; 0 picks
+// the first, 1 the second). A constant weight of 0 or 1 is the picked bsdf itself.
+Material buildBlend(BuildContext& context, PluginProperties& plugin) {
+    std::vector<const XmlNode*> inner = plugin.takeNested("bsdf");
+    if (inner.size() != 2)
+        plugin.fail("expects exactly two nested <bsdf>s, found " + std::to_string(inner.size()));
+    const TextureId weight = buildColorParameter(context, plugin, "weight", Rgb(0.5f), true);
+    Material blend;
+    blend.type = MaterialType::Blend;
+    blend.blendWeight = weight;
+    blend.blendWeightIsAverage = context.isLegacyDialect();  // 0.6 averages the channels
+    for (int side = 0; side < 2; ++side) {
+        blend.blendMaterials[side] = buildMaterial(context, *inner[size_t(side)]);
+        const Material& picked = context.scene.materials[size_t(blend.blendMaterials[side])];
+        if (picked.opacity != kNone)
+            plugin.fail("the nested bsdf at " + inner[size_t(side)]->location.str() +
+                        " is a mask: a mask inside a blendbsdf is not supported (put the mask "
+                        "around the blendbsdf)");
+    }
+    const Texture& texture = context.scene.textures[size_t(weight)];
+    if (texture.type == TextureType::Constant) {
+        const float w = pg_shared::pgBlendWeight(texture.value, blend.blendWeightIsAverage);
+        if (w == 0.0f || w == 1.0f)
+            return context.scene.materials[size_t(blend.blendMaterials[w == 0.0f ? 0 : 1])];
+    }
+    return blend;
+}
 
 float readIor(PluginProperties& plugin, const std::string& name, float fallback) {
     PluginParameter* parameter = plugin.find(name);
@@ -140,7 +186,7 @@ Material buildTwoSided(BuildContext& context, PluginProperties& plugin) {
         context.warn(plugin.where() + ": different front and back bsdfs are not supported; "
                      "the front bsdf (" + inner[0]->location.str() + ") is used on both sides");
     Material material = buildMaterialValue(context, *inner[0]);
-    material.twoSided = true;
+    wrapMaterial(context, material, [](Material& m) { m.twoSided = true; });
     return material;
 }
 
@@ -162,9 +208,11 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
             plugin.fail(*map, "expected a <texture> (a bitmap of encoded normals)");
         const TextureId normals = buildTexture(context, *map->value);
         material = buildMaterialValue(context, inner);
-        if (material.normalMap != kNone || material.bumpMap != kNone)
-            plugin.fail("a normalmap around another normalmap or bumpmap is not supported");
-        material.normalMap = normals;
+        wrapMaterial(context, material, [&](Material& m) {
+            if (m.normalMap != kNone || m.bumpMap != kNone)
+                plugin.fail("a normalmap around another normalmap or bumpmap is not supported");
+            m.normalMap = normals;
+        });
     } else if (type == "bumpmap") {
         // Mitsuba 0.6 and 3: a nested height texture (any or no name) and the nested bsdf it
         // perturbs; 3's `scale` multiplies the gradient.
@@ -184,10 +232,12 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
         if (!std::isfinite(scale)) plugin.fail(*plugin.find("scale"), "must be finite");
         const TextureId height = buildTexture(context, *heights[0]);
         material = buildMaterialValue(context, inner);
-        if (material.normalMap != kNone || material.bumpMap != kNone)
-            plugin.fail("a bumpmap around another bumpmap or normalmap is not supported");
-        material.bumpMap = height;
-        material.bumpScale = scale;
+        wrapMaterial(context, material, [&](Material& m) {
+            if (m.normalMap != kNone || m.bumpMap != kNone)
+                plugin.fail("a bumpmap around another bumpmap or normalmap is not supported");
+            m.bumpMap = height;
+            m.bumpScale = scale;
+        });
     } else if (type == "mask") {
         // Mitsuba 0.6 and 3: `opacity` (a float, colour or texture; default 0.5) and the nested
         // bsdf; the opacity is the texture's luminance (opacity_mask_shared.h).
@@ -196,6 +246,8 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
         material = buildMaterialValue(context, inner);
         if (material.opacity != kNone) plugin.fail("a mask around another mask is not supported");
         material.opacity = opacity;
+    } else if (type == "blendbsdf") {
+        material = buildBlend(context, plugin);
     } else if (type == "null") {
         plugin.fail("a null bsdf can only be a shape's own bsdf (it makes the shape a null "
                     "interface), not nested in another bsdf");

@@ -50,6 +50,7 @@ const bool kSceneHasPointLights = (kSceneLightTypes & (1u << PG_LIGHT_POINT)) !=
 const bool kSceneHasSpotLights = (kSceneLightTypes & (1u << PG_LIGHT_SPOT)) != 0u;
 const bool kSceneHasConstantLights = (kSceneLightTypes & (1u << PG_LIGHT_CONSTANT)) != 0u;
 const bool kSceneHasDirectionalLights = (kSceneLightTypes & (1u << PG_LIGHT_DIRECTIONAL)) != 0u;
+const bool kSceneHasBlendMaterials = (kSceneMaterialTypes & (1u << PG_MATERIAL_BLEND)) != 0u;
 
 // Does some mesh use a material of `type` (PG_MATERIAL_*)? For the BSDF dispatch.
 bool pgSceneUsesMaterialType(uint type) { return (kSceneMaterialTypes & (1u << type)) != 0u; }
@@ -118,6 +119,7 @@ vec3 pgImagePixel(uint firstFloat, int width, int x, int y) {
 }
 float pgFilterTable(uint index) { return pgSceneFilterTable[index]; }
 
+#include "shaders/shared/blend_shared.h"
 #include "shaders/shared/camera_shared.h"
 #include "shaders/shared/filter_shared.h"
 #include "shaders/shared/light_math_shared.h"
@@ -201,6 +203,20 @@ bool pgMaterialIsMasked(uint materialIndex) {
 float pgMaterialOpacity(uint materialIndex, vec2 uv) {
     if (!pgMaterialIsMasked(materialIndex)) return 1.0f;
     return pgMaskOpacity(pgEvalTexture(pgSceneMaterials[materialIndex].opacityTexture, uv));
+}
+
+// The material a hit on material `materialIndex` shades with, as blendedMaterial: itself, or for a
+// blend the leaf its weights at uv pick for the uniform number u in [0, 1).
+uint pgBlendedMaterial(uint materialIndex, vec2 uv, float u) {
+    if (!kSceneHasBlendMaterials) return materialIndex;
+    for (int level = 0; level < PG_MAX_BLEND_DEPTH; ++level) {
+        const SceneMaterial m = pgSceneMaterials[materialIndex];
+        if (m.type != PG_MATERIAL_BLEND) break;
+        const float weight = pgBlendWeight(pgEvalTexture(m.blendWeightTexture, uv),
+                                           (m.flags & PG_MATERIAL_BLEND_WEIGHT_AVERAGE) != 0u);
+        materialIndex = pgBlendPicksSecond(weight, u) ? m.blendSecond : m.blendFirst;
+    }
+    return materialIndex;
 }
 
 // The shading frame the BSDF of material `materialIndex` sees at `si`, as materialShadingFrame:

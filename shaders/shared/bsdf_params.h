@@ -19,7 +19,8 @@
 #define PG_MATERIAL_DIFFUSE_TRANSMITTER 8u
 #define PG_MATERIAL_PHONG 9u
 #define PG_MATERIAL_WARD 10u
-#define PG_MATERIAL_TYPE_COUNT 11u
+#define PG_MATERIAL_BLEND 11u  // no BSDF of its own: resolved to a leaf (blend_shared.h) first
+#define PG_MATERIAL_TYPE_COUNT 12u
 
 // MicrofacetDistribution (scenes/scene.h), same integers: the normal distribution of the rough
 // materials (rough conductor, rough dielectric, rough plastic).

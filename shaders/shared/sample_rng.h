@@ -10,7 +10,8 @@
 // own, so turning guiding on changes no other decision's number. The free-flight distance of
 // the path's ray segment j through a medium (CPU path) uses PG_DIM_MEDIUM_FIRST_SEGMENT + j
 // (2D: channel, distance), a third range; the alpha test of the path's j-th hit on a surface
-// with an opacity mask uses PG_DIM_MASK_FIRST_HIT + j, a fourth.
+// with an opacity mask uses PG_DIM_MASK_FIRST_HIT + j, a fourth; the pick of a blended
+// material at vertex k (blend_shared.h) uses PG_DIM_BLEND_FIRST_VERTEX + k, a fifth.
 #ifndef PG_SHADERS_SHARED_SAMPLE_RNG_H
 #define PG_SHADERS_SHARED_SAMPLE_RNG_H
 
@@ -32,6 +33,7 @@
 #define PG_DIM_GUIDING_PER_VERTEX 3u
 #define PG_DIM_MEDIUM_FIRST_SEGMENT 2097152u  // 1 << 21
 #define PG_DIM_MASK_FIRST_HIT 4194304u        // 1 << 22 (1D)
+#define PG_DIM_BLEND_FIRST_VERTEX 8388608u    // 1 << 23 (1D)
 
 PG_SHARED_BEGIN
 

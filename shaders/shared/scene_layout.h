@@ -100,6 +100,7 @@
 #define PG_MATERIAL_NONLINEAR 2u
 #define PG_MATERIAL_BECKMANN 4u  // the rough materials' distribution (else GGX)
 #define PG_MATERIAL_ANISOTROPIC 8u  // isAnisotropic: the shading frame's s follows dp/du
+#define PG_MATERIAL_BLEND_WEIGHT_AVERAGE 16u  // Blend: Material::blendWeightIsAverage
 #define PG_LIGHT_TWO_SIDED 1u
 #define PG_LIGHT_SPHERE 2u  // Area: a sphere (centre in position, sphereRadius), cone-sampled
 
@@ -232,6 +233,11 @@ struct SceneMaterial {
     uint bumpMapTexture;                // into TEXTURES, or PG_SCENE_NONE (Material::bumpMap)
     float bumpScale;                    // Material::bumpScale
     uint opacityTexture;                // into TEXTURES, or PG_SCENE_NONE (Material::opacity)
+    // PG_MATERIAL_BLEND: Material::blendWeight (into TEXTURES) and blendMaterials (into
+    // MATERIALS); PG_SCENE_NONE for other types.
+    uint blendWeightTexture;
+    uint blendFirst;
+    uint blendSecond;
 };
 
 struct SceneTexture {
@@ -311,7 +317,8 @@ static_assert(offsetof(SceneHeader, camera) == 64);
 static_assert(offsetof(SceneHeader, pixelFilter) == 144);
 static_assert(sizeof(SceneMesh) == 36);
 static_assert(offsetof(SceneMesh, flags) == 32);
-static_assert(sizeof(SceneMaterial) == 80);
+static_assert(sizeof(SceneMaterial) == 92);
+static_assert(offsetof(SceneMaterial, blendWeightTexture) == 80);
 static_assert(offsetof(SceneMaterial, eta) == 20);
 static_assert(offsetof(SceneMaterial, k) == 32);
 static_assert(offsetof(SceneMaterial, eta1) == 44);

@@ -42,11 +42,13 @@ struct SceneSurfaceResult {
     uint triangleIndex;
 };
 
-// scene_material.comp: pgEvalTexture(texture, uv) and pgResolveBsdfParams(material, uv).
+// scene_material.comp: pgEvalTexture(texture, uv), pgResolveBsdfParams(material, uv) and
+// pgBlendedMaterial(material, uv, pick).
 struct SceneMaterialQuery {
     uint texture;
     uint material;
     vec2 uv;
+    float pick;
 };
 struct SceneMaterialResult {
     vec3 texture;
@@ -62,6 +64,7 @@ struct SceneMaterialResult {
     uint flags;  // SCENE_TEST_TWO_SIDED | SCENE_TEST_NONLINEAR | SCENE_TEST_BECKMANN
     float exponent;
     uint variant;
+    uint blended;
 };
 
 // scene_light_sample.comp: pgSampleLight.
@@ -142,8 +145,8 @@ namespace pg_shared {
 static_assert(sizeof(SceneSurfaceQuery) == 12);
 static_assert(sizeof(SceneSurfaceResult) == 4 * 12 + 8 + 8);
 static_assert(offsetof(SceneSurfaceResult, uv) == 48);
-static_assert(sizeof(SceneMaterialQuery) == 16);
-static_assert(sizeof(SceneMaterialResult) == 6 * 12 + 7 * 4);
+static_assert(sizeof(SceneMaterialQuery) == 20);
+static_assert(sizeof(SceneMaterialResult) == 6 * 12 + 8 * 4);
 static_assert(offsetof(SceneMaterialResult, eta1) == 72);
 static_assert(sizeof(SceneLightSampleQuery) == 28);
 static_assert(sizeof(SceneLightSampleResult) == 16 + 5 * 12);

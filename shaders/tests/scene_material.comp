@@ -1,5 +1,5 @@
 // Scene consistency test (tests/vulkan/scene_consistency_test.cpp): a texture and a material at
-// a uv, pgEvalTexture and pgResolveBsdfParams (shaders/shared/scene_test_layout.h).
+// a uv, pgEvalTexture, pgResolveBsdfParams and pgBlendedMaterial (shaders/shared/scene_test_layout.h).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
@@ -38,5 +38,6 @@ void main() {
               (p.distribution == PG_MICROFACET_BECKMANN ? SCENE_TEST_BECKMANN : 0u);
     r.exponent = p.exponent;
     r.variant = p.variant;
+    r.blended = pgBlendedMaterial(q.material, q.uv, q.pick);
     results[i] = r;
 }

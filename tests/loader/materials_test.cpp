@@ -279,6 +279,82 @@ TEST(Materials, MaskGivesItsInnerBsdfAnOpacity) {
                 HasSubstr("an area emitter cannot have an opacity mask"));
 }
 
+// blendbsdf (Mitsuba 0.6 and 3): two nested bsdfs (inline or by reference) and a weight; the
+// blend stays a node over the two materials, which validateScene sees before it.
+TEST(Materials, BlendbsdfBlendsTwoNestedBsdfsByItsWeight) {
+    const std::string nested =
+        "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.2\"/></bsdf>\n"
+        "<bsdf type=\"conductor\"/>\n";
+    Scene scene = loadBsdf("<bsdf type=\"blendbsdf\"><float name=\"weight\" value=\"0.3\"/>\n" +
+                           nested + "</bsdf>");
+    Material blend = materialOf(scene);
+    ASSERT_EQ(blend.type, MaterialType::Blend);
+    EXPECT_EQ(constantOf(scene, blend.blendWeight), Rgb(0.3f));
+    EXPECT_FALSE(blend.blendWeightIsAverage);
+    EXPECT_EQ(scene.materials.at(size_t(blend.blendMaterials[0])).type, MaterialType::Diffuse);
+    EXPECT_EQ(scene.materials.at(size_t(blend.blendMaterials[1])).type, MaterialType::Conductor);
+    EXPECT_LT(blend.blendMaterials[1], scene.meshes[0].material);
+    EXPECT_EQ(materialTree(scene, scene.meshes[0].material),
+              (std::vector<int32_t>{scene.meshes[0].material, blend.blendMaterials[0],
+                                    blend.blendMaterials[1]}));
+
+    // Default weight 0.5; a textured weight; Mitsuba 0.6 averages the weight's channels.
+    blend = materialOf(loadBsdf("<bsdf type=\"blendbsdf\">" + nested + "</bsdf>"));
+    ASSERT_EQ(blend.type, MaterialType::Blend);
+    scene = loadBsdf("<bsdf type=\"blendbsdf\">" + nested + "</bsdf>");
+    EXPECT_EQ(constantOf(scene, materialOf(scene).blendWeight), Rgb(0.5f));
+    scene = loadBsdf("<bsdf type=\"blendbsdf\"><texture type=\"checkerboard\" name=\"weight\"/>" +
+                     nested + "</bsdf>");
+    EXPECT_EQ(scene.textures.at(size_t(materialOf(scene).blendWeight)).type, TextureType::Checkerboard);
+    scene = loadBsdf("<bsdf type=\"blendbsdf\"><float name=\"weight\" value=\"0.3\"/>" + nested +
+                         "</bsdf>",
+                     "0.6.0");
+    EXPECT_TRUE(materialOf(scene).blendWeightIsAverage);
+
+    // A constant weight of 0 or 1 is the picked bsdf itself.
+    scene = loadBsdf("<bsdf type=\"blendbsdf\"><float name=\"weight\" value=\"1\"/>" + nested + "</bsdf>");
+    EXPECT_EQ(materialOf(scene).type, MaterialType::Conductor);
+    scene = loadBsdf("<bsdf type=\"blendbsdf\"><float name=\"weight\" value=\"0\"/>" + nested + "</bsdf>");
+    EXPECT_EQ(materialOf(scene).type, MaterialType::Diffuse);
+
+    // Blends of blends, and nested bsdfs by reference.
+    scene = load("<bsdf type=\"diffuse\" id=\"white\"/>\n"
+                 "<shape type=\"cube\"><bsdf type=\"blendbsdf\"><ref id=\"white\"/>\n"
+                 "<bsdf type=\"blendbsdf\"><ref id=\"white\"/><bsdf type=\"roughconductor\"/></bsdf>\n"
+                 "</bsdf></shape>");
+    blend = materialOf(scene);
+    ASSERT_EQ(blend.type, MaterialType::Blend);
+    EXPECT_EQ(scene.materials.at(size_t(blend.blendMaterials[1])).type, MaterialType::Blend);
+    EXPECT_EQ(materialTree(scene, scene.meshes[0].material).size(), 5u);
+}
+
+// twosided, bumpmap and normalmap around a blendbsdf apply to both bsdfs it blends; a mask
+// around it masks the surface, a mask inside it is refused; the count of nested bsdfs is checked.
+TEST(Materials, WrappersAroundABlendApplyToWhatItBlends) {
+    const std::string blend =
+        "<bsdf type=\"blendbsdf\"><bsdf type=\"diffuse\"/><bsdf type=\"roughconductor\"/></bsdf>";
+    Scene scene = loadBsdf("<bsdf type=\"twosided\">" + blend + "</bsdf>");
+    Material material = materialOf(scene);
+    ASSERT_EQ(material.type, MaterialType::Blend);
+    EXPECT_FALSE(material.twoSided);
+    for (const int32_t picked : material.blendMaterials)
+        EXPECT_TRUE(scene.materials.at(size_t(picked)).twoSided);
+    scene = loadBsdf("<bsdf type=\"bumpmap\"><texture type=\"checkerboard\"/>" + blend + "</bsdf>");
+    material = materialOf(scene);
+    EXPECT_EQ(material.bumpMap, kNone);
+    for (const int32_t picked : material.blendMaterials)
+        EXPECT_NE(scene.materials.at(size_t(picked)).bumpMap, kNone);
+    scene = loadBsdf("<bsdf type=\"mask\"><float name=\"opacity\" value=\"0.25\"/>" + blend + "</bsdf>");
+    EXPECT_NE(materialOf(scene).opacity, kNone);
+    EXPECT_TRUE(scene.hasOpacityMasks());
+
+    EXPECT_THAT(bsdfError("<bsdf type=\"blendbsdf\"><bsdf type=\"diffuse\"/>\n"
+                          "<bsdf type=\"mask\"><bsdf type=\"diffuse\"/></bsdf></bsdf>"),
+                HasSubstr("a mask inside a blendbsdf is not supported (put the mask around the blendbsdf)"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"blendbsdf\"><bsdf type=\"diffuse\"/></bsdf>"),
+                HasSubstr("test.xml:3: bsdf 'blendbsdf': expects exactly two nested <bsdf>s, found 1"));
+}
+
 TEST(Materials, BumpmapDisplacesItsInnerBsdfByItsHeightTexture) {
     Scene scene = load(
         "<shape type=\"cube\"><bsdf type=\"bumpmap\"><texture type=\"checkerboard\"/>"

@@ -161,7 +161,9 @@ TEST(MediaLoader, ShapesWithoutBsdfFollowTheirDialect) {
         };
         EXPECT_EQ(reflectance(1), Rgb(0.0f)) << version;
         EXPECT_EQ(reflectance(2), Rgb(0.5f)) << version;
-        if (!legacy) EXPECT_EQ(reflectance(0), Rgb(0.5f));
+        if (!legacy) {
+            EXPECT_EQ(reflectance(0), Rgb(0.5f));
+        }
     }
 }
 

@@ -155,5 +155,48 @@ TEST(ValidateScene, MaterialsTexturesAndCamera) {
     EXPECT_THAT(validationError(scene), HasSubstr("samples"));
 }
 
+// A blend picks between materials listed before it, unmasked, at most kMaxBlendDepth deep.
+TEST(ValidateScene, BlendInvariants) {
+    auto withBlends = [](int depth) {
+        Scene scene = makeValidScene();
+        Material metal;
+        metal.type = MaterialType::RoughConductor;
+        metal.name = "metal";
+        const int32_t first = scene.addMaterial(metal);
+        int32_t top = 0;
+        for (int level = 0; level < depth; ++level) {
+            Material blend;
+            blend.type = MaterialType::Blend;
+            blend.name = "blend " + std::to_string(level);
+            blend.source = {"valid.xml", 20 + level};
+            blend.blendWeight = scene.addConstantTexture(Rgb(0.3f));
+            blend.blendMaterials[0] = level == 0 ? 0 : top;
+            blend.blendMaterials[1] = first;
+            top = scene.addMaterial(blend);
+        }
+        scene.meshes[0].material = top;
+        return scene;
+    };
+    EXPECT_NO_THROW(validateScene(withBlends(1)));
+    EXPECT_NO_THROW(validateScene(withBlends(kMaxBlendDepth)));
+    EXPECT_EQ(materialTree(withBlends(2), 3).size(), 5u);
+    EXPECT_THAT(validationError(withBlends(kMaxBlendDepth + 1)),
+                HasSubstr("blends are nested 9 deep (at most 8)"));
+    Scene scene = withBlends(1);
+    scene.materials[2].blendMaterials[1] = 2;  // itself: no cycles
+    EXPECT_THAT(validationError(scene),
+                HasSubstr("valid.xml:20: material 2 'blend 0': blended material index 2 is not a "
+                          "material listed before the blend"));
+    scene = withBlends(1);
+    scene.materials[2].blendWeight = kNone;
+    EXPECT_THAT(validationError(scene), HasSubstr("blend weight: texture index -1 out of range"));
+    scene = withBlends(1);
+    scene.materials[1].opacity = scene.addConstantTexture(Rgb(0.5f));
+    EXPECT_THAT(validationError(scene), HasSubstr("blended material 'metal' has an opacity mask"));
+    scene = withBlends(1);
+    scene.materials[2].twoSided = true;
+    EXPECT_THAT(validationError(scene), HasSubstr("a blend has no normal map, bump map or two-sidedness"));
+}
+
 }  // namespace
 }  // namespace pg

@@ -227,6 +227,11 @@ Scene makeEveryTextureScene() {
         // The rough dielectric takes the Beckmann distribution, the other rough materials GGX.
         if (material.type == MaterialType::RoughDielectric)
             material.distribution = MicrofacetDistribution::Beckmann;
+        if (material.type == MaterialType::Blend) {  // the rough conductor and the Phong, by a checker
+            material.blendWeight = textures[6];
+            material.blendMaterials[0] = int32_t(MaterialType::RoughConductor);
+            material.blendMaterials[1] = int32_t(MaterialType::Phong);
+        }
         const int32_t materialIndex = scene.addMaterial(material);
         Mesh quad;
         quad.name = "quad " + std::to_string(type);

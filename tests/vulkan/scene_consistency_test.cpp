@@ -106,7 +106,8 @@ TEST_F(SceneConsistencyTest, TexturesAndBsdfParamsMatchTheCpu) {
             // Without Scene textures, the defaults (always present) are evaluated.
             const uint32_t texture = scene.textures.empty() ? uint32_t(flat.data.textures.size() - 1)
                                                             : uint32_t(i % scene.textures.size());
-            queries[i] = {texture, uint32_t(i % scene.materials.size()), randomUv(rng, int(i / textureCount))};
+            queries[i] = {texture, uint32_t(i % scene.materials.size()), randomUv(rng, int(i / textureCount)),
+                          std::uniform_real_distribution<float>(0.0f, 1.0f)(rng)};
         }
         const auto results = runner().run<SceneMaterialQuery, SceneMaterialResult>(
             "scene_material.comp", buffers, queries);
@@ -133,6 +134,8 @@ TEST_F(SceneConsistencyTest, TexturesAndBsdfParamsMatchTheCpu) {
             ASSERT_EQ((gpu.flags & SCENE_TEST_TWO_SIDED) != 0u, cpu.twoSided) << where;
             ASSERT_EQ((gpu.flags & SCENE_TEST_NONLINEAR) != 0u, cpu.nonlinear) << where;
             ASSERT_EQ(gpu.variant, uint32_t(cpu.wardVariant)) << where;
+            const Material& blended = blendedMaterial(scene, scene.materials[q.material], q.uv, q.pick);
+            ASSERT_EQ(gpu.blended, uint32_t(&blended - scene.materials.data())) << where << " pick " << q.pick;
             ASSERT_EQ((gpu.flags & SCENE_TEST_BECKMANN) != 0u,
                       cpu.distribution == MicrofacetDistribution::Beckmann)
                 << where;

@@ -269,6 +269,50 @@ TEST_F(VulkanBackendTest, OpacityMasksAreTheCpuPaths) {
     expectSameSampleImage(device, renderCpu(scene, options), "masks, guided");
 }
 
+// Blended materials (a checkerboard-weighted blend of each wall's diffuse and a rough metal, one
+// of them nested in a second blend): the same picks, the same image on both paths, guided.
+TEST_F(VulkanBackendTest, BlendedMaterialsAreTheCpuPaths) {
+    Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
+    Texture checker;
+    checker.type = TextureType::Checkerboard;
+    checker.color0 = Rgb(0.8f);
+    checker.color1 = Rgb(0.2f);
+    checker.uvTransform = glm::mat3(5.0f, 0.0f, 0.0f, 0.0f, 5.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    const TextureId checkered = scene.addTexture(checker);
+    Material metal;
+    metal.type = MaterialType::RoughConductor;
+    metal.name = "metal";
+    metal.eta = Rgb(0.2f, 0.9f, 1.1f);
+    metal.k = Rgb(3.9f, 2.4f, 2.2f);
+    metal.alphaU = metal.alphaV = 0.25f;
+    const int32_t metalIndex = scene.addMaterial(metal);
+    size_t blended = 0;
+    for (Mesh& mesh : scene.meshes) {
+        if (mesh.emitter != kNone) continue;
+        Material blend;
+        blend.type = MaterialType::Blend;
+        blend.name = "blend";
+        blend.blendWeight = checkered;
+        blend.blendMaterials[0] = mesh.material;
+        blend.blendMaterials[1] = metalIndex;
+        if (blended++ == 0) {  // a blend of that blend and the metal
+            const int32_t inner = scene.addMaterial(blend);
+            blend.blendWeight = scene.addConstantTexture(Rgb(0.4f));
+            blend.blendMaterials[0] = inner;
+        }
+        mesh.material = scene.addMaterial(blend);
+    }
+    validateScene(scene);
+    RenderOptions options;
+    options.samplesPerPixel = 8;
+    options.seed = 14;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 4;
+    const RenderResult device = renderVulkan(scene, options);
+    EXPECT_GT(device.stats.guiding.trainingSamples, 0u);
+    expectSameSampleImage(device, renderCpu(scene, options), "blends, guided");
+}
+
 TEST_F(VulkanBackendTest, LayersAgreeAndFramesDoNotChangeTheImage) {
     const Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
     RenderOptions options;
