@@ -90,6 +90,21 @@ inline bool isRoughMaterial(MaterialType type) {
            type == MaterialType::RoughPlastic;
 }
 
+// A dielectric layer over a material (shaders/shared/bsdf/coating.h; PG_COATING_*, same
+// integers): Mitsuba 0.6's `coating` (a smooth interface) and `roughcoating` (a rough one).
+enum class CoatingType : uint32_t { None = 0, Smooth = 1, Rough = 2 };
+
+struct Coating {
+    CoatingType type = CoatingType::None;
+    float intIor = 1.5046f;    // the layer's IOR (bk7)
+    float extIor = 1.000277f;  // outside it (air)
+    float thickness = 1.0f;    // in the inverse units of sigmaA
+    TextureId sigmaA = kNone;  // absorption coefficient inside the layer; kNone: none
+    TextureId specularReflectance = kNone;  // scale of the interface's reflection; kNone: 1
+    float alpha = 0.1f;        // Rough: isotropic roughness of the interface
+    MicrofacetDistribution distribution = MicrofacetDistribution::Beckmann;  // Rough
+};
+
 struct Material;
 // Whether the material's BSDF depends on the azimuth around the normal (alphaU != alphaV on a
 // rough material or Ward): its shading frame then follows dp/du (Mitsuba's tangent frame, so
@@ -125,6 +140,8 @@ struct Material {
     // is the surface's opacity; a ray passes the rest of the time (a stochastic alpha test, as
     // pbrt-v4 does), a shadow ray is attenuated by 1 - opacity. kNone: opaque.
     TextureId opacity = kNone;
+    // Mitsuba's `coating` / `roughcoating` around this material: a dielectric layer on top.
+    Coating coating;
     // Blend: the weight w of the second material, this texture's luminance (or, blendWeightIsAverage,
     // its channel average: Mitsuba 0.6) clamped to [0, 1], and the two materials (indices into
     // Scene::materials below this one's; not masked). The blend itself has no normal map, bump

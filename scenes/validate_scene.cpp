@@ -109,6 +109,29 @@ void validateBlend(const Scene& scene, size_t index, const std::string& what) {
                                      std::to_string(kMaxBlendDepth) + ")");
 }
 
+// A coating is a dielectric layer of finite, positive IORs, thickness and roughness over a
+// material that reflects (not a dielectric, a diffuse transmitter or a blend).
+void validateCoating(const Scene& scene, const Material& material, const std::string& what) {
+    const Coating& coating = material.coating;
+    if (uint32_t(coating.type) > uint32_t(CoatingType::Rough))
+        fail(what, material.source, "unknown coating type");
+    if (!(coating.intIor > 0.0f) || !(coating.extIor > 0.0f) || !std::isfinite(coating.intIor) ||
+        !std::isfinite(coating.extIor))
+        fail(what, material.source, "coating IORs must be positive and finite");
+    if (!(coating.thickness >= 0.0f) || !std::isfinite(coating.thickness))
+        fail(what, material.source, "coating thickness must be finite and >= 0");
+    if (!(coating.alpha > 0.0f) || !std::isfinite(coating.alpha))
+        fail(what, material.source, "coating roughness must be positive and finite");
+    checkTextureId(scene, coating.sigmaA, true, what + " coating sigma_a", material.source);
+    checkTextureId(scene, coating.specularReflectance, true,
+                   what + " coating specular reflectance", material.source);
+    const MaterialType t = material.type;
+    if (t == MaterialType::Dielectric || t == MaterialType::ThinDielectric ||
+        t == MaterialType::RoughDielectric || t == MaterialType::DiffuseTransmitter ||
+        t == MaterialType::Blend)
+        fail(what, material.source, "a coating needs a reflecting material below it");
+}
+
 void validateMaterial(const Scene& scene, size_t index) {
     const Material& material = scene.materials[index];
     const std::string what = "material " + std::to_string(index) + " '" + material.name + "'";
@@ -137,6 +160,7 @@ void validateMaterial(const Scene& scene, size_t index) {
         !std::isfinite(material.alphaV))
         fail(what, material.source, "roughness must be positive and finite");
     if (material.type == MaterialType::Blend) validateBlend(scene, index, what);
+    if (material.coating.type != CoatingType::None) validateCoating(scene, material, what);
 }
 
 void validateEmitter(const Scene& scene, size_t index) {

@@ -48,6 +48,14 @@ struct BsdfParams {
     float exponent = 30.0f;                           // Phong
     WardVariant wardVariant = WardVariant::Balanced;  // Ward
     bool nonlinear = false;
+    // A dielectric layer over the material (Material::coating, shaders/shared/bsdf/coating.h).
+    CoatingType coating = CoatingType::None;
+    float coatingEta = 1.5f;           // the layer's intIor / extIor
+    Rgb coatingAbsorption{0.0f};       // sigmaA * thickness
+    Rgb coatingSpecular{1.0f};         // the interface's specularReflectance
+    float coatingSpecularWeight = 0.5f;  // Mitsuba's specularSamplingWeight
+    float coatingAlpha = 0.1f;         // Rough: clamped as the rough materials' alphas
+    MicrofacetDistribution coatingDistribution = MicrofacetDistribution::Beckmann;
 };
 
 BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::vec2 uv);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "host/bsdf/bsdf.h"
+#include "shaders/shared/bsdf_params.h"
 #include "shaders/shared/bsdf/microfacet_roughness.h"
 
 namespace pg {
@@ -37,6 +38,19 @@ BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::
     params.exponent = std::isfinite(material.exponent) ? std::max(material.exponent, 0.0f) : 0.0f;
     params.wardVariant = material.wardVariant;
     params.nonlinear = material.nonlinear;
+    const Coating& coating = material.coating;
+    if (coating.type != CoatingType::None) {
+        params.coating = coating.type;
+        params.coatingEta =
+            positiveOr(coating.intIor, 1.5046f) / positiveOr(coating.extIor, 1.0f);
+        const float thickness = std::isfinite(coating.thickness) ? std::max(coating.thickness, 0.0f) : 0.0f;
+        params.coatingAbsorption = textureOr(scene, coating.sigmaA, uv, Rgb(0.0f)) * thickness;
+        params.coatingSpecular = textureOr(scene, coating.specularReflectance, uv, Rgb(1.0f));
+        params.coatingSpecularWeight =
+            pg_shared::pgCoatingSpecularSamplingWeight(params.coatingAbsorption);
+        params.coatingAlpha = pg_shared::pgClampGgxAlpha(coating.alpha);
+        params.coatingDistribution = coating.distribution;
+    }
     return params;
 }
 

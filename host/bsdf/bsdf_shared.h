@@ -19,7 +19,11 @@ static_assert(uint32_t(MaterialType::RoughPlastic) == PG_MATERIAL_ROUGH_PLASTIC)
 static_assert(uint32_t(MaterialType::DiffuseTransmitter) == PG_MATERIAL_DIFFUSE_TRANSMITTER);
 static_assert(uint32_t(MaterialType::Phong) == PG_MATERIAL_PHONG);
 static_assert(uint32_t(MaterialType::Ward) == PG_MATERIAL_WARD);
+static_assert(uint32_t(MaterialType::Blend) == PG_MATERIAL_BLEND);
 static_assert(uint32_t(kMaterialTypeCount) == PG_MATERIAL_TYPE_COUNT);
+static_assert(uint32_t(CoatingType::None) == PG_COATING_NONE);
+static_assert(uint32_t(CoatingType::Smooth) == PG_COATING_SMOOTH);
+static_assert(uint32_t(CoatingType::Rough) == PG_COATING_ROUGH);
 static_assert(uint32_t(WardVariant::Original) == PG_WARD_ORIGINAL);
 static_assert(uint32_t(WardVariant::Duer) == PG_WARD_DUER);
 static_assert(uint32_t(WardVariant::Balanced) == PG_WARD_BALANCED);
@@ -45,6 +49,13 @@ inline pg_shared::BsdfParams toSharedBsdfParams(const BsdfParams& params) {
     shared.exponent = params.exponent;
     shared.variant = uint32_t(params.wardVariant);
     shared.nonlinear = params.nonlinear;
+    shared.coating = uint32_t(params.coating);
+    shared.coatingEta = params.coatingEta;
+    shared.coatingAbsorption = params.coatingAbsorption;
+    shared.coatingSpecular = params.coatingSpecular;
+    shared.coatingSpecularWeight = params.coatingSpecularWeight;
+    shared.coatingAlpha = params.coatingAlpha;
+    shared.coatingDistribution = uint32_t(params.coatingDistribution);
     return shared;
 }
 

@@ -157,6 +157,16 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         flat.blendWeightTexture = blend ? slot(material.blendWeight, defaultHalf) : PG_SCENE_NONE;
         flat.blendFirst = blend ? uint32_t(material.blendMaterials[0]) : PG_SCENE_NONE;
         flat.blendSecond = blend ? uint32_t(material.blendMaterials[1]) : PG_SCENE_NONE;
+        flat.coating = uint32_t(params.coating);
+        flat.coatingEta = params.coatingEta;
+        flat.coatingThickness = std::isfinite(material.coating.thickness)
+                                    ? std::max(material.coating.thickness, 0.0f)
+                                    : 0.0f;
+        flat.coatingSigmaATexture = slot(material.coating.sigmaA, PG_SCENE_NONE);
+        flat.coatingSpecularTexture = slot(material.coating.specularReflectance, defaultOne);
+        flat.coatingAlpha = params.coatingAlpha;
+        if (params.coatingDistribution == MicrofacetDistribution::Beckmann)
+            flat.flags |= PG_MATERIAL_COATING_BECKMANN;
         data.materials.push_back(flat);
     }
     for (const Image& image : scene.images) {
@@ -289,6 +299,17 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
             useTexture(material.bumpMap);
             if (material.bumpMap != kNone) features.flags |= PG_SCENE_FEATURE_BUMP_MAPS;
             if (isAnisotropic(material)) features.flags |= PG_SCENE_FEATURE_ANISOTROPIC;
+            const Coating& coating = material.coating;
+            if (coating.type != CoatingType::None) {
+                features.flags |= PG_SCENE_FEATURE_COATINGS;
+                useTexture(coating.sigmaA);
+                useTexture(coating.specularReflectance);
+                if (coating.type == CoatingType::Rough) {
+                    features.flags |= coating.distribution == MicrofacetDistribution::Beckmann
+                                          ? PG_SCENE_FEATURE_BECKMANN
+                                          : PG_SCENE_FEATURE_GGX;
+                }
+            }
         }
     }
     for (const Emitter& emitter : scene.emitters) useTexture(emitter.texture);  // spot textures
@@ -412,13 +433,15 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
     addIf(textures, PG_SCENE_FEATURE_NORMAL_MAPS, "normal maps");
     addIf(textures, PG_SCENE_FEATURE_BUMP_MAPS, "bump maps");
     addIf(textures, PG_SCENE_FEATURE_OPACITY_MASKS, "opacity masks");
+    const std::string coatings =
+        (features.flags & PG_SCENE_FEATURE_COATINGS) != 0u ? " (some coated)" : "";
     const std::string sphereLights =
         (features.flags & PG_SCENE_FEATURE_SPHERE_LIGHTS) != 0u ? " (spheres by solid angle)" : "";
     std::string microfacets;
     addIf(microfacets, PG_SCENE_FEATURE_GGX, "ggx");
     addIf(microfacets, PG_SCENE_FEATURE_BECKMANN, "beckmann");
     return "materials " + names(features.materialTypes, kMaterialNames, PG_MATERIAL_TYPE_COUNT) +
-           "; lights " + names(features.lightTypes, kLightNames, PG_LIGHT_TYPE_COUNT) + sphereLights +
+           coatings + "; lights " + names(features.lightTypes, kLightNames, PG_LIGHT_TYPE_COUNT) + sphereLights +
            "; textures " + (textures.empty() ? "constant only" : textures) + "; vertex " +
            (attributes.empty() ? "positions only" : attributes) + "; microfacets " +
            (microfacets.empty() ? "none" : microfacets) + "; filter " +

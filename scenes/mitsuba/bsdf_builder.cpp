@@ -16,7 +16,8 @@ namespace {
 
 constexpr const char* kSupportedTypes =
     "diffuse, difftrans, phong, ward, twosided, conductor, roughconductor, dielectric, "
-    "thindielectric, roughdielectric, plastic, roughplastic, blendbsdf, mask, bumpmap, normalmap";
+    "thindielectric, roughdielectric, plastic, roughplastic, coating, roughcoating, blendbsdf, "
+    "mask, bumpmap, normalmap";
 
 Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf);
 
@@ -178,6 +179,48 @@ const XmlNode& singleInnerBsdf(PluginProperties& plugin) {
     return *inner[0];
 }
 
+// Mitsuba 0.6's coating / roughcoating: a dielectric layer (int_ior default bk7, ext_ior air,
+// which must differ; thickness default 1 in the inverse units of sigma_a, default 0;
+// specular_reflectance default 1; roughcoating: distribution, default beckmann, and an
+// isotropic alpha) over one nested bsdf, which may not be transmissive or coated itself. Around a
+// blend the layer goes onto each bsdf the blend picks (the layer's value is linear in the bsdf
+// below it).
+Material buildCoating(BuildContext& context, PluginProperties& plugin, bool rough) {
+    const XmlNode& inner = singleInnerBsdf(plugin);
+    Coating coating;
+    coating.type = rough ? CoatingType::Rough : CoatingType::Smooth;
+    coating.intIor = readIor(plugin, "int_ior", 1.5046f);
+    coating.extIor = readIor(plugin, "ext_ior", 1.000277f);
+    if (coating.intIor == coating.extIor)
+        plugin.fail("the interior and exterior indices of refraction must differ (both " +
+                    std::to_string(coating.intIor) + ")");
+    coating.thickness = plugin.getFloat("thickness", 1.0f);
+    if (!(coating.thickness >= 0.0f) || !std::isfinite(coating.thickness))
+        plugin.fail(*plugin.find("thickness"), "must be a finite value >= 0");
+    coating.sigmaA = buildColorParameter(context, plugin, "sigma_a", Rgb(0.0f), false);
+    coating.specularReflectance =
+        buildColorParameter(context, plugin, "specular_reflectance", Rgb(1.0f));
+    if (rough) {
+        Material roughness;
+        readRoughness(plugin, roughness, false);
+        coating.alpha = roughness.alphaU;
+        coating.distribution = roughness.distribution;
+    }
+    Material material = buildMaterialValue(context, inner);
+    wrapMaterial(context, material, [&](Material& m) {
+        if (m.coating.type != CoatingType::None)
+            plugin.fail("a coating over another coating is not supported");
+        if (m.type == MaterialType::Dielectric || m.type == MaterialType::ThinDielectric ||
+            m.type == MaterialType::RoughDielectric || m.type == MaterialType::DiffuseTransmitter)
+            plugin.fail("a coating over a transmissive bsdf (" + inner.location.str() +
+                        ") is not supported");
+        if (m.opacity != kNone)
+            plugin.fail("a coating over a mask is not supported (put the mask around the coating)");
+        m.coating = coating;
+    });
+    return material;
+}
+
 Material buildTwoSided(BuildContext& context, PluginProperties& plugin) {
     std::vector<const XmlNode*> inner = plugin.takeNested("bsdf");
     if (inner.empty()) plugin.fail("needs a nested <bsdf>");
@@ -246,6 +289,8 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
         material = buildMaterialValue(context, inner);
         if (material.opacity != kNone) plugin.fail("a mask around another mask is not supported");
         material.opacity = opacity;
+    } else if (type == "coating" || type == "roughcoating") {
+        material = buildCoating(context, plugin, type == "roughcoating");
     } else if (type == "blendbsdf") {
         material = buildBlend(context, plugin);
     } else if (type == "null") {

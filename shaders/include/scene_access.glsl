@@ -38,6 +38,7 @@ layout(constant_id = PG_SCENE_HAS_NORMAL_MAPS_ID) const bool kSceneHasNormalMaps
 layout(constant_id = PG_SCENE_HAS_BUMP_MAPS_ID) const bool kSceneHasBumpMaps = true;
 layout(constant_id = PG_SCENE_HAS_ANISOTROPIC_MATERIALS_ID) const bool kSceneHasAnisotropicMaterials = true;
 layout(constant_id = PG_SCENE_HAS_OPACITY_MASKS_ID) const bool kSceneHasOpacityMasks = true;
+layout(constant_id = PG_SCENE_HAS_COATINGS_ID) const bool kSceneHasCoatings = true;
 // bit (1 << PG_MICROFACET_*) for each distribution a rough material uses.
 layout(constant_id = PG_SCENE_MICROFACET_DISTRIBUTIONS_ID) const uint kSceneMicrofacetDistributions = 0xFFFFFFFFu;
 // PG_FILTER_* of the film, or any other value: read the type from the header at run time.
@@ -54,6 +55,14 @@ const bool kSceneHasBlendMaterials = (kSceneMaterialTypes & (1u << PG_MATERIAL_B
 
 // Does some mesh use a material of `type` (PG_MATERIAL_*)? For the BSDF dispatch.
 bool pgSceneUsesMaterialType(uint type) { return (kSceneMaterialTypes & (1u << type)) != 0u; }
+
+// The hook of shaders/shared/bsdf/material_dispatch.h: material types no mesh may shade with are
+// compiled out of the BSDFs.
+bool pgBsdfMaterialEnabled(uint type) { return pgSceneUsesMaterialType(type); }
+
+// The hook of shaders/shared/bsdf/coating.h: coatings are compiled out of the BSDFs of a scene
+// without them.
+bool pgBsdfCoatingsEnabled() { return kSceneHasCoatings; }
 
 // The hook of shaders/shared/bsdf/microfacet.h: a distribution no rough material uses is
 // compiled out of the BSDFs.
@@ -297,6 +306,25 @@ BsdfParams pgResolveBsdfParams(uint materialIndex, vec2 uv) {
     p.exponent = m.exponent;
     p.variant = m.variant;
     p.distribution = (m.flags & PG_MATERIAL_BECKMANN) != 0u ? PG_MICROFACET_BECKMANN : PG_MICROFACET_GGX;
+    p.coating = PG_COATING_NONE;
+    p.coatingEta = 1.5f;
+    p.coatingAbsorption = vec3(0.0f);
+    p.coatingSpecular = vec3(1.0f);
+    p.coatingSpecularWeight = 0.5f;
+    p.coatingAlpha = 0.1f;
+    p.coatingDistribution = PG_MICROFACET_BECKMANN;
+    if (kSceneHasCoatings && m.coating != PG_COATING_NONE) {
+        p.coating = m.coating;
+        p.coatingEta = m.coatingEta;
+        if (m.coatingSigmaATexture != PG_SCENE_NONE)
+            p.coatingAbsorption = pgEvalTexture(m.coatingSigmaATexture, uv) * m.coatingThickness;
+        p.coatingSpecular = pgEvalTexture(m.coatingSpecularTexture, uv);
+        p.coatingSpecularWeight = pgCoatingSpecularSamplingWeight(p.coatingAbsorption);
+        p.coatingAlpha = m.coatingAlpha;
+        p.coatingDistribution = (m.flags & PG_MATERIAL_COATING_BECKMANN) != 0u
+                                    ? PG_MICROFACET_BECKMANN
+                                    : PG_MICROFACET_GGX;
+    }
     return p;
 }
 

@@ -32,6 +32,11 @@
 #define PG_WARD_DUER 1u      // "ward-duer"
 #define PG_WARD_BALANCED 2u  // "balanced" (Mitsuba's default)
 
+// CoatingType (scenes/scene.h), same integers: a dielectric layer over the material (coating.h).
+#define PG_COATING_NONE 0u
+#define PG_COATING_SMOOTH 1u  // Mitsuba 0.6 `coating`
+#define PG_COATING_ROUGH 2u   // Mitsuba 0.6 `roughcoating`
+
 // BsdfFlags (host/bsdf/bsdf.h), same bits.
 #define PG_BSDF_REFLECTION 1u
 #define PG_BSDF_TRANSMISSION 2u
@@ -56,7 +61,23 @@ struct BsdfParams {
     float exponent;     // Phong exponent n
     uint variant;       // PG_WARD_* of the Ward BRDF
     bool nonlinear;     // plastic: Mitsuba's `nonlinear`
+    // A dielectric layer over the material (coating.h); the fields below only for a coating.
+    uint coating;                 // PG_COATING_*
+    float coatingEta;             // the layer's intIor / extIor
+    vec3 coatingAbsorption;       // sigmaA * thickness of the layer
+    vec3 coatingSpecular;         // specularReflectance of the layer's reflection
+    float coatingSpecularWeight;  // Mitsuba's specularSamplingWeight (sampling only)
+    float coatingAlpha;           // roughcoating: isotropic roughness, clamped
+    uint coatingDistribution;     // roughcoating: PG_MICROFACET_*
 };
+
+// Mitsuba's specularSamplingWeight of a layer absorbing `absorption` (sigmaA * thickness):
+// 1 / (mean(exp(-2 absorption)) + 1), 1/2 for a clear layer. (Mitsuba averages sigmaA over its
+// texture first; the value at the hit changes only which component is sampled how often.)
+PG_FN float pgCoatingSpecularSamplingWeight(vec3 absorption) {
+    const vec3 through = exp(-2.0f * absorption);
+    return 1.0f / ((through.x + through.y + through.z) / 3.0f + 1.0f);
+}
 
 // One sampled direction (bsdf.h conventions: f without cosine; for a delta component f is the
 // delta weight / |cos| and pdf its discrete probability).

@@ -72,6 +72,7 @@
 #define PG_SCENE_HAS_BUMP_MAPS_ID 21        // bool: a material has a bump map
 #define PG_SCENE_HAS_ANISOTROPIC_MATERIALS_ID 22  // bool: a material is anisotropic
 #define PG_SCENE_HAS_OPACITY_MASKS_ID 23    // bool: a material has an opacity mask
+#define PG_SCENE_HAS_COATINGS_ID 24         // bool: a material has a coating (coating.h)
 
 // CameraProjection (scenes/scene.h), same integers.
 #define PG_CAMERA_PERSPECTIVE 0u
@@ -91,6 +92,7 @@
 #define PG_SCENE_FEATURE_BUMP_MAPS 1024u     // a material of a mesh has a bump map
 #define PG_SCENE_FEATURE_ANISOTROPIC 2048u   // a material of a mesh is anisotropic (isAnisotropic)
 #define PG_SCENE_FEATURE_OPACITY_MASKS 4096u  // a material of a mesh has an opacity mask
+#define PG_SCENE_FEATURE_COATINGS 8192u       // a material of a mesh has a coating
 
 // SceneMesh::flags, SceneMaterial::flags, SceneLight::flags
 #define PG_MESH_HAS_NORMALS 1u
@@ -101,6 +103,7 @@
 #define PG_MATERIAL_BECKMANN 4u  // the rough materials' distribution (else GGX)
 #define PG_MATERIAL_ANISOTROPIC 8u  // isAnisotropic: the shading frame's s follows dp/du
 #define PG_MATERIAL_BLEND_WEIGHT_AVERAGE 16u  // Blend: Material::blendWeightIsAverage
+#define PG_MATERIAL_COATING_BECKMANN 32u  // the rough coating's distribution (else GGX)
 #define PG_LIGHT_TWO_SIDED 1u
 #define PG_LIGHT_SPHERE 2u  // Area: a sphere (centre in position, sphereRadius), cone-sampled
 
@@ -238,6 +241,15 @@ struct SceneMaterial {
     uint blendWeightTexture;
     uint blendFirst;
     uint blendSecond;
+    // Material::coating: PG_COATING_* and the layer's fields as resolveBsdfParams reads them
+    // (the distribution in flags: PG_MATERIAL_COATING_BECKMANN); textures into TEXTURES, the
+    // absorption PG_SCENE_NONE for none.
+    uint coating;
+    float coatingEta;        // intIor / extIor, as resolveBsdfParams computes it
+    float coatingThickness;  // clamped to >= 0
+    uint coatingSigmaATexture;
+    uint coatingSpecularTexture;
+    float coatingAlpha;      // clamped as resolveBsdfParams clamps
 };
 
 struct SceneTexture {
@@ -317,7 +329,8 @@ static_assert(offsetof(SceneHeader, camera) == 64);
 static_assert(offsetof(SceneHeader, pixelFilter) == 144);
 static_assert(sizeof(SceneMesh) == 36);
 static_assert(offsetof(SceneMesh, flags) == 32);
-static_assert(sizeof(SceneMaterial) == 92);
+static_assert(sizeof(SceneMaterial) == 116);
+static_assert(offsetof(SceneMaterial, coatingAlpha) == 112);
 static_assert(offsetof(SceneMaterial, blendWeightTexture) == 80);
 static_assert(offsetof(SceneMaterial, eta) == 20);
 static_assert(offsetof(SceneMaterial, k) == 32);

@@ -24,6 +24,10 @@ layout(push_constant, scalar) uniform Push {
 
 // microfacet.h's hook: every distribution is compiled in.
 bool pgMicrofacetDistributionEnabled(uint distribution) { return true; }
+// material_dispatch.h's hook: every material is compiled in.
+bool pgBsdfMaterialEnabled(uint type) { return true; }
+// coating.h's hook: coatings are compiled in.
+bool pgBsdfCoatingsEnabled() { return true; }
 
 BsdfParams paramsOf(BsdfTestCase c) {
     BsdfParams p;
@@ -41,6 +45,13 @@ BsdfParams paramsOf(BsdfTestCase c) {
     p.distribution = c.distribution;
     p.exponent = c.exponent;
     p.variant = c.variant;
+    p.coating = c.coating;
+    p.coatingEta = c.coatingEta;
+    p.coatingAbsorption = c.coatingAbsorption;
+    p.coatingSpecular = c.coatingSpecular;
+    p.coatingSpecularWeight = c.coatingSpecularWeight;
+    p.coatingAlpha = c.coatingAlpha;
+    p.coatingDistribution = c.coatingDistribution;
     return p;
 }
 

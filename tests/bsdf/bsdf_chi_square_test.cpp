@@ -88,6 +88,25 @@ std::vector<ChiSquareCase> chiSquareCases() {
     }
     cases.push_back({"roughplastic_beckmann_a0.2_60",
                      beckmann(plasticParams(true, Rgb(0.5f, 0.3f, 0.2f), 1.5f, 0.2f)), 60});
+    // Coatings: the material's sample refracted out of the layer (its density times the
+    // refraction's Jacobian), and the rough interface's lobe mixed in.
+    for (float theta : {20.0f, 70.0f}) {
+        cases.push_back({"coating_diffuse_" + std::to_string(int(theta)),
+                         coated(diffuseParams(Rgb(0.8f)), CoatingType::Smooth, 1.5f), theta});
+        cases.push_back({"coating_roughconductor_0.3_" + std::to_string(int(theta)),
+                         coated(conductorParams(true, 0.3f, 0.3f), CoatingType::Smooth, 1.5f,
+                                Rgb(0.2f)),
+                         theta});
+        cases.push_back({"roughcoating_diffuse_0.2_" + std::to_string(int(theta)),
+                         coated(diffuseParams(Rgb(0.6f)), CoatingType::Rough, 1.5f, Rgb(0.0f), 0.2f),
+                         theta});
+    }
+    cases.push_back({"roughcoating_roughplastic_60",
+                     coated(plasticParams(true, Rgb(0.5f, 0.3f, 0.2f), 1.4f, 0.3f),
+                            CoatingType::Rough, 1.6f, Rgb(0.1f), 0.1f),
+                     60});
+    cases.push_back({"coating_eta0.7_diffuse_30",  // (total internal reflection above 44 deg)
+                     coated(diffuseParams(Rgb(0.8f)), CoatingType::Smooth, 0.7f), 30});
     return cases;
 }
 

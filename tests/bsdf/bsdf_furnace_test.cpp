@@ -219,6 +219,15 @@ TEST(BsdfFurnace, SampledAlbedoEqualsQuadratureOfEval) {
         {"roughdielectric_beckmann_inside",
          beckmann(dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f)), 2.6f},
         {"roughplastic_beckmann", beckmann(plasticParams(true, Rgb(0.6f), 1.5f, 0.2f)), 0.9f},
+        {"roughcoating_roughconductor",
+         coated(conductorParams(true, 0.2f, 0.2f), CoatingType::Rough, 1.5f, Rgb(0.3f), 0.15f), 0.7f},
+        {"roughcoating_diffuse",
+         coated(diffuseParams(Rgb(0.8f)), CoatingType::Rough, 1.5f, Rgb(0.1f), 0.3f), 1.1f},
+        {"roughcoating_phong_ggx", [] {
+             BsdfParams p = coated(phongParams(40.0f), CoatingType::Rough, 1.4f, Rgb(0.0f), 0.1f);
+             p.coatingDistribution = MicrofacetDistribution::Ggx;
+             return p;
+         }(), 0.4f},
     };
     for (const Case& c : cases) {
         const glm::vec3 wo = directionFromAngles(c.theta, 0.4f);
@@ -229,6 +238,69 @@ TEST(BsdfFurnace, SampledAlbedoEqualsQuadratureOfEval) {
         std::printf("[furnace] %s: sampled %.5f quadrature %.5f\n", c.name.c_str(), sampled,
                     quadrature);
         EXPECT_NEAR(sampled, quadrature, 4e-3 * quadrature + 1e-4) << c.name;
+    }
+}
+
+// Mitsuba's smooth coating over a white Lambertian base without absorption: the interface
+// reflects R(cos_o), and of the light it lets in the base returns what leaves the layer, the
+// part not reflected back inside (which the model drops): albedo = R(cos_o) + (1 - R(cos_o))
+// (1 - Fdr_int), Fdr_int the hemispherical average of the Fresnel reflectance from inside
+// (1 - Fdr_int = (1 - Fdr_ext) / eta^2). With an absorbing layer the base's share is the
+// quadrature of (1 - R(cos_i)) exp(-A (1/cos_o' + 1/cos_i')) / eta^2 cos_i / pi over wi.
+TEST(BsdfFurnace, SmoothCoatingOverWhiteDiffuseKeepsWhatLeavesTheLayer) {
+    for (const float eta : {1.5f, 1.33f}) {
+        for (const float absorption : {0.0f, 0.4f}) {
+            const BsdfParams layer =
+                coated(diffuseParams(Rgb(1.0f)), CoatingType::Smooth, eta, Rgb(absorption));
+            for (const float theta : {0.0f, 0.6f, 1.2f}) {
+                const glm::vec3 wo = directionFromAngles(theta, 0.3f);
+                const double cosO = wo.z;
+                const double r = fresnelDielectric(float(cosO), eta);
+                const double cosOInside = std::sqrt(1.0 - (1.0 - cosO * cosO) / (eta * eta));
+                // Base share by midpoint quadrature over cos_i (the integrand has no azimuth).
+                const int n = 20000;
+                double base = 0.0;
+                for (int k = 0; k < n; ++k) {
+                    const double cosI = (k + 0.5) / n;
+                    const double cosIInside = std::sqrt(1.0 - (1.0 - cosI * cosI) / (eta * eta));
+                    base += (1.0 - fresnelDielectric(float(cosI), eta)) *
+                            std::exp(-absorption * (1.0 / cosOInside + 1.0 / cosIInside)) * 2.0 * cosI;
+                }
+                base *= (1.0 - r) / (double(n) * eta * eta);
+                if (absorption == 0.0f) {  // the closed form of the clear layer
+                    double fdrInside = 0.0;
+                    for (int k = 0; k < n; ++k) {
+                        const double mu = (k + 0.5) / n;
+                        fdrInside += fresnelDielectric(float(-mu), eta) * 2.0 * mu / n;
+                    }
+                    EXPECT_NEAR(base, (1.0 - r) * (1.0 - fdrInside), 2e-4) << eta;
+                }
+                const float sampled = estimateAlbedo(layer, wo, 200000, 23).x;
+                std::printf("[furnace] coating eta %.2f A %.1f theta %.1f: sampled %.5f expected %.5f\n",
+                            eta, absorption, theta, sampled, r + base);
+                EXPECT_NEAR(sampled, r + base, 3e-3) << "eta " << eta << " A " << absorption
+                                                     << " theta " << theta;
+            }
+        }
+    }
+}
+
+// A smooth coating over a perfect mirror: the interface reflects R(cos_o); the rest enters,
+// crosses the layer twice at cos_o' and leaves with 1 - R(cos_o) (the part reflected back
+// inside is dropped), so the albedo is R + (1 - R)^2 exp(-2 A / cos_o'), every sample a delta.
+TEST(BsdfFurnace, SmoothCoatingOverAMirrorIsFresnelAndAbsorption) {
+    BsdfParams mirror = conductorParams(false, 0.1f, 0.1f, Rgb(0.0f), Rgb(1.0f, 0.0f, 5.0f));
+    mirror.eta = Rgb(0.0f);
+    for (const float absorption : {0.0f, 0.25f}) {
+        const BsdfParams layer = coated(mirror, CoatingType::Smooth, 1.6f, Rgb(absorption));
+        for (const float theta : {0.2f, 1.0f, 1.4f}) {
+            const glm::vec3 wo = directionFromAngles(theta, 0.3f);
+            const double r = fresnelDielectric(wo.z, 1.6f);
+            const double cosInside = std::sqrt(1.0 - (1.0 - wo.z * wo.z) / (1.6 * 1.6));
+            const double expected = r + (1.0 - r) * (1.0 - r) * std::exp(-2.0 * absorption / cosInside);
+            const float sampled = estimateAlbedo(layer, wo, 100000, 24).x;
+            EXPECT_NEAR(sampled, expected, 3e-3) << "A " << absorption << " theta " << theta;
+        }
     }
 }
 

@@ -63,6 +63,26 @@ std::vector<NamedParams> allMaterials() {
         if (!isRoughMaterial(all[i].params.type)) continue;
         all.push_back({all[i].name + "_beckmann", beckmann(all[i].params)});
     }
+    // Coated materials (Mitsuba 0.6's coating / roughcoating) over a delta, a diffuse, a glossy
+    // and a layered material, clear and absorbing, smooth and rough (Beckmann and GGX).
+    all.push_back({"coating_diffuse", coated(diffuseParams(Rgb(0.7f)), CoatingType::Smooth, 1.5f)});
+    all.push_back({"coating_conductor_absorbing",
+                   coated(conductorParams(false, 0.1f, 0.1f), CoatingType::Smooth, 1.7f,
+                          Rgb(0.1f, 0.3f, 0.6f))});
+    all.push_back({"coating_roughconductor",
+                   coated(conductorParams(true, 0.2f, 0.2f), CoatingType::Smooth, 1.5f)});
+    all.push_back({"coating_plastic",
+                   coated(plasticParams(false, Rgb(0.5f), 1.5f), CoatingType::Smooth, 1.3f)});
+    all.push_back({"coating_eta0.8_diffuse",
+                   coated(diffuseParams(Rgb(0.7f)), CoatingType::Smooth, 0.8f)});
+    all.push_back({"roughcoating_diffuse",
+                   coated(diffuseParams(Rgb(0.7f)), CoatingType::Rough, 1.5f, Rgb(0.0f), 0.2f)});
+    all.push_back({"roughcoating_conductor", coated(conductorParams(false, 0.1f, 0.1f),
+                                                    CoatingType::Rough, 1.5f, Rgb(0.2f), 0.1f)});
+    BsdfParams ggxCoating =
+        coated(conductorParams(true, 0.3f, 0.3f), CoatingType::Rough, 1.6f, Rgb(0.0f), 0.05f);
+    ggxCoating.coatingDistribution = MicrofacetDistribution::Ggx;
+    all.push_back({"roughcoating_roughconductor_ggx", ggxCoating});
     std::vector<NamedParams> withTwoSided = all;
     for (NamedParams p : all) {
         p.params.twoSided = true;
@@ -160,6 +180,7 @@ TEST(BsdfProperties, DeltaOnlyMaterialsHaveNoEvaluableLobes) {
         if (t != MaterialType::Conductor && t != MaterialType::Dielectric &&
             t != MaterialType::ThinDielectric)
             continue;
+        if (m.params.coating == CoatingType::Rough) continue;  // a glossy interface on top
         const glm::vec3 wo = directionFromAngles(0.7f, 1.0f);
         BsdfSample s;
         ASSERT_TRUE(bsdfSample(m.params, wo, 0.3f, glm::vec2(0.5f), &s)) << m.name;
@@ -211,6 +232,28 @@ TEST(BsdfProperties, DeltaComponentsAreChosenWithTheirReportedProbability) {
             EXPECT_NEAR(reflectionPdf, plasticSpecularProbability(c.params, wo.z), 1e-6f);
         else
             EXPECT_NEAR(double(reflections + transmissions) / n, 1.0, 1e-9) << c.name;
+    }
+}
+
+// The guided integrator decides delta or not first (bsdfDeltaSelectionProbability) and then asks
+// bsdfSample for the rest: a sample is a delta one exactly when uComponent is below that
+// probability. Every material, over a grid of uComponent, from several views.
+TEST(BsdfProperties, DeltaIsSampledExactlyBelowTheDeltaSelectionProbability) {
+    const std::vector<glm::vec3> views = {directionFromAngles(0.2f, 0.3f),
+                                          directionFromAngles(1.0f, 1.0f),
+                                          directionFromAngles(1.5f, 2.0f)};
+    for (const NamedParams& m : allMaterials()) {
+        for (const glm::vec3 wo : views) {
+            const float probability = bsdfDeltaSelectionProbability(m.params, wo);
+            TestRandom random(5);
+            for (int i = 0; i < 400; ++i) {
+                const float uComponent = (float(i) + 0.5f) / 400.0f;
+                BsdfSample s;
+                if (!bsdfSample(m.params, wo, uComponent, random.uniform2(), &s)) continue;
+                ASSERT_EQ((s.flags & BsdfFlags::Specular) != 0, uComponent < probability)
+                    << m.name << " uComponent " << uComponent << " probability " << probability;
+            }
+        }
     }
 }
 

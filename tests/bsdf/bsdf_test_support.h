@@ -122,6 +122,22 @@ inline BsdfParams beckmann(BsdfParams p) {
     return p;
 }
 
+// `p` under a dielectric layer of relative IOR eta absorbing `absorption` (sigmaA * thickness),
+// smooth or rough (alpha, Beckmann as Mitsuba's roughcoating defaults), as resolveBsdfParams
+// makes it.
+inline BsdfParams coated(BsdfParams p, CoatingType type, float eta, Rgb absorption = Rgb(0.0f),
+                         float alpha = 0.1f) {
+    p.coating = type;
+    p.coatingEta = eta;
+    p.coatingAbsorption = absorption;
+    p.coatingSpecular = Rgb(1.0f);
+    const Rgb through = glm::exp(-2.0f * absorption);
+    p.coatingSpecularWeight = 1.0f / ((through.x + through.y + through.z) / 3.0f + 1.0f);
+    p.coatingAlpha = alpha;
+    p.coatingDistribution = MicrofacetDistribution::Beckmann;
+    return p;
+}
+
 inline bool isFiniteRgb(Rgb c) {
     return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z);
 }

@@ -328,6 +328,66 @@ TEST(Materials, BlendbsdfBlendsTwoNestedBsdfsByItsWeight) {
     EXPECT_EQ(materialTree(scene, scene.meshes[0].material).size(), 5u);
 }
 
+// coating and roughcoating (Mitsuba 0.6): the layer's IORs, thickness, absorption, specular
+// scale and (rough) roughness onto the nested bsdf; around a blend onto what it blends; refused
+// over transmissive, coated or masked bsdfs, with equal IORs.
+TEST(Materials, CoatingAndRoughcoatingLayerTheirNestedBsdf) {
+    Scene scene = loadBsdf(
+        "<bsdf type=\"coating\"><float name=\"intIOR\" value=\"1.7\"/><float name=\"thickness\" "
+        "value=\"2\"/><rgb name=\"sigmaA\" value=\"0.1, 0.2, 0.3\"/>\n"
+        "<bsdf type=\"roughconductor\"><string name=\"material\" value=\"Cu\"/></bsdf></bsdf>",
+        "0.6.0");
+    Material material = materialOf(scene);
+    EXPECT_EQ(material.type, MaterialType::RoughConductor);
+    EXPECT_EQ(material.coating.type, CoatingType::Smooth);
+    EXPECT_FLOAT_EQ(material.coating.intIor, 1.7f);
+    EXPECT_FLOAT_EQ(material.coating.extIor, 1.000277f);
+    EXPECT_FLOAT_EQ(material.coating.thickness, 2.0f);
+    expectRgbNear(constantOf(scene, material.coating.sigmaA), {0.1f, 0.2f, 0.3f});
+    expectRgbNear(constantOf(scene, material.coating.specularReflectance), Rgb(1.0f));
+    EXPECT_TRUE(scene.warnings.empty()) << allWarnings(scene);
+
+    scene = loadBsdf("<bsdf type=\"roughcoating\"><float name=\"alpha\" value=\"0.3\"/>"
+                     "<string name=\"distribution\" value=\"ggx\"/><bsdf type=\"diffuse\"/></bsdf>",
+                     "0.6.0");
+    material = materialOf(scene);
+    EXPECT_EQ(material.type, MaterialType::Diffuse);
+    EXPECT_EQ(material.coating.type, CoatingType::Rough);
+    EXPECT_FLOAT_EQ(material.coating.alpha, 0.3f);
+    EXPECT_EQ(material.coating.distribution, MicrofacetDistribution::Ggx);
+    EXPECT_FLOAT_EQ(material.coating.intIor, 1.5046f);  // bk7
+    scene = loadBsdf("<bsdf type=\"roughcoating\"><bsdf type=\"diffuse\"/></bsdf>", "0.6.0");
+    EXPECT_EQ(materialOf(scene).coating.distribution, MicrofacetDistribution::Beckmann);
+    EXPECT_FLOAT_EQ(materialOf(scene).coating.alpha, 0.1f);
+
+    scene = loadBsdf("<bsdf type=\"coating\"><bsdf type=\"blendbsdf\"><bsdf type=\"diffuse\"/>"
+                     "<bsdf type=\"conductor\"/></bsdf></bsdf>");
+    material = materialOf(scene);
+    ASSERT_EQ(material.type, MaterialType::Blend);
+    EXPECT_EQ(material.coating.type, CoatingType::None);
+    for (const int32_t picked : material.blendMaterials)
+        EXPECT_EQ(scene.materials.at(size_t(picked)).coating.type, CoatingType::Smooth);
+
+    EXPECT_THAT(bsdfError("<bsdf type=\"coating\"><bsdf type=\"dielectric\"/></bsdf>"),
+                HasSubstr("a coating over a transmissive bsdf"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"coating\"><bsdf type=\"coating\"><bsdf type=\"diffuse\"/>"
+                          "</bsdf></bsdf>"),
+                HasSubstr("a coating over another coating is not supported"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"coating\"><bsdf type=\"mask\"><bsdf type=\"diffuse\"/>"
+                          "</bsdf></bsdf>"),
+                HasSubstr("a coating over a mask is not supported"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"coating\"><float name=\"int_ior\" value=\"1.2\"/>"
+                          "<float name=\"ext_ior\" value=\"1.2\"/><bsdf type=\"diffuse\"/></bsdf>"),
+                HasSubstr("test.xml:3: bsdf 'coating': the interior and exterior indices of "
+                          "refraction must differ"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"coating\"><float name=\"thickness\" value=\"-1\"/>"
+                          "<bsdf type=\"diffuse\"/></bsdf>"),
+                HasSubstr("parameter 'thickness': must be a finite value >= 0"));
+    EXPECT_THAT(bsdfError("<bsdf type=\"roughcoating\"><float name=\"alpha_u\" value=\"0.1\"/>"
+                          "<bsdf type=\"diffuse\"/></bsdf>"),
+                HasSubstr("anisotropic roughness (alpha_u/alpha_v) is not supported by roughcoating"));
+}
+
 // twosided, bumpmap and normalmap around a blendbsdf apply to both bsdfs it blends; a mask
 // around it masks the surface, a mask inside it is refused; the count of nested bsdfs is checked.
 TEST(Materials, WrappersAroundABlendApplyToWhatItBlends) {

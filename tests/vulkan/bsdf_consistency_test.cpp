@@ -120,6 +120,33 @@ std::vector<NamedMaterial> testMaterials() {
             break;
         }
     }
+    // Coatings (smooth and rough, clear and absorbing, over delta, diffuse, glossy and layered
+    // materials; an IOR below 1 for total internal reflection).
+    auto coated = [](BsdfParams p, CoatingType type, float eta, Rgb absorption, float alpha,
+                     MicrofacetDistribution distribution) {
+        p.coating = type;
+        p.coatingEta = eta;
+        p.coatingAbsorption = absorption;
+        p.coatingSpecular = Rgb(0.9f, 1.0f, 0.8f);
+        p.coatingSpecularWeight = 0.4f;
+        p.coatingAlpha = alpha;
+        p.coatingDistribution = distribution;
+        return p;
+    };
+    const auto beckmannDistribution = MicrofacetDistribution::Beckmann;
+    all.push_back({"coating_conductor", coated(material(MaterialType::Conductor), CoatingType::Smooth,
+                                               1.7f, Rgb(0.1f, 0.3f, 0.6f), 0.1f, beckmannDistribution)});
+    all.push_back({"coating_diffuse", coated(material(MaterialType::Diffuse), CoatingType::Smooth,
+                                             1.5f, Rgb(0.0f), 0.1f, beckmannDistribution)});
+    all.push_back({"coating_roughconductor",
+                   coated(material(MaterialType::RoughConductor, 0.3f, 0.3f), CoatingType::Smooth,
+                          0.8f, Rgb(0.2f), 0.1f, beckmannDistribution)});
+    all.push_back({"roughcoating_plastic",
+                   coated(material(MaterialType::Plastic), CoatingType::Rough, 1.5f, Rgb(0.1f),
+                          0.2f, beckmannDistribution)});
+    all.push_back({"roughcoating_ward_ggx",
+                   coated(material(MaterialType::Ward, 0.05f, 0.3f), CoatingType::Rough, 1.33f,
+                          Rgb(0.0f), 0.05f, MicrofacetDistribution::Ggx)});
     std::vector<NamedMaterial> withTwoSided;
     for (NamedMaterial m : all) {
         withTwoSided.push_back(m);
@@ -189,6 +216,13 @@ public:
         c.distribution = uint32_t(params.distribution);
         c.exponent = params.exponent;
         c.variant = uint32_t(params.wardVariant);
+        c.coating = uint32_t(params.coating);
+        c.coatingEta = params.coatingEta;
+        c.coatingAbsorption = params.coatingAbsorption;
+        c.coatingSpecular = params.coatingSpecular;
+        c.coatingSpecularWeight = params.coatingSpecularWeight;
+        c.coatingAlpha = params.coatingAlpha;
+        c.coatingDistribution = uint32_t(params.coatingDistribution);
         c.wo = wo;
         c.wi = wi;
         c.uComponent = uniform();

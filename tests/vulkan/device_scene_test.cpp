@@ -134,7 +134,8 @@ TEST(DeviceScene, FeaturesSayWhatTheSceneUses) {
     EXPECT_EQ(textures.features().flags,
               PG_SCENE_FEATURE_BITMAP_TEXTURES | PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES |
                   PG_SCENE_FEATURE_UVS | PG_SCENE_FEATURE_GGX | PG_SCENE_FEATURE_BECKMANN |
-                  PG_SCENE_FEATURE_ANISOTROPIC);  // (its Ward is anisotropic)
+                  PG_SCENE_FEATURE_ANISOTROPIC |  // (its Ward is anisotropic)
+                  PG_SCENE_FEATURE_COATINGS);     // (its plastic is coated)
     EXPECT_THAT(describeSceneFeatures(textures.features()),
                 HasSubstr("; microfacets ggx, beckmann;"));
     const std::vector<SpecializationConstant> constants =

@@ -227,6 +227,15 @@ Scene makeEveryTextureScene() {
         // The rough dielectric takes the Beckmann distribution, the other rough materials GGX.
         if (material.type == MaterialType::RoughDielectric)
             material.distribution = MicrofacetDistribution::Beckmann;
+        if (material.type == MaterialType::Plastic) {  // under a rough, textured-absorption layer
+            material.coating.type = CoatingType::Rough;
+            material.coating.intIor = 1.6f;
+            material.coating.alpha = 0.15f;
+            material.coating.distribution = MicrofacetDistribution::Ggx;
+            material.coating.thickness = 0.7f;
+            material.coating.sigmaA = textures[3];
+            material.coating.specularReflectance = textures[8];
+        }
         if (material.type == MaterialType::Blend) {  // the rough conductor and the Phong, by a checker
             material.blendWeight = textures[6];
             material.blendMaterials[0] = int32_t(MaterialType::RoughConductor);

@@ -313,6 +313,46 @@ TEST_F(VulkanBackendTest, BlendedMaterialsAreTheCpuPaths) {
     expectSameSampleImage(device, renderCpu(scene, options), "blends, guided");
 }
 
+// Coated materials (Mitsuba 0.6's coating over the walls' diffuse, a rough coating with a
+// checkerboard absorption over a rough metal on the blocks): the same image on both paths,
+// guided.
+TEST_F(VulkanBackendTest, CoatedMaterialsAreTheCpuPaths) {
+    Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
+    Texture checker;
+    checker.type = TextureType::Checkerboard;
+    checker.color0 = Rgb(0.1f, 0.4f, 1.2f);
+    checker.color1 = Rgb(0.0f);
+    checker.uvTransform = glm::mat3(5.0f, 0.0f, 0.0f, 0.0f, 5.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    const TextureId absorption = scene.addTexture(checker);
+    size_t coatedCount = 0;
+    for (Mesh& mesh : scene.meshes) {
+        if (mesh.emitter != kNone) continue;
+        Material material = scene.materials[size_t(mesh.material)];
+        if (coatedCount++ % 2 == 0) {
+            material.coating.type = CoatingType::Smooth;
+            material.coating.intIor = 1.5f;
+        } else {
+            material.type = MaterialType::RoughConductor;
+            material.eta = Rgb(0.2f, 0.9f, 1.1f);
+            material.k = Rgb(3.9f, 2.4f, 2.2f);
+            material.alphaU = material.alphaV = 0.3f;
+            material.coating.type = CoatingType::Rough;
+            material.coating.alpha = 0.1f;
+            material.coating.sigmaA = absorption;
+        }
+        mesh.material = scene.addMaterial(material);
+    }
+    validateScene(scene);
+    RenderOptions options;
+    options.samplesPerPixel = 8;
+    options.seed = 15;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 4;
+    const RenderResult device = renderVulkan(scene, options);
+    EXPECT_GT(device.stats.guiding.trainingSamples, 0u);
+    expectSameSampleImage(device, renderCpu(scene, options), "coatings, guided");
+}
+
 TEST_F(VulkanBackendTest, LayersAgreeAndFramesDoNotChangeTheImage) {
     const Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
     RenderOptions options;

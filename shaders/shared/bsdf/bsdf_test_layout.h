@@ -34,6 +34,13 @@ struct BsdfTestCase {
     uint distribution;  // PG_MICROFACET_*
     float exponent;     // Phong
     uint variant;       // Ward: PG_WARD_*
+    uint coating;       // PG_COATING_* and the coating's fields of BsdfParams
+    float coatingEta;
+    vec3 coatingAbsorption;
+    vec3 coatingSpecular;
+    float coatingSpecularWeight;
+    float coatingAlpha;
+    uint coatingDistribution;
 };
 
 // What the shader computed: pgBsdfEval / pgBsdfPdf at (wo, wi), pgBsdfSample(wo, uComponent,
@@ -65,7 +72,8 @@ PG_SHARED_END
 
 #ifdef __cplusplus
 #include <cstddef>
-static_assert(sizeof(pg_shared::BsdfTestCase) == 132);
+static_assert(sizeof(pg_shared::BsdfTestCase) == 176);
+static_assert(offsetof(pg_shared::BsdfTestCase, coatingAbsorption) == 140);
 static_assert(offsetof(pg_shared::BsdfTestCase, reflectance) == 16);
 static_assert(offsetof(pg_shared::BsdfTestCase, alphaU) == 76);
 static_assert(offsetof(pg_shared::BsdfTestCase, wo) == 84);

@@ -19,18 +19,8 @@
 #ifndef PG_SHADERS_SHARED_BSDF_DISPATCH_H
 #define PG_SHADERS_SHARED_BSDF_DISPATCH_H
 
-#include "shaders/shared/bsdf/bsdf_math.h"
-#include "shaders/shared/bsdf/conductor.h"
-#include "shaders/shared/bsdf/dielectric.h"
-#include "shaders/shared/bsdf/diffuse.h"
-#include "shaders/shared/bsdf/diffuse_transmitter.h"
-#include "shaders/shared/bsdf/fresnel.h"
-#include "shaders/shared/bsdf/microfacet.h"
-#include "shaders/shared/bsdf/phong.h"
-#include "shaders/shared/bsdf/plastic.h"
-#include "shaders/shared/bsdf/rough_dielectric.h"
-#include "shaders/shared/bsdf/rough_plastic.h"
-#include "shaders/shared/bsdf/ward.h"
+#include "shaders/shared/bsdf/coating.h"
+#include "shaders/shared/bsdf/material_dispatch.h"
 #include "shaders/shared/bsdf_params.h"
 
 PG_SHARED_BEGIN
@@ -72,32 +62,8 @@ PG_FN bool pgBsdfToUpperSide(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi,
 PG_FN uint pgBsdfFlags(BsdfParams p) {
     if (pgBsdfIsIndexMatchedRoughDielectric(p))
         return PG_BSDF_REFLECTION | PG_BSDF_TRANSMISSION | PG_BSDF_SPECULAR;
-    switch (p.type) {
-        case PG_MATERIAL_DIFFUSE:
-            return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE;
-        case PG_MATERIAL_CONDUCTOR:
-            return PG_BSDF_REFLECTION | PG_BSDF_SPECULAR;
-        case PG_MATERIAL_ROUGH_CONDUCTOR:
-            return PG_BSDF_REFLECTION | PG_BSDF_GLOSSY;
-        case PG_MATERIAL_DIELECTRIC:
-            return PG_BSDF_REFLECTION | PG_BSDF_TRANSMISSION | PG_BSDF_SPECULAR;
-        case PG_MATERIAL_THIN_DIELECTRIC:
-            return PG_BSDF_REFLECTION | PG_BSDF_TRANSMISSION | PG_BSDF_SPECULAR;
-        case PG_MATERIAL_ROUGH_DIELECTRIC:
-            return PG_BSDF_REFLECTION | PG_BSDF_TRANSMISSION | PG_BSDF_GLOSSY;
-        case PG_MATERIAL_PLASTIC:
-            return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE | PG_BSDF_SPECULAR;
-        case PG_MATERIAL_ROUGH_PLASTIC:
-            return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY;
-        case PG_MATERIAL_DIFFUSE_TRANSMITTER:
-            return PG_BSDF_TRANSMISSION | PG_BSDF_DIFFUSE;
-        case PG_MATERIAL_PHONG:
-        case PG_MATERIAL_WARD:
-            return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY;
-        default:
-            break;
-    }
-    return 0u;
+    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) return pgCoatedFlags(p);
+    return pgMaterialFlags(p);
 }
 
 // The start eval and pdf share: false when (wo, wi) has no non-delta value or density (a
@@ -113,53 +79,15 @@ PG_FN bool pgBsdfEvaluable(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi) {
 // f(wo, wi) of the non-delta components, without the cosine.
 PG_FN vec3 pgBsdfEval(BsdfParams p, vec3 wo, vec3 wi) {
     if (!pgBsdfEvaluable(p, wo, wi)) return vec3(0.0f);
-    switch (p.type) {
-        case PG_MATERIAL_DIFFUSE:
-            return pgDiffuseEval(p, wo, wi);
-        case PG_MATERIAL_ROUGH_CONDUCTOR:
-            return pgRoughConductorEval(p, wo, wi);
-        case PG_MATERIAL_ROUGH_DIELECTRIC:
-            return pgRoughDielectricEval(p, wo, wi);
-        case PG_MATERIAL_PLASTIC:
-            return pgPlasticEval(p, wo, wi);
-        case PG_MATERIAL_ROUGH_PLASTIC:
-            return pgRoughPlasticEval(p, wo, wi);
-        case PG_MATERIAL_DIFFUSE_TRANSMITTER:
-            return pgDiffuseTransmitterEval(p, wo, wi);
-        case PG_MATERIAL_PHONG:
-            return pgPhongEval(p, wo, wi);
-        case PG_MATERIAL_WARD:
-            return pgWardEval(p, wo, wi);
-        default:
-            break;  // conductor, dielectric, thin dielectric: delta only
-    }
-    return vec3(0.0f);
+    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) return pgCoatedEval(p, wo, wi);
+    return pgMaterialEval(p, wo, wi);
 }
 
 // Solid-angle pdf of pgBsdfSample producing wi through a non-delta component.
 PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
     if (!pgBsdfEvaluable(p, wo, wi)) return 0.0f;
-    switch (p.type) {
-        case PG_MATERIAL_DIFFUSE:
-            return pgDiffusePdf(p, wo, wi);
-        case PG_MATERIAL_ROUGH_CONDUCTOR:
-            return pgRoughConductorPdf(p, wo, wi);
-        case PG_MATERIAL_ROUGH_DIELECTRIC:
-            return pgRoughDielectricPdf(p, wo, wi);
-        case PG_MATERIAL_PLASTIC:
-            return pgPlasticPdf(p, wo, wi);
-        case PG_MATERIAL_ROUGH_PLASTIC:
-            return pgRoughPlasticPdf(p, wo, wi);
-        case PG_MATERIAL_DIFFUSE_TRANSMITTER:
-            return pgDiffuseTransmitterPdf(p, wo, wi);
-        case PG_MATERIAL_PHONG:
-            return pgPhongPdf(p, wo, wi);
-        case PG_MATERIAL_WARD:
-            return pgWardPdf(p, wo, wi);
-        default:
-            break;
-    }
-    return 0.0f;
+    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) return pgCoatedPdf(p, wo, wi);
+    return pgMaterialPdf(p, wo, wi);
 }
 
 // pgBsdfEval(p, wo, wi), and pgBsdfPdf(p, wo, wi) into pdf, bit for bit, in one call (as
@@ -168,27 +96,9 @@ PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
 PG_FN vec3 pgBsdfEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     if (!pgBsdfEvaluable(p, wo, wi)) return vec3(0.0f);
-    switch (p.type) {
-        case PG_MATERIAL_DIFFUSE:
-            return pgDiffuseEvalPdf(p, wo, wi, pdf);
-        case PG_MATERIAL_ROUGH_CONDUCTOR:
-            return pgRoughConductorEvalPdf(p, wo, wi, pdf);
-        case PG_MATERIAL_ROUGH_DIELECTRIC:
-            return pgRoughDielectricEvalPdf(p, wo, wi, pdf);
-        case PG_MATERIAL_PLASTIC:
-            return pgPlasticEvalPdf(p, wo, wi, pdf);
-        case PG_MATERIAL_ROUGH_PLASTIC:
-            return pgRoughPlasticEvalPdf(p, wo, wi, pdf);
-        case PG_MATERIAL_DIFFUSE_TRANSMITTER:
-            return pgDiffuseTransmitterEvalPdf(p, wo, wi, pdf);
-        case PG_MATERIAL_PHONG:
-            return pgPhongEvalPdf(p, wo, wi, pdf);
-        case PG_MATERIAL_WARD:
-            return pgWardEvalPdf(p, wo, wi, pdf);
-        default:
-            break;  // conductor, dielectric, thin dielectric: delta only
-    }
-    return vec3(0.0f);
+    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE)
+        return pgCoatedEvalPdf(p, wo, wi, pdf);
+    return pgMaterialEvalPdf(p, wo, wi, pdf);
 }
 
 // Samples a direction: uComponent in [0,1) picks the component, u in [0,1)^2 samples within
@@ -202,44 +112,10 @@ PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(
     bool produced = false;
     if (pgBsdfIsIndexMatchedRoughDielectric(p)) {
         produced = pgDielectricSample(p, wo, uComponent, s);
+    } else if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) {
+        produced = pgCoatedSample(p, wo, uComponent, u, s);
     } else {
-        switch (p.type) {
-            case PG_MATERIAL_DIFFUSE:
-                produced = pgDiffuseSample(p, wo, u, s);
-                break;
-            case PG_MATERIAL_CONDUCTOR:
-                produced = pgConductorSample(p, wo, s);
-                break;
-            case PG_MATERIAL_ROUGH_CONDUCTOR:
-                produced = pgRoughConductorSample(p, wo, u, s);
-                break;
-            case PG_MATERIAL_DIELECTRIC:
-                produced = pgDielectricSample(p, wo, uComponent, s);
-                break;
-            case PG_MATERIAL_THIN_DIELECTRIC:
-                produced = pgThinDielectricSample(p, wo, uComponent, s);
-                break;
-            case PG_MATERIAL_ROUGH_DIELECTRIC:
-                produced = pgRoughDielectricSample(p, wo, uComponent, u, s);
-                break;
-            case PG_MATERIAL_PLASTIC:
-                produced = pgPlasticSample(p, wo, uComponent, u, s);
-                break;
-            case PG_MATERIAL_ROUGH_PLASTIC:
-                produced = pgRoughPlasticSample(p, wo, uComponent, u, s);
-                break;
-            case PG_MATERIAL_DIFFUSE_TRANSMITTER:
-                produced = pgDiffuseTransmitterSample(p, wo, u, s);
-                break;
-            case PG_MATERIAL_PHONG:
-                produced = pgPhongSample(p, wo, uComponent, u, s);
-                break;
-            case PG_MATERIAL_WARD:
-                produced = pgWardSample(p, wo, uComponent, u, s);
-                break;
-            default:
-                break;
-        }
+        produced = pgMaterialSample(p, wo, uComponent, u, s);
     }
     if (!produced) return false;
     // Never hand the integrator a NaN/Inf weight or an unusable pdf.
@@ -262,53 +138,16 @@ PG_FN float pgBsdfDeltaSelectionProbability(BsdfParams p, vec3 wo) {
     vec3 unusedWi = vec3(0.0f);
     bool mirrored;
     if (!pgBsdfToUpperSide(p, wo, unusedWi, mirrored)) return 0.0f;
-    switch (p.type) {
-        case PG_MATERIAL_CONDUCTOR:
-        case PG_MATERIAL_DIELECTRIC:
-        case PG_MATERIAL_THIN_DIELECTRIC:
-            return 1.0f;
-        case PG_MATERIAL_PLASTIC:
-            return pgPlasticSpecularProbability(p, wo.z);
-        default:
-            break;  // diffuse, rough conductor, rough dielectric, rough plastic
-    }
-    return 0.0f;
+    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE)
+        return pgCoatedDeltaSelectionProbability(p, wo);
+    return pgMaterialDeltaSelectionProbability(p, wo);
 }
 
 // Directional albedo estimate for the albedo layer (normal incidence: exact for diffuse and the
 // smooth materials' delta lobes, cheap and not exact for the rough ones).
 PG_FN vec3 pgBsdfAlbedo(BsdfParams p) {
-    switch (p.type) {
-        case PG_MATERIAL_DIFFUSE:
-            return p.reflectance;
-        case PG_MATERIAL_CONDUCTOR:
-        case PG_MATERIAL_ROUGH_CONDUCTOR:
-            return p.specularReflectance * pgFresnelConductorRgb(1.0f, p.eta, p.k);
-        case PG_MATERIAL_DIELECTRIC:
-        case PG_MATERIAL_ROUGH_DIELECTRIC: {
-            const float reflectance = pgFresnelDielectric(1.0f, p.eta1);
-            return p.specularReflectance * reflectance +
-                   p.specularTransmittance * (1.0f - reflectance);
-        }
-        case PG_MATERIAL_THIN_DIELECTRIC: {
-            const float reflectance = pgThinSlabReflectance(pgFresnelDielectric(1.0f, p.eta1));
-            return p.specularReflectance * reflectance +
-                   p.specularTransmittance * (1.0f - reflectance);
-        }
-        case PG_MATERIAL_PLASTIC:
-        case PG_MATERIAL_ROUGH_PLASTIC: {
-            const float reflectance = pgFresnelDielectric(1.0f, p.eta1);
-            return p.specularReflectance * reflectance + p.reflectance * (1.0f - reflectance);
-        }
-        case PG_MATERIAL_DIFFUSE_TRANSMITTER:
-            return p.specularTransmittance;
-        case PG_MATERIAL_PHONG:
-        case PG_MATERIAL_WARD:
-            return p.reflectance + p.specularReflectance;
-        default:
-            break;
-    }
-    return vec3(0.0f);
+    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) return pgCoatedAlbedo(p);
+    return pgMaterialAlbedo(p);
 }
 
 PG_SHARED_END
