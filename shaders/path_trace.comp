@@ -92,11 +92,25 @@ const bool kSceneHasEnvironmentLights =
 bool isBlack(vec3 value) { return !(pgMaxComponent(value) > 0.0f); }
 
 // (wo, wi) is usable only when it is a reflection (or a transmission) both with respect to the
-// geometric normal and in the shading frame.
+// geometric normal and in the shading frame (a sampled delta direction is mirrored onto its side
+// instead: continuationDirection).
 bool sidesAgree(vec3 woWorld, vec3 wiWorld, vec3 ng, float woLocalZ, float wiLocalZ) {
     const bool geometricReflection = dot(woWorld, ng) * dot(wiWorld, ng) > 0.0f;
     const bool shadingReflection = woLocalZ * wiLocalZ > 0.0f;
     return geometricReflection == shadingReflection;
+}
+
+// The direction a path leaves a vertex in, or false when it ends there (the CPU path's
+// continuationDirection): a smooth lobe's direction on the wrong side of the triangle ends the
+// path, a delta lobe's is mirrored across the triangle's plane where wo is on the same side of
+// both normals.
+bool continuationDirection(vec3 wo, vec3 sampled, vec3 ng, float woLocalZ, float wiLocalZ,
+                           bool delta, out vec3 wi) {
+    wi = sampled;
+    if (sidesAgree(wo, sampled, ng, woLocalZ, wiLocalZ)) return true;
+    if (!delta || (dot(wo, ng) > 0.0f) != (woLocalZ > 0.0f)) return false;
+    wi = pgMirrorAcrossPlane(sampled, ng);
+    return sidesAgree(wo, wi, ng, woLocalZ, wiLocalZ);  // false only in the plane itself
 }
 
 // ---- Guided direction sampling of one vertex (Eq. 3) --------------------------------------
@@ -428,8 +442,10 @@ bool continueFromVertex() {
                                uBsdf, uGuideSelect, uGuide, next))
         return false;
     if (!(next.pdf > 0.0f)) return false;
-    const vec3 wi = next.wi;
-    if (!sidesAgree(wo, wi, ng, vertexWoLocal.z, next.wiLocal.z)) return false;
+    vec3 wi;
+    if (!continuationDirection(wo, next.wi, ng, vertexWoLocal.z, next.wiLocal.z,
+                               (next.flags & PG_BSDF_SPECULAR) != 0u, wi))
+        return false;
     pathThroughput *= next.f * (abs(next.wiLocal.z) / next.pdf);
     if (isBlack(pathThroughput) || !pgIsFiniteVec3(pathThroughput)) return false;
     if (next.fromGuide) ++guidedVertexCount;

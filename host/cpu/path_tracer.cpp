@@ -27,12 +27,33 @@ bool isFinite(const Rgb& value) {
 }
 
 // A direction pair (wo, wi) is usable only when it is a reflection (or a transmission) both with
-// respect to the geometric normal and in the shading frame.
+// respect to the geometric normal and in the shading frame (no light through a surface whose
+// shading normal bends it; a sampled delta direction is mirrored onto its side instead:
+// continuationDirection).
 bool sidesAgree(const glm::vec3& woWorld, const glm::vec3& wiWorld, const glm::vec3& ng,
                 float woLocalZ, float wiLocalZ) {
     const bool geometricReflection = glm::dot(woWorld, ng) * glm::dot(wiWorld, ng) > 0.0f;
     const bool shadingReflection = woLocalZ * wiLocalZ > 0.0f;
     return geometricReflection == shadingReflection;
+}
+
+// The direction a path leaves a vertex in after sampling `sampled` (wiLocal in the shading
+// frame), or false when it ends there. A smooth lobe's direction on the other side of the
+// triangle than the shading frame says ends the path, as its NEE counterpart is rejected. A
+// delta lobe's (a mirror or refraction about the interpolated shading normal, which near the
+// silhouette of a tessellated smooth surface can point below the flat triangle; no light sample
+// reaches it) is mirrored across the triangle's plane: the path goes on, with the BSDF's
+// weight, on the side its reflection or transmission belongs to, so that a lossless specular
+// surface loses no energy and still passes none through. Only where wo itself is on the same
+// side of both normals: otherwise the BSDF took the wrong side for wo's (a dielectric the wrong
+// relative index) and the path ends as before. Same on the device (path_trace.comp).
+bool continuationDirection(const glm::vec3& wo, const glm::vec3& sampled, const glm::vec3& ng,
+                           float woLocalZ, float wiLocalZ, bool delta, glm::vec3* wi) {
+    *wi = sampled;
+    if (sidesAgree(wo, sampled, ng, woLocalZ, wiLocalZ)) return true;
+    if (!delta || (glm::dot(wo, ng) > 0.0f) != (woLocalZ > 0.0f)) return false;
+    *wi = pg_shared::pgMirrorAcrossPlane(sampled, ng);
+    return sidesAgree(wo, *wi, ng, woLocalZ, wiLocalZ);  // false only in the plane itself
 }
 
 // The medium a ray leaving a surface of `mesh` along `direction` travels in: the side of the
@@ -424,8 +445,10 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         VertexDirectionSample next;
         if (!sampler.sample(random, &next)) break;
         if (!(next.pdf > 0.0f)) break;
-        const glm::vec3 wi = next.wi;
-        if (!sidesAgree(wo, wi, ng, woLocal.z, next.wiLocal.z)) break;
+        glm::vec3 wi;
+        if (!continuationDirection(wo, next.wi, ng, woLocal.z, next.wiLocal.z,
+                                   (next.flags & BsdfFlags::Specular) != 0, &wi))
+            break;
         throughput *= next.f * (std::abs(next.wiLocal.z) / next.pdf);
         if (isBlack(throughput) || !isFinite(throughput)) break;
         if (next.fromGuide) ++counters->guidedVertices;

@@ -39,6 +39,17 @@ PG_FN vec3 pgShadingFrameToWorld(ShadingFrame frame, vec3 w) {
     return w.x * frame.s + w.y * frame.t + w.z * frame.n;
 }
 
+// `w` mirrored across the plane of unit normal `n` (the tangential part kept, the normal part
+// negated): where a delta lobe's direction about the shading normal lands on the other side of
+// the triangle than the shading frame says, the path tracers continue along this instead
+// (host/cpu/path_tracer.cpp, shaders/path_trace.comp). Spelled out and `precise` so that both
+// backends produce the same bits.
+PG_FN vec3 pgMirrorAcrossPlane(vec3 w, vec3 n) {
+    PG_PRECISE float cosine = pgDot3(w, n);
+    PG_PRECISE vec3 mirrored = w - (2.0f * cosine) * n;
+    return mirrored;
+}
+
 PG_SHARED_END
 
 #endif  // PG_SHADERS_SHARED_SHADING_FRAME_H

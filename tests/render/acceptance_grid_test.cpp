@@ -11,8 +11,8 @@
 //  - a spot projecting a bitmap onto a diffuse plane (I T(uv) falloff cos / d^2);
 //  - a mask of opacity alpha over an emitting floor: (1 - alpha) Lb + alpha rho Lsky;
 //  - the envmap grid and the spot again on the Vulkan path (skipped without a device).
-// One check is kept but skipped: the silhouettes of a (tessellated) specular sphere, ~0.1 %
-// darker than the analytic sphere's L (see SilhouettesOfASpecularSphereKeepTheConstant).
+//  - the silhouette rings of specular spheres (dielectric, conductor, thindielectric), where
+//    our tessellated spheres' interpolated normals send delta directions below the triangles.
 // Every tolerance is kZ standard errors of the region mean, estimated from the render's
 // variance layer (pixels are independent under the box filter), plus float32 rounding
 // (kRoundingFloor) for renders whose paths all return the same value.
@@ -290,8 +290,8 @@ void expectLosslessGridRendersTheConstant(const std::string& emitter, double rad
         expectMatches(regionMean(result, gridSphereCentre(i), 0), radiance,
                       label + ": " + kLosslessBsdfs[i].name, plastic * radiance);
     }
-    // The film's top row sees the emitter directly. Not the whole image: the silhouettes of the
-    // tessellated specular spheres lose ~5e-4 (SilhouettesOfASpecularSphereKeepTheConstant).
+    // The film's top row sees the emitter directly (the silhouettes: see
+    // SilhouettesOfSpecularSpheresKeepTheConstant).
     expectMatches(regionMean(result, {0, 0, kGridWidth, 1}, 0), radiance, label + ": background");
 }
 
@@ -317,41 +317,51 @@ TEST(AcceptanceGrid, LosslessSpheresUnderAConstantEnvmapRenderTheConstant) {
 }
 
 // The closed form L holds for Mitsuba's analytic sphere; ours is a mesh (96 x 192 quads) with
-// interpolated shading normals, and the specular spheres' silhouettes come out darker: a mirror
-// or refraction about the shading normal near grazing can leave below the flat triangle.
-// Measured: this test's ring renders 0.99892 +- 0.00004 (27 standard errors below L); in the
-// lossless grid at 8192 spp the rings of 84 pixels around the spheres' silhouettes gave
-// dielectric 0.99952 +- 0.00004, thindielectric 0.99944 +- 0.00006, conductor 0.99949 +-
-// 0.00011, plastic 0.99927 +- 0.00024, while diffuse (1.00010 +- 0.00021) and difftrans hold L,
-// as do all spheres' inner pixels. Kept, skipped, until spheres are intersected analytically or
-// the specular lobes keep the light that the shading normal sends below the triangle.
-TEST(AcceptanceGrid, SilhouettesOfASpecularSphereKeepTheConstant) {
-    GTEST_SKIP() << "tessellated sphere: the silhouette ring of a smooth dielectric sphere under a "
-                    "constant L renders 0.99892 +- 0.00004 L at 4096 spp (27 standard errors low)";
-    const RenderResult result = renderXml(mitsubaScene(32, 32, 1.0f, 5.0f, R"(
-  <shape type="sphere"><float name="radius" value="0.9"/>
-    <bsdf type="dielectric"><float name="int_ior" value="1.5"/><float name="ext_ior" value="1"/></bsdf>
-  </shape>
+// interpolated shading normals, and near the silhouette a mirror (or refraction) about the
+// shading normal can point below the flat triangle: on the equator's facets, seen from the
+// pole, wherever wo . n_s < (wo . n_g) / (2 n_s . n_g), the bottom quarter of the facet. The
+// path tracers used to end such paths (the side rule that keeps light from passing through
+// surfaces with bent normals), and this ring rendered 0.99892 +- 0.00004 L for each of the
+// three delta BSDFs at 4096 spp (27 standard errors low; all of it those rejected reflections).
+// They now mirror a delta direction across the triangle's plane onto the side its lobe belongs
+// to, so every path keeps the BSDF's weight 1 and escapes: the ring is L up to float rounding
+// (its standard error is ~0, the tolerance kRoundingFloor). At this test's 512 spp the old
+// behaviour fails it by ~10 of its standard errors.
+TEST(AcceptanceGrid, SilhouettesOfSpecularSpheresKeepTheConstant) {
+    const char* bsdfs[][2] = {
+        {"dielectric",
+         R"(<bsdf type="dielectric"><float name="int_ior" value="1.5"/><float name="ext_ior" value="1"/></bsdf>)"},
+        {"conductor",
+         R"(<bsdf type="conductor"><string name="material" value="none"/></bsdf>)"},
+        {"thindielectric",
+         R"(<bsdf type="thindielectric"><float name="int_ior" value="1.5"/><float name="ext_ior" value="1"/></bsdf>)"},
+    };
+    for (const auto& bsdf : bsdfs) {
+        const RenderResult result = renderXml(
+            mitsubaScene(32, 32, 1.0f, 5.0f,
+                         std::string(R"(<shape type="sphere"><float name="radius" value="0.9"/>)") +
+                             bsdf[1] + R"(</shape>
   <emitter type="constant"><rgb name="radiance" value="1"/></emitter>)"),
-                                          4096, 15);
-    // The pixels whose centre lies within 0.06 of the silhouette (r = 0.9): background or
-    // sphere, L either way.
-    const FilmToWorld film{32, 32, 1.0f};
-    MeanWithError ring;
-    double variance = 0.0;
-    int count = 0;
-    for (int y = 0; y < 32; ++y) {
-        for (int x = 0; x < 32; ++x) {
-            if (std::abs(glm::length(film(x + 0.5, y + 0.5)) - 0.9) > 0.06) continue;
-            const size_t i = 3 * size_t(y * 32 + x);
-            ring.mean += result.color.rgb[i];
-            variance += result.variance[i];
-            ++count;
+            512, 15);
+        // The pixels whose centre lies within 0.06 of the silhouette (r = 0.9): background or
+        // sphere, L either way.
+        const FilmToWorld film{32, 32, 1.0f};
+        MeanWithError ring;
+        double variance = 0.0;
+        int count = 0;
+        for (int y = 0; y < 32; ++y) {
+            for (int x = 0; x < 32; ++x) {
+                if (std::abs(glm::length(film(x + 0.5, y + 0.5)) - 0.9) > 0.06) continue;
+                const size_t i = 3 * size_t(y * 32 + x);
+                ring.mean += result.color.rgb[i];
+                variance += result.variance[i];
+                ++count;
+            }
         }
+        ring.mean /= count;
+        ring.standardError = std::sqrt(variance) / count;
+        expectMatches(ring, 1.0, std::string(bsdf[0]) + " sphere silhouette ring");
     }
-    ring.mean /= count;
-    ring.standardError = std::sqrt(variance) / count;
-    expectMatches(ring, 1.0, "dielectric sphere silhouette ring");
 }
 
 // A diffuse sphere alone under L: it sees only the environment, so every pixel on it is rho L

@@ -58,5 +58,24 @@ TEST(ShadingNormals, LightBelowTheGeometricSurfaceDoesNotLeakThrough) {
     }
 }
 
+// The same floor as a mirror (Fresnel 1) facing the area light of radiance 5: the
+// camera's reflections about the tilted normals all point below the floor. From below the light
+// must not leak through; from above every pixel sees it (the delta direction is mirrored across
+// the floor's plane onto the side of its reflection, path_tracer.cpp continuationDirection;
+// ending those paths instead rendered the lit mirror black).
+TEST(ShadingNormals, MirrorWithTiltedNormalsReflectsAndDoesNotLeak) {
+    auto mirrorFloor = [](float lightHeight) {
+        Scene scene = makeTiltedNormalFloor(lightHeight, EmitterType::Area);
+        Material mirror;
+        mirror.type = MaterialType::Conductor;  // eta 0, k 1: |r| = 1 at every angle
+        scene.materials[0] = mirror;  // the floor's
+        return scene;
+    };
+    const RenderResult below = renderWith(mirrorFloor(-1.0f), 8, 2, 1);
+    EXPECT_EQ(imageMean(below.color.rgb), 0.0);
+    const RenderResult above = renderWith(mirrorFloor(1.0f), 8, 2, 1);
+    EXPECT_NEAR(imageMean(above.color.rgb), 5.0, 5e-5);
+}
+
 }  // namespace
 }  // namespace pg::test
