@@ -1,5 +1,5 @@
 // The microfacet distributions of the rough BSDFs (GGX and Beckmann, anisotropic: alphaX along
-// x, alphaY along y), with visible-normal sampling and the height-correlated Smith G2: the CPU
+// x, alphaY along y), with visible-normal sampling and Mitsuba's separable Smith G: the CPU
 // path's names for the shared implementations in shaders/shared/bsdf/microfacet.h, which
 // dispatch on MicrofacetRoughness::distribution (documented there and in microfacet_ggx.h /
 // microfacet_beckmann.h), and which the compute shaders run too. Every function is pure and
@@ -37,14 +37,22 @@ inline float microfacetLambda(glm::vec3 w, MicrofacetRoughness roughness) {
     return pg_shared::pgMicrofacetLambda(w, roughness);
 }
 
-// Smith masking G1(w) = 1 / (1 + Lambda(w)) in [0, 1]; 0 at w.z == 0.
+// The exact Smith masking G1(w) = 1 / (1 + Lambda(w)) in [0, 1], that of the visible normals;
+// 0 at w.z == 0.
 inline float microfacetMasking(glm::vec3 w, MicrofacetRoughness roughness) {
     return pg_shared::pgMicrofacetMasking(w, roughness);
 }
 
-// Height-correlated G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in [0, 1]; symmetric.
-inline float microfacetMaskingShadowing(glm::vec3 wo, glm::vec3 wi, MicrofacetRoughness roughness) {
-    return pg_shared::pgMicrofacetMaskingShadowing(wo, wi, roughness);
+// Mitsuba's smith_g1(w, wm), the BSDFs' G1: GGX's exact G1, Beckmann's rational fit of it; 0
+// when w is grazing or sees the back of wm.
+inline float microfacetSmithG1(glm::vec3 w, glm::vec3 wm, MicrofacetRoughness roughness) {
+    return pg_shared::pgMicrofacetSmithG1(w, wm, roughness);
+}
+
+// Mitsuba's separable G(wo, wi, wm) = G1(wo, wm) G1(wi, wm) (microfacetSmithG1); symmetric.
+inline float microfacetMaskingShadowing(glm::vec3 wo, glm::vec3 wi, glm::vec3 wm,
+                                        MicrofacetRoughness roughness) {
+    return pg_shared::pgMicrofacetMaskingShadowing(wo, wi, wm, roughness);
 }
 
 // A microfacet normal (wm.z >= 0) from the normals visible from w (from -w for w.z < 0).

@@ -1,5 +1,5 @@
 // The GGX (Trowbridge-Reitz) microfacet distribution, anisotropic (alphaX along x, alphaY along
-// y), with Heitz 2018's visible-normal sampling and the height-correlated Smith G2: the CPU
+// y), with Heitz 2018's visible-normal sampling and Mitsuba's separable Smith G: the CPU
 // path's names for the shared implementations in shaders/shared/bsdf/microfacet_ggx.h
 // (documented there), which the compute shaders run too. Every function is pure and finite for
 // unit directions, including z == 0.
@@ -29,9 +29,11 @@ inline float ggxMasking(glm::vec3 w, MicrofacetRoughness roughness) {
     return pg_shared::pgGgxMasking(w, roughness);
 }
 
-// Height-correlated G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in [0, 1]; symmetric.
-inline float ggxMaskingShadowing(glm::vec3 wo, glm::vec3 wi, MicrofacetRoughness roughness) {
-    return pg_shared::pgGgxMaskingShadowing(wo, wi, roughness);
+// Separable G(wo, wi, wm) = G1(wo) G1(wi) in [0, 1], 0 when wo or wi sees the back of wm;
+// symmetric.
+inline float ggxMaskingShadowing(glm::vec3 wo, glm::vec3 wi, glm::vec3 wm,
+                                 MicrofacetRoughness roughness) {
+    return pg_shared::pgGgxMaskingShadowing(wo, wi, wm, roughness);
 }
 
 // A microfacet normal (wm.z >= 0) from the normals visible from w (from -w for w.z < 0).

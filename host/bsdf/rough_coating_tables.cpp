@@ -79,7 +79,10 @@ float integrateRoughCoatingReflectance(float cosTheta, float alpha, float eta, i
                                         std::max(alpha, kMinGgxAlpha), uint32_t(distribution)};
     const float maskingO = microfacetMasking(wo, roughness);
     if (!(maskingO > 0.0f)) return 0.0f;
-    // rho_s = E_{wm ~ D_wo}[F(wo . wm) G2(wo, wi) / G1(wo)], wi = reflect(wo, wm).
+    // rho_s = E_{wm ~ D_wo}[F(wo . wm) G(wo, wi, wm) / G1(wo)], wi = reflect(wo, wm), with the
+    // BSDF's separable G = G1'(wo, wm) G1'(wi, wm) and the visible normals' exact G1(wo): the
+    // weight is F G1'(wi, wm) G1'(wo, wm) / G1(wo), F G1'(wi, wm) exactly for GGX (G1' = G1,
+    // the same bits) and within the rational fit's 0.31 % of it for Beckmann.
     double sum = 0.0;
     for (int i = 0; i < strataPerAxis; ++i) {
         for (int j = 0; j < strataPerAxis; ++j) {
@@ -89,7 +92,8 @@ float integrateRoughCoatingReflectance(float cosTheta, float alpha, float eta, i
             const glm::vec3 wi = reflectAboutNormal(wo, wm);
             if (wi.z <= 0.0f) continue;
             const float fresnel = fresnelDielectric(glm::dot(wo, wm), eta);
-            sum += double(fresnel * microfacetMaskingShadowing(wo, wi, roughness) / maskingO);
+            sum += double(fresnel * (microfacetSmithG1(wo, wm, roughness) / maskingO) *
+                          microfacetSmithG1(wi, wm, roughness));
         }
     }
     return float(sum / double(strataPerAxis * strataPerAxis));

@@ -1,7 +1,12 @@
 // Tabulated energy terms of a rough dielectric coating, for the rough plastic (Mitsuba's
 // `roughplastic` precomputes the same two quantities per material; here one table per microfacet
-// distribution, GGX and Beckmann, serves all materials). Isotropic roughness alpha,
-// height-correlated Smith G2 (shaders/shared/bsdf/microfacet.h).
+// distribution, GGX and Beckmann, serves all materials). Isotropic roughness alpha, and the
+// coating lobe's own masking-shadowing: Mitsuba's separable Smith G = G1(wo, wm) G1(wi, wm)
+// (shaders/shared/bsdf/microfacet.h). Mitsuba's roughplastic reads precomputed tables instead
+// (data/microfacet/*.dat), which its `rdielprec` utility integrated by sampling its own
+// roughdielectric plugin, so with the same separable G. Ours are integrated from the shared BSDF
+// functions when first used (below), so they follow the lobe's G: there is no data file to
+// regenerate.
 //
 //   coating reflectance   rho_s(mu, alpha, eta) = integral over wi of the coating's specular
 //                         reflection f_s(wo, wi) cos(theta_i), for cos(theta_o) = mu: the

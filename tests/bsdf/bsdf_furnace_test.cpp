@@ -129,7 +129,7 @@ TEST(BsdfFurnace, RoughPerfectReflectorLosesOnlyWhatSingleScatteringMisses) {
                     EXPECT_GT(albedo, theta < 1.4f ? 0.99f : 0.9f);
                 }
                 // alpha = 1 at normal incidence: the visible normals are cosine distributed, half
-                // of the reflections go below the horizon and G2 masks more: ~0.31.
+                // of the reflections go below the horizon and G masks more: ~0.31 (GGX).
                 EXPECT_GT(albedo, 0.25f);
             }
         }

@@ -77,13 +77,19 @@ TEST(BeckmannDistribution, LambdaMatchesTheClosedFormInDouble) {
 TEST(BeckmannDistribution, MaskingShadowingIsBoundedSymmetricAndFiniteAtGrazing) {
     const MicrofacetRoughness r = beckmannRoughness(0.2f, 0.6f);
     const glm::vec3 a = directionFromAngles(1.1f, 0.3f), b = directionFromAngles(0.4f, 2.5f);
-    const float g2 = microfacetMaskingShadowing(a, b, r);
-    EXPECT_FLOAT_EQ(g2, microfacetMaskingShadowing(b, a, r));
-    EXPECT_LE(g2, std::min(microfacetMasking(a, r), microfacetMasking(b, r)) + 1e-6f);
-    EXPECT_NEAR(g2, 1.0f / (1.0f + microfacetLambda(a, r) + microfacetLambda(b, r)), 1e-6f);
+    const glm::vec3 wm = glm::normalize(a + b);
+    // Mitsuba's separable G = G1'(a) G1'(b) with its rational G1' (pinned in
+    // microfacet_masking_test.cpp), within the fit's 0.35 % of the exact G1 product.
+    const float g = microfacetMaskingShadowing(a, b, wm, r);
+    EXPECT_FLOAT_EQ(g, microfacetMaskingShadowing(b, a, wm, r));
+    EXPECT_FLOAT_EQ(g, microfacetSmithG1(a, wm, r) * microfacetSmithG1(b, wm, r));
+    const float exactProduct = microfacetMasking(a, r) * microfacetMasking(b, r);
+    EXPECT_NEAR(g, exactProduct, 7e-3f * exactProduct);
+    EXPECT_NEAR(exactProduct,
+                1.0f / ((1.0f + microfacetLambda(a, r)) * (1.0f + microfacetLambda(b, r))), 1e-6f);
     const glm::vec3 grazing(1.0f, 0.0f, 0.0f);
     EXPECT_EQ(microfacetMasking(grazing, r), 0.0f);
-    EXPECT_EQ(microfacetMaskingShadowing(grazing, b, r), 0.0f);
+    EXPECT_EQ(microfacetMaskingShadowing(grazing, b, glm::normalize(grazing + b), r), 0.0f);
     EXPECT_EQ(microfacetLambda(grazing, r), 1e30f);
     const float grazingPdf =
         microfacetVisibleNormalPdf(grazing, glm::normalize(glm::vec3(1, 0, 1)), r);
@@ -100,6 +106,8 @@ TEST(BeckmannDistribution, MaskingShadowingIsBoundedSymmetricAndFiniteAtGrazing)
             EXPECT_TRUE(std::isfinite(microfacetLambda(w, extreme)));
             const float g1 = microfacetMasking(w, extreme);
             EXPECT_TRUE(g1 >= 0.0f && g1 <= 1.0f) << g1;
+            const float rational = microfacetSmithG1(w, glm::vec3(0, 0, 1), extreme);
+            EXPECT_TRUE(rational >= 0.0f && rational <= 1.0f + 7e-5f) << rational;
             const glm::vec3 wm = microfacetSampleVisibleNormal(w, glm::vec2(0.3f, 0.8f), extreme);
             EXPECT_NEAR(glm::length(wm), 1.0f, 1e-5f);
             EXPECT_GE(wm.z, 0.0f);
@@ -160,8 +168,12 @@ TEST(MicrofacetDispatch, GgxIsTheGgxCodeAndBeckmannDiffers) {
     const glm::vec3 wo = directionFromAngles(0.9f, 0.4f), wi = directionFromAngles(0.5f, 3.0f);
     const glm::vec3 wm = glm::normalize(wo + wi);
     EXPECT_EQ(microfacetDistribution(wm, ggx), pg_shared::pgGgxDistribution(wm, ggx));
-    EXPECT_EQ(microfacetMaskingShadowing(wo, wi, ggx),
-              pg_shared::pgGgxMaskingShadowing(wo, wi, ggx));
+    EXPECT_EQ(microfacetMaskingShadowing(wo, wi, wm, ggx),
+              pg_shared::pgGgxMaskingShadowing(wo, wi, wm, ggx));
+    EXPECT_EQ(microfacetMaskingShadowing(wo, wi, wm, beck),
+              pg_shared::pgBeckmannMaskingShadowing(wo, wi, wm, beck));
+    EXPECT_NE(microfacetMaskingShadowing(wo, wi, wm, beck),
+              microfacetMaskingShadowing(wo, wi, wm, ggx));
     EXPECT_EQ(microfacetVisibleNormalPdf(wo, wm, ggx),
               pg_shared::pgGgxVisibleNormalPdf(wo, wm, ggx));
     const glm::vec3 sampled = microfacetSampleVisibleNormal(wo, glm::vec2(0.2f, 0.7f), ggx);
@@ -172,8 +184,7 @@ TEST(MicrofacetDispatch, GgxIsTheGgxCodeAndBeckmannDiffers) {
     for (MicrofacetRoughness r : {ggx, beck}) {
         const pg_shared::MicrofacetTerms terms = pg_shared::pgMicrofacetTerms(wo, wi, wm, r);
         EXPECT_EQ(terms.distribution, microfacetDistribution(wm, r));
-        EXPECT_EQ(pg_shared::pgMicrofacetMaskingShadowingFromTerms(wo, wi, terms, r),
-                  microfacetMaskingShadowing(wo, wi, r));
+        EXPECT_EQ(terms.maskingShadowing, microfacetMaskingShadowing(wo, wi, wm, r));
         EXPECT_EQ(pg_shared::pgMicrofacetVisibleNormalPdfFromTerms(wo, wm, terms, r),
                   microfacetVisibleNormalPdf(wo, wm, r));
     }

@@ -57,13 +57,16 @@ TEST(GgxDistribution, LambdaMatchesTheIsotropicClosedForm) {
 TEST(GgxDistribution, MaskingShadowingIsBoundedSymmetricAndFiniteAtGrazing) {
     const MicrofacetRoughness r{0.2f, 0.6f, PG_MICROFACET_GGX};
     const glm::vec3 a = directionFromAngles(1.1f, 0.3f), b = directionFromAngles(0.4f, 2.5f);
-    const float g2 = ggxMaskingShadowing(a, b, r);
-    EXPECT_FLOAT_EQ(g2, ggxMaskingShadowing(b, a, r));
-    EXPECT_LE(g2, std::min(ggxMasking(a, r), ggxMasking(b, r)) + 1e-6f);
-    EXPECT_NEAR(g2, 1.0f / (1.0f + ggxLambda(a, r) + ggxLambda(b, r)), 1e-6f);
+    const glm::vec3 wm = glm::normalize(a + b);
+    // Mitsuba's separable G = G1(a) G1(b) (tests/bsdf/microfacet_masking_test.cpp pins G1).
+    const float g = ggxMaskingShadowing(a, b, wm, r);
+    EXPECT_FLOAT_EQ(g, ggxMaskingShadowing(b, a, wm, r));
+    EXPECT_LE(g, std::min(ggxMasking(a, r), ggxMasking(b, r)) + 1e-6f);
+    EXPECT_NEAR(g, ggxMasking(a, r) * ggxMasking(b, r), 1e-6f);
+    EXPECT_NEAR(g, 1.0f / ((1.0f + ggxLambda(a, r)) * (1.0f + ggxLambda(b, r))), 1e-6f);
     const glm::vec3 grazing(1.0f, 0.0f, 0.0f);
     EXPECT_EQ(ggxMasking(grazing, r), 0.0f);
-    EXPECT_EQ(ggxMaskingShadowing(grazing, b, r), 0.0f);
+    EXPECT_EQ(ggxMaskingShadowing(grazing, b, glm::normalize(grazing + b), r), 0.0f);
     EXPECT_TRUE(std::isfinite(ggxVisibleNormalPdf(grazing, glm::normalize(glm::vec3(1, 0, 1)), r)));
     const MicrofacetRoughness tiny{1e-4f, 1e-4f, PG_MICROFACET_GGX};
     EXPECT_TRUE(std::isfinite(ggxDistribution(glm::vec3(0, 0, 1), tiny)));

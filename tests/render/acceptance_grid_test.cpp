@@ -384,10 +384,10 @@ TEST(AcceptanceGrid, DiffuseSphereUnderAConstantEmitterRendersAlbedoTimesRadianc
 }
 
 // Single-scattering albedo of an isotropic GGX conductor with F = 1 seen from cos(theta_o) =
-// muO: int D(h) G2(o, i) (o . h) / muO dw_h over the half vectors whose mirror direction i is
-// above the surface, with the height-correlated G2 = 1 / (1 + Lambda(o) + Lambda(i)) when
-// `heightCorrelated`, else Mitsuba 3's separable G1(o) G1(i). Midpoint quadrature in theta_h
-// (D's width ~ alpha is resolved by > 100 steps) and phi_h.
+// muO: int D(h) G(o, i) (o . h) / muO dw_h over the half vectors whose mirror direction i is
+// above the surface, with Mitsuba 3's separable G = G1(o) G1(i) (the project's), or the
+// height-correlated G2 = 1 / (1 + Lambda(o) + Lambda(i)) of pbrt-v4 when `heightCorrelated`.
+// Midpoint quadrature in theta_h (D's width ~ alpha is resolved by > 100 steps) and phi_h.
 double ggxAlbedo(double muO, double alpha, bool heightCorrelated) {
     const double a2 = alpha * alpha;
     auto lambda = [&](double cosTheta) {
@@ -421,8 +421,8 @@ double ggxAlbedo(double muO, double alpha, bool heightCorrelated) {
 
 // A rough conductor sphere (GGX, alpha 0.3, material none: F = 1) alone under L renders
 // L A(cos theta_o) on it: the energy its single-scattering microfacet model keeps. The project
-// uses the height-correlated Smith G2 (pbrt-v4's), which keeps more than Mitsuba 3's separable
-// G1 G1; both are computed, the render is held to the first and the second is reported.
+// uses Mitsuba 3's separable Smith G1 G1, which keeps less than pbrt-v4's height-correlated G2;
+// both are computed, the render is held to the first and the second is reported.
 TEST(AcceptanceGrid, RoughConductorSphereKeepsItsSingleScatteringAlbedo) {
     const double alpha = 0.3, sky = 1.0;
     const int size = 32;
@@ -436,7 +436,7 @@ TEST(AcceptanceGrid, RoughConductorSphereKeepsItsSingleScatteringAlbedo) {
                                           512, 13);
     // A(mu) tabulated on [0, 1] (smooth: linear interpolation is exact to ~1e-5).
     const int tableSize = 129;
-    std::vector<double> correlated(tableSize), separable(tableSize);
+    std::vector<double> separable(tableSize), correlated(tableSize);
     for (int i = 0; i < tableSize; ++i) {
         const double mu = std::max(1e-3, double(i) / (tableSize - 1));
         correlated[size_t(i)] = ggxAlbedo(mu, alpha, true);
@@ -452,15 +452,15 @@ TEST(AcceptanceGrid, RoughConductorSphereKeepsItsSingleScatteringAlbedo) {
     // The centre (near-normal view) and the pixels out to r = 0.8 (cos theta_o 0.47).
     for (const Region& region : {Region{12, 12, 20, 20}, Region{7, 7, 25, 25}}) {
         const double expected =
-            regionExpectation(film, region, [&](glm::dvec2 p) { return albedoAt(correlated, p); });
-        const double mitsuba =
             regionExpectation(film, region, [&](glm::dvec2 p) { return albedoAt(separable, p); });
+        const double pbrt =
+            regionExpectation(film, region, [&](glm::dvec2 p) { return albedoAt(correlated, p); });
         const MeanWithError measured = regionMean(result, region, 0);
         const std::string name =
             "roughconductor region " + std::to_string(region.x1 - region.x0) + "^2";
         expectMatches(measured, expected, name);
-        std::printf("[ accept   ] %-44s rendered/(Mitsuba 3 separable G) = %.5f\n", name.c_str(),
-                    measured.mean / mitsuba);
+        std::printf("[ accept   ] %-44s rendered/(pbrt-v4 height-correlated G2) = %.5f\n",
+                    name.c_str(), measured.mean / pbrt);
     }
 }
 

@@ -1,7 +1,7 @@
 // Small pure helpers of the shared BSDFs (shaders/shared/bsdf/), in the common subset of C++
-// and GLSL (shaders/shared/common_subset.h): exact |x| and copysign, the channel mean,
-// reflection and refraction in the local shading frame (z = shading normal), concentric disk
-// and cosine-weighted hemisphere sampling.
+// and GLSL (shaders/shared/common_subset.h): exact |x| and copysign, the channel mean, the
+// microfacet orientation test, reflection and refraction in the local shading frame (z =
+// shading normal), concentric disk and cosine-weighted hemisphere sampling.
 #ifndef PG_SHADERS_SHARED_BSDF_BSDF_MATH_H
 #define PG_SHADERS_SHARED_BSDF_BSDF_MATH_H
 
@@ -24,6 +24,11 @@ PG_FN float pgChannelMean(vec3 c) { return (c.x + c.y + c.z) * (1.0f / 3.0f); }
 
 // True when a and b lie strictly on the same side of the shading surface.
 PG_FN bool pgSameHemisphere(vec3 a, vec3 b) { return a.z * b.z > 0.0f; }
+
+// Whether w, seen from its side of the shading surface, faces the front of the microfacet with
+// normal wm: (w . wm) w.z > 0. Mitsuba's smith_g1 is 0 otherwise ("can't see the back of the
+// microfacet from the front and vice versa"); false for w.z == 0.
+PG_FN bool pgSeesMicrofacetFront(vec3 w, vec3 wm) { return dot(w, wm) * w.z > 0.0f; }
 
 // Mirror reflection of w about the shading normal (0, 0, 1).
 PG_FN vec3 pgReflectAboutShadingNormal(vec3 w) { return vec3(-w.x, -w.y, w.z); }

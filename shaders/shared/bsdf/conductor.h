@@ -4,9 +4,12 @@
 //    each RGB channel (eta + i k relative to the exterior), scaled by specularReflectance.
 //    Delta only (eval and pdf are 0).
 //  - Rough conductor (Cook-Torrance; GGX or Beckmann, microfacet.h):
-//    f = D(wm) F(wo . wm) G2(wo, wi) / (4 cos_o cos_i) with the complex Fresnel term per
-//    channel, sampled through the visible normals of wo (Heitz 2018 for GGX, Heitz and d'Eon
-//    2014 for Beckmann): pdf = D_wo(wm) / (4 wo . wm).
+//    f = D(wm) F(wo . wm) G(wo, wi, wm) / (4 cos_o cos_i) with the complex Fresnel term per
+//    channel and Mitsuba's separable G = G1(wo, wm) G1(wi, wm) (microfacet.h; Mitsuba 3's
+//    roughconductor), sampled through the visible normals of wo (Heitz 2018 for GGX, Heitz and
+//    d'Eon 2014 for Beckmann): pdf = D_wo(wm) / (4 wo . wm), so that the sample weight
+//    f cos_i / pdf is F G1(wi, wm) for GGX (Mitsuba's closed form) and F G(wo, wi, wm) /
+//    G1_exact(wo) for Beckmann (microfacet_beckmann.h).
 #ifndef PG_SHADERS_SHARED_BSDF_CONDUCTOR_H
 #define PG_SHADERS_SHARED_BSDF_CONDUCTOR_H
 
@@ -45,7 +48,7 @@ PG_FN vec3 pgRoughConductorValue(BsdfParams p, vec3 wo, vec3 wi, vec3 wm,
     if (cosineOm <= 0.0f) return vec3(0.0f);
     const vec3 fresnel = pgFresnelConductorRgb(cosineOm, p.eta, p.k);
     const float scalar = pgMicrofacetDistribution(wm, roughness) *
-                         pgMicrofacetMaskingShadowing(wo, wi, roughness) / (4.0f * wo.z * wi.z);
+                         pgMicrofacetMaskingShadowing(wo, wi, wm, roughness) / (4.0f * wo.z * wi.z);
     return p.specularReflectance * fresnel * scalar;
 }
 
@@ -83,9 +86,7 @@ PG_FN vec3 pgRoughConductorEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float)
     const MicrofacetTerms terms = pgMicrofacetTerms(wo, wi, wm, roughness);
     pdf = pgMicrofacetVisibleNormalPdfFromTerms(wo, wm, terms, roughness) / (4.0f * cosineOm);
     const vec3 fresnel = pgFresnelConductorRgb(cosineOm, p.eta, p.k);
-    const float scalar = terms.distribution *
-                         pgMicrofacetMaskingShadowingFromTerms(wo, wi, terms, roughness) /
-                         (4.0f * wo.z * wi.z);
+    const float scalar = terms.distribution * terms.maskingShadowing / (4.0f * wo.z * wi.z);
     return p.specularReflectance * fresnel * scalar;
 }
 

@@ -45,16 +45,27 @@ PG_FN float pgMicrofacetLambda(vec3 w, MicrofacetRoughness roughness) {
     return pgGgxLambda(w, roughness);
 }
 
-// Smith masking G1(w) in [0, 1]; 0 at w.z == 0.
+// The exact Smith masking G1(w) = 1 / (1 + Lambda(w)) in [0, 1], that of the visible normals
+// (pgMicrofacetVisibleNormalPdf); 0 at w.z == 0.
 PG_FN float pgMicrofacetMasking(vec3 w, MicrofacetRoughness roughness) {
     if (pgIsBeckmann(roughness)) return pgBeckmannMasking(w, roughness);
     return pgGgxMasking(w, roughness);
 }
 
-// Height-correlated G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in [0, 1].
-PG_FN float pgMicrofacetMaskingShadowing(vec3 wo, vec3 wi, MicrofacetRoughness roughness) {
-    if (pgIsBeckmann(roughness)) return pgBeckmannMaskingShadowing(wo, wi, roughness);
-    return pgGgxMaskingShadowing(wo, wi, roughness);
+// Mitsuba's smith_g1(w, wm), the G1 of the BSDFs' masking-shadowing: GGX's exact G1, Beckmann's
+// rational fit of it (microfacet_beckmann.h); 0 when w is grazing or sees the back of wm.
+PG_FN float pgMicrofacetSmithG1(vec3 w, vec3 wm, MicrofacetRoughness roughness) {
+    if (pgIsBeckmann(roughness)) return pgBeckmannRationalMasking(w, wm, roughness);
+    if (!pgSeesMicrofacetFront(w, wm)) return 0.0f;
+    return pgGgxMasking(w, roughness);
+}
+
+// Smith's separable masking-shadowing G(wo, wi, wm) = G1(wo, wm) G1(wi, wm) of Mitsuba 0.6 and 3
+// (pgMicrofacetSmithG1's G1), the G of the rough conductor, dielectric and plastic; symmetric
+// in wo, wi.
+PG_FN float pgMicrofacetMaskingShadowing(vec3 wo, vec3 wi, vec3 wm, MicrofacetRoughness roughness) {
+    if (pgIsBeckmann(roughness)) return pgBeckmannMaskingShadowing(wo, wi, wm, roughness);
+    return pgGgxMaskingShadowing(wo, wi, wm, roughness);
 }
 
 // A microfacet normal (wm.z >= 0) from the normals visible from w (from -w for w.z < 0).
@@ -70,34 +81,30 @@ PG_FN float pgMicrofacetVisibleNormalPdf(vec3 w, vec3 wm, MicrofacetRoughness ro
 }
 
 // The terms a microfacet BSDF's value and density share at (wo, wi, wm), computed once by the
-// fused eval + pdf functions (pgBsdfEvalPdf): D(wm) and one masking term per direction (GGX:
-// the stretched length, Beckmann: the masking length L).
+// fused eval + pdf functions (pgBsdfEvalPdf): D(wm), wo's masking term of the visible-normal
+// density (GGX: the stretched length, Beckmann: the masking length L) and the masking-shadowing
+// G(wo, wi, wm), each with the same arithmetic as the separate functions (the same bits).
 struct MicrofacetTerms {
     float distribution;
     float maskingO;
-    float maskingI;
+    float maskingShadowing;
 };
 
 PG_FN MicrofacetTerms pgMicrofacetTerms(vec3 wo, vec3 wi, vec3 wm, MicrofacetRoughness roughness) {
     MicrofacetTerms terms;
     if (pgIsBeckmann(roughness)) {
+        const float slopeO = pgBeckmannSlopeLength(wo, roughness);
         terms.distribution = pgBeckmannDistribution(wm, roughness);
-        terms.maskingO = pgBeckmannMaskingLength(wo, roughness);
-        terms.maskingI = pgBeckmannMaskingLength(wi, roughness);
+        terms.maskingO = pgBeckmannMaskingLengthFromSlope(wo, slopeO);
+        terms.maskingShadowing = pgBeckmannMaskingShadowingFromSlopes(
+            wo, wi, wm, slopeO, pgBeckmannSlopeLength(wi, roughness));
     } else {
         terms.distribution = pgGgxDistribution(wm, roughness);
         terms.maskingO = pgGgxStretchedLength(wo, roughness);
-        terms.maskingI = pgGgxStretchedLength(wi, roughness);
+        terms.maskingShadowing = pgGgxMaskingShadowingFromLengths(
+            wo, wi, wm, terms.maskingO, pgGgxStretchedLength(wi, roughness));
     }
     return terms;
-}
-
-// pgMicrofacetMaskingShadowing(wo, wi) from the terms.
-PG_FN float pgMicrofacetMaskingShadowingFromTerms(vec3 wo, vec3 wi, MicrofacetTerms terms,
-                                                  MicrofacetRoughness roughness) {
-    if (pgIsBeckmann(roughness))
-        return pgBeckmannMaskingShadowingFromLengths(wo, wi, terms.maskingO, terms.maskingI);
-    return pgGgxMaskingShadowingFromLengths(wo, wi, terms.maskingO, terms.maskingI);
 }
 
 // pgMicrofacetVisibleNormalPdf(wo, wm) from the terms.

@@ -10,13 +10,24 @@
 //   s = sqrt((ax x)^2 + (ay y)^2)  (s / |z| is the projected roughness times tan(theta)).
 // The masking is kept as the length L(w) = |z| Lambda(w) = s exp(-a^2) / (2 sqrt(pi))
 // - |z| erfc(a) / 2 >= 0, finite at grazing angles (L -> s / (2 sqrt(pi)) as z -> 0), so that
-//   G1(w) = |z| / (|z| + L(w)),   D_w(wm) = max(0, w . wm) D(wm) / (|z| + L(w)),
-//   G2(wo, wi) = 1 / (1 + Lambda_o + Lambda_i) = |zo zi| / (|zo zi| + L_o |zi| + L_i |zo|),
-// the height-correlated form the GGX code uses too (microfacet_ggx.h; Mitsuba multiplies the two
-// G1 instead, which differs at grazing angles). The sampler inverts the exact visible-slope CDF
-// (erf, shaders/shared/special_functions.h) by safeguarded Newton steps, and the density is the
-// same function, so the two agree to float precision. Every function is pure and finite for
-// unit directions, including z == 0.
+// the exact G1 and the density of the visible normals are
+//   G1(w) = |z| / (|z| + L(w)),   D_w(wm) = max(0, w . wm) D(wm) / (|z| + L(w)).
+// The sampler inverts the exact visible-slope CDF (erf, shaders/shared/special_functions.h) by
+// safeguarded Newton steps, and the density is the same function, so the two agree to float
+// precision.
+//
+// Shadowing-masking of the BSDFs: Smith's separable G(wo, wi, wm) = G1'(wo, wm) G1'(wi, wm), as
+// Mitsuba 0.6 and Mitsuba 3 evaluate it (src/bsdfs/microfacet.h,
+// include/mitsuba/render/microfacet.h: `G` is `smith_g1(wi, m) * smith_g1(wo, m)`), with
+// Mitsuba's G1' for Beckmann: Walter et al. 2007's rational fit of the exact G1 (their Eq. 27),
+//   G1'(w) = (3.535 a + 2.181 a^2) / (1 + 2.276 a + 2.577 a^2) for a < 1.6, else 1,
+// a = |z| / s = 1 / (alpha_projected tan theta), 1 at normal incidence (s = 0), and 0 when
+// (w . wm) w.z <= 0 (Mitsuba's orientation rule). Mitsuba quotes < 0.35 % relative error for
+// the fit (0.31 % at most, at a = 1.34); it exceeds 1 by up to 6.2e-5 just below a = 1.6, as in
+// Mitsuba. The visible normals keep the exact G1 (that is what the sampler draws), so a
+// visible-normal sample's weight f cos / pdf is F G1'(wi) G1'(wo) / G1(wo), within the fit's
+// error of Mitsuba's F G1'(wi). Every function is pure and finite for unit directions,
+// including z == 0.
 #ifndef PG_SHADERS_SHARED_BSDF_MICROFACET_BECKMANN_H
 #define PG_SHADERS_SHARED_BSDF_MICROFACET_BECKMANN_H
 
@@ -40,14 +51,23 @@ PG_FN float pgBeckmannDistribution(vec3 wm, MicrofacetRoughness roughness) {
     return exp(exponent) / (kPgPi * ax * ay * cosine2 * cosine2);
 }
 
-// L(w) = |w.z| Lambda(w) >= 0 (uses |w.z|): the masking length of the header comment.
-PG_FN float pgBeckmannMaskingLength(vec3 w, MicrofacetRoughness roughness) {
-    const float s = sqrt(pgSqr(roughness.alphaX * w.x) + pgSqr(roughness.alphaY * w.y));
+// s(w) = sqrt((ax x)^2 + (ay y)^2) >= 0: s / |z| is the projected roughness times tan(theta).
+PG_FN float pgBeckmannSlopeLength(vec3 w, MicrofacetRoughness roughness) {
+    return sqrt(pgSqr(roughness.alphaX * w.x) + pgSqr(roughness.alphaY * w.y));
+}
+
+// L(w) from w's slope length s (pgBeckmannSlopeLength).
+PG_FN float pgBeckmannMaskingLengthFromSlope(vec3 w, float s) {
     if (!(s > 0.0f)) return 0.0f;  // normal incidence: no masking
     const float absZ = pgBsdfAbs(w.z);
     const float a = absZ / s;
     const float length = s * exp(-a * a) * (0.5f * PG_INV_SQRT_PI) - 0.5f * absZ * pgErfc(a);
     return max(length, 0.0f);
+}
+
+// L(w) = |w.z| Lambda(w) >= 0 (uses |w.z|): the masking length of the header comment.
+PG_FN float pgBeckmannMaskingLength(vec3 w, MicrofacetRoughness roughness) {
+    return pgBeckmannMaskingLengthFromSlope(w, pgBeckmannSlopeLength(w, roughness));
 }
 
 // Smith Lambda(w); a large finite value (1e30) for w.z == 0.
@@ -57,7 +77,8 @@ PG_FN float pgBeckmannLambda(vec3 w, MicrofacetRoughness roughness) {
     return pgBeckmannMaskingLength(w, roughness) / absZ;
 }
 
-// Smith masking G1(w) = 1 / (1 + Lambda(w)) in [0, 1]; 0 at w.z == 0.
+// Exact Smith masking G1(w) = 1 / (1 + Lambda(w)) in [0, 1] (the visible normals'); 0 at
+// w.z == 0.
 PG_FN float pgBeckmannMasking(vec3 w, MicrofacetRoughness roughness) {
     const float absZ = pgBsdfAbs(w.z);
     const float denominator = absZ + pgBeckmannMaskingLength(w, roughness);
@@ -65,20 +86,38 @@ PG_FN float pgBeckmannMasking(vec3 w, MicrofacetRoughness roughness) {
     return absZ / denominator;
 }
 
-// G2 from the masking lengths of wo and wi; 0 when either direction is grazing.
-PG_FN float pgBeckmannMaskingShadowingFromLengths(vec3 wo, vec3 wi, float lengthO, float lengthI) {
-    const float absZo = pgBsdfAbs(wo.z);
-    const float absZi = pgBsdfAbs(wi.z);
-    const float product = absZo * absZi;
-    const float denominator = product + lengthO * absZi + lengthI * absZo;
-    if (!(denominator > 0.0f)) return 0.0f;
-    return min(1.0f, product / denominator);
+// Mitsuba's G1'(w) (the rational fit of the header comment) from w's slope length s, without
+// the orientation test: 1 for a = |z| / s >= 1.6 (and s == 0), 0 at w.z == 0.
+PG_FN float pgBeckmannRationalMaskingFromSlope(vec3 w, float s) {
+    const float absZ = pgBsdfAbs(w.z);
+    if (!(absZ < 1.6f * s)) return 1.0f;  // a >= 1.6, also normal incidence (s == 0)
+    // (3.535 a + 2.181 a^2) / (1 + 2.276 a + 2.577 a^2) multiplied through by s^2 (> 0 here):
+    // no division by s, finite at z == 0.
+    const float numerator = absZ * (3.535f * s + 2.181f * absZ);
+    const float denominator = s * s + absZ * (2.276f * s + 2.577f * absZ);
+    return numerator / denominator;
 }
 
-// Height-correlated G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in [0, 1]; symmetric.
-PG_FN float pgBeckmannMaskingShadowing(vec3 wo, vec3 wi, MicrofacetRoughness roughness) {
-    return pgBeckmannMaskingShadowingFromLengths(wo, wi, pgBeckmannMaskingLength(wo, roughness),
-                                                 pgBeckmannMaskingLength(wi, roughness));
+// Mitsuba's Beckmann smith_g1(w, wm) (the header comment's G1'), in [0, 1 + 6.2e-5]: 0 when w is
+// grazing or sees the back of wm.
+PG_FN float pgBeckmannRationalMasking(vec3 w, vec3 wm, MicrofacetRoughness roughness) {
+    if (!pgSeesMicrofacetFront(w, wm)) return 0.0f;
+    return pgBeckmannRationalMaskingFromSlope(w, pgBeckmannSlopeLength(w, roughness));
+}
+
+// pgBeckmannMaskingShadowing from the slope lengths of wo and wi.
+PG_FN float pgBeckmannMaskingShadowingFromSlopes(vec3 wo, vec3 wi, vec3 wm, float slopeO,
+                                                 float slopeI) {
+    if (!pgSeesMicrofacetFront(wo, wm) || !pgSeesMicrofacetFront(wi, wm)) return 0.0f;
+    return pgBeckmannRationalMaskingFromSlope(wo, slopeO) *
+           pgBeckmannRationalMaskingFromSlope(wi, slopeI);
+}
+
+// Separable masking-shadowing G(wo, wi, wm) = G1'(wo, wm) G1'(wi, wm) (Mitsuba's `G`); 0 when
+// either direction is grazing or sees the back of wm. Symmetric in wo, wi.
+PG_FN float pgBeckmannMaskingShadowing(vec3 wo, vec3 wi, vec3 wm, MicrofacetRoughness roughness) {
+    return pgBeckmannMaskingShadowingFromSlopes(wo, wi, wm, pgBeckmannSlopeLength(wo, roughness),
+                                                pgBeckmannSlopeLength(wi, roughness));
 }
 
 // Slopes (x, y) of a normal visible from a direction at cos(theta) = cosTheta with azimuth 0,

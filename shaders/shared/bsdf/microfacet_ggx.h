@@ -3,8 +3,13 @@
 // distribution of visible normals ("Sampling the GGX Distribution of Visible Normals", JCGT
 // 7(4)), in the common subset of C++ and GLSL.
 //
-// Shadowing-masking: the height-correlated Smith G2 = 1 / (1 + Lambda(wo) + Lambda(wi))
-// (Heitz 2014, as pbrt-v4), written in a form without infinities at grazing angles. Every
+// Shadowing-masking: Smith's separable G(wo, wi, wm) = G1(wo, wm) G1(wi, wm), as Mitsuba 0.6 and
+// Mitsuba 3 evaluate it (src/bsdfs/microfacet.h, include/mitsuba/render/microfacet.h: `G` is
+// `smith_g1(wi, m) * smith_g1(wo, m)`), with the exact GGX G1 = 1 / (1 + Lambda) =
+// 2 / (1 + sqrt(1 + alpha^2 tan^2 theta)) (Walter et al. 2007, Eq. 34; Mitsuba's smith_g1 for
+// GGX) and Mitsuba's orientation rule (G1(v, wm) = 0 when (v . wm) v.z <= 0), written in a form
+// without infinities at grazing angles. The same G1 is the one the visible normals are sampled
+// with, so a visible-normal sample's weight f cos / pdf is F G1(wi, wm) (up to rounding). Every
 // function is pure and finite for unit directions, including z == 0.
 #ifndef PG_SHADERS_SHARED_BSDF_MICROFACET_GGX_H
 #define PG_SHADERS_SHARED_BSDF_MICROFACET_GGX_H
@@ -39,30 +44,31 @@ PG_FN float pgGgxLambda(vec3 w, MicrofacetRoughness roughness) {
     return 0.5f * (stretched / absZ - 1.0f);
 }
 
-// Smith masking G1(w) = 1 / (1 + Lambda(w)) in [0, 1]; 0 at w.z == 0.
-PG_FN float pgGgxMasking(vec3 w, MicrofacetRoughness roughness) {
+// G1(w) from w's stretched length (pgGgxStretchedLength): 2 |z| / (|z| + stretchedLength).
+PG_FN float pgGgxMaskingFromLength(vec3 w, float stretched) {
     // 1 / (1 + Lambda) = 2 |z| / (|z| + stretchedLength): no division by |z|.
     const float absZ = pgBsdfAbs(w.z);
-    const float denominator = absZ + pgGgxStretchedLength(w, roughness);
+    const float denominator = absZ + stretched;
     if (!(denominator > 0.0f)) return 0.0f;
     return 2.0f * absZ / denominator;
 }
 
-// pgGgxMaskingShadowing from the stretched lengths of wo and wi.
-PG_FN float pgGgxMaskingShadowingFromLengths(vec3 wo, vec3 wi, float stretchedO, float stretchedI) {
-    // 1 / (1 + Lambda_o + Lambda_i) multiplied through by 2 |zo| |zi|:
-    //   G2 = 2 |zo| |zi| / (L_o |zi| + L_i |zo|), L = stretchedLength.
-    const float absZo = pgBsdfAbs(wo.z);
-    const float absZi = pgBsdfAbs(wi.z);
-    const float denominator = stretchedO * absZi + stretchedI * absZo;
-    if (!(denominator > 0.0f)) return 0.0f;
-    return min(1.0f, 2.0f * absZo * absZi / denominator);
+// Smith masking G1(w) = 1 / (1 + Lambda(w)) in [0, 1]; 0 at w.z == 0.
+PG_FN float pgGgxMasking(vec3 w, MicrofacetRoughness roughness) {
+    return pgGgxMaskingFromLength(w, pgGgxStretchedLength(w, roughness));
 }
 
-// Height-correlated masking-shadowing G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) in
-// [0, 1]; 0 when either direction is grazing. Symmetric in its arguments.
-PG_FN float pgGgxMaskingShadowing(vec3 wo, vec3 wi, MicrofacetRoughness roughness) {
-    return pgGgxMaskingShadowingFromLengths(wo, wi, pgGgxStretchedLength(wo, roughness),
+// pgGgxMaskingShadowing from the stretched lengths of wo and wi.
+PG_FN float pgGgxMaskingShadowingFromLengths(vec3 wo, vec3 wi, vec3 wm, float stretchedO,
+                                             float stretchedI) {
+    if (!pgSeesMicrofacetFront(wo, wm) || !pgSeesMicrofacetFront(wi, wm)) return 0.0f;
+    return pgGgxMaskingFromLength(wo, stretchedO) * pgGgxMaskingFromLength(wi, stretchedI);
+}
+
+// Separable masking-shadowing G(wo, wi, wm) = G1(wo, wm) G1(wi, wm) in [0, 1] (Mitsuba's `G`);
+// 0 when either direction is grazing or sees the back of the microfacet wm. Symmetric in wo, wi.
+PG_FN float pgGgxMaskingShadowing(vec3 wo, vec3 wi, vec3 wm, MicrofacetRoughness roughness) {
+    return pgGgxMaskingShadowingFromLengths(wo, wi, wm, pgGgxStretchedLength(wo, roughness),
                                             pgGgxStretchedLength(wi, roughness));
 }
 

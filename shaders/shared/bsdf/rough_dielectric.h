@@ -1,10 +1,11 @@
 // Rough dielectric (Walter, Marschner, Li, Torrance 2007, "Microfacet Models for Refraction
-// through Rough Surfaces"), GGX or Beckmann (microfacet.h), with visible-normal sampling and the
-// height-correlated Smith G2, in
-// the common subset of C++ and GLSL; conventions of dispatch.h. eta = intIor / extIor; wo.z > 0
-// is outside, wo.z < 0 inside. The microfacet normal wm is always taken on the upper side.
-//   reflection:   f = D F G2 / (4 |cos_o cos_i|)                                 (Walter Eq. 20)
-//   transmission: f = D (1 - F) G2 |wi.wm wo.wm| / (|cos_o cos_i| (wi.wm + wo.wm/etap)^2)
+// through Rough Surfaces"), GGX or Beckmann (microfacet.h), with visible-normal sampling and
+// Mitsuba's separable Smith G = G1(wo, wm) G1(wi, wm) in both lobes (Mitsuba 3's
+// roughdielectric), in the common subset of C++ and GLSL; conventions of dispatch.h.
+// eta = intIor / extIor; wo.z > 0 is outside, wo.z < 0 inside. The microfacet normal wm is
+// always taken on the upper side.
+//   reflection:   f = D F G / (4 |cos_o cos_i|)                                  (Walter Eq. 20)
+//   transmission: f = D (1 - F) G |wi.wm wo.wm| / (|cos_o cos_i| (wi.wm + wo.wm/etap)^2)
 //                     / etap^2                                (Walter Eq. 21, radiance scaling)
 // where etap = IOR on wi's side / IOR on wo's side. The lobe is chosen with R = F(wo . wm) and
 // T = 1 - R; the pdf includes that choice and the Jacobians dwm/dwi: 1 / (4 |wo.wm|) for
@@ -48,7 +49,7 @@ PG_FN float pgMicrofacetFresnel(BsdfParams p, vec3 wo, vec3 wm) {
 PG_FN vec3 pgRoughDielectricReflectionValue(BsdfParams p, vec3 wo, vec3 wi, vec3 wm, float fresnel,
                                             MicrofacetRoughness roughness) {
     const float value = pgMicrofacetDistribution(wm, roughness) *
-                        pgMicrofacetMaskingShadowing(wo, wi, roughness) * fresnel /
+                        pgMicrofacetMaskingShadowing(wo, wi, wm, roughness) * fresnel /
                         pgBsdfAbs(4.0f * wo.z * wi.z);
     return p.specularReflectance * value;
 }
@@ -63,7 +64,7 @@ PG_FN vec3 pgRoughDielectricTransmissionValue(BsdfParams p, vec3 wo, vec3 wi, ve
     const float denominator = pgTransmissionDenominator(wo, wi, wm, etap) * wo.z * wi.z;
     if (denominator == 0.0f) return vec3(0.0f);
     const float value = pgMicrofacetDistribution(wm, roughness) * (1.0f - fresnel) *
-                        pgMicrofacetMaskingShadowing(wo, wi, roughness) *
+                        pgMicrofacetMaskingShadowing(wo, wi, wm, roughness) *
                         pgBsdfAbs(dot(wi, wm) * dot(wo, wm) / denominator) / (etap * etap);
     return p.specularTransmittance * value;
 }
@@ -114,7 +115,7 @@ PG_FN vec3 pgRoughDielectricEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float
     const float fresnel = pgMicrofacetFresnel(p, wo, wm);
     const MicrofacetTerms terms = pgMicrofacetTerms(wo, wi, wm, roughness);
     const float visible = pgMicrofacetVisibleNormalPdfFromTerms(wo, wm, terms, roughness);
-    const float masking = pgMicrofacetMaskingShadowingFromTerms(wo, wi, terms, roughness);
+    const float masking = terms.maskingShadowing;
     if (pgSameHemisphere(wo, wi)) {
         pdf = visible / (4.0f * pgBsdfAbs(dot(wo, wm))) * fresnel;
         return p.specularReflectance *

@@ -2,10 +2,11 @@
 // dispatch.h, upper side only. A rough dielectric coating (GGX or Beckmann, microfacet.h;
 // eta = intIor / extIor) over a Lambertian base:
 //   f = f_coating + f_base,
-//   f_coating = specularReflectance D(wm) F(wo . wm) G2(wo, wi) / (4 cos_o cos_i),
+//   f_coating = specularReflectance D(wm) F(wo . wm) G(wo, wi, wm) / (4 cos_o cos_i),
 //   f_base    = rho' / pi * t(cos_o) t(cos_i) / eta^2,  t = 1 - rho_s (coating transmittance),
 //   rho' = rho / (1 - R_int) (linear) or rho / (1 - rho R_int) (nonlinear),
-// with rho_s and R_int from the distribution's rough-coating tables (rough_coating.h) at the
+// with Mitsuba's separable G = G1(wo, wm) G1(wi, wm) (microfacet.h; Mitsuba 3's roughplastic), and
+// rho_s and R_int from the distribution's rough-coating tables (rough_coating.h) at the
 // isotropic alpha sqrt(alphaU alphaV) (the coating lobe itself keeps alphaU, alphaV). Sampling
 // chooses the coating (visible-normal sampling) with Mitsuba's probability (1 - t_o) w_s / ((1 -
 // t_o) w_s + t_o (1 - w_s)), w_s = mean(specular) / (mean(specular) + mean(diffuse)), else the base
@@ -53,7 +54,7 @@ PG_FN vec3 pgRoughPlasticEval(BsdfParams p, vec3 wo, vec3 wi) {
         const float fresnel = pgFresnelDielectric(dot(wo, wm), p.eta1);
         value += p.specularReflectance *
                  (pgMicrofacetDistribution(wm, roughness) * fresnel *
-                  pgMicrofacetMaskingShadowing(wo, wi, roughness) / (4.0f * wo.z * wi.z));
+                  pgMicrofacetMaskingShadowing(wo, wi, wm, roughness) / (4.0f * wo.z * wi.z));
     }
     const float internalReflectance = pgRoughCoatingInternalReflectance(
         pgRoughCoatingAlpha(roughness), p.eta1, roughness.distribution);
@@ -99,9 +100,7 @@ PG_FN vec3 pgRoughPlasticEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) p
         const MicrofacetTerms terms = pgMicrofacetTerms(wo, wi, wm, roughness);
         const float fresnel = pgFresnelDielectric(cosineOm, p.eta1);
         value += p.specularReflectance *
-                 (terms.distribution * fresnel *
-                  pgMicrofacetMaskingShadowingFromTerms(wo, wi, terms, roughness) /
-                  (4.0f * wo.z * wi.z));
+                 (terms.distribution * fresnel * terms.maskingShadowing / (4.0f * wo.z * wi.z));
         if (cosineOm > 0.0f) {
             coatingPdf =
                 pgMicrofacetVisibleNormalPdfFromTerms(wo, wm, terms, roughness) / (4.0f * cosineOm);
