@@ -119,7 +119,7 @@ PG_FN vec3 pgCoatingInterfaceEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(floa
         pdf = pgMicrofacetVisibleNormalPdfFromTerms(wo, wm, terms, roughness) / (4.0f * cosineOm);
     const float fresnel = pgFresnelDielectric(cosineOm, p.coatingEta);
     return p.coatingSpecular * (terms.distribution * fresnel *
-                                pgMicrofacetMaskingShadowingFromTerms(wo, wi, terms, roughness) /
+                                terms.maskingShadowing /
                                 (4.0f * wo.z * wi.z));
 }
 
