@@ -41,14 +41,27 @@ bool exactSumsEqual(const ExactSum& a, const ExactSum& b) {
            a.high1 == b.high1 && a.low2 == b.low2 && a.high2 == b.high2;
 }
 
-float exactMean(const ExactSum& sum, uint64_t count) {
+namespace {
+
+// The value of an exact sum on the grid of `bias`, divided by count, as a float.
+float exactQuotient(const ExactSum& sum, uint64_t count, int bias) {
     if (count == 0) return 0.0f;
-    const DoubleDouble value = exactSumValue(sum, PG_EXACT_SUM_VALUE_BIAS);
+    const DoubleDouble value = exactSumValue(sum, bias);
     const double n = double(count);
     const double quotient = value.hi / n;
     // One correction step: the remainder of value - quotient * n, exactly via fma.
     const double remainder = std::fma(-quotient, n, value.hi) + value.lo;
     return float(quotient + remainder / n);
+}
+
+}  // namespace
+
+float exactMean(const ExactSum& sum, uint64_t count) {
+    return exactQuotient(sum, count, PG_EXACT_SUM_VALUE_BIAS);
+}
+
+float exactSecondMoment(const ExactSum& squares, uint64_t count) {
+    return exactQuotient(squares, count, PG_EXACT_SUM_SQUARE_BIAS);
 }
 
 float exactVarianceOfMean(const ExactSum& sum, const ExactSum& squares, uint64_t count) {
@@ -133,9 +146,11 @@ FilmImage filmImageFromSums(const FilmSums& sums) {
     image.normal = means(sums.normal);
     if (!sums.colorSquares.empty()) {
         image.variance.resize(sums.colorSquares.size());
+        image.secondMoment.resize(sums.colorSquares.size());
         for (size_t i = 0; i < sums.colorSquares.size(); ++i) {
             image.variance[i] =
                 exactVarianceOfMean(sums.color[i], sums.colorSquares[i], sums.passes);
+            image.secondMoment[i] = exactSecondMoment(sums.colorSquares[i], sums.passes);
         }
     }
     return image;

@@ -30,6 +30,8 @@ bool exactSumsEqual(const ExactSum& a, const ExactSum& b);
 
 // sum / count as a float (0 when count is 0). Pure.
 float exactMean(const ExactSum& sum, uint64_t count);
+// squares / count, the second moment of the samples, as a float (0 when count is 0). Pure.
+float exactSecondMoment(const ExactSum& squares, uint64_t count);
 // The variance of the mean, (S2 - S1^2 / n) / ((n - 1) n), from the sum S1 and the sum of
 // squares S2 of n samples, as a float (0 while n < 2; never negative). Pure.
 float exactVarianceOfMean(const ExactSum& sum, const ExactSum& squares, uint64_t count);
@@ -59,12 +61,13 @@ struct FilmImage {
     int passes = 0;
     std::vector<float> color;     // mean, 3 * w * h, rows top to bottom
     std::vector<float> variance;  // variance of the mean per channel (if the film keeps it)
+    std::vector<float> secondMoment;  // mean of the squared samples per channel (the same)
     std::vector<float> albedo;    // first-hit albedo mean (if kept)
     std::vector<float> normal;    // first-hit shading-normal mean (if kept)
 };
 
-// The layers of a film state: exactMean of every sum, exactVarianceOfMean where the squares
-// are kept. Pure (the same state gives the same bits on every machine).
+// The layers of a film state: exactMean of every sum, exactVarianceOfMean and
+// exactSecondMoment where the squares are kept. Pure (the same state gives the same bits on every machine).
 FilmImage filmImageFromSums(const FilmSums& sums);
 
 }  // namespace pg

@@ -86,7 +86,7 @@ void parseLayers(const std::string& option, const std::string& text, RenderComma
     if (text.empty()) {
         throw CommandLineError(option +
                                " expects a comma-separated list of variance, albedo, "
-                               "normal; got an empty value");
+                               "normal, m2; got an empty value");
     }
     std::stringstream stream(text);
     std::string layer;
@@ -97,9 +97,11 @@ void parseLayers(const std::string& option, const std::string& text, RenderComma
             out->albedoLayer = true;
         } else if (layer == "normal") {
             out->normalLayer = true;
+        } else if (layer == "m2") {
+            out->secondMomentLayer = true;
         } else {
             throw CommandLineError(option + ": unknown layer " + quoted(layer) + " in " +
-                                   quoted(text) + " (known: variance, albedo, normal)");
+                                   quoted(text) + " (known: variance, albedo, normal, m2)");
         }
     }
     if (!text.empty() && text.back() == ',') {
@@ -351,7 +353,7 @@ RenderCommandLine parseRenderCommandLine(const std::vector<std::string>& argumen
                                "--save-field: train the field and render nothing)");
     if (result.samplesPerPixel == 0 &&
         (!result.pngPath.empty() || !result.statsPath.empty() || result.varianceLayer ||
-         result.albedoLayer || result.normalLayer)) {
+         result.albedoLayer || result.normalLayer || result.secondMomentLayer)) {
         throw CommandLineError(std::string("--spp 0 renders no image: ") +
                                (!result.pngPath.empty()     ? "--png"
                                 : !result.statsPath.empty() ? "--stats"
@@ -449,7 +451,9 @@ std::string renderUsage(const std::string& programName) {
             "                       0 = black), -1 for unbounded (default: the scene's)\n"
             "  --res WxH            override the film size, e.g. --res 128x128\n"
             "  --rr on|off          Russian roulette (default: the scene's, normally on)\n"
-            "  --layers L,...       extra EXR layers: variance, albedo, normal\n"
+            "  --layers L,...       extra EXR layers: variance, albedo, normal, m2 (the\n"
+            "                       second moment of the samples; also for a scene whose\n"
+            "                       integrator is Mitsuba's moment)\n"
             "  --stats F.json       write render statistics (time, spp, paths/s, rays/s, ...)\n"
             "  -D name=value        set a scene parameter ($name / <default name=...>)\n"
             "\n"
@@ -519,6 +523,7 @@ RenderOptions makeRenderOptions(const RenderCommandLine& commandLine,
     options.computeVariance = commandLine.varianceLayer;
     options.computeAlbedo = commandLine.albedoLayer;
     options.computeNormal = commandLine.normalLayer;
+    options.computeSecondMoment = commandLine.secondMomentLayer;
     options.cancel = cancel;
     options.guiding = commandLine.guiding;
     options.backend = commandLine.backend;

@@ -42,6 +42,7 @@ struct RenderCommandLine {
     int filmWidth = 0, filmHeight = 0;   // --res; 0: scene's film size
     int russianRoulette = -1;            // --rr; -1: scene's, 0 off, 1 on
     bool varianceLayer = false, albedoLayer = false, normalLayer = false;  // --layers
+    bool secondMomentLayer = false;  // --layers m2 (also a scene's Mitsuba `moment` integrator)
     std::string statsPath;                          // --stats; empty: no JSON file
     std::map<std::string, std::string> parameters;  // -D name=value (Mitsuba <default> overrides)
     bool showHelp = false;                          // --help / -h: print usage, do nothing else

@@ -47,7 +47,8 @@ Scene loadRequestedScene(const RenderCommandLine& commandLine) {
 
 // The extra EXR layers asked for, taken from the render result; a requested layer the
 // renderer did not produce is an error, never a silent omission.
-std::vector<ExrLayer> requestedLayers(const RenderCommandLine& commandLine, RenderResult& result) {
+std::vector<ExrLayer> requestedLayers(const RenderCommandLine& commandLine, bool secondMoment,
+                                      RenderResult& result) {
     const size_t expected = 3 * size_t(result.color.width) * size_t(result.color.height);
     std::vector<ExrLayer> layers;
     auto take = [&](bool wanted, const char* name, std::vector<float>& values) {
@@ -62,6 +63,7 @@ std::vector<ExrLayer> requestedLayers(const RenderCommandLine& commandLine, Rend
     take(commandLine.varianceLayer, "variance", result.variance);
     take(commandLine.albedoLayer, "albedo", result.albedo);
     take(commandLine.normalLayer, "normal", result.normal);
+    take(secondMoment, "m2", result.secondMoment);
     return layers;
 }
 
@@ -176,6 +178,8 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
     validateScene(scene);
 
     RenderOptions options = makeRenderOptions(commandLine, io.cancel);
+    // A scene rendered by Mitsuba's `moment` integrator writes its second moment too.
+    if (scene.settings.secondMomentLayer) options.computeSecondMoment = true;
     const bool trainOnly = commandLine.samplesPerPixel == 0;
     const bool shard = commandLine.sampleRangeEnd >= 0;
     std::string fingerprint;
@@ -276,7 +280,8 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
                           guiding::simdLevelName(guiding::activeSimdLevel()));
         writeFilmShard(commandLine.exrPath, shardFile);
     } else {
-        std::vector<ExrLayer> layers = requestedLayers(commandLine, result);
+        std::vector<ExrLayer> layers =
+            requestedLayers(commandLine, options.computeSecondMoment, result);
         writeExr(commandLine.exrPath, result.color, layers);
     }
     if (!commandLine.pngPath.empty()) writePngPreview(commandLine.pngPath, result.color);

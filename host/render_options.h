@@ -66,6 +66,7 @@ struct RenderOptions {
     bool computeVariance = false;    // per-pixel sample variance layer
     bool computeAlbedo = false;      // first-hit albedo layer
     bool computeNormal = false;      // first-hit shading normal layer
+    bool computeSecondMoment = false;  // per-pixel mean of the squared samples (Mitsuba's moment)
     // Polled between work items; when it becomes true the render stops and returns what it has
     // (every pixel has the same number of completed samples: whole passes only).
     const std::atomic<bool>* cancel = nullptr;
@@ -135,6 +136,7 @@ struct RenderResult {
     std::vector<float> variance;     // 3 * w * h: sample variance of the pixel estimate (if asked)
     std::vector<float> albedo;       // 3 * w * h (if asked)
     std::vector<float> normal;       // 3 * w * h (if asked)
+    std::vector<float> secondMoment; // 3 * w * h: mean of the squared samples (if asked)
     // The film's exact sums (film_sums.h): what the layers above are computed from, and what a
     // shard of a render (RenderOptions::sampleRange) hands to the merge.
     FilmSums filmSums;

@@ -101,7 +101,8 @@ IntegratorSettings resolveIntegratorSettings(const Scene& scene, const RenderOpt
     settings.russianRouletteDepth = scene.settings.russianRouletteDepth;
     settings.nullInterfacesCountDepth = scene.settings.nullInterfacesCountDepth;
     settings.strategy = options.lightingStrategy;
-    settings.computeVariance = options.computeVariance;
+    // The second moment comes from the same sums of squares as the variance.
+    settings.computeVariance = options.computeVariance || options.computeSecondMoment;
     settings.computeAlbedo = options.computeAlbedo;
     settings.computeNormal = options.computeNormal;
     return settings;
@@ -401,6 +402,7 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
     if (options.computeVariance) result.variance = std::move(film.variance);
     if (options.computeAlbedo) result.albedo = std::move(film.albedo);
     if (options.computeNormal) result.normal = std::move(film.normal);
+    if (options.computeSecondMoment) result.secondMoment = std::move(film.secondMoment);
 
     stats.wallSeconds = elapsedSeconds();
     stats.renderSeconds = stats.wallSeconds - renderStart;

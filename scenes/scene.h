@@ -267,6 +267,9 @@ struct RenderSettings {
     bool nullInterfacesCountDepth = false;
     uint64_t seed = 0;
     std::string integratorType = "path";  // what the scene asked for (for messages)
+    // Mitsuba 3's `moment` integrator around the one rendered: the image is written with the
+    // per-pixel second moment of the samples as an extra layer ("m2").
+    bool secondMomentLayer = false;
 };
 
 struct Scene {

@@ -178,9 +178,21 @@ void buildIntegrator(BuildContext& context, const XmlNode& node) {
     RenderSettings& settings = context.scene.settings;
     settings.integratorType = type;
     std::vector<const XmlNode*> nested = plugin.takeNested("integrator");
-    if (!nested.empty() && (type == "aov" || type == "moment")) {
+    if (!nested.empty() && type == "moment") {
+        // Mitsuba 3's moment: its nested integrator's image and, as a layer, the second moment
+        // of its samples (render's "m2" layer). One nested integrator is rendered.
         plugin.markAllUsed();
-        context.warn(plugin.where() + ": '" + type + "' is not supported; rendering its nested "
+        if (nested.size() > 1)
+            context.warn(plugin.where() + ": 'moment' with " + std::to_string(nested.size()) +
+                         " nested integrators renders the first (" + nested[0]->location.str() +
+                         ") only");
+        buildIntegrator(context, *nested[0]);
+        settings.secondMomentLayer = true;
+        return;
+    }
+    if (!nested.empty() && type == "aov") {
+        plugin.markAllUsed();
+        context.warn(plugin.where() + ": 'aov' is not supported; rendering its nested "
                      "integrator (" + nested[0]->location.str() + ") instead");
         buildIntegrator(context, *nested[0]);
         return;

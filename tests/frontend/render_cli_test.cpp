@@ -136,6 +136,7 @@ TEST(RenderCli, BadResolutionsRejected) {
 TEST(RenderCli, BadWordsAndListsRejected) {
     expectError({"--rr", "yes"}, "--rr expects 'on' or 'off', got 'yes'");
     expectError({"--layers", "depth"}, "unknown layer 'depth'");
+    expectError({"--layers", "depth"}, "(known: variance, albedo, normal, m2)");
     expectError({"--layers", "albedo,,normal"}, "unknown layer ''");
     expectError({"--layers", "albedo,"}, "empty layer name");
     expectError({"--layers="}, "empty value");

@@ -100,6 +100,51 @@ TEST_F(RenderCommandTest, WritesExrPngAndStatsAndPrintsTheSummary) {
     }
 }
 
+// The second moment of the samples (--layers m2, and a scene whose integrator is Mitsuba 3's
+// `moment`): per pixel and channel the mean of the squared samples, which is mean^2 + (n - 1)
+// times the variance of the mean, from the same exact sums.
+TEST_F(RenderCommandTest, SecondMomentLayerFromTheFlagAndFromAMomentIntegrator) {
+    std::vector<std::string> arguments = tinyRender("moment.exr");
+    arguments.insert(arguments.end(), {"--spp", "8", "--layers", "m2,variance"});
+    CommandOutcome outcome = run(arguments);
+    ASSERT_EQ(outcome.status, kExitSuccess) << outcome.messages;
+    const Image image = readImage(file("moment.exr"));
+    std::vector<ExrLayer> layers = readExrLayers(file("moment.exr"));
+    ASSERT_EQ(layers.size(), 2u);
+    EXPECT_EQ(layers[0].name, "m2");
+    EXPECT_EQ(layers[1].name, "variance");
+    const std::vector<float>& m2 = layers[0].values;
+    const std::vector<float>& variance = layers[1].values;
+    ASSERT_EQ(m2.size(), image.rgb.size());
+    size_t varying = 0;
+    for (size_t i = 0; i < m2.size(); ++i) {
+        const double mean = image.rgb[i];
+        const double expected = mean * mean + 7.0 * double(variance[i]);
+        ASSERT_NEAR(m2[i], expected, 1e-5 * expected + 1e-12) << "value " << i;
+        ASSERT_GE(m2[i], float(mean * mean) * (1.0f - 1e-6f)) << "value " << i;
+        if (variance[i] > 0.0f) ++varying;
+    }
+    EXPECT_GT(varying, m2.size() / 4);
+
+    // A Mitsuba 3 scene with <integrator type="moment"> around a path integrator.
+    const std::string scenePath = file("moment_scene.xml");
+    std::ofstream(scenePath) << "<scene version=\"3.0.0\">\n"
+                                "<integrator type=\"moment\"><integrator type=\"path\">"
+                                "<integer name=\"max_depth\" value=\"3\"/></integrator></integrator>\n"
+                                "<sensor type=\"perspective\"><film type=\"hdrfilm\"><integer "
+                                "name=\"width\" value=\"8\"/><integer name=\"height\" "
+                                "value=\"6\"/></film></sensor>\n"
+                                "<shape type=\"sphere\"><bsdf type=\"diffuse\"/></shape>\n"
+                                "<emitter type=\"constant\"/>\n"
+                                "</scene>\n";
+    outcome = run({scenePath, "--spp", "4", "--backend", "cpu", "--out", file("moment_scene.exr")});
+    ASSERT_EQ(outcome.status, kExitSuccess) << outcome.messages;
+    layers = readExrLayers(file("moment_scene.exr"));
+    ASSERT_EQ(layers.size(), 1u);
+    EXPECT_EQ(layers[0].name, "m2");
+    EXPECT_EQ(layers[0].values.size(), size_t(3 * 8 * 6));
+}
+
 // Cancelling after a pass leaves an image made of whole passes: bit-identical to a render
 // asked for exactly that many samples per pixel.
 TEST_F(RenderCommandTest, CancelWritesTheCompletedPassesOnly) {

@@ -262,6 +262,27 @@ TEST(Integrator, UnknownTypesMapToThePathTracerWithAWarning) {
                 HasSubstr("max_depth"));
 }
 
+// Mitsuba 3's moment integrator: its nested integrator is rendered (its settings read) and the
+// render writes the second moment as a layer; more than one nested integrator renders the first
+// with a warning. aov still renders its nested integrator, with a warning.
+TEST(Integrator, MomentRendersItsNestedIntegratorWithASecondMomentLayer) {
+    Scene scene = load("<integrator type=\"moment\"><integrator type=\"volpath\">"
+                       "<integer name=\"max_depth\" value=\"7\"/></integrator></integrator>");
+    EXPECT_TRUE(scene.settings.secondMomentLayer);
+    EXPECT_EQ(scene.settings.maxDepth, 7);
+    EXPECT_EQ(scene.settings.integratorType, "volpath");
+    EXPECT_TRUE(scene.warnings.empty()) << allWarnings(scene);
+    scene = load("<integrator type=\"moment\"><integrator type=\"path\"/>"
+                 "<integrator type=\"direct\"/></integrator>");
+    EXPECT_TRUE(scene.settings.secondMomentLayer);
+    EXPECT_EQ(scene.settings.maxDepth, -1);
+    EXPECT_EQ(countWarningsContaining(scene, "renders the first"), 1) << allWarnings(scene);
+    scene = load("<integrator type=\"aov\"><integrator type=\"path\"/></integrator>");
+    EXPECT_FALSE(scene.settings.secondMomentLayer);
+    EXPECT_EQ(countWarningsContaining(scene, "'aov' is not supported"), 1) << allWarnings(scene);
+    EXPECT_FALSE(load("<integrator type=\"path\"/>").settings.secondMomentLayer);
+}
+
 TEST(SceneLevel, UnsupportedElementsAndUnusedDeclarations) {
     EXPECT_THAT(loadError("<medium type=\"grid\"/>"), HasSubstr("test.xml:2"));
     Scene scene = load("<bsdf type=\"diffuse\" id=\"spare\"/>\n<shape type=\"cube\"/>");
