@@ -186,8 +186,9 @@ enum class EmitterType : uint32_t {
     Constant = 3,     // uniform environment `radiance`
     Envmap = 4,       // lat-long environment image * `scale`, importance sampled
     Directional = 5,  // `irradiance` arriving from -`direction` (direction of travel)
+    Projector = 6,    // Mitsuba 3's projector: `texture` (irradiance) * `radiance` (its scale)
 };
-constexpr int kEmitterTypeCount = 6;
+constexpr int kEmitterTypeCount = 7;
 
 struct Emitter {
     EmitterType type = EmitterType::Area;
@@ -209,6 +210,12 @@ struct Emitter {
     // the image's u = atan2(d.x, -d.z) / (2 pi) wrapped to [0, 1), v = acos(d.y) / pi (Mitsuba
     // 0.6 and 3 envmap.cpp: the left edge looks along -z, the centre column along +z).
     glm::mat4 toWorld{1.0f};
+    // Projector: its frame is toWorld (the position its translation, +z the axis), `texture`
+    // the irradiance on its image plane at depth 1 (required), looked up at
+    // light_math_shared.h's pgProjectorUv with these (Mitsuba's field of view for the texture's
+    // resolution): 1 / tan(fov_x / 2) and the texture's width / height.
+    float projectorCot = 1.0f;
+    float projectorAspect = 1.0f;
     SourceLocation source;
 };
 

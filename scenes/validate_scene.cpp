@@ -178,10 +178,14 @@ void validateEmitter(const Scene& scene, size_t index) {
     } else if (emitter.mesh != kNone) {
         fail(what, emitter.source, "only area emitters may have a mesh");
     }
-    checkTextureId(scene, emitter.texture, true, what + " texture", emitter.source);
+    const bool projector = emitter.type == EmitterType::Projector;
+    checkTextureId(scene, emitter.texture, !projector, what + " texture", emitter.source);
     if (emitter.texture != kNone && emitter.type != EmitterType::Spot &&
-        emitter.type != EmitterType::Area)
-        fail(what, emitter.source, "only spot and area lights have a texture");
+        emitter.type != EmitterType::Area && !projector)
+        fail(what, emitter.source, "only spot, area and projector lights have a texture");
+    if (projector && (!(emitter.projectorCot > 0.0f) || !std::isfinite(emitter.projectorCot) ||
+                      !(emitter.projectorAspect > 0.0f) || !std::isfinite(emitter.projectorAspect)))
+        fail(what, emitter.source, "projector field of view or aspect not positive and finite");
     if (emitter.type == EmitterType::Envmap &&
         (emitter.image < 0 || size_t(emitter.image) >= scene.images.size()))
         fail(what, emitter.source, "envmap image index out of range");

@@ -144,6 +144,22 @@ LightSet::LightSet(const Scene& scene, glm::vec3 sceneCenter, float sceneRadius)
                 environmentLights_.push_back(int(lights_.size()));
                 break;
             }
+            case EmitterType::Projector: {
+                light.position = emitter.position;
+                light.texture = emitter.texture;
+                const glm::mat3 worldToLocal = glm::transpose(glm::inverse(glm::mat3(emitter.toWorld)));
+                for (int row = 0; row < 3; ++row) light.spotWorldToLocal[row] = worldToLocal[row];
+                light.projectorAxis = emitter.direction;
+                light.projectorCot = emitter.projectorCot;
+                light.projectorAspect = emitter.projectorAspect;
+                // Mitsuba's power: pi * scale * mean irradiance * the image plane's area at depth 1
+                // (its sample_ray weight, pi * sensor area).
+                const float imageArea =
+                    4.0f / (light.projectorAspect * light.projectorCot * light.projectorCot);
+                power = kPi * luminance(light.emission) * meanTextureLuminance(scene, light.texture) *
+                        imageArea;
+                break;
+            }
             case EmitterType::Directional: {
                 const float length = glm::length(emitter.direction);
                 if (!(length > 0.0f)) {
@@ -230,6 +246,23 @@ bool LightSet::sample(const glm::vec3& reference, float uSelect, float uTriangle
                 }
             }
             sample.value = light.emission * projected * (falloff / distanceSquared);
+            sample.pdf = selectionPdf;
+            sample.pointOnLight.point = light.position;
+            break;
+        }
+        case EmitterType::Projector: {
+            const glm::vec3 toLight = light.position - reference;
+            const float distanceSquared = glm::dot(toLight, toLight);
+            if (!(distanceSquared > 0.0f)) return false;
+            sample.wi = toLight / std::sqrt(distanceSquared);
+            const glm::vec3 offset = reference - light.position;
+            const glm::vec3 local(glm::dot(light.spotWorldToLocal[0], offset),
+                                  glm::dot(light.spotWorldToLocal[1], offset),
+                                  glm::dot(light.spotWorldToLocal[2], offset));
+            const glm::vec2 uv = pg_shared::pgProjectorUv(local, light.projectorCot, light.projectorAspect);
+            if (!pg_shared::pgProjectorSees(local, uv)) return false;
+            sample.value = light.emission * evalTexture(*scene_, light.texture, uv) *
+                           pg_shared::pgProjectorFactor(local.z, light.projectorAxis, sample.wi);
             sample.pdf = selectionPdf;
             sample.pointOnLight.point = light.position;
             break;

@@ -39,6 +39,7 @@ static_assert(uint32_t(EmitterType::Spot) == PG_LIGHT_SPOT);
 static_assert(uint32_t(EmitterType::Constant) == PG_LIGHT_CONSTANT);
 static_assert(uint32_t(EmitterType::Envmap) == PG_LIGHT_ENVMAP);
 static_assert(uint32_t(EmitterType::Directional) == PG_LIGHT_DIRECTIONAL);
+static_assert(uint32_t(EmitterType::Projector) == PG_LIGHT_PROJECTOR);
 static_assert(uint32_t(kEmitterTypeCount) == PG_LIGHT_TYPE_COUNT);
 
 // One emitter, flattened: the fields its type uses are set, the rest keep their defaults.
@@ -58,12 +59,16 @@ struct Light {
     glm::vec3 position{0.0f};
     ShadingFrame spotFrame;           // z = beam axis
     float cosCutoff = 0.0f, cutoffRadians = 0.0f, beamWidthRadians = 0.0f, cosBeamWidth = 1.0f;
-    // Emitter::texture (Area: the radiance's texture; Spot: the projected one) and, for a spot,
-    // the rows of the inverse of toWorld's linear part (world direction -> the light's frame)
-    // and tan(cutoff).
+    // Emitter::texture (Area: the radiance's texture; Spot: the projected one; Projector: the
+    // irradiance) and, for a spot or projector, the rows of the inverse of toWorld's linear part
+    // (world -> the light's frame) and a spot's tan(cutoff).
     TextureId texture = kNone;
     glm::vec3 spotWorldToLocal[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     float tanCutoff = 0.0f;
+    // Projector (at `position`): toWorld's image of +z (not normalised, as Mitsuba uses it),
+    // 1 / tan(fov_x / 2) and the texture's aspect (light_math_shared.h pgProjectorUv).
+    glm::vec3 projectorAxis{0, 0, 1};
+    float projectorCot = 1.0f, projectorAspect = 1.0f;
     // Directional: direction light travels (unit)
     glm::vec3 direction{0, 0, 1};
     // Envmap: index into LightSet's environment maps

@@ -257,6 +257,16 @@ void flattenLights(const Scene& scene, const LightSet& lights, DeviceSceneData& 
             case EmitterType::Directional:
                 flat.direction = light.direction;
                 break;
+            case EmitterType::Projector:
+                flat.position = light.position;
+                flat.direction = light.projectorAxis;
+                flat.texture = uint32_t(light.texture);
+                flat.worldToLocal0 = light.spotWorldToLocal[0];
+                flat.worldToLocal1 = light.spotWorldToLocal[1];
+                flat.worldToLocal2 = light.spotWorldToLocal[2];
+                flat.projectorCot = light.projectorCot;
+                flat.projectorAspect = light.projectorAspect;
+                break;
         }
         data.lights.push_back(flat);
     }
@@ -409,8 +419,9 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
                                                  "difftrans",       "phong",
                                                  "ward",            "blendbsdf"};
     static_assert(std::size(kMaterialNames) == PG_MATERIAL_TYPE_COUNT);
-    static const char* const kLightNames[] = {"area",     "point",  "spot",
-                                              "constant", "envmap", "directional"};
+    static const char* const kLightNames[] = {"area",   "point",       "spot",     "constant",
+                                              "envmap", "directional", "projector"};
+    static_assert(std::size(kLightNames) == PG_LIGHT_TYPE_COUNT);
     static const char* const kFilterNames[] = {"box", "tent", "gaussian"};
     auto names = [](uint32_t mask, const char* const* table, uint32_t count) {
         std::string text;

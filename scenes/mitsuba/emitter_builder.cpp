@@ -4,6 +4,7 @@
 
 #include "scenes/mitsuba/medium_builder.h"
 #include "scenes/mitsuba/plugin_properties.h"
+#include "scenes/mitsuba/sensor_builder.h"
 #include "scenes/mitsuba/texture_builder.h"
 #include "scenes/scene_error.h"
 
@@ -47,6 +48,36 @@ void buildSpot(BuildContext& context, PluginProperties& plugin, Emitter& emitter
         plugin.fail(*plugin.find("cutoff_angle"), "must be in (0, 90] degrees");
     if (!(emitter.beamWidthDegrees > 0.0f) || emitter.beamWidthDegrees > emitter.cutoffAngleDegrees)
         plugin.fail("beam_width must be in (0, cutoff_angle]");
+}
+
+// Mitsuba 3's projector: `irradiance` (a texture or a colour; required), `scale` (default 1),
+// to_world, and the perspective sensor's field of view (fov / fov_axis / focal_length) for the
+// texture's resolution (a bitmap's pixels; 1 x 1 for anything else, as Mitsuba's textures).
+void buildProjector(BuildContext& context, PluginProperties& plugin, Emitter& emitter) {
+    emitter.type = EmitterType::Projector;
+    if (!plugin.has("irradiance")) plugin.fail("missing parameter 'irradiance' (a texture or a colour)");
+    emitter.texture = buildColorParameter(context, plugin, "irradiance", Rgb(1.0f), false);
+    const float scale = plugin.getFloat("scale", 1.0f);
+    if (!(scale >= 0.0f) || !std::isfinite(scale)) plugin.fail(*plugin.find("scale"), "must be finite and >= 0");
+    emitter.radiance = Rgb(scale);
+    const glm::mat4 toWorld = plugin.getTransform("to_world");
+    if (!(std::fabs(glm::determinant(glm::mat3(toWorld))) > 0.0f)) plugin.fail("to_world is singular");
+    emitter.toWorld = toWorld;
+    emitter.position = transformPoint(toWorld, glm::vec3(0.0f));
+    emitter.direction = glm::vec3(toWorld * glm::vec4(0.0f, 0.0f, 1.0f, 0.0f));  // unnormalised
+    int width = 1, height = 1;
+    const Texture& irradiance = context.scene.textures[size_t(emitter.texture)];
+    if (irradiance.type == TextureType::Bitmap) {
+        const Image& image = context.scene.images[size_t(irradiance.image)];
+        width = image.width;
+        height = image.height;
+    }
+    Camera fieldOfView;
+    readFieldOfView(plugin, fieldOfView);
+    float fovX = 0.0f, fovY = 0.0f;
+    fieldOfView.fieldOfView(width, height, &fovX, &fovY);
+    emitter.projectorCot = 1.0f / std::tan(0.5f * fovX);
+    emitter.projectorAspect = float(width) / float(height);
 }
 
 void buildDirectional(BuildContext& context, PluginProperties& plugin, Emitter& emitter) {
@@ -130,11 +161,13 @@ void buildStandaloneEmitter(BuildContext& context, const XmlNode& node) {
         buildEnvmap(context, plugin, emitter);
     } else if (type == "directional") {
         buildDirectional(context, plugin, emitter);
+    } else if (type == "projector") {
+        buildProjector(context, plugin, emitter);
     } else if (type == "sunsky" || type == "sky" || type == "sun") {
         buildSkyFallback(context, plugin, emitter);
     } else {
         plugin.fail("unsupported emitter type (supported: area, point, spot, constant, envmap, "
-                    "directional; sunsky falls back to constant)");
+                    "directional, projector; sunsky falls back to constant)");
     }
     // Mitsuba 0.6 tells an emitter inside a medium which one it is (<ref id="fog"/>). Ours
     // needs no such hint (shadow rays start in the shading point's medium and change medium at

@@ -109,6 +109,22 @@ bool focalLengthToDiagonalFov(const std::string& text, float* fovDegrees) {
     return true;
 }
 
+void readFieldOfView(PluginProperties& plugin, Camera& camera) {
+    if (plugin.has("fov") && plugin.has("focal_length")) {
+        plugin.fail("give either 'fov' or 'focal_length', not both");
+    } else if (auto fov = plugin.findFloat("fov")) {
+        camera.fovDegrees = *fov;
+        if (!(*fov > 0.0f && *fov < 180.0f)) plugin.fail(*plugin.find("fov"), "must be in (0, 180) degrees");
+        camera.fovAxis = parseFovAxis(plugin);
+    } else {
+        // As Mitsuba: without 'fov', a focal length (default 50mm) on 35 mm film's diagonal.
+        std::string text = plugin.getString("focal_length", "50mm");
+        if (!focalLengthToDiagonalFov(text, &camera.fovDegrees))
+            plugin.fail(*plugin.find("focal_length"), "'" + text + "' is not a length like 50mm");
+        camera.fovAxis = FovAxis::Diagonal;
+    }
+}
+
 void buildSensor(BuildContext& context, const XmlNode& node) {
     PluginProperties plugin(node, context);
     const std::string& type = plugin.type();
@@ -122,21 +138,8 @@ void buildSensor(BuildContext& context, const XmlNode& node) {
     } else if (type != "perspective") {
         plugin.fail("unsupported sensor type (supported: perspective, orthographic)");
     }
-    if (camera.projection == CameraProjection::Orthographic) {
-        // No field of view: the film spans x in [-1, 1] of camera space, to_world sizes it.
-    } else if (plugin.has("fov") && plugin.has("focal_length")) {
-        plugin.fail("give either 'fov' or 'focal_length', not both");
-    } else if (auto fov = plugin.findFloat("fov")) {
-        camera.fovDegrees = *fov;
-        if (!(*fov > 0.0f && *fov < 180.0f)) plugin.fail(*plugin.find("fov"), "must be in (0, 180) degrees");
-        camera.fovAxis = parseFovAxis(plugin);
-    } else {
-        // As Mitsuba: without 'fov', a focal length (default 50mm) on 35 mm film's diagonal.
-        std::string text = plugin.getString("focal_length", "50mm");
-        if (!focalLengthToDiagonalFov(text, &camera.fovDegrees))
-            plugin.fail(*plugin.find("focal_length"), "'" + text + "' is not a length like 50mm");
-        camera.fovAxis = FovAxis::Diagonal;
-    }
+    // (Orthographic: no field of view; the film spans x in [-1, 1] of camera space.)
+    if (camera.projection != CameraProjection::Orthographic) readFieldOfView(plugin, camera);
     camera.nearClip = plugin.getFloat("near_clip", 1e-2f);
     if (!(camera.nearClip > 0.0f)) plugin.fail(*plugin.find("near_clip"), "must be > 0");
     // Primary rays end at the far clip plane (Mitsuba: default 1e4); farther geometry is not

@@ -18,4 +18,10 @@ void buildIntegrator(BuildContext& context, const XmlNode& integrator);
 // Returns false for text that is not a positive length in mm.
 bool focalLengthToDiagonalFov(const std::string& text, float* fovDegrees);
 
+class PluginProperties;
+// Mitsuba's field of view of a perspective sensor (and of a projector): `fov` in (0, 180) with
+// `fov_axis` (default x), or `focal_length` (default 50mm) along the 35 mm film's diagonal,
+// into camera.fovDegrees and camera.fovAxis.
+void readFieldOfView(PluginProperties& plugin, Camera& camera);
+
 }  // namespace pg::mitsuba

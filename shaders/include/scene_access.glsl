@@ -51,6 +51,7 @@ const bool kSceneHasPointLights = (kSceneLightTypes & (1u << PG_LIGHT_POINT)) !=
 const bool kSceneHasSpotLights = (kSceneLightTypes & (1u << PG_LIGHT_SPOT)) != 0u;
 const bool kSceneHasConstantLights = (kSceneLightTypes & (1u << PG_LIGHT_CONSTANT)) != 0u;
 const bool kSceneHasDirectionalLights = (kSceneLightTypes & (1u << PG_LIGHT_DIRECTIONAL)) != 0u;
+const bool kSceneHasProjectorLights = (kSceneLightTypes & (1u << PG_LIGHT_PROJECTOR)) != 0u;
 const bool kSceneHasBlendMaterials = (kSceneMaterialTypes & (1u << PG_MATERIAL_BLEND)) != 0u;
 
 // Does some mesh use a material of `type` (PG_MATERIAL_*)? For the BSDF dispatch.

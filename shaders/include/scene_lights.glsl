@@ -226,6 +226,20 @@ bool pgSampleLight(vec3 reference, float uSelect, float uTriangle, vec2 uPoint,
         s.value = light.emission * projected * (falloff / distanceSquared);
         s.pdf = selectionPdf;
         s.pointOnLight.point = light.position;
+    } else if (kSceneHasProjectorLights && light.type == PG_LIGHT_PROJECTOR) {
+        const vec3 toLight = light.position - reference;
+        const float distanceSquared = dot(toLight, toLight);
+        if (!(distanceSquared > 0.0f)) return false;
+        s.wi = toLight / sqrt(distanceSquared);
+        const vec3 offset = reference - light.position;
+        const vec3 local = vec3(dot(light.worldToLocal0, offset), dot(light.worldToLocal1, offset),
+                                dot(light.worldToLocal2, offset));
+        const vec2 uv = pgProjectorUv(local, light.projectorCot, light.projectorAspect);
+        if (!pgProjectorSees(local, uv)) return false;
+        s.value = light.emission * pgEvalTexture(light.texture, uv) *
+                  pgProjectorFactor(local.z, light.direction, s.wi);
+        s.pdf = selectionPdf;
+        s.pointOnLight.point = light.position;
     } else if (kSceneHasConstantLights && light.type == PG_LIGHT_CONSTANT) {
         s.wi = pgSampleUniformSphere(uPoint);
         s.value = light.emission;

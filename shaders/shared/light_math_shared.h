@@ -13,7 +13,8 @@ PG_SHARED_BEGIN
 
 // Is a light of this type a delta distribution (cannot be hit by a ray; no MIS)?
 PG_FN bool pgIsDeltaLight(uint type) {
-    return type == PG_LIGHT_POINT || type == PG_LIGHT_SPOT || type == PG_LIGHT_DIRECTIONAL;
+    return type == PG_LIGHT_POINT || type == PG_LIGHT_SPOT || type == PG_LIGHT_DIRECTIONAL ||
+           type == PG_LIGHT_PROJECTOR;
 }
 // Does it sit at infinity (shadow rays are unbounded)?
 PG_FN bool pgIsInfiniteLight(uint type) {
@@ -37,6 +38,30 @@ PG_FN float pgSpotFalloff(float cosTheta, float cosCutoff, float cosBeamWidth, f
 PG_FN vec2 pgSpotTextureUv(vec3 local, float tanCutoff) {
     const float scale = 0.5f / (local.z * tanCutoff);
     return vec2(0.5f + local.x * scale, 0.5f + local.y * scale);
+}
+
+// Mitsuba 3's projector (projector.cpp), a perspective camera in reverse: the image coordinates
+// of a point `local` in the projector's frame (+z the axis; the point, not a direction: z is in
+// the frame's units), u = 0.5 - 0.5 cot x / z, v = 0.5 - 0.5 aspect cot y / z (cot = 1 / tan
+// of half the horizontal field of view, aspect = the irradiance texture's width / height), as
+// its perspective projection maps them; the projector lights the point only where z > 0 and uv
+// is in [0, 1]^2 (pgProjectorSees).
+PG_FN vec2 pgProjectorUv(vec3 local, float cot, float aspect) {
+    const float scale = 0.5f * cot / local.z;
+    return vec2(0.5f - local.x * scale, 0.5f - aspect * local.y * scale);
+}
+PG_FN bool pgProjectorSees(vec3 local, vec2 uv) {
+    return local.z > 0.0f && uv.x >= 0.0f && uv.x <= 1.0f && uv.y >= 0.0f && uv.y <= 1.0f;
+}
+// The factor Mitsuba's sample_direction puts on the irradiance texture's value for a point at
+// frame depth z seen along the unit direction d (towards the projector) with the projector's
+// unnormalised axis `axis` (toWorld's image of +z): pi / (z^2 dot(axis, -d)), so that a
+// constant texture E lights a plane at depth 1 with irradiance pi E (a white diffuse plane
+// there shows radiance E).
+PG_FN float pgProjectorFactor(float localZ, vec3 axis, vec3 d) {
+    const float cosAxis = -dot(axis, d);
+    if (!(cosAxis > 0.0f)) return 0.0f;
+    return kPgPi / (localZ * localZ * cosAxis);
 }
 
 // Environment-local direction (unit, +y up) -> image coordinates in [0, 1)^2 (Mitsuba 0.6 and

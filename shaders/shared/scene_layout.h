@@ -126,7 +126,8 @@
 #define PG_LIGHT_CONSTANT 3u
 #define PG_LIGHT_ENVMAP 4u
 #define PG_LIGHT_DIRECTIONAL 5u
-#define PG_LIGHT_TYPE_COUNT 6u
+#define PG_LIGHT_PROJECTOR 6u
+#define PG_LIGHT_TYPE_COUNT 7u
 
 // FilterType (scenes/scene.h), same integers.
 #define PG_FILTER_BOX 0u
@@ -295,6 +296,8 @@ struct SceneLight {
     vec3 worldToLocal1;
     vec3 worldToLocal2;
     float tanCutoff;        // Spot with a texture
+    float projectorCot;     // Projector: 1 / tan(fov_x / 2) (its frame: worldToLocal, `direction`
+    float projectorAspect;  // the unnormalised image of +z); the irradiance texture's w / h
 };
 
 // An EnvironmentMap: its image, the PiecewiseConstant2D over it (a marginal over rows and one
@@ -340,7 +343,7 @@ static_assert(offsetof(SceneTexture, color0) == 16);
 static_assert(offsetof(SceneTexture, uvColumn0) == 40);
 static_assert(offsetof(SceneTexture, uvColumn2) == 56);
 static_assert(sizeof(SceneImage) == 16);
-static_assert(sizeof(SceneLight) == 128);
+static_assert(sizeof(SceneLight) == 136);
 static_assert(offsetof(SceneLight, worldToLocal0) == 88);
 static_assert(offsetof(SceneLight, emission) == 16);
 static_assert(offsetof(SceneLight, position) == 32);

@@ -121,12 +121,13 @@ TEST(DeviceScene, FeaturesSayWhatTheSceneUses) {
     EXPECT_EQ(lights.features().flags, PG_SCENE_FEATURE_SHADING_NORMALS | PG_SCENE_FEATURE_UVS |
                                            PG_SCENE_FEATURE_ENVMAP | PG_SCENE_FEATURE_ENVIRONMENT |
                                            PG_SCENE_FEATURE_SPHERE_LIGHTS |
-                                           PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES);  // the spot's
+                                           PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES |  // the spot's
+                                           PG_SCENE_FEATURE_BITMAP_TEXTURES);  // the projector's
     EXPECT_EQ(lights.features().filterType, PG_FILTER_GAUSSIAN);
     EXPECT_EQ(describeSceneFeatures(lights.features()),
-              "materials diffuse; lights area, point, spot, constant, envmap, directional (spheres by "
-              "solid angle); textures "
-              "checkerboard; vertex normals, uvs; microfacets none; filter gaussian");
+              "materials diffuse; lights area, point, spot, constant, envmap, directional, projector "
+              "(spheres by solid angle); textures "
+              "bitmap, checkerboard; vertex normals, uvs; microfacets none; filter gaussian");
 
     const DeviceSceneData textures = flattenScene(makeEveryTextureScene(), 8, 8);
     EXPECT_EQ(textures.features().materialTypes, (1u << PG_MATERIAL_TYPE_COUNT) - 1u);

@@ -170,6 +170,22 @@ Scene makeEveryLightScene() {
     envmap.toWorld = glm::rotate(glm::mat4(1.0f), 0.5f, glm::vec3(0, 1, 0)) *
                      glm::rotate(glm::mat4(1.0f), 0.35f, glm::vec3(1, 0, 0));
     scene.addEmitter(envmap);
+    Emitter projector;  // a bitmap projected down onto the floor, from a scaled, tilted frame
+    projector.type = EmitterType::Projector;
+    scene.images.push_back(makeImage(6, 4, 9, "<projected image made in code>"));
+    Texture projected;
+    projected.type = TextureType::Bitmap;
+    projected.image = int32_t(scene.images.size() - 1);
+    projector.texture = scene.addTexture(projected);
+    projector.radiance = Rgb(40.0f);
+    projector.toWorld = glm::translate(glm::mat4(1.0f), glm::vec3(1.0f, 4.0f, 0.5f)) *
+                        glm::rotate(glm::mat4(1.0f), 1.9f, glm::vec3(1, 0, 0.2f)) *
+                        glm::scale(glm::mat4(1.0f), glm::vec3(1.3f));
+    projector.position = glm::vec3(projector.toWorld[3]);
+    projector.direction = glm::vec3(projector.toWorld * glm::vec4(0, 0, 1, 0));
+    projector.projectorCot = 1.0f / std::tan(glm::radians(65.0f));  // a 130 degree wide frustum
+    projector.projectorAspect = 1.5f;
+    scene.addEmitter(projector);
     scene.camera = lookAt(glm::vec3(0, 2.5f, -9), glm::vec3(0, 1, 0), glm::vec3(0, 1, 0), 45.0f);
     scene.film.width = 64;
     scene.film.height = 48;

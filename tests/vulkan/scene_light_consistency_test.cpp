@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <random>
 
+#include <iterator>
+
 #include <gtest/gtest.h>
 
 #include "host/sampling.h"
@@ -25,7 +27,9 @@ using namespace pg_shared;
 class SceneLightConsistencyTest : public SceneShaderTest {};
 
 const char* lightTypeName(EmitterType type) {
-    static const char* const kNames[] = {"area", "point", "spot", "constant", "envmap", "directional"};
+    static const char* const kNames[] = {"area",   "point",       "spot",     "constant",
+                                         "envmap", "directional", "projector"};
+    static_assert(std::size(kNames) == kEmitterTypeCount);
     return kNames[int(type)];
 }
 

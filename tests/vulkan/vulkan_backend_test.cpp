@@ -16,9 +16,12 @@
 #include <utility>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "guiding/field_io.h"
 #include "host/cpu/cpu_backend.h"
 #include "host/render_session.h"
+#include "host/scene_bounds.h"
 #include "host/vulkan/vulkan_backend.h"
 #include "scenes/mitsuba/mitsuba_loader.h"
 #include "scenes/scene.h"
@@ -351,6 +354,44 @@ TEST_F(VulkanBackendTest, CoatedMaterialsAreTheCpuPaths) {
     const RenderResult device = renderVulkan(scene, options);
     EXPECT_GT(device.stats.guiding.trainingSamples, 0u);
     expectSameSampleImage(device, renderCpu(scene, options), "coatings, guided");
+}
+
+// A projector (Mitsuba 3's, a checkerboard projected from below the ceiling onto the box): the
+// same next-event estimates, the same image on both paths.
+TEST_F(VulkanBackendTest, ProjectorLightsAreTheCpuPaths) {
+    Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
+    const SceneBounds bounds = computeSceneBounds(scene);
+    const glm::vec3 centre = 0.5f * (bounds.lower + bounds.upper);
+    const glm::vec3 size = bounds.upper - bounds.lower;
+    Texture checker;
+    checker.type = TextureType::Checkerboard;
+    checker.color0 = Rgb(1.0f, 0.6f, 0.2f);
+    checker.color1 = Rgb(0.1f, 0.3f, 1.0f);
+    checker.uvTransform = glm::mat3(4.0f, 0.0f, 0.0f, 0.0f, 4.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    Emitter projector;
+    projector.type = EmitterType::Projector;
+    projector.texture = scene.addTexture(checker);
+    projector.radiance = Rgb(0.5f * glm::dot(size, size));
+    projector.position = centre + glm::vec3(0.0f, 0.4f * size.y, 0.0f);
+    // Looking down (-y), tilted towards +z.
+    projector.toWorld = glm::translate(glm::mat4(1.0f), projector.position) *
+                        glm::rotate(glm::mat4(1.0f), 2.0f, glm::vec3(1, 0, 0));
+    projector.direction = glm::vec3(projector.toWorld * glm::vec4(0, 0, 1, 0));
+    projector.projectorCot = 1.0f;
+    projector.projectorAspect = 1.25f;
+    const Scene withoutProjector = scene;
+    scene.addEmitter(projector);
+    validateScene(scene);
+    RenderOptions options;
+    options.samplesPerPixel = 8;
+    options.seed = 16;
+    const RenderResult cpu = renderCpu(scene, options);
+    expectSameSampleImage(renderVulkan(scene, options), cpu, "projector");
+    // The projector lights the box (the comparison is not of two images without it).
+    double with = 0.0, without = 0.0;
+    for (float value : cpu.color.rgb) with += value;
+    for (float value : renderCpu(withoutProjector, options).color.rgb) without += value;
+    EXPECT_GT(with, 1.3 * without);
 }
 
 TEST_F(VulkanBackendTest, LayersAgreeAndFramesDoNotChangeTheImage) {
