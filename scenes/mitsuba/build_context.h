@@ -7,12 +7,33 @@
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "scenes/mitsuba/mitsuba_loader.h"
 #include "scenes/mitsuba/xml_nodes.h"
 #include "scenes/scene.h"
 
 namespace pg::mitsuba {
+
+// One shape of a <shape type="shapegroup"> (shape_builder.cpp), prepared once for all the
+// instances that place the group: its mesh in its own object space (normals already computed
+// where Mitsuba computes them; material and media set), the matrix into the group's space
+// (to_world with the built-in shape's own placement), and what is applied after transforming.
+struct ShapeGroupMember {
+    Mesh mesh;
+    glm::mat4 objectToGroup{1.0f};
+    std::string type;          // the shape's plugin type ("sphere", "obj", ...)
+    bool flipNormals = false;  // flip_normals
+    size_t droppedInFile = 0;  // degenerate triangles the mesh reader dropped
+    std::string where;         // "file:line: shape 'sphere'" for messages
+};
+
+// A <shape type="shapegroup">: what each <shape type="instance"> that refers to it appends, in
+// world space, under its own to_world (instancing is flattened).
+struct ShapeGroup {
+    std::vector<ShapeGroupMember> members;
+    size_t triangleCount = 0;
+};
 
 struct BuildContext {
     BuildContext(Scene& scene, const XmlDocument& document, const MitsubaLoadOptions& options);
@@ -29,6 +50,11 @@ struct BuildContext {
     int32_t defaultMaterial = kNone;         // shapes without bsdf (bsdf_builder.h)
     int32_t defaultEmitterMaterial = kNone;  // emitting shapes without bsdf
     std::map<std::string, int32_t> imagesByPath;        // path + "|raw" / "|srgb" -> image
+    std::map<const XmlNode*, ShapeGroup> shapeGroupsByNode;  // built shapegroups
+    // What the instances added (flattened): meshes, triangles and bytes of mesh data.
+    size_t instanceCount = 0;
+    size_t instancedTriangles = 0;
+    size_t instancedBytes = 0;
 
     // Records a warning (Scene::warnings and the callback); identical texts are reported once.
     void warn(const std::string& message);

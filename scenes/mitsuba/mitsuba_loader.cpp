@@ -54,6 +54,8 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
     for (const XmlNode& node : document.root.children) {
         if (node.tag == "sensor") sensors.push_back(&node);
         else if (node.tag == "integrator") integrators.push_back(&node);
+        else if (node.tag == "shape" && node.attribute("type") == "shapegroup")
+            declarations.push_back(&node);  // built by the instances that refer to it
         else if (node.tag == "shape") shapes.push_back(&node);
         else if (node.tag == "emitter") emitters.push_back(&node);
         else if (node.tag == "bsdf" || node.tag == "texture" || node.tag == "medium" ||
@@ -84,6 +86,13 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
                      sensors[0]->location.str() + ")");
     if (!sensors.empty()) mitsuba::buildSensor(context, *sensors[0]);
     for (const XmlNode* shape : shapes) mitsuba::buildShape(context, *shape);
+    if (context.instancedTriangles > options.flattenedInstancingNotice)
+        context.warn(scene.sourcePath + ": " + std::to_string(context.instanceCount) +
+                     " instance(s) add " + std::to_string(context.instancedTriangles) +
+                     " triangles: instancing is flattened (each instance is a world-space copy "
+                     "of its shapegroup's meshes, " +
+                     std::to_string((context.instancedBytes + (1u << 20) - 1) >> 20) +
+                     " MiB of mesh data here, more in the acceleration structures)");
     for (const XmlNode* emitter : emitters) {
         mitsuba::buildStandaloneEmitter(context, *emitter);
         if (emitter->attribute("type") == "area" && !context.referencedNodes.count(emitter))
@@ -103,7 +112,8 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
         bool used = context.referencedNodes.count(declaration) ||
                     context.materialsByNode.count(declaration) ||
                     context.texturesByNode.count(declaration) ||
-                    context.mediaByNode.count(declaration);
+                    context.mediaByNode.count(declaration) ||
+                    context.shapeGroupsByNode.count(declaration);
         if (used) continue;
         if (!scratchContext)
             scratchContext = std::make_unique<BuildContext>(scratch, document, scratchOptions);
@@ -115,6 +125,13 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
             mitsuba::buildTexture(*scratchContext, *declaration);
         } else if (declaration->tag == "medium") {
             mitsuba::buildMedium(*scratchContext, *declaration);
+        } else if (declaration->tag == "shape") {  // a shapegroup that no instance places
+            mitsuba::buildShapeGroup(*scratchContext, *declaration);
+            for (size_t w = firstWarning; w < scratch.warnings.size(); ++w)
+                context.warn(scratch.warnings[w]);
+            context.warn(declaration->describe() + ": no instance refers to this shapegroup: "
+                         "it renders nothing (as in Mitsuba)");
+            continue;
         } else {
             continue;  // a <phase> is built by the media that reference it
         }

@@ -188,6 +188,23 @@ std::vector<const XmlNode*> PluginProperties::takeNested(const std::string& tag)
     return result;
 }
 
+std::vector<std::pair<const XmlNode*, const XmlNode*>> PluginProperties::takeAllPlugins() {
+    std::vector<std::pair<const XmlNode*, const XmlNode*>> result;
+    for (NestedPlugin& nested : nested_) {
+        nested.used = true;
+        result.emplace_back(nested.node, nested.target);
+    }
+    for (PluginParameter& parameter : parameters_) {
+        if (!isPluginTag(parameter.value->tag)) continue;
+        parameter.used = true;
+        result.emplace_back(parameter.node, parameter.value);
+    }
+    // (The elements as written are this plugin's children, one array in file order.)
+    std::sort(result.begin(), result.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    return result;
+}
+
 void PluginProperties::markAllUsed() {
     for (PluginParameter& parameter : parameters_) parameter.used = true;
     for (NestedPlugin& nested : nested_) nested.used = true;

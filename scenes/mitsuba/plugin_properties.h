@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -61,6 +62,10 @@ public:
 
     // Nested plugins with the given tag ("bsdf", "emitter", "rfilter", ...), marked used.
     std::vector<const XmlNode*> takeNested(const std::string& tag);
+    // Every plugin given to this one, in file order, marked used: the nested plugins and the
+    // parameters whose value is a plugin (<ref name="..." id="..."/>, a named nested plugin).
+    // Each as {the element as written, the plugin element (a <ref>'s target)}.
+    std::vector<std::pair<const XmlNode*, const XmlNode*>> takeAllPlugins();
 
     // Throws SceneError "file:line: <plugin>: parameter 'name': <message>".
     [[noreturn]] void fail(const PluginParameter& parameter, const std::string& message) const;

@@ -189,61 +189,224 @@ std::vector<glm::vec3> computeVertexNormals(const Mesh& mesh) {
     return normals;
 }
 
-void buildShape(BuildContext& context, const XmlNode& node) {
-    PluginProperties plugin(node, context);
-    const std::string& type = plugin.type();
-    glm::mat4 objectToWorld = plugin.getTransform("to_world");
-    Mesh mesh;
-    size_t dropped = 0;
+namespace {
+
+// What every shape does before it is placed: the mesh in its object space (read or built,
+// normals computed where Mitsuba computes them) and the matrix to its parent's space (to_world
+// and a built-in shape's own placement), checked to be finite and invertible.
+ShapeGroupMember prepareShape(BuildContext& context, PluginProperties& plugin) {
+    ShapeGroupMember shape;
+    shape.type = plugin.type();
+    shape.where = plugin.where();
+    const std::string& type = shape.type;
+    shape.objectToGroup = plugin.getTransform("to_world");
     if (type == "obj" || type == "ply" || type == "serialized") {
         MeshReadResult result = readMeshFile(context, plugin);
-        mesh = std::move(result.mesh);
-        dropped = result.droppedDegenerateTriangles;
+        shape.mesh = std::move(result.mesh);
+        shape.droppedInFile = result.droppedDegenerateTriangles;
     } else if (type == "rectangle" || type == "cube" || type == "sphere" || type == "disk" ||
                type == "cylinder") {
-        mesh = makeBuiltinMesh(plugin, &objectToWorld);
+        shape.mesh = makeBuiltinMesh(plugin, &shape.objectToGroup);
     } else {
         plugin.fail("unsupported shape type (supported: obj, ply, serialized, rectangle, cube, "
-                    "sphere, disk, cylinder)");
+                    "sphere, disk, cylinder, shapegroup, instance)");
     }
     for (int row = 0; row < 4; ++row)
         for (int column = 0; column < 4; ++column)
-            if (!std::isfinite(objectToWorld[column][row])) plugin.fail("to_world is not finite");
-    if (!(std::fabs(glm::determinant(glm::mat3(objectToWorld))) > 0.0f))
+            if (!std::isfinite(shape.objectToGroup[column][row])) plugin.fail("to_world is not finite");
+    if (!(std::fabs(glm::determinant(glm::mat3(shape.objectToGroup))) > 0.0f))
         plugin.fail("to_world is singular (zero scale?)");
 
     bool faceNormals = plugin.getBoolean("face_normals", false);
-    if (faceNormals) mesh.normals.clear();
+    if (faceNormals) shape.mesh.normals.clear();
     // Mitsuba computes smooth normals for meshes that come without them. Not for serialized
     // files: their reader drops the normals exactly when the file asks for face normals.
-    else if (mesh.normals.empty() && !mesh.triangles.empty() && type != "serialized")
-        mesh.normals = computeVertexNormals(mesh);
-    transformMesh(mesh, objectToWorld);
-    const bool flipped = plugin.getBoolean("flip_normals", false);
-    if (flipped) flipNormals(mesh);
-    if (type == "sphere" && !flipped) describeAnalyticSphere(objectToWorld, &mesh);
-    dropped += dropDegenerateTriangles(mesh);  // the transform may have collapsed some
-    if (dropped > 0)
-        context.warn(plugin.where() + ": dropped " + std::to_string(dropped) +
-                     " zero-area triangle(s)");
+    else if (shape.mesh.normals.empty() && !shape.mesh.triangles.empty() && type != "serialized")
+        shape.mesh.normals = computeVertexNormals(shape.mesh);
+    shape.flipNormals = plugin.getBoolean("flip_normals", false);
+    return shape;
+}
 
-    mesh.name = node.attribute("id", type + "@" + node.location.str());
-    mesh.source = node.location;
-    readShapeMedia(context, plugin, &mesh);
+// The prepared shape in world space under `objectToWorld`: positions by the matrix, normals by
+// its inverse transpose, flip_normals, a sphere's centre and radius under a similarity, and the
+// triangles the transform collapsed dropped (warned with those of the file). `mirrorWinding`:
+// swap every triangle's winding, so that its geometric normal stays the one the transform
+// gives the shape's own (an instance whose to_world mirrors: Mitsuba transforms the group's
+// geometric normal as a normal).
+Mesh placeShape(BuildContext& context, const ShapeGroupMember& shape, Mesh mesh,
+                const glm::mat4& objectToWorld, bool mirrorWinding) {
+    transformMesh(mesh, objectToWorld);
+    if (shape.flipNormals) flipNormals(mesh);
+    if (mirrorWinding)
+        for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
+    if (shape.type == "sphere" && !shape.flipNormals) describeAnalyticSphere(objectToWorld, &mesh);
+    const size_t dropped = shape.droppedInFile + dropDegenerateTriangles(mesh);
+    if (dropped > 0)
+        context.warn(shape.where + ": dropped " + std::to_string(dropped) + " zero-area triangle(s)");
+    return mesh;
+}
+
+// The shape's bsdf and media onto `mesh` (Mitsuba's rules for shapes without bsdf), and the
+// nested area emitter, if any (more than one is an error).
+const XmlNode* readShapeSurface(BuildContext& context, PluginProperties& plugin, Mesh* mesh) {
+    readShapeMedia(context, plugin, mesh);
     std::vector<const XmlNode*> emitters = plugin.takeNested("emitter");
     if (emitters.size() > 1) plugin.fail("has more than one emitter");
-    const bool boundsMedium = mesh.interiorMedium != kNone || mesh.exteriorMedium != kNone;
-    mesh.material = shapeMaterial(context, plugin, boundsMedium, !emitters.empty());
-    if (mesh.material == kNone && !emitters.empty())
+    const bool boundsMedium = mesh->interiorMedium != kNone || mesh->exteriorMedium != kNone;
+    mesh->material = shapeMaterial(context, plugin, boundsMedium, !emitters.empty());
+    if (mesh->material == kNone && !emitters.empty())
         plugin.fail("a shape with a null bsdf cannot be an area emitter");
+    return emitters.empty() ? nullptr : emitters[0];
+}
+
+void checkInstanceTransform(const PluginProperties& plugin, const glm::mat4& m, const char* what) {
+    for (int row = 0; row < 4; ++row)
+        for (int column = 0; column < 4; ++column)
+            if (!std::isfinite(m[column][row])) plugin.fail(std::string(what) + " is not finite");
+    if (!(std::fabs(glm::determinant(glm::mat3(m))) > 0.0f))
+        plugin.fail(std::string(what) + " is singular (zero scale?)");
+}
+
+// Whether `instance` (a <shape type="instance">) names `group` among its children.
+bool instanceRefersTo(const BuildContext& context, const XmlNode& instance, const XmlNode& group) {
+    for (const XmlNode& child : instance.children) {
+        if (&child == &group) return true;
+        if (child.tag != "ref") continue;
+        auto it = context.nodesById.find(child.attribute("id"));
+        if (it != context.nodesById.end() && it->second == &group) return true;
+    }
+    return false;
+}
+
+void buildInstance(BuildContext& context, PluginProperties& plugin, const XmlNode& node) {
+    const glm::mat4 toWorld = plugin.getTransform("to_world");
+    checkInstanceTransform(plugin, toWorld, "to_world");
+    // Mitsuba 3's instance takes exactly one shapegroup and nothing else ("Only a shapegroup can
+    // be specified in an instance"); Mitsuba 0.6's hands other children to Shape::addChild,
+    // which keeps a bsdf that no intersection reads (they report the group's shapes), and
+    // keeps the last shapegroup given.
+    const XmlNode* group = nullptr;
+    const XmlNode* groupGivenAt = nullptr;
+    for (const auto& [written, target] : plugin.takeAllPlugins()) {
+        const std::string what = (written->tag == "ref" ? "<ref id=\"" + written->attribute("id") +
+                                                              "\"> (" + target->location.str() + ")"
+                                                        : "nested <" + target->tag + ">");
+        if (target->tag == "shape" && target->attribute("type") == "shapegroup") {
+            if (group && !context.isLegacyDialect())
+                plugin.fail("has more than one shapegroup (" + groupGivenAt->location.str() +
+                            ", " + written->location.str() + "); Mitsuba 3 refuses this");
+            if (group)
+                context.warn(plugin.where() + ": more than one shapegroup; using the last (" +
+                             written->location.str() + "), as Mitsuba 0.6 does");
+            group = target;
+            groupGivenAt = written;
+        } else if (target->tag == "bsdf" && context.isLegacyDialect()) {
+            context.warn(written->location.str() + ": " + plugin.label() + ": " + what +
+                         ": an instance's bsdf is ignored (its shapegroup's shapes keep their "
+                         "own bsdfs, as in Mitsuba 0.6)");
+        } else {
+            throw SceneError(written->location.str() + ": " + plugin.label() + ": " + what + " is <" + target->tag +
+                        (target->findAttribute("type") ? " type=\"" + target->attribute("type") + "\""
+                                                       : std::string()) +
+                        ">, not a shapegroup: an instance takes one <ref id=\"...\"/> to a "
+                        "<shape type=\"shapegroup\"> and its to_world (the group's shapes carry "
+                        "the bsdfs; emitters cannot be instanced)");
+        }
+    }
+    if (!group)
+        plugin.fail("refers to no shapegroup: an instance needs <ref id=\"...\"/> naming a "
+                    "<shape type=\"shapegroup\">");
+    const ShapeGroup& shapes = buildShapeGroup(context, *group);
+    const bool mirrors = glm::determinant(glm::mat3(toWorld)) < 0.0f;
+    const std::string instanceName = node.attribute("id", "instance@" + node.location.str());
+    for (const ShapeGroupMember& member : shapes.members) {
+        const glm::mat4 objectToWorld = toWorld * member.objectToGroup;
+        checkInstanceTransform(plugin, objectToWorld, "to_world times a grouped shape's to_world");
+        Mesh mesh = placeShape(context, member, member.mesh, objectToWorld, mirrors);
+        if (mesh.triangles.empty()) {
+            context.warn(member.where + ": the shape has no triangles left in the instance at " +
+                         node.location.str() + "; skipped there");
+            continue;
+        }
+        mesh.name = instanceName + "/" + mesh.name;
+        context.instancedTriangles += mesh.triangles.size();
+        context.instancedBytes += mesh.positions.size() * sizeof(glm::vec3) +
+                                  mesh.normals.size() * sizeof(glm::vec3) +
+                                  mesh.uvs.size() * sizeof(glm::vec2) +
+                                  mesh.triangles.size() * sizeof(glm::uvec3);
+        context.scene.addMesh(std::move(mesh));
+    }
+    ++context.instanceCount;
+    plugin.reportUnused();
+}
+
+}  // namespace
+
+const ShapeGroup& buildShapeGroup(BuildContext& context, const XmlNode& node) {
+    if (auto it = context.shapeGroupsByNode.find(&node); it != context.shapeGroupsByNode.end())
+        return it->second;
+    PluginProperties plugin(node, context);
+    ShapeGroup group;
+    for (const auto& [written, target] : plugin.takeAllPlugins()) {
+        const std::string type = target->attribute("type");
+        const std::string at = written->location.str() + ": " + plugin.label() + ": ";
+        if (target->tag != "shape")
+            throw SceneError(at + "a shapegroup holds only shapes, not <" +
+                        target->tag + " type=\"" + type + "\">");
+        if (type == "shapegroup" || type == "instance") {
+            const bool cycle = target == &node || (type == "instance" &&
+                                                   instanceRefersTo(context, *target, node));
+            throw SceneError(at + "<shape type=\"" + type + "\"> inside a "
+                        "shapegroup: nested instancing is not permitted (Mitsuba 0.6 and 3 refuse "
+                        "it)" + (cycle ? "; here the group would contain itself (a cycle)" : ""));
+        }
+        PluginProperties shapePlugin(*target, context);
+        // Mitsuba 0.6 and 3: "Instancing of emitters is not supported", "Instancing of
+        // sensors is not supported".
+        for (const char* tag : {"emitter", "sensor"}) {
+            std::vector<const XmlNode*> forbidden = shapePlugin.takeNested(tag);
+            if (!forbidden.empty())
+                throw SceneError(forbidden[0]->location.str() + ": " + shapePlugin.label() +
+                                 ": a shape inside a shapegroup "
+                                 "cannot have an " + std::string(tag) + " (Mitsuba does not "
+                                 "instance " + tag + "s; write the shape outside the group)");
+        }
+        ShapeGroupMember member = prepareShape(context, shapePlugin);
+        member.mesh.name = target->attribute("id", type + "@" + target->location.str());
+        member.mesh.source = target->location;
+        readShapeSurface(context, shapePlugin, &member.mesh);
+        shapePlugin.reportUnused();
+        group.triangleCount += member.mesh.triangles.size();
+        group.members.push_back(std::move(member));
+    }
+    plugin.reportUnused();
+    return context.shapeGroupsByNode.emplace(&node, std::move(group)).first->second;
+}
+
+void buildShape(BuildContext& context, const XmlNode& node) {
+    PluginProperties plugin(node, context);
+    const std::string& type = plugin.type();
+    if (type == "shapegroup") {  // renders nothing by itself
+        buildShapeGroup(context, node);
+        return;
+    }
+    if (type == "instance") {
+        buildInstance(context, plugin, node);
+        return;
+    }
+    ShapeGroupMember shape = prepareShape(context, plugin);
+    Mesh mesh = placeShape(context, shape, std::move(shape.mesh), shape.objectToGroup, false);
+    mesh.name = node.attribute("id", type + "@" + node.location.str());
+    mesh.source = node.location;
+    const XmlNode* emitter = readShapeSurface(context, plugin, &mesh);
     if (mesh.triangles.empty()) {
         plugin.markAllUsed();
         context.warn(plugin.where() + ": the shape has no triangles left; skipped" +
-                     std::string(emitters.empty() ? "" : " together with its area emitter"));
+                     std::string(emitter ? " together with its area emitter" : ""));
         return;
     }
     int32_t meshIndex = context.scene.addMesh(std::move(mesh));
-    if (!emitters.empty()) buildAreaEmitter(context, *emitters[0], meshIndex);
+    if (emitter) buildAreaEmitter(context, *emitter, meshIndex);
     plugin.reportUnused();
 }
 

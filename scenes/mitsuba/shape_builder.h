@@ -1,6 +1,9 @@
 // <shape> elements -> Scene::meshes in world space: obj, ply, serialized (shape_index),
-// rectangle, cube, sphere (center, radius), disk; to_world, flip_normals, face_normals; the
-// shape's bsdf (nested or by ref; Mitsuba's default diffuse 0.5 when none) and area emitter.
+// rectangle, cube, sphere (center, radius), disk, cylinder; to_world, flip_normals,
+// face_normals; the shape's bsdf (nested or by ref; Mitsuba's default diffuse 0.5 when none)
+// and area emitter. shapegroup and instance (Mitsuba 0.6 and 3) are flattened: a shapegroup
+// renders nothing by itself and is prepared once; each instance appends world-space copies of
+// its meshes under the instance's to_world (composed after the shapes' own to_world).
 #pragma once
 
 #include "scenes/mitsuba/build_context.h"
@@ -10,6 +13,12 @@ namespace pg::mitsuba {
 // Builds one <shape>. Throws SceneError (file:line, plugin, parameter) for unsupported types,
 // unreadable or malformed mesh files, a singular to_world, or more than one bsdf/emitter.
 void buildShape(BuildContext& context, const XmlNode& shape);
+
+// Prepares a <shape type="shapegroup"> once (memoised in BuildContext::shapeGroupsByNode):
+// its shapes' meshes, materials and media, not yet placed. Throws SceneError (file:line) for a
+// shape with an emitter or a sensor, a nested shapegroup or instance (Mitsuba refuses nested
+// instancing; a group that would contain itself is named as a cycle), or a non-shape child.
+const ShapeGroup& buildShapeGroup(BuildContext& context, const XmlNode& shapegroup);
 
 // Per-vertex normals as the angle-weighted average of the adjacent face normals (what Mitsuba
 // computes for meshes that come without normals). Vertices of degenerate-only faces get +z.
