@@ -367,8 +367,8 @@ const ShapeGroup& buildShapeGroup(BuildContext& context, const XmlNode& node) {
             std::vector<const XmlNode*> forbidden = shapePlugin.takeNested(tag);
             if (!forbidden.empty())
                 throw SceneError(forbidden[0]->location.str() + ": " + shapePlugin.label() +
-                                 ": a shape inside a shapegroup "
-                                 "cannot have an " + std::string(tag) + " (Mitsuba does not "
+                                 ": a shape inside a shapegroup cannot have " +
+                                 (tag[0] == 'e' ? "an " : "a ") + std::string(tag) + " (Mitsuba does not "
                                  "instance " + tag + "s; write the shape outside the group)");
         }
         ShapeGroupMember member = prepareShape(context, shapePlugin);

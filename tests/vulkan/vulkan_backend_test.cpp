@@ -673,5 +673,59 @@ TEST_F(VulkanBackendTest, ASceneWithoutGeometryShowsItsEnvironment) {
     }
 }
 
+// An instanced Mitsuba scene (shapegroup + instances, flattened by the loader) renders on the
+// device bit for bit like the scene with the shapes written out at the instances' transforms,
+// and the CPU path's image.
+std::string instancingSceneXml(bool instanced) {
+    const char* const placements[] = {
+        "<rotate z=\"1\" angle=\"30\"/><scale value=\"0.7\"/><translate x=\"-1.2\" y=\"0.3\"/>",
+        "<scale x=\"0.5\" y=\"1.3\" z=\"0.8\"/><translate x=\"1.1\" y=\"-0.2\" z=\"0.1\"/>",
+    };
+    auto shapes = [](const std::string& toWorld) {
+        return "<shape type=\"cube\"><ref id=\"plastic\"/>" + toWorld + "</shape>\n"
+               "<shape type=\"sphere\"><point name=\"center\" x=\"0.2\" y=\"0\" z=\"1.4\"/>"
+               "<float name=\"radius\" value=\"0.45\"/><ref id=\"metal\"/>" + toWorld + "</shape>\n";
+    };
+    std::string xml =
+        "<scene version=\"3.0.0\">\n"
+        "<integrator type=\"path\"><integer name=\"max_depth\" value=\"5\"/></integrator>\n"
+        "<sensor type=\"perspective\"><float name=\"fov\" value=\"45\"/>\n"
+        "  <transform name=\"to_world\"><lookat origin=\"0, -6, 4\" target=\"0, 0, 0.5\" "
+        "up=\"0, 0, 1\"/></transform>\n"
+        "  <film type=\"hdrfilm\"><integer name=\"width\" value=\"32\"/>"
+        "<integer name=\"height\" value=\"24\"/></film></sensor>\n"
+        "<bsdf type=\"plastic\" id=\"plastic\"><rgb name=\"diffuse_reflectance\" "
+        "value=\"0.7, 0.3, 0.2\"/></bsdf>\n"
+        "<bsdf type=\"roughconductor\" id=\"metal\"><float name=\"alpha\" value=\"0.2\"/></bsdf>\n"
+        "<shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"5\"/></transform>"
+        "<bsdf type=\"diffuse\"/></shape>\n"
+        "<emitter type=\"point\"><point name=\"position\" x=\"1\" y=\"-2\" z=\"5\"/>"
+        "<rgb name=\"intensity\" value=\"30\"/></emitter>\n"
+        "<emitter type=\"constant\"><rgb name=\"radiance\" value=\"0.3\"/></emitter>\n";
+    if (instanced) {
+        xml += "<shape type=\"shapegroup\" id=\"group\">\n" + shapes("") + "</shape>\n";
+        for (const char* placement : placements)
+            xml += "<shape type=\"instance\"><ref id=\"group\"/><transform name=\"to_world\">" +
+                   std::string(placement) + "</transform></shape>\n";
+    } else {
+        for (const char* placement : placements)
+            xml += shapes("<transform name=\"to_world\">" + std::string(placement) + "</transform>");
+    }
+    return xml + "</scene>\n";
+}
+
+TEST_F(VulkanBackendTest, InstancedScenesRenderLikeTheShapesWrittenOut) {
+    const Scene instanced = loadMitsubaSceneFromString(instancingSceneXml(true), "instanced.xml");
+    const Scene direct = loadMitsubaSceneFromString(instancingSceneXml(false), "direct.xml");
+    ASSERT_EQ(instanced.meshes.size(), 5u);
+    ASSERT_EQ(direct.meshes.size(), 5u);
+    RenderOptions options;
+    options.samplesPerPixel = 8;
+    options.seed = 4;
+    const RenderResult device = renderVulkan(instanced, options);
+    EXPECT_EQ(device.color.rgb, renderVulkan(direct, options).color.rgb);
+    expectSameSampleImage(device, renderCpu(instanced, options), "instanced");
+}
+
 }  // namespace
 }  // namespace pg::vk
