@@ -34,6 +34,7 @@ struct IntegratorSettings {
     bool russianRoulette = true;
     int russianRouletteDepth = 5;   // RR applies once depth (vertices so far) >= this
     bool nullInterfacesCountDepth = false;  // RenderSettings::nullInterfacesCountDepth
+    bool hideEmitters = false;              // RenderSettings::hideEmitters
     LightingStrategy strategy = LightingStrategy::NeeMis;
     bool computeVariance = false;   // film layers to keep
     bool computeAlbedo = false;

@@ -100,6 +100,7 @@ IntegratorSettings resolveIntegratorSettings(const Scene& scene, const RenderOpt
         options.russianRoulette < 0 ? scene.settings.russianRoulette : options.russianRoulette != 0;
     settings.russianRouletteDepth = scene.settings.russianRouletteDepth;
     settings.nullInterfacesCountDepth = scene.settings.nullInterfacesCountDepth;
+    settings.hideEmitters = scene.settings.hideEmitters;
     settings.strategy = options.lightingStrategy;
     // The second moment comes from the same sums of squares as the variance.
     settings.computeVariance = options.computeVariance || options.computeSecondMoment;

@@ -277,6 +277,9 @@ struct RenderSettings {
     // Mitsuba 3's `moment` integrator around the one rendered: the image is written with the
     // per-pixel second moment of the samples as an extra layer ("m2").
     bool secondMomentLayer = false;
+    // Mitsuba's hide_emitters (3) / hideEmitters (0.6): emitters seen directly by the camera
+    // (area lights and the environment) render black; seen through any bounce they still shine.
+    bool hideEmitters = false;
 };
 
 struct Scene {

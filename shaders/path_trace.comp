@@ -403,7 +403,9 @@ float emissionWeight(float lightPdf) {
 void processMiss() {
     vec3 correction = vec3(0.0f);
     bool direct = false;
-    const uint environmentCount = kSceneHasEnvironmentLights ? pgEnvironmentLightCount() : 0u;
+    const bool hidden = pathDepth == 0 && (frame.flags & PG_FRAME_HIDE_EMITTERS) != 0u;
+    const uint environmentCount =
+        kSceneHasEnvironmentLights && !hidden ? pgEnvironmentLightCount() : 0u;
     for (uint e = 0u; e < environmentCount; ++e) {
         const uint lightIndex = pgEnvironmentLightIndex(e);
         const vec3 emitted = pgEnvironmentRadiance(lightIndex, rayDirection);
@@ -540,7 +542,8 @@ bool processHit(PgHit hit) {
     pathCrossingsInRow = 0u;
 
     // Emission of an area light at this vertex.
-    const int areaLight = kSceneHasAreaLights ? pgLightOfMesh(si.meshIndex) : -1;
+    const bool hidden = pathDepth == 0 && (frame.flags & PG_FRAME_HIDE_EMITTERS) != 0u;
+    const int areaLight = kSceneHasAreaLights && !hidden ? pgLightOfMesh(si.meshIndex) : -1;
     vec3 trainingCorrection = vec3(0.0f);
     bool directLight = false;
     if (areaLight >= 0) {

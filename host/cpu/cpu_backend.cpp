@@ -12,6 +12,7 @@ PathTracerSettings tracerSettings(const IntegratorSettings& settings) {
     tracer.russianRoulette = settings.russianRoulette;
     tracer.russianRouletteDepth = settings.russianRouletteDepth;
     tracer.nullInterfacesCountDepth = settings.nullInterfacesCountDepth;
+    tracer.hideEmitters = settings.hideEmitters;
     tracer.strategy = settings.strategy;
     return tracer;
 }

@@ -270,10 +270,13 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
             }
         }
 
+        // Mitsuba's hide_emitters: the camera ray itself finds no emission.
+        const bool emissionHidden = settings_.hideEmitters && depth == 0;
         if (!hit.hit) {
             Rgb correction(0.0f);
             bool direct = false;
             for (int lightIndex : lights_.environmentLights()) {
+                if (emissionHidden) break;
                 const Rgb emitted = lights_.environmentRadiance(lightIndex, ray.direction);
                 if (isBlack(emitted)) continue;
                 const float weight = emissionWeight(
@@ -326,7 +329,7 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         ++counters->vertices;
 
         // Emission of an area light at this vertex.
-        const int areaLight = lights_.lightOfMesh(hit.meshIndex);
+        const int areaLight = emissionHidden ? -1 : lights_.lightOfMesh(hit.meshIndex);
         Rgb trainingCorrection(0.0f);
         bool directLight = false;
         if (areaLight >= 0) {

@@ -87,6 +87,8 @@ struct PathTracerSettings {
     // Russian roulette), and a shadow ray from vertex k may cross at most maxDepth - k - 2 of
     // them (its `interactions` budget). Else (Mitsuba 3) they count nothing.
     bool nullInterfacesCountDepth = false;
+    // Mitsuba's hide_emitters: no emission where the camera ray itself (depth 0) ends.
+    bool hideEmitters = false;
 };
 
 // Counters of one worker thread.

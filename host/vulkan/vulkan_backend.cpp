@@ -321,7 +321,8 @@ void VulkanRenderBackend::beginFrame(const FrameRequest& request, const std::ato
     params.maxDepth = settings_.maxDepth;
     params.russianRouletteDepth = uint32_t(std::max(settings_.russianRouletteDepth, 0));
     params.flags = (request.training ? PG_FRAME_TRAINING : 0u) | (guided ? PG_FRAME_GUIDED : 0u) |
-                   (settings_.russianRoulette ? PG_FRAME_RUSSIAN_ROULETTE : 0u);
+                   (settings_.russianRoulette ? PG_FRAME_RUSSIAN_ROULETTE : 0u) |
+                   (settings_.hideEmitters ? PG_FRAME_HIDE_EMITTERS : 0u);
     params.strategy = uint32_t(settings_.strategy);
     params.misWeightedFromSampleIndex = request.misWeightedDirectLightFromSampleIndex;
     params.trainingCapacity = uint32_t(std::min<size_t>(trainingCapacity_, UINT32_MAX));

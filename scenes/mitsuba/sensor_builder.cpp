@@ -204,10 +204,15 @@ void buildIntegrator(BuildContext& context, const XmlNode& node) {
     if (settings.maxDepth < -1) plugin.fail(*plugin.find("max_depth"), "must be >= -1");
     settings.russianRouletteDepth = plugin.getInteger("rr_depth", 5);
     if (settings.russianRouletteDepth <= 0) plugin.fail(*plugin.find("rr_depth"), "must be > 0");
+    settings.hideEmitters = plugin.getBoolean("hide_emitters", false);  // 0.6: hideEmitters
     if (type == "path") {
         // our integrator
     } else if (type == "volpath" || type == "volpath_simple" || type == "volpathmis") {
         // our integrator, with participating media (Mitsuba 3's volpath semantics)
+    } else if (type == "ptracer") {
+        context.warn(plugin.where() + ": 'ptracer' (a particle tracer) is rendered by our path "
+                     "tracer: the same image in expectation, other noise");
+        plugin.getInteger("samples_per_pass", 0);  // a particle tracer's batching: no meaning here
     } else if (type == "direct") {
         settings.maxDepth = 2;
         context.warn(plugin.where() + ": 'direct' is rendered by our path tracer with "

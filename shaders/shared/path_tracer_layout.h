@@ -64,6 +64,7 @@ using vec3 = glm::vec3;
 #define PG_FRAME_TRAINING 1u          // record training samples; do not touch the film
 #define PG_FRAME_GUIDED 2u            // guide with the uploaded field (valid regions only)
 #define PG_FRAME_RUSSIAN_ROULETTE 4u
+#define PG_FRAME_HIDE_EMITTERS 8u     // Mitsuba's hide_emitters: no emission at depth 0
 
 // FrameParams::strategy: LightingStrategy (host/render_options.h), same integers.
 #define PG_STRATEGY_NEE_MIS 0u

@@ -283,6 +283,17 @@ TEST(Integrator, MomentRendersItsNestedIntegratorWithASecondMomentLayer) {
     EXPECT_FALSE(load("<integrator type=\"path\"/>").settings.secondMomentLayer);
 }
 
+// ptracer is rendered by our path tracer, saying so once; hide_emitters is read.
+TEST(Integrator, PtracerAndHideEmitters) {
+    const Scene scene = load("<integrator type=\"ptracer\"><integer name=\"max_depth\" value=\"4\"/>"
+                             "<integer name=\"samples_per_pass\" value=\"64\"/>"
+                             "<boolean name=\"hide_emitters\" value=\"true\"/></integrator>");
+    EXPECT_EQ(scene.settings.maxDepth, 4);
+    EXPECT_TRUE(scene.settings.hideEmitters);
+    EXPECT_EQ(scene.warnings.size(), 1u) << allWarnings(scene);
+    EXPECT_EQ(countWarningsContaining(scene, "'ptracer' (a particle tracer) is rendered by our path tracer"), 1);
+}
+
 TEST(SceneLevel, UnsupportedElementsAndUnusedDeclarations) {
     EXPECT_THAT(loadError("<medium type=\"grid\"/>"), HasSubstr("test.xml:2"));
     Scene scene = load("<bsdf type=\"diffuse\" id=\"spare\"/>\n<shape type=\"cube\"/>");

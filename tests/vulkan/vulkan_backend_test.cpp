@@ -394,6 +394,23 @@ TEST_F(VulkanBackendTest, ProjectorLightsAreTheCpuPaths) {
     EXPECT_GT(with, 1.3 * without);
 }
 
+// Mitsuba's hide_emitters: the Cornell box's light seen directly renders black on the device as
+// on the CPU, and the rest is the same image.
+TEST_F(VulkanBackendTest, HiddenEmittersAreTheCpuPaths) {
+    Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
+    RenderOptions options;
+    options.samplesPerPixel = 4;
+    options.seed = 17;
+    const RenderResult shown = renderCpu(scene, options);
+    scene.settings.hideEmitters = true;
+    const RenderResult device = renderVulkan(scene, options);
+    expectSameSampleImage(device, renderCpu(scene, options), "hidden emitters");
+    double shownSum = 0.0, hiddenSum = 0.0;
+    for (float value : shown.color.rgb) shownSum += value;
+    for (float value : device.color.rgb) hiddenSum += value;
+    EXPECT_LT(hiddenSum, shownSum);  // the light was in view
+}
+
 TEST_F(VulkanBackendTest, LayersAgreeAndFramesDoNotChangeTheImage) {
     const Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
     RenderOptions options;
