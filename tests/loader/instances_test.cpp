@@ -17,11 +17,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-glm::vec3 faceNormal(const Mesh& mesh, size_t triangle) {
-    const glm::uvec3& t = mesh.triangles[triangle];
-    return glm::normalize(glm::cross(mesh.positions[t.y] - mesh.positions[t.x],
-                                     mesh.positions[t.z] - mesh.positions[t.x]));
-}
 
 // A group of a rectangle moved up by 1 (diffuse) and a sphere of radius 0.5 (the bsdf "metal").
 constexpr const char* kGroup =

@@ -38,6 +38,13 @@ inline std::string loadError(const std::string& body, const MitsubaLoadOptions& 
     return "";
 }
 
+// The unit normal of a mesh triangle from its winding, cross(p1 - p0, p2 - p0).
+inline glm::vec3 faceNormal(const Mesh& mesh, size_t triangle) {
+    const glm::uvec3& t = mesh.triangles[triangle];
+    return glm::normalize(glm::cross(mesh.positions[t.y] - mesh.positions[t.x],
+                                     mesh.positions[t.z] - mesh.positions[t.x]));
+}
+
 inline int countWarningsContaining(const Scene& scene, const std::string& text) {
     int count = 0;
     for (const std::string& warning : scene.warnings)

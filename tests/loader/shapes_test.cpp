@@ -13,11 +13,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-glm::vec3 faceNormal(const Mesh& mesh, size_t triangle) {
-    const glm::uvec3& t = mesh.triangles[triangle];
-    return glm::normalize(glm::cross(mesh.positions[t.y] - mesh.positions[t.x],
-                                     mesh.positions[t.z] - mesh.positions[t.x]));
-}
 
 glm::vec3 boundsMin(const Mesh& mesh) {
     glm::vec3 m(INFINITY);

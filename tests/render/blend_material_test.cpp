@@ -19,28 +19,6 @@
 namespace pg::test {
 namespace {
 
-// Per-channel image means and the variance of each mean, from the variance layer.
-struct ImageMeans {
-    double mean[3] = {0, 0, 0};
-    double variance[3] = {0, 0, 0};
-};
-
-ImageMeans imageMeans(const RenderResult& result) {
-    ImageMeans means;
-    const size_t pixels = result.color.rgb.size() / 3;
-    for (size_t i = 0; i < pixels; ++i) {
-        for (int c = 0; c < 3; ++c) {
-            means.mean[c] += result.color.rgb[3 * i + size_t(c)];
-            means.variance[c] += result.variance[3 * i + size_t(c)];
-        }
-    }
-    for (int c = 0; c < 3; ++c) {
-        means.mean[c] /= double(pixels);
-        means.variance[c] /= double(pixels) * double(pixels);
-    }
-    return means;
-}
-
 RenderResult renderWithVariance(const Scene& scene, int spp, uint64_t seed) {
     RenderOptions options;
     options.computeVariance = true;
@@ -48,9 +26,9 @@ RenderResult renderWithVariance(const Scene& scene, int spp, uint64_t seed) {
 }
 
 // |a - b| within 4.5 standard errors of the difference, per channel.
-void expectSameMeans(const ImageMeans& a, const ImageMeans& b, const std::string& what) {
+void expectSameMeans(const ChannelMeans& a, const ChannelMeans& b, const std::string& what) {
     for (int c = 0; c < 3; ++c) {
-        const double tolerance = 4.5 * std::sqrt(a.variance[c] + b.variance[c]);
+        const double tolerance = 4.5 * std::hypot(a.standardError[c], b.standardError[c]);
         EXPECT_GT(a.mean[c], 0.01) << what;
         EXPECT_NEAR(a.mean[c], b.mean[c], tolerance) << what << " channel " << c;
     }
@@ -94,12 +72,12 @@ TEST(BlendMaterial, BlendOfDiffusesIsTheDiffuseOfTheBlendedReflectance) {
         const int32_t first = addDiffuseMaterial(s, a), second = addDiffuseMaterial(s, b);
         return s.addMaterial(blendOf(s, s.addConstantTexture(Rgb(weight)), first, second));
     }, emitted);
-    const ImageMeans means = imageMeans(renderWithVariance(scene, 128, 3));
+    const ChannelMeans means = channelMeans(renderWithVariance(scene, 128, 3));
     for (int c = 0; c < 3; ++c) {
         const double blendedAlbedo = (1.0 - weight) * a[c] + weight * b[c];
         const double expected = emitted[c] / (1.0 - blendedAlbedo);
         const double perPath = emitted[c] * ((1.0 - weight) / (1.0 - a[c]) + weight / (1.0 - b[c]));
-        const double standardError = std::sqrt(means.variance[c]);
+        const double standardError = means.standardError[c];
         EXPECT_NEAR(means.mean[c], expected, 4.5 * standardError) << "channel " << c;
         EXPECT_LT(standardError, 0.01 * expected) << "channel " << c;
         EXPECT_GT(std::abs(perPath - expected), 10.0 * standardError) << "channel " << c;
@@ -132,8 +110,8 @@ TEST(BlendMaterial, TexturedWeightBlendsPerTexel) {
                                                    (1.0f - weights[1]) * a + weights[1] * b));
         return s.addMaterial(diffuse);
     }, emitted);
-    expectSameMeans(imageMeans(renderWithVariance(blended, 256, 5)),
-                    imageMeans(renderWithVariance(mixed, 256, 6)), "checkerboard weight");
+    expectSameMeans(channelMeans(renderWithVariance(blended, 256, 5)),
+                    channelMeans(renderWithVariance(mixed, 256, 6)), "checkerboard weight");
 }
 
 // A one-sided material of `type` on a sphere under a uniform sky: every path leaves after one
@@ -175,20 +153,20 @@ TEST(BlendMaterial, OnOneBounceTheImageIsTheWeightedSumOfTheTwo) {
         return scene.addMaterial(m);
     };
     const float weight = 0.4f;
-    const ImageMeans blended = imageMeans(renderWithVariance(sphereScene([&](Scene& scene) {
+    const ChannelMeans blended = channelMeans(renderWithVariance(sphereScene([&](Scene& scene) {
         const int32_t first = metal(scene), second = plastic(scene);
         return scene.addMaterial(blendOf(scene, scene.addConstantTexture(Rgb(weight)), first, second));
     }), 96, 7));
-    const ImageMeans first = imageMeans(renderWithVariance(sphereScene(metal), 96, 8));
-    const ImageMeans second = imageMeans(renderWithVariance(sphereScene(plastic), 96, 9));
-    ImageMeans sum;
+    const ChannelMeans first = channelMeans(renderWithVariance(sphereScene(metal), 96, 8));
+    const ChannelMeans second = channelMeans(renderWithVariance(sphereScene(plastic), 96, 9));
+    ChannelMeans sum;
     for (int c = 0; c < 3; ++c) {
         sum.mean[c] = (1.0 - weight) * first.mean[c] + weight * second.mean[c];
-        sum.variance[c] = (1.0 - weight) * (1.0 - weight) * first.variance[c] +
-                          weight * weight * second.variance[c];
+        sum.standardError[c] = std::hypot((1.0 - weight) * first.standardError[c],
+                                          weight * second.standardError[c]);
         // The two materials differ enough for the check to tell them apart.
         EXPECT_GT(std::abs(first.mean[c] - second.mean[c]),
-                  20.0 * std::sqrt(first.variance[c] + second.variance[c]));
+                  20.0 * std::hypot(first.standardError[c], second.standardError[c]));
     }
     expectSameMeans(blended, sum, "metal / plastic");
 }

@@ -38,26 +38,6 @@ Scene coatedPlane(const Coating& layer, float theta, Rgb sky) {
     return scene;
 }
 
-struct Mean {
-    double value[3] = {0, 0, 0};
-    double standardError[3] = {0, 0, 0};
-};
-
-Mean meanOf(const RenderResult& result) {
-    Mean mean;
-    const size_t pixels = result.color.rgb.size() / 3;
-    for (int c = 0; c < 3; ++c) {
-        double sum = 0.0, variance = 0.0;
-        for (size_t i = 0; i < pixels; ++i) {
-            sum += result.color.rgb[3 * i + size_t(c)];
-            variance += result.variance[3 * i + size_t(c)];
-        }
-        mean.value[c] = sum / double(pixels);
-        mean.standardError[c] = std::sqrt(variance) / double(pixels);
-    }
-    return mean;
-}
-
 RenderResult render(const Scene& scene, int spp, uint64_t seed) {
     RenderOptions options;
     options.computeVariance = true;
@@ -81,9 +61,9 @@ TEST(Coating, ClearSmoothLayerOverWhiteDiffuseRendersItsClosedForm) {
     for (const float theta : {0.3f, 1.1f}) {
         const double r = fresnelDielectric(std::cos(theta), eta);
         const double albedo = r + (1.0 - r) * (1.0 - fdrInside);
-        const Mean mean = meanOf(render(coatedPlane(layer, theta, sky), 128, 3));
+        const ChannelMeans mean = channelMeans(render(coatedPlane(layer, theta, sky), 128, 3));
         for (int c = 0; c < 3; ++c) {
-            EXPECT_NEAR(mean.value[c], sky[c] * albedo, 4.5 * mean.standardError[c] + 1e-6)
+            EXPECT_NEAR(mean.mean[c], sky[c] * albedo, 4.5 * mean.standardError[c] + 1e-6)
                 << "theta " << theta << " channel " << c;
             EXPECT_LT(mean.standardError[c], 3e-3 * sky[c]);
         }
@@ -120,9 +100,9 @@ TEST(Coating, AbsorbingRoughLayerRendersTheQuadratureOfItsBsdf) {
                 expected[c] += f[c] * cosTheta * (1.0 / steps) * (3.14159265358979 / steps);
         }
     }
-    const Mean mean = meanOf(render(scene, 64, 4));
+    const ChannelMeans mean = channelMeans(render(scene, 64, 4));
     for (int c = 0; c < 3; ++c) {
-        EXPECT_NEAR(mean.value[c], expected[c], 4.5 * mean.standardError[c] + 2e-3 * expected[c])
+        EXPECT_NEAR(mean.mean[c], expected[c], 4.5 * mean.standardError[c] + 2e-3 * expected[c])
             << "channel " << c;
     }
     EXPECT_GT(expected[0], expected[2] * 1.2);  // the absorption shows
@@ -155,9 +135,9 @@ TEST(Coating, MitsubaSceneWithACoatingRendersTheClosedForm) {
     }
     const double r = fresnelDielectric(1.0f, 1.5f);
     const double expected = r + (1.0 - r) * (1.0 - fdrInside);
-    const Mean mean = meanOf(render(scene, 64, 5));
+    const ChannelMeans mean = channelMeans(render(scene, 64, 5));
     for (int c = 0; c < 3; ++c)
-        EXPECT_NEAR(mean.value[c], expected, 4.5 * mean.standardError[c] + 1e-6) << "channel " << c;
+        EXPECT_NEAR(mean.mean[c], expected, 4.5 * mean.standardError[c] + 1e-6) << "channel " << c;
 }
 
 }  // namespace

@@ -191,6 +191,21 @@ double imageMean(const std::vector<float>& rgb) {
     return rgb.empty() ? 0.0 : sum / double(rgb.size());
 }
 
+ChannelMeans channelMeans(const RenderResult& result) {
+    ChannelMeans means;
+    const size_t pixels = result.color.rgb.size() / 3;
+    for (int c = 0; c < 3; ++c) {
+        double sum = 0.0, variance = 0.0;
+        for (size_t i = 0; i < pixels; ++i) {
+            sum += result.color.rgb[3 * i + size_t(c)];
+            variance += result.variance.at(3 * i + size_t(c));
+        }
+        means.mean[c] = sum / double(pixels);
+        means.standardError[c] = std::sqrt(variance) / double(pixels);
+    }
+    return means;
+}
+
 double relativeMse(const std::vector<float>& test, const std::vector<float>& reference) {
     constexpr double e = 1e-3;
     double sum = 0.0;

@@ -72,6 +72,13 @@ RenderResult renderWith(const Scene& scene, int spp, int threads, uint64_t seed,
 
 // Mean of all channels of all pixels.
 double imageMean(const std::vector<float>& rgb);
+// Per-channel means over all pixels and their standard errors, from the variance layer (which
+// the render must have kept: RenderOptions::computeVariance).
+struct ChannelMeans {
+    double mean[3] = {0, 0, 0};
+    double standardError[3] = {0, 0, 0};
+};
+ChannelMeans channelMeans(const RenderResult& result);
 // The paper's relMSE (per channel (ref - x)^2 / (ref (ref + 2e) + e^2), e = 1e-3, summed over
 // channels, mean over pixels), without outlier removal.
 double relativeMse(const std::vector<float>& test, const std::vector<float>& reference);

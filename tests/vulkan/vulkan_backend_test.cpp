@@ -25,6 +25,7 @@
 #include "host/vulkan/vulkan_backend.h"
 #include "scenes/mitsuba/mitsuba_loader.h"
 #include "scenes/scene.h"
+#include "tests/render/instancing_test_scene.h"
 #include "vulkan_test_support.h"
 
 namespace pg::vk {
@@ -49,6 +50,16 @@ protected:
         return runRenderSession(scene, options, backend, start);
     }
 };
+
+// A checkerboard of `color0` and `color1` with `scale` squares per unit of uv.
+TextureId addCheckerboard(Scene& scene, Rgb color0, Rgb color1, float scale) {
+    Texture checker;
+    checker.type = TextureType::Checkerboard;
+    checker.color0 = color0;
+    checker.color1 = color1;
+    checker.uvTransform = glm::mat3(scale, 0.0f, 0.0f, 0.0f, scale, 0.0f, 0.0f, 0.0f, 1.0f);
+    return scene.addTexture(checker);
+}
 
 Scene smallScene(Scene scene, int width, int height) {
     scene.film.width = width;
@@ -166,12 +177,9 @@ TEST_F(VulkanBackendTest, FarClipPlaneIsTheCpuPaths) {
 // paths.
 TEST_F(VulkanBackendTest, NormalMapsNewMaterialsAndTheOrthographicCameraAreTheCpuPaths) {
     Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
-    Texture checker;
-    checker.type = TextureType::Checkerboard;
-    checker.color0 = Rgb(0.75f, 0.5f, 0.93f);  // tilted towards +s
-    checker.color1 = Rgb(0.5f, 0.2f, 0.9f);    // tilted towards -t
-    checker.uvTransform = glm::mat3(4.0f, 0.0f, 0.0f, 0.0f, 4.0f, 0.0f, 0.0f, 0.0f, 1.0f);
-    const TextureId normals = scene.addTexture(checker);
+    // Encoded normals: color0 tilted towards +s, color1 towards -t.
+    const TextureId normals =
+        addCheckerboard(scene, Rgb(0.75f, 0.5f, 0.93f), Rgb(0.5f, 0.2f, 0.9f), 4.0f);
     // A bilinear height bitmap for the bump-mapped materials.
     Image heights;
     heights.width = 7;
@@ -244,12 +252,7 @@ TEST_F(VulkanBackendTest, AnisotropicFramesAreTheCpuPaths) {
 // attenuation on both paths, guided (training included).
 TEST_F(VulkanBackendTest, OpacityMasksAreTheCpuPaths) {
     Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
-    Texture checker;
-    checker.type = TextureType::Checkerboard;
-    checker.color0 = Rgb(1.0f);
-    checker.color1 = Rgb(0.1f);
-    checker.uvTransform = glm::mat3(6.0f, 0.0f, 0.0f, 0.0f, 6.0f, 0.0f, 0.0f, 0.0f, 1.0f);
-    const TextureId checkered = scene.addTexture(checker);
+    const TextureId checkered = addCheckerboard(scene, Rgb(1.0f), Rgb(0.1f), 6.0f);
     const TextureId half = scene.addConstantTexture(Rgb(0.6f));
     size_t masked = 0;
     for (size_t m = 0; m < scene.meshes.size(); ++m) {
@@ -276,12 +279,7 @@ TEST_F(VulkanBackendTest, OpacityMasksAreTheCpuPaths) {
 // of them nested in a second blend): the same picks, the same image on both paths, guided.
 TEST_F(VulkanBackendTest, BlendedMaterialsAreTheCpuPaths) {
     Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
-    Texture checker;
-    checker.type = TextureType::Checkerboard;
-    checker.color0 = Rgb(0.8f);
-    checker.color1 = Rgb(0.2f);
-    checker.uvTransform = glm::mat3(5.0f, 0.0f, 0.0f, 0.0f, 5.0f, 0.0f, 0.0f, 0.0f, 1.0f);
-    const TextureId checkered = scene.addTexture(checker);
+    const TextureId checkered = addCheckerboard(scene, Rgb(0.8f), Rgb(0.2f), 5.0f);
     Material metal;
     metal.type = MaterialType::RoughConductor;
     metal.name = "metal";
@@ -321,12 +319,7 @@ TEST_F(VulkanBackendTest, BlendedMaterialsAreTheCpuPaths) {
 // guided.
 TEST_F(VulkanBackendTest, CoatedMaterialsAreTheCpuPaths) {
     Scene scene = smallScene(makeCornellBoxScene(), 24, 20);
-    Texture checker;
-    checker.type = TextureType::Checkerboard;
-    checker.color0 = Rgb(0.1f, 0.4f, 1.2f);
-    checker.color1 = Rgb(0.0f);
-    checker.uvTransform = glm::mat3(5.0f, 0.0f, 0.0f, 0.0f, 5.0f, 0.0f, 0.0f, 0.0f, 1.0f);
-    const TextureId absorption = scene.addTexture(checker);
+    const TextureId absorption = addCheckerboard(scene, Rgb(0.1f, 0.4f, 1.2f), Rgb(0.0f), 5.0f);
     size_t coatedCount = 0;
     for (Mesh& mesh : scene.meshes) {
         if (mesh.emitter != kNone) continue;
@@ -363,14 +356,9 @@ TEST_F(VulkanBackendTest, ProjectorLightsAreTheCpuPaths) {
     const SceneBounds bounds = computeSceneBounds(scene);
     const glm::vec3 centre = 0.5f * (bounds.lower + bounds.upper);
     const glm::vec3 size = bounds.upper - bounds.lower;
-    Texture checker;
-    checker.type = TextureType::Checkerboard;
-    checker.color0 = Rgb(1.0f, 0.6f, 0.2f);
-    checker.color1 = Rgb(0.1f, 0.3f, 1.0f);
-    checker.uvTransform = glm::mat3(4.0f, 0.0f, 0.0f, 0.0f, 4.0f, 0.0f, 0.0f, 0.0f, 1.0f);
     Emitter projector;
     projector.type = EmitterType::Projector;
-    projector.texture = scene.addTexture(checker);
+    projector.texture = addCheckerboard(scene, Rgb(1.0f, 0.6f, 0.2f), Rgb(0.1f, 0.3f, 1.0f), 4.0f);
     projector.radiance = Rgb(0.5f * glm::dot(size, size));
     projector.position = centre + glm::vec3(0.0f, 0.4f * size.y, 0.0f);
     // Looking down (-y), tilted towards +z.
@@ -693,49 +681,13 @@ TEST_F(VulkanBackendTest, ASceneWithoutGeometryShowsItsEnvironment) {
 // An instanced Mitsuba scene (shapegroup + instances, flattened by the loader) renders on the
 // device bit for bit like the scene with the shapes written out at the instances' transforms,
 // and the CPU path's image.
-std::string instancingSceneXml(bool instanced) {
-    const char* const placements[] = {
-        "<rotate z=\"1\" angle=\"30\"/><scale value=\"0.7\"/><translate x=\"-1.2\" y=\"0.3\"/>",
-        "<scale x=\"0.5\" y=\"1.3\" z=\"0.8\"/><translate x=\"1.1\" y=\"-0.2\" z=\"0.1\"/>",
-    };
-    auto shapes = [](const std::string& toWorld) {
-        return "<shape type=\"cube\"><ref id=\"plastic\"/>" + toWorld + "</shape>\n"
-               "<shape type=\"sphere\"><point name=\"center\" x=\"0.2\" y=\"0\" z=\"1.4\"/>"
-               "<float name=\"radius\" value=\"0.45\"/><ref id=\"metal\"/>" + toWorld + "</shape>\n";
-    };
-    std::string xml =
-        "<scene version=\"3.0.0\">\n"
-        "<integrator type=\"path\"><integer name=\"max_depth\" value=\"5\"/></integrator>\n"
-        "<sensor type=\"perspective\"><float name=\"fov\" value=\"45\"/>\n"
-        "  <transform name=\"to_world\"><lookat origin=\"0, -6, 4\" target=\"0, 0, 0.5\" "
-        "up=\"0, 0, 1\"/></transform>\n"
-        "  <film type=\"hdrfilm\"><integer name=\"width\" value=\"32\"/>"
-        "<integer name=\"height\" value=\"24\"/></film></sensor>\n"
-        "<bsdf type=\"plastic\" id=\"plastic\"><rgb name=\"diffuse_reflectance\" "
-        "value=\"0.7, 0.3, 0.2\"/></bsdf>\n"
-        "<bsdf type=\"roughconductor\" id=\"metal\"><float name=\"alpha\" value=\"0.2\"/></bsdf>\n"
-        "<shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"5\"/></transform>"
-        "<bsdf type=\"diffuse\"/></shape>\n"
-        "<emitter type=\"point\"><point name=\"position\" x=\"1\" y=\"-2\" z=\"5\"/>"
-        "<rgb name=\"intensity\" value=\"30\"/></emitter>\n"
-        "<emitter type=\"constant\"><rgb name=\"radiance\" value=\"0.3\"/></emitter>\n";
-    if (instanced) {
-        xml += "<shape type=\"shapegroup\" id=\"group\">\n" + shapes("") + "</shape>\n";
-        for (const char* placement : placements)
-            xml += "<shape type=\"instance\"><ref id=\"group\"/><transform name=\"to_world\">" +
-                   std::string(placement) + "</transform></shape>\n";
-    } else {
-        for (const char* placement : placements)
-            xml += shapes("<transform name=\"to_world\">" + std::string(placement) + "</transform>");
-    }
-    return xml + "</scene>\n";
-}
-
 TEST_F(VulkanBackendTest, InstancedScenesRenderLikeTheShapesWrittenOut) {
-    const Scene instanced = loadMitsubaSceneFromString(instancingSceneXml(true), "instanced.xml");
-    const Scene direct = loadMitsubaSceneFromString(instancingSceneXml(false), "direct.xml");
-    ASSERT_EQ(instanced.meshes.size(), 5u);
-    ASSERT_EQ(direct.meshes.size(), 5u);
+    const Scene instanced = loadMitsubaSceneFromString(
+        pg::test::instancingTestSceneXml(true, 32, 24), "instanced.xml");
+    const Scene direct = loadMitsubaSceneFromString(
+        pg::test::instancingTestSceneXml(false, 32, 24), "direct.xml");
+    ASSERT_EQ(instanced.meshes.size(), 10u);
+    ASSERT_EQ(direct.meshes.size(), 10u);
     RenderOptions options;
     options.samplesPerPixel = 8;
     options.seed = 4;

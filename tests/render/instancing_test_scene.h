@@ -1,0 +1,62 @@
+// The instancing test scene of the CPU and Vulkan render tests (tests/render/
+// instances_render_test.cpp, tests/vulkan/vulkan_backend_test.cpp): the same Mitsuba 3 XML with
+// a shapegroup instanced at three placements, or with its shapes written out there.
+#pragma once
+
+#include <string>
+
+namespace pg::test {
+
+// Three placements: a rotation with a uniform scale, a non-uniform scale, a rotation about a
+// tilted axis (none mirrors: a mirroring instance keeps its geometric normal, which a shape
+// written with that to_world does not).
+inline const char* const kPlacements[] = {
+    "<rotate z=\"1\" angle=\"30\"/><scale value=\"0.7\"/><translate x=\"-1.2\" y=\"0.3\"/>",
+    "<scale x=\"0.5\" y=\"1.3\" z=\"0.8\"/><translate x=\"1.1\" y=\"-0.2\" z=\"0.1\"/>",
+    "<rotate x=\"0.3\" y=\"1\" z=\"0.2\" angle=\"-50\"/><translate y=\"1.2\" z=\"0.4\"/>",
+};
+
+// The group's shapes (no to_world of their own: the sphere is placed by center and radius,
+// which Mitsuba applies before to_world) with `toWorld` inserted.
+inline std::string groupShapes(const std::string& toWorld) {
+    return "<shape type=\"cube\"><ref id=\"plastic\"/>" + toWorld + "</shape>\n"
+           "<shape type=\"sphere\"><point name=\"center\" x=\"0.2\" y=\"0\" z=\"1.4\"/>"
+           "<float name=\"radius\" value=\"0.45\"/><ref id=\"metal\"/>" + toWorld + "</shape>\n"
+           "<shape type=\"cylinder\"><float name=\"radius\" value=\"0.2\"/><ref id=\"glass\"/>" +
+           toWorld + "</shape>\n";
+}
+
+// The scene: a floor, a point light and a sky, and the group of a plastic cube, a metal sphere
+// and a glass cylinder, instanced at the three placements (instanced) or written out there.
+inline std::string instancingTestSceneXml(bool instanced, int width, int height) {
+    std::string xml =
+        "<scene version=\"3.0.0\">\n"
+        "<integrator type=\"path\"><integer name=\"max_depth\" value=\"6\"/></integrator>\n"
+        "<sensor type=\"perspective\"><float name=\"fov\" value=\"45\"/>\n"
+        "  <transform name=\"to_world\"><lookat origin=\"0, -6, 4\" target=\"0, 0, 0.5\" "
+        "up=\"0, 0, 1\"/></transform>\n"
+        "  <film type=\"hdrfilm\"><integer name=\"width\" value=\"" + std::to_string(width) +
+        "\"/><integer name=\"height\" value=\"" + std::to_string(height) + "\"/></film></sensor>\n"
+        "<bsdf type=\"plastic\" id=\"plastic\"><rgb name=\"diffuse_reflectance\" "
+        "value=\"0.7, 0.3, 0.2\"/></bsdf>\n"
+        "<bsdf type=\"roughconductor\" id=\"metal\"><float name=\"alpha\" value=\"0.2\"/></bsdf>\n"
+        "<bsdf type=\"dielectric\" id=\"glass\"/>\n"
+        "<shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"5\"/></transform>"
+        "<bsdf type=\"diffuse\"/></shape>\n"
+        "<emitter type=\"point\"><point name=\"position\" x=\"1\" y=\"-2\" z=\"5\"/>"
+        "<rgb name=\"intensity\" value=\"30\"/></emitter>\n"
+        "<emitter type=\"constant\"><rgb name=\"radiance\" value=\"0.3\"/></emitter>\n";
+    if (instanced) {
+        xml += "<shape type=\"shapegroup\" id=\"group\">\n" + groupShapes("") + "</shape>\n";
+        for (const char* placement : kPlacements)
+            xml += "<shape type=\"instance\"><ref id=\"group\"/><transform name=\"to_world\">" +
+                   std::string(placement) + "</transform></shape>\n";
+    } else {
+        for (const char* placement : kPlacements)
+            xml += groupShapes("<transform name=\"to_world\">" + std::string(placement) +
+                               "</transform>");
+    }
+    return xml + "</scene>\n";
+}
+
+}  // namespace pg::test
