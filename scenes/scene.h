@@ -72,8 +72,11 @@ enum class MaterialType : uint32_t {
     // Mitsuba's `blendbsdf`: (1 - w) f0 + w f1 of two other materials (blendMaterials), w the
     // blendWeight texture; a hit picks one of them with these probabilities (blend_shared.h).
     Blend = 11,
+    // Mitsuba 3's `principled` (Burley's model as Mitsuba writes it): Material::principled,
+    // base_color in `reflectance` (shaders/shared/bsdf/principled.h).
+    Principled = 12,
 };
-constexpr int kMaterialTypeCount = 12;
+constexpr int kMaterialTypeCount = 13;
 // Blends nested in blends, at most (validateScene checks it; the device walks this many).
 constexpr int kMaxBlendDepth = 8;  // PG_MAX_BLEND_DEPTH (blend_shared.h)
 
@@ -103,6 +106,27 @@ struct Coating {
     TextureId specularReflectance = kNone;  // scale of the interface's reflection; kNone: 1
     float alpha = 0.1f;        // Rough: isotropic roughness of the interface
     MicrofacetDistribution distribution = MicrofacetDistribution::Beckmann;  // Rough
+};
+
+// Mitsuba 3's `principled` parameters (defaults Mitsuba's). The scalar ones are textures read
+// as Mitsuba's eval_1 reads them (a grey texture's value, else its luminance); kNone is the
+// default value. `eta` is int / ext, from `eta` or from `specular` (2 / (1 - sqrt(0.08 s)) - 1),
+// with Mitsuba's nudges when spec_trans is given (eta 1 -> 1.001, specular 0 -> 1e-3).
+struct Principled {
+    TextureId roughness = kNone;       // default 0.5
+    TextureId anisotropic = kNone;     // default 0
+    TextureId metallic = kNone;        // default 0
+    TextureId specTrans = kNone;       // default 0
+    TextureId specTint = kNone;        // default 0
+    TextureId sheen = kNone;           // default 0
+    TextureId sheenTint = kNone;       // default 0
+    TextureId flatness = kNone;        // default 0
+    TextureId clearcoat = kNone;       // default 0
+    TextureId clearcoatGloss = kNone;  // default 0
+    float eta = 1.5f;                  // specular 0.5
+    float diffuseRate = 1.0f;          // diffuse_reflectance_sampling_rate
+    float specularRate = 1.0f;         // main_specular_sampling_rate
+    float clearcoatRate = 1.0f;        // clearcoat_sampling_rate (Mitsuba's code: 1)
 };
 
 struct Material;
@@ -142,6 +166,7 @@ struct Material {
     TextureId opacity = kNone;
     // Mitsuba's `coating` / `roughcoating` around this material: a dielectric layer on top.
     Coating coating;
+    Principled principled;  // MaterialType::Principled
     // Blend: the weight w of the second material, this texture's luminance (or, blendWeightIsAverage,
     // its channel average: Mitsuba 0.6) clamped to [0, 1], and the two materials (indices into
     // Scene::materials below this one's; not masked). The blend itself has no normal map, bump
@@ -339,6 +364,8 @@ struct Scene {
 std::vector<int32_t> materialTree(const Scene& scene, int32_t index);
 
 inline bool isAnisotropic(const Material& material) {
+    // principled: an anisotropic texture (the loader leaves a constant 0 out).
+    if (material.type == MaterialType::Principled) return material.principled.anisotropic != kNone;
     return (isRoughMaterial(material.type) || material.type == MaterialType::Ward) &&
            material.alphaU != material.alphaV;
 }

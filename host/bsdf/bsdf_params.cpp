@@ -5,6 +5,7 @@
 #include "host/bsdf/bsdf.h"
 #include "shaders/shared/bsdf_params.h"
 #include "shaders/shared/bsdf/microfacet_roughness.h"
+#include "shaders/shared/bsdf/principled.h"
 
 namespace pg {
 namespace {
@@ -15,6 +16,37 @@ Rgb textureOr(const Scene& scene, TextureId id, glm::vec2 uv, Rgb fallback) {
 
 float positiveOr(float value, float fallback) {
     return std::isfinite(value) && value > 0.0f ? value : fallback;
+}
+
+// A principled parameter as Mitsuba's eval_1 reads its texture; `fallback` where it has none.
+float scalarOr(const Scene& scene, TextureId id, glm::vec2 uv, float fallback) {
+    return id == kNone ? fallback : pg_shared::pgPrincipledScalar(evalTexture(scene, id, uv));
+}
+
+// The principled fields (pg_shared::PrincipledParams; shaders/include/scene_access.glsl reads
+// them the same way on the device).
+void resolvePrincipled(const Scene& scene, const Material& material, glm::vec2 uv,
+                       BsdfParams& params) {
+    const Principled& m = material.principled;
+    pg_shared::PrincipledParams& p = params.principled;
+    p.roughness = scalarOr(scene, m.roughness, uv, 0.5f);
+    p.metallic = scalarOr(scene, m.metallic, uv, 0.0f);
+    p.specTrans = scalarOr(scene, m.specTrans, uv, 0.0f);
+    p.specTint = scalarOr(scene, m.specTint, uv, 0.0f);
+    p.sheen = scalarOr(scene, m.sheen, uv, 0.0f);
+    p.sheenTint = scalarOr(scene, m.sheenTint, uv, 0.0f);
+    p.flatness = scalarOr(scene, m.flatness, uv, 0.0f);
+    p.clearcoat = scalarOr(scene, m.clearcoat, uv, 0.0f);
+    p.clearcoatGloss = scalarOr(scene, m.clearcoatGloss, uv, 0.0f);
+    p.diffuseRate = m.diffuseRate;
+    p.specularRate = m.specularRate;
+    p.clearcoatRate = m.clearcoatRate;
+    const glm::vec2 alphas =
+        pg_shared::pgPrincipledAlphas(p.roughness, scalarOr(scene, m.anisotropic, uv, 0.0f));
+    params.alphaU = alphas.x;
+    params.alphaV = alphas.y;
+    params.eta1 = m.eta;
+    params.distribution = MicrofacetDistribution::Ggx;
 }
 
 }  // namespace
@@ -38,6 +70,7 @@ BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::
     params.exponent = std::isfinite(material.exponent) ? std::max(material.exponent, 0.0f) : 0.0f;
     params.wardVariant = material.wardVariant;
     params.nonlinear = material.nonlinear;
+    if (material.type == MaterialType::Principled) resolvePrincipled(scene, material, uv, params);
     const Coating& coating = material.coating;
     if (coating.type != CoatingType::None) {
         params.coating = coating.type;

@@ -121,7 +121,8 @@ bool VertexDirectionSampler::sample(const VertexDirectionRandom& random,
     out->flags = (transmission ? BsdfFlags::Transmission : BsdfFlags::Reflection) |
                  (bsdfFlags(params_) & (BsdfFlags::Diffuse | BsdfFlags::Glossy));
     out->etaScale = 1.0f;
-    if (transmission && params_.type == MaterialType::RoughDielectric) {
+    if (transmission && (params_.type == MaterialType::RoughDielectric ||
+                         params_.type == MaterialType::Principled)) {
         const float etap = woLocal_.z > 0.0f ? params_.eta1 : 1.0f / params_.eta1;
         out->etaScale = etap * etap;
     }

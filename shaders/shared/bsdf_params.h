@@ -20,7 +20,8 @@
 #define PG_MATERIAL_PHONG 9u
 #define PG_MATERIAL_WARD 10u
 #define PG_MATERIAL_BLEND 11u  // no BSDF of its own: resolved to a leaf (blend_shared.h) first
-#define PG_MATERIAL_TYPE_COUNT 12u
+#define PG_MATERIAL_PRINCIPLED 12u  // Mitsuba 3's `principled` (bsdf/principled.h)
+#define PG_MATERIAL_TYPE_COUNT 13u
 
 // MicrofacetDistribution (scenes/scene.h), same integers: the normal distribution of the rough
 // materials (rough conductor, rough dielectric, rough plastic).
@@ -46,6 +47,24 @@
 
 PG_SHARED_BEGIN
 
+// Mitsuba 3's `principled` at the hit (bsdf/principled.h): its scalar parameters (textures read
+// as Mitsuba's eval_1 reads them) and sampling rates. base_color is BsdfParams::reflectance,
+// eta BsdfParams::eta1, the GGX alphas of roughness and anisotropic alphaU / alphaV.
+struct PrincipledParams {
+    float roughness;
+    float metallic;
+    float specTrans;
+    float specTint;
+    float sheen;
+    float sheenTint;
+    float flatness;
+    float clearcoat;
+    float clearcoatGloss;
+    float diffuseRate;    // diffuse_reflectance_sampling_rate
+    float specularRate;   // main_specular_sampling_rate
+    float clearcoatRate;  // clearcoat_sampling_rate
+};
+
 struct BsdfParams {
     uint type;                   // PG_MATERIAL_*
     bool twoSided;
@@ -69,6 +88,7 @@ struct BsdfParams {
     float coatingSpecularWeight;  // Mitsuba's specularSamplingWeight (sampling only)
     float coatingAlpha;           // roughcoating: isotropic roughness, clamped
     uint coatingDistribution;     // roughcoating: PG_MICROFACET_*
+    PrincipledParams principled;  // PG_MATERIAL_PRINCIPLED only
 };
 
 // Mitsuba's specularSamplingWeight of a layer absorbing `absorption` (sigmaA * thickness):

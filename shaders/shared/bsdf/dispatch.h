@@ -43,13 +43,19 @@ PG_FN bool pgBsdfHandlesBothSides(uint type) {
     return pgBsdfIsInterface(type) || type == PG_MATERIAL_DIFFUSE_TRANSMITTER;
 }
 
+// The principled BSDF answers its back side itself (its transmission lobe; black without one),
+// unless `twosided` mirrors it as any one-sided material.
+PG_FN bool pgBsdfHandlesBothSidesFor(BsdfParams p) {
+    return pgBsdfHandlesBothSides(p.type) || (p.type == PG_MATERIAL_PRINCIPLED && !p.twoSided);
+}
+
 // Maps (wo, wi) of a one-sided material to its upper side. Returns false when the material is
 // black for this wo (one-sided and not wo.z > 0 unless twoSided with wo.z < 0). mirrored tells
 // whether z was negated.
 PG_FN bool pgBsdfToUpperSide(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi,
                              PG_OUT(bool) mirrored) {
     mirrored = false;
-    if (pgBsdfHandlesBothSides(p.type)) return true;
+    if (pgBsdfHandlesBothSidesFor(p)) return true;
     if (wo.z > 0.0f) return true;
     if (!p.twoSided || !(wo.z < 0.0f)) return false;
     wo.z = -wo.z;

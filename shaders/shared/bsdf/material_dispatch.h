@@ -15,6 +15,7 @@
 #include "shaders/shared/bsdf/microfacet.h"
 #include "shaders/shared/bsdf/phong.h"
 #include "shaders/shared/bsdf/plastic.h"
+#include "shaders/shared/bsdf/principled.h"
 #include "shaders/shared/bsdf/rough_dielectric.h"
 #include "shaders/shared/bsdf/rough_plastic.h"
 #include "shaders/shared/bsdf/ward.h"
@@ -69,6 +70,9 @@ PG_FN uint pgMaterialFlags(BsdfParams p) {
                 !pgBsdfMaterialEnabled(PG_MATERIAL_WARD))
                 break;
             return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY;
+        case PG_MATERIAL_PRINCIPLED:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
+            return pgPrincipledFlags(p);
         default:
             break;
     }
@@ -102,6 +106,9 @@ PG_FN vec3 pgMaterialEval(BsdfParams p, vec3 wo, vec3 wi) {
         case PG_MATERIAL_WARD:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_WARD)) break;
             return pgWardEval(p, wo, wi);
+        case PG_MATERIAL_PRINCIPLED:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
+            return pgPrincipledEval(p, wo, wi);
         default:
             break;  // conductor, dielectric, thin dielectric: delta only
     }
@@ -135,6 +142,9 @@ PG_FN float pgMaterialPdf(BsdfParams p, vec3 wo, vec3 wi) {
         case PG_MATERIAL_WARD:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_WARD)) break;
             return pgWardPdf(p, wo, wi);
+        case PG_MATERIAL_PRINCIPLED:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
+            return pgPrincipledPdf(p, wo, wi);
         default:
             break;
     }
@@ -169,6 +179,9 @@ PG_FN vec3 pgMaterialEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) 
         case PG_MATERIAL_WARD:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_WARD)) break;
             return pgWardEvalPdf(p, wo, wi, pdf);
+        case PG_MATERIAL_PRINCIPLED:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
+            return pgPrincipledEvalPdf(p, wo, wi, pdf);
         default:
             break;  // conductor, dielectric, thin dielectric: delta only
     }
@@ -223,6 +236,10 @@ PG_FN bool pgMaterialSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_WARD)) break;
             produced = pgWardSample(p, wo, uComponent, u, s);
             break;
+        case PG_MATERIAL_PRINCIPLED:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
+            produced = pgPrincipledSample(p, wo, uComponent, u, s);
+            break;
         default:
             break;
     }
@@ -241,7 +258,7 @@ PG_FN float pgMaterialDeltaSelectionProbability(BsdfParams p, vec3 wo) {
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_PLASTIC)) break;
             return pgPlasticSpecularProbability(p, wo.z);
         default:
-            break;  // diffuse, rough conductor, rough dielectric, rough plastic
+            break;  // diffuse, rough conductor, rough dielectric, rough plastic, principled
     }
     return 0.0f;
 }
@@ -283,6 +300,9 @@ PG_FN vec3 pgMaterialAlbedo(BsdfParams p) {
                 !pgBsdfMaterialEnabled(PG_MATERIAL_WARD))
                 break;
             return p.reflectance + p.specularReflectance;
+        case PG_MATERIAL_PRINCIPLED:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
+            return pgPrincipledAlbedo(p);
         default:
             break;
     }
