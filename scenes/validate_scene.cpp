@@ -128,8 +128,29 @@ void validateCoating(const Scene& scene, const Material& material, const std::st
     const MaterialType t = material.type;
     if (t == MaterialType::Dielectric || t == MaterialType::ThinDielectric ||
         t == MaterialType::RoughDielectric || t == MaterialType::DiffuseTransmitter ||
-        t == MaterialType::Blend)
+        t == MaterialType::Blend || t == MaterialType::Principled)
         fail(what, material.source, "a coating needs a reflecting material below it");
+}
+
+// Principled: its textures, a positive finite eta, finite sampling rates >= 0 of which one is > 0
+// (a reflection from the front side is always a candidate through the specular rate or another).
+void validatePrincipled(const Scene& scene, const Material& material, const std::string& what) {
+    const Principled& p = material.principled;
+    const std::pair<TextureId, const char*> textures[] = {
+        {p.roughness, "roughness"},   {p.anisotropic, "anisotropic"}, {p.metallic, "metallic"},
+        {p.specTrans, "spec_trans"},  {p.specTint, "spec_tint"},      {p.sheen, "sheen"},
+        {p.sheenTint, "sheen_tint"},  {p.flatness, "flatness"},       {p.clearcoat, "clearcoat"},
+        {p.clearcoatGloss, "clearcoat_gloss"}};
+    for (const auto& [id, name] : textures)
+        checkTextureId(scene, id, true, what + " principled " + name, material.source);
+    if (!(p.eta > 0.0f) || !std::isfinite(p.eta))
+        fail(what, material.source, "principled eta must be positive and finite");
+    for (const float rate : {p.diffuseRate, p.specularRate, p.clearcoatRate}) {
+        if (!(rate >= 0.0f) || !std::isfinite(rate))
+            fail(what, material.source, "principled sampling rates must be finite and >= 0");
+    }
+    if (!(p.specularRate > 0.0f))
+        fail(what, material.source, "principled main_specular_sampling_rate must be > 0");
 }
 
 void validateMaterial(const Scene& scene, size_t index) {
@@ -139,7 +160,7 @@ void validateMaterial(const Scene& scene, size_t index) {
     const bool usesReflectance =
         material.type == MaterialType::Diffuse || material.type == MaterialType::Plastic ||
         material.type == MaterialType::RoughPlastic || material.type == MaterialType::Phong ||
-        material.type == MaterialType::Ward;
+        material.type == MaterialType::Ward || material.type == MaterialType::Principled;
     checkTextureId(scene, material.reflectance, !usesReflectance, what + " reflectance", material.source);
     checkTextureId(scene, material.specularReflectance, true, what + " specular reflectance",
                    material.source);
@@ -160,6 +181,7 @@ void validateMaterial(const Scene& scene, size_t index) {
         !std::isfinite(material.alphaV))
         fail(what, material.source, "roughness must be positive and finite");
     if (material.type == MaterialType::Blend) validateBlend(scene, index, what);
+    if (material.type == MaterialType::Principled) validatePrincipled(scene, material, what);
     if (material.coating.type != CoatingType::None) validateCoating(scene, material, what);
 }
 

@@ -10,14 +10,15 @@
 #include "scenes/mitsuba/value_parsing.h"
 #include "scenes/scene_error.h"
 #include "shaders/shared/blend_shared.h"
+#include "shaders/shared/bsdf/principled.h"
 
 namespace pg::mitsuba {
 namespace {
 
 constexpr const char* kSupportedTypes =
     "diffuse, difftrans, phong, ward, twosided, conductor, roughconductor, dielectric, "
-    "thindielectric, roughdielectric, plastic, roughplastic, coating, roughcoating, blendbsdf, "
-    "mask, bumpmap, normalmap";
+    "thindielectric, roughdielectric, plastic, roughplastic, principled, coating, roughcoating, "
+    "blendbsdf, mask, bumpmap, normalmap";
 
 Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf);
 
@@ -216,9 +217,89 @@ Material buildCoating(BuildContext& context, PluginProperties& plugin, bool roug
                         ") is not supported");
         if (m.opacity != kNone)
             plugin.fail("a coating over a mask is not supported (put the mask around the coating)");
+        if (m.type == MaterialType::Principled)
+            plugin.fail("a coating over a principled bsdf is not supported (use its clearcoat)");
         m.coating = coating;
     });
     return material;
+}
+
+// One of principled's texturable scalars (a <float>, colour or <texture>; Mitsuba's eval_1 reads
+// it): kNone when absent, which resolveBsdfParams reads as Mitsuba's default. A constant must lie
+// in [0, 1] (Mitsuba's documented range). `given` tells whether Mitsuba's get_flag sees the
+// lobe as present: given, and not a <float> equal to 0.
+TextureId readPrincipledScalar(BuildContext& context, PluginProperties& plugin, const char* name,
+                               bool* given = nullptr) {
+    if (given) *given = false;
+    PluginParameter* parameter = plugin.find(name);
+    if (!parameter) return kNone;
+    const TextureId id = buildColorParameter(context, plugin, name, Rgb(0.0f), false);
+    const Texture& texture = context.scene.textures[size_t(id)];
+    if (texture.type == TextureType::Constant) {
+        const Rgb v = texture.value;
+        for (int c = 0; c < 3; ++c) {
+            if (!(v[c] >= 0.0f && v[c] <= 1.0f))
+                plugin.fail(*parameter, std::string("must lie in [0, 1], got ") +
+                                            std::to_string(v[c]));
+        }
+    }
+    if (given) {
+        const bool zeroFloat = parameter->value->tag == "float" &&
+                               texture.type == TextureType::Constant && texture.value.x == 0.0f;
+        *given = !zeroFloat;
+    }
+    return id;
+}
+
+// Mitsuba 3's principled: base_color (default 0.5), the texturable scalars, `eta` or `specular`
+// (default 0.5; not both) and the three sampling rates (default 1, as Mitsuba's code has them).
+void readPrincipled(BuildContext& context, PluginProperties& plugin, Material& material) {
+    material.type = MaterialType::Principled;
+    material.reflectance = buildColorParameter(context, plugin, "base_color", Rgb(0.5f));
+    Principled& p = material.principled;
+    bool hasSpecTrans = false;
+    p.roughness = readPrincipledScalar(context, plugin, "roughness");
+    p.anisotropic = readPrincipledScalar(context, plugin, "anisotropic");
+    p.metallic = readPrincipledScalar(context, plugin, "metallic");
+    p.specTrans = readPrincipledScalar(context, plugin, "spec_trans", &hasSpecTrans);
+    p.specTint = readPrincipledScalar(context, plugin, "spec_tint");
+    p.sheen = readPrincipledScalar(context, plugin, "sheen");
+    p.sheenTint = readPrincipledScalar(context, plugin, "sheen_tint");
+    p.flatness = readPrincipledScalar(context, plugin, "flatness");
+    p.clearcoat = readPrincipledScalar(context, plugin, "clearcoat");
+    p.clearcoatGloss = readPrincipledScalar(context, plugin, "clearcoat_gloss");
+    // An anisotropy of constant 0 is isotropic (Mitsuba's get_flag): the frame of the normal.
+    if (p.anisotropic != kNone) {
+        const Texture& texture = context.scene.textures[size_t(p.anisotropic)];
+        if (texture.type == TextureType::Constant && texture.value == Rgb(0.0f)) p.anisotropic = kNone;
+    }
+    if (plugin.has("eta") && plugin.has("specular"))
+        plugin.fail("give either 'eta' or 'specular', not both (they set the same index of refraction)");
+    if (plugin.has("eta")) {
+        p.eta = plugin.getFloat("eta", 1.5f);
+        if (!(p.eta > 0.0f) || !std::isfinite(p.eta))
+            plugin.fail(*plugin.find("eta"), "must be positive and finite");
+        if (hasSpecTrans && p.eta == 1.0f) p.eta = 1.001f;  // Mitsuba: eta 1 cannot transmit
+    } else {
+        float specular = plugin.getFloat("specular", 0.5f);
+        if (!(specular >= 0.0f && specular < 12.5f))
+            plugin.fail(*plugin.find("specular"), "must lie in [0, 12.5) (eta = 2 / (1 - sqrt(0.08 "
+                                                  "specular)) - 1), got " + std::to_string(specular));
+        if (hasSpecTrans && specular == 0.0f) specular = 1e-3f;  // Mitsuba's nudge
+        p.eta = pg_shared::pgPrincipledEtaFromSpecular(specular);
+    }
+    const std::pair<const char*, float*> rates[] = {
+        {"diffuse_reflectance_sampling_rate", &p.diffuseRate},
+        {"main_specular_sampling_rate", &p.specularRate},
+        {"clearcoat_sampling_rate", &p.clearcoatRate}};
+    for (const auto& [name, rate] : rates) {
+        *rate = plugin.getFloat(name, 1.0f);
+        if (!(*rate >= 0.0f) || !std::isfinite(*rate))
+            plugin.fail(*plugin.find(name), "must be finite and >= 0");
+    }
+    if (!(p.specularRate > 0.0f))
+        plugin.fail(*plugin.find("main_specular_sampling_rate"),
+                    "must be > 0 (the main specular lobe is sampled nowhere else)");
 }
 
 Material buildTwoSided(BuildContext& context, PluginProperties& plugin) {
@@ -329,6 +410,11 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
                                                    : MaterialType::RoughDielectric;
         readDielectric(context, plugin, material);
         if (type == "roughdielectric") readRoughness(plugin, material, true);
+    } else if (type == "principled") {
+        readPrincipled(context, plugin, material);
+    } else if (type == "principledthin") {
+        plugin.fail("principledthin is not supported yet (principled is; use it for a solid "
+                    "object, or a thindielectric / roughdielectric for a thin sheet)");
     } else if (type == "plastic" || type == "roughplastic") {
         material.type = type == "plastic" ? MaterialType::Plastic : MaterialType::RoughPlastic;
         readPlastic(context, plugin, material);

@@ -457,9 +457,10 @@ TEST(Materials, NormalmapPerturbsItsInnerBsdfWithItsTexture) {
 }
 
 TEST(Materials, UnknownTypeAndUnusedParameters) {
-    std::string message = bsdfError("<bsdf type=\"principled\"/>");
+    std::string message = bsdfError("<bsdf type=\"hair\"/>");
     EXPECT_THAT(message, HasSubstr("test.xml:3"));
-    EXPECT_THAT(message, HasSubstr("principled"));
+    EXPECT_THAT(message, HasSubstr("hair"));
+    EXPECT_THAT(message, HasSubstr("principled"));  // in the list of supported types
     Scene scene = loadBsdf("<bsdf type=\"diffuse\">\n<float name=\"sheen\" value=\"1\"/>\n</bsdf>");
     ASSERT_EQ(countWarningsContaining(scene, "sheen"), 1);
     EXPECT_EQ(countWarningsContaining(scene, "test.xml:4"), 1) << allWarnings(scene);
