@@ -194,7 +194,8 @@ bool sampleVertexDirection(VertexSampler directionSampler, BsdfParams params, Sh
         const bool transmission = result.wiLocal.z * woLocal.z < 0.0f && !pgBsdfReflectionOnly(params);
         result.flags = (transmission ? PG_BSDF_TRANSMISSION : PG_BSDF_REFLECTION) |
                        (pgBsdfFlags(params) & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY));
-        if (transmission && params.type == PG_MATERIAL_ROUGH_DIELECTRIC) {
+        if (transmission && (params.type == PG_MATERIAL_ROUGH_DIELECTRIC ||
+                             params.type == PG_MATERIAL_PRINCIPLED)) {
             const float etap = woLocal.z > 0.0f ? params.eta1 : 1.0f / params.eta1;
             result.etaScale = etap * etap;
         }

@@ -167,6 +167,26 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         flat.coatingAlpha = params.coatingAlpha;
         if (params.coatingDistribution == MicrofacetDistribution::Beckmann)
             flat.flags |= PG_MATERIAL_COATING_BECKMANN;
+        flat.principled = PG_SCENE_NONE;
+        if (material.type == MaterialType::Principled) {
+            const Principled& p = material.principled;
+            pg_shared::ScenePrincipled record{};
+            record.roughnessTexture = slot(p.roughness, PG_SCENE_NONE);
+            record.anisotropicTexture = slot(p.anisotropic, PG_SCENE_NONE);
+            record.metallicTexture = slot(p.metallic, PG_SCENE_NONE);
+            record.specTransTexture = slot(p.specTrans, PG_SCENE_NONE);
+            record.specTintTexture = slot(p.specTint, PG_SCENE_NONE);
+            record.sheenTexture = slot(p.sheen, PG_SCENE_NONE);
+            record.sheenTintTexture = slot(p.sheenTint, PG_SCENE_NONE);
+            record.flatnessTexture = slot(p.flatness, PG_SCENE_NONE);
+            record.clearcoatTexture = slot(p.clearcoat, PG_SCENE_NONE);
+            record.clearcoatGlossTexture = slot(p.clearcoatGloss, PG_SCENE_NONE);
+            record.diffuseRate = p.diffuseRate;
+            record.specularRate = p.specularRate;
+            record.clearcoatRate = p.clearcoatRate;
+            flat.principled = uint32_t(data.principled.size());
+            data.principled.push_back(record);
+        }
         data.materials.push_back(flat);
     }
     for (const Image& image : scene.images) {
@@ -296,6 +316,14 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
             const Material& material = scene.materials[size_t(node)];
             features.materialTypes |= 1u << uint32_t(material.type);
             useTexture(material.blendWeight);
+            if (material.type == MaterialType::Principled) {
+                features.flags |= PG_SCENE_FEATURE_GGX;  // its main lobes
+                const Principled& p = material.principled;
+                for (const TextureId id : {p.roughness, p.anisotropic, p.metallic, p.specTrans,
+                                           p.specTint, p.sheen, p.sheenTint, p.flatness,
+                                           p.clearcoat, p.clearcoatGloss})
+                    useTexture(id);
+            }
             if (isRoughMaterial(material.type)) {
                 features.flags |= material.distribution == MicrofacetDistribution::Beckmann
                                       ? PG_SCENE_FEATURE_BECKMANN
@@ -408,6 +436,7 @@ std::vector<DeviceSceneTable> deviceSceneTables(const DeviceSceneData& data) {
         table("distribution data", PG_SCENE_DISTRIBUTION_DATA_BINDING, data.distributionData),
         table("environment maps", PG_SCENE_ENVIRONMENT_MAPS_BINDING, data.environmentMaps),
         table("filter table", PG_SCENE_FILTER_TABLE_BINDING, data.filterTable),
+        table("principled", PG_SCENE_PRINCIPLED_BINDING, data.principled),
     };
 }
 
@@ -417,7 +446,8 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
                                                  "thindielectric",  "roughdielectric",
                                                  "plastic",         "roughplastic",
                                                  "difftrans",       "phong",
-                                                 "ward",            "blendbsdf"};
+                                                 "ward",            "blendbsdf",
+                                                 "principled"};
     static_assert(std::size(kMaterialNames) == PG_MATERIAL_TYPE_COUNT);
     static const char* const kLightNames[] = {"area",   "point",       "spot",     "constant",
                                               "envmap", "directional", "projector"};

@@ -24,6 +24,7 @@
 #define PG_SHADERS_INCLUDE_SCENE_ACCESS_GLSL
 
 #include "shaders/shared/bsdf_params.h"
+#include "shaders/shared/bsdf/principled.h"
 #include "shaders/shared/scene_layout.h"
 
 layout(constant_id = PG_SCENE_MATERIAL_TYPES_ID) const uint kSceneMaterialTypes = 0xFFFFFFFFu;
@@ -118,6 +119,9 @@ layout(set = 0, binding = PG_SCENE_ENVIRONMENT_MAPS_BINDING, scalar) readonly bu
 };
 layout(set = 0, binding = PG_SCENE_FILTER_TABLE_BINDING, scalar) readonly buffer PgSceneFilterTableBlock {
     float pgSceneFilterTable[];
+};
+layout(set = 0, binding = PG_SCENE_PRINCIPLED_BINDING, scalar) readonly buffer PgScenePrincipledBlock {
+    ScenePrincipled pgScenePrincipled[];
 };
 
 // The accessors the shared headers read their tables through.
@@ -290,6 +294,32 @@ vec3 pgEvalTexture(uint textureIndex, vec2 uv) {
 }
 
 // Material `materialIndex` with its textures evaluated at uv, as resolveBsdfParams.
+// A principled scalar as resolveBsdfParams reads it (pgPrincipledScalar of the texture).
+float pgPrincipledScalarTexture(uint texture, vec2 uv, float fallback) {
+    return texture == PG_SCENE_NONE ? fallback : pgPrincipledScalar(pgEvalTexture(texture, uv));
+}
+
+// resolveBsdfParams' principled fields (resolvePrincipled).
+void pgResolvePrincipled(ScenePrincipled m, vec2 uv, inout BsdfParams p) {
+    p.principled.roughness = pgPrincipledScalarTexture(m.roughnessTexture, uv, 0.5f);
+    p.principled.metallic = pgPrincipledScalarTexture(m.metallicTexture, uv, 0.0f);
+    p.principled.specTrans = pgPrincipledScalarTexture(m.specTransTexture, uv, 0.0f);
+    p.principled.specTint = pgPrincipledScalarTexture(m.specTintTexture, uv, 0.0f);
+    p.principled.sheen = pgPrincipledScalarTexture(m.sheenTexture, uv, 0.0f);
+    p.principled.sheenTint = pgPrincipledScalarTexture(m.sheenTintTexture, uv, 0.0f);
+    p.principled.flatness = pgPrincipledScalarTexture(m.flatnessTexture, uv, 0.0f);
+    p.principled.clearcoat = pgPrincipledScalarTexture(m.clearcoatTexture, uv, 0.0f);
+    p.principled.clearcoatGloss = pgPrincipledScalarTexture(m.clearcoatGlossTexture, uv, 0.0f);
+    p.principled.diffuseRate = m.diffuseRate;
+    p.principled.specularRate = m.specularRate;
+    p.principled.clearcoatRate = m.clearcoatRate;
+    const vec2 alphas = pgPrincipledAlphas(p.principled.roughness,
+                                           pgPrincipledScalarTexture(m.anisotropicTexture, uv, 0.0f));
+    p.alphaU = alphas.x;
+    p.alphaV = alphas.y;
+    p.distribution = PG_MICROFACET_GGX;
+}
+
 BsdfParams pgResolveBsdfParams(uint materialIndex, vec2 uv) {
     const SceneMaterial m = pgSceneMaterials[materialIndex];
     BsdfParams p;
@@ -326,6 +356,9 @@ BsdfParams pgResolveBsdfParams(uint materialIndex, vec2 uv) {
                                     ? PG_MICROFACET_BECKMANN
                                     : PG_MICROFACET_GGX;
     }
+    p.principled = PrincipledParams(0.5f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 1.0f, 1.0f);
+    if (pgSceneUsesMaterialType(PG_MATERIAL_PRINCIPLED) && m.type == PG_MATERIAL_PRINCIPLED)
+        pgResolvePrincipled(pgScenePrincipled[m.principled], uv, p);
     return p;
 }
 

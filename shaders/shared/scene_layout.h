@@ -22,7 +22,8 @@
 //   13 DISTRIBUTION_DATA    float[]                         their tables (weights, CDF)
 //   14 ENVIRONMENT_MAPS     SceneEnvironmentMap[]
 //   15 FILTER_TABLE         float[filter.tableSize + 1]     FilterSampler's inverse CDF
-//   16-18 free
+//   16 PRINCIPLED           ScenePrincipled[]               principled materials' parameters
+//   17-18 free
 //
 // Global triangle numbering (the BVH's too): meshes in Scene::meshes order; a mesh contributes
 // its triangles only if it has triangles and positions; global index = prefix sum of those
@@ -54,7 +55,8 @@
 #define PG_SCENE_DISTRIBUTION_DATA_BINDING 13
 #define PG_SCENE_ENVIRONMENT_MAPS_BINDING 14
 #define PG_SCENE_FILTER_TABLE_BINDING 15
-#define PG_SCENE_BINDING_COUNT 16  // bindings 0 .. PG_SCENE_BINDING_COUNT - 1
+#define PG_SCENE_PRINCIPLED_BINDING 16
+#define PG_SCENE_BINDING_COUNT 17  // bindings 0 .. PG_SCENE_BINDING_COUNT - 1
 
 // Specialization constant ids (10-29 are the scene's). Masks have bit (1 << type).
 #define PG_SCENE_MATERIAL_TYPES_ID 10       // uint: PG_MATERIAL_* used by some mesh
@@ -251,6 +253,27 @@ struct SceneMaterial {
     uint coatingSigmaATexture;
     uint coatingSpecularTexture;
     float coatingAlpha;      // clamped as resolveBsdfParams clamps
+    // PG_MATERIAL_PRINCIPLED: its record in PRINCIPLED (base_color is reflectanceTexture, eta
+    // eta1); PG_SCENE_NONE for other types.
+    uint principled;
+};
+
+// A principled material's scalar textures (into TEXTURES; PG_SCENE_NONE: Mitsuba's default, as
+// resolveBsdfParams reads Material::principled) and sampling rates.
+struct ScenePrincipled {
+    uint roughnessTexture;
+    uint anisotropicTexture;
+    uint metallicTexture;
+    uint specTransTexture;
+    uint specTintTexture;
+    uint sheenTexture;
+    uint sheenTintTexture;
+    uint flatnessTexture;
+    uint clearcoatTexture;
+    uint clearcoatGlossTexture;
+    float diffuseRate;
+    float specularRate;
+    float clearcoatRate;
 };
 
 struct SceneTexture {
@@ -332,7 +355,9 @@ static_assert(offsetof(SceneHeader, camera) == 64);
 static_assert(offsetof(SceneHeader, pixelFilter) == 144);
 static_assert(sizeof(SceneMesh) == 36);
 static_assert(offsetof(SceneMesh, flags) == 32);
-static_assert(sizeof(SceneMaterial) == 116);
+static_assert(sizeof(SceneMaterial) == 120);
+static_assert(offsetof(SceneMaterial, principled) == 116);
+static_assert(sizeof(ScenePrincipled) == 52);
 static_assert(offsetof(SceneMaterial, coatingAlpha) == 112);
 static_assert(offsetof(SceneMaterial, blendWeightTexture) == 80);
 static_assert(offsetof(SceneMaterial, eta) == 20);

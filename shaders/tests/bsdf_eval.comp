@@ -52,6 +52,7 @@ BsdfParams paramsOf(BsdfTestCase c) {
     p.coatingSpecularWeight = c.coatingSpecularWeight;
     p.coatingAlpha = c.coatingAlpha;
     p.coatingDistribution = c.coatingDistribution;
+    p.principled = c.principled;
     return p;
 }
 

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "host/bsdf/bsdf.h"
+#include "shaders/shared/bsdf/principled.h"
 #include "host/bsdf/bsdf_components.h"
 #include "host/bsdf/rough_coating_tables.h"
 #include "host/vulkan/command_stream.h"
@@ -147,6 +148,30 @@ std::vector<NamedMaterial> testMaterials() {
     all.push_back({"roughcoating_ward_ggx",
                    coated(material(MaterialType::Ward, 0.05f, 0.3f), CoatingType::Rough, 1.33f,
                           Rgb(0.0f), 0.05f, MicrofacetDistribution::Ggx)});
+    // Mitsuba 3's principled: defaults, every lobe, transmission, eta < 1, anisotropy, rates.
+    auto principled = [](Rgb base, pg_shared::PrincipledParams q, float eta, float anisotropic) {
+        BsdfParams p;
+        p.type = MaterialType::Principled;
+        p.reflectance = base;
+        p.eta1 = eta;
+        p.principled = q;
+        const glm::vec2 alphas = pg_shared::pgPrincipledAlphas(q.roughness, anisotropic);
+        p.alphaU = alphas.x;
+        p.alphaV = alphas.y;
+        return p;
+    };
+    all.push_back({"principled_defaults",
+                   principled(Rgb(0.5f), {0.5f, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1}, 1.5f, 0.0f)});
+    all.push_back({"principled_all_lobes",
+                   principled(Rgb(1.0f, 0.6f, 0.3f), {0.2f, 0.7f, 0.4f, 0.4f, 0.3f, 0.2f, 0.3f, 0.6f, 0.3f, 1, 1, 1},
+                              1.49f, 0.5f)});
+    all.push_back({"principled_glass",
+                   principled(Rgb(0.9f), {0.3f, 0, 0.95f, 0, 0, 0, 0, 0, 0, 0.5f, 2, 1}, 1.5f, 0.0f)});
+    all.push_back({"principled_eta_below_one",
+                   principled(Rgb(0.6f, 0.2f, 0.8f), {0.6f, 0.3f, 0.5f, 0.8f, 0.9f, 1.0f, 0.7f, 1.0f, 1.0f, 2, 1, 3},
+                              0.8f, 0.9f)});
+    all.push_back({"principled_smooth",
+                   principled(Rgb(0.3f), {0.0f, 1.0f, 0, 0, 0, 0, 0, 0.5f, 1.0f, 1, 1, 1}, 1.5f, 0.0f)});
     std::vector<NamedMaterial> withTwoSided;
     for (NamedMaterial m : all) {
         withTwoSided.push_back(m);
@@ -223,6 +248,7 @@ public:
         c.coatingSpecularWeight = params.coatingSpecularWeight;
         c.coatingAlpha = params.coatingAlpha;
         c.coatingDistribution = uint32_t(params.coatingDistribution);
+        c.principled = params.principled;
         c.wo = wo;
         c.wi = wi;
         c.uComponent = uniform();

@@ -6,6 +6,7 @@
 #ifndef PG_SHADERS_SHARED_BSDF_BSDF_TEST_LAYOUT_H
 #define PG_SHADERS_SHARED_BSDF_BSDF_TEST_LAYOUT_H
 
+#include "shaders/shared/bsdf_params.h"
 #include "shaders/shared/common_subset.h"
 
 #define PG_BSDF_TEST_CASES_BINDING 0    // readonly BsdfTestCase[]
@@ -41,6 +42,7 @@ struct BsdfTestCase {
     float coatingSpecularWeight;
     float coatingAlpha;
     uint coatingDistribution;
+    PrincipledParams principled;  // PG_MATERIAL_PRINCIPLED
 };
 
 // What the shader computed: pgBsdfEval / pgBsdfPdf at (wo, wi), pgBsdfSample(wo, uComponent,
@@ -72,7 +74,8 @@ PG_SHARED_END
 
 #ifdef __cplusplus
 #include <cstddef>
-static_assert(sizeof(pg_shared::BsdfTestCase) == 176);
+static_assert(sizeof(pg_shared::BsdfTestCase) == 176 + 48);
+static_assert(offsetof(pg_shared::BsdfTestCase, principled) == 176);
 static_assert(offsetof(pg_shared::BsdfTestCase, coatingAbsorption) == 140);
 static_assert(offsetof(pg_shared::BsdfTestCase, reflectance) == 16);
 static_assert(offsetof(pg_shared::BsdfTestCase, alphaU) == 76);
