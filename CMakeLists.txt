@@ -115,9 +115,20 @@ if(PG_BUILD_TESTS)
           add_dependencies(${area}_tests ${PG_TOOL_TARGETS})
         endif()
         # LABELS: `ctest -L vulkan` selects one area (tools/setup.sh runs the Vulkan tests of the
-        # sanitizer build with their own environment).
-        gtest_discover_tests(${area}_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-          DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${area})
+        # sanitizer build with their own environment). A test of another area that renders on
+        # the Vulkan path (its suite or test name says Vulkan: AcceptanceGridVulkan.*,
+        # *.VulkanRenders...) is labelled vulkan too, so that it runs in that environment.
+        if(area STREQUAL "vulkan")
+          gtest_discover_tests(${area}_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+            DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS vulkan)
+        else()
+          gtest_discover_tests(${area}_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+            TEST_FILTER "-*Vulkan*.*:*.Vulkan*"
+            DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${area})
+          gtest_discover_tests(${area}_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+            TEST_FILTER "*Vulkan*.*:*.Vulkan*"
+            DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS vulkan)
+        endif()
       endif()
     endif()
   endforeach()

@@ -118,8 +118,11 @@ TEST(KdTree, RoutingBoxesContainExactlyThePointsOfTheirRegion) {
              {glm::vec3(infinity, 0.0f, 0.0f), glm::vec3(-infinity, 0.5f, -0.5f),
               glm::vec3(0.0f, std::numeric_limits<float>::quiet_NaN(), 0.0f)}) {
             const uint32_t region = tree.findRegion(point);
-            for (uint32_t r = 0; r < regions; ++r)
-                if (r != region) EXPECT_FALSE(boxes[r].contains(point)) << trial;
+            for (uint32_t r = 0; r < regions; ++r) {
+                if (r != region) {
+                    EXPECT_FALSE(boxes[r].contains(point)) << trial;
+                }
+            }
         }
     }
 }

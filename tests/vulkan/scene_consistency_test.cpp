@@ -365,7 +365,7 @@ TEST_F(SceneConsistencyTest, SpecializedPipelinesGiveTheSameResults) {
         std::vector<SceneMaterialQuery> materials(512);
         for (size_t i = 0; i < materials.size(); ++i) {
             materials[i] = {uint32_t(i % flat.data.textures.size()), uint32_t(i % scene.materials.size()),
-                            randomUv(rng, int(i))};
+                            randomUv(rng, int(i)), 0.5f};
         }
         std::vector<SceneCameraQuery> camera(512);
         for (size_t i = 0; i < camera.size(); ++i) {

@@ -98,7 +98,8 @@ PG_FN CoatingPair pgCoatingPair(BsdfParams p, vec3 wo, vec3 wi) {
         const float invEta2 = 1.0f / (p.coatingEta * p.coatingEta);
         const vec3 absorbed =
             exp(-p.coatingAbsorption * (1.0f / pair.woInside.z + 1.0f / pair.wiInside.z));
-        pair.attenuation = absorbed * (pair.transmittanceO * pgCoatingTransmittance(p, wi.z) * invEta2);
+        const float transmittances = pair.transmittanceO * pgCoatingTransmittance(p, wi.z);
+        pair.attenuation = absorbed * (transmittances * invEta2);
         pair.jacobian = wi.z * invEta2 / pair.wiInside.z;
     }
     return pair;

@@ -246,13 +246,17 @@ PG_FN bool pgMaterialSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_
     return produced;
 }
 
-// Probability with which pgMaterialSample picks a delta component (pgBsdfDeltaSelectionProbability).
+// Probability with which pgMaterialSample picks a delta component
+// (pgBsdfDeltaSelectionProbability).
 PG_FN float pgMaterialDeltaSelectionProbability(BsdfParams p, vec3 wo) {
     switch (p.type) {
         case PG_MATERIAL_CONDUCTOR:
         case PG_MATERIAL_DIELECTRIC:
         case PG_MATERIAL_THIN_DIELECTRIC:
-            if (!pgBsdfMaterialEnabled(PG_MATERIAL_CONDUCTOR) && !pgBsdfMaterialEnabled(PG_MATERIAL_DIELECTRIC) && !pgBsdfMaterialEnabled(PG_MATERIAL_THIN_DIELECTRIC)) break;
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_CONDUCTOR) &&
+                !pgBsdfMaterialEnabled(PG_MATERIAL_DIELECTRIC) &&
+                !pgBsdfMaterialEnabled(PG_MATERIAL_THIN_DIELECTRIC))
+                break;
             return 1.0f;
         case PG_MATERIAL_PLASTIC:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_PLASTIC)) break;
@@ -271,23 +275,30 @@ PG_FN vec3 pgMaterialAlbedo(BsdfParams p) {
             return p.reflectance;
         case PG_MATERIAL_CONDUCTOR:
         case PG_MATERIAL_ROUGH_CONDUCTOR:
-            if (!pgBsdfMaterialEnabled(PG_MATERIAL_CONDUCTOR) && !pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_CONDUCTOR)) break;
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_CONDUCTOR) &&
+                !pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_CONDUCTOR))
+                break;
             return p.specularReflectance * pgFresnelConductorRgb(1.0f, p.eta, p.k);
         case PG_MATERIAL_DIELECTRIC:
-            if (!pgBsdfMaterialEnabled(PG_MATERIAL_DIELECTRIC)) break;
         case PG_MATERIAL_ROUGH_DIELECTRIC: {
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_DIELECTRIC) &&
+                !pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_DIELECTRIC))
+                break;
             const float reflectance = pgFresnelDielectric(1.0f, p.eta1);
             return p.specularReflectance * reflectance +
                    p.specularTransmittance * (1.0f - reflectance);
         }
         case PG_MATERIAL_THIN_DIELECTRIC: {
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_THIN_DIELECTRIC)) break;
             const float reflectance = pgThinSlabReflectance(pgFresnelDielectric(1.0f, p.eta1));
             return p.specularReflectance * reflectance +
                    p.specularTransmittance * (1.0f - reflectance);
         }
         case PG_MATERIAL_PLASTIC:
-            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PLASTIC)) break;
         case PG_MATERIAL_ROUGH_PLASTIC: {
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PLASTIC) &&
+                !pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_PLASTIC))
+                break;
             const float reflectance = pgFresnelDielectric(1.0f, p.eta1);
             return p.specularReflectance * reflectance + p.reflectance * (1.0f - reflectance);
         }
