@@ -4,6 +4,8 @@
 // already been applied by the loader.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -106,6 +108,11 @@ struct Coating {
     TextureId specularReflectance = kNone;  // scale of the interface's reflection; kNone: 1
     float alpha = 0.1f;        // Rough: isotropic roughness of the interface
     MicrofacetDistribution distribution = MicrofacetDistribution::Beckmann;  // Rough
+
+    // The thickness the renderer uses: finite and >= 0 (0 for anything else).
+    float usableThickness() const {
+        return std::isfinite(thickness) ? std::max(thickness, 0.0f) : 0.0f;
+    }
 };
 
 // Mitsuba 3's `principled` parameters (defaults Mitsuba's). The scalar ones are textures read

@@ -76,8 +76,8 @@ BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::
         params.coating = coating.type;
         params.coatingEta =
             positiveOr(coating.intIor, 1.5046f) / positiveOr(coating.extIor, 1.0f);
-        const float thickness = std::isfinite(coating.thickness) ? std::max(coating.thickness, 0.0f) : 0.0f;
-        params.coatingAbsorption = textureOr(scene, coating.sigmaA, uv, Rgb(0.0f)) * thickness;
+        params.coatingAbsorption =
+            textureOr(scene, coating.sigmaA, uv, Rgb(0.0f)) * coating.usableThickness();
         params.coatingSpecular = textureOr(scene, coating.specularReflectance, uv, Rgb(1.0f));
         params.coatingSpecularWeight =
             pg_shared::pgCoatingSpecularSamplingWeight(params.coatingAbsorption);

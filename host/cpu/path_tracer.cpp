@@ -275,18 +275,19 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         if (!hit.hit) {
             Rgb correction(0.0f);
             bool direct = false;
-            for (int lightIndex : lights_.environmentLights()) {
-                if (emissionHidden) break;
-                const Rgb emitted = lights_.environmentRadiance(lightIndex, ray.direction);
-                if (isBlack(emitted)) continue;
-                const float weight = emissionWeight(
-                    previousWasDelta ? 0.0f : lights_.environmentPdf(lightIndex, ray.direction));
-                const Rgb gathered = throughput * emitted * weight;
-                radiance += gathered;
-                if (training != nullptr) {
-                    training->addRadiance(gathered);
-                    correction += emitted * trainingWeightExcess(weight);
-                    direct = true;
+            if (!emissionHidden) {
+                for (int lightIndex : lights_.environmentLights()) {
+                    const Rgb emitted = lights_.environmentRadiance(lightIndex, ray.direction);
+                    if (isBlack(emitted)) continue;
+                    const float weight = emissionWeight(
+                        previousWasDelta ? 0.0f : lights_.environmentPdf(lightIndex, ray.direction));
+                    const Rgb gathered = throughput * emitted * weight;
+                    radiance += gathered;
+                    if (training != nullptr) {
+                        training->addRadiance(gathered);
+                        correction += emitted * trainingWeightExcess(weight);
+                        direct = true;
+                    }
                 }
             }
             if (training != nullptr) training->setNextVertex(kInfinity, correction, direct);

@@ -46,6 +46,13 @@ float meanTextureLuminance(const Scene& scene, TextureId id) {
     return pixels > 0 ? float(std::max(sum / double(pixels), 0.0)) : 0.0f;
 }
 
+// The rows of the inverse of toWorld's linear part (world -> the light's frame) into a spot's
+// or projector's Light::spotWorldToLocal.
+void setWorldToLocalRows(const glm::mat4& toWorld, Light* light) {
+    const glm::mat3 worldToLocal = glm::transpose(glm::inverse(glm::mat3(toWorld)));
+    for (int row = 0; row < 3; ++row) light->spotWorldToLocal[row] = worldToLocal[row];
+}
+
 }  // namespace
 
 float spotFalloff(float cosTheta, float cutoffRadians, float beamWidthRadians) {
@@ -118,8 +125,7 @@ LightSet::LightSet(const Scene& scene, glm::vec3 sceneCenter, float sceneRadius)
                 light.cosBeamWidth = std::cos(light.beamWidthRadians);
                 if (emitter.texture != kNone) {
                     light.texture = emitter.texture;
-                    const glm::mat3 worldToLocal = glm::transpose(glm::inverse(glm::mat3(emitter.toWorld)));
-                    for (int row = 0; row < 3; ++row) light.spotWorldToLocal[row] = worldToLocal[row];
+                    setWorldToLocalRows(emitter.toWorld, &light);
                     light.tanCutoff = std::tan(light.cutoffRadians);
                 }
                 power = luminance(light.emission) *
@@ -147,8 +153,7 @@ LightSet::LightSet(const Scene& scene, glm::vec3 sceneCenter, float sceneRadius)
             case EmitterType::Projector: {
                 light.position = emitter.position;
                 light.texture = emitter.texture;
-                const glm::mat3 worldToLocal = glm::transpose(glm::inverse(glm::mat3(emitter.toWorld)));
-                for (int row = 0; row < 3; ++row) light.spotWorldToLocal[row] = worldToLocal[row];
+                setWorldToLocalRows(emitter.toWorld, &light);
                 light.projectorAxis = emitter.direction;
                 light.projectorCot = emitter.projectorCot;
                 light.projectorAspect = emitter.projectorAspect;
@@ -255,7 +260,7 @@ bool LightSet::sample(const glm::vec3& reference, float uSelect, float uTriangle
             const float distanceSquared = glm::dot(toLight, toLight);
             if (!(distanceSquared > 0.0f)) return false;
             sample.wi = toLight / std::sqrt(distanceSquared);
-            const glm::vec3 offset = reference - light.position;
+            const glm::vec3 offset = -toLight;  // the reference point relative to the projector
             const glm::vec3 local(glm::dot(light.spotWorldToLocal[0], offset),
                                   glm::dot(light.spotWorldToLocal[1], offset),
                                   glm::dot(light.spotWorldToLocal[2], offset));

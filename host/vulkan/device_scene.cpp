@@ -159,9 +159,7 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         flat.blendSecond = blend ? uint32_t(material.blendMaterials[1]) : PG_SCENE_NONE;
         flat.coating = uint32_t(params.coating);
         flat.coatingEta = params.coatingEta;
-        flat.coatingThickness = std::isfinite(material.coating.thickness)
-                                    ? std::max(material.coating.thickness, 0.0f)
-                                    : 0.0f;
+        flat.coatingThickness = material.coating.usableThickness();
         flat.coatingSigmaATexture = slot(material.coating.sigmaA, PG_SCENE_NONE);
         flat.coatingSpecularTexture = slot(material.coating.specularReflectance, defaultOne);
         flat.coatingAlpha = params.coatingAlpha;

@@ -191,6 +191,15 @@ std::vector<glm::vec3> computeVertexNormals(const Mesh& mesh) {
 
 namespace {
 
+// A shape's or an instance's transform (`what` names it) must be finite and invertible.
+void checkTransform(const PluginProperties& plugin, const glm::mat4& m, const char* what) {
+    for (int row = 0; row < 4; ++row)
+        for (int column = 0; column < 4; ++column)
+            if (!std::isfinite(m[column][row])) plugin.fail(std::string(what) + " is not finite");
+    if (!(std::fabs(glm::determinant(glm::mat3(m))) > 0.0f))
+        plugin.fail(std::string(what) + " is singular (zero scale?)");
+}
+
 // What every shape does before it is placed: the mesh in its object space (read or built,
 // normals computed where Mitsuba computes them) and the matrix to its parent's space (to_world
 // and a built-in shape's own placement), checked to be finite and invertible.
@@ -211,11 +220,7 @@ ShapeGroupMember prepareShape(BuildContext& context, PluginProperties& plugin) {
         plugin.fail("unsupported shape type (supported: obj, ply, serialized, rectangle, cube, "
                     "sphere, disk, cylinder, shapegroup, instance)");
     }
-    for (int row = 0; row < 4; ++row)
-        for (int column = 0; column < 4; ++column)
-            if (!std::isfinite(shape.objectToGroup[column][row])) plugin.fail("to_world is not finite");
-    if (!(std::fabs(glm::determinant(glm::mat3(shape.objectToGroup))) > 0.0f))
-        plugin.fail("to_world is singular (zero scale?)");
+    checkTransform(plugin, shape.objectToGroup, "to_world");
 
     bool faceNormals = plugin.getBoolean("face_normals", false);
     if (faceNormals) shape.mesh.normals.clear();
@@ -259,14 +264,6 @@ const XmlNode* readShapeSurface(BuildContext& context, PluginProperties& plugin,
     return emitters.empty() ? nullptr : emitters[0];
 }
 
-void checkInstanceTransform(const PluginProperties& plugin, const glm::mat4& m, const char* what) {
-    for (int row = 0; row < 4; ++row)
-        for (int column = 0; column < 4; ++column)
-            if (!std::isfinite(m[column][row])) plugin.fail(std::string(what) + " is not finite");
-    if (!(std::fabs(glm::determinant(glm::mat3(m))) > 0.0f))
-        plugin.fail(std::string(what) + " is singular (zero scale?)");
-}
-
 // Whether `instance` (a <shape type="instance">) names `group` among its children.
 bool instanceRefersTo(const BuildContext& context, const XmlNode& instance, const XmlNode& group) {
     for (const XmlNode& child : instance.children) {
@@ -280,7 +277,7 @@ bool instanceRefersTo(const BuildContext& context, const XmlNode& instance, cons
 
 void buildInstance(BuildContext& context, PluginProperties& plugin, const XmlNode& node) {
     const glm::mat4 toWorld = plugin.getTransform("to_world");
-    checkInstanceTransform(plugin, toWorld, "to_world");
+    checkTransform(plugin, toWorld, "to_world");
     // Mitsuba 3's instance takes exactly one shapegroup and nothing else ("Only a shapegroup can
     // be specified in an instance"); Mitsuba 0.6's hands other children to Shape::addChild,
     // which keeps a bsdf that no intersection reads (they report the group's shapes), and
@@ -321,7 +318,7 @@ void buildInstance(BuildContext& context, PluginProperties& plugin, const XmlNod
     const std::string instanceName = node.attribute("id", "instance@" + node.location.str());
     for (const ShapeGroupMember& member : shapes.members) {
         const glm::mat4 objectToWorld = toWorld * member.objectToGroup;
-        checkInstanceTransform(plugin, objectToWorld, "to_world times a grouped shape's to_world");
+        checkTransform(plugin, objectToWorld, "to_world times a grouped shape's to_world");
         Mesh mesh = placeShape(context, member, member.mesh, objectToWorld, mirrors);
         if (mesh.triangles.empty()) {
             context.warn(member.where + ": the shape has no triangles left in the instance at " +

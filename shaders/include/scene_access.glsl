@@ -293,7 +293,6 @@ vec3 pgEvalTexture(uint textureIndex, vec2 uv) {
     return vec3(0.0f);
 }
 
-// Material `materialIndex` with its textures evaluated at uv, as resolveBsdfParams.
 // A principled scalar as resolveBsdfParams reads it (pgPrincipledScalar of the texture).
 float pgPrincipledScalarTexture(uint texture, vec2 uv, float fallback) {
     return texture == PG_SCENE_NONE ? fallback : pgPrincipledScalar(pgEvalTexture(texture, uv));
@@ -320,6 +319,7 @@ void pgResolvePrincipled(ScenePrincipled m, vec2 uv, inout BsdfParams p) {
     p.distribution = PG_MICROFACET_GGX;
 }
 
+// Material `materialIndex` with its textures evaluated at uv, as resolveBsdfParams.
 BsdfParams pgResolveBsdfParams(uint materialIndex, vec2 uv) {
     const SceneMaterial m = pgSceneMaterials[materialIndex];
     BsdfParams p;

@@ -231,7 +231,7 @@ bool pgSampleLight(vec3 reference, float uSelect, float uTriangle, vec2 uPoint,
         const float distanceSquared = dot(toLight, toLight);
         if (!(distanceSquared > 0.0f)) return false;
         s.wi = toLight / sqrt(distanceSquared);
-        const vec3 offset = reference - light.position;
+        const vec3 offset = -toLight;  // the reference point relative to the projector
         const vec3 local = vec3(dot(light.worldToLocal0, offset), dot(light.worldToLocal1, offset),
                                 dot(light.worldToLocal2, offset));
         const vec2 uv = pgProjectorUv(local, light.projectorCot, light.projectorAspect);
