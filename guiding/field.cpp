@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "guiding/fit_estep.h"
 #include "guiding/seed_hash.h"
@@ -33,16 +35,22 @@ RegionBounds fitBoundsOf(const FieldRegion& region) {
 }
 
 // Stable counting sort of sample indices by region: the samples of region r are
-// order[offsets[r] .. offsets[r+1]) in increasing index order.
+// order[offsets[r] .. offsets[r+1]) in increasing index order, and sample i sits at
+// slotOfSample[i] (order[slotOfSample[i]] == i).
 void groupByRegion(const std::vector<uint32_t>& regionOfSample, size_t regionCount,
-                   std::vector<uint32_t>& offsets, std::vector<uint32_t>& order) {
+                   std::vector<uint32_t>& offsets, std::vector<uint32_t>& order,
+                   std::vector<uint32_t>& slotOfSample) {
     offsets.assign(regionCount + 1, 0);
     for (uint32_t region : regionOfSample) ++offsets[region + 1];
     for (size_t r = 0; r < regionCount; ++r) offsets[r + 1] += offsets[r];
     order.resize(regionOfSample.size());
+    slotOfSample.resize(regionOfSample.size());
     std::vector<uint32_t> cursor(offsets.begin(), offsets.end() - 1);
-    for (size_t i = 0; i < regionOfSample.size(); ++i)
-        order[cursor[regionOfSample[i]]++] = static_cast<uint32_t>(i);
+    for (size_t i = 0; i < regionOfSample.size(); ++i) {
+        const uint32_t slot = cursor[regionOfSample[i]]++;
+        slotOfSample[i] = slot;
+        order[slot] = static_cast<uint32_t>(i);
+    }
 }
 
 std::vector<uint32_t> regionsWithSamples(const std::vector<uint32_t>& offsets) {
@@ -52,17 +60,14 @@ std::vector<uint32_t> regionsWithSamples(const std::vector<uint32_t>& offsets) {
     return touched;
 }
 
-void addPositions(FieldRegion& region, std::span<const TrainingSample> samples,
-                  std::span<const uint32_t> indices) {
-    std::vector<glm::vec3> positions;
-    positions.reserve(indices.size());
-    uint64_t nonZero = 0;
-    for (uint32_t index : indices) {
-        positions.push_back(samples[index].position);
-        nonZero += samples[index].radiance > 0.0f ? 1 : 0;
-    }
+// The batch's positions of a region (and whether each sample's radiance is non-zero) join its
+// position statistics.
+void addPositions(FieldRegion& region, std::span<const glm::vec3> positions,
+                  std::span<const uint8_t> nonZero) {
     region.positions.addBatch(positions);
-    region.nonZeroSampleCount += nonZero;
+    uint64_t nonZeroCount = 0;
+    for (uint8_t flag : nonZero) nonZeroCount += flag;
+    region.nonZeroSampleCount += nonZeroCount;
 }
 
 bool finiteBounds(const PositionBounds& bounds) {
@@ -163,16 +168,34 @@ Field::Field(Field&&) noexcept = default;
 Field& Field::operator=(Field&&) noexcept = default;
 
 void Field::addSamples(std::span<const TrainingSample> samples) {
-    queued_.reserve(queued_.size() + samples.size());
-    for (const TrainingSample& sample : samples) {
-        const SampleRejection reason = classifyTrainingSample(sample);
-        if (reason == SampleRejection::None) {
-            queued_.push_back(sample);
-        } else {
-            pendingRejected_.add(reason);
-            totalRejected_.add(reason);
+    // Classified in parallel, chunk by chunk, then the valid samples of each chunk are copied
+    // to the chunk's prefix offset: the same queue, in input order, on any number of threads.
+    const size_t chunkCount = (samples.size() + kSampleGrain - 1) / kSampleGrain;
+    std::vector<SampleRejectionCounts> chunkRejected(chunkCount);
+    std::vector<uint8_t> accepted(samples.size());
+    pool_->parallelFor(chunkCount, [&](size_t chunk) {
+        const size_t end = std::min(samples.size(), (chunk + 1) * kSampleGrain);
+        for (size_t i = chunk * kSampleGrain; i < end; ++i) {
+            const SampleRejection reason = classifyTrainingSample(samples[i]);
+            accepted[i] = reason == SampleRejection::None ? 1 : 0;
+            chunkRejected[chunk].add(reason);
         }
+    });
+    std::vector<size_t> chunkOffset(chunkCount + 1, queued_.size());
+    for (size_t chunk = 0; chunk < chunkCount; ++chunk) {
+        const size_t rejected = chunkRejected[chunk].total();
+        const size_t size = std::min(samples.size(), (chunk + 1) * kSampleGrain) - chunk * kSampleGrain;
+        chunkOffset[chunk + 1] = chunkOffset[chunk] + (size - rejected);
+        pendingRejected_.add(chunkRejected[chunk]);
+        totalRejected_.add(chunkRejected[chunk]);
     }
+    queued_.resize(chunkOffset[chunkCount]);
+    pool_->parallelFor(chunkCount, [&](size_t chunk) {
+        const size_t end = std::min(samples.size(), (chunk + 1) * kSampleGrain);
+        size_t slot = chunkOffset[chunk];
+        for (size_t i = chunk * kSampleGrain; i < end; ++i)
+            if (accepted[i]) queued_[slot++] = samples[i];
+    });
 }
 
 FieldUpdateReport Field::update() {
@@ -194,8 +217,9 @@ FieldUpdateReport Field::update() {
         if (!kept_.empty() && kept_.size() >= nextRefitSampleCount_) {
             std::vector<uint32_t> regionOfKept(kept_.size());
             pool_->parallelForRanges(kept_.size(), kSampleGrain, [&](size_t begin, size_t end) {
-                for (size_t i = begin; i < end; ++i)
-                    regionOfKept[i] = tree_.findRegion(kept_[i].position);
+                tree_.findRegions(
+                    end - begin, [&](size_t i) { return kept_[begin + i].position; },
+                    regionOfKept.data() + begin);
             });
             fitRegions(kept_, regionOfKept, splattingSeed(config_.seed, iteration_), true,
                        report);
@@ -225,42 +249,71 @@ void Field::accumulateAndSubdivide(std::span<const TrainingSample> samples,
     // 1. Partition the batch into the current leaves.
     regionOfSample.resize(samples.size());
     pool_->parallelForRanges(samples.size(), kSampleGrain, [&](size_t begin, size_t end) {
-        for (size_t i = begin; i < end; ++i)
-            regionOfSample[i] = tree_.findRegion(samples[i].position);
+        tree_.findRegions(
+            end - begin, [&](size_t i) { return samples[begin + i].position; },
+            regionOfSample.data() + begin);
     });
-    std::vector<uint32_t> offsets, order;
-    groupByRegion(regionOfSample, regions_.size(), offsets, order);
+    std::vector<uint32_t> offsets, order, slotOfSample;
+    groupByRegion(regionOfSample, regions_.size(), offsets, order, slotOfSample);
     const std::vector<uint32_t> touched = regionsWithSamples(offsets);
+    // The positions and non-zero flags in region order, written by a scatter (sequential
+    // reads): each region's are one contiguous range, in sample order.
+    std::vector<glm::vec3> sortedPositions(samples.size());
+    std::vector<uint8_t> sortedNonZero(samples.size());
+    pool_->parallelForRanges(samples.size(), kSampleGrain, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            sortedPositions[slotOfSample[i]] = samples[i].position;
+            sortedNonZero[slotOfSample[i]] = samples[i].radiance > 0.0f ? 1 : 0;
+        }
+    });
+    std::vector<uint32_t>().swap(slotOfSample);
 
     // 2. Position statistics of every touched leaf (Sec. 5); a region seen for the first time
     //    gets its reference point p (Eq. 31-33) at the mean of its samples.
     pool_->parallelFor(touched.size(), [&](size_t t) {
-        FieldRegion& region = regions_[touched[t]];
-        const std::span<const uint32_t> indices(order.data() + offsets[touched[t]],
-                                                offsets[touched[t] + 1] - offsets[touched[t]]);
-        addPositions(region, samples, indices);
+        const uint32_t r = touched[t];
+        FieldRegion& region = regions_[r];
+        const size_t count = offsets[r + 1] - offsets[r];
+        addPositions(region, std::span(sortedPositions).subspan(offsets[r], count),
+                     std::span(sortedNonZero).subspan(offsets[r], count));
         if (region.fit.mixture.lobeCount == 0)
             initializeRegion(region.fit, config_.fit, glm::vec3(region.positions.mean()));
     });
 
-    // 3. Subdivide, sequentially in region order so that region ids do not depend on threads.
-    for (uint32_t region : touched) {
-        std::vector<uint32_t> indices(order.begin() + offsets[region],
-                                      order.begin() + offsets[region + 1]);
-        subdivideRecursively(region, indices, samples, regionOfSample, report);
-    }
+    // 3. Subdivide (Sec. 5). Each leaf that gathered enough samples is planned on its own, in
+    //    parallel (its splits and their children, the planes from its statistics alone); the
+    //    plans are applied sequentially in region order, each split in depth-first order, so
+    //    the region ids and tree nodes do not depend on the number of threads.
+    std::vector<uint32_t> candidates;
+    for (uint32_t region : touched)
+        if (regions_[region].nonZeroSampleCount >= config_.splitSampleThreshold)
+            candidates.push_back(region);
+    std::vector<SubdivisionPlan> plans(candidates.size());
+    const SortedBatchPositions sorted{sortedPositions, sortedNonZero};
+    pool_->parallelFor(candidates.size(), [&](size_t c) {
+        const uint32_t region = candidates[c];
+        std::vector<uint32_t> slots(offsets[region + 1] - offsets[region]);
+        for (size_t j = 0; j < slots.size(); ++j) slots[j] = offsets[region] + uint32_t(j);
+        plans[c].nodeCount = 1;
+        planSubdivision(regions_[region], 0, slots, sorted, plans[c]);
+    });
+    for (size_t c = 0; c < candidates.size(); ++c)
+        applySubdivision(candidates[c], plans[c], order, regionOfSample, report);
 }
 
-void Field::subdivideRecursively(uint32_t regionIndex, std::vector<uint32_t>& sampleIndices,
-                                 std::span<const TrainingSample> samples,
-                                 std::vector<uint32_t>& regionOfSample,
-                                 FieldUpdateReport& report) {
-    const FieldRegion& parent = regions_[regionIndex];
-    if (parent.nonZeroSampleCount < config_.splitSampleThreshold) return;
-    if (parent.depth >= config_.maxTreeDepth) return;
-    // Sec. 5: split at the mean position along the axis of largest variance.
-    const std::optional<SplitPlane> plane = chooseSplitPlane(parent.positions);
-    if (!plane) return;
+void Field::planSubdivision(const FieldRegion& parent, uint32_t node,
+                            std::vector<uint32_t>& slots, const SortedBatchPositions& batch,
+                            SubdivisionPlan& plan) const {
+    std::optional<SplitPlane> plane;
+    if (parent.nonZeroSampleCount >= config_.splitSampleThreshold &&
+        parent.depth < config_.maxTreeDepth) {
+        // Sec. 5: split at the mean position along the axis of largest variance.
+        plane = chooseSplitPlane(parent.positions);
+    }
+    if (!plane) {
+        plan.leaves.push_back({node, std::move(slots)});
+        return;
+    }
 
     // Children inherit the parent's mixture with decayed statistics (Eq. 30).
     FieldRegion left, right;
@@ -277,32 +330,66 @@ void Field::subdivideRecursively(uint32_t regionIndex, std::vector<uint32_t>& sa
     right.fit = left.fit;
 
     // The batch's samples of the parent start the children's position statistics.
-    std::vector<uint32_t> leftIndices, rightIndices;
-    for (uint32_t index : sampleIndices) {
-        const bool goesLeft = samples[index].position[plane->axis] < plane->position;
-        (goesLeft ? leftIndices : rightIndices).push_back(index);
+    std::vector<uint32_t> leftSlots, rightSlots;
+    std::vector<glm::vec3> leftPositions, rightPositions;
+    std::vector<uint8_t> leftNonZero, rightNonZero;
+    for (uint32_t slot : slots) {
+        const glm::vec3& position = batch.positions[slot];
+        const bool goesLeft = position[plane->axis] < plane->position;
+        (goesLeft ? leftSlots : rightSlots).push_back(slot);
+        (goesLeft ? leftPositions : rightPositions).push_back(position);
+        (goesLeft ? leftNonZero : rightNonZero).push_back(batch.nonZero[slot]);
     }
-    std::vector<uint32_t>().swap(sampleIndices);
-    addPositions(left, samples, leftIndices);
-    addPositions(right, samples, rightIndices);
+    std::vector<uint32_t>().swap(slots);
+    addPositions(left, leftPositions, leftNonZero);
+    addPositions(right, rightPositions, rightNonZero);
+    std::vector<glm::vec3>().swap(leftPositions);
+    std::vector<glm::vec3>().swap(rightPositions);
     // Each child's reference point moves to the mean of its samples (lobes warped, Eq. 32).
     if (left.positions.count() > 0)
         moveReferencePoint(left.fit, glm::vec3(left.positions.mean()));
     if (right.positions.count() > 0)
         moveReferencePoint(right.fit, glm::vec3(right.positions.mean()));
 
-    const auto rightIndex = static_cast<uint32_t>(regions_.size());
-    const uint32_t leftNode =
-        tree_.splitLeaf(leafNodeOfRegion_[regionIndex], *plane, regionIndex, rightIndex);
-    regions_[regionIndex] = std::move(left);
-    regions_.push_back(std::move(right));
-    leafNodeOfRegion_[regionIndex] = leftNode;
-    leafNodeOfRegion_.push_back(leftNode + 1);
-    for (uint32_t index : rightIndices) regionOfSample[index] = rightIndex;
-    ++report.regionsSplit;
+    // Depth first: this split, then the left child's, then the right child's.
+    const size_t slot = plan.splits.size();
+    plan.splits.emplace_back();
+    const uint32_t leftNode = plan.nodeCount++, rightNode = plan.nodeCount++;
+    planSubdivision(left, leftNode, leftSlots, batch, plan);
+    planSubdivision(right, rightNode, rightSlots, batch, plan);
+    PlannedSplit& split = plan.splits[slot];
+    split.node = node;
+    split.plane = *plane;
+    split.leftNode = leftNode;
+    split.rightNode = rightNode;
+    split.left = std::move(left);
+    split.right = std::move(right);
+}
 
-    subdivideRecursively(regionIndex, leftIndices, samples, regionOfSample, report);
-    subdivideRecursively(rightIndex, rightIndices, samples, regionOfSample, report);
+void Field::applySubdivision(uint32_t regionIndex, SubdivisionPlan& plan,
+                             const std::vector<uint32_t>& order,
+                             std::vector<uint32_t>& regionOfSample, FieldUpdateReport& report) {
+    // The plan's nodes as region ids: a left child keeps its parent's id, a right child gets
+    // the next new one (the order a depth-first split of the region would give them).
+    std::vector<uint32_t> regionOfNode(plan.nodeCount, regionIndex);
+    for (PlannedSplit& split : plan.splits) {
+        const uint32_t region = regionOfNode[split.node];
+        const auto rightIndex = static_cast<uint32_t>(regions_.size());
+        const uint32_t leftNode =
+            tree_.splitLeaf(leafNodeOfRegion_[region], split.plane, region, rightIndex);
+        regions_[region] = std::move(split.left);
+        regions_.push_back(std::move(split.right));
+        leafNodeOfRegion_[region] = leftNode;
+        leafNodeOfRegion_.push_back(leftNode + 1);
+        regionOfNode[split.leftNode] = region;
+        regionOfNode[split.rightNode] = rightIndex;
+        ++report.regionsSplit;
+    }
+    for (const auto& [node, slots] : plan.leaves) {
+        const uint32_t region = regionOfNode[node];
+        if (region == regionIndex) continue;
+        for (uint32_t slot : slots) regionOfSample[order[slot]] = region;
+    }
 }
 
 void Field::fitRegions(std::span<const TrainingSample> samples,
@@ -317,6 +404,11 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
     // do: the ellipsoid is a fraction of the region's extent); the box test is exact.
     const std::vector<RoutingBox> routingBoxes =
         splat ? tree_.regionRoutingBoxes() : std::vector<RoutingBox>{};
+    // The ellipsoids' semi-axes per region, in one small array (a region is kilobytes).
+    std::vector<glm::vec3> semiAxesOfRegion(splat ? regions_.size() : 0);
+    for (size_t r = 0; r < semiAxesOfRegion.size(); ++r)
+        semiAxesOfRegion[r] =
+            splattingSemiAxes(regions_[r].positions.bounds(), config_.splattingRelativeSize);
     pool_->parallelForRanges(samples.size(), kSampleGrain, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             if (!splat) {
@@ -325,25 +417,28 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
                 continue;
             }
             const uint32_t region = regionOfSample[i];
-            const glm::vec3 semiAxes =
-                splattingSemiAxes(regions_[region].positions.bounds(), config_.splattingRelativeSize);
-            fitPosition[i] = splatPosition(samples[i].position, semiAxes, splatSeed, i);
+            fitPosition[i] =
+                splatPosition(samples[i].position, semiAxesOfRegion[region], splatSeed, i);
             fitRegionOfSample[i] = routingBoxes[region].contains(fitPosition[i])
                                        ? region
                                        : tree_.findRegion(fitPosition[i]);
         }
     });
-    std::vector<uint32_t> offsets, order;
-    groupByRegion(fitRegionOfSample, regions_.size(), offsets, order);
+    // Each region's samples in input order, written by a scatter: the reads stay sequential.
+    std::vector<uint32_t> offsets, order, slotOfSample;
+    groupByRegion(fitRegionOfSample, regions_.size(), offsets, order, slotOfSample);
+    std::vector<uint32_t>().swap(order);
     std::vector<uint32_t>().swap(fitRegionOfSample);
     std::vector<TrainingSample> sorted(samples.size());
     pool_->parallelForRanges(samples.size(), kSampleGrain, [&](size_t begin, size_t end) {
-        for (size_t slot = begin; slot < end; ++slot) {
-            sorted[slot] = samples[order[slot]];
-            sorted[slot].position = fitPosition[order[slot]];
+        for (size_t i = begin; i < end; ++i) {
+            TrainingSample& slot = sorted[slotOfSample[i]];
+            slot = samples[i];
+            slot.position = fitPosition[i];
         }
     });
     std::vector<glm::vec3>().swap(fitPosition);
+    std::vector<uint32_t>().swap(slotOfSample);
 
     // Fit every touched region; each fit is keyed by (seed, iteration, region). Regions are
     // fitted in parallel, except those holding a large share of the samples: they would leave

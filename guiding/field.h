@@ -191,9 +191,30 @@ private:
     void refreshRegionNormalizations();
     void accumulateAndSubdivide(std::span<const TrainingSample> samples,
                                 std::vector<uint32_t>& regionOfSample, FieldUpdateReport& report);
-    void subdivideRecursively(uint32_t region, std::vector<uint32_t>& sampleIndices,
-                              std::span<const TrainingSample> samples,
-                              std::vector<uint32_t>& regionOfSample, FieldUpdateReport& report);
+    // A leaf's subdivision in one update, planned apart from the field (in parallel with the
+    // other leaves') and applied in order: nodes are numbered within the plan (0: the leaf).
+    struct PlannedSplit {
+        uint32_t node = 0;  // the node split
+        SplitPlane plane;
+        uint32_t leftNode = 0, rightNode = 0;
+        FieldRegion left, right;  // the children as the split leaves them
+    };
+    struct SubdivisionPlan {
+        uint32_t nodeCount = 0;
+        std::vector<PlannedSplit> splits;  // depth first: a split before its children's
+        std::vector<std::pair<uint32_t, std::vector<uint32_t>>> leaves;  // node, its slots
+    };
+    // The batch's positions in region order (a region's samples are one range of slots).
+    struct SortedBatchPositions {
+        std::span<const glm::vec3> positions;
+        std::span<const uint8_t> nonZero;  // 1: the sample's radiance is > 0
+    };
+    void planSubdivision(const FieldRegion& parent, uint32_t node, std::vector<uint32_t>& slots,
+                         const SortedBatchPositions& batch, SubdivisionPlan& plan) const;
+    // order[slot]: the batch index of the sample in `slot`.
+    void applySubdivision(uint32_t region, SubdivisionPlan& plan,
+                          const std::vector<uint32_t>& order,
+                          std::vector<uint32_t>& regionOfSample, FieldUpdateReport& report);
     void fitRegions(std::span<const TrainingSample> samples,
                     const std::vector<uint32_t>& regionOfSample, uint64_t splatSeed,
                     bool fromScratch, FieldUpdateReport& report);

@@ -148,44 +148,71 @@ void expectationStepVectorized(const VMFMixture& mixture, const PreparedBatch& b
                 }
             }
         }
-        // 4. The sums, sample by sample.
+        // 4. The sums. Each lane adds its samples in sample order, as the scalar reference
+        // does; the running sums stay in registers, one lobe register at a time, in two groups
+        // (the 14 sums of a register and the per-sample values do not fit in 16 registers).
         for (int i = 0; i < count; ++i) {
-            const size_t n = first + i;
             result.logLikelihood += static_cast<double>(logTerm[i]);
             result.weightSum += weight[i];
-            const Vec x = Ops::set1(batch.directionX[n]);
-            const Vec y = Ops::set1(batch.directionY[n]);
-            const Vec z = Ops::set1(batch.directionZ[n]);
-            const Vec soft0 = Ops::set1(weightOverSum[i]);
-            const Vec scale = Ops::set1(exponentScale[i]);
-            const Vec split = Ops::set1(splitOverSum[i]);
-            const Vec inverseDistance = Ops::set1(batch.inverseDistance[n]);
-            for (int k = 0; k < laneCount; k += kWidth) {
+        }
+        const float* directionX = batch.directionX.data() + first;
+        const float* directionY = batch.directionY.data() + first;
+        const float* directionZ = batch.directionZ.data() + first;
+        const float* inverseDistance = batch.inverseDistance.data() + first;
+        for (int k = 0; k < laneCount; k += kWidth) {
+            const Vec inverseWeight = Ops::load(lobes.inverseWeight + k);
+            Vec sumWeight = Ops::zero(), sumX = Ops::zero(), sumY = Ops::zero();
+            Vec sumZ = Ops::zero(), sumInverseDistance = Ops::zero();
+            Vec sumDistanceWeight = Ops::zero(), sumSplit = Ops::zero();
+            Vec sumSplitSquare = Ops::zero();
+            for (int i = 0; i < count; ++i) {
                 const Vec t = Ops::load(shifted[i] + k);
-                const Vec soft = Ops::mul(t, soft0);  // w_n gamma_k
-                const Vec lobePdf = Ops::mul(Ops::mul(t, scale), Ops::load(lobes.inverseWeight + k));
+                const Vec soft = Ops::mul(t, Ops::set1(weightOverSum[i]));  // w_n gamma_k
+                const Vec lobePdf =
+                    Ops::mul(Ops::mul(t, Ops::set1(exponentScale[i])), inverseWeight);
                 const Vec distanceWeight = Ops::mul(soft, lobePdf);  // Eq. 34 weight
+                sumWeight = Ops::add(sumWeight, soft);
+                sumX = Ops::add(sumX, Ops::mul(soft, Ops::set1(directionX[i])));
+                sumY = Ops::add(sumY, Ops::mul(soft, Ops::set1(directionY[i])));
+                sumZ = Ops::add(sumZ, Ops::mul(soft, Ops::set1(directionZ[i])));
+                sumInverseDistance = Ops::add(
+                    sumInverseDistance, Ops::mul(distanceWeight, Ops::set1(inverseDistance[i])));
+                sumDistanceWeight = Ops::add(sumDistanceWeight, distanceWeight);
+                const Vec splitTerm = Ops::mul(t, Ops::set1(splitOverSum[i]));
+                sumSplit = Ops::add(sumSplit, splitTerm);
+                const Vec clampedTerm = Ops::min(splitTerm, Ops::set1(kSplitTermLimit));
+                sumSplitSquare = Ops::add(sumSplitSquare, Ops::mul(clampedTerm, clampedTerm));
+            }
+            accumulate<Ops>(block.values[kWeight], k, sumWeight);
+            accumulate<Ops>(block.values[kDirectionX], k, sumX);
+            accumulate<Ops>(block.values[kDirectionY], k, sumY);
+            accumulate<Ops>(block.values[kDirectionZ], k, sumZ);
+            accumulate<Ops>(block.values[kInverseDistance], k, sumInverseDistance);
+            accumulate<Ops>(block.values[kDistanceWeight], k, sumDistanceWeight);
+            accumulate<Ops>(block.values[kSplit], k, sumSplit);
+            accumulate<Ops>(block.values[kSplitSquare], k, sumSplitSquare);
+            Vec sumXX = Ops::zero(), sumYY = Ops::zero(), sumZZ = Ops::zero();
+            Vec sumXY = Ops::zero(), sumXZ = Ops::zero(), sumYZ = Ops::zero();
+            for (int i = 0; i < count; ++i) {
+                const Vec soft = Ops::mul(Ops::load(shifted[i] + k), Ops::set1(weightOverSum[i]));
+                const Vec x = Ops::set1(directionX[i]);
+                const Vec y = Ops::set1(directionY[i]);
+                const Vec z = Ops::set1(directionZ[i]);
                 const Vec softX = Ops::mul(soft, x);
                 const Vec softY = Ops::mul(soft, y);
-                const Vec softZ = Ops::mul(soft, z);
-                accumulate<Ops>(block.values[kWeight], k, soft);
-                accumulate<Ops>(block.values[kDirectionX], k, softX);
-                accumulate<Ops>(block.values[kDirectionY], k, softY);
-                accumulate<Ops>(block.values[kDirectionZ], k, softZ);
-                accumulate<Ops>(block.values[kMomentXX], k, Ops::mul(softX, x));
-                accumulate<Ops>(block.values[kMomentYY], k, Ops::mul(softY, y));
-                accumulate<Ops>(block.values[kMomentZZ], k, Ops::mul(softZ, z));
-                accumulate<Ops>(block.values[kMomentXY], k, Ops::mul(softX, y));
-                accumulate<Ops>(block.values[kMomentXZ], k, Ops::mul(softX, z));
-                accumulate<Ops>(block.values[kMomentYZ], k, Ops::mul(softY, z));
-                accumulate<Ops>(block.values[kInverseDistance], k,
-                                Ops::mul(distanceWeight, inverseDistance));
-                accumulate<Ops>(block.values[kDistanceWeight], k, distanceWeight);
-                const Vec splitTerm = Ops::mul(t, split);
-                accumulate<Ops>(block.values[kSplit], k, splitTerm);
-                const Vec clampedTerm = Ops::min(splitTerm, Ops::set1(kSplitTermLimit));
-                accumulate<Ops>(block.values[kSplitSquare], k, Ops::mul(clampedTerm, clampedTerm));
+                sumXX = Ops::add(sumXX, Ops::mul(softX, x));
+                sumYY = Ops::add(sumYY, Ops::mul(softY, y));
+                sumZZ = Ops::add(sumZZ, Ops::mul(Ops::mul(soft, z), z));
+                sumXY = Ops::add(sumXY, Ops::mul(softX, y));
+                sumXZ = Ops::add(sumXZ, Ops::mul(softX, z));
+                sumYZ = Ops::add(sumYZ, Ops::mul(softY, z));
             }
+            accumulate<Ops>(block.values[kMomentXX], k, sumXX);
+            accumulate<Ops>(block.values[kMomentYY], k, sumYY);
+            accumulate<Ops>(block.values[kMomentZZ], k, sumZZ);
+            accumulate<Ops>(block.values[kMomentXY], k, sumXY);
+            accumulate<Ops>(block.values[kMomentXZ], k, sumXZ);
+            accumulate<Ops>(block.values[kMomentYZ], k, sumYZ);
         }
         flushBlock(block, mixture.lobeCount, result);
         block.clear();

@@ -63,6 +63,11 @@ public:
     uint32_t findLeafNode(const glm::vec3& point) const;
     // Region index of the leaf containing `point`.
     uint32_t findRegion(const glm::vec3& point) const { return nodes_[findLeafNode(point)].payload; }
+    // findRegion of many points: regions[i] = findRegion(pointAt(i)) for i < count. The walks
+    // of 8 points go down together, without a branch per point and level, so that their loads
+    // overlap (one walk is a chain of dependent loads and mispredicted branches).
+    template <typename PointAt>
+    void findRegions(size_t count, const PointAt& pointAt, uint32_t* regions) const;
 
     // Turns leaf `leafNode` into an inner node split at `plane`; the new left child refers to
     // region `leftRegion`, the right one to `rightRegion`. Returns the index of the left child
@@ -84,5 +89,40 @@ public:
 private:
     std::vector<KdNode> nodes_;
 };
+
+template <typename PointAt>
+void KdTree::findRegions(size_t count, const PointAt& pointAt, uint32_t* regions) const {
+    constexpr size_t kWalks = 8;
+    const KdNode* nodes = nodes_.data();
+    size_t first = 0;
+    for (; first + kWalks <= count; first += kWalks) {
+        // Coordinate 3 is read at leaves (axis kLeaf) and never decides anything.
+        float coordinates[kWalks][4];
+        uint32_t node[kWalks];
+        for (size_t w = 0; w < kWalks; ++w) {
+            const glm::vec3 point = pointAt(first + w);
+            coordinates[w][0] = point.x;
+            coordinates[w][1] = point.y;
+            coordinates[w][2] = point.z;
+            coordinates[w][3] = 0.0f;
+            node[w] = 0;
+        }
+        bool descending = true;
+        while (descending) {
+            descending = false;
+            for (size_t w = 0; w < kWalks; ++w) {
+                const KdNode& current = nodes[node[w]];
+                const bool leaf = current.isLeaf();
+                const uint32_t child =
+                    current.payload +
+                    (coordinates[w][current.axis] < current.splitPosition ? 0u : 1u);
+                node[w] = leaf ? node[w] : child;
+                descending |= !leaf;
+            }
+        }
+        for (size_t w = 0; w < kWalks; ++w) regions[first + w] = nodes[node[w]].payload;
+    }
+    for (; first < count; ++first) regions[first] = findRegion(pointAt(first));
+}
 
 }  // namespace guiding

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -237,6 +238,64 @@ void writeTrainingSampleFile(const std::string& path,
                     path);
     }
     closeOrFail(std::move(file), path);
+}
+
+// ---------------------------------------------------------------------------------------------
+TrainingSampleFileWriter::TrainingSampleFileWriter(const std::string& path)
+    : path_(path), recordsPath_(path + ".records") {
+    records_ = openOrFail(recordsPath_, "wb").release();
+}
+
+TrainingSampleFileWriter::~TrainingSampleFileWriter() {
+    if (records_ == nullptr) return;
+    std::fclose(records_);
+    std::remove(recordsPath_.c_str());
+}
+
+void TrainingSampleFileWriter::addBatch(std::span<const TrainingSample> samples) {
+    if (records_ == nullptr) fail(path_, "the file was already finished");
+    if (batchRecordCounts_.size() == std::numeric_limits<uint32_t>::max())
+        fail(path_, "too many batches");
+    std::vector<TrainingSampleRecord> records;
+    records.reserve(samples.size());
+    for (const TrainingSample& sample : samples) records.push_back(encodeTrainingRecord(sample));
+    writeOrFail(records_, records.data(), records.size() * sizeof(TrainingSampleRecord),
+                recordsPath_);
+    batchRecordCounts_.push_back(samples.size());
+    recordCount_ += samples.size();
+}
+
+void TrainingSampleFileWriter::finish() {
+    if (records_ == nullptr) fail(path_, "the file was already finished");
+    if (batchRecordCounts_.empty()) fail(path_, "cannot write a .pgs file without batches");
+    // The temporary records are removed however this ends.
+    struct RemoveFile {
+        const std::string& path;
+        ~RemoveFile() { std::remove(path.c_str()); }
+    } removeRecords{recordsPath_};
+    FilePointer records(records_);
+    records_ = nullptr;
+    // Reopened for reading: the records follow the header in the final file.
+    if (std::fflush(records.get()) != 0)
+        fail(recordsPath_, "write failed (" + std::string(std::strerror(errno)) + ")");
+    records.reset(std::freopen(recordsPath_.c_str(), "rb", records.release()));
+    if (!records) fail(recordsPath_, "cannot reopen the temporary records");
+    FilePointer file = openOrFail(path_, "wb");
+    const uint32_t recordSize = kTrainingSampleRecordSize;
+    const auto batchCount = static_cast<uint32_t>(batchRecordCounts_.size());
+    writeOrFail(file.get(), kTrainingSampleMagic, 8, path_);
+    writeOrFail(file.get(), &recordSize, 4, path_);
+    writeOrFail(file.get(), &batchCount, 4, path_);
+    writeOrFail(file.get(), batchRecordCounts_.data(), batchRecordCounts_.size() * 8, path_);
+    std::vector<char> buffer(size_t(1) << 20);
+    uint64_t remaining = recordCount_ * kTrainingSampleRecordSize;
+    while (remaining > 0) {
+        const size_t bytes = static_cast<size_t>(std::min<uint64_t>(remaining, buffer.size()));
+        readOrFail(records.get(), buffer.data(), bytes, recordsPath_, "the temporary records");
+        writeOrFail(file.get(), buffer.data(), bytes, path_);
+        remaining -= bytes;
+    }
+    closeOrFail(std::move(file), path_);
 }
 
 // ---------------------------------------------------------------------------------------------

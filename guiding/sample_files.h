@@ -78,6 +78,34 @@ TrainingSampleFile readTrainingSampleFile(const std::string& path);
 void writeTrainingSampleFile(const std::string& path,
                              std::span<const std::vector<TrainingSample>> batches);
 
+// Writes a .pgs file batch by batch, for a producer that learns the number of batches only at
+// the end (a render that trains to a time budget): the records go to `path` + ".records" as
+// the batches arrive; finish() writes the header to `path`, appends the records and removes
+// the temporary file. Records are written verbatim. A writer destroyed without finish()
+// removes what it wrote. Throws SampleFileError (file named) when a file cannot be written.
+class TrainingSampleFileWriter {
+public:
+    explicit TrainingSampleFileWriter(const std::string& path);
+    ~TrainingSampleFileWriter();
+    TrainingSampleFileWriter(const TrainingSampleFileWriter&) = delete;
+    TrainingSampleFileWriter& operator=(const TrainingSampleFileWriter&) = delete;
+
+    // Appends one batch (one training iteration; it may be empty).
+    void addBatch(std::span<const TrainingSample> samples);
+    // Writes the file. Throws SampleFileError when no batch was added.
+    void finish();
+
+    size_t batchCount() const { return batchRecordCounts_.size(); }
+    uint64_t recordCount() const { return recordCount_; }
+
+private:
+    std::string path_;
+    std::string recordsPath_;
+    std::FILE* records_ = nullptr;
+    std::vector<uint64_t> batchRecordCounts_;
+    uint64_t recordCount_ = 0;
+};
+
 struct QueryRecord {
     glm::vec3 position{0.0f};
     glm::vec3 direction{0.0f, 0.0f, 1.0f};

@@ -209,6 +209,7 @@ bool isOptionWithValue(const std::string& name) {
                                            "--rr",   "--layers",  "--stats",     "--guiding",
                                            "--backend", "--device", "--simd",
                                            "--save-field", "--load-field", "--sample-range",
+                                           "--save-training-samples",
                                            "--total-time"};
     for (const char* option : kOptions) {
         if (name == option) return true;
@@ -224,6 +225,9 @@ void applyOption(const std::string& name, const std::string& value, RenderComman
     } else if (name == "--save-field" || name == "--load-field") {
         if (value.empty()) throw CommandLineError(name + " expects a file name, got ''");
         (name == "--save-field" ? out->saveFieldPath : out->loadFieldPath) = value;
+    } else if (name == "--save-training-samples") {
+        if (value.empty()) throw CommandLineError(name + " expects a file name, got ''");
+        out->saveTrainingSamplesPath = value;
     } else if (name == "--sample-range") {
         const size_t colon = value.find(':');
         const char* expectation = "A:B with integers 0 <= A < B (sample indices A..B-1)";
@@ -345,12 +349,20 @@ RenderCommandLine parseRenderCommandLine(const std::vector<std::string>& argumen
         throw CommandLineError(std::string(result.saveFieldPath.empty() ? "--load-field"
                                                                         : "--save-field") +
                                " needs --guiding on and the guiding options of the training run");
+    if (!result.saveTrainingSamplesPath.empty() && !result.guiding.enabled)
+        throw CommandLineError("--save-training-samples needs --guiding on (it writes the "
+                               "training iterations' samples)");
+    if (!result.saveTrainingSamplesPath.empty() && !result.loadFieldPath.empty())
+        throw CommandLineError("--save-training-samples and --load-field exclude each other (a "
+                               "loaded field is not trained: there are no samples to write)");
     if (!result.saveFieldPath.empty() && !result.loadFieldPath.empty())
         throw CommandLineError("--save-field and --load-field exclude each other (a loaded "
                                "field is not trained again)");
-    if (result.samplesPerPixel == 0 && result.saveFieldPath.empty())
+    if (result.samplesPerPixel == 0 && result.saveFieldPath.empty() &&
+        result.saveTrainingSamplesPath.empty())
         throw CommandLineError("--spp expects a positive integer, got '0' (0 only with "
-                               "--save-field: train the field and render nothing)");
+                               "--save-field or --save-training-samples: train the field and "
+                               "render nothing)");
     if (result.samplesPerPixel == 0 &&
         (!result.pngPath.empty() || !result.statsPath.empty() || result.varianceLayer ||
          result.albedoLayer || result.normalLayer || result.secondMomentLayer)) {
@@ -358,7 +370,8 @@ RenderCommandLine parseRenderCommandLine(const std::vector<std::string>& argumen
                                (!result.pngPath.empty()     ? "--png"
                                 : !result.statsPath.empty() ? "--stats"
                                                             : "--layers") +
-                               " has nothing to write (only --save-field is written)");
+                               " has nothing to write (only --save-field and "
+                               "--save-training-samples are written)");
     }
     if (result.totalTimeSeconds > 0.0) {
         if (result.timeLimitSeconds > 0.0)
@@ -499,6 +512,10 @@ std::string renderUsage(const std::string& programName) {
             "                       train only); it records the scene and the settings\n"
             "  --load-field F.pgf   render with a saved field instead of training; refused\n"
             "                       when trained for another scene or other settings\n"
+            "  --save-training-samples F.pgs\n"
+            "                       write every training iteration's samples (one batch per\n"
+            "                       iteration, ../shared/formats/guiding-samples.md) for\n"
+            "                       pg_train and other guiding implementations\n"
             "  --sample-range A:B   render only sample indices A..B-1 of every pixel (after the\n"
             "                       field's training passes); the EXR carries the exact sums\n"
             "                       that `merge` adds into the image of all the ranges\n"

@@ -61,6 +61,7 @@ struct RenderCommandLine {
     bool trainingShareGiven = false;                // --guide-train-share was given
     std::string saveFieldPath;                      // --save-field: write the trained field
     std::string loadFieldPath;                      // --load-field: render with this field
+    std::string saveTrainingSamplesPath;            // --save-training-samples: the .pgs file
     int sampleRangeBegin = 0, sampleRangeEnd = -1;  // --sample-range A:B; end -1: not given
 };
 

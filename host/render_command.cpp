@@ -5,12 +5,15 @@
 #include <filesystem>
 #include <limits>
 #include <new>
+#include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include "guiding/field_io.h"
+#include "guiding/sample_files.h"
 #include "guiding/vmm_simd_level.h"
 #include "host/film_shard_file.h"
 #include "host/progress_bar.h"
@@ -163,6 +166,8 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
     }
     if (!commandLine.saveFieldPath.empty())
         checkOutputPath("--save-field", commandLine.saveFieldPath, ".pgf");
+    if (!commandLine.saveTrainingSamplesPath.empty())
+        checkOutputPath("--save-training-samples", commandLine.saveTrainingSamplesPath, ".pgs");
 
     Scene scene = loadRequestedScene(commandLine);
     if (io.messages) {
@@ -227,6 +232,13 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
                                                                        options, training)));
         };
     }
+    std::optional<guiding::TrainingSampleFileWriter> sampleWriter;
+    if (!commandLine.saveTrainingSamplesPath.empty()) {
+        sampleWriter.emplace(commandLine.saveTrainingSamplesPath);
+        options.onTrainingBatch = [&](std::span<const guiding::TrainingSample> samples) {
+            sampleWriter->addBatch(samples);
+        };
+    }
     ProgressBar progressBar(io.progressStream, io.progressInteractive);
     options.onProgress = [&](const RenderProgress& progress) {
         progressBar.update(progress);
@@ -234,6 +246,15 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
     };
     RenderResult result = renderScene(scene, options);
     progressBar.finish();
+    if (sampleWriter && sampleWriter->batchCount() > 0) {
+        // The iterations that completed (all of them unless the render was interrupted).
+        sampleWriter->finish();
+        if (io.out) {
+            *io.out << "render: wrote " << sampleWriter->recordCount() << " training samples in "
+                    << sampleWriter->batchCount() << " batches -> "
+                    << commandLine.saveTrainingSamplesPath << std::endl;
+        }
+    }
     if (!result.stats.backendNotice.empty() && io.messages) {
         *io.messages << "render: notice: " << result.stats.backendNotice << std::endl;
     }
@@ -242,8 +263,9 @@ int runOrThrow(const RenderCommandLine& commandLine, const RenderCommandIo& io) 
         if (io.out) {
             const GuidingStats& guiding = result.stats.guiding;
             *io.out << "render: trained the field: " << trainingSummary(guiding) << ", "
-                    << guiding.validRegions << " fitted regions -> " << commandLine.saveFieldPath
-                    << std::endl;
+                    << guiding.validRegions << " fitted regions";
+            if (!commandLine.saveFieldPath.empty()) *io.out << " -> " << commandLine.saveFieldPath;
+            *io.out << std::endl;
             *io.out << loadFieldHint(commandLine, options, guiding);
         }
         return kExitSuccess;

@@ -8,9 +8,11 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "guiding/training_sample.h"
 #include "guiding/vmm_simd_level.h"
 #include "host/film_sums.h"
 #include "host/guiding_options.h"
@@ -95,6 +97,11 @@ struct RenderOptions {
     // budgets: render --save-field records them). With it set and guiding on, 0 samples per
     // pixel is allowed: train only.
     std::function<void(const guiding::Field&, const GuidingStats&)> onFieldTrained;
+    // Called from the calling thread with each training iteration's samples, as the field
+    // receives them (before its update; invalid ones included: the field counts and drops
+    // them). render --save-training-samples writes them to a .pgs file for pg_train. Like
+    // onFieldTrained, it allows 0 samples per pixel (train only).
+    std::function<void(std::span<const guiding::TrainingSample>)> onTrainingBatch;
     // Path guiding (guiding_options.h): off by default. Training passes use sample indices
     // 0..trainingSamplesPerPixel-1 and the render passes the ones after, so a guided render
     // never reuses a training path's random numbers.

@@ -134,7 +134,8 @@ void checkRenderOptions(const Scene& scene, const RenderOptions& options) {
         throw std::runtime_error("renderScene: the loaded field's training passes are negative");
     const int samplesPerPixel = targetSamplesPerPixel(scene, options);
     const bool trainOnly = samplesPerPixel == 0 && options.guiding.enabled &&
-                           options.onFieldTrained && !options.loadedField &&
+                           (options.onFieldTrained || options.onTrainingBatch) &&
+                           !options.loadedField &&
                            !hasSampleRange(options);
     if (samplesPerPixel < 1 && !trainOnly) {
         throw std::runtime_error("renderScene: samples per pixel must be >= 1 (got " +
@@ -249,6 +250,7 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
         // One training iteration's update: Eq. 28-29 (or the exponential refit) on its samples,
         // then the field goes to the backend (export + upload on the Vulkan path).
         auto updateField = [&](std::vector<guiding::TrainingSample>& samples, int passesDone) {
+            if (options.onTrainingBatch) options.onTrainingBatch(samples);
             const auto updateStart = std::chrono::steady_clock::now();
             field->addSamples(samples);
             guidingStats.peakSampleBytes =

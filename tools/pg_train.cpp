@@ -167,8 +167,9 @@ int run(int argc, char** argv) {
         SampleRejectionCounts batchRejected;
         if (!reader.readNextBatch(batch, batchRejected)) break;
         fileRejected.add(batchRejected);
-        field.addSamples(batch);
+        // The field's whole work on a batch: queueing (validation) and the update.
         const auto start = std::chrono::steady_clock::now();
+        field.addSamples(batch);
         const FieldUpdateReport report = field.update();
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

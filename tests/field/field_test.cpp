@@ -108,6 +108,32 @@ TEST(Field, BitIdenticalForAnyThreadCount) {
     EXPECT_EQ(serializeField(one), serializeField(twoAsOne));
 }
 
+// Several regions subdivide in one update, some recursively (their plans are made in parallel
+// and applied in region order): the same tree, region ids and fits on 1, 2 and 3 threads.
+TEST(Field, ParallelSubdivisionIsBitIdenticalForAnyThreadCount) {
+    const SyntheticTarget target = makeMultiLobeTarget(3, glm::vec3(0.5f), 2.0f, 5);
+    const auto batches = syntheticBatches(target, unitBox(), 3, 6000);
+    std::vector<std::vector<uint8_t>> serialized;
+    std::vector<uint32_t> splitsOfSecondUpdate;
+    for (int threads : {1, 2, 3}) {
+        Field field(unitBox(), smallConfig(400, threads));
+        for (size_t b = 0; b < batches.size(); ++b) {
+            field.addSamples(batches[b]);
+            const FieldUpdateReport report = field.update();
+            if (b == 1) splitsOfSecondUpdate.push_back(report.regionsSplit);
+        }
+        FieldConfig oneThread = field.config();
+        oneThread.threads = 1;
+        serialized.push_back(serializeField(Field::fromParts(
+            field.sceneBounds(), oneThread, field.tree().nodes(), field.regions(),
+            field.persistentState())));
+    }
+    EXPECT_GT(splitsOfSecondUpdate[0], 8u);  // several leaves split in that update
+    EXPECT_EQ(splitsOfSecondUpdate[1], splitsOfSecondUpdate[0]);
+    EXPECT_EQ(serialized[1], serialized[0]);
+    EXPECT_EQ(serialized[2], serialized[0]);
+}
+
 // A region holding most of a big batch is fitted alone with its E-steps spread over the pool
 // (the first update has one region): still bit-identical to one thread, fit from scratch
 // (exponential scheme) and incrementally.

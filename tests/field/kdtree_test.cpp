@@ -127,6 +127,50 @@ TEST(KdTree, RoutingBoxesContainExactlyThePointsOfTheirRegion) {
     }
 }
 
+// The batched walk (8 points down together, no branch per point) lands where findRegion does:
+// random trees, points on and beside every plane, non-finite points, counts that are not a
+// multiple of 8.
+TEST(KdTree, FindRegionsAgreesWithFindRegion) {
+    std::mt19937 engine(11);
+    std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
+    const float infinity = std::numeric_limits<float>::infinity();
+    for (int trial = 0; trial < 20; ++trial) {
+        KdTree tree;
+        uint32_t regions = 1;
+        std::vector<float> planes;
+        for (int split = 0; split < 5 * trial; ++split) {
+            const std::vector<KdNode>& nodes = tree.nodes();
+            std::vector<uint32_t> leaves;
+            for (uint32_t n = 0; n < nodes.size(); ++n)
+                if (nodes[n].isLeaf()) leaves.push_back(n);
+            // Deep chains as well as bushy trees: often the most recent leaf.
+            const uint32_t leaf =
+                engine() % 2 ? leaves.back() : leaves[engine() % leaves.size()];
+            const SplitPlane plane{int(engine() % 3), uniform(engine)};
+            planes.push_back(plane.position);
+            tree.splitLeaf(leaf, plane, nodes[leaf].payload, regions++);
+        }
+        std::vector<glm::vec3> points;
+        for (int i = 0; i < 1000 + trial; ++i)
+            points.push_back(2.0f * glm::vec3(uniform(engine), uniform(engine), uniform(engine)));
+        for (float plane : planes) {
+            for (float value : {plane, std::nextafter(plane, -2.0f), std::nextafter(plane, 2.0f)}) {
+                glm::vec3 point(uniform(engine), uniform(engine), uniform(engine));
+                point[engine() % 3] = value;
+                points.push_back(point);
+            }
+        }
+        points.push_back(glm::vec3(infinity, -infinity, 0.0f));
+        points.push_back(glm::vec3(0.0f, std::numeric_limits<float>::quiet_NaN(), 0.5f));
+        for (size_t count : {points.size(), size_t(7), size_t(8), size_t(0)}) {
+            std::vector<uint32_t> found(count, ~0u);
+            tree.findRegions(count, [&](size_t i) { return points[i]; }, found.data());
+            for (size_t i = 0; i < count; ++i)
+                ASSERT_EQ(found[i], tree.findRegion(points[i])) << trial << " point " << i;
+        }
+    }
+}
+
 TEST(KdTree, SetNodesRejectsMalformedTrees) {
     KdTree tree;
     std::vector<KdNode> good = {{0, 0.5f, 1}, {KdNode::kLeaf, 0, 0}, {KdNode::kLeaf, 0, 1}};

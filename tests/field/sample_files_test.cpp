@@ -84,6 +84,49 @@ TEST(SampleFiles, TrainingSamplesRoundTripBatchByBatch) {
     EXPECT_EQ(batchesRead, 3);
 }
 
+// The streaming writer (a render that learns its batch count at the end) writes the same bytes
+// as the one-shot writer, empty batches included, and leaves no temporary file behind.
+TEST(SampleFiles, StreamingWriterWritesTheSameFile) {
+    std::vector<std::vector<TrainingSample>> batches(4);
+    for (int i = 0; i < 10; ++i) batches[0].push_back(sampleNumber(i));
+    for (int i = 10; i < 13; ++i) batches[2].push_back(sampleNumber(i));
+    batches[3].push_back(sampleNumber(13));
+    const std::string whole = tempPath("stream_whole.pgs");
+    const std::string streamed = tempPath("stream_parts.pgs");
+    writeTrainingSampleFile(whole, batches);
+    {
+        TrainingSampleFileWriter writer(streamed);
+        for (const auto& batch : batches) writer.addBatch(batch);
+        EXPECT_EQ(writer.batchCount(), 4u);
+        EXPECT_EQ(writer.recordCount(), 14u);
+        writer.finish();
+        EXPECT_NE(errorOf([&] { writer.addBatch(batches[0]); }).find("already finished"),
+                  std::string::npos);
+    }
+    EXPECT_EQ(readBytes(streamed), readBytes(whole));
+    EXPECT_FALSE(std::ifstream(streamed + ".records").good());
+    EXPECT_EQ(readTrainingSampleFile(streamed).recordCount, 14u);
+}
+
+TEST(SampleFiles, StreamingWriterRefusesNoBatchesAndCleansUpUnfinishedFiles) {
+    const std::string path = tempPath("stream_unfinished.pgs");
+    std::remove(path.c_str());
+    {
+        TrainingSampleFileWriter writer(path);
+        EXPECT_NE(errorOf([&] { writer.finish(); }).find("without batches"), std::string::npos);
+    }
+    {
+        TrainingSampleFileWriter writer(path);
+        writer.addBatch(std::vector<TrainingSample>{sampleNumber(1)});
+    }  // destroyed without finish(): nothing stays
+    EXPECT_FALSE(std::ifstream(path).good());
+    EXPECT_FALSE(std::ifstream(path + ".records").good());
+    const std::string unwritable = tempPath("no_such_folder/samples.pgs");
+    const std::string error = errorOf([&] { TrainingSampleFileWriter writer(unwritable); });
+    EXPECT_NE(error.find("no_such_folder/samples.pgs.records"), std::string::npos) << error;
+    EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
+}
+
 TEST(SampleFiles, InvalidRecordsAreCountedAndSkipped) {
     std::vector<std::vector<TrainingSample>> batches(1);
     for (int i = 0; i < 6; ++i) batches[0].push_back(sampleNumber(i + 1));

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "guiding/field_io.h"
+#include "guiding/sample_files.h"
 #include "host/film_shard_file.h"
 #include "host/film_shard_merge.h"
 #include "host/render_cli.h"
@@ -150,6 +151,39 @@ TEST_F(RenderShardsTest, GuidedShardsWithTheSavedFieldMergeIntoTheRunThatTrained
     // And --load-field with --spp renders the same image as the training run.
     ASSERT_EQ(run(plus(plus(base("loaded.exr"), shard), {"--spp", "6"})).status, 0);
     expectSameBits(file("loaded.exr"), file("single.exr"));
+}
+
+// --save-training-samples writes each iteration's samples as one batch of a .pgs file; fed to a
+// field of the same configuration (what pg_train does), they train the very field the render
+// saved, bit for bit.
+TEST_F(RenderShardsTest, SavedTrainingSamplesRetrainTheSavedField) {
+    const Outcome outcome = run(plus(plus(trainOnly(), guided()),
+                                     {"--save-training-samples", file("samples.pgs")}));
+    ASSERT_EQ(outcome.status, kExitSuccess) << outcome.messages;
+    EXPECT_NE(outcome.out.find("training samples in 2 batches"), std::string::npos) << outcome.out;
+    EXPECT_FALSE(fs::exists(file("samples.pgs.records")));
+    const guiding::TrainingSampleFile samples = guiding::readTrainingSampleFile(file("samples.pgs"));
+    ASSERT_EQ(samples.batches.size(), 2u);  // 8 training spp, 4 per iteration
+    EXPECT_GT(samples.batches[0].size(), 16u * 12u);
+    const guiding::Field saved = guiding::loadField(file("field.pgf"), 1);
+    guiding::FieldConfig config = saved.config();
+    config.threads = 1;
+    guiding::Field retrained(saved.sceneBounds(), config);
+    for (const auto& batch : samples.batches) {
+        retrained.addSamples(batch);
+        retrained.update();
+    }
+    EXPECT_EQ(guiding::serializeField(retrained), guiding::serializeField(saved));
+    // Only with training, and not with a loaded field.
+    EXPECT_THROW(parseRenderCommandLine({"--save-training-samples", "s.pgs"}), CommandLineError);
+    EXPECT_THROW(parseRenderCommandLine({"--guiding", "on", "--save-training-samples", "s.pgs",
+                                         "--load-field", "f.pgf"}),
+                 CommandLineError);
+    // It allows --spp 0 (train only) on its own.
+    EXPECT_EQ(parseRenderCommandLine({"--guiding", "on", "--spp", "0", "--save-training-samples",
+                                      "s.pgs"})
+                  .samplesPerPixel,
+              0);
 }
 
 TEST_F(RenderShardsTest, TrainOnlyWritesTheFieldAndNoImage) {
