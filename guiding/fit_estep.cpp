@@ -171,6 +171,13 @@ struct SseOps {
         const __m128 pairs = _mm_add_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
         return _mm_cvtss_f32(_mm_add_ss(pairs, _mm_movehl_ps(pairs, pairs)));
     }
+    // horizontalSum of the lane sums of many samples at once: lanes[j] holds lane j's sum of
+    // each sample (samples across the register), combined in horizontalSum's order.
+    static Vec sumLanesInOrder(const Vec* lanes) {
+        return _mm_add_ps(_mm_add_ps(lanes[0], lanes[1]), _mm_add_ps(lanes[2], lanes[3]));
+    }
+    // rows[r] lane c <-> rows[c] lane r.
+    static void transpose(Vec* rows) { _MM_TRANSPOSE4_PS(rows[0], rows[1], rows[2], rows[3]); }
 };
 
 }  // namespace

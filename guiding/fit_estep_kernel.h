@@ -67,6 +67,14 @@ void expectationStepVectorized(const VMFMixture& mixture, const PreparedBatch& b
     KernelLobes lobes;
     prepareKernelLobes(mixture, kWidth, lobes);
     const int laneCount = lobes.paddedCount;
+    // Lobes past lobeCount (padding) have t = 0 whenever one lobe is active (its exponent is
+    // above the padding's kLogZero), and adding 0 leaves S as it is: they are computed only
+    // for a mixture without an active lobe, where every t is 1.
+    bool anyActive = false;
+    for (int k = 0; k < mixture.lobeCount; ++k)
+        anyActive = anyActive || lobes.logWeightedNormalization[k] != kLogZero;
+    const int computedLobes = anyActive ? std::min(mixture.lobeCount, laneCount) : laneCount;
+    Vec lobeValues[kMaxLobes];
     BlockAccumulators block;
     block.clear();
     alignas(32) float shifted[kEStepBlockSize][kMaxLobes];
@@ -80,40 +88,56 @@ void expectationStepVectorized(const VMFMixture& mixture, const PreparedBatch& b
     alignas(32) float logTerm[kEStepBlockSize];
     for (size_t first = begin; first < end; first += kEStepBlockSize) {
         const int count = static_cast<int>(std::min<size_t>(kEStepBlockSize, end - first));
-        // 1. Eq. 13 in the log domain, e_k = log(pi_k C_k) - kappa_k |omega - mu_k|^2 / 2 (the
-        // stable form of kappa_k (mu_k . omega - 1); expectationStepScalar says why).
-        for (int i = 0; i < count; ++i) {
-            const size_t n = first + i;
-            const Vec x = Ops::set1(batch.directionX[n]);
-            const Vec y = Ops::set1(batch.directionY[n]);
-            const Vec z = Ops::set1(batch.directionZ[n]);
+        // 1-2. kWidth samples at a time, samples across lanes and the lobes in turn (no
+        // horizontal operation, no padding lobe): Eq. 13 in the log domain, e_k =
+        // log(pi_k C_k) - kappa_k |omega - mu_k|^2 / 2 (the stable form of kappa_k (mu_k .
+        // omega - 1); expectationStepScalar says why), their maximum, t_k = exp(e_k - max) and
+        // S = sum_k t_k, added in the order of a lobes-across-lanes register sum (lane sums of
+        // the lobes k = j mod kWidth, then Ops::horizontalSum's tree: the same S as before);
+        // then t is transposed into shifted[i][k] for pass 4.
+        for (int group = 0; group < count; group += kWidth) {
+            const int inGroup = std::min(kWidth, count - group);
+            alignas(32) float gx[kWidth], gy[kWidth], gz[kWidth];
+            for (int j = 0; j < kWidth; ++j) {
+                const bool inside = j < inGroup;  // the rest: a harmless direction, not read
+                gx[j] = inside ? batch.directionX[first + group + j] : 0.0f;
+                gy[j] = inside ? batch.directionY[first + group + j] : 0.0f;
+                gz[j] = inside ? batch.directionZ[first + group + j] : 1.0f;
+            }
+            const Vec x = Ops::load(gx), y = Ops::load(gy), z = Ops::load(gz);
             Vec maximum = Ops::set1(-FLT_MAX);
-            for (int k = 0; k < laneCount; k += kWidth) {
-                const Vec dx = Ops::sub(x, Ops::load(lobes.meanX + k));
-                const Vec dy = Ops::sub(y, Ops::load(lobes.meanY + k));
-                const Vec dz = Ops::sub(z, Ops::load(lobes.meanZ + k));
+            for (int k = 0; k < computedLobes; ++k) {
+                const Vec dx = Ops::sub(x, Ops::set1(lobes.meanX[k]));
+                const Vec dy = Ops::sub(y, Ops::set1(lobes.meanY[k]));
+                const Vec dz = Ops::sub(z, Ops::set1(lobes.meanZ[k]));
                 const Vec squaredDistance =
                     Ops::add(Ops::add(Ops::mul(dx, dx), Ops::mul(dy, dy)), Ops::mul(dz, dz));
                 const Vec value =
-                    Ops::add(Ops::load(lobes.logWeightedNormalization + k),
-                             Ops::mul(Ops::load(lobes.negativeHalfKappa + k), squaredDistance));
-                Ops::store(shifted[i] + k, value);
+                    Ops::add(Ops::set1(lobes.logWeightedNormalization[k]),
+                             Ops::mul(Ops::set1(lobes.negativeHalfKappa[k]), squaredDistance));
+                lobeValues[k] = value;
                 maximum = Ops::max(maximum, value);
             }
-            maxExponent[i] = Ops::horizontalMax(maximum);
-            weight[i] = batch.weight[n];
-            weightTimesPdf[i] = batch.weightTimesPdf[n];
-        }
-        // 2. t_k = exp(e_k - max) and S = sum_k t_k.
-        for (int i = 0; i < count; ++i) {
-            const Vec maxBroadcast = Ops::set1(maxExponent[i]);
-            Vec laneSums = Ops::zero();
-            for (int k = 0; k < laneCount; k += kWidth) {
-                const Vec value = Ops::exp(Ops::sub(Ops::load(shifted[i] + k), maxBroadcast));
-                Ops::store(shifted[i] + k, value);
-                laneSums = Ops::add(laneSums, value);
+            Vec laneSums[kWidth];
+            for (int j = 0; j < kWidth; ++j) laneSums[j] = Ops::zero();
+            for (int k = 0; k < computedLobes; ++k) {
+                const Vec value = Ops::exp(Ops::sub(lobeValues[k], maximum));
+                lobeValues[k] = value;
+                laneSums[k % kWidth] = Ops::add(laneSums[k % kWidth], value);
             }
-            shiftedSum[i] = Ops::horizontalSum(laneSums);
+            for (int k = computedLobes; k < laneCount; ++k) lobeValues[k] = Ops::zero();
+            Ops::store(maxExponent + group, maximum);
+            Ops::store(shiftedSum + group, Ops::sumLanesInOrder(laneSums));
+            for (int k = 0; k < laneCount; k += kWidth) {
+                Vec rows[kWidth];
+                for (int r = 0; r < kWidth; ++r) rows[r] = lobeValues[k + r];
+                Ops::transpose(rows);
+                for (int c = 0; c < kWidth; ++c) Ops::store(shifted[group + c] + k, rows[c]);
+            }
+        }
+        for (int i = 0; i < count; ++i) {
+            weight[i] = batch.weight[first + i];
+            weightTimesPdf[i] = batch.weightTimesPdf[first + i];
         }
         // 3. The factors of sampleFactors, kWidth samples at a time (the tail of a short last
         // block is padded with a harmless sample: max 0, S 1, weight 0).
