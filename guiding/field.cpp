@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "guiding/fit_batch.h"
 #include "guiding/fit_estep.h"
 #include "guiding/seed_hash.h"
 #include "guiding/spatial_splatting.h"
@@ -171,8 +173,10 @@ void Field::addSamples(std::span<const TrainingSample> samples) {
     // Classified in parallel, chunk by chunk, then the valid samples of each chunk are copied
     // to the chunk's prefix offset: the same queue, in input order, on any number of threads.
     const size_t chunkCount = (samples.size() + kSampleGrain - 1) / kSampleGrain;
+    if (!scratch_) scratch_ = std::make_unique<UpdateScratch>();
     std::vector<SampleRejectionCounts> chunkRejected(chunkCount);
-    std::vector<uint8_t> accepted(samples.size());
+    std::vector<uint8_t>& accepted = scratch_->accepted;
+    accepted.resize(samples.size());
     pool_->parallelFor(chunkCount, [&](size_t chunk) {
         const size_t end = std::min(samples.size(), (chunk + 1) * kSampleGrain);
         for (size_t i = chunk * kSampleGrain; i < end; ++i) {
@@ -203,11 +207,12 @@ FieldUpdateReport Field::update() {
     report.iteration = ++iteration_;
     report.rejected = pendingRejected_;
     pendingRejected_ = {};
+    if (!scratch_) scratch_ = std::make_unique<UpdateScratch>();
     std::vector<TrainingSample> batch;
     batch.swap(queued_);
     report.samplesUsed = batch.size();
 
-    std::vector<uint32_t> regionOfSample;
+    std::vector<uint32_t>& regionOfSample = scratch_->regionOfSample;
     accumulateAndSubdivide(batch, regionOfSample, report);
 
     if (config_.scheme == TrainingScheme::Incremental) {
@@ -229,6 +234,9 @@ FieldUpdateReport Field::update() {
         }
         report.keptSamples = kept_.size();
     }
+    // The queue keeps its capacity for the next iteration's samples.
+    batch.clear();
+    queued_.swap(batch);
 
     refreshRegionNormalizations();
     report.regionCount = regions_.size();
@@ -253,20 +261,23 @@ void Field::accumulateAndSubdivide(std::span<const TrainingSample> samples,
             end - begin, [&](size_t i) { return samples[begin + i].position; },
             regionOfSample.data() + begin);
     });
-    std::vector<uint32_t> offsets, order, slotOfSample;
+    std::vector<uint32_t>& offsets = scratch_->offsets;
+    std::vector<uint32_t>& order = scratch_->order;
+    std::vector<uint32_t>& slotOfSample = scratch_->slotOfSample;
     groupByRegion(regionOfSample, regions_.size(), offsets, order, slotOfSample);
     const std::vector<uint32_t> touched = regionsWithSamples(offsets);
     // The positions and non-zero flags in region order, written by a scatter (sequential
     // reads): each region's are one contiguous range, in sample order.
-    std::vector<glm::vec3> sortedPositions(samples.size());
-    std::vector<uint8_t> sortedNonZero(samples.size());
+    std::vector<glm::vec3>& sortedPositions = scratch_->positions;
+    std::vector<uint8_t>& sortedNonZero = scratch_->nonZero;
+    sortedPositions.resize(samples.size());
+    sortedNonZero.resize(samples.size());
     pool_->parallelForRanges(samples.size(), kSampleGrain, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             sortedPositions[slotOfSample[i]] = samples[i].position;
             sortedNonZero[slotOfSample[i]] = samples[i].radiance > 0.0f ? 1 : 0;
         }
     });
-    std::vector<uint32_t>().swap(slotOfSample);
 
     // 2. Position statistics of every touched leaf (Sec. 5); a region seen for the first time
     //    gets its reference point p (Eq. 31-33) at the mean of its samples.
@@ -397,8 +408,10 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
                        bool fromScratch, FieldUpdateReport& report) {
     // Spatial splatting (Sec. 5): each sample moves within the ellipsoid of the region it was
     // taken in and is fitted by the region it lands in.
-    std::vector<uint32_t> fitRegionOfSample(samples.size());
-    std::vector<glm::vec3> fitPosition(samples.size());
+    std::vector<uint32_t>& fitRegionOfSample = scratch_->fitRegionOfSample;
+    std::vector<glm::vec3>& fitPosition = scratch_->positions;
+    fitRegionOfSample.resize(samples.size());
+    fitPosition.resize(samples.size());
     const bool splat = config_.spatialSplatting && config_.splattingRelativeSize > 0.0f;
     // A splatted sample that stays in the box its region receives needs no tree walk (most
     // do: the ellipsoid is a fraction of the region's extent); the box test is exact.
@@ -425,11 +438,11 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
         }
     });
     // Each region's samples in input order, written by a scatter: the reads stay sequential.
-    std::vector<uint32_t> offsets, order, slotOfSample;
-    groupByRegion(fitRegionOfSample, regions_.size(), offsets, order, slotOfSample);
-    std::vector<uint32_t>().swap(order);
-    std::vector<uint32_t>().swap(fitRegionOfSample);
-    std::vector<TrainingSample> sorted(samples.size());
+    std::vector<uint32_t>& offsets = scratch_->offsets;
+    std::vector<uint32_t>& slotOfSample = scratch_->slotOfSample;
+    groupByRegion(fitRegionOfSample, regions_.size(), offsets, scratch_->order, slotOfSample);
+    std::vector<TrainingSample>& sorted = scratch_->sorted;
+    sorted.resize(samples.size());
     pool_->parallelForRanges(samples.size(), kSampleGrain, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             TrainingSample& slot = sorted[slotOfSample[i]];
@@ -437,8 +450,6 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
             slot.position = fitPosition[i];
         }
     });
-    std::vector<glm::vec3>().swap(fitPosition);
-    std::vector<uint32_t>().swap(slotOfSample);
 
     // Fit every touched region; each fit is keyed by (seed, iteration, region). Regions are
     // fitted in parallel, except those holding a large share of the samples: they would leave
@@ -459,11 +470,13 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
             const glm::vec3 center = 0.5f * (bounds.lower + bounds.upper);
             initializeRegion(region.fit, config_.fit, center);
         }
+        std::unique_ptr<PreparedBatch> prepared = scratch_->acquirePreparedBatch();
         const FitReport fitReport =
             fromScratch ? fitRegionBatch(region.fit, regionSamples, bounds, config_.fit, seed,
-                                         parallelFor)
+                                         parallelFor, prepared.get())
                         : updateRegionIncremental(region.fit, regionSamples, bounds, config_.fit,
-                                                  seed, parallelFor);
+                                                  seed, parallelFor, prepared.get());
+        scratch_->releasePreparedBatch(std::move(prepared));
         updated[t] = fitReport.updated ? 1 : 0;
     };
     const int threads = pool_->threadCount();
@@ -482,6 +495,24 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
     pool_->parallelFor(together.size(), [&](size_t i) { fitTouched(together[i], {}); });
     report.regionsFitted += static_cast<uint32_t>(touched.size());
     for (uint8_t flag : updated) report.regionsUpdated += flag;
+}
+
+void Field::releaseWorkBuffers() {
+    scratch_.reset();
+    if (queued_.empty()) std::vector<TrainingSample>().swap(queued_);
+}
+
+std::unique_ptr<PreparedBatch> Field::UpdateScratch::acquirePreparedBatch() {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (preparedBatches.empty()) return std::make_unique<PreparedBatch>();
+    std::unique_ptr<PreparedBatch> batch = std::move(preparedBatches.back());
+    preparedBatches.pop_back();
+    return batch;
+}
+
+void Field::UpdateScratch::releasePreparedBatch(std::unique_ptr<PreparedBatch> batch) {
+    std::lock_guard<std::mutex> lock(mutex);
+    preparedBatches.push_back(std::move(batch));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -523,7 +554,28 @@ size_t Field::fieldMemoryBytes() const {
 }
 
 size_t Field::sampleBufferBytes() const {
-    return (queued_.capacity() + kept_.capacity()) * sizeof(TrainingSample);
+    return (queued_.size() + kept_.capacity()) * sizeof(TrainingSample);
+}
+
+size_t Field::workBufferBytes() const {
+    size_t bytes = (queued_.capacity() - queued_.size()) * sizeof(TrainingSample);
+    if (!scratch_) return bytes;
+    const UpdateScratch& s = *scratch_;
+    for (const std::vector<uint32_t>* array : {&s.regionOfSample, &s.offsets, &s.order,
+                                               &s.slotOfSample, &s.fitRegionOfSample})
+        bytes += array->capacity() * sizeof(uint32_t);
+    bytes += s.positions.capacity() * sizeof(glm::vec3);
+    bytes += (s.nonZero.capacity() + s.accepted.capacity()) * sizeof(uint8_t);
+    bytes += s.sorted.capacity() * sizeof(TrainingSample);
+    for (const std::unique_ptr<PreparedBatch>& batch : s.preparedBatches) {
+        for (const std::vector<float>* column :
+             {&batch->directionX, &batch->directionY, &batch->directionZ, &batch->weight,
+              &batch->weightTimesPdf, &batch->inverseDistance})
+            bytes += column->capacity() * sizeof(float);
+        bytes += batch->workIndices.capacity() * sizeof(uint32_t) +
+                 batch->workRatios.capacity() * sizeof(double);
+    }
+    return bytes;
 }
 
 Field::PersistentState Field::persistentState() const {

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -36,6 +37,8 @@
 #include "guiding/vmm_simd_level.h"
 
 namespace guiding {
+
+struct PreparedBatch;  // fit_batch.h
 
 class ThreadPool;
 
@@ -146,6 +149,10 @@ public:
     // counted per reason and dropped here; they never reach a fit.
     void addSamples(std::span<const TrainingSample> samples);
 
+    // Frees the buffers updates keep between iterations (the queue's capacity and the work
+    // arrays; the next update allocates them again): for a renderer when training has ended.
+    void releaseWorkBuffers();
+
     // One training iteration on everything queued since the last update (see the file comment).
     // With no queued sample it only advances the iteration counter.
     FieldUpdateReport update();
@@ -169,8 +176,12 @@ public:
 
     // Bytes held by the tree and the regions (mixtures, statistics).
     size_t fieldMemoryBytes() const;
-    // Bytes held by sample buffers (queued samples, the exponential scheme's kept samples).
+    // Bytes held by sample buffers (the queued samples, the exponential scheme's kept samples).
     size_t sampleBufferBytes() const;
+    // Bytes the updates keep between iterations for their work: the queue's capacity beyond
+    // its samples and the work arrays (bounded by what the largest batch needed; freed by
+    // releaseWorkBuffers).
+    size_t workBufferBytes() const;
 
     // State for save/load (field_io.h): everything that determines future results.
     struct PersistentState {
@@ -215,6 +226,21 @@ private:
     void applySubdivision(uint32_t region, SubdivisionPlan& plan,
                           const std::vector<uint32_t>& order,
                           std::vector<uint32_t>& regionOfSample, FieldUpdateReport& report);
+    // update()'s work arrays, kept from one update to the next so that an update of a batch
+    // no larger than an earlier one allocates nothing (fresh pages cost page faults, which
+    // serialise the threads: 40% of a one-region update). No content outlives an update.
+    struct UpdateScratch {
+        std::vector<uint32_t> regionOfSample, offsets, order, slotOfSample, fitRegionOfSample;
+        std::vector<glm::vec3> positions;  // region-ordered positions, then splatted ones
+        std::vector<uint8_t> nonZero, accepted;
+        std::vector<TrainingSample> sorted;
+        // One prepared batch per fit running at a time (fit_batch.h).
+        std::mutex mutex;
+        std::vector<std::unique_ptr<PreparedBatch>> preparedBatches;
+        std::unique_ptr<PreparedBatch> acquirePreparedBatch();
+        void releasePreparedBatch(std::unique_ptr<PreparedBatch> batch);
+    };
+
     void fitRegions(std::span<const TrainingSample> samples,
                     const std::vector<uint32_t>& regionOfSample, uint64_t splatSeed,
                     bool fromScratch, FieldUpdateReport& report);
@@ -229,7 +255,8 @@ private:
     std::vector<LobeNormalizations> regionNormalizations_;
     SimdLevel normalizationsLevel_ = SimdLevel::Scalar;
     uint32_t iteration_ = 0;
-    std::vector<TrainingSample> queued_;
+    std::vector<TrainingSample> queued_;  // keeps its capacity between updates
+    std::unique_ptr<UpdateScratch> scratch_;
     std::vector<TrainingSample> kept_;  // exponential scheme
     uint64_t nextRefitSampleCount_ = 0;
     SampleRejectionCounts pendingRejected_;

@@ -10,10 +10,11 @@
 namespace guiding {
 namespace {
 
-// What pass 1 learns about one chunk of kEStepChunkSize input samples.
+// What pass 1 learns about one chunk of kEStepChunkSize input samples. Its valid samples with
+// radiance > 0 (their indices, in input order, and L / p) are the batch's work arrays from the
+// chunk's first sample on: nonZeroCount of them.
 struct ChunkCensus {
-    std::vector<uint32_t> nonZeroIndices;  // valid samples with radiance > 0, in input order
-    std::vector<double> radianceOverPdf;   // L / p of each of them
+    size_t nonZeroCount = 0;
     double radianceOverPdfSum = 0.0;
     uint64_t validCount = 0;
     uint64_t zeroValuedCount = 0;
@@ -28,8 +29,16 @@ struct ChunkCensus {
 void prepareBatch(std::span<const TrainingSample> samples, glm::vec3 referencePoint,
                   bool parallax, PreparedBatch& batch, FitReport& report,
                   const ChunkParallelFor& parallelFor) {
-    batch = PreparedBatch{};
+    for (std::vector<float>* column : {&batch.directionX, &batch.directionY, &batch.directionZ,
+                                       &batch.weight, &batch.weightTimesPdf,
+                                       &batch.inverseDistance}) {
+        column->clear();
+    }
+    batch.validSampleCount = 0;
+    batch.weightSum = 0.0;
     batch.parallelFor = parallelFor;
+    batch.workIndices.resize(samples.size());
+    batch.workRatios.resize(samples.size());
     // The work is split into chunks of kEStepChunkSize input samples whose double sums are
     // added in chunk order, so the batch is the same on any number of threads.
     const size_t chunkCount = (samples.size() + kEStepChunkSize - 1) / kEStepChunkSize;
@@ -39,8 +48,8 @@ void prepareBatch(std::span<const TrainingSample> samples, glm::vec3 referencePo
     // Pass 1: classify, and Eq. 17 Phi = (1/N) sum L/p over the valid samples, in double.
     runChunkItems(parallelFor, chunkCount, [&](size_t c) {
         ChunkCensus& census = chunks[c];
-        census.nonZeroIndices.reserve(chunkEnd(c) - chunkBegin(c));
-        census.radianceOverPdf.reserve(chunkEnd(c) - chunkBegin(c));
+        uint32_t* nonZeroIndices = batch.workIndices.data() + chunkBegin(c);
+        double* radianceOverPdf = batch.workRatios.data() + chunkBegin(c);
         for (size_t index = chunkBegin(c); index < chunkEnd(c); ++index) {
             const TrainingSample& sample = samples[index];
             const SampleRejection rejection = classifyTrainingSample(sample);
@@ -57,8 +66,9 @@ void prepareBatch(std::span<const TrainingSample> samples, glm::vec3 referencePo
             const double ratio =
                 static_cast<double>(sample.radiance) / static_cast<double>(sample.pdf);
             census.radianceOverPdfSum += ratio;
-            census.radianceOverPdf.push_back(ratio);
-            census.nonZeroIndices.push_back(static_cast<uint32_t>(index));
+            radianceOverPdf[census.nonZeroCount] = ratio;
+            nonZeroIndices[census.nonZeroCount] = static_cast<uint32_t>(index);
+            ++census.nonZeroCount;
         }
     });
     double radianceOverPdfSum = 0.0;
@@ -70,7 +80,7 @@ void prepareBatch(std::span<const TrainingSample> samples, glm::vec3 referencePo
         batch.validSampleCount += census.validCount;
         radianceOverPdfSum += census.radianceOverPdfSum;
         census.firstStored = nonZeroCount;
-        nonZeroCount += census.nonZeroIndices.size();
+        nonZeroCount += census.nonZeroCount;
     }
     report.validSamples += batch.validSampleCount;
     if (nonZeroCount == 0 || !(radianceOverPdfSum > 0.0) || !std::isfinite(radianceOverPdfSum)) {
@@ -87,10 +97,12 @@ void prepareBatch(std::span<const TrainingSample> samples, glm::vec3 referencePo
     // Pass 2: weights and reprojected directions, each chunk from its prefix offset on.
     runChunkItems(parallelFor, chunkCount, [&](size_t c) {
         ChunkCensus& census = chunks[c];
+        const uint32_t* nonZeroIndices = batch.workIndices.data() + chunkBegin(c);
+        const double* radianceOverPdf = batch.workRatios.data() + chunkBegin(c);
         size_t slot = census.firstStored;
-        for (size_t i = 0; i < census.nonZeroIndices.size(); ++i) {
-            const TrainingSample& sample = samples[census.nonZeroIndices[i]];
-            const double weight = census.radianceOverPdf[i] * inverseFlux;
+        for (size_t i = 0; i < census.nonZeroCount; ++i) {
+            const TrainingSample& sample = samples[nonZeroIndices[i]];
+            const double weight = radianceOverPdf[i] * inverseFlux;
             const float weightFloat = static_cast<float>(weight);
             if (!(weightFloat > 0.0f)) continue;  // underflows next to a 1e30 sample: adds nothing
             ReprojectedSample direction{glm::normalize(sample.direction), 0.0f};

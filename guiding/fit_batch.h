@@ -30,11 +30,15 @@ struct PreparedBatch {
     // How the E-step runs its chunks of kEStepChunkSize samples (fit_estep.h); the result
     // does not depend on it.
     ChunkParallelFor parallelFor;
+    // prepareBatch's work arrays (each sample's index and L / p), kept with the columns so
+    // that a batch reused for the next region allocates nothing once it is large enough.
+    std::vector<uint32_t> workIndices;
+    std::vector<double> workRatios;
 
     size_t size() const { return weight.size(); }
 };
 
-// Fills `batch` from `samples`. Rejections (classifyTrainingSample) and zero-valued samples are
+// Fills `batch` from `samples` (reusing the capacity of its arrays). Rejections (classifyTrainingSample) and zero-valued samples are
 // counted into `report` (rejectedSamples, validSamples, zeroValuedSamples).
 //   referencePoint: p of Eq. 33.  parallax: reproject (true) or keep omega_n with 1/d' = 0.
 //   parallelFor: runs chunks of kEStepChunkSize samples (the result does not depend on it);

@@ -124,10 +124,12 @@ void initializeRegion(RegionFitState& state, const FitConfig& config, glm::vec3 
 
 FitReport updateRegionIncremental(RegionFitState& state, std::span<const TrainingSample> batch,
                                   const RegionBounds& bounds, const FitConfig& config,
-                                  uint64_t seed, const ChunkParallelFor& parallelFor) {
+                                  uint64_t seed, const ChunkParallelFor& parallelFor,
+                                  PreparedBatch* scratch) {
     if (state.mixture.lobeCount <= 0) initializeRegion(state, config, state.referencePoint);
     FitReport report;
-    PreparedBatch prepared;
+    PreparedBatch local;
+    PreparedBatch& prepared = scratch ? *scratch : local;
     prepareBatch(batch, state.referencePoint, config.parallax, prepared, report, parallelFor);
     report.lobeCount = state.mixture.lobeCount;
     if (prepared.size() == 0) return report;  // nothing to learn: keep the distribution
@@ -136,9 +138,10 @@ FitReport updateRegionIncremental(RegionFitState& state, std::span<const Trainin
 
 FitReport fitRegionBatch(RegionFitState& state, std::span<const TrainingSample> samples,
                          const RegionBounds& bounds, const FitConfig& config, uint64_t seed,
-                         const ChunkParallelFor& parallelFor) {
+                         const ChunkParallelFor& parallelFor, PreparedBatch* scratch) {
     FitReport report;
-    PreparedBatch prepared;
+    PreparedBatch local;
+    PreparedBatch& prepared = scratch ? *scratch : local;
     prepareBatch(samples, state.referencePoint, config.parallax, prepared, report, parallelFor);
     report.lobeCount = state.mixture.lobeCount;
     if (prepared.size() == 0) return report;  // nothing to learn: keep the distribution

@@ -24,6 +24,8 @@
 
 namespace guiding {
 
+struct PreparedBatch;  // fit_batch.h
+
 // Runs body(i) for every i in [0, count), possibly on several threads, and returns when all
 // have finished (Field passes its thread pool's parallelFor). An empty one runs them in order.
 // A fit given one computes exactly what it computes without (the work is split the same way).
@@ -126,11 +128,14 @@ void initializeRegion(RegionFitState& state, const FitConfig& config, glm::vec3 
 //   bounds : the region's box, for the random merge-check points.
 //   seed   : seeds the merge-check points; same inputs + seed -> same result.
 //   parallelFor: runs the E-steps' sample chunks (fit_estep.h), e.g. on a thread pool.
+//   scratch: where the prepared batch goes (fit_batch.h); a caller fitting many regions
+//            hands in one per thread so that their arrays are reused (null: a local one).
 // Returns what happened; when no valid sample with non-zero weight exists the state is left
 // unchanged (report.updated == false).
 FitReport updateRegionIncremental(RegionFitState& state, std::span<const TrainingSample> batch,
                                   const RegionBounds& bounds, const FitConfig& config,
-                                  uint64_t seed, const ChunkParallelFor& parallelFor = {});
+                                  uint64_t seed, const ChunkParallelFor& parallelFor = {},
+                                  PreparedBatch* scratch = nullptr);
 
 // Batch fit from scratch (Sec. 4.1; the exponential baseline scheme and the tests): the state
 // is re-initialised (keeping state.referencePoint), then wEM on all samples, merge, split.
@@ -138,7 +143,8 @@ FitReport updateRegionIncremental(RegionFitState& state, std::span<const Trainin
 // valid count, so incremental updates can follow. Parameters and return as above.
 FitReport fitRegionBatch(RegionFitState& state, std::span<const TrainingSample> samples,
                          const RegionBounds& bounds, const FitConfig& config, uint64_t seed,
-                         const ChunkParallelFor& parallelFor = {});
+                         const ChunkParallelFor& parallelFor = {},
+                         PreparedBatch* scratch = nullptr);
 
 // Eq. 30: statistics scaled by alpha (0 <= alpha <= 1) when the region is split and its state
 // passed to the children. sampleCount (the N of the priors) is not decayed (Sec. 5); the

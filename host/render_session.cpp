@@ -342,6 +342,7 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
             guidingStats.trainingEnd = TrainingEnd::SppBudget;
         }
         guidingStats.trainingSeconds = trainingElapsed();
+        field->releaseWorkBuffers();  // the render passes do not update the field
         summarizeField(*field, &guidingStats);
         if (options.onFieldTrained && !stats.cancelled)
             options.onFieldTrained(*field, guidingStats);

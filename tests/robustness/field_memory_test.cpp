@@ -44,14 +44,18 @@ TEST(FieldMemory, ThousandIncrementalIterationsStayBoundedByTreeSize) {
     const size_t batchSize = 2048;
     std::vector<MemoryPoint> curve;
     int lastGrowthIteration = 0;
+    size_t maxWorkBytes = 0;
     for (int it = 1; it <= iterations; ++it) {
         const std::vector<TrainingSample> batch = generateSyntheticSamples(
             target, box, batchSize, 17, 0.5f, uint64_t(it - 1) * batchSize);
         field.addSamples(batch);
         const size_t queuedBytes = field.sampleBufferBytes();  // peak: the batch is queued
         const FieldUpdateReport report = field.update();
-        // update() consumes the queue; only the exponential scheme keeps samples.
+        // update() consumes the queue; only the exponential scheme keeps samples. The work
+        // buffers it keeps are bounded by what one batch needs (a few hundred bytes a sample).
         ASSERT_EQ(field.sampleBufferBytes(), 0u) << "iteration " << it;
+        ASSERT_LE(field.workBufferBytes(), 256 * batchSize) << "iteration " << it;
+        maxWorkBytes = std::max(maxWorkBytes, field.workBufferBytes());
         ASSERT_EQ(report.iteration, uint32_t(it));
         ASSERT_EQ(report.regionCount, field.regions().size());
         if (!curve.empty() && report.regionCount != curve.back().regions) lastGrowthIteration = it;
@@ -102,6 +106,12 @@ TEST(FieldMemory, ThousandIncrementalIterationsStayBoundedByTreeSize) {
                 lastGrowthIteration, atSaturation.regions, atSaturation.fieldBytes,
                 double(atSaturation.fieldBytes) / double(atSaturation.regions), sizeof(FieldRegion),
                 atSaturation.sampleBufferBytes, minPerRegion, maxPerRegion);
+    std::printf("update work buffers kept between iterations: at most %zu bytes (%.0f per sample "
+                "of a batch)\n",
+                maxWorkBytes, double(maxWorkBytes) / double(batchSize));
+    // releaseWorkBuffers gives them back.
+    field.releaseWorkBuffers();
+    EXPECT_EQ(field.workBufferBytes(), 0u);
 }
 
 }  // namespace
