@@ -207,14 +207,14 @@ void expectationStepVectorized(const VMFMixture& mixture, const PreparedBatch& b
                 const Vec clampedTerm = Ops::min(splitTerm, Ops::set1(kSplitTermLimit));
                 sumSplitSquare = Ops::add(sumSplitSquare, Ops::mul(clampedTerm, clampedTerm));
             }
-            accumulate<Ops>(block.values[kWeight], k, sumWeight);
-            accumulate<Ops>(block.values[kDirectionX], k, sumX);
-            accumulate<Ops>(block.values[kDirectionY], k, sumY);
-            accumulate<Ops>(block.values[kDirectionZ], k, sumZ);
-            accumulate<Ops>(block.values[kInverseDistance], k, sumInverseDistance);
-            accumulate<Ops>(block.values[kDistanceWeight], k, sumDistanceWeight);
-            accumulate<Ops>(block.values[kSplit], k, sumSplit);
-            accumulate<Ops>(block.values[kSplitSquare], k, sumSplitSquare);
+            const Vec firstGroup[] = {sumWeight,          sumX,          sumY,
+                                      sumZ,               sumInverseDistance,
+                                      sumDistanceWeight,  sumSplit,      sumSplitSquare};
+            constexpr Accumulator kFirstGroup[] = {kWeight,         kDirectionX, kDirectionY,
+                                                   kDirectionZ,     kInverseDistance,
+                                                   kDistanceWeight, kSplit,      kSplitSquare};
+            for (int a = 0; a < 8; ++a)
+                accumulate<Ops>(block.values[kFirstGroup[a]], k, firstGroup[a]);
             Vec sumXX = Ops::zero(), sumYY = Ops::zero(), sumZZ = Ops::zero();
             Vec sumXY = Ops::zero(), sumXZ = Ops::zero(), sumYZ = Ops::zero();
             for (int i = 0; i < count; ++i) {
@@ -231,12 +231,9 @@ void expectationStepVectorized(const VMFMixture& mixture, const PreparedBatch& b
                 sumXZ = Ops::add(sumXZ, Ops::mul(softX, z));
                 sumYZ = Ops::add(sumYZ, Ops::mul(softY, z));
             }
-            accumulate<Ops>(block.values[kMomentXX], k, sumXX);
-            accumulate<Ops>(block.values[kMomentYY], k, sumYY);
-            accumulate<Ops>(block.values[kMomentZZ], k, sumZZ);
-            accumulate<Ops>(block.values[kMomentXY], k, sumXY);
-            accumulate<Ops>(block.values[kMomentXZ], k, sumXZ);
-            accumulate<Ops>(block.values[kMomentYZ], k, sumYZ);
+            const Vec moments[] = {sumXX, sumYY, sumZZ, sumXY, sumXZ, sumYZ};
+            for (int a = 0; a < 6; ++a)
+                accumulate<Ops>(block.values[kMomentXX + a], k, moments[a]);
         }
         flushBlock(block, mixture.lobeCount, result);
         block.clear();

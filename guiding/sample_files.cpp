@@ -214,21 +214,30 @@ TrainingSampleFile readTrainingSampleFile(const std::string& path) {
     return contents;
 }
 
+namespace {
+
+// The header of a .pgs file: magic, record size, batch count and each batch's record count.
+void writeTrainingHeader(std::FILE* file, std::span<const uint64_t> batchRecordCounts,
+                         const std::string& path) {
+    const uint32_t recordSize = kTrainingSampleRecordSize;
+    const auto batchCount = static_cast<uint32_t>(batchRecordCounts.size());
+    writeOrFail(file, kTrainingSampleMagic, 8, path);
+    writeOrFail(file, &recordSize, 4, path);
+    writeOrFail(file, &batchCount, 4, path);
+    writeOrFail(file, batchRecordCounts.data(), batchRecordCounts.size() * 8, path);
+}
+
+}  // namespace
+
 void writeTrainingSampleFile(const std::string& path,
                              std::span<const std::vector<TrainingSample>> batches) {
     if (batches.empty()) fail(path, "cannot write a .pgs file without batches");
     if (batches.size() > std::numeric_limits<uint32_t>::max())
         fail(path, "too many batches: " + std::to_string(batches.size()));
     FilePointer file = openOrFail(path, "wb");
-    const uint32_t recordSize = kTrainingSampleRecordSize;
-    const auto batchCount = static_cast<uint32_t>(batches.size());
-    writeOrFail(file.get(), kTrainingSampleMagic, 8, path);
-    writeOrFail(file.get(), &recordSize, 4, path);
-    writeOrFail(file.get(), &batchCount, 4, path);
-    for (const auto& batch : batches) {
-        const uint64_t count = batch.size();
-        writeOrFail(file.get(), &count, 8, path);
-    }
+    std::vector<uint64_t> batchRecordCounts;
+    for (const auto& batch : batches) batchRecordCounts.push_back(batch.size());
+    writeTrainingHeader(file.get(), batchRecordCounts, path);
     std::vector<TrainingSampleRecord> records;
     for (const auto& batch : batches) {
         records.clear();
@@ -281,12 +290,7 @@ void TrainingSampleFileWriter::finish() {
     records.reset(std::freopen(recordsPath_.c_str(), "rb", records.release()));
     if (!records) fail(recordsPath_, "cannot reopen the temporary records");
     FilePointer file = openOrFail(path_, "wb");
-    const uint32_t recordSize = kTrainingSampleRecordSize;
-    const auto batchCount = static_cast<uint32_t>(batchRecordCounts_.size());
-    writeOrFail(file.get(), kTrainingSampleMagic, 8, path_);
-    writeOrFail(file.get(), &recordSize, 4, path_);
-    writeOrFail(file.get(), &batchCount, 4, path_);
-    writeOrFail(file.get(), batchRecordCounts_.data(), batchRecordCounts_.size() * 8, path_);
+    writeTrainingHeader(file.get(), batchRecordCounts_, path_);
     std::vector<char> buffer(size_t(1) << 20);
     uint64_t remaining = recordCount_ * kTrainingSampleRecordSize;
     while (remaining > 0) {
