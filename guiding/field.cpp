@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -36,22 +37,22 @@ RegionBounds fitBoundsOf(const FieldRegion& region) {
     return RegionBounds{box.lower, box.upper};
 }
 
-// Stable counting sort of sample indices by region: the samples of region r are
-// order[offsets[r] .. offsets[r+1]) in increasing index order, and sample i sits at
-// slotOfSample[i] (order[slotOfSample[i]] == i).
+// Stable counting sort of sample indices by region: sample i sits at slotOfSample[i], the
+// samples of region r at the slots offsets[r] .. offsets[r+1] in increasing index order, and
+// (when `order` is given) order[slotOfSample[i]] == i.
 void groupByRegion(const std::vector<uint32_t>& regionOfSample, size_t regionCount,
-                   std::vector<uint32_t>& offsets, std::vector<uint32_t>& order,
-                   std::vector<uint32_t>& slotOfSample) {
+                   std::vector<uint32_t>& offsets, std::vector<uint32_t>& slotOfSample,
+                   std::vector<uint32_t>* order) {
     offsets.assign(regionCount + 1, 0);
     for (uint32_t region : regionOfSample) ++offsets[region + 1];
     for (size_t r = 0; r < regionCount; ++r) offsets[r + 1] += offsets[r];
-    order.resize(regionOfSample.size());
     slotOfSample.resize(regionOfSample.size());
+    if (order) order->resize(regionOfSample.size());
     std::vector<uint32_t> cursor(offsets.begin(), offsets.end() - 1);
     for (size_t i = 0; i < regionOfSample.size(); ++i) {
         const uint32_t slot = cursor[regionOfSample[i]]++;
         slotOfSample[i] = slot;
-        order[slot] = static_cast<uint32_t>(i);
+        if (order) (*order)[slot] = static_cast<uint32_t>(i);
     }
 }
 
@@ -264,7 +265,7 @@ void Field::accumulateAndSubdivide(std::span<const TrainingSample> samples,
     std::vector<uint32_t>& offsets = scratch_->offsets;
     std::vector<uint32_t>& order = scratch_->order;
     std::vector<uint32_t>& slotOfSample = scratch_->slotOfSample;
-    groupByRegion(regionOfSample, regions_.size(), offsets, order, slotOfSample);
+    groupByRegion(regionOfSample, regions_.size(), offsets, slotOfSample, &order);
     const std::vector<uint32_t> touched = regionsWithSamples(offsets);
     // The positions and non-zero flags in region order, written by a scatter (sequential
     // reads): each region's are one contiguous range, in sample order.
@@ -304,7 +305,7 @@ void Field::accumulateAndSubdivide(std::span<const TrainingSample> samples,
     pool_->parallelFor(candidates.size(), [&](size_t c) {
         const uint32_t region = candidates[c];
         std::vector<uint32_t> slots(offsets[region + 1] - offsets[region]);
-        for (size_t j = 0; j < slots.size(); ++j) slots[j] = offsets[region] + uint32_t(j);
+        std::iota(slots.begin(), slots.end(), offsets[region]);
         plans[c].nodeCount = 1;
         planSubdivision(regions_[region], 0, slots, sorted, plans[c]);
     });
@@ -440,7 +441,7 @@ void Field::fitRegions(std::span<const TrainingSample> samples,
     // Each region's samples in input order, written by a scatter: the reads stay sequential.
     std::vector<uint32_t>& offsets = scratch_->offsets;
     std::vector<uint32_t>& slotOfSample = scratch_->slotOfSample;
-    groupByRegion(fitRegionOfSample, regions_.size(), offsets, scratch_->order, slotOfSample);
+    groupByRegion(fitRegionOfSample, regions_.size(), offsets, slotOfSample, nullptr);
     std::vector<TrainingSample>& sorted = scratch_->sorted;
     sorted.resize(samples.size());
     pool_->parallelForRanges(samples.size(), kSampleGrain, [&](size_t begin, size_t end) {

@@ -31,28 +31,6 @@ namespace {
 
 constexpr double kPiD = 3.14159265358979323846;
 
-// Per-channel image mean and its standard error (from the variance layer).
-struct ChannelMeans {
-    Rgb mean{0.0f};
-    Rgb standardError{0.0f};
-};
-
-ChannelMeans channelMeans(const RenderResult& result) {
-    ChannelMeans out;
-    const size_t pixels = result.color.rgb.size() / 3;
-    for (int c = 0; c < 3; ++c) {
-        double sum = 0.0, variance = 0.0;
-        for (size_t i = 0; i < pixels; ++i) {
-            sum += result.color.rgb[3 * i + size_t(c)];
-            if (result.variance.size() == result.color.rgb.size())
-                variance += result.variance[3 * i + size_t(c)];
-        }
-        out.mean[c] = float(sum / double(pixels));
-        out.standardError[c] = float(std::sqrt(variance) / double(pixels));
-    }
-    return out;
-}
-
 // The six walls of [lower, upper] facing outwards (so the box's inside is their interior),
 // bounding `medium`, with `material` (kNone: a null interface).
 void addMediumBox(Scene& scene, const glm::vec3& lower, const glm::vec3& upper, int32_t material,
