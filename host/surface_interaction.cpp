@@ -31,6 +31,7 @@ SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
     si.geometricNormal = shared.geometricNormal;
     si.shadingNormal = shared.shadingNormal;
     si.uv = shared.uv;
+    si.barycentric = glm::vec2(b1, b2);
     return si;
 }
 
@@ -47,18 +48,18 @@ void triangleUvDerivatives(const Scene& scene, uint32_t meshIndex, uint32_t tria
                                        hasUvs ? mesh.uvs[triangle.z] : noUv, *dpdu, *dpdv);
 }
 
-float materialOpacity(const Scene& scene, const Material& material, glm::vec2 uv) {
+float materialOpacity(const Scene& scene, const Material& material, const TextureLookup& at) {
     if (material.opacity == kNone) return 1.0f;
-    return pg_shared::pgMaskOpacity(evalTexture(scene, material.opacity, uv));
+    return pg_shared::pgMaskOpacity(evalTexture(scene, material.opacity, at));
 }
 
 static_assert(kMaxBlendDepth == PG_MAX_BLEND_DEPTH);
 
-const Material& blendedMaterial(const Scene& scene, const Material& material, glm::vec2 uv,
-                                float u) {
+const Material& blendedMaterial(const Scene& scene, const Material& material,
+                                const TextureLookup& at, float u) {
     const Material* current = &material;
     for (int level = 0; level < kMaxBlendDepth && current->type == MaterialType::Blend; ++level) {
-        const float weight = pg_shared::pgBlendWeight(evalTexture(scene, current->blendWeight, uv),
+        const float weight = pg_shared::pgBlendWeight(evalTexture(scene, current->blendWeight, at),
                                                       current->blendWeightIsAverage);
         const bool second = pg_shared::pgBlendPicksSecond(weight, u);
         current = &scene.materials[size_t(current->blendMaterials[second ? 1 : 0])];
@@ -75,7 +76,7 @@ ShadingFrame materialShadingFrame(const Scene& scene, const Material& material,
     if (!mapped) return ShadingFrame::fromShared(pg_shared::pgTangentFrame(si.shadingNormal, dpdu));
     if (material.normalMap != kNone) {
         return ShadingFrame::fromShared(pg_shared::pgNormalMappedFrame(
-            si.shadingNormal, dpdu, evalTexture(scene, material.normalMap, si.uv)));
+            si.shadingNormal, dpdu, evalTexture(scene, material.normalMap, si.textureLookup())));
     }
     return ShadingFrame::fromShared(pg_shared::pgBumpMappedFrame(
         si.shadingNormal, si.geometricNormal, dpdu, dpdv,

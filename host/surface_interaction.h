@@ -42,6 +42,18 @@ struct SurfaceInteraction {
     glm::vec2 uv{0.0f};                  // interpolated uvs, else Mitsuba's (b1, b2)
     uint32_t meshIndex = 0;
     uint32_t triangleIndex = 0;
+    glm::vec2 barycentric{0.0f};         // (b1, b2) on that triangle
+
+    // Where the textures of this point are looked up (its uv, and its triangle for mesh
+    // attributes).
+    TextureLookup textureLookup() const {
+        TextureLookup at;
+        at.uv = uv;
+        at.mesh = int32_t(meshIndex);
+        at.triangle = triangleIndex;
+        at.barycentric = barycentric;
+        return at;
+    }
 };
 
 // The surface point at barycentrics (1 - b1 - b2, b1, b2) of triangle `triangleIndex` of
@@ -56,14 +68,14 @@ SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
 void triangleUvDerivatives(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex,
                            glm::vec3* dpdu, glm::vec3* dpdv);
 
-// The opacity of `material` at `uv` (Material::opacity, shaders/shared/opacity_mask_shared.h):
+// The opacity of `material` at `at` (Material::opacity, shaders/shared/opacity_mask_shared.h):
 // 1 without a mask.
-float materialOpacity(const Scene& scene, const Material& material, glm::vec2 uv);
+float materialOpacity(const Scene& scene, const Material& material, const TextureLookup& at);
 
 // The material a hit on `material` shades with: itself, or for a blend (Mitsuba's `blendbsdf`)
-// the leaf its weights at uv pick for the uniform number u in [0, 1) (blend_shared.h).
-const Material& blendedMaterial(const Scene& scene, const Material& material, glm::vec2 uv,
-                                float u);
+// the leaf its weights at `at` pick for the uniform number u in [0, 1) (blend_shared.h).
+const Material& blendedMaterial(const Scene& scene, const Material& material,
+                                const TextureLookup& at, float u);
 
 // The shading frame the BSDF of `material` sees at `si`: around the shading normal, the normal
 // its normal map encodes (Material::normalMap, Mitsuba's `normalmap`) or its bump map's

@@ -41,7 +41,9 @@ struct Image {
 };
 
 // RGB textures. Constants are textures too, so every texturable material parameter is one id.
-enum class TextureType : uint32_t { Constant = 0, Bitmap = 1, Checkerboard = 2 };
+// MeshAttribute: Mitsuba 3's `mesh_attribute`, the named attribute of the mesh a lookup is on
+// (Mesh::attributes), interpolated over the triangle (vertex_*) or constant on it (face_*).
+enum class TextureType : uint32_t { Constant = 0, Bitmap = 1, Checkerboard = 2, MeshAttribute = 3 };
 
 enum class TextureFilter : uint32_t { Nearest = 0, Bilinear = 1 };
 enum class TextureWrap : uint32_t { Repeat = 0, Mirror = 1, Clamp = 2 };
@@ -55,7 +57,23 @@ struct Texture {
     Rgb color0{0.4f}, color1{0.2f};  // Checkerboard (Mitsuba's defaults)
     // uv' = uvTransform * (u, v, 1): Mitsuba's to_uv / uvscale / uoffset. Identity by default.
     glm::mat3 uvTransform{1.0f};
+    // MeshAttribute: the attribute's name ("vertex_color", "face_weight"), Mitsuba's `scale`,
+    // and its slot in Scene::meshAttributeNames (bindMeshAttributes sets it). A one-float
+    // attribute reads as grey, a three-float one as RGB.
+    std::string attributeName;
+    float attributeScale = 1.0f;
+    int32_t attributeSlot = kNone;
     SourceLocation source;
+};
+
+// Where a texture is looked up: the surface uv and, for mesh attributes, the point's mesh,
+// triangle and barycentrics (b1, b2) (point = (1 - b1 - b2) p0 + b1 p1 + b2 p2). `mesh` is
+// kNone for lookups that are not on a surface (a spot's or projector's image).
+struct TextureLookup {
+    glm::vec2 uv{0.0f};
+    int32_t mesh = kNone;
+    uint32_t triangle = 0;
+    glm::vec2 barycentric{0.0f};
 };
 
 // Closed set of materials (STYLE.md 3): a type tag, the same integer goes to the GPU later.
@@ -184,6 +202,16 @@ struct Material {
     SourceLocation source;
 };
 
+// A named per-vertex or per-face quantity of a mesh (Mitsuba 3's mesh attributes: PLY properties
+// other than positions, normals and uvs), read by `mesh_attribute` textures. Not transformed by
+// to_world (Mitsuba does not transform them either).
+struct MeshAttribute {
+    std::string name;          // with its prefix: "vertex_color", "face_weight"
+    bool perFace = false;      // "face_*": one value per triangle; else one per vertex
+    int dimension = 1;         // floats per vertex or triangle (1 to 4)
+    std::vector<float> values;  // dimension * (vertex or triangle count), element-major
+};
+
 // A triangle mesh in world space. Every shape of the scene file (obj, ply, serialized,
 // rectangle, cube, sphere, disk) ends up as one of these.
 struct Mesh {
@@ -208,6 +236,12 @@ struct Mesh {
     bool analyticSphere = false;
     glm::vec3 sphereCenter{0.0f};
     float sphereRadius = 0.0f;
+    // Mesh attributes; a face attribute has one entry per triangle of `triangles`, in order
+    // (readers fan polygons and drop degenerate triangles with their entries).
+    std::vector<MeshAttribute> attributes;
+    // For each slot of Scene::meshAttributeNames: the index into `attributes` of the attribute
+    // of that name, or kNone (bindMeshAttributes fills it).
+    std::vector<int32_t> attributeOfSlot;
     SourceLocation source;
 };
 
@@ -323,6 +357,9 @@ struct Scene {
     std::vector<Mesh> meshes;
     std::vector<Material> materials;
     std::vector<Texture> textures;
+    // The distinct attribute names the mesh_attribute textures read (Texture::attributeSlot,
+    // Mesh::attributeOfSlot index it; bindMeshAttributes fills it).
+    std::vector<std::string> meshAttributeNames;
     std::vector<Image> images;
     std::vector<Emitter> emitters;
     std::vector<Medium> media;
@@ -377,8 +414,24 @@ inline bool isAnisotropic(const Material& material) {
            material.alphaU != material.alphaV;
 }
 
-// Evaluates an RGB texture at a surface uv (texture.cpp). Pure; the Vulkan path mirrors it.
-Rgb evalTexture(const Scene& scene, TextureId id, glm::vec2 uv);
+// Evaluates an RGB texture at a surface point (texture.cpp). Pure; the Vulkan path mirrors it. A
+// mesh attribute is black where `at` is on no mesh or on one without the attribute (the loader
+// refuses scenes where that would happen: bindMeshAttributes).
+Rgb evalTexture(const Scene& scene, TextureId id, const TextureLookup& at);
+// The same at a bare uv, for lookups that are not on a surface (spot and projector images).
+inline Rgb evalTexture(const Scene& scene, TextureId id, glm::vec2 uv) {
+    TextureLookup at;
+    at.uv = uv;
+    return evalTexture(scene, id, at);
+}
+
+// Fills Scene::meshAttributeNames, Texture::attributeSlot and Mesh::attributeOfSlot from the
+// mesh_attribute textures (mesh_attributes.cpp). Throws SceneError, naming the texture and the
+// mesh, when a mesh's material or area emitter reads an attribute the mesh does not have or
+// that has neither 1 nor 3 floats (Mitsuba raises the same at its first lookup), and when a
+// mesh attribute is used where there is no mesh to read it from (a bump map's height, a spot's
+// or projector's image, an environment).
+void bindMeshAttributes(Scene& scene);
 // d/du and d/dv of the luminance of texture `id` at uv (bilinear bitmaps; 0 for constants,
 // checkerboards and nearest filtering, which are piecewise constant).
 glm::vec2 evalTextureLuminanceGradient(const Scene& scene, TextureId id, glm::vec2 uv);

@@ -54,6 +54,24 @@ void validateMesh(const Scene& scene, size_t index) {
                 fail(what, mesh.source, "triangle " + std::to_string(t) + " uses vertex " +
                                             std::to_string(mesh.triangles[t][corner]) + " of " +
                                             std::to_string(mesh.positions.size()));
+    for (const MeshAttribute& attribute : mesh.attributes) {
+        const size_t elements = attribute.perFace ? mesh.triangles.size() : mesh.positions.size();
+        if (attribute.dimension < 1 || attribute.dimension > 4 ||
+            attribute.values.size() != size_t(attribute.dimension) * elements)
+            fail(what, mesh.source, "attribute '" + attribute.name + "' has " +
+                                        std::to_string(attribute.values.size()) + " values for " +
+                                        std::to_string(elements) + " elements of " +
+                                        std::to_string(attribute.dimension) + " floats");
+        for (size_t i = 0; i < attribute.values.size(); ++i)
+            if (!std::isfinite(attribute.values[i]))
+                fail(what, mesh.source, "attribute '" + attribute.name + "' value " +
+                                            std::to_string(i) + " is not finite");
+    }
+    if (!mesh.attributeOfSlot.empty() && mesh.attributeOfSlot.size() != scene.meshAttributeNames.size())
+        fail(what, mesh.source, "attribute slots do not match the scene's (bindMeshAttributes)");
+    for (const int32_t attribute : mesh.attributeOfSlot)
+        if (attribute != kNone && (attribute < 0 || size_t(attribute) >= mesh.attributes.size()))
+            fail(what, mesh.source, "attribute slot index " + std::to_string(attribute) + " out of range");
     if (mesh.material != kNone &&
         (mesh.material < 0 || size_t(mesh.material) >= scene.materials.size()))
         fail(what, mesh.source, "material index " + std::to_string(mesh.material) + " out of range");
@@ -253,6 +271,11 @@ void validateScene(const Scene& scene) {
             fail(what, texture.source, "image index out of range");
         if (!finite(texture.value) || !finite(texture.color0) || !finite(texture.color1))
             fail(what, texture.source, "colour not finite");
+        if (texture.type == TextureType::MeshAttribute &&
+            (texture.attributeSlot < 0 || size_t(texture.attributeSlot) >= scene.meshAttributeNames.size() ||
+             scene.meshAttributeNames[size_t(texture.attributeSlot)] != texture.attributeName))
+            fail(what, texture.source, "mesh attribute '" + texture.attributeName +
+                                           "' has no slot (bindMeshAttributes was not called)");
     }
     for (size_t i = 0; i < scene.images.size(); ++i) {
         const Image& image = scene.images[i];

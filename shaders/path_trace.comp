@@ -497,7 +497,7 @@ bool passMaskedSurface(PgHit hit, out bool ended) {
     const uint material = pgMaterialOfMesh(si.meshIndex);
     if (!pgMaterialIsMasked(material)) return false;
     const float u = pgRandom1D(pathRng, PG_DIM_MASK_FIRST_HIT + pathMaskHits++);
-    if (!pgMaskLetsThrough(pgMaterialOpacity(material, si.uv), u)) return false;
+    if (!pgMaskLetsThrough(pgMaterialOpacity(material, pgTextureLookup(si)), u)) return false;
     if (++pathCrossingsInRow > PG_MAX_MASK_CROSSINGS) {
         ended = true;
         return true;
@@ -524,7 +524,7 @@ float shadowTransmittance(vec3 origin, vec3 direction, float tMax) {
         const SurfaceInteraction si = pgSurfaceAtBarycentrics(hit.triangle, hit.u, hit.v);
         const uint material = pgMaterialOfMesh(si.meshIndex);
         if (!pgMaterialIsMasked(material)) return 0.0f;
-        transmittance *= 1.0f - pgMaterialOpacity(material, si.uv);
+        transmittance *= 1.0f - pgMaterialOpacity(material, pgTextureLookup(si));
         if (!(transmittance > 0.0f)) return 0.0f;
         origin = pgOffsetRayOrigin(si.position, si.geometricNormal, direction);
         tMax -= hit.t;
@@ -566,9 +566,9 @@ bool processHit(PgHit hit) {
     uint material = pgMaterialOfMesh(si.meshIndex);
     if (kSceneHasBlendMaterials) {
         material = pgBlendedMaterial(
-            material, si.uv, pgRandom1D(pathRng, PG_DIM_BLEND_FIRST_VERTEX + uint(pathDepth)));
+            material, pgTextureLookup(si), pgRandom1D(pathRng, PG_DIM_BLEND_FIRST_VERTEX + uint(pathDepth)));
     }
-    const BsdfParams params = pgResolveBsdfParams(material, si.uv);
+    const BsdfParams params = pgResolveBsdfParams(material, pgTextureLookup(si));
     if (kKeepAlbedo && pathDepth == 0) pathAlbedo = pgBsdfAlbedo(params);
     if (kKeepNormal && pathDepth == 0) pathNormal = si.shadingNormal;
 

@@ -63,7 +63,13 @@ struct BsdfParams {
                                            0.0f, 0.0f, 0.0f, 1.0f, 1.0f, 1.0f};
 };
 
-BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::vec2 uv);
+BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, const TextureLookup& at);
+// At a bare uv (no mesh: mesh attributes read black), for tests and uv-independent fields.
+inline BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::vec2 uv) {
+    TextureLookup at;
+    at.uv = uv;
+    return resolveBsdfParams(scene, material, at);
+}
 
 // etaScale of a refraction is etap^2 with etap = IOR on wi's side / IOR on wo's side (2.25 for
 // a camera path entering glass of IOR 1.5 from air): throughput * etaScale cancels the

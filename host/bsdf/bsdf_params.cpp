@@ -1,5 +1,5 @@
-// resolveBsdfParams: textures evaluated at the hit's uv, eta1 = intIor / extIor,
-// roughness clamped to the range the microfacet code is robust in.
+// resolveBsdfParams: textures evaluated at the hit (its uv; its triangle for mesh attributes),
+// eta1 = intIor / extIor, roughness clamped to the range the microfacet code is robust in.
 #include <cmath>
 
 #include "host/bsdf/bsdf.h"
@@ -10,8 +10,8 @@
 namespace pg {
 namespace {
 
-Rgb textureOr(const Scene& scene, TextureId id, glm::vec2 uv, Rgb fallback) {
-    return id == kNone ? fallback : evalTexture(scene, id, uv);
+Rgb textureOr(const Scene& scene, TextureId id, const TextureLookup& at, Rgb fallback) {
+    return id == kNone ? fallback : evalTexture(scene, id, at);
 }
 
 float positiveOr(float value, float fallback) {
@@ -19,30 +19,30 @@ float positiveOr(float value, float fallback) {
 }
 
 // A principled parameter as Mitsuba's eval_1 reads its texture; `fallback` where it has none.
-float scalarOr(const Scene& scene, TextureId id, glm::vec2 uv, float fallback) {
-    return id == kNone ? fallback : pg_shared::pgPrincipledScalar(evalTexture(scene, id, uv));
+float scalarOr(const Scene& scene, TextureId id, const TextureLookup& at, float fallback) {
+    return id == kNone ? fallback : pg_shared::pgPrincipledScalar(evalTexture(scene, id, at));
 }
 
 // The principled fields (pg_shared::PrincipledParams; shaders/include/scene_access.glsl reads
 // them the same way on the device).
-void resolvePrincipled(const Scene& scene, const Material& material, glm::vec2 uv,
+void resolvePrincipled(const Scene& scene, const Material& material, const TextureLookup& at,
                        BsdfParams& params) {
     const Principled& m = material.principled;
     pg_shared::PrincipledParams& p = params.principled;
-    p.roughness = scalarOr(scene, m.roughness, uv, 0.5f);
-    p.metallic = scalarOr(scene, m.metallic, uv, 0.0f);
-    p.specTrans = scalarOr(scene, m.specTrans, uv, 0.0f);
-    p.specTint = scalarOr(scene, m.specTint, uv, 0.0f);
-    p.sheen = scalarOr(scene, m.sheen, uv, 0.0f);
-    p.sheenTint = scalarOr(scene, m.sheenTint, uv, 0.0f);
-    p.flatness = scalarOr(scene, m.flatness, uv, 0.0f);
-    p.clearcoat = scalarOr(scene, m.clearcoat, uv, 0.0f);
-    p.clearcoatGloss = scalarOr(scene, m.clearcoatGloss, uv, 0.0f);
+    p.roughness = scalarOr(scene, m.roughness, at, 0.5f);
+    p.metallic = scalarOr(scene, m.metallic, at, 0.0f);
+    p.specTrans = scalarOr(scene, m.specTrans, at, 0.0f);
+    p.specTint = scalarOr(scene, m.specTint, at, 0.0f);
+    p.sheen = scalarOr(scene, m.sheen, at, 0.0f);
+    p.sheenTint = scalarOr(scene, m.sheenTint, at, 0.0f);
+    p.flatness = scalarOr(scene, m.flatness, at, 0.0f);
+    p.clearcoat = scalarOr(scene, m.clearcoat, at, 0.0f);
+    p.clearcoatGloss = scalarOr(scene, m.clearcoatGloss, at, 0.0f);
     p.diffuseRate = m.diffuseRate;
     p.specularRate = m.specularRate;
     p.clearcoatRate = m.clearcoatRate;
     const glm::vec2 alphas =
-        pg_shared::pgPrincipledAlphas(p.roughness, scalarOr(scene, m.anisotropic, uv, 0.0f));
+        pg_shared::pgPrincipledAlphas(p.roughness, scalarOr(scene, m.anisotropic, at, 0.0f));
     params.alphaU = alphas.x;
     params.alphaV = alphas.y;
     params.eta1 = m.eta;
@@ -51,13 +51,14 @@ void resolvePrincipled(const Scene& scene, const Material& material, glm::vec2 u
 
 }  // namespace
 
-BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::vec2 uv) {
+BsdfParams resolveBsdfParams(const Scene& scene, const Material& material,
+                             const TextureLookup& at) {
     BsdfParams params;
     params.type = material.type;
     params.twoSided = material.twoSided;
-    params.reflectance = textureOr(scene, material.reflectance, uv, Rgb(0.5f));
-    params.specularReflectance = textureOr(scene, material.specularReflectance, uv, Rgb(1.0f));
-    params.specularTransmittance = textureOr(scene, material.specularTransmittance, uv, Rgb(1.0f));
+    params.reflectance = textureOr(scene, material.reflectance, at, Rgb(0.5f));
+    params.specularReflectance = textureOr(scene, material.specularReflectance, at, Rgb(1.0f));
+    params.specularTransmittance = textureOr(scene, material.specularTransmittance, at, Rgb(1.0f));
     // Conductors: the loader has already made eta + i k relative to the exterior (Mitsuba 0.6's
     // ext_eta divides it; Mitsuba 3 has no exterior medium for conductors), so it is used as is.
     params.eta = material.eta;
@@ -70,15 +71,15 @@ BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, glm::
     params.exponent = std::isfinite(material.exponent) ? std::max(material.exponent, 0.0f) : 0.0f;
     params.wardVariant = material.wardVariant;
     params.nonlinear = material.nonlinear;
-    if (material.type == MaterialType::Principled) resolvePrincipled(scene, material, uv, params);
+    if (material.type == MaterialType::Principled) resolvePrincipled(scene, material, at, params);
     const Coating& coating = material.coating;
     if (coating.type != CoatingType::None) {
         params.coating = coating.type;
         params.coatingEta =
             positiveOr(coating.intIor, 1.5046f) / positiveOr(coating.extIor, 1.0f);
         params.coatingAbsorption =
-            textureOr(scene, coating.sigmaA, uv, Rgb(0.0f)) * coating.usableThickness();
-        params.coatingSpecular = textureOr(scene, coating.specularReflectance, uv, Rgb(1.0f));
+            textureOr(scene, coating.sigmaA, at, Rgb(0.0f)) * coating.usableThickness();
+        params.coatingSpecular = textureOr(scene, coating.specularReflectance, at, Rgb(1.0f));
         params.coatingSpecularWeight =
             pg_shared::pgCoatingSpecularSamplingWeight(params.coatingAbsorption);
         params.coatingAlpha = pg_shared::pgClampGgxAlpha(coating.alpha);

@@ -113,7 +113,7 @@ Rgb PathTracer::shadowTransmittance(const glm::vec3& origin, const glm::vec3& di
         if (material == nullptr && nullsCrossed++ == nullBudget) return Rgb(0.0f);
         const SurfaceInteraction si =
             surfaceAtBarycentrics(scene_, hit.meshIndex, hit.triangleIndex, hit.u, hit.v);
-        if (material != nullptr) transmittance *= 1.0f - materialOpacity(scene_, *material, si.uv);
+        if (material != nullptr) transmittance *= 1.0f - materialOpacity(scene_, *material, si.textureLookup());
         if (isBlack(transmittance)) return Rgb(0.0f);
         medium = mediumAfterSurface(mesh, si.geometricNormal, direction, medium);
         from = offsetRayOrigin(si.position, si.geometricNormal, direction);
@@ -305,7 +305,7 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         // An opacity mask lets the ray through with probability 1 - opacity.
         const bool masked = material != nullptr && material->opacity != kNone &&
                             pg_shared::pgMaskLetsThrough(
-                                materialOpacity(scene_, *material, si.uv),
+                                materialOpacity(scene_, *material, si.textureLookup()),
                                 rng.get1D(PathDimensions::kMaskFirstHit + maskHits++));
         if (material == nullptr || masked) {
             // A null interface (or a masked surface passed): the ray goes on unchanged, in the
@@ -353,10 +353,10 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
 
         // A blended material picks the material this vertex shades with.
         if (material->type == MaterialType::Blend) {
-            material = &blendedMaterial(scene_, *material, si.uv,
+            material = &blendedMaterial(scene_, *material, si.textureLookup(),
                                         rng.get1D(PathDimensions::kBlendFirstVertex + vertexIndex));
         }
-        const BsdfParams params = resolveBsdfParams(scene_, *material, si.uv);
+        const BsdfParams params = resolveBsdfParams(scene_, *material, si.textureLookup());
         if (firstVertex) {
             firstVertex = false;
             result.albedo = bsdfAlbedo(params);

@@ -30,14 +30,41 @@ float spotSolidAngleWeight(float cutoffRadians, float beamWidthRadians) {
     return float(2.0 * double(kPi) * sum * double(step));
 }
 
-// The mean luminance of a light's texture over its image or pattern (1 without one): the light
-// selection's estimate of what the texture does to the light's power.
-float meanTextureLuminance(const Scene& scene, TextureId id) {
+// The area-weighted mean luminance of mesh attribute texture `texture` over mesh `meshIndex`
+// (a triangle's mean of an interpolated attribute is the mean of its three vertices' values).
+float meanAttributeLuminance(const Scene& scene, TextureId texture, int32_t meshIndex) {
+    if (meshIndex < 0) return 0.0f;
+    const Mesh& mesh = scene.meshes[size_t(meshIndex)];
+    double sum = 0.0, area = 0.0;
+    TextureLookup at;
+    at.mesh = meshIndex;
+    for (uint32_t t = 0; t < uint32_t(mesh.triangles.size()); ++t) {
+        const glm::uvec3 v = mesh.triangles[t];
+        const double triangleArea = 0.5 * double(glm::length(glm::cross(
+            mesh.positions[v.y] - mesh.positions[v.x], mesh.positions[v.z] - mesh.positions[v.x])));
+        at.triangle = t;
+        Rgb mean(0.0f);
+        for (const glm::vec2 corner : {glm::vec2(0.0f), glm::vec2(1.0f, 0.0f), glm::vec2(0.0f, 1.0f)}) {
+            at.barycentric = corner;
+            mean += evalTexture(scene, texture, at) / 3.0f;
+        }
+        sum += triangleArea * double(luminance(mean));
+        area += triangleArea;
+    }
+    return area > 0.0 ? float(std::max(sum / area, 0.0)) : 0.0f;
+}
+
+// The mean luminance of a light's texture over its image, pattern or mesh (`meshIndex`, for a
+// mesh attribute; 1 without a texture): the light selection's estimate of what the texture does
+// to the light's power.
+float meanTextureLuminance(const Scene& scene, TextureId id, int32_t meshIndex = kNone) {
     if (id == kNone) return 1.0f;
     const Texture& texture = scene.textures[size_t(id)];
     if (texture.type == TextureType::Constant) return std::max(luminance(texture.value), 0.0f);
     if (texture.type == TextureType::Checkerboard)
         return std::max(0.5f * (luminance(texture.color0) + luminance(texture.color1)), 0.0f);
+    if (texture.type == TextureType::MeshAttribute)
+        return meanAttributeLuminance(scene, id, meshIndex);
     const Image& image = scene.images[size_t(texture.image)];
     double sum = 0.0;
     for (size_t i = 0; i + 2 < image.rgb.size(); i += 3)
@@ -102,7 +129,7 @@ LightSet::LightSet(const Scene& scene, glm::vec3 sceneCenter, float sceneRadius)
                 light.sphereRadius = mesh.sphereRadius;
                 triangleDistributions_.emplace_back(std::move(areas));
                 power = kPi * light.area * luminance(light.emission) * (light.twoSided ? 2.0f : 1.0f) *
-                        meanTextureLuminance(scene, light.texture);
+                        meanTextureLuminance(scene, light.texture, emitter.mesh);
                 lightOfMesh_[size_t(emitter.mesh)] = int(lights_.size());
                 break;
             }
@@ -300,7 +327,7 @@ Rgb LightSet::areaRadiance(int lightIndex, const SurfaceInteraction& hit,
     const Light& light = lights_[size_t(lightIndex)];
     if (!light.twoSided && !(glm::dot(hit.shadingNormal, wo) > 0.0f)) return Rgb(0.0f);
     if (light.texture == kNone) return light.emission;
-    return light.emission * evalTexture(*scene_, light.texture, hit.uv);
+    return light.emission * evalTexture(*scene_, light.texture, hit.textureLookup());
 }
 
 float LightSet::areaPdf(int lightIndex, const glm::vec3& reference,

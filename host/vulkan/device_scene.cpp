@@ -63,6 +63,14 @@ pg_shared::SceneTexture flattenTexture(const Scene& scene, const Texture& textur
     pg_shared::SceneTexture flat{};
     flat.type = uint32_t(texture.type);
     flat.image = texture.type == TextureType::Bitmap ? uint32_t(texture.image) : PG_SCENE_NONE;
+    if (texture.type == TextureType::MeshAttribute) {
+        // evalTexture: an attribute nothing bound reads black.
+        if (texture.attributeSlot < 0) return constantTexture(Rgb(0.0f));
+        flat.image = uint32_t(texture.attributeSlot);
+        flat.color0 = Rgb(texture.attributeScale);
+        flat.color1 = flat.color0;
+        return flat;
+    }
     flat.filterMode = uint32_t(texture.filter);
     flat.wrapMode = uint32_t(texture.wrap);
     flat.color0 = texture.color0;
@@ -83,6 +91,7 @@ void flattenMeshes(const Scene& scene, const LightSet& lights, DeviceSceneData& 
         flat.firstTriangle = PG_SCENE_NONE;
         flat.firstNormal = PG_SCENE_NONE;
         flat.firstUv = PG_SCENE_NONE;
+        flat.firstAttributeImage = PG_SCENE_NONE;  // flattenMeshAttributes
         flat.material = mesh.material >= 0 && size_t(mesh.material) < scene.materials.size()
                             ? uint32_t(mesh.material)
                             : PG_SCENE_NONE;
@@ -115,6 +124,41 @@ void flattenMeshes(const Scene& scene, const LightSet& lights, DeviceSceneData& 
             flat.firstVertex = checkedCount(data.positions.size(), what + " first vertex");
         }
         data.meshes.push_back(flat);
+    }
+}
+
+// Each mesh the BVH holds gets one image per slot of Scene::meshAttributeNames, from
+// SceneMesh::firstAttributeImage: its attribute of that name as one RGB "pixel" per vertex or
+// triangle (a one-float attribute in all three channels), or an empty image where it has no
+// such attribute or one of another size (evalTexture reads black there).
+void flattenMeshAttributes(const Scene& scene, DeviceSceneData& data) {
+    const size_t slots = scene.meshAttributeNames.size();
+    if (slots == 0) return;
+    for (size_t meshIndex = 0; meshIndex < scene.meshes.size(); ++meshIndex) {
+        const Mesh& mesh = scene.meshes[meshIndex];
+        pg_shared::SceneMesh& flat = data.meshes[meshIndex];
+        if ((flat.flags & PG_MESH_IN_BVH) == 0u || mesh.attributeOfSlot.size() != slots) continue;
+        flat.firstAttributeImage = checkedCount(data.images.size(), "images");
+        for (size_t slot = 0; slot < slots; ++slot) {
+            pg_shared::SceneImage image{};
+            image.kind = PG_IMAGE_BITMAP;
+            image.firstFloat = checkedCount(data.imagePixels.size(), "image pixels");
+            const int32_t index = mesh.attributeOfSlot[slot];
+            const MeshAttribute* attribute = index >= 0 ? &mesh.attributes[size_t(index)] : nullptr;
+            if (attribute != nullptr && (attribute->dimension == 1 || attribute->dimension == 3)) {
+                const size_t count = attribute->values.size() / size_t(attribute->dimension);
+                image.kind = attribute->perFace ? PG_IMAGE_FACE_ATTRIBUTE : PG_IMAGE_VERTEX_ATTRIBUTE;
+                image.width = checkedCount(count, "mesh '" + mesh.name + "' attribute '" +
+                                                      attribute->name + "' values");
+                image.height = 1;
+                for (size_t e = 0; e < count; ++e)
+                    for (int channel = 0; channel < 3; ++channel)
+                        data.imagePixels.push_back(
+                            attribute->values[e * size_t(attribute->dimension) +
+                                              (attribute->dimension == 3 ? size_t(channel) : 0)]);
+            }
+            data.images.push_back(image);
+        }
     }
 }
 
@@ -195,6 +239,7 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         append(data.imagePixels, image.rgb);
         data.images.push_back(flat);
     }
+    flattenMeshAttributes(scene, data);
 }
 
 pg_shared::SceneEnvironmentMap flattenEnvironmentMap(const EnvironmentMap& map, uint32_t image,
@@ -300,6 +345,7 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
         const TextureType type = scene.textures[size_t(id)].type;
         if (type == TextureType::Bitmap) features.flags |= PG_SCENE_FEATURE_BITMAP_TEXTURES;
         if (type == TextureType::Checkerboard) features.flags |= PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES;
+        if (type == TextureType::MeshAttribute) features.flags |= PG_SCENE_FEATURE_MESH_ATTRIBUTES;
     };
     for (size_t meshIndex = 0; meshIndex < data.meshes.size(); ++meshIndex) {
         const pg_shared::SceneMesh& mesh = data.meshes[meshIndex];
@@ -466,6 +512,7 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
     std::string textures;
     addIf(textures, PG_SCENE_FEATURE_BITMAP_TEXTURES, "bitmap");
     addIf(textures, PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES, "checkerboard");
+    addIf(textures, PG_SCENE_FEATURE_MESH_ATTRIBUTES, "mesh attributes");
     std::string attributes;
     addIf(attributes, PG_SCENE_FEATURE_SHADING_NORMALS, "normals");
     addIf(attributes, PG_SCENE_FEATURE_UVS, "uvs");

@@ -1,5 +1,7 @@
 // Validation and clean-up shared by the mesh readers (and usable by builders of built-in
-// shapes): finite data, indices in range, unit shading normals, no zero-area triangles.
+// shapes): finite data, indices in range, unit shading normals, no zero-area triangles, mesh
+// attributes of the right size that follow their triangles.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -22,6 +24,36 @@ void requireFinite(const std::string& where, const std::vector<glm::vec<N, float
             if (!std::isfinite(values[i][c]))
                 throw SceneError(where + ": vertex " + std::to_string(i) + " has " +
                                  nonFiniteName(values[i][c]) + " " + what);
+}
+
+// Dimension, size, finiteness and unique names of the mesh attributes (validateMeshData).
+void validateAttributes(const std::string& where, const Mesh& mesh) {
+    for (size_t a = 0; a < mesh.attributes.size(); ++a) {
+        const MeshAttribute& attribute = mesh.attributes[a];
+        const std::string named = "attribute '" + attribute.name + "'";
+        for (size_t b = 0; b < a; ++b)
+            if (mesh.attributes[b].name == attribute.name)
+                throw SceneError(where + ": mesh " + named + " already exists (two attributes " +
+                                 "of that name)");
+        if (attribute.dimension < 1 || attribute.dimension > 4)
+            throw SceneError(where + ": mesh " + named + " has " +
+                             std::to_string(attribute.dimension) + " floats per " +
+                             (attribute.perFace ? "triangle" : "vertex") + " (1 to 4 allowed)");
+        const char* element = attribute.perFace ? "triangle" : "vertex";
+        const size_t count = attribute.perFace ? mesh.triangles.size() : mesh.positions.size();
+        const size_t dimension = size_t(attribute.dimension);
+        if (attribute.values.size() != dimension * count)
+            throw SceneError(where + ": mesh " + named + " has " +
+                             std::to_string(attribute.values.size()) + " values for " +
+                             std::to_string(count) + " " +
+                             (attribute.perFace ? "triangles" : "vertices") + " of " +
+                             std::to_string(dimension) + " floats");
+        for (size_t i = 0; i < attribute.values.size(); ++i)
+            if (!std::isfinite(attribute.values[i]))
+                throw SceneError(where + ": " + element + " " + std::to_string(i / dimension) +
+                                 " has " + nonFiniteName(attribute.values[i]) + " value in " +
+                                 named);
+    }
 }
 
 glm::dvec3 faceCross(const Mesh& mesh, const glm::uvec3& triangle) {
@@ -55,10 +87,19 @@ void validateMeshData(const std::string& where, const Mesh& mesh) {
                 throw SceneError(where + ": triangle " + std::to_string(t) + " index " +
                                  std::to_string(mesh.triangles[t][k]) + " out of range (" +
                                  std::to_string(vertexCount) + " vertices)");
+    validateAttributes(where, mesh);
 }
 
 size_t dropDegenerateTriangles(Mesh& mesh) {
     const size_t vertexCount = mesh.positions.size();
+    for (const MeshAttribute& attribute : mesh.attributes)
+        if (attribute.perFace &&
+            (attribute.dimension < 1 ||
+             attribute.values.size() != size_t(attribute.dimension) * mesh.triangles.size()))
+            throw SceneError(mesh.name + ": face attribute '" + attribute.name + "' has " +
+                             std::to_string(attribute.values.size()) + " values for " +
+                             std::to_string(mesh.triangles.size()) + " triangles of " +
+                             std::to_string(attribute.dimension) + " floats");
     size_t kept = 0;
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
         const glm::uvec3 triangle = mesh.triangles[t];
@@ -68,10 +109,20 @@ size_t dropDegenerateTriangles(Mesh& mesh) {
                                  std::to_string(triangle[k]) + " out of range (" +
                                  std::to_string(vertexCount) + " vertices)");
         const double twiceArea = glm::length(faceCross(mesh, triangle));
-        if (std::isfinite(twiceArea) && twiceArea > 0.0) mesh.triangles[kept++] = triangle;
+        if (!(std::isfinite(twiceArea) && twiceArea > 0.0)) continue;
+        // Keep the triangle and its face attribute entries (kept <= t: in place is safe).
+        for (MeshAttribute& attribute : mesh.attributes) {
+            if (!attribute.perFace) continue;
+            const size_t dimension = size_t(attribute.dimension);
+            std::copy_n(attribute.values.begin() + ptrdiff_t(t * dimension), dimension,
+                        attribute.values.begin() + ptrdiff_t(kept * dimension));
+        }
+        mesh.triangles[kept++] = triangle;
     }
     const size_t dropped = mesh.triangles.size() - kept;
     mesh.triangles.resize(kept);
+    for (MeshAttribute& attribute : mesh.attributes)
+        if (attribute.perFace) attribute.values.resize(kept * size_t(attribute.dimension));
     return dropped;
 }
 
@@ -107,7 +158,8 @@ size_t normalizeShadingNormals(Mesh& mesh) {
     return repairs;
 }
 
-MeshReadResult finishReadMesh(const std::string& path, Mesh mesh, size_t extraDropped) {
+MeshReadResult finishReadMesh(const std::string& path, Mesh mesh, size_t extraDropped,
+                              std::vector<std::string> warnings) {
     if (mesh.name.empty()) mesh.name = std::filesystem::path(path).filename().string();
     mesh.source.file = path;
     validateMeshData(path, mesh);
@@ -115,6 +167,7 @@ MeshReadResult finishReadMesh(const std::string& path, Mesh mesh, size_t extraDr
     result.repairedNormals = normalizeShadingNormals(mesh);
     result.droppedDegenerateTriangles = dropDegenerateTriangles(mesh) + extraDropped;
     result.mesh = std::move(mesh);
+    result.warnings = std::move(warnings);
     return result;
 }
 

@@ -12,11 +12,15 @@
 // - `Mesh::name` is set (the OBJ/PLY file name, the serialized shape name when stored) and
 //   `Mesh::source.file` is the path; material/emitter stay kNone;
 // - uvs are returned exactly as stored in the file (no v flip);
+// - mesh attributes (Mesh::attributes, PLY only) are validated like the geometry (sizes,
+//   finite values, unique names); a face attribute keeps one entry per triangle through the
+//   fanning and the dropping of degenerate triangles;
 // - the result may hold no triangles when all of them were degenerate (the caller decides
 //   whether that is an error; droppedDegenerateTriangles says how many there were).
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "scenes/scene.h"
 
@@ -26,6 +30,9 @@ struct MeshReadResult {
     Mesh mesh;
     size_t droppedDegenerateTriangles = 0;
     size_t repairedNormals = 0;  // zero-length normals replaced by face-normal averages
+    // What the reader ignored and the caller should report (PLY properties that form no mesh
+    // attribute), each starting with the file: "<path>:<header line>: ...".
+    std::vector<std::string> warnings;
 };
 
 // Wavefront OBJ: `v` (x y z, optional w or r g b ignored), `vt` (u [v] [w]), `vn`, `f` with
@@ -38,7 +45,19 @@ MeshReadResult readObj(const std::string& path);
 // Stanford PLY, format ascii 1.0, binary_little_endian 1.0 or binary_big_endian 1.0. Vertex
 // properties x y z (required), nx ny nz, and u v / s t / texture_u texture_v / texture_s
 // texture_t; face list `vertex_indices` or `vertex_index` of any integer count/index type.
-// Other elements and properties (including lists) are skipped by their size.
+// The other scalar properties of the vertex and face elements become Mitsuba 3's mesh
+// attributes (Mesh::attributes, named "vertex_..." or "face_..."):
+// - r g b [a] or red green blue [alpha]: "<element>_color", 3 (4 with alpha) floats;
+// - consecutive <prefix>_<c> with one-character postfixes c running through one of x y z w,
+//   r g b a, 0 1 2 3 or 1 2 3 4 from its start: "<element>_<prefix>" ("..._<prefix>_color" for
+//   r g b a), kept only with exactly 1 or 3 fields;
+// - properties that fit neither (no '_', a longer postfix, a prefix already used, a broken
+//   sequence, 2 or 4 fields) are ignored with a warning in MeshReadResult::warnings.
+// Integer-typed attribute values are normalised (value / the type's maximum, >= -1) and
+// sRGB-decoded as Mitsuba does; floats are taken as stored. A face's values are repeated for
+// every triangle of its fan (faces of fewer than 3 vertices give none). A NaN/Inf value is an
+// error naming the vertex or the file's face, two attributes of one name are an error.
+// Other elements and list properties are skipped by their size.
 MeshReadResult readPly(const std::string& path);
 // `shapeIndex`: which mesh of a multi-mesh serialized file (0-based).
 // Versions 3 and 4 (4 stores the shape name), single or double precision, vertex normals,
@@ -51,13 +70,16 @@ int countSerializedShapes(const std::string& path);
 
 // Removes triangles with zero area (or non-finite area) in place; returns how many it dropped.
 // Area is computed in double precision; a triangle is dropped when its cross product is
-// exactly zero (repeated or collinear vertices) or not finite. Throws SceneError (naming
-// mesh.name) if a triangle references a vertex that does not exist.
+// exactly zero (repeated or collinear vertices) or not finite. Face attributes are compacted
+// with the triangles they belong to. Throws SceneError (naming mesh.name) if a triangle
+// references a vertex that does not exist or a face attribute's size does not match.
 size_t dropDegenerateTriangles(Mesh& mesh);
 
 // Throws SceneError "<where>: vertex N has a NaN coordinate" (or Inf, or a non-finite normal
 // or uv), "<where>: triangle N index I out of range (V vertices)", or a size mismatch between
-// positions and normals/uvs.
+// positions and normals/uvs. Mesh attributes: "<where>: vertex N (triangle N for a face
+// attribute) has a NaN value in attribute 'NAME'", a dimension outside 1..4, a value count
+// other than dimension * (vertex or triangle count), and two attributes of one name.
 void validateMeshData(const std::string& where, const Mesh& mesh);
 
 // Normalises mesh.normals in place (no-op when empty). Zero-length normals are replaced by the
@@ -67,7 +89,9 @@ size_t normalizeShadingNormals(Mesh& mesh);
 
 // The common tail of every reader: validateMeshData(path, mesh), normalizeShadingNormals,
 // dropDegenerateTriangles; sets name (if empty) and source.file. `extraDropped` adds
-// degenerate polygons the reader already removed (e.g. faces with fewer than 3 vertices).
-MeshReadResult finishReadMesh(const std::string& path, Mesh mesh, size_t extraDropped = 0);
+// degenerate polygons the reader already removed (e.g. faces with fewer than 3 vertices);
+// `warnings` are passed through to MeshReadResult::warnings.
+MeshReadResult finishReadMesh(const std::string& path, Mesh mesh, size_t extraDropped = 0,
+                              std::vector<std::string> warnings = {});
 
 }  // namespace pg

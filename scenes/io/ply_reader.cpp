@@ -1,16 +1,21 @@
 // Stanford PLY reader (readPly in mesh_io.h): ascii, binary_little_endian and
 // binary_big_endian. The header is parsed into elements and typed properties; the body is read
 // element by element through one value source (ascii tokens or bounds-checked binary), so
-// unknown elements and properties, lists included, are skipped by exactly their size.
+// unknown elements and properties, lists included, are skipped by exactly their size. The
+// scalar properties of the vertex and face elements other than geometry become mesh
+// attributes by Mitsuba 3's naming rules (planAttributes).
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <set>
 
 #include "scenes/io/file_bytes.h"
+#include "scenes/io/image_io.h"
 #include "scenes/io/mesh_io.h"
 #include "scenes/scene_error.h"
 
@@ -54,6 +59,7 @@ struct PlyProperty {
     bool isList = false;
     PlyScalar countType = PlyScalar::UInt8;  // lists only
     PlyScalar valueType = PlyScalar::Float32;
+    int headerLine = 0;
 };
 
 struct PlyElement {
@@ -125,6 +131,7 @@ PlyHeader parseHeader(const std::string& path, const std::vector<unsigned char>&
         } else if (words[0] == "property") {
             if (header.elements.empty()) fail("property before any element");
             PlyProperty property;
+            property.headerLine = lineNumber;
             if (words.size() == 5 && words[1] == "list") {
                 auto countType = parseScalarType(words[2]);
                 auto valueType = parseScalarType(words[3]);
@@ -306,6 +313,172 @@ void skipProperty(PlyValueSource& source, const PlyProperty& property, const std
     for (uint64_t k = 0; k < count; ++k) source.next(property.valueType, context);
 }
 
+// --- Mesh attributes (Mitsuba 3's find_other_fields in src/shapes/ply.cpp) -------------------
+
+// One attribute of an element: its name and the properties that hold its floats, in order.
+struct AttributePlan {
+    std::string name;                // "vertex_color", "face_weight"
+    std::vector<size_t> properties;  // indices into PlyElement::properties
+};
+
+// The postfix categories of grouped properties, by position in the group.
+constexpr const char* kPostfixCategories[] = {"xyzw", "rgba", "0123", "1234"};
+constexpr int kColorCategory = 1;  // <prefix>_r _g _b: "<element>_<prefix>_color"
+
+// Which scalar properties of `element` form which attributes. `elementPrefix` is "vertex_" or
+// "face_"; `reserved[p]` marks the properties the reader already uses (positions, normals,
+// uvs). Properties that fit no attribute are reported in `warnings` ("<path>:<line>: ...").
+std::vector<AttributePlan> planAttributes(const std::string& path, const PlyElement& element,
+                                          const std::string& elementPrefix,
+                                          std::vector<bool> reserved,
+                                          std::vector<std::string>& warnings) {
+    std::vector<AttributePlan> plans;
+    auto warn = [&](const PlyProperty& property, const std::string& message) {
+        warnings.push_back(path + ":" + std::to_string(property.headerLine) + ": " + message);
+    };
+    auto findUnreserved = [&](const char* name) {
+        const int p = findProperty(element, {name});
+        return p >= 0 && !reserved[size_t(p)] ? p : -1;
+    };
+
+    // Colour without a prefix: r g b [a], else red green blue [alpha].
+    for (const auto& names : {std::array<const char*, 4>{"r", "g", "b", "a"},
+                              std::array<const char*, 4>{"red", "green", "blue", "alpha"}}) {
+        AttributePlan color{elementPrefix + "color", {}};
+        for (int k = 0; k < 4; ++k) {
+            const int p = findUnreserved(names[size_t(k)]);
+            if (p >= 0) color.properties.push_back(size_t(p));
+            else if (k < 3) break;
+        }
+        if (color.properties.size() < 3) continue;
+        for (size_t p : color.properties) reserved[p] = true;
+        plans.push_back(std::move(color));
+        break;
+    }
+
+    // Groups of consecutive <prefix>_<postfix> properties.
+    struct Group {
+        std::string prefix;
+        int category = -1;
+        std::vector<size_t> properties;
+        bool ignored = false;  // already warned about: its properties are swallowed silently
+    };
+    std::optional<Group> open;
+    std::set<std::string> usedPrefixes;
+    auto name = [&](const Group& group) {
+        return elementPrefix + group.prefix + (group.category == kColorCategory ? "_color" : "");
+    };
+    auto close = [&]() {
+        if (!open) return;
+        Group group = std::move(*open);
+        open.reset();
+        usedPrefixes.insert(group.prefix);
+        if (group.ignored) return;
+        if (group.properties.size() != 1 && group.properties.size() != 3) {
+            warn(element.properties[group.properties[0]],
+                 "attribute must have 1 or 3 fields (had " +
+                     std::to_string(group.properties.size()) + "): " + name(group) + " ignored");
+            return;
+        }
+        plans.push_back({name(group), std::move(group.properties)});
+    };
+    for (size_t p = 0; p < element.properties.size(); ++p) {
+        const PlyProperty& property = element.properties[p];
+        if (property.isList || reserved[p]) continue;
+        const size_t underscore = property.name.rfind('_');
+        if (underscore == std::string::npos || underscore == 0) {
+            close();
+            warn(property, "property '" + property.name + "' of element '" + element.name +
+                               "' ignored: attribute properties are named <prefix>_<x|r|0|1...>");
+            continue;
+        }
+        const std::string prefix = property.name.substr(0, underscore);
+        const std::string postfix = property.name.substr(underscore + 1);
+        if (postfix.size() != 1) {
+            close();
+            warn(property, "property '" + property.name + "' of element '" + element.name +
+                               "' ignored: an attribute postfix after '_' is one character");
+            continue;
+        }
+        if (open && open->prefix != prefix) close();
+        if (open) {
+            if (open->ignored) continue;
+            const size_t position = open->properties.size();
+            const char* category = kPostfixCategories[open->category];
+            if (position < 4 && postfix[0] == category[position]) {
+                open->properties.push_back(p);
+                continue;
+            }
+            warn(property,
+                 "attribute postfix sequence is invalid: " + name(*open) + " ignored ('" +
+                     property.name + "' follows '" +
+                     element.properties[open->properties.back()].name + "')");
+            open->ignored = true;
+            continue;
+        }
+        open = Group{prefix, -1, {}, false};
+        if (usedPrefixes.count(prefix) != 0) {
+            warn(property, "attribute prefix '" + prefix +
+                               "' already used by earlier properties: '" + property.name +
+                               "' ignored");
+            open->ignored = true;
+            continue;
+        }
+        for (int c = 0; c < 4; ++c)
+            if (postfix[0] == kPostfixCategories[c][0]) open->category = c;
+        if (open->category < 0) {
+            warn(property, "attribute can't start with postfix '" + postfix + "': " +
+                               elementPrefix + prefix + " ignored (the first is _x, _r, _0 or _1)");
+            open->ignored = true;
+            continue;
+        }
+        open->properties.push_back(p);
+    }
+    close();
+    return plans;
+}
+
+const char* nonFiniteName(float value) {
+    if (std::isnan(value)) return "a NaN";
+    return value > 0 ? "a +Inf" : "a -Inf";
+}
+
+// The largest value of an integer type, for normalisation.
+double integerTypeMax(PlyScalar type) {
+    switch (type) {
+        case PlyScalar::Int8: return 127.0;
+        case PlyScalar::UInt8: return 255.0;
+        case PlyScalar::Int16: return 32767.0;
+        case PlyScalar::UInt16: return 65535.0;
+        case PlyScalar::Int32: return 2147483647.0;
+        case PlyScalar::UInt32: return 4294967295.0;
+        default: return 1.0;
+    }
+}
+
+// A stored attribute value as Mitsuba reads it: integers with Struct's Normalized | Gamma flags
+// (value / type maximum, at least -1, then the sRGB curve on the magnitude); floats as stored.
+float attributeValue(double stored, PlyScalar type) {
+    if (!isIntegerType(type)) return float(stored);
+    const float normalized = float(std::max(stored / integerTypeMax(type), -1.0));
+    return std::copysign(srgbToLinear(std::fabs(normalized)), normalized);
+}
+
+// Empty attributes for `plans`, with room for `count` entries.
+std::vector<MeshAttribute> makeAttributes(const std::vector<AttributePlan>& plans, bool perFace,
+                                          uint64_t count) {
+    std::vector<MeshAttribute> attributes;
+    for (const AttributePlan& plan : plans) {
+        MeshAttribute attribute;
+        attribute.name = plan.name;
+        attribute.perFace = perFace;
+        attribute.dimension = int(plan.properties.size());
+        attribute.values.reserve(size_t(count) * plan.properties.size());
+        attributes.push_back(std::move(attribute));
+    }
+    return attributes;
+}
+
 }  // namespace
 
 MeshReadResult readPly(const std::string& path) {
@@ -336,6 +509,7 @@ MeshReadResult readPly(const std::string& path) {
         throw SceneError(path + ": PLY file has too many vertices (" + std::to_string(vertexCount) + ")");
 
     Mesh mesh;
+    std::vector<std::string> warnings;
     size_t degenerateFaces = 0;
     PlyValueSource source(path, bytes, header);
     std::vector<uint32_t> corners;
@@ -358,6 +532,12 @@ MeshReadResult readPly(const std::string& path) {
             if (!hasUvs && (u >= 0 || v >= 0))
                 throw SceneError(path + ":" + std::to_string(element.headerLine) +
                                  ": vertex element has only one texture coordinate");
+            std::vector<bool> reserved(element.properties.size(), false);
+            for (int p : {x, y, z, nx, ny, nz, u, v})
+                if (p >= 0) reserved[size_t(p)] = true;
+            const std::vector<AttributePlan> plans =
+                planAttributes(path, element, "vertex_", reserved, warnings);
+            std::vector<MeshAttribute> attributes = makeAttributes(plans, false, element.count);
             mesh.positions.resize(element.count);
             if (hasNormals) mesh.normals.resize(element.count);
             if (hasUvs) mesh.uvs.resize(element.count);
@@ -372,7 +552,13 @@ MeshReadResult readPly(const std::string& path) {
                 if (hasNormals)
                     mesh.normals[i] = glm::vec3(float(values[nx]), float(values[ny]), float(values[nz]));
                 if (hasUvs) mesh.uvs[i] = glm::vec2(float(values[u]), float(values[v]));
+                for (size_t a = 0; a < plans.size(); ++a)
+                    for (size_t p : plans[a].properties)
+                        attributes[a].values.push_back(
+                            attributeValue(values[p], element.properties[p].valueType));
             }
+            for (MeshAttribute& attribute : attributes)
+                mesh.attributes.push_back(std::move(attribute));
         } else if (element.name == "face") {
             int indexProperty = -1;
             for (size_t p = 0; p < element.properties.size(); ++p)
@@ -385,17 +571,46 @@ MeshReadResult readPly(const std::string& path) {
             if (!isIntegerType(element.properties[size_t(indexProperty)].valueType))
                 throw SceneError(path + ":" + std::to_string(element.headerLine) +
                                  ": face vertex indices must have an integer type");
+            const std::vector<AttributePlan> plans = planAttributes(
+                path, element, "face_", std::vector<bool>(element.properties.size(), false),
+                warnings);
+            std::vector<MeshAttribute> attributes = makeAttributes(plans, true, element.count);
+            std::vector<double> values(element.properties.size(), 0.0);
+            std::vector<float> faceValues;
             for (uint64_t f = 0; f < element.count; ++f) {
+                const std::string context = "face " + std::to_string(f);
+                const size_t trianglesBefore = mesh.triangles.size();
                 for (size_t p = 0; p < element.properties.size(); ++p) {
                     if (int(p) == indexProperty) {
                         if (!readFace(source, element.properties[p], f, vertexCount, corners,
                                       mesh.triangles))
                             ++degenerateFaces;
+                    } else if (element.properties[p].isList) {
+                        skipProperty(source, element.properties[p], context);
                     } else {
-                        skipProperty(source, element.properties[p], "face " + std::to_string(f));
+                        values[p] = source.next(element.properties[p].valueType, context);
                     }
                 }
+                // The face's values, once for every triangle of its fan.
+                const size_t fanTriangles = mesh.triangles.size() - trianglesBefore;
+                for (size_t a = 0; a < plans.size(); ++a) {
+                    faceValues.clear();
+                    for (size_t p : plans[a].properties) {
+                        const float value =
+                            attributeValue(values[p], element.properties[p].valueType);
+                        if (!std::isfinite(value))
+                            throw SceneError(source.where() + ": face " + std::to_string(f) +
+                                             " has " + nonFiniteName(value) +
+                                             " value in attribute '" + plans[a].name + "'");
+                        faceValues.push_back(value);
+                    }
+                    for (size_t k = 0; k < fanTriangles; ++k)
+                        attributes[a].values.insert(attributes[a].values.end(), faceValues.begin(),
+                                                    faceValues.end());
+                }
             }
+            for (MeshAttribute& attribute : attributes)
+                mesh.attributes.push_back(std::move(attribute));
         } else {
             for (uint64_t i = 0; i < element.count; ++i)
                 for (const PlyProperty& property : element.properties)
@@ -404,7 +619,7 @@ MeshReadResult readPly(const std::string& path) {
     }
     Mesh named = std::move(mesh);
     named.name = std::filesystem::path(path).filename().string();
-    return finishReadMesh(path, std::move(named), degenerateFaces);
+    return finishReadMesh(path, std::move(named), degenerateFaces, std::move(warnings));
 }
 
 }  // namespace pg

@@ -139,6 +139,7 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
         context.warn(declaration->describe() + ": declared but never used (ignored)");
     }
     ignoreMediaOutsideVolpath(context, integrators.empty());
+    bindMeshAttributes(scene);
     validateScene(scene);
     return scene;
 }

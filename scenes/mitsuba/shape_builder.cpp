@@ -211,6 +211,7 @@ ShapeGroupMember prepareShape(BuildContext& context, PluginProperties& plugin) {
     shape.objectToGroup = plugin.getTransform("to_world");
     if (type == "obj" || type == "ply" || type == "serialized") {
         MeshReadResult result = readMeshFile(context, plugin);
+        for (const std::string& warning : result.warnings) context.warn(shape.where + ": " + warning);
         shape.mesh = std::move(result.mesh);
         shape.droppedInFile = result.droppedDegenerateTriangles;
     } else if (type == "rectangle" || type == "cube" || type == "sphere" || type == "disk" ||

@@ -298,6 +298,25 @@ Rgb getColorParameter(BuildContext& context, PluginProperties& plugin, const std
                              bounded, context);
 }
 
+// Mitsuba 3's mesh_attribute: the named attribute of the mesh a lookup lands on, times `scale`.
+// Which meshes have it is checked once the scene is built (bindMeshAttributes).
+TextureId buildMeshAttribute(BuildContext& context, PluginProperties& plugin) {
+    Texture texture;
+    texture.type = TextureType::MeshAttribute;
+    texture.source = plugin.node().location;
+    if (!plugin.find("name"))
+        plugin.fail("needs <string name=\"name\" value=\"vertex_...\"/> (or \"face_...\"): the "
+                    "mesh attribute to read");
+    texture.attributeName = plugin.getString("name", "");
+    if (texture.attributeName.rfind("vertex_", 0) != 0 && texture.attributeName.rfind("face_", 0) != 0)
+        plugin.fail(*plugin.find("name"), "the attribute name must start with \"vertex_\" or "
+                    "\"face_\" (was \"" + texture.attributeName + "\")");
+    texture.attributeScale = plugin.getFloat("scale", 1.0f);
+    if (!std::isfinite(texture.attributeScale))
+        plugin.fail(*plugin.find("scale"), "must be finite");
+    return context.scene.addTexture(texture);
+}
+
 TextureId buildTexture(BuildContext& context, const XmlNode& element) {
     if (auto it = context.texturesByNode.find(&element); it != context.texturesByNode.end())
         return it->second;
@@ -305,8 +324,9 @@ TextureId buildTexture(BuildContext& context, const XmlNode& element) {
     TextureId id = kNone;
     if (plugin.type() == "bitmap") id = buildBitmap(context, plugin);
     else if (plugin.type() == "checkerboard") id = buildCheckerboard(context, plugin);
+    else if (plugin.type() == "mesh_attribute") id = buildMeshAttribute(context, plugin);
     else
-        plugin.fail("unsupported texture type (supported: bitmap, checkerboard)");
+        plugin.fail("unsupported texture type (supported: bitmap, checkerboard, mesh_attribute)");
     plugin.reportUnused();
     context.texturesByNode.emplace(&element, id);
     return id;

@@ -4,7 +4,8 @@
 // integrator's view of the scene, each the counterpart of a CPU function:
 //
 //   pgSurfaceAtBarycentrics(globalTriangle, b1, b2)  surfaceAtBarycentrics (surface_interaction.h)
-//   pgResolveBsdfParams(material, uv), pgEvalTexture resolveBsdfParams, evalTexture
+//   pgResolveBsdfParams(material, at), pgEvalTexture resolveBsdfParams, evalTexture
+//   pgTextureLookup(si), pgTextureLookupAtUv(uv)      SurfaceInteraction::textureLookup
 //   pgSampleLight(reference, uSelect, uTriangle, uPoint, out sample)  LightSet::sample
 //   pgLightOfMesh, pgAreaRadiance, pgAreaPdf         LightSet::lightOfMesh, areaRadiance, areaPdf
 //   pgEnvironmentLightCount/Index, pgEnvironmentRadiance, pgEnvironmentPdf  LightSet::environment*
@@ -40,6 +41,7 @@ layout(constant_id = PG_SCENE_HAS_BUMP_MAPS_ID) const bool kSceneHasBumpMaps = t
 layout(constant_id = PG_SCENE_HAS_ANISOTROPIC_MATERIALS_ID) const bool kSceneHasAnisotropicMaterials = true;
 layout(constant_id = PG_SCENE_HAS_OPACITY_MASKS_ID) const bool kSceneHasOpacityMasks = true;
 layout(constant_id = PG_SCENE_HAS_COATINGS_ID) const bool kSceneHasCoatings = true;
+layout(constant_id = PG_SCENE_HAS_MESH_ATTRIBUTES_ID) const bool kSceneHasMeshAttributes = true;
 // bit (1 << PG_MICROFACET_*) for each distribution a rough material uses.
 layout(constant_id = PG_SCENE_MICROFACET_DISTRIBUTIONS_ID) const uint kSceneMicrofacetDistributions = 0xFFFFFFFFu;
 // PG_FILTER_* of the film, or any other value: read the type from the header at run time.
@@ -205,28 +207,44 @@ void pgSurfaceUvDerivatives(SurfaceInteraction si, out vec3 dpdu, out vec3 dpdv)
     pgTriangleUvDerivatives(p0, p1, p2, hasUvs, uv0, uv1, uv2, dpdu, dpdv);
 }
 
+// Where a texture is looked up (TextureLookup, scenes/scene.h): the surface uv and, for mesh
+// attributes, the point's mesh (PG_SCENE_NONE: not on a surface), mesh-local triangle and
+// barycentrics (b1, b2).
+struct TextureLookup {
+    vec2 uv;
+    uint meshIndex;
+    uint triangleIndex;
+    vec2 barycentric;
+};
+TextureLookup pgTextureLookup(SurfaceInteraction si) {
+    return TextureLookup(si.uv, si.meshIndex, si.triangleIndex, si.barycentric);
+}
+TextureLookup pgTextureLookupAtUv(vec2 uv) {
+    return TextureLookup(uv, PG_SCENE_NONE, 0u, vec2(0.0f));
+}
+
 vec2 pgEvalTextureLuminanceGradient(uint textureIndex, vec2 uv);
 
-vec3 pgEvalTexture(uint textureIndex, vec2 uv);
+vec3 pgEvalTexture(uint textureIndex, TextureLookup at);
 
-// Whether material `materialIndex` has an opacity mask, and its opacity at uv (as
+// Whether material `materialIndex` has an opacity mask, and its opacity at `at` (as
 // materialOpacity: 1 without a mask).
 bool pgMaterialIsMasked(uint materialIndex) {
     return kSceneHasOpacityMasks && pgSceneMaterials[materialIndex].opacityTexture != PG_SCENE_NONE;
 }
-float pgMaterialOpacity(uint materialIndex, vec2 uv) {
+float pgMaterialOpacity(uint materialIndex, TextureLookup at) {
     if (!pgMaterialIsMasked(materialIndex)) return 1.0f;
-    return pgMaskOpacity(pgEvalTexture(pgSceneMaterials[materialIndex].opacityTexture, uv));
+    return pgMaskOpacity(pgEvalTexture(pgSceneMaterials[materialIndex].opacityTexture, at));
 }
 
 // The material a hit on material `materialIndex` shades with, as blendedMaterial: itself, or for a
-// blend the leaf its weights at uv pick for the uniform number u in [0, 1).
-uint pgBlendedMaterial(uint materialIndex, vec2 uv, float u) {
+// blend the leaf its weights at `at` pick for the uniform number u in [0, 1).
+uint pgBlendedMaterial(uint materialIndex, TextureLookup at, float u) {
     if (!kSceneHasBlendMaterials) return materialIndex;
     for (int level = 0; level < PG_MAX_BLEND_DEPTH; ++level) {
         const SceneMaterial m = pgSceneMaterials[materialIndex];
         if (m.type != PG_MATERIAL_BLEND) break;
-        const float weight = pgBlendWeight(pgEvalTexture(m.blendWeightTexture, uv),
+        const float weight = pgBlendWeight(pgEvalTexture(m.blendWeightTexture, at),
                                            (m.flags & PG_MATERIAL_BLEND_WEIGHT_AVERAGE) != 0u);
         materialIndex = pgBlendPicksSecond(weight, u) ? m.blendSecond : m.blendFirst;
     }
@@ -248,7 +266,7 @@ ShadingFrame pgMaterialShadingFrame(uint materialIndex, SurfaceInteraction si) {
             if (!normalMapped && !bumpMapped) return pgTangentFrame(si.shadingNormal, dpdu);
             if (normalMapped) {
                 return pgNormalMappedFrame(si.shadingNormal, dpdu,
-                                           pgEvalTexture(m.normalMapTexture, si.uv));
+                                           pgEvalTexture(m.normalMapTexture, pgTextureLookup(si)));
             }
             return pgBumpMappedFrame(si.shadingNormal, si.geometricNormal, dpdu, dpdv,
                                      m.bumpScale * pgEvalTextureLuminanceGradient(m.bumpMapTexture, si.uv));
@@ -275,10 +293,33 @@ vec2 pgEvalTextureLuminanceGradient(uint textureIndex, vec2 uv) {
     return vec2(hs * t.uvColumn0.x + ht * t.uvColumn0.y, hs * t.uvColumn1.x + ht * t.uvColumn1.y);
 }
 
-// Texture `textureIndex` (into pgSceneTextures) at surface uv, as evalTexture.
-vec3 pgEvalTexture(uint textureIndex, vec2 uv) {
+// Mesh attribute texture `t` at `at`, as evalMeshAttribute (scenes/texture.cpp): the slot's image
+// of the point's mesh holds the values, per vertex (interpolated) or per triangle.
+vec3 pgEvalMeshAttribute(SceneTexture t, TextureLookup at) {
+    if (at.meshIndex == PG_SCENE_NONE) return vec3(0.0f);
+    const SceneMesh mesh = pgSceneMeshes[at.meshIndex];
+    if (mesh.firstAttributeImage == PG_SCENE_NONE) return vec3(0.0f);
+    const SceneImage image = pgSceneImages[mesh.firstAttributeImage + t.image];
+    const int width = int(image.width);
+    if (image.kind == PG_IMAGE_FACE_ATTRIBUTE) {
+        if (at.triangleIndex >= image.width) return vec3(0.0f);
+        return pgImagePixel(image.firstFloat, width, int(at.triangleIndex), 0) * t.color0.x;
+    }
+    if (image.kind != PG_IMAGE_VERTEX_ATTRIBUTE) return vec3(0.0f);
+    const uvec4 corners = pgSceneTriangles[mesh.firstTriangle + at.triangleIndex];
+    return pgInterpolateMeshAttribute(pgImagePixel(image.firstFloat, width, int(corners.x), 0),
+                                      pgImagePixel(image.firstFloat, width, int(corners.y), 0),
+                                      pgImagePixel(image.firstFloat, width, int(corners.z), 0),
+                                      at.barycentric) *
+           t.color0.x;
+}
+
+// Texture `textureIndex` (into pgSceneTextures) at `at`, as evalTexture.
+vec3 pgEvalTexture(uint textureIndex, TextureLookup at) {
     const SceneTexture t = pgSceneTextures[textureIndex];
     if (t.type == PG_TEXTURE_CONSTANT) return t.color0;
+    if (kSceneHasMeshAttributes && t.type == PG_TEXTURE_MESH_ATTRIBUTE) return pgEvalMeshAttribute(t, at);
+    const vec2 uv = at.uv;
     // precise: u and v terms cancel for transformed uvs far outside [0, 1], and a fused multiply-
     // add moves st by a fraction of a texel there (measured: 5e-5 relative next to a bright texel).
     precise vec2 st = t.uvColumn0 * uv.x + t.uvColumn1 * uv.y + t.uvColumn2;
@@ -294,40 +335,40 @@ vec3 pgEvalTexture(uint textureIndex, vec2 uv) {
 }
 
 // A principled scalar as resolveBsdfParams reads it (pgPrincipledScalar of the texture).
-float pgPrincipledScalarTexture(uint texture, vec2 uv, float fallback) {
-    return texture == PG_SCENE_NONE ? fallback : pgPrincipledScalar(pgEvalTexture(texture, uv));
+float pgPrincipledScalarTexture(uint texture, TextureLookup at, float fallback) {
+    return texture == PG_SCENE_NONE ? fallback : pgPrincipledScalar(pgEvalTexture(texture, at));
 }
 
 // resolveBsdfParams' principled fields (resolvePrincipled).
-void pgResolvePrincipled(ScenePrincipled m, vec2 uv, inout BsdfParams p) {
-    p.principled.roughness = pgPrincipledScalarTexture(m.roughnessTexture, uv, 0.5f);
-    p.principled.metallic = pgPrincipledScalarTexture(m.metallicTexture, uv, 0.0f);
-    p.principled.specTrans = pgPrincipledScalarTexture(m.specTransTexture, uv, 0.0f);
-    p.principled.specTint = pgPrincipledScalarTexture(m.specTintTexture, uv, 0.0f);
-    p.principled.sheen = pgPrincipledScalarTexture(m.sheenTexture, uv, 0.0f);
-    p.principled.sheenTint = pgPrincipledScalarTexture(m.sheenTintTexture, uv, 0.0f);
-    p.principled.flatness = pgPrincipledScalarTexture(m.flatnessTexture, uv, 0.0f);
-    p.principled.clearcoat = pgPrincipledScalarTexture(m.clearcoatTexture, uv, 0.0f);
-    p.principled.clearcoatGloss = pgPrincipledScalarTexture(m.clearcoatGlossTexture, uv, 0.0f);
+void pgResolvePrincipled(ScenePrincipled m, TextureLookup at, inout BsdfParams p) {
+    p.principled.roughness = pgPrincipledScalarTexture(m.roughnessTexture, at, 0.5f);
+    p.principled.metallic = pgPrincipledScalarTexture(m.metallicTexture, at, 0.0f);
+    p.principled.specTrans = pgPrincipledScalarTexture(m.specTransTexture, at, 0.0f);
+    p.principled.specTint = pgPrincipledScalarTexture(m.specTintTexture, at, 0.0f);
+    p.principled.sheen = pgPrincipledScalarTexture(m.sheenTexture, at, 0.0f);
+    p.principled.sheenTint = pgPrincipledScalarTexture(m.sheenTintTexture, at, 0.0f);
+    p.principled.flatness = pgPrincipledScalarTexture(m.flatnessTexture, at, 0.0f);
+    p.principled.clearcoat = pgPrincipledScalarTexture(m.clearcoatTexture, at, 0.0f);
+    p.principled.clearcoatGloss = pgPrincipledScalarTexture(m.clearcoatGlossTexture, at, 0.0f);
     p.principled.diffuseRate = m.diffuseRate;
     p.principled.specularRate = m.specularRate;
     p.principled.clearcoatRate = m.clearcoatRate;
     const vec2 alphas = pgPrincipledAlphas(p.principled.roughness,
-                                           pgPrincipledScalarTexture(m.anisotropicTexture, uv, 0.0f));
+                                           pgPrincipledScalarTexture(m.anisotropicTexture, at, 0.0f));
     p.alphaU = alphas.x;
     p.alphaV = alphas.y;
     p.distribution = PG_MICROFACET_GGX;
 }
 
-// Material `materialIndex` with its textures evaluated at uv, as resolveBsdfParams.
-BsdfParams pgResolveBsdfParams(uint materialIndex, vec2 uv) {
+// Material `materialIndex` with its textures evaluated at `at`, as resolveBsdfParams.
+BsdfParams pgResolveBsdfParams(uint materialIndex, TextureLookup at) {
     const SceneMaterial m = pgSceneMaterials[materialIndex];
     BsdfParams p;
     p.type = m.type;
     p.twoSided = (m.flags & PG_MATERIAL_TWO_SIDED) != 0u;
-    p.reflectance = pgEvalTexture(m.reflectanceTexture, uv);
-    p.specularReflectance = pgEvalTexture(m.specularReflectanceTexture, uv);
-    p.specularTransmittance = pgEvalTexture(m.specularTransmittanceTexture, uv);
+    p.reflectance = pgEvalTexture(m.reflectanceTexture, at);
+    p.specularReflectance = pgEvalTexture(m.specularReflectanceTexture, at);
+    p.specularTransmittance = pgEvalTexture(m.specularTransmittanceTexture, at);
     p.eta = m.eta;
     p.k = m.k;
     p.eta1 = m.eta1;
@@ -348,8 +389,8 @@ BsdfParams pgResolveBsdfParams(uint materialIndex, vec2 uv) {
         p.coating = m.coating;
         p.coatingEta = m.coatingEta;
         if (m.coatingSigmaATexture != PG_SCENE_NONE)
-            p.coatingAbsorption = pgEvalTexture(m.coatingSigmaATexture, uv) * m.coatingThickness;
-        p.coatingSpecular = pgEvalTexture(m.coatingSpecularTexture, uv);
+            p.coatingAbsorption = pgEvalTexture(m.coatingSigmaATexture, at) * m.coatingThickness;
+        p.coatingSpecular = pgEvalTexture(m.coatingSpecularTexture, at);
         p.coatingSpecularWeight = pgCoatingSpecularSamplingWeight(p.coatingAbsorption);
         p.coatingAlpha = m.coatingAlpha;
         p.coatingDistribution = (m.flags & PG_MATERIAL_COATING_BECKMANN) != 0u
@@ -358,7 +399,7 @@ BsdfParams pgResolveBsdfParams(uint materialIndex, vec2 uv) {
     }
     p.principled = PrincipledParams(0.5f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 1.0f, 1.0f);
     if (pgSceneUsesMaterialType(PG_MATERIAL_PRINCIPLED) && m.type == PG_MATERIAL_PRINCIPLED)
-        pgResolvePrincipled(pgScenePrincipled[m.principled], uv, p);
+        pgResolvePrincipled(pgScenePrincipled[m.principled], at, p);
     return p;
 }
 

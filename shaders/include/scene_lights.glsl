@@ -106,7 +106,7 @@ vec3 pgAreaRadiance(uint lightIndex, SurfaceInteraction hit, vec3 wo) {
     if ((light.flags & PG_LIGHT_TWO_SIDED) == 0u && !(dot(hit.shadingNormal, wo) > 0.0f))
         return vec3(0.0f);
     if (light.texture == PG_SCENE_NONE) return light.emission;
-    return light.emission * pgEvalTexture(light.texture, hit.uv);
+    return light.emission * pgEvalTexture(light.texture, pgTextureLookup(hit));
 }
 
 // Solid-angle density with which pgSampleLight from `reference` produces the point `hit` on
@@ -220,7 +220,8 @@ bool pgSampleLight(vec3 reference, float uSelect, float uTriangle, vec2 uPoint,
             if (light.texture != PG_SCENE_NONE && falloff > 0.0f) {
                 const vec3 local = vec3(dot(light.worldToLocal0, -s.wi), dot(light.worldToLocal1, -s.wi),
                                         dot(light.worldToLocal2, -s.wi));
-                projected = pgEvalTexture(light.texture, pgSpotTextureUv(local, light.tanCutoff));
+                projected = pgEvalTexture(
+                    light.texture, pgTextureLookupAtUv(pgSpotTextureUv(local, light.tanCutoff)));
             }
         }
         s.value = light.emission * projected * (falloff / distanceSquared);
@@ -236,7 +237,7 @@ bool pgSampleLight(vec3 reference, float uSelect, float uTriangle, vec2 uPoint,
                                 dot(light.worldToLocal2, offset));
         const vec2 uv = pgProjectorUv(local, light.projectorCot, light.projectorAspect);
         if (!pgProjectorSees(local, uv)) return false;
-        s.value = light.emission * pgEvalTexture(light.texture, uv) *
+        s.value = light.emission * pgEvalTexture(light.texture, pgTextureLookupAtUv(uv)) *
                   pgProjectorFactor(local.z, light.direction, s.wi);
         s.pdf = selectionPdf;
         s.pointOnLight.point = light.position;

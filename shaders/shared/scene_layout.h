@@ -75,6 +75,7 @@
 #define PG_SCENE_HAS_ANISOTROPIC_MATERIALS_ID 22  // bool: a material is anisotropic
 #define PG_SCENE_HAS_OPACITY_MASKS_ID 23    // bool: a material has an opacity mask
 #define PG_SCENE_HAS_COATINGS_ID 24         // bool: a material has a coating (coating.h)
+#define PG_SCENE_HAS_MESH_ATTRIBUTES_ID 25  // bool: a texture of a mesh is a mesh_attribute
 
 // CameraProjection (scenes/scene.h), same integers.
 #define PG_CAMERA_PERSPECTIVE 0u
@@ -95,6 +96,7 @@
 #define PG_SCENE_FEATURE_ANISOTROPIC 2048u   // a material of a mesh is anisotropic (isAnisotropic)
 #define PG_SCENE_FEATURE_OPACITY_MASKS 4096u  // a material of a mesh has an opacity mask
 #define PG_SCENE_FEATURE_COATINGS 8192u       // a material of a mesh has a coating
+#define PG_SCENE_FEATURE_MESH_ATTRIBUTES 16384u  // a texture of a mesh is a mesh_attribute
 
 // SceneMesh::flags, SceneMaterial::flags, SceneLight::flags
 #define PG_MESH_HAS_NORMALS 1u
@@ -115,11 +117,17 @@
 #define PG_TEXTURE_CONSTANT 0u
 #define PG_TEXTURE_BITMAP 1u
 #define PG_TEXTURE_CHECKERBOARD 2u
+#define PG_TEXTURE_MESH_ATTRIBUTE 3u  // `image`: the attribute's slot; color0: its scale
 #define PG_TEXTURE_FILTER_NEAREST 0u
 #define PG_TEXTURE_FILTER_BILINEAR 1u
 #define PG_TEXTURE_WRAP_REPEAT 0u
 #define PG_TEXTURE_WRAP_MIRROR 1u
 #define PG_TEXTURE_WRAP_CLAMP 2u
+// SceneImage::kind: a bitmap, or a mesh attribute's values as RGB (one "pixel" per vertex or
+// per triangle; one-float attributes repeated in the three channels).
+#define PG_IMAGE_BITMAP 0u
+#define PG_IMAGE_VERTEX_ATTRIBUTE 1u
+#define PG_IMAGE_FACE_ATTRIBUTE 2u
 
 // EmitterType (scenes/scene.h), same integers.
 #define PG_LIGHT_AREA 0u
@@ -218,6 +226,10 @@ struct SceneMesh {
     uint material;       // into MATERIALS
     uint light;          // the area light on this mesh (into LIGHTS), or PG_SCENE_NONE
     uint flags;          // PG_MESH_*
+    // Its mesh attributes, one IMAGES entry per slot of Scene::meshAttributeNames from here
+    // (PG_IMAGE_*_ATTRIBUTE, or an empty bitmap where it lacks that attribute); PG_SCENE_NONE
+    // when the scene has no mesh_attribute textures.
+    uint firstAttributeImage;
 };
 
 // Material parameters as resolveBsdfParams (host/bsdf/bsdf_params.cpp) makes them, with every
@@ -293,7 +305,7 @@ struct SceneImage {
     uint width;
     uint height;
     uint firstFloat;  // into IMAGE_PIXELS: pixel (x, y) at firstFloat + 3 (y width + x)
-    uint padding;
+    uint kind;        // PG_IMAGE_*; attributes: `width` values, height 1
 };
 
 // One Light of the LightSet (host/lights/light_set.h), with the fields its type uses.
@@ -353,7 +365,7 @@ static_assert(sizeof(SceneHeader) == 48 + 16 + 80 + 48);
 static_assert(offsetof(SceneHeader, features) == 48);
 static_assert(offsetof(SceneHeader, camera) == 64);
 static_assert(offsetof(SceneHeader, pixelFilter) == 144);
-static_assert(sizeof(SceneMesh) == 36);
+static_assert(sizeof(SceneMesh) == 40);
 static_assert(offsetof(SceneMesh, flags) == 32);
 static_assert(sizeof(SceneMaterial) == 120);
 static_assert(offsetof(SceneMaterial, principled) == 116);

@@ -49,6 +49,8 @@ struct SceneMaterialQuery {
     uint material;
     vec2 uv;
     float pick;
+    uint globalTriangle;  // the point's triangle (mesh attributes), or PG_SCENE_NONE
+    vec2 barycentric;
 };
 struct SceneMaterialResult {
     vec3 texture;
@@ -145,7 +147,7 @@ namespace pg_shared {
 static_assert(sizeof(SceneSurfaceQuery) == 12);
 static_assert(sizeof(SceneSurfaceResult) == 4 * 12 + 8 + 8);
 static_assert(offsetof(SceneSurfaceResult, uv) == 48);
-static_assert(sizeof(SceneMaterialQuery) == 20);
+static_assert(sizeof(SceneMaterialQuery) == 32);
 static_assert(sizeof(SceneMaterialResult) == 6 * 12 + 8 * 4);
 static_assert(offsetof(SceneMaterialResult, eta1) == 72);
 static_assert(sizeof(SceneLightSampleQuery) == 28);

@@ -20,6 +20,7 @@ struct SurfaceInteraction {
     vec2 uv;               // interpolated uvs, else Mitsuba's (b1, b2)
     uint meshIndex;        // index into Scene::meshes
     uint triangleIndex;    // index into that mesh's triangles
+    vec2 barycentric;      // (b1, b2)
 };
 
 // The surface at barycentrics (b1, b2) of the triangle p0 p1 p2. `hasNormals`: n0..n2 are vertex
@@ -48,6 +49,7 @@ PG_FN SurfaceInteraction pgInterpolateSurface(vec3 p0, vec3 p1, vec3 p2, bool ha
     }
     PG_PRECISE vec2 uv = b0 * uv0 + b1 * uv1 + b2 * uv2;
     si.uv = hasUvs ? uv : vec2(b1, b2);
+    si.barycentric = vec2(b1, b2);
     return si;
 }
 

@@ -160,6 +160,15 @@ PG_FN vec3 pgEnvironmentImageLookup(PG_IMAGE_TABLE_PARAM uint firstFloat, int wi
     return ((1.0f - ty) * top + ty * bottom) * scale;
 }
 
+// A mesh attribute (Mitsuba 3's mesh_attribute texture) at barycentrics (b1, b2) of a triangle
+// whose vertices carry a0, a1, a2: (1 - b1 - b2) a0 + b1 a1 + b2 a2, as the surface's uv is
+// interpolated (surface_shared.h). Face attributes are the triangle's value as stored.
+PG_FN vec3 pgInterpolateMeshAttribute(vec3 a0, vec3 a1, vec3 a2, vec2 barycentric) {
+    PG_PRECISE float b0 = 1.0f - barycentric.x - barycentric.y;
+    PG_PRECISE vec3 value = b0 * a0 + barycentric.x * a1 + barycentric.y * a2;
+    return value;
+}
+
 PG_SHARED_END
 
 #endif  // PG_SHADERS_SHARED_TEXTURE_SHARED_H

@@ -1,5 +1,6 @@
 // Scene consistency test (tests/vulkan/scene_consistency_test.cpp): a texture and a material at
-// a uv, pgEvalTexture, pgResolveBsdfParams and pgBlendedMaterial (shaders/shared/scene_test_layout.h).
+// a uv (and at a point of a triangle, for mesh attributes), pgEvalTexture, pgResolveBsdfParams
+// and pgBlendedMaterial (shaders/shared/scene_test_layout.h).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
@@ -22,9 +23,15 @@ void main() {
     const uint i = gl_GlobalInvocationID.x;
     if (i >= push.count) return;
     const SceneMaterialQuery q = queries[i];
-    const BsdfParams p = pgResolveBsdfParams(q.material, q.uv);
+    TextureLookup at = pgTextureLookupAtUv(q.uv);
+    if (q.globalTriangle != PG_SCENE_NONE) {
+        at.meshIndex = pgTriangleMesh(q.globalTriangle);
+        at.triangleIndex = q.globalTriangle - pgSceneMeshes[at.meshIndex].firstTriangle;
+        at.barycentric = q.barycentric;
+    }
+    const BsdfParams p = pgResolveBsdfParams(q.material, at);
     SceneMaterialResult r;
-    r.texture = pgEvalTexture(q.texture, q.uv);
+    r.texture = pgEvalTexture(q.texture, at);
     r.reflectance = p.reflectance;
     r.specularReflectance = p.specularReflectance;
     r.specularTransmittance = p.specularTransmittance;
@@ -38,6 +45,6 @@ void main() {
               (p.distribution == PG_MICROFACET_BECKMANN ? SCENE_TEST_BECKMANN : 0u);
     r.exponent = p.exponent;
     r.variant = p.variant;
-    r.blended = pgBlendedMaterial(q.material, q.uv, q.pick);
+    r.blended = pgBlendedMaterial(q.material, at, q.pick);
     results[i] = r;
 }

@@ -61,6 +61,8 @@ TEST_F(PlyReaderTest, AsciiQuadIsFannedAndNormalsNormalised) {
     EXPECT_EQ(mesh.uvs[2], glm::vec2(1, 1));
     EXPECT_EQ(result.droppedDegenerateTriangles, 0u);
     EXPECT_EQ(mesh.name, "quad.ply");
+    EXPECT_TRUE(mesh.attributes.empty());
+    EXPECT_TRUE(result.warnings.empty());
 }
 
 // Binary PLY with skipped properties of every kind: a uchar colour, a double extra value, an
@@ -122,6 +124,14 @@ void expectBinaryMesh(const MeshReadResult& result) {
     EXPECT_EQ(mesh.triangles[0], glm::uvec3(0, 1, 2));
     EXPECT_EQ(mesh.triangles[1], glm::uvec3(0, 2, 3));
     EXPECT_EQ(mesh.triangles[2], glm::uvec3(3, 2, 1));
+    // `red` alone, `extra` and the face's `flags` form no mesh attribute (no r g b triple, no
+    // <prefix>_<postfix> name): each is ignored with a warning. The lists are skipped silently.
+    EXPECT_TRUE(mesh.attributes.empty());
+    ASSERT_EQ(result.warnings.size(), 3u);
+    EXPECT_NE(result.warnings[0].find("'red'"), std::string::npos) << result.warnings[0];
+    EXPECT_NE(result.warnings[1].find("'extra'"), std::string::npos) << result.warnings[1];
+    EXPECT_NE(result.warnings[2].find("'flags' of element 'face'"), std::string::npos)
+        << result.warnings[2];
 }
 
 TEST_F(PlyReaderTest, BinaryLittleAndBigEndianSkipUnknownData) {

@@ -28,11 +28,10 @@
 
 #include <gtest/gtest.h>
 
-#include "host/vulkan/vulkan_check.h"
-#include "host/vulkan/vulkan_device_selection.h"
 #include "render_test_scenes.h"
 #include "scenes/io/image_io.h"
 #include "scenes/mitsuba/mitsuba_loader.h"
+#include "vulkan_availability.h"
 
 namespace pg::test {
 namespace {
@@ -116,29 +115,6 @@ RenderResult renderXml(const std::string& xml, int spp, uint64_t seed,
     EXPECT_EQ(result.stats.nonFiniteSamples, 0u);
     return result;
 }
-
-// Empty when the Vulkan path has a device to run on, else why not.
-std::string vulkanUnavailableReason() {
-    try {
-        for (const vk::VulkanDeviceInfo& device : vk::listVulkanDevices())
-            if (device.suitable()) return "";
-        return "no suitable Vulkan device";
-    } catch (const vk::VulkanUnavailable& error) {
-        return error.what();
-    }
-}
-
-// Skips the test without a Vulkan device, or fails it with PG_REQUIRE_VULKAN=1 (as the tests of
-// tests/vulkan/ do, so that CI cannot pass by skipping).
-#define PG_SKIP_WITHOUT_VULKAN()                                                             \
-    do {                                                                                     \
-        const std::string reason = vulkanUnavailableReason();                                \
-        if (!reason.empty()) {                                                               \
-            const char* required = std::getenv("PG_REQUIRE_VULKAN");                         \
-            if (required && std::string(required) == "1") FAIL() << "no Vulkan: " << reason; \
-            GTEST_SKIP() << "no Vulkan: " << reason;                                         \
-        }                                                                                    \
-    } while (0)
 
 const char* backendLabel(RenderBackendKind backend) {
     return backend == RenderBackendKind::Vulkan ? "vulkan " : "";

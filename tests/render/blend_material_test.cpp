@@ -192,7 +192,7 @@ TEST(BlendMaterial, WeightsAndPickFrequencies) {
     const int n = 1 << 16;
     for (int i = 0; i < n; ++i) {
         const float u = (float(i) + 0.5f) / float(n);
-        const Material& picked = blendedMaterial(scene, outer, glm::vec2(0.5f), u);
+        const Material& picked = blendedMaterial(scene, outer, TextureLookup{glm::vec2(0.5f)}, u);
         const int32_t index = int32_t(&picked - scene.materials.data());
         ASSERT_TRUE(index == a || index == b || index == c) << index;
         ++counts[index == a ? 0 : index == b ? 1 : 2];

@@ -71,10 +71,10 @@ TEST(OpacityMask, CheckerboardMaskIsOpenWhereItIsZero) {
     const int32_t quad = addMaskedQuad(scene, 1.0f, scene.addTexture(checker));
     scene.meshes[size_t(quad)].uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     const Material& material = scene.materials[size_t(scene.meshes[size_t(quad)].material)];
-    EXPECT_EQ(materialOpacity(scene, material, {0.25f, 0.25f}), 1.0f);
-    EXPECT_EQ(materialOpacity(scene, material, {0.75f, 0.25f}), 0.0f);
+    EXPECT_EQ(materialOpacity(scene, material, TextureLookup{{0.25f, 0.25f}}), 1.0f);
+    EXPECT_EQ(materialOpacity(scene, material, TextureLookup{{0.75f, 0.25f}}), 0.0f);
     Material opaque;
-    EXPECT_EQ(materialOpacity(scene, opaque, {0.5f, 0.5f}), 1.0f);
+    EXPECT_EQ(materialOpacity(scene, opaque, TextureLookup{{0.5f, 0.5f}}), 1.0f);
 }
 
 TEST(OpacityMask, OpacityIsTheClampedLuminance) {

@@ -135,8 +135,9 @@ TEST(DeviceScene, FeaturesSayWhatTheSceneUses) {
     EXPECT_EQ(textures.features().flags,
               PG_SCENE_FEATURE_BITMAP_TEXTURES | PG_SCENE_FEATURE_CHECKERBOARD_TEXTURES |
                   PG_SCENE_FEATURE_UVS | PG_SCENE_FEATURE_GGX | PG_SCENE_FEATURE_BECKMANN |
-                  PG_SCENE_FEATURE_ANISOTROPIC |  // (its Ward is anisotropic)
-                  PG_SCENE_FEATURE_COATINGS);     // (its plastic is coated)
+                  PG_SCENE_FEATURE_ANISOTROPIC |      // (its Ward is anisotropic)
+                  PG_SCENE_FEATURE_COATINGS |         // (its plastic is coated)
+                  PG_SCENE_FEATURE_MESH_ATTRIBUTES);  // (its quads' vertex colours, face weights)
     EXPECT_THAT(describeSceneFeatures(textures.features()),
                 HasSubstr("; microfacets ggx, beckmann;"));
     const std::vector<SpecializationConstant> constants =

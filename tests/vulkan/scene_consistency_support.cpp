@@ -222,6 +222,16 @@ Scene makeEveryTextureScene() {
     transformed.uvTransform = glm::mat3(1.5f, 0.7f, 0.0f, -0.6f, 2.0f, 0.0f, 0.3f, 0.1f, 1.0f);
     textures.push_back(scene.addTexture(transformed));
     textures.push_back(scene.addConstantTexture(Rgb(0.25f, 0.5f, 0.75f)));
+    // Mesh attributes (Mitsuba 3's mesh_attribute), which every quad below carries.
+    Texture vertexColor;
+    vertexColor.type = TextureType::MeshAttribute;
+    vertexColor.attributeName = "vertex_color";
+    vertexColor.attributeScale = 0.8f;
+    textures.push_back(scene.addTexture(vertexColor));
+    Texture faceWeight;
+    faceWeight.type = TextureType::MeshAttribute;
+    faceWeight.attributeName = "face_weight";
+    textures.push_back(scene.addTexture(faceWeight));
 
     for (int type = 0; type < kMaterialTypeCount; ++type) {
         Material material;
@@ -265,6 +275,11 @@ Scene makeEveryTextureScene() {
         quad.uvs = {{-0.3f, -0.2f}, {1.4f, 0.0f}, {1.7f, 2.5f}, {-0.1f, 1.2f}};
         quad.triangles = {{0, 2, 1}, {0, 3, 2}};
         quad.material = materialIndex;
+        const float shade = 0.1f * float(type);
+        quad.attributes.push_back({"vertex_color", false, 3,
+                                   {0.9f, shade, 0.1f, 0.2f, 0.7f, shade, shade, 0.3f, 1.0f,
+                                    0.5f, 0.5f, 0.05f}});
+        quad.attributes.push_back({"face_weight", true, 1, {0.25f + shade, 0.75f}});
         scene.addMesh(std::move(quad));
     }
     const int32_t light = addMesh(scene, {{0, 3, 0}, {4, 3, 0}, {4, 3, 2}, {0, 3, 2}},
@@ -276,6 +291,7 @@ Scene makeEveryTextureScene() {
     scene.film.height = 50;
     scene.film.filter = FilterType::Box;
     scene.film.filterRadius = 0.5f;
+    bindMeshAttributes(scene);
     validateScene(scene);
     return scene;
 }

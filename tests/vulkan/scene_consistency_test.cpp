@@ -107,15 +107,28 @@ TEST_F(SceneConsistencyTest, TexturesAndBsdfParamsMatchTheCpu) {
             const uint32_t texture = scene.textures.empty() ? uint32_t(flat.data.textures.size() - 1)
                                                             : uint32_t(i % scene.textures.size());
             queries[i] = {texture, uint32_t(i % scene.materials.size()), randomUv(rng, int(i / textureCount)),
-                          std::uniform_real_distribution<float>(0.0f, 1.0f)(rng)};
+                          std::uniform_real_distribution<float>(0.0f, 1.0f)(rng), PG_SCENE_NONE,
+                          glm::vec2(0.0f)};
+            // Every other query is on a triangle (mesh attributes read its vertices or face).
+            if (i % 2 == 1 && !flat.triangleOwners.empty()) {
+                queries[i].globalTriangle = uint32_t(rng() % flat.triangleOwners.size());
+                queries[i].barycentric = randomBarycentrics(rng, int(i / 2));
+            }
         }
         const auto results = runner().run<SceneMaterialQuery, SceneMaterialResult>(
             "scene_material.comp", buffers, queries);
         for (size_t i = 0; i < queries.size(); ++i) {
             const SceneMaterialQuery& q = queries[i];
             const SceneMaterialResult& gpu = results[i];
-            const Rgb texture = scene.textures.empty() ? Rgb(1.0f) : evalTexture(scene, TextureId(q.texture), q.uv);
-            const BsdfParams cpu = resolveBsdfParams(scene, scene.materials[q.material], q.uv);
+            TextureLookup at{q.uv};
+            if (q.globalTriangle != PG_SCENE_NONE) {
+                const glm::uvec2 owner = flat.triangleOwners[q.globalTriangle];
+                at.mesh = int32_t(owner.x);
+                at.triangle = owner.y;
+                at.barycentric = q.barycentric;
+            }
+            const Rgb texture = scene.textures.empty() ? Rgb(1.0f) : evalTexture(scene, TextureId(q.texture), at);
+            const BsdfParams cpu = resolveBsdfParams(scene, scene.materials[q.material], at);
             const std::string where = named.name + " texture " + std::to_string(q.texture) + " material " +
                                       std::to_string(q.material) + " uv (" + std::to_string(q.uv.x) +
                                       ", " + std::to_string(q.uv.y) + ")";
@@ -134,7 +147,7 @@ TEST_F(SceneConsistencyTest, TexturesAndBsdfParamsMatchTheCpu) {
             ASSERT_EQ((gpu.flags & SCENE_TEST_TWO_SIDED) != 0u, cpu.twoSided) << where;
             ASSERT_EQ((gpu.flags & SCENE_TEST_NONLINEAR) != 0u, cpu.nonlinear) << where;
             ASSERT_EQ(gpu.variant, uint32_t(cpu.wardVariant)) << where;
-            const Material& blended = blendedMaterial(scene, scene.materials[q.material], q.uv, q.pick);
+            const Material& blended = blendedMaterial(scene, scene.materials[q.material], at, q.pick);
             ASSERT_EQ(gpu.blended, uint32_t(&blended - scene.materials.data())) << where << " pick " << q.pick;
             ASSERT_EQ((gpu.flags & SCENE_TEST_BECKMANN) != 0u,
                       cpu.distribution == MicrofacetDistribution::Beckmann)
@@ -365,7 +378,7 @@ TEST_F(SceneConsistencyTest, SpecializedPipelinesGiveTheSameResults) {
         std::vector<SceneMaterialQuery> materials(512);
         for (size_t i = 0; i < materials.size(); ++i) {
             materials[i] = {uint32_t(i % flat.data.textures.size()), uint32_t(i % scene.materials.size()),
-                            randomUv(rng, int(i)), 0.5f};
+                            randomUv(rng, int(i)), 0.5f, PG_SCENE_NONE, glm::vec2(0.0f)};
         }
         std::vector<SceneCameraQuery> camera(512);
         for (size_t i = 0; i < camera.size(); ++i) {
