@@ -35,6 +35,8 @@ struct IntegratorSettings {
     int russianRouletteDepth = 5;   // RR applies once depth (vertices so far) >= this
     bool nullInterfacesCountDepth = false;  // RenderSettings::nullInterfacesCountDepth
     bool hideEmitters = false;              // RenderSettings::hideEmitters
+    int directEmitterSamples = 1;           // RenderSettings::directEmitterSamples
+    int directBsdfSamples = 1;              // RenderSettings::directBsdfSamples
     LightingStrategy strategy = LightingStrategy::NeeMis;
     bool computeVariance = false;   // film layers to keep
     bool computeAlbedo = false;

@@ -101,6 +101,8 @@ IntegratorSettings resolveIntegratorSettings(const Scene& scene, const RenderOpt
     settings.russianRouletteDepth = scene.settings.russianRouletteDepth;
     settings.nullInterfacesCountDepth = scene.settings.nullInterfacesCountDepth;
     settings.hideEmitters = scene.settings.hideEmitters;
+    settings.directEmitterSamples = scene.settings.directEmitterSamples;
+    settings.directBsdfSamples = scene.settings.directBsdfSamples;
     settings.strategy = options.lightingStrategy;
     // The second moment comes from the same sums of squares as the variance.
     settings.computeVariance = options.computeVariance || options.computeSecondMoment;
@@ -140,6 +142,21 @@ void checkRenderOptions(const Scene& scene, const RenderOptions& options) {
     if (samplesPerPixel < 1 && !trainOnly) {
         throw std::runtime_error("renderScene: samples per pixel must be >= 1 (got " +
                                  std::to_string(samplesPerPixel) + ")");
+    }
+    const IntegratorSettings integrator = resolveIntegratorSettings(scene, options);
+    if (integrator.maxDepth == 2 &&
+        (integrator.directEmitterSamples != 1 || integrator.directBsdfSamples != 1)) {
+        const std::string counts = "a 'direct' integrator with emitter_samples " +
+                                   std::to_string(integrator.directEmitterSamples) +
+                                   " and bsdf_samples " +
+                                   std::to_string(integrator.directBsdfSamples);
+        if (options.guiding.enabled)
+            throw std::runtime_error("renderScene: guiding trains on paths, and " + counts +
+                                     " renders none past the first hit: render it unguided, or "
+                                     "with one emitter and one BSDF sample");
+        if (options.lightingStrategy != LightingStrategy::NeeMis)
+            throw std::runtime_error("renderScene: " + counts + " picks its own lighting "
+                                     "strategies; it takes no other");
     }
     if (options.guiding.enabled) {
         const GuidingOptions& guiding = options.guiding;

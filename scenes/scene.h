@@ -346,7 +346,14 @@ struct RenderSettings {
     // Mitsuba's hide_emitters (3) / hideEmitters (0.6): emitters seen directly by the camera
     // (area lights and the environment) render black; seen through any bounce they still shine.
     bool hideEmitters = false;
+    // Mitsuba's `direct` integrator (maxDepth 2): light samples and BSDF samples taken at the
+    // first hit (emitter_samples, bsdf_samples; 0 to kMaxDirectSamples, not both 0). One of
+    // each is a path of two segments, which the path tracer renders; other counts take the
+    // direct estimator (host/cpu/path_tracer.h).
+    int directEmitterSamples = 1;
+    int directBsdfSamples = 1;
 };
+constexpr int kMaxDirectSamples = 64;
 
 struct Scene {
     std::string sourcePath;  // the scene file ("<built-in>" for the default scene)

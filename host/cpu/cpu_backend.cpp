@@ -13,6 +13,8 @@ PathTracerSettings tracerSettings(const IntegratorSettings& settings) {
     tracer.russianRouletteDepth = settings.russianRouletteDepth;
     tracer.nullInterfacesCountDepth = settings.nullInterfacesCountDepth;
     tracer.hideEmitters = settings.hideEmitters;
+    tracer.directEmitterSamples = settings.directEmitterSamples;
+    tracer.directBsdfSamples = settings.directBsdfSamples;
     tracer.strategy = settings.strategy;
     return tracer;
 }

@@ -7,6 +7,7 @@
 
 #include "host/bsdf/bsdf.h"
 #include "host/cpu/guided_direction_sampler.h"
+#include "host/cpu/path_tracer_detail.h"
 #include "host/media/homogeneous_medium.h"
 #include "host/media/phase_function.h"
 #include "host/ray_offset.h"
@@ -15,62 +16,7 @@
 #include "shaders/shared/opacity_mask_shared.h"
 
 namespace pg {
-namespace {
-
-constexpr float kInfinity = std::numeric_limits<float>::infinity();
-// Null interfaces one ray may pass in a row before the path is given up (Mitsuba's limit).
-constexpr int kMaxNullCrossings = 100;
-
-bool isBlack(const Rgb& value) { return !(maxComponent(value) > 0.0f); }
-bool isFinite(const Rgb& value) {
-    return std::isfinite(value.x) && std::isfinite(value.y) && std::isfinite(value.z);
-}
-
-// A direction pair (wo, wi) is usable only when it is a reflection (or a transmission) both with
-// respect to the geometric normal and in the shading frame (no light through a surface whose
-// shading normal bends it; a sampled delta direction is mirrored onto its side instead:
-// continuationDirection).
-bool sidesAgree(const glm::vec3& woWorld, const glm::vec3& wiWorld, const glm::vec3& ng,
-                float woLocalZ, float wiLocalZ) {
-    const bool geometricReflection = glm::dot(woWorld, ng) * glm::dot(wiWorld, ng) > 0.0f;
-    const bool shadingReflection = woLocalZ * wiLocalZ > 0.0f;
-    return geometricReflection == shadingReflection;
-}
-
-// The direction a path leaves a vertex in after sampling `sampled` (wiLocal in the shading
-// frame), or false when it ends there. A smooth lobe's direction on the other side of the
-// triangle than the shading frame says ends the path, as its NEE counterpart is rejected. A
-// delta lobe's (a mirror or refraction about the interpolated shading normal, which near the
-// silhouette of a tessellated smooth surface can point below the flat triangle; no light sample
-// reaches it) is mirrored across the triangle's plane: the path goes on, with the BSDF's
-// weight, on the side its reflection or transmission belongs to, so that a lossless specular
-// surface loses no energy and still passes none through. Only where wo itself is on the same
-// side of both normals: otherwise the BSDF took the wrong side for wo's (a dielectric the wrong
-// relative index) and the path ends as before. Same on the device (path_trace.comp).
-bool continuationDirection(const glm::vec3& wo, const glm::vec3& sampled, const glm::vec3& ng,
-                           float woLocalZ, float wiLocalZ, bool delta, glm::vec3* wi) {
-    *wi = sampled;
-    if (sidesAgree(wo, sampled, ng, woLocalZ, wiLocalZ)) return true;
-    if (!delta || (glm::dot(wo, ng) > 0.0f) != (woLocalZ > 0.0f)) return false;
-    *wi = pg_shared::pgMirrorAcrossPlane(sampled, ng);
-    return sidesAgree(wo, *wi, ng, woLocalZ, wiLocalZ);  // false only in the plane itself
-}
-
-// The medium a ray leaving a surface of `mesh` along `direction` travels in: the side of the
-// geometric normal it points to if the surface bounds media (interior opposite the normal,
-// Mitsuba's convention), else the medium it was in.
-int32_t mediumAfterSurface(const Mesh& mesh, const glm::vec3& ng, const glm::vec3& direction,
-                           int32_t current) {
-    if (mesh.interiorMedium == kNone && mesh.exteriorMedium == kNone) return current;
-    return glm::dot(direction, ng) < 0.0f ? mesh.interiorMedium : mesh.exteriorMedium;
-}
-
-void record(RayRecorder* recorder, const glm::vec3& origin, const glm::vec3& direction,
-            float tMin, float tMax, bool occlusion) {
-    if (recorder != nullptr) recorder->add(origin, direction, tMin, tMax, occlusion);
-}
-
-}  // namespace
+using namespace path_detail;
 
 PathTracer::PathTracer(const Scene& scene, const EmbreeScene& embree, const LightSet& lights,
                        const PathTracerSettings& settings)
@@ -136,6 +82,39 @@ bool PathTracer::survivesRussianRoulette(const SampleRng& rng, uint32_t dimensio
 int PathTracer::shadowNullBudget(int depth) const {
     if (!settings_.nullInterfacesCountDepth || settings_.maxDepth < 0) return -1;
     return std::max(settings_.maxDepth - depth - 2, 0);
+}
+
+bool PathTracer::traceSurfaceLightSample(const SurfaceInteraction& si, const Mesh& mesh,
+                                         const ShadingFrame& frame, const glm::vec3& wo,
+                                         const glm::vec3& woLocal, const BsdfParams& params,
+                                         const LightSample& light, int32_t medium, int depth,
+                                         PathCounters* counters, RayRecorder* recorder,
+                                         SurfaceLightSample* out) const {
+    const glm::vec3& ng = si.geometricNormal;
+    const glm::vec3 wiLocal = frame.toLocal(light.wi);
+    if (!sidesAgree(wo, light.wi, ng, woLocal.z, wiLocal.z)) return false;
+    // For MIS: value and density in one call.
+    out->f = bsdfEvalPdf(params, woLocal, wiLocal, &out->bsdfDensity) * std::abs(wiLocal.z);
+    if (isBlack(out->f)) return false;
+    glm::vec3 origin, direction;
+    float tMax;
+    if (light.isInfinite) {
+        origin = offsetRayOrigin(si.position, ng, light.wi);
+        direction = light.wi;
+        tMax = kInfinity;
+    } else {
+        const ShadowSegment segment =
+            light.lightHasSurface
+                ? spawnShadowSegment(si.position, ng, light.pointOnLight, light.lightNormal)
+                : spawnShadowSegmentToPoint(si.position, ng, light.pointOnLight.point);
+        origin = segment.origin;
+        direction = segment.direction;
+        tMax = segment.tMax;
+    }
+    out->transmittance =
+        shadowTransmittance(origin, direction, tMax, mediumAfterSurface(mesh, ng, light.wi, medium),
+                            shadowNullBudget(depth), counters, recorder);
+    return !isBlack(out->transmittance);
 }
 
 PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCounters* counters,
@@ -369,6 +348,11 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
 
         const ShadingFrame frame =
             materialShadingFrame(scene_, *material, si);
+        if (settings_.usesDirectEstimator()) {  // Mitsuba's direct: all light from this vertex
+            radiance += throughput * directLighting(si, mesh, params, frame, wo, medium, rng,
+                                                    counters, recorder);
+            break;
+        }
         const glm::vec3 woLocal = frame.toLocal(wo);
         const uint32_t flags = bsdfFlags(params);
         const bool hasSmoothComponent =
@@ -389,49 +373,20 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
                 si.position.point, rng.get1D(dimension + PathDimensions::kLightSelect),
                 rng.get1D(dimension + PathDimensions::kLightTriangle),
                 rng.get2D(dimension + PathDimensions::kLightPoint), &light);
-            const bool useSample =
-                sampled && (light.isDelta || strategy != LightingStrategy::BsdfSamplingOnly);
-            if (useSample) {
-                const glm::vec3 wiLocal = frame.toLocal(light.wi);
-                if (sidesAgree(wo, light.wi, ng, woLocal.z, wiLocal.z)) {
-                    float bsdfDensity = 0.0f;  // for MIS: value and density in one call
-                    const Rgb f =
-                        bsdfEvalPdf(params, woLocal, wiLocal, &bsdfDensity) * std::abs(wiLocal.z);
-                    if (!isBlack(f)) {
-                        glm::vec3 origin, direction;
-                        float tMax;
-                        if (light.isInfinite) {
-                            origin = offsetRayOrigin(si.position, ng, light.wi);
-                            direction = light.wi;
-                            tMax = kInfinity;
-                        } else {
-                            const ShadowSegment segment =
-                                light.lightHasSurface
-                                    ? spawnShadowSegment(si.position, ng, light.pointOnLight,
-                                                         light.lightNormal)
-                                    : spawnShadowSegmentToPoint(si.position, ng,
-                                                                light.pointOnLight.point);
-                            origin = segment.origin;
-                            direction = segment.direction;
-                            tMax = segment.tMax;
-                        }
-                        const Rgb transmittance = shadowTransmittance(
-                            origin, direction, tMax, mediumAfterSurface(mesh, ng, light.wi, medium),
-                            shadowNullBudget(depth), counters, recorder);
-                        if (!isBlack(transmittance)) {
-                            float weight = 1.0f;
-                            if (!light.isDelta && strategy == LightingStrategy::NeeMis) {
-                                weight = powerHeuristic(
-                                    light.pdf, sampler.pdfWithBsdfDensity(light.wi, bsdfDensity));
-                            }
-                            // (Transmittance last: the Vulkan path's order, the same bits.)
-                            const Rgb gathered =
-                                throughput * f * light.value * (weight / light.pdf) * transmittance;
-                            radiance += gathered;
-                            if (training != nullptr) training->addRadiance(gathered);
-                        }
-                    }
+            SurfaceLightSample shadow;
+            if (sampled && (light.isDelta || strategy != LightingStrategy::BsdfSamplingOnly) &&
+                traceSurfaceLightSample(si, mesh, frame, wo, woLocal, params, light, medium, depth,
+                                        counters, recorder, &shadow)) {
+                float weight = 1.0f;
+                if (!light.isDelta && strategy == LightingStrategy::NeeMis) {
+                    weight = powerHeuristic(
+                        light.pdf, sampler.pdfWithBsdfDensity(light.wi, shadow.bsdfDensity));
                 }
+                // (Transmittance last: the Vulkan path's order, the same bits.)
+                const Rgb gathered = throughput * shadow.f * light.value * (weight / light.pdf) *
+                                     shadow.transmittance;
+                radiance += gathered;
+                if (training != nullptr) training->addRadiance(gathered);
             }
         }
 

@@ -28,6 +28,10 @@
 // Random numbers: each path vertex owns a fixed block of sample dimensions (see
 // PathDimensions), so every decision uses the same number whatever strategy is on.
 //
+// Mitsuba's `direct` integrator (PathTracerSettings::directEmitterSamples / directBsdfSamples):
+// with one sample of each it is this tracer at max depth 2; with other counts the first surface
+// vertex takes that many light and BSDF samples and the path ends there (directLighting).
+//
 // Guiding (optional, PathGuiding): at every vertex with a non-delta component and a fitted
 // region, directions come from the one-sample MIS of Eq. 3 (guided_direction_sampler.h) and
 // MIS against light sampling uses that combined density; with a TrainingPathRecorder the path
@@ -42,6 +46,7 @@
 
 #include "guiding/field.h"
 #include "guiding/training_sample.h"
+#include "host/bsdf/bsdf.h"
 #include "host/camera_ray.h"
 #include "host/cpu/embree_scene.h"
 #include "host/cpu/training_path.h"
@@ -49,6 +54,7 @@
 #include "host/lights/light_set.h"
 #include "host/render_options.h"
 #include "host/rng.h"
+#include "host/surface_interaction.h"
 #include "scenes/scene.h"
 
 namespace pg {
@@ -89,6 +95,13 @@ struct PathTracerSettings {
     bool nullInterfacesCountDepth = false;
     // Mitsuba's hide_emitters: no emission where the camera ray itself (depth 0) ends.
     bool hideEmitters = false;
+    // Mitsuba's `direct` integrator: at max depth 2, light and BSDF samples at the first hit.
+    // 1 and 1 is the path tracer's own estimator; other counts take the direct estimator.
+    int directEmitterSamples = 1;
+    int directBsdfSamples = 1;
+    bool usesDirectEstimator() const {
+        return maxDepth == 2 && (directEmitterSamples != 1 || directBsdfSamples != 1);
+    }
 };
 
 // Counters of one worker thread.
@@ -158,6 +171,38 @@ private:
                                  float etaScale, Rgb* throughput) const;
     // The null interfaces a shadow ray from the vertex at `depth` may cross (-1: any number).
     int shadowNullBudget(int depth) const;
+
+    // A light sample at surface point `si` of `mesh` (shading `frame`, seen from wo / woLocal,
+    // the path at `depth` in `medium`): the BSDF times |cos| towards it (`f`), the BSDF's density
+    // there (for MIS) and the transmittance of its shadow ray. False where it carries nothing:
+    // the geometric and shading normals disagree on its side, the BSDF is black there, or the
+    // shadow ray is blocked.
+    struct SurfaceLightSample {
+        Rgb f{0.0f};
+        float bsdfDensity = 0.0f;
+        Rgb transmittance{0.0f};
+    };
+    bool traceSurfaceLightSample(const SurfaceInteraction& si, const Mesh& mesh,
+                                 const ShadingFrame& frame, const glm::vec3& wo,
+                                 const glm::vec3& woLocal, const BsdfParams& params,
+                                 const LightSample& light, int32_t medium, int depth,
+                                 PathCounters* counters, RayRecorder* recorder,
+                                 SurfaceLightSample* out) const;
+
+    // Mitsuba's direct estimator at the first surface vertex (direct_lighting.cpp; settings_.
+    // usesDirectEstimator()): what directEmitterSamples light samples and directBsdfSamples BSDF
+    // samples gather towards wo, each technique averaged over its count and weighted by the
+    // power heuristic of count-weighted densities (Veach's multi-sample MIS).
+    Rgb directLighting(const SurfaceInteraction& si, const Mesh& mesh, const BsdfParams& params,
+                       const ShadingFrame& frame, const glm::vec3& wo, int32_t medium,
+                       const SampleRng& rng, PathCounters* counters, RayRecorder* recorder) const;
+    // The emission a BSDF sample of the direct estimator finds along wi from `si`: an area light
+    // or, escaping, the environment, weighted by the power heuristic of bsdfPdf * bsdfFraction
+    // against the light's density * emitterFraction (1 for a delta component); through null
+    // interfaces and masked surfaces (times 1 - opacity), as shadow rays pass them.
+    Rgb directEmissionAlong(const SurfaceInteraction& si, const glm::vec3& wi, float bsdfPdf,
+                            bool delta, float bsdfFraction, float emitterFraction,
+                            PathCounters* counters, RayRecorder* recorder) const;
 
     const Scene& scene_;
     const EmbreeScene& embree_;

@@ -55,6 +55,11 @@ VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSet
                                          const VulkanBackendOptions& options)
     : scene_(scene), settings_(settings), options_(options) {
     if (scene.hasVolumetrics()) throw VulkanUnsupportedScene(scene.describeVolumetrics());
+    if (settings.maxDepth == 2 && (settings.directEmitterSamples != 1 || settings.directBsdfSamples != 1))
+        throw VulkanUnsupportedScene(
+            "the Vulkan path renders a 'direct' integrator with one emitter and one BSDF sample "
+            "only (this one has emitter_samples " + std::to_string(settings.directEmitterSamples) +
+            ", bsdf_samples " + std::to_string(settings.directBsdfSamples) + ")");
     if (options.maxLobes < 1 || options.maxLobes > GUIDING_MAX_LOBES) {
         throw std::invalid_argument("Vulkan backend: maxLobes must be in 1.." +
                                     std::to_string(GUIDING_MAX_LOBES) + ", got " +

@@ -214,9 +214,33 @@ void buildIntegrator(BuildContext& context, const XmlNode& node) {
                      "tracer: the same image in expectation, other noise");
         plugin.getInteger("samples_per_pass", 0);  // a particle tracer's batching: no meaning here
     } else if (type == "direct") {
+        // Mitsuba 0.6 and 3: emitter and BSDF samples at the first hit, both shading_samples
+        // (default 1) unless given; 3 refuses shading_samples next to either. One of each is a
+        // path of two segments; other counts get the direct estimator (path_tracer.h).
         settings.maxDepth = 2;
-        context.warn(plugin.where() + ": 'direct' is rendered by our path tracer with "
-                     "max_depth 2 (direct illumination)");
+        PluginParameter* shading = plugin.find("shading_samples");
+        PluginParameter* emitter = plugin.find("emitter_samples");
+        PluginParameter* bsdf = plugin.find("bsdf_samples");
+        if (shading && (emitter || bsdf) && !context.isLegacyDialect())
+            plugin.fail(*shading, "cannot be given with emitter_samples or bsdf_samples "
+                                  "(Mitsuba 3 refuses both)");
+        const int shadingSamples = plugin.getInteger("shading_samples", 1);
+        if (shadingSamples < 0) plugin.fail(*shading, "must be >= 0");
+        settings.directEmitterSamples = plugin.getInteger("emitter_samples", shadingSamples);
+        settings.directBsdfSamples = plugin.getInteger("bsdf_samples", shadingSamples);
+        if (settings.directEmitterSamples < 0) plugin.fail(*emitter, "must be >= 0");
+        if (settings.directBsdfSamples < 0) plugin.fail(*bsdf, "must be >= 0");
+        if (settings.directEmitterSamples + settings.directBsdfSamples == 0)
+            plugin.fail("needs at least one emitter or BSDF sample (emitter_samples and "
+                        "bsdf_samples are both 0)");
+        if (settings.directEmitterSamples > kMaxDirectSamples ||
+            settings.directBsdfSamples > kMaxDirectSamples)
+            plugin.fail("at most " + std::to_string(kMaxDirectSamples) + " emitter and " +
+                        std::to_string(kMaxDirectSamples) + " BSDF samples per pixel sample (got " +
+                        std::to_string(settings.directEmitterSamples) + " and " +
+                        std::to_string(settings.directBsdfSamples) + "): raise the spp instead");
+        plugin.getBoolean("strict_normals", false);  // 0.6: our shading-normal rule is strict
+
     } else {
         context.warn(plugin.where() + ": unknown integrator type '" + type +
                      "' is mapped to our path tracer (max_depth " +
