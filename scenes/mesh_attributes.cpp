@@ -24,14 +24,15 @@ std::vector<std::pair<TextureId, const char*>> materialTextures(const Material& 
         {material.coating.sigmaA, "coating sigma_a"},
         {material.coating.specularReflectance, "coating specular reflectance"},
     };
-    if (material.type == MaterialType::Principled) {
+    if (material.type == MaterialType::Principled || material.type == MaterialType::PrincipledThin) {
         const Principled& p = material.principled;
         for (const auto& [id, role] : std::initializer_list<std::pair<TextureId, const char*>>{
                  {p.roughness, "roughness"}, {p.anisotropic, "anisotropic"},
                  {p.metallic, "metallic"}, {p.specTrans, "spec_trans"},
                  {p.specTint, "spec_tint"}, {p.sheen, "sheen"}, {p.sheenTint, "sheen_tint"},
                  {p.flatness, "flatness"}, {p.clearcoat, "clearcoat"},
-                 {p.clearcoatGloss, "clearcoat_gloss"}})
+                 {p.clearcoatGloss, "clearcoat_gloss"}, {p.diffTrans, "diff_trans"},
+                 {p.thinEta, "eta"}})
             textures.emplace_back(id, role);
     }
     return textures;

@@ -95,8 +95,11 @@ enum class MaterialType : uint32_t {
     // Mitsuba 3's `principled` (Burley's model as Mitsuba writes it): Material::principled,
     // base_color in `reflectance` (shaders/shared/bsdf/principled.h).
     Principled = 12,
+    // Mitsuba 3's `principledthin`, a thin translucent sheet (shaders/shared/bsdf/
+    // principled_thin.h): Material::principled's thin fields, base_color in `reflectance`.
+    PrincipledThin = 13,
 };
-constexpr int kMaterialTypeCount = 13;
+constexpr int kMaterialTypeCount = 14;
 // Blends nested in blends, at most (validateScene checks it; the device walks this many).
 constexpr int kMaxBlendDepth = 8;  // PG_MAX_BLEND_DEPTH (blend_shared.h)
 
@@ -150,8 +153,15 @@ struct Principled {
     TextureId clearcoatGloss = kNone;  // default 0
     float eta = 1.5f;                  // specular 0.5
     float diffuseRate = 1.0f;          // diffuse_reflectance_sampling_rate
-    float specularRate = 1.0f;         // main_specular_sampling_rate
+    float specularRate = 1.0f;         // main_specular_sampling_rate (thin: specular_reflectance_...)
     float clearcoatRate = 1.0f;        // clearcoat_sampling_rate (Mitsuba's code: 1)
+    // principledthin (which has no metallic, clearcoat or clearcoat_gloss): diff_trans in
+    // [0, 2] (default 0), its eta as a texture (default 1.5; `eta` above is unused) and the
+    // sampling rates of its two transmission lobes.
+    TextureId diffTrans = kNone;
+    TextureId thinEta = kNone;
+    float specularTransmittanceRate = 1.0f;  // specular_transmittance_sampling_rate
+    float diffuseTransmittanceRate = 1.0f;   // diffuse_transmittance_sampling_rate
 };
 
 struct Material;
@@ -191,7 +201,7 @@ struct Material {
     TextureId opacity = kNone;
     // Mitsuba's `coating` / `roughcoating` around this material: a dielectric layer on top.
     Coating coating;
-    Principled principled;  // MaterialType::Principled
+    Principled principled;  // MaterialType::Principled and PrincipledThin
     // Blend: the weight w of the second material, this texture's luminance (or, blendWeightIsAverage,
     // its channel average: Mitsuba 0.6) clamped to [0, 1], and the two materials (indices into
     // Scene::materials below this one's; not masked). The blend itself has no normal map, bump
@@ -416,7 +426,8 @@ std::vector<int32_t> materialTree(const Scene& scene, int32_t index);
 
 inline bool isAnisotropic(const Material& material) {
     // principled: an anisotropic texture (the loader leaves a constant 0 out).
-    if (material.type == MaterialType::Principled) return material.principled.anisotropic != kNone;
+    if (material.type == MaterialType::Principled || material.type == MaterialType::PrincipledThin)
+        return material.principled.anisotropic != kNone;
     return (isRoughMaterial(material.type) || material.type == MaterialType::Ward) &&
            material.alphaU != material.alphaV;
 }

@@ -146,7 +146,7 @@ void validateCoating(const Scene& scene, const Material& material, const std::st
     const MaterialType t = material.type;
     if (t == MaterialType::Dielectric || t == MaterialType::ThinDielectric ||
         t == MaterialType::RoughDielectric || t == MaterialType::DiffuseTransmitter ||
-        t == MaterialType::Blend || t == MaterialType::Principled)
+        t == MaterialType::Blend || t == MaterialType::Principled || t == MaterialType::PrincipledThin)
         fail(what, material.source, "a coating needs a reflecting material below it");
 }
 
@@ -163,12 +163,21 @@ void validatePrincipled(const Scene& scene, const Material& material, const std:
         checkTextureId(scene, id, true, what + " principled " + name, material.source);
     if (!(p.eta > 0.0f) || !std::isfinite(p.eta))
         fail(what, material.source, "principled eta must be positive and finite");
-    for (const float rate : {p.diffuseRate, p.specularRate, p.clearcoatRate}) {
+    for (const float rate : {p.diffuseRate, p.specularRate, p.clearcoatRate,
+                             p.specularTransmittanceRate, p.diffuseTransmittanceRate}) {
         if (!(rate >= 0.0f) || !std::isfinite(rate))
             fail(what, material.source, "principled sampling rates must be finite and >= 0");
     }
-    if (!(p.specularRate > 0.0f))
+    if (material.type == MaterialType::PrincipledThin) {
+        checkTextureId(scene, p.diffTrans, true, what + " principledthin diff_trans", material.source);
+        checkTextureId(scene, p.thinEta, true, what + " principledthin eta", material.source);
+        if (!(p.diffuseRate + p.specularRate > 0.0f) ||
+            !(p.specularTransmittanceRate + p.diffuseTransmittanceRate > 0.0f))
+            fail(what, material.source, "principledthin needs a reflection and a transmission "
+                                        "sampling rate > 0");
+    } else if (!(p.specularRate > 0.0f)) {
         fail(what, material.source, "principled main_specular_sampling_rate must be > 0");
+    }
 }
 
 void validateMaterial(const Scene& scene, size_t index) {
@@ -178,7 +187,8 @@ void validateMaterial(const Scene& scene, size_t index) {
     const bool usesReflectance =
         material.type == MaterialType::Diffuse || material.type == MaterialType::Plastic ||
         material.type == MaterialType::RoughPlastic || material.type == MaterialType::Phong ||
-        material.type == MaterialType::Ward || material.type == MaterialType::Principled;
+        material.type == MaterialType::Ward || material.type == MaterialType::Principled ||
+        material.type == MaterialType::PrincipledThin;
     checkTextureId(scene, material.reflectance, !usesReflectance, what + " reflectance", material.source);
     checkTextureId(scene, material.specularReflectance, true, what + " specular reflectance",
                    material.source);
@@ -199,7 +209,8 @@ void validateMaterial(const Scene& scene, size_t index) {
         !std::isfinite(material.alphaV))
         fail(what, material.source, "roughness must be positive and finite");
     if (material.type == MaterialType::Blend) validateBlend(scene, index, what);
-    if (material.type == MaterialType::Principled) validatePrincipled(scene, material, what);
+    if (material.type == MaterialType::Principled || material.type == MaterialType::PrincipledThin)
+        validatePrincipled(scene, material, what);
     if (material.coating.type != CoatingType::None) validateCoating(scene, material, what);
 }
 

@@ -57,10 +57,10 @@ struct BsdfParams {
     float coatingSpecularWeight = 0.5f;  // Mitsuba's specularSamplingWeight
     float coatingAlpha = 0.1f;         // Rough: clamped as the rough materials' alphas
     MicrofacetDistribution coatingDistribution = MicrofacetDistribution::Beckmann;
-    // Principled: its scalar parameters at the hit (base_color is `reflectance`, eta `eta1`, the
-    // GGX alphas of roughness and anisotropic `alphaU` / `alphaV`).
-    pg_shared::PrincipledParams principled{0.5f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f,
-                                           0.0f, 0.0f, 0.0f, 1.0f, 1.0f, 1.0f};
+    // Principled and PrincipledThin: their scalar parameters at the hit (base_color is
+    // `reflectance`, eta `eta1`, the GGX alphas of roughness and anisotropic `alphaU` / `alphaV`).
+    pg_shared::PrincipledParams principled{0.5f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f,
+                                           0.0f, 1.0f, 1.0f, 1.0f, 0.0f, 0.0f, 1.0f, 1.0f};
 };
 
 BsdfParams resolveBsdfParams(const Scene& scene, const Material& material, const TextureLookup& at);

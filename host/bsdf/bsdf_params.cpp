@@ -6,6 +6,7 @@
 #include "shaders/shared/bsdf_params.h"
 #include "shaders/shared/bsdf/microfacet_roughness.h"
 #include "shaders/shared/bsdf/principled.h"
+#include "shaders/shared/bsdf/principled_thin.h"
 
 namespace pg {
 namespace {
@@ -47,6 +48,13 @@ void resolvePrincipled(const Scene& scene, const Material& material, const Textu
     params.alphaV = alphas.y;
     params.eta1 = m.eta;
     params.distribution = MicrofacetDistribution::Ggx;
+    if (material.type == MaterialType::PrincipledThin) {
+        p.anisotropic = scalarOr(scene, m.anisotropic, at, 0.0f);
+        p.diffTrans = 0.5f * scalarOr(scene, m.diffTrans, at, 0.0f);  // Mitsuba halves it
+        p.specTransRate = m.specularTransmittanceRate;
+        p.diffTransRate = m.diffuseTransmittanceRate;
+        params.eta1 = pg_shared::pgPrincipledThinEta(scalarOr(scene, m.thinEta, at, 1.5f));
+    }
 }
 
 }  // namespace
@@ -71,7 +79,8 @@ BsdfParams resolveBsdfParams(const Scene& scene, const Material& material,
     params.exponent = std::isfinite(material.exponent) ? std::max(material.exponent, 0.0f) : 0.0f;
     params.wardVariant = material.wardVariant;
     params.nonlinear = material.nonlinear;
-    if (material.type == MaterialType::Principled) resolvePrincipled(scene, material, at, params);
+    if (material.type == MaterialType::Principled || material.type == MaterialType::PrincipledThin)
+        resolvePrincipled(scene, material, at, params);
     const Coating& coating = material.coating;
     if (coating.type != CoatingType::None) {
         params.coating = coating.type;

@@ -21,6 +21,7 @@ static_assert(uint32_t(MaterialType::Phong) == PG_MATERIAL_PHONG);
 static_assert(uint32_t(MaterialType::Ward) == PG_MATERIAL_WARD);
 static_assert(uint32_t(MaterialType::Blend) == PG_MATERIAL_BLEND);
 static_assert(uint32_t(MaterialType::Principled) == PG_MATERIAL_PRINCIPLED);
+static_assert(uint32_t(MaterialType::PrincipledThin) == PG_MATERIAL_PRINCIPLED_THIN);
 static_assert(uint32_t(kMaterialTypeCount) == PG_MATERIAL_TYPE_COUNT);
 static_assert(uint32_t(CoatingType::None) == PG_COATING_NONE);
 static_assert(uint32_t(CoatingType::Smooth) == PG_COATING_SMOOTH);

@@ -210,7 +210,7 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
         if (params.coatingDistribution == MicrofacetDistribution::Beckmann)
             flat.flags |= PG_MATERIAL_COATING_BECKMANN;
         flat.principled = PG_SCENE_NONE;
-        if (material.type == MaterialType::Principled) {
+        if (material.type == MaterialType::Principled || material.type == MaterialType::PrincipledThin) {
             const Principled& p = material.principled;
             pg_shared::ScenePrincipled record{};
             record.roughnessTexture = slot(p.roughness, PG_SCENE_NONE);
@@ -226,6 +226,10 @@ void flattenMaterials(const Scene& scene, DeviceSceneData& data) {
             record.diffuseRate = p.diffuseRate;
             record.specularRate = p.specularRate;
             record.clearcoatRate = p.clearcoatRate;
+            record.diffTransTexture = slot(p.diffTrans, PG_SCENE_NONE);
+            record.etaTexture = slot(p.thinEta, PG_SCENE_NONE);
+            record.specTransRate = p.specularTransmittanceRate;
+            record.diffTransRate = p.diffuseTransmittanceRate;
             flat.principled = uint32_t(data.principled.size());
             data.principled.push_back(record);
         }
@@ -360,12 +364,13 @@ pg_shared::SceneFeatures collectFeatures(const Scene& scene, const DeviceSceneDa
             const Material& material = scene.materials[size_t(node)];
             features.materialTypes |= 1u << uint32_t(material.type);
             useTexture(material.blendWeight);
-            if (material.type == MaterialType::Principled) {
+            if (material.type == MaterialType::Principled ||
+                material.type == MaterialType::PrincipledThin) {
                 features.flags |= PG_SCENE_FEATURE_GGX;  // its main lobes
                 const Principled& p = material.principled;
                 for (const TextureId id : {p.roughness, p.anisotropic, p.metallic, p.specTrans,
                                            p.specTint, p.sheen, p.sheenTint, p.flatness,
-                                           p.clearcoat, p.clearcoatGloss})
+                                           p.clearcoat, p.clearcoatGloss, p.diffTrans, p.thinEta})
                     useTexture(id);
             }
             if (isRoughMaterial(material.type)) {
@@ -491,7 +496,7 @@ std::string describeSceneFeatures(const pg_shared::SceneFeatures& features) {
                                                  "plastic",         "roughplastic",
                                                  "difftrans",       "phong",
                                                  "ward",            "blendbsdf",
-                                                 "principled"};
+                                                 "principled",      "principledthin"};
     static_assert(std::size(kMaterialNames) == PG_MATERIAL_TYPE_COUNT);
     static const char* const kLightNames[] = {"area",   "point",       "spot",     "constant",
                                               "envmap", "directional", "projector"};

@@ -17,7 +17,8 @@ namespace {
 
 constexpr const char* kSupportedTypes =
     "diffuse, difftrans, phong, ward, twosided, conductor, roughconductor, dielectric, "
-    "thindielectric, roughdielectric, plastic, roughplastic, principled, coating, roughcoating, "
+    "thindielectric, roughdielectric, plastic, roughplastic, principled, principledthin, "
+    "coating, roughcoating, "
     "blendbsdf, mask, bumpmap, normalmap";
 
 Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf);
@@ -219,6 +220,8 @@ Material buildCoating(BuildContext& context, PluginProperties& plugin, bool roug
             plugin.fail("a coating over a mask is not supported (put the mask around the coating)");
         if (m.type == MaterialType::Principled)
             plugin.fail("a coating over a principled bsdf is not supported (use its clearcoat)");
+        if (m.type == MaterialType::PrincipledThin)
+            plugin.fail("a coating over a principledthin (a transmissive sheet) is not supported");
         m.coating = coating;
     });
     return material;
@@ -300,6 +303,58 @@ void readPrincipled(BuildContext& context, PluginProperties& plugin, Material& m
     if (!(p.specularRate > 0.0f))
         plugin.fail(*plugin.find("main_specular_sampling_rate"),
                     "must be > 0 (the main specular lobe is sampled nowhere else)");
+}
+
+// Mitsuba 3's principledthin: base_color (default 0.5), roughness, anisotropic, spec_trans,
+// spec_tint, sheen, sheen_tint, flatness (each in [0, 1]), diff_trans (in [0, 2]), eta (a
+// texture too; default 1.5), and the four sampling rates (default 1).
+void readPrincipledThin(BuildContext& context, PluginProperties& plugin, Material& material) {
+    material.type = MaterialType::PrincipledThin;
+    material.reflectance = buildColorParameter(context, plugin, "base_color", Rgb(0.5f));
+    Principled& p = material.principled;
+    p.roughness = readPrincipledScalar(context, plugin, "roughness");
+    p.anisotropic = readPrincipledScalar(context, plugin, "anisotropic");
+    p.specTrans = readPrincipledScalar(context, plugin, "spec_trans");
+    p.specTint = readPrincipledScalar(context, plugin, "spec_tint");
+    p.sheen = readPrincipledScalar(context, plugin, "sheen");
+    p.sheenTint = readPrincipledScalar(context, plugin, "sheen_tint");
+    p.flatness = readPrincipledScalar(context, plugin, "flatness");
+    if (p.anisotropic != kNone) {  // a constant 0 is isotropic (Mitsuba's get_flag)
+        const Texture& texture = context.scene.textures[size_t(p.anisotropic)];
+        if (texture.type == TextureType::Constant && texture.value == Rgb(0.0f)) p.anisotropic = kNone;
+    }
+    if (plugin.has("diff_trans")) {
+        p.diffTrans = buildColorParameter(context, plugin, "diff_trans", Rgb(0.0f), false);
+        const Texture& texture = context.scene.textures[size_t(p.diffTrans)];
+        for (int c = 0; c < 3; ++c)
+            if (texture.type == TextureType::Constant && !(texture.value[c] >= 0.0f && texture.value[c] <= 2.0f))
+                plugin.fail(*plugin.find("diff_trans"), "must lie in [0, 2], got " +
+                                                            std::to_string(texture.value[c]));
+    }
+    if (plugin.has("eta")) {
+        p.thinEta = buildColorParameter(context, plugin, "eta", Rgb(1.5f), false);
+        const Texture& texture = context.scene.textures[size_t(p.thinEta)];
+        for (int c = 0; c < 3; ++c)
+            if (texture.type == TextureType::Constant &&
+                (!(texture.value[c] > 0.0f) || !std::isfinite(texture.value[c])))
+                plugin.fail(*plugin.find("eta"), "must be positive and finite");
+    }
+    const std::pair<const char*, float*> rates[] = {
+        {"diffuse_reflectance_sampling_rate", &p.diffuseRate},
+        {"specular_reflectance_sampling_rate", &p.specularRate},
+        {"specular_transmittance_sampling_rate", &p.specularTransmittanceRate},
+        {"diffuse_transmittance_sampling_rate", &p.diffuseTransmittanceRate}};
+    for (const auto& [name, rate] : rates) {
+        *rate = plugin.getFloat(name, 1.0f);
+        if (!(*rate >= 0.0f) || !std::isfinite(*rate))
+            plugin.fail(*plugin.find(name), "must be finite and >= 0");
+    }
+    if (!(p.diffuseRate + p.specularRate > 0.0f))
+        plugin.fail("the reflection sampling rates are both 0: nothing would sample the sheet's "
+                    "reflection");
+    if (!(p.specularTransmittanceRate + p.diffuseTransmittanceRate > 0.0f))
+        plugin.fail("the transmission sampling rates are both 0: nothing would sample the sheet's "
+                    "transmission");
 }
 
 Material buildTwoSided(BuildContext& context, PluginProperties& plugin) {
@@ -413,8 +468,7 @@ Material buildMaterialValue(BuildContext& context, const XmlNode& bsdf) {
     } else if (type == "principled") {
         readPrincipled(context, plugin, material);
     } else if (type == "principledthin") {
-        plugin.fail("principledthin is not supported yet (principled is; use it for a solid "
-                    "object, or a thindielectric / roughdielectric for a thin sheet)");
+        readPrincipledThin(context, plugin, material);
     } else if (type == "plastic" || type == "roughplastic") {
         material.type = type == "plastic" ? MaterialType::Plastic : MaterialType::RoughPlastic;
         readPlastic(context, plugin, material);

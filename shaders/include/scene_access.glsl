@@ -26,6 +26,7 @@
 
 #include "shaders/shared/bsdf_params.h"
 #include "shaders/shared/bsdf/principled.h"
+#include "shaders/shared/bsdf/principled_thin.h"
 #include "shaders/shared/scene_layout.h"
 
 layout(constant_id = PG_SCENE_MATERIAL_TYPES_ID) const uint kSceneMaterialTypes = 0xFFFFFFFFu;
@@ -358,6 +359,13 @@ void pgResolvePrincipled(ScenePrincipled m, TextureLookup at, inout BsdfParams p
     p.alphaU = alphas.x;
     p.alphaV = alphas.y;
     p.distribution = PG_MICROFACET_GGX;
+    if (pgSceneUsesMaterialType(PG_MATERIAL_PRINCIPLED_THIN) && p.type == PG_MATERIAL_PRINCIPLED_THIN) {
+        p.principled.anisotropic = pgPrincipledScalarTexture(m.anisotropicTexture, at, 0.0f);
+        p.principled.diffTrans = 0.5f * pgPrincipledScalarTexture(m.diffTransTexture, at, 0.0f);
+        p.principled.specTransRate = m.specTransRate;
+        p.principled.diffTransRate = m.diffTransRate;
+        p.eta1 = pgPrincipledThinEta(pgPrincipledScalarTexture(m.etaTexture, at, 1.5f));
+    }
 }
 
 // Material `materialIndex` with its textures evaluated at `at`, as resolveBsdfParams.
@@ -397,8 +405,10 @@ BsdfParams pgResolveBsdfParams(uint materialIndex, TextureLookup at) {
                                     ? PG_MICROFACET_BECKMANN
                                     : PG_MICROFACET_GGX;
     }
-    p.principled = PrincipledParams(0.5f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 1.0f, 1.0f);
-    if (pgSceneUsesMaterialType(PG_MATERIAL_PRINCIPLED) && m.type == PG_MATERIAL_PRINCIPLED)
+    p.principled = PrincipledParams(0.5f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 1.0f, 1.0f,
+                                    0.0f, 0.0f, 1.0f, 1.0f);
+    if ((pgSceneUsesMaterialType(PG_MATERIAL_PRINCIPLED) && m.type == PG_MATERIAL_PRINCIPLED) ||
+        (pgSceneUsesMaterialType(PG_MATERIAL_PRINCIPLED_THIN) && m.type == PG_MATERIAL_PRINCIPLED_THIN))
         pgResolvePrincipled(pgScenePrincipled[m.principled], at, p);
     return p;
 }

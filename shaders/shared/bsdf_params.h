@@ -21,7 +21,8 @@
 #define PG_MATERIAL_WARD 10u
 #define PG_MATERIAL_BLEND 11u  // no BSDF of its own: resolved to a leaf (blend_shared.h) first
 #define PG_MATERIAL_PRINCIPLED 12u  // Mitsuba 3's `principled` (bsdf/principled.h)
-#define PG_MATERIAL_TYPE_COUNT 13u
+#define PG_MATERIAL_PRINCIPLED_THIN 13u  // Mitsuba 3's `principledthin` (bsdf/principled_thin.h)
+#define PG_MATERIAL_TYPE_COUNT 14u
 
 // MicrofacetDistribution (scenes/scene.h), same integers: the normal distribution of the rough
 // materials (rough conductor, rough dielectric, rough plastic).
@@ -61,8 +62,14 @@ struct PrincipledParams {
     float clearcoat;
     float clearcoatGloss;
     float diffuseRate;    // diffuse_reflectance_sampling_rate
-    float specularRate;   // main_specular_sampling_rate
+    float specularRate;   // main_specular_sampling_rate (principledthin: specular_reflectance_...)
     float clearcoatRate;  // clearcoat_sampling_rate
+    // principledthin only: anisotropic (its transmission lobe's alphas derive from it), diff_trans
+    // halved to [0, 1] as Mitsuba uses it, and the transmission lobes' sampling rates.
+    float anisotropic;
+    float diffTrans;
+    float specTransRate;  // specular_transmittance_sampling_rate
+    float diffTransRate;  // diffuse_transmittance_sampling_rate
 };
 
 struct BsdfParams {
@@ -88,7 +95,7 @@ struct BsdfParams {
     float coatingSpecularWeight;  // Mitsuba's specularSamplingWeight (sampling only)
     float coatingAlpha;           // roughcoating: isotropic roughness, clamped
     uint coatingDistribution;     // roughcoating: PG_MICROFACET_*
-    PrincipledParams principled;  // PG_MATERIAL_PRINCIPLED only
+    PrincipledParams principled;  // PG_MATERIAL_PRINCIPLED and PRINCIPLED_THIN only
 };
 
 // Mitsuba's specularSamplingWeight of a layer absorbing `absorption` (sigmaA * thickness):

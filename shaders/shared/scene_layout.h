@@ -286,6 +286,12 @@ struct ScenePrincipled {
     float diffuseRate;
     float specularRate;
     float clearcoatRate;
+    // PG_MATERIAL_PRINCIPLED_THIN: diff_trans and eta (PG_SCENE_NONE: 0 and 1.5), and the
+    // transmission lobes' sampling rates.
+    uint diffTransTexture;
+    uint etaTexture;
+    float specTransRate;
+    float diffTransRate;
 };
 
 struct SceneTexture {
@@ -369,7 +375,7 @@ static_assert(sizeof(SceneMesh) == 40);
 static_assert(offsetof(SceneMesh, flags) == 32);
 static_assert(sizeof(SceneMaterial) == 120);
 static_assert(offsetof(SceneMaterial, principled) == 116);
-static_assert(sizeof(ScenePrincipled) == 52);
+static_assert(sizeof(ScenePrincipled) == 68);
 static_assert(offsetof(SceneMaterial, coatingAlpha) == 112);
 static_assert(offsetof(SceneMaterial, blendWeightTexture) == 80);
 static_assert(offsetof(SceneMaterial, eta) == 20);

@@ -1,6 +1,7 @@
 // Mitsuba 3's principled bsdf: its parameters and Mitsuba's defaults, constant and textured
 // forms, eta from `specular`, Mitsuba's nudges with spec_trans, the sampling rates, the device
-// scene's features, and errors naming file:line and parameter; principledthin is refused.
+// scene's features, and errors naming file:line and parameter; principledthin's parameters,
+// defaults and refusals.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -146,12 +147,82 @@ TEST(Principled, ErrorsNameLineAndParameter) {
     const std::string both = principledError("<float name=\"eta\" value=\"1.4\"/>\n<float name=\"specular\" value=\"0.5\"/>");
     EXPECT_THAT(both, HasSubstr("test.xml:3"));
     EXPECT_THAT(both, HasSubstr("either 'eta' or 'specular'"));
-    const std::string thin = loadError("<shape type=\"cube\">\n<bsdf type=\"principledthin\"/>\n</shape>");
-    EXPECT_THAT(thin, HasSubstr("test.xml:3"));
-    EXPECT_THAT(thin, HasSubstr("principledthin is not supported"));
     const std::string coated = loadError(
         "<shape type=\"cube\">\n<bsdf type=\"coating\"><bsdf type=\"principled\"/></bsdf>\n</shape>", {}, "0.6.0");
     EXPECT_THAT(coated, HasSubstr("principled"));
+}
+
+Scene loadThin(const std::string& parameters) {
+    return load("<shape type=\"cube\">\n<bsdf type=\"principledthin\">\n" + parameters +
+                "\n</bsdf>\n</shape>");
+}
+
+TEST(PrincipledThin, DefaultsAreMitsubas) {
+    const Scene scene = loadThin("");
+    const Material& m = firstMaterial(scene);
+    EXPECT_EQ(m.type, MaterialType::PrincipledThin);
+    const Principled& p = m.principled;
+    for (TextureId id : {p.roughness, p.anisotropic, p.specTrans, p.specTint, p.sheen, p.sheenTint,
+                         p.flatness, p.diffTrans, p.thinEta})
+        EXPECT_EQ(id, kNone);
+    for (float rate : {p.diffuseRate, p.specularRate, p.specularTransmittanceRate, p.diffuseTransmittanceRate})
+        EXPECT_EQ(rate, 1.0f);
+    const BsdfParams params = resolveBsdfParams(scene, m, glm::vec2(0.3f));
+    EXPECT_EQ(params.reflectance, Rgb(0.5f));
+    EXPECT_EQ(params.principled.roughness, 0.5f);
+    EXPECT_EQ(params.principled.diffTrans, 0.0f);
+    EXPECT_EQ(params.eta1, 1.5f);
+    EXPECT_FLOAT_EQ(params.alphaU, 0.25f);
+    EXPECT_FALSE(isAnisotropic(m));
+    EXPECT_NO_THROW(validateScene(scene));
+}
+
+TEST(PrincipledThin, ParametersTexturedEtaAndRates) {
+    const Scene scene = loadThin(
+        "<rgb name=\"base_color\" value=\"0.7, 0.1, 0.1\"/>\n"
+        "<float name=\"roughness\" value=\"0.15\"/><float name=\"spec_tint\" value=\"0.1\"/>\n"
+        "<float name=\"anisotropic\" value=\"0.5\"/><float name=\"spec_trans\" value=\"0.8\"/>\n"
+        "<float name=\"diff_trans\" value=\"0.3\"/><float name=\"sheen\" value=\"0.2\"/>\n"
+        "<texture type=\"checkerboard\" name=\"eta\"><rgb name=\"color0\" value=\"1.33\"/>"
+        "<rgb name=\"color1\" value=\"1.6\"/></texture>\n"
+        "<float name=\"specular_transmittance_sampling_rate\" value=\"2\"/>\n"
+        "<float name=\"diffuse_transmittance_sampling_rate\" value=\"0.5\"/>");
+    const Material& m = firstMaterial(scene);
+    EXPECT_TRUE(isAnisotropic(m));
+    EXPECT_EQ(m.principled.specularTransmittanceRate, 2.0f);
+    EXPECT_EQ(m.principled.diffuseTransmittanceRate, 0.5f);
+    const BsdfParams a = resolveBsdfParams(scene, m, glm::vec2(0.1f, 0.1f));
+    const BsdfParams b = resolveBsdfParams(scene, m, glm::vec2(0.6f, 0.1f));
+    EXPECT_FLOAT_EQ(a.principled.diffTrans, 0.15f);  // Mitsuba halves diff_trans
+    EXPECT_FLOAT_EQ(a.principled.anisotropic, 0.5f);
+    EXPECT_FLOAT_EQ(a.principled.specTrans, 0.8f);
+    EXPECT_EQ(std::min(a.eta1, b.eta1), 1.33f);  // the textured eta, per hit
+    EXPECT_EQ(std::max(a.eta1, b.eta1), 1.6f);
+    EXPECT_NO_THROW(validateScene(scene));
+}
+
+TEST(PrincipledThin, ErrorsNameLineAndParameter) {
+    struct Bad {
+        const char* parameters;
+        const char* expected;
+    };
+    for (const Bad& bad : {Bad{"<float name=\"spec_trans\" value=\"1.2\"/>", "spec_trans"},
+                           Bad{"<float name=\"diff_trans\" value=\"2.5\"/>", "diff_trans"},
+                           Bad{"<float name=\"eta\" value=\"0\"/>", "eta"},
+                           Bad{"<float name=\"specular_transmittance_sampling_rate\" value=\"-1\"/>",
+                               "specular_transmittance_sampling_rate"}}) {
+        const std::string message = loadError("<shape type=\"cube\">\n<bsdf type=\"principledthin\">\n" +
+                                              std::string(bad.parameters) + "\n</bsdf>\n</shape>");
+        EXPECT_THAT(message, HasSubstr("test.xml:4")) << bad.parameters << ": " << message;
+        EXPECT_THAT(message, HasSubstr(bad.expected)) << bad.parameters << ": " << message;
+    }
+    EXPECT_THAT(loadError("<shape type=\"cube\">\n<bsdf type=\"principledthin\">\n"
+                          "<float name=\"specular_transmittance_sampling_rate\" value=\"0\"/>"
+                          "<float name=\"diffuse_transmittance_sampling_rate\" value=\"0\"/>\n</bsdf>\n</shape>"),
+                HasSubstr("nothing would sample the sheet's transmission"));
+    EXPECT_THAT(loadError("<shape type=\"cube\">\n<bsdf type=\"coating\"><bsdf type=\"principledthin\"/>"
+                          "</bsdf>\n</shape>", {}, "0.6.0"),
+                HasSubstr("principledthin"));
 }
 
 TEST(Principled, ValidationRefusesBadFields) {

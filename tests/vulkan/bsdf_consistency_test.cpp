@@ -161,20 +161,45 @@ std::vector<NamedMaterial> testMaterials() {
         return p;
     };
     all.push_back({"principled_defaults",
-                   principled(Rgb(0.5f), {0.5f, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1}, 1.5f, 0.0f)});
+                   principled(Rgb(0.5f), {0.5f, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 0, 0, 1, 1}, 1.5f, 0.0f)});
     all.push_back({"principled_all_lobes",
-                   principled(Rgb(1.0f, 0.6f, 0.3f), {0.2f, 0.7f, 0.4f, 0.4f, 0.3f, 0.2f, 0.3f, 0.6f, 0.3f, 1, 1, 1},
+                   principled(Rgb(1.0f, 0.6f, 0.3f), {0.2f, 0.7f, 0.4f, 0.4f, 0.3f, 0.2f, 0.3f, 0.6f, 0.3f, 1, 1, 1, 0, 0, 1, 1},
                               1.49f, 0.5f)});
     all.push_back({"principled_glass",
-                   principled(Rgb(0.9f), {0.3f, 0, 0.95f, 0, 0, 0, 0, 0, 0, 0.5f, 2, 1}, 1.5f, 0.0f)});
+                   principled(Rgb(0.9f), {0.3f, 0, 0.95f, 0, 0, 0, 0, 0, 0, 0.5f, 2, 1, 0, 0, 1, 1}, 1.5f, 0.0f)});
     all.push_back({"principled_eta_below_one",
-                   principled(Rgb(0.6f, 0.2f, 0.8f), {0.6f, 0.3f, 0.5f, 0.8f, 0.9f, 1.0f, 0.7f, 1.0f, 0.6f, 2, 1, 3},
+                   principled(Rgb(0.6f, 0.2f, 0.8f), {0.6f, 0.3f, 0.5f, 0.8f, 0.9f, 1.0f, 0.7f, 1.0f, 0.6f, 2, 1, 3, 0, 0, 1, 1},
                               0.8f, 0.9f)});
     // (Not smoother: at alpha 0.001, the floor of both lobes, lavapipe's sin, cos and pow move a
     // sampled direction enough to change its density by more than the sampled tolerance; the
     // direct quantities there agree within it.)
     all.push_back({"principled_glossy",
-                   principled(Rgb(0.3f), {0.15f, 1.0f, 0, 0, 0, 0, 0, 0.5f, 0.6f, 1, 1, 1}, 1.5f, 0.0f)});
+                   principled(Rgb(0.3f), {0.15f, 1.0f, 0, 0, 0, 0, 0, 0.5f, 0.6f, 1, 1, 1, 0, 0, 1, 1}, 1.5f, 0.0f)});
+    // Mitsuba 3's principledthin: defaults, every lobe with anisotropy, a glassy sheet with
+    // uneven rates, eta below one, diffuse transmission alone.
+    auto thin = [](Rgb base, pg_shared::PrincipledParams q, float eta) {
+        BsdfParams p;
+        p.type = MaterialType::PrincipledThin;
+        p.reflectance = base;
+        p.eta1 = eta;
+        p.principled = q;
+        const glm::vec2 alphas = pg_shared::pgPrincipledAlphas(q.roughness, q.anisotropic);
+        p.alphaU = alphas.x;
+        p.alphaV = alphas.y;
+        return p;
+    };
+    all.push_back({"principledthin_defaults",
+                   thin(Rgb(0.5f), {0.5f, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 0, 0, 1, 1}, 1.5f)});
+    all.push_back({"principledthin_all_lobes",
+                   thin(Rgb(0.9f, 0.5f, 0.2f),
+                        {0.3f, 0, 0.6f, 0.4f, 0.5f, 0.3f, 0.4f, 0, 0, 1, 1, 1, 0.5f, 0.35f, 1, 1}, 1.33f)});
+    all.push_back({"principledthin_glass",
+                   thin(Rgb(0.8f), {0.2f, 0, 0.95f, 0, 0, 0, 0, 0, 0, 0.5f, 2, 1, 0, 0.2f, 1, 3}, 1.5f)});
+    all.push_back({"principledthin_eta_below_one",
+                   thin(Rgb(0.3f, 0.7f, 0.6f),
+                        {0.6f, 0, 0.5f, 0.8f, 0.2f, 0.9f, 0.7f, 0, 0, 2, 1, 1, 0.9f, 0.6f, 3, 0.5f}, 0.8f)});
+    all.push_back({"principledthin_diffuse_transmission",
+                   thin(Rgb(0.7f, 0.4f, 0.9f), {0.4f, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 0, 1.0f, 1, 1}, 1.5f)});
     std::vector<NamedMaterial> withTwoSided;
     for (NamedMaterial m : all) {
         withTwoSided.push_back(m);

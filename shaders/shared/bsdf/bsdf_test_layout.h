@@ -74,7 +74,7 @@ PG_SHARED_END
 
 #ifdef __cplusplus
 #include <cstddef>
-static_assert(sizeof(pg_shared::BsdfTestCase) == 176 + 48);
+static_assert(sizeof(pg_shared::BsdfTestCase) == 176 + 64);
 static_assert(offsetof(pg_shared::BsdfTestCase, principled) == 176);
 static_assert(offsetof(pg_shared::BsdfTestCase, coatingAbsorption) == 140);
 static_assert(offsetof(pg_shared::BsdfTestCase, reflectance) == 16);

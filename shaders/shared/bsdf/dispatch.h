@@ -38,9 +38,11 @@ PG_FN bool pgBsdfIsIndexMatchedRoughDielectric(BsdfParams p) {
     return p.type == PG_MATERIAL_ROUGH_DIELECTRIC && pgBsdfAbs(p.eta1 - 1.0f) < 1e-4f;
 }
 
-// The materials that handle both sides themselves: the interfaces and the diffuse transmitter.
+// The materials that handle both sides themselves: the interfaces, the diffuse transmitter and
+// the thin principled sheet.
 PG_FN bool pgBsdfHandlesBothSides(uint type) {
-    return pgBsdfIsInterface(type) || type == PG_MATERIAL_DIFFUSE_TRANSMITTER;
+    return pgBsdfIsInterface(type) || type == PG_MATERIAL_DIFFUSE_TRANSMITTER ||
+           type == PG_MATERIAL_PRINCIPLED_THIN;
 }
 
 // The principled BSDF answers its back side itself (its transmission lobe; black without one),

@@ -16,6 +16,7 @@
 #include "shaders/shared/bsdf/phong.h"
 #include "shaders/shared/bsdf/plastic.h"
 #include "shaders/shared/bsdf/principled.h"
+#include "shaders/shared/bsdf/principled_thin.h"
 #include "shaders/shared/bsdf/rough_dielectric.h"
 #include "shaders/shared/bsdf/rough_plastic.h"
 #include "shaders/shared/bsdf/ward.h"
@@ -73,6 +74,9 @@ PG_FN uint pgMaterialFlags(BsdfParams p) {
         case PG_MATERIAL_PRINCIPLED:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
             return pgPrincipledFlags(p);
+        case PG_MATERIAL_PRINCIPLED_THIN:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN)) break;
+            return pgPrincipledThinFlags(p);
         default:
             break;
     }
@@ -109,6 +113,9 @@ PG_FN vec3 pgMaterialEval(BsdfParams p, vec3 wo, vec3 wi) {
         case PG_MATERIAL_PRINCIPLED:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
             return pgPrincipledEval(p, wo, wi);
+        case PG_MATERIAL_PRINCIPLED_THIN:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN)) break;
+            return pgPrincipledThinEval(p, wo, wi);
         default:
             break;  // conductor, dielectric, thin dielectric: delta only
     }
@@ -145,6 +152,9 @@ PG_FN float pgMaterialPdf(BsdfParams p, vec3 wo, vec3 wi) {
         case PG_MATERIAL_PRINCIPLED:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
             return pgPrincipledPdf(p, wo, wi);
+        case PG_MATERIAL_PRINCIPLED_THIN:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN)) break;
+            return pgPrincipledThinPdf(p, wo, wi);
         default:
             break;
     }
@@ -182,6 +192,9 @@ PG_FN vec3 pgMaterialEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) 
         case PG_MATERIAL_PRINCIPLED:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
             return pgPrincipledEvalPdf(p, wo, wi, pdf);
+        case PG_MATERIAL_PRINCIPLED_THIN:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN)) break;
+            return pgPrincipledThinEvalPdf(p, wo, wi, pdf);
         default:
             break;  // conductor, dielectric, thin dielectric: delta only
     }
@@ -239,6 +252,10 @@ PG_FN bool pgMaterialSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_
         case PG_MATERIAL_PRINCIPLED:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
             produced = pgPrincipledSample(p, wo, uComponent, u, s);
+            break;
+        case PG_MATERIAL_PRINCIPLED_THIN:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN)) break;
+            produced = pgPrincipledThinSample(p, wo, uComponent, u, s);
             break;
         default:
             break;
@@ -314,6 +331,9 @@ PG_FN vec3 pgMaterialAlbedo(BsdfParams p) {
         case PG_MATERIAL_PRINCIPLED:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) break;
             return pgPrincipledAlbedo(p);
+        case PG_MATERIAL_PRINCIPLED_THIN:
+            if (!pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN)) break;
+            return pgPrincipledThinAlbedo(p);
         default:
             break;
     }
