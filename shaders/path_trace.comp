@@ -50,6 +50,7 @@ layout(constant_id = PG_PATH_TRACE_GUIDED_ID) const bool kGuided = false;
 layout(constant_id = PG_PATH_TRACE_TRAINING_ID) const bool kTraining = false;
 layout(constant_id = PG_PATH_TRACE_PRODUCT_ID) const uint kGuidingProduct = PG_GUIDING_PRODUCT_COSINE;
 layout(constant_id = PG_PATH_TRACE_FILM_LAYERS_ID) const uint kFilmLayers = 0u;
+layout(constant_id = PG_PATH_TRACE_DIRECT_ESTIMATOR_ID) const bool kDirectEstimator = false;
 const bool kKeepVariance = (kFilmLayers & PG_FILM_LAYER_VARIANCE) != 0u;
 const bool kKeepAlbedo = (kFilmLayers & PG_FILM_LAYER_ALBEDO) != 0u;
 const bool kKeepNormal = (kFilmLayers & PG_FILM_LAYER_NORMAL) != 0u;
@@ -532,6 +533,119 @@ float shadowTransmittance(vec3 origin, vec3 direction, float tMax) {
     return 0.0f;
 }
 
+// The emission a BSDF sample of the direct estimator finds along wi from `si`, as the CPU
+// path's PathTracer::directEmissionAlong: an area light or, escaping, the environment, weighted
+// by the power heuristic of bsdfPdf * bsdfFraction against the light's density * emitterFraction
+// (1 for a delta lobe), through masked surfaces (times 1 - opacity) as shadow rays pass them.
+vec3 directEmissionAlong(SurfaceInteraction si, vec3 wi, float bsdfPdf, bool delta,
+                         float bsdfFraction, float emitterFraction) {
+    vec3 origin = pgOffsetRayOrigin(si.position, si.geometricNormal, wi);
+    vec3 transmittance = vec3(1.0f);
+    for (int crossing = 0; crossing <= PG_MAX_MASK_CROSSINGS; ++crossing) {
+        PgHit hit;
+        ++rayCount;
+        if (!pgTrace(origin, wi, 0.0f, kInfinity, false, hit)) {
+            vec3 emitted = vec3(0.0f);
+            const uint environmentCount = kSceneHasEnvironmentLights ? pgEnvironmentLightCount() : 0u;
+            for (uint e = 0u; e < environmentCount; ++e) {
+                const uint lightIndex = pgEnvironmentLightIndex(e);
+                const vec3 value = pgEnvironmentRadiance(lightIndex, wi);
+                if (isBlack(value)) continue;
+                const float weight = delta ? 1.0f : pgPowerHeuristic(bsdfPdf * bsdfFraction,
+                                                                     pgEnvironmentPdf(lightIndex, wi) * emitterFraction);
+                emitted += value * weight;
+            }
+            return transmittance * emitted;
+        }
+        const SurfaceInteraction at = pgSurfaceAtBarycentrics(hit.triangle, hit.u, hit.v);
+        const uint material = pgMaterialOfMesh(at.meshIndex);
+        if (pgMaterialIsMasked(material)) {
+            transmittance *= 1.0f - pgMaterialOpacity(material, pgTextureLookup(at));
+            if (isBlack(transmittance)) return vec3(0.0f);
+            origin = pgOffsetRayOrigin(at.position, at.geometricNormal, wi);
+            continue;
+        }
+        const int light = kSceneHasAreaLights ? pgLightOfMesh(at.meshIndex) : -1;
+        if (light < 0) return vec3(0.0f);
+        const vec3 emitted = pgAreaRadiance(uint(light), at, -wi);
+        if (isBlack(emitted)) return vec3(0.0f);
+        const float weight = delta ? 1.0f : pgPowerHeuristic(bsdfPdf * bsdfFraction,
+                                                             pgAreaPdf(uint(light), si.position.point, at) * emitterFraction);
+        return transmittance * emitted * weight;
+    }
+    return vec3(0.0f);
+}
+
+// Mitsuba's direct estimator at the first vertex (frame.directEmitterSamples light samples and
+// frame.directBsdfSamples BSDF samples, as the CPU path's PathTracer::directLighting, with the
+// same sample dimensions): what they gather towards wo.
+vec3 directLighting(SurfaceInteraction si, BsdfParams params, ShadingFrame shadingFrame, vec3 wo) {
+    const uint emitterSamples = frame.directEmitterSamples;
+    const uint bsdfSamples = frame.directBsdfSamples;
+    const float emitterFraction = float(emitterSamples) / float(emitterSamples + bsdfSamples);
+    const float bsdfFraction = float(bsdfSamples) / float(emitterSamples + bsdfSamples);
+    const vec3 ng = si.geometricNormal;
+    const vec3 woLocal = pgShadingFrameToLocal(shadingFrame, wo);
+    vec3 radiance = vec3(0.0f);
+    if ((pgBsdfFlags(params) & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY)) != 0u) {
+        for (uint k = 0u; k < emitterSamples; ++k) {
+            const uint dimension = PG_DIM_FIRST_VERTEX + k * PG_DIM_PER_VERTEX;
+            PgLightSample light;
+            if (!pgSampleLight(si.position.point, pgRandom1D(pathRng, dimension + PG_DIM_LIGHT_SELECT),
+                               pgRandom1D(pathRng, dimension + PG_DIM_LIGHT_TRIANGLE),
+                               pgRandom2D(pathRng, dimension + PG_DIM_LIGHT_POINT), light))
+                continue;
+            const vec3 wiLocal = pgShadingFrameToLocal(shadingFrame, light.wi);
+            if (!sidesAgree(wo, light.wi, ng, woLocal.z, wiLocal.z)) continue;
+            float bsdfDensity = 0.0f;
+            const vec3 f = pgBsdfEvalPdf(params, woLocal, wiLocal, bsdfDensity) * abs(wiLocal.z);
+            if (isBlack(f)) continue;
+            vec3 origin, direction;
+            float tMax;
+            if (light.isInfinite) {
+                origin = pgOffsetRayOrigin(si.position, ng, light.wi);
+                direction = light.wi;
+                tMax = kInfinity;
+            } else {
+                const ShadowSegment segment =
+                    light.lightHasSurface
+                        ? pgSpawnShadowSegment(si.position, ng, light.pointOnLight, light.lightNormal)
+                        : pgSpawnShadowSegmentToPoint(si.position, ng, light.pointOnLight.point);
+                origin = segment.origin;
+                direction = segment.direction;
+                tMax = segment.tMax;
+            }
+            const float transmittance = shadowTransmittance(origin, direction, tMax);
+            if (!(transmittance > 0.0f)) continue;
+            const float weight = light.isDelta ? 1.0f
+                                               : pgPowerHeuristic(light.pdf * emitterFraction,
+                                                                  bsdfDensity * bsdfFraction);
+            radiance += f * light.value * (weight / (light.pdf * float(emitterSamples))) * transmittance;
+        }
+    }
+    VertexSampler unguided;
+    unguided.guided = false;
+    unguided.alpha = 1.0f;
+    unguided.deltaProbability = 0.0f;
+    for (uint k = 0u; k < bsdfSamples; ++k) {
+        const uint dimension = PG_DIM_FIRST_VERTEX + k * PG_DIM_PER_VERTEX;
+        VertexDirection next;
+        if (!sampleVertexDirection(unguided, params, shadingFrame, woLocal,
+                                   pgRandom1D(pathRng, dimension + PG_DIM_BSDF_COMPONENT),
+                                   pgRandom2D(pathRng, dimension + PG_DIM_BSDF_DIRECTION), 0.0f,
+                                   vec3(0.0f), next) ||
+            !(next.pdf > 0.0f))
+            continue;
+        const bool delta = (next.flags & PG_BSDF_SPECULAR) != 0u;
+        vec3 wi;
+        if (!continuationDirection(wo, next.wi, ng, woLocal.z, next.wiLocal.z, delta, wi)) continue;
+        const vec3 weight = next.f * (abs(next.wiLocal.z) / (next.pdf * float(bsdfSamples)));
+        if (isBlack(weight) || !pgIsFiniteVec3(weight)) continue;
+        radiance += weight * directEmissionAlong(si, wi, next.pdf, delta, bsdfFraction, emitterFraction);
+    }
+    return radiance;
+}
+
 // The extension ray found a vertex: its emission and its NEE sample (hasShadowRay and the
 // shadow ray when the sample can contribute). Returns false when the path ends here (max depth);
 // otherwise the caller traces the shadow ray and then samples the next direction.
@@ -577,6 +691,12 @@ bool processHit(PgHit hit) {
     if (frame.maxDepth >= 0 && pathDepth + 1 >= frame.maxDepth) return false;
 
     const ShadingFrame shadingFrame = pgMaterialShadingFrame(material, si);
+    if (kDirectEstimator && frame.maxDepth == 2 &&
+        (frame.directEmitterSamples != 1u || frame.directBsdfSamples != 1u)) {
+        // Mitsuba's direct with its sample counts: all light from this vertex, and the path ends.
+        gatherRadiance(pathThroughput * directLighting(si, params, shadingFrame, wo));
+        return false;
+    }
     const vec3 woLocal = pgShadingFrameToLocal(shadingFrame, wo);
     const uint flags = pgBsdfFlags(params);
     const bool hasSmoothComponent = (flags & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY)) != 0u;

@@ -55,11 +55,6 @@ VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSet
                                          const VulkanBackendOptions& options)
     : scene_(scene), settings_(settings), options_(options) {
     if (scene.hasVolumetrics()) throw VulkanUnsupportedScene(scene.describeVolumetrics());
-    if (settings.maxDepth == 2 && (settings.directEmitterSamples != 1 || settings.directBsdfSamples != 1))
-        throw VulkanUnsupportedScene(
-            "the Vulkan path renders a 'direct' integrator with one emitter and one BSDF sample "
-            "only (this one has emitter_samples " + std::to_string(settings.directEmitterSamples) +
-            ", bsdf_samples " + std::to_string(settings.directBsdfSamples) + ")");
     if (options.maxLobes < 1 || options.maxLobes > GUIDING_MAX_LOBES) {
         throw std::invalid_argument("Vulkan backend: maxLobes must be in 1.." +
                                     std::to_string(GUIDING_MAX_LOBES) + ", got " +
@@ -170,6 +165,12 @@ void VulkanRenderBackend::createPipelines() {
              (settings_.computeVariance ? PG_FILM_LAYER_VARIANCE : 0u) |
                  (settings_.computeAlbedo ? PG_FILM_LAYER_ALBEDO : 0u) |
                  (settings_.computeNormal ? PG_FILM_LAYER_NORMAL : 0u)});
+        description.specialization.push_back(
+            {PG_PATH_TRACE_DIRECT_ESTIMATOR_ID,
+             settings_.maxDepth == 2 &&
+                     (settings_.directEmitterSamples != 1 || settings_.directBsdfSamples != 1)
+                 ? 1u
+                 : 0u});
         // (The unguided kernel keeps the defaults: one pipeline, cached, for every backend.)
         if (variant != kUnguided) {
             description.specialization.push_back(
@@ -324,6 +325,8 @@ void VulkanRenderBackend::beginFrame(const FrameRequest& request, const std::ato
     params.firstSampleIndex = request.firstSampleIndex;
     params.passCount = uint32_t(request.passCount);
     params.maxDepth = settings_.maxDepth;
+    params.directEmitterSamples = uint32_t(std::max(settings_.directEmitterSamples, 0));
+    params.directBsdfSamples = uint32_t(std::max(settings_.directBsdfSamples, 0));
     params.russianRouletteDepth = uint32_t(std::max(settings_.russianRouletteDepth, 0));
     params.flags = (request.training ? PG_FRAME_TRAINING : 0u) | (guided ? PG_FRAME_GUIDED : 0u) |
                    (settings_.russianRoulette ? PG_FRAME_RUSSIAN_ROULETTE : 0u) |

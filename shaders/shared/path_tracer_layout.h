@@ -52,6 +52,9 @@ using vec3 = glm::vec3;
 // uint: the film layers beyond the color that the film keeps, PG_FILM_LAYER_* bits (compiled
 // in only when kept: on llvmpipe a masked-off `if` still costs its code).
 #define PG_PATH_TRACE_FILM_LAYERS_ID 5
+// bool: Mitsuba's `direct` with sample counts other than 1 and 1 (FrameParams::direct*): the
+// direct estimator at the first vertex (compiled in only then, as the film layers).
+#define PG_PATH_TRACE_DIRECT_ESTIMATOR_ID 6
 #define PG_FILM_LAYER_VARIANCE 1u  // the squares of the color
 #define PG_FILM_LAYER_ALBEDO 2u    // first-hit albedo
 #define PG_FILM_LAYER_NORMAL 4u    // first-hit shading normal
@@ -91,8 +94,10 @@ struct FrameParams {
     uint trainingCapacity;       // records the training buffer holds
     float bsdfSelectionProbability;   // alpha of Eq. 3
     uint guidingProduct;         // PG_GUIDING_PRODUCT_* (the pipeline's specialization decides)
-    uint padding0;
-    uint padding1;
+    // Mitsuba's `direct` (at maxDepth 2): light and BSDF samples at the first vertex; other than
+    // 1 and 1 the direct estimator renders (PathTracer::directLighting on the CPU path).
+    uint directEmitterSamples;
+    uint directBsdfSamples;
 };
 
 // Push constants of one dispatch: a frame may split the film into several dispatches (at most

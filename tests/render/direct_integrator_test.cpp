@@ -3,9 +3,11 @@
 // defaults and refusals; every count renders the image a path of two segments renders (whole
 // image means within 4 combined standard errors) under an area light, a point light and a sky
 // over diffuse and rough metal; more samples of both techniques lower the variance per pixel
-// sample about as their count says, at the cost of the rays they trace; guiding, other lighting
-// strategies and the Vulkan path refuse counts other than one of each, naming them.
+// sample about as their count says, at the cost of the rays they trace; guiding and other
+// lighting strategies refuse counts other than one of each, naming them; the Vulkan path renders
+// the CPU path's image.
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -175,21 +177,24 @@ TEST(DirectIntegrator, GuidingAndOtherStrategiesRefuseCountsOtherThanOneOfEach) 
     EXPECT_NO_THROW(renderScene(single, options));
 }
 
-TEST(DirectIntegratorVulkan, CountsOtherThanOneOfEachRenderOnTheCpuPath) {
+// The device runs the same estimator with the same sample dimensions: the CPU image's mean.
+TEST(DirectIntegratorVulkan, RendersTheCpuImage) {
     PG_SKIP_WITHOUT_VULKAN();
-    const Scene scene = loadScene(sceneXml(integratorXml("<integer name=\"bsdf_samples\" value=\"3\"/>")));
+    const Scene scene = loadScene(sceneXml(integratorXml(
+        "<integer name=\"emitter_samples\" value=\"3\"/><integer name=\"bsdf_samples\" value=\"2\"/>")));
     RenderOptions options;
-    options.samplesPerPixel = 1;
+    options.computeVariance = true;
     options.backend = RenderBackendKind::Vulkan;
-    try {
-        renderScene(scene, options);
-        ADD_FAILURE() << "the Vulkan path rendered a direct integrator with 3 BSDF samples";
-    } catch (const std::runtime_error& error) {
-        EXPECT_THAT(error.what(), HasSubstr("emitter_samples 1, bsdf_samples 3"));
-    }
-    options.backend = RenderBackendKind::Auto;
-    const RenderResult result = renderScene(scene, options);
-    EXPECT_THAT(result.stats.backendNotice, HasSubstr("rendering on the CPU path"));
+    const RenderResult gpu = renderWith(scene, 32, 2, 5, options);
+    EXPECT_TRUE(gpu.stats.backendNotice.empty()) << gpu.stats.backendNotice;
+    const MeanWithError a = imageMeanWithError(gpu);
+    const MeanWithError b = imageMeanWithError(render(scene, 32, 5));
+    std::printf("[direct] vulkan %.6f +- %.6f, cpu %.6f +- %.6f\n", a.mean, a.standardError, b.mean,
+                b.standardError);
+    EXPECT_NEAR(a.mean, b.mean, 4.0 * std::hypot(a.standardError, b.standardError) + 1e-6 * b.mean);
+    EXPECT_GT(a.mean, 0.05);
+    // More rays per path than one of each, as on the CPU path.
+    EXPECT_GT(double(gpu.stats.rays) / double(gpu.stats.paths), 3.0);
 }
 
 }  // namespace
