@@ -134,9 +134,12 @@ int compareByRegion(const std::string& grid, const char* testPath, const char* r
                 "G", "B", "relMSE");
     for (size_t i = 0; i < regions.size(); ++i) {
         const pg::RegionComparison& r = regions[i];
-        printRow(std::to_string(i % size_t(columns)) + "," + std::to_string(i / size_t(columns)),
-                 std::to_string(r.width) + "x" + std::to_string(r.height),
-                 "(" + std::to_string(r.x0) + "," + std::to_string(r.y0) + ")", r.comparison);
+        // (snprintf, not string concatenation: gcc 12 warns falsely (-Wrestrict) on "(" + s.)
+        char cell[48], size[48], at[48];
+        std::snprintf(cell, sizeof(cell), "%zu,%zu", i % size_t(columns), i / size_t(columns));
+        std::snprintf(size, sizeof(size), "%dx%d", r.width, r.height);
+        std::snprintf(at, sizeof(at), "(%d,%d)", r.x0, r.y0);
+        printRow(cell, size, at, r.comparison);
     }
     printRow("all", std::to_string(test.width) + "x" + std::to_string(test.height), "",
              pg::compareImages(test, reference));
