@@ -42,8 +42,9 @@ PG_FN float pgPositiveChannelMean(vec3 value) { return max(pgChannelMean(value),
 // Returns false for materials it does not cover (transmission, or no non-delta component).
 //   diffuse part: weight = diffuse albedo (times the coating's 1 - F for rough plastic), lobe
 //                 around the normal on wo's side;
-//   glossy part (rough conductor, rough plastic coating): weight = Fresnel-weighted specular
-//                 albedo, mean = wo mirrored about the shading normal, kappa from the roughness.
+//   glossy part (rough conductor, rough plastic coating, principled specular and clearcoat):
+//                 weight = Fresnel-weighted specular albedo, mean = wo mirrored about the
+//                 shading normal, kappa from the roughness.
 PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
                              PG_OUT(PgBsdfApproximation) approximation) {
     approximation.normal = pgNormalOnOutgoingSide(frame, woLocal);
@@ -76,6 +77,29 @@ PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
         if (!(approximation.diffuseWeight + approximation.glossyWeight > 0.0f)) {
             approximation.diffuseWeight = 1.0f;
         }
+        return true;
+    }
+    if (p.type == PG_MATERIAL_PRINCIPLED) {
+        // (Reflection only: no spec_trans, or metallic 1.) Burley's diffuse around the normal;
+        // the main specular lobe, its Fresnel at normal-ish incidence of wo, and the clearcoat
+        // (folded into the same lobe) around the mirror direction with the GGX kappa of the
+        // main lobe's alphas. The sheen, a grazing rim, is left out.
+        const PrincipledParams q = p.principled;
+        const PrincipledLobeWeights w = pgPrincipledWeights(p);
+        const float fresnel = pgFresnelDielectric(cosThetaO, p.eta1);
+        approximation.diffuseWeight = w.brdf * pgPositiveChannelMean(p.reflectance);
+        approximation.glossyKappa = pgGgxReflectionKappa(alpha);
+        approximation.glossyWeight =
+            pgPositiveChannelMean(pgPrincipledFresnel(p, w, true, fresnel, cosThetaO)) +
+            0.25f * q.clearcoat * (0.04f + 0.96f * pgPrincipledSchlickWeight(cosThetaO));
+        if (!(approximation.diffuseWeight + approximation.glossyWeight > 0.0f)) {
+            approximation.diffuseWeight = 1.0f;
+        }
+        return true;
+    }
+    if (p.type == PG_MATERIAL_PRINCIPLED_THIN) {
+        // (Reflection only: no spec_trans and no diff_trans.) Its diffuse lobe alone reflects.
+        approximation.diffuseWeight = max(pgPositiveChannelMean(p.reflectance), 1e-3f);
         return true;
     }
     if (p.type == PG_MATERIAL_ROUGH_PLASTIC) {

@@ -1,8 +1,10 @@
 // Guided rendering with every kind of material the guided sampler distinguishes (Sec. 5
 // "Materials, Mirrors and Glass"): a rough conductor, smooth plastic (delta coating + diffuse
 // base), rough plastic, a rough dielectric (guided transmission), a mirror (pure delta:
-// never guided, its vertices make no training sample) and an environment (escaped training
-// rays at +inf distance), under NEE + MIS and BSDF sampling only. The guided image means must
+// never guided, its vertices make no training sample), Mitsuba 3's principled (reflecting:
+// its BSDF-product approximation) and principledthin (a translucent ceiling: radiance-guided
+// transmission) and an environment (escaped training rays at +inf distance), under NEE + MIS
+// and BSDF sampling only. The guided image means must
 // agree with an unguided reference, the training must produce only valid samples.
 #include <cmath>
 #include <cstdio>
@@ -62,7 +64,27 @@ Scene makeAllMaterialsBox() {
     mirror.specularReflectance = white;
     const int32_t mirrorId = scene.addMaterial(mirror);
 
+    Material principled;
+    principled.type = MaterialType::Principled;
+    principled.name = "principled";
+    principled.reflectance = scene.addConstantTexture(Rgb(0.7f, 0.3f, 0.2f));
+    principled.principled.roughness = scene.addConstantTexture(Rgb(0.3f));
+    principled.principled.metallic = scene.addConstantTexture(Rgb(0.3f));
+    principled.principled.clearcoat = scene.addConstantTexture(Rgb(0.5f));
+    const int32_t principledId = scene.addMaterial(principled);
+
+    Material thin;
+    thin.type = MaterialType::PrincipledThin;
+    thin.name = "principledthin";
+    thin.reflectance = scene.addConstantTexture(Rgb(0.8f));
+    thin.principled.roughness = scene.addConstantTexture(Rgb(0.4f));
+    thin.principled.specTrans = scene.addConstantTexture(Rgb(0.5f));
+    thin.principled.diffTrans = scene.addConstantTexture(Rgb(0.8f));
+    const int32_t thinId = scene.addMaterial(thin);
+
     for (Mesh& mesh : scene.meshes) {
+        if (mesh.name == "left (+x)") mesh.material = principledId;
+        if (mesh.name == "ceiling") mesh.material = thinId;
         if (mesh.name == "back") mesh.material = conductorId;
         if (mesh.name == "block front") mesh.material = plasticId;
         if (mesh.name == "floor") mesh.material = roughPlasticId;

@@ -180,7 +180,8 @@ TEST(GuidedSampler, SamplesReportWhatPdfAndTheBsdfEvaluate) {
                     if (!transmits) {
                         ASSERT_NE(sample.flags & BsdfFlags::Reflection, 0u);
                     }
-                    if (transmission && material.params.type == MaterialType::RoughDielectric) {
+                    if (transmission && (material.params.type == MaterialType::RoughDielectric ||
+                                         material.params.type == MaterialType::Principled)) {
                         // etaScale = (IOR on wi's side / IOR on wo's side)^2, as bsdfSample.
                         const float expected = material.woLocal.z > 0.0f ? 2.25f : 1.0f / 2.25f;
                         ASSERT_NEAR(sample.etaScale, expected, 1e-5f) << name;

@@ -97,6 +97,26 @@ inline std::vector<GuidedTestMaterial> guidableTestMaterials() {
                          dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f), above});
     materials.push_back({"rough dielectric, wo inside",
                          dielectricParams(MaterialType::RoughDielectric, 1.5f, 0.3f, 0.3f), below});
+    // Mitsuba 3's principled (reflecting, and with spec_trans) and principledthin (reflecting
+    // only, and translucent).
+    auto principled = [](MaterialType type, float specTrans, float diffTrans) {
+        BsdfParams p;
+        p.type = type;
+        p.reflectance = Rgb(0.7f, 0.5f, 0.3f);
+        p.eta1 = 1.5f;
+        p.principled = {0.35f, 0.2f, specTrans, 0.3f, 0.4f, 0.2f, 0.1f, 0.5f, 0.4f, 1, 1, 1,
+                        0.0f, diffTrans, 1, 1};
+        if (type == MaterialType::PrincipledThin) p.principled.metallic = p.principled.clearcoat = 0.0f;
+        p.alphaU = p.alphaV = 0.35f * 0.35f;
+        return p;
+    };
+    materials.push_back({"principled", principled(MaterialType::Principled, 0.0f, 0.0f), above});
+    materials.push_back({"principled with spec_trans",
+                         principled(MaterialType::Principled, 0.6f, 0.0f), above});
+    materials.push_back({"principledthin, reflecting only",
+                         principled(MaterialType::PrincipledThin, 0.0f, 0.0f), above});
+    materials.push_back({"principledthin, translucent, wo below",
+                         principled(MaterialType::PrincipledThin, 0.4f, 0.3f), below});
     return materials;
 }
 
