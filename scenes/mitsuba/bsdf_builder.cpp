@@ -254,6 +254,23 @@ TextureId readPrincipledScalar(BuildContext& context, PluginProperties& plugin, 
     return id;
 }
 
+// An anisotropy of constant 0 is isotropic (Mitsuba's get_flag): the frame of the normal.
+void dropIsotropicAnisotropy(const BuildContext& context, Principled& p) {
+    if (p.anisotropic == kNone) return;
+    const Texture& texture = context.scene.textures[size_t(p.anisotropic)];
+    if (texture.type == TextureType::Constant && texture.value == Rgb(0.0f)) p.anisotropic = kNone;
+}
+
+// Principled sampling rates (default 1, Mitsuba's code): each finite and >= 0.
+template <size_t N>
+void readSamplingRates(PluginProperties& plugin, const std::pair<const char*, float*> (&rates)[N]) {
+    for (const auto& [name, rate] : rates) {
+        *rate = plugin.getFloat(name, 1.0f);
+        if (!(*rate >= 0.0f) || !std::isfinite(*rate))
+            plugin.fail(*plugin.find(name), "must be finite and >= 0");
+    }
+}
+
 // Mitsuba 3's principled: base_color (default 0.5), the texturable scalars, `eta` or `specular`
 // (default 0.5; not both) and the three sampling rates (default 1, as Mitsuba's code has them).
 void readPrincipled(BuildContext& context, PluginProperties& plugin, Material& material) {
@@ -271,11 +288,7 @@ void readPrincipled(BuildContext& context, PluginProperties& plugin, Material& m
     p.flatness = readPrincipledScalar(context, plugin, "flatness");
     p.clearcoat = readPrincipledScalar(context, plugin, "clearcoat");
     p.clearcoatGloss = readPrincipledScalar(context, plugin, "clearcoat_gloss");
-    // An anisotropy of constant 0 is isotropic (Mitsuba's get_flag): the frame of the normal.
-    if (p.anisotropic != kNone) {
-        const Texture& texture = context.scene.textures[size_t(p.anisotropic)];
-        if (texture.type == TextureType::Constant && texture.value == Rgb(0.0f)) p.anisotropic = kNone;
-    }
+    dropIsotropicAnisotropy(context, p);
     if (plugin.has("eta") && plugin.has("specular"))
         plugin.fail("give either 'eta' or 'specular', not both (they set the same index of refraction)");
     if (plugin.has("eta")) {
@@ -295,11 +308,7 @@ void readPrincipled(BuildContext& context, PluginProperties& plugin, Material& m
         {"diffuse_reflectance_sampling_rate", &p.diffuseRate},
         {"main_specular_sampling_rate", &p.specularRate},
         {"clearcoat_sampling_rate", &p.clearcoatRate}};
-    for (const auto& [name, rate] : rates) {
-        *rate = plugin.getFloat(name, 1.0f);
-        if (!(*rate >= 0.0f) || !std::isfinite(*rate))
-            plugin.fail(*plugin.find(name), "must be finite and >= 0");
-    }
+    readSamplingRates(plugin, rates);
     if (!(p.specularRate > 0.0f))
         plugin.fail(*plugin.find("main_specular_sampling_rate"),
                     "must be > 0 (the main specular lobe is sampled nowhere else)");
@@ -319,10 +328,7 @@ void readPrincipledThin(BuildContext& context, PluginProperties& plugin, Materia
     p.sheen = readPrincipledScalar(context, plugin, "sheen");
     p.sheenTint = readPrincipledScalar(context, plugin, "sheen_tint");
     p.flatness = readPrincipledScalar(context, plugin, "flatness");
-    if (p.anisotropic != kNone) {  // a constant 0 is isotropic (Mitsuba's get_flag)
-        const Texture& texture = context.scene.textures[size_t(p.anisotropic)];
-        if (texture.type == TextureType::Constant && texture.value == Rgb(0.0f)) p.anisotropic = kNone;
-    }
+    dropIsotropicAnisotropy(context, p);
     if (plugin.has("diff_trans")) {
         p.diffTrans = buildColorParameter(context, plugin, "diff_trans", Rgb(0.0f), false);
         const Texture& texture = context.scene.textures[size_t(p.diffTrans)];
@@ -344,11 +350,7 @@ void readPrincipledThin(BuildContext& context, PluginProperties& plugin, Materia
         {"specular_reflectance_sampling_rate", &p.specularRate},
         {"specular_transmittance_sampling_rate", &p.specularTransmittanceRate},
         {"diffuse_transmittance_sampling_rate", &p.diffuseTransmittanceRate}};
-    for (const auto& [name, rate] : rates) {
-        *rate = plugin.getFloat(name, 1.0f);
-        if (!(*rate >= 0.0f) || !std::isfinite(*rate))
-            plugin.fail(*plugin.find(name), "must be finite and >= 0");
-    }
+    readSamplingRates(plugin, rates);
     if (!(p.diffuseRate + p.specularRate > 0.0f))
         plugin.fail("the reflection sampling rates are both 0: nothing would sample the sheet's "
                     "reflection");

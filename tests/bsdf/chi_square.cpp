@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "bsdf_test_support.h"
 
@@ -186,6 +189,28 @@ ChiSquareResult runChiSquareTest(const DirectionSampler& sampler, const Directio
     result.degreesOfFreedom = cells - 1;
     result.pValue = chiSquareUpperTail(statistic, cells - 1);
     return result;
+}
+
+void expectBsdfSamplingMatchesItsPdf(const BsdfParams& params, glm::vec3 wo, const std::string& label,
+                                     int sampleCount, uint64_t seed, double significance) {
+    DirectionSampler sampler = [&](float uc, glm::vec2 u, glm::vec3* direction) {
+        BsdfSample s;
+        if (!bsdfSample(params, wo, uc, u, &s)) return false;
+        *direction = s.wi;
+        return true;
+    };
+    DirectionPdf pdf = [&](glm::vec3 wi) { return double(bsdfPdf(params, wo, wi)); };
+    ChiSquareConfig config;
+    config.sampleCount = sampleCount;
+    config.seed = seed;
+    const ChiSquareResult result = runChiSquareTest(sampler, pdf, config);
+    const double thetaO = std::acos(std::clamp(double(wo.z), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+    std::printf("[chi2] %-36s theta_o %5.1f p = %.4f dof %d integral %.5f produced %.5f\n",
+                label.c_str(), thetaO, result.pValue, result.degreesOfFreedom, result.pdfIntegral,
+                result.sampledFraction);
+    EXPECT_TRUE(result.failure.empty()) << label << ": " << result.failure;
+    EXPECT_GT(result.pValue, significance) << label << " theta_o " << thetaO;
+    EXPECT_NEAR(result.pdfIntegral, result.sampledFraction, 3e-3) << label;
 }
 
 }  // namespace pg::test

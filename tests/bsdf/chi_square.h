@@ -15,6 +15,8 @@
 #include <glm/glm.hpp>
 #include <string>
 
+#include "host/bsdf/bsdf.h"
+
 namespace pg::test {
 
 struct ChiSquareConfig {
@@ -57,5 +59,11 @@ double chiSquareUpperTail(double statistic, int degreesOfFreedom);
 // Per-test significance level such that `testCount` independent tests jointly reject a correct
 // sampler with probability `overallSignificance` (Sidak correction).
 double sidakSignificance(double overallSignificance, int testCount);
+
+// The chi-square test of bsdfSample against bsdfPdf at wo, printed as "[chi2] <label> theta_o
+// ... p = ..." and checked with GoogleTest: no failure, a p-value above `significance`, and the
+// pdf's integral equal to the fraction of samples produced (within 3e-3).
+void expectBsdfSamplingMatchesItsPdf(const BsdfParams& params, glm::vec3 wo, const std::string& label,
+                                     int sampleCount, uint64_t seed, double significance);
 
 }  // namespace pg::test

@@ -240,24 +240,7 @@ TEST(Principled, ChiSquareOfItsSampling) {
         angles.push_back(c.specTrans > 0.0f ? 130.0f : 45.0f);
         for (float thetaO : angles) {
             const glm::vec3 wo = directionFromAngles(thetaO * kTestPi / 180.0f, 0.4f);
-            DirectionSampler sampler = [&](float uc, glm::vec2 u, glm::vec3* direction) {
-                BsdfSample s;
-                if (!bsdfSample(params, wo, uc, u, &s)) return false;
-                *direction = s.wi;
-                return true;
-            };
-            DirectionPdf pdf = [&](glm::vec3 wi) { return double(bsdfPdf(params, wo, wi)); };
-            ChiSquareConfig config;
-            config.sampleCount = 400000;
-            config.seed = ++seed;
-            const ChiSquareResult result = runChiSquareTest(sampler, pdf, config);
-            std::printf("[chi2] principled %-22s theta_o %5.1f p = %.4f dof %d integral %.5f "
-                        "produced %.5f\n",
-                        c.name.c_str(), thetaO, result.pValue, result.degreesOfFreedom,
-                        result.pdfIntegral, result.sampledFraction);
-            EXPECT_TRUE(result.failure.empty()) << c.name << ": " << result.failure;
-            EXPECT_GT(result.pValue, significance) << c.name << " theta_o " << thetaO;
-            EXPECT_NEAR(result.pdfIntegral, result.sampledFraction, 3e-3) << c.name;
+            expectBsdfSamplingMatchesItsPdf(params, wo, "principled " + c.name, 400000, ++seed, significance);
         }
     }
 }

@@ -235,24 +235,7 @@ TEST(PrincipledThin, ChiSquareOfItsSampling) {
         const BsdfParams params = toParams(c);
         for (float thetaO : {20.0f, 70.0f, 140.0f}) {
             const glm::vec3 wo = directionFromAngles(thetaO * kTestPi / 180.0f, 0.4f);
-            DirectionSampler sampler = [&](float uc, glm::vec2 u, glm::vec3* direction) {
-                BsdfSample s;
-                if (!bsdfSample(params, wo, uc, u, &s)) return false;
-                *direction = s.wi;
-                return true;
-            };
-            DirectionPdf pdf = [&](glm::vec3 wi) { return double(bsdfPdf(params, wo, wi)); };
-            ChiSquareConfig config;
-            config.sampleCount = 300000;
-            config.seed = ++seed;
-            const ChiSquareResult result = runChiSquareTest(sampler, pdf, config);
-            std::printf("[chi2] principledthin %-14s theta_o %5.1f p = %.4f dof %d integral %.5f "
-                        "produced %.5f\n",
-                        c.name.c_str(), thetaO, result.pValue, result.degreesOfFreedom,
-                        result.pdfIntegral, result.sampledFraction);
-            EXPECT_TRUE(result.failure.empty()) << c.name << ": " << result.failure;
-            EXPECT_GT(result.pValue, significance) << c.name << " theta_o " << thetaO;
-            EXPECT_NEAR(result.pdfIntegral, result.sampledFraction, 3e-3) << c.name;
+            expectBsdfSamplingMatchesItsPdf(params, wo, "principledthin " + c.name, 300000, ++seed, significance);
         }
     }
 }
