@@ -144,8 +144,8 @@ void checkRenderOptions(const Scene& scene, const RenderOptions& options) {
                                  std::to_string(samplesPerPixel) + ")");
     }
     const IntegratorSettings integrator = resolveIntegratorSettings(scene, options);
-    if (integrator.maxDepth == 2 &&
-        (integrator.directEmitterSamples != 1 || integrator.directBsdfSamples != 1)) {
+    if (usesDirectEstimator(integrator.maxDepth, integrator.directEmitterSamples,
+                            integrator.directBsdfSamples)) {
         const std::string counts = "a 'direct' integrator with emitter_samples " +
                                    std::to_string(integrator.directEmitterSamples) +
                                    " and bsdf_samples " +

@@ -364,6 +364,11 @@ struct RenderSettings {
     int directBsdfSamples = 1;
 };
 constexpr int kMaxDirectSamples = 64;
+// Whether a render at `maxDepth` with these `direct` sample counts takes the direct estimator
+// (anything but one light and one BSDF sample at max depth 2) rather than paths.
+inline bool usesDirectEstimator(int maxDepth, int directEmitterSamples, int directBsdfSamples) {
+    return maxDepth == 2 && (directEmitterSamples != 1 || directBsdfSamples != 1);
+}
 
 struct Scene {
     std::string sourcePath;  // the scene file ("<built-in>" for the default scene)

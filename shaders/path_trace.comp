@@ -533,6 +533,23 @@ float shadowTransmittance(vec3 origin, vec3 direction, float tMax) {
     return 0.0f;
 }
 
+// The shadow ray from surface point `si` towards light sample `light` (tMin 0): from the offset
+// origin along wi for an infinite light, else the segment to the light's point (the CPU path's
+// PathTracer::traceSurfaceLightSample).
+ShadowSegment shadowSegmentToLight(SurfaceInteraction si, PgLightSample light) {
+    const vec3 ng = si.geometricNormal;
+    if (light.isInfinite) {
+        ShadowSegment segment;
+        segment.origin = pgOffsetRayOrigin(si.position, ng, light.wi);
+        segment.direction = light.wi;
+        segment.tMax = kInfinity;
+        return segment;
+    }
+    return light.lightHasSurface
+               ? pgSpawnShadowSegment(si.position, ng, light.pointOnLight, light.lightNormal)
+               : pgSpawnShadowSegmentToPoint(si.position, ng, light.pointOnLight.point);
+}
+
 // The emission a BSDF sample of the direct estimator finds along wi from `si`, as the CPU
 // path's PathTracer::directEmissionAlong: an area light or, escaping, the environment, weighted
 // by the power heuristic of bsdfPdf * bsdfFraction against the light's density * emitterFraction
@@ -600,22 +617,8 @@ vec3 directLighting(SurfaceInteraction si, BsdfParams params, ShadingFrame shadi
             float bsdfDensity = 0.0f;
             const vec3 f = pgBsdfEvalPdf(params, woLocal, wiLocal, bsdfDensity) * abs(wiLocal.z);
             if (isBlack(f)) continue;
-            vec3 origin, direction;
-            float tMax;
-            if (light.isInfinite) {
-                origin = pgOffsetRayOrigin(si.position, ng, light.wi);
-                direction = light.wi;
-                tMax = kInfinity;
-            } else {
-                const ShadowSegment segment =
-                    light.lightHasSurface
-                        ? pgSpawnShadowSegment(si.position, ng, light.pointOnLight, light.lightNormal)
-                        : pgSpawnShadowSegmentToPoint(si.position, ng, light.pointOnLight.point);
-                origin = segment.origin;
-                direction = segment.direction;
-                tMax = segment.tMax;
-            }
-            const float transmittance = shadowTransmittance(origin, direction, tMax);
+            const ShadowSegment segment = shadowSegmentToLight(si, light);
+            const float transmittance = shadowTransmittance(segment.origin, segment.direction, segment.tMax);
             if (!(transmittance > 0.0f)) continue;
             const float weight = light.isDelta ? 1.0f
                                                : pgPowerHeuristic(light.pdf * emitterFraction,
@@ -739,21 +742,10 @@ bool processHit(PgHit hit) {
                 float bsdfDensity = 0.0f;  // for MIS: value and density in one call
                 const vec3 f = pgBsdfEvalPdf(params, woLocal, wiLocal, bsdfDensity) * abs(wiLocal.z);
                 if (!isBlack(f)) {
-                    if (light.isInfinite) {
-                        shadowOrigin = pgOffsetRayOrigin(si.position, ng, light.wi);
-                        shadowDirection = light.wi;
-                        shadowTMax = kInfinity;
-                    } else {
-                        const ShadowSegment segment =
-                            light.lightHasSurface
-                                ? pgSpawnShadowSegment(si.position, ng, light.pointOnLight,
-                                                       light.lightNormal)
-                                : pgSpawnShadowSegmentToPoint(si.position, ng,
-                                                              light.pointOnLight.point);
-                        shadowOrigin = segment.origin;
-                        shadowDirection = segment.direction;
-                        shadowTMax = segment.tMax;
-                    }
+                    const ShadowSegment segment = shadowSegmentToLight(si, light);
+                    shadowOrigin = segment.origin;
+                    shadowDirection = segment.direction;
+                    shadowTMax = segment.tMax;
                     float weight = 1.0f;
                     if (!light.isDelta && frame.strategy == PG_STRATEGY_NEE_MIS) {
                         weight = pgPowerHeuristic(light.pdf,

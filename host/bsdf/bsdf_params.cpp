@@ -42,14 +42,13 @@ void resolvePrincipled(const Scene& scene, const Material& material, const Textu
     p.diffuseRate = m.diffuseRate;
     p.specularRate = m.specularRate;
     p.clearcoatRate = m.clearcoatRate;
-    const glm::vec2 alphas =
-        pg_shared::pgPrincipledAlphas(p.roughness, scalarOr(scene, m.anisotropic, at, 0.0f));
+    p.anisotropic = scalarOr(scene, m.anisotropic, at, 0.0f);
+    const glm::vec2 alphas = pg_shared::pgPrincipledAlphas(p.roughness, p.anisotropic);
     params.alphaU = alphas.x;
     params.alphaV = alphas.y;
     params.eta1 = m.eta;
     params.distribution = MicrofacetDistribution::Ggx;
     if (material.type == MaterialType::PrincipledThin) {
-        p.anisotropic = scalarOr(scene, m.anisotropic, at, 0.0f);
         p.diffTrans = 0.5f * scalarOr(scene, m.diffTrans, at, 0.0f);  // Mitsuba halves it
         p.specTransRate = m.specularTransmittanceRate;
         p.diffTransRate = m.diffuseTransmittanceRate;

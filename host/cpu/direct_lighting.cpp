@@ -15,6 +15,14 @@
 
 namespace pg {
 using namespace path_detail;
+namespace {
+
+// The first sample dimension of sample k of either technique: vertex k's block.
+uint32_t sampleDimension(int k) {
+    return PathDimensions::kFirstVertex + uint32_t(k) * PathDimensions::kPerVertex;
+}
+
+}  // namespace
 
 Rgb PathTracer::directLighting(const SurfaceInteraction& si, const Mesh& mesh,
                                const BsdfParams& params, const ShadingFrame& frame,
@@ -30,9 +38,10 @@ Rgb PathTracer::directLighting(const SurfaceInteraction& si, const Mesh& mesh,
     // Light samples, where the BSDF has a smooth component for them to meet.
     if ((bsdfFlags(params) & (BsdfFlags::Diffuse | BsdfFlags::Glossy)) != 0) {
         for (int k = 0; k < emitterSamples; ++k) {
-            const uint32_t dimension = PathDimensions::kFirstVertex + uint32_t(k) * PathDimensions::kPerVertex;
+            const uint32_t dimension = sampleDimension(k);
             LightSample light;
-            if (!lights_.sample(si.position.point, rng.get1D(dimension + PathDimensions::kLightSelect),
+            if (!lights_.sample(si.position.point,
+                                rng.get1D(dimension + PathDimensions::kLightSelect),
                                 rng.get1D(dimension + PathDimensions::kLightTriangle),
                                 rng.get2D(dimension + PathDimensions::kLightPoint), &light))
                 continue;
@@ -52,7 +61,7 @@ Rgb PathTracer::directLighting(const SurfaceInteraction& si, const Mesh& mesh,
     // BSDF samples, whose rays find emission.
     const VertexDirectionSampler sampler(params, frame, woLocal);
     for (int k = 0; k < bsdfSamples; ++k) {
-        const uint32_t dimension = PathDimensions::kFirstVertex + uint32_t(k) * PathDimensions::kPerVertex;
+        const uint32_t dimension = sampleDimension(k);
         VertexDirectionRandom random;
         random.component = rng.get1D(dimension + PathDimensions::kBsdfComponent);
         random.bsdf = rng.get2D(dimension + PathDimensions::kBsdfDirection);

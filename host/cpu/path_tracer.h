@@ -100,7 +100,7 @@ struct PathTracerSettings {
     int directEmitterSamples = 1;
     int directBsdfSamples = 1;
     bool usesDirectEstimator() const {
-        return maxDepth == 2 && (directEmitterSamples != 1 || directBsdfSamples != 1);
+        return pg::usesDirectEstimator(maxDepth, directEmitterSamples, directBsdfSamples);
     }
 };
 

@@ -68,5 +68,4 @@ inline void record(RayRecorder* recorder, const glm::vec3& origin, const glm::ve
     if (recorder != nullptr) recorder->add(origin, direction, tMin, tMax, occlusion);
 }
 
-
 }  // namespace pg::path_detail

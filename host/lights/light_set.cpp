@@ -30,41 +30,41 @@ float spotSolidAngleWeight(float cutoffRadians, float beamWidthRadians) {
     return float(2.0 * double(kPi) * sum * double(step));
 }
 
-// The area-weighted mean luminance of mesh attribute texture `texture` over mesh `meshIndex`
-// (a triangle's mean of an interpolated attribute is the mean of its three vertices' values).
-float meanAttributeLuminance(const Scene& scene, TextureId texture, int32_t meshIndex) {
+// The area-weighted mean luminance of mesh attribute texture `texture` over mesh `meshIndex`,
+// whose triangles have `triangleAreas` (a triangle's mean of an interpolated attribute is the
+// mean of its three vertices' values).
+float meanAttributeLuminance(const Scene& scene, TextureId texture, int32_t meshIndex,
+                             const std::vector<float>& triangleAreas) {
     if (meshIndex < 0) return 0.0f;
-    const Mesh& mesh = scene.meshes[size_t(meshIndex)];
     double sum = 0.0, area = 0.0;
     TextureLookup at;
     at.mesh = meshIndex;
-    for (uint32_t t = 0; t < uint32_t(mesh.triangles.size()); ++t) {
-        const glm::uvec3 v = mesh.triangles[t];
-        const double triangleArea = 0.5 * double(glm::length(glm::cross(
-            mesh.positions[v.y] - mesh.positions[v.x], mesh.positions[v.z] - mesh.positions[v.x])));
+    const glm::vec2 corners[3] = {glm::vec2(0.0f), glm::vec2(1.0f, 0.0f), glm::vec2(0.0f, 1.0f)};
+    for (uint32_t t = 0; t < uint32_t(triangleAreas.size()); ++t) {
         at.triangle = t;
         Rgb mean(0.0f);
-        for (const glm::vec2 corner : {glm::vec2(0.0f), glm::vec2(1.0f, 0.0f), glm::vec2(0.0f, 1.0f)}) {
+        for (const glm::vec2 corner : corners) {
             at.barycentric = corner;
             mean += evalTexture(scene, texture, at) / 3.0f;
         }
-        sum += triangleArea * double(luminance(mean));
-        area += triangleArea;
+        sum += double(triangleAreas[t]) * double(luminance(mean));
+        area += double(triangleAreas[t]);
     }
     return area > 0.0 ? float(std::max(sum / area, 0.0)) : 0.0f;
 }
 
-// The mean luminance of a light's texture over its image, pattern or mesh (`meshIndex`, for a
-// mesh attribute; 1 without a texture): the light selection's estimate of what the texture does
-// to the light's power.
-float meanTextureLuminance(const Scene& scene, TextureId id, int32_t meshIndex = kNone) {
+// The mean luminance of a light's texture over its image, pattern or mesh (`meshIndex` with its
+// `triangleAreas`, for a mesh attribute; 1 without a texture): the light selection's estimate of
+// what the texture does to the light's power.
+float meanTextureLuminance(const Scene& scene, TextureId id, int32_t meshIndex = kNone,
+                           const std::vector<float>& triangleAreas = {}) {
     if (id == kNone) return 1.0f;
     const Texture& texture = scene.textures[size_t(id)];
     if (texture.type == TextureType::Constant) return std::max(luminance(texture.value), 0.0f);
     if (texture.type == TextureType::Checkerboard)
         return std::max(0.5f * (luminance(texture.color0) + luminance(texture.color1)), 0.0f);
     if (texture.type == TextureType::MeshAttribute)
-        return meanAttributeLuminance(scene, id, meshIndex);
+        return meanAttributeLuminance(scene, id, meshIndex, triangleAreas);
     const Image& image = scene.images[size_t(texture.image)];
     double sum = 0.0;
     for (size_t i = 0; i + 2 < image.rgb.size(); i += 3)
@@ -127,9 +127,9 @@ LightSet::LightSet(const Scene& scene, glm::vec3 sceneCenter, float sceneRadius)
                 light.sphere = mesh.analyticSphere && mesh.sphereRadius > 0.0f && light.texture == kNone;
                 light.sphereCenter = mesh.sphereCenter;
                 light.sphereRadius = mesh.sphereRadius;
-                triangleDistributions_.emplace_back(std::move(areas));
                 power = kPi * light.area * luminance(light.emission) * (light.twoSided ? 2.0f : 1.0f) *
-                        meanTextureLuminance(scene, light.texture, emitter.mesh);
+                        meanTextureLuminance(scene, light.texture, emitter.mesh, areas);
+                triangleDistributions_.emplace_back(std::move(areas));
                 lightOfMesh_[size_t(emitter.mesh)] = int(lights_.size());
                 break;
             }

@@ -167,8 +167,8 @@ void VulkanRenderBackend::createPipelines() {
                  (settings_.computeNormal ? PG_FILM_LAYER_NORMAL : 0u)});
         description.specialization.push_back(
             {PG_PATH_TRACE_DIRECT_ESTIMATOR_ID,
-             settings_.maxDepth == 2 &&
-                     (settings_.directEmitterSamples != 1 || settings_.directBsdfSamples != 1)
+             usesDirectEstimator(settings_.maxDepth, settings_.directEmitterSamples,
+                                 settings_.directBsdfSamples)
                  ? 1u
                  : 0u});
         // (The unguided kernel keeps the defaults: one pipeline, cached, for every backend.)

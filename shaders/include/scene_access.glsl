@@ -354,13 +354,12 @@ void pgResolvePrincipled(ScenePrincipled m, TextureLookup at, inout BsdfParams p
     p.principled.diffuseRate = m.diffuseRate;
     p.principled.specularRate = m.specularRate;
     p.principled.clearcoatRate = m.clearcoatRate;
-    const vec2 alphas = pgPrincipledAlphas(p.principled.roughness,
-                                           pgPrincipledScalarTexture(m.anisotropicTexture, at, 0.0f));
+    p.principled.anisotropic = pgPrincipledScalarTexture(m.anisotropicTexture, at, 0.0f);
+    const vec2 alphas = pgPrincipledAlphas(p.principled.roughness, p.principled.anisotropic);
     p.alphaU = alphas.x;
     p.alphaV = alphas.y;
     p.distribution = PG_MICROFACET_GGX;
     if (pgSceneUsesMaterialType(PG_MATERIAL_PRINCIPLED_THIN) && p.type == PG_MATERIAL_PRINCIPLED_THIN) {
-        p.principled.anisotropic = pgPrincipledScalarTexture(m.anisotropicTexture, at, 0.0f);
         p.principled.diffTrans = 0.5f * pgPrincipledScalarTexture(m.diffTransTexture, at, 0.0f);
         p.principled.specTransRate = m.specTransRate;
         p.principled.diffTransRate = m.diffTransRate;

@@ -64,8 +64,9 @@ struct PrincipledParams {
     float diffuseRate;    // diffuse_reflectance_sampling_rate
     float specularRate;   // main_specular_sampling_rate (principledthin: specular_reflectance_...)
     float clearcoatRate;  // clearcoat_sampling_rate
-    // principledthin only: anisotropic (its transmission lobe's alphas derive from it), diff_trans
-    // halved to [0, 1] as Mitsuba uses it, and the transmission lobes' sampling rates.
+    // anisotropic (resolveBsdfParams keeps it; principledthin's transmission lobe derives its
+    // alphas from it), and principledthin's diff_trans halved to [0, 1] as Mitsuba uses it and
+    // its transmission lobes' sampling rates.
     float anisotropic;
     float diffTrans;
     float specTransRate;  // specular_transmittance_sampling_rate
