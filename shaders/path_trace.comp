@@ -22,7 +22,12 @@
 //
 // Specialization constants select what is compiled in: guiding on/off, training on/off, the
 // guiding product, the guiding mixture's capacity, and (scene_access.glsl) the material types, light types, textures and
-// attributes the scene uses.
+// attributes the scene uses. Mitsuba's direct estimator with its sample counts is a build-time
+// variant instead (cmake/pg_shaders.cmake): behind a false specialization constant its second
+// copy of NEE, BSDF sampling and ray tracing still cost lavapipe 3 s per pipeline (the unguided
+// Cornell box's setup: 4.6 s without it, 7.6 s with it), since lavapipe inlines every call
+// before it drops the dead branches.
+// shader-variant: direct PG_PATH_TRACE_DIRECT_ESTIMATOR
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
@@ -50,7 +55,6 @@ layout(constant_id = PG_PATH_TRACE_GUIDED_ID) const bool kGuided = false;
 layout(constant_id = PG_PATH_TRACE_TRAINING_ID) const bool kTraining = false;
 layout(constant_id = PG_PATH_TRACE_PRODUCT_ID) const uint kGuidingProduct = PG_GUIDING_PRODUCT_COSINE;
 layout(constant_id = PG_PATH_TRACE_FILM_LAYERS_ID) const uint kFilmLayers = 0u;
-layout(constant_id = PG_PATH_TRACE_DIRECT_ESTIMATOR_ID) const bool kDirectEstimator = false;
 const bool kKeepVariance = (kFilmLayers & PG_FILM_LAYER_VARIANCE) != 0u;
 const bool kKeepAlbedo = (kFilmLayers & PG_FILM_LAYER_ALBEDO) != 0u;
 const bool kKeepNormal = (kFilmLayers & PG_FILM_LAYER_NORMAL) != 0u;
@@ -550,6 +554,7 @@ ShadowSegment shadowSegmentToLight(SurfaceInteraction si, PgLightSample light) {
                : pgSpawnShadowSegmentToPoint(si.position, ng, light.pointOnLight.point);
 }
 
+#ifdef PG_PATH_TRACE_DIRECT_ESTIMATOR
 // The emission a BSDF sample of the direct estimator finds along wi from `si`, as the CPU
 // path's PathTracer::directEmissionAlong: an area light or, escaping, the environment, weighted
 // by the power heuristic of bsdfPdf * bsdfFraction against the light's density * emitterFraction
@@ -648,6 +653,7 @@ vec3 directLighting(SurfaceInteraction si, BsdfParams params, ShadingFrame shadi
     }
     return radiance;
 }
+#endif  // PG_PATH_TRACE_DIRECT_ESTIMATOR
 
 // The extension ray found a vertex: its emission and its NEE sample (hasShadowRay and the
 // shadow ray when the sample can contribute). Returns false when the path ends here (max depth);
@@ -694,12 +700,14 @@ bool processHit(PgHit hit) {
     if (frame.maxDepth >= 0 && pathDepth + 1 >= frame.maxDepth) return false;
 
     const ShadingFrame shadingFrame = pgMaterialShadingFrame(material, si);
-    if (kDirectEstimator && frame.maxDepth == 2 &&
+#ifdef PG_PATH_TRACE_DIRECT_ESTIMATOR
+    if (frame.maxDepth == 2 &&
         (frame.directEmitterSamples != 1u || frame.directBsdfSamples != 1u)) {
         // Mitsuba's direct with its sample counts: all light from this vertex, and the path ends.
         gatherRadiance(pathThroughput * directLighting(si, params, shadingFrame, wo));
         return false;
     }
+#endif
     const vec3 woLocal = pgShadingFrameToLocal(shadingFrame, wo);
     const uint flags = pgBsdfFlags(params);
     const bool hasSmoothComponent = (flags & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY)) != 0u;

@@ -1,9 +1,13 @@
 #include "host/vulkan/vulkan_backend.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
+#include <exception>
+#include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include "guiding/field_export.h"
 #include "host/bsdf/rough_coating_tables.h"
@@ -146,11 +150,16 @@ void VulkanRenderBackend::createPipelines() {
     const std::vector<SpecializationConstant> sceneConstants =
         options_.specializeToScene ? sceneSpecializationConstants(sceneBuffers_->features())
                                    : std::vector<SpecializationConstant>{};
+    // Mitsuba's direct estimator with its sample counts is a build-time variant of the kernel
+    // (path_trace.comp explains why).
+    const bool directEstimator = usesDirectEstimator(
+        settings_.maxDepth, settings_.directEmitterSamples, settings_.directBsdfSamples);
+    std::array<std::optional<ComputePipelineDescription>, kVariantCount> descriptions;
     for (int v = 0; v < kVariantCount; ++v) {
         const Variant variant = Variant(v);
         if (variant != kUnguided && !options_.guiding) continue;
         ComputePipelineDescription description;
-        description.shader = "path_trace.comp";
+        description.shader = directEstimator ? "path_trace.comp:direct" : "path_trace.comp";
         description.bindings = bindings;
         description.pushConstantSize = sizeof(PathTracePush);
         description.specialization = sceneConstants;
@@ -165,12 +174,6 @@ void VulkanRenderBackend::createPipelines() {
              (settings_.computeVariance ? PG_FILM_LAYER_VARIANCE : 0u) |
                  (settings_.computeAlbedo ? PG_FILM_LAYER_ALBEDO : 0u) |
                  (settings_.computeNormal ? PG_FILM_LAYER_NORMAL : 0u)});
-        description.specialization.push_back(
-            {PG_PATH_TRACE_DIRECT_ESTIMATOR_ID,
-             usesDirectEstimator(settings_.maxDepth, settings_.directEmitterSamples,
-                                 settings_.directBsdfSamples)
-                 ? 1u
-                 : 0u});
         // (The unguided kernel keeps the defaults: one pipeline, cached, for every backend.)
         if (variant != kUnguided) {
             description.specialization.push_back(
@@ -179,9 +182,37 @@ void VulkanRenderBackend::createPipelines() {
                 {PG_PATH_TRACE_MIXTURE_CAPACITY_ID, mixtureCapacity_});
         }
         description.maxDescriptorSets = 2;
-        pipelines_[size_t(v)] = std::make_unique<ComputePipeline>(*context_, description);
-        for (int f = 0; f < 2; ++f) descriptorSet(variant, f);
+        descriptions[size_t(v)] = std::move(description);
     }
+    // The variants compile side by side, one thread each (up to the cores): lavapipe and other
+    // drivers compile in vkCreateComputePipelines, in the calling thread, and it may be called
+    // concurrently (the pipeline cache is internally synchronized).
+    std::vector<int> wanted;
+    for (int v = 0; v < kVariantCount; ++v)
+        if (descriptions[size_t(v)]) wanted.push_back(v);
+    const size_t workers =
+        std::clamp<size_t>(std::thread::hardware_concurrency(), 1, wanted.size());
+    std::array<std::exception_ptr, kVariantCount> failures;
+    std::atomic<size_t> next{0};
+    auto compileNext = [&]() {
+        for (size_t i = next++; i < wanted.size(); i = next++) {
+            const size_t v = size_t(wanted[i]);
+            try {
+                pipelines_[v] = std::make_unique<ComputePipeline>(*context_, *descriptions[v]);
+            } catch (...) {
+                failures[v] = std::current_exception();
+            }
+        }
+    };
+    {
+        std::vector<std::jthread> threads;
+        for (size_t t = 1; t < workers; ++t) threads.emplace_back(compileNext);
+        compileNext();
+    }
+    for (const std::exception_ptr& failure : failures)
+        if (failure) std::rethrow_exception(failure);
+    for (int v : wanted)
+        for (int f = 0; f < 2; ++f) descriptorSet(Variant(v), f);
     // Warm-up: lavapipe compiles a pipeline at its first dispatch (~0.4 s); an empty dispatch
     // of every variant moves that cost here.
     FrameParams params{};

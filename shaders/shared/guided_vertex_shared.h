@@ -45,6 +45,8 @@ PG_FN float pgPositiveChannelMean(vec3 value) { return max(pgChannelMean(value),
 //   glossy part (rough conductor, rough plastic coating, principled specular and clearcoat):
 //                 weight = Fresnel-weighted specular albedo, mean = wo mirrored about the
 //                 shading normal, kappa from the roughness.
+// (Each material's case is compiled in only for a scene that has it, pgBsdfMaterialEnabled: on
+// lavapipe an `if` runs both sides.)
 PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
                              PG_OUT(PgBsdfApproximation) approximation) {
     approximation.normal = pgNormalOnOutgoingSide(frame, woLocal);
@@ -56,17 +58,19 @@ PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
     const float cosThetaO = min(abs(woLocal.z), 1.0f);
     const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     const float alpha = sqrt(roughness.alphaX * roughness.alphaY);
-    if (p.type == PG_MATERIAL_DIFFUSE || p.type == PG_MATERIAL_PLASTIC) {
+    if ((pgBsdfMaterialEnabled(PG_MATERIAL_DIFFUSE) && p.type == PG_MATERIAL_DIFFUSE) ||
+        (pgBsdfMaterialEnabled(PG_MATERIAL_PLASTIC) && p.type == PG_MATERIAL_PLASTIC)) {
         // (plastic: the delta coating is chosen before guiding)
         approximation.diffuseWeight = max(pgPositiveChannelMean(p.reflectance), 1e-3f);
         return true;
     }
-    if (p.type == PG_MATERIAL_ROUGH_CONDUCTOR) {
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_CONDUCTOR) && p.type == PG_MATERIAL_ROUGH_CONDUCTOR) {
         approximation.glossyKappa = pgGgxReflectionKappa(alpha);
         approximation.glossyWeight = 1.0f;
         return true;
     }
-    if (p.type == PG_MATERIAL_PHONG || p.type == PG_MATERIAL_WARD) {
+    if ((pgBsdfMaterialEnabled(PG_MATERIAL_PHONG) && p.type == PG_MATERIAL_PHONG) ||
+        (pgBsdfMaterialEnabled(PG_MATERIAL_WARD) && p.type == PG_MATERIAL_WARD)) {
         // Diffuse + glossy around the mirror direction: Phong's cos^n is a vMF of kappa ~ n
         // near its peak (cos^n a ~ exp(n (cos a - 1))), Ward's spread is that of its alphas.
         approximation.diffuseWeight = pgPositiveChannelMean(p.reflectance);
@@ -79,7 +83,7 @@ PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
         }
         return true;
     }
-    if (p.type == PG_MATERIAL_PRINCIPLED) {
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED) && p.type == PG_MATERIAL_PRINCIPLED) {
         // (Reflection only: no spec_trans, or metallic 1.) Burley's diffuse around the normal;
         // the main specular lobe, its Fresnel at normal-ish incidence of wo, and the clearcoat
         // (folded into the same lobe) around the mirror direction with the GGX kappa of the
@@ -97,12 +101,12 @@ PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
         }
         return true;
     }
-    if (p.type == PG_MATERIAL_PRINCIPLED_THIN) {
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN) && p.type == PG_MATERIAL_PRINCIPLED_THIN) {
         // (Reflection only: no spec_trans and no diff_trans.) Its diffuse lobe alone reflects.
         approximation.diffuseWeight = max(pgPositiveChannelMean(p.reflectance), 1e-3f);
         return true;
     }
-    if (p.type == PG_MATERIAL_ROUGH_PLASTIC) {
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_PLASTIC) && p.type == PG_MATERIAL_ROUGH_PLASTIC) {
         const float fresnel = pgFresnelDielectric(cosThetaO, p.eta1);
         approximation.diffuseWeight = (1.0f - fresnel) * pgPositiveChannelMean(p.reflectance);
         approximation.glossyKappa = pgGgxReflectionKappa(alpha);

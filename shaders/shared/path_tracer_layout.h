@@ -52,9 +52,6 @@ using vec3 = glm::vec3;
 // uint: the film layers beyond the color that the film keeps, PG_FILM_LAYER_* bits (compiled
 // in only when kept: on llvmpipe a masked-off `if` still costs its code).
 #define PG_PATH_TRACE_FILM_LAYERS_ID 5
-// bool: Mitsuba's `direct` with sample counts other than 1 and 1 (FrameParams::direct*): the
-// direct estimator at the first vertex (compiled in only then, as the film layers).
-#define PG_PATH_TRACE_DIRECT_ESTIMATOR_ID 6
 #define PG_FILM_LAYER_VARIANCE 1u  // the squares of the color
 #define PG_FILM_LAYER_ALBEDO 2u    // first-hit albedo
 #define PG_FILM_LAYER_NORMAL 4u    // first-hit shading normal

@@ -1,5 +1,5 @@
 // The embedded shader registry: every shaders/**/*.comp is there under its path relative to
-// shaders/, as SPIR-V.
+// shaders/, as SPIR-V, and each of its build-time variants under that path plus ":<variant>".
 #include <algorithm>
 
 #include <gtest/gtest.h>
@@ -22,6 +22,20 @@ TEST(ShaderRegistry, ListsTheTestShadersSortedAsSpirv) {
     for (const char* name : {"tests/add_arrays.comp", "tests/feature_probe.comp",
                              "tests/fill_pattern.comp", "tests/texel_buffers.comp"})
         EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+}
+
+// A "// shader-variant: <variant> <MACRO>" line adds the shader built with -D<MACRO>=1 as
+// "<name>:<variant>" (cmake/pg_shaders.cmake): path_trace.comp's direct estimator.
+TEST(ShaderRegistry, ListsBuildTimeVariantsBesideTheirShader) {
+    const std::span<const uint32_t> kernel = findEmbeddedShader("path_trace.comp");
+    const std::span<const uint32_t> direct = findEmbeddedShader("path_trace.comp:direct");
+    ASSERT_FALSE(kernel.empty());
+    ASSERT_FALSE(direct.empty());
+    EXPECT_EQ(direct[0], 0x07230203u);
+    // The variant has the direct estimator's code compiled in: more SPIR-V, not the same words.
+    EXPECT_GT(direct.size(), kernel.size());
+    EXPECT_TRUE(findEmbeddedShader("path_trace.comp:").empty());
+    EXPECT_TRUE(findEmbeddedShader("path_trace.comp:nonexistent").empty());
 }
 
 TEST(ShaderRegistry, FindsByPathRelativeToShaders) {
