@@ -27,7 +27,11 @@
 // copy of NEE, BSDF sampling and ray tracing still cost lavapipe 3 s per pipeline (the unguided
 // Cornell box's setup: 4.6 s without it, 7.6 s with it), since lavapipe inlines every call
 // before it drops the dead branches.
+// Participating media and null interfaces are one too ("media", only for scenes that have
+// them): free flight, medium vertices with NEE and phase sampling, and shadow rays through media
+// and null interfaces, as the CPU path's volumetric path tracer (host/cpu/path_tracer.cpp).
 // shader-variant: direct PG_PATH_TRACE_DIRECT_ESTIMATOR
+// shader-variant: media PG_PATH_TRACE_MEDIA
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
@@ -47,6 +51,9 @@ layout(constant_id = PG_PATH_TRACE_MIXTURE_CAPACITY_ID) const uint kMixtureCapac
 #include "shaders/include/guiding_field.glsl"
 #include "shaders/shared/guided_vertex_shared.h"
 #include "shaders/shared/exact_sum_shared.h"
+#ifdef PG_PATH_TRACE_MEDIA
+#include "shaders/shared/medium_shared.h"
+#endif
 
 layout(local_size_x_id = PG_PATH_TRACE_WORKGROUP_SIZE_ID,
        local_size_x = PG_PATH_TRACE_WORKGROUP_SIZE) in;
@@ -364,6 +371,38 @@ vec3 rayDirectionIn;  // the direction of the extension ray that found the curre
 float rayTravelled;   // distance along the extension ray before the masked surfaces it passed
 uint pathMaskHits;    // hits on masked surfaces so far (alpha-test sample dimensions)
 uint pathCrossingsInRow;  // masked surfaces passed since the last vertex
+#ifdef PG_PATH_TRACE_MEDIA
+// (Null interfaces with Mitsuba 0.6's semantics count depth without being vertices: the first
+// vertex is not always at depth 0.)
+bool pathFirstVertex;  // no surface or medium vertex yet (albedo and normal layers)
+uint pathMedium;       // the medium the current ray travels in (into MEDIA), or PG_SCENE_NONE
+uint pathSegment;      // ray segments through media so far (free-flight sample dimensions)
+// The current vertex is a scattering event in pathMedium at vertexMediumPoint (else a surface).
+bool vertexInMedium;
+vec3 vertexMediumPoint;
+// The medium the shadow ray starts in and the null interfaces it may cross (-1: any).
+uint shadowMedium;
+int shadowNullBudget;
+#endif
+
+#ifdef PG_PATH_TRACE_MEDIA
+// The null interfaces a shadow ray from the vertex at `depth` may cross (the CPU path's
+// shadowNullBudget): with Mitsuba 0.6's semantics each counts as a vertex, so maxDepth - depth
+// - 2 of them; else any (-1).
+int shadowNullBudgetAt(int depth) {
+    if ((frame.flags & PG_FRAME_NULL_INTERFACES_COUNT_DEPTH) == 0u || frame.maxDepth < 0) return -1;
+    return max(frame.maxDepth - depth - 2, 0);
+}
+#endif
+
+// Whether the vertex being shaded is the path's first (its albedo and normal are the layers').
+bool atFirstVertex() {
+#ifdef PG_PATH_TRACE_MEDIA
+    return pathFirstVertex;
+#else
+    return pathDepth == 0;
+#endif
+}
 
 // The path added `radiance` to its estimate (and, training, to its current segment).
 void gatherRadiance(vec3 radiance) {
@@ -389,6 +428,11 @@ void startPath(uint pixelIndex, uint x, uint y, uint pass) {
     rayTravelled = 0.0f;
     pathMaskHits = 0u;
     pathCrossingsInRow = 0u;
+#ifdef PG_PATH_TRACE_MEDIA
+    pathFirstVertex = true;
+    pathMedium = pgScene.cameraMedium;
+    pathSegment = 0u;
+#endif
     const vec2 offset = pgSampleFilterOffset(pgRandom2D(pathRng, PG_DIM_CAMERA_FILTER));
     const vec2 filmPosition = vec2(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
     const CameraRay cameraRay = pgGenerateCameraRay(filmPosition);
@@ -427,9 +471,106 @@ void processMiss() {
     if (kTraining) trainingSetNextVertex(kInfinity, correction, direct);
 }
 
+// Russian roulette on throughput * etaScale (pbrt-v4), once depth + 1 vertices exist: whether
+// the path survives it at the current vertex (sample dimensions of that vertex).
+bool survivesRussianRoulette(uint dimension) {
+    if ((frame.flags & PG_FRAME_RUSSIAN_ROULETTE) == 0u ||
+        pathDepth + 1 < int(frame.russianRouletteDepth))
+        return true;
+    const float rrThroughput = pgMaxComponent(pathThroughput * pathEtaScale);
+    if (rrThroughput >= 1.0f) return true;
+    const float terminate = max(0.0f, 1.0f - rrThroughput);
+    if (pgRandom1D(pathRng, dimension + PG_DIM_RUSSIAN_ROULETTE) < terminate) return false;
+    pathThroughput /= 1.0f - terminate;
+    return true;
+}
+
+#ifdef PG_PATH_TRACE_MEDIA
+// The extension ray scattered in pathMedium at `distance` (the free flight): a medium vertex,
+// its NEE sample weighted by the phase function (hasShadowRay and the shadow ray when it can
+// contribute). Returns false when the path ends here.
+bool processMediumEvent(float distance) {
+    if (kTraining) trainingSetNextVertex(rayTravelled + distance, vec3(0.0f), false);
+    rayTravelled = 0.0f;
+    pathCrossingsInRow = 0u;
+    ++vertexCount;
+    const SceneMedium medium = pgSceneMedia[pathMedium];
+    const vec3 point = rayOrigin + distance * rayDirection;
+    if (pathFirstVertex) {  // the albedo layer: the single-scattering albedo
+        pathFirstVertex = false;
+        if (kKeepAlbedo) {
+            for (int c = 0; c < 3; ++c)
+                pathAlbedo[c] = medium.sigmaT[c] > 0.0f ? medium.sigmaS[c] / medium.sigmaT[c] : 0.0f;
+        }
+    }
+    if (frame.maxDepth >= 0 && pathDepth + 1 >= frame.maxDepth) return false;
+    if (isBlack(pathThroughput) || !pgIsFiniteVec3(pathThroughput)) return false;
+    vertexInMedium = true;
+    vertexMediumPoint = point;
+    rayDirectionIn = rayDirection;
+
+    // Next-event estimation weighted by the phase function.
+    const uint dimension = PG_DIM_FIRST_VERTEX + uint(pathDepth) * PG_DIM_PER_VERTEX;
+    PgLightSample light;
+    const bool sampled = pgSampleLight(point, pgRandom1D(pathRng, dimension + PG_DIM_LIGHT_SELECT),
+                                       pgRandom1D(pathRng, dimension + PG_DIM_LIGHT_TRIANGLE),
+                                       pgRandom2D(pathRng, dimension + PG_DIM_LIGHT_POINT), light);
+    if (!sampled || !(light.isDelta || frame.strategy != PG_STRATEGY_BSDF_ONLY)) return true;
+    const float phaseDensity = pgPhaseValue(medium.phase, medium.g, dot(rayDirection, light.wi));
+    if (!(phaseDensity > 0.0f)) return true;
+    shadowOrigin = point;
+    shadowDirection = light.wi;
+    shadowTMax = kInfinity;
+    if (!light.isInfinite) {
+        PointWithError exact;
+        exact.point = point;
+        exact.error = vec3(0.0f);
+        const ShadowSegment segment =
+            light.lightHasSurface
+                ? pgSpawnShadowSegment(exact, light.wi, light.pointOnLight, light.lightNormal)
+                : pgSpawnShadowSegmentToPoint(exact, light.wi, light.pointOnLight.point);
+        shadowOrigin = segment.origin;
+        shadowDirection = segment.direction;
+        shadowTMax = segment.tMax;
+    }
+    float weight = 1.0f;
+    if (!light.isDelta && frame.strategy == PG_STRATEGY_NEE_MIS)
+        weight = pgPowerHeuristic(light.pdf, phaseDensity);
+    shadowContribution = pathThroughput * light.value * (phaseDensity * weight / light.pdf);
+    shadowMedium = pathMedium;
+    shadowNullBudget = shadowNullBudgetAt(pathDepth);
+    hasShadowRay = true;
+    return true;
+}
+
+// The next direction from the phase function at the medium vertex (value / pdf = 1), then
+// Russian roulette. Returns false when the path ends here.
+bool continueFromMediumVertex() {
+    const SceneMedium medium = pgSceneMedia[pathMedium];
+    const uint dimension = PG_DIM_FIRST_VERTEX + uint(pathDepth) * PG_DIM_PER_VERTEX;
+    float phasePdf = 0.0f;
+    const vec3 wi = pgSamplePhase(medium.phase, medium.g, rayDirectionIn,
+                                  pgRandom2D(pathRng, dimension + PG_DIM_BSDF_DIRECTION), phasePdf);
+    if (!(phasePdf > 0.0f)) return false;
+    pathPreviousWasDelta = false;
+    pathPreviousBsdfPdf = phasePdf;
+    pathPreviousPoint = vertexMediumPoint;
+    rayOrigin = vertexMediumPoint;
+    rayDirection = wi;
+    rayTMin = 0.0f;
+    rayTMax = kInfinity;
+    if (!survivesRussianRoulette(dimension)) return false;
+    ++pathDepth;
+    return true;
+}
+#endif
+
 // Samples the next direction of the current vertex (after its NEE) and makes it the pending
 // extension ray. Returns false when the path ends here.
 bool continueFromVertex() {
+#ifdef PG_PATH_TRACE_MEDIA
+    if (vertexInMedium) return continueFromMediumVertex();
+#endif
     const SurfaceInteraction si = vertexSurface;
     const vec3 ng = si.geometricNormal;
     const vec3 wo = -rayDirectionIn;
@@ -461,22 +602,16 @@ bool continueFromVertex() {
     pathPreviousBsdfPdf = next.pdf;
     pathPreviousPoint = si.position.point;
     pathEtaScale *= next.etaScale;
+#ifdef PG_PATH_TRACE_MEDIA
+    pathMedium = pgMediumAfterSurface(si.meshIndex, ng, wi, pathMedium);
+#endif
 
     rayOrigin = pgOffsetRayOrigin(si.position, ng, wi);
     rayDirection = wi;
     rayTMin = 0.0f;
     rayTMax = kInfinity;
 
-    // Russian roulette on throughput * etaScale (pbrt-v4), once depth + 1 vertices exist.
-    if ((frame.flags & PG_FRAME_RUSSIAN_ROULETTE) != 0u &&
-        pathDepth + 1 >= int(frame.russianRouletteDepth)) {
-        const float rrThroughput = pgMaxComponent(pathThroughput * pathEtaScale);
-        if (rrThroughput < 1.0f) {
-            const float terminate = max(0.0f, 1.0f - rrThroughput);
-            if (pgRandom1D(pathRng, dimension + PG_DIM_RUSSIAN_ROULETTE) < terminate) return false;
-            pathThroughput /= 1.0f - terminate;
-        }
-    }
+    if (!survivesRussianRoulette(dimension)) return false;
     // The ray will be traced: a training sample for a non-delta direction (Eq. 9).
     if (kTraining) {
         if (pathPreviousWasDelta) {
@@ -489,30 +624,82 @@ bool continueFromVertex() {
     return true;
 }
 
-// Masked surfaces one ray may pass in a row before the path is given up (the CPU path's limit
-// for null interfaces and masks).
+// Masked surfaces (and null interfaces) one ray may pass in a row before the path is given up
+// (the CPU path's limit).
 #define PG_MAX_MASK_CROSSINGS 100
 
-// The extension ray hit a surface with an opacity mask (opacity_mask_shared.h): whether it
-// passes (the ray goes on from behind the surface; no vertex, no depth). `ended`: it passed too
-// many in a row, the path ends.
+// The extension ray hit a surface with an opacity mask (opacity_mask_shared.h), or with media a
+// null interface: whether it passes (the ray goes on from behind the surface, in the medium on
+// the far side; no vertex, and no depth but for a null interface with Mitsuba 0.6's semantics).
+// `ended`: it passed too many in a row, or a counted null interface reached the max depth: the
+// path ends.
 bool passMaskedSurface(PgHit hit, out bool ended) {
     ended = false;
     const SurfaceInteraction si = pgSurfaceAtBarycentrics(hit.triangle, hit.u, hit.v);
     const uint material = pgMaterialOfMesh(si.meshIndex);
+#ifdef PG_PATH_TRACE_MEDIA
+    const bool nullInterface = material == PG_SCENE_NONE;
+    if (!nullInterface) {
+#endif
     if (!pgMaterialIsMasked(material)) return false;
     const float u = pgRandom1D(pathRng, PG_DIM_MASK_FIRST_HIT + pathMaskHits++);
     if (!pgMaskLetsThrough(pgMaterialOpacity(material, pgTextureLookup(si)), u)) return false;
+#ifdef PG_PATH_TRACE_MEDIA
+    }
+#endif
     if (++pathCrossingsInRow > PG_MAX_MASK_CROSSINGS) {
         ended = true;
         return true;
     }
+#ifdef PG_PATH_TRACE_MEDIA
+    const bool countsDepth =
+        nullInterface && (frame.flags & PG_FRAME_NULL_INTERFACES_COUNT_DEPTH) != 0u;
+    if (countsDepth && frame.maxDepth >= 0 && pathDepth + 1 >= frame.maxDepth) {
+        ended = true;
+        return true;
+    }
+    pathMedium = pgMediumAfterSurface(si.meshIndex, si.geometricNormal, rayDirection, pathMedium);
+    if (countsDepth) ++pathDepth;
+#endif
     rayTravelled += hit.t;
     rayOrigin = pgOffsetRayOrigin(si.position, si.geometricNormal, rayDirection);
     rayTMin = 0.0f;
     rayTMax -= hit.t;  // a camera ray's far clip stays where it was
     return true;
 }
+
+#ifdef PG_PATH_TRACE_MEDIA
+// What reaches the end of the shadow ray from `origin` in `medium` (the CPU path's
+// shadowTransmittance): the media's transmittance along it, times 1 - opacity of each masked
+// surface; 0 at an opaque one, or at the null interface after `nullBudget` of them (-1: any).
+vec3 shadowTransmittanceThroughMedia(vec3 origin, vec3 direction, float tMax, uint medium,
+                                     int nullBudget) {
+    vec3 transmittance = vec3(1.0f);
+    const float directionLength = length(direction);
+    int nullsCrossed = 0;
+    for (int crossing = 0; crossing <= PG_MAX_MASK_CROSSINGS; ++crossing) {
+        ++rayCount;
+        PgHit hit;
+        const bool found = pgTrace(origin, direction, 0.0f, tMax, false, hit);
+        const float reach = found ? hit.t : tMax;
+        if (medium != PG_SCENE_NONE)
+            transmittance *= pgMediumTransmittance(pgSceneMedia[medium].sigmaT, reach * directionLength);
+        if (!found) return transmittance;
+        const SurfaceInteraction si = pgSurfaceAtBarycentrics(hit.triangle, hit.u, hit.v);
+        const uint material = pgMaterialOfMesh(si.meshIndex);
+        const bool nullInterface = material == PG_SCENE_NONE;
+        if (!nullInterface && !pgMaterialIsMasked(material)) return vec3(0.0f);  // opaque
+        if (nullInterface && nullsCrossed++ == nullBudget) return vec3(0.0f);
+        if (!nullInterface) transmittance *= 1.0f - pgMaterialOpacity(material, pgTextureLookup(si));
+        if (isBlack(transmittance)) return vec3(0.0f);
+        medium = pgMediumAfterSurface(si.meshIndex, si.geometricNormal, direction, medium);
+        origin = pgOffsetRayOrigin(si.position, si.geometricNormal, direction);
+        tMax -= hit.t;  // the end point stays where it was (+inf stays +inf)
+    }
+    return vec3(0.0f);
+}
+
+#endif
 
 // What reaches the end of the shadow ray: 1 or 0 (occluded), and through masked surfaces
 // 1 - opacity each (the CPU path's shadowTransmittance without media).
@@ -692,8 +879,12 @@ bool processHit(PgHit hit) {
             material, pgTextureLookup(si), pgRandom1D(pathRng, PG_DIM_BLEND_FIRST_VERTEX + uint(pathDepth)));
     }
     const BsdfParams params = pgResolveBsdfParams(material, pgTextureLookup(si));
-    if (kKeepAlbedo && pathDepth == 0) pathAlbedo = pgBsdfAlbedo(params);
-    if (kKeepNormal && pathDepth == 0) pathNormal = si.shadingNormal;
+    if (kKeepAlbedo && atFirstVertex()) pathAlbedo = pgBsdfAlbedo(params);
+    if (kKeepNormal && atFirstVertex()) pathNormal = si.shadingNormal;
+#ifdef PG_PATH_TRACE_MEDIA
+    pathFirstVertex = false;
+    vertexInMedium = false;
+#endif
 
     // Mitsuba's max depth: a vertex at index `depth` may only add paths of depth + 2
     // segments (NEE or a further bounce) while depth + 1 < maxDepth.
@@ -760,6 +951,10 @@ bool processHit(PgHit hit) {
                                                   vertexPdf(directionSampler, bsdfDensity, light.wi));
                     }
                     shadowContribution = pathThroughput * f * light.value * (weight / light.pdf);
+#ifdef PG_PATH_TRACE_MEDIA
+                    shadowMedium = pgMediumAfterSurface(si.meshIndex, ng, light.wi, pathMedium);
+                    shadowNullBudget = shadowNullBudgetAt(pathDepth);
+#endif
                     hasShadowRay = true;
                 }
             }
@@ -767,6 +962,39 @@ bool processHit(PgHit hit) {
     }
     return true;
 }
+
+// What the free flight of an extension ray did (sampleFreeFlight).
+#define PG_FLIGHT_REACHED 0u    // the ray reached what it found (or escaped): its weight applied
+#define PG_FLIGHT_SCATTERED 1u  // a scattering event before it
+#define PG_FLIGHT_ABSORBED 2u   // the throughput is 0: the path ends
+// Surfaces a ray may pass: masked ones, and with media null interfaces.
+#ifdef PG_PATH_TRACE_MEDIA
+const bool kPassesSurfaces = true;
+#else
+const bool kPassesSurfaces = kSceneHasOpacityMasks;
+#endif
+
+#ifdef PG_PATH_TRACE_MEDIA
+// Free flight of the extension ray through the medium it travels in, up to `reach` (the hit's
+// distance, +inf when it escaped): the throughput takes the sample's weight; `distance`: where
+// it scattered.
+uint sampleFreeFlight(float reach, out float distance) {
+    distance = reach;
+    if (pathMedium == PG_SCENE_NONE) return PG_FLIGHT_REACHED;
+    const SceneMedium medium = pgSceneMedia[pathMedium];
+    const vec2 u = pgRandom2D(pathRng, PG_DIM_MEDIUM_FIRST_SEGMENT + pathSegment++);
+    const PgMediumDistanceSample freeFlight =
+        pgSampleMediumDistance(medium.sigmaS, medium.sigmaT, reach, u.x, u.y);
+    pathThroughput *= freeFlight.weight;
+    if (freeFlight.scattered) {
+        distance = freeFlight.distance;
+        return PG_FLIGHT_SCATTERED;
+    }
+    if (!isBlack(pathThroughput)) return PG_FLIGHT_REACHED;
+    if (kTraining) trainingSetNextVertex(rayTravelled + reach, vec3(0.0f), false);
+    return PG_FLIGHT_ABSORBED;
+}
+#endif
 
 // Adds `value` to the 64-bit counter (low, high) of FrameCounters: carries when low wrapped.
 #define PG_ADD_WIDE(low, high, value)                          \
@@ -820,18 +1048,33 @@ void main() {
             hasShadowRay = false;
             bool atVertex = false;
             bool maskEnded = false;
-            if (!found) {
+            uint flight = PG_FLIGHT_REACHED;
+#ifdef PG_PATH_TRACE_MEDIA
+            float scatterDistance = 0.0f;
+            flight = sampleFreeFlight(found ? hit.t : kInfinity, scatterDistance);
+            if (flight == PG_FLIGHT_SCATTERED) atVertex = processMediumEvent(scatterDistance);
+#endif
+            if (flight != PG_FLIGHT_REACHED) {
+                // (scattered: the medium vertex above; absorbed: the path ends)
+            } else if (!found) {
                 processMiss();
-            } else if (kSceneHasOpacityMasks && passMaskedSurface(hit, maskEnded)) {
+            } else if (kPassesSurfaces && passMaskedSurface(hit, maskEnded)) {
                 if (!maskEnded) continue;  // the ray goes on behind the surface
             } else {
                 atVertex = processHit(hit);
             }
-            // The vertex's NEE shadow ray (any hit, or through masks), then its next direction.
+            // The vertex's NEE shadow ray (any hit, or through masks and media), then its next
+            // direction.
             if (hasShadowRay) {
+#ifdef PG_PATH_TRACE_MEDIA
+                const vec3 transmittance = shadowTransmittanceThroughMedia(
+                    shadowOrigin, shadowDirection, shadowTMax, shadowMedium, shadowNullBudget);
+                if (!isBlack(transmittance)) gatherRadiance(shadowContribution * transmittance);
+#else
                 const float transmittance =
                     shadowTransmittance(shadowOrigin, shadowDirection, shadowTMax);
                 if (transmittance > 0.0f) gatherRadiance(shadowContribution * transmittance);
+#endif
             }
             pathEnded = !(atVertex && continueFromVertex());
         }

@@ -1,11 +1,6 @@
-// Phase functions of the homogeneous media (Mitsuba's `isotropic` and `hg`), as pure functions
-// of the cosine between the direction the light travelled before scattering and after it:
-//
-//   p(cos) = (1 - g^2) / (4 pi (1 + g^2 - 2 g cos)^(3/2))      (Henyey & Greenstein 1941)
-//
-// so g > 0 scatters forwards (cos = 1 is the unscattered direction), as in Mitsuba 0.6 and 3
-// (which write it with the reversed incident direction and + 2 g cos). g = 0 is isotropic,
-// 1 / (4 pi). Sampling inverts the CDF exactly: the sample's value over its pdf is 1.
+// Phase functions of the homogeneous media (Mitsuba's `isotropic` and `hg`), the C++ face of
+// shaders/shared/medium_shared.h (which gives the Henyey-Greenstein convention: a function of the
+// cosine between the travel directions before and after scattering, g > 0 forwards).
 #pragma once
 
 #include <glm/glm.hpp>

@@ -11,6 +11,7 @@
 #include "host/lights/light_set.h"
 #include "host/scene_bounds.h"
 #include "shaders/shared/bsdf_params.h"
+#include "shaders/shared/medium_shared.h"
 
 namespace pg {
 namespace {
@@ -82,6 +83,28 @@ pg_shared::SceneTexture flattenTexture(const Scene& scene, const Texture& textur
     return flat;
 }
 
+// A Scene medium index (kNone: none) as a MEDIA index or PG_SCENE_NONE.
+uint32_t mediumIndex(const Scene& scene, int32_t medium, const std::string& what) {
+    if (medium == kNone) return PG_SCENE_NONE;
+    if (medium < 0 || size_t(medium) >= scene.media.size())
+        throw std::runtime_error(what + " is " + std::to_string(medium) + ", not one of the scene's " +
+                                 std::to_string(scene.media.size()) + " media");
+    return uint32_t(medium);
+}
+
+void flattenMedia(const Scene& scene, DeviceSceneData& data) {
+    static_assert(uint32_t(PhaseFunctionType::Isotropic) == PG_PHASE_ISOTROPIC);
+    static_assert(uint32_t(PhaseFunctionType::HenyeyGreenstein) == PG_PHASE_HENYEY_GREENSTEIN);
+    for (const Medium& medium : scene.media) {
+        pg_shared::SceneMedium flat{};
+        flat.sigmaS = medium.sigmaS;
+        flat.g = medium.g;
+        flat.sigmaT = medium.sigmaT();
+        flat.phase = uint32_t(medium.phase);
+        data.media.push_back(flat);
+    }
+}
+
 void flattenMeshes(const Scene& scene, const LightSet& lights, DeviceSceneData& data) {
     uint32_t globalTriangle = 0;
     for (size_t meshIndex = 0; meshIndex < scene.meshes.size(); ++meshIndex) {
@@ -97,6 +120,8 @@ void flattenMeshes(const Scene& scene, const LightSet& lights, DeviceSceneData& 
                             : PG_SCENE_NONE;
         const int light = lights.lightOfMesh(uint32_t(meshIndex));
         flat.light = light >= 0 ? uint32_t(light) : PG_SCENE_NONE;
+        flat.interiorMedium = mediumIndex(scene, mesh.interiorMedium, what + " interior medium");
+        flat.exteriorMedium = mediumIndex(scene, mesh.exteriorMedium, what + " exterior medium");
         // Only meshes the BVH contains can be hit or sampled: the others keep no attributes.
         if (!mesh.triangles.empty() && !mesh.positions.empty()) {
             flat.flags |= PG_MESH_IN_BVH;
@@ -438,6 +463,7 @@ DeviceSceneData flattenScene(const Scene& scene, const LightSet& lights,
     flattenMeshes(scene, lights, data);
     flattenMaterials(scene, data);
     flattenLights(scene, lights, data);
+    flattenMedia(scene, data);
     data.filterTable = filter.inverseCdfTable();
 
     pg_shared::SceneHeader& header = data.header;
@@ -449,6 +475,8 @@ DeviceSceneData flattenScene(const Scene& scene, const LightSet& lights,
     header.imageCount = checkedCount(data.images.size(), "images");
     header.lightCount = checkedCount(data.lights.size(), "lights");
     header.environmentLightCount = checkedCount(data.environmentLights.size(), "environment lights");
+    header.mediumCount = checkedCount(data.media.size(), "media");
+    header.cameraMedium = mediumIndex(scene, scene.camera.medium, "the camera's medium");
     header.camera = camera.camera();
     header.pixelFilter = makeSceneFilter(filter);
     header.features = collectFeatures(scene, data);
@@ -486,6 +514,7 @@ std::vector<DeviceSceneTable> deviceSceneTables(const DeviceSceneData& data) {
         table("environment maps", PG_SCENE_ENVIRONMENT_MAPS_BINDING, data.environmentMaps),
         table("filter table", PG_SCENE_FILTER_TABLE_BINDING, data.filterTable),
         table("principled", PG_SCENE_PRINCIPLED_BINDING, data.principled),
+        table("media", PG_SCENE_MEDIA_BINDING, data.media),
     };
 }
 

@@ -42,6 +42,7 @@ struct DeviceSceneData {
     std::vector<float> distributionData;                   // DISTRIBUTION_DATA
     std::vector<pg_shared::SceneEnvironmentMap> environmentMaps;  // ENVIRONMENT_MAPS
     std::vector<pg_shared::ScenePrincipled> principled;           // PRINCIPLED
+    std::vector<pg_shared::SceneMedium> media;                     // MEDIA
     std::vector<float> filterTable;                        // FILTER_TABLE (Gaussian only)
 
     // What the scene uses (the megakernel's specialization constants come from it).

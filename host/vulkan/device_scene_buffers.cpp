@@ -25,9 +25,11 @@ DeviceSceneBuffers::DeviceSceneBuffers(VulkanContext& context, const DeviceScene
                                      " bytes exceed the device's maxStorageBufferRange (" +
                                      std::to_string(maxRange) + ")");
         }
-        auto buffer = std::make_unique<VulkanBuffer>(context, VkDeviceSize(table.bytes),
-                                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                                     VulkanMemoryKind::DeviceLocal);
+        auto buffer = std::make_unique<VulkanBuffer>(
+            context, VkDeviceSize(table.bytes),
+            table.binding == PG_SCENE_HEADER_BINDING ? VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT
+                                                     : VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+            VulkanMemoryKind::DeviceLocal);
         if (table.bytes > 0) {
             buffer->upload(std::span(static_cast<const std::byte*>(table.data), table.bytes));
         }
@@ -48,8 +50,12 @@ void DeviceSceneBuffers::bind(DescriptorSet& set) const {
 
 std::vector<PipelineBinding> DeviceSceneBuffers::pipelineBindings() {
     std::vector<PipelineBinding> bindings;
+    // (The header is a uniform buffer: it leaves the storage buffers, at most 32 per stage on
+    // lavapipe and on many GPUs, to the tables.)
     for (uint32_t binding = 0; binding < PG_SCENE_BINDING_COUNT; ++binding) {
-        bindings.push_back({binding, DescriptorKind::StorageBuffer});
+        bindings.push_back({binding, binding == PG_SCENE_HEADER_BINDING
+                                         ? DescriptorKind::UniformBuffer
+                                         : DescriptorKind::StorageBuffer});
     }
     return bindings;
 }

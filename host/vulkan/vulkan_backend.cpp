@@ -58,7 +58,16 @@ std::vector<double> deviceIdleBeforeFrames(const std::vector<VulkanFrameTiming>&
 VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSettings& settings,
                                          const VulkanBackendOptions& options)
     : scene_(scene), settings_(settings), options_(options) {
-    if (scene.hasVolumetrics()) throw VulkanUnsupportedScene(scene.describeVolumetrics());
+    // (The kernel's media variant has no direct estimator: path_trace.comp.)
+    if (scene.hasVolumetrics() && usesDirectEstimator(settings.maxDepth,
+                                                      settings.directEmitterSamples,
+                                                      settings.directBsdfSamples)) {
+        throw VulkanUnsupportedScene(
+            "Mitsuba's direct integrator with emitter_samples " +
+            std::to_string(settings.directEmitterSamples) + " and bsdf_samples " +
+            std::to_string(settings.directBsdfSamples) + " in a scene with " +
+            scene.describeVolumetrics());
+    }
     if (options.maxLobes < 1 || options.maxLobes > GUIDING_MAX_LOBES) {
         throw std::invalid_argument("Vulkan backend: maxLobes must be in 1.." +
                                     std::to_string(GUIDING_MAX_LOBES) + ", got " +
@@ -150,16 +159,19 @@ void VulkanRenderBackend::createPipelines() {
     const std::vector<SpecializationConstant> sceneConstants =
         options_.specializeToScene ? sceneSpecializationConstants(sceneBuffers_->features())
                                    : std::vector<SpecializationConstant>{};
-    // Mitsuba's direct estimator with its sample counts is a build-time variant of the kernel
-    // (path_trace.comp explains why).
+    // Mitsuba's direct estimator with its sample counts, and participating media with null
+    // interfaces, are build-time variants of the kernel (path_trace.comp explains why).
     const bool directEstimator = usesDirectEstimator(
         settings_.maxDepth, settings_.directEmitterSamples, settings_.directBsdfSamples);
+    const char* const shader = scene_.hasVolumetrics() ? "path_trace.comp:media"
+                               : directEstimator       ? "path_trace.comp:direct"
+                                                       : "path_trace.comp";
     std::array<std::optional<ComputePipelineDescription>, kVariantCount> descriptions;
     for (int v = 0; v < kVariantCount; ++v) {
         const Variant variant = Variant(v);
         if (variant != kUnguided && !options_.guiding) continue;
         ComputePipelineDescription description;
-        description.shader = directEstimator ? "path_trace.comp:direct" : "path_trace.comp";
+        description.shader = shader;
         description.bindings = bindings;
         description.pushConstantSize = sizeof(PathTracePush);
         description.specialization = sceneConstants;
@@ -361,7 +373,8 @@ void VulkanRenderBackend::beginFrame(const FrameRequest& request, const std::ato
     params.russianRouletteDepth = uint32_t(std::max(settings_.russianRouletteDepth, 0));
     params.flags = (request.training ? PG_FRAME_TRAINING : 0u) | (guided ? PG_FRAME_GUIDED : 0u) |
                    (settings_.russianRoulette ? PG_FRAME_RUSSIAN_ROULETTE : 0u) |
-                   (settings_.hideEmitters ? PG_FRAME_HIDE_EMITTERS : 0u);
+                   (settings_.hideEmitters ? PG_FRAME_HIDE_EMITTERS : 0u) |
+                   (settings_.nullInterfacesCountDepth ? PG_FRAME_NULL_INTERFACES_COUNT_DEPTH : 0u);
     params.strategy = uint32_t(settings_.strategy);
     params.misWeightedFromSampleIndex = request.misWeightedDirectLightFromSampleIndex;
     params.trainingCapacity = uint32_t(std::min<size_t>(trainingCapacity_, UINT32_MAX));

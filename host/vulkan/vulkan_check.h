@@ -35,14 +35,13 @@ public:
     explicit VulkanDeviceTooSmall(const std::string& message) : std::runtime_error(message) {}
 };
 
-// The scene needs what the Vulkan path does not render yet (participating media, null
-// interfaces): `render --backend auto` renders it on the CPU path with a notice; with
-// --backend vulkan it is an error naming what the scene has.
+// The scene needs what the Vulkan path does not render (`what`, naming what the scene has):
+// `render --backend auto` renders it on the CPU path with a notice; with --backend vulkan it is
+// an error.
 class VulkanUnsupportedScene : public std::runtime_error {
 public:
     explicit VulkanUnsupportedScene(const std::string& what)
-        : std::runtime_error("the Vulkan path does not render participating media or null "
-                             "interfaces yet, and the scene has " + what + " (use --backend cpu)") {}
+        : std::runtime_error("the Vulkan path does not render " + what + " (use --backend cpu)") {}
 };
 
 }  // namespace pg::vk

@@ -75,7 +75,7 @@ bool pgMicrofacetDistributionEnabled(uint distribution) {
     return (kSceneMicrofacetDistributions & (1u << distribution)) != 0u;
 }
 
-layout(set = 0, binding = PG_SCENE_HEADER_BINDING, scalar) readonly buffer PgSceneHeaderBlock {
+layout(set = 0, binding = PG_SCENE_HEADER_BINDING, scalar) uniform PgSceneHeaderBlock {
     SceneHeader pgScene;
 };
 layout(set = 0, binding = PG_SCENE_MESHES_BINDING, scalar) readonly buffer PgSceneMeshBlock {
@@ -126,6 +126,9 @@ layout(set = 0, binding = PG_SCENE_FILTER_TABLE_BINDING, scalar) readonly buffer
 layout(set = 0, binding = PG_SCENE_PRINCIPLED_BINDING, scalar) readonly buffer PgScenePrincipledBlock {
     ScenePrincipled pgScenePrincipled[];
 };
+layout(set = 0, binding = PG_SCENE_MEDIA_BINDING, scalar) readonly buffer PgSceneMediaBlock {
+    SceneMedium pgSceneMedia[];
+};
 
 // The accessors the shared headers read their tables through.
 float pgDistributionData(uint index) { return pgSceneDistributionData[index]; }
@@ -156,6 +159,13 @@ float pgFilterTable(uint index) { return pgSceneFilterTable[index]; }
 uint pgTriangleMesh(uint globalTriangle) { return pgSceneTriangles[globalTriangle].w; }
 // Material (into pgSceneMaterials) of a scene mesh.
 uint pgMaterialOfMesh(uint meshIndex) { return pgSceneMeshes[meshIndex].material; }
+// The medium a ray crossing mesh meshIndex (geometric normal ng) along `direction` travels in
+// afterwards (the CPU path's mediumAfterSurface); `current` when the mesh bounds no medium.
+uint pgMediumAfterSurface(uint meshIndex, vec3 ng, vec3 direction, uint current) {
+    const SceneMesh mesh = pgSceneMeshes[meshIndex];
+    if (mesh.interiorMedium == PG_SCENE_NONE && mesh.exteriorMedium == PG_SCENE_NONE) return current;
+    return dot(direction, ng) < 0.0f ? mesh.interiorMedium : mesh.exteriorMedium;
+}
 
 // The vertex uvs of `triangle` (a SCENE_TRIANGLES entry) of `mesh`; false (and zeros) when the
 // mesh has none.

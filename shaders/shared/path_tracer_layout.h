@@ -65,6 +65,9 @@ using vec3 = glm::vec3;
 #define PG_FRAME_GUIDED 2u            // guide with the uploaded field (valid regions only)
 #define PG_FRAME_RUSSIAN_ROULETTE 4u
 #define PG_FRAME_HIDE_EMITTERS 8u     // Mitsuba's hide_emitters: no emission at depth 0
+// Mitsuba 0.6's volpath: each null interface crossed counts as a vertex for the max depth (the
+// shader's media variant).
+#define PG_FRAME_NULL_INTERFACES_COUNT_DEPTH 16u
 
 // FrameParams::strategy: LightingStrategy (host/render_options.h), same integers.
 #define PG_STRATEGY_NEE_MIS 0u

@@ -8,7 +8,7 @@
 // PG_DIM_FIRST_VERTEX + k * PG_DIM_PER_VERTEX + the offsets below; guiding decisions of vertex
 // k use PG_DIM_GUIDING_FIRST_VERTEX + k * PG_DIM_GUIDING_PER_VERTEX + offset, a range of their
 // own, so turning guiding on changes no other decision's number. The free-flight distance of
-// the path's ray segment j through a medium (CPU path) uses PG_DIM_MEDIUM_FIRST_SEGMENT + j
+// the path's ray segment j through a medium uses PG_DIM_MEDIUM_FIRST_SEGMENT + j
 // (2D: channel, distance), a third range; the alpha test of the path's j-th hit on a surface
 // with an opacity mask uses PG_DIM_MASK_FIRST_HIT + j, a fourth; the pick of a blended
 // material at vertex k (blend_shared.h) uses PG_DIM_BLEND_FIRST_VERTEX + k, a fifth.

@@ -5,7 +5,8 @@
 // `layout(scalar)` and the C++ side static_asserts sizes and offsets below.
 //
 // Descriptor bindings in the megakernel's set 0 (scene range 0-19; 19 is the BSDF code's
-// rough-coating table), all storage buffers, read-only, one array each:
+// rough-coating table), read-only, the header a uniform buffer and the others storage buffers
+// of one array each:
 //    0 HEADER               SceneHeader (one): counts, camera, filter, features
 //    1 MESHES               SceneMesh[meshCount]            (Scene::meshes order, all meshes)
 //    2 TRIANGLES            uvec4[triangleCount]            global triangle -> (v0, v1, v2, mesh)
@@ -23,7 +24,8 @@
 //   14 ENVIRONMENT_MAPS     SceneEnvironmentMap[]
 //   15 FILTER_TABLE         float[filter.tableSize + 1]     FilterSampler's inverse CDF
 //   16 PRINCIPLED           ScenePrincipled[]               principled materials' parameters
-//   17-18 free
+//   17 MEDIA                SceneMedium[mediumCount]        Scene::media order
+//   18 free
 //
 // Global triangle numbering (the BVH's too): meshes in Scene::meshes order; a mesh contributes
 // its triangles only if it has triangles and positions; global index = prefix sum of those
@@ -37,7 +39,7 @@
 
 #include "shaders/shared/common_subset.h"
 
-#define PG_SCENE_LAYOUT_VERSION 1u
+#define PG_SCENE_LAYOUT_VERSION 2u
 
 #define PG_SCENE_HEADER_BINDING 0
 #define PG_SCENE_MESHES_BINDING 1
@@ -56,7 +58,8 @@
 #define PG_SCENE_ENVIRONMENT_MAPS_BINDING 14
 #define PG_SCENE_FILTER_TABLE_BINDING 15
 #define PG_SCENE_PRINCIPLED_BINDING 16
-#define PG_SCENE_BINDING_COUNT 17  // bindings 0 .. PG_SCENE_BINDING_COUNT - 1
+#define PG_SCENE_MEDIA_BINDING 17
+#define PG_SCENE_BINDING_COUNT 18  // bindings 0 .. PG_SCENE_BINDING_COUNT - 1
 
 // Specialization constant ids (10-29 are the scene's). Masks have bit (1 << type).
 #define PG_SCENE_MATERIAL_TYPES_ID 10       // uint: PG_MATERIAL_* used by some mesh
@@ -208,8 +211,8 @@ struct SceneHeader {
     uint lightCount;
     uint environmentLightCount;
     uint lightSelection;  // distribution of the light choice by power (valid when lightCount > 0)
-    uint padding0;
-    uint padding1;
+    uint mediumCount;
+    uint cameraMedium;    // the medium the camera sits in (into MEDIA), or PG_SCENE_NONE
     uint padding2;
     SceneFeatures features;
     SceneCamera camera;
@@ -223,13 +226,26 @@ struct SceneMesh {
     uint vertexCount;
     uint firstNormal;    // into NORMALS (PG_MESH_HAS_NORMALS), else PG_SCENE_NONE
     uint firstUv;        // into UVS (PG_MESH_HAS_UVS), else PG_SCENE_NONE
-    uint material;       // into MATERIALS
+    uint material;       // into MATERIALS, or PG_SCENE_NONE: a null interface (Mitsuba's
+                         // `null` bsdf), which rays pass straight through
     uint light;          // the area light on this mesh (into LIGHTS), or PG_SCENE_NONE
     uint flags;          // PG_MESH_*
     // Its mesh attributes, one IMAGES entry per slot of Scene::meshAttributeNames from here
     // (PG_IMAGE_*_ATTRIBUTE, or an empty bitmap where it lacks that attribute); PG_SCENE_NONE
     // when the scene has no mesh_attribute textures.
     uint firstAttributeImage;
+    // The media on either side (into MEDIA; Mesh::interiorMedium, exteriorMedium): interior
+    // opposite the geometric normal. Both PG_SCENE_NONE: crossing it keeps the medium.
+    uint interiorMedium;
+    uint exteriorMedium;
+};
+
+// A homogeneous participating medium (scenes/scene.h Medium; shaders/shared/medium_shared.h).
+struct SceneMedium {
+    vec3 sigmaS;  // scattering coefficient per unit length
+    float g;      // Henyey-Greenstein mean cosine
+    vec3 sigmaT;  // extinction: sigmaA + sigmaS
+    uint phase;   // PG_PHASE_*
 };
 
 // Material parameters as resolveBsdfParams (host/bsdf/bsdf_params.cpp) makes them, with every
@@ -371,7 +387,10 @@ static_assert(sizeof(SceneHeader) == 48 + 16 + 80 + 48);
 static_assert(offsetof(SceneHeader, features) == 48);
 static_assert(offsetof(SceneHeader, camera) == 64);
 static_assert(offsetof(SceneHeader, pixelFilter) == 144);
-static_assert(sizeof(SceneMesh) == 40);
+static_assert(sizeof(SceneMesh) == 48);
+static_assert(offsetof(SceneMesh, interiorMedium) == 40);
+static_assert(sizeof(SceneMedium) == 32);
+static_assert(offsetof(SceneMedium, sigmaT) == 16);
 static_assert(offsetof(SceneMesh, flags) == 32);
 static_assert(sizeof(SceneMaterial) == 120);
 static_assert(offsetof(SceneMaterial, principled) == 116);

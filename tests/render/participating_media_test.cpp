@@ -10,7 +10,9 @@
 //  - guiding: medium vertices make no training samples, and a guided render of a foggy box
 //    agrees with the unguided one;
 //  - the shipped media scene loads and renders on the CPU path, guided and not;
-//  - the Vulkan path refuses media clearly (auto falls back to the CPU path with a notice).
+//  - the Vulkan path (the megakernel's media variant) passes the same closed-form checks, and
+//    renders the shipped scene, guided, as the CPU path does from the same random numbers; it
+//    refuses Mitsuba's direct estimator with sample counts in a volumetric scene, clearly.
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -25,6 +27,7 @@
 #include "host/rng.h"
 #include "render_test_scenes.h"
 #include "scenes/mitsuba/mitsuba_loader.h"
+#include "vulkan_availability.h"
 
 namespace pg::test {
 namespace {
@@ -49,7 +52,13 @@ Medium makeMedium(Rgb sigmaA, Rgb sigmaS, float g = 0.0f) {
     return medium;
 }
 
-TEST(ParticipatingMedia, AbsorbingSlabFollowsBeerLambertExactly) {
+RenderOptions onBackend(RenderBackendKind backend) {
+    RenderOptions options;
+    options.backend = backend;
+    return options;
+}
+
+void expectBeerLambertThroughAnAbsorbingSlab(RenderBackendKind backend) {
     Scene scene;
     const Rgb sigmaA(0.5f, 1.0f, 2.0f);
     const int32_t medium = scene.addMedium(makeMedium(sigmaA, Rgb(0.0f)));
@@ -59,7 +68,7 @@ TEST(ParticipatingMedia, AbsorbingSlabFollowsBeerLambertExactly) {
     scene.camera = orthographicCameraLookingDown(4.0f);
     useBoxFilter(scene, 8);
     validateScene(scene);
-    const RenderResult result = renderWith(scene, 4, 2, 7);
+    const RenderResult result = renderWith(scene, 4, 2, 7, onBackend(backend));
     for (size_t i = 0; i < result.color.rgb.size(); ++i) {
         const int c = int(i % 3);
         const float expected = sky[c] * std::exp(-sigmaA[c] * 1.0f);
@@ -67,7 +76,11 @@ TEST(ParticipatingMedia, AbsorbingSlabFollowsBeerLambertExactly) {
     }
 }
 
-TEST(ParticipatingMedia, WhiteFurnaceThroughNullAndGlassBoundaries) {
+TEST(ParticipatingMedia, AbsorbingSlabFollowsBeerLambertExactly) {
+    expectBeerLambertThroughAnAbsorbingSlab(RenderBackendKind::Cpu);
+}
+
+void expectWhiteFurnacesThroughNullAndGlassBoundaries(RenderBackendKind backend) {
     const Rgb sky(1.0f, 0.5f, 0.25f);
     for (const bool glass : {false, true}) {
         Scene scene;
@@ -90,7 +103,7 @@ TEST(ParticipatingMedia, WhiteFurnaceThroughNullAndGlassBoundaries) {
         scene.camera = lookAtCamera({1.2f, 0.9f, -2.0f}, {0, 0, 0}, {0, 1, 0}, 30.0f);
         useBoxFilter(scene, 16);
         validateScene(scene);
-        RenderOptions options;
+        RenderOptions options = onBackend(backend);
         options.computeVariance = true;
         const RenderResult result = renderWith(scene, 64, 2, 3, options);
         EXPECT_TRUE(allFinite(result.color.rgb));
@@ -102,6 +115,10 @@ TEST(ParticipatingMedia, WhiteFurnaceThroughNullAndGlassBoundaries) {
                 << ", standard error " << means.standardError[c];
         }
     }
+}
+
+TEST(ParticipatingMedia, WhiteFurnaceThroughNullAndGlassBoundaries) {
+    expectWhiteFurnacesThroughNullAndGlassBoundaries(RenderBackendKind::Cpu);
 }
 
 // Single-scattered plus unscattered radiance leaving the top of a slab [0, h] (infinite in x
@@ -134,7 +151,7 @@ double singleScatteringSlab(double sigmaT, double sigmaS, float g, double h) {
     return std::exp(-sigmaT * h) + total * h / depthSteps;
 }
 
-TEST(ParticipatingMedia, SingleScatteringInASlabMatchesTheIntegral) {
+void expectSingleScatteringOfTheSlabIntegral(RenderBackendKind backend) {
     Scene scene;
     const Rgb sigmaT(0.5f, 1.0f, 2.0f), albedo(0.9f, 0.6f, 0.3f);
     const float g = 0.5f;
@@ -145,7 +162,7 @@ TEST(ParticipatingMedia, SingleScatteringInASlabMatchesTheIntegral) {
     useBoxFilter(scene, 8);
     scene.settings.maxDepth = 2;  // emission seen, or after one scattering event
     validateScene(scene);
-    RenderOptions options;
+    RenderOptions options = onBackend(backend);
     options.computeVariance = true;
     const RenderResult result = renderWith(scene, 512, 2, 11, options);
     const ChannelMeans means = channelMeans(result);
@@ -154,6 +171,10 @@ TEST(ParticipatingMedia, SingleScatteringInASlabMatchesTheIntegral) {
         EXPECT_NEAR(means.mean[c], expected, 4.0 * means.standardError[c] + 2e-3 * expected)
             << "channel " << c << ", standard error " << means.standardError[c];
     }
+}
+
+TEST(ParticipatingMedia, SingleScatteringInASlabMatchesTheIntegral) {
+    expectSingleScatteringOfTheSlabIntegral(RenderBackendKind::Cpu);
 }
 
 // A scene of nothing but a medium behind a null interface: a recording path tracer makes no
@@ -225,22 +246,28 @@ TEST(ParticipatingMedia, GuidedFoggyBoxAgreesWithUnguided) {
 // Max depth through null interfaces: Mitsuba 3 counts them not at all; Mitsuba 0.6 counts each
 // crossing as a vertex, for the camera path and for the null interfaces a shadow ray may cross
 // (maxDepth - k - 2 from vertex k).
+// The emitter behind a null box's two faces, or a floor lit by a point light through them, at
+// max depth `maxDepth` (Mitsuba 0.6's semantics when countNulls): the image's mean.
+double meanBehindANullBox(RenderBackendKind backend, int maxDepth, bool countNulls, bool shadow) {
+    Scene scene;
+    addMediumBox(scene, {-2.0f, -2.0f, 0.5f}, {2.0f, 2.0f, 1.0f}, kNone, kNone);
+    if (shadow) {  // a floor lit by a point light above the null box, seen directly
+        addFloorUnderPointLight(scene);
+        scene.camera = orthographicCameraLookingDown(0.25f);  // below the box
+    } else {  // an emitter seen through the box's two faces
+        addFloorLight(scene);
+        scene.camera = orthographicCameraLookingDown(3.0f);
+    }
+    scene.settings.maxDepth = maxDepth;
+    scene.settings.nullInterfacesCountDepth = countNulls;
+    useBoxFilter(scene, 4);
+    validateScene(scene);
+    return imageMean(renderWith(scene, 1, 1, 1, onBackend(backend)).color.rgb);
+}
+
 TEST(ParticipatingMedia, NullInterfacesCountDepthOnlyWithMitsuba06Semantics) {
     auto render = [](int maxDepth, bool countNulls, bool shadow) {
-        Scene scene;
-        addMediumBox(scene, {-2.0f, -2.0f, 0.5f}, {2.0f, 2.0f, 1.0f}, kNone, kNone);
-        if (shadow) {  // a floor lit by a point light above the null box, seen directly
-            addFloorUnderPointLight(scene);
-            scene.camera = orthographicCameraLookingDown(0.25f);  // below the box
-        } else {  // an emitter seen through the box's two faces
-            addFloorLight(scene);
-            scene.camera = orthographicCameraLookingDown(3.0f);
-        }
-        scene.settings.maxDepth = maxDepth;
-        scene.settings.nullInterfacesCountDepth = countNulls;
-        useBoxFilter(scene, 4);
-        validateScene(scene);
-        return imageMean(renderWith(scene, 1, 1, 1).color.rgb);
+        return meanBehindANullBox(RenderBackendKind::Cpu, maxDepth, countNulls, shadow);
     };
     // The emitter behind two null faces.
     EXPECT_NEAR(render(1, false, false), 1.0, 1e-6);
@@ -279,19 +306,91 @@ TEST(ParticipatingMedia, ShippedSceneRendersGuidedAndNot) {
     EXPECT_GT(guided.stats.guiding.trainingSamples, 0u);
 }
 
-TEST(ParticipatingMedia, VulkanPathRefusesMediaAutoFallsBackToTheCpu) {
+// ---- The Vulkan path (the megakernel's media variant) ----------------------------------------
+
+TEST(ParticipatingMediaVulkan, AbsorbingSlabFollowsBeerLambertExactly) {
+    PG_SKIP_WITHOUT_VULKAN();
+    expectBeerLambertThroughAnAbsorbingSlab(RenderBackendKind::Vulkan);
+}
+
+TEST(ParticipatingMediaVulkan, WhiteFurnaceThroughNullAndGlassBoundaries) {
+    PG_SKIP_WITHOUT_VULKAN();
+    expectWhiteFurnacesThroughNullAndGlassBoundaries(RenderBackendKind::Vulkan);
+}
+
+TEST(ParticipatingMediaVulkan, SingleScatteringInASlabMatchesTheIntegral) {
+    PG_SKIP_WITHOUT_VULKAN();
+    expectSingleScatteringOfTheSlabIntegral(RenderBackendKind::Vulkan);
+}
+
+// The depth rules of null interfaces where they decide (each render compiles the kernel, so the
+// CPU test's other cases are left to it): the emitter two counted faces away, and the shadow
+// ray's budget of counted faces.
+TEST(ParticipatingMediaVulkan, NullInterfacesCountDepthOnlyWithMitsuba06Semantics) {
+    PG_SKIP_WITHOUT_VULKAN();
+    const RenderBackendKind vulkan = RenderBackendKind::Vulkan;
+    EXPECT_NEAR(meanBehindANullBox(vulkan, 1, false, false), 1.0, 1e-6);
+    EXPECT_EQ(meanBehindANullBox(vulkan, 2, true, false), 0.0);
+    EXPECT_NEAR(meanBehindANullBox(vulkan, 3, true, false), 1.0, 1e-6);
+    const double lit = meanBehindANullBox(RenderBackendKind::Cpu, 2, false, true);
+    EXPECT_NEAR(meanBehindANullBox(vulkan, 2, false, true), lit, 1e-4 * lit);
+    EXPECT_EQ(meanBehindANullBox(vulkan, 3, true, true), 0.0);  // budget 1
+    EXPECT_NEAR(meanBehindANullBox(vulkan, 4, true, true), lit, 1e-4 * lit);  // budget 2
+}
+
+// The shipped scene (a foggy room, a milk-glass box with its own medium, null and glass
+// interfaces), guided with training on the device: the same random numbers as the CPU path,
+// so the same training samples (to float rounding of the paths), the same field and the same
+// image but for rounding.
+TEST(ParticipatingMediaVulkan, ShippedSceneRendersGuidedAsTheCpuPath) {
+    PG_SKIP_WITHOUT_VULKAN();
+    MitsubaLoadOptions load;
+    load.parameters = {{"res", "24"}, {"spp", "8"}};
+    const Scene scene =
+        loadMitsubaScene(std::string(PG_SOURCE_DIR) + "/scenes/media/foggy_room_milk_glass.xml", load);
+    RenderOptions options;
+    options.computeVariance = true;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 8;
+    const RenderResult cpu = renderWith(scene, 16, 2, 1, options);
+    options.backend = RenderBackendKind::Vulkan;
+    const RenderResult device = renderWith(scene, 16, 2, 1, options);
+    ASSERT_EQ(device.stats.backend, "vulkan");
+    EXPECT_TRUE(allFinite(device.color.rgb));
+    EXPECT_EQ(device.stats.nonFiniteSamples, 0u);
+    const GuidingStats& a = device.stats.guiding;
+    const GuidingStats& b = cpu.stats.guiding;
+    EXPECT_GT(b.trainingSamples, 1000u);
+    EXPECT_NEAR(double(a.trainingSamples), double(b.trainingSamples), 1e-3 * double(b.trainingSamples));
+    EXPECT_EQ(a.regions, b.regions);
+    EXPECT_GT(a.guidedVertices, 0u);
+    EXPECT_NEAR(double(a.guidedVertices), double(b.guidedVertices), 0.02 * double(b.guidedVertices));
+    const ChannelMeans onDevice = channelMeans(device), onCpu = channelMeans(cpu);
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_GT(onCpu.mean[c], 0.05);
+        EXPECT_NEAR(onDevice.mean[c], onCpu.mean[c], 0.5 * onCpu.standardError[c]) << "channel " << c;
+    }
+}
+
+// The media variant has no direct estimator: Mitsuba's direct with sample counts in a scene
+// with a medium is refused by name on --backend vulkan, and auto renders it on the CPU path.
+TEST(ParticipatingMediaVulkan, DirectSampleCountsWithMediaFallBackToTheCpu) {
+    PG_SKIP_WITHOUT_VULKAN();
     Scene scene = makeSmallCornellBox(8, 8);
     scene.camera.medium = scene.addMedium(makeMedium(Rgb(0.1f), Rgb(0.1f)));
     scene.media[0].source = {"fog.xml", 9};
+    scene.settings.maxDepth = 2;
+    scene.settings.directEmitterSamples = 4;
     RenderOptions vulkan;
     vulkan.backend = RenderBackendKind::Vulkan;
     vulkan.samplesPerPixel = 1;
     try {
         renderScene(scene, vulkan);
-        FAIL() << "the Vulkan backend rendered a scene with a medium";
+        FAIL() << "the Vulkan backend rendered the direct estimator with a medium";
     } catch (const std::runtime_error& error) {
-        EXPECT_THAT(error.what(), ::testing::HasSubstr("--backend vulkan: the Vulkan path does not "
-                                                       "render participating media"));
+        EXPECT_THAT(error.what(),
+                    ::testing::HasSubstr("--backend vulkan: the Vulkan path does not render "
+                                         "Mitsuba's direct integrator with emitter_samples 4"));
         EXPECT_THAT(error.what(), ::testing::HasSubstr("'test medium' (fog.xml:9)"));
     }
     RenderOptions automatic = vulkan;

@@ -25,15 +25,17 @@ TEST(ShaderRegistry, ListsTheTestShadersSortedAsSpirv) {
 }
 
 // A "// shader-variant: <variant> <MACRO>" line adds the shader built with -D<MACRO>=1 as
-// "<name>:<variant>" (cmake/pg_shaders.cmake): path_trace.comp's direct estimator.
+// "<name>:<variant>" (cmake/pg_shaders.cmake): path_trace.comp's direct estimator and media.
 TEST(ShaderRegistry, ListsBuildTimeVariantsBesideTheirShader) {
     const std::span<const uint32_t> kernel = findEmbeddedShader("path_trace.comp");
-    const std::span<const uint32_t> direct = findEmbeddedShader("path_trace.comp:direct");
     ASSERT_FALSE(kernel.empty());
-    ASSERT_FALSE(direct.empty());
-    EXPECT_EQ(direct[0], 0x07230203u);
-    // The variant has the direct estimator's code compiled in: more SPIR-V, not the same words.
-    EXPECT_GT(direct.size(), kernel.size());
+    for (const char* name : {"path_trace.comp:direct", "path_trace.comp:media"}) {
+        const std::span<const uint32_t> variant = findEmbeddedShader(name);
+        ASSERT_FALSE(variant.empty()) << name;
+        EXPECT_EQ(variant[0], 0x07230203u) << name;
+        // The variant has its code compiled in: more SPIR-V, not the same words.
+        EXPECT_GT(variant.size(), kernel.size()) << name;
+    }
     EXPECT_TRUE(findEmbeddedShader("path_trace.comp:").empty());
     EXPECT_TRUE(findEmbeddedShader("path_trace.comp:nonexistent").empty());
 }
