@@ -25,6 +25,7 @@
 #include "host/vulkan/vulkan_buffer.h"
 #include "host/vulkan/vulkan_context.h"
 #include "shaders/shared/bsdf_layout.h"
+#include "shaders/shared/bsdf_params.h"
 #include "shaders/shared/path_tracer_layout.h"
 
 namespace pg::vk {
@@ -88,7 +89,15 @@ VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSet
     auto start = std::chrono::steady_clock::now();
     sceneBuffers_ = std::make_unique<DeviceSceneBuffers>(
         *context_, flattenScene(scene, settings.width, settings.height));
-    const std::span<const float> coating = roughCoatingTableData();
+    // The rough-coating tables are integrated on first use (about a second of CPU): only rough
+    // plastics and coatings read them, so other scenes get a placeholder the kernel never reads.
+    const pg_shared::SceneFeatures& features = sceneBuffers_->features();
+    const bool readsCoatingTable =
+        (features.materialTypes & (1u << PG_MATERIAL_ROUGH_PLASTIC)) != 0u ||
+        (features.flags & PG_SCENE_FEATURE_COATINGS) != 0u;
+    const float placeholder = 0.0f;
+    const std::span<const float> coating =
+        readsCoatingTable ? roughCoatingTableData() : std::span<const float>(&placeholder, 1);
     coatingTable_ = std::make_unique<VulkanBuffer>(*context_, coating.size_bytes(),
                                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                                    VulkanMemoryKind::DeviceLocal);
@@ -131,6 +140,10 @@ VulkanRenderBackend::~VulkanRenderBackend() {
 
 std::string VulkanRenderBackend::deviceDescription() const {
     return context_->deviceName();
+}
+
+size_t VulkanRenderBackend::roughCoatingTableBytes() const {
+    return size_t(coatingTable_->size());
 }
 
 size_t VulkanRenderBackend::deviceBytes() const {

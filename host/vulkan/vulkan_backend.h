@@ -112,6 +112,9 @@ public:
     double pipelineSeconds() const { return pipelineSeconds_; }
     // Device bytes of the scene, BVH, film, training buffer and both guiding field copies.
     size_t deviceBytes() const;
+    // Bytes of the rough-coating table on the device: the whole table for a scene with rough
+    // plastics or coatings, else a 4-byte placeholder that the kernel never reads.
+    size_t roughCoatingTableBytes() const;
 
 private:
     enum Variant { kUnguided = 0, kGuidedRender = 1, kGuidedTraining = 2, kVariantCount = 3 };

@@ -19,6 +19,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "guiding/field_io.h"
+#include "host/bsdf/rough_coating_tables.h"
 #include "host/cpu/cpu_backend.h"
 #include "host/render_session.h"
 #include "host/scene_bounds.h"
@@ -658,6 +659,28 @@ TEST_F(VulkanBackendTest, AFullTrainingBufferIsCountedNotSilent) {
     const RenderResult result = renderVulkan(scene, options, small);
     EXPECT_EQ(result.stats.guiding.trainingSamples, 100u);
     EXPECT_GT(result.stats.guiding.droppedTrainingSamples, 0u);
+}
+
+// The rough-coating table (about a second of CPU to integrate) is built and uploaded only for
+// scenes whose materials read it: a rough plastic (or a coating) gets the whole table, the
+// diffuse Cornell box a placeholder.
+TEST_F(VulkanBackendTest, OnlyRoughPlasticsAndCoatingsGetTheRoughCoatingTable) {
+    Scene diffuse = smallScene(makeCornellBoxScene(), 8, 6);
+    Scene plastic = diffuse;
+    Material rough;
+    rough.type = MaterialType::RoughPlastic;
+    rough.name = "rough plastic";
+    rough.reflectance = plastic.addConstantTexture(Rgb(0.2f, 0.5f, 0.3f));
+    rough.alphaU = rough.alphaV = 0.3f;
+    plastic.meshes[0].material = plastic.addMaterial(rough);
+    for (const Scene* scene : {&diffuse, &plastic}) {
+        const IntegratorSettings settings = resolveIntegratorSettings(*scene, RenderOptions{});
+        VulkanBackendOptions backendOptions;
+        backendOptions.context = &context();
+        const VulkanRenderBackend device(*scene, settings, backendOptions);
+        EXPECT_EQ(device.roughCoatingTableBytes(),
+                  scene == &plastic ? roughCoatingTableData().size_bytes() : sizeof(float));
+    }
 }
 
 TEST_F(VulkanBackendTest, ASceneWithoutGeometryShowsItsEnvironment) {
