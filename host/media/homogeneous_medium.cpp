@@ -1,7 +1,5 @@
 #include "host/media/homogeneous_medium.h"
 
-#include "shaders/shared/medium_shared.h"
-
 namespace pg {
 
 // Written once for both backends (shaders/shared/medium_shared.h).
@@ -11,13 +9,8 @@ Rgb mediumTransmittance(const Rgb& sigmaT, float distance) {
 
 MediumDistanceSample sampleMediumDistance(const Medium& medium, float tMax, float uChannel,
                                           float uDistance) {
-    const pg_shared::PgMediumDistanceSample shared = pg_shared::pgSampleMediumDistance(
-        medium.sigmaS, medium.sigmaT(), tMax, uChannel, uDistance);
-    MediumDistanceSample sample;
-    sample.scattered = shared.scattered;
-    sample.distance = shared.distance;
-    sample.weight = shared.weight;
-    return sample;
+    return pg_shared::pgSampleMediumDistance(medium.sigmaS, medium.sigmaT(), tMax, uChannel,
+                                             uDistance);
 }
 
 }  // namespace pg

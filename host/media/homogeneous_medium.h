@@ -3,17 +3,16 @@
 #pragma once
 
 #include "scenes/scene.h"
+#include "shaders/shared/medium_shared.h"
 
 namespace pg {
 
 // exp(-sigmaT * distance) per channel; distance may be +inf (0 where sigmaT > 0, 1 where 0).
 Rgb mediumTransmittance(const Rgb& sigmaT, float distance);
 
-struct MediumDistanceSample {
-    bool scattered = false;  // true: a scattering event at `distance` < tMax
-    float distance = 0.0f;   // where it scattered (tMax when it did not)
-    Rgb weight{1.0f};        // what the path throughput is multiplied by (see above)
-};
+// scattered (an event at `distance` < tMax), distance (tMax when it did not scatter) and the
+// weight the path throughput is multiplied by.
+using MediumDistanceSample = pg_shared::PgMediumDistanceSample;
 
 // Free-flight sample along a ray segment [0, tMax) (tMax may be +inf) in `medium`, from two
 // uniform numbers (channel choice, distance).
