@@ -20,8 +20,14 @@ namespace guiding {
 // (extent per axis times relativeSize; 0 on every axis for an empty box).
 glm::vec3 splattingSemiAxes(const PositionBounds& sampleBounds, float relativeSize);
 
-// A point uniformly distributed in the unit ball, from three uniforms in [0, 1).
+// A point uniformly distributed in the unit ball, from three uniforms in [0, 1) (inverse CDF:
+// uniform direction times radius cbrt(u2)).
 glm::vec3 uniformPointInUnitBall(float u0, float u1, float u2);
+
+// A point uniformly distributed in the unit ball (up to a 2^-20 grid), a pure function of
+// `seed`: rejection from the cube, about 1.9 hashes and no sin, cos or cbrt (splatting draws
+// one per training sample of every update).
+glm::vec3 uniformPointInUnitBall(uint64_t seed);
 
 // Position of the splatted copy of a sample at `position`: position + semiAxes * (a uniform
 // point of the unit ball keyed by seed and sampleKey). With semiAxes = 0 the position is returned

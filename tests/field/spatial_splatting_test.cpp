@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "field_test_support.h"
+#include "guiding/seed_hash.h"
 #include "guiding/spatial_splatting.h"
 
 namespace guiding {
@@ -56,6 +57,23 @@ TEST(SpatialSplatting, UnitBallPointsHaveRadiusAtMostOne) {
             const glm::vec3 p = uniformPointInUnitBall(u0, 0.37f, u2);
             EXPECT_LE(glm::length(p), 1.0f + 1e-6f);
         }
+}
+
+// The seeded unit-ball point (rejection from the cube): inside the ball, uniform by volume (1/8
+// inside radius 1/2, each octant 1/8), the same point for the same seed.
+TEST(SpatialSplatting, SeededUnitBallPointsAreUniformInTheBall) {
+    const int count = 40000;
+    int inner = 0;
+    int octants[8] = {};
+    for (int i = 0; i < count; ++i) {
+        const glm::vec3 p = uniformPointInUnitBall(combineSeed(7, i));
+        ASSERT_LT(glm::dot(p, p), 1.0f) << "point " << i;
+        ASSERT_EQ(p, uniformPointInUnitBall(combineSeed(7, i)));
+        inner += glm::dot(p, p) <= 0.25f;
+        ++octants[(p.x > 0.0f) + 2 * (p.y > 0.0f) + 4 * (p.z > 0.0f)];
+    }
+    EXPECT_NEAR(inner / double(count), 0.125, 0.008);  // binomial sigma 0.0017
+    for (int octant : octants) EXPECT_NEAR(octant / double(count), 0.125, 0.008);
 }
 
 // Splatting moves samples across region borders: with splatting, a region that received no
