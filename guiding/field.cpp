@@ -105,6 +105,9 @@ std::string validateFieldConfig(const FieldConfig& config) {
                " outside [0, 1]";
     if (!(fit.weightPrior >= 0.0f && fit.weightPrior <= 1.0f))
         return "fit.weightPrior " + std::to_string(fit.weightPrior) + " outside [0, 1]";
+    if (fit.incrementalEmSteps < 0 || fit.incrementalEmSteps > fit.maxEmIterations)
+        return "fit.incrementalEmSteps " + std::to_string(fit.incrementalEmSteps) +
+               " outside [0, maxEmIterations]";
     if (!std::isfinite(fit.splitSignificance) || fit.splitSignificance < 0.0f)
         return "fit.splitSignificance " + std::to_string(fit.splitSignificance) +
                " must be finite and >= 0";

@@ -141,6 +141,7 @@ void putConfig(ByteWriter& out, const FieldConfig& config) {
     out.put(static_cast<int32_t>(fit.maxPartialEmIterations));
     out.put(static_cast<int32_t>(fit.mergeCheckPoints));
     out.put(fit.splitSignificance);  // version 3
+    out.put(static_cast<int32_t>(fit.incrementalEmSteps));  // version 4
 }
 
 FieldConfig getConfig(ByteReader& in, uint32_t version) {
@@ -170,6 +171,8 @@ FieldConfig getConfig(ByteReader& in, uint32_t version) {
     fit.maxPartialEmIterations = in.get<int32_t>("max partial EM iterations");
     fit.mergeCheckPoints = in.get<int32_t>("merge check points");
     fit.splitSignificance = version >= 3 ? in.getFinite("split significance") : 0.0f;
+    // Fields written before version 4 iterated every update to convergence.
+    fit.incrementalEmSteps = version >= 4 ? in.get<int32_t>("incremental EM steps") : 0;
     const std::string problem = validateFieldConfig(config);
     if (!problem.empty()) in.fail("invalid configuration: " + problem);
     return config;

@@ -36,7 +36,7 @@ public:
 };
 
 constexpr char kFieldFileMagic[9] = "PGFIELD\x01";
-constexpr uint32_t kFieldFileVersion = 3;
+constexpr uint32_t kFieldFileVersion = 4;
 
 // The complete file image of `field`.
 std::vector<uint8_t> serializeField(const Field& field, const std::string& provenance = {});

@@ -100,6 +100,7 @@ void resetResult(const VMFMixture& mixture, EStepResult& result) {
     clearStatistics(result.statistics, mixture.lobeCount);
     std::fill(std::begin(result.splitSum), std::end(result.splitSum), 0.0);
     std::fill(std::begin(result.splitSquareSum), std::end(result.splitSquareSum), 0.0);
+    std::copy(std::begin(mixture.weight), std::end(mixture.weight), std::begin(result.lobeWeight));
     result.logLikelihood = 0.0;
     result.weightSum = 0.0;
 }

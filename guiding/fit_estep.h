@@ -34,6 +34,8 @@ struct EStepResult {
     // The squares of the same terms (each term clamped to kSplitTermLimit first), for the
     // standard error of the estimate of Eq. 22: the split test of lobe_splitting.h.
     double splitSquareSum[kMaxLobes]{};
+    // pi_k of the mixture the E-step ran with (the split test compares Eq. 22 with these).
+    float lobeWeight[kMaxLobes]{};
     double logLikelihood = 0.0;  // Eq. 12: sum_n w_n log V(omega_n | Theta)
     double weightSum = 0.0;      // sum_n w_n over the batch
 };

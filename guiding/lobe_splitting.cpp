@@ -115,7 +115,7 @@ void splitCriteria(const VMFMixture& mixture, const EStepResult& current,
     for (int k = 0; k < mixture.lobeCount && k < static_cast<int>(criteria.size()); ++k) {
         criteria[k] = sampleCount > 0.0
                           ? static_cast<float>(current.splitSum[k] / sampleCount -
-                                               static_cast<double>(mixture.weight[k]))
+                                               static_cast<double>(current.lobeWeight[k]))
                           : 0.0f;
     }
 }

@@ -15,9 +15,12 @@
 
 namespace guiding {
 
-// Eq. 22 for every lobe from an E-step of the current mixture:
+// Eq. 22 for every lobe from an E-step:
 //   C_split(k) = pi_k ( 1/(N Phi^2) sum v_k L^2 / (V^2 p) - 1 ) = splitSum_k / N - pi_k,
-// using the normalised weights (sum w = N = current.weightSum).
+// using the normalised weights (sum w = N = current.weightSum) and the pi_k the E-step ran
+// with (current.lobeWeight): after an incremental EM step (FitConfig::incrementalEmSteps) the
+// mixture's own weights are already those of the M-step that followed. The lobes of `mixture`
+// must be those of the E-step (same count and order).
 //   criteria: receives mixture.lobeCount values (0 when the batch is empty).
 void splitCriteria(const VMFMixture& mixture, const EStepResult& current,
                    std::span<float> criteria);

@@ -59,9 +59,16 @@ FitReport fitPreparedBatch(RegionFitState& state, const PreparedBatch& batch,
     prior.lobeCount = mixture.lobeCount;
     const double sampleCount = state.sampleCount + static_cast<double>(batch.validSampleCount);
     EStepResult current;
-    // Sec. 4.1 / 4.2: wEM on this batch, M-steps on prior + batch statistics (Eq. 28-29).
-    report.emIterations = runWeightedEm(mixture, prior, sampleCount, batch, config, {},
-                                        std::max(1, config.maxEmIterations), current);
+    // Sec. 4.1 / 4.2: wEM on this batch, M-steps on prior + batch statistics (Eq. 28-29): a
+    // first fit iterates to convergence, an update of a fitted region takes
+    // config.incrementalEmSteps steps (0: iterates too).
+    if (state.valid && config.incrementalEmSteps > 0) {
+        report.emIterations = runIncrementalEmSteps(mixture, prior, sampleCount, batch, config,
+                                                    config.incrementalEmSteps, current);
+    } else {
+        report.emIterations = runWeightedEm(mixture, prior, sampleCount, batch, config, {},
+                                            std::max(1, config.maxEmIterations), current);
+    }
     if (config.splitAndMerge) {
         // Merging (parallax-aware, Sec. 5), then splitting with partial wEM (Sec. 4.1).
         glm::vec3 checkPoints[kMaxMergeCheckPoints];

@@ -58,6 +58,13 @@ struct FitConfig {
     float priorSampleCount = 0.2f;    // N_prior (Eq. 37)
     float relativeLogLikelihoodThreshold = 0.005f;  // EM stopping criterion
     int maxEmIterations = 100;
+    // E+M steps on a batch for a region whose mixture is already fitted (Sec. 4.2): 1 is Neal &
+    // Hinton's incremental EM that Eq. 28-29 follow, one E-step of the batch under the previous
+    // mixture, its statistics added to those of the earlier batches, one M-step; the split
+    // test then reads that E-step. 0: iterate to convergence (relativeLogLikelihoodThreshold,
+    // maxEmIterations) as a region's first fit does, which costs one more E-step of the batch
+    // at least (usually two). First fits always iterate.
+    int incrementalEmSteps = 1;
     float subdivisionDecay = 0.25f;   // alpha of Eq. 30
     // --- added by the fitting code -------------------------------------------------------
     float initialKappa = 5.0f;        // concentration of the 16 initial Fibonacci lobes
@@ -100,8 +107,10 @@ constexpr int kSampleRejectionKinds = 6;
 struct FitReport {
     int emIterations = 0;           // full wEM iterations (E+M) run on the batch
     int partialEmIterations = 0;    // partial wEM iterations on split lobes, all rounds
-    double logLikelihood = 0.0;     // Eq. 12 on the batch with the final mixture, divided by
-                                    // the batch weight sum (mean log-pdf per unit weight)
+    double logLikelihood = 0.0;     // Eq. 12 on the batch with the mixture of the last E-step
+                                    // (after incrementalEmSteps: the one before the last
+                                    // M-step), divided by the batch weight sum (mean log-pdf
+                                    // per unit weight)
     int splits = 0;
     int merges = 0;
     int lobeCount = 0;              // lobes after the fit

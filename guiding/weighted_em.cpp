@@ -102,6 +102,21 @@ bool logLikelihoodConverged(double previous, double current, const FitConfig& co
            static_cast<double>(config.relativeLogLikelihoodThreshold) * scale;
 }
 
+int runIncrementalEmSteps(VMFMixture& mixture, const SufficientStatistics& prior,
+                          double sampleCount, const PreparedBatch& batch, const FitConfig& config,
+                          int steps, EStepResult& current) {
+    steps = std::max(steps, 1);
+    SufficientStatistics combined;
+    for (int step = 0; step < steps; ++step) {
+        expectationStep(mixture, batch, current);
+        combined = prior;  // Eq. 29
+        combined.lobeCount = mixture.lobeCount;
+        addStatistics(combined, current.statistics);
+        maximizationStep(combined, sampleCount, config, mixture);
+    }
+    return steps;
+}
+
 int runWeightedEm(VMFMixture& mixture, const SufficientStatistics& prior, double sampleCount,
                   const PreparedBatch& batch, const FitConfig& config,
                   std::span<const int> partialLobes, int maxIterations, EStepResult& current) {

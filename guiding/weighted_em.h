@@ -38,6 +38,15 @@ void partialMaximizationStep(const SufficientStatistics& combined, double sample
 // relative to max(|previous|, 1) (the guard keeps the test meaningful near 0).
 bool logLikelihoodConverged(double previous, double current, const FitConfig& config);
 
+// `steps` (>= 1) rounds of E-step -> M-step on prior + batch statistics (Sec. 4.2, Neal &
+// Hinton's incremental EM with steps = 1). No convergence test and no closing E-step:
+//   current: on return holds the last E-step, made with the mixture before the last M-step
+//   (its statistics are those the M-step used; its lobeWeight that mixture's weights).
+//   returns steps.
+int runIncrementalEmSteps(VMFMixture& mixture, const SufficientStatistics& prior,
+                          double sampleCount, const PreparedBatch& batch, const FitConfig& config,
+                          int steps, EStepResult& current);
+
 // Runs wEM on `batch` until logLikelihoodConverged or `maxIterations` M-steps:
 //   E-step (fit_estep.h) -> M-step on prior + batch statistics -> E-step -> test -> ...
 //   partialLobes: empty: full M-step; else only these lobes are updated (partial wEM), and

@@ -133,7 +133,7 @@ const char* const kGuidingOptions[] = {
     "--guide-nee-aware", "--guide-burn-in",       "--guide-max-lobes", "--guide-split",
     "--guide-merge",     "--guide-tree-threshold", "--guide-scheme",   "--guide-parallax",
     "--guide-splatting", "--guide-overlap",       "--guide-train-time", "--guide-train-share",
-    "--guide-split-significance", "--guide-weight-prior"};
+    "--guide-split-significance", "--guide-weight-prior", "--guide-em-steps"};
 
 bool isGuidingOption(const std::string& name) {
     for (const char* option : kGuidingOptions) {
@@ -177,6 +177,9 @@ void applyGuidingOption(const std::string& name, const std::string& value, Guidi
             parseNumber(name, value, 1e-6, 1e30, "a positive number");
     } else if (name == "--guide-split-significance") {
         out->field.fit.splitSignificance = parseNumber(name, value, 0.0, 1e3, "a number in 0..1000");
+    } else if (name == "--guide-em-steps") {
+        out->field.fit.incrementalEmSteps = int(parseInteger(
+            name, value, 0, guiding::FitConfig{}.maxEmIterations, "an integer in 0..100"));
     } else if (name == "--guide-weight-prior") {
         out->field.fit.weightPrior = parseNumber(name, value, 0.0, 1.0, "a number in 0..1");
     } else if (name == "--guide-merge") {
@@ -496,6 +499,10 @@ std::string renderUsage(const std::string& programName) {
             "                             0: the paper's plain test, which splits on the noise\n"
             "                             of path-traced samples)\n"
             "  --guide-merge T            merge threshold t_merge (default 0.025)\n"
+            "  --guide-em-steps N         E+M steps per update of a region already fitted\n"
+            "                             (default 1: the incremental EM of Sec. 4.2, one\n"
+            "                             E-step of the batch; 0: iterate to convergence,\n"
+            "                             as a region's first fit does)\n"
             "  --guide-weight-prior P     MAP weight prior pi_prior of Eq. 37 (default 0.01):\n"
             "                             every lobe keeps about P of the weight, whatever the\n"
             "                             sample count (0: weights follow the data alone)\n"

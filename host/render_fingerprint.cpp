@@ -126,6 +126,7 @@ Provenance renderSettings(const Scene& scene, const RenderOptions& options) {
     settings["guide_prior_samples"] = number(fit.priorSampleCount);
     settings["guide_loglik_threshold"] = number(fit.relativeLogLikelihoodThreshold);
     settings["guide_max_em_iterations"] = std::to_string(fit.maxEmIterations);
+    settings["guide_incremental_em_steps"] = std::to_string(fit.incrementalEmSteps);
     settings["guide_subdivision_decay"] = number(fit.subdivisionDecay);
     settings["guide_initial_kappa"] = number(fit.initialKappa);
     settings["guide_max_split_rounds"] = std::to_string(fit.maxSplitRounds);

@@ -72,6 +72,8 @@ inline std::vector<GuidingConfiguration> knobConfigurations() {
         {"split significance 0", guided([](auto& g) { g.field.fit.splitSignificance = 0.0f; })},
         {"split significance 1", guided([](auto& g) { g.field.fit.splitSignificance = 1.0f; })},
         {"weight prior 0.001", guided([](auto& g) { g.field.fit.weightPrior = 0.001f; })},
+        // Updates iterate wEM to convergence (the default takes one incremental EM step).
+        {"EM steps 0", guided([](auto& g) { g.field.fit.incrementalEmSteps = 0; })},
         {"merge 0.1", guided([](auto& g) { g.field.fit.mergeThreshold = 0.1f; })},
         {"tree 4k", guided([](auto& g) { g.field.splitSampleThreshold = 4096; })},
         {"tree 128k", guided([](auto& g) { g.field.splitSampleThreshold = 131072; })},

@@ -5,7 +5,7 @@
 //            [--seed S] [--split-threshold N] [--max-depth D] [--no-splatting]
 //            [--splat-size F] [--no-parallax] [--no-split-merge] [--max-lobes K]
 //            [--initial-lobes K] [--split-t F] [--split-significance Z] [--merge-t F]
-//            [--weight-prior P] [--decay A]
+//            [--weight-prior P] [--decay A] [--em-steps N]
 //            [--bounds X0 Y0 Z0 X1 Y1 Z1]
 //
 // Prints one line per iteration: samples used and skipped, update time, regions, average lobe
@@ -69,7 +69,7 @@ Options parseOptions(int argc, char** argv) {
                 "  [--threads N] [--seed S] [--split-threshold N] [--max-depth D]\n"
                 "  [--no-splatting] [--splat-size F] [--no-parallax] [--no-split-merge]\n"
                 "  [--max-lobes K] [--initial-lobes K] [--split-t F] [--split-significance Z]\n"
-                "  [--merge-t F] [--weight-prior P] [--decay A]\n"
+                "  [--merge-t F] [--weight-prior P] [--decay A] [--em-steps N]\n"
                 "  [--bounds X0 Y0 Z0 X1 Y1 Z1]\n");
             std::exit(0);
         } else if (arg == "--out") {
@@ -103,6 +103,8 @@ Options parseOptions(int argc, char** argv) {
             options.config.fit.splitThreshold = static_cast<float>(parseNumber(arg, next()));
         } else if (arg == "--split-significance") {
             options.config.fit.splitSignificance = static_cast<float>(parseNumber(arg, next()));
+        } else if (arg == "--em-steps") {
+            options.config.fit.incrementalEmSteps = static_cast<int>(parseNumber(arg, next()));
         } else if (arg == "--weight-prior") {
             options.config.fit.weightPrior = static_cast<float>(parseNumber(arg, next()));
         } else if (arg == "--merge-t") {

@@ -148,20 +148,30 @@ TEST(FieldIo, ProvenanceTravelsWithTheFieldAndOlderVersionsStillLoad) {
     const Field loaded = deserializeField(bytes, "with provenance", &read);
     EXPECT_EQ(read, provenance);
     EXPECT_EQ(serializeField(loaded, provenance), bytes);
-    // The same field as older builds wrote it: version 2 has no split significance (the last
-    // configuration value, after 91 bytes of configuration), version 1 no provenance either.
-    // Both load with significance 0 (their fields were trained with the plain split test).
+    // The same field as older builds wrote it: version 3 has no incremental EM step count (the
+    // last configuration value, after 95 bytes of configuration), version 2 no split
+    // significance either (the 4 bytes before it), version 1 no provenance either. They load
+    // with 0 steps (every update iterated to convergence) and versions 1-2 with significance 0
+    // (the plain split test): the settings their fields were trained with.
     const std::vector<uint8_t> plain = serializeField(original);
     constexpr size_t kSignificanceOffset = 32 + 4 + 91;
+    constexpr size_t kEmStepsOffset = kSignificanceOffset + 4;
     float significance = -1.0f;
     std::memcpy(&significance, plain.data() + kSignificanceOffset, 4);
     ASSERT_EQ(significance, original.config().fit.splitSignificance) << "layout changed";
     ASSERT_GT(significance, 0.0f);
-    FieldConfig plainTest = original.config();
-    plainTest.fit.splitSignificance = 0.0f;
-    const std::vector<uint8_t> expected =
-        serializeField(Field::fromParts(original.sceneBounds(), plainTest, original.tree().nodes(),
-                                        original.regions(), original.persistentState()));
+    int32_t emSteps = -1;
+    std::memcpy(&emSteps, plain.data() + kEmStepsOffset, 4);
+    ASSERT_EQ(emSteps, original.config().fit.incrementalEmSteps) << "layout changed";
+    ASSERT_GT(emSteps, 0);
+    auto withFit = [&](float splitSignificance) {
+        FieldConfig config = original.config();
+        config.fit.splitSignificance = splitSignificance;
+        config.fit.incrementalEmSteps = 0;
+        return serializeField(Field::fromParts(original.sceneBounds(), config,
+                                               original.tree().nodes(), original.regions(),
+                                               original.persistentState()));
+    };
     auto withHeader = [](std::vector<uint8_t> file, uint32_t version) {
         const uint64_t payloadSize = file.size() - 32;
         const uint64_t checksum = fnv1a64(std::span<const uint8_t>(file).subspan(32));
@@ -170,19 +180,27 @@ TEST(FieldIo, ProvenanceTravelsWithTheFieldAndOlderVersionsStillLoad) {
         std::memcpy(file.data() + 24, &checksum, 8);
         return file;
     };
-    std::vector<uint8_t> v2(plain.begin(), plain.begin() + kSignificanceOffset);
-    v2.insert(v2.end(), plain.begin() + kSignificanceOffset + 4, plain.end());
+    std::vector<uint8_t> v3(plain.begin(), plain.begin() + kEmStepsOffset);
+    v3.insert(v3.end(), plain.begin() + kEmStepsOffset + 4, plain.end());
+    std::vector<uint8_t> v2(v3.begin(), v3.begin() + kSignificanceOffset);
+    v2.insert(v2.end(), v3.begin() + kSignificanceOffset + 4, v3.end());
     std::vector<uint8_t> v1(v2.begin(), v2.begin() + 32);
     v1.insert(v1.end(), v2.begin() + 36, v2.end());  // drop the empty provenance's length
+    read = "not cleared";
+    const Field fromV3 = deserializeField(withHeader(v3, 3), "v3 file", &read);
+    EXPECT_EQ(read, "");
+    EXPECT_EQ(fromV3.config().fit.incrementalEmSteps, 0);
+    EXPECT_EQ(fromV3.config().fit.splitSignificance, significance);
+    EXPECT_EQ(serializeField(fromV3), withFit(significance));
     read = "not cleared";
     const Field fromV2 = deserializeField(withHeader(v2, 2), "v2 file", &read);
     EXPECT_EQ(read, "");
     EXPECT_EQ(fromV2.config().fit.splitSignificance, 0.0f);
-    EXPECT_EQ(serializeField(fromV2), expected);
+    EXPECT_EQ(serializeField(fromV2), withFit(0.0f));
     read = "not cleared";
     const Field fromV1 = deserializeField(withHeader(v1, 1), "v1 file", &read);
     EXPECT_EQ(read, "");
-    EXPECT_EQ(serializeField(fromV1), expected);
+    EXPECT_EQ(serializeField(fromV1), withFit(0.0f));
     // A provenance length beyond the payload is refused.
     std::vector<uint8_t> broken = bytes;
     const uint32_t huge = 1u << 30;

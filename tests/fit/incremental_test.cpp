@@ -5,7 +5,11 @@
 #include <iostream>
 
 #include "fit_test_support.h"
+#include "guiding/fit_batch.h"
+#include "guiding/fit_estep.h"
 #include "guiding/fit_quality.h"
+#include "guiding/lobe_splitting.h"
+#include "guiding/weighted_em.h"
 
 namespace fit_test {
 namespace {
@@ -156,6 +160,101 @@ TEST(IncrementalFit, MovingTheReferencePointWarpsLobesLikeTheQuery) {
     const int main = nearestLobe(state.mixture, glm::normalize(source - newPoint), 0.5f);
     ASSERT_GE(main, 0);
     EXPECT_LT(angleDegrees(getLobe(state.mixture, main).mean, source - newPoint), 0.5);
+}
+
+}  // namespace
+}  // namespace fit_test
+
+namespace fit_test {
+namespace {
+
+// FitConfig::incrementalEmSteps (Sec. 4.2 as Neal & Hinton's incremental EM): one E-step of the
+// batch under the previous mixture, its statistics added to the earlier ones, one M-step.
+TEST(IncrementalEmSteps, OneStepIsOneEStepUnderThePreviousMixtureThenOneMStep) {
+    const VMFMixture target = fourLobeTarget();
+    const VMFMixture proposal = blurredProposal(target);
+    const auto samples = drawWeightedSamples(target, proposal, 3000, 31);
+    PreparedBatch batch;
+    FitReport report;
+    prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
+    const VMFMixture previous = fourLobeTarget();
+    SufficientStatistics prior;
+    clearStatistics(prior, previous.lobeCount);
+    for (int k = 0; k < previous.lobeCount; ++k) prior.weightSum[k] = 500.0 * previous.weight[k];
+    const FitConfig config;
+    VMFMixture mixture = previous;
+    EStepResult current;
+    EXPECT_EQ(runIncrementalEmSteps(mixture, prior, 5000.0, batch, config, 1, current), 1);
+    // By hand: the E-step of the previous mixture, the M-step on prior + batch statistics.
+    EStepResult expected;
+    expectationStep(previous, batch, expected);
+    SufficientStatistics combined = prior;
+    addStatistics(combined, expected.statistics);
+    VMFMixture expectedMixture = previous;
+    maximizationStep(combined, 5000.0, config, expectedMixture);
+    for (int k = 0; k < previous.lobeCount; ++k) {
+        EXPECT_EQ(current.statistics.weightSum[k], expected.statistics.weightSum[k]) << k;
+        EXPECT_EQ(current.splitSum[k], expected.splitSum[k]) << k;
+        EXPECT_EQ(current.lobeWeight[k], previous.weight[k]) << "the E-step's own weights";
+        EXPECT_EQ(mixture.weight[k], expectedMixture.weight[k]) << k;
+        EXPECT_EQ(mixture.kappa[k], expectedMixture.kappa[k]) << k;
+        EXPECT_EQ(mixture.meanX[k], expectedMixture.meanX[k]) << k;
+    }
+    EXPECT_EQ(current.logLikelihood, expected.logLikelihood);
+    // Two steps: the second E-step runs with the first step's mixture.
+    VMFMixture twice = previous;
+    EXPECT_EQ(runIncrementalEmSteps(twice, prior, 5000.0, batch, config, 2, current), 2);
+    expectationStep(expectedMixture, batch, expected);
+    for (int k = 0; k < previous.lobeCount; ++k) {
+        EXPECT_EQ(current.statistics.weightSum[k], expected.statistics.weightSum[k]) << k;
+        EXPECT_EQ(current.lobeWeight[k], expectedMixture.weight[k]) << k;
+    }
+}
+
+// A first fit iterates to convergence whatever incrementalEmSteps says; updates of a fitted
+// region take the configured number of steps, and 0 iterates them too.
+TEST(IncrementalEmSteps, FirstFitsIterateAndUpdatesTakeTheConfiguredSteps) {
+    const VMFMixture target = fourLobeTarget();
+    const VMFMixture proposal = blurredProposal(target);
+    for (int steps : {0, 1, 3}) {
+        FitConfig config;
+        config.incrementalEmSteps = steps;
+        config.splitAndMerge = false;  // partial wEM would add iterations of its own
+        RegionFitState state;
+        initializeRegion(state, config, glm::vec3(0.0f));
+        const FitReport first = updateRegionIncremental(
+            state, drawWeightedSamples(target, proposal, 4000, 40), unitBox(), config, 1);
+        EXPECT_GE(first.emIterations, 2) << "steps " << steps;
+        for (int batch = 0; batch < 3; ++batch) {
+            const FitReport update = updateRegionIncremental(
+                state, drawWeightedSamples(target, proposal, 1000, 41 + batch), unitBox(),
+                config, 2 + batch);
+            ASSERT_TRUE(update.updated);
+            if (steps > 0) EXPECT_EQ(update.emIterations, steps);
+            else EXPECT_GE(update.emIterations, 1);
+        }
+        EXPECT_TRUE(mixtureIsNormalizedAndFinite(state.mixture));
+    }
+}
+
+// The split test reads the weights of the mixture its E-step ran with (EStepResult::lobeWeight),
+// not those of the mixture passed in.
+TEST(IncrementalEmSteps, TheSplitCriterionComparesWithTheWeightsOfItsEStep) {
+    const VMFMixture target = fourLobeTarget();
+    const auto samples = drawWeightedSamples(target, blurredProposal(target), 2000, 50);
+    PreparedBatch batch;
+    FitReport report;
+    prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
+    EStepResult current;
+    expectationStep(target, batch, current);
+    VMFMixture reweighted = target;
+    for (int k = 0; k < reweighted.lobeCount; ++k) reweighted.weight[k] = 0.25f;
+    float criteria[kMaxLobes];
+    splitCriteria(reweighted, current, criteria);
+    for (int k = 0; k < target.lobeCount; ++k) {
+        const double expected = current.splitSum[k] / current.weightSum - target.weight[k];
+        EXPECT_FLOAT_EQ(criteria[k], static_cast<float>(expected)) << k;
+    }
 }
 
 }  // namespace

@@ -78,8 +78,8 @@ TEST(RenderCliGuiding, EveryGuideOptionIsParsedAndPassedToTheRenderer) {
          "--guide-bsdf-prob", "0.3", "--guide-product", "bsdf", "--guide-nee-aware", "off",
          "--guide-burn-in", "6", "--guide-max-lobes", "8", "--guide-split", "0.7",
          "--guide-split-significance", "3.5", "--guide-weight-prior", "0.002",
-         "--guide-merge", "0.01", "--guide-tree-threshold", "5000", "--guide-scheme",
-         "exponential", "--guide-parallax", "off", "--guide-splatting=off"});
+         "--guide-em-steps", "3", "--guide-merge", "0.01", "--guide-tree-threshold", "5000",
+         "--guide-scheme", "exponential", "--guide-parallax", "off", "--guide-splatting=off"});
     for (const GuidingOptions& guiding :
          {line.guiding, makeRenderOptions(line, nullptr).guiding}) {
         EXPECT_TRUE(guiding.enabled);
@@ -95,6 +95,7 @@ TEST(RenderCliGuiding, EveryGuideOptionIsParsedAndPassedToTheRenderer) {
         EXPECT_FLOAT_EQ(guiding.field.fit.splitThreshold, 0.7f);
         EXPECT_FLOAT_EQ(guiding.field.fit.splitSignificance, 3.5f);
         EXPECT_FLOAT_EQ(guiding.field.fit.weightPrior, 0.002f);
+        EXPECT_EQ(guiding.field.fit.incrementalEmSteps, 3);
         EXPECT_FLOAT_EQ(guiding.field.fit.mergeThreshold, 0.01f);
         EXPECT_EQ(guiding.field.splitSampleThreshold, 5000u);
         EXPECT_EQ(guiding.field.scheme, guiding::TrainingScheme::Exponential);
@@ -158,7 +159,8 @@ TEST(RenderCliGuiding, BoundaryValuesAreAcceptedAndValid) {
                           {"--guide-max-lobes", "32"},       {"--guide-split", "1e-6"},
                           {"--guide-merge", "0"},            {"--guide-tree-threshold", "1"},
                           {"--guide-split-significance", "0"}, {"--guide-weight-prior", "0"},
-                          {"--guide-weight-prior", "1"}};
+                          {"--guide-weight-prior", "1"},     {"--guide-em-steps", "0"},
+                          {"--guide-em-steps", "100"}};
     for (const Case& c : cases) {
         const RenderCommandLine line = parseGuided(c.option, c.value);
         EXPECT_EQ(validateGuidingOptions(line.guiding), "") << c.option << " " << c.value;
@@ -193,6 +195,9 @@ TEST(RenderCliGuiding, OutOfRangeValuesAreRejectedWithOptionAndValue) {
     expectGuidedError("--guide-split-significance", "nan", "a number in 0..1000");
     expectGuidedError("--guide-weight-prior", "-0.01", "a number in 0..1");
     expectGuidedError("--guide-weight-prior", "2", "a number in 0..1");
+    expectGuidedError("--guide-em-steps", "-1", "an integer in 0..100");
+    expectGuidedError("--guide-em-steps", "101", "an integer in 0..100");
+    expectGuidedError("--guide-em-steps", "1.5", "an integer in 0..100");
     expectGuidedError("--guide-merge", "-0.1", "a number >= 0");
     expectGuidedError("--guide-merge", "nan", "a number >= 0");
     expectGuidedError("--guide-tree-threshold", "0", "a positive integer");
@@ -216,7 +221,7 @@ TEST(RenderCliGuiding, GuideOptionsWithoutGuidingOnAreAnError) {
         {"--guide-scheme", "incremental"}, {"--guide-parallax", "on"},
         {"--guide-splatting", "on"},     {"--guide-overlap", "on"},
         {"--guide-train-time", "2"},     {"--guide-split-significance", "1"},
-        {"--guide-weight-prior", "0.01"}};
+        {"--guide-weight-prior", "0.01"}, {"--guide-em-steps", "2"}};
     for (const auto& option : options) {
         const std::string name = option[0];
         expectError({name, option[1]}, {name, "has no effect without --guiding on"});
@@ -258,7 +263,8 @@ TEST(RenderCliGuiding, UsageListsEveryGuidingOption) {
           "--guide-product", "--guide-nee-aware", "--guide-burn-in", "--guide-max-lobes",
           "--guide-split", "--guide-merge", "--guide-tree-threshold", "--guide-scheme",
           "--guide-parallax", "--guide-splatting", "--guide-overlap", "--guide-train-time",
-          "--guide-train-share", "--guide-split-significance", "--guide-weight-prior"}) {
+          "--guide-train-share", "--guide-split-significance", "--guide-weight-prior",
+          "--guide-em-steps"}) {
         EXPECT_NE(usage.find(option), std::string::npos) << option;
     }
 }
