@@ -107,6 +107,12 @@ std::vector<ChiSquareCase> chiSquareCases() {
                      60});
     cases.push_back({"coating_eta0.7_diffuse_30",  // (total internal reflection above 44 deg)
                      coated(diffuseParams(Rgb(0.8f)), CoatingType::Smooth, 0.7f), 30});
+    // A rough layer seen from below: its interface lobe alone.
+    for (float theta : {120.0f, 160.0f}) {
+        cases.push_back({"roughcoating_diffuse_0.2_below_" + std::to_string(int(theta)),
+                         coated(diffuseParams(Rgb(0.6f)), CoatingType::Rough, 1.5f, Rgb(0.0f), 0.2f),
+                         theta});
+    }
     return cases;
 }
 

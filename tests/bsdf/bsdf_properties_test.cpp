@@ -322,7 +322,8 @@ TEST(BsdfProperties, OneSidedMaterialsAreBlackFromBelow) {
                     above = directionFromAngles(0.6f, 1.9f);
     for (const NamedParams& m : allMaterials()) {
         if (!isOneSidedType(m.params.type)) continue;
-        if (!m.params.twoSided) {
+        // A coated one reflects off its layer there (CoatedSurfacesReflectOffTheirLayerFromBelow).
+        if (!m.params.twoSided && m.params.coating == CoatingType::None) {
             EXPECT_EQ(bsdfEval(m.params, below, above), Rgb(0.0f)) << m.name;
             EXPECT_EQ(bsdfEval(m.params, below, -above), Rgb(0.0f)) << m.name;
             EXPECT_EQ(bsdfPdf(m.params, below, -above), 0.0f) << m.name;
@@ -334,6 +335,63 @@ TEST(BsdfProperties, OneSidedMaterialsAreBlackFromBelow) {
         // Reflection-only: nothing is transmitted to the other side.
         EXPECT_EQ(bsdfEval(m.params, above, below), Rgb(0.0f)) << m.name;
         EXPECT_EQ(bsdfPdf(m.params, above, below), 0.0f) << m.name;
+    }
+}
+
+// Mitsuba 0.6's coating and roughcoating reflect off the layer's back side too: seen from below,
+// a one-sided coated surface is its interface's reflection alone (the material under the layer
+// is black from below), the mirror image of the upper side's interface lobe, sampled with
+// probability 1.
+TEST(BsdfProperties, CoatedSurfacesReflectOffTheirLayerFromBelow) {
+    auto flip = [](glm::vec3 w) { return glm::vec3(w.x, w.y, -w.z); };
+    for (const NamedParams& m : allMaterials()) {
+        if (m.params.coating == CoatingType::None || m.params.twoSided) continue;
+        BsdfParams interfaceOnly = m.params;  // the same layer over a black diffuse material
+        interfaceOnly.type = MaterialType::Diffuse;
+        interfaceOnly.reflectance = Rgb(0.0f);
+        TestRandom random(17);
+        for (int i = 0; i < 200; ++i) {
+            const glm::vec3 wo =
+                directionFromCosine(0.05f + 0.95f * random.uniform(), 6.28f * random.uniform());
+            const glm::vec3 wi =
+                directionFromCosine(0.05f + 0.95f * random.uniform(), 6.28f * random.uniform());
+            // Below: the interface's lobe, as above over a black material; nothing transmitted.
+            const Rgb expected = bsdfEval(interfaceOnly, wo, wi);
+            EXPECT_EQ(bsdfEval(m.params, flip(wo), flip(wi)), expected) << m.name;
+            EXPECT_EQ(bsdfEval(m.params, flip(wo), wi), Rgb(0.0f)) << m.name;
+            EXPECT_EQ(bsdfPdf(m.params, flip(wo), wi), 0.0f) << m.name;
+            float pdf = -1.0f;
+            const Rgb fused = bsdfEvalPdf(m.params, flip(wo), flip(wi), &pdf);
+            EXPECT_EQ(fused, expected) << m.name;
+            EXPECT_EQ(pdf, bsdfPdf(m.params, flip(wo), flip(wi))) << m.name;
+            const float delta = bsdfDeltaSelectionProbability(m.params, flip(wo));
+            BsdfSample s;
+            if (!bsdfSample(m.params, flip(wo), random.uniform(), random.uniform2(), &s)) {
+                EXPECT_EQ(m.params.coating, CoatingType::Rough) << m.name;  // wi below the horizon
+                continue;
+            }
+            EXPECT_LT(s.wi.z, 0.0f) << m.name;
+            if (m.params.coating == CoatingType::Smooth) {
+                // The delta reflection R(|cos_o|) coatingSpecular, always chosen: the weight of
+                // the upper side's interface sample (picked there for uComponent 0).
+                BsdfSample top;
+                ASSERT_TRUE(bsdfSample(m.params, wo, 0.0f, glm::vec2(0.5f), &top)) << m.name;
+                EXPECT_EQ(delta, 1.0f) << m.name;
+                EXPECT_TRUE(s.flags & BsdfFlags::Specular) << m.name;
+                EXPECT_EQ(s.pdf, 1.0f) << m.name;
+                EXPECT_EQ(s.wi, flip(top.wi)) << m.name;
+                EXPECT_EQ(s.f, top.f) << m.name;
+            } else {
+                // The rough interface's lobe with its whole density: sample, eval and pdf agree.
+                EXPECT_EQ(delta, 0.0f) << m.name;
+                EXPECT_TRUE(s.flags & BsdfFlags::Glossy) << m.name;
+                EXPECT_LT(relativeDifference(s.pdf, bsdfPdf(m.params, flip(wo), s.wi)), 2e-3f)
+                    << m.name;
+                const Rgb f = bsdfEval(m.params, flip(wo), s.wi);
+                for (int c = 0; c < 3; ++c)
+                    EXPECT_LT(relativeDifference(s.f[c], f[c]), 2e-3f) << m.name;
+            }
+        }
     }
 }
 

@@ -1,6 +1,6 @@
 // A dielectric layer over a material (Mitsuba 0.6's `coating` and `roughcoating`, after
 // Weidlich and Wilkie 2007), in the common subset of C++ and GLSL; conventions of dispatch.h,
-// upper side only (the coated material's sidedness is the material's). The layer has the
+// upper side (the back side of a one-sided coated surface: pgCoatedBack* below). The layer has the
 // relative IOR eta = coatingEta, absorbs exp(-A (1/cos_o' + 1/cos_i')) on the way in and out
 // (A = sigmaA * thickness), and its interface is smooth or rough:
 //   f = f_interface + t(cos_o) t(cos_i) exp(-A (1/cos_o' + 1/cos_i')) / eta^2 f_m(wo', wi'),
@@ -229,6 +229,47 @@ PG_FN float pgCoatedDeltaSelectionProbability(BsdfParams p, vec3 wo) {
         woInside.z > 0.0f ? pgMaterialDeltaSelectionProbability(p, woInside) : 0.0f;
     const float interfaceDelta = p.coating == PG_COATING_SMOOTH ? interfaceProbability : 0.0f;
     return interfaceDelta + (1.0f - interfaceProbability) * materialDelta;
+}
+
+// ---- The back side ---------------------------------------------------------------------------
+// A one-sided coated surface seen from below (dispatch.h mirrors wo and wi to the upper side)
+// still reflects off its layer, as Mitsuba 0.6's coating and roughcoating do: the interface's
+// reflection depends on |cos| alone, while the material under it is one-sided and black from
+// below. So there the BSDF is the interface's reflection alone, and it is sampled with
+// probability 1 (Mitsuba keeps its probability P and returns nothing for the other 1 - P of
+// its samples: the same expectation, with their variance).
+
+// f and pdf of the back side's non-delta part (the rough interface's lobe; 0 for a smooth one).
+PG_FN vec3 pgCoatedBackEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+    pdf = 0.0f;
+    if (wo.z <= 0.0f || wi.z <= 0.0f || p.coating != PG_COATING_ROUGH) return vec3(0.0f);
+    return pgCoatingInterfaceEvalPdf(p, wo, wi, pdf);
+}
+
+// The back side's sample: the smooth interface's delta reflection R(cos_o) coatingSpecular, or
+// the rough interface's lobe by visible normals.
+PG_FN bool pgCoatedBackSample(BsdfParams p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
+    if (wo.z <= 0.0f) return false;
+    s.etaScale = 1.0f;
+    if (p.coating == PG_COATING_SMOOTH) {
+        s.wi = pgReflectAboutShadingNormal(wo);
+        s.pdf = 1.0f;
+        s.f = p.coatingSpecular * ((1.0f - pgCoatingTransmittance(p, wo.z)) / s.wi.z);
+        s.flags = PG_BSDF_REFLECTION | PG_BSDF_SPECULAR;
+        return s.wi.z > 0.0f;
+    }
+    const vec3 wi =
+        pgReflectAboutNormal(wo, pgMicrofacetSampleVisibleNormal(wo, u, pgCoatingRoughness(p)));
+    if (wi.z <= 0.0f) return false;
+    s.wi = wi;
+    s.f = pgCoatedBackEvalPdf(p, wo, wi, s.pdf);
+    s.flags = PG_BSDF_REFLECTION | PG_BSDF_GLOSSY;
+    return s.pdf > 0.0f;
+}
+
+// The back side picks a delta component always (smooth interface) or never (rough).
+PG_FN float pgCoatedBackDeltaSelectionProbability(BsdfParams p) {
+    return p.coating == PG_COATING_SMOOTH ? 1.0f : 0.0f;
 }
 
 // Albedo estimate at normal incidence: the interface's reflectance and the material's albedo

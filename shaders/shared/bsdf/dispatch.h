@@ -11,8 +11,9 @@
 //    non-delta components (including the probability of choosing that component);
 //  - pgBsdfSample may return a delta component: then its flags have PG_BSDF_SPECULAR, f is the
 //    delta weight divided by |cos(wi)|, and pdf is the discrete probability of that choice.
-// One-sided materials (twoSided false, non-dielectric) are black for wo.z <= 0; two-sided ones
-// mirror wo and wi to the upper side. Non-finite directions give 0 / false.
+// One-sided materials (twoSided false, non-dielectric) are black for wo.z <= 0, except that a
+// coated one reflects off its layer there (coating.h, pgCoatedBack*); two-sided ones mirror wo
+// and wi to the upper side. Non-finite directions give 0 / false.
 //
 // The rough plastic reads the rough-coating tables through pgRoughCoatingTable (see
 // rough_coating.h for what each side must provide).
@@ -51,15 +52,22 @@ PG_FN bool pgBsdfHandlesBothSidesFor(BsdfParams p) {
     return pgBsdfHandlesBothSides(p.type) || (p.type == PG_MATERIAL_PRINCIPLED && !p.twoSided);
 }
 
+// True for a one-sided coated surface seen from below: only its layer's reflection is left
+// (coating.h, pgCoatedBack*).
+PG_FN bool pgBsdfCoatedBackSide(BsdfParams p, vec3 wo) {
+    return pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE && !p.twoSided &&
+           !pgBsdfHandlesBothSidesFor(p) && wo.z < 0.0f;
+}
+
 // Maps (wo, wi) of a one-sided material to its upper side. Returns false when the material is
-// black for this wo (one-sided and not wo.z > 0 unless twoSided with wo.z < 0). mirrored tells
-// whether z was negated.
+// black for this wo (one-sided and not wo.z > 0 unless twoSided or coated with wo.z < 0).
+// mirrored tells whether z was negated.
 PG_FN bool pgBsdfToUpperSide(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi,
                              PG_OUT(bool) mirrored) {
     mirrored = false;
     if (pgBsdfHandlesBothSidesFor(p)) return true;
     if (wo.z > 0.0f) return true;
-    if (!p.twoSided || !(wo.z < 0.0f)) return false;
+    if (!(p.twoSided || pgBsdfCoatedBackSide(p, wo)) || !(wo.z < 0.0f)) return false;
     wo.z = -wo.z;
     wi.z = -wi.z;
     mirrored = true;
@@ -86,14 +94,25 @@ PG_FN bool pgBsdfEvaluable(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi) {
 
 // f(wo, wi) of the non-delta components, without the cosine.
 PG_FN vec3 pgBsdfEval(BsdfParams p, vec3 wo, vec3 wi) {
+    const bool coatedBack = pgBsdfCoatedBackSide(p, wo);
     if (!pgBsdfEvaluable(p, wo, wi)) return vec3(0.0f);
+    if (coatedBack) {
+        float unusedPdf;
+        return pgCoatedBackEvalPdf(p, wo, wi, unusedPdf);
+    }
     if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) return pgCoatedEval(p, wo, wi);
     return pgMaterialEval(p, wo, wi);
 }
 
 // Solid-angle pdf of pgBsdfSample producing wi through a non-delta component.
 PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
+    const bool coatedBack = pgBsdfCoatedBackSide(p, wo);
     if (!pgBsdfEvaluable(p, wo, wi)) return 0.0f;
+    if (coatedBack) {
+        float pdf;
+        pgCoatedBackEvalPdf(p, wo, wi, pdf);
+        return pdf;
+    }
     if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) return pgCoatedPdf(p, wo, wi);
     return pgMaterialPdf(p, wo, wi);
 }
@@ -103,7 +122,9 @@ PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
 // the MIS density of a direction that was not sampled from the BSDF.
 PG_FN vec3 pgBsdfEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
+    const bool coatedBack = pgBsdfCoatedBackSide(p, wo);
     if (!pgBsdfEvaluable(p, wo, wi)) return vec3(0.0f);
+    if (coatedBack) return pgCoatedBackEvalPdf(p, wo, wi, pdf);
     if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE)
         return pgCoatedEvalPdf(p, wo, wi, pdf);
     return pgMaterialEvalPdf(p, wo, wi, pdf);
@@ -118,7 +139,9 @@ PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(
     bool mirrored;
     if (!pgBsdfToUpperSide(p, wo, unusedWi, mirrored)) return false;
     bool produced = false;
-    if (pgBsdfIsIndexMatchedRoughDielectric(p)) {
+    if (mirrored && !p.twoSided) {  // the back side of a coated surface
+        produced = pgCoatedBackSample(p, wo, u, s);
+    } else if (pgBsdfIsIndexMatchedRoughDielectric(p)) {
         produced = pgDielectricSample(p, wo, uComponent, s);
     } else if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) {
         produced = pgCoatedSample(p, wo, uComponent, u, s);
@@ -138,14 +161,15 @@ PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(
 // materials (smooth conductor and dielectrics, index-matched rough dielectric), the coating's
 // Fresnel-weighted choice for `plastic`, 0 for materials without a delta component. A guided
 // integrator (paper Sec. 5, "Materials, Mirrors and Glass") makes this choice first and guides
-// only the non-delta remainder. 0 for a one-sided material seen from below (it is black) and
-// for a non-finite wo.
+// only the non-delta remainder. 0 for a one-sided material seen from below (it is black; a
+// coated one: its layer's reflection, coating.h) and for a non-finite wo.
 PG_FN float pgBsdfDeltaSelectionProbability(BsdfParams p, vec3 wo) {
     if (!pgIsFiniteVec3(wo)) return 0.0f;
     if (pgBsdfIsIndexMatchedRoughDielectric(p)) return 1.0f;
     vec3 unusedWi = vec3(0.0f);
     bool mirrored;
     if (!pgBsdfToUpperSide(p, wo, unusedWi, mirrored)) return 0.0f;
+    if (mirrored && !p.twoSided) return pgCoatedBackDeltaSelectionProbability(p);
     if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE)
         return pgCoatedDeltaSelectionProbability(p, wo);
     return pgMaterialDeltaSelectionProbability(p, wo);
