@@ -317,6 +317,47 @@ void readPrincipled(BuildContext& context, PluginProperties& plugin, Material& m
 // Mitsuba 3's principledthin: base_color (default 0.5), roughness, anisotropic, spec_trans,
 // spec_tint, sheen, sheen_tint, flatness (each in [0, 1]), diff_trans (in [0, 2]), eta (a
 // texture too; default 1.5), and the four sampling rates (default 1).
+// A texture whose every value must be positive and finite (principledthin's eta: the sheet's
+// Fresnel terms have no meaning at eta <= 0). Constants, bitmaps and checkerboards are checked
+// value by value (bilinear lookups of positive texels stay positive); a mesh attribute's values
+// are known only once the meshes are bound, so those render with eta clamped to 1e-3 where
+// they are not positive, and the loader says so.
+void requirePositiveTexture(BuildContext& context, PluginProperties& plugin, const char* name,
+                            const Texture& texture) {
+    auto bad = [](float value) { return !(value > 0.0f) || !std::isfinite(value); };
+    const PluginParameter& parameter = *plugin.find(name);
+    switch (texture.type) {
+        case TextureType::Constant:
+            for (int c = 0; c < 3; ++c)
+                if (bad(texture.value[c])) plugin.fail(parameter, "must be positive and finite");
+            return;
+        case TextureType::Checkerboard:
+            for (const Rgb& colour : {texture.color0, texture.color1})
+                for (int c = 0; c < 3; ++c)
+                    if (bad(colour[c]))
+                        plugin.fail(parameter, "must be positive and finite; its checkerboard has " +
+                                                   std::to_string(colour[c]));
+            return;
+        case TextureType::Bitmap: {
+            const Image& image = context.scene.images[size_t(texture.image)];
+            for (size_t i = 0; i < image.rgb.size(); ++i) {
+                if (!bad(image.rgb[i])) continue;
+                const size_t pixel = i / 3;
+                plugin.fail(parameter, "must be positive and finite; " + image.path + " has " +
+                                           std::to_string(image.rgb[i]) + " at pixel (" +
+                                           std::to_string(pixel % size_t(image.width)) + ", " +
+                                           std::to_string(pixel / size_t(image.width)) + ")");
+            }
+            return;
+        }
+        case TextureType::MeshAttribute:
+            context.warn(plugin.where() + ": " + name + " from the mesh attribute '" +
+                         texture.attributeName +
+                         "' is not checked at load; values that are not positive render as 0.001");
+            return;
+    }
+}
+
 void readPrincipledThin(BuildContext& context, PluginProperties& plugin, Material& material) {
     material.type = MaterialType::PrincipledThin;
     material.reflectance = buildColorParameter(context, plugin, "base_color", Rgb(0.5f));
@@ -339,11 +380,7 @@ void readPrincipledThin(BuildContext& context, PluginProperties& plugin, Materia
     }
     if (plugin.has("eta")) {
         p.thinEta = buildColorParameter(context, plugin, "eta", Rgb(1.5f), false);
-        const Texture& texture = context.scene.textures[size_t(p.thinEta)];
-        for (int c = 0; c < 3; ++c)
-            if (texture.type == TextureType::Constant &&
-                (!(texture.value[c] > 0.0f) || !std::isfinite(texture.value[c])))
-                plugin.fail(*plugin.find("eta"), "must be positive and finite");
+        requirePositiveTexture(context, plugin, "eta", context.scene.textures[size_t(p.thinEta)]);
     }
     const std::pair<const char*, float*> rates[] = {
         {"diffuse_reflectance_sampling_rate", &p.diffuseRate},

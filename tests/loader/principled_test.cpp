@@ -9,11 +9,13 @@
 
 #include "host/bsdf/bsdf.h"
 #include "loader/loader_test_helpers.h"
+#include "scenes/io/image_io.h"
 #include "scenes/scene_error.h"
 
 namespace pg::loader_test {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 const Material& firstMaterial(const Scene& scene) {
@@ -223,6 +225,37 @@ TEST(PrincipledThin, ErrorsNameLineAndParameter) {
     EXPECT_THAT(loadError("<shape type=\"cube\">\n<bsdf type=\"coating\"><bsdf type=\"principledthin\"/>"
                           "</bsdf>\n</shape>", {}, "0.6.0"),
                 HasSubstr("principledthin"));
+}
+
+// A textured eta is checked value by value: a checkerboard colour or a bitmap texel that is
+// not positive is an error naming the parameter, the file and the pixel.
+TEST(PrincipledThin, TexturedEtaMustBePositiveEverywhere) {
+    EXPECT_THAT(loadError("<shape type=\"cube\">\n<bsdf type=\"principledthin\">\n"
+                          "<texture type=\"checkerboard\" name=\"eta\"><rgb name=\"color0\" "
+                          "value=\"1.4\"/><rgb name=\"color1\" value=\"0\"/></texture>\n"
+                          "</bsdf>\n</shape>"),
+                AllOf(HasSubstr("test.xml:4"), HasSubstr("eta"), HasSubstr("checkerboard")));
+    TemporaryFolder folder;
+    Image image;
+    image.width = 2;
+    image.height = 2;
+    image.rgb = {1.5f, 1.5f, 1.5f, 1.5f, 1.5f, 1.5f, 1.5f, -0.25f, 1.5f, 1.5f, 1.5f, 1.5f};
+    writeExr(folder.path("eta.exr"), image);
+    const std::string xml =
+        "<scene version=\"3.0.0\">\n<shape type=\"cube\">\n<bsdf type=\"principledthin\">\n"
+        "<texture type=\"bitmap\" name=\"eta\"><string name=\"filename\" value=\"eta.exr\"/>"
+        "<boolean name=\"raw\" value=\"true\"/></texture>\n</bsdf>\n</shape>\n</scene>";
+    std::string message;
+    try {
+        loadMitsubaSceneFromString(xml, folder.path("scene.xml"));
+    } catch (const SceneError& error) {
+        message = error.what();
+    }
+    EXPECT_THAT(message, AllOf(HasSubstr("scene.xml:4"), HasSubstr("eta"), HasSubstr("eta.exr"),
+                               HasSubstr("pixel (0, 1)"), HasSubstr("-0.25")));
+    image.rgb[7] = 1.2f;  // all positive: loads
+    writeExr(folder.path("eta.exr"), image);
+    EXPECT_NO_THROW(loadMitsubaSceneFromString(xml, folder.path("scene.xml")));
 }
 
 TEST(Principled, ValidationRefusesBadFields) {
