@@ -314,9 +314,6 @@ void readPrincipled(BuildContext& context, PluginProperties& plugin, Material& m
                     "must be > 0 (the main specular lobe is sampled nowhere else)");
 }
 
-// Mitsuba 3's principledthin: base_color (default 0.5), roughness, anisotropic, spec_trans,
-// spec_tint, sheen, sheen_tint, flatness (each in [0, 1]), diff_trans (in [0, 2]), eta (a
-// texture too; default 1.5), and the four sampling rates (default 1).
 // A texture whose every value must be positive and finite (principledthin's eta: the sheet's
 // Fresnel terms have no meaning at eta <= 0). Constants, bitmaps and checkerboards are checked
 // value by value (bilinear lookups of positive texels stay positive); a mesh attribute's values
@@ -358,6 +355,9 @@ void requirePositiveTexture(BuildContext& context, PluginProperties& plugin, con
     }
 }
 
+// Mitsuba 3's principledthin: base_color (default 0.5), roughness, anisotropic, spec_trans,
+// spec_tint, sheen, sheen_tint, flatness (each in [0, 1]), diff_trans (in [0, 2]), eta (a
+// texture too; default 1.5), and the four sampling rates (default 1).
 void readPrincipledThin(BuildContext& context, PluginProperties& plugin, Material& material) {
     material.type = MaterialType::PrincipledThin;
     material.reflectance = buildColorParameter(context, plugin, "base_color", Rgb(0.5f));

@@ -9,6 +9,7 @@
 
 #include <glm/glm.hpp>
 
+#include "guiding/fit_batch.h"
 #include "guiding/fit_random.h"
 #include "guiding/region_fit.h"
 #include "guiding/sphere_utils.h"
@@ -111,5 +112,13 @@ inline bool mixtureIsNormalizedAndFinite(const VMFMixture& mixture) {
 
 // Infinite bounds-free region config helpers.
 inline RegionBounds unitBox() { return RegionBounds{glm::vec3(-0.5f), glm::vec3(0.5f)}; }
+
+// `samples` prepared for the E-step kernels without parallax (reference point at the origin).
+inline PreparedBatch preparedBatchOf(const std::vector<TrainingSample>& samples) {
+    PreparedBatch batch;
+    FitReport report;
+    prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
+    return batch;
+}
 
 }  // namespace fit_test

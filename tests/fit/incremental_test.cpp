@@ -174,9 +174,7 @@ TEST(IncrementalEmSteps, OneStepIsOneEStepUnderThePreviousMixtureThenOneMStep) {
     const VMFMixture target = fourLobeTarget();
     const VMFMixture proposal = blurredProposal(target);
     const auto samples = drawWeightedSamples(target, proposal, 3000, 31);
-    PreparedBatch batch;
-    FitReport report;
-    prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
+    const PreparedBatch batch = preparedBatchOf(samples);
     const VMFMixture previous = fourLobeTarget();
     SufficientStatistics prior;
     clearStatistics(prior, previous.lobeCount);
@@ -242,9 +240,7 @@ TEST(IncrementalEmSteps, FirstFitsIterateAndUpdatesTakeTheConfiguredSteps) {
 TEST(IncrementalEmSteps, TheSplitCriterionComparesWithTheWeightsOfItsEStep) {
     const VMFMixture target = fourLobeTarget();
     const auto samples = drawWeightedSamples(target, blurredProposal(target), 2000, 50);
-    PreparedBatch batch;
-    FitReport report;
-    prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
+    const PreparedBatch batch = preparedBatchOf(samples);
     EStepResult current;
     expectationStep(target, batch, current);
     VMFMixture reweighted = target;

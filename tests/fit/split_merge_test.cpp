@@ -110,9 +110,7 @@ TEST(LobeSplitting, BimodalDataSplitsOneLobeTowardsBothModes) {
     fitRegionBatch(state, samples, unitBox(), config, 1);
     ASSERT_EQ(state.mixture.lobeCount, 1);
     EXPECT_LT(angleDegrees(getLobe(state.mixture, 0).mean, {0, 0, 1}), 3.0);  // collapsed
-    PreparedBatch batch;
-    FitReport report;
-    prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
+    const PreparedBatch batch = preparedBatchOf(samples);
     EStepResult current;
     expectationStep(state.mixture, batch, current);
     float criteria[kMaxLobes];
@@ -143,9 +141,7 @@ TEST(LobeSplitting, StandardErrorIsThatOfTheMeanOfTheTerms) {
     const VMFMixture target = mixtureOf({VMFLobe{directionFromDegrees(15, 0), 200.0f, 0.5f},
                                          VMFLobe{directionFromDegrees(70, 90), 20.0f, 0.5f}});
     const auto samples = drawWeightedSamples(target, blurredProposal(target), 3000, 12);
-    PreparedBatch batch;
-    FitReport report;
-    prepareBatch(samples, glm::vec3(0.0f), false, batch, report);
+    const PreparedBatch batch = preparedBatchOf(samples);
     EStepResult current;
     expectationStepScalar(mixture, batch, current);
     float criteria[kMaxLobes], errors[kMaxLobes];

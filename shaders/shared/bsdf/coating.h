@@ -124,6 +124,23 @@ PG_FN vec3 pgCoatingInterfaceEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(floa
                                 (4.0f * wo.z * wi.z));
 }
 
+// The smooth interface's delta reflection as a sample chosen with `probability`: f = R(cos_o)
+// coatingSpecular / |cos| (R = 1 - transmittanceO).
+PG_FN bool pgCoatingDeltaReflection(BsdfParams p, vec3 wo, float transmittanceO, float probability,
+                                    PG_OUT(BsdfSample) s) {
+    s.wi = pgReflectAboutShadingNormal(wo);
+    s.pdf = probability;
+    s.f = p.coatingSpecular * ((1.0f - transmittanceO) / s.wi.z);
+    s.flags = PG_BSDF_REFLECTION | PG_BSDF_SPECULAR;
+    s.etaScale = 1.0f;  // every field is written: in GLSL `s` is an out parameter
+    return s.wi.z > 0.0f;
+}
+
+// A direction reflected off the rough interface, about a visible normal sampled from u.
+PG_FN vec3 pgCoatingInterfaceSampleDirection(BsdfParams p, vec3 wo, vec2 u) {
+    return pgReflectAboutNormal(wo, pgMicrofacetSampleVisibleNormal(wo, u, pgCoatingRoughness(p)));
+}
+
 PG_FN uint pgCoatedFlags(BsdfParams p) {
     const uint interfaceFlags = p.coating == PG_COATING_ROUGH ? PG_BSDF_GLOSSY : PG_BSDF_SPECULAR;
     return pgMaterialFlags(p) | PG_BSDF_REFLECTION | interfaceFlags;
@@ -176,15 +193,9 @@ PG_FN bool pgCoatedSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OU
         smoothLayer ? uComponent < interfaceProbability : uComponent >= 1.0f - interfaceProbability;
     s.etaScale = 1.0f;
     if (interfaceChosen) {
-        if (p.coating == PG_COATING_SMOOTH) {
-            s.wi = pgReflectAboutShadingNormal(wo);
-            s.pdf = interfaceProbability;
-            s.f = p.coatingSpecular * ((1.0f - transmittanceO) / s.wi.z);  // R / |cos|
-            s.flags = PG_BSDF_REFLECTION | PG_BSDF_SPECULAR;
-            return s.wi.z > 0.0f;
-        }
-        const vec3 wi = pgReflectAboutNormal(
-            wo, pgMicrofacetSampleVisibleNormal(wo, u, pgCoatingRoughness(p)));
+        if (p.coating == PG_COATING_SMOOTH)
+            return pgCoatingDeltaReflection(p, wo, transmittanceO, interfaceProbability, s);
+        const vec3 wi = pgCoatingInterfaceSampleDirection(p, wo, u);
         if (wi.z <= 0.0f) return false;
         s.wi = wi;
         s.f = pgCoatedEvalPdf(p, wo, wi, s.pdf);
@@ -251,15 +262,9 @@ PG_FN vec3 pgCoatedBackEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf
 PG_FN bool pgCoatedBackSample(BsdfParams p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
     s.etaScale = 1.0f;
-    if (p.coating == PG_COATING_SMOOTH) {
-        s.wi = pgReflectAboutShadingNormal(wo);
-        s.pdf = 1.0f;
-        s.f = p.coatingSpecular * ((1.0f - pgCoatingTransmittance(p, wo.z)) / s.wi.z);
-        s.flags = PG_BSDF_REFLECTION | PG_BSDF_SPECULAR;
-        return s.wi.z > 0.0f;
-    }
-    const vec3 wi =
-        pgReflectAboutNormal(wo, pgMicrofacetSampleVisibleNormal(wo, u, pgCoatingRoughness(p)));
+    if (p.coating == PG_COATING_SMOOTH)
+        return pgCoatingDeltaReflection(p, wo, pgCoatingTransmittance(p, wo.z), 1.0f, s);
+    const vec3 wi = pgCoatingInterfaceSampleDirection(p, wo, u);
     if (wi.z <= 0.0f) return false;
     s.wi = wi;
     s.f = pgCoatedBackEvalPdf(p, wo, wi, s.pdf);

@@ -135,11 +135,12 @@ PG_FN vec3 pgBsdfEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
 // material seen from below) and never hands out a non-finite f or wi or a pdf that is not > 0.
 PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
     if (!pgIsFiniteVec3(wo)) return false;
+    const bool coatedBack = pgBsdfCoatedBackSide(p, wo);
     vec3 unusedWi = vec3(0.0f);
     bool mirrored;
     if (!pgBsdfToUpperSide(p, wo, unusedWi, mirrored)) return false;
     bool produced = false;
-    if (mirrored && !p.twoSided) {  // the back side of a coated surface
+    if (coatedBack) {
         produced = pgCoatedBackSample(p, wo, u, s);
     } else if (pgBsdfIsIndexMatchedRoughDielectric(p)) {
         produced = pgDielectricSample(p, wo, uComponent, s);
@@ -166,10 +167,10 @@ PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(
 PG_FN float pgBsdfDeltaSelectionProbability(BsdfParams p, vec3 wo) {
     if (!pgIsFiniteVec3(wo)) return 0.0f;
     if (pgBsdfIsIndexMatchedRoughDielectric(p)) return 1.0f;
+    if (pgBsdfCoatedBackSide(p, wo)) return pgCoatedBackDeltaSelectionProbability(p);
     vec3 unusedWi = vec3(0.0f);
     bool mirrored;
     if (!pgBsdfToUpperSide(p, wo, unusedWi, mirrored)) return 0.0f;
-    if (mirrored && !p.twoSided) return pgCoatedBackDeltaSelectionProbability(p);
     if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE)
         return pgCoatedDeltaSelectionProbability(p, wo);
     return pgMaterialDeltaSelectionProbability(p, wo);
