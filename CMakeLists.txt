@@ -29,7 +29,10 @@ endif()
 
 if(PG_SANITIZE)
   # Every finding is fatal so that a test that trips a sanitizer fails.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  # Line tables are enough for the sanitizers' stack traces (file:line per frame) and much
+  # cheaper to compile and link than full debug information.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      $<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
@@ -106,6 +109,12 @@ if(PG_BUILD_TESTS)
       if(area_sources)
         add_executable(${area}_tests ${area_sources})
         target_include_directories(${area}_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+        # The test sources themselves at -O1 (the last -O wins): what they test, the libraries,
+        # keeps the build type's optimisation, while GoogleTest's macros and the tests' setup
+        # compile in about half the time of -O3 (the suite's build is mostly test sources).
+        # Value-safe floating point (-ffp-contract=off, no fast-math) gives the same results at
+        # any optimisation level, so bit-for-bit comparisons are unaffected.
+        target_compile_options(${area}_tests PRIVATE -O1)
         target_link_libraries(${area}_tests PRIVATE pg_host GTest::gtest GTest::gtest_main)
         target_compile_definitions(${area}_tests PRIVATE
           PG_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PG_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
