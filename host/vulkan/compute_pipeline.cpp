@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "host/vulkan/compiled_pipeline_cache.h"
 #include "host/vulkan/shader_registry.h"
 #include "host/vulkan/vulkan_context.h"
 
@@ -78,23 +79,26 @@ ComputePipeline::ComputePipeline(VulkanContext& context, ComputePipelineDescript
     }
 
     const VkDevice device = context.device();
-    VkShaderModule module = VK_NULL_HANDLE;
-    try {
+    bool reused = false;
+    auto compile = [&]() {
+        auto compiled = std::make_unique<CompiledPipeline>();
+        compiled->device = device;
         VkDescriptorSetLayoutCreateInfo setInfo{};
         setInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
         setInfo.bindingCount = static_cast<uint32_t>(bindings.size());
         setInfo.pBindings = bindings.data();
-        PG_VK_CHECK(vkCreateDescriptorSetLayout(device, &setInfo, nullptr, &setLayout_));
+        PG_VK_CHECK(vkCreateDescriptorSetLayout(device, &setInfo, nullptr, &compiled->setLayout));
 
         VkPushConstantRange pushRange{VK_SHADER_STAGE_COMPUTE_BIT, 0, description_.pushConstantSize};
         VkPipelineLayoutCreateInfo layoutInfo{};
         layoutInfo.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
         layoutInfo.setLayoutCount = 1;
-        layoutInfo.pSetLayouts = &setLayout_;
+        layoutInfo.pSetLayouts = &compiled->setLayout;
         layoutInfo.pushConstantRangeCount = description_.pushConstantSize > 0 ? 1 : 0;
         layoutInfo.pPushConstantRanges = &pushRange;
-        PG_VK_CHECK(vkCreatePipelineLayout(device, &layoutInfo, nullptr, &layout_));
+        PG_VK_CHECK(vkCreatePipelineLayout(device, &layoutInfo, nullptr, &compiled->layout));
 
+        VkShaderModule module = VK_NULL_HANDLE;
         VkShaderModuleCreateInfo moduleInfo{};
         moduleInfo.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
         moduleInfo.codeSize = code.size_bytes();
@@ -113,50 +117,57 @@ ComputePipeline::ComputePipeline(VulkanContext& context, ComputePipelineDescript
         pipelineInfo.stage.module = module;
         pipelineInfo.stage.pName = "main";
         pipelineInfo.stage.pSpecializationInfo = entries.empty() ? nullptr : &specialization;
-        pipelineInfo.layout = layout_;
+        pipelineInfo.layout = compiled->layout;
         const auto start = std::chrono::steady_clock::now();
         const VkResult result = vkCreateComputePipelines(
-            device, context.pipelineCache().handle(), 1, &pipelineInfo, nullptr, &pipeline_);
-        creationSeconds_ =
+            device, context.pipelineCache().handle(), 1, &pipelineInfo, nullptr, &compiled->pipeline);
+        compiled->creationSeconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (result != VK_SUCCESS)
-            throw std::runtime_error("vkCreateComputePipelines for " + what + " failed with " +
-                                     vkResultName(result));
         // A pipeline keeps what it needs of its module (the spec allows destroying it now).
         vkDestroyShaderModule(device, module, nullptr);
-        module = VK_NULL_HANDLE;
+        if (result != VK_SUCCESS) {
+            compiled->pipeline = VK_NULL_HANDLE;
+            throw std::runtime_error("vkCreateComputePipelines for " + what + " failed with " +
+                                     vkResultName(result));
+        }
+        return compiled;
+    };
+    compiled_ = context.compiledPipelines().findOrCompile(compiledPipelineKey(description_),
+                                                          compile, &reused);
+    creationSeconds_ = reused ? 0.0 : compiled_->creationSeconds;
 
-        std::vector<VkDescriptorPoolSize> sizes;
-        for (const auto& [type, count] : typeCounts) sizes.push_back({type, count});
-        // A pool needs at least one size (poolSizeCount > 0), even for a shader without bindings.
-        if (sizes.empty()) sizes.push_back({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1});
-        VkDescriptorPoolCreateInfo poolInfo{};
-        poolInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-        poolInfo.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
-        poolInfo.maxSets = description_.maxDescriptorSets;
-        poolInfo.poolSizeCount = static_cast<uint32_t>(sizes.size());
-        poolInfo.pPoolSizes = sizes.data();
-        PG_VK_CHECK(vkCreateDescriptorPool(device, &poolInfo, nullptr, &pool_));
-    } catch (...) {
-        if (module != VK_NULL_HANDLE) vkDestroyShaderModule(device, module, nullptr);
-        destroy();
-        throw;
-    }
+    std::vector<VkDescriptorPoolSize> sizes;
+    for (const auto& [type, count] : typeCounts) sizes.push_back({type, count});
+    // A pool needs at least one size (poolSizeCount > 0), even for a shader without bindings.
+    if (sizes.empty()) sizes.push_back({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1});
+    VkDescriptorPoolCreateInfo poolInfo{};
+    poolInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+    poolInfo.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+    poolInfo.maxSets = description_.maxDescriptorSets;
+    poolInfo.poolSizeCount = static_cast<uint32_t>(sizes.size());
+    poolInfo.pPoolSizes = sizes.data();
+    PG_VK_CHECK(vkCreateDescriptorPool(device, &poolInfo, nullptr, &pool_));
 }
 
-void ComputePipeline::destroy() {
-    const VkDevice device = context_.device();
-    if (pool_ != VK_NULL_HANDLE) vkDestroyDescriptorPool(device, pool_, nullptr);
-    if (pipeline_ != VK_NULL_HANDLE) vkDestroyPipeline(device, pipeline_, nullptr);
-    if (layout_ != VK_NULL_HANDLE) vkDestroyPipelineLayout(device, layout_, nullptr);
-    if (setLayout_ != VK_NULL_HANDLE) vkDestroyDescriptorSetLayout(device, setLayout_, nullptr);
-    pool_ = VK_NULL_HANDLE;
-    pipeline_ = VK_NULL_HANDLE;
-    layout_ = VK_NULL_HANDLE;
-    setLayout_ = VK_NULL_HANDLE;
+std::string compiledPipelineKey(const ComputePipelineDescription& description) {
+    // (maxDescriptorSets sizes the pool, which every ComputePipeline has of its own.)
+    std::string key = description.shader;
+    key += "|push " + std::to_string(description.pushConstantSize) + "|bindings";
+    for (const PipelineBinding& binding : description.bindings)
+        key += " " + std::to_string(binding.binding) + ":" + std::to_string(int(binding.kind));
+    key += "|specialization";
+    for (const SpecializationConstant& constant : description.specialization)
+        key += " " + std::to_string(constant.id) + "=" + std::to_string(constant.value);
+    return key;
 }
 
-ComputePipeline::~ComputePipeline() { destroy(); }
+ComputePipeline::~ComputePipeline() {
+    if (pool_ != VK_NULL_HANDLE) vkDestroyDescriptorPool(context_.device(), pool_, nullptr);
+}
+
+VkPipeline ComputePipeline::handle() const { return compiled_->pipeline; }
+VkPipelineLayout ComputePipeline::layout() const { return compiled_->layout; }
+VkDescriptorSetLayout ComputePipeline::setLayout() const { return compiled_->setLayout; }
 
 std::optional<DescriptorKind> ComputePipeline::bindingKind(uint32_t binding) const {
     for (const PipelineBinding& b : description_.bindings)

@@ -1,10 +1,12 @@
 // A compute pipeline built from an embedded SPIR-V shader (shader_registry.h), with the layout
 // of its descriptor set 0, a push-constant range and specialization constants, created through
-// the context's pipeline cache. Each pipeline owns the descriptor pool its DescriptorSets come
-// from (descriptor_set.h).
+// the context's pipeline cache. Pipelines with equal descriptions (maxDescriptorSets aside)
+// share one compiled VkPipeline and its layouts within a context (compiled_pipeline_cache.h);
+// each pipeline owns the descriptor pool its DescriptorSets come from (descriptor_set.h).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +16,7 @@
 namespace pg::vk {
 
 class VulkanContext;
+struct CompiledPipeline;
 
 enum class DescriptorKind {
     StorageBuffer,       // layout(std430 / scalar) buffer
@@ -58,32 +61,34 @@ public:
     ComputePipeline(const ComputePipeline&) = delete;
     ComputePipeline& operator=(const ComputePipeline&) = delete;
 
-    VkPipeline handle() const { return pipeline_; }
-    VkPipelineLayout layout() const { return layout_; }
-    VkDescriptorSetLayout setLayout() const { return setLayout_; }
+    VkPipeline handle() const;
+    VkPipelineLayout layout() const;
+    VkDescriptorSetLayout setLayout() const;
     VkDescriptorPool descriptorPool() const { return pool_; }
     const ComputePipelineDescription& description() const { return description_; }
     VulkanContext& context() const { return context_; }
     // The kind of set-0 binding `binding`; nullopt when the description has no such binding.
     std::optional<DescriptorKind> bindingKind(uint32_t binding) const;
     // Wall-clock seconds vkCreateComputePipelines took (drivers compile here or at first use:
-    // lavapipe compiles at the first dispatch).
+    // lavapipe compiles at the first dispatch); 0 when the context had compiled this
+    // description already.
     double creationSeconds() const { return creationSeconds_; }
 
 private:
     friend class DescriptorSet;  // counts the sets allocated from pool_ in liveDescriptorSets_
-    void destroy();
 
     VulkanContext& context_;
     ComputePipelineDescription description_;
-    VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
-    VkPipelineLayout layout_ = VK_NULL_HANDLE;
-    VkPipeline pipeline_ = VK_NULL_HANDLE;
+    std::shared_ptr<const CompiledPipeline> compiled_;
     VkDescriptorPool pool_ = VK_NULL_HANDLE;
     double creationSeconds_ = 0.0;
     // Drivers need not fail an allocation beyond maxSets (lavapipe does not), so the limit is
     // enforced here.
     mutable uint32_t liveDescriptorSets_ = 0;
 };
+
+// What identifies a description's compiled pipeline: the shader, the push-constant size, the
+// bindings and the specialization constants, in order (maxDescriptorSets does not count).
+std::string compiledPipelineKey(const ComputePipelineDescription& description);
 
 }  // namespace pg::vk

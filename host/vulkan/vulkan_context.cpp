@@ -173,6 +173,9 @@ void VulkanContext::createDevice() {
 
 void VulkanContext::destroy() {
     if (device_ != VK_NULL_HANDLE) vkDeviceWaitIdle(device_);
+    // (Pipelines still held elsewhere would outlive the device: ComputePipelines must not
+    // outlive their context.)
+    compiledPipelines_->clear();
     pipelineCache_.reset();
     if (commandPool_ != VK_NULL_HANDLE) vkDestroyCommandPool(device_, commandPool_, nullptr);
     commandPool_ = VK_NULL_HANDLE;

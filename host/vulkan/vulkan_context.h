@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "host/vulkan/compiled_pipeline_cache.h"
 #include "host/vulkan/vulkan_check.h"
 #include "host/vulkan/vulkan_device_selection.h"
 #include "host/vulkan/vulkan_pipeline_cache.h"
@@ -111,6 +112,8 @@ public:
     void waitIdle() const;
 
     VulkanPipelineCache& pipelineCache() { return *pipelineCache_; }
+    // Compiled pipelines shared by the ComputePipelines made with this context.
+    CompiledPipelineCache& compiledPipelines() { return *compiledPipelines_; }
     bool forceStagingTransfers() const { return forceStagingTransfers_; }
 
     bool validationEnabled() const;
@@ -137,6 +140,8 @@ private:
     uint32_t timestampValidBits_ = 0;
     VkCommandPool commandPool_ = VK_NULL_HANDLE;
     std::unique_ptr<VulkanPipelineCache> pipelineCache_;
+    std::unique_ptr<CompiledPipelineCache> compiledPipelines_ =
+        std::make_unique<CompiledPipelineCache>();
     std::mutex queueMutex_;
     bool forceStagingTransfers_ = false;
 };
