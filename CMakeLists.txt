@@ -55,6 +55,9 @@ find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 # Vulkan: headers only at link time. host/vulkan/vulkan_api.cpp opens the loader (libvulkan.so.1)
 # with dlopen, so that programs start (and the CPU backend runs) where Vulkan is not installed.
 find_package(Vulkan REQUIRED)
+# SPIRV-Tools' optimizer (Debian: spirv-tools) specializes shaders before the driver compiles
+# them (host/vulkan/spirv_specialization.h).
+find_package(SPIRV-Tools-opt REQUIRED)
 
 # --- shaders/: every shaders/**/*.comp compiled to SPIR-V and embedded (pg_shaders) -----------
 include(cmake/pg_shaders.cmake)
@@ -82,7 +85,7 @@ target_include_directories(pg_host PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pg_host PUBLIC pg_scenes pg_guiding pg_shaders embree Threads::Threads
   Vulkan::Headers ${CMAKE_DL_LIBS}
   # host/film_shard_file.cpp: shard EXRs with UINT channels and header attributes.
-  PRIVATE OpenEXR::OpenEXR Imath::Imath)
+  PRIVATE OpenEXR::OpenEXR Imath::Imath SPIRV-Tools-opt)
 
 # --- tools/: one executable per tools/*.cpp ------------------------------------------------
 file(GLOB PG_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)

@@ -8,6 +8,7 @@
 
 #include "host/vulkan/compiled_pipeline_cache.h"
 #include "host/vulkan/shader_registry.h"
+#include "host/vulkan/spirv_specialization.h"
 #include "host/vulkan/vulkan_context.h"
 
 namespace pg::vk {
@@ -67,15 +68,11 @@ ComputePipeline::ComputePipeline(VulkanContext& context, ComputePipelineDescript
         bindings.push_back(layoutBinding);
         typeCounts[layoutBinding.descriptorType] += description_.maxDescriptorSets;
     }
-    std::vector<VkSpecializationMapEntry> entries;
-    std::vector<uint32_t> values;
     std::set<uint32_t> seenIds;
     for (const SpecializationConstant& constant : description_.specialization) {
         if (!seenIds.insert(constant.id).second)
             throw std::runtime_error(what + ": specialization constant " +
                                      std::to_string(constant.id) + " is given twice");
-        entries.push_back({constant.id, static_cast<uint32_t>(values.size() * 4), 4});
-        values.push_back(constant.value);
     }
 
     const VkDevice device = context.device();
@@ -101,22 +98,19 @@ ComputePipeline::ComputePipeline(VulkanContext& context, ComputePipelineDescript
         VkShaderModule module = VK_NULL_HANDLE;
         VkShaderModuleCreateInfo moduleInfo{};
         moduleInfo.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-        moduleInfo.codeSize = code.size_bytes();
-        moduleInfo.pCode = code.data();
+        // The constants are baked into the module (spirv_specialization.h), so the pipeline
+        // gets no VkSpecializationInfo.
+        const std::vector<uint32_t> specialized = specializeSpirv(code, description_.specialization);
+        moduleInfo.codeSize = specialized.size() * sizeof(uint32_t);
+        moduleInfo.pCode = specialized.data();
         PG_VK_CHECK(vkCreateShaderModule(device, &moduleInfo, nullptr, &module));
 
-        VkSpecializationInfo specialization{};
-        specialization.mapEntryCount = static_cast<uint32_t>(entries.size());
-        specialization.pMapEntries = entries.data();
-        specialization.dataSize = values.size() * 4;
-        specialization.pData = values.data();
         VkComputePipelineCreateInfo pipelineInfo{};
         pipelineInfo.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
         pipelineInfo.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
         pipelineInfo.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
         pipelineInfo.stage.module = module;
         pipelineInfo.stage.pName = "main";
-        pipelineInfo.stage.pSpecializationInfo = entries.empty() ? nullptr : &specialization;
         pipelineInfo.layout = compiled->layout;
         const auto start = std::chrono::steady_clock::now();
         const VkResult result = vkCreateComputePipelines(

@@ -20,13 +20,11 @@
 // Every binding is a readonly scalar storage buffer (host/vulkan/device_scene_buffers.h binds
 // them). Specialization constants (ids in scene_layout.h; defaults: everything on, so an
 // unspecialized pipeline renders any scene) turn off what the scene does not use; `if` tests on
-// them fold to constants when the pipeline is specialized, and the driver drops the dead code.
+// them fold to constants when the pipeline is specialized, and the dead code is dropped before
+// the driver sees the module (host/vulkan/spirv_specialization.h).
 #ifndef PG_SHADERS_INCLUDE_SCENE_ACCESS_GLSL
 #define PG_SHADERS_INCLUDE_SCENE_ACCESS_GLSL
 
-#include "shaders/shared/bsdf_params.h"
-#include "shaders/shared/bsdf/principled.h"
-#include "shaders/shared/bsdf/principled_thin.h"
 #include "shaders/shared/scene_layout.h"
 
 layout(constant_id = PG_SCENE_MATERIAL_TYPES_ID) const uint kSceneMaterialTypes = 0xFFFFFFFFu;
@@ -48,6 +46,21 @@ layout(constant_id = PG_SCENE_MICROFACET_DISTRIBUTIONS_ID) const uint kSceneMicr
 // PG_FILTER_* of the film, or any other value: read the type from the header at run time.
 layout(constant_id = PG_SCENE_FILTER_TYPE_ID) const uint kSceneFilterType = 0xFFFFFFFFu;
 
+// The hooks of the shared BSDF headers: material types no mesh may shade with
+// (material_dispatch.h), coatings in a scene without them (coating.h) and microfacet
+// distributions no rough material uses (microfacet.h) are compiled out of the BSDFs. Macros, not
+// functions, so that each guard is a specialization-constant expression where it is tested: the
+// branch it guards, and every function only that branch calls, are dead code once the constants
+// are baked in (host/vulkan/spirv_specialization.h), before any inlining.
+#define pgBsdfMaterialEnabled(type) ((kSceneMaterialTypes & (1u << (type))) != 0u)
+#define pgBsdfCoatingsEnabled() kSceneHasCoatings
+#define pgMicrofacetDistributionEnabled(distribution) \
+    ((kSceneMicrofacetDistributions & (1u << (distribution))) != 0u)
+
+#include "shaders/shared/bsdf_params.h"
+#include "shaders/shared/bsdf/principled.h"
+#include "shaders/shared/bsdf/principled_thin.h"
+
 // (Derived constants use only bitwise operations: glslang emits && and ?: between specialization
 // constants as control flow, which is invalid SPIR-V outside a function.)
 const bool kSceneHasAreaLights = (kSceneLightTypes & (1u << PG_LIGHT_AREA)) != 0u;
@@ -59,21 +72,7 @@ const bool kSceneHasProjectorLights = (kSceneLightTypes & (1u << PG_LIGHT_PROJEC
 const bool kSceneHasBlendMaterials = (kSceneMaterialTypes & (1u << PG_MATERIAL_BLEND)) != 0u;
 
 // Does some mesh use a material of `type` (PG_MATERIAL_*)? For the BSDF dispatch.
-bool pgSceneUsesMaterialType(uint type) { return (kSceneMaterialTypes & (1u << type)) != 0u; }
-
-// The hook of shaders/shared/bsdf/material_dispatch.h: material types no mesh may shade with are
-// compiled out of the BSDFs.
-bool pgBsdfMaterialEnabled(uint type) { return pgSceneUsesMaterialType(type); }
-
-// The hook of shaders/shared/bsdf/coating.h: coatings are compiled out of the BSDFs of a scene
-// without them.
-bool pgBsdfCoatingsEnabled() { return kSceneHasCoatings; }
-
-// The hook of shaders/shared/bsdf/microfacet.h: a distribution no rough material uses is
-// compiled out of the BSDFs.
-bool pgMicrofacetDistributionEnabled(uint distribution) {
-    return (kSceneMicrofacetDistributions & (1u << distribution)) != 0u;
-}
+#define pgSceneUsesMaterialType(type) pgBsdfMaterialEnabled(type)
 
 layout(set = 0, binding = PG_SCENE_HEADER_BINDING, scalar) uniform PgSceneHeaderBlock {
     SceneHeader pgScene;

@@ -26,11 +26,12 @@ PG_SHARED_BEGIN
 
 // Coatings a kernel does not need are not paid for: each side provides
 //     bool pgBsdfCoatingsEnabled();
-// C++: defined here (true); GLSL: the including shader defines it (scene_access.glsl: whether a
-// material of the scene has a coating; the BSDF test kernel: true).
+// C++: defined here (true); GLSL: the including shader defines it, as a function or as a macro
+// defined before this header (scene_access.glsl: whether a material of the scene has a coating;
+// the BSDF test kernel: true).
 #ifdef __cplusplus
 PG_FN bool pgBsdfCoatingsEnabled() { return true; }
-#else
+#elif !defined(pgBsdfCoatingsEnabled)
 bool pgBsdfCoatingsEnabled();
 #endif
 

@@ -26,12 +26,13 @@ PG_SHARED_BEGIN
 
 // Materials a kernel does not need are not paid for: each side provides
 //     bool pgBsdfMaterialEnabled(uint type);   // PG_MATERIAL_*
-// C++: defined here (always true); GLSL: the including shader defines it (scene_access.glsl: the
-// material types the scene's meshes may shade with, a specialization constant; the BSDF test
-// kernel: true). A type reported unused is compiled out (its cases evaluate as black).
+// C++: defined here (always true); GLSL: the including shader defines it, as a function or as a
+// macro defined before this header (scene_access.glsl: the material types the scene's meshes
+// may shade with, a specialization constant; the BSDF test kernel: true). A type reported unused
+// is compiled out (its cases evaluate as black).
 #ifdef __cplusplus
 PG_FN bool pgBsdfMaterialEnabled(uint) { return true; }
-#else
+#elif !defined(pgBsdfMaterialEnabled)
 bool pgBsdfMaterialEnabled(uint type);
 #endif
 

@@ -6,7 +6,8 @@
 // Distributions a kernel does not need are not paid for: each side provides
 //     bool pgMicrofacetDistributionEnabled(uint distribution);   // PG_MICROFACET_*
 //  - C++: defined here (always true);
-//  - GLSL: the including shader defines it, from a specialization constant (scene_access.glsl:
+//  - GLSL: the including shader defines it (a function, or a macro defined before this header),
+//    from a specialization constant (scene_access.glsl:
 //    the distributions the scene's materials use) or as true (the BSDF test kernel); a
 //    distribution it reports unused is compiled out, and a material naming one is evaluated
 //    with the other.
@@ -21,7 +22,7 @@ PG_SHARED_BEGIN
 
 #ifdef __cplusplus
 PG_FN bool pgMicrofacetDistributionEnabled(uint) { return true; }
-#else
+#elif !defined(pgMicrofacetDistributionEnabled)
 bool pgMicrofacetDistributionEnabled(uint distribution);
 #endif
 
