@@ -111,10 +111,15 @@ run_all_tests() {
       bash "$root/tools/run_fuzzers.sh" regression 2>&1 | tee -a "$summary_log" || status=1
   fi
   local passed failed skipped
-  passed=$(grep -cE '^ *[0-9]+/[0-9]+ Test +#[0-9]+: .* Passed' "$summary_log" || true)
-  failed=$(grep -E '^ *[0-9]+/[0-9]+ Test +#[0-9]+: .*(\*\*\*|Failed|Not Run|Timeout)' "$summary_log" |
-    grep -vc '\*\*\*Skipped' || true)
-  skipped=$(grep -cE '^ *[0-9]+/[0-9]+ Test +#[0-9]+: .*\*\*\*Skipped' "$summary_log" || true)
+  # ctest's result lines: 'N/M Test #K: NAME ....   STATUS   T sec'. The status is read at the
+  # end of the line, not anywhere in it (a test may be named ...FailedCompilation...): every
+  # result that is neither Passed nor ***Skipped (***Failed, ***Timeout, ***Exception, Not Run)
+  # is a failure.
+  local results
+  results="$(grep -E '^ *[0-9]+/[0-9]+ Test +#[0-9]+: ' "$summary_log" || true)"
+  passed=$(grep -cE ' Passed +[0-9.]+ sec$' <<<"$results" || true)
+  skipped=$(grep -cE ' \*\*\*Skipped +[0-9.]+ sec$' <<<"$results" || true)
+  failed=$(grep -vE ' (Passed|\*\*\*Skipped) +[0-9.]+ sec$' <<<"$results" | grep -c . || true)
   local fuzz_passed fuzz_failed
   fuzz_passed=$(grep -c '^fuzz regression passed' "$summary_log" || true)
   fuzz_failed=$(grep -c '^fuzz regression FAILED' "$summary_log" || true)
