@@ -118,6 +118,25 @@ if(PG_BUILD_TESTS)
         # Value-safe floating point (-ffp-contract=off, no fast-math) gives the same results at
         # any optimisation level, so bit-for-bit comparisons are unaffected.
         target_compile_options(${area}_tests PRIVATE -O1)
+        # GCC 12 reports libstdc++'s own std::string concatenations (char_traits.h:431) as
+        # -Warray-bounds, -Wrestrict or -Wstringop-overflow violations in these sources once
+        # the precompiled header below is used (GCC's known false positives in inlined
+        # std::string code, e.g. bugs 105329 and 105651): silenced for the tests only.
+        if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+          target_compile_options(${area}_tests PRIVATE -Wno-array-bounds -Wno-restrict
+                                                       -Wno-stringop-overflow)
+        endif()
+        # GoogleTest and the standard headers most test sources include, parsed once: the first
+        # test program builds the precompiled header and the others reuse it (their flags and
+        # definitions are the same).
+        if(NOT pg_pch_tests)
+          target_precompile_headers(${area}_tests PRIVATE <gtest/gtest.h> <gmock/gmock.h>
+            <algorithm> <cmath> <cstdio> <cstring> <filesystem> <fstream> <functional> <limits>
+            <random> <sstream> <string> <vector> <glm/glm.hpp>)
+          set(pg_pch_tests ${area}_tests)
+        else()
+          target_precompile_headers(${area}_tests REUSE_FROM ${pg_pch_tests})
+        endif()
         target_link_libraries(${area}_tests PRIVATE pg_host GTest::gtest GTest::gtest_main)
         target_compile_definitions(${area}_tests PRIVATE
           PG_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PG_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"

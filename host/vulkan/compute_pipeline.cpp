@@ -4,6 +4,7 @@
 #include <chrono>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "host/vulkan/compiled_pipeline_cache.h"
@@ -145,14 +146,14 @@ ComputePipeline::ComputePipeline(VulkanContext& context, ComputePipelineDescript
 
 std::string compiledPipelineKey(const ComputePipelineDescription& description) {
     // (maxDescriptorSets sizes the pool, which every ComputePipeline has of its own.)
-    std::string key = description.shader;
-    key += "|push " + std::to_string(description.pushConstantSize) + "|bindings";
+    std::ostringstream key;
+    key << description.shader << "|push " << description.pushConstantSize << "|bindings";
     for (const PipelineBinding& binding : description.bindings)
-        key += " " + std::to_string(binding.binding) + ":" + std::to_string(int(binding.kind));
-    key += "|specialization";
+        key << ' ' << binding.binding << ':' << int(binding.kind);
+    key << "|specialization";
     for (const SpecializationConstant& constant : description.specialization)
-        key += " " + std::to_string(constant.id) + "=" + std::to_string(constant.value);
-    return key;
+        key << ' ' << constant.id << '=' << constant.value;
+    return key.str();
 }
 
 ComputePipeline::~ComputePipeline() {
