@@ -158,7 +158,10 @@ struct VertexSampler {
 // Density of Eq. 3 for a non-delta direction: alpha p_bsdf + (1 - alpha)(1 - P_delta) p_g, given
 // p_bsdf = bsdfDensity (from pgBsdfEvalPdf, which computes it with the BSDF value).
 float vertexPdf(VertexSampler directionSampler, float bsdfDensity, vec3 wiWorld) {
-    if (!kGuided || !directionSampler.guided) return bsdfDensity;
+    // (Two tests, not one ||: a branch on kGuided alone is dead code in the unguided kernel
+    // once the constant is baked in, spirv_specialization.h.)
+    if (!kGuided) return bsdfDensity;
+    if (!directionSampler.guided) return bsdfDensity;
     return directionSampler.alpha * bsdfDensity +
            (1.0f - directionSampler.alpha) * (1.0f - directionSampler.deltaProbability) * pgMixturePdf(wiWorld);
 }
@@ -178,8 +181,11 @@ bool sampleVertexDirection(VertexSampler directionSampler, BsdfParams params, Sh
                            float uGuideSelect, vec3 uGuide, out VertexDirection result) {
     result.fromGuide = false;
     result.etaScale = 1.0f;
-    const bool useGuide = kGuided && directionSampler.guided && uComponent >= directionSampler.deltaProbability &&
-                          uGuideSelect >= directionSampler.alpha;
+    bool useGuide = false;
+    if (kGuided) {  // (as in vertexPdf: the guide's branch is dead code in the unguided kernel)
+        useGuide = directionSampler.guided && uComponent >= directionSampler.deltaProbability &&
+                   uGuideSelect >= directionSampler.alpha;
+    }
     // The direction and p_bsdf(wi), from the BSDF's sample or from the guide; the density of
     // Eq. 3 is formed once below (one mixture evaluation in the kernel, not one per branch).
     float bsdfDensity = 0.0f;
@@ -579,7 +585,7 @@ bool continueFromVertex() {
     const vec2 uBsdf = pgRandom2D(pathRng, dimension + PG_DIM_BSDF_DIRECTION);
     float uGuideSelect = 0.0f;
     vec3 uGuide = vec3(0.0f);
-    if (kGuided && vertexSampler.guided) {
+    if (kGuided) if (vertexSampler.guided) {
         const uint guideDimension =
             PG_DIM_GUIDING_FIRST_VERTEX + uint(pathDepth) * PG_DIM_GUIDING_PER_VERTEX;
         uGuideSelect = pgRandom1D(pathRng, guideDimension + PG_DIM_GUIDE_SELECT);

@@ -27,6 +27,10 @@ std::vector<uint32_t> specializeSpirv(std::span<const uint32_t> code,
         .RegisterPass(spvtools::CreateFreezeSpecConstantValuePass())
         .RegisterPass(spvtools::CreateFoldSpecConstantOpAndCompositePass())
         .RegisterPass(spvtools::CreateDeadBranchElimPass())
+        // A local written once in what is left (a flag whose other store was in a dead branch)
+        // is read as that value, so the branches on it fold too.
+        .RegisterPass(spvtools::CreateLocalSingleStoreElimPass())
+        .RegisterPass(spvtools::CreateDeadBranchElimPass())
         .RegisterPass(spvtools::CreateEliminateDeadFunctionsPass())
         .RegisterPass(spvtools::CreateAggressiveDCEPass());
     // glslangValidator wrote and checked the module at build time; validating it again here

@@ -61,8 +61,8 @@ TEST(SpirvSpecialization, BakesEveryConstantInAndDropsUnusedMaterials) {
         EXPECT_EQ((*module)[0], kernel[0]);  // still SPIR-V
     }
     EXPECT_LE(everything.size(), kernel.size());
-    // A diffuse scene's kernel is much smaller (measured: 73% of the all-on module's words,
-    // which are 91% of the unspecialized one's; the BSDFs are called from several places, so
+    // A diffuse scene's kernel is much smaller (measured: 68% of the all-on module's words,
+    // which are 77% of the unspecialized one's; the BSDFs are called from several places, so
     // what a driver inlines shrinks far more).
     EXPECT_LT(double(diffuse.size()), 0.8 * double(everything.size()))
         << diffuse.size() << " of " << everything.size() << " words";
