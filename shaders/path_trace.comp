@@ -585,12 +585,14 @@ bool continueFromVertex() {
     const vec2 uBsdf = pgRandom2D(pathRng, dimension + PG_DIM_BSDF_DIRECTION);
     float uGuideSelect = 0.0f;
     vec3 uGuide = vec3(0.0f);
-    if (kGuided) if (vertexSampler.guided) {
-        const uint guideDimension =
-            PG_DIM_GUIDING_FIRST_VERTEX + uint(pathDepth) * PG_DIM_GUIDING_PER_VERTEX;
-        uGuideSelect = pgRandom1D(pathRng, guideDimension + PG_DIM_GUIDE_SELECT);
-        const vec2 uv = pgRandom2D(pathRng, guideDimension + PG_DIM_GUIDE_DIRECTION);
-        uGuide = vec3(uv.x, uv.y, pgRandom1D(pathRng, guideDimension + PG_DIM_GUIDE_DIRECTION_Z));
+    if (kGuided) {  // (on its own: see vertexPdf)
+        if (vertexSampler.guided) {
+            const uint guideDimension =
+                PG_DIM_GUIDING_FIRST_VERTEX + uint(pathDepth) * PG_DIM_GUIDING_PER_VERTEX;
+            uGuideSelect = pgRandom1D(pathRng, guideDimension + PG_DIM_GUIDE_SELECT);
+            const vec2 uv = pgRandom2D(pathRng, guideDimension + PG_DIM_GUIDE_DIRECTION);
+            uGuide = vec3(uv.x, uv.y, pgRandom1D(pathRng, guideDimension + PG_DIM_GUIDE_DIRECTION_Z));
+        }
     }
     VertexDirection next;
     if (!sampleVertexDirection(vertexSampler, vertexParams, vertexFrame, vertexWoLocal, uComponent,

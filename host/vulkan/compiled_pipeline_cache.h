@@ -52,7 +52,6 @@ public:
     // Drops every entry this cache holds (pipelines still in use stay alive with their users).
     void clear();
     size_t size() const;
-    size_t capacity() const { return capacity_; }
     // Lookups answered from the cache and compilations, since creation.
     size_t hits() const;
     size_t misses() const;

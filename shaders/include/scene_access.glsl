@@ -71,9 +71,6 @@ const bool kSceneHasDirectionalLights = (kSceneLightTypes & (1u << PG_LIGHT_DIRE
 const bool kSceneHasProjectorLights = (kSceneLightTypes & (1u << PG_LIGHT_PROJECTOR)) != 0u;
 const bool kSceneHasBlendMaterials = (kSceneMaterialTypes & (1u << PG_MATERIAL_BLEND)) != 0u;
 
-// Does some mesh use a material of `type` (PG_MATERIAL_*)? For the BSDF dispatch.
-#define pgSceneUsesMaterialType(type) pgBsdfMaterialEnabled(type)
-
 layout(set = 0, binding = PG_SCENE_HEADER_BINDING, scalar) uniform PgSceneHeaderBlock {
     SceneHeader pgScene;
 };
@@ -368,7 +365,7 @@ void pgResolvePrincipled(ScenePrincipled m, TextureLookup at, inout BsdfParams p
     p.alphaU = alphas.x;
     p.alphaV = alphas.y;
     p.distribution = PG_MICROFACET_GGX;
-    if (pgSceneUsesMaterialType(PG_MATERIAL_PRINCIPLED_THIN) && p.type == PG_MATERIAL_PRINCIPLED_THIN) {
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN) && p.type == PG_MATERIAL_PRINCIPLED_THIN) {
         p.principled.diffTrans = 0.5f * pgPrincipledScalarTexture(m.diffTransTexture, at, 0.0f);
         p.principled.specTransRate = m.specTransRate;
         p.principled.diffTransRate = m.diffTransRate;
@@ -415,8 +412,8 @@ BsdfParams pgResolveBsdfParams(uint materialIndex, TextureLookup at) {
     }
     p.principled = PrincipledParams(0.5f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 1.0f, 1.0f,
                                     0.0f, 0.0f, 1.0f, 1.0f);
-    if ((pgSceneUsesMaterialType(PG_MATERIAL_PRINCIPLED) && m.type == PG_MATERIAL_PRINCIPLED) ||
-        (pgSceneUsesMaterialType(PG_MATERIAL_PRINCIPLED_THIN) && m.type == PG_MATERIAL_PRINCIPLED_THIN))
+    if ((pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED) && m.type == PG_MATERIAL_PRINCIPLED) ||
+        (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN) && m.type == PG_MATERIAL_PRINCIPLED_THIN))
         pgResolvePrincipled(pgScenePrincipled[m.principled], at, p);
     return p;
 }
