@@ -3,6 +3,8 @@
 // for quadrature in the tests.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include <glm/glm.hpp>
@@ -10,8 +12,9 @@
 namespace guiding {
 
 // sqrt(max(0, x)): rounding can make a mathematically non-negative argument slightly negative.
-float safeSqrt(float x);
-double safeSqrt(double x);
+// Inline (like the three helpers below): sampling calls them once per guided vertex.
+inline float safeSqrt(float x) { return std::sqrt(std::max(0.0f, x)); }
+inline double safeSqrt(double x) { return std::sqrt(std::max(0.0, x)); }
 
 // acos(clamp(x, -1, 1)).
 float safeAcos(float x);
@@ -19,7 +22,12 @@ double safeAcos(double x);
 
 // v / |v| computed without overflow or underflow (v is first scaled by its largest component);
 // returns `fallback` for a zero or non-finite v.
-glm::vec3 safeNormalize(glm::vec3 v, glm::vec3 fallback = glm::vec3(0.0f, 0.0f, 1.0f));
+inline glm::vec3 safeNormalize(glm::vec3 v, glm::vec3 fallback = glm::vec3(0.0f, 0.0f, 1.0f)) {
+    const float largest = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    if (!(largest > 0.0f) || !std::isfinite(largest)) return fallback;
+    const glm::vec3 scaled = v / largest;  // components in [-1, 1], one of them +-1
+    return scaled / std::sqrt(glm::dot(scaled, scaled));
+}
 
 // Orthonormal tangent frame around a unit vector (Duff et al. 2017, "Building an Orthonormal
 // Basis, Revisited", branchless apart from copysign).
@@ -38,7 +46,17 @@ struct OrthonormalBasis {
 };
 
 //   n: unit vector.  returns {t, b, n} with t, b, n orthonormal and right-handed (t x b = n).
-OrthonormalBasis buildOrthonormalBasis(glm::vec3 n);
+inline OrthonormalBasis buildOrthonormalBasis(glm::vec3 n) {
+    // Duff et al. 2017, Listing 3: sign without a branch on n.z, no singularity at n.z = -1.
+    const float sign = std::copysign(1.0f, n.z);
+    const float a = -1.0f / (sign + n.z);
+    const float b = n.x * n.y * a;
+    OrthonormalBasis basis;
+    basis.tangent = glm::vec3(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x);
+    basis.bitangent = glm::vec3(b, sign + n.y * n.y * a, -n.y);
+    basis.normal = n;
+    return basis;
+}
 
 // Point i of the n-point spherical Fibonacci set: z = 1 - (2i + 1)/n, phi = 2 pi frac(i / Phi)
 // (golden ratio Phi), computed in double so that large n stay uniform.
@@ -46,6 +64,8 @@ OrthonormalBasis buildOrthonormalBasis(glm::vec3 n);
 glm::vec3 sphericalFibonacciPoint(uint32_t i, uint32_t n);
 
 // Unit direction from a local frame's polar angles: (sin t cos p, sin t sin p, cos t).
-glm::vec3 sphericalDirection(float sinTheta, float cosTheta, float phi);
+inline glm::vec3 sphericalDirection(float sinTheta, float cosTheta, float phi) {
+    return glm::vec3(sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta);
+}
 
 }  // namespace guiding

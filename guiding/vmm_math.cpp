@@ -215,11 +215,6 @@ ProductFactor makeProductFactor(const VMFLobe& lobe) {
 
 // ---- Lobe access ------------------------------------------------------------------------------
 
-VMFLobe getLobe(const VMFMixture& mixture, int index) {
-    return VMFLobe{glm::vec3(mixture.meanX[index], mixture.meanY[index], mixture.meanZ[index]),
-                   mixture.kappa[index], mixture.weight[index]};
-}
-
 void setLobe(VMFMixture& mixture, int index, const VMFLobe& lobe, float distance) {
     mixture.weight[index] = lobe.weight;
     mixture.kappa[index] = lobe.kappa;
@@ -297,21 +292,28 @@ float mixturePdf(const VMFMixture& mixture, glm::vec3 direction) {
 }
 
 int selectLobe(const VMFMixture& mixture, float uLobe) {
+    // The CDF of the sanitised weights, summed in lane order (adding a zero weight changes no
+    // bit, so cdf[count - 1] is the plain sum of the positive weights, the total).
     const int count = clampedLobeCount(mixture);
-    float total = 0.0f;
-    for (int lane = 0; lane < count; ++lane) total += sanitizedWeight(mixture.weight[lane]);
-    if (!(total > 0.0f)) return 0;
-    const float target = std::clamp(uLobe, 0.0f, 1.0f) * total;
+    alignas(64) float cdf[kMaxLobes];
     float cumulative = 0.0f;
     int lastPositive = 0;
     for (int lane = 0; lane < count; ++lane) {
         const float weight = sanitizedWeight(mixture.weight[lane]);
-        if (weight <= 0.0f) continue;
         cumulative += weight;
-        lastPositive = lane;
-        if (target < cumulative) return lane;
+        cdf[lane] = cumulative;
+        lastPositive = weight > 0.0f ? lane : lastPositive;
     }
-    return lastPositive;  // u = 1 or rounding at the end of the CDF
+    if (!(cumulative > 0.0f)) return 0;
+    const float target = std::clamp(uLobe, 0.0f, 1.0f) * cumulative;
+    // The first lane with target < cdf is the number of lanes before it, as the CDF does not
+    // decrease: counted without a branch per lane (the early exit of a search mispredicts once
+    // per call). That lane has a positive weight: a zero weight repeats the lane before it
+    // (or 0 <= target for lane 0). No lane (u = 1, rounding at the end of the CDF, NaN u): the
+    // last positive lobe.
+    int below = 0;
+    for (int lane = 0; lane < count; ++lane) below += !(target < cdf[lane]) ? 1 : 0;
+    return below < count ? below : lastPositive;
 }
 
 glm::vec3 sampleMixture(const VMFMixture& mixture, float uLobe, glm::vec2 u2) {

@@ -23,7 +23,10 @@ namespace guiding {
 // ---- Lobe access --------------------------------------------------------------------------
 
 // Lobe `index` (0 <= index < kMaxLobes) of the mixture as a VMFLobe (distance not included).
-VMFLobe getLobe(const VMFMixture& mixture, int index);
+inline VMFLobe getLobe(const VMFMixture& mixture, int index) {
+    return VMFLobe{glm::vec3(mixture.meanX[index], mixture.meanY[index], mixture.meanZ[index]),
+                   mixture.kappa[index], mixture.weight[index]};
+}
 
 // Writes lobe `index` (weight, kappa, mean) and its parallax distance (+inf: none).
 void setLobe(VMFMixture& mixture, int index, const VMFLobe& lobe,
