@@ -365,11 +365,14 @@ void pgResolvePrincipled(ScenePrincipled m, TextureLookup at, inout BsdfParams p
     p.alphaU = alphas.x;
     p.alphaV = alphas.y;
     p.distribution = PG_MICROFACET_GGX;
-    if (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN) && p.type == PG_MATERIAL_PRINCIPLED_THIN) {
-        p.principled.diffTrans = 0.5f * pgPrincipledScalarTexture(m.diffTransTexture, at, 0.0f);
-        p.principled.specTransRate = m.specTransRate;
-        p.principled.diffTransRate = m.diffTransRate;
-        p.eta1 = pgPrincipledThinEta(pgPrincipledScalarTexture(m.etaTexture, at, 1.5f));
+    // Hook guards in a branch of their own (see shaders/shared/bsdf/dispatch.h).
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN)) {
+        if (p.type == PG_MATERIAL_PRINCIPLED_THIN) {
+            p.principled.diffTrans = 0.5f * pgPrincipledScalarTexture(m.diffTransTexture, at, 0.0f);
+            p.principled.specTransRate = m.specTransRate;
+            p.principled.diffTransRate = m.diffTransRate;
+            p.eta1 = pgPrincipledThinEta(pgPrincipledScalarTexture(m.etaTexture, at, 1.5f));
+        }
     }
 }
 
@@ -398,7 +401,9 @@ BsdfParams pgResolveBsdfParams(uint materialIndex, TextureLookup at) {
     p.coatingSpecularWeight = 0.5f;
     p.coatingAlpha = 0.1f;
     p.coatingDistribution = PG_MICROFACET_BECKMANN;
-    if (kSceneHasCoatings && m.coating != PG_COATING_NONE) {
+    bool coated = false;
+    if (kSceneHasCoatings) coated = m.coating != PG_COATING_NONE;
+    if (coated) {
         p.coating = m.coating;
         p.coatingEta = m.coatingEta;
         if (m.coatingSigmaATexture != PG_SCENE_NONE)
@@ -412,9 +417,11 @@ BsdfParams pgResolveBsdfParams(uint materialIndex, TextureLookup at) {
     }
     p.principled = PrincipledParams(0.5f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 1.0f, 1.0f,
                                     0.0f, 0.0f, 1.0f, 1.0f);
-    if ((pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED) && m.type == PG_MATERIAL_PRINCIPLED) ||
-        (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN) && m.type == PG_MATERIAL_PRINCIPLED_THIN))
-        pgResolvePrincipled(pgScenePrincipled[m.principled], at, p);
+    bool principled = false;
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) principled = m.type == PG_MATERIAL_PRINCIPLED;
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN))
+        principled = principled || m.type == PG_MATERIAL_PRINCIPLED_THIN;
+    if (principled) pgResolvePrincipled(pgScenePrincipled[m.principled], at, p);
     return p;
 }
 

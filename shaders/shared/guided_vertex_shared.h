@@ -58,19 +58,37 @@ PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
     const float cosThetaO = min(abs(woLocal.z), 1.0f);
     const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     const float alpha = sqrt(roughness.alphaX * roughness.alphaY);
-    if ((pgBsdfMaterialEnabled(PG_MATERIAL_DIFFUSE) && p.type == PG_MATERIAL_DIFFUSE) ||
-        (pgBsdfMaterialEnabled(PG_MATERIAL_PLASTIC) && p.type == PG_MATERIAL_PLASTIC)) {
+    // Each material's hook guards in a store of its own (see shaders/shared/bsdf/dispatch.h).
+    bool diffuseOnly = false;
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_DIFFUSE)) diffuseOnly = p.type == PG_MATERIAL_DIFFUSE;
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_PLASTIC))
+        diffuseOnly = diffuseOnly || p.type == PG_MATERIAL_PLASTIC;
+    bool diffuseAndMirrorLobe = false;
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_PHONG)) diffuseAndMirrorLobe = p.type == PG_MATERIAL_PHONG;
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_WARD))
+        diffuseAndMirrorLobe = diffuseAndMirrorLobe || p.type == PG_MATERIAL_WARD;
+    bool roughConductor = false;
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_CONDUCTOR))
+        roughConductor = p.type == PG_MATERIAL_ROUGH_CONDUCTOR;
+    bool principled = false;
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED)) principled = p.type == PG_MATERIAL_PRINCIPLED;
+    bool principledThin = false;
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN))
+        principledThin = p.type == PG_MATERIAL_PRINCIPLED_THIN;
+    bool roughPlastic = false;
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_PLASTIC))
+        roughPlastic = p.type == PG_MATERIAL_ROUGH_PLASTIC;
+    if (diffuseOnly) {
         // (plastic: the delta coating is chosen before guiding)
         approximation.diffuseWeight = max(pgPositiveChannelMean(p.reflectance), 1e-3f);
         return true;
     }
-    if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_CONDUCTOR) && p.type == PG_MATERIAL_ROUGH_CONDUCTOR) {
+    if (roughConductor) {
         approximation.glossyKappa = pgGgxReflectionKappa(alpha);
         approximation.glossyWeight = 1.0f;
         return true;
     }
-    if ((pgBsdfMaterialEnabled(PG_MATERIAL_PHONG) && p.type == PG_MATERIAL_PHONG) ||
-        (pgBsdfMaterialEnabled(PG_MATERIAL_WARD) && p.type == PG_MATERIAL_WARD)) {
+    if (diffuseAndMirrorLobe) {
         // Diffuse + glossy around the mirror direction: Phong's cos^n is a vMF of kappa ~ n
         // near its peak (cos^n a ~ exp(n (cos a - 1))), Ward's spread is that of its alphas.
         approximation.diffuseWeight = pgPositiveChannelMean(p.reflectance);
@@ -83,7 +101,7 @@ PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
         }
         return true;
     }
-    if (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED) && p.type == PG_MATERIAL_PRINCIPLED) {
+    if (principled) {
         // (Reflection only: no spec_trans, or metallic 1.) Burley's diffuse around the normal;
         // the main specular lobe, its Fresnel at normal-ish incidence of wo, and the clearcoat
         // (folded into the same lobe) around the mirror direction with the GGX kappa of the
@@ -101,12 +119,12 @@ PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
         }
         return true;
     }
-    if (pgBsdfMaterialEnabled(PG_MATERIAL_PRINCIPLED_THIN) && p.type == PG_MATERIAL_PRINCIPLED_THIN) {
+    if (principledThin) {
         // (Reflection only: no spec_trans and no diff_trans.) Its diffuse lobe alone reflects.
         approximation.diffuseWeight = max(pgPositiveChannelMean(p.reflectance), 1e-3f);
         return true;
     }
-    if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_PLASTIC) && p.type == PG_MATERIAL_ROUGH_PLASTIC) {
+    if (roughPlastic) {
         const float fresnel = pgFresnelDielectric(cosThetaO, p.eta1);
         approximation.diffuseWeight = (1.0f - fresnel) * pgPositiveChannelMean(p.reflectance);
         approximation.glossyKappa = pgGgxReflectionKappa(alpha);

@@ -3,8 +3,12 @@
 // path-tracing kernel before any driver sees it, and a module the optimizer cannot read is an
 // error that says so. (That specialized kernels compute what unspecialized ones do is the
 // subject of the shader-vs-CPU tests, which all run specialized modules.)
+#include <cstring>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -17,6 +21,8 @@
 namespace pg::vk {
 namespace {
 
+constexpr uint32_t kOpName = 5;
+constexpr uint32_t kOpFunction = 54;
 constexpr uint32_t kOpDecorate = 71;
 constexpr uint32_t kDecorationSpecId = 1;
 constexpr uint32_t kOpSpecConstantTrue = 48;
@@ -40,6 +46,27 @@ SpecializableParts specializableParts(std::span<const uint32_t> code) {
     return parts;
 }
 
+// The names (up to the parameter list glslang appends) of the functions the module defines.
+std::set<std::string> functionNames(std::span<const uint32_t> code) {
+    std::vector<std::pair<uint32_t, std::string>> names;
+    std::set<uint32_t> functions;
+    for (size_t i = 5; i < code.size();) {
+        const uint32_t words = code[i] >> 16, opcode = code[i] & 0xFFFFu;
+        if (words == 0) break;
+        if (opcode == kOpName && words >= 3) {
+            const char* text = reinterpret_cast<const char*>(&code[i + 2]);
+            std::string name(text, strnlen(text, (words - 2) * 4));
+            names.emplace_back(code[i + 1], name.substr(0, name.find('(')));
+        }
+        if (opcode == kOpFunction && words >= 3) functions.insert(code[i + 2]);
+        i += words;
+    }
+    std::set<std::string> defined;
+    for (const auto& [id, name] : names)
+        if (functions.count(id) != 0) defined.insert(name);
+    return defined;
+}
+
 TEST(SpirvSpecialization, BakesEveryConstantInAndDropsUnusedMaterials) {
     const std::span<const uint32_t> kernel = findEmbeddedShader("path_trace.comp");
     ASSERT_FALSE(kernel.empty());
@@ -61,11 +88,24 @@ TEST(SpirvSpecialization, BakesEveryConstantInAndDropsUnusedMaterials) {
         EXPECT_EQ((*module)[0], kernel[0]);  // still SPIR-V
     }
     EXPECT_LE(everything.size(), kernel.size());
-    // A diffuse scene's kernel is much smaller (measured: 68% of the all-on module's words,
+    // A diffuse scene's kernel is much smaller (measured: 56% of the all-on module's words,
     // which are 77% of the unspecialized one's; the BSDFs are called from several places, so
     // what a driver inlines shrinks far more).
-    EXPECT_LT(double(diffuse.size()), 0.8 * double(everything.size()))
+    EXPECT_LT(double(diffuse.size()), 0.65 * double(everything.size()))
         << diffuse.size() << " of " << everything.size() << " words";
+    // None of the code of what the scene lacks is left: coatings, microfacet distributions,
+    // dielectrics, the principled BSDF (the hooks guard them in branches of their own,
+    // shaders/shared/bsdf/dispatch.h; a `hook && value` guard kept them all).
+    const std::set<std::string> allOn = functionNames(everything);
+    const std::set<std::string> diffuseNames = functionNames(diffuse);
+    for (const char* name :
+         {"pgCoatedSample", "pgCoatedBackSample", "pgCoatedEvalPdf", "pgRoughCoatingTable",
+          "pgBeckmannSampleVisibleNormal", "pgGgxSampleVisibleNormal", "pgMicrofacetTerms",
+          "pgDielectricSample", "pgResolvePrincipled", "pgPrincipledAlphas"}) {
+        EXPECT_EQ(allOn.count(name), 1u) << name << " is not in the all-on kernel";
+        EXPECT_EQ(diffuseNames.count(name), 0u) << name << " is in the diffuse scene's kernel";
+    }
+    EXPECT_EQ(diffuseNames.count("pgDiffuseSample"), 1u);
 }
 
 TEST(SpirvSpecialization, AModuleTheOptimizerCannotReadIsAnError) {

@@ -55,9 +55,19 @@ PG_FN bool pgBsdfHandlesBothSidesFor(BsdfParams p) {
 // True for a one-sided coated surface seen from below: only its layer's reflection is left
 // (coating.h, pgCoatedBack*).
 PG_FN bool pgBsdfCoatedBackSide(BsdfParams p, vec3 wo) {
-    return pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE && !p.twoSided &&
-           !pgBsdfHandlesBothSidesFor(p) && wo.z < 0.0f;
+    if (!pgBsdfCoatingsEnabled()) return false;
+    return p.coating != PG_COATING_NONE && !p.twoSided && !pgBsdfHandlesBothSidesFor(p) &&
+           wo.z < 0.0f;
 }
+
+// The guards below test a scene hook (pgBsdfCoatingsEnabled, pgBsdfMaterialEnabled: constants
+// of the specialized kernel) in a branch or a store of its own, never as one operand of `&&`
+// with a run-time value: the specializer (host/vulkan/spirv_specialization.cpp) removes a
+// branch on a constant and forwards a local stored once, but does not fold a logical and, so a
+// `hook && value` guard kept the code it guards (the coated BSDF, the rough dielectric) in the
+// kernel of a scene without it. The forms:
+//   if (hook) { if (value) ... }                               (a guarded return)
+//   bool flag = false; if (hook) flag = value; ... if (flag)   (a guard read more than once)
 
 // Maps (wo, wi) of a one-sided material to its upper side. Returns false when the material is
 // black for this wo (one-sided and not wo.z > 0 unless twoSided or coated with wo.z < 0).
@@ -76,9 +86,13 @@ PG_FN bool pgBsdfToUpperSide(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi,
 
 // Union of the PG_BSDF_* flags of all components the material has.
 PG_FN uint pgBsdfFlags(BsdfParams p) {
-    if (pgBsdfIsIndexMatchedRoughDielectric(p))
-        return PG_BSDF_REFLECTION | PG_BSDF_TRANSMISSION | PG_BSDF_SPECULAR;
-    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) return pgCoatedFlags(p);
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_DIELECTRIC)) {
+        if (pgBsdfIsIndexMatchedRoughDielectric(p))
+            return PG_BSDF_REFLECTION | PG_BSDF_TRANSMISSION | PG_BSDF_SPECULAR;
+    }
+    if (pgBsdfCoatingsEnabled()) {
+        if (p.coating != PG_COATING_NONE) return pgCoatedFlags(p);
+    }
     return pgMaterialFlags(p);
 }
 
@@ -89,31 +103,40 @@ PG_FN bool pgBsdfEvaluable(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi) {
     if (!pgIsFiniteVec3(wo) || !pgIsFiniteVec3(wi)) return false;
     bool mirrored;
     if (!pgBsdfToUpperSide(p, wo, wi, mirrored)) return false;
-    return !pgBsdfIsIndexMatchedRoughDielectric(p);
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_DIELECTRIC)) {
+        if (pgBsdfIsIndexMatchedRoughDielectric(p)) return false;
+    }
+    return true;
 }
 
 // f(wo, wi) of the non-delta components, without the cosine.
 PG_FN vec3 pgBsdfEval(BsdfParams p, vec3 wo, vec3 wi) {
-    const bool coatedBack = pgBsdfCoatedBackSide(p, wo);
+    bool coatedBack = false;
+    if (pgBsdfCoatingsEnabled()) coatedBack = pgBsdfCoatedBackSide(p, wo);
     if (!pgBsdfEvaluable(p, wo, wi)) return vec3(0.0f);
     if (coatedBack) {
         float unusedPdf;
         return pgCoatedBackEvalPdf(p, wo, wi, unusedPdf);
     }
-    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) return pgCoatedEval(p, wo, wi);
+    if (pgBsdfCoatingsEnabled()) {
+        if (p.coating != PG_COATING_NONE) return pgCoatedEval(p, wo, wi);
+    }
     return pgMaterialEval(p, wo, wi);
 }
 
 // Solid-angle pdf of pgBsdfSample producing wi through a non-delta component.
 PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
-    const bool coatedBack = pgBsdfCoatedBackSide(p, wo);
+    bool coatedBack = false;
+    if (pgBsdfCoatingsEnabled()) coatedBack = pgBsdfCoatedBackSide(p, wo);
     if (!pgBsdfEvaluable(p, wo, wi)) return 0.0f;
     if (coatedBack) {
         float pdf;
         pgCoatedBackEvalPdf(p, wo, wi, pdf);
         return pdf;
     }
-    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) return pgCoatedPdf(p, wo, wi);
+    if (pgBsdfCoatingsEnabled()) {
+        if (p.coating != PG_COATING_NONE) return pgCoatedPdf(p, wo, wi);
+    }
     return pgMaterialPdf(p, wo, wi);
 }
 
@@ -122,11 +145,13 @@ PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
 // the MIS density of a direction that was not sampled from the BSDF.
 PG_FN vec3 pgBsdfEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
-    const bool coatedBack = pgBsdfCoatedBackSide(p, wo);
+    bool coatedBack = false;
+    if (pgBsdfCoatingsEnabled()) coatedBack = pgBsdfCoatedBackSide(p, wo);
     if (!pgBsdfEvaluable(p, wo, wi)) return vec3(0.0f);
     if (coatedBack) return pgCoatedBackEvalPdf(p, wo, wi, pdf);
-    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE)
-        return pgCoatedEvalPdf(p, wo, wi, pdf);
+    if (pgBsdfCoatingsEnabled()) {
+        if (p.coating != PG_COATING_NONE) return pgCoatedEvalPdf(p, wo, wi, pdf);
+    }
     return pgMaterialEvalPdf(p, wo, wi, pdf);
 }
 
@@ -135,16 +160,22 @@ PG_FN vec3 pgBsdfEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
 // material seen from below) and never hands out a non-finite f or wi or a pdf that is not > 0.
 PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
     if (!pgIsFiniteVec3(wo)) return false;
-    const bool coatedBack = pgBsdfCoatedBackSide(p, wo);
+    bool coatedBack = false;
+    if (pgBsdfCoatingsEnabled()) coatedBack = pgBsdfCoatedBackSide(p, wo);
     vec3 unusedWi = vec3(0.0f);
     bool mirrored;
     if (!pgBsdfToUpperSide(p, wo, unusedWi, mirrored)) return false;
+    bool indexMatched = false;
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_DIELECTRIC))
+        indexMatched = pgBsdfIsIndexMatchedRoughDielectric(p);
+    bool coated = false;
+    if (pgBsdfCoatingsEnabled()) coated = p.coating != PG_COATING_NONE;
     bool produced = false;
     if (coatedBack) {
         produced = pgCoatedBackSample(p, wo, u, s);
-    } else if (pgBsdfIsIndexMatchedRoughDielectric(p)) {
+    } else if (indexMatched) {
         produced = pgDielectricSample(p, wo, uComponent, s);
-    } else if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) {
+    } else if (coated) {
         produced = pgCoatedSample(p, wo, uComponent, u, s);
     } else {
         produced = pgMaterialSample(p, wo, uComponent, u, s);
@@ -166,20 +197,27 @@ PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(
 // coated one: its layer's reflection, coating.h) and for a non-finite wo.
 PG_FN float pgBsdfDeltaSelectionProbability(BsdfParams p, vec3 wo) {
     if (!pgIsFiniteVec3(wo)) return 0.0f;
-    if (pgBsdfIsIndexMatchedRoughDielectric(p)) return 1.0f;
-    if (pgBsdfCoatedBackSide(p, wo)) return pgCoatedBackDeltaSelectionProbability(p);
+    if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_DIELECTRIC)) {
+        if (pgBsdfIsIndexMatchedRoughDielectric(p)) return 1.0f;
+    }
+    if (pgBsdfCoatingsEnabled()) {
+        if (pgBsdfCoatedBackSide(p, wo)) return pgCoatedBackDeltaSelectionProbability(p);
+    }
     vec3 unusedWi = vec3(0.0f);
     bool mirrored;
     if (!pgBsdfToUpperSide(p, wo, unusedWi, mirrored)) return 0.0f;
-    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE)
-        return pgCoatedDeltaSelectionProbability(p, wo);
+    if (pgBsdfCoatingsEnabled()) {
+        if (p.coating != PG_COATING_NONE) return pgCoatedDeltaSelectionProbability(p, wo);
+    }
     return pgMaterialDeltaSelectionProbability(p, wo);
 }
 
 // Directional albedo estimate for the albedo layer (normal incidence: exact for diffuse and the
 // smooth materials' delta lobes, cheap and not exact for the rough ones).
 PG_FN vec3 pgBsdfAlbedo(BsdfParams p) {
-    if (pgBsdfCoatingsEnabled() && p.coating != PG_COATING_NONE) return pgCoatedAlbedo(p);
+    if (pgBsdfCoatingsEnabled()) {
+        if (p.coating != PG_COATING_NONE) return pgCoatedAlbedo(p);
+    }
     return pgMaterialAlbedo(p);
 }
 
