@@ -21,10 +21,12 @@
 
 #include "guiding/field.h"
 #include "guiding/synthetic_samples.h"
+#include "tools/tool_arguments.h"
 
 namespace {
 
 using namespace guiding;
+using pg::tools::parsePositive;
 
 // Resident set size of this process in KiB (from /proc/self/status), 0 if unavailable.
 long residentKiB() {
@@ -44,15 +46,6 @@ bool isReportedIteration(int iteration, int last) {
     return false;
 }
 
-long parsePositive(const char* option, const char* value) {
-    char* end = nullptr;
-    const long parsed = std::strtol(value, &end, 10);
-    if (end == value || *end != '\0' || parsed <= 0)
-        throw std::invalid_argument(std::string(option) + ": expected a positive integer, got '" +
-                                    value + "'");
-    return parsed;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,12 +61,12 @@ int main(int argc, char** argv) {
                 if (i + 1 >= argc) throw std::invalid_argument(arg + ": missing value");
                 return argv[++i];
             };
-            if (arg == "--iterations") iterations = int(parsePositive(argv[i], next()));
-            else if (arg == "--batch") batchSize = size_t(parsePositive(argv[i], next()));
+            if (arg == "--iterations") iterations = int(parsePositive(arg.c_str(), next()));
+            else if (arg == "--batch") batchSize = size_t(parsePositive(arg.c_str(), next()));
             else if (arg == "--split-threshold")
-                config.splitSampleThreshold = uint64_t(parsePositive(argv[i], next()));
-            else if (arg == "--max-depth") config.maxTreeDepth = uint32_t(parsePositive(argv[i], next()));
-            else if (arg == "--threads") config.threads = int(parsePositive(argv[i], next()));
+                config.splitSampleThreshold = uint64_t(parsePositive(arg.c_str(), next()));
+            else if (arg == "--max-depth") config.maxTreeDepth = uint32_t(parsePositive(arg.c_str(), next()));
+            else if (arg == "--threads") config.threads = int(parsePositive(arg.c_str(), next()));
             else if (arg == "--exponential") config.scheme = TrainingScheme::Exponential;
             else throw std::invalid_argument("unknown option '" + arg + "'");
         }

@@ -31,10 +31,12 @@
 #include "guiding/field.h"
 #include "guiding/field_io.h"
 #include "guiding/vmm_math.h"
+#include "tools/tool_arguments.h"
 
 namespace {
 
 using namespace guiding;
+using pg::tools::parsePositive;
 
 struct Query {
     glm::vec3 position{0.0f};
@@ -116,15 +118,6 @@ double runStages(const Field& field, const std::vector<Query>& queries, Stage st
         checksum += distribution.pdf(direction) + distribution.pdf(query.secondDirection);
     }
     return checksum;
-}
-
-long parsePositive(const char* option, const char* value) {
-    char* end = nullptr;
-    const long parsed = std::strtol(value, &end, 10);
-    if (end == value || *end != '\0' || parsed <= 0)
-        throw std::invalid_argument(std::string(option) + ": expected a positive integer, got '" +
-                                    value + "'");
-    return parsed;
 }
 
 }  // namespace
