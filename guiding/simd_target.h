@@ -2,6 +2,12 @@
 // (attribute push; clang ignores the GCC pragma). Put every #include *before*
 // PG_BEGIN_AVX2_REGION so that no inline function of a shared header is emitted with AVX2
 // instructions, and call the region's functions only after a run-time CPU check.
+//
+// The functions that code outside the region calls must not take or return a 256-bit vector,
+// nor tail-call a region function that does unless it is inlined: GCC ends such functions
+// without vzeroupper, and returning to the SSE code with the upper halves of the ymm registers
+// dirty made a whole guided render pass 17% slower (measured: a product kernel that tail-called
+// a helper taking the weight sum as a __m256d; perf charged the time to unrelated code).
 #pragma once
 
 #if defined(__clang__)
