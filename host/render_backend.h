@@ -138,8 +138,29 @@ public:
     // The film of all non-training passes so far: its exact sums (film_sums.h).
     virtual FilmSums readFilm() = 0;
 
+    // Hands back the trainingSamples of a FrameResult the caller has consumed (its contents
+    // are discarded): the next training frame fills it again instead of a new vector. A frame's
+    // samples are tens of MB; allocated per frame, they went back to the OS and were faulted
+    // in again every time (0.55 s of a 9.6 s CPU training run on the box whose light faces the
+    // ceiling). Optional: without it the backend allocates.
+    void recycleTrainingSamples(std::vector<guiding::TrainingSample>&& buffer) {
+        if (buffer.capacity() > spareTrainingSamples_.capacity())
+            spareTrainingSamples_ = std::move(buffer);
+        spareTrainingSamples_.clear();
+    }
+
+protected:
+    // An empty vector for a training frame's samples: the recycled one, if any.
+    std::vector<guiding::TrainingSample> takeTrainingSampleBuffer() {
+        std::vector<guiding::TrainingSample> buffer = std::move(spareTrainingSamples_);
+        spareTrainingSamples_ = {};
+        buffer.clear();
+        return buffer;
+    }
+
 private:
     FrameResult pendingResult_;  // the synchronous default of beginFrame / finishFrame
+    std::vector<guiding::TrainingSample> spareTrainingSamples_;
 };
 
 }  // namespace pg

@@ -313,8 +313,15 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
             deviceSeconds += frame.deviceSeconds;
             guidingStats.droppedTrainingSamples += frame.droppedTrainingSamples;
             nextSampleIndex += uint32_t(frame.passesCompleted);
-            iterationSamples.insert(iterationSamples.end(), frame.trainingSamples.begin(),
-                                    frame.trainingSamples.end());
+            // The frame's buffer becomes the iteration's when that is empty (no copy); the one
+            // left over goes back to the backend for its next frame.
+            if (iterationSamples.empty()) {
+                iterationSamples.swap(frame.trainingSamples);
+            } else {
+                iterationSamples.insert(iterationSamples.end(), frame.trainingSamples.begin(),
+                                        frame.trainingSamples.end());
+            }
+            backend.recycleTrainingSamples(std::move(frame.trainingSamples));
             if (frame.passesCompleted > 0 && options.onProgress) {
                 RenderProgress progress;
                 progress.training = true;

@@ -112,6 +112,7 @@ bool CpuRenderBackend::renderPass(uint32_t sampleIndex, const PathGuiding* guidi
 FrameResult CpuRenderBackend::renderFrame(const FrameRequest& request,
                                           const std::atomic<bool>* cancel) {
     FrameResult result;
+    if (request.training) result.trainingSamples = takeTrainingSampleBuffer();
     const bool guided = request.guided && guiding_.field != nullptr;
     for (int p = 0; p < request.passCount; ++p) {
         if (cancel != nullptr && cancel->load()) break;
@@ -125,6 +126,9 @@ FrameResult CpuRenderBackend::renderFrame(const FrameRequest& request,
             break;
         ++result.passesCompleted;
         if (request.training) {
+            size_t passSamples = 0;
+            for (const auto& row : rowSamples_) passSamples += row.size();
+            result.trainingSamples.reserve(result.trainingSamples.size() + passSamples);
             for (const auto& row : rowSamples_)
                 result.trainingSamples.insert(result.trainingSamples.end(), row.begin(),
                                               row.end());

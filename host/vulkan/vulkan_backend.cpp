@@ -438,6 +438,7 @@ FrameResult VulkanRenderBackend::finishFrame() {
         const size_t kept = std::min<size_t>(counters.trainingSamples, trainingCapacity_);
         const std::vector<TrainingSampleRecord> records =
             trainingRecords_->downloadValues<TrainingSampleRecord>(kept);
+        result.trainingSamples = takeTrainingSampleBuffer();
         appendOrderedTrainingSamples(records, result.trainingSamples);
         result.droppedTrainingSamples =
             uint64_t(counters.trainingSamples - kept) + counters.trainingVerticesDropped;

@@ -30,6 +30,8 @@ public:
     std::vector<FrameRequest> requests;
     std::vector<const guiding::Field*> fieldsGiven;
     int renderPasses = 0;
+    // The capacity of the sample buffer each training frame started with (recycled or new).
+    std::vector<size_t> trainingBufferCapacities;
 
     std::string kind() const override { return "scripted"; }
     std::string deviceDescription() const override { return "test double"; }
@@ -55,6 +57,8 @@ public:
         result.counters.guidableVertices = 1;
         result.counters.guidedVertices = 1;
         if (request.training) {
+            result.trainingSamples = takeTrainingSampleBuffer();
+            trainingBufferCapacities.push_back(result.trainingSamples.capacity());
             for (int p = 0; p < result.passesCompleted; ++p) {
                 guiding::TrainingSample sample;
                 sample.position = glm::vec3(0.1f * float(p), 0.2f, 0.3f);
@@ -159,6 +163,26 @@ TEST(RenderSession, TrainingIterationsThenRenderWithDisjointSampleIndices) {
     EXPECT_EQ(result.stats.samplesPerPixel, 4);
     // Guided-vertex counts are those of the render frames only.
     EXPECT_EQ(result.stats.guiding.guidedVertices, rendering.size());
+}
+
+TEST(RenderSession, TrainingFramesRefillTheSampleBuffersTheSessionHandsBack) {
+    ScriptedBackend backend;
+    const Scene scene = scriptedScene(backend);
+    RenderOptions options;
+    options.samplesPerPixel = 1;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = 16;  // 4 iterations of 2 frames of 2 passes
+    options.guiding.samplesPerIteration = 4;
+    const RenderResult result =
+        runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
+    EXPECT_EQ(result.stats.guiding.trainingSamples, 16u);
+    // An iteration's first frame hands its buffer to the iteration (no copy) and gets the
+    // iteration's old one back for the backend; three buffers circulate (the backend's, the
+    // iteration's and the one being fitted), so after the first frames every frame refills a
+    // buffer it was given back: none is allocated and freed per frame.
+    ASSERT_EQ(backend.trainingBufferCapacities.size(), 8u);
+    for (size_t frame = 4; frame < backend.trainingBufferCapacities.size(); ++frame)
+        EXPECT_GT(backend.trainingBufferCapacities[frame], 0u) << "frame " << frame;
 }
 
 TEST(RenderSession, NeeAwareTrainingOffNeverWeightsDirectLight) {
