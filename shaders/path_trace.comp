@@ -917,14 +917,16 @@ bool processHit(PgHit hit) {
     directionSampler.guided = false;
     directionSampler.alpha = 1.0f;
     directionSampler.deltaProbability = 0.0f;
-    if (kGuided && hasSmoothComponent &&
-        buildGuidingDistribution(si.position.point, params, shadingFrame, woLocal)) {
-        const float deltaProbability = pgBsdfDeltaSelectionProbability(params, woLocal);
-        if (deltaProbability < 1.0f) {
-            directionSampler.guided = true;
-            directionSampler.alpha = clamp(frame.bsdfSelectionProbability, 0.0f, 1.0f);
-            directionSampler.deltaProbability = deltaProbability;
-            ++guidableVertexCount;
+    if (kGuided) {  // (on its own: see vertexPdf)
+        if (hasSmoothComponent &&
+            buildGuidingDistribution(si.position.point, params, shadingFrame, woLocal)) {
+            const float deltaProbability = pgBsdfDeltaSelectionProbability(params, woLocal);
+            if (deltaProbability < 1.0f) {
+                directionSampler.guided = true;
+                directionSampler.alpha = clamp(frame.bsdfSelectionProbability, 0.0f, 1.0f);
+                directionSampler.deltaProbability = deltaProbability;
+                ++guidableVertexCount;
+            }
         }
     }
     vertexSurface = si;
@@ -1089,7 +1091,9 @@ void main() {
         if (!pathEnded) continue;
 
         // The path of pass `pass` is complete: its samples and its film update.
-        if (kTraining && tracing) trainingFinishPath(pixelIndex, pass);
+        if (kTraining) {  // (on its own: see vertexPdf)
+            if (tracing) trainingFinishPath(pixelIndex, pass);
+        }
         vec3 radiance = tracing ? pathRadiance : vec3(0.0f);
         if (!pgIsFiniteVec3(radiance)) {
             ++nonFiniteCount;
@@ -1149,6 +1153,8 @@ void main() {
     PG_ADD_WIDE(guidableVerticesLow, guidableVerticesHigh, guidableVertexCount)
     PG_ADD_WIDE(guidedVerticesLow, guidedVerticesHigh, guidedVertexCount)
     if (nonFiniteCount != 0u) atomicAdd(counters.nonFiniteSamples, nonFiniteCount);
-    if (kTraining && trainingVerticesDropped != 0u)
-        atomicAdd(counters.trainingVerticesDropped, trainingVerticesDropped);
+    if (kTraining) {
+        if (trainingVerticesDropped != 0u)
+            atomicAdd(counters.trainingVerticesDropped, trainingVerticesDropped);
+    }
 }
