@@ -113,8 +113,14 @@ vec3 pgAreaRadiance(uint lightIndex, SurfaceInteraction hit, vec3 wo) {
 // area light `lightIndex` (selection probability included).
 float pgAreaPdf(uint lightIndex, vec3 reference, SurfaceInteraction hit) {
     const SceneLight light = pgSceneLights[lightIndex];
-    if (kSceneHasSphereLights && (light.flags & PG_LIGHT_SPHERE) != 0u &&
-        pgSphereConeApplies(reference, light.position, light.sphereRadius)) {
+    // The light-type hooks guard in branches and stores of their own, never as one operand of
+    // && with a run-time value (shaders/shared/bsdf/dispatch.h says why).
+    bool sphereCone = false;
+    if (kSceneHasSphereLights) {
+        sphereCone = (light.flags & PG_LIGHT_SPHERE) != 0u &&
+                     pgSphereConeApplies(reference, light.position, light.sphereRadius);
+    }
+    if (sphereCone) {
         return light.selectionProbability *
                pgSphereConePdf(reference, light.position, light.sphereRadius);
     }
@@ -128,9 +134,12 @@ float pgAreaPdf(uint lightIndex, vec3 reference, SurfaceInteraction hit) {
 // Radiance environment light `lightIndex` sends along -direction (seen looking along it).
 vec3 pgEnvironmentRadiance(uint lightIndex, vec3 direction) {
     const SceneLight light = pgSceneLights[lightIndex];
-    if (kSceneHasConstantLights && light.type == PG_LIGHT_CONSTANT) return light.emission;
-    if (kSceneHasEnvmap && light.type == PG_LIGHT_ENVMAP) {
-        return pgEnvironmentMapRadiance(pgSceneEnvironmentMaps[light.environmentMap], direction);
+    if (kSceneHasConstantLights) {
+        if (light.type == PG_LIGHT_CONSTANT) return light.emission;
+    }
+    if (kSceneHasEnvmap) {
+        if (light.type == PG_LIGHT_ENVMAP)
+            return pgEnvironmentMapRadiance(pgSceneEnvironmentMaps[light.environmentMap], direction);
     }
     return vec3(0.0f);
 }
@@ -139,12 +148,14 @@ vec3 pgEnvironmentRadiance(uint lightIndex, vec3 direction) {
 // `lightIndex` (selection probability included).
 float pgEnvironmentPdf(uint lightIndex, vec3 direction) {
     const SceneLight light = pgSceneLights[lightIndex];
-    if (kSceneHasConstantLights && light.type == PG_LIGHT_CONSTANT) {
-        return light.selectionProbability * kPgInv4Pi;
+    if (kSceneHasConstantLights) {
+        if (light.type == PG_LIGHT_CONSTANT) return light.selectionProbability * kPgInv4Pi;
     }
-    if (kSceneHasEnvmap && light.type == PG_LIGHT_ENVMAP) {
-        return light.selectionProbability *
-               pgEnvironmentMapPdf(pgSceneEnvironmentMaps[light.environmentMap], direction);
+    if (kSceneHasEnvmap) {
+        if (light.type == PG_LIGHT_ENVMAP) {
+            return light.selectionProbability *
+                   pgEnvironmentMapPdf(pgSceneEnvironmentMaps[light.environmentMap], direction);
+        }
     }
     return 0.0f;
 }
@@ -174,9 +185,26 @@ bool pgSampleLight(vec3 reference, float uSelect, float uTriangle, vec2 uPoint,
     s.lightIndex = lightIndex;
     s.isDelta = pgIsDeltaLight(light.type);
     s.isInfinite = pgIsInfiniteLight(light.type);
-    if (kSceneHasAreaLights && kSceneHasSphereLights && light.type == PG_LIGHT_AREA &&
-        (light.flags & PG_LIGHT_SPHERE) != 0u &&
-        pgSphereConeApplies(reference, light.position, light.sphereRadius)) {
+    // Which branch below applies, each hook in a store of its own (see pgAreaPdf).
+    bool sphereCone = false;
+    if (kSceneHasAreaLights && kSceneHasSphereLights) {
+        sphereCone = light.type == PG_LIGHT_AREA && (light.flags & PG_LIGHT_SPHERE) != 0u &&
+                     pgSphereConeApplies(reference, light.position, light.sphereRadius);
+    }
+    bool area = false;
+    if (kSceneHasAreaLights) area = light.type == PG_LIGHT_AREA;
+    bool pointOrSpot = false;
+    if (kSceneHasPointLights) pointOrSpot = light.type == PG_LIGHT_POINT;
+    if (kSceneHasSpotLights) pointOrSpot = pointOrSpot || light.type == PG_LIGHT_SPOT;
+    bool projector = false;
+    if (kSceneHasProjectorLights) projector = light.type == PG_LIGHT_PROJECTOR;
+    bool constant = false;
+    if (kSceneHasConstantLights) constant = light.type == PG_LIGHT_CONSTANT;
+    bool envmap = false;
+    if (kSceneHasEnvmap) envmap = light.type == PG_LIGHT_ENVMAP;
+    bool directional = false;
+    if (kSceneHasDirectionalLights) directional = light.type == PG_LIGHT_DIRECTIONAL;
+    if (sphereCone) {
         const SphereConeSample cone =
             pgSampleSphereCone(reference, light.position, light.sphereRadius, uPoint);
         s.wi = cone.direction;
@@ -185,7 +213,7 @@ bool pgSampleLight(vec3 reference, float uSelect, float uTriangle, vec2 uPoint,
         s.pointOnLight = cone.point;
         s.lightNormal = cone.normal;
         s.lightHasSurface = true;
-    } else if (kSceneHasAreaLights && light.type == PG_LIGHT_AREA) {
+    } else if (area) {
         float triangleProbability, triangleRemapped;
         const int triangle = pgDistributionSampleDiscrete(pgSceneDistributions[light.distribution],
                                                           uTriangle, triangleProbability,
@@ -205,15 +233,16 @@ bool pgSampleLight(vec3 reference, float uSelect, float uTriangle, vec2 uPoint,
         s.lightNormal = onLight.geometricNormal;
         s.lightHasSurface = true;
         s.triangle = triangle;
-    } else if ((kSceneHasPointLights && light.type == PG_LIGHT_POINT) ||
-               (kSceneHasSpotLights && light.type == PG_LIGHT_SPOT)) {
+    } else if (pointOrSpot) {
         const vec3 toLight = light.position - reference;
         const float distanceSquared = dot(toLight, toLight);
         if (!(distanceSquared > 0.0f)) return false;
         s.wi = toLight / sqrt(distanceSquared);
         float falloff = 1.0f;
         vec3 projected = vec3(1.0f);  // a spot's texture
-        if (light.type == PG_LIGHT_SPOT) {
+        bool spot = false;
+        if (kSceneHasSpotLights) spot = light.type == PG_LIGHT_SPOT;
+        if (spot) {
             falloff = pgSpotFalloff(dot(-s.wi, light.direction), light.cosCutoff,
                                     light.cosBeamWidth, light.cutoffRadians,
                                     light.beamWidthRadians);
@@ -227,7 +256,7 @@ bool pgSampleLight(vec3 reference, float uSelect, float uTriangle, vec2 uPoint,
         s.value = light.emission * projected * (falloff / distanceSquared);
         s.pdf = selectionPdf;
         s.pointOnLight.point = light.position;
-    } else if (kSceneHasProjectorLights && light.type == PG_LIGHT_PROJECTOR) {
+    } else if (projector) {
         const vec3 toLight = light.position - reference;
         const float distanceSquared = dot(toLight, toLight);
         if (!(distanceSquared > 0.0f)) return false;
@@ -241,16 +270,16 @@ bool pgSampleLight(vec3 reference, float uSelect, float uTriangle, vec2 uPoint,
                   pgProjectorFactor(local.z, light.direction, s.wi);
         s.pdf = selectionPdf;
         s.pointOnLight.point = light.position;
-    } else if (kSceneHasConstantLights && light.type == PG_LIGHT_CONSTANT) {
+    } else if (constant) {
         s.wi = pgSampleUniformSphere(uPoint);
         s.value = light.emission;
         s.pdf = selectionPdf * kPgInv4Pi;
-    } else if (kSceneHasEnvmap && light.type == PG_LIGHT_ENVMAP) {
+    } else if (envmap) {
         float directionPdf;
         s.value = pgEnvironmentMapSample(pgSceneEnvironmentMaps[light.environmentMap], uPoint,
                                          s.wi, directionPdf);
         s.pdf = selectionPdf * directionPdf;
-    } else if (kSceneHasDirectionalLights && light.type == PG_LIGHT_DIRECTIONAL) {
+    } else if (directional) {
         s.wi = -light.direction;
         s.value = light.emission;
         s.pdf = selectionPdf;
