@@ -89,6 +89,18 @@ Scene scriptedScene(const ScriptedBackend& backend) {
     return scene;
 }
 
+// Guided rendering of `samplesPerPixel` after `trainingSamplesPerPixel` of training in
+// iterations of `samplesPerIteration`.
+RenderOptions guidedOptions(int samplesPerPixel, int trainingSamplesPerPixel,
+                            int samplesPerIteration) {
+    RenderOptions options;
+    options.samplesPerPixel = samplesPerPixel;
+    options.guiding.enabled = true;
+    options.guiding.trainingSamplesPerPixel = trainingSamplesPerPixel;
+    options.guiding.samplesPerIteration = samplesPerIteration;
+    return options;
+}
+
 TEST(RenderSession, RenderFramesCoverTheSamplesInOrderCappedByTheBackend) {
     ScriptedBackend backend;
     const Scene scene = scriptedScene(backend);
@@ -125,11 +137,7 @@ TEST(RenderSession, RenderFramesCoverTheSamplesInOrderCappedByTheBackend) {
 TEST(RenderSession, TrainingIterationsThenRenderWithDisjointSampleIndices) {
     ScriptedBackend backend;
     const Scene scene = scriptedScene(backend);
-    RenderOptions options;
-    options.samplesPerPixel = 4;
-    options.guiding.enabled = true;
-    options.guiding.trainingSamplesPerPixel = 10;  // iterations of 4, 4, 2
-    options.guiding.samplesPerIteration = 4;
+    RenderOptions options = guidedOptions(4, 10, 4);  // iterations of 4, 4, 2
     options.guiding.neeBurnInSamplesPerPixel = 5;
     const RenderResult result =
         runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
@@ -168,11 +176,8 @@ TEST(RenderSession, TrainingIterationsThenRenderWithDisjointSampleIndices) {
 TEST(RenderSession, TrainingFramesRefillTheSampleBuffersTheSessionHandsBack) {
     ScriptedBackend backend;
     const Scene scene = scriptedScene(backend);
-    RenderOptions options;
-    options.samplesPerPixel = 1;
-    options.guiding.enabled = true;
-    options.guiding.trainingSamplesPerPixel = 16;  // 4 iterations of 2 frames of 2 passes
-    options.guiding.samplesPerIteration = 4;
+    // 4 iterations of 2 frames of 2 passes.
+    const RenderOptions options = guidedOptions(1, 16, 4);
     const RenderResult result =
         runRenderSession(scene, options, backend, std::chrono::steady_clock::now());
     EXPECT_EQ(result.stats.guiding.trainingSamples, 16u);
