@@ -345,9 +345,22 @@ void Field::planSubdivision(const FieldRegion& parent, uint32_t node,
     right.fit = left.fit;
 
     // The batch's samples of the parent start the children's position statistics.
+    // Sized first (one counting pass), so that the copies are not grown by doubling: a first
+    // iteration splits the root's million samples level by level, and the grown vectors'
+    // fresh pages cost more than the copying.
+    size_t leftCount = 0;
+    for (uint32_t slot : slots)
+        leftCount += batch.positions[slot][plane->axis] < plane->position ? 1 : 0;
+    const size_t rightCount = slots.size() - leftCount;
     std::vector<uint32_t> leftSlots, rightSlots;
     std::vector<glm::vec3> leftPositions, rightPositions;
     std::vector<uint8_t> leftNonZero, rightNonZero;
+    leftSlots.reserve(leftCount);
+    leftPositions.reserve(leftCount);
+    leftNonZero.reserve(leftCount);
+    rightSlots.reserve(rightCount);
+    rightPositions.reserve(rightCount);
+    rightNonZero.reserve(rightCount);
     for (uint32_t slot : slots) {
         const glm::vec3& position = batch.positions[slot];
         const bool goesLeft = position[plane->axis] < plane->position;
