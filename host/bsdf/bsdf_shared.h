@@ -1,7 +1,11 @@
 // Conversions between the CPU path's BSDF types (host/bsdf/bsdf.h) and the shared ones the
 // BSDF math is written in (shaders/shared/bsdf_params.h, shaders/shared/bsdf/dispatch.h): plain
-// member copies, so that the CPU path evaluates exactly the code the shaders run.
+// copies, so that the CPU path evaluates exactly the code the shaders run.
 #pragma once
+
+#include <cstddef>
+#include <cstring>
+#include <type_traits>
 
 #include "host/bsdf/bsdf.h"
 #include "shaders/shared/bsdf_params.h"
@@ -35,30 +39,44 @@ static_assert(BsdfFlags::Diffuse == PG_BSDF_DIFFUSE);
 static_assert(BsdfFlags::Glossy == PG_BSDF_GLOSSY);
 static_assert(BsdfFlags::Specular == PG_BSDF_SPECULAR);
 
+// The two BsdfParams have the same members in the same order with the same types (the enums
+// are uint32_t holding the PG_* values asserted above), so the conversion copies the struct
+// whole. (Member by member, the copy's narrow stores were read back at once by the shared
+// functions' by-value parameter with wide loads, which cannot be forwarded from them: perf put
+// 2.2% of a guided render pass of a diffuse scene in bsdfDeltaSelectionProbability, which
+// returns 0 there.)
+static_assert(sizeof(BsdfParams) == sizeof(pg_shared::BsdfParams));
+static_assert(std::is_standard_layout_v<BsdfParams> &&
+              std::is_standard_layout_v<pg_shared::BsdfParams>);
+#define PG_SAME_OFFSET(host, shared) \
+    static_assert(offsetof(BsdfParams, host) == offsetof(pg_shared::BsdfParams, shared))
+PG_SAME_OFFSET(type, type);
+PG_SAME_OFFSET(twoSided, twoSided);
+PG_SAME_OFFSET(reflectance, reflectance);
+PG_SAME_OFFSET(specularReflectance, specularReflectance);
+PG_SAME_OFFSET(specularTransmittance, specularTransmittance);
+PG_SAME_OFFSET(eta, eta);
+PG_SAME_OFFSET(k, k);
+PG_SAME_OFFSET(eta1, eta1);
+PG_SAME_OFFSET(alphaU, alphaU);
+PG_SAME_OFFSET(alphaV, alphaV);
+PG_SAME_OFFSET(distribution, distribution);
+PG_SAME_OFFSET(exponent, exponent);
+PG_SAME_OFFSET(wardVariant, variant);
+PG_SAME_OFFSET(nonlinear, nonlinear);
+PG_SAME_OFFSET(coating, coating);
+PG_SAME_OFFSET(coatingEta, coatingEta);
+PG_SAME_OFFSET(coatingAbsorption, coatingAbsorption);
+PG_SAME_OFFSET(coatingSpecular, coatingSpecular);
+PG_SAME_OFFSET(coatingSpecularWeight, coatingSpecularWeight);
+PG_SAME_OFFSET(coatingAlpha, coatingAlpha);
+PG_SAME_OFFSET(coatingDistribution, coatingDistribution);
+PG_SAME_OFFSET(principled, principled);
+#undef PG_SAME_OFFSET
+
 inline pg_shared::BsdfParams toSharedBsdfParams(const BsdfParams& params) {
     pg_shared::BsdfParams shared;
-    shared.type = uint32_t(params.type);
-    shared.twoSided = params.twoSided;
-    shared.reflectance = params.reflectance;
-    shared.specularReflectance = params.specularReflectance;
-    shared.specularTransmittance = params.specularTransmittance;
-    shared.eta = params.eta;
-    shared.k = params.k;
-    shared.eta1 = params.eta1;
-    shared.alphaU = params.alphaU;
-    shared.alphaV = params.alphaV;
-    shared.distribution = uint32_t(params.distribution);
-    shared.exponent = params.exponent;
-    shared.variant = uint32_t(params.wardVariant);
-    shared.nonlinear = params.nonlinear;
-    shared.coating = uint32_t(params.coating);
-    shared.coatingEta = params.coatingEta;
-    shared.coatingAbsorption = params.coatingAbsorption;
-    shared.coatingSpecular = params.coatingSpecular;
-    shared.coatingSpecularWeight = params.coatingSpecularWeight;
-    shared.coatingAlpha = params.coatingAlpha;
-    shared.coatingDistribution = uint32_t(params.coatingDistribution);
-    shared.principled = params.principled;
+    std::memcpy(&shared, &params, sizeof shared);
     return shared;
 }
 
