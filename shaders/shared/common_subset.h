@@ -75,12 +75,16 @@ using glm::uintBitsToFloat;
 #define PG_FN inline
 #define PG_OUT(T) T&
 #define PG_INOUT(T) T&
+// A read-only parameter of a large struct: a const reference in C++ (a by-value copy of the
+// BSDF parameters at every call cost the CPU path measurably), a value in GLSL.
+#define PG_IN(T) const T&
 #else
 #define PG_SHARED_BEGIN
 #define PG_SHARED_END
 #define PG_FN
 #define PG_OUT(T) out T
 #define PG_INOUT(T) inout T
+#define PG_IN(T) T
 #endif
 
 PG_SHARED_BEGIN

@@ -17,8 +17,8 @@ PG_SHARED_BEGIN
 // Largest concentration of the glossy approximation lobe.
 const float kPgMaxGlossyKappa = 1e4f;
 
-PG_FN bool pgBsdfReflectionOnly(BsdfParams p) { return (pgBsdfFlags(p) & PG_BSDF_TRANSMISSION) == 0u; }
-PG_FN bool pgBsdfHasNonDeltaComponent(BsdfParams p) {
+PG_FN bool pgBsdfReflectionOnly(PG_IN(BsdfParams) p) { return (pgBsdfFlags(p) & PG_BSDF_TRANSMISSION) == 0u; }
+PG_FN bool pgBsdfHasNonDeltaComponent(PG_IN(BsdfParams) p) {
     return (pgBsdfFlags(p) & (PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY)) != 0u;
 }
 
@@ -47,7 +47,7 @@ PG_FN float pgPositiveChannelMean(vec3 value) { return max(pgChannelMean(value),
 //                 shading normal, kappa from the roughness.
 // (Each material's case is compiled in only for a scene that has it, pgBsdfMaterialEnabled: on
 // lavapipe an `if` runs both sides.)
-PG_FN bool pgApproximateBsdf(BsdfParams p, ShadingFrame frame, vec3 woLocal,
+PG_FN bool pgApproximateBsdf(PG_IN(BsdfParams) p, ShadingFrame frame, vec3 woLocal,
                              PG_OUT(PgBsdfApproximation) approximation) {
     approximation.normal = pgNormalOnOutgoingSide(frame, woLocal);
     approximation.diffuseWeight = 0.0f;

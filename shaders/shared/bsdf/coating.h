@@ -51,7 +51,7 @@ PG_FN vec3 pgCoatingRefractOut(vec3 v, float eta) {
     return vec3(v.x * eta, v.y * eta, sqrt(1.0f - sin2Outside));
 }
 
-PG_FN MicrofacetRoughness pgCoatingRoughness(BsdfParams p) {
+PG_FN MicrofacetRoughness pgCoatingRoughness(PG_IN(BsdfParams) p) {
     return pgMakeMicrofacetRoughness(p.coatingAlpha, p.coatingAlpha,
                                      p.coatingDistribution == PG_MICROFACET_BECKMANN
                                          ? PG_MICROFACET_BECKMANN
@@ -59,7 +59,7 @@ PG_FN MicrofacetRoughness pgCoatingRoughness(BsdfParams p) {
 }
 
 // t(cosTheta): the fraction of light from that outside direction that enters the layer.
-PG_FN float pgCoatingTransmittance(BsdfParams p, float cosTheta) {
+PG_FN float pgCoatingTransmittance(PG_IN(BsdfParams) p, float cosTheta) {
     if (p.coating == PG_COATING_ROUGH) {
         return 1.0f - pgRoughCoatingReflectance(cosTheta, p.coatingAlpha, p.coatingEta,
                                                 p.coatingDistribution);
@@ -68,7 +68,7 @@ PG_FN float pgCoatingTransmittance(BsdfParams p, float cosTheta) {
 }
 
 // Probability of sampling the interface for wo (Mitsuba's reallocation of samples).
-PG_FN float pgCoatingInterfaceProbability(BsdfParams p, float transmittanceO) {
+PG_FN float pgCoatingInterfaceProbability(PG_IN(BsdfParams) p, float transmittanceO) {
     const float w = p.coatingSpecularWeight;
     const float interfaceShare = (1.0f - transmittanceO) * w;
     const float layerShare = transmittanceO * (1.0f - w);
@@ -87,7 +87,7 @@ struct CoatingPair {
     bool valid;
 };
 
-PG_FN CoatingPair pgCoatingPair(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN CoatingPair pgCoatingPair(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     CoatingPair pair;
     pair.woInside = pgCoatingRefractIn(wo, p.coatingEta);
     pair.wiInside = pgCoatingRefractIn(wi, p.coatingEta);
@@ -108,7 +108,7 @@ PG_FN CoatingPair pgCoatingPair(BsdfParams p, vec3 wo, vec3 wi) {
 
 // The rough interface's reflection lobe (the rough plastic's coating lobe): value and the
 // solid-angle density of sampling it by visible normals.
-PG_FN vec3 pgCoatingInterfaceEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgCoatingInterfaceEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     const vec3 sum = wo + wi;
     const float lengthSquared = dot(sum, sum);
@@ -127,7 +127,7 @@ PG_FN vec3 pgCoatingInterfaceEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(floa
 
 // The smooth interface's delta reflection as a sample chosen with `probability`: f = R(cos_o)
 // coatingSpecular / |cos| (R = 1 - transmittanceO).
-PG_FN bool pgCoatingDeltaReflection(BsdfParams p, vec3 wo, float transmittanceO, float probability,
+PG_FN bool pgCoatingDeltaReflection(PG_IN(BsdfParams) p, vec3 wo, float transmittanceO, float probability,
                                     PG_OUT(BsdfSample) s) {
     s.wi = pgReflectAboutShadingNormal(wo);
     s.pdf = probability;
@@ -138,17 +138,17 @@ PG_FN bool pgCoatingDeltaReflection(BsdfParams p, vec3 wo, float transmittanceO,
 }
 
 // A direction reflected off the rough interface, about a visible normal sampled from u.
-PG_FN vec3 pgCoatingInterfaceSampleDirection(BsdfParams p, vec3 wo, vec2 u) {
+PG_FN vec3 pgCoatingInterfaceSampleDirection(PG_IN(BsdfParams) p, vec3 wo, vec2 u) {
     return pgReflectAboutNormal(wo, pgMicrofacetSampleVisibleNormal(wo, u, pgCoatingRoughness(p)));
 }
 
-PG_FN uint pgCoatedFlags(BsdfParams p) {
+PG_FN uint pgCoatedFlags(PG_IN(BsdfParams) p) {
     const uint interfaceFlags = p.coating == PG_COATING_ROUGH ? PG_BSDF_GLOSSY : PG_BSDF_SPECULAR;
     return pgMaterialFlags(p) | PG_BSDF_REFLECTION | interfaceFlags;
 }
 
 // f and the pdf of pgCoatedSample's non-delta components at (wo, wi), both on the upper side.
-PG_FN vec3 pgCoatedEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgCoatedEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
     const CoatingPair pair = pgCoatingPair(p, wo, wi);
@@ -168,12 +168,12 @@ PG_FN vec3 pgCoatedEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     return value;
 }
 
-PG_FN vec3 pgCoatedEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgCoatedEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     float unusedPdf;
     return pgCoatedEvalPdf(p, wo, wi, unusedPdf);
 }
 
-PG_FN float pgCoatedPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgCoatedPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     float pdf;
     pgCoatedEvalPdf(p, wo, wi, pdf);
     return pdf;
@@ -185,7 +185,7 @@ PG_FN float pgCoatedPdf(BsdfParams p, vec3 wo, vec3 wi) {
 // [0, P) before the material, the rough interface on [1 - P, 1) after it. A sample through a
 // non-delta component carries the full non-delta f and pdf; a delta one (the smooth interface,
 // or a delta component of the material) its weight / |cos| and discrete probability.
-PG_FN bool pgCoatedSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
+PG_FN bool pgCoatedSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
     const float transmittanceO = pgCoatingTransmittance(p, wo.z);
     const float interfaceProbability = pgCoatingInterfaceProbability(p, transmittanceO);
@@ -232,7 +232,7 @@ PG_FN bool pgCoatedSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OU
 }
 
 // The probability with which pgCoatedSample picks a delta component.
-PG_FN float pgCoatedDeltaSelectionProbability(BsdfParams p, vec3 wo) {
+PG_FN float pgCoatedDeltaSelectionProbability(PG_IN(BsdfParams) p, vec3 wo) {
     if (wo.z <= 0.0f) return 0.0f;
     const float interfaceProbability =
         pgCoatingInterfaceProbability(p, pgCoatingTransmittance(p, wo.z));
@@ -252,7 +252,7 @@ PG_FN float pgCoatedDeltaSelectionProbability(BsdfParams p, vec3 wo) {
 // its samples: the same expectation, with their variance).
 
 // f and pdf of the back side's non-delta part (the rough interface's lobe; 0 for a smooth one).
-PG_FN vec3 pgCoatedBackEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgCoatedBackEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     if (wo.z <= 0.0f || wi.z <= 0.0f || p.coating != PG_COATING_ROUGH) return vec3(0.0f);
     return pgCoatingInterfaceEvalPdf(p, wo, wi, pdf);
@@ -260,7 +260,7 @@ PG_FN vec3 pgCoatedBackEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf
 
 // The back side's sample: the smooth interface's delta reflection R(cos_o) coatingSpecular, or
 // the rough interface's lobe by visible normals.
-PG_FN bool pgCoatedBackSample(BsdfParams p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
+PG_FN bool pgCoatedBackSample(PG_IN(BsdfParams) p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
     s.etaScale = 1.0f;
     if (p.coating == PG_COATING_SMOOTH)
@@ -274,13 +274,13 @@ PG_FN bool pgCoatedBackSample(BsdfParams p, vec3 wo, vec2 u, PG_OUT(BsdfSample) 
 }
 
 // The back side picks a delta component always (smooth interface) or never (rough).
-PG_FN float pgCoatedBackDeltaSelectionProbability(BsdfParams p) {
+PG_FN float pgCoatedBackDeltaSelectionProbability(PG_IN(BsdfParams) p) {
     return p.coating == PG_COATING_SMOOTH ? 1.0f : 0.0f;
 }
 
 // Albedo estimate at normal incidence: the interface's reflectance and the material's albedo
 // through the layer (absorption at normal incidence).
-PG_FN vec3 pgCoatedAlbedo(BsdfParams p) {
+PG_FN vec3 pgCoatedAlbedo(PG_IN(BsdfParams) p) {
     const float transmittance = pgCoatingTransmittance(p, 1.0f);
     return p.coatingSpecular * (1.0f - transmittance) +
            pgMaterialAlbedo(p) * (transmittance * transmittance) * exp(-2.0f * p.coatingAbsorption);

@@ -20,7 +20,7 @@
 
 PG_SHARED_BEGIN
 
-PG_FN bool pgConductorSample(BsdfParams p, vec3 wo, PG_OUT(BsdfSample) s) {
+PG_FN bool pgConductorSample(PG_IN(BsdfParams) p, vec3 wo, PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
     const vec3 wi = pgReflectAboutShadingNormal(wo);
     // Delta weight F / |cos(wi)|, so that f |cos| / pdf = F with pdf = 1.
@@ -42,7 +42,7 @@ PG_FN bool pgReflectionHalfVector(vec3 wo, vec3 wi, PG_OUT(vec3) wm) {
     return true;
 }
 
-PG_FN vec3 pgRoughConductorValue(BsdfParams p, vec3 wo, vec3 wi, vec3 wm,
+PG_FN vec3 pgRoughConductorValue(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, vec3 wm,
                                  MicrofacetRoughness roughness) {
     const float cosineOm = dot(wo, wm);
     if (cosineOm <= 0.0f) return vec3(0.0f);
@@ -59,14 +59,14 @@ PG_FN float pgRoughConductorDensity(vec3 wo, vec3 wm, MicrofacetRoughness roughn
     return pgMicrofacetVisibleNormalPdf(wo, wm, roughness) / (4.0f * cosineOm);
 }
 
-PG_FN vec3 pgRoughConductorEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgRoughConductorEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
     vec3 wm;
     if (!pgReflectionHalfVector(wo, wi, wm)) return vec3(0.0f);
     return pgRoughConductorValue(p, wo, wi, wm, pgBsdfRoughness(p));
 }
 
-PG_FN float pgRoughConductorPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgRoughConductorPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
     vec3 wm;
     if (!pgReflectionHalfVector(wo, wi, wm)) return 0.0f;
@@ -75,7 +75,7 @@ PG_FN float pgRoughConductorPdf(BsdfParams p, vec3 wo, vec3 wi) {
 
 // pgRoughConductorEval, and pgRoughConductorPdf into pdf, with the half vector, D and the
 // masking terms computed once (the same arithmetic as the two, so the same bits).
-PG_FN vec3 pgRoughConductorEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgRoughConductorEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
     vec3 wm;
@@ -91,7 +91,7 @@ PG_FN vec3 pgRoughConductorEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float)
 }
 
 // u in [0,1)^2 samples the visible normal. False when the reflection leaves the upper side.
-PG_FN bool pgRoughConductorSample(BsdfParams p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
+PG_FN bool pgRoughConductorSample(PG_IN(BsdfParams) p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
     const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     const vec3 wm = pgMicrofacetSampleVisibleNormal(wo, u, roughness);

@@ -19,7 +19,7 @@ PG_SHARED_BEGIN
 
 // uComponent in [0,1) picks reflection (< R) or refraction. False for wo.z == 0 and when the
 // refraction degenerates.
-PG_FN bool pgDielectricSample(BsdfParams p, vec3 wo, float uComponent, PG_OUT(BsdfSample) s) {
+PG_FN bool pgDielectricSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent, PG_OUT(BsdfSample) s) {
     if (wo.z == 0.0f) return false;  // grazing: both lobes degenerate
     const float reflectance = pgFresnelDielectric(wo.z, p.eta1);
     const float transmittance = 1.0f - reflectance;
@@ -45,7 +45,7 @@ PG_FN bool pgDielectricSample(BsdfParams p, vec3 wo, float uComponent, PG_OUT(Bs
 }
 
 // uComponent in [0,1) picks reflection (< R') or straight transmission. False for wo.z == 0.
-PG_FN bool pgThinDielectricSample(BsdfParams p, vec3 wo, float uComponent,
+PG_FN bool pgThinDielectricSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent,
                                   PG_OUT(BsdfSample) s) {
     if (wo.z == 0.0f) return false;
     const float reflectance = pgThinSlabReflectance(pgFresnelDielectric(pgBsdfAbs(wo.z), p.eta1));

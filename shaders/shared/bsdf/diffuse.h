@@ -9,24 +9,24 @@
 
 PG_SHARED_BEGIN
 
-PG_FN vec3 pgDiffuseEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgDiffuseEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
     return p.reflectance * kPgInvPi;
 }
 
-PG_FN float pgDiffusePdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgDiffusePdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
     return pgCosineHemispherePdf(wi.z);
 }
 
 // pgDiffuseEval, and pgDiffusePdf into pdf.
-PG_FN vec3 pgDiffuseEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgDiffuseEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = pgDiffusePdf(p, wo, wi);
     return pgDiffuseEval(p, wo, wi);
 }
 
 // u in [0,1)^2. Returns false (s unspecified) for wo.z <= 0 or a sample on the horizon.
-PG_FN bool pgDiffuseSample(BsdfParams p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
+PG_FN bool pgDiffuseSample(PG_IN(BsdfParams) p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
     const vec3 wi = pgSampleCosineHemisphere(u);
     const float pdf = pgCosineHemispherePdf(wi.z);

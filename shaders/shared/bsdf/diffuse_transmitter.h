@@ -14,24 +14,24 @@ PG_SHARED_BEGIN
 // True when wo and wi lie strictly on opposite sides of the surface.
 PG_FN bool pgOppositeHemispheres(vec3 wo, vec3 wi) { return wo.z * wi.z < 0.0f; }
 
-PG_FN vec3 pgDiffuseTransmitterEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgDiffuseTransmitterEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (!pgOppositeHemispheres(wo, wi)) return vec3(0.0f);
     return p.specularTransmittance * kPgInvPi;
 }
 
-PG_FN float pgDiffuseTransmitterPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgDiffuseTransmitterPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (!pgOppositeHemispheres(wo, wi)) return 0.0f;
     return pgCosineHemispherePdf(pgBsdfAbs(wi.z));
 }
 
 // pgDiffuseTransmitterEval, and pgDiffuseTransmitterPdf into pdf.
-PG_FN vec3 pgDiffuseTransmitterEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgDiffuseTransmitterEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = pgDiffuseTransmitterPdf(p, wo, wi);
     return pgDiffuseTransmitterEval(p, wo, wi);
 }
 
 // u in [0,1)^2. Returns false (s unspecified) for wo on the horizon or a sample on it.
-PG_FN bool pgDiffuseTransmitterSample(BsdfParams p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
+PG_FN bool pgDiffuseTransmitterSample(PG_IN(BsdfParams) p, vec3 wo, vec2 u, PG_OUT(BsdfSample) s) {
     if (wo.z == 0.0f) return false;
     vec3 wi = pgSampleCosineHemisphere(u);
     const float pdf = pgCosineHemispherePdf(wi.z);

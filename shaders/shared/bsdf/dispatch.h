@@ -35,7 +35,7 @@ PG_FN bool pgBsdfIsInterface(uint type) {
 // A rough dielectric with matched indices (|eta - 1| < 1e-4) is an invisible interface: light
 // passes straight through, a delta event the microfacet formulas cannot express (wm = wi + wo
 // = 0). It is handled as the smooth dielectric (all transmission, Specular).
-PG_FN bool pgBsdfIsIndexMatchedRoughDielectric(BsdfParams p) {
+PG_FN bool pgBsdfIsIndexMatchedRoughDielectric(PG_IN(BsdfParams) p) {
     return p.type == PG_MATERIAL_ROUGH_DIELECTRIC && pgBsdfAbs(p.eta1 - 1.0f) < 1e-4f;
 }
 
@@ -48,13 +48,13 @@ PG_FN bool pgBsdfHandlesBothSides(uint type) {
 
 // The principled BSDF answers its back side itself (its transmission lobe; black without one),
 // unless `twosided` mirrors it as any one-sided material.
-PG_FN bool pgBsdfHandlesBothSidesFor(BsdfParams p) {
+PG_FN bool pgBsdfHandlesBothSidesFor(PG_IN(BsdfParams) p) {
     return pgBsdfHandlesBothSides(p.type) || (p.type == PG_MATERIAL_PRINCIPLED && !p.twoSided);
 }
 
 // True for a one-sided coated surface seen from below: only its layer's reflection is left
 // (coating.h, pgCoatedBack*).
-PG_FN bool pgBsdfCoatedBackSide(BsdfParams p, vec3 wo) {
+PG_FN bool pgBsdfCoatedBackSide(PG_IN(BsdfParams) p, vec3 wo) {
     if (!pgBsdfCoatingsEnabled()) return false;
     return p.coating != PG_COATING_NONE && !p.twoSided && !pgBsdfHandlesBothSidesFor(p) &&
            wo.z < 0.0f;
@@ -72,7 +72,7 @@ PG_FN bool pgBsdfCoatedBackSide(BsdfParams p, vec3 wo) {
 // Maps (wo, wi) of a one-sided material to its upper side. Returns false when the material is
 // black for this wo (one-sided and not wo.z > 0 unless twoSided or coated with wo.z < 0).
 // mirrored tells whether z was negated.
-PG_FN bool pgBsdfToUpperSide(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi,
+PG_FN bool pgBsdfToUpperSide(PG_IN(BsdfParams) p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi,
                              PG_OUT(bool) mirrored) {
     mirrored = false;
     if (pgBsdfHandlesBothSidesFor(p)) return true;
@@ -85,7 +85,7 @@ PG_FN bool pgBsdfToUpperSide(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi,
 }
 
 // Union of the PG_BSDF_* flags of all components the material has.
-PG_FN uint pgBsdfFlags(BsdfParams p) {
+PG_FN uint pgBsdfFlags(PG_IN(BsdfParams) p) {
     if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_DIELECTRIC)) {
         if (pgBsdfIsIndexMatchedRoughDielectric(p))
             return PG_BSDF_REFLECTION | PG_BSDF_TRANSMISSION | PG_BSDF_SPECULAR;
@@ -99,7 +99,7 @@ PG_FN uint pgBsdfFlags(BsdfParams p) {
 // The start eval and pdf share: false when (wo, wi) has no non-delta value or density (a
 // non-finite direction, a one-sided material seen from below, an index-matched rough
 // dielectric, which is delta only); otherwise wo and wi are mapped to the upper side.
-PG_FN bool pgBsdfEvaluable(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi) {
+PG_FN bool pgBsdfEvaluable(PG_IN(BsdfParams) p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi) {
     if (!pgIsFiniteVec3(wo) || !pgIsFiniteVec3(wi)) return false;
     bool mirrored;
     if (!pgBsdfToUpperSide(p, wo, wi, mirrored)) return false;
@@ -110,7 +110,7 @@ PG_FN bool pgBsdfEvaluable(BsdfParams p, PG_INOUT(vec3) wo, PG_INOUT(vec3) wi) {
 }
 
 // f(wo, wi) of the non-delta components, without the cosine.
-PG_FN vec3 pgBsdfEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgBsdfEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     bool coatedBack = false;
     if (pgBsdfCoatingsEnabled()) coatedBack = pgBsdfCoatedBackSide(p, wo);
     if (!pgBsdfEvaluable(p, wo, wi)) return vec3(0.0f);
@@ -125,7 +125,7 @@ PG_FN vec3 pgBsdfEval(BsdfParams p, vec3 wo, vec3 wi) {
 }
 
 // Solid-angle pdf of pgBsdfSample producing wi through a non-delta component.
-PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgBsdfPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     bool coatedBack = false;
     if (pgBsdfCoatingsEnabled()) coatedBack = pgBsdfCoatedBackSide(p, wo);
     if (!pgBsdfEvaluable(p, wo, wi)) return 0.0f;
@@ -143,7 +143,7 @@ PG_FN float pgBsdfPdf(BsdfParams p, vec3 wo, vec3 wi) {
 // pgBsdfEval(p, wo, wi), and pgBsdfPdf(p, wo, wi) into pdf, bit for bit, in one call (as
 // Mitsuba 3's eval_pdf): the microfacet terms the two share are computed once. For NEE and for
 // the MIS density of a direction that was not sampled from the BSDF.
-PG_FN vec3 pgBsdfEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgBsdfEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     bool coatedBack = false;
     if (pgBsdfCoatingsEnabled()) coatedBack = pgBsdfCoatedBackSide(p, wo);
@@ -158,7 +158,7 @@ PG_FN vec3 pgBsdfEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
 // Samples a direction: uComponent in [0,1) picks the component, u in [0,1)^2 samples within
 // it. Returns false (s unspecified) when no direction can be produced (e.g. a one-sided
 // material seen from below) and never hands out a non-finite f or wi or a pdf that is not > 0.
-PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
+PG_FN bool pgBsdfSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
     if (!pgIsFiniteVec3(wo)) return false;
     bool coatedBack = false;
     if (pgBsdfCoatingsEnabled()) coatedBack = pgBsdfCoatedBackSide(p, wo);
@@ -195,7 +195,7 @@ PG_FN bool pgBsdfSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(
 // integrator (paper Sec. 5, "Materials, Mirrors and Glass") makes this choice first and guides
 // only the non-delta remainder. 0 for a one-sided material seen from below (it is black; a
 // coated one: its layer's reflection, coating.h) and for a non-finite wo.
-PG_FN float pgBsdfDeltaSelectionProbability(BsdfParams p, vec3 wo) {
+PG_FN float pgBsdfDeltaSelectionProbability(PG_IN(BsdfParams) p, vec3 wo) {
     if (!pgIsFiniteVec3(wo)) return 0.0f;
     if (pgBsdfMaterialEnabled(PG_MATERIAL_ROUGH_DIELECTRIC)) {
         if (pgBsdfIsIndexMatchedRoughDielectric(p)) return 1.0f;
@@ -214,7 +214,7 @@ PG_FN float pgBsdfDeltaSelectionProbability(BsdfParams p, vec3 wo) {
 
 // Directional albedo estimate for the albedo layer (normal incidence: exact for diffuse and the
 // smooth materials' delta lobes, cheap and not exact for the rough ones).
-PG_FN vec3 pgBsdfAlbedo(BsdfParams p) {
+PG_FN vec3 pgBsdfAlbedo(PG_IN(BsdfParams) p) {
     if (pgBsdfCoatingsEnabled()) {
         if (p.coating != PG_COATING_NONE) return pgCoatedAlbedo(p);
     }

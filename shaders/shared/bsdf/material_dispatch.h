@@ -37,7 +37,7 @@ bool pgBsdfMaterialEnabled(uint type);
 #endif
 
 // Union of the PG_BSDF_* flags of the material's own components.
-PG_FN uint pgMaterialFlags(BsdfParams p) {
+PG_FN uint pgMaterialFlags(PG_IN(BsdfParams) p) {
     switch (p.type) {
         case PG_MATERIAL_DIFFUSE:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_DIFFUSE)) break;
@@ -85,7 +85,7 @@ PG_FN uint pgMaterialFlags(BsdfParams p) {
 }
 
 // f(wo, wi) of the non-delta components, without the cosine.
-PG_FN vec3 pgMaterialEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgMaterialEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     switch (p.type) {
         case PG_MATERIAL_DIFFUSE:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_DIFFUSE)) break;
@@ -124,7 +124,7 @@ PG_FN vec3 pgMaterialEval(BsdfParams p, vec3 wo, vec3 wi) {
 }
 
 // Solid-angle pdf of pgMaterialSample producing wi through a non-delta component.
-PG_FN float pgMaterialPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgMaterialPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     switch (p.type) {
         case PG_MATERIAL_DIFFUSE:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_DIFFUSE)) break;
@@ -163,7 +163,7 @@ PG_FN float pgMaterialPdf(BsdfParams p, vec3 wo, vec3 wi) {
 }
 
 // pgMaterialEval, and pgMaterialPdf into pdf, in one call.
-PG_FN vec3 pgMaterialEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgMaterialEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     switch (p.type) {
         case PG_MATERIAL_DIFFUSE:
@@ -203,7 +203,7 @@ PG_FN vec3 pgMaterialEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) 
 }
 
 // Samples a direction (dispatch.h's pgBsdfSample without its checks of the result).
-PG_FN bool pgMaterialSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
+PG_FN bool pgMaterialSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
     bool produced = false;
     switch (p.type) {
         case PG_MATERIAL_DIFFUSE:
@@ -266,7 +266,7 @@ PG_FN bool pgMaterialSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_
 
 // Probability with which pgMaterialSample picks a delta component
 // (pgBsdfDeltaSelectionProbability).
-PG_FN float pgMaterialDeltaSelectionProbability(BsdfParams p, vec3 wo) {
+PG_FN float pgMaterialDeltaSelectionProbability(PG_IN(BsdfParams) p, vec3 wo) {
     switch (p.type) {
         case PG_MATERIAL_CONDUCTOR:
         case PG_MATERIAL_DIELECTRIC:
@@ -286,7 +286,7 @@ PG_FN float pgMaterialDeltaSelectionProbability(BsdfParams p, vec3 wo) {
 }
 
 // Directional albedo estimate at normal incidence (pgBsdfAlbedo).
-PG_FN vec3 pgMaterialAlbedo(BsdfParams p) {
+PG_FN vec3 pgMaterialAlbedo(PG_IN(BsdfParams) p) {
     switch (p.type) {
         case PG_MATERIAL_DIFFUSE:
             if (!pgBsdfMaterialEnabled(PG_MATERIAL_DIFFUSE)) break;

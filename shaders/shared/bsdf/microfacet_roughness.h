@@ -37,7 +37,7 @@ PG_FN float pgClampGgxAlpha(float alpha) {
 
 // Roughness of the rough materials: alphaU along x, alphaV along y, each clamped, and the
 // material's distribution (anything but Beckmann is GGX).
-PG_FN MicrofacetRoughness pgBsdfRoughness(BsdfParams p) {
+PG_FN MicrofacetRoughness pgBsdfRoughness(PG_IN(BsdfParams) p) {
     const uint distribution =
         p.distribution == PG_MICROFACET_BECKMANN ? PG_MICROFACET_BECKMANN : PG_MICROFACET_GGX;
     return pgMakeMicrofacetRoughness(pgClampGgxAlpha(p.alphaU), pgClampGgxAlpha(p.alphaV),

@@ -18,7 +18,7 @@ PG_SHARED_BEGIN
 
 // Probability of sampling the glossy lobe (also Ward's): mean(rho_s) / (mean(rho_s) +
 // mean(rho_d)), 1 when both are black.
-PG_FN float pgGlossySamplingWeight(BsdfParams p) {
+PG_FN float pgGlossySamplingWeight(PG_IN(BsdfParams) p) {
     const float specular = max(pgChannelMean(p.specularReflectance), 0.0f);
     const float diffuse = max(pgChannelMean(p.reflectance), 0.0f);
     if (!(specular + diffuse > 0.0f)) return 1.0f;
@@ -46,7 +46,7 @@ PG_FN bool pgStoreGlossyDiffuseSample(vec3 wi, vec3 f, float pdf, bool glossy,
     return true;
 }
 
-PG_FN float pgPhongExponent(BsdfParams p) { return max(p.exponent, 0.0f); }
+PG_FN float pgPhongExponent(PG_IN(BsdfParams) p) { return max(p.exponent, 0.0f); }
 
 // cos^n(alpha) from 1 - cos(alpha) in [0, 1) as exp(n log1p(-(1 - cos))): large exponents do
 // not multiply the rounding of a log near 1 (pow's relative error grows with n; at n = 5000
@@ -56,7 +56,7 @@ PG_FN float pgPhongPower(float oneMinusCosine, float n) {
     return exp(n * pgLog1p(-oneMinusCosine));
 }
 
-PG_FN vec3 pgPhongEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgPhongEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
     const float n = pgPhongExponent(p);
     const float lobe =
@@ -64,7 +64,7 @@ PG_FN vec3 pgPhongEval(BsdfParams p, vec3 wo, vec3 wi) {
     return p.reflectance * kPgInvPi + p.specularReflectance * lobe;
 }
 
-PG_FN float pgPhongPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgPhongPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
     const float n = pgPhongExponent(p);
     const float lobe =
@@ -74,13 +74,13 @@ PG_FN float pgPhongPdf(BsdfParams p, vec3 wo, vec3 wi) {
 }
 
 // pgPhongEval, and pgPhongPdf into pdf.
-PG_FN vec3 pgPhongEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgPhongEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = pgPhongPdf(p, wo, wi);
     return pgPhongEval(p, wo, wi);
 }
 
 // uComponent in [0,1) picks the lobe, u in [0,1)^2 samples it.
-PG_FN bool pgPhongSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
+PG_FN bool pgPhongSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
     const bool glossy = uComponent < pgGlossySamplingWeight(p);
     vec3 wi;

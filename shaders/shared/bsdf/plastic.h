@@ -20,7 +20,7 @@ PG_SHARED_BEGIN
 
 // Mitsuba's specular sampling weight w_s = mean(specular) / (mean(specular) + mean(diffuse))
 // (negative means count as 0; 0.5 when both are 0). Shared with the rough plastic.
-PG_FN float pgPlasticSpecularSamplingWeight(BsdfParams p) {
+PG_FN float pgPlasticSpecularSamplingWeight(PG_IN(BsdfParams) p) {
     const float specularMean = max(pgChannelMean(p.specularReflectance), 0.0f);
     const float diffuseMean = max(pgChannelMean(p.reflectance), 0.0f);
     const float total = specularMean + diffuseMean;
@@ -29,7 +29,7 @@ PG_FN float pgPlasticSpecularSamplingWeight(BsdfParams p) {
 
 // Probability with which pgPlasticSample picks the specular coating for cos(theta_o) =
 // cosThetaO (Mitsuba: F w_s / (F w_s + (1 - F) (1 - w_s)), F = F(cos_o)).
-PG_FN float pgPlasticSpecularProbability(BsdfParams p, float cosThetaO) {
+PG_FN float pgPlasticSpecularProbability(PG_IN(BsdfParams) p, float cosThetaO) {
     const float weight = pgPlasticSpecularSamplingWeight(p);
     const float fresnel = pgFresnelDielectric(cosThetaO, p.eta1);
     const float specular = fresnel * weight;
@@ -41,14 +41,14 @@ PG_FN float pgPlasticSpecularProbability(BsdfParams p, float cosThetaO) {
 
 // rho' of the base: rho / (1 - R_int) (linear) or rho / (1 - rho R_int) (nonlinear), the
 // denominator kept >= 1e-6. Shared with the rough plastic.
-PG_FN vec3 pgPlasticCorrectedAlbedo(BsdfParams p, float internalReflectance) {
+PG_FN vec3 pgPlasticCorrectedAlbedo(PG_IN(BsdfParams) p, float internalReflectance) {
     const vec3 rho = p.reflectance;
     const vec3 denominator =
         p.nonlinear ? vec3(1.0f) - rho * internalReflectance : vec3(1.0f - internalReflectance);
     return rho / max(denominator, vec3(1e-6f));
 }
 
-PG_FN vec3 pgPlasticEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgPlasticEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
     const float eta = p.eta1;
     const float fresnelO = pgFresnelDielectric(wo.z, eta);
@@ -58,20 +58,20 @@ PG_FN vec3 pgPlasticEval(BsdfParams p, vec3 wo, vec3 wi) {
     return corrected * (kPgInvPi * (1.0f - fresnelO) * (1.0f - fresnelI) / (eta * eta));
 }
 
-PG_FN float pgPlasticPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgPlasticPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
     return (1.0f - pgPlasticSpecularProbability(p, wo.z)) * pgCosineHemispherePdf(wi.z);
 }
 
 // pgPlasticEval, and pgPlasticPdf into pdf (nothing microfacet to share).
-PG_FN vec3 pgPlasticEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgPlasticEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = pgPlasticPdf(p, wo, wi);
     return pgPlasticEval(p, wo, wi);
 }
 
 // uComponent in [0,1) picks the coating (< pgPlasticSpecularProbability) or the base; u in
 // [0,1)^2 samples the base.
-PG_FN bool pgPlasticSample(BsdfParams p, vec3 wo, float uComponent, vec2 u,
+PG_FN bool pgPlasticSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent, vec2 u,
                            PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
     const float specularProbability = pgPlasticSpecularProbability(p, wo.z);

@@ -95,7 +95,7 @@ PG_FN float pgPrincipledGtr1(vec3 h, float alpha) {
     return d * h.z > 1e-20f ? d : 0.0f;
 }
 
-PG_FN float pgPrincipledClearcoatAlpha(BsdfParams p) {
+PG_FN float pgPrincipledClearcoatAlpha(PG_IN(BsdfParams) p) {
     return mix(0.1f, 0.001f, p.principled.clearcoatGloss);
 }
 
@@ -104,7 +104,7 @@ struct PrincipledLobeWeights {
     float bsdf;  // (1 - metallic) spec_trans
 };
 
-PG_FN PrincipledLobeWeights pgPrincipledWeights(BsdfParams p) {
+PG_FN PrincipledLobeWeights pgPrincipledWeights(PG_IN(BsdfParams) p) {
     PrincipledLobeWeights w;
     w.brdf = (1.0f - p.principled.metallic) * (1.0f - p.principled.specTrans);
     w.bsdf = (1.0f - p.principled.metallic) * p.principled.specTrans;
@@ -113,7 +113,7 @@ PG_FN PrincipledLobeWeights pgPrincipledWeights(BsdfParams p) {
 
 // The strategies' probabilities (diffuse, clearcoat, transmission, reflection), normalized,
 // for wo on the front side (front) or not, with the dielectric Fresnel F at the microfacet.
-PG_FN vec4 pgPrincipledStrategyProbabilities(BsdfParams p, PrincipledLobeWeights w, bool front,
+PG_FN vec4 pgPrincipledStrategyProbabilities(PG_IN(BsdfParams) p, PrincipledLobeWeights w, bool front,
                                              float fresnel) {
     const float rateS = p.principled.specularRate;
     vec4 prob;
@@ -128,7 +128,7 @@ PG_FN vec4 pgPrincipledStrategyProbabilities(BsdfParams p, PrincipledLobeWeights
 }
 
 // The main lobes' Fresnel F_p of reflection (principled_fresnel).
-PG_FN vec3 pgPrincipledFresnel(BsdfParams p, PrincipledLobeWeights w, bool front, float fresnel,
+PG_FN vec3 pgPrincipledFresnel(PG_IN(BsdfParams) p, PrincipledLobeWeights w, bool front, float fresnel,
                                float cosineOH) {
     if (!front) return vec3(w.bsdf * fresnel);
     const float metallic = p.principled.metallic;
@@ -148,7 +148,7 @@ PG_FN vec3 pgPrincipledFresnel(BsdfParams p, PrincipledLobeWeights w, bool front
 
 // Value (f, no cosine) and density at (wo, wi), the one routine eval, pdf and the fused call
 // share (so the three agree bit for bit).
-PG_FN vec3 pgPrincipledEvaluate(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgPrincipledEvaluate(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     const float cosO = wo.z;
     const float cosI = wi.z;
@@ -236,18 +236,18 @@ PG_FN vec3 pgPrincipledEvaluate(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pd
     return value;
 }
 
-PG_FN vec3 pgPrincipledEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgPrincipledEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     float unusedPdf;
     return pgPrincipledEvaluate(p, wo, wi, unusedPdf);
 }
 
-PG_FN float pgPrincipledPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgPrincipledPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     float pdf;
     pgPrincipledEvaluate(p, wo, wi, pdf);
     return pdf;
 }
 
-PG_FN vec3 pgPrincipledEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgPrincipledEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     return pgPrincipledEvaluate(p, wo, wi, pdf);
 }
 
@@ -260,14 +260,14 @@ PG_FN vec3 pgPrincipledSampleGtr1(vec2 u, float alpha) {
     return vec3(cos(phi) * sinTheta, sin(phi) * sinTheta, pgSafeSqrt(cos2));
 }
 
-PG_FN uint pgPrincipledFlags(BsdfParams p) {
+PG_FN uint pgPrincipledFlags(PG_IN(BsdfParams) p) {
     const PrincipledLobeWeights w = pgPrincipledWeights(p);
     return PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE | PG_BSDF_GLOSSY |
            (w.bsdf > 0.0f ? PG_BSDF_TRANSMISSION : 0u);
 }
 
 // Mitsuba's sample: f and pdf are those of the whole BSDF at the sampled direction.
-PG_FN bool pgPrincipledSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
+PG_FN bool pgPrincipledSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
     const float cosO = wo.z;
     if (cosO == 0.0f) return false;
     const PrincipledLobeWeights w = pgPrincipledWeights(p);
@@ -314,7 +314,7 @@ PG_FN bool pgPrincipledSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, P
 }
 
 // A cheap directional-albedo estimate at normal incidence (the albedo layer).
-PG_FN vec3 pgPrincipledAlbedo(BsdfParams p) {
+PG_FN vec3 pgPrincipledAlbedo(PG_IN(BsdfParams) p) {
     const PrincipledLobeWeights w = pgPrincipledWeights(p);
     const float f0 = pgFresnelDielectric(1.0f, p.eta1);
     const vec3 base = max(p.reflectance, vec3(0.0f));

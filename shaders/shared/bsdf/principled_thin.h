@@ -39,7 +39,7 @@ PG_FN float pgPrincipledThinEta(float eta) { return max(eta, 1e-3f); }
 
 // The four strategies' probabilities (specular reflection, specular transmission, diffuse
 // reflection, diffuse transmission), normalized; zeros when none has any.
-PG_FN vec4 pgPrincipledThinProbabilities(BsdfParams p) {
+PG_FN vec4 pgPrincipledThinProbabilities(PG_IN(BsdfParams) p) {
     const PrincipledParams q = p.principled;
     vec4 prob = vec4(q.specTrans * q.specularRate * 0.5f, q.specTrans * q.specTransRate * 0.5f,
                      q.diffuseRate * (1.0f - q.specTrans) * (1.0f - q.diffTrans),
@@ -51,7 +51,7 @@ PG_FN vec4 pgPrincipledThinProbabilities(BsdfParams p) {
 
 // The specular transmission's GGX roughness: the main lobe's for roughness scaled by
 // (0.65 eta - 0.35) (Burley 2015, Fig. 15), clamped as calc_dist_params clamps.
-PG_FN MicrofacetRoughness pgPrincipledThinTransmissionRoughness(BsdfParams p) {
+PG_FN MicrofacetRoughness pgPrincipledThinTransmissionRoughness(PG_IN(BsdfParams) p) {
     const float scaled = (0.65f * p.eta1 - 0.35f) * p.principled.roughness;
     const vec2 alphas = pgPrincipledAlphas(scaled, p.principled.anisotropic);
     return pgMakeMicrofacetRoughness(alphas.x, alphas.y, PG_MICROFACET_GGX);
@@ -59,7 +59,7 @@ PG_FN MicrofacetRoughness pgPrincipledThinTransmissionRoughness(BsdfParams p) {
 
 // Value (f, no cosine) and density at (wo, wi), the one routine eval, pdf and the fused call
 // share. Both sides: wo and wi are mirrored to wo's front.
-PG_FN vec3 pgPrincipledThinEvaluate(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgPrincipledThinEvaluate(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     if (wo.z == 0.0f || wi.z == 0.0f) return vec3(0.0f);
     if (wo.z < 0.0f) {
@@ -137,22 +137,22 @@ PG_FN vec3 pgPrincipledThinEvaluate(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float
     return value;
 }
 
-PG_FN vec3 pgPrincipledThinEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgPrincipledThinEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     float unusedPdf;
     return pgPrincipledThinEvaluate(p, wo, wi, unusedPdf);
 }
 
-PG_FN float pgPrincipledThinPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgPrincipledThinPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     float pdf;
     pgPrincipledThinEvaluate(p, wo, wi, pdf);
     return pdf;
 }
 
-PG_FN vec3 pgPrincipledThinEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgPrincipledThinEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     return pgPrincipledThinEvaluate(p, wo, wi, pdf);
 }
 
-PG_FN uint pgPrincipledThinFlags(BsdfParams p) {
+PG_FN uint pgPrincipledThinFlags(PG_IN(BsdfParams) p) {
     const PrincipledParams q = p.principled;
     uint flags = PG_BSDF_REFLECTION | PG_BSDF_DIFFUSE;
     if (q.specTrans > 0.0f) flags |= PG_BSDF_GLOSSY | PG_BSDF_TRANSMISSION;
@@ -161,7 +161,7 @@ PG_FN uint pgPrincipledThinFlags(BsdfParams p) {
 }
 
 // Mitsuba's sample: f and pdf are those of the whole BSDF at the sampled direction.
-PG_FN bool pgPrincipledThinSample(BsdfParams p, vec3 wo, float uComponent, vec2 u,
+PG_FN bool pgPrincipledThinSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent, vec2 u,
                                   PG_OUT(BsdfSample) s) {
     if (wo.z == 0.0f) return false;
     const float side = wo.z > 0.0f ? 1.0f : -1.0f;
@@ -204,7 +204,7 @@ PG_FN bool pgPrincipledThinSample(BsdfParams p, vec3 wo, float uComponent, vec2 
 
 // A cheap directional-albedo estimate at normal incidence (the albedo layer): what reflects
 // and what passes, both counted.
-PG_FN vec3 pgPrincipledThinAlbedo(BsdfParams p) {
+PG_FN vec3 pgPrincipledThinAlbedo(PG_IN(BsdfParams) p) {
     const PrincipledParams q = p.principled;
     const float f0 = pgFresnelDielectric(1.0f, p.eta1);
     const vec3 base = max(p.reflectance, vec3(0.0f));

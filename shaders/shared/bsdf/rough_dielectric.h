@@ -24,7 +24,7 @@ PG_SHARED_BEGIN
 // The generalized half vector of (wo, wi) on the upper side, and etap. Returns false (outputs
 // unspecified) when it is undefined or when wo or wi lies on the back of that microfacet
 // (Walter Eq. 16).
-PG_FN bool pgGeneralizedHalfVector(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(vec3) wm,
+PG_FN bool pgGeneralizedHalfVector(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(vec3) wm,
                                    PG_OUT(float) etap) {
     const float cosO = wo.z;
     const float cosI = wi.z;
@@ -42,11 +42,11 @@ PG_FN bool pgGeneralizedHalfVector(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(vec3) 
 }
 
 // Fresnel reflectance at the microfacet, seen from wo.
-PG_FN float pgMicrofacetFresnel(BsdfParams p, vec3 wo, vec3 wm) {
+PG_FN float pgMicrofacetFresnel(PG_IN(BsdfParams) p, vec3 wo, vec3 wm) {
     return pgFresnelDielectric(dot(wo, wm), p.eta1);
 }
 
-PG_FN vec3 pgRoughDielectricReflectionValue(BsdfParams p, vec3 wo, vec3 wi, vec3 wm, float fresnel,
+PG_FN vec3 pgRoughDielectricReflectionValue(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, vec3 wm, float fresnel,
                                             MicrofacetRoughness roughness) {
     const float value = pgMicrofacetDistribution(wm, roughness) *
                         pgMicrofacetMaskingShadowing(wo, wi, wm, roughness) * fresnel /
@@ -59,7 +59,7 @@ PG_FN float pgTransmissionDenominator(vec3 wo, vec3 wi, vec3 wm, float etap) {
     return pgSqr(dot(wi, wm) + dot(wo, wm) / etap);
 }
 
-PG_FN vec3 pgRoughDielectricTransmissionValue(BsdfParams p, vec3 wo, vec3 wi, vec3 wm, float etap,
+PG_FN vec3 pgRoughDielectricTransmissionValue(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, vec3 wm, float etap,
                                               float fresnel, MicrofacetRoughness roughness) {
     const float denominator = pgTransmissionDenominator(wo, wi, wm, etap) * wo.z * wi.z;
     if (denominator == 0.0f) return vec3(0.0f);
@@ -83,7 +83,7 @@ PG_FN float pgRoughDielectricTransmissionDensity(vec3 wo, vec3 wi, vec3 wm, floa
     return pgMicrofacetVisibleNormalPdf(wo, wm, roughness) * jacobian * (1.0f - fresnel);
 }
 
-PG_FN vec3 pgRoughDielectricEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgRoughDielectricEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     vec3 wm;
     float etap;
     if (!pgGeneralizedHalfVector(p, wo, wi, wm, etap)) return vec3(0.0f);
@@ -94,7 +94,7 @@ PG_FN vec3 pgRoughDielectricEval(BsdfParams p, vec3 wo, vec3 wi) {
     return pgRoughDielectricTransmissionValue(p, wo, wi, wm, etap, fresnel, roughness);
 }
 
-PG_FN float pgRoughDielectricPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgRoughDielectricPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     vec3 wm;
     float etap;
     if (!pgGeneralizedHalfVector(p, wo, wi, wm, etap)) return 0.0f;
@@ -106,7 +106,7 @@ PG_FN float pgRoughDielectricPdf(BsdfParams p, vec3 wo, vec3 wi) {
 
 // pgRoughDielectricEval, and pgRoughDielectricPdf into pdf, with the generalized half vector,
 // the Fresnel term, D and the masking terms computed once (the same arithmetic as the two).
-PG_FN vec3 pgRoughDielectricEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgRoughDielectricEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     vec3 wm;
     float etap;
@@ -135,7 +135,7 @@ PG_FN vec3 pgRoughDielectricEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float
 
 // u in [0,1)^2 samples the visible normal of wo's side, uComponent in [0,1) picks reflection
 // (< F(wo . wm)) or refraction. False for wo.z == 0 and lost samples.
-PG_FN bool pgRoughDielectricSample(BsdfParams p, vec3 wo, float uComponent, vec2 u,
+PG_FN bool pgRoughDielectricSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent, vec2 u,
                                    PG_OUT(BsdfSample) s) {
     if (wo.z == 0.0f) return false;
     const MicrofacetRoughness roughness = pgBsdfRoughness(p);

@@ -28,14 +28,14 @@ PG_FN float pgRoughCoatingAlpha(MicrofacetRoughness roughness) {
 }
 
 // 1 - rho_s(cosTheta): the fraction of light from that direction the coating lets through.
-PG_FN float pgRoughCoatingTransmittance(BsdfParams p, float cosTheta,
+PG_FN float pgRoughCoatingTransmittance(PG_IN(BsdfParams) p, float cosTheta,
                                         MicrofacetRoughness roughness) {
     return 1.0f - pgRoughCoatingReflectance(cosTheta, pgRoughCoatingAlpha(roughness), p.eta1,
                                             roughness.distribution);
 }
 
 // Probability of sampling the coating given its transmittance t_o for wo.
-PG_FN float pgRoughPlasticCoatingProbability(BsdfParams p, float transmittanceO) {
+PG_FN float pgRoughPlasticCoatingProbability(PG_IN(BsdfParams) p, float transmittanceO) {
     const float weight = pgPlasticSpecularSamplingWeight(p);
     const float coating = (1.0f - transmittanceO) * weight;
     const float base = transmittanceO * (1.0f - weight);
@@ -43,7 +43,7 @@ PG_FN float pgRoughPlasticCoatingProbability(BsdfParams p, float transmittanceO)
     return coating / (coating + base);
 }
 
-PG_FN vec3 pgRoughPlasticEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgRoughPlasticEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
     const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     vec3 value = vec3(0.0f);
@@ -65,7 +65,7 @@ PG_FN vec3 pgRoughPlasticEval(BsdfParams p, vec3 wo, vec3 wi) {
     return value;
 }
 
-PG_FN float pgRoughPlasticPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgRoughPlasticPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
     const MicrofacetRoughness roughness = pgBsdfRoughness(p);
     const float coating =
@@ -84,7 +84,7 @@ PG_FN float pgRoughPlasticPdf(BsdfParams p, vec3 wo, vec3 wi) {
 
 // pgRoughPlasticEval, and pgRoughPlasticPdf into pdf, with the half vector, D, the stretched
 // lengths and the coating transmittance at wo computed once (the same arithmetic as the two).
-PG_FN vec3 pgRoughPlasticEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgRoughPlasticEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = 0.0f;
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
     const MicrofacetRoughness roughness = pgBsdfRoughness(p);
@@ -117,7 +117,7 @@ PG_FN vec3 pgRoughPlasticEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) p
 
 // uComponent in [0,1) picks the coating or the base, u in [0,1)^2 samples the chosen lobe; f
 // and pdf are the full mixture's at the sampled direction.
-PG_FN bool pgRoughPlasticSample(BsdfParams p, vec3 wo, float uComponent, vec2 u,
+PG_FN bool pgRoughPlasticSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent, vec2 u,
                                 PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
     const MicrofacetRoughness roughness = pgBsdfRoughness(p);

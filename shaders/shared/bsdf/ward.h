@@ -26,7 +26,7 @@ PG_FN float pgWardExponential(vec3 h, MicrofacetRoughness r) {
 }
 
 // The glossy lobe's value at (wo, wi), both above the surface.
-PG_FN float pgWardGlossyValue(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgWardGlossyValue(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     const MicrofacetRoughness r = pgBsdfRoughness(p);
     const vec3 h = wi + wo;
     if (!(h.z > 0.0f)) return 0.0f;
@@ -43,7 +43,7 @@ PG_FN float pgWardGlossyValue(BsdfParams p, vec3 wo, vec3 wi) {
 }
 
 // The glossy lobe's sampling density of wi.
-PG_FN float pgWardGlossyPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgWardGlossyPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     const MicrofacetRoughness r = pgBsdfRoughness(p);
     const vec3 sum = wi + wo;
     const float lengthSquared = dot(sum, sum);
@@ -55,25 +55,25 @@ PG_FN float pgWardGlossyPdf(BsdfParams p, vec3 wo, vec3 wi) {
            (4.0f * kPgPi * r.alphaX * r.alphaY * cosineIh * h.z * h.z * h.z);
 }
 
-PG_FN vec3 pgWardEval(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN vec3 pgWardEval(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
     return p.reflectance * kPgInvPi + p.specularReflectance * pgWardGlossyValue(p, wo, wi);
 }
 
-PG_FN float pgWardPdf(BsdfParams p, vec3 wo, vec3 wi) {
+PG_FN float pgWardPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
     const float weight = pgGlossySamplingWeight(p);
     return weight * pgWardGlossyPdf(p, wo, wi) + (1.0f - weight) * pgCosineHemispherePdf(wi.z);
 }
 
 // pgWardEval, and pgWardPdf into pdf.
-PG_FN vec3 pgWardEvalPdf(BsdfParams p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
+PG_FN vec3 pgWardEvalPdf(PG_IN(BsdfParams) p, vec3 wo, vec3 wi, PG_OUT(float) pdf) {
     pdf = pgWardPdf(p, wo, wi);
     return pgWardEval(p, wo, wi);
 }
 
 // uComponent in [0,1) picks the lobe, u in [0,1)^2 samples it.
-PG_FN bool pgWardSample(BsdfParams p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
+PG_FN bool pgWardSample(PG_IN(BsdfParams) p, vec3 wo, float uComponent, vec2 u, PG_OUT(BsdfSample) s) {
     if (wo.z <= 0.0f) return false;
     const bool glossy = uComponent < pgGlossySamplingWeight(p);
     vec3 wi;
