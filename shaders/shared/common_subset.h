@@ -5,7 +5,8 @@
 //
 // Rules for code written in the subset:
 //  - Wrap the code in PG_SHARED_BEGIN / PG_SHARED_END (namespace pg_shared in C++).
-//  - Functions are `PG_FN T name(...)` (inline in C++). Parameters are passed by value; output
+//  - Functions are `PG_FN T name(...)` (inline in C++). Parameters are passed by value, large
+//    read-only structs (BsdfParams) as PG_IN(T) (GLSL a value, C++ const T&); output
 //    parameters are PG_OUT(T) (GLSL `out`, C++ T&), in-out ones PG_INOUT(T). No pointers,
 //    references, recursion, templates, overloaded operators or classes with methods.
 //  - Types: float, int, uint, bool, vec2/3/4, ivec*, uvec*, mat3, structs of them, fixed-size
