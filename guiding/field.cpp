@@ -348,9 +348,11 @@ void Field::planSubdivision(const FieldRegion& parent, uint32_t node,
     // Sized first (one counting pass), so that the copies are not grown by doubling: a first
     // iteration splits the root's million samples level by level, and the grown vectors'
     // fresh pages cost more than the copying.
+    auto goesLeft = [&](uint32_t slot) {
+        return batch.positions[slot][plane->axis] < plane->position;
+    };
     size_t leftCount = 0;
-    for (uint32_t slot : slots)
-        leftCount += batch.positions[slot][plane->axis] < plane->position ? 1 : 0;
+    for (uint32_t slot : slots) leftCount += goesLeft(slot) ? 1 : 0;
     const size_t rightCount = slots.size() - leftCount;
     std::vector<uint32_t> leftSlots, rightSlots;
     std::vector<glm::vec3> leftPositions, rightPositions;
@@ -362,11 +364,10 @@ void Field::planSubdivision(const FieldRegion& parent, uint32_t node,
     rightPositions.reserve(rightCount);
     rightNonZero.reserve(rightCount);
     for (uint32_t slot : slots) {
-        const glm::vec3& position = batch.positions[slot];
-        const bool goesLeft = position[plane->axis] < plane->position;
-        (goesLeft ? leftSlots : rightSlots).push_back(slot);
-        (goesLeft ? leftPositions : rightPositions).push_back(position);
-        (goesLeft ? leftNonZero : rightNonZero).push_back(batch.nonZero[slot]);
+        const bool toLeft = goesLeft(slot);
+        (toLeft ? leftSlots : rightSlots).push_back(slot);
+        (toLeft ? leftPositions : rightPositions).push_back(batch.positions[slot]);
+        (toLeft ? leftNonZero : rightNonZero).push_back(batch.nonZero[slot]);
     }
     std::vector<uint32_t>().swap(slots);
     addPositions(left, leftPositions, leftNonZero);

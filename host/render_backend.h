@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "guiding/field.h"
@@ -152,10 +153,7 @@ public:
 protected:
     // An empty vector for a training frame's samples: the recycled one, if any.
     std::vector<guiding::TrainingSample> takeTrainingSampleBuffer() {
-        std::vector<guiding::TrainingSample> buffer = std::move(spareTrainingSamples_);
-        spareTrainingSamples_ = {};
-        buffer.clear();
-        return buffer;
+        return std::exchange(spareTrainingSamples_, {});  // recycleTrainingSamples cleared it
     }
 
 private:

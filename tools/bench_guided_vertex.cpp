@@ -19,10 +19,7 @@
 // Defaults: 200000 queries, 5 repeats, cosine product, seed 1.
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -31,6 +28,7 @@
 #include "guiding/field.h"
 #include "guiding/field_io.h"
 #include "guiding/vmm_math.h"
+#include "host/sampling.h"
 #include "tools/tool_arguments.h"
 
 namespace {
@@ -47,10 +45,8 @@ struct Query {
 
 glm::vec3 uniformDirection(std::mt19937& rng) {
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    const float z = 1.0f - 2.0f * u(rng);
-    const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
-    const float phi = 6.28318531f * u(rng);
-    return {r * std::cos(phi), r * std::sin(phi), z};
+    const float uz = u(rng);  // (drawn in this order: z, then phi)
+    return pg::sampleUniformSphere(glm::vec2(uz, u(rng)));
 }
 
 std::vector<Query> makeQueries(const Field& field, size_t count, uint32_t seed) {

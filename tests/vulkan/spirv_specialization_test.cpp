@@ -4,10 +4,11 @@
 // error that says so. (That specialized kernels compute what unspecialized ones do is the
 // subject of the shader-vs-CPU tests, which all run specialized modules.)
 #include <cstring>
+#include <map>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -34,36 +35,43 @@ struct SpecializableParts {
     size_t specIds = 0;
 };
 
-SpecializableParts specializableParts(std::span<const uint32_t> code) {
-    SpecializableParts parts;
-    for (size_t i = 5; i < code.size();) {  // after the 5-word header
-        const uint32_t words = code[i] >> 16, opcode = code[i] & 0xFFFFu;
-        if (words == 0) break;
-        if (opcode >= kOpSpecConstantTrue && opcode <= kOpSpecConstantOp) ++parts.specConstants;
-        if (opcode == kOpDecorate && words >= 3 && code[i + 2] == kDecorationSpecId) ++parts.specIds;
+// Calls visit(opcode, instruction words) for each instruction after the 5-word header.
+template <typename Visit>
+void forEachInstruction(std::span<const uint32_t> code, const Visit& visit) {
+    for (size_t i = 5; i < code.size();) {
+        const uint32_t words = code[i] >> 16;
+        if (words == 0 || i + words > code.size()) break;
+        visit(code[i] & 0xFFFFu, code.subspan(i, words));
         i += words;
     }
+}
+
+SpecializableParts specializableParts(std::span<const uint32_t> code) {
+    SpecializableParts parts;
+    forEachInstruction(code, [&](uint32_t opcode, std::span<const uint32_t> instruction) {
+        if (opcode >= kOpSpecConstantTrue && opcode <= kOpSpecConstantOp) ++parts.specConstants;
+        if (opcode == kOpDecorate && instruction.size() >= 3 &&
+            instruction[2] == kDecorationSpecId)
+            ++parts.specIds;
+    });
     return parts;
 }
 
 // The names (up to the parameter list glslang appends) of the functions the module defines.
 std::set<std::string> functionNames(std::span<const uint32_t> code) {
-    std::vector<std::pair<uint32_t, std::string>> names;
+    std::map<uint32_t, std::string> names;
     std::set<uint32_t> functions;
-    for (size_t i = 5; i < code.size();) {
-        const uint32_t words = code[i] >> 16, opcode = code[i] & 0xFFFFu;
-        if (words == 0) break;
-        if (opcode == kOpName && words >= 3) {
-            const char* text = reinterpret_cast<const char*>(&code[i + 2]);
-            std::string name(text, strnlen(text, (words - 2) * 4));
-            names.emplace_back(code[i + 1], name.substr(0, name.find('(')));
+    forEachInstruction(code, [&](uint32_t opcode, std::span<const uint32_t> instruction) {
+        if (opcode == kOpName && instruction.size() >= 3) {
+            const char* text = reinterpret_cast<const char*>(&instruction[2]);
+            const std::string name(text, strnlen(text, (instruction.size() - 2) * 4));
+            names[instruction[1]] = name.substr(0, name.find('('));
         }
-        if (opcode == kOpFunction && words >= 3) functions.insert(code[i + 2]);
-        i += words;
-    }
+        if (opcode == kOpFunction && instruction.size() >= 3) functions.insert(instruction[2]);
+    });
     std::set<std::string> defined;
-    for (const auto& [id, name] : names)
-        if (functions.count(id) != 0) defined.insert(name);
+    for (uint32_t function : functions)
+        if (names.count(function) != 0) defined.insert(names[function]);
     return defined;
 }
 
