@@ -77,6 +77,9 @@ std::string sceneFingerprint(const Scene& scene,
         hash.vector(mesh.uvs);
         hash.vector(mesh.triangles);
     }
+    std::vector<glm::mat4> placements;
+    for (const Instance& instance : scene.instances) placements.push_back(instance.toWorld);
+    hash.vector(placements);
     for (const Image& image : scene.images) hash.vector(image.rgb);
     return hash.hex();
 }

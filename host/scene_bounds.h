@@ -1,5 +1,6 @@
 // Axis-aligned bounds of a scene's geometry, as every backend and the guiding field see them:
-// all vertices of all meshes that have at least one triangle (the meshes a BVH contains).
+// all vertices of all meshes that have at least one triangle (the meshes a BVH contains), those
+// of instance groups where each instance places them (scenes/instances.h).
 #pragma once
 
 #include <glm/glm.hpp>
@@ -17,8 +18,8 @@ struct SceneBounds {
     float radius() const { return empty ? 0.0f : 0.5f * glm::length(upper - lower); }
 };
 
-// Bounds of the vertices of every mesh with triangles and positions (vertex order, so the
-// result is the same whoever computes it). Pure.
+// Bounds of the world-space vertices of every mesh with triangles and positions, instanced ones
+// at every placement (the same bits as for the scene's flattenInstances). Pure.
 SceneBounds computeSceneBounds(const Scene& scene);
 
 }  // namespace pg

@@ -42,7 +42,9 @@ struct SurfaceInteraction {
     glm::vec2 uv{0.0f};                  // interpolated uvs, else Mitsuba's (b1, b2)
     uint32_t meshIndex = 0;
     uint32_t triangleIndex = 0;
-    glm::vec2 barycentric{0.0f};         // (b1, b2) on that triangle
+    // The Scene::instances entry that placed the mesh (an instance group's), or kNone.
+    int32_t instanceIndex = kNone;
+    glm::vec2 barycentric{0.0f};  // (b1, b2) on that triangle, in the mesh's corner order
 
     // Where the textures of this point are looked up (its uv, and its triangle for mesh
     // attributes).
@@ -57,16 +59,21 @@ struct SurfaceInteraction {
 };
 
 // The surface point at barycentrics (1 - b1 - b2, b1, b2) of triangle `triangleIndex` of
-// `scene.meshes[meshIndex]` (indices must be valid). The position is recomputed from the
-// vertices, not from the ray, so its error bound is the triangle's (ray_offset.h). The
-// interpolation is shaders/shared/surface_shared.h's, which the shaders run on the same data.
+// `scene.meshes[meshIndex]` (indices must be valid), placed in the world by
+// `scene.instances[instanceIndex]` when that is not kNone (a mesh of an instance group). The
+// position is recomputed from the vertices, not from the ray, so its error bound is the
+// triangle's (ray_offset.h), plus what the instance's transform rounds. The interpolation is
+// shaders/shared/surface_shared.h's, which the shaders run on the same data: on the corners of
+// the triangle in the world, which flattenInstances (scenes/instances.h) gives the device.
 SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
-                                         uint32_t triangleIndex, float b1, float b2);
+                                         uint32_t triangleIndex, float b1, float b2,
+                                         int32_t instanceIndex = kNone);
 
-// dp/du and dp/dv of triangle `triangleIndex` of `scene.meshes[meshIndex]` (shaders/shared/
-// normal_map_shared.h pgTriangleUvDerivatives: from its vertex uvs, else p1 - p0 and p2 - p0).
+// dp/du and dp/dv in the world of triangle `triangleIndex` of `scene.meshes[meshIndex]` under
+// instance `instanceIndex` (or none) (shaders/shared/normal_map_shared.h
+// pgTriangleUvDerivatives: from its vertex uvs, else p1 - p0 and p2 - p0).
 void triangleUvDerivatives(const Scene& scene, uint32_t meshIndex, uint32_t triangleIndex,
-                           glm::vec3* dpdu, glm::vec3* dpdv);
+                           int32_t instanceIndex, glm::vec3* dpdu, glm::vec3* dpdv);
 
 // The opacity of `material` at `at` (Material::opacity, shaders/shared/opacity_mask_shared.h):
 // 1 without a mask.

@@ -1,7 +1,8 @@
 // The one in-memory scene model (ARCHITECTURE.md). Loaders (Mitsuba XML, the built-in Cornell
-// box) produce it; the CPU renderer (Embree) and, later, the Vulkan path consume it. It knows
-// nothing of Embree or Vulkan. Everything is in world space and linear RGB; transforms have
-// already been applied by the loader.
+// box) produce it; the CPU renderer (Embree) and the Vulkan path consume it. It knows nothing of
+// Embree or Vulkan. Everything is in linear RGB and in world space, transforms already applied
+// by the loader, except the meshes of instance groups, which are in their group's space and
+// placed by Scene::instances (scenes/instances.h).
 #pragma once
 
 #include <algorithm>
@@ -222,8 +223,9 @@ struct MeshAttribute {
     std::vector<float> values;  // dimension * (vertex or triangle count), element-major
 };
 
-// A triangle mesh in world space. Every shape of the scene file (obj, ply, serialized,
-// rectangle, cube, sphere, disk) ends up as one of these.
+// A triangle mesh in world space (or, with `group`, in an instance group's space). Every shape of
+// the scene file (obj, ply, serialized, rectangle, cube, sphere, disk, cylinder) ends up as one
+// of these.
 struct Mesh {
     std::string name;
     std::vector<glm::vec3> positions;
@@ -246,12 +248,39 @@ struct Mesh {
     bool analyticSphere = false;
     glm::vec3 sphereCenter{0.0f};
     float sphereRadius = 0.0f;
+    // The instance group this mesh belongs to (Scene::instanceGroups; Mitsuba's shapegroup):
+    // then it is in the group's space and only the group's instances place it in the world
+    // (scenes/instances.h). kNone: the mesh is in world space.
+    int32_t group = kNone;
     // Mesh attributes; a face attribute has one entry per triangle of `triangles`, in order
     // (readers fan polygons and drop degenerate triangles with their entries).
     std::vector<MeshAttribute> attributes;
     // For each slot of Scene::meshAttributeNames: the index into `attributes` of the attribute
     // of that name, or kNone (bindMeshAttributes fills it).
     std::vector<int32_t> attributeOfSlot;
+    SourceLocation source;
+};
+
+// Mitsuba's `shapegroup`: meshes (indices into Scene::meshes, each with Mesh::group naming this
+// group) in the group's own space, drawn only where instances place the group. Kept once
+// however many instances there are: the CPU path traces them through Embree instances, the
+// Vulkan path flattens them (scenes/instances.h).
+struct InstanceGroup {
+    std::string name;
+    std::vector<int32_t> meshes;
+    SourceLocation source;
+};
+
+// Mitsuba's `instance`: group `group` under `toWorld`. The other fields follow from toWorld
+// (makeInstance fills them, scenes/instances.h): normals go to world by the inverse transpose,
+// and a mirroring transform (negative determinant) swaps the triangles' winding in the world,
+// so that the geometric normal is the transformed one (Mitsuba transforms it as a normal).
+struct Instance {
+    int32_t group = kNone;
+    glm::mat4 toWorld{1.0f};
+    glm::mat3 normalToWorld{1.0f};
+    bool mirrors = false;
+    std::string name;
     SourceLocation source;
 };
 
@@ -377,6 +406,8 @@ struct Scene {
     // can cover them.
     std::vector<std::string> sourceFiles;
     std::vector<Mesh> meshes;
+    std::vector<InstanceGroup> instanceGroups;
+    std::vector<Instance> instances;
     std::vector<Material> materials;
     std::vector<Texture> textures;
     // The distinct attribute names the mesh_attribute textures read (Texture::attributeSlot,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "scenes/scene.h"
 #include "scenes/scene_error.h"
@@ -262,11 +263,64 @@ void validateMedium(const Scene& scene, size_t index) {
                                       " must be in (-1, 1)");
 }
 
+// Instance groups list their meshes and the meshes name their group, both ways; an emitting
+// mesh is in no group (emitters are not instanced); instances place an existing group with a
+// finite, invertible transform and the derived fields makeInstance gives.
+void validateInstancing(const Scene& scene) {
+    for (size_t m = 0; m < scene.meshes.size(); ++m) {
+        const Mesh& mesh = scene.meshes[m];
+        if (mesh.group == kNone) continue;
+        const std::string what = "mesh " + std::to_string(m) + " '" + mesh.name + "'";
+        if (mesh.group < 0 || size_t(mesh.group) >= scene.instanceGroups.size())
+            fail(what, mesh.source,
+                 "instance group index " + std::to_string(mesh.group) + " out of range (" +
+                     std::to_string(scene.instanceGroups.size()) + " groups)");
+        const std::vector<int32_t>& members = scene.instanceGroups[size_t(mesh.group)].meshes;
+        if (std::find(members.begin(), members.end(), int32_t(m)) == members.end())
+            fail(what, mesh.source,
+                 "instance group " + std::to_string(mesh.group) + " does not list this mesh");
+        if (mesh.emitter != kNone)
+            fail(what, mesh.source,
+                 "an area emitter cannot be in an instance group (emitters "
+                 "are not instanced)");
+    }
+    for (size_t g = 0; g < scene.instanceGroups.size(); ++g) {
+        const InstanceGroup& group = scene.instanceGroups[g];
+        const std::string what = "instance group " + std::to_string(g) + " '" + group.name + "'";
+        for (const int32_t m : group.meshes)
+            if (m < 0 || size_t(m) >= scene.meshes.size() ||
+                scene.meshes[size_t(m)].group != int32_t(g))
+                fail(what, group.source,
+                     "mesh " + std::to_string(m) + " is out of range or not in this group");
+    }
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Instance& instance = scene.instances[i];
+        const std::string what = "instance " + std::to_string(i) + " '" + instance.name + "'";
+        if (instance.group < 0 || size_t(instance.group) >= scene.instanceGroups.size())
+            fail(what, instance.source,
+                 "instance group index " + std::to_string(instance.group) + " out of range (" +
+                     std::to_string(scene.instanceGroups.size()) + " groups)");
+        for (int column = 0; column < 4; ++column)
+            if (!finite(glm::vec3(instance.toWorld[column])) ||
+                !std::isfinite(instance.toWorld[column][3]))
+                fail(what, instance.source, "to_world is not finite");
+        const float determinant = glm::determinant(glm::mat3(instance.toWorld));
+        if (!(std::fabs(determinant) > 0.0f)) fail(what, instance.source, "to_world is singular");
+        if (instance.mirrors != (determinant < 0.0f))
+            fail(what, instance.source,
+                 "mirrors does not match to_world's determinant (makeInstance)");
+        for (int column = 0; column < 3; ++column)
+            if (!finite(instance.normalToWorld[column]))
+                fail(what, instance.source, "normalToWorld is not finite");
+    }
+}
+
 }  // namespace
 
 void validateScene(const Scene& scene) {
     const SourceLocation sceneSource{scene.sourcePath, 0};
     for (size_t i = 0; i < scene.meshes.size(); ++i) validateMesh(scene, i);
+    validateInstancing(scene);
     for (size_t i = 0; i < scene.materials.size(); ++i) validateMaterial(scene, i);
     for (size_t i = 0; i < scene.emitters.size(); ++i) validateEmitter(scene, i);
     for (size_t i = 0; i < scene.media.size(); ++i) validateMedium(scene, i);

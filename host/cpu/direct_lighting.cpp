@@ -104,8 +104,8 @@ Rgb PathTracer::directEmissionAlong(const SurfaceInteraction& si, const glm::vec
             return transmittance * emitted;
         }
         const Mesh& mesh = scene_.meshes[hit.meshIndex];
-        const SurfaceInteraction at =
-            surfaceAtBarycentrics(scene_, hit.meshIndex, hit.triangleIndex, hit.u, hit.v);
+        const SurfaceInteraction at = surfaceAtBarycentrics(
+            scene_, hit.meshIndex, hit.triangleIndex, hit.u, hit.v, hit.instanceIndex);
         const Material* material =
             mesh.material != kNone ? &scene_.materials[size_t(mesh.material)] : nullptr;
         if (material == nullptr || material->opacity != kNone) {  // passed, as shadow rays pass

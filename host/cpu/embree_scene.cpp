@@ -1,5 +1,7 @@
 #include "host/cpu/embree_scene.h"
 
+#include <embree3/rtcore.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -7,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <embree3/rtcore.h>
+#include "scenes/instances.h"
 
 namespace pg {
 namespace {
@@ -48,18 +50,68 @@ void checkMesh(const Mesh& mesh, size_t meshIndex) {
     }
 }
 
+// Counts Embree's allocations (bytes > 0) and frees (bytes < 0) into an atomic; allows them all.
+bool countEmbreeMemory(void* live, ssize_t bytes, bool /*post*/) {
+    static_cast<std::atomic<int64_t>*>(live)->fetch_add(int64_t(bytes), std::memory_order_relaxed);
+    return true;
+}
+
+RTCScene newRobustScene(RTCDevice device) {
+    RTCScene scene = rtcNewScene(device);
+    // Robust mode: no traversal shortcuts that trade accuracy for speed (the ray-offset error
+    // bounds assume a careful intersector).
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    return scene;
+}
+
+// Attaches `mesh` (checked) to `scene` as triangle geometry `id`.
+void attachMesh(RTCDevice device, RTCScene scene, const Mesh& mesh, size_t meshIndex, unsigned id) {
+    checkMesh(mesh, meshIndex);
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), mesh.positions.size()));
+    auto* indices = static_cast<uint32_t*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(uint32_t), mesh.triangles.size()));
+    try {
+        throwOnDeviceError(device, "allocating mesh buffers");
+    } catch (...) {
+        rtcReleaseGeometry(geometry);
+        throw;
+    }
+    std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * 3 * sizeof(float));
+    std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * 3 * sizeof(uint32_t));
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometryByID(scene, geometry, id);
+    rtcReleaseGeometry(geometry);
+    throwOnDeviceError(device, ("building mesh '" + mesh.name + "'").c_str());
+}
+
+bool drawsTriangles(const Mesh& mesh) { return !mesh.triangles.empty() && !mesh.positions.empty(); }
+
 }  // namespace
 
 EmbreeScene::EmbreeScene(const Scene& scene) {
     try {
         build(scene);
     } catch (...) {
-        // A bad mesh must not leak the device and the half-built scene (the destructor of an
+        // A bad mesh must not leak the device and the half-built scenes (the destructor of an
         // object whose constructor threw never runs).
-        if (scene_ != nullptr) rtcReleaseScene(scene_);
-        if (device_ != nullptr) rtcReleaseDevice(device_);
+        release();
         throw;
     }
+}
+
+void EmbreeScene::release() {
+    for (RTCScene group : groupScenes_)
+        if (group != nullptr) rtcReleaseScene(group);
+    groupScenes_.clear();
+    if (scene_ != nullptr) rtcReleaseScene(scene_);
+    if (device_ != nullptr) rtcReleaseDevice(device_);
+    scene_ = nullptr;
+    device_ = nullptr;
 }
 
 void EmbreeScene::build(const Scene& scene) {
@@ -68,45 +120,53 @@ void EmbreeScene::build(const Scene& scene) {
         throw std::runtime_error("Embree: rtcNewDevice failed (error " +
                                  std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
     }
-    scene_ = rtcNewScene(device_);
-    // Robust mode: no traversal shortcuts that trade accuracy for speed (the ray-offset error
-    // bounds assume a careful intersector).
-    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
-    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+    rtcSetDeviceMemoryMonitorFunction(device_, countEmbreeMemory, &embreeBytesLive_);
+    scene_ = newRobustScene(device_);
+    meshCount_ = uint32_t(scene.meshes.size());
+    if (uint64_t(scene.meshes.size()) + scene.instances.size() >= RTC_INVALID_GEOMETRY_ID)
+        throw std::runtime_error("Embree: " + std::to_string(scene.meshes.size()) + " meshes and " +
+                                 std::to_string(scene.instances.size()) +
+                                 " instances exceed its geometry ids");
 
     for (size_t meshIndex = 0; meshIndex < scene.meshes.size(); ++meshIndex) {
         const Mesh& mesh = scene.meshes[meshIndex];
-        if (mesh.triangles.empty() || mesh.positions.empty()) continue;
-        checkMesh(mesh, meshIndex);
-        RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-            mesh.positions.size()));
-        auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-            geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
-            mesh.triangles.size()));
-        try {
-            throwOnDeviceError(device_, "allocating mesh buffers");
-        } catch (...) {
-            rtcReleaseGeometry(geometry);
-            throw;
+        if (!isWorldMesh(mesh) || !drawsTriangles(mesh)) continue;
+        attachMesh(device_, scene_, mesh, meshIndex, unsigned(meshIndex));
+    }
+
+    groupMeshes_.resize(scene.instanceGroups.size());
+    for (size_t g = 0; g < scene.instanceGroups.size(); ++g) {
+        RTCScene group = groupScenes_.emplace_back(newRobustScene(device_));
+        for (const int32_t meshIndex : scene.instanceGroups[g].meshes) {
+            const Mesh& mesh = scene.meshes[size_t(meshIndex)];
+            if (!drawsTriangles(mesh)) continue;
+            attachMesh(device_, group, mesh, size_t(meshIndex), unsigned(groupMeshes_[g].size()));
+            groupMeshes_[g].push_back(uint32_t(meshIndex));
         }
-        std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * 3 * sizeof(float));
-        std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * 3 * sizeof(uint32_t));
+        rtcCommitScene(group);
+        throwOnDeviceError(
+            device_, ("building instance group '" + scene.instanceGroups[g].name + "'").c_str());
+    }
+
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Instance& instance = scene.instances[i];
+        groupOfInstance_.push_back(instance.group);
+        RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+        rtcSetGeometryInstancedScene(geometry, groupScenes_[size_t(instance.group)]);
+        rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR,
+                                &instance.toWorld[0][0]);
         rtcCommitGeometry(geometry);
-        rtcAttachGeometryByID(scene_, geometry, unsigned(meshIndex));
+        rtcAttachGeometryByID(scene_, geometry, unsigned(meshCount_ + i));
         rtcReleaseGeometry(geometry);
-        throwOnDeviceError(device_, ("building mesh '" + mesh.name + "'").c_str());
+        throwOnDeviceError(device_, ("placing instance '" + instance.name + "'").c_str());
     }
     rtcCommitScene(scene_);
     throwOnDeviceError(device_, "building the scene BVH");
     bounds_ = computeSceneBounds(scene);
+    embreeBytes_ = size_t(std::max<int64_t>(embreeBytesLive_.load(), 0));
 }
 
-EmbreeScene::~EmbreeScene() {
-    if (scene_ != nullptr) rtcReleaseScene(scene_);
-    if (device_ != nullptr) rtcReleaseDevice(device_);
-}
+EmbreeScene::~EmbreeScene() { release(); }
 
 RayHit EmbreeScene::intersect(const glm::vec3& origin, const glm::vec3& direction, float tMin,
                               float tMax) const {
@@ -131,7 +191,14 @@ RayHit EmbreeScene::intersect(const glm::vec3& origin, const glm::vec3& directio
     RayHit result;
     if (rayHit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return result;
     result.hit = true;
-    result.meshIndex = rayHit.hit.geomID;
+    const unsigned instance = rayHit.hit.instID[0];
+    if (instance == RTC_INVALID_GEOMETRY_ID) {
+        result.meshIndex = rayHit.hit.geomID;
+    } else {
+        result.instanceIndex = int32_t(instance - meshCount_);
+        result.meshIndex =
+            groupMeshes_[size_t(groupOfInstance_[size_t(result.instanceIndex)])][rayHit.hit.geomID];
+    }
     result.triangleIndex = rayHit.hit.primID;
     result.u = rayHit.hit.u;
     result.v = rayHit.hit.v;

@@ -57,8 +57,8 @@ Rgb PathTracer::shadowTransmittance(const glm::vec3& origin, const glm::vec3& di
             mesh.material != kNone ? &scene_.materials[size_t(mesh.material)] : nullptr;
         if (material != nullptr && material->opacity == kNone) return Rgb(0.0f);  // opaque
         if (material == nullptr && nullsCrossed++ == nullBudget) return Rgb(0.0f);
-        const SurfaceInteraction si =
-            surfaceAtBarycentrics(scene_, hit.meshIndex, hit.triangleIndex, hit.u, hit.v);
+        const SurfaceInteraction si = surfaceAtBarycentrics(
+            scene_, hit.meshIndex, hit.triangleIndex, hit.u, hit.v, hit.instanceIndex);
         if (material != nullptr) transmittance *= 1.0f - materialOpacity(scene_, *material, si.textureLookup());
         if (isBlack(transmittance)) return Rgb(0.0f);
         medium = mediumAfterSurface(mesh, si.geometricNormal, direction, medium);
@@ -274,8 +274,8 @@ PathResult PathTracer::trace(const Ray& cameraRay, const SampleRng& rng, PathCou
         }
 
         const float b1 = hit.u, b2 = hit.v;
-        const SurfaceInteraction si =
-            surfaceAtBarycentrics(scene_, hit.meshIndex, hit.triangleIndex, b1, b2);
+        const SurfaceInteraction si = surfaceAtBarycentrics(
+            scene_, hit.meshIndex, hit.triangleIndex, b1, b2, hit.instanceIndex);
         const glm::vec3 wo = -ray.direction;
         const glm::vec3& ng = si.geometricNormal;
         const Mesh& mesh = scene_.meshes[hit.meshIndex];

@@ -24,6 +24,7 @@
 #include "host/vulkan/training_records.h"
 #include "host/vulkan/vulkan_buffer.h"
 #include "host/vulkan/vulkan_context.h"
+#include "scenes/instances.h"
 #include "shaders/shared/bsdf_layout.h"
 #include "shaders/shared/bsdf_params.h"
 #include "shaders/shared/path_tracer_layout.h"
@@ -58,7 +59,11 @@ std::vector<double> deviceIdleBeforeFrames(const std::vector<VulkanFrameTiming>&
 
 VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSettings& settings,
                                          const VulkanBackendOptions& options)
-    : scene_(scene), settings_(settings), options_(options) {
+    : flattened_(scene.instances.empty() ? nullptr
+                                         : std::make_unique<Scene>(flattenInstances(scene))),
+      scene_(flattened_ ? *flattened_ : scene),
+      settings_(settings),
+      options_(options) {
     // (The kernel's media variant has no direct estimator: path_trace.comp.)
     if (scene.hasVolumetrics() && usesDirectEstimator(settings.maxDepth,
                                                       settings.directEmitterSamples,
@@ -88,7 +93,7 @@ VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSet
 
     auto start = std::chrono::steady_clock::now();
     sceneBuffers_ = std::make_unique<DeviceSceneBuffers>(
-        *context_, flattenScene(scene, settings.width, settings.height));
+        *context_, flattenScene(scene_, settings.width, settings.height));
     // The rough-coating tables are integrated on first use (about a second of CPU): only rough
     // plastics and coatings read them, so other scenes get a placeholder the kernel never reads.
     const pg_shared::SceneFeatures& features = sceneBuffers_->features();
@@ -105,7 +110,7 @@ VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSet
     sceneUploadSeconds_ = secondsSince(start);
 
     start = std::chrono::steady_clock::now();
-    bvhBuffers_ = std::make_unique<DeviceBvhBuffers>(*context_, buildDeviceBvh(scene));
+    bvhBuffers_ = std::make_unique<DeviceBvhBuffers>(*context_, buildDeviceBvh(scene_));
     bvhSeconds_ = secondsSince(start);
 
     film_ = std::make_unique<DeviceFilm>(*context_, settings.width, settings.height,

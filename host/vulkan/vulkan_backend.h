@@ -83,7 +83,7 @@ std::vector<double> deviceIdleBeforeFrames(const std::vector<VulkanFrameTiming>&
 class VulkanRenderBackend : public RenderBackend {
 public:
     // Creates the context (throws VulkanUnavailable when no Vulkan device exists), uploads the
-    // scene and builds the pipelines. `scene` must outlive the backend.
+    // scene (its instances flattened) and builds the pipelines. `scene` must outlive the backend.
     VulkanRenderBackend(const Scene& scene, const IntegratorSettings& settings,
                         const VulkanBackendOptions& options);
     ~VulkanRenderBackend() override;
@@ -134,6 +134,9 @@ private:
     size_t maxTrainingCapacity() const;
     void recordDispatches(Variant variant, int fieldIndex);
 
+    // The scene with its instances written out (flattenInstances; the device does not instance
+    // yet), or null when it has none; scene_ is that or the scene given.
+    std::unique_ptr<Scene> flattened_;
     const Scene& scene_;
     IntegratorSettings settings_;
     VulkanBackendOptions options_;

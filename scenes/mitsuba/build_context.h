@@ -28,8 +28,8 @@ struct ShapeGroupMember {
     std::string where;         // "file:line: shape 'sphere'" for messages
 };
 
-// A <shape type="shapegroup">: what each <shape type="instance"> that refers to it appends, in
-// world space, under its own to_world (instancing is flattened).
+// A <shape type="shapegroup"> as read: its shapes in their object space, with their to_world
+// (placeShapeGroup puts them into the scene once, in the group's space).
 struct ShapeGroup {
     std::vector<ShapeGroupMember> members;
     size_t triangleCount = 0;
@@ -51,10 +51,7 @@ struct BuildContext {
     int32_t defaultEmitterMaterial = kNone;  // emitting shapes without bsdf
     std::map<std::string, int32_t> imagesByPath;        // path + "|raw" / "|srgb" -> image
     std::map<const XmlNode*, ShapeGroup> shapeGroupsByNode;  // built shapegroups
-    // What the instances added (flattened): meshes, triangles and bytes of mesh data.
-    size_t instanceCount = 0;
-    size_t instancedTriangles = 0;
-    size_t instancedBytes = 0;
+    std::map<const XmlNode*, int32_t> instanceGroupsByNode;  // Scene::instanceGroups indices
 
     // Records a warning (Scene::warnings and the callback); identical texts are reported once.
     void warn(const std::string& message);

@@ -86,13 +86,6 @@ Scene buildScene(const XmlDocument& document, const MitsubaLoadOptions& options)
                      sensors[0]->location.str() + ")");
     if (!sensors.empty()) mitsuba::buildSensor(context, *sensors[0]);
     for (const XmlNode* shape : shapes) mitsuba::buildShape(context, *shape);
-    if (context.instancedTriangles > options.flattenedInstancingNotice)
-        context.warn(scene.sourcePath + ": " + std::to_string(context.instanceCount) +
-                     " instance(s) add " + std::to_string(context.instancedTriangles) +
-                     " triangles: instancing is flattened (each instance is a world-space copy "
-                     "of its shapegroup's meshes, " +
-                     std::to_string((context.instancedBytes + (1u << 20) - 1) >> 20) +
-                     " MiB of mesh data here, more in the acceleration structures)");
     for (const XmlNode* emitter : emitters) {
         mitsuba::buildStandaloneEmitter(context, *emitter);
         if (emitter->attribute("type") == "area" && !context.referencedNodes.count(emitter))

@@ -17,9 +17,6 @@ struct MitsubaLoadOptions {
     std::map<std::string, std::string> parameters;
     // Called once per warning as it happens (also collected in Scene::warnings).
     void (*warningCallback)(const std::string& message) = nullptr;
-    // Instances are flattened (each appends a world-space copy of its shapegroup's meshes):
-    // above this many instanced triangles the loader says so, with what the copies cost.
-    size_t flattenedInstancingNotice = 10'000'000;
 };
 
 // Loads a scene file. Throws SceneError (file:line, plugin, parameter, value) on bad input.

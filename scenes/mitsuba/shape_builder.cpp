@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "scenes/builtin_shapes.h"
+#include "scenes/instances.h"
 #include "scenes/io/mesh_io.h"
 #include "scenes/mitsuba/bsdf_builder.h"
 #include "scenes/mitsuba/emitter_builder.h"
@@ -103,16 +104,8 @@ void transformMesh(Mesh& mesh, const glm::mat4& m) {
 // A unit sphere's mesh under `objectToWorld` is still a sphere when the transform is a
 // similarity (orthogonal columns of one length): then it records the centre and radius.
 void describeAnalyticSphere(const glm::mat4& objectToWorld, Mesh* mesh) {
-    const glm::vec3 x(objectToWorld[0]), y(objectToWorld[1]), z(objectToWorld[2]);
-    const float scale = glm::length(x);
-    if (!(scale > 0.0f) || !std::isfinite(scale)) return;
-    const float tolerance = 1e-5f * scale;
-    if (std::fabs(glm::length(y) - scale) > tolerance || std::fabs(glm::length(z) - scale) > tolerance)
-        return;
-    const float squareTolerance = 1e-5f * scale * scale;
-    if (std::fabs(glm::dot(x, y)) > squareTolerance || std::fabs(glm::dot(x, z)) > squareTolerance ||
-        std::fabs(glm::dot(y, z)) > squareTolerance)
-        return;
+    const float scale = similarityScale(glm::mat3(objectToWorld));
+    if (!(scale > 0.0f)) return;
     mesh->analyticSphere = true;
     mesh->sphereCenter = glm::vec3(objectToWorld[3]);
     mesh->sphereRadius = scale;
@@ -233,19 +226,15 @@ ShapeGroupMember prepareShape(BuildContext& context, PluginProperties& plugin) {
     return shape;
 }
 
-// The prepared shape in world space under `objectToWorld`: positions by the matrix, normals by
-// its inverse transpose, flip_normals, a sphere's centre and radius under a similarity, and the
-// triangles the transform collapsed dropped (warned with those of the file). `mirrorWinding`:
-// swap every triangle's winding, so that its geometric normal stays the one the transform
-// gives the shape's own (an instance whose to_world mirrors: Mitsuba transforms the group's
-// geometric normal as a normal).
+// The prepared shape in its parent's space (the world, or its instance group's) under
+// `objectToParent`: positions by the matrix, normals by its inverse transpose, flip_normals, a
+// sphere's centre and radius under a similarity, and the triangles the transform collapsed
+// dropped (warned with those of the file).
 Mesh placeShape(BuildContext& context, const ShapeGroupMember& shape, Mesh mesh,
-                const glm::mat4& objectToWorld, bool mirrorWinding) {
-    transformMesh(mesh, objectToWorld);
+                const glm::mat4& objectToParent) {
+    transformMesh(mesh, objectToParent);
     if (shape.flipNormals) flipNormals(mesh);
-    if (mirrorWinding)
-        for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
-    if (shape.type == "sphere" && !shape.flipNormals) describeAnalyticSphere(objectToWorld, &mesh);
+    if (shape.type == "sphere" && !shape.flipNormals) describeAnalyticSphere(objectToParent, &mesh);
     const size_t dropped = shape.droppedInFile + dropDegenerateTriangles(mesh);
     if (dropped > 0)
         context.warn(shape.where + ": dropped " + std::to_string(dropped) + " zero-area triangle(s)");
@@ -314,31 +303,40 @@ void buildInstance(BuildContext& context, PluginProperties& plugin, const XmlNod
     if (!group)
         plugin.fail("refers to no shapegroup: an instance needs <ref id=\"...\"/> naming a "
                     "<shape type=\"shapegroup\">");
-    const ShapeGroup& shapes = buildShapeGroup(context, *group);
-    const bool mirrors = glm::determinant(glm::mat3(toWorld)) < 0.0f;
-    const std::string instanceName = node.attribute("id", "instance@" + node.location.str());
-    for (const ShapeGroupMember& member : shapes.members) {
-        const glm::mat4 objectToWorld = toWorld * member.objectToGroup;
-        checkTransform(plugin, objectToWorld, "to_world times a grouped shape's to_world");
-        Mesh mesh = placeShape(context, member, member.mesh, objectToWorld, mirrors);
-        if (mesh.triangles.empty()) {
-            context.warn(member.where + ": the shape has no triangles left in the instance at " +
-                         node.location.str() + "; skipped there");
-            continue;
-        }
-        mesh.name = instanceName + "/" + mesh.name;
-        context.instancedTriangles += mesh.triangles.size();
-        context.instancedBytes += mesh.positions.size() * sizeof(glm::vec3) +
-                                  mesh.normals.size() * sizeof(glm::vec3) +
-                                  mesh.uvs.size() * sizeof(glm::vec2) +
-                                  mesh.triangles.size() * sizeof(glm::uvec3);
-        context.scene.addMesh(std::move(mesh));
-    }
-    ++context.instanceCount;
+    buildShapeGroup(context, *group);
+    const int32_t sceneGroup = placeShapeGroup(context, *group);
+    context.scene.instances.push_back(
+        makeInstance(sceneGroup, toWorld, node.attribute("id", "instance@" + node.location.str()),
+                     node.location));
     plugin.reportUnused();
 }
 
 }  // namespace
+
+int32_t placeShapeGroup(BuildContext& context, const XmlNode& node) {
+    if (auto it = context.instanceGroupsByNode.find(&node);
+        it != context.instanceGroupsByNode.end())
+        return it->second;
+    const ShapeGroup& shapes = buildShapeGroup(context, node);
+    InstanceGroup group;
+    group.name = node.attribute("id", "shapegroup@" + node.location.str());
+    group.source = node.location;
+    const int32_t index = int32_t(context.scene.instanceGroups.size());
+    for (const ShapeGroupMember& member : shapes.members) {
+        Mesh mesh = placeShape(context, member, member.mesh, member.objectToGroup);
+        if (mesh.triangles.empty()) {
+            context.warn(member.where +
+                         ": the shape has no triangles left; skipped (its "
+                         "shapegroup's instances do not draw it)");
+            continue;
+        }
+        mesh.group = index;
+        group.meshes.push_back(context.scene.addMesh(std::move(mesh)));
+    }
+    context.scene.instanceGroups.push_back(std::move(group));
+    context.instanceGroupsByNode.emplace(&node, index);
+    return index;
+}
 
 const ShapeGroup& buildShapeGroup(BuildContext& context, const XmlNode& node) {
     if (auto it = context.shapeGroupsByNode.find(&node); it != context.shapeGroupsByNode.end())
@@ -393,7 +391,7 @@ void buildShape(BuildContext& context, const XmlNode& node) {
         return;
     }
     ShapeGroupMember shape = prepareShape(context, plugin);
-    Mesh mesh = placeShape(context, shape, std::move(shape.mesh), shape.objectToGroup, false);
+    Mesh mesh = placeShape(context, shape, std::move(shape.mesh), shape.objectToGroup);
     mesh.name = node.attribute("id", type + "@" + node.location.str());
     mesh.source = node.location;
     const XmlNode* emitter = readShapeSurface(context, plugin, &mesh);

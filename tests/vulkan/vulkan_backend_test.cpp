@@ -5,32 +5,35 @@
 // variance layers predict. Unguided and guided (cosine and BSDF products, overlapped training),
 // training samples in the CPU path's order, layers, frame sizes, the training buffer's overflow.
 // All on the shared validated context (no validation message allowed).
+#include "host/vulkan/vulkan_backend.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <glm/gtc/matrix_transform.hpp>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <glm/gtc/matrix_transform.hpp>
 
 #include "guiding/field_io.h"
 #include "host/bsdf/rough_coating_tables.h"
 #include "host/cpu/cpu_backend.h"
 #include "host/render_session.h"
 #include "host/scene_bounds.h"
-#include "host/vulkan/vulkan_backend.h"
 #include "scenes/mitsuba/mitsuba_loader.h"
 #include "scenes/scene.h"
 #include "tests/render/instancing_test_scene.h"
+#include "tests/render/same_sample_image.h"
 #include "vulkan_test_support.h"
 
 namespace pg::vk {
 namespace {
+
+using pg::test::expectSameSampleImage;
 
 class VulkanBackendTest : public test::VulkanTest {
 protected:
@@ -97,28 +100,6 @@ ChannelStatistics channelStatistics(const RenderResult& result) {
         statistics.variance[c] /= double(pixels) * double(pixels);
     }
     return statistics;
-}
-
-// The same seed: at most 2% of the pixels differ by more than 1e-3 relative (paths that took
-// another branch because of a float difference), and over the pixels that agree the per-channel
-// means are within 1e-3 relative (one diverged path can carry a firefly's worth of the mean).
-void expectSameSampleImage(const RenderResult& device, const RenderResult& cpu,
-                           const std::string& what) {
-    ASSERT_EQ(device.color.rgb.size(), cpu.color.rgb.size()) << what;
-    size_t differing = 0;
-    double sumDevice[3] = {0, 0, 0}, sumCpu[3] = {0, 0, 0};
-    for (size_t i = 0; i < cpu.color.rgb.size(); ++i) {
-        const double x = device.color.rgb[i], y = cpu.color.rgb[i];
-        if (std::abs(x - y) > 1e-3 * (std::abs(y) + 1e-2)) {
-            ++differing;
-            continue;
-        }
-        sumDevice[i % 3] += x;
-        sumCpu[i % 3] += y;
-    }
-    for (int c = 0; c < 3; ++c)
-        EXPECT_NEAR(sumDevice[c], sumCpu[c], 1e-3 * sumCpu[c] + 1e-6) << what << " channel " << c;
-    EXPECT_LE(double(differing), 0.02 * double(cpu.color.rgb.size())) << what;
 }
 
 // Different seeds: per-channel means within 1% and within 4.5 standard errors of each other.
@@ -701,22 +682,26 @@ TEST_F(VulkanBackendTest, ASceneWithoutGeometryShowsItsEnvironment) {
     }
 }
 
-// An instanced Mitsuba scene (shapegroup + instances, flattened by the loader) renders on the
-// device bit for bit like the scene with the shapes written out at the instances' transforms,
-// and the CPU path's image.
+// An instanced Mitsuba scene (shapegroup + instances, flattened by the backend) renders on the
+// device like the scene with the shapes written out at the instances' transforms (up to the
+// rounding of placing shapes in two steps), and like the CPU path's image (Embree instancing).
 TEST_F(VulkanBackendTest, InstancedScenesRenderLikeTheShapesWrittenOut) {
     const Scene instanced = loadMitsubaSceneFromString(
         pg::test::instancingTestSceneXml(true, 32, 24), "instanced.xml");
     const Scene direct = loadMitsubaSceneFromString(
         pg::test::instancingTestSceneXml(false, 32, 24), "direct.xml");
-    ASSERT_EQ(instanced.meshes.size(), 10u);
+    ASSERT_EQ(instanced.instances.size(), 3u);
     ASSERT_EQ(direct.meshes.size(), 10u);
     RenderOptions options;
     options.samplesPerPixel = 8;
     options.seed = 4;
     const RenderResult device = renderVulkan(instanced, options);
-    EXPECT_EQ(device.color.rgb, renderVulkan(direct, options).color.rgb);
+    expectSameSampleImage(device, renderVulkan(direct, options), "instanced against written out");
     expectSameSampleImage(device, renderCpu(instanced, options), "instanced");
+    const Scene mirrored = loadMitsubaSceneFromString(
+        pg::test::instancingTestSceneXml(true, 32, 24, true), "mirrored.xml");
+    expectSameSampleImage(renderVulkan(mirrored, options), renderCpu(mirrored, options),
+                          "mirrored");
 }
 
 }  // namespace
