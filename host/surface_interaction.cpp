@@ -69,18 +69,38 @@ WorldTriangle worldTriangle(const Scene& scene, uint32_t meshIndex, uint32_t tri
 SurfaceInteraction surfaceAtBarycentrics(const Scene& scene, uint32_t meshIndex,
                                          uint32_t triangleIndex, float b1, float b2,
                                          int32_t instanceIndex) {
-    const WorldTriangle t = worldTriangle(scene, meshIndex, triangleIndex, instanceIndex);
-    const float w1 = t.swapped ? b2 : b1, w2 = t.swapped ? b1 : b2;
-    const pg_shared::SurfaceInteraction shared =
-        pg_shared::pgInterpolateSurface(t.p[0], t.p[1], t.p[2], t.hasNormals, t.n[0], t.n[1],
-                                        t.n[2], t.hasUvs, t.uv[0], t.uv[1], t.uv[2], w1, w2);
+    pg_shared::SurfaceInteraction shared;
+    glm::vec3 placementError(0.0f);
+    if (instanceIndex == kNone) {
+        // A world-space mesh: its vertices as they are (no copies on the integrator's hot path).
+        const Mesh& mesh = scene.meshes[meshIndex];
+        const glm::uvec3 corners = mesh.triangles[triangleIndex];
+        const bool hasNormals = !mesh.normals.empty();
+        const bool hasUvs = !mesh.uvs.empty();
+        const glm::vec3 noNormal(0.0f);
+        const glm::vec2 noUv(0.0f);
+        shared = pg_shared::pgInterpolateSurface(
+            mesh.positions[corners.x], mesh.positions[corners.y], mesh.positions[corners.z],
+            hasNormals, hasNormals ? mesh.normals[corners.x] : noNormal,
+            hasNormals ? mesh.normals[corners.y] : noNormal,
+            hasNormals ? mesh.normals[corners.z] : noNormal, hasUvs,
+            hasUvs ? mesh.uvs[corners.x] : noUv, hasUvs ? mesh.uvs[corners.y] : noUv,
+            hasUvs ? mesh.uvs[corners.z] : noUv, b1, b2);
+    } else {
+        const WorldTriangle t = worldTriangle(scene, meshIndex, triangleIndex, instanceIndex);
+        const float w1 = t.swapped ? b2 : b1, w2 = t.swapped ? b1 : b2;
+        shared = pg_shared::pgInterpolateSurface(t.p[0], t.p[1], t.p[2], t.hasNormals, t.n[0],
+                                                 t.n[1], t.n[2], t.hasUvs, t.uv[0], t.uv[1],
+                                                 t.uv[2], w1, w2);
+        placementError = t.placementError;
+    }
 
     SurfaceInteraction si;
     si.meshIndex = meshIndex;
     si.triangleIndex = triangleIndex;
     si.instanceIndex = instanceIndex;
     si.position.point = shared.position.point;
-    si.position.error = shared.position.error + t.placementError;
+    si.position.error = shared.position.error + placementError;
     si.geometricNormal = shared.geometricNormal;
     si.shadingNormal = shared.shadingNormal;
     si.uv = shared.uv;
