@@ -108,6 +108,8 @@ std::string validateFieldConfig(const FieldConfig& config) {
     if (fit.incrementalEmSteps < 0 || fit.incrementalEmSteps > fit.maxEmIterations)
         return "fit.incrementalEmSteps " + std::to_string(fit.incrementalEmSteps) +
                " outside [0, maxEmIterations]";
+    if (!(fit.pruneShare >= 0.0f && fit.pruneShare < 1.0f))
+        return "fit.pruneShare " + std::to_string(fit.pruneShare) + " outside [0, 1)";
     if (!std::isfinite(fit.splitSignificance) || fit.splitSignificance < 0.0f)
         return "fit.splitSignificance " + std::to_string(fit.splitSignificance) +
                " must be finite and >= 0";

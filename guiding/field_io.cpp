@@ -142,6 +142,7 @@ void putConfig(ByteWriter& out, const FieldConfig& config) {
     out.put(static_cast<int32_t>(fit.mergeCheckPoints));
     out.put(fit.splitSignificance);  // version 3
     out.put(static_cast<int32_t>(fit.incrementalEmSteps));  // version 4
+    out.put(fit.pruneShare);                                 // version 5
 }
 
 FieldConfig getConfig(ByteReader& in, uint32_t version) {
@@ -173,6 +174,8 @@ FieldConfig getConfig(ByteReader& in, uint32_t version) {
     fit.splitSignificance = version >= 3 ? in.getFinite("split significance") : 0.0f;
     // Fields written before version 4 iterated every update to convergence.
     fit.incrementalEmSteps = version >= 4 ? in.get<int32_t>("incremental EM steps") : 0;
+    // Fields written before version 5 never pruned lobes.
+    fit.pruneShare = version >= 5 ? in.getFinite("prune share") : 0.0f;
     const std::string problem = validateFieldConfig(config);
     if (!problem.empty()) in.fail("invalid configuration: " + problem);
     return config;

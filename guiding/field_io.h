@@ -8,7 +8,8 @@
 //         16   uint64   payload size in bytes
 //         24   uint64   FNV-1a 64 checksum of the payload
 //         32   payload: (version >= 2) uint32 byte count + that many bytes of provenance text,
-//                       then configuration (version 3 adds the split significance at its end),
+//                       then configuration (version 3 adds the split significance at its end,
+//                       4 the incremental EM steps, 5 the prune share),
 //                       scene bounds, counters, kd-tree nodes, regions (cell, position
 //                       statistics, fit state via serializeRegionState), kept and queued samples.
 //                       Version 1 and 2 files are still read (their fields were trained without
@@ -36,7 +37,7 @@ public:
 };
 
 constexpr char kFieldFileMagic[9] = "PGFIELD\x01";
-constexpr uint32_t kFieldFileVersion = 4;
+constexpr uint32_t kFieldFileVersion = 5;
 
 // The complete file image of `field`.
 std::vector<uint8_t> serializeField(const Field& field, const std::string& provenance = {});

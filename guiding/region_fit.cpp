@@ -10,6 +10,7 @@
 #include "guiding/fit_batch.h"
 #include "guiding/fit_estep.h"
 #include "guiding/lobe_merging.h"
+#include "guiding/lobe_pruning.h"
 #include "guiding/lobe_splitting.h"
 #include "guiding/parallax.h"
 #include "guiding/sphere_utils.h"
@@ -85,9 +86,12 @@ FitReport fitPreparedBatch(RegionFitState& state, const PreparedBatch& batch,
     SufficientStatistics accumulated = prior;
     accumulated.lobeCount = mixture.lobeCount;
     addStatistics(accumulated, current.statistics);
-    if (report.merges > 0 || report.splits > 0) {
+    // A first fit drops what its initialisation left where the data is not (region_fit.h).
+    if (config.splitAndMerge && !state.valid)
+        report.prunes = pruneLobesWithoutData(mixture, accumulated, config.pruneShare);
+    if (report.merges > 0 || report.splits > 0 || report.prunes > 0) {
         // The weights (Eq. 16, 37 with the new K) and shapes re-estimated once from the
-        // merged / split statistics, so mixture and stored statistics agree.
+        // merged / split / pruned statistics, so mixture and stored statistics agree.
         maximizationStep(accumulated, sampleCount, config, mixture);
     }
     if (!mixtureIsUsable(mixture) || !statisticsAreFinite(accumulated)) {

@@ -72,6 +72,11 @@ struct FitConfig {
     int maxPartialEmIterations = 20;  // cap of each partial wEM on freshly split lobes
     int mergeCheckPoints = 3;         // random points of the region where C_merge is also
                                       // checked with warped lobes (Sec. 5), besides p (0..16)
+    // A region's first fit removes the lobes holding less than this share of its sample weight
+    // (lobe_pruning.h): leftovers of the 16-lobe initialisation where no data lies, which the
+    // weight prior would keep at ~pi_prior. Later updates keep every lobe (pruning them too
+    // raised relMSE on glossy_small_lights by 12%). 0: never.
+    float pruneShare = 0.005f;
 };
 
 // Everything a region keeps between iterations: the mixture, the per-lobe sufficient
@@ -113,6 +118,7 @@ struct FitReport {
                                     // per unit weight)
     int splits = 0;
     int merges = 0;
+    int prunes = 0;                 // lobes removed for lack of data (FitConfig::pruneShare)
     int lobeCount = 0;              // lobes after the fit
     uint64_t validSamples = 0;      // accepted samples (zero-radiance ones included)
     uint64_t zeroValuedSamples = 0; // accepted samples with radiance == 0

@@ -133,7 +133,8 @@ const char* const kGuidingOptions[] = {
     "--guide-nee-aware", "--guide-burn-in",       "--guide-max-lobes", "--guide-split",
     "--guide-merge",     "--guide-tree-threshold", "--guide-scheme",   "--guide-parallax",
     "--guide-splatting", "--guide-overlap",       "--guide-train-time", "--guide-train-share",
-    "--guide-split-significance", "--guide-weight-prior", "--guide-em-steps"};
+    "--guide-split-significance", "--guide-weight-prior", "--guide-em-steps",
+    "--guide-prune"};
 
 bool isGuidingOption(const std::string& name) {
     for (const char* option : kGuidingOptions) {
@@ -180,6 +181,8 @@ void applyGuidingOption(const std::string& name, const std::string& value, Guidi
     } else if (name == "--guide-em-steps") {
         out->field.fit.incrementalEmSteps = int(parseInteger(
             name, value, 0, guiding::FitConfig{}.maxEmIterations, "an integer in 0..100"));
+    } else if (name == "--guide-prune") {
+        out->field.fit.pruneShare = parseNumber(name, value, 0.0, 0.999, "a share in [0, 0.999]");
     } else if (name == "--guide-weight-prior") {
         out->field.fit.weightPrior = parseNumber(name, value, 0.0, 1.0, "a number in 0..1");
     } else if (name == "--guide-merge") {
@@ -506,6 +509,9 @@ std::string renderUsage(const std::string& programName) {
             "  --guide-weight-prior P     MAP weight prior pi_prior of Eq. 37 (default 0.01):\n"
             "                             every lobe keeps about P of the weight, whatever the\n"
             "                             sample count (0: weights follow the data alone)\n"
+            "  --guide-prune S            a region's first fit removes the lobes holding less\n"
+            "                             than this share of its samples (default 0.005; 0:\n"
+            "                             keep them at the weight prior)\n"
             "  --guide-tree-threshold N   non-zero samples before a region splits (default 32768)\n"
             "  --guide-scheme S           incremental or exponential training (default\n"
             "                             incremental)\n"

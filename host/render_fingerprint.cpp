@@ -125,6 +125,7 @@ Provenance renderSettings(const Scene& scene, const RenderOptions& options) {
     settings["guide_split_merge"] = fit.splitAndMerge ? "on" : "off";
     settings["guide_parallax"] = fit.parallax ? "on" : "off";
     settings["guide_weight_prior"] = number(fit.weightPrior);
+    settings["guide_prune_share"] = number(fit.pruneShare);
     settings["guide_mean_cosine_prior"] = number(fit.meanCosinePrior);
     settings["guide_prior_samples"] = number(fit.priorSampleCount);
     settings["guide_loglik_threshold"] = number(fit.relativeLogLikelihoodThreshold);

@@ -7,7 +7,9 @@
 //  2. query throughput (find leaf + warp + cosine product + sample + pdf), scalar vs SIMD;
 //  3. memory of the field and of the sample buffers, incremental vs exponential scheme;
 //  4. fit quality: chi-square divergence (Eq. 19) and KL of the fitted pdf against the known
-//     target, by Monte Carlo, for a multi-lobe target with and without parallax.
+//     target, by Monte Carlo, for a multi-lobe target with and without parallax;
+//  5. the lobe count the fit ends with on that 5-lobe target for batches of 1k to 1M samples,
+//     with the first fit's pruning (FitConfig::pruneShare) and without.
 //
 //   bench_guiding [--quick] [--write-samples FILE.pgs] [--write-queries FILE.pgq]
 //
@@ -187,7 +189,8 @@ double queryRate(const Field& field, const std::vector<QueryInput>& queries, Mix
 
 // ---- 4. fit quality -------------------------------------------------------------------------
 DivergenceResult fitQuality(float emitterDistance, bool parallaxFit, TrainingScheme scheme,
-                            size_t batchSize, int iterations) {
+                            size_t batchSize, int iterations,
+                            float pruneShare = FitConfig{}.pruneShare) {
     // One region (no spatial split), positions in a unit box around the centre.
     const PositionBounds box = unitRegionBox();
     const SyntheticTarget target = makeMultiLobeTarget(5, glm::vec3(0.0f), emitterDistance, 77);
@@ -195,6 +198,7 @@ DivergenceResult fitQuality(float emitterDistance, bool parallaxFit, TrainingSch
     config.splitSampleThreshold = ~0ull;
     config.scheme = scheme;
     config.fit.parallax = parallaxFit;
+    config.fit.pruneShare = pruneShare;
     config.threads = 1;
     Field field(box, config);
     for (int iteration = 0; iteration < iterations; ++iteration) {
@@ -370,6 +374,22 @@ int run(int argc, char** argv) {
         std::printf("| %-23s | %-14s | %-11s | %10.5f | %7.5f | %5.1f |\n", c.target, c.fit,
                     c.scheme == TrainingScheme::Incremental ? "incremental" : "exponential",
                     result.chiSquare, result.kl, result.lobes);
+    }
+
+    // Lobes against the sample count: the fit should end near the target's 5 at any batch size.
+    std::printf("\n## Lobes against batch size (one region, 5-lobe target at distance 3, "
+                "parallax-aware, 4 incremental batches; default first-fit pruning vs none)\n\n");
+    std::printf("| batch  | lobes | chi-square | lobes, no pruning | chi-square, no pruning |\n");
+    std::printf("|--------|-------|------------|-------------------|------------------------|\n");
+    for (size_t batch : {size_t(1) << 10, size_t(1) << 12, size_t(1) << 14, size_t(1) << 16,
+                         size_t(1) << 18, size_t(1) << 20}) {
+        if (quick && batch > (size_t(1) << 16)) break;
+        const DivergenceResult pruned =
+            fitQuality(3.0f, true, TrainingScheme::Incremental, batch, 4);
+        const DivergenceResult kept =
+            fitQuality(3.0f, true, TrainingScheme::Incremental, batch, 4, 0.0f);
+        std::printf("| %6s | %5.1f | %10.5f | %17.1f | %22.5f |\n", humanCount(double(batch)).c_str(),
+                    pruned.lobes, pruned.chiSquare, kept.lobes, kept.chiSquare);
     }
     return 0;
 }

@@ -105,6 +105,8 @@ Options parseOptions(int argc, char** argv) {
             options.config.fit.splitSignificance = static_cast<float>(parseNumber(arg, next()));
         } else if (arg == "--em-steps") {
             options.config.fit.incrementalEmSteps = static_cast<int>(parseNumber(arg, next()));
+        } else if (arg == "--prune-share") {
+            options.config.fit.pruneShare = static_cast<float>(parseNumber(arg, next()));
         } else if (arg == "--weight-prior") {
             options.config.fit.weightPrior = static_cast<float>(parseNumber(arg, next()));
         } else if (arg == "--merge-t") {

@@ -148,14 +148,16 @@ TEST(FieldIo, ProvenanceTravelsWithTheFieldAndOlderVersionsStillLoad) {
     const Field loaded = deserializeField(bytes, "with provenance", &read);
     EXPECT_EQ(read, provenance);
     EXPECT_EQ(serializeField(loaded, provenance), bytes);
-    // The same field as older builds wrote it: version 3 has no incremental EM step count (the
-    // last configuration value, after 95 bytes of configuration), version 2 no split
-    // significance either (the 4 bytes before it), version 1 no provenance either. They load
-    // with 0 steps (every update iterated to convergence) and versions 1-2 with significance 0
-    // (the plain split test): the settings their fields were trained with.
+    // The same field as older builds wrote it: version 4 has no prune share (the last
+    // configuration value, after 99 bytes of configuration), version 3 no incremental EM step
+    // count either (the 4 bytes before it), version 2 no split significance either (the 4 bytes
+    // before that), version 1 no provenance either. They load with share 0 (no lobe pruned),
+    // versions 1-3 with 0 steps (every update iterated to convergence) and versions 1-2 with
+    // significance 0 (the plain split test): the settings their fields were trained with.
     const std::vector<uint8_t> plain = serializeField(original);
     constexpr size_t kSignificanceOffset = 32 + 4 + 91;
     constexpr size_t kEmStepsOffset = kSignificanceOffset + 4;
+    constexpr size_t kPruneShareOffset = kEmStepsOffset + 4;
     float significance = -1.0f;
     std::memcpy(&significance, plain.data() + kSignificanceOffset, 4);
     ASSERT_EQ(significance, original.config().fit.splitSignificance) << "layout changed";
@@ -164,10 +166,15 @@ TEST(FieldIo, ProvenanceTravelsWithTheFieldAndOlderVersionsStillLoad) {
     std::memcpy(&emSteps, plain.data() + kEmStepsOffset, 4);
     ASSERT_EQ(emSteps, original.config().fit.incrementalEmSteps) << "layout changed";
     ASSERT_GT(emSteps, 0);
-    auto withFit = [&](float splitSignificance) {
+    float pruneShare = -1.0f;
+    std::memcpy(&pruneShare, plain.data() + kPruneShareOffset, 4);
+    ASSERT_EQ(pruneShare, original.config().fit.pruneShare) << "layout changed";
+    ASSERT_GT(pruneShare, 0.0f);
+    auto withFit = [&](float splitSignificance, int incrementalEmSteps) {
         FieldConfig config = original.config();
         config.fit.splitSignificance = splitSignificance;
-        config.fit.incrementalEmSteps = 0;
+        config.fit.incrementalEmSteps = incrementalEmSteps;
+        config.fit.pruneShare = 0.0f;
         return serializeField(Field::fromParts(original.sceneBounds(), config,
                                                original.tree().nodes(), original.regions(),
                                                original.persistentState()));
@@ -180,27 +187,35 @@ TEST(FieldIo, ProvenanceTravelsWithTheFieldAndOlderVersionsStillLoad) {
         std::memcpy(file.data() + 24, &checksum, 8);
         return file;
     };
-    std::vector<uint8_t> v3(plain.begin(), plain.begin() + kEmStepsOffset);
-    v3.insert(v3.end(), plain.begin() + kEmStepsOffset + 4, plain.end());
+    std::vector<uint8_t> v4(plain.begin(), plain.begin() + kPruneShareOffset);
+    v4.insert(v4.end(), plain.begin() + kPruneShareOffset + 4, plain.end());
+    std::vector<uint8_t> v3(v4.begin(), v4.begin() + kEmStepsOffset);
+    v3.insert(v3.end(), v4.begin() + kEmStepsOffset + 4, v4.end());
     std::vector<uint8_t> v2(v3.begin(), v3.begin() + kSignificanceOffset);
     v2.insert(v2.end(), v3.begin() + kSignificanceOffset + 4, v3.end());
     std::vector<uint8_t> v1(v2.begin(), v2.begin() + 32);
     v1.insert(v1.end(), v2.begin() + 36, v2.end());  // drop the empty provenance's length
     read = "not cleared";
+    const Field fromV4 = deserializeField(withHeader(v4, 4), "v4 file", &read);
+    EXPECT_EQ(read, "");
+    EXPECT_EQ(fromV4.config().fit.pruneShare, 0.0f);
+    EXPECT_EQ(fromV4.config().fit.incrementalEmSteps, emSteps);
+    EXPECT_EQ(serializeField(fromV4), withFit(significance, emSteps));
+    read = "not cleared";
     const Field fromV3 = deserializeField(withHeader(v3, 3), "v3 file", &read);
     EXPECT_EQ(read, "");
     EXPECT_EQ(fromV3.config().fit.incrementalEmSteps, 0);
     EXPECT_EQ(fromV3.config().fit.splitSignificance, significance);
-    EXPECT_EQ(serializeField(fromV3), withFit(significance));
+    EXPECT_EQ(serializeField(fromV3), withFit(significance, 0));
     read = "not cleared";
     const Field fromV2 = deserializeField(withHeader(v2, 2), "v2 file", &read);
     EXPECT_EQ(read, "");
     EXPECT_EQ(fromV2.config().fit.splitSignificance, 0.0f);
-    EXPECT_EQ(serializeField(fromV2), withFit(0.0f));
+    EXPECT_EQ(serializeField(fromV2), withFit(0.0f, 0));
     read = "not cleared";
     const Field fromV1 = deserializeField(withHeader(v1, 1), "v1 file", &read);
     EXPECT_EQ(read, "");
-    EXPECT_EQ(serializeField(fromV1), withFit(0.0f));
+    EXPECT_EQ(serializeField(fromV1), withFit(0.0f, 0));
     // A provenance length beyond the payload is refused.
     std::vector<uint8_t> broken = bytes;
     const uint32_t huge = 1u << 30;

@@ -5,6 +5,7 @@
 #include "guiding/fit_batch.h"
 #include "guiding/fit_estep.h"
 #include "guiding/lobe_merging.h"
+#include "guiding/lobe_pruning.h"
 #include "guiding/lobe_splitting.h"
 
 namespace fit_test {
@@ -32,9 +33,18 @@ TEST(SplitMerge, FindsTheNumberOfWellSeparatedLobes) {
         const FitReport report = fitRegionBatch(state, samples, unitBox(), FitConfig{}, 9);
         ASSERT_TRUE(report.updated);
         EXPECT_GT(report.merges, 0);
-        // One lobe per mode (besides at most two small lobes of weight ~pi_prior).
+        // One lobe per mode, and no other: the first fit prunes what the initialisation left
+        // where there is no data (FitConfig::pruneShare).
         EXPECT_EQ(significantLobeCount(state.mixture, 0.25f / lobeCount), lobeCount);
-        EXPECT_LE(state.mixture.lobeCount, lobeCount + 2);
+        EXPECT_EQ(state.mixture.lobeCount, lobeCount);
+        // Without pruning, such leftovers stay at about the weight prior pi_prior.
+        FitConfig keepAll;
+        keepAll.pruneShare = 0.0f;
+        RegionFitState unpruned;
+        initializeRegion(unpruned, keepAll, glm::vec3(0.0f));
+        ASSERT_TRUE(fitRegionBatch(unpruned, samples, unitBox(), keepAll, 9).updated);
+        EXPECT_EQ(significantLobeCount(unpruned.mixture, 0.25f / lobeCount), lobeCount);
+        EXPECT_LE(unpruned.mixture.lobeCount, lobeCount + 2);
         for (int k = 0; k < target.lobeCount; ++k) {
             const int fitted = nearestLobe(state.mixture, getLobe(target, k).mean, 0.02f);
             ASSERT_GE(fitted, 0);
@@ -42,6 +52,50 @@ TEST(SplitMerge, FindsTheNumberOfWellSeparatedLobes) {
                       2.0);
         }
     }
+}
+
+// pruneLobesWithoutData removes the lobes below the share, with their statistics (the last
+// lobe's moving into a freed slot), never the heaviest, and nothing for a share of 0 or
+// statistics without weight.
+TEST(LobePruning, RemovesLobesBelowTheShareWithTheirStatistics) {
+    const VMFMixture four = mixtureOf({VMFLobe{directionFromDegrees(10, 0), 50.0f, 0.4f},
+                                       VMFLobe{directionFromDegrees(60, 0), 20.0f, 0.1f},
+                                       VMFLobe{directionFromDegrees(90, 90), 80.0f, 0.3f},
+                                       VMFLobe{directionFromDegrees(130, 200), 5.0f, 0.2f}});
+    SufficientStatistics statistics{};
+    clearStatistics(statistics, 4);
+    const double weights[4] = {500.0, 2.0, 300.0, 198.0};  // lobe 1: 0.2% of 1000
+    for (int k = 0; k < 4; ++k) {
+        statistics.weightSum[k] = weights[k];
+        statistics.directionSumX[k] = 0.5 * weights[k];
+    }
+    VMFMixture mixture = four;
+    SufficientStatistics pruned = statistics;
+    EXPECT_EQ(pruneLobesWithoutData(mixture, pruned, 0.005f), 1);
+    ASSERT_EQ(mixture.lobeCount, 3);
+    ASSERT_EQ(pruned.lobeCount, 3);
+    // Lobe 3 moved into slot 1, with its statistics.
+    EXPECT_EQ(getLobe(mixture, 1).mean, getLobe(four, 3).mean);
+    EXPECT_EQ(pruned.weightSum[1], 198.0);
+    EXPECT_EQ(pruned.directionSumX[1], 99.0);
+    EXPECT_EQ(pruned.weightSum[3], 0.0);
+    EXPECT_EQ(getLobe(mixture, 2).mean, getLobe(four, 2).mean);
+
+    mixture = four;
+    pruned = statistics;
+    EXPECT_EQ(pruneLobesWithoutData(mixture, pruned, 0.0f), 0);
+    EXPECT_EQ(pruneLobesWithoutData(mixture, pruned, 0.001f), 0);  // 0.2% is above 0.1%
+    // A share above every lobe's but the heaviest keeps the heaviest alone.
+    EXPECT_EQ(pruneLobesWithoutData(mixture, pruned, 0.45f), 3);
+    ASSERT_EQ(mixture.lobeCount, 1);
+    EXPECT_EQ(getLobe(mixture, 0).mean, getLobe(four, 0).mean);
+    EXPECT_EQ(pruned.weightSum[0], 500.0);
+    // No weight at all: nothing to judge by.
+    mixture = four;
+    SufficientStatistics empty{};
+    clearStatistics(empty, 4);
+    EXPECT_EQ(pruneLobesWithoutData(mixture, empty, 0.5f), 0);
+    EXPECT_EQ(mixture.lobeCount, 4);
 }
 
 TEST(SplitMerge, OverlappingLobesAreMergedIntoOne) {
