@@ -77,9 +77,13 @@ std::string sceneFingerprint(const Scene& scene,
         hash.vector(mesh.uvs);
         hash.vector(mesh.triangles);
     }
-    std::vector<glm::mat4> placements;
-    for (const Instance& instance : scene.instances) placements.push_back(instance.toWorld);
-    hash.vector(placements);
+    // Instance placements (hashed only where there are any, so that the fingerprints of scenes
+    // without instances stay what they were before instancing).
+    if (!scene.instances.empty()) {
+        std::vector<glm::mat4> placements;
+        for (const Instance& instance : scene.instances) placements.push_back(instance.toWorld);
+        hash.vector(placements);
+    }
     for (const Image& image : scene.images) hash.vector(image.rgb);
     return hash.hex();
 }

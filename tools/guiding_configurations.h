@@ -72,6 +72,8 @@ inline std::vector<GuidingConfiguration> knobConfigurations() {
         {"split significance 0", guided([](auto& g) { g.field.fit.splitSignificance = 0.0f; })},
         {"split significance 1", guided([](auto& g) { g.field.fit.splitSignificance = 1.0f; })},
         {"weight prior 0.001", guided([](auto& g) { g.field.fit.weightPrior = 0.001f; })},
+        // First fits keep the lobes their initialisation left without data (lobe_pruning.h).
+        {"prune 0", guided([](auto& g) { g.field.fit.pruneShare = 0.0f; })},
         // Updates iterate wEM to convergence (the default takes one incremental EM step).
         {"EM steps 0", guided([](auto& g) { g.field.fit.incrementalEmSteps = 0; })},
         {"merge 0.1", guided([](auto& g) { g.field.fit.mergeThreshold = 0.1f; })},

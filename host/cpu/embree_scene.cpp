@@ -1,13 +1,13 @@
 #include "host/cpu/embree_scene.h"
 
-#include <embree3/rtcore.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include <embree3/rtcore.h>
 
 #include "scenes/instances.h"
 
