@@ -5,6 +5,7 @@
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "guiding/fnv1a_hash.h"
 
@@ -217,11 +218,22 @@ Provenance parseProvenance(const std::string& text, const std::string& source) {
     return provenance;
 }
 
+// Settings that later builds added to the provenance, with the value that a field saved before
+// them was trained with (what older field files read as, guiding/field_io.cpp).
+constexpr std::pair<const char*, const char*> kSettingsAddedLater[] = {
+    {"setting.guide_split_significance", "0"},
+    {"setting.guide_incremental_em_steps", "0"},
+    {"setting.guide_prune_share", "0"},
+};
+
 std::string provenanceMismatch(const Provenance& saved, const Provenance& current,
                                const std::string& fieldPath) {
     auto value = [](const Provenance& p, const std::string& key) {
         const auto it = p.find(key);
-        return it == p.end() ? std::string("(none)") : it->second;
+        if (it != p.end()) return it->second;
+        for (const auto& [added, implied] : kSettingsAddedLater)
+            if (key == added) return std::string(implied);
+        return std::string("(none)");
     };
     if (value(saved, "scene") != value(current, "scene")) {
         return fieldPath + " was trained for another scene (fingerprint " + value(saved, "scene") +

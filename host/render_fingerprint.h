@@ -67,7 +67,9 @@ Provenance parseProvenance(const std::string& text, const std::string& source);
 
 // Checks that a field saved with `saved` fits the render whose provenance is `current` (the
 // same scene fingerprint and settings); returns "" when it does, otherwise the whole reason,
-// naming `fieldPath` and every setting that differs with both values.
+// naming `fieldPath` and every setting that differs with both values. A setting that later
+// builds added (the split significance, the EM steps, the prune share) and that `saved` lacks
+// counts as the value the older build trained with (0 for all three).
 std::string provenanceMismatch(const Provenance& saved, const Provenance& current,
                                const std::string& fieldPath);
 

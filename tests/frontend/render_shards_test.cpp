@@ -198,6 +198,26 @@ TEST_F(RenderShardsTest, TrainOnlyWritesTheFieldAndNoImage) {
     EXPECT_NE(provenance.find("setting.film=16x12\n"), std::string::npos) << provenance;
 }
 
+// A field saved by a build that predates a setting was trained with that setting's old
+// behaviour: its provenance matches a render that asks for it, not one with today's default.
+TEST(FieldProvenance, SettingsAddedLaterCountAsWhatOlderBuildsDid) {
+    const Provenance saved = {{"scene", "abc"}, {"setting.guide_max_lobes", "32"}};
+    Provenance current = saved;
+    current["setting.guide_prune_share"] = "0";
+    current["setting.guide_incremental_em_steps"] = "0";
+    current["setting.guide_split_significance"] = "0";
+    EXPECT_EQ(provenanceMismatch(saved, current, "old.pgf"), "");
+    current["setting.guide_prune_share"] = "0.00499999989";
+    EXPECT_NE(provenanceMismatch(saved, current, "old.pgf")
+                  .find("guide_prune_share 0 (this render: 0.00499999989)"),
+              std::string::npos);
+    // Any other missing setting is named as missing.
+    current = saved;
+    current["setting.guide_splatting"] = "on";
+    EXPECT_NE(provenanceMismatch(saved, current, "old.pgf").find("guide_splatting (none)"),
+              std::string::npos);
+}
+
 TEST_F(RenderShardsTest, AFieldOfAnotherSceneOrOtherSettingsIsRefused) {
     ASSERT_EQ(run(plus(trainOnly(), guided())).status, kExitSuccess);
     const std::vector<std::string> load = {"--load-field", file("field.pgf"), "--spp", "2"};
