@@ -111,6 +111,9 @@ public:
     virtual std::string deviceDescription() const = 0;
     // Worker threads the backend uses on the CPU (the CPU path's threads; 0 for a device).
     virtual int cpuThreads() const = 0;
+    // One line on what the backend does differently from the scene as given (the Vulkan path's
+    // flattened instances), or "". The session reports it (RenderStats::backendNotice).
+    virtual std::string sceneNotice() const { return ""; }
     // Passes the backend prefers per frame (the schedule never asks for more in one frame).
     virtual int maxPassesPerFrame(bool training) const = 0;
 

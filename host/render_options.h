@@ -135,7 +135,9 @@ struct RenderStats {
     GuidingStats guiding;            // what training and guided rendering did (if enabled)
     std::string backend;             // "cpu" or "vulkan": the backend that rendered
     std::string device;              // what it ran on ("2 threads", "llvmpipe (LLVM 15.0.6)")
-    std::string backendNotice;       // why the backend differs from the one asked for (auto)
+    std::string backendNotice;       // why the backend differs from the one asked for (auto),
+                                     // and what it does differently with the scene
+                                     // (RenderBackend::sceneNotice)
 };
 
 struct RenderResult {

@@ -77,7 +77,10 @@ RenderResult renderScene(const Scene& scene, const RenderOptions& options) {
     }
     if (!backend) backend = std::make_unique<CpuRenderBackend>(scene, settings, options.threads);
     RenderResult result = runRenderSession(scene, options, *backend, start);
-    result.stats.backendNotice = notice;
+    // The fallback's reason first, then what the backend says of the scene.
+    if (!notice.empty())
+        result.stats.backendNotice =
+            result.stats.backendNotice.empty() ? notice : notice + "; " + result.stats.backendNotice;
     return result;
 }
 

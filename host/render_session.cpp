@@ -447,6 +447,7 @@ RenderResult runRenderSession(const Scene& scene, const RenderOptions& options,
     stats.nonFiniteSamples = total.nonFiniteSamples;
     stats.backend = backend.kind();
     stats.device = backend.deviceDescription();
+    stats.backendNotice = backend.sceneNotice();
     return result;
 }
 

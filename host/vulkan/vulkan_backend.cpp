@@ -4,6 +4,7 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <optional>
 #include <stdexcept>
@@ -64,6 +65,18 @@ VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSet
       scene_(flattened_ ? *flattened_ : scene),
       settings_(settings),
       options_(options) {
+    if (flattened_) {
+        const MeshDataSize held = meshDataSize(scene), written = meshDataSize(*flattened_);
+        char text[320];
+        std::snprintf(text, sizeof text,
+                      "the Vulkan path writes the %zu instance(s) out: %zu triangles, %.1f MiB of "
+                      "mesh data, where the scene holds %zu triangles, %.1f MiB (--backend cpu "
+                      "keeps them instanced)",
+                      scene.instances.size(), written.triangles,
+                      double(written.bytes) / double(1u << 20), held.triangles,
+                      double(held.bytes) / double(1u << 20));
+        sceneNotice_ = text;
+    }
     // (The kernel's media variant has no direct estimator: path_trace.comp.)
     if (scene.hasVolumetrics() && usesDirectEstimator(settings.maxDepth,
                                                       settings.directEmitterSamples,

@@ -90,6 +90,8 @@ public:
 
     std::string kind() const override { return "vulkan"; }
     std::string deviceDescription() const override;
+    // For a scene with instances: that they were written out, and what that holds.
+    std::string sceneNotice() const override { return sceneNotice_; }
     int cpuThreads() const override { return 0; }
     int maxPassesPerFrame(bool training) const override;
     // Lobes the guided kernels' mixture arrays hold (PG_MIXTURE_CAPACITY): maxLobes times the
@@ -138,6 +140,7 @@ private:
     // yet), or null when it has none; scene_ is that or the scene given.
     std::unique_ptr<Scene> flattened_;
     const Scene& scene_;
+    std::string sceneNotice_;
     IntegratorSettings settings_;
     VulkanBackendOptions options_;
     uint32_t mixtureCapacity_ = GUIDING_MAX_LOBES;

@@ -696,7 +696,13 @@ TEST_F(VulkanBackendTest, InstancedScenesRenderLikeTheShapesWrittenOut) {
     options.samplesPerPixel = 8;
     options.seed = 4;
     const RenderResult device = renderVulkan(instanced, options);
-    expectSameSampleImage(device, renderVulkan(direct, options), "instanced against written out");
+    // The render says that the device holds every copy.
+    EXPECT_NE(device.stats.backendNotice.find("the Vulkan path writes the 3 instance(s) out"),
+              std::string::npos)
+        << device.stats.backendNotice;
+    const RenderResult writtenOut = renderVulkan(direct, options);
+    EXPECT_EQ(writtenOut.stats.backendNotice, "");
+    expectSameSampleImage(device, writtenOut, "instanced against written out");
     expectSameSampleImage(device, renderCpu(instanced, options), "instanced");
     const Scene mirrored = loadMitsubaSceneFromString(
         pg::test::instancingTestSceneXml(true, 32, 24, true), "mirrored.xml");
