@@ -303,7 +303,6 @@ void buildInstance(BuildContext& context, PluginProperties& plugin, const XmlNod
     if (!group)
         plugin.fail("refers to no shapegroup: an instance needs <ref id=\"...\"/> naming a "
                     "<shape type=\"shapegroup\">");
-    buildShapeGroup(context, *group);
     const int32_t sceneGroup = placeShapeGroup(context, *group);
     context.scene.instances.push_back(
         makeInstance(sceneGroup, toWorld, node.attribute("id", "instance@" + node.location.str()),
