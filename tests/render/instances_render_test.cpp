@@ -8,6 +8,7 @@
 #include <string>
 
 #include "host/cpu/embree_scene.h"
+#include "host/surface_interaction.h"
 #include "instancing_test_scene.h"
 #include "render_test_scenes.h"
 #include "same_sample_image.h"
@@ -45,6 +46,38 @@ TEST(InstancesRender, AMirroringInstanceRendersLikeItsFlattenedCopy) {
     const RenderResult flat = renderWith(flattenInstances(mirrored), 8, 2, 6);
     expectSameSampleImage(a, flat, "mirrored");
     EXPECT_NEAR(double(a.stats.rays), double(flat.stats.rays), 0.01 * double(flat.stats.rays));
+}
+
+// The CPU path shades an instanced hit on the world triangle that flattenInstances writes for
+// the device: position, normals and uv bit for bit (barycentrics b1, b2 exchanged on a mirroring
+// instance's swapped winding), the error bound at least the flattened triangle's.
+TEST(InstancesRender, InstancedHitsAreTheFlattenedTrianglesBitForBit) {
+    const Scene scene = loadMitsubaSceneFromString(instancingTestSceneXml(true, 8, 6, true), "m.xml");
+    const Scene flat = flattenInstances(scene);
+    size_t copy = scene.meshes.size();  // flattenInstances appends the copies in instance order
+    int checked = 0;
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        for (const int32_t mesh : scene.instanceGroups[size_t(scene.instances[i].group)].meshes) {
+            const bool mirrors = scene.instances[i].mirrors;
+            const size_t triangles = scene.meshes[size_t(mesh)].triangles.size();
+            for (size_t t = 0; t < triangles; t += 1 + triangles / 7) {
+                const float b1 = 0.2f, b2 = 0.35f;
+                const SurfaceInteraction a =
+                    surfaceAtBarycentrics(scene, uint32_t(mesh), uint32_t(t), b1, b2, int32_t(i));
+                const SurfaceInteraction b = surfaceAtBarycentrics(
+                    flat, uint32_t(copy), uint32_t(t), mirrors ? b2 : b1, mirrors ? b1 : b2);
+                ASSERT_EQ(a.position.point, b.position.point) << i << " " << mesh << " " << t;
+                EXPECT_EQ(a.geometricNormal, b.geometricNormal);
+                EXPECT_EQ(a.shadingNormal, b.shadingNormal);
+                EXPECT_EQ(a.uv, b.uv);
+                EXPECT_TRUE(glm::all(glm::greaterThanEqual(a.position.error, b.position.error)));
+                ++checked;
+            }
+            ++copy;
+        }
+    }
+    EXPECT_GT(checked, 50);
+    EXPECT_EQ(copy, flat.meshes.size());
 }
 
 // Embree holds one copy of the group however many instances place it: its memory for 40
