@@ -11,20 +11,18 @@ void include(SceneBounds& bounds, const glm::vec3& p) {
     bounds.empty = false;
 }
 
-bool drawsTriangles(const Mesh& mesh) { return !mesh.triangles.empty() && !mesh.positions.empty(); }
-
 }  // namespace
 
 SceneBounds computeSceneBounds(const Scene& scene) {
     SceneBounds bounds;
     for (const Mesh& mesh : scene.meshes) {
-        if (!isWorldMesh(mesh) || !drawsTriangles(mesh)) continue;
+        if (!isWorldMesh(mesh) || !mesh.drawsTriangles()) continue;
         for (const glm::vec3& p : mesh.positions) include(bounds, p);
     }
     for (const Instance& instance : scene.instances) {
-        for (const int32_t meshIndex : scene.instanceGroups[size_t(instance.group)].meshes) {
+        for (const int32_t meshIndex : placedMeshes(scene, instance)) {
             const Mesh& mesh = scene.meshes[size_t(meshIndex)];
-            if (!drawsTriangles(mesh)) continue;
+            if (!mesh.drawsTriangles()) continue;
             for (const glm::vec3& p : mesh.positions) include(bounds, instancePoint(instance, p));
         }
     }

@@ -69,7 +69,7 @@ Scene flattenInstances(const Scene& scene) {
     flat.instances.clear();
     const size_t groupMeshCount = flat.meshes.size();
     for (const Instance& instance : scene.instances)
-        for (const int32_t meshIndex : scene.instanceGroups[size_t(instance.group)].meshes)
+        for (const int32_t meshIndex : placedMeshes(scene, instance))
             flat.meshes.push_back(worldCopy(scene.meshes[size_t(meshIndex)], instance));
     for (size_t m = 0; m < groupMeshCount; ++m) {
         Mesh& mesh = flat.meshes[m];
@@ -101,7 +101,7 @@ MeshDataSize flattenedMeshDataSize(const Scene& scene) {
         size.bytes += meshBytes(mesh);
     }
     for (const Instance& instance : scene.instances) {
-        for (const int32_t meshIndex : scene.instanceGroups[size_t(instance.group)].meshes) {
+        for (const int32_t meshIndex : placedMeshes(scene, instance)) {
             const Mesh& mesh = scene.meshes[size_t(meshIndex)];
             size.triangles += mesh.triangles.size();
             size.bytes += meshBytes(mesh);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <string>
+#include <vector>
 
 #include "scenes/scene.h"
 
@@ -32,17 +33,17 @@ inline glm::vec3 instanceNormal(const Instance& instance, const glm::vec3& n) {
     return length > 0.0f ? transformed / length : glm::vec3(0, 0, 1);
 }
 
-// A group-space direction (a tangent, an edge) in world space: by the linear part alone.
-inline glm::vec3 instanceVector(const Instance& instance, const glm::vec3& v) {
-    return glm::mat3(instance.toWorld) * v;
-}
-
 // The common scale of a similarity transform's linear part (orthogonal columns of one length,
 // to 1e-5 relative), or 0 when `linear` is no similarity.
 float similarityScale(const glm::mat3& linear);
 
 // Whether mesh `mesh` is drawn where it is, in world space (not a member of an instance group).
 inline bool isWorldMesh(const Mesh& mesh) { return mesh.group == kNone; }
+
+// The Scene::meshes indices of the group that `instance` places.
+inline const std::vector<int32_t>& placedMeshes(const Scene& scene, const Instance& instance) {
+    return scene.instanceGroups[size_t(instance.group)].meshes;
+}
 
 // The scene with every instance written out: one world-space copy of each group mesh per
 // instance appended to Scene::meshes (named "instance/mesh", sharing material and media,

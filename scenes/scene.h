@@ -252,6 +252,8 @@ struct Mesh {
     // then it is in the group's space and only the group's instances place it in the world
     // (scenes/instances.h). kNone: the mesh is in world space.
     int32_t group = kNone;
+    // Whether there is anything to draw (triangles and positions): what a BVH holds.
+    bool drawsTriangles() const { return !triangles.empty() && !positions.empty(); }
     // Mesh attributes; a face attribute has one entry per triangle of `triangles`, in order
     // (readers fan polygons and drop degenerate triangles with their entries).
     std::vector<MeshAttribute> attributes;

@@ -89,8 +89,6 @@ void attachMesh(RTCDevice device, RTCScene scene, const Mesh& mesh, size_t meshI
     throwOnDeviceError(device, ("building mesh '" + mesh.name + "'").c_str());
 }
 
-bool drawsTriangles(const Mesh& mesh) { return !mesh.triangles.empty() && !mesh.positions.empty(); }
-
 }  // namespace
 
 EmbreeScene::EmbreeScene(const Scene& scene) {
@@ -130,7 +128,7 @@ void EmbreeScene::build(const Scene& scene) {
 
     for (size_t meshIndex = 0; meshIndex < scene.meshes.size(); ++meshIndex) {
         const Mesh& mesh = scene.meshes[meshIndex];
-        if (!isWorldMesh(mesh) || !drawsTriangles(mesh)) continue;
+        if (!isWorldMesh(mesh) || !mesh.drawsTriangles()) continue;
         attachMesh(device_, scene_, mesh, meshIndex, unsigned(meshIndex));
     }
 
@@ -139,7 +137,7 @@ void EmbreeScene::build(const Scene& scene) {
         RTCScene group = groupScenes_.emplace_back(newRobustScene(device_));
         for (const int32_t meshIndex : scene.instanceGroups[g].meshes) {
             const Mesh& mesh = scene.meshes[size_t(meshIndex)];
-            if (!drawsTriangles(mesh)) continue;
+            if (!mesh.drawsTriangles()) continue;
             attachMesh(device_, group, mesh, size_t(meshIndex), unsigned(groupMeshes_[g].size()));
             groupMeshes_[g].push_back(uint32_t(meshIndex));
         }

@@ -60,23 +60,7 @@ std::vector<double> deviceIdleBeforeFrames(const std::vector<VulkanFrameTiming>&
 
 VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSettings& settings,
                                          const VulkanBackendOptions& options)
-    : flattened_(scene.instances.empty() ? nullptr
-                                         : std::make_unique<Scene>(flattenInstances(scene))),
-      scene_(flattened_ ? *flattened_ : scene),
-      settings_(settings),
-      options_(options) {
-    if (flattened_) {
-        const MeshDataSize held = meshDataSize(scene), written = meshDataSize(*flattened_);
-        char text[320];
-        std::snprintf(text, sizeof text,
-                      "the Vulkan path writes the %zu instance(s) out: %zu triangles, %.1f MiB of "
-                      "mesh data, where the scene holds %zu triangles, %.1f MiB (--backend cpu "
-                      "keeps them instanced)",
-                      scene.instances.size(), written.triangles,
-                      double(written.bytes) / double(1u << 20), held.triangles,
-                      double(held.bytes) / double(1u << 20));
-        sceneNotice_ = text;
-    }
+    : scene_(scene), settings_(settings), options_(options) {
     // (The kernel's media variant has no direct estimator: path_trace.comp.)
     if (scene.hasVolumetrics() && usesDirectEstimator(settings.maxDepth,
                                                       settings.directEmitterSamples,
@@ -104,9 +88,26 @@ VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSet
         context_ = ownedContext_.get();
     }
 
+    // The device does not instance yet: a scene with instances is uploaded as its world-space
+    // copies (flattenInstances), made only once a device exists and dropped after the upload.
     auto start = std::chrono::steady_clock::now();
+    std::optional<Scene> flattened;
+    if (!scene.instances.empty()) {
+        flattened.emplace(flattenInstances(scene));
+        const MeshDataSize held = meshDataSize(scene), written = meshDataSize(*flattened);
+        char text[320];
+        std::snprintf(text, sizeof text,
+                      "the Vulkan path writes the %zu instance(s) out: %zu triangles, %.1f MiB of "
+                      "mesh data, where the scene holds %zu triangles, %.1f MiB (--backend cpu "
+                      "keeps them instanced)",
+                      scene.instances.size(), written.triangles,
+                      double(written.bytes) / double(1u << 20), held.triangles,
+                      double(held.bytes) / double(1u << 20));
+        sceneNotice_ = text;
+    }
+    const Scene& world = flattened ? *flattened : scene;
     sceneBuffers_ = std::make_unique<DeviceSceneBuffers>(
-        *context_, flattenScene(scene_, settings.width, settings.height));
+        *context_, flattenScene(world, settings.width, settings.height));
     // The rough-coating tables are integrated on first use (about a second of CPU): only rough
     // plastics and coatings read them, so other scenes get a placeholder the kernel never reads.
     const pg_shared::SceneFeatures& features = sceneBuffers_->features();
@@ -123,7 +124,7 @@ VulkanRenderBackend::VulkanRenderBackend(const Scene& scene, const IntegratorSet
     sceneUploadSeconds_ = secondsSince(start);
 
     start = std::chrono::steady_clock::now();
-    bvhBuffers_ = std::make_unique<DeviceBvhBuffers>(*context_, buildDeviceBvh(scene_));
+    bvhBuffers_ = std::make_unique<DeviceBvhBuffers>(*context_, buildDeviceBvh(world));
     bvhSeconds_ = secondsSince(start);
 
     film_ = std::make_unique<DeviceFilm>(*context_, settings.width, settings.height,

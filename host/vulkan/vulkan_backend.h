@@ -136,9 +136,6 @@ private:
     size_t maxTrainingCapacity() const;
     void recordDispatches(Variant variant, int fieldIndex);
 
-    // The scene with its instances written out (flattenInstances; the device does not instance
-    // yet), or null when it has none; scene_ is that or the scene given.
-    std::unique_ptr<Scene> flattened_;
     const Scene& scene_;
     std::string sceneNotice_;
     IntegratorSettings settings_;
